@@ -1,0 +1,3 @@
+sleight_add_library(sleight_bench
+  SOURCES render_bench.cc
+  DEPS sleight_render sleight_models sleight_util)

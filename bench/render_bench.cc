@@ -1,0 +1,90 @@
+#include "bench/render_bench.h"
+
+#include <chrono>
+#include <random>
+#include <thread>
+
+#include "models/rig_loader.h"
+#include "render/render_pool.h"
+#include "util/error.h"
+
+namespace sleight {
+namespace {
+
+// Random configurations within the joint limits and small wrist turns, so
+// that the benchmark draws the variety a database generator would.
+std::vector<HandPose> RandomPoses(size_t count, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::vector<HandPose> poses(count);
+  for (HandPose& pose : poses) {
+    for (int d = 0; d < kNumFingerDofs; ++d) {
+      const DofLimit& limit = DofLimits(d);
+      pose.angles_deg[d] = std::uniform_real_distribution<double>(limit.min_deg, limit.max_deg)(rng);
+    }
+    pose.yaw_deg = std::uniform_real_distribution<double>(-40, 40)(rng);
+  }
+  return poses;
+}
+
+double Measure(RenderPool& pool, const std::vector<HandPose>& poses, int size, unsigned outputs,
+               double seconds) {
+  const Camera camera = MakeCamera(size, size, ViewPlacement{});
+  auto make = [&](size_t i) {
+    RenderRequest request;
+    request.pose = poses[i % poses.size()];
+    request.camera = camera;
+    request.outputs = outputs;
+    return request;
+  };
+  size_t checksum = 0;
+  auto consume = [&](size_t, RenderResult& r) {
+    const Image8& image = outputs == kOutputMask ? r.mask : r.grey;
+    checksum += image.pixels[image.pixels.size() / 2];  // keep the read-back observable
+  };
+  pool.Run(64, make, consume);  // warm-up
+  using Clock = std::chrono::steady_clock;
+  const auto start = Clock::now();
+  size_t rendered = 0;
+  const size_t batch = 512;
+  while (std::chrono::duration<double>(Clock::now() - start).count() < seconds) {
+    pool.Run(batch, make, consume);
+    rendered += batch;
+  }
+  const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
+  (void)checksum;
+  return rendered / elapsed;
+}
+
+}  // namespace
+
+void RenderBenchOptions::Check() const {
+  if (!(seconds_per_case > 0 && seconds_per_case <= 600))
+    throw OptionError("--seconds: must be in (0, 600]");
+  for (int s : sizes)
+    if (s < 16 || s > 4096) throw OptionError("bench: sizes must be 16..4096");
+  if (max_threads < 0 || max_threads > 256) throw OptionError("--threads: must be 0..256");
+}
+
+std::vector<RenderBenchRecord> RunRenderBench(const RenderBenchOptions& options) {
+  options.Check();
+  const HandRig rig = LoadDefaultRig(Side::kRight);
+  const std::vector<HandPose> poses = RandomPoses(1024, options.seed);
+  const int cores = options.max_threads > 0 ? options.max_threads
+                                            : int(std::max(1u, std::thread::hardware_concurrency()));
+  std::vector<int> thread_counts{1};
+  if (cores > 1) thread_counts.push_back(cores);
+  std::vector<RenderBenchRecord> records;
+  for (int threads : thread_counts) {
+    RenderPool pool(rig, threads);
+    for (int size : options.sizes) {
+      for (const auto& [name, outputs] :
+           {std::pair<const char*, unsigned>{"silhouette", kOutputMask}, {"shaded", kOutputGrey}}) {
+        records.push_back({size, name, threads,
+                           Measure(pool, poses, size, outputs, options.seconds_per_case)});
+      }
+    }
+  }
+  return records;
+}
+
+}  // namespace sleight

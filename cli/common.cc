@@ -1,0 +1,65 @@
+#include "cli/common.h"
+
+#include <cstdio>
+
+#include "models/rig_loader.h"
+#include "util/error.h"
+#include "util/strings.h"
+
+namespace sleight::cli {
+
+void RigOptions::AddTo(CLI::App& app) {
+  app.add_option("--hand", hand, "Which hand: left or right")->capture_default_str();
+  app.add_option("--rig", rig_path, "A rigged hand to use instead of the default (glTF, FBX, ...)");
+  app.add_option("--rig-mapping", mapping_path, "JSON mapping the rig's joint names to ours");
+}
+
+HandRig RigOptions::Load() const {
+  const Side side = [&] {
+    try {
+      return ParseSide(hand);
+    } catch (const OptionError&) {
+      throw OptionError("--hand: '" + hand + "' is not left or right");
+    }
+  }();
+  return LoadRigFromOptions(rig_path, mapping_path, side);
+}
+
+glm::dvec3 ParseVec3(const std::string& text, const std::string& option) {
+  const std::vector<double> v = ParseNumberList(text, option);
+  if (v.size() != 3) throw OptionError(option + ": expected three numbers, e.g. 0.8,0.6,0.5");
+  return {v[0], v[1], v[2]};
+}
+
+int RunCommand(CLI::App& app, int argc, char** argv, const std::function<int()>& body) {
+  const std::string name = app.get_name();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp&) {
+    std::printf("%s", app.help().c_str());
+    return 0;
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "%s: error: %s (see --help)\n", name.c_str(), e.what());
+    return 2;
+  }
+  try {
+    return body();
+  } catch (const OptionError& e) {
+    std::fprintf(stderr, "%s: error: %s\n", name.c_str(), e.what());
+    return 2;
+  } catch (const FileError& e) {
+    std::fprintf(stderr, "%s: error: %s\n", name.c_str(), e.what());
+    return 1;
+  } catch (const ResourceError& e) {
+    std::fprintf(stderr, "%s: error: %s\n", name.c_str(), e.what());
+    return 1;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "%s: error: out of memory\n", name.c_str());
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: error: %s\n", name.c_str(), e.what());
+    return 1;
+  }
+}
+
+}  // namespace sleight::cli

@@ -1,0 +1,30 @@
+// Pieces every subcommand shares: rig options, value parsers, error handling.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <glm/glm.hpp>
+#include <string>
+
+#include "models/hand_rig.h"
+
+namespace sleight::cli {
+
+// --hand, --rig, --rig-mapping.
+struct RigOptions {
+  std::string hand = "right";
+  std::string rig_path;
+  std::string mapping_path;
+  void AddTo(CLI::App& app);
+  HandRig Load() const;
+};
+
+// "r,g,b" or "x,y,z" into a vector; OptionError names `option`.
+glm::dvec3 ParseVec3(const std::string& text, const std::string& option);
+
+// Parses argv with `app` and runs `body`, turning every failure into one
+// line "sleight NAME: error: ..." on stderr. Exit codes: 0 ok, 1 a bad or
+// missing file or a failed resource, 2 a bad option.
+int RunCommand(CLI::App& app, int argc, char** argv, const std::function<int()>& body);
+
+}  // namespace sleight::cli

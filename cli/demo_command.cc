@@ -1,0 +1,59 @@
+// sleight demo: the main job on a built-in default. Until the fitting,
+// synthesis and tracking stages exist it draws the renderer's contact sheets
+// (both hands, basic poses, three views) and one set of render outputs.
+#include <cstdio>
+#include <filesystem>
+
+#include "cli/commands.h"
+#include "cli/common.h"
+#include "models/basic_poses.h"
+#include "models/rig_loader.h"
+#include "render/contact_sheet.h"
+#include "render/renderer.h"
+#include "util/error.h"
+#include "util/image_io.h"
+
+namespace sleight::cli {
+namespace fs = std::filesystem;
+
+int RunDemo(int argc, char** argv) {
+  CLI::App app("Run the pipeline on its built-in default and write the results to a folder.",
+               "sleight demo");
+  std::string out_dir = "demo-out";
+  int threads = 0;
+  app.add_option("--out", out_dir, "Folder for the results")->capture_default_str();
+  app.add_option("--threads", threads, "Render threads (0: one per core)")->capture_default_str();
+
+  return RunCommand(app, argc, argv, [&] {
+    std::error_code ec;
+    fs::create_directories(out_dir, ec);
+    if (ec) throw FileError(out_dir, "cannot create the folder: " + ec.message());
+    std::vector<NamedPose> poses;
+    for (const std::string& name : BasicPoseNames()) poses.push_back({name, BasicPose(name)});
+    PoseSheetOptions options;
+    options.threads = threads;
+    options.yaw_views_deg = {-40, -20, 0, 20, 40};
+    for (Side side : {Side::kRight, Side::kLeft}) {
+      const HandRig rig = LoadDefaultRig(side);
+      const std::string path = (fs::path(out_dir) / (std::string("sheet-") + SideName(side) + ".png")).string();
+      WriteImage(path, RenderPoseSheet(rig, poses, options, std::string(SideName(side)) + " hand"));
+      std::printf("wrote %s\n", path.c_str());
+    }
+    const HandRig rig = LoadDefaultRig(Side::kRight);
+    Renderer renderer(rig);
+    RenderRequest request;
+    request.pose = BasicPose("relaxed");
+    request.camera = MakeCamera(256, 256, ViewPlacement{.yaw_deg = 20});
+    request.outputs = kOutputColor | kOutputMask | kOutputDepth | kOutputLabels;
+    const RenderResult result = renderer.Render(request);
+    const fs::path dir(out_dir);
+    WriteImage((dir / "relaxed.png").string(), result.color);
+    WriteImage((dir / "relaxed-mask.png").string(), result.mask);
+    WriteImage((dir / "relaxed-depth.exr").string(), result.depth);
+    WriteImage((dir / "relaxed-labels.png").string(), result.labels);
+    std::printf("wrote %s/relaxed{,-mask,-labels}.png and relaxed-depth.exr\n", out_dir.c_str());
+    return 0;
+  });
+}
+
+}  // namespace sleight::cli

@@ -1,0 +1,45 @@
+// sleight: one binary, one subcommand per job.
+#include <cstdio>
+#include <cstring>
+#include <string>
+
+#include "cli/commands.h"
+
+namespace {
+
+struct Command {
+  const char* name;
+  int (*run)(int, char**);
+  const char* help;
+};
+
+constexpr Command kCommands[] = {
+    {"demo", sleight::cli::RunDemo, "run the pipeline on the built-in default"},
+    {"render", sleight::cli::RunRender, "render the hand in one pose"},
+    {"sheet", sleight::cli::RunSheet, "render a contact sheet of poses and views"},
+    {"bench", sleight::cli::RunBench, "measure speed (bench render)"},
+};
+
+void PrintUsage(std::FILE* out) {
+  std::fprintf(out, "usage: sleight COMMAND [options]   (sleight COMMAND --help for options)\n\n");
+  for (const Command& c : kCommands) std::fprintf(out, "  %-8s %s\n", c.name, c.help);
+  std::fprintf(out, "  %-8s %s\n", "version", "print the version");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h") ||
+      !std::strcmp(argv[1], "help")) {
+    PrintUsage(argc < 2 ? stderr : stdout);
+    return argc < 2 ? 2 : 0;
+  }
+  if (!std::strcmp(argv[1], "version") || !std::strcmp(argv[1], "--version")) {
+    std::printf("sleight %s\n", SLEIGHT_VERSION);
+    return 0;
+  }
+  for (const Command& c : kCommands)
+    if (!std::strcmp(argv[1], c.name)) return c.run(argc - 1, argv + 1);
+  std::fprintf(stderr, "sleight: error: unknown command '%s' (try sleight --help)\n", argv[1]);
+  return 2;
+}

@@ -1,0 +1,14 @@
+sleight_add_library(sleight_render
+  SOURCES camera.cc skinning.cc renderer.cc render_pool.cc contact_sheet.cc
+  DEPS sleight_models sleight_util glm::glm ${OpenCV_LIBS})
+target_link_libraries(sleight_render PRIVATE PkgConfig::OSMESA)
+# gl_context.cc is the one file that sees OSMesa.
+target_sources(sleight_render PRIVATE gl_context.cc)
+target_include_directories(sleight_render PRIVATE ${OpenCV_INCLUDE_DIRS})
+
+if(SLEIGHT_BUILD_TESTS)
+  sleight_add_test(render camera_test DEPS sleight_render)
+  sleight_add_test(render skinning_test DEPS sleight_render)
+  sleight_add_test(render renderer_test DEPS sleight_render)
+  sleight_add_test(render contact_sheet_test DEPS sleight_render)
+endif()

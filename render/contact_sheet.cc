@@ -1,0 +1,98 @@
+#include "render/contact_sheet.h"
+
+#include <cmath>
+#include <cstring>
+#include <opencv2/imgproc.hpp>
+
+#include "render/render_pool.h"
+#include "util/error.h"
+
+namespace sleight {
+namespace {
+
+constexpr int kCaptionHeight = 18;
+constexpr int kTitleHeight = 26;
+constexpr int kGap = 4;
+
+cv::Mat AsRgbMat(const Image8& image) {
+  cv::Mat view(image.height, image.width, image.channels == 1 ? CV_8UC1 : CV_8UC3,
+               const_cast<uint8_t*>(image.pixels.data()));
+  cv::Mat rgb;
+  if (image.channels == 1) cv::cvtColor(view, rgb, cv::COLOR_GRAY2RGB); else rgb = view.clone();
+  return rgb;
+}
+
+void PutText(cv::Mat& canvas, const std::string& text, cv::Point origin, double scale) {
+  cv::putText(canvas, text, origin, cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(235, 235, 235),
+              1, cv::LINE_AA);
+}
+
+}  // namespace
+
+Image8 ComposeContactSheet(const std::vector<SheetTile>& tiles, int columns,
+                           const std::string& title) {
+  SLEIGHT_ASSERT(!tiles.empty() && columns > 0, "a contact sheet needs tiles and columns");
+  const int tile_w = tiles[0].image.width, tile_h = tiles[0].image.height;
+  const int rows = int((tiles.size() + columns - 1) / columns);
+  const int top = title.empty() ? kGap : kTitleHeight;
+  const int width = columns * (tile_w + kGap) + kGap;
+  const int height = top + rows * (tile_h + kCaptionHeight + kGap);
+  cv::Mat canvas(height, width, CV_8UC3, cv::Scalar(24, 24, 28));
+  if (!title.empty()) PutText(canvas, title, {kGap + 2, 18}, 0.55);
+  for (size_t i = 0; i < tiles.size(); ++i) {
+    const SheetTile& tile = tiles[i];
+    SLEIGHT_ASSERT(tile.image.width == tile_w && tile.image.height == tile_h,
+                   "contact sheet tiles differ in size");
+    const int x = kGap + int(i % columns) * (tile_w + kGap);
+    const int y = top + int(i / columns) * (tile_h + kCaptionHeight + kGap);
+    AsRgbMat(tile.image).copyTo(canvas(cv::Rect(x, y, tile_w, tile_h)));
+    const double scale = std::min(0.45, 0.45 * tile_w / 120.0);
+    PutText(canvas, tile.caption, {x + 2, y + tile_h + 13}, scale);
+  }
+  Image8 sheet(width, height, 3);
+  std::memcpy(sheet.pixels.data(), canvas.data, sheet.pixels.size());
+  return sheet;
+}
+
+void PoseSheetOptions::Check() const {
+  if (yaw_views_deg.empty()) throw OptionError("--views: give at least one yaw angle");
+  for (double yaw : yaw_views_deg)
+    if (std::abs(yaw) > 180) throw OptionError("--views: yaw angles must be within [-180, 180]");
+  if (std::abs(pitch_deg) > 89) throw OptionError("--pitch: must be within [-89, 89]");
+  if (tile_size < 16 || tile_size > 2048) throw OptionError("--size: tile size must be 16..2048");
+  shape.Check();
+  lighting.Check();
+}
+
+Image8 RenderPoseSheet(const HandRig& rig, const std::vector<NamedPose>& poses,
+                       const PoseSheetOptions& options, const std::string& title) {
+  options.Check();
+  if (poses.empty()) throw OptionError("sheet: no poses to draw");
+  const size_t views = options.yaw_views_deg.size();
+  std::vector<SheetTile> tiles(poses.size() * views);
+  RenderPool pool(rig, options.threads);
+  pool.Run(
+      tiles.size(),
+      [&](size_t i) {
+        RenderRequest request;
+        request.pose = poses[i / views].pose;
+        request.shape = options.shape;
+        ViewPlacement view;
+        view.yaw_deg = options.yaw_views_deg[i % views];
+        view.pitch_deg = options.pitch_deg;
+        request.camera = MakeCamera(options.tile_size, options.tile_size, view);
+        request.lighting = options.lighting;
+        request.appearance = options.appearance;
+        request.outputs = kOutputColor;
+        return request;
+      },
+      [&](size_t i, RenderResult& result) {
+        char caption[96];
+        std::snprintf(caption, sizeof caption, "%s %+.0f", poses[i / views].name.c_str(),
+                      options.yaw_views_deg[i % views]);
+        tiles[i] = {std::move(result.color), caption};
+      });
+  return ComposeContactSheet(tiles, int(views), title);
+}
+
+}  // namespace sleight

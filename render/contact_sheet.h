@@ -1,0 +1,48 @@
+// Contact sheets: images laid out in a labelled grid, and the standard sheet
+// of poses times views that `sleight sheet` and the demo draw.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "models/hand_pose.h"
+#include "models/hand_rig.h"
+#include "models/hand_shape.h"
+#include "render/renderer.h"
+#include "util/image.h"
+
+namespace sleight {
+
+struct SheetTile {
+  Image8 image;         // grey or RGB; all tiles the same size
+  std::string caption;  // drawn under the tile
+};
+
+// Tiles in rows of `columns`, each captioned, with an optional title line.
+// Returns an RGB image.
+Image8 ComposeContactSheet(const std::vector<SheetTile>& tiles, int columns,
+                           const std::string& title = "");
+
+struct NamedPose {
+  std::string name;
+  HandPose pose;
+};
+
+struct PoseSheetOptions {
+  std::vector<double> yaw_views_deg{-40, 0, 40};  // one column per view
+  double pitch_deg = 0;  // camera pitch for every view
+  int tile_size = 160;   // pixels per tile side
+  HandShape shape;
+  Appearance appearance{.skin_rgb = {0.87, 0.67, 0.55}, .texture = nullptr,
+                        .background_rgb = {0.16, 0.18, 0.22}};
+  Lighting lighting;
+  int threads = 0;  // 0: one per core
+
+  void Check() const;  // OptionError naming the bad field
+};
+
+// One row per pose, one column per view, captioned "name yaw".
+Image8 RenderPoseSheet(const HandRig& rig, const std::vector<NamedPose>& poses,
+                       const PoseSheetOptions& options, const std::string& title = "");
+
+}  // namespace sleight

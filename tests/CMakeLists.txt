@@ -1,0 +1,2 @@
+# End-to-end tests of the sleight binary.
+sleight_add_test(tests cli_test DEPS sleight_render sleight_models sleight_util)

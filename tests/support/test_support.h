@@ -1,0 +1,24 @@
+// Shared by every test: the fixed seed, temporary folders, the data folders.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+namespace sleight::testing {
+
+// The one seed every test's randomness starts from (COLMAP's gtest_main habit).
+constexpr uint32_t kTestSeed = 20261212;
+
+// A fresh empty folder under the system's temp dir, removed at exit.
+std::string TempDir(const std::string& tag);
+
+// ../shared/data (SLEIGHT_SHARED/data); empty if it is not there.
+std::string SharedDataDir();
+
+// The sleight binary built alongside the tests (SLEIGHT_BIN).
+std::string SleightBinary();
+
+// Runs a shell command; returns its exit code and fills stdout+stderr.
+int RunCommand(const std::string& command, std::string* output);
+
+}  // namespace sleight::testing

@@ -1,0 +1,30 @@
+// Writing files so that a reader never sees half of one: write a temporary
+// file beside the destination, then rename it over the destination.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <string_view>
+
+namespace sleight {
+
+// A temporary path in the destination's folder that keeps the destination's
+// extension (image writers choose the format by it).
+std::string TemporaryPathFor(const std::string& path);
+
+// Calls write(tmp_path) and renames tmp_path to path. If write throws, or the
+// rename fails, the temporary file is removed and a FileError names `path`.
+void WriteAtomically(const std::string& path,
+                     const std::function<void(const std::string& tmp_path)>& write);
+
+// Writes bytes to path atomically; a failure is a FileError naming path.
+void WriteFileAtomically(const std::string& path, std::string_view bytes);
+
+// Whole file as bytes; a FileError names the path if it cannot be read.
+std::string ReadFileBytes(const std::string& path);
+
+// Throws FileError unless `path` can be created (its folder exists and is
+// writable). Checked before long work so that it fails early.
+void CheckWritable(const std::string& path);
+
+}  // namespace sleight

@@ -1,0 +1,73 @@
+#include "util/image_io.h"
+
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
+#include <OpenImageIO/imageio.h>
+
+#include <filesystem>
+
+#include "util/atomic_file.h"
+#include "util/error.h"
+
+namespace sleight {
+namespace {
+namespace OIIO = OIIO_NAMESPACE;
+
+template <typename T>
+void WriteWithOiio(const std::string& path, const Image<T>& image, OIIO::TypeDesc type) {
+  SLEIGHT_ASSERT(!image.empty(), "writing an empty image");
+  CheckWritable(path);
+  WriteAtomically(path, [&](const std::string& tmp) {
+    auto out = OIIO::ImageOutput::create(tmp);
+    if (!out) throw FileError(path, "no image format for this file extension");
+    OIIO::ImageSpec spec(image.width, image.height, image.channels, type);
+    if (!out->open(tmp, spec)) throw FileError(path, "cannot write: " + out->geterror());
+    if (!out->write_image(type, image.pixels.data()) || !out->close())
+      throw FileError(path, "cannot write: " + out->geterror());
+  });
+}
+}  // namespace
+
+Image8 ReadImage8(const std::string& path, int channels) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw FileError(path, "no such file");
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) throw FileError(path, "not a readable image (" + OIIO::geterror() + ")");
+  const OIIO::ImageSpec& spec = in->spec();
+  if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0)
+    throw FileError(path, "image has no pixels");
+  if (int64_t(spec.width) * spec.height > int64_t(1) << 28)
+    throw FileError(path, "image is too large (" + std::to_string(spec.width) + "x" +
+                              std::to_string(spec.height) + ")");
+  Image8 file(spec.width, spec.height, spec.nchannels);
+  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::UINT8, file.pixels.data()))
+    throw FileError(path, "corrupt image (" + in->geterror() + ")");
+  in->close();
+  if (channels == 0 || channels == file.channels) return file;
+  Image8 out(file.width, file.height, channels);
+  for (int y = 0; y < file.height; ++y) {
+    for (int x = 0; x < file.width; ++x) {
+      const uint8_t* p = &file.at(x, y);
+      const int r = p[0], g = file.channels >= 3 ? p[1] : p[0], b = file.channels >= 3 ? p[2] : p[0];
+      if (channels == 1) {
+        out.at(x, y) = uint8_t((299 * r + 587 * g + 114 * b + 500) / 1000);
+      } else {
+        SLEIGHT_ASSERT(channels == 3, "ReadImage8 converts to 1 or 3 channels");
+        out.at(x, y, 0) = uint8_t(r);
+        out.at(x, y, 1) = uint8_t(g);
+        out.at(x, y, 2) = uint8_t(b);
+      }
+    }
+  }
+  return out;
+}
+
+void WriteImage(const std::string& path, const Image8& image) {
+  WriteWithOiio(path, image, OIIO::TypeDesc::UINT8);
+}
+
+void WriteImage(const std::string& path, const ImageF& image) {
+  WriteWithOiio(path, image, OIIO::TypeDesc::FLOAT);
+}
+
+}  // namespace sleight

@@ -1,0 +1,19 @@
+// Image files through OpenImageIO (PNG, JPEG, TIFF, EXR, ...). Writes are
+// atomic; every failure is a FileError naming the file.
+#pragma once
+
+#include <string>
+
+#include "util/image.h"
+
+namespace sleight {
+
+// Reads any 8-bit-convertible image; `channels` 0 keeps the file's channels,
+// 1 converts to grey, 3 to RGB.
+Image8 ReadImage8(const std::string& path, int channels = 0);
+
+void WriteImage(const std::string& path, const Image8& image);
+// Float images (depth); the format must hold floats (EXR, TIFF, HDR).
+void WriteImage(const std::string& path, const ImageF& image);
+
+}  // namespace sleight

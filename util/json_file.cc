@@ -1,0 +1,143 @@
+#include "util/json_file.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "util/atomic_file.h"
+#include "util/error.h"
+
+namespace sleight {
+
+namespace {
+int LineOfByte(const std::string& text, size_t byte) {
+  byte = std::min(byte, text.size());
+  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + byte, '\n'));
+}
+}  // namespace
+
+Json ReadJsonFile(const std::string& path) {
+  const std::string text = ReadFileBytes(path);
+  try {
+    return Json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    const size_t byte = e.byte > 0 ? e.byte - 1 : 0;
+    throw FileError(path, "line " + std::to_string(LineOfByte(text, byte)) +
+                              ": malformed JSON (" + std::string(e.what()).substr(
+                                  std::string(e.what()).find(':') + 2) + ")");
+  }
+}
+
+void WriteJsonFile(const std::string& path, const Json& json) {
+  WriteFileAtomically(path, json.dump(2) + "\n");
+}
+
+JsonView::JsonView(const Json& json, std::string file, std::string key_path)
+    : json_(&json), file_(std::move(file)), key_path_(std::move(key_path)) {}
+
+void JsonView::Fail(const std::string& message) const {
+  if (key_path_.empty()) throw FileError(file_, message);
+  throw FileError(file_, "key '" + key_path_ + "': " + message);
+}
+
+static std::string Join(const std::string& a, const std::string& b) {
+  return a.empty() ? b : a + "." + b;
+}
+
+bool JsonView::Has(const std::string& key) const {
+  return json_->is_object() && json_->contains(key);
+}
+
+JsonView JsonView::At(const std::string& key) const {
+  if (!json_->is_object()) Fail("expected an object");
+  auto it = json_->find(key);
+  if (it == json_->end()) JsonView(*json_, file_, Join(key_path_, key)).Fail("missing");
+  return JsonView(*it, file_, Join(key_path_, key));
+}
+
+std::optional<JsonView> JsonView::Find(const std::string& key) const {
+  if (!Has(key)) return std::nullopt;
+  return At(key);
+}
+
+std::vector<std::pair<std::string, JsonView>> JsonView::Items() const {
+  if (!json_->is_object()) Fail("expected an object");
+  std::vector<std::pair<std::string, JsonView>> items;
+  for (auto it = json_->begin(); it != json_->end(); ++it)
+    items.emplace_back(it.key(), JsonView(it.value(), file_, Join(key_path_, it.key())));
+  return items;
+}
+
+std::vector<JsonView> JsonView::Elements() const {
+  if (!json_->is_array()) Fail("expected an array");
+  std::vector<JsonView> elements;
+  for (size_t i = 0; i < json_->size(); ++i)
+    elements.emplace_back((*json_)[i], file_, key_path_ + "[" + std::to_string(i) + "]");
+  return elements;
+}
+
+double JsonView::Number() const {
+  if (!json_->is_number()) Fail("expected a number");
+  const double v = json_->get<double>();
+  if (!std::isfinite(v)) Fail("expected a finite number");
+  return v;
+}
+
+double JsonView::NumberIn(double lo, double hi) const {
+  const double v = Number();
+  if (v < lo || v > hi)
+    Fail("value " + std::to_string(v) + " is outside [" + std::to_string(lo) + ", " +
+         std::to_string(hi) + "]");
+  return v;
+}
+
+int JsonView::Int() const {
+  if (!json_->is_number_integer()) Fail("expected an integer");
+  return json_->get<int>();
+}
+
+int JsonView::IntIn(int lo, int hi) const {
+  const int v = Int();
+  if (v < lo || v > hi)
+    Fail("value " + std::to_string(v) + " is outside [" + std::to_string(lo) + ", " +
+         std::to_string(hi) + "]");
+  return v;
+}
+
+bool JsonView::Bool() const {
+  if (!json_->is_boolean()) Fail("expected true or false");
+  return json_->get<bool>();
+}
+
+std::string JsonView::String() const {
+  if (!json_->is_string()) Fail("expected a string");
+  return json_->get<std::string>();
+}
+
+std::vector<double> JsonView::Numbers(size_t count) const {
+  if (!json_->is_array() || json_->size() != count)
+    Fail("expected an array of " + std::to_string(count) + " numbers");
+  std::vector<double> values;
+  for (const JsonView& e : Elements()) values.push_back(e.Number());
+  return values;
+}
+
+int JsonView::CheckFormat(const std::string& format, int max_version) const {
+  if (!json_->is_object()) Fail("expected a JSON object");
+  const std::string got = At("format").String();
+  if (got != format) At("format").Fail("expected \"" + format + "\", got \"" + got + "\"");
+  const int version = At("version").Int();
+  if (version < 1 || version > max_version)
+    At("version").Fail("version " + std::to_string(version) +
+                       " is not supported (this build reads 1 to " +
+                       std::to_string(max_version) + ")");
+  return version;
+}
+
+void JsonView::RejectUnknownKeys(const std::vector<std::string>& allowed) const {
+  for (const auto& [key, value] : Items()) {
+    if (std::find(allowed.begin(), allowed.end(), key) == allowed.end())
+      value.Fail("unknown key");
+  }
+}
+
+}  // namespace sleight

@@ -1,0 +1,73 @@
+#include "util/progress.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+
+namespace sleight {
+namespace {
+std::atomic<bool> g_enabled{true};
+
+std::string FormatSeconds(double s) {
+  char buf[32];
+  if (s < 60) {
+    std::snprintf(buf, sizeof buf, "%.0fs", s);
+  } else if (s < 3600) {
+    std::snprintf(buf, sizeof buf, "%dm%02ds", int(s) / 60, int(s) % 60);
+  } else {
+    std::snprintf(buf, sizeof buf, "%dh%02dm", int(s) / 3600, int(s) % 3600 / 60);
+  }
+  return buf;
+}
+}  // namespace
+
+void Progress::SetEnabled(bool enabled) { g_enabled = enabled; }
+
+Progress::Progress(std::string label, long total, std::FILE* out)
+    : label_(std::move(label)), total_(std::max(total, 1L)), out_(out),
+      tty_(::isatty(fileno(out)) != 0), start_(std::chrono::steady_clock::now()),
+      last_draw_(start_) {}
+
+Progress::~Progress() { Finish(); }
+
+void Progress::Add(long done) {
+  done_ += done;
+  const auto now = std::chrono::steady_clock::now();
+  const double since = std::chrono::duration<double>(now - last_draw_).count();
+  if (since < (tty_ ? 0.1 : 5.0)) return;
+  std::unique_lock lock(mutex_, std::try_to_lock);
+  if (!lock.owns_lock()) return;
+  last_draw_ = now;
+  Draw(false);
+}
+
+void Progress::Finish() {
+  std::lock_guard lock(mutex_);
+  if (finished_) return;
+  finished_ = true;
+  Draw(true);
+}
+
+void Progress::Draw(bool final) {
+  if (!g_enabled) return;
+  const long done = std::min(done_.load(), total_);
+  const double elapsed =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  const double rate = elapsed > 0 ? done / elapsed : 0;
+  const double eta = rate > 0 ? (total_ - done) / rate : 0;
+  const double fraction = double(done) / total_;
+  if (tty_) {
+    const int width = 30, filled = int(fraction * width);
+    std::fprintf(out_, "\r%s [%s%s] %ld/%ld %.0f/s ETA %s   ", label_.c_str(),
+                 std::string(filled, '#').c_str(), std::string(width - filled, '.').c_str(),
+                 done, total_, rate, FormatSeconds(eta).c_str());
+    if (final) std::fprintf(out_, "\n");
+  } else {
+    std::fprintf(out_, "%s: %ld/%ld (%.0f%%) %.0f/s %s %s\n", label_.c_str(), done, total_,
+                 100 * fraction, rate, final ? "done in" : "ETA",
+                 FormatSeconds(final ? elapsed : eta).c_str());
+  }
+  std::fflush(out_);
+}
+
+}  // namespace sleight

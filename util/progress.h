@@ -1,0 +1,35 @@
+// Progress of long work: a bar with rate and ETA on a terminal, a plain line
+// every few seconds otherwise (logs, CI). Thread-safe Add().
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <mutex>
+#include <string>
+
+namespace sleight {
+
+class Progress {
+ public:
+  // `total` units of work, shown as `label`; writes to `out` (stderr).
+  Progress(std::string label, long total, std::FILE* out = stderr);
+  ~Progress();
+  void Add(long done = 1);
+  void Finish();
+  // Turns progress output off (tests, --quiet).
+  static void SetEnabled(bool enabled);
+
+ private:
+  void Draw(bool final);
+  std::string label_;
+  long total_;
+  std::FILE* out_;
+  bool tty_;
+  std::atomic<long> done_{0};
+  std::mutex mutex_;
+  std::chrono::steady_clock::time_point start_, last_draw_;
+  bool finished_ = false;
+};
+
+}  // namespace sleight
