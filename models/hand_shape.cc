@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "util/error.h"
+#include "util/strings.h"
 
 namespace sleight {
 namespace {
@@ -12,8 +13,8 @@ constexpr double kMinFactor = 0.5, kMaxFactor = 2.0;
 
 void CheckField(const char* name, double value, double lo, double hi) {
   if (!std::isfinite(value) || value < lo || value > hi)
-    throw OptionError("shape: " + std::string(name) + " = " + std::to_string(value) +
-                      " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    throw OptionError("shape: " + std::string(name) + " = " + FormatNumber(value) +
+                      " is outside [" + FormatNumber(lo) + ", " + FormatNumber(hi) + "]");
 }
 }  // namespace
 

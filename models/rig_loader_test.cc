@@ -1,2 +1,159 @@
+#include "models/rig_loader.h"
+
+#include <assimp/Exporter.hpp>
+#include <assimp/Importer.hpp>
+#include <assimp/scene.h>
 #include <gtest/gtest.h>
-TEST(Placeholder, Builds) {}
+
+#include <algorithm>
+#include <fstream>
+
+#include "tests/support/test_support.h"
+#include "util/atomic_file.h"
+#include "util/error.h"
+#include "util/json_file.h"
+
+namespace sleight {
+namespace {
+
+std::string ErrorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(RigLoader, DefaultRigHasTheWebXrSkeletonAndSkin) {
+  for (Side side : {Side::kLeft, Side::kRight}) {
+    const HandRig rig = LoadDefaultRig(side);
+    EXPECT_EQ(rig.side, side);
+    EXPECT_EQ(rig.joint_in_model.size(), 25u);
+    EXPECT_EQ(rig.num_vertices(), 1360u);
+    EXPECT_EQ(rig.num_triangles(), 2314u);
+    ASSERT_EQ(rig.weights.size(), rig.num_vertices());
+    for (size_t v = 0; v < rig.num_vertices(); ++v) {
+      const glm::vec4& w = rig.weights[v];
+      EXPECT_NEAR(w.x + w.y + w.z + w.w, 1.0f, 1e-5f);
+      for (int k = 0; k < 4; ++k) {
+        EXPECT_GE(w[k], 0.0f);
+        EXPECT_LT(rig.joint_ids[v][k], kNumJoints);
+      }
+    }
+    // Wrist to middle fingertip is 17.8 cm on this rig (engineering facts).
+    EXPECT_NEAR(glm::length(rig.joint_in_model[kMiddleTip] - rig.joint_in_model[kWrist]), 0.178,
+                0.005);
+    for (uint32_t i : rig.indices) EXPECT_LT(i, rig.num_vertices());
+  }
+}
+
+TEST(RigLoader, AnatomicalFramesAreOrthonormalAndFollowTheBones) {
+  const HandRig rig = LoadDefaultRig(Side::kRight);
+  for (int j = 0; j < kNumJoints; ++j) {
+    const glm::dmat3& r = rig.model_from_joint_rotation[j];
+    const glm::dmat3 should_be_identity = glm::transpose(r) * r;
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) EXPECT_NEAR(should_be_identity[a][b], a == b ? 1 : 0, 1e-9);
+    EXPECT_NEAR(glm::determinant(r), 1.0, 1e-9);
+    const int child = JointChild(j);
+    if (child >= 0) {  // local -Z points at the next joint
+      const glm::dvec3 bone = glm::normalize(rig.joint_in_model[child] - rig.joint_in_model[j]);
+      EXPECT_NEAR(glm::dot(-r[2], bone), 1.0, 1e-9) << JointName(j);
+    }
+  }
+  // The WebXR right hand's palm faces -X in model space.
+  EXPECT_NEAR(rig.model_from_hand[2][0], -1.0, 0.1);
+}
+
+TEST(RigLoader, MissingOrCorruptRigIsAClearError) {
+  EXPECT_NE(ErrorOf([] { LoadHandRig("/nonexistent/hand.glb", Side::kRight); })
+                .find("/nonexistent/hand.glb: no such rig file"),
+            std::string::npos);
+  const std::string corrupt = testing::TempDir("rig") + "/corrupt.glb";
+  WriteFileAtomically(corrupt, std::string("glTF\x02\0\0\0garbage that is not a model", 36));
+  const std::string error = ErrorOf([&] { LoadHandRig(corrupt, Side::kRight); });
+  EXPECT_NE(error.find(corrupt), std::string::npos) << error;
+  // A truncated copy of the real rig.
+  const std::string bytes = ReadFileBytes(DefaultRigPath(Side::kRight));
+  const std::string truncated = testing::TempDir("rig") + "/truncated.glb";
+  WriteFileAtomically(truncated, bytes.substr(0, bytes.size() / 2));
+  EXPECT_NE(ErrorOf([&] { LoadHandRig(truncated, Side::kRight); }).find(truncated),
+            std::string::npos);
+}
+
+TEST(RigLoader, TheWrongSideIsDetected) {
+  const std::string error =
+      ErrorOf([] { LoadHandRig(DefaultRigPath(Side::kRight), Side::kLeft); });
+  EXPECT_NE(error.find("looks like a right hand"), std::string::npos) << error;
+}
+
+// Renames every joint of the default rig (nodes and bones) and exports it
+// with assimp in another format, as another tool's rig would arrive.
+std::string ExportRenamedRig(const std::string& format, const std::string& extension) {
+  Assimp::Importer importer;
+  importer.ReadFile(DefaultRigPath(Side::kRight), 0);
+  aiScene* scene = importer.GetOrphanedScene();
+  EXPECT_NE(scene, nullptr);
+  auto rename = [](aiString* name) {
+    std::string s = name->C_Str();
+    if (JointByName(s) < 0) return;
+    std::replace(s.begin(), s.end(), '-', '_');
+    name->Set("Bip_" + s);
+  };
+  std::function<void(aiNode*)> walk = [&](aiNode* node) {
+    rename(&node->mName);
+    for (unsigned i = 0; i < node->mNumChildren; ++i) walk(node->mChildren[i]);
+  };
+  walk(scene->mRootNode);
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m)
+    for (unsigned b = 0; b < scene->mMeshes[m]->mNumBones; ++b)
+      rename(&scene->mMeshes[m]->mBones[b]->mName);
+  const std::string path = testing::TempDir("rig") + "/renamed." + extension;
+  Assimp::Exporter exporter;
+  EXPECT_EQ(exporter.Export(scene, format, path), AI_SUCCESS) << exporter.GetErrorString();
+  delete scene;
+  return path;
+}
+
+std::string WriteMapping(bool with_unknown_joint) {
+  Json joints = Json::object();
+  for (int j = 0; j < kNumJoints; ++j) {
+    std::string theirs = JointName(j);
+    std::replace(theirs.begin(), theirs.end(), '-', '_');
+    joints[JointName(j)] = "Bip_" + theirs;
+  }
+  if (with_unknown_joint) joints["elbow"] = "Bip_elbow";
+  Json mapping = {{"format", "sleight-rig-mapping"}, {"version", 1}, {"side", "right"},
+                  {"joints", joints}};
+  const std::string path = testing::TempDir("rig") + "/mapping.json";
+  WriteJsonFile(path, mapping);
+  return path;
+}
+
+TEST(RigLoader, AnotherFormatWithAMappingLoadsTheSameHand) {
+  const HandRig reference = LoadDefaultRig(Side::kRight);
+  for (const auto& [format, extension] :
+       {std::pair<std::string, std::string>{"glb2", "glb"}, {"collada", "dae"}}) {
+    SCOPED_TRACE(format);
+    const std::string path = ExportRenamedRig(format, extension);
+    EXPECT_NE(ErrorOf([&] { LoadHandRig(path, Side::kRight); }).find("has no joint 'wrist'"),
+              std::string::npos);
+    const HandRig rig = LoadHandRig(path, Side::kLeft, ReadRigMapping(WriteMapping(false)));
+    EXPECT_EQ(rig.side, Side::kRight);  // the mapping's side wins
+    EXPECT_EQ(rig.num_triangles(), reference.num_triangles());
+    for (int j = 0; j < kNumJoints; ++j)
+      EXPECT_LT(glm::length(rig.joint_in_model[j] - reference.joint_in_model[j]), 1e-4)
+          << JointName(j);
+  }
+}
+
+TEST(RigLoader, MappingWithAnUnknownJointNamesIt) {
+  const std::string path = WriteMapping(true);
+  const std::string error = ErrorOf([&] { ReadRigMapping(path); });
+  EXPECT_NE(error.find(path), std::string::npos);
+  EXPECT_NE(error.find("joints.elbow"), std::string::npos) << error;
+}
+
+}  // namespace
+}  // namespace sleight

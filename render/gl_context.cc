@@ -41,4 +41,8 @@ void GlContext::MakeCurrent() {
     throw ResourceError("OSMesa could not make its context current");
 }
 
+void GlContext::EnsureCurrent() {
+  if (OSMesaGetCurrentContext() != impl_->context) MakeCurrent();
+}
+
 }  // namespace sleight

@@ -17,6 +17,8 @@ class GlContext {
 
   // Makes the context current on the calling thread again.
   void MakeCurrent();
+  // The same, unless it already is (several contexts may share a thread).
+  void EnsureCurrent();
 
  private:
   struct Impl;

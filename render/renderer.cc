@@ -61,9 +61,15 @@ void main() {
 }
 )";
 
-// The silhouette alone: no shading work.
+// The silhouette alone: positions in, constant out.
+constexpr const char* kMaskVertexShader = R"(#version 450 core
+layout(location = 0) in vec3 position_in_world;
+uniform mat4 clip_from_world;
+void main() { gl_Position = clip_from_world * vec4(position_in_world, 1.0); }
+)";
+
 constexpr const char* kMaskFragmentShader = R"(#version 450 core
-layout(location = 3) out float out_mask;
+layout(location = 0) out float out_mask;
 void main() { out_mask = 1.0; }
 )";
 
@@ -133,7 +139,7 @@ struct Renderer::Impl {
   GlContext context;
   GLuint full_program = 0, mask_program = 0;
   GLuint vao = 0, dynamic_vbo = 0, static_vbo = 0, ibo = 0;
-  GLuint fbo = 0, depth_buffer = 0;
+  GLuint fbo = 0, mask_fbo = 0, depth_buffer = 0;
   GLuint attachments[kNumAttachments] = {};
   GLuint albedo_texture = 0;
   // Held so that its address cannot be reused by another texture while cached.
@@ -144,9 +150,10 @@ struct Renderer::Impl {
 
   Impl(const HandRig& r, RendererOptions o) : rig(r), options(o) {
     full_program = LinkProgram(kVertexShader, kFragmentShader);
-    mask_program = LinkProgram(kVertexShader, kMaskFragmentShader);
+    mask_program = LinkProgram(kMaskVertexShader, kMaskFragmentShader);
     CreateMeshBuffers();
     glGenFramebuffers(1, &fbo);
+    glGenFramebuffers(1, &mask_fbo);
     glGenTextures(1, &albedo_texture);
   }
 
@@ -162,6 +169,7 @@ struct Renderer::Impl {
     glDeleteTextures(1, &albedo_texture);
     glDeleteRenderbuffers(1, &depth_buffer);
     glDeleteFramebuffers(1, &fbo);
+    glDeleteFramebuffers(1, &mask_fbo);
   }
 
   void CreateMeshBuffers() {
@@ -214,11 +222,19 @@ struct Renderer::Impl {
     glDeleteRenderbuffers(1, &depth_buffer);
     glGenRenderbuffers(1, &depth_buffer);
     glBindRenderbuffer(GL_RENDERBUFFER, depth_buffer);
-    glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT32F, width, height);
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, width, height);
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_buffer);
     if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
       throw ResourceError("OpenGL framebuffer of " + std::to_string(width) + "x" +
                           std::to_string(height) + " is incomplete");
+    // The silhouette alone draws into a framebuffer with only the mask
+    // attached: llvmpipe does measurably less work per draw than with four
+    // attachments of which three are disabled.
+    glBindFramebuffer(GL_FRAMEBUFFER, mask_fbo);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, attachments[3], 0);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_buffer);
+    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+      throw ResourceError("OpenGL mask framebuffer is incomplete");
     fbo_width = width;
     fbo_height = height;
   }
@@ -268,20 +284,25 @@ struct Renderer::Impl {
     const int width = request.camera.intrinsics.width, height = request.camera.intrinsics.height;
     EnsureFramebuffer(width, height);
 
+    const bool shaded = outputs & (kOutputGrey | kOutputColor | kOutputLabels);
     const PosedSkeleton skeleton = PoseSkeleton(rig, request.shape, request.pose);
-    SkinMesh(rig, skeleton, &skinned);
+    SkinMesh(rig, skeleton, &skinned, /*with_normals=*/shaded);
     glBindVertexArray(vao);
     glBindBuffer(GL_ARRAY_BUFFER, dynamic_vbo);
     glBufferSubData(GL_ARRAY_BUFFER, 0, skinned.size() * sizeof(SkinnedVertex), skinned.data());
 
-    const bool shaded = outputs & (kOutputGrey | kOutputColor | kOutputLabels);
     const GLenum draw_buffers[kNumAttachments] = {
         GLenum(outputs & kOutputColor ? GL_COLOR_ATTACHMENT0 : GL_NONE),
         GLenum(outputs & kOutputGrey ? GL_COLOR_ATTACHMENT1 : GL_NONE),
         GLenum(outputs & kOutputLabels ? GL_COLOR_ATTACHMENT2 : GL_NONE),
         GLenum(outputs & kOutputMask ? GL_COLOR_ATTACHMENT3 : GL_NONE)};
-    glBindFramebuffer(GL_FRAMEBUFFER, fbo);
-    glDrawBuffers(kNumAttachments, draw_buffers);
+    glBindFramebuffer(GL_FRAMEBUFFER, shaded ? fbo : mask_fbo);
+    if (shaded) {
+      glDrawBuffers(kNumAttachments, draw_buffers);
+    } else {
+      const GLenum mask_buffer = GL_COLOR_ATTACHMENT0;
+      glDrawBuffers(1, &mask_buffer);
+    }
     glViewport(0, 0, width, height);
 
     const glm::vec3 bg(request.appearance.background_rgb);
@@ -291,12 +312,18 @@ struct Renderer::Impl {
     if (outputs & kOutputColor) glClearBufferfv(GL_COLOR, 0, clear_color);
     if (outputs & kOutputGrey) glClearBufferfv(GL_COLOR, 1, clear_grey);
     if (outputs & kOutputLabels) glClearBufferfv(GL_COLOR, 2, zero);
-    if (outputs & kOutputMask) glClearBufferfv(GL_COLOR, 3, zero);
-    const float far_depth = 1.0f;
-    glClearBufferfv(GL_DEPTH, 0, &far_depth);
-
-    glEnable(GL_DEPTH_TEST);
-    glDepthFunc(GL_LESS);
+    if (outputs & kOutputMask) glClearBufferfv(GL_COLOR, shaded ? 3 : 0, zero);
+    // A silhouette is the union of the triangles: it needs no depth test,
+    // which saves llvmpipe the depth buffer's traffic.
+    const bool depth_tested = shaded || (outputs & kOutputDepth);
+    if (depth_tested) {
+      const float far_depth = 1.0f;
+      glClearBufferfv(GL_DEPTH, 0, &far_depth);
+      glEnable(GL_DEPTH_TEST);
+      glDepthFunc(GL_LESS);
+    } else {
+      glDisable(GL_DEPTH_TEST);
+    }
     if (options.cull_back_faces) {
       glEnable(GL_CULL_FACE);
       glCullFace(GL_BACK);
@@ -311,11 +338,12 @@ struct Renderer::Impl {
     glDrawElements(GL_TRIANGLES, GLsizei(rig.indices.size()), GL_UNSIGNED_INT, nullptr);
   }
 
-  void ReadAttachment(int index, GLenum format, int channels, Image8* image) {
+  void ReadAttachment(GLuint framebuffer, int index, GLenum format, int channels, Image8* image) {
     const int width = fbo_width, height = fbo_height;
     if (image->width != width || image->height != height || image->channels != channels ||
         image->pixels.size() != size_t(width) * height * channels)
       *image = Image8(width, height, channels);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, framebuffer);
     glReadBuffer(GL_COLOR_ATTACHMENT0 + index);
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
     glReadPixels(0, 0, width, height, format, GL_UNSIGNED_BYTE, image->pixels.data());
@@ -342,10 +370,14 @@ struct Renderer::Impl {
 
   void Read(const RenderRequest& request, RenderResult* result) {
     const unsigned outputs = request.outputs;
-    if (outputs & kOutputMask) ReadAttachment(3, GL_RED, 1, &result->mask);
-    if (outputs & kOutputColor) ReadAttachment(0, GL_RGB, 3, &result->color);
-    if (outputs & kOutputGrey) ReadAttachment(1, GL_RED, 1, &result->grey);
-    if (outputs & kOutputLabels) ReadAttachment(2, GL_RED, 1, &result->labels);
+    const bool shaded = outputs & (kOutputGrey | kOutputColor | kOutputLabels);
+    if (outputs & kOutputMask) {
+      if (shaded) ReadAttachment(fbo, 3, GL_RED, 1, &result->mask);
+      else ReadAttachment(mask_fbo, 0, GL_RED, 1, &result->mask);
+    }
+    if (outputs & kOutputColor) ReadAttachment(fbo, 0, GL_RGB, 3, &result->color);
+    if (outputs & kOutputGrey) ReadAttachment(fbo, 1, GL_RED, 1, &result->grey);
+    if (outputs & kOutputLabels) ReadAttachment(fbo, 2, GL_RED, 1, &result->labels);
     if (outputs & kOutputDepth) ReadDepth(request.camera, &result->depth);
   }
 };
@@ -365,6 +397,7 @@ RenderResult Renderer::Render(const RenderRequest& request) {
 
 void Renderer::Render(const RenderRequest& request, RenderResult* result) {
   CheckRenderRequest(request);
+  impl_->context.EnsureCurrent();
   impl_->Draw(request);
   impl_->Read(request, result);
 }

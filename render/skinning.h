@@ -17,7 +17,9 @@ struct SkinnedVertex {
 
 // Skins the rig's bind mesh with the skeleton's matrices. `out` is resized
 // to rig.num_vertices(). Normals use the cofactor of the blended matrix,
-// which is right under the shape's non-uniform scaling.
-void SkinMesh(const HandRig& rig, const PosedSkeleton& skeleton, std::vector<SkinnedVertex>* out);
+// which is right under the shape's non-uniform scaling. Without normals
+// (silhouettes need none) normal_in_world is left as it was.
+void SkinMesh(const HandRig& rig, const PosedSkeleton& skeleton, std::vector<SkinnedVertex>* out,
+              bool with_normals = true);
 
 }  // namespace sleight

@@ -1,2 +1,3 @@
 # End-to-end tests of the sleight binary.
 sleight_add_test(tests cli_test DEPS sleight_render sleight_models sleight_util)
+add_dependencies(tests_cli_test sleight)

@@ -1,2 +1,150 @@
+// End-to-end: the sleight binary as a user runs it, good input and bad.
 #include <gtest/gtest.h>
-TEST(Placeholder, Builds) {}
+
+#include <filesystem>
+
+#include "models/rig_loader.h"
+#include "tests/support/test_support.h"
+#include "util/atomic_file.h"
+#include "util/image_io.h"
+#include "util/json_file.h"
+
+namespace sleight {
+namespace {
+namespace fs = std::filesystem;
+
+struct Outcome {
+  int exit_code;
+  std::string output;
+};
+
+Outcome Sleight(const std::string& args) {
+  Outcome o;
+  o.exit_code = testing::RunCommand(testing::SleightBinary() + " " + args, &o.output);
+  return o;
+}
+
+size_t Lines(const std::string& text) {
+  size_t n = 0;
+  for (char c : text) n += c == '\n';
+  return n;
+}
+
+// A failure is one line on stderr, naming what is wrong, with a non-zero
+// exit and no file left in the output folder.
+void ExpectCleanFailure(const std::string& args, int exit_code, const std::string& mentions,
+                        const std::string& out_dir) {
+  SCOPED_TRACE(args);
+  const Outcome o = Sleight(args);
+  EXPECT_EQ(o.exit_code, exit_code) << o.output;
+  EXPECT_EQ(Lines(o.output), 1u) << o.output;
+  EXPECT_NE(o.output.find(mentions), std::string::npos) << o.output;
+  if (!out_dir.empty()) EXPECT_TRUE(fs::is_empty(out_dir)) << "left files behind";
+}
+
+std::string Write(const std::string& dir, const std::string& name, const std::string& text) {
+  const std::string path = dir + "/" + name;
+  WriteFileAtomically(path, text);
+  return path;
+}
+
+TEST(Cli, RenderWritesEveryRequestedOutput) {
+  const std::string dir = testing::TempDir("cli");
+  const std::string pose = Write(dir, "pose.json",
+                                 R"({"format": "sleight-pose", "version": 1,
+                                     "angles_deg": {"index_mcp_flex": 45}})");
+  const Outcome o = Sleight("render --pose " + pose + " --size 96 --yaw 20 --out " + dir +
+                            "/c.png --grey " + dir + "/g.png --mask " + dir + "/m.png --depth " +
+                            dir + "/d.exr --labels " + dir + "/l.png");
+  ASSERT_EQ(o.exit_code, 0) << o.output;
+  const Image8 color = ReadImage8(dir + "/c.png");
+  EXPECT_EQ(color.width, 96);
+  EXPECT_EQ(color.channels, 3);
+  const Image8 mask = ReadImage8(dir + "/m.png");
+  long area = 0;
+  for (uint8_t m : mask.pixels) area += m == 255;
+  EXPECT_GT(area, 500);
+  EXPECT_TRUE(fs::exists(dir + "/d.exr"));
+  EXPECT_TRUE(fs::exists(dir + "/l.png"));
+}
+
+TEST(Cli, RenderWithAnotherRigAndMapping) {
+  const std::string dir = testing::TempDir("cli");
+  const std::string mapping = Write(dir, "map.json",
+                                    R"({"format": "sleight-rig-mapping", "version": 1,
+                                        "side": "left", "joints": {}})");
+  const Outcome o = Sleight("render --rig " + DefaultRigPath(Side::kLeft) + " --rig-mapping " +
+                            mapping + " --size 64 --mask " + dir + "/m.png");
+  EXPECT_EQ(o.exit_code, 0) << o.output;
+}
+
+TEST(Cli, BadInputGetsOneClearLine) {
+  const std::string scratch = testing::TempDir("cli");
+  const std::string out = testing::TempDir("cli-out");
+  const std::string png = out + "/hand.png";
+  const std::string malformed = Write(scratch, "bad.json", "{\n \"format\": \"sleight-pose\",\n ]");
+  const std::string out_of_range = Write(scratch, "range.json",
+                                         R"({"format": "sleight-pose", "version": 1,
+                                             "angles_deg": {"ring_pip_flex": 400}})");
+  const std::string corrupt_rig = Write(scratch, "rig.glb", "glTF not really");
+  const std::string bad_mapping = Write(scratch, "map.json",
+                                        R"({"format": "sleight-rig-mapping", "version": 1,
+                                            "joints": {"elbow": "Elbow"}})");
+  ExpectCleanFailure("render --pose /nonexistent/p.json --out " + png, 1, "/nonexistent/p.json", out);
+  ExpectCleanFailure("render --pose " + malformed + " --out " + png, 1, "line 3", out);
+  ExpectCleanFailure("render --pose " + out_of_range + " --out " + png, 1, "angles_deg.ring_pip_flex", out);
+  ExpectCleanFailure("render --pose wave --out " + png, 2, "basic pose", out);
+  ExpectCleanFailure("render --size 0 --out " + png, 2, "--size", out);
+  ExpectCleanFailure("render --size 100000 --out " + png, 2, "--size", out);
+  ExpectCleanFailure("render --size abc --out " + png, 2, "--size", out);
+  ExpectCleanFailure("render --yaw 10 --out /nonexistent-dir/hand.png", 1, "/nonexistent-dir", "");
+  ExpectCleanFailure("render --out " + png + " --depth " + out + "/d.png", 2, "--depth", out);
+  ExpectCleanFailure("render --rig /nonexistent/rig.glb --out " + png, 1, "/nonexistent/rig.glb", out);
+  ExpectCleanFailure("render --rig " + corrupt_rig + " --out " + png, 1, corrupt_rig, out);
+  ExpectCleanFailure("render --rig " + DefaultRigPath(Side::kRight) + " --rig-mapping " +
+                         bad_mapping + " --out " + png, 1, "joints.elbow", out);
+  ExpectCleanFailure("render --hand middle --out " + png, 2, "--hand", out);
+  ExpectCleanFailure("render --texture " + malformed + " --out " + png, 1, malformed, out);
+  ExpectCleanFailure("render --skin 2,0,0 --out " + png, 2, "--skin", out);
+  ExpectCleanFailure("render", 2, "--out", "");
+  ExpectCleanFailure("render --frobnicate 3 --out " + png, 2, "frobnicate", out);
+  ExpectCleanFailure("sheet --views 10,x --out " + png, 2, "--views", out);
+  ExpectCleanFailure("sheet --poses rest,,fist --out " + png, 2, "--poses", out);
+  ExpectCleanFailure("bench teapot", 2, "teapot", "");
+  ExpectCleanFailure("paint", 2, "unknown command", "");
+}
+
+TEST(Cli, SheetAndDemoWritePictures) {
+  const std::string dir = testing::TempDir("cli");
+  Outcome o = Sleight("sheet --poses rest,fist --views -30,30 --size 48 --out " + dir + "/s.png");
+  ASSERT_EQ(o.exit_code, 0) << o.output;
+  EXPECT_EQ(ReadImage8(dir + "/s.png").width, 2 * 52 + 4);
+  o = Sleight("demo --out " + dir + "/demo");
+  ASSERT_EQ(o.exit_code, 0) << o.output;
+  for (const char* f : {"sheet-right.png", "sheet-left.png", "relaxed.png", "relaxed-mask.png",
+                        "relaxed-depth.exr", "relaxed-labels.png"})
+    EXPECT_TRUE(fs::exists(dir + "/demo/" + f)) << f;
+}
+
+TEST(Cli, BenchRenderPrintsJsonRecords) {
+  const Outcome o = Sleight("bench render --seconds 0.05 --json 2>/dev/null");
+  ASSERT_EQ(o.exit_code, 0) << o.output;
+  const Json records = Json::parse(o.output);
+  ASSERT_TRUE(records.is_array());
+  EXPECT_GE(records.size(), 4u);
+  for (const Json& r : records) {
+    EXPECT_TRUE(r.contains("size") && r.contains("output") && r.contains("threads"));
+    EXPECT_GT(r["renders_per_s"].get<double>(), 0);
+  }
+}
+
+TEST(Cli, HelpAndVersion) {
+  EXPECT_EQ(Sleight("--help").exit_code, 0);
+  EXPECT_EQ(Sleight("render --help").exit_code, 0);
+  const Outcome v = Sleight("version");
+  EXPECT_EQ(v.exit_code, 0);
+  EXPECT_NE(v.output.find("sleight "), std::string::npos);
+}
+
+}  // namespace
+}  // namespace sleight

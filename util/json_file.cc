@@ -5,6 +5,7 @@
 
 #include "util/atomic_file.h"
 #include "util/error.h"
+#include "util/strings.h"
 
 namespace sleight {
 
@@ -85,8 +86,8 @@ double JsonView::Number() const {
 double JsonView::NumberIn(double lo, double hi) const {
   const double v = Number();
   if (v < lo || v > hi)
-    Fail("value " + std::to_string(v) + " is outside [" + std::to_string(lo) + ", " +
-         std::to_string(hi) + "]");
+    Fail("value " + FormatNumber(v) + " is outside [" + FormatNumber(lo) + ", " +
+         FormatNumber(hi) + "]");
   return v;
 }
 
@@ -98,8 +99,8 @@ int JsonView::Int() const {
 int JsonView::IntIn(int lo, int hi) const {
   const int v = Int();
   if (v < lo || v > hi)
-    Fail("value " + std::to_string(v) + " is outside [" + std::to_string(lo) + ", " +
-         std::to_string(hi) + "]");
+    Fail("value " + FormatNumber(v) + " is outside [" + FormatNumber(lo) + ", " +
+         FormatNumber(hi) + "]");
   return v;
 }
 

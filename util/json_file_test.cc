@@ -1,2 +1,69 @@
+#include "util/json_file.h"
+
 #include <gtest/gtest.h>
-TEST(Placeholder, Builds) {}
+
+#include "tests/support/test_support.h"
+#include "util/atomic_file.h"
+#include "util/error.h"
+
+namespace sleight {
+namespace {
+
+std::string WriteText(const std::string& name, const std::string& text) {
+  const std::string path = testing::TempDir("json") + "/" + name;
+  WriteFileAtomically(path, text);
+  return path;
+}
+
+std::string ErrorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const FileError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(JsonFile, MalformedJsonNamesFileAndLine) {
+  const std::string path = WriteText("bad.json", "{\n  \"a\": 1,\n  \"b\": ]\n}\n");
+  const std::string error = ErrorOf([&] { ReadJsonFile(path); });
+  EXPECT_NE(error.find(path), std::string::npos) << error;
+  EXPECT_NE(error.find("line 3"), std::string::npos) << error;
+}
+
+TEST(JsonFile, MissingFileIsAFileError) {
+  EXPECT_NE(ErrorOf([] { ReadJsonFile("/nonexistent/x.json"); }).find("no such file"),
+            std::string::npos);
+}
+
+TEST(JsonView, ErrorsNameTheKeyPath) {
+  const Json json = Json::parse(R"({"format": "f", "version": 1, "o": {"x": "str", "y": 5}})");
+  const JsonView root(json, "file.json");
+  EXPECT_NE(ErrorOf([&] { root.At("o").At("x").Number(); }).find("key 'o.x': expected a number"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([&] { root.At("o").At("y").NumberIn(0, 1); }).find("key 'o.y'"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([&] { root.At("o").At("z"); }).find("key 'o.z': missing"), std::string::npos);
+  EXPECT_NE(ErrorOf([&] { root.At("o").RejectUnknownKeys({"x"}); }).find("key 'o.y': unknown key"),
+            std::string::npos);
+}
+
+TEST(JsonView, CheckFormatRejectsOtherFormatsAndVersions) {
+  const Json json = Json::parse(R"({"format": "sleight-pose", "version": 7})");
+  const JsonView root(json, "p.json");
+  EXPECT_NE(ErrorOf([&] { root.CheckFormat("sleight-shape", 1); }).find("expected \"sleight-shape\""),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([&] { root.CheckFormat("sleight-pose", 1); }).find("version 7 is not supported"),
+            std::string::npos);
+  EXPECT_EQ(root.CheckFormat("sleight-pose", 7), 7);
+}
+
+TEST(JsonView, NumbersChecksCountAndFiniteness) {
+  const Json json = Json::parse(R"({"a": [1, 2], "b": [1, 2, 3]})");
+  const JsonView root(json, "v.json");
+  EXPECT_NE(ErrorOf([&] { root.At("a").Numbers(3); }).find("array of 3 numbers"), std::string::npos);
+  EXPECT_EQ(root.At("b").Numbers(3), (std::vector<double>{1, 2, 3}));
+}
+
+}  // namespace
+}  // namespace sleight

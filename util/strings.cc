@@ -1,6 +1,7 @@
 #include "util/strings.h"
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 
 #include "util/error.h"
@@ -17,6 +18,12 @@ std::vector<std::string> SplitString(const std::string& text, char separator) {
     start = end + 1;
   }
   return parts;
+}
+
+std::string FormatNumber(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%g", value);
+  return buffer;
 }
 
 std::vector<double> ParseNumberList(const std::string& text, const std::string& option) {
