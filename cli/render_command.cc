@@ -8,6 +8,7 @@
 #include "util/atomic_file.h"
 #include "util/error.h"
 #include "util/image_io.h"
+#include "util/strings.h"
 
 namespace sleight::cli {
 
@@ -20,6 +21,7 @@ int RunRender(int argc, char** argv) {
   int size = 256, width = 0, height = 0;
   ViewPlacement view;
   double fov = 30;
+  std::string intrinsics;
   bool weak = false;
   std::string skin = "0.87,0.67,0.55", background = "0,0,0", light = "-0.35,0.45,1";
   Lighting lighting;
@@ -34,6 +36,7 @@ int RunRender(int argc, char** argv) {
   app.add_option("--roll", view.roll_deg, "Camera roll about the viewing axis, degrees")->capture_default_str();
   app.add_option("--distance", view.distance_m, "Camera distance from the palm, metres")->capture_default_str();
   app.add_option("--fov", fov, "Vertical field of view, degrees")->capture_default_str();
+  app.add_option("--intrinsics", intrinsics, "Pinhole intrinsics fx,fy,cx,cy in pixels (overrides --fov)");
   app.add_flag("--weak-perspective", weak, "Weak-perspective instead of perspective projection");
   app.add_option("--skin", skin, "Skin colour r,g,b in 0..1")->capture_default_str();
   app.add_option("--texture", texture_path, "Skin texture image through the rig's UVs");
@@ -71,6 +74,15 @@ int RunRender(int argc, char** argv) {
     if (!shape_path.empty()) request.shape = ReadShape(shape_path);
     request.camera = MakeCamera(width, height, view,
                                 weak ? Projection::kWeakPerspective : Projection::kPerspective, fov);
+    if (!intrinsics.empty()) {
+      const std::vector<double> k = ParseNumberList(intrinsics, "--intrinsics");
+      if (k.size() != 4 || !(k[0] > 0) || !(k[1] > 0))
+        throw OptionError("--intrinsics: expected fx,fy,cx,cy with positive focal lengths");
+      request.camera.intrinsics.fx = k[0];
+      request.camera.intrinsics.fy = k[1];
+      request.camera.intrinsics.cx = k[2];
+      request.camera.intrinsics.cy = k[3];
+    }
     request.appearance.skin_rgb = ParseVec3(skin, "--skin");
     request.appearance.background_rgb = ParseVec3(background, "--background");
     for (double c : {request.appearance.skin_rgb.r, request.appearance.skin_rgb.g,
