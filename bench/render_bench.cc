@@ -1,5 +1,6 @@
 #include "bench/render_bench.h"
 
+#include <atomic>
 #include <chrono>
 #include <random>
 #include <thread>
@@ -36,7 +37,7 @@ double Measure(RenderPool& pool, const std::vector<HandPose>& poses, int size, u
     request.outputs = outputs;
     return request;
   };
-  size_t checksum = 0;
+  std::atomic<size_t> checksum{0};
   auto consume = [&](size_t, RenderResult& r) {
     const Image8& image = outputs == kOutputMask ? r.mask : r.grey;
     checksum += image.pixels[image.pixels.size() / 2];  // keep the read-back observable

@@ -17,6 +17,7 @@ constexpr Command kCommands[] = {
     {"demo", sleight::cli::RunDemo, "run the pipeline on the built-in default"},
     {"render", sleight::cli::RunRender, "render the hand in one pose"},
     {"sheet", sleight::cli::RunSheet, "render a contact sheet of poses and views"},
+    {"letters", sleight::cli::RunLetters, "the pose library: letters sheet, check, convert"},
     {"bench", sleight::cli::RunBench, "measure speed (bench render)"},
 };
 

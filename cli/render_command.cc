@@ -1,4 +1,5 @@
 // sleight render: one pose, any of colour / grey / mask / depth / labels.
+#include <cmath>
 #include <filesystem>
 
 #include "cli/commands.h"
@@ -61,13 +62,13 @@ int RunRender(int argc, char** argv) {
     if (!(fov > 1 && fov < 170)) throw OptionError("--fov: must be between 1 and 170 degrees");
     if (!(view.distance_m > 0.01 && view.distance_m < 1000))
       throw OptionError("--distance: must be between 0.01 and 1000 metres");
-    for (const std::string* path : {&out, &grey_out, &mask_out, &depth_out, &labels_out})
-      if (!path->empty()) CheckWritable(*path);
-    if (!depth_out.empty()) {
-      const std::string ext = std::filesystem::path(depth_out).extension().string();
-      if (ext != ".exr" && ext != ".tif" && ext != ".tiff" && ext != ".pfm")
-        throw OptionError("--depth: use a float format (.exr, .tif, .pfm), got '" + ext + "'");
-    }
+    for (const std::string* path : {&out, &grey_out, &mask_out, &labels_out})
+      if (!path->empty()) CheckImageOutput(*path);
+    if (!depth_out.empty()) CheckImageOutput(depth_out, /*needs_float=*/true);
+    for (const auto& [name, value] : {std::pair{"--yaw", view.yaw_deg}, {"--pitch", view.pitch_deg},
+                                      {"--roll", view.roll_deg}})
+      if (!(std::abs(value) <= 360))
+        throw OptionError(std::string(name) + ": must be a number of degrees within [-360, 360]");
 
     RenderRequest request;
     request.pose = PoseFromNameOrFile(pose_arg);
@@ -76,8 +77,9 @@ int RunRender(int argc, char** argv) {
                                 weak ? Projection::kWeakPerspective : Projection::kPerspective, fov);
     if (!intrinsics.empty()) {
       const std::vector<double> k = ParseNumberList(intrinsics, "--intrinsics");
-      if (k.size() != 4 || !(k[0] > 0) || !(k[1] > 0))
-        throw OptionError("--intrinsics: expected fx,fy,cx,cy with positive focal lengths");
+      if (k.size() != 4 || !(k[0] > 0 && k[0] < 1e6) || !(k[1] > 0 && k[1] < 1e6) ||
+          !(std::abs(k[2]) < 1e6) || !(std::abs(k[3]) < 1e6))
+        throw OptionError("--intrinsics: expected fx,fy,cx,cy in pixels (focal lengths positive)");
       request.camera.intrinsics.fx = k[0];
       request.camera.intrinsics.fy = k[1];
       request.camera.intrinsics.cx = k[2];

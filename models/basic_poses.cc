@@ -1,6 +1,7 @@
 #include "models/basic_poses.h"
 
 #include <algorithm>
+#include <filesystem>
 
 #include "util/error.h"
 
@@ -66,7 +67,10 @@ HandPose PoseFromNameOrFile(const std::string& name_or_path) {
   const auto& names = BasicPoseNames();
   if (std::find(names.begin(), names.end(), name_or_path) != names.end())
     return BasicPose(name_or_path);
-  if (name_or_path.find(".json") == std::string::npos && name_or_path.find('/') == std::string::npos)
+  std::error_code ec;
+  const bool is_file = std::filesystem::exists(name_or_path, ec);
+  if (!is_file && name_or_path.find(".json") == std::string::npos &&
+      name_or_path.find('/') == std::string::npos)
     return BasicPose(name_or_path);  // gives the error listing the names
   return ReadPose(name_or_path);
 }

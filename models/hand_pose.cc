@@ -51,6 +51,11 @@ void HandPose::Clamp() {
 void HandPose::Check() const {
   for (double v : ToVector())
     if (!std::isfinite(v)) throw OptionError("pose: a parameter is not a finite number");
+  for (int i = 0; i < 3; ++i)
+    if (std::abs(translation_m[i]) > kMaxTranslationM)
+      throw OptionError("pose: wrist translation beyond " + std::to_string(int(kMaxTranslationM)) + " m");
+  for (double a : {yaw_deg, pitch_deg, roll_deg})
+    if (std::abs(a) > kMaxAngleDeg) throw OptionError("pose: wrist angle beyond 360 degrees");
   for (int d = 0; d < kNumFingerDofs; ++d) {
     const DofLimit& limit = DofLimits(d);
     if (angles_deg[d] < limit.min_deg || angles_deg[d] > limit.max_deg) {

@@ -26,6 +26,15 @@ struct HandPose {
 
   double& angle(Dof dof) { return angles_deg[dof]; }
   double angle(Dof dof) const { return angles_deg[dof]; }
+  // Named access for the four fingers (not the thumb) and the thumb.
+  double& mcp_flex(Finger f) { return angles_deg[FingerDof(f, 0)]; }
+  double& mcp_abd(Finger f) { return angles_deg[FingerDof(f, 1)]; }
+  double& pip_flex(Finger f) { return angles_deg[FingerDof(f, 2)]; }
+  double& dip_flex(Finger f) { return angles_deg[FingerDof(f, 3)]; }
+  double& thumb_cmc_flex() { return angles_deg[kThumbCmcFlex]; }
+  double& thumb_cmc_abd() { return angles_deg[kThumbCmcAbd]; }
+  double& thumb_mcp_flex() { return angles_deg[kThumbMcpFlex]; }
+  double& thumb_ip_flex() { return angles_deg[kThumbIpFlex]; }
 
   // The 26 parameters as one vector: translation (3), yaw, pitch, roll, then
   // the 20 angles. Used by optimisers, interpolation and exports.

@@ -58,6 +58,16 @@ TEST(HandPose, VectorRoundTrip) {
   EXPECT_STREQ(HandPose::ParamName(6 + kRingPipFlex), "ring_pip_flex");
 }
 
+TEST(HandPose, NamedAccessorsReachTheirDofs) {
+  HandPose pose;
+  pose.pip_flex(Finger::kRing) = 12;
+  pose.mcp_abd(Finger::kIndex) = 7;
+  pose.thumb_ip_flex() = 33;
+  EXPECT_EQ(pose.angle(kRingPipFlex), 12);
+  EXPECT_EQ(pose.angle(kIndexMcpAbd), 7);
+  EXPECT_EQ(pose.angle(kThumbIpFlex), 33);
+}
+
 TEST(HandPose, MissingAnglesAreZero) {
   const HandPose pose = ReadPose(WriteText(
       R"({"format": "sleight-pose", "version": 1, "angles_deg": {"index_mcp_flex": 30}})"));
@@ -118,15 +128,23 @@ TEST(HandPose, ClampAndCheck) {
   EXPECT_EQ(pose.angle(kIndexMcpFlex), DofLimits(kIndexMcpFlex).max_deg);
   EXPECT_EQ(pose.angle(kPinkyMcpAbd), DofLimits(kPinkyMcpAbd).min_deg);
   EXPECT_NO_THROW(pose.Check());
+  HandPose low;
+  low.angle(kPinkyMcpAbd) = -80;  // only the lower bound is broken
+  EXPECT_NE(ErrorOf([&] { low.Check(); }).find("pinky_mcp_abd"), std::string::npos);
   pose.yaw_deg = std::nan("");
   EXPECT_THROW(pose.Check(), OptionError);
+  HandPose far;
+  far.translation_m.x = 1e6;
+  EXPECT_THROW(far.Check(), OptionError);
 }
 
 TEST(HandShape, JsonRoundTripAndErrors) {
   HandShape shape;
   shape.scale = 1.1;
   shape.palm_width = 0.9;
-  shape.finger_length[int(Finger::kRing)] = 1.2;
+  shape.palm_length = 1.05;
+  shape.thickness = 0.95;
+  for (int f = 0; f < kNumFingers; ++f) shape.finger_length[f] = 0.8 + 0.1 * f;
   const std::string path = testing::TempDir("shape") + "/s.json";
   WriteShape(path, shape);
   EXPECT_EQ(ReadShape(path), shape);

@@ -134,6 +134,11 @@ int DofByName(const std::string& name) {
   return -1;
 }
 
+int FingerDof(Finger finger, int k) {
+  SLEIGHT_ASSERT(finger != Finger::kThumb && k >= 0 && k < 4, "FingerDof is for the four fingers");
+  return 4 + 4 * (int(finger) - 1) + k;
+}
+
 int JointOfDof(int dof) {
   CheckDof(dof);
   if (dof < 4) {

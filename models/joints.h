@@ -61,6 +61,8 @@ enum Dof : int {
   kPinkyMcpFlex, kPinkyMcpAbd, kPinkyPipFlex, kPinkyDipFlex,
 };
 
+// A finger's k-th DoF (0 MCP flex, 1 MCP abd, 2 PIP flex, 3 DIP flex); not the thumb.
+int FingerDof(Finger finger, int k);
 const char* DofName(int dof);            // "index_mcp_flex"
 int DofByName(const std::string& name);  // -1 if unknown
 int JointOfDof(int dof);                 // the joint the DoF rotates

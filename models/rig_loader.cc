@@ -50,6 +50,7 @@ RigMapping ReadRigMapping(const std::string& path) {
   root.CheckFormat("sleight-rig-mapping", kMappingVersion);
   root.RejectUnknownKeys({"format", "version", "side", "metres_per_unit", "joints", "notes"});
   RigMapping mapping;
+  mapping.source = path;
   if (auto side = root.Find("side")) {
     const std::string text = side->String();
     if (text != "left" && text != "right") side->Fail("expected \"left\" or \"right\"");
@@ -59,7 +60,11 @@ RigMapping ReadRigMapping(const std::string& path) {
   for (const auto& [ours, theirs] : root.At("joints").Items()) {
     const int joint = JointByName(ours);
     if (joint < 0) theirs.Fail("unknown joint (our joints are named as in WebXR, e.g. wrist)");
-    mapping.node_by_joint[joint] = theirs.String();
+    const std::string node = theirs.String();
+    for (const auto& [other, other_node] : mapping.node_by_joint)
+      if (other_node == node)
+        theirs.Fail("node '" + node + "' is already mapped to " + JointName(other));
+    mapping.node_by_joint[joint] = node;
   }
   return mapping;
 }
@@ -81,17 +86,39 @@ HandRig LoadHandRig(const std::string& path, Side side, const RigMapping& mappin
 
   std::unordered_map<std::string, NodeInfo> nodes;
   CollectNodes(scene->mRootNode, glm::dmat4(1.0), "", &nodes);
+  // Skin vertices and bind matrices live in the skinned mesh's space; joints
+  // known only as nodes are brought there from the scene.
+  glm::dmat4 mesh_from_scene(1.0);
+  std::function<bool(const aiNode*, const glm::dmat4&)> find_mesh_node =
+      [&](const aiNode* node, const glm::dmat4& scene_from_parent) {
+        const glm::dmat4 scene_from_node = scene_from_parent * ToGlm(node->mTransformation);
+        for (unsigned i = 0; i < node->mNumMeshes; ++i) {
+          if (scene->mMeshes[node->mMeshes[i]]->mNumBones > 0) {
+            mesh_from_scene = glm::inverse(scene_from_node);
+            return true;
+          }
+        }
+        for (unsigned i = 0; i < node->mNumChildren; ++i)
+          if (find_mesh_node(node->mChildren[i], scene_from_node)) return true;
+        return false;
+      };
+  find_mesh_node(scene->mRootNode, glm::dmat4(1.0));
 
   std::array<std::string, kNumJoints> node_of_joint;
   std::unordered_map<std::string, int> joint_of_node;
   for (int j = 0; j < kNumJoints; ++j) {
     auto it = mapping.node_by_joint.find(j);
     node_of_joint[j] = it != mapping.node_by_joint.end() ? it->second : JointName(j);
-    if (!nodes.count(node_of_joint[j]))
+    if (!nodes.count(node_of_joint[j])) {
+      if (it != mapping.node_by_joint.end())
+        throw FileError(mapping.source, "key 'joints." + std::string(JointName(j)) + "': " + path +
+                                            " has no node '" + node_of_joint[j] + "'");
       throw FileError(path, "the rig has no joint '" + node_of_joint[j] + "' (for our " +
                                 JointName(j) + "); map its names with --rig-mapping");
+    }
     joint_of_node[node_of_joint[j]] = j;
-    rig.joint_in_model[j] = glm::dvec3(nodes[node_of_joint[j]].model_from_node[3]) * unit;
+    rig.joint_in_model[j] =
+        glm::dvec3(mesh_from_scene * nodes[node_of_joint[j]].model_from_node[3]) * unit;
   }
   // A bone we do not model gives its weights to its nearest mapped ancestor.
   auto joint_for_bone = [&](std::string name) {

@@ -18,6 +18,7 @@ namespace sleight {
 // name. Bones of the rig that map to none of our joints hand their skin
 // weights to their nearest mapped ancestor.
 struct RigMapping {
+  std::string source;  // the mapping file, for error messages
   std::optional<Side> side;
   double metres_per_unit = 1.0;
   std::map<int, std::string> node_by_joint;  // our Joint id -> the rig's node name

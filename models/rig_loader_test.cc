@@ -90,6 +90,7 @@ TEST(RigLoader, TheWrongSideIsDetected) {
 
 // Renames every joint of the default rig (nodes and bones) and exports it
 // with assimp in another format, as another tool's rig would arrive.
+// Skin weights are halved, as a tool that does not normalise them would write.
 std::string ExportRenamedRig(const std::string& format, const std::string& extension) {
   Assimp::Importer importer;
   importer.ReadFile(DefaultRigPath(Side::kRight), 0);
@@ -106,9 +107,13 @@ std::string ExportRenamedRig(const std::string& format, const std::string& exten
     for (unsigned i = 0; i < node->mNumChildren; ++i) walk(node->mChildren[i]);
   };
   walk(scene->mRootNode);
-  for (unsigned m = 0; m < scene->mNumMeshes; ++m)
-    for (unsigned b = 0; b < scene->mMeshes[m]->mNumBones; ++b)
-      rename(&scene->mMeshes[m]->mBones[b]->mName);
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    for (unsigned b = 0; b < scene->mMeshes[m]->mNumBones; ++b) {
+      aiBone* bone = scene->mMeshes[m]->mBones[b];
+      rename(&bone->mName);
+      for (unsigned w = 0; w < bone->mNumWeights; ++w) bone->mWeights[w].mWeight *= 0.5f;
+    }
+  }
   const std::string path = testing::TempDir("rig") + "/renamed." + extension;
   Assimp::Exporter exporter;
   EXPECT_EQ(exporter.Export(scene, format, path), AI_SUCCESS) << exporter.GetErrorString();
@@ -116,16 +121,18 @@ std::string ExportRenamedRig(const std::string& format, const std::string& exten
   return path;
 }
 
-std::string WriteMapping(bool with_unknown_joint) {
+std::string WriteMapping(bool with_unknown_joint, double metres_per_unit = 1.0,
+                         const std::string& wrist_node = "Bip_wrist") {
   Json joints = Json::object();
   for (int j = 0; j < kNumJoints; ++j) {
     std::string theirs = JointName(j);
     std::replace(theirs.begin(), theirs.end(), '-', '_');
     joints[JointName(j)] = "Bip_" + theirs;
   }
+  joints["wrist"] = wrist_node;
   if (with_unknown_joint) joints["elbow"] = "Bip_elbow";
   Json mapping = {{"format", "sleight-rig-mapping"}, {"version", 1}, {"side", "right"},
-                  {"joints", joints}};
+                  {"metres_per_unit", metres_per_unit}, {"joints", joints}};
   const std::string path = testing::TempDir("rig") + "/mapping.json";
   WriteJsonFile(path, mapping);
   return path;
@@ -145,7 +152,26 @@ TEST(RigLoader, AnotherFormatWithAMappingLoadsTheSameHand) {
     for (int j = 0; j < kNumJoints; ++j)
       EXPECT_LT(glm::length(rig.joint_in_model[j] - reference.joint_in_model[j]), 1e-4)
           << JointName(j);
+    for (const glm::vec4& w : rig.weights)  // renormalised after halving
+      ASSERT_NEAR(w.x + w.y + w.z + w.w, 1.0f, 1e-5f);
+    // A rig in other units: the same hand at twice the size.
+    const HandRig doubled = LoadHandRig(path, Side::kRight, ReadRigMapping(WriteMapping(false, 2.0)));
+    EXPECT_NEAR(glm::length(doubled.joint_in_model[kMiddleTip] - doubled.joint_in_model[kWrist]),
+                2 * glm::length(reference.joint_in_model[kMiddleTip] - reference.joint_in_model[kWrist]),
+                1e-4);
+    EXPECT_NEAR(doubled.positions[0].x, 2 * rig.positions[0].x, 1e-5);
+    // A mapping naming a node the rig lacks names the mapping's key.
+    const std::string missing = WriteMapping(false, 1.0, "Bip_no_such_node");
+    const std::string error = ErrorOf([&] { LoadHandRig(path, Side::kRight, ReadRigMapping(missing)); });
+    EXPECT_NE(error.find(missing + ": key 'joints.wrist'"), std::string::npos) << error;
   }
+}
+
+TEST(RigLoader, MappingTwoJointsToOneNodeIsAnError) {
+  const std::string path = testing::TempDir("rig") + "/twice.json";
+  WriteJsonFile(path, Json{{"format", "sleight-rig-mapping"}, {"version", 1},
+                           {"joints", {{"wrist", "Hand"}, {"index-finger-tip", "Hand"}}}});
+  EXPECT_NE(ErrorOf([&] { ReadRigMapping(path); }).find("already mapped to wrist"), std::string::npos);
 }
 
 TEST(RigLoader, MappingWithAnUnknownJointNamesIt) {

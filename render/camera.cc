@@ -29,7 +29,11 @@ void Camera::Check() const {
          " is outside 1.." + std::to_string(kMaxImageSide));
   if (!(k.fx > 0) || !(k.fy > 0) || !std::isfinite(k.fx) || !std::isfinite(k.fy))
     fail("focal lengths must be positive");
-  if (!(near_m > 0) || !(far_m > near_m)) fail("need 0 < near < far");
+  if (!std::isfinite(k.cx) || !std::isfinite(k.cy)) fail("principal point must be finite");
+  if (!(near_m > 0) || !(far_m > near_m) || !std::isfinite(far_m)) fail("need 0 < near < far");
+  for (int c = 0; c < 4; ++c)
+    for (int r = 0; r < 4; ++r)
+      if (!std::isfinite(cam_from_world[c][r])) fail("the camera placement is not finite");
   if (projection == Projection::kWeakPerspective && !(weak_depth_m > 0))
     fail("weak-perspective depth must be positive");
 }
@@ -83,6 +87,8 @@ Camera MakeCamera(int width, int height, const ViewPlacement& view, Projection p
                   double vertical_fov_deg) {
   if (!(view.distance_m > 0) || !std::isfinite(view.distance_m))
     throw OptionError("camera: distance must be positive");
+  for (double angle : {view.yaw_deg, view.pitch_deg, view.roll_deg})
+    if (!std::isfinite(angle)) throw OptionError("camera: view angles must be finite");
   Camera camera;
   camera.intrinsics = IntrinsicsFromFov(width, height, vertical_fov_deg);
   camera.projection = projection;

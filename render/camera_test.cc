@@ -59,6 +59,7 @@ TEST(Camera, PlacementConventions) {
   const Camera rolled = MakeCamera(256, 256, ViewPlacement{.roll_deg = 90});
   const glm::dvec2 up = rolled.Project(front.target_in_world + glm::dvec3(0, 0.05, 0));
   EXPECT_NEAR(up.y, 128, 1e-6);
+  EXPECT_GT(up.x, 150);  // positive roll turns the camera counter-clockwise: up goes right
 }
 
 TEST(Camera, WeakPerspectiveHasOneScale) {

@@ -1,5 +1,6 @@
 #include "render/contact_sheet.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <opencv2/imgproc.hpp>
@@ -60,6 +61,7 @@ void PoseSheetOptions::Check() const {
     if (std::abs(yaw) > 180) throw OptionError("--views: yaw angles must be within [-180, 180]");
   if (std::abs(pitch_deg) > 89) throw OptionError("--pitch: must be within [-89, 89]");
   if (tile_size < 16 || tile_size > 2048) throw OptionError("--size: tile size must be 16..2048");
+  if (max_columns < 1 || max_columns > 64) throw OptionError("sheet: max_columns must be 1..64");
   shape.Check();
   lighting.Check();
 }
@@ -92,7 +94,10 @@ Image8 RenderPoseSheet(const HandRig& rig, const std::vector<NamedPose>& poses,
                       options.yaw_views_deg[i % views]);
         tiles[i] = {std::move(result.color), caption};
       });
-  return ComposeContactSheet(tiles, int(views), title);
+  // A pose's views stay side by side; short rows hold several poses.
+  const int poses_per_row = std::max(1, options.max_columns / int(views));
+  return ComposeContactSheet(tiles, int(views) * std::min<int>(poses_per_row, int(poses.size())),
+                             title);
 }
 
 }  // namespace sleight

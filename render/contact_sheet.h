@@ -37,11 +37,13 @@ struct PoseSheetOptions {
                         .background_rgb = {0.16, 0.18, 0.22}};
   Lighting lighting;
   int threads = 0;  // 0: one per core
+  int max_columns = 8;  // poses with few views share a row up to this many tiles
 
   void Check() const;  // OptionError naming the bad field
 };
 
-// One row per pose, one column per view, captioned "name yaw".
+// Each pose's views side by side, captioned "name yaw"; several poses share
+// a row when they have few views.
 Image8 RenderPoseSheet(const HandRig& rig, const std::vector<NamedPose>& poses,
                        const PoseSheetOptions& options, const std::string& title = "");
 

@@ -30,10 +30,19 @@ TEST(ContactSheet, PoseSheetHasOneTilePerPoseAndView) {
   options.tile_size = 48;
   options.yaw_views_deg = {-30, 30};
   options.threads = 2;
+  options.max_columns = 2;  // one pose (two views) a row
   const Image8 sheet =
       RenderPoseSheet(rig, {{"rest", BasicPose("rest")}, {"fist", BasicPose("fist")}}, options);
   EXPECT_EQ(sheet.width, 2 * (48 + 4) + 4);
   EXPECT_EQ(sheet.height, 4 + 2 * (48 + 18 + 4));
+  // Every tile shows skin: some pixel far from the grey background.
+  for (int tile = 0; tile < 4; ++tile) {
+    const int x0 = 4 + (tile % 2) * 52, y0 = 4 + (tile / 2) * 70;
+    int skin = 0;
+    for (int y = y0; y < y0 + 48; ++y)
+      for (int x = x0; x < x0 + 48; ++x) skin += sheet.at(x, y, 0) > 120;
+    EXPECT_GT(skin, 100) << tile;
+  }
   options.yaw_views_deg = {};
   EXPECT_THROW(RenderPoseSheet(rig, {{"rest", BasicPose("rest")}}, options), OptionError);
 }

@@ -3,6 +3,7 @@
 #include <GL/osmesa.h>
 
 #include <cstdlib>
+#include <mutex>
 #include <vector>
 
 #include "util/error.h"
@@ -20,7 +21,8 @@ GlContext::GlContext() : impl_(std::make_unique<Impl>()) {
   // llvmpipe's own raster threads cost more than they give on small frames
   // (engineering-facts.md: about 2x); we parallelise with one context per
   // thread instead. A user's own setting wins.
-  ::setenv("LP_NUM_THREADS", "0", /*overwrite=*/0);
+  static std::once_flag once;
+  std::call_once(once, [] { ::setenv("LP_NUM_THREADS", "0", /*overwrite=*/0); });
   const int attribs[] = {OSMESA_FORMAT,       OSMESA_RGBA,
                          OSMESA_DEPTH_BITS,   0,
                          OSMESA_PROFILE,      OSMESA_CORE_PROFILE,

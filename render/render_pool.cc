@@ -4,7 +4,10 @@
 #include <condition_variable>
 #include <exception>
 #include <mutex>
+#include <system_error>
 #include <thread>
+
+#include "util/error.h"
 
 namespace sleight {
 
@@ -31,18 +34,26 @@ struct RenderPool::Impl {
   int started = 0;
 
   Impl(const HandRig& r, int threads, RendererOptions o) : rig(r), options(o) {
-    for (int t = 0; t < threads; ++t) workers.emplace_back([this] { WorkerLoop(); });
+    try {
+      for (int t = 0; t < threads; ++t) workers.emplace_back([this] { WorkerLoop(); });
+    } catch (const std::system_error& e) {
+      Stop();
+      throw ResourceError(std::string("cannot start render threads: ") + e.what());
+    }
     std::unique_lock lock(mutex);
     done.wait(lock, [&] { return started == int(workers.size()); });
   }
 
-  ~Impl() {
+  ~Impl() { Stop(); }
+
+  void Stop() {
     {
       std::lock_guard lock(mutex);
       stopping = true;
     }
     wake.notify_all();
     for (std::thread& t : workers) t.join();
+    workers.clear();
   }
 
   void WorkerLoop() {

@@ -158,7 +158,11 @@ struct Renderer::Impl {
   }
 
   ~Impl() {
-    context.MakeCurrent();
+    try {
+      context.MakeCurrent();
+    } catch (const ResourceError&) {
+      return;  // the context is gone with its objects
+    }
     glDeleteProgram(full_program);
     glDeleteProgram(mask_program);
     glDeleteBuffers(1, &dynamic_vbo);
@@ -219,6 +223,7 @@ struct Renderer::Impl {
       glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0 + i, GL_TEXTURE_2D,
                              attachments[i], 0);
     }
+    glBindTexture(GL_TEXTURE_2D, 0);  // no attachment stays bound for sampling
     glDeleteRenderbuffers(1, &depth_buffer);
     glGenRenderbuffers(1, &depth_buffer);
     glBindRenderbuffer(GL_RENDERBUFFER, depth_buffer);
@@ -370,6 +375,13 @@ struct Renderer::Impl {
 
   void Read(const RenderRequest& request, RenderResult* result) {
     const unsigned outputs = request.outputs;
+    // Outputs not asked for are emptied, so a reused result never carries an
+    // earlier request's images.
+    if (!(outputs & kOutputMask)) result->mask = {};
+    if (!(outputs & kOutputColor)) result->color = {};
+    if (!(outputs & kOutputGrey)) result->grey = {};
+    if (!(outputs & kOutputLabels)) result->labels = {};
+    if (!(outputs & kOutputDepth)) result->depth = {};
     const bool shaded = outputs & (kOutputGrey | kOutputColor | kOutputLabels);
     if (outputs & kOutputMask) {
       if (shaded) ReadAttachment(fbo, 3, GL_RED, 1, &result->mask);

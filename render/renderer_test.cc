@@ -7,6 +7,7 @@
 #include <set>
 
 #include "models/basic_poses.h"
+#include "models/kinematics.h"
 #include "models/rig_loader.h"
 #include "render/render_pool.h"
 #include "tests/support/test_support.h"
@@ -219,6 +220,62 @@ TEST_F(RendererTest, CullingHidesOnlyTheFacesAwayFromTheCamera) {
       differing += std::abs(int(a.grey.pixels[i]) - int(b.grey.pixels[i])) > 2;
     EXPECT_LT(differing, 10) << name;
   }
+}
+
+TEST_F(RendererTest, BackFacesAreCulled) {
+  // From inside the palm every palm triangle faces away: culled, they vanish
+  // and the view is mostly empty; drawn, they fill it.
+  RenderRequest inside = Request(BasicPose("rest"), 64);
+  inside.camera = MakeCamera(64, 64, ViewPlacement{.distance_m = 0.001,
+                                                   .target_in_world = {0.0, 0.045, 0.0}});
+  inside.camera.near_m = 0.0002;
+  Renderer unculled(*right_, RendererOptions{.cull_back_faces = false});
+  const long culled_area = Area(renderer_->Render(inside).mask);
+  const long unculled_area = Area(unculled.Render(inside).mask);
+  EXPECT_GT(unculled_area, 0.95 * 64 * 64);
+  EXPECT_LT(culled_area, 0.5 * unculled_area);
+}
+
+TEST_F(RendererTest, PartLabelsSitOnTheirParts) {
+  const RenderRequest request = Request(BasicPose("open"), 256, kOutputLabels);
+  const RenderResult r = renderer_->Render(request);
+  const PosedSkeleton skeleton = PoseSkeleton(*right_, {}, request.pose);
+  // A point a little inside each distal phalanx, and the palm's centre.
+  auto label_at = [&](int joint, int toward) {
+    const glm::dvec3 p = 0.7 * skeleton.joint_in_world(joint) + 0.3 * skeleton.joint_in_world(toward);
+    const glm::dvec2 uv = request.camera.Project(p);
+    return int(r.labels.at(int(uv.x), int(uv.y)));
+  };
+  EXPECT_EQ(label_at(kThumbTip, kThumbDistal), PartOfJoint(kThumbDistal));
+  EXPECT_EQ(label_at(kIndexTip, kIndexDistal), PartOfJoint(kIndexDistal));
+  EXPECT_EQ(label_at(kMiddleTip, kMiddleDistal), PartOfJoint(kMiddleDistal));
+  EXPECT_EQ(label_at(kRingIntermediate, kRingProximal), PartOfJoint(kRingProximal));
+  EXPECT_EQ(label_at(kPinkyTip, kPinkyDistal), PartOfJoint(kPinkyDistal));
+  EXPECT_EQ(label_at(kMiddleProximal, kMiddleMetacarpal), 1);  // the upper palm
+}
+
+TEST_F(RendererTest, AReusedResultHoldsOnlyWhatWasAsked) {
+  RenderResult result;
+  renderer_->Render(Request(BasicPose("rest"), 48, kOutputColor | kOutputMask), &result);
+  renderer_->Render(Request(BasicPose("rest"), 48, kOutputMask), &result);
+  EXPECT_TRUE(result.color.empty());
+  RenderPool pool(*right_, 1);
+  const auto results = pool.RenderAll({Request(BasicPose("rest"), 48, kOutputColor),
+                                       Request(BasicPose("rest"), 48, kOutputMask)});
+  EXPECT_TRUE(results[1].color.empty());
+  EXPECT_FALSE(results[0].color.empty());
+}
+
+TEST_F(RendererTest, WeakPerspectiveDepthIsMetric) {
+  RenderRequest request = Request(BasicPose("rest"), 96, kOutputDepth);
+  request.camera = MakeCamera(96, 96, ViewPlacement{}, Projection::kWeakPerspective);
+  float nearest = INFINITY;
+  for (float d : renderer_->Render(request).depth.pixels) nearest = std::min(nearest, d);
+  request.pose.translation_m.z = -0.1;
+  float pushed = INFINITY;
+  for (float d : renderer_->Render(request).depth.pixels) pushed = std::min(pushed, d);
+  EXPECT_NEAR(nearest, 0.50, 0.05);  // the palm lies a few cm in front of the target
+  EXPECT_NEAR(pushed - nearest, 0.1, 0.005);
 }
 
 TEST_F(RendererTest, GreyIsTheLuminanceOfColour) {

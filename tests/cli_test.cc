@@ -65,7 +65,11 @@ TEST(Cli, RenderWritesEveryRequestedOutput) {
   for (uint8_t m : mask.pixels) area += m == 255;
   EXPECT_GT(area, 500);
   EXPECT_TRUE(fs::exists(dir + "/d.exr"));
-  EXPECT_TRUE(fs::exists(dir + "/l.png"));
+  const Image8 labels = ReadImage8(dir + "/l.png");
+  for (size_t i = 0; i < labels.pixels.size(); ++i) {
+    ASSERT_LE(labels.pixels[i], 16);
+    ASSERT_EQ(labels.pixels[i] > 0, mask.pixels[i] > 0);
+  }
 }
 
 TEST(Cli, RenderWithAnotherRigAndMapping) {
@@ -98,8 +102,12 @@ TEST(Cli, BadInputGetsOneClearLine) {
   ExpectCleanFailure("render --size 100000 --out " + png, 2, "--size", out);
   ExpectCleanFailure("render --size abc --out " + png, 2, "--size", out);
   ExpectCleanFailure("render --yaw 10 --out /nonexistent-dir/hand.png", 1, "/nonexistent-dir", "");
-  ExpectCleanFailure("render --out " + png + " --depth " + out + "/d.png", 2, "--depth", out);
+  ExpectCleanFailure("render --out " + png + " --depth " + out + "/d.png", 1, "float format", out);
   ExpectCleanFailure("render --rig /nonexistent/rig.glb --out " + png, 1, "/nonexistent/rig.glb", out);
+  ExpectCleanFailure("render --mask " + out + "/m.png --labels " + out + "/l.xyz", 1, "l.xyz", out);
+  ExpectCleanFailure("render --yaw nan --out " + png, 2, "--yaw", out);
+  ExpectCleanFailure("render --roll 1e308 --out " + png, 2, "--roll", out);
+  ExpectCleanFailure("render --intrinsics 480,480,1e300,0 --out " + png, 2, "--intrinsics", out);
   ExpectCleanFailure("render --rig " + corrupt_rig + " --out " + png, 1, corrupt_rig, out);
   ExpectCleanFailure("render --rig " + DefaultRigPath(Side::kRight) + " --rig-mapping " +
                          bad_mapping + " --out " + png, 1, "joints.elbow", out);
@@ -118,7 +126,7 @@ TEST(Cli, SheetAndDemoWritePictures) {
   const std::string dir = testing::TempDir("cli");
   Outcome o = Sleight("sheet --poses rest,fist --views -30,30 --size 48 --out " + dir + "/s.png");
   ASSERT_EQ(o.exit_code, 0) << o.output;
-  EXPECT_EQ(ReadImage8(dir + "/s.png").width, 2 * 52 + 4);
+  EXPECT_EQ(ReadImage8(dir + "/s.png").width, 4 * 52 + 4);  // two poses of two views a row
   o = Sleight("demo --out " + dir + "/demo");
   ASSERT_EQ(o.exit_code, 0) << o.output;
   for (const char* f : {"sheet-right.png", "sheet-left.png", "relaxed.png", "relaxed-mask.png",

@@ -31,6 +31,7 @@ void WriteAtomically(const std::string& path,
   } catch (const FileError& e) {
     std::error_code ignored;
     fs::remove(tmp, ignored);
+    if (e.path() != tmp) throw;
     // Report the destination, not the temporary name.
     std::string what = e.what();
     const std::string prefix = tmp + ": ";

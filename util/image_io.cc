@@ -28,6 +28,18 @@ void WriteWithOiio(const std::string& path, const Image<T>& image, OIIO::TypeDes
 }
 }  // namespace
 
+void CheckImageOutput(const std::string& path, bool needs_float) {
+  CheckWritable(path);
+  auto out = OIIO::ImageOutput::create(path);
+  if (!out) throw FileError(path, "no image format for this file extension");
+  if (needs_float) {
+    const std::string format = out->format_name();
+    if (format != "openexr" && format != "tiff" && format != "pnm" && format != "hdr" &&
+        format != "fits")
+      throw FileError(path, "depth needs a float format (.exr, .tif, .pfm), not " + format);
+  }
+}
+
 Image8 ReadImage8(const std::string& path, int channels) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw FileError(path, "no such file");

@@ -12,6 +12,10 @@ namespace sleight {
 // 1 converts to grey, 3 to RGB.
 Image8 ReadImage8(const std::string& path, int channels = 0);
 
+// Throws FileError unless `path` can be created and its extension names a
+// format OpenImageIO writes (`needs_float`: one that holds floats).
+void CheckImageOutput(const std::string& path, bool needs_float = false);
+
 void WriteImage(const std::string& path, const Image8& image);
 // Float images (depth); the format must hold floats (EXR, TIFF, HDR).
 void WriteImage(const std::string& path, const ImageF& image);

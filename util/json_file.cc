@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include "util/atomic_file.h"
 #include "util/error.h"
@@ -93,7 +94,10 @@ double JsonView::NumberIn(double lo, double hi) const {
 
 int JsonView::Int() const {
   if (!json_->is_number_integer()) Fail("expected an integer");
-  return json_->get<int>();
+  const int64_t v = json_->get<int64_t>();
+  if (v < INT32_MIN || v > INT32_MAX || (json_->is_number_unsigned() && json_->get<uint64_t>() > INT32_MAX))
+    Fail("integer out of range");
+  return int(v);
 }
 
 int JsonView::IntIn(int lo, int hi) const {

@@ -1,0 +1,65 @@
+// The configuration library: the poses the tracker can ever output (paper,
+// section 2.2) and the disengagements its interpolator passes through
+// (section 3). The built-in library is models/poses/library.json, compiled
+// into the binary; a user's file adds entries or overrides them by name.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "models/hand_pose.h"
+#include "models/hand_rig.h"
+#include "util/json_file.h"
+
+namespace sleight {
+
+enum class PoseKind { kLetter, kDigit, kBasic, kDisengagement, kCustom };
+const char* PoseKindName(PoseKind kind);
+
+struct LibraryPose {
+  std::string name;             // "a", "5", "t-out"
+  PoseKind kind = PoseKind::kCustom;
+  Side hand = Side::kRight;     // the hand it was authored on; angles fit either hand
+  // Finger angles, and the wrist's rotation in which the letter is signed
+  // (g and h point sideways, p and q down); the translation stays zero.
+  HandPose pose;
+  std::string disengagement;    // the entry to pass through on the way in or out, or empty
+  std::string notes;
+};
+
+// The 24 static fingerspelling letters: a-y without j (j and z are motions).
+const std::vector<std::string>& StaticLetters();
+
+class PoseLibrary {
+ public:
+  // models/poses/library.json as built into the binary.
+  static PoseLibrary Builtin();
+  // JSON: {"format": "sleight-pose-library", "version": 1, "poses": [
+  //   {"name": "a", "kind": "letter", "hand": "right",
+  //    "wrist": {"yaw_deg": 0, "pitch_deg": 0, "roll_deg": 0}, "angles_deg": {...},
+  //    "disengagement": "a-out", "notes": "..."}, ...]}
+  // Errors name the file and the key (poses[3].angles_deg.index_pip_flex).
+  static PoseLibrary Read(const std::string& path);
+  static PoseLibrary FromJson(const JsonView& json);
+  Json ToJson() const;
+  void Write(const std::string& path) const;
+
+  // Adds other's entries, replacing those with the same name.
+  void Merge(const PoseLibrary& other);
+  // Every disengagement named exists and is itself a disengagement.
+  void CheckReferences(const std::string& source) const;
+
+  bool Has(const std::string& name) const;
+  const LibraryPose& Get(const std::string& name) const;  // OptionError if unknown
+  const std::vector<LibraryPose>& entries() const { return entries_; }
+  std::vector<std::string> Names(PoseKind kind) const;
+  void Set(const LibraryPose& entry);  // adds or replaces
+
+ private:
+  std::vector<LibraryPose> entries_;
+};
+
+// The built-in library merged with the user's file when `path` is not empty.
+PoseLibrary LoadPoseLibrary(const std::string& user_path = "");
+
+}  // namespace sleight
