@@ -47,9 +47,5 @@ int RunLettersSheet(int argc, char** argv) {
   });
 }
 
-int RunLettersCheck(int argc, char** argv) {
-  std::fprintf(stderr, "sleight letters check: error: not built yet\n");
-  return 2;
-}
 
 }  // namespace sleight::cli

@@ -6,7 +6,7 @@ configure_file(pose_library_data.cc.in ${CMAKE_CURRENT_BINARY_DIR}/pose_library_
 
 sleight_add_library(sleight_models
   SOURCES joints.cc hand_pose.cc hand_shape.cc hand_rig.cc rig_loader.cc kinematics.cc
-          basic_poses.cc inverse_kinematics.cc tracked_poses.cc pose_library.cc collision.cc
+          basic_poses.cc inverse_kinematics.cc tracked_poses.cc pose_library.cc collision.cc transitions.cc
           ${CMAKE_CURRENT_BINARY_DIR}/pose_library_data.cc
   DEPS sleight_util glm::glm Eigen3::Eigen)
 target_link_libraries(sleight_models PRIVATE assimp::assimp)

@@ -9,9 +9,11 @@
 namespace sleight {
 namespace {
 
-// Capsule base joints: three phalanges per finger, the thumb's metacarpal included.
+// Capsule base joints: three phalanges per finger, two for the thumb. The
+// thumb's metacarpal is left out: it is palm (the thenar eminence), on which
+// curled fingertips rest in a fist.
 constexpr int kCapsuleJoints[] = {
-    kThumbMetacarpal, kThumbProximal,      kThumbDistal,   kIndexProximal,      kIndexIntermediate,
+    kThumbProximal,      kThumbDistal,   kIndexProximal,      kIndexIntermediate,
     kIndexDistal,     kMiddleProximal,     kMiddleIntermediate, kMiddleDistal,  kRingProximal,
     kRingIntermediate, kRingDistal,        kPinkyProximal, kPinkyIntermediate,  kPinkyDistal};
 

@@ -15,7 +15,8 @@
 
 namespace sleight {
 
-// One capsule per phalanx: from a joint to the next, with a radius.
+// One capsule per phalanx (the thumb's proximal and distal, three per finger):
+// from a joint to the next, with a radius.
 struct Capsule {
   glm::dvec3 a, b;
   double radius_m = 0;

@@ -42,7 +42,7 @@ constexpr std::array<const char*, kNumFingerDofs> kDofNames = {
 // to reach the ring and little fingers in opposition (AAOS gives 15 of pure
 // flexion; opposition adds rotation that this 2-DoF joint folds in).
 constexpr std::array<DofLimit, kNumFingerDofs> kLimits = {{
-    {-20, 50}, {-10, 70}, {-10, 60}, {-20, 80},   // thumb CMC flex/abd, MCP, IP
+    {-20, 70}, {-20, 70}, {-10, 60}, {-20, 80},   // thumb CMC flex/abd, MCP, IP
     {-30, 90}, {-15, 20}, {-5, 110}, {-10, 90},   // index
     {-30, 90}, {-15, 15}, {-5, 110}, {-10, 90},   // middle
     {-30, 90}, {-15, 20}, {-5, 110}, {-10, 90},   // ring

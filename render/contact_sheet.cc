@@ -5,6 +5,7 @@
 #include <cstring>
 #include <opencv2/imgproc.hpp>
 
+#include "models/kinematics.h"
 #include "render/render_pool.h"
 #include "util/error.h"
 
@@ -55,6 +56,16 @@ Image8 ComposeContactSheet(const std::vector<SheetTile>& tiles, int columns,
   return sheet;
 }
 
+glm::dvec3 HandCentre(const HandRig& rig, const HandShape& shape, const HandPose& pose) {
+  const PosedSkeleton skeleton = PoseSkeleton(rig, shape, pose);
+  glm::dvec3 lo(INFINITY), hi(-INFINITY);
+  for (int j = 0; j < kNumJoints; ++j) {
+    lo = glm::min(lo, skeleton.joint_in_world(j));
+    hi = glm::max(hi, skeleton.joint_in_world(j));
+  }
+  return 0.5 * (lo + hi);
+}
+
 void PoseSheetOptions::Check() const {
   if (yaw_views_deg.empty()) throw OptionError("--views: give at least one yaw angle");
   for (double yaw : yaw_views_deg)
@@ -80,6 +91,7 @@ Image8 RenderPoseSheet(const HandRig& rig, const std::vector<NamedPose>& poses,
         request.pose = poses[i / views].pose;
         request.shape = options.shape;
         ViewPlacement view;
+        view.target_in_world = HandCentre(rig, options.shape, request.pose);
         view.yaw_deg = options.yaw_views_deg[i % views];
         view.pitch_deg = options.pitch_deg;
         request.camera = MakeCamera(options.tile_size, options.tile_size, view);

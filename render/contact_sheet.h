@@ -42,6 +42,9 @@ struct PoseSheetOptions {
   void Check() const;  // OptionError naming the bad field
 };
 
+// The centre of the posed skeleton's bounding box, where sheets aim the camera.
+glm::dvec3 HandCentre(const HandRig& rig, const HandShape& shape, const HandPose& pose);
+
 // Each pose's views side by side, captioned "name yaw"; several poses share
 // a row when they have few views.
 Image8 RenderPoseSheet(const HandRig& rig, const std::vector<NamedPose>& poses,
