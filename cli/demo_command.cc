@@ -1,12 +1,14 @@
 // sleight demo: the main job on a built-in default. Until the fitting,
 // synthesis and tracking stages exist it draws the renderer's contact sheets
-// (both hands, basic poses, three views) and one set of render outputs.
+// (both hands, basic poses, five views), the 24 letters from three views and
+// one set of render outputs.
 #include <cstdio>
 #include <filesystem>
 
 #include "cli/commands.h"
 #include "cli/common.h"
 #include "models/basic_poses.h"
+#include "models/pose_library.h"
 #include "models/rig_loader.h"
 #include "render/contact_sheet.h"
 #include "render/renderer.h"
@@ -40,6 +42,13 @@ int RunDemo(int argc, char** argv) {
       std::printf("wrote %s\n", path.c_str());
     }
     const HandRig rig = LoadDefaultRig(Side::kRight);
+    std::vector<NamedPose> letters;
+    for (const std::string& name : StaticLetters()) letters.push_back({name, PoseLibrary::Builtin().Get(name).pose});
+    PoseSheetOptions letter_options;
+    letter_options.threads = threads;
+    const std::string letters_path = (fs::path(out_dir) / "letters.png").string();
+    WriteImage(letters_path, RenderPoseSheet(rig, letters, letter_options, "fingerspelling letters"));
+    std::printf("wrote %s\n", letters_path.c_str());
     Renderer renderer(rig);
     RenderRequest request;
     request.pose = BasicPose("relaxed");

@@ -38,9 +38,10 @@ constexpr std::array<const char*, kNumFingerDofs> kDofNames = {
 // about 20 degrees either side of neutral (Hume et al., "Functional range of
 // motion of the joints of the hand", J. Hand Surg. 15A, 1990, report 20-25),
 // less toward the middle finger. Thumb CMC: abduction 0-70 (AAOS palmar
-// abduction); flexion across the palm -20 to 50, which our rig's thumb needs
-// to reach the ring and little fingers in opposition (AAOS gives 15 of pure
-// flexion; opposition adds rotation that this 2-DoF joint folds in).
+// abduction, widened to -20..70); flexion across the palm -20 to 70, which
+// our rig's thumb needs to reach under the middle and ring fingers (m, n, t)
+// and toward the little finger in opposition (AAOS gives 15 of pure
+// flexion; opposition adds an axial turn that this 2-DoF joint folds in).
 constexpr std::array<DofLimit, kNumFingerDofs> kLimits = {{
     {-20, 70}, {-20, 70}, {-10, 60}, {-20, 80},   // thumb CMC flex/abd, MCP, IP
     {-30, 90}, {-15, 20}, {-5, 110}, {-10, 90},   // index

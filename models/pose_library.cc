@@ -77,7 +77,7 @@ PoseLibrary PoseLibrary::Read(const std::string& path) {
   return FromJson(JsonView(json, path));
 }
 
-PoseLibrary PoseLibrary::Builtin() {
+const PoseLibrary& PoseLibrary::Builtin() {
   static const PoseLibrary builtin = [] {
     const Json json = Json::parse(kBuiltinPoseLibraryJson);
     return FromJson(JsonView(json, kBuiltinName));

@@ -33,7 +33,7 @@ const std::vector<std::string>& StaticLetters();
 class PoseLibrary {
  public:
   // models/poses/library.json as built into the binary.
-  static PoseLibrary Builtin();
+  static const PoseLibrary& Builtin();
   // JSON: {"format": "sleight-pose-library", "version": 1, "poses": [
   //   {"name": "a", "kind": "letter", "hand": "right",
   //    "wrist": {"yaw_deg": 0, "pitch_deg": 0, "roll_deg": 0}, "angles_deg": {...},

@@ -1,0 +1,98 @@
+#include "models/pose_library.h"
+
+#include <gtest/gtest.h>
+
+#include "tests/support/test_support.h"
+#include "util/atomic_file.h"
+#include "util/error.h"
+
+namespace sleight {
+namespace {
+
+std::string ErrorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
+}
+
+std::string WriteLibrary(const std::string& poses) {
+  const std::string path = testing::TempDir("library") + "/lib.json";
+  WriteFileAtomically(path, R"({"format": "sleight-pose-library", "version": 1, "poses": [)" +
+                                poses + "]}");
+  return path;
+}
+
+TEST(PoseLibrary, BuiltinHasEveryStaticLetterAndTheBasics) {
+  const PoseLibrary library = PoseLibrary::Builtin();
+  EXPECT_EQ(StaticLetters().size(), 24u);
+  for (const std::string& letter : StaticLetters()) {
+    ASSERT_TRUE(library.Has(letter)) << letter;
+    const LibraryPose& entry = library.Get(letter);
+    EXPECT_EQ(entry.kind, PoseKind::kLetter) << letter;
+    EXPECT_NO_THROW(entry.pose.Check()) << letter;  // within the joint limits
+    EXPECT_FALSE(entry.notes.empty()) << letter;
+  }
+  for (const char* name : {"5", "relaxed", "fist", "1", "2", "3"}) EXPECT_TRUE(library.Has(name)) << name;
+  EXPECT_FALSE(library.Has("j"));
+  EXPECT_FALSE(library.Has("z"));
+  EXPECT_NO_THROW(library.CheckReferences("builtin"));
+  // g, h point sideways and p, q down: the wrist carries the letter's orientation.
+  EXPECT_NEAR(library.Get("g").pose.roll_deg, 90, 1e-9);
+  EXPECT_GT(std::abs(library.Get("p").pose.roll_deg), 120);
+}
+
+TEST(PoseLibrary, RoundTripAndUserOverrides) {
+  const std::string path = testing::TempDir("library") + "/copy.json";
+  PoseLibrary::Builtin().Write(path);
+  const PoseLibrary copy = PoseLibrary::Read(path);
+  ASSERT_EQ(copy.entries().size(), PoseLibrary::Builtin().entries().size());
+  for (size_t i = 0; i < copy.entries().size(); ++i) {
+    const LibraryPose &a = copy.entries()[i], &b = PoseLibrary::Builtin().entries()[i];
+    EXPECT_EQ(a.name, b.name);
+    EXPECT_EQ(a.disengagement, b.disengagement);
+    for (int d = 0; d < kNumFingerDofs; ++d) EXPECT_NEAR(a.pose.angles_deg[d], b.pose.angles_deg[d], 0.051);
+    EXPECT_NEAR(a.pose.roll_deg, b.pose.roll_deg, 1e-9);
+  }
+  const std::string user = WriteLibrary(R"(
+    {"name": "a", "kind": "letter", "angles_deg": {"index_mcp_flex": 10}, "notes": "mine"},
+    {"name": "wave", "kind": "custom", "hand": "left", "angles_deg": {}})");
+  const PoseLibrary merged = LoadPoseLibrary(user);
+  EXPECT_EQ(merged.Get("a").pose.angle(kIndexMcpFlex), 10);
+  EXPECT_EQ(merged.Get("a").notes, "mine");
+  EXPECT_EQ(merged.Get("wave").hand, Side::kLeft);
+  EXPECT_TRUE(merged.Has("t"));
+  EXPECT_THROW(merged.Get("zz"), OptionError);
+}
+
+TEST(PoseLibrary, BadFilesNameTheKey) {
+  EXPECT_NE(ErrorOf([] { PoseLibrary::Read(WriteLibrary(
+                R"({"name": "a", "angles_deg": {"index_knuckle": 3}})")); })
+                .find("poses[0].angles_deg.index_knuckle"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([] { PoseLibrary::Read(WriteLibrary(
+                R"({"name": "a", "angles_deg": {"index_pip_flex": 300}})")); })
+                .find("outside"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([] { PoseLibrary::Read(WriteLibrary(
+                R"({"name": "a", "kind": "gesture", "angles_deg": {}})")); })
+                .find("unknown kind"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([] { PoseLibrary::Read(WriteLibrary(
+                R"({"name": "a", "angles_deg": {}}, {"name": "a", "angles_deg": {}})")); })
+                .find("duplicate"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([] { PoseLibrary::Read(WriteLibrary(
+                R"({"name": "a", "disengagement": "a-out", "angles_deg": {}})")); })
+                .find("missing disengagement"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([] { PoseLibrary::Read(WriteLibrary(
+                R"({"name": "a", "angles_deg": {}, "colour": 3})")); })
+                .find("poses[0].colour"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace sleight
