@@ -18,6 +18,8 @@ constexpr Command kCommands[] = {
     {"render", sleight::cli::RunRender, "render the hand in one pose"},
     {"sheet", sleight::cli::RunSheet, "render a contact sheet of poses and views"},
     {"letters", sleight::cli::RunLetters, "the pose library: letters sheet, check, convert"},
+    {"fit", sleight::cli::RunFit, "fit a user profile to one photo of the open hand"},
+    {"eval", sleight::cli::RunEval, "evaluate on folders of real photos (eval fit)"},
     {"bench", sleight::cli::RunBench, "measure speed (bench render)"},
 };
 

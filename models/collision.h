@@ -43,6 +43,7 @@ class CollisionChecker {
   // Capsule radii are the median distance of each phalanx's skin vertices
   // (those it dominates) from its bone, scaled by the shape's thickness and scale.
   CollisionChecker(const HandRig& rig, const HandShape& shape = {}, CollisionOptions options = {});
+  CollisionChecker(HandRig&&, const HandShape& = {}, CollisionOptions = {}) = delete;  // keeps a reference
 
   std::vector<Capsule> Capsules(const HandPose& pose) const;
   // Every pair of phalanges of different fingers whose depth exceeds `min_depth_m`.

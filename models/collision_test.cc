@@ -19,6 +19,13 @@ TEST(SegmentDistance, KnownCases) {
   EXPECT_NEAR(SegmentDistance({0, 0, 0}, {1, 0, 0}, {3, 0, 0}, {5, 0, 0}, &s, &t), 2.0, 1e-12);
   EXPECT_EQ(s, 1.0);
   EXPECT_EQ(t, 0.0);
+  // Skew segments whose closest point lies beyond q's end (the t > 1 clamp).
+  EXPECT_NEAR(SegmentDistance({0, 0, 0}, {4, 0, 0}, {1, 1, 0}, {3, 3, 0}, &s, &t), 1.0, 1e-12);
+  EXPECT_NEAR(s, 0.25, 1e-12);
+  EXPECT_EQ(t, 0.0);
+  EXPECT_NEAR(SegmentDistance({0, 0, 0}, {4, 0, 0}, {-3, 3, 0}, {1, 1, 1}, &s, &t), std::sqrt(2.0), 1e-12);
+  EXPECT_NEAR(s, 0.25, 1e-12);
+  EXPECT_EQ(t, 1.0);
   // Degenerate: points.
   EXPECT_NEAR(SegmentDistance(o, o, {0, 3, 4}, {0, 3, 4}), 5.0, 1e-12);
 }

@@ -44,7 +44,20 @@ TEST(InverseKinematics, RecoversKnownAnglesFromJointPositions) {
     EXPECT_LT(ik.mean_error_m, 0.001) << trial;
     for (int d = 0; d < kNumFingerDofs; ++d)
       EXPECT_NEAR(ik.pose.angles_deg[d], truth.angles_deg[d], 2.0) << DofName(d) << " " << trial;
+    EXPECT_NO_THROW(ik.pose.Check());
   }
+}
+
+TEST(InverseKinematics, StaysWithinTheJointLimits) {
+  // Tracked fingers bent backwards beyond any limit: the solution clamps.
+  const HandRig rig = LoadDefaultRig(Side::kRight);
+  HandPose impossible;
+  impossible.angle(kIndexMcpFlex) = -80;
+  impossible.angle(kMiddlePipFlex) = -60;
+  impossible.angle(kThumbCmcAbd) = -60;
+  const IkResult ik = SolveFingerAngles(rig, Positions(rig, impossible));
+  EXPECT_NO_THROW(ik.pose.Check());
+  EXPECT_NEAR(ik.pose.angle(kIndexMcpFlex), DofLimits(kIndexMcpFlex).min_deg, 1.0);
 }
 
 TEST(InverseKinematics, CompareToTrackedIsZeroForTheSamePose) {

@@ -40,7 +40,7 @@ const std::vector<std::string>& StaticLetters() {
   return kLetters;
 }
 
-PoseLibrary PoseLibrary::FromJson(const JsonView& root) {
+PoseLibrary PoseLibrary::FromJson(const JsonView& root, bool check_references) {
   root.CheckFormat("sleight-pose-library", kLibraryVersion);
   root.RejectUnknownKeys({"format", "version", "poses", "notes"});
   PoseLibrary library;
@@ -68,13 +68,13 @@ PoseLibrary PoseLibrary::FromJson(const JsonView& root) {
     if (auto n = item.Find("notes")) entry.notes = n->String();
     library.entries_.push_back(std::move(entry));
   }
-  library.CheckReferences(root.file());
+  if (check_references) library.CheckReferences(root.file());
   return library;
 }
 
 PoseLibrary PoseLibrary::Read(const std::string& path) {
   const Json json = ReadJsonFile(path);
-  return FromJson(JsonView(json, path));
+  return FromJson(JsonView(json, path), /*check_references=*/false);
 }
 
 const PoseLibrary& PoseLibrary::Builtin() {

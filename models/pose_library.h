@@ -39,8 +39,10 @@ class PoseLibrary {
   //    "wrist": {"yaw_deg": 0, "pitch_deg": 0, "roll_deg": 0}, "angles_deg": {...},
   //    "disengagement": "a-out", "notes": "..."}, ...]}
   // Errors name the file and the key (poses[3].angles_deg.index_pip_flex).
+  // A user file may name disengagements of the built-in library, so Read()
+  // leaves references to LoadPoseLibrary(), which checks them after merging.
   static PoseLibrary Read(const std::string& path);
-  static PoseLibrary FromJson(const JsonView& json);
+  static PoseLibrary FromJson(const JsonView& json, bool check_references = true);
   Json ToJson() const;
   void Write(const std::string& path) const;
 

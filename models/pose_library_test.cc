@@ -64,6 +64,18 @@ TEST(PoseLibrary, RoundTripAndUserOverrides) {
   EXPECT_EQ(merged.Get("a").notes, "mine");
   EXPECT_EQ(merged.Get("wave").hand, Side::kLeft);
   EXPECT_TRUE(merged.Has("t"));
+  // A user's entry may name a built-in disengagement; a missing one is an error.
+  const std::string keeps = WriteLibrary(
+      R"({"name": "t", "kind": "letter", "disengagement": "t-out", "angles_deg": {}})");
+  EXPECT_EQ(LoadPoseLibrary(keeps).Get("t").disengagement, "t-out");
+  const std::string dangling = WriteLibrary(
+      R"({"name": "t", "kind": "letter", "disengagement": "t-away", "angles_deg": {}})");
+  EXPECT_NE(ErrorOf([&] { LoadPoseLibrary(dangling); }).find("missing disengagement 't-away'"),
+            std::string::npos);
+  const std::string not_one = WriteLibrary(
+      R"({"name": "t", "kind": "letter", "disengagement": "a", "angles_deg": {}})");
+  EXPECT_NE(ErrorOf([&] { LoadPoseLibrary(not_one); }).find("not of kind disengagement"),
+            std::string::npos);
   EXPECT_THROW(merged.Get("zz"), OptionError);
 }
 
@@ -74,7 +86,7 @@ TEST(PoseLibrary, BadFilesNameTheKey) {
             std::string::npos);
   EXPECT_NE(ErrorOf([] { PoseLibrary::Read(WriteLibrary(
                 R"({"name": "a", "angles_deg": {"index_pip_flex": 300}})")); })
-                .find("outside"),
+                .find("poses[0].angles_deg.index_pip_flex': value 300 is outside"),
             std::string::npos);
   EXPECT_NE(ErrorOf([] { PoseLibrary::Read(WriteLibrary(
                 R"({"name": "a", "kind": "gesture", "angles_deg": {}})")); })
@@ -84,9 +96,13 @@ TEST(PoseLibrary, BadFilesNameTheKey) {
                 R"({"name": "a", "angles_deg": {}}, {"name": "a", "angles_deg": {}})")); })
                 .find("duplicate"),
             std::string::npos);
-  EXPECT_NE(ErrorOf([] { PoseLibrary::Read(WriteLibrary(
+  EXPECT_NE(ErrorOf([] { LoadPoseLibrary(WriteLibrary(
                 R"({"name": "a", "disengagement": "a-out", "angles_deg": {}})")); })
                 .find("missing disengagement"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([] { PoseLibrary::Read(WriteLibrary(
+                R"({"name": "g", "wrist": {"roll_deg": 400}, "angles_deg": {}})")); })
+                .find("poses[0].wrist.roll_deg"),
             std::string::npos);
   EXPECT_NE(ErrorOf([] { PoseLibrary::Read(WriteLibrary(
                 R"({"name": "a", "angles_deg": {}, "colour": 3})")); })

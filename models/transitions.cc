@@ -68,8 +68,9 @@ unsigned NaturalOrderViolations(const CollisionChecker& checker, const HandPose&
     auto reach = [&](int proximal) {
       return skeleton.joint_in_world(proximal + 3).y - skeleton.joint_in_world(proximal).y;
     };
-    const bool extended = reach(radial) > 0.04 && reach(ulnar) > 0.04;
-    if (extended && knuckles > 0 && tips < -0.005) {
+    const double size = checker.shape().scale;
+    const bool extended = reach(radial) > 0.04 * size && reach(ulnar) > 0.04 * size;
+    if (extended && knuckles > 0 && tips < -0.005 * size) {
       violations |= kFingersCrossed;
       note(std::string("crossed ") + FingerName(Finger(f)) + "/" + FingerName(Finger(f + 1)));
     }
@@ -81,7 +82,11 @@ unsigned NaturalOrderViolations(const CollisionChecker& checker, const HandPose&
 HandPose Interpolate(const HandPose& a, const HandPose& b, double t) {
   const auto va = a.ToVector(), vb = b.ToVector();
   std::array<double, HandPose::kNumParams> v{};
-  for (size_t i = 0; i < v.size(); ++i) v[i] = va[i] + t * (vb[i] - va[i]);
+  for (size_t i = 0; i < v.size(); ++i) {
+    double delta = vb[i] - va[i];
+    if (i >= 3 && i < 6) delta = std::remainder(delta, 360.0);  // wrist angles: the shorter way
+    v[i] = va[i] + t * delta;
+  }
   return HandPose::FromVector(v);
 }
 

@@ -26,7 +26,8 @@ std::string DescribeViolations(unsigned violations);  // "thumb under index, cro
 unsigned NaturalOrderViolations(const CollisionChecker& checker, const HandPose& pose,
                                 std::string* detail = nullptr);
 
-// Straight interpolation of every pose parameter: a at t = 0, b at t = 1.
+// Straight interpolation of every pose parameter: a at t = 0, b at t = 1;
+// the wrist's angles turn the shorter way round.
 HandPose Interpolate(const HandPose& a, const HandPose& b, double t);
 
 // The first of `steps` + 1 evenly spaced poses on the straight path a -> b

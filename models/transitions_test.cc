@@ -69,6 +69,22 @@ TEST_F(TransitionsTest, StraightTToOCollidesAndThePlanDoesNot) {
   EXPECT_EQ(plan.key_names.back(), "o");
 }
 
+TEST_F(TransitionsTest, AnUnnaturalLetterIsEnteredThroughItsDisengagement) {
+  const TransitionPlan plan = PlanTransition(library_, checker_, "b", "t");
+  ASSERT_GE(plan.key_names.size(), 3u);
+  EXPECT_EQ(plan.key_names[plan.key_names.size() - 2], "t-out");
+  const TransitionPlan r_to_t = PlanTransition(library_, checker_, "r", "t");
+  EXPECT_EQ(r_to_t.key_names[1], "r-out");
+  EXPECT_EQ(r_to_t.key_names[r_to_t.key_names.size() - 2], "t-out");
+}
+
+TEST_F(TransitionsTest, WristAnglesTurnTheShorterWay) {
+  HandPose a, b;
+  a.roll_deg = 170;
+  b.roll_deg = -170;
+  EXPECT_NEAR(std::remainder(Interpolate(a, b, 0.5).roll_deg, 360.0), 180.0, 1e-9);
+}
+
 TEST_F(TransitionsTest, PlannedPathsBetweenEveryPairOfLettersAreCollisionFree) {
   int straight_collisions = 0;
   for (const std::string& from : StaticLetters()) {

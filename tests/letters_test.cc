@@ -81,6 +81,11 @@ TEST(Letters, SheetAndCheckCommands) {
   EXPECT_NE(o.output.find("0 problems"), std::string::npos) << o.output;
   const Json report = ReadJsonFile(dir + "/check.json");
   EXPECT_EQ(report["letters"].size(), 24u);
+  for (const Json& row : report["letters"]) {
+    EXPECT_NE(row["most_alike"], row["name"]);
+    EXPECT_LT(row["most_alike_iou"].get<double>(), 0.96) << row.dump();
+    EXPECT_FALSE(row["deep_collision"].get<bool>()) << row.dump();
+  }
 }
 
 TEST(Letters, ConvertReproducesTheIkStartingPoint) {

@@ -1,0 +1,9 @@
+sleight_add_library(sleight_fit
+  SOURCES skin_segmentation.cc hand_fitter.cc texture_projection.cc user_profile.cc synthetic_photo.cc
+  DEPS sleight_render sleight_models sleight_util ${OpenCV_LIBS})
+target_include_directories(sleight_fit PUBLIC ${OpenCV_INCLUDE_DIRS})
+
+if(SLEIGHT_BUILD_TESTS)
+  sleight_add_test(fit skin_segmentation_test DEPS sleight_fit)
+  sleight_add_test(fit hand_fitter_test DEPS sleight_fit)
+endif()

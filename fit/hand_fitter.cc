@@ -1,0 +1,404 @@
+#include "fit/hand_fitter.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <opencv2/imgproc.hpp>
+#include <random>
+
+#include "render/renderer.h"
+#include "util/error.h"
+
+namespace sleight {
+namespace {
+
+// The fitted parameters, with the first simplex step (their scaling) and bounds.
+struct Param {
+  const char* name;
+  double step, lo, hi;
+};
+enum : int {
+  kTx, kTy, kRoll, kYaw, kPitch, kScale, kPalmWidth, kPalmLength, kThickness,
+  kLength0,                       // five finger lengths, thumb first
+  kAbduction0 = kLength0 + 5,     // index, middle, ring, pinky MCP abduction
+  kThumbCmcFlexP = kAbduction0 + 4, kThumbCmcAbdP, kThumbMcpP, kThumbIpP,
+  kMcpFlex0,                      // index..pinky MCP flexion
+  kNumParams = kMcpFlex0 + 4,
+};
+
+std::vector<Param> Params() {
+  std::vector<Param> p(kNumParams);
+  p[kTx] = {"tx", 0.01, -0.4, 0.4};
+  p[kTy] = {"ty", 0.01, -0.4, 0.4};
+  p[kRoll] = {"roll", 8, -180, 180};
+  p[kYaw] = {"yaw", 10, -60, 60};
+  p[kPitch] = {"pitch", 8, -40, 40};
+  p[kScale] = {"scale", 0.06, 0.4, 2.5};
+  p[kPalmWidth] = {"palm_width", 0.05, 0.75, 1.3};
+  p[kPalmLength] = {"palm_length", 0.05, 0.75, 1.3};
+  p[kThickness] = {"thickness", 0.05, 0.8, 1.25};
+  for (int f = 0; f < kNumFingers; ++f) p[kLength0 + f] = {"finger_length", 0.05, 0.75, 1.3};
+  for (int f = 0; f < 4; ++f) {
+    const DofLimit& l = DofLimits(FingerDof(Finger(f + 1), 1));
+    p[kAbduction0 + f] = {"mcp_abd", 5, l.min_deg, l.max_deg};
+    p[kMcpFlex0 + f] = {"mcp_flex", 5, -20, 45};
+  }
+  p[kThumbCmcFlexP] = {"thumb_cmc_flex", 6, DofLimits(kThumbCmcFlex).min_deg, 40};
+  p[kThumbCmcAbdP] = {"thumb_cmc_abd", 6, DofLimits(kThumbCmcAbd).min_deg, 50};
+  p[kThumbMcpP] = {"thumb_mcp_flex", 6, DofLimits(kThumbMcpFlex).min_deg, 40};
+  p[kThumbIpP] = {"thumb_ip_flex", 6, DofLimits(kThumbIpFlex).min_deg, 40};
+  return p;
+}
+
+std::vector<double> ToParams(const HandPose& pose, const HandShape& shape) {
+  std::vector<double> x(kNumParams);
+  x[kTx] = pose.translation_m.x;
+  x[kTy] = pose.translation_m.y;
+  x[kRoll] = pose.roll_deg;
+  x[kYaw] = pose.yaw_deg;
+  x[kPitch] = pose.pitch_deg;
+  x[kScale] = shape.scale;
+  x[kPalmWidth] = shape.palm_width;
+  x[kPalmLength] = shape.palm_length;
+  x[kThickness] = shape.thickness;
+  for (int f = 0; f < kNumFingers; ++f) x[kLength0 + f] = shape.finger_length[f];
+  HandPose p = pose;
+  for (int f = 0; f < 4; ++f) {
+    x[kAbduction0 + f] = p.mcp_abd(Finger(f + 1));
+    x[kMcpFlex0 + f] = p.mcp_flex(Finger(f + 1));
+  }
+  x[kThumbCmcFlexP] = pose.angle(kThumbCmcFlex);
+  x[kThumbCmcAbdP] = pose.angle(kThumbCmcAbd);
+  x[kThumbMcpP] = pose.angle(kThumbMcpFlex);
+  x[kThumbIpP] = pose.angle(kThumbIpFlex);
+  return x;
+}
+
+void FromParams(const std::vector<double>& x, HandPose* pose, HandShape* shape) {
+  pose->translation_m = {x[kTx], x[kTy], 0.0};
+  pose->roll_deg = x[kRoll];
+  pose->yaw_deg = x[kYaw];
+  pose->pitch_deg = x[kPitch];
+  shape->scale = x[kScale];
+  shape->palm_width = x[kPalmWidth];
+  shape->palm_length = x[kPalmLength];
+  shape->thickness = x[kThickness];
+  for (int f = 0; f < kNumFingers; ++f) shape->finger_length[f] = x[kLength0 + f];
+  for (int f = 0; f < 4; ++f) {
+    pose->mcp_abd(Finger(f + 1)) = x[kAbduction0 + f];
+    pose->mcp_flex(Finger(f + 1)) = x[kMcpFlex0 + f];
+  }
+  pose->angle(kThumbCmcFlex) = x[kThumbCmcFlexP];
+  pose->angle(kThumbCmcAbd) = x[kThumbCmcAbdP];
+  pose->angle(kThumbMcpFlex) = x[kThumbMcpP];
+  pose->angle(kThumbIpFlex) = x[kThumbIpP];
+}
+
+cv::Mat View(const Image8& image) {
+  return cv::Mat(image.height, image.width, CV_8UC1, const_cast<uint8_t*>(image.pixels.data()));
+}
+
+Image8 FromMat(const cv::Mat& m) {
+  Image8 image(m.cols, m.rows, 1);
+  for (int y = 0; y < m.rows; ++y) std::memcpy(image.row(y), m.ptr(y), m.cols);
+  return image;
+}
+
+// The silhouette cost at one resolution: 1 - IoU, plus the mean distance of
+// the disagreeing pixels to the other silhouette (zero where they agree),
+// which is smooth where IoU is piecewise constant.
+class SilhouetteCost {
+ public:
+  SilhouetteCost(Renderer& renderer, const Image8& target_full, int longer_side,
+                 const PhotoCamera& camera, double edge_weight)
+      : renderer_(renderer), edge_weight_(edge_weight) {
+    const double s = double(longer_side) / std::max(target_full.width, target_full.height);
+    const int w = std::max(8, int(std::lround(target_full.width * s)));
+    const int h = std::max(8, int(std::lround(target_full.height * s)));
+    cv::Mat small;
+    cv::resize(View(target_full), small, cv::Size(w, h), 0, 0, cv::INTER_AREA);
+    target_ = small >= 128;
+    cv::distanceTransform(target_ == 0, distance_to_target_, cv::DIST_L2, 3);
+    target_area_ = cv::countNonZero(target_);
+    SLEIGHT_ASSERT(target_area_ > 0, "empty target at the fitting resolution");
+    radius_ = std::sqrt(target_area_ / M_PI);
+    camera_ = camera.ForImage(w, h);
+  }
+
+  double operator()(const HandPose& pose, const HandShape& shape, double* iou_out = nullptr) {
+    ++evaluations_;
+    request_.pose = pose;
+    request_.shape = shape;
+    request_.camera = camera_;
+    request_.outputs = kOutputMask;
+    renderer_.Render(request_, &result_);
+    const cv::Mat rendered = View(result_.mask);
+    long both = 0, either = 0;
+    double outside_sum = 0;
+    for (int y = 0; y < target_.rows; ++y) {
+      const uint8_t* r = rendered.ptr(y);
+      const uint8_t* t = target_.ptr(y);
+      const float* d = distance_to_target_.ptr<float>(y);
+      for (int x = 0; x < target_.cols; ++x) {
+        both += r[x] && t[x];
+        either += r[x] || t[x];
+        if (r[x] && !t[x]) outside_sum += d[x];
+      }
+    }
+    const double iou = either ? double(both) / either : 0.0;
+    if (iou_out) *iou_out = iou;
+    double missed_sum = 0;
+    if (both < target_area_) {
+      cv::distanceTransform(rendered == 0, distance_to_rendered_, cv::DIST_L2, 3);
+      for (int y = 0; y < target_.rows; ++y) {
+        const uint8_t* r = rendered.ptr(y);
+        const uint8_t* t = target_.ptr(y);
+        const float* d = distance_to_rendered_.ptr<float>(y);
+        for (int x = 0; x < target_.cols; ++x)
+          if (t[x] && !r[x]) missed_sum += d[x];
+      }
+    }
+    return (1 - iou) + edge_weight_ * (outside_sum + missed_sum) / (target_area_ * radius_);
+  }
+
+  const Camera& camera() const { return camera_; }
+  const cv::Mat& target() const { return target_; }
+  int evaluations() const { return evaluations_; }
+  Image8 LastMask() const { return result_.mask; }
+
+ private:
+  Renderer& renderer_;
+  double edge_weight_;
+  cv::Mat target_, distance_to_target_, distance_to_rendered_;
+  long target_area_ = 0;
+  double radius_ = 1;
+  Camera camera_;
+  RenderRequest request_;
+  RenderResult result_;
+  int evaluations_ = 0;
+};
+
+struct Moments {
+  double cx, cy, area, angle_deg;  // angle of the major axis from the image's vertical
+};
+
+Moments MomentsOf(const cv::Mat& mask) {
+  const cv::Moments m = cv::moments(mask, true);
+  Moments out{m.m10 / m.m00, m.m01 / m.m00, m.m00, 0};
+  out.angle_deg = 0.5 * std::atan2(2 * m.mu11, m.mu20 - m.mu02) * 180 / M_PI;  // from the x axis
+  out.angle_deg -= 90;  // from the vertical
+  return out;
+}
+
+// A first placement from image moments: centroid, area and major axis.
+void AlignByMoments(SilhouetteCost& cost, std::vector<double>* x) {
+  const Moments target = MomentsOf(cost.target());
+  const Camera& camera = cost.camera();
+  const double depth = camera.weak_depth_m;
+  for (int round = 0; round < 3; ++round) {
+    HandPose pose;
+    HandShape shape;
+    FromParams(*x, &pose, &shape);
+    cost(pose, shape);
+    const cv::Mat rendered = View(cost.LastMask()) > 0;
+    if (cv::countNonZero(rendered) == 0) {
+      (*x)[kTx] = (*x)[kTy] = 0;  // lost out of view: recentre
+      continue;
+    }
+    const Moments now = MomentsOf(rendered);
+    if (round == 0) {
+      (*x)[kScale] = std::clamp((*x)[kScale] * std::sqrt(target.area / now.area), 0.4, 2.5);
+      double turn = target.angle_deg - now.angle_deg;
+      while (turn > 90) turn -= 180;
+      while (turn < -90) turn += 180;
+      // Image angles run clockwise (v points down): a roll of +a turns the
+      // hand counter-clockwise on screen.
+      (*x)[kRoll] -= turn;
+    }
+    (*x)[kTx] += (target.cx - now.cx) * depth / camera.intrinsics.fx;
+    (*x)[kTy] -= (target.cy - now.cy) * depth / camera.intrinsics.fy;
+  }
+}
+
+}  // namespace
+
+void PhotoCamera::Check() const {
+  if (!(vertical_fov_deg > 1 && vertical_fov_deg < 170)) throw OptionError("--fov: must be between 1 and 170 degrees");
+  if (!(distance_m > 0.05 && distance_m < 20)) throw OptionError("--distance: must be between 0.05 and 20 metres");
+}
+
+Camera PhotoCamera::ForImage(int width, int height) const {
+  ViewPlacement view;
+  view.distance_m = distance_m;
+  return MakeCamera(width, height, view, Projection::kPerspective, vertical_fov_deg);
+}
+
+void FitOptions::Check() const {
+  if (resolutions.empty()) throw OptionError("fit: at least one resolution");
+  for (int r : resolutions)
+    if (r < 16 || r > 1024) throw OptionError("fit: resolutions must be 16..1024");
+  if (restarts < 0 || restarts > 50) throw OptionError("--restarts: must be 0..50");
+  if (max_evaluations < 100 || max_evaluations > 10000000)
+    throw OptionError("--max-evaluations: must be 100..10000000");
+  if (!(edge_weight >= 0 && edge_weight <= 100)) throw OptionError("fit: edge_weight in [0, 100]");
+  camera.Check();
+}
+
+std::string FitSummary::OneLine() const {
+  char line[256];
+  std::snprintf(line, sizeof line, "IoU %.3f -> %.3f (photo %.3f), cost %.4f -> %.4f, %d evaluations, %.1f s (%s)",
+                initial_iou, final_iou, photo_iou, initial_cost, final_cost, evaluations, seconds,
+                termination.c_str());
+  return line;
+}
+
+Image8 DrawFitOverlay(const Image8& photo_rgb, const Image8& fitted_mask, const Image8& photo_mask) {
+  SLEIGHT_ASSERT(photo_rgb.channels == 3, "overlay needs an RGB photo");
+  cv::Mat canvas(photo_rgb.height, photo_rgb.width, CV_8UC3);
+  std::memcpy(canvas.data, photo_rgb.pixels.data(), photo_rgb.pixels.size());
+  const int thickness = std::max(1, std::max(photo_rgb.width, photo_rgb.height) / 300);
+  for (const auto& [mask, colour] : {std::pair{&photo_mask, cv::Scalar(255, 0, 255)},
+                                     std::pair{&fitted_mask, cv::Scalar(0, 255, 0)}}) {
+    std::vector<std::vector<cv::Point>> contours;
+    cv::Mat binary = View(*mask) > 0;
+    cv::findContours(binary, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+    cv::drawContours(canvas, contours, -1, colour, thickness, cv::LINE_AA);
+  }
+  Image8 out(photo_rgb.width, photo_rgb.height, 3);
+  std::memcpy(out.pixels.data(), canvas.data, out.pixels.size());
+  return out;
+}
+
+double MaskIoU(const Image8& a, const Image8& b) {
+  SLEIGHT_ASSERT(a.pixels.size() == b.pixels.size(), "masks differ in size");
+  long both = 0, either = 0;
+  for (size_t i = 0; i < a.pixels.size(); ++i) {
+    both += a.pixels[i] && b.pixels[i];
+    either += a.pixels[i] || b.pixels[i];
+  }
+  return either ? double(both) / either : 1.0;
+}
+
+FitResult FitHand(const HandRig& rig, const Image8& target_mask, const HandPose& start,
+                  const FitOptions& options, const FitProgress& progress) {
+  options.Check();
+  if (target_mask.empty() || target_mask.channels != 1)
+    throw OptionError("fit: the target mask must be a non-empty one-channel image");
+  long area = 0;
+  for (uint8_t m : target_mask.pixels) area += m >= 128;
+  if (area < 64) throw OptionError("fit: the photo's hand mask is empty or too small to fit");
+  const auto t0 = std::chrono::steady_clock::now();
+
+  Renderer renderer(rig);
+  const std::vector<Param> params = Params();
+  std::vector<double> lower, upper;
+  for (const Param& p : params) lower.push_back(p.lo), upper.push_back(p.hi);
+  HandPose start_pose = start;
+  start_pose.translation_m = glm::dvec3(0);
+  start_pose.yaw_deg = start_pose.pitch_deg = start_pose.roll_deg = 0;
+  std::vector<double> x = ToParams(start_pose, HandShape{});
+  for (int i = 0; i < kNumParams; ++i) x[i] = std::clamp(x[i], lower[i], upper[i]);
+
+  FitResult result;
+  FitSummary& summary = result.summary;
+  int budget = options.max_evaluations;
+  int total_evaluations = 0;
+  std::mt19937 rng(options.seed);
+
+  // Runs Nelder-Mead over the parameters in `free` at one resolution.
+  auto run = [&](SilhouetteCost& cost, const std::vector<int>& free, int evaluations,
+                 int stage) {
+    std::vector<double> sub, lo, hi, step;
+    for (int i : free) {
+      sub.push_back(x[i]);
+      lo.push_back(lower[i]);
+      hi.push_back(upper[i]);
+      step.push_back(params[i].step);
+    }
+    std::vector<double> full = x;
+    auto objective = [&](const std::vector<double>& v) {
+      for (size_t k = 0; k < free.size(); ++k) full[free[k]] = v[k];
+      HandPose pose;
+      HandShape shape;
+      FromParams(full, &pose, &shape);
+      return cost(pose, shape);
+    };
+    MinimizeOptions minimize;
+    minimize.algorithm = Optimizer::kNelderMead;
+    minimize.lower = lo;
+    minimize.upper = hi;
+    minimize.initial_step = step;
+    minimize.max_evaluations = std::max(50, std::min(evaluations, budget));
+    minimize.relative_tolerance = 1e-4;
+    minimize.cost_tolerance = 1e-6;
+    double best = INFINITY;
+    const MinimizeSummary s = Minimize(objective, &sub, minimize, [&](int n, double c, const std::vector<double>&) {
+      best = std::min(best, c);
+      if (progress && n % 200 == 0) progress(stage, total_evaluations + n, best, 1 - best);
+      return true;
+    });
+    for (size_t k = 0; k < free.size(); ++k) x[free[k]] = sub[k];
+    budget -= s.evaluations;
+    total_evaluations += s.evaluations;
+    summary.termination = s.termination;
+    summary.stages.push_back("stage " + std::to_string(stage) + ": " + s.OneLine());
+    return s;
+  };
+
+  auto evaluate = [&](SilhouetteCost& cost, double* iou) {
+    HandPose pose;
+    HandShape shape;
+    FromParams(x, &pose, &shape);
+    return cost(pose, shape, iou);
+  };
+
+  std::vector<int> placement = {kTx, kTy, kRoll, kScale, kYaw, kPitch};
+  std::vector<int> everything(kNumParams);
+  for (int i = 0; i < kNumParams; ++i) everything[i] = i;
+
+  int stage = 0;
+  for (size_t level = 0; level < options.resolutions.size(); ++level) {
+    SilhouetteCost cost(renderer, target_mask, options.resolutions[level], options.camera,
+                        options.edge_weight);
+    if (level == 0) {
+      AlignByMoments(cost, &x);
+      summary.initial_cost = evaluate(cost, &summary.initial_iou);
+      run(cost, placement, budget / 8, stage++);
+    }
+    const bool finest = level + 1 == options.resolutions.size();
+    run(cost, everything, finest ? budget / (2 + options.restarts) : budget / 3, stage++);
+    if (finest) {
+      std::vector<double> best_x = x;
+      double best_cost = evaluate(cost, nullptr);
+      for (int r = 0; r < options.restarts && budget > 100; ++r) {
+        x = best_x;
+        for (int i = 0; i < kNumParams; ++i) {
+          std::normal_distribution<double> jitter(0, params[i].step);
+          x[i] = std::clamp(x[i] + jitter(rng), lower[i], upper[i]);
+        }
+        run(cost, everything, budget / (options.restarts - r + 1), stage++);
+        const double c = evaluate(cost, nullptr);
+        if (c < best_cost) best_cost = c, best_x = x;
+      }
+      x = best_x;
+      summary.final_cost = evaluate(cost, &summary.final_iou);
+    }
+  }
+  summary.evaluations = total_evaluations;
+
+  FromParams(x, &result.pose, &result.shape);
+  result.camera = options.camera.ForImage(target_mask.width, target_mask.height);
+  RenderRequest request;
+  request.pose = result.pose;
+  request.shape = result.shape;
+  request.camera = result.camera;
+  request.outputs = kOutputMask;
+  result.fitted_mask = renderer.Render(request).mask;
+  Image8 target = target_mask;
+  for (uint8_t& m : target.pixels) m = m >= 128 ? 255 : 0;
+  summary.photo_iou = MaskIoU(result.fitted_mask, target);
+  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return result;
+}
+
+}  // namespace sleight

@@ -1,0 +1,74 @@
+// Fitting the hand model to one photo's silhouette (paper, section 8 and
+// figure 9): Nelder-Mead over shape, wrist pose and configuration so that the
+// rendered silhouette overlaps the photo's.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "models/hand_pose.h"
+#include "models/hand_rig.h"
+#include "models/hand_shape.h"
+#include "render/camera.h"
+#include "util/image.h"
+#include "util/optimize.h"
+
+namespace sleight {
+
+// What is assumed of the photo's camera: where the hand is and how wide the
+// view is. The hand's absolute size is only as right as these.
+struct PhotoCamera {
+  double vertical_fov_deg = 30.0;  // of the whole photo
+  double distance_m = 0.55;        // from the camera to the palm
+  void Check() const;
+  // The camera for an image of this size (the photo or a scaled copy).
+  Camera ForImage(int width, int height) const;
+};
+
+struct FitOptions {
+  std::vector<int> resolutions{64, 128};  // coarse to fine: the longer image side, pixels
+  int restarts = 2;             // extra starts at the finest resolution, perturbed from the best
+  int max_evaluations = 8000;   // over all stages
+  double edge_weight = 0.5;     // weight of the distance-transform term against 1 - IoU
+  unsigned seed = 1;            // for the restarts' perturbations
+  PhotoCamera camera;
+  void Check() const;
+};
+
+struct FitSummary {
+  std::string termination;  // of the last stage
+  double initial_cost = 0, final_cost = 0;
+  double initial_iou = 0, final_iou = 0;  // at the finest fitting resolution
+  double photo_iou = 0;                   // at the photo's resolution
+  int evaluations = 0;
+  double seconds = 0;
+  std::vector<std::string> stages;  // one line per stage
+  std::string OneLine() const;
+};
+
+struct FitResult {
+  HandShape shape;
+  HandPose pose;
+  Camera camera;       // the photo's camera, at the photo's resolution
+  Image8 fitted_mask;  // rendered at the photo's resolution
+  FitSummary summary;
+};
+
+// Called now and then with the stage, the evaluations so far, and the cost
+// and IoU of the best point found.
+using FitProgress = std::function<void(int stage, int evaluations, double cost, double iou)>;
+
+// `target_mask` is the photo's hand (255) at the photo's resolution; `start`
+// the configuration to start from (the open hand "5" of the library by default).
+// Throws OptionError if the mask is empty.
+FitResult FitHand(const HandRig& rig, const Image8& target_mask, const HandPose& start,
+                  const FitOptions& options = {}, const FitProgress& progress = nullptr);
+
+double MaskIoU(const Image8& a, const Image8& b);
+
+// The photo with the fitted silhouette's outline (green) and the photo's
+// mask outline (magenta) drawn over it.
+Image8 DrawFitOverlay(const Image8& photo_rgb, const Image8& fitted_mask, const Image8& photo_mask);
+
+}  // namespace sleight

@@ -1,0 +1,53 @@
+// Finding the hand in a photo by its skin colour (paper, sections 2 and 4):
+// Gaussian smoothing, a skin likelihood in chrominance, threshold,
+// morphological closing, the largest connected component; then the colour
+// model is refined on the photo itself with GrabCut seeded by the prior.
+// The fitter and the tracker share it.
+#pragma once
+
+#include <string>
+
+#include "util/image.h"
+#include "util/json_file.h"
+
+namespace sleight {
+
+// A Gaussian in (Cr, Cb) of YCrCb (OpenCV's 8-bit scaling).
+struct SkinColorModel {
+  double mean_cr = 153.0, mean_cb = 102.0;  // prior: Chai and Ngan (1999) ranges' centre
+  double var_cr = 110.0, var_cb = 160.0, cov_crcb = -40.0;
+  double mean_rgb[3] = {200, 150, 130};  // mean skin colour, 0..255 (texture fill)
+
+  // Squared Mahalanobis distance of a colour from the model.
+  double Distance2(double cr, double cb) const;
+  void Check() const;  // OptionError for a non-positive-definite covariance
+};
+
+Json SkinModelToJson(const SkinColorModel& model);
+SkinColorModel SkinModelFromJson(const JsonView& json);
+
+struct SegmentationOptions {
+  double blur_sigma_px = 2.0;      // the paper's Gaussian, sigma 2 pixels
+  double prior_threshold = 9.0;    // squared Mahalanobis distance (3 sigma) counted as skin
+  int closing_radius_px = 3;       // morphological closing, scaled to a 400-pixel image
+  bool refine_with_grabcut = true; // refine on the photo itself
+  int grabcut_iterations = 3;
+  double min_area_fraction = 0.01; // a hand smaller than this fraction of the image is "no hand"
+  void Check() const;
+};
+
+struct Segmentation {
+  Image8 mask;                 // 255 on the hand (the largest skin component)
+  SkinColorModel skin;         // refined on this photo
+  double area_fraction = 0;    // of the image
+  int components = 0;          // skin components of at least a tenth of the largest's area
+  std::string warning;         // e.g. "two hands?"; empty if none
+};
+
+// A photo without a hand is a normal outcome (the tracker meets many), so
+// it gives an empty mask and a `warning`, not an exception. `rgb` must have
+// three channels.
+Segmentation SegmentSkin(const Image8& rgb, const SkinColorModel& prior = {},
+                         const SegmentationOptions& options = {});
+
+}  // namespace sleight

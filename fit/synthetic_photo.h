@@ -1,0 +1,42 @@
+// Photos of a known hand, made by the renderer: the fitter's ground truth
+// (COLMAP's scene/synthetic.h habit: the generator is an API tests use too).
+#pragma once
+
+#include <glm/glm.hpp>
+#include <memory>
+
+#include "fit/hand_fitter.h"
+#include "models/hand_pose.h"
+#include "models/hand_rig.h"
+#include "models/hand_shape.h"
+#include "util/image.h"
+
+namespace sleight {
+
+// A skin-like RGB texture: the base colour with blotches and fine grain.
+Image8 MakeSkinTexture(int size, const glm::dvec3& base_rgb, unsigned seed);
+
+struct SyntheticPhotoOptions {
+  int width = 320, height = 320;
+  double scale_range = 0.15;          // shape scale uniform in 1 +- this
+  double finger_length_range = 0.10;  // each finger's length in 1 +- this
+  double translation_m = 0.03;        // wrist x and y within +- this
+  double roll_deg = 15, yaw_deg = 20, pitch_deg = 10;  // wrist turns within +- these
+  double noise_sigma = 4.0;           // camera noise, grey levels
+  glm::dvec3 background_rgb{0.55, 0.58, 0.60};  // a neutral wall
+  void Check() const;
+};
+
+struct SyntheticPhoto {
+  Image8 rgb;   // the photo
+  Image8 mask;  // the true silhouette
+  HandShape shape;
+  HandPose pose;
+};
+
+// The configuration is kept; shape and wrist are drawn from `seed`.
+SyntheticPhoto MakeSyntheticPhoto(const HandRig& rig, const HandPose& configuration,
+                                  const PhotoCamera& camera, const SyntheticPhotoOptions& options,
+                                  unsigned seed);
+
+}  // namespace sleight

@@ -1,0 +1,78 @@
+#include "fit/user_profile.h"
+
+#include <filesystem>
+
+#include "util/error.h"
+#include "util/image_io.h"
+#include "util/json_file.h"
+
+namespace sleight {
+namespace fs = std::filesystem;
+namespace {
+constexpr int kProfileVersion = 1;
+constexpr const char* kTextureFile = "texture.png";
+}  // namespace
+
+void UserProfile::Write(const std::string& dir) const {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw FileError(dir, "cannot create the profile folder: " + ec.message());
+  SLEIGHT_ASSERT(!texture.empty(), "a profile needs its texture");
+  WriteImage((fs::path(dir) / kTextureFile).string(), texture);
+  Json warnings_json = Json::array();
+  for (const std::string& w : warnings) warnings_json.push_back(w);
+  const Json json = {
+      {"format", "sleight-profile"},
+      {"version", kProfileVersion},
+      {"hand", SideName(hand)},
+      {"shape", ShapeToJson(shape)},
+      {"fitted_pose", PoseToJson(fitted_pose)},
+      {"skin", SkinModelToJson(skin)},
+      {"camera", {{"vertical_fov_deg", camera.vertical_fov_deg}, {"distance_m", camera.distance_m}}},
+      {"photo", {{"path", photo}, {"width", photo_width}, {"height", photo_height}}},
+      {"texture", {{"file", kTextureFile}, {"coverage", texture_coverage}}},
+      {"fit", {{"iou", iou}, {"evaluations", evaluations}, {"seconds", seconds},
+               {"termination", termination}, {"warnings", warnings_json}}}};
+  WriteJsonFile((fs::path(dir) / "profile.json").string(), json);
+}
+
+UserProfile UserProfile::Read(const std::string& dir) {
+  const std::string path = (fs::path(dir) / "profile.json").string();
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) throw FileError(dir, "no such profile folder");
+  const Json json = ReadJsonFile(path);
+  const JsonView root(json, path);
+  root.CheckFormat("sleight-profile", kProfileVersion);
+  root.RejectUnknownKeys({"format", "version", "hand", "shape", "fitted_pose", "skin", "camera",
+                          "photo", "texture", "fit", "notes"});
+  UserProfile p;
+  const std::string side = root.At("hand").String();
+  if (side != "left" && side != "right") root.At("hand").Fail("expected left or right");
+  p.hand = ParseSide(side);
+  p.shape = ShapeFromJson(root.At("shape"));
+  p.fitted_pose = PoseFromJson(root.At("fitted_pose"));
+  p.skin = SkinModelFromJson(root.At("skin"));
+  const JsonView camera = root.At("camera");
+  p.camera.vertical_fov_deg = camera.At("vertical_fov_deg").NumberIn(1, 170);
+  p.camera.distance_m = camera.At("distance_m").NumberIn(0.05, 20);
+  const JsonView photo = root.At("photo");
+  p.photo = photo.At("path").String();
+  p.photo_width = photo.At("width").IntIn(1, 100000);
+  p.photo_height = photo.At("height").IntIn(1, 100000);
+  const JsonView texture = root.At("texture");
+  const std::string file = texture.At("file").String();
+  if (file.empty() || file.find('/') != std::string::npos || file.find("..") != std::string::npos)
+    texture.At("file").Fail("must be a file name inside the profile folder");
+  p.texture_coverage = texture.At("coverage").NumberIn(0, 1);
+  p.texture = ReadImage8((fs::path(dir) / file).string(), 3);
+  if (const auto fit = root.Find("fit")) {
+    p.iou = fit->At("iou").NumberIn(0, 1);
+    p.evaluations = fit->At("evaluations").IntIn(0, 1 << 30);
+    p.seconds = fit->At("seconds").NumberIn(0, 1e9);
+    p.termination = fit->At("termination").String();
+    for (const JsonView& w : fit->At("warnings").Elements()) p.warnings.push_back(w.String());
+  }
+  return p;
+}
+
+}  // namespace sleight

@@ -1,0 +1,41 @@
+// A user profile: everything the later stages need of one user's hand,
+// fitted from one photo. A folder holding profile.json and texture.png.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "fit/hand_fitter.h"
+#include "fit/skin_segmentation.h"
+#include "models/hand_pose.h"
+#include "models/hand_rig.h"
+#include "models/hand_shape.h"
+#include "util/image.h"
+
+namespace sleight {
+
+struct UserProfile {
+  Side hand = Side::kRight;
+  HandShape shape;
+  HandPose fitted_pose;       // the pose of the hand in the photo
+  SkinColorModel skin;        // refined on the photo; the tracker's skin model
+  PhotoCamera camera;         // the photo's camera assumptions
+  std::string photo;          // the photo's path as given
+  int photo_width = 0, photo_height = 0;
+  Image8 texture;             // RGB through the rig's UVs
+  double texture_coverage = 0;
+  // The fit's figures, as in the report.
+  double iou = 0;
+  int evaluations = 0;
+  double seconds = 0;
+  std::string termination;
+  std::vector<std::string> warnings;
+
+  // Writes DIR/texture.png, then DIR/profile.json (each atomically; the JSON
+  // last, so a folder without it is no profile). Creates DIR.
+  void Write(const std::string& dir) const;
+  // FileError names the file and key for anything missing or malformed.
+  static UserProfile Read(const std::string& dir);
+};
+
+}  // namespace sleight
