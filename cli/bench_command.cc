@@ -8,6 +8,7 @@
 #include "util/json_file.h"
 
 #ifdef SLEIGHT_HAVE_BENCH
+#include "bench/fit_bench.h"
 #include "bench/render_bench.h"
 #endif
 
@@ -18,17 +19,46 @@ int RunBench(int argc, char** argv) {
   std::fprintf(stderr, "sleight bench: error: built without benchmarks (SLEIGHT_BUILD_BENCH=OFF)\n");
   return 2;
 #else
-  CLI::App app("Measure speed. Targets: render.", "sleight bench");
+  CLI::App app("Measure speed. Targets: render (renders a second), fit (seconds a photo, with "
+               "the accuracy on rendered photos of known truth).", "sleight bench");
   std::string target;
   bool json = false;
   RenderBenchOptions options;
-  app.add_option("target", target, "What to measure: render")->required();
+  app.add_option("target", target, "What to measure: render or fit")->required();
+  FitBenchOptions fit_options;
+  app.add_option("--photos", fit_options.photos, "fit: how many rendered photos")->capture_default_str();
   app.add_flag("--json", json, "Print a JSON list of records");
   app.add_option("--seconds", options.seconds_per_case, "Measuring time per record")->capture_default_str();
   app.add_option("--threads", options.max_threads, "Most threads to measure (0: all cores)")->capture_default_str();
   app.add_option("--seed", options.seed, "Seed of the random poses")->capture_default_str();
   return RunCommand(app, argc, argv, [&] {
-    if (target != "render") throw OptionError("bench: unknown target '" + target + "' (render)");
+    if (target == "fit") {
+      const auto records = RunFitBench(fit_options);
+      Json list = Json::array();
+      double total = 0, worst = 0;
+      int ok = 0;
+      if (!json) std::printf("%-6s %8s %7s %8s %8s  %s\n", "seed", "seconds", "IoU", "scale", "fingers", "ok");
+      for (const auto& r : records) {
+        total += r.seconds;
+        worst = std::max(worst, r.seconds);
+        ok += r.ok();
+        list.push_back({{"seed", r.seed}, {"seconds", r.seconds}, {"iou", r.iou},
+                        {"scale_error", r.scale_error}, {"max_finger_error", r.max_finger_error},
+                        {"ok", r.ok()}});
+        if (!json)
+          std::printf("%-6u %8.2f %7.3f %+7.1f%% %7.1f%%  %s\n", r.seed, r.seconds, r.iou,
+                      100 * r.scale_error, 100 * r.max_finger_error, r.ok() ? "yes" : "NO");
+      }
+      if (json) {
+        std::printf("%s\n", Json{{"photos", list}, {"seconds_per_photo", total / records.size()},
+                                 {"worst_seconds", worst}, {"ok", ok}}.dump(2).c_str());
+      } else {
+        std::printf("%d/%zu within IoU >= 0.95, scale 5%%, fingers 8%%; %.2f s per photo (worst %.2f), one thread\n",
+                    ok, records.size(), total / records.size(), worst);
+      }
+      return 0;
+    }
+    if (target != "render") throw OptionError("bench: unknown target '" + target + "' (render, fit)");
     const auto records = RunRenderBench(options);
     if (json) {
       Json list = Json::array();

@@ -31,6 +31,15 @@ glm::dvec3 ParseVec3(const std::string& text, const std::string& option) {
   return {v[0], v[1], v[2]};
 }
 
+namespace {
+// Library messages (OpenImageIO's, OpenCV's) may span lines; an error is one.
+std::string OneLine(std::string text) {
+  while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();
+  for (size_t i = 0; (i = text.find('\n', i)) != std::string::npos;) text.replace(i, 1, "; ");
+  return text;
+}
+}  // namespace
+
 int RunCommand(CLI::App& app, int argc, char** argv, const std::function<int()>& body) {
   const std::string name = app.get_name();
   try {
@@ -45,19 +54,19 @@ int RunCommand(CLI::App& app, int argc, char** argv, const std::function<int()>&
   try {
     return body();
   } catch (const OptionError& e) {
-    std::fprintf(stderr, "%s: error: %s\n", name.c_str(), e.what());
+    std::fprintf(stderr, "%s: error: %s\n", name.c_str(), OneLine(e.what()).c_str());
     return 2;
   } catch (const FileError& e) {
-    std::fprintf(stderr, "%s: error: %s\n", name.c_str(), e.what());
+    std::fprintf(stderr, "%s: error: %s\n", name.c_str(), OneLine(e.what()).c_str());
     return 1;
   } catch (const ResourceError& e) {
-    std::fprintf(stderr, "%s: error: %s\n", name.c_str(), e.what());
+    std::fprintf(stderr, "%s: error: %s\n", name.c_str(), OneLine(e.what()).c_str());
     return 1;
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr, "%s: error: out of memory\n", name.c_str());
     return 1;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "%s: error: %s\n", name.c_str(), e.what());
+    std::fprintf(stderr, "%s: error: %s\n", name.c_str(), OneLine(e.what()).c_str());
     return 1;
   }
 }

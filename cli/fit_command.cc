@@ -109,9 +109,12 @@ int RunFit(int argc, char** argv) {
     options.fit.Check();
     options.texture.Check();
     if (!report.empty()) CheckWritable(report);
-    if (fs::exists(out_dir) && !fs::is_directory(out_dir))
-      throw FileError(out_dir, "exists and is not a folder");
-    CheckWritable((fs::path(out_dir).has_filename() ? fs::path(out_dir) : fs::path(out_dir).parent_path()).string());
+    if (fs::exists(out_dir)) {
+      if (!fs::is_directory(out_dir)) throw FileError(out_dir, "exists and is not a folder");
+      CheckWritable((fs::path(out_dir) / "profile.json").string());
+    } else {
+      CheckWritable(out_dir);  // its parent folder must exist and be writable
+    }
     const PoseLibrary library = LoadPoseLibrary(library_path);
     library.Get(options.start);  // an unknown start fails before any work
     const HandRig rig = rig_options.Load();

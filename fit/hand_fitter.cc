@@ -241,6 +241,7 @@ void FitOptions::Check() const {
   if (max_evaluations < 100 || max_evaluations > 10000000)
     throw OptionError("--max-evaluations: must be 100..10000000");
   if (!(edge_weight >= 0 && edge_weight <= 100)) throw OptionError("fit: edge_weight in [0, 100]");
+  if (!(prior_weight >= 0 && prior_weight <= 100)) throw OptionError("fit: prior_weight in [0, 100]");
   camera.Check();
 }
 
@@ -299,6 +300,19 @@ FitResult FitHand(const HandRig& rig, const Image8& target_mask, const HandPose&
   std::vector<double> x = ToParams(start_pose, HandShape{});
   for (int i = 0; i < kNumParams; ++i) x[i] = std::clamp(x[i], lower[i], upper[i]);
 
+  // The prior: configuration toward the start (per 30 degrees), shape toward
+  // the rig (per 30%); the wrist is free.
+  const std::vector<double> x0 = x;
+  auto prior = [&](const std::vector<double>& v) {
+    double sum = 0;
+    for (int i = kScale + 1; i < kNumParams; ++i) {
+      const bool angle = i >= kAbduction0;
+      const double d = (v[i] - (angle ? x0[i] : 1.0)) / (angle ? 30.0 : 0.3);
+      sum += d * d;
+    }
+    return options.prior_weight * sum / (kNumParams - kScale - 1);
+  };
+
   FitResult result;
   FitSummary& summary = result.summary;
   int budget = options.max_evaluations;
@@ -321,7 +335,7 @@ FitResult FitHand(const HandRig& rig, const Image8& target_mask, const HandPose&
       HandPose pose;
       HandShape shape;
       FromParams(full, &pose, &shape);
-      return cost(pose, shape);
+      return cost(pose, shape) + prior(full);
     };
     MinimizeOptions minimize;
     minimize.algorithm = Optimizer::kNelderMead;
@@ -329,8 +343,10 @@ FitResult FitHand(const HandRig& rig, const Image8& target_mask, const HandPose&
     minimize.upper = hi;
     minimize.initial_step = step;
     minimize.max_evaluations = std::max(50, std::min(evaluations, budget));
+    // No cost tolerance: IoU is flat over whole steps of the simplex, which
+    // would stop the search early; the parameter tolerance and the budget do.
     minimize.relative_tolerance = 1e-4;
-    minimize.cost_tolerance = 1e-6;
+    minimize.cost_tolerance = 0;
     double best = INFINITY;
     const MinimizeSummary s = Minimize(objective, &sub, minimize, [&](int n, double c, const std::vector<double>&) {
       best = std::min(best, c);
@@ -349,7 +365,7 @@ FitResult FitHand(const HandRig& rig, const Image8& target_mask, const HandPose&
     HandPose pose;
     HandShape shape;
     FromParams(x, &pose, &shape);
-    return cost(pose, shape, iou);
+    return cost(pose, shape, iou) + prior(x);
   };
 
   std::vector<int> placement = {kTx, kTy, kRoll, kScale, kYaw, kPitch};
@@ -363,7 +379,19 @@ FitResult FitHand(const HandRig& rig, const Image8& target_mask, const HandPose&
     if (level == 0) {
       AlignByMoments(cost, &x);
       summary.initial_cost = evaluate(cost, &summary.initial_iou);
-      run(cost, placement, budget / 8, stage++);
+      // The silhouette hardly tells a hand turned one way about its long
+      // axis from one turned the other: place it from three yaws, keep the best.
+      const std::vector<double> aligned = x;
+      std::vector<double> best_x = x;
+      double best_cost = INFINITY;
+      for (double yaw : {0.0, -25.0, 25.0}) {
+        x = aligned;
+        x[kYaw] = yaw;
+        run(cost, placement, budget / 20, stage++);
+        const double c = evaluate(cost, nullptr);
+        if (c < best_cost) best_cost = c, best_x = x;
+      }
+      x = best_x;
     }
     const bool finest = level + 1 == options.resolutions.size();
     run(cost, everything, finest ? budget / (2 + options.restarts) : budget / 3, stage++);
@@ -373,7 +401,7 @@ FitResult FitHand(const HandRig& rig, const Image8& target_mask, const HandPose&
       for (int r = 0; r < options.restarts && budget > 100; ++r) {
         x = best_x;
         for (int i = 0; i < kNumParams; ++i) {
-          std::normal_distribution<double> jitter(0, params[i].step);
+          std::normal_distribution<double> jitter(0, 0.3 * params[i].step);
           x[i] = std::clamp(x[i] + jitter(rng), lower[i], upper[i]);
         }
         run(cost, everything, budget / (options.restarts - r + 1), stage++);

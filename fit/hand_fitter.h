@@ -27,10 +27,14 @@ struct PhotoCamera {
 };
 
 struct FitOptions {
-  std::vector<int> resolutions{64, 128};  // coarse to fine: the longer image side, pixels
-  int restarts = 2;             // extra starts at the finest resolution, perturbed from the best
-  int max_evaluations = 8000;   // over all stages
-  double edge_weight = 0.5;     // weight of the distance-transform term against 1 - IoU
+  std::vector<int> resolutions{64, 128, 192};  // coarse to fine: the longer image side, pixels
+  int restarts = 3;             // extra starts at the finest resolution, perturbed from the best
+  int max_evaluations = 16000;  // over all stages
+  double edge_weight = 1.0;     // weight of the distance-transform term against 1 - IoU
+  // Weight of a weak pull of the configuration toward the start and of the
+  // shape toward the rig's: it settles what the silhouette cannot tell apart
+  // (a longer finger bent toward the camera looks like a shorter straight one).
+  double prior_weight = 0.02;
   unsigned seed = 1;            // for the restarts' perturbations
   PhotoCamera camera;
   void Check() const;

@@ -1,2 +1,115 @@
+#include "fit/hand_fitter.h"
+
 #include <gtest/gtest.h>
-TEST(Placeholder, Builds) {}
+
+#include "fit/skin_segmentation.h"
+#include "fit/synthetic_photo.h"
+#include "fit/texture_projection.h"
+#include "fit/user_profile.h"
+#include "models/pose_library.h"
+#include "models/rig_loader.h"
+#include "tests/support/test_support.h"
+#include "util/atomic_file.h"
+#include "util/error.h"
+#include "util/image_io.h"
+
+namespace sleight {
+namespace {
+
+class FitterTest : public ::testing::Test {
+ protected:
+  FitterTest() : rig_(LoadDefaultRig(Side::kRight)), open_(PoseLibrary::Builtin().Get("5").pose) {}
+  HandRig rig_;
+  HandPose open_;
+};
+
+TEST_F(FitterTest, RecoversShapeAndPoseOfRenderedPhotos) {
+  // The acceptance case: random shape (scale +-15%, fingers +-10%) and wrist,
+  // open hand, textured, neutral wall, camera noise. A few seeds of
+  // `sleight bench fit`'s ten.
+  for (unsigned seed : {100u, 103u, 106u}) {
+    const SyntheticPhoto photo =
+        MakeSyntheticPhoto(rig_, open_, PhotoCamera{}, SyntheticPhotoOptions{}, seed);
+    const Segmentation segmentation = SegmentSkin(photo.rgb);
+    int calls = 0;
+    const FitResult fit = FitHand(rig_, segmentation.mask, open_, FitOptions{},
+                                  [&](int, int, double, double) { ++calls; });
+    EXPECT_GE(MaskIoU(fit.fitted_mask, photo.mask), 0.95) << seed << ": " << fit.summary.OneLine();
+    EXPECT_NEAR(fit.shape.scale / photo.shape.scale, 1.0, 0.05) << seed;
+    for (int f = 0; f < kNumFingers; ++f)
+      EXPECT_NEAR(fit.shape.finger_length[f] / photo.shape.finger_length[f], 1.0, 0.08)
+          << seed << " " << FingerName(Finger(f));
+    EXPECT_LT(fit.summary.final_cost, fit.summary.initial_cost);
+    EXPECT_GT(fit.summary.final_iou, fit.summary.initial_iou);
+    EXPECT_GT(calls, 0);
+    EXPECT_FALSE(fit.summary.termination.empty());
+    EXPECT_GT(fit.summary.stages.size(), 2u);
+  }
+}
+
+TEST_F(FitterTest, AnEmptyMaskIsAnError) {
+  EXPECT_THROW(FitHand(rig_, Image8(100, 100, 1), open_), OptionError);
+  FitOptions bad;
+  bad.resolutions = {};
+  Image8 mask(100, 100, 1, 255);
+  EXPECT_THROW(FitHand(rig_, mask, open_, bad), OptionError);
+}
+
+TEST_F(FitterTest, TextureSeesThePalmAndFillsTheRest) {
+  const SyntheticPhoto photo = MakeSyntheticPhoto(rig_, open_, PhotoCamera{}, SyntheticPhotoOptions{}, 7);
+  const Camera camera = PhotoCamera{}.ForImage(photo.rgb.width, photo.rgb.height);
+  const ProjectedTexture texture = ProjectTexture(rig_, photo.shape, photo.pose, camera, photo.rgb,
+                                                  photo.mask, glm::dvec3(10, 20, 30));
+  // The front of the hand is about half of its surface.
+  EXPECT_GT(texture.coverage, 0.25);
+  EXPECT_LT(texture.coverage, 0.75);
+  long fill = 0, skin = 0;
+  for (size_t i = 0; i < texture.rgb.pixels.size(); i += 3) {
+    const uint8_t* p = &texture.rgb.pixels[i];
+    fill += p[0] == 10 && p[1] == 20 && p[2] == 30;
+    skin += p[0] > 120 && p[0] > p[2];
+  }
+  EXPECT_GT(fill, 0);
+  EXPECT_GT(skin, 1000);
+}
+
+TEST_F(FitterTest, ProfileRoundTripAndBadProfiles) {
+  UserProfile profile;
+  profile.hand = Side::kLeft;
+  profile.shape.scale = 1.1;
+  profile.fitted_pose.roll_deg = 12;
+  profile.skin.mean_cr = 149;
+  profile.camera.vertical_fov_deg = 40;
+  profile.photo = "hand.jpg";
+  profile.photo_width = 640;
+  profile.photo_height = 480;
+  profile.texture = Image8(32, 32, 3, 200);
+  profile.texture_coverage = 0.4;
+  profile.iou = 0.93;
+  profile.warnings = {"photo scaled"};
+  const std::string dir = testing::TempDir("profile") + "/p";
+  profile.Write(dir);
+  const UserProfile back = UserProfile::Read(dir);
+  EXPECT_EQ(back.hand, Side::kLeft);
+  EXPECT_EQ(back.shape, profile.shape);
+  EXPECT_EQ(back.fitted_pose, profile.fitted_pose);
+  EXPECT_EQ(back.skin.mean_cr, 149);
+  EXPECT_EQ(back.camera.vertical_fov_deg, 40);
+  EXPECT_EQ(back.texture.pixels, profile.texture.pixels);
+  EXPECT_EQ(back.warnings, profile.warnings);
+
+  EXPECT_THROW(UserProfile::Read(dir + "-missing"), FileError);
+  WriteFileAtomically(dir + "/profile.json", "{\"format\": \"sleight-profile\", \"version\": 1}");
+  try {
+    UserProfile::Read(dir);
+    FAIL();
+  } catch (const FileError& e) {
+    EXPECT_NE(std::string(e.what()).find("key 'hand': missing"), std::string::npos) << e.what();
+  }
+  profile.Write(dir);
+  std::filesystem::remove(dir + "/texture.png");
+  EXPECT_THROW(UserProfile::Read(dir), FileError);
+}
+
+}  // namespace
+}  // namespace sleight

@@ -162,11 +162,21 @@ Segmentation SegmentSkin(const Image8& rgb, const SkinColorModel& prior,
     seeds.setTo(cv::GC_BGD, halo == 0);
     seeds.setTo(cv::GC_PR_FGD, mask);
     seeds.setTo(cv::GC_FGD, core);
-    cv::Mat bgd, fgd;
-    cv::grabCut(smooth, seeds, cv::Rect(), bgd, fgd, options.grabcut_iterations, cv::GC_INIT_WITH_MASK);
-    cv::Mat refined = (seeds == cv::GC_FGD) | (seeds == cv::GC_PR_FGD);
-    mask = LargestComponent(Close(refined, radius), &result.components);
-    skin = ModelOf(ycrcb, smooth, mask, skin);
+    // On the unsmoothed photo, and with only a light closing afterwards: the
+    // boundary it finds is sharper than the prior's, and closing would fill
+    // the gaps between spread fingers. GrabCut needs both kinds of samples.
+    const int background = cv::countNonZero((seeds == cv::GC_BGD) | (seeds == cv::GC_PR_BGD));
+    if (background > 100) {
+      cv::Mat bgd, fgd;
+      cv::grabCut(image, seeds, cv::Rect(), bgd, fgd, options.grabcut_iterations, cv::GC_INIT_WITH_MASK);
+      cv::Mat refined = (seeds == cv::GC_FGD) | (seeds == cv::GC_PR_FGD);
+      int components = 0;  // the other hands were seeded as background: keep the prior's count
+      cv::Mat candidate = LargestComponent(Close(refined, 1), &components);
+      if (cv::countNonZero(candidate) > 0) {
+        mask = candidate;
+        skin = ModelOf(ycrcb, smooth, mask, skin);
+      }
+    }
   }
 
   result.skin = skin;

@@ -14,8 +14,11 @@ namespace sleight {
 
 // A Gaussian in (Cr, Cb) of YCrCb (OpenCV's 8-bit scaling).
 struct SkinColorModel {
-  double mean_cr = 153.0, mean_cb = 102.0;  // prior: Chai and Ngan (1999) ranges' centre
-  double var_cr = 110.0, var_cb = 160.0, cov_crcb = -40.0;
+  // The prior: the centre of Chai and Ngan's skin ranges (Cr 133-173, Cb
+  // 77-127; IEEE Trans. CSVT 9(4), 1999), with spreads narrower than those
+  // ranges so that grey and white walls (Cr = Cb = 128) fall outside.
+  double mean_cr = 153.0, mean_cb = 102.0;
+  double var_cr = 64.0, var_cb = 100.0, cov_crcb = 0.0;
   double mean_rgb[3] = {200, 150, 130};  // mean skin colour, 0..255 (texture fill)
 
   // Squared Mahalanobis distance of a colour from the model.

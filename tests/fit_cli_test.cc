@@ -1,0 +1,131 @@
+// End-to-end: sleight fit on rendered and real photos, and on bad input.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "fit/synthetic_photo.h"
+#include "fit/user_profile.h"
+#include "models/pose_library.h"
+#include "models/rig_loader.h"
+#include "tests/support/test_support.h"
+#include "util/atomic_file.h"
+#include "util/image_io.h"
+#include "util/json_file.h"
+
+namespace sleight {
+namespace {
+namespace fs = std::filesystem;
+
+struct Outcome {
+  int exit_code;
+  std::string output;
+};
+
+Outcome Sleight(const std::string& args) {
+  Outcome o;
+  o.exit_code = testing::RunCommand(testing::SleightBinary() + " " + args, &o.output);
+  return o;
+}
+
+std::string RenderedPhoto(const std::string& dir) {
+  const HandRig rig = LoadDefaultRig(Side::kRight);
+  const SyntheticPhoto photo = MakeSyntheticPhoto(rig, PoseLibrary::Builtin().Get("5").pose,
+                                                  PhotoCamera{}, SyntheticPhotoOptions{}, 42);
+  const std::string path = dir + "/photo.png";
+  WriteImage(path, photo.rgb);
+  return path;
+}
+
+TEST(FitCli, WritesAProfileOverlayAndReport) {
+  const std::string dir = testing::TempDir("fitcli");
+  const std::string photo = RenderedPhoto(dir);
+  const Outcome o = Sleight("fit " + photo + " --out " + dir + "/profile --report " + dir + "/report.json");
+  ASSERT_EQ(o.exit_code, 0) << o.output;
+  for (const char* f : {"profile.json", "texture.png", "overlay.png", "mask.png"})
+    EXPECT_TRUE(fs::exists(dir + "/profile/" + f)) << f;
+  const Json report = ReadJsonFile(dir + "/report.json");
+  for (const char* key : {"iou", "evaluations", "seconds", "termination"})
+    EXPECT_TRUE(report.contains(key)) << key;
+  EXPECT_GT(report["iou"].get<double>(), 0.95);
+  const UserProfile profile = UserProfile::Read(dir + "/profile");
+  EXPECT_NEAR(profile.iou, report["iou"].get<double>(), 1e-12);
+  EXPECT_GT(profile.texture_coverage, 0.2);
+  const Image8 overlay = ReadImage8(dir + "/profile/overlay.png");
+  EXPECT_EQ(overlay.width, 320);
+}
+
+TEST(FitCli, RealOpenHandPhotos) {
+  const std::string data = testing::SharedDataDir();
+  if (data.empty()) {
+    if (std::getenv("CI")) FAIL() << "../shared/data is missing under CI";
+    GTEST_SKIP() << "../shared/data/massey is not here";
+  }
+  // Two people, two lightings; `sleight eval fit` does all fifty.
+  const std::string dir = testing::TempDir("fitcli");
+  for (const char* name : {"hand1_5_dif_seg_1_cropped.jpeg", "hand2_5_top_seg_2_cropped.jpeg"}) {
+    const Outcome o = Sleight("fit " + data + "/massey/5/" + name + " --out " + dir + "/p --report " +
+                              dir + "/r.json");
+    ASSERT_EQ(o.exit_code, 0) << o.output;
+    EXPECT_GT(ReadJsonFile(dir + "/r.json")["iou"].get<double>(), 0.88) << name;
+  }
+  const Outcome o = Sleight("eval fit --data " + data + "/massey --limit 2 --report " + dir + "/e.json");
+  ASSERT_EQ(o.exit_code, 0) << o.output;
+  EXPECT_EQ(ReadJsonFile(dir + "/e.json")["photos"].get<int>(), 2);
+}
+
+TEST(FitCli, BadPhotosAndOptions) {
+  const std::string dir = testing::TempDir("fitcli");
+  const std::string out = dir + "/out";
+  WriteFileAtomically(dir + "/corrupt.jpg", "\xff\xd8\xff\xe0 not really a jpeg");
+  WriteFileAtomically(dir + "/empty.png", "");
+  WriteImage(dir + "/wall.png", Image8(320, 240, 3, 140));
+  WriteImage(dir + "/tiny.png", Image8(8, 8, 3, 200));
+  const std::string photo = RenderedPhoto(dir);
+  struct Case {
+    std::string args;
+    int exit_code;
+    std::string mentions;
+  };
+  const std::vector<Case> cases = {
+      {"fit /nonexistent.jpg --out " + out, 1, "/nonexistent.jpg"},
+      {"fit " + dir + "/corrupt.jpg --out " + out, 1, "corrupt.jpg"},
+      {"fit " + dir + "/empty.png --out " + out, 1, "empty.png"},
+      {"fit " + dir + "/wall.png --out " + out, 1, "no hand"},
+      {"fit " + dir + "/tiny.png --out " + out, 1, "too small"},
+      {"fit " + photo + " --out " + out + " --start zz", 2, "'zz'"},
+      {"fit " + photo + " --out " + out + " --fov 0", 2, "--fov"},
+      {"fit " + photo + " --out " + out + " --max-evaluations 5", 2, "--max-evaluations"},
+      {"fit " + photo + " --out /nonexistent-dir/p", 1, "/nonexistent-dir"},
+      {"fit " + photo, 2, "--out"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.args);
+    const Outcome o = Sleight(c.args + " 2>&1 | grep -v '^fit:'");
+    // The shell pipe hides the exit code: run again for it.
+    const Outcome direct = Sleight(c.args);
+    EXPECT_EQ(direct.exit_code, c.exit_code) << direct.output;
+    EXPECT_NE(direct.output.find(c.mentions), std::string::npos) << direct.output;
+    EXPECT_EQ(std::count(o.output.begin(), o.output.end(), '\n'), 1) << o.output;
+    EXPECT_FALSE(fs::exists(out + "/profile.json"));
+  }
+}
+
+TEST(FitCli, AHugePhotoIsScaledWithAWarning) {
+  const std::string dir = testing::TempDir("fitcli");
+  const HandRig rig = LoadDefaultRig(Side::kRight);
+  SyntheticPhotoOptions big;
+  big.width = 2400;
+  big.height = 1800;
+  const SyntheticPhoto photo = MakeSyntheticPhoto(rig, PoseLibrary::Builtin().Get("5").pose,
+                                                  PhotoCamera{}, big, 5);
+  WriteImage(dir + "/big.png", photo.rgb);
+  const Outcome o = Sleight("fit " + dir + "/big.png --out " + dir + "/p --report " + dir + "/r.json");
+  ASSERT_EQ(o.exit_code, 0) << o.output;
+  EXPECT_NE(o.output.find("warning: photo scaled"), std::string::npos) << o.output;
+  const Json report = ReadJsonFile(dir + "/r.json");
+  EXPECT_EQ(report["warnings"].size(), 1u);
+  EXPECT_GT(report["iou"].get<double>(), 0.9);
+}
+
+}  // namespace
+}  // namespace sleight
