@@ -4,6 +4,7 @@
 
 #include "cli/commands.h"
 #include "cli/common.h"
+#include "fit/user_profile.h"
 #include "models/basic_poses.h"
 #include "render/renderer.h"
 #include "util/atomic_file.h"
@@ -17,7 +18,7 @@ int RunRender(int argc, char** argv) {
   CLI::App app("Render the hand in one pose to images.", "sleight render");
   RigOptions rig_options;
   rig_options.AddTo(app);
-  std::string pose_arg = "rest", shape_path, texture_path;
+  std::string pose_arg = "rest", shape_path, texture_path, profile_dir;
   std::string out, grey_out, mask_out, depth_out, labels_out;
   int size = 256, width = 0, height = 0;
   ViewPlacement view;
@@ -26,9 +27,10 @@ int RunRender(int argc, char** argv) {
   bool weak = false;
   std::string skin = "0.87,0.67,0.55", background = "0,0,0", light = "-0.35,0.45,1";
   Lighting lighting;
-  app.add_option("--pose", pose_arg, "Pose JSON file, or a basic pose (rest, open, relaxed, fist, point)")
+  app.add_option("--pose", pose_arg, "Pose JSON file, a library entry (a-y, 1-5, relaxed, ...) or a basic pose")
       ->capture_default_str();
   app.add_option("--shape", shape_path, "Shape JSON file (default: the rig as drawn)");
+  app.add_option("--profile", profile_dir, "A user profile: its hand, shape and skin texture");
   app.add_option("--size", size, "Image width and height in pixels")->capture_default_str();
   app.add_option("--width", width, "Image width (overrides --size)");
   app.add_option("--height", height, "Image height (overrides --size)");
@@ -95,6 +97,14 @@ int RunRender(int argc, char** argv) {
     request.lighting = lighting;
     if (!texture_path.empty())
       request.appearance.texture = std::make_shared<Image8>(ReadImage8(texture_path, 3));
+    if (!profile_dir.empty()) {
+      if (!shape_path.empty() || !texture_path.empty())
+        throw OptionError("--profile: gives the shape and texture; leave out --shape and --texture");
+      const UserProfile profile = UserProfile::Read(profile_dir);
+      request.shape = profile.shape;
+      request.appearance.texture = std::make_shared<Image8>(profile.texture);
+      rig_options.hand = SideName(profile.hand);
+    }
     request.outputs = (out.empty() ? 0 : kOutputColor) | (grey_out.empty() ? 0 : kOutputGrey) |
                       (mask_out.empty() ? 0 : kOutputMask) | (depth_out.empty() ? 0 : kOutputDepth) |
                       (labels_out.empty() ? 0 : kOutputLabels);

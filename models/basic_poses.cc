@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 
+#include "models/pose_library.h"
 #include "util/error.h"
 
 namespace sleight {
@@ -58,7 +59,7 @@ HandPose BasicPose(const std::string& name) {
   } else {
     std::string names;
     for (const std::string& n : BasicPoseNames()) names += (names.empty() ? "" : ", ") + n;
-    throw OptionError("pose: '" + name + "' is neither a pose file nor a basic pose (" + names + ")");
+    throw OptionError("pose: '" + name + "' is neither a pose file, a library entry (a-y, 1-5, ...) nor a basic pose (" + names + ")");
   }
   return pose;
 }
@@ -67,6 +68,7 @@ HandPose PoseFromNameOrFile(const std::string& name_or_path) {
   const auto& names = BasicPoseNames();
   if (std::find(names.begin(), names.end(), name_or_path) != names.end())
     return BasicPose(name_or_path);
+  if (PoseLibrary::Builtin().Has(name_or_path)) return PoseLibrary::Builtin().Get(name_or_path).pose;
   std::error_code ec;
   const bool is_file = std::filesystem::exists(name_or_path, ec);
   if (!is_file && name_or_path.find(".json") == std::string::npos &&

@@ -13,7 +13,8 @@ namespace sleight {
 const std::vector<std::string>& BasicPoseNames();
 // Throws OptionError for an unknown name.
 HandPose BasicPose(const std::string& name);
-// Reads a pose file, or a basic pose when `name_or_path` is one of BasicPoseNames().
+// A basic pose (BasicPoseNames()), else an entry of the built-in pose
+// library (letters, digits), else a pose file.
 HandPose PoseFromNameOrFile(const std::string& name_or_path);
 
 }  // namespace sleight
