@@ -17,7 +17,7 @@ build_dir="${BUILD_DIR:-build}"
 packages=(cmake ninja-build g++ pkg-config git
           libosmesa6-dev libassimp-dev libglm-dev libeigen3-dev libnlopt-cxx-dev
           libopencv-dev libopenimageio-dev openimageio-tools
-          nlohmann-json3-dev libcli11-dev libgtest-dev)
+          nlohmann-json3-dev libcli11-dev libgtest-dev zlib1g-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

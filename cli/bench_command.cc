@@ -10,6 +10,7 @@
 #ifdef SLEIGHT_HAVE_BENCH
 #include "bench/fit_bench.h"
 #include "bench/render_bench.h"
+#include "bench/synth_bench.h"
 #endif
 
 namespace sleight::cli {
@@ -20,18 +21,34 @@ int RunBench(int argc, char** argv) {
   return 2;
 #else
   CLI::App app("Measure speed. Targets: render (renders a second), fit (seconds a photo, with "
-               "the accuracy on rendered photos of known truth).", "sleight bench");
+               "the accuracy on rendered photos of known truth), synth (database samples a second).",
+               "sleight bench");
   std::string target;
   bool json = false;
   RenderBenchOptions options;
-  app.add_option("target", target, "What to measure: render or fit")->required();
+  app.add_option("target", target, "What to measure: render, fit or synth")->required();
   FitBenchOptions fit_options;
+  long synth_samples = 8000;
+  int synth_size = 128;
+  app.add_option("--samples", synth_samples, "synth: samples to generate")->capture_default_str();
+  app.add_option("--size", synth_size, "synth: image size")->capture_default_str();
   app.add_option("--photos", fit_options.photos, "fit: how many rendered photos")->capture_default_str();
   app.add_flag("--json", json, "Print a JSON list of records");
   app.add_option("--seconds", options.seconds_per_case, "Measuring time per record")->capture_default_str();
   app.add_option("--threads", options.max_threads, "Most threads to measure (0: all cores)")->capture_default_str();
   app.add_option("--seed", options.seed, "Seed of the random poses")->capture_default_str();
   return RunCommand(app, argc, argv, [&] {
+    if (target == "synth") {
+      const SynthBenchResult r = RunSynthBench(synth_samples, synth_size, options.max_threads);
+      if (json) {
+        std::printf("%s\n", Json{{"samples", r.samples}, {"size", r.size}, {"threads", r.threads},
+                                 {"seconds", r.seconds}, {"samples_per_s", std::round(r.samples_per_s)}}.dump(2).c_str());
+      } else {
+        std::printf("%ld samples at %dx%d on %d threads in %.1f s: %.0f samples/s\n", r.samples, r.size,
+                    r.size, r.threads, r.seconds, r.samples_per_s);
+      }
+      return 0;
+    }
     if (target == "fit") {
       const auto records = RunFitBench(fit_options);
       Json list = Json::array();
@@ -58,7 +75,7 @@ int RunBench(int argc, char** argv) {
       }
       return 0;
     }
-    if (target != "render") throw OptionError("bench: unknown target '" + target + "' (render, fit)");
+    if (target != "render") throw OptionError("bench: unknown target '" + target + "' (render, fit, synth)");
     const auto records = RunRenderBench(options);
     if (json) {
       Json list = Json::array();

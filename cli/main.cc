@@ -20,6 +20,7 @@ constexpr Command kCommands[] = {
     {"letters", sleight::cli::RunLetters, "the pose library: letters sheet, check, convert"},
     {"fit", sleight::cli::RunFit, "fit a user profile to one photo of the open hand"},
     {"eval", sleight::cli::RunEval, "evaluate on folders of real photos (eval fit)"},
+    {"synth", sleight::cli::RunSynth, "generate a training database (synth, synth merge, synth sheet)"},
     {"bench", sleight::cli::RunBench, "measure speed (bench render)"},
 };
 

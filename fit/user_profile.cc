@@ -2,6 +2,7 @@
 
 #include <filesystem>
 
+#include "fit/synthetic_photo.h"
 #include "util/error.h"
 #include "util/image_io.h"
 #include "util/json_file.h"
@@ -72,6 +73,18 @@ UserProfile UserProfile::Read(const std::string& dir) {
     p.termination = fit->At("termination").String();
     for (const JsonView& w : fit->At("warnings").Elements()) p.warnings.push_back(w.String());
   }
+  return p;
+}
+
+UserProfile SyntheticProfile(Side hand, unsigned seed) {
+  UserProfile p;
+  p.hand = hand;
+  p.texture = MakeSkinTexture(512, glm::dvec3(0.82, 0.62, 0.52), seed);
+  p.texture_coverage = 1;
+  p.photo = "(synthetic)";
+  p.photo_width = p.photo_height = 1;
+  p.iou = 1;
+  p.termination = "synthetic profile";
   return p;
 }
 

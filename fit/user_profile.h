@@ -38,4 +38,8 @@ struct UserProfile {
   static UserProfile Read(const std::string& dir);
 };
 
+// A profile without a photo: the rig's shape and a made-up skin texture (for
+// the demo, the benchmarks and tests).
+UserProfile SyntheticProfile(Side hand, unsigned seed);
+
 }  // namespace sleight

@@ -45,6 +45,7 @@ uniform float intensity;
 uniform vec3 skin_rgb;
 uniform bool use_texture;
 uniform sampler2D albedo_texture;
+uniform vec3 albedo_gain;
 layout(location = 0) out vec4 out_color;
 layout(location = 1) out float out_grey;
 layout(location = 2) out float out_label;
@@ -52,7 +53,7 @@ layout(location = 3) out float out_mask;
 void main() {
   vec3 n = normalize(normal_in_cam);
   float diffuse = max(dot(n, light_in_cam), 0.0);
-  vec3 albedo = use_texture ? texture(albedo_texture, uv).rgb : skin_rgb;
+  vec3 albedo = (use_texture ? texture(albedo_texture, uv).rgb : skin_rgb) * albedo_gain;
   vec3 c = clamp(albedo * (ambient + intensity * diffuse), 0.0, 1.0);
   out_color = vec4(c, 1.0);
   out_grey = dot(c, vec3(0.299, 0.587, 0.114));
@@ -274,6 +275,8 @@ struct Renderer::Impl {
     glUniform1f(glGetUniformLocation(program, "intensity"), float(request.lighting.intensity));
     const glm::vec3 skin(request.appearance.skin_rgb);
     glUniform3fv(glGetUniformLocation(program, "skin_rgb"), 1, &skin[0]);
+    const glm::vec3 gain(request.appearance.albedo_gain);
+    glUniform3fv(glGetUniformLocation(program, "albedo_gain"), 1, &gain[0]);
     const bool textured = request.appearance.texture != nullptr;
     glUniform1i(glGetUniformLocation(program, "use_texture"), textured);
     if (textured) {

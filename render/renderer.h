@@ -33,6 +33,7 @@ struct Lighting {
 struct Appearance {
   glm::dvec3 skin_rgb{0.87, 0.67, 0.55};  // albedo when there is no texture, 0..1
   std::shared_ptr<const Image8> texture;  // RGB albedo through the rig's UVs, or null
+  glm::dvec3 albedo_gain{1.0, 1.0, 1.0};  // multiplies the albedo (skin-tone jitter)
   glm::dvec3 background_rgb{0.0, 0.0, 0.0};  // colour and grey outputs off the hand, 0..1
 };
 

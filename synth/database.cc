@@ -1,0 +1,221 @@
+#include "synth/database.h"
+
+#include <zlib.h>
+
+#include <cstring>
+#include <filesystem>
+
+#include "util/atomic_file.h"
+#include "util/error.h"
+
+namespace sleight {
+namespace fs = std::filesystem;
+namespace {
+
+constexpr char kMagic[8] = {'S', 'L', 'D', 'B', 'C', 'H', 'K', '1'};
+constexpr uint32_t kChunkVersion = 1;
+constexpr int kManifestVersion = 1;
+
+template <typename T>
+void Put(std::string* out, const T& value) {
+  out->append(reinterpret_cast<const char*>(&value), sizeof(T));
+}
+
+class Cursor {
+ public:
+  Cursor(const std::string& bytes, size_t end, const std::string& source)
+      : bytes_(bytes), end_(end), source_(source) {}
+  template <typename T>
+  T Get() {
+    T value;
+    Need(sizeof(T));
+    std::memcpy(&value, bytes_.data() + pos_, sizeof(T));
+    pos_ += sizeof(T);
+    return value;
+  }
+  const char* Take(size_t n) {
+    Need(n);
+    const char* p = bytes_.data() + pos_;
+    pos_ += n;
+    return p;
+  }
+  size_t pos() const { return pos_; }
+
+ private:
+  void Need(size_t n) {
+    if (pos_ + n > end_) throw FileError(source_, "truncated chunk");
+  }
+  const std::string& bytes_;
+  size_t end_;
+  std::string source_;
+  size_t pos_ = 0;
+};
+
+std::string Compress(const Image8& image) {
+  uLongf size = compressBound(uLong(image.pixels.size()));
+  std::string buffer(size, '\0');
+  if (compress2(reinterpret_cast<Bytef*>(buffer.data()), &size, image.pixels.data(),
+                uLong(image.pixels.size()), 1) != Z_OK)
+    throw ResourceError("zlib could not compress an image");
+  buffer.resize(size);
+  return buffer;
+}
+
+Image8 Decompress(Cursor& in, int width, int height, const std::string& source, bool keep) {
+  const uint32_t n = in.Get<uint32_t>();
+  const char* data = in.Take(n);
+  if (!keep) return {};
+  Image8 image(width, height, 1);
+  uLongf size = uLongf(image.pixels.size());
+  if (uncompress(image.pixels.data(), &size, reinterpret_cast<const Bytef*>(data), n) != Z_OK ||
+      size != image.pixels.size())
+    throw FileError(source, "corrupt image data");
+  return image;
+}
+
+}  // namespace
+
+uint32_t Crc32(const std::string& bytes) {
+  return uint32_t(crc32(0L, reinterpret_cast<const Bytef*>(bytes.data()), uInt(bytes.size())));
+}
+
+PackedSample Pack(const Sample& sample) {
+  SLEIGHT_ASSERT(sample.grey.width == sample.mask.width && sample.grey.height == sample.mask.height,
+                 "grey and mask differ in size");
+  return {sample.params, Compress(sample.grey), Compress(sample.mask), sample.grey.width,
+          sample.grey.height};
+}
+
+std::string EncodeChunk(const std::vector<Sample>& samples, int width, int height) {
+  std::vector<PackedSample> packed;
+  packed.reserve(samples.size());
+  for (const Sample& s : samples) packed.push_back(Pack(s));
+  return EncodeChunk(packed, width, height);
+}
+
+std::string EncodeChunk(const std::vector<PackedSample>& samples, int width, int height) {
+  std::string out(kMagic, sizeof kMagic);
+  Put(&out, kChunkVersion);
+  Put(&out, uint32_t(samples.size()));
+  Put(&out, uint32_t(width));
+  Put(&out, uint32_t(height));
+  Put(&out, uint32_t(SampleParams::kNumValues));
+  for (const PackedSample& s : samples) {
+    SLEIGHT_ASSERT(s.width == width && s.height == height, "chunk samples differ in size");
+    Put(&out, uint64_t(s.params.seed));
+    Put(&out, uint32_t(s.params.label));
+    Put(&out, uint32_t(s.params.view));
+    for (double v : s.params.ToValues()) Put(&out, v);
+    Put(&out, uint32_t(s.grey_z.size()));
+    out += s.grey_z;
+    Put(&out, uint32_t(s.mask_z.size()));
+    out += s.mask_z;
+  }
+  Put(&out, Crc32(out));
+  return out;
+}
+
+std::vector<Sample> DecodeChunk(const std::string& bytes, const std::string& source, bool with_images) {
+  if (bytes.size() < sizeof kMagic + 24 || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0)
+    throw FileError(source, "not a Sleight database chunk");
+  uint32_t stored_crc;
+  std::memcpy(&stored_crc, bytes.data() + bytes.size() - 4, 4);
+  if (Crc32(bytes.substr(0, bytes.size() - 4)) != stored_crc)
+    throw FileError(source, "corrupt chunk (CRC mismatch)");
+  Cursor in(bytes, bytes.size() - 4, source);
+  in.Take(sizeof kMagic);
+  if (in.Get<uint32_t>() != kChunkVersion) throw FileError(source, "chunk of another version");
+  const uint32_t count = in.Get<uint32_t>();
+  const int width = int(in.Get<uint32_t>()), height = int(in.Get<uint32_t>());
+  if (in.Get<uint32_t>() != uint32_t(SampleParams::kNumValues))
+    throw FileError(source, "chunk with another sample layout");
+  if (width < 1 || height < 1 || width > 4096 || height > 4096) throw FileError(source, "bad image size");
+  std::vector<Sample> samples;
+  samples.reserve(count);
+  for (uint32_t i = 0; i < count; ++i) {
+    const uint64_t seed = in.Get<uint64_t>();
+    const int label = int(in.Get<uint32_t>()), view = int(in.Get<uint32_t>());
+    std::array<double, SampleParams::kNumValues> values{};
+    for (double& v : values) v = in.Get<double>();
+    Sample s;
+    s.params = SampleParams::FromValues(values, seed, label, view);
+    s.grey = Decompress(in, width, height, source, with_images);
+    s.mask = Decompress(in, width, height, source, with_images);
+    samples.push_back(std::move(s));
+  }
+  if (in.pos() != bytes.size() - 4) throw FileError(source, "trailing bytes in chunk");
+  return samples;
+}
+
+Json DatabaseManifest::ToJson() const {
+  Json chunk_list = Json::array();
+  for (const ChunkInfo& c : chunks)
+    chunk_list.push_back({{"file", c.file}, {"count", c.count}, {"crc32", c.crc32}, {"bytes", c.bytes}});
+  Json view_list = Json::array();
+  for (const auto& [yaw, pitch] : views) view_list.push_back({yaw, pitch});
+  return Json{{"format", "sleight-db"}, {"version", kManifestVersion}, {"width", width},
+              {"height", height}, {"labels", labels}, {"views", view_list}, {"samples", samples},
+              {"chunk_size", chunk_size}, {"generator", generator}, {"chunks", chunk_list}};
+}
+
+DatabaseManifest DatabaseManifest::FromJson(const JsonView& root) {
+  root.CheckFormat("sleight-db", kManifestVersion);
+  DatabaseManifest m;
+  m.width = root.At("width").IntIn(8, 4096);
+  m.height = root.At("height").IntIn(8, 4096);
+  for (const JsonView& l : root.At("labels").Elements()) m.labels.push_back(l.String());
+  for (const JsonView& v : root.At("views").Elements()) {
+    const std::vector<double> yp = v.Numbers(2);
+    m.views.push_back({yp[0], yp[1]});
+  }
+  if (!root.At("samples").json().is_number_integer() || root.At("samples").json().get<long>() < 0)
+    root.At("samples").Fail("expected a count");
+  m.samples = root.At("samples").json().get<long>();
+  m.chunk_size = root.At("chunk_size").IntIn(1, 1 << 20);
+  m.generator = root.At("generator").json();
+  long total = 0;
+  for (const JsonView& c : root.At("chunks").Elements()) {
+    ChunkInfo info;
+    info.file = c.At("file").String();
+    if (info.file.find('/') != std::string::npos || info.file.find("..") != std::string::npos)
+      c.At("file").Fail("must be a file name inside the database folder");
+    info.count = c.At("count").IntIn(0, 1 << 20);
+    info.crc32 = uint32_t(c.At("crc32").json().get<uint64_t>());
+    info.bytes = long(c.At("bytes").json().get<int64_t>());
+    total += info.count;
+    m.chunks.push_back(info);
+  }
+  if (total != m.samples) root.At("samples").Fail("does not match the chunks' counts");
+  return m;
+}
+
+DatabaseReader::DatabaseReader(const std::string& dir) : dir_(dir) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) throw FileError(dir, "no such database folder");
+  const std::string path = (fs::path(dir) / "manifest.json").string();
+  if (!fs::exists(path, ec))
+    throw FileError(dir, "no manifest.json: not a database, or its generation has not finished");
+  const Json json = ReadJsonFile(path);
+  manifest_ = DatabaseManifest::FromJson(JsonView(json, path));
+}
+
+std::vector<Sample> DatabaseReader::ReadChunk(size_t chunk, bool with_images) const {
+  SLEIGHT_ASSERT(chunk < manifest_.chunks.size(), "chunk index out of range");
+  const ChunkInfo& info = manifest_.chunks[chunk];
+  const std::string path = (fs::path(dir_) / info.file).string();
+  const std::string bytes = ReadFileBytes(path);
+  if (long(bytes.size()) != info.bytes) throw FileError(path, "truncated or extended (size differs from the manifest)");
+  if (Crc32(bytes) != info.crc32) throw FileError(path, "corrupt (CRC differs from the manifest)");
+  std::vector<Sample> samples = DecodeChunk(bytes, path, with_images);
+  if (long(samples.size()) != info.count) throw FileError(path, "sample count differs from the manifest");
+  return samples;
+}
+
+void DatabaseReader::ForEach(const std::function<void(long, const Sample&)>& visit,
+                             bool with_images) const {
+  long index = 0;
+  for (size_t c = 0; c < manifest_.chunks.size(); ++c)
+    for (const Sample& s : ReadChunk(c, with_images)) visit(index++, s);
+}
+
+}  // namespace sleight

@@ -1,0 +1,92 @@
+#include "synth/database.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "tests/support/test_support.h"
+#include "util/error.h"
+
+namespace sleight {
+namespace {
+
+std::vector<Sample> SomeSamples(int n, int size) {
+  std::mt19937 rng(testing::kTestSeed);
+  std::vector<Sample> samples(n);
+  for (int i = 0; i < n; ++i) {
+    Sample& s = samples[i];
+    s.params.seed = 1000 + i;
+    s.params.label = i % 3;
+    s.params.view = i % 5;
+    s.params.view_yaw_deg = -40 + i;
+    s.params.pose.angle(kIndexPipFlex) = 10.5 * i;
+    s.params.shape.finger_length[2] = 1.01;
+    s.params.noise_sigma = 0.25 * i;
+    s.grey = Image8(size, size, 1);
+    s.mask = Image8(size, size, 1);
+    for (size_t p = 0; p < s.grey.pixels.size(); ++p) {
+      s.grey.pixels[p] = uint8_t(rng());
+      s.mask.pixels[p] = (p + i) % 7 == 0 ? 255 : 0;
+    }
+  }
+  return samples;
+}
+
+TEST(Database, ChunkRoundTripIsExact) {
+  const std::vector<Sample> samples = SomeSamples(7, 24);
+  const std::vector<Sample> back = DecodeChunk(EncodeChunk(samples, 24, 24), "chunk");
+  ASSERT_EQ(back.size(), samples.size());
+  for (size_t i = 0; i < samples.size(); ++i) {
+    EXPECT_EQ(back[i].params.seed, samples[i].params.seed);
+    EXPECT_EQ(back[i].params.label, samples[i].params.label);
+    EXPECT_EQ(back[i].params.view, samples[i].params.view);
+    EXPECT_EQ(back[i].params.ToValues(), samples[i].params.ToValues());
+    EXPECT_EQ(back[i].grey.pixels, samples[i].grey.pixels);
+    EXPECT_EQ(back[i].mask.pixels, samples[i].mask.pixels);
+  }
+  const std::vector<Sample> params_only = DecodeChunk(EncodeChunk(samples, 24, 24), "chunk", false);
+  EXPECT_TRUE(params_only[0].grey.empty());
+  EXPECT_EQ(params_only[3].params.ToValues(), samples[3].params.ToValues());
+}
+
+TEST(Database, CorruptAndTruncatedChunksAreDetected) {
+  const std::string bytes = EncodeChunk(SomeSamples(4, 16), 16, 16);
+  auto error_of = [](const std::string& b) {
+    try {
+      DecodeChunk(b, "chunk-000001.bin");
+    } catch (const FileError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  std::string flipped = bytes;
+  flipped[bytes.size() / 2] ^= 0x40;
+  EXPECT_NE(error_of(flipped).find("chunk-000001.bin: corrupt"), std::string::npos);
+  EXPECT_NE(error_of(bytes.substr(0, bytes.size() - 100)).find("chunk-000001.bin"), std::string::npos);
+  EXPECT_NE(error_of(bytes.substr(0, 10)).find("not a Sleight database chunk"), std::string::npos);
+  EXPECT_NE(error_of("").find("not a Sleight"), std::string::npos);
+}
+
+TEST(Database, ManifestJsonRoundTripAndChecks) {
+  DatabaseManifest m;
+  m.labels = {"a", "b"};
+  m.views = {{-40, 0}, {40, 0}};
+  m.samples = 10;
+  m.chunk_size = 8;
+  m.generator = Json{{"seed", 3}};
+  m.chunks = {{"chunk-000000.bin", 8, 123, 456}, {"chunk-000001.bin", 2, 789, 10}};
+  const Json json = m.ToJson();
+  const DatabaseManifest back = DatabaseManifest::FromJson(JsonView(json, "manifest.json"));
+  EXPECT_EQ(back.ToJson(), json);
+  Json bad = json;
+  bad["samples"] = 11;
+  EXPECT_THROW(DatabaseManifest::FromJson(JsonView(bad, "manifest.json")), FileError);
+  bad = json;
+  bad["chunks"][0]["file"] = "../../etc/passwd";
+  EXPECT_THROW(DatabaseManifest::FromJson(JsonView(bad, "manifest.json")), FileError);
+  EXPECT_THROW(DatabaseReader("/nonexistent-db"), FileError);
+  EXPECT_THROW(DatabaseReader(testing::TempDir("db")), FileError);  // no manifest: unfinished
+}
+
+}  // namespace
+}  // namespace sleight

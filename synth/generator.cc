@@ -1,0 +1,348 @@
+#include "synth/generator.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <future>
+#include <opencv2/imgproc.hpp>
+
+#include "models/collision.h"
+#include "render/contact_sheet.h"
+#include "render/render_pool.h"
+#include "util/atomic_file.h"
+#include "util/error.h"
+
+namespace sleight {
+namespace fs = std::filesystem;
+namespace {
+
+constexpr int kStateVersion = 1;
+
+uint64_t SplitMix64(uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+std::string ChunkName(size_t c) {
+  char name[32];
+  std::snprintf(name, sizeof name, "chunk-%06zu.bin", c);
+  return name;
+}
+
+std::string ShardManifestName(int index, int count) {
+  return "shard-" + std::to_string(index) + "-of-" + std::to_string(count) + ".json";
+}
+
+std::vector<std::pair<double, double>> Views(const SynthOptions& o) {
+  std::vector<std::pair<double, double>> views;
+  for (double pitch : o.pitches_deg)
+    for (int k = 0; k < o.views; ++k)
+      views.push_back({o.views == 1 ? 0.0 : -o.yaw_range_deg + 2 * o.yaw_range_deg * k / (o.views - 1), pitch});
+  return views;
+}
+
+// What determines the content: everything but threads and sharding.
+Json GeneratorJson(const SynthOptions& o, const std::vector<std::string>& letters,
+                   const UserProfile& profile) {
+  const PerturbationOptions& p = o.perturbation;
+  return Json{{"seed", o.seed},
+              {"per_view", o.per_view},
+              {"views", o.views},
+              {"yaw_range_deg", o.yaw_range_deg},
+              {"pitches_deg", o.pitches_deg},
+              {"size", o.size},
+              {"chunk_size", o.chunk_size},
+              {"letters", letters},
+              {"perturbation",
+               {{"group_sigma_deg", p.group_sigma_deg}, {"joint_sigma_deg", p.joint_sigma_deg},
+                {"spread_sigma_deg", p.spread_sigma_deg}, {"thumb_sigma_deg", p.thumb_sigma_deg},
+                {"shape_sigma", p.shape_sigma}, {"light_angle_deg", p.light_angle_deg},
+                {"intensity_jitter", p.intensity_jitter}, {"ambient_jitter", p.ambient_jitter},
+                {"skin_jitter", p.skin_jitter}, {"background_jitter", p.background_jitter},
+                {"noise_sigma_max", p.noise_sigma_max}, {"defocus_sigma_max", p.defocus_sigma_max},
+                {"motion_blur_max_px", p.motion_blur_max_px}, {"roll_deg", p.roll_deg},
+                {"scale_jitter", p.scale_jitter}, {"max_attempts", p.max_attempts}}},
+              {"profile",
+               {{"hand", SideName(profile.hand)}, {"shape", ShapeToJson(profile.shape)},
+                {"texture_crc32", Crc32(std::string(profile.texture.pixels.begin(), profile.texture.pixels.end()))}}}};
+}
+
+void Degrade(const SampleParams& s, Image8* grey) {
+  cv::Mat image(grey->height, grey->width, CV_8UC1, grey->pixels.data());
+  if (s.defocus_sigma > 0.05) cv::GaussianBlur(image, image, cv::Size(), s.defocus_sigma);
+  if (s.motion_length >= 1) {
+    const int n = int(std::ceil(s.motion_length)) | 1;
+    cv::Mat kernel = cv::Mat::zeros(n, n, CV_32F);
+    const double a = s.motion_angle_deg * M_PI / 180;
+    const cv::Point2d c((n - 1) / 2.0, (n - 1) / 2.0), d(std::cos(a) * s.motion_length / 2, std::sin(a) * s.motion_length / 2);
+    cv::line(kernel, c - d, c + d, cv::Scalar(1.0), 1, cv::LINE_AA);
+    kernel /= cv::sum(kernel)[0];
+    cv::filter2D(image, image, -1, kernel);
+  }
+  if (s.noise_sigma > 0.05) {
+    cv::RNG rng(s.seed ^ 0x5eedULL);
+    cv::Mat noise(image.size(), CV_16S);
+    rng.fill(noise, cv::RNG::NORMAL, 0, s.noise_sigma);
+    cv::Mat sum;
+    image.convertTo(sum, CV_16S);
+    sum += noise;
+    sum.convertTo(image, CV_8U);
+  }
+}
+
+RenderRequest RequestFor(const HandRig& rig, const SampleParams& s,
+                         const std::shared_ptr<const Image8>& texture, int size) {
+  RenderRequest request;
+  request.pose = s.pose;
+  request.shape = s.shape;
+  ViewPlacement view;
+  view.yaw_deg = s.view_yaw_deg;
+  view.pitch_deg = s.view_pitch_deg;
+  view.roll_deg = s.camera_roll_deg;
+  view.distance_m = s.camera_distance_m;
+  view.target_in_world = HandCentre(rig, s.shape, s.pose);
+  request.camera = MakeCamera(size, size, view);
+  request.lighting.direction_in_cam = s.light_direction;
+  request.lighting.ambient = s.ambient;
+  request.lighting.intensity = s.intensity;
+  request.appearance.texture = texture;
+  request.appearance.albedo_gain = s.skin_gain;
+  request.appearance.background_rgb = glm::dvec3(s.background);
+  request.outputs = kOutputGrey | kOutputMask;
+  return request;
+}
+
+bool ChunkIsComplete(const std::string& path, long expected) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) return false;
+  try {
+    return long(DecodeChunk(ReadFileBytes(path), path, /*with_images=*/false).size()) == expected;
+  } catch (const FileError&) {
+    return false;  // a damaged chunk is made again
+  }
+}
+
+}  // namespace
+
+void SynthOptions::Check() const {
+  if (views < 1 || views > 1000) throw OptionError("--views: must be 1..1000");
+  if (!(yaw_range_deg >= 0 && yaw_range_deg <= 180)) throw OptionError("--yaw-range: must be 0..180");
+  if (pitches_deg.empty() || pitches_deg.size() > 100) throw OptionError("--pitches: give 1..100 angles");
+  for (double p : pitches_deg)
+    if (!(std::abs(p) <= 80)) throw OptionError("--pitches: angles within [-80, 80]");
+  if (per_view < 1) throw OptionError("--per-view: must be at least 1 (zero samples asked for)");
+  if (per_view > 1000000) throw OptionError("--per-view: at most 1000000");
+  if (size < 16 || size > 1024) throw OptionError("--size: must be 16..1024");
+  if (threads < 0 || threads > 256) throw OptionError("--threads: must be 0..256");
+  if (chunk_size < 1 || chunk_size > 65536) throw OptionError("chunk size must be 1..65536");
+  if (shard_count < 1 || shard_index < 0 || shard_index >= shard_count)
+    throw OptionError("--shard: expected i/N with 0 <= i < N");
+  perturbation.Check();
+}
+
+long SynthOptions::total_samples() const {
+  const size_t letter_count = letters.empty() ? StaticLetters().size() : letters.size();
+  return long(letter_count) * views * long(pitches_deg.size()) * per_view;
+}
+
+Sample RenderSample(Renderer& renderer, const SampleParams& params,
+                    const std::shared_ptr<const Image8>& texture, int size) {
+  RenderResult result = renderer.Render(RequestFor(renderer.rig(), params, texture, size));
+  Sample sample{params, std::move(result.grey), std::move(result.mask)};
+  Degrade(params, &sample.grey);
+  return sample;
+}
+
+SynthReport GenerateDatabase(const HandRig& rig, const UserProfile& profile,
+                             const PoseLibrary& library, const SynthOptions& options,
+                             const std::string& out_dir, const SynthProgress& progress) {
+  options.Check();
+  const auto start = std::chrono::steady_clock::now();
+  const std::vector<std::string> letters = options.letters.empty() ? StaticLetters() : options.letters;
+  std::vector<HandPose> letter_poses;
+  for (const std::string& name : letters) {
+    if (!library.Has(name)) throw OptionError("--letters: the pose library has no entry '" + name + "'");
+    letter_poses.push_back(library.Get(name).pose);
+  }
+  const std::vector<std::pair<double, double>> views = Views(options);
+  const long total = options.total_samples();
+  const size_t chunks = size_t((total + options.chunk_size - 1) / options.chunk_size);
+
+  std::error_code ec;
+  fs::create_directories(out_dir, ec);
+  if (ec) throw FileError(out_dir, "cannot create the database folder: " + ec.message());
+  // The options this folder's chunks were made with: a resumed run must match.
+  const Json generator = GeneratorJson(options, letters, profile);
+  const std::string state_path = (fs::path(out_dir) / ".synth-state.json").string();
+  if (fs::exists(state_path, ec)) {
+    const Json state = ReadJsonFile(state_path);
+    if (!state.contains("generator") || state["generator"] != generator)
+      throw FileError(out_dir, "holds a generation with other options or another profile; use a new folder");
+  } else {
+    WriteJsonFile(state_path, Json{{"format", "sleight-synth-state"}, {"version", kStateVersion},
+                                   {"generator", generator}});
+  }
+
+  const std::shared_ptr<const Image8> texture = std::make_shared<Image8>(profile.texture);
+  const CollisionChecker checker(rig, profile.shape);
+  const double distance = 0.55 * profile.shape.scale;
+  RenderPool pool(rig, options.threads);
+
+  SynthReport report;
+  report.samples = total;
+  std::vector<ChunkInfo> infos(chunks);
+  long done = 0, mine = 0;
+  for (size_t c = 0; c < chunks; ++c)
+    if (int(c % options.shard_count) == options.shard_index)
+      mine += std::min<long>(options.chunk_size, total - long(c) * options.chunk_size);
+  std::future<void> writer;
+  for (size_t c = 0; c < chunks; ++c) {
+    if (int(c % options.shard_count) != options.shard_index) continue;
+    const long first = long(c) * options.chunk_size;
+    const long count = std::min<long>(options.chunk_size, total - first);
+    const std::string path = (fs::path(out_dir) / ChunkName(c)).string();
+    if (ChunkIsComplete(path, count)) {
+      ++report.chunks_kept;
+      const std::string bytes = ReadFileBytes(path);
+      infos[c] = {ChunkName(c), count, Crc32(bytes), long(bytes.size())};
+    } else {
+      std::vector<SampleParams> params(count);
+      std::vector<PackedSample> samples(count);
+      const long per_label = long(views.size()) * options.per_view;
+      pool.Run(
+          size_t(count),
+          [&](size_t k) {
+            const long index = first + long(k);
+            const int label = int(index / per_label);
+            const int view = int((index / options.per_view) % long(views.size()));
+            params[k] = DrawSample(SplitMix64(options.seed * 0x100000001b3ULL + uint64_t(index)),
+                                   label, view, views[view].first, views[view].second,
+                                   letter_poses, profile.shape, distance, checker,
+                                   options.perturbation);
+            return RequestFor(rig, params[k], texture, options.size);
+          },
+          [&](size_t k, RenderResult& r) {
+            // Degrade and compress here, on the render threads.
+            Sample sample{params[k], std::move(r.grey), std::move(r.mask)};
+            Degrade(sample.params, &sample.grey);
+            samples[k] = Pack(sample);
+          });
+      // Write this chunk while the next one renders.
+      if (writer.valid()) writer.get();
+      writer = std::async(std::launch::async, [&infos, c, count, path, options,
+                                               packed = std::move(samples)] {
+        const std::string bytes = EncodeChunk(packed, options.size, options.size);
+        WriteFileAtomically(path, bytes);
+        infos[c] = {ChunkName(c), count, Crc32(bytes), long(bytes.size())};
+      });
+      report.rendered += count;
+      ++report.chunks_written;
+    }
+    done += count;
+    if (progress) progress(done, mine);
+  }
+
+  if (writer.valid()) writer.get();  // rethrows a write error (a full disk)
+
+  DatabaseManifest manifest;
+  manifest.width = manifest.height = options.size;
+  manifest.labels = letters;
+  manifest.views = views;
+  manifest.samples = total;
+  manifest.chunk_size = options.chunk_size;
+  manifest.generator = generator;
+  if (options.shard_count == 1) {
+    manifest.chunks = infos;
+    WriteJsonFile((fs::path(out_dir) / "manifest.json").string(), manifest.ToJson());
+  } else {
+    Json shard = manifest.ToJson();
+    shard["format"] = "sleight-db-shard";
+    shard["shard"] = {{"index", options.shard_index}, {"count", options.shard_count}};
+    Json mine_list = Json::array();
+    for (size_t c = 0; c < chunks; ++c)
+      if (int(c % options.shard_count) == options.shard_index)
+        mine_list.push_back({{"index", c}, {"file", infos[c].file}, {"count", infos[c].count},
+                             {"crc32", infos[c].crc32}, {"bytes", infos[c].bytes}});
+    shard["chunks"] = mine_list;
+    shard["total_chunks"] = chunks;
+    WriteJsonFile((fs::path(out_dir) / ShardManifestName(options.shard_index, options.shard_count)).string(), shard);
+  }
+  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  report.samples_per_s = report.seconds > 0 ? report.rendered / report.seconds : 0;
+  return report;
+}
+
+void MergeShards(const std::vector<std::string>& shard_dirs, const std::string& out_dir) {
+  if (shard_dirs.empty()) throw OptionError("synth merge: give the shard folders");
+  Json first;
+  std::string first_source;
+  std::vector<ChunkInfo> chunks;
+  std::vector<std::string> chunk_dirs;
+  std::vector<bool> seen;
+  for (const std::string& dir : shard_dirs) {
+    std::vector<std::string> manifests;
+    std::error_code ec;
+    if (!fs::is_directory(dir, ec)) throw FileError(dir, "no such shard folder");
+    for (const auto& entry : fs::directory_iterator(dir)) {
+      const std::string name = entry.path().filename().string();
+      if (name.rfind("shard-", 0) == 0 && entry.path().extension() == ".json") manifests.push_back(entry.path().string());
+    }
+    if (manifests.empty()) throw FileError(dir, "no shard manifest (shard-I-of-N.json): unfinished shard?");
+    for (const std::string& path : manifests) {
+      Json shard = ReadJsonFile(path);
+      const JsonView view(shard, path);
+      view.CheckFormat("sleight-db-shard", 1);
+      const size_t total_chunks = size_t(view.At("total_chunks").IntIn(0, 1 << 30));
+      if (first.is_null()) {
+        first = shard;
+        first_source = path;
+        chunks.resize(total_chunks);
+        chunk_dirs.resize(total_chunks);
+        seen.assign(total_chunks, false);
+      } else if (shard["generator"] != first["generator"] || shard["total_chunks"] != first["total_chunks"]) {
+        throw FileError(path, "made with other options than " + first_source);
+      }
+      for (const JsonView& c : view.At("chunks").Elements()) {
+        const size_t index = size_t(c.At("index").IntIn(0, int(total_chunks) - 1));
+        if (seen[index]) c.Fail("chunk " + std::to_string(index) + " is in two shards");
+        seen[index] = true;
+        chunks[index] = {c.At("file").String(), c.At("count").IntIn(0, 1 << 20),
+                         uint32_t(c.At("crc32").json().get<uint64_t>()), long(c.At("bytes").json().get<int64_t>())};
+        chunk_dirs[index] = dir;
+      }
+    }
+  }
+  for (size_t c = 0; c < seen.size(); ++c)
+    if (!seen[c]) throw FileError(shard_dirs.front(), "chunk " + std::to_string(c) + " is in none of the shards: a shard is missing");
+  std::error_code ec;
+  fs::create_directories(out_dir, ec);
+  if (ec) throw FileError(out_dir, "cannot create the database folder: " + ec.message());
+  for (size_t c = 0; c < chunks.size(); ++c) {
+    const std::string from = (fs::path(chunk_dirs[c]) / chunks[c].file).string();
+    const std::string bytes = ReadFileBytes(from);
+    if (long(bytes.size()) != chunks[c].bytes || Crc32(bytes) != chunks[c].crc32)
+      throw FileError(from, "corrupt or truncated (differs from its shard manifest)");
+    const std::string to = (fs::path(out_dir) / chunks[c].file).string();
+    if (fs::absolute(from) != fs::absolute(to)) WriteFileAtomically(to, bytes);
+  }
+  DatabaseManifest manifest = DatabaseManifest::FromJson(JsonView([&] {
+    Json m = first;
+    m["format"] = "sleight-db";
+    m.erase("shard");
+    m.erase("total_chunks");
+    m["chunks"] = Json::array();
+    long total = 0;
+    for (const ChunkInfo& c : chunks) {
+      m["chunks"].push_back({{"file", c.file}, {"count", c.count}, {"crc32", c.crc32}, {"bytes", c.bytes}});
+      total += c.count;
+    }
+    m["samples"] = total;
+    return m;
+  }(), first_source));
+  WriteJsonFile((fs::path(out_dir) / "manifest.json").string(), manifest.ToJson());
+}
+
+}  // namespace sleight

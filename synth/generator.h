@@ -1,0 +1,64 @@
+// Generating a per-user training database (paper, section 8): every letter
+// times out-of-plane views times perturbations, rendered with the user's hand.
+// Deterministic (each sample depends only on the seed and its index),
+// resumable (complete chunks are kept) and shardable (--shard i/N writes
+// every N-th chunk; merging the shards gives the single run's database).
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "fit/user_profile.h"
+#include "models/hand_rig.h"
+#include "models/pose_library.h"
+#include "render/renderer.h"
+#include "synth/database.h"
+#include "synth/perturbation.h"
+
+namespace sleight {
+
+struct SynthOptions {
+  std::vector<std::string> letters;  // empty: the 24 static letters
+  int views = 15;                    // yaw angles evenly over +- yaw_range_deg (section 2.2)
+  double yaw_range_deg = 40;
+  std::vector<double> pitches_deg{0};  // several for a grid of yaw and pitch
+  int per_view = 10;                 // perturbations per letter and view
+  int size = 128;                    // image width and height
+  uint64_t seed = 1;
+  int threads = 0;                   // 0: one per core
+  int chunk_size = 2048;             // samples per chunk file
+  int shard_index = 0, shard_count = 1;
+  PerturbationOptions perturbation;
+  void Check() const;                // OptionError naming the field
+  long total_samples() const;
+};
+
+struct SynthReport {
+  long samples = 0;          // in the whole database
+  long rendered = 0;         // by this run
+  int chunks_written = 0;
+  int chunks_kept = 0;       // complete chunks found from an earlier, interrupted run
+  double seconds = 0;
+  double samples_per_s = 0;
+};
+
+// Called after each chunk with the samples done so far (kept included) of this run's part.
+using SynthProgress = std::function<void(long done, long total)>;
+
+// Writes out_dir/chunk-*.bin and, for a single run, manifest.json; for a
+// shard, shard-I-of-N.json. Throws OptionError for bad options or an unknown
+// letter, FileError if out_dir holds a generation with other options.
+SynthReport GenerateDatabase(const HandRig& rig, const UserProfile& profile,
+                             const PoseLibrary& library, const SynthOptions& options,
+                             const std::string& out_dir, const SynthProgress& progress = nullptr);
+
+// Joins shard folders into out_dir: the database a single run would make.
+void MergeShards(const std::vector<std::string>& shard_dirs, const std::string& out_dir);
+
+// Renders one sample from its parameters (what the generator does for each,
+// and how a test checks a stored image).
+Sample RenderSample(Renderer& renderer, const SampleParams& params,
+                    const std::shared_ptr<const Image8>& texture, int size);
+
+}  // namespace sleight

@@ -1,0 +1,172 @@
+#include "synth/generator.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <map>
+
+#include "models/collision.h"
+#include "models/rig_loader.h"
+#include "tests/support/test_support.h"
+#include "util/atomic_file.h"
+#include "util/error.h"
+
+namespace sleight {
+namespace {
+namespace fs = std::filesystem;
+
+class GeneratorTest : public ::testing::Test {
+ protected:
+  GeneratorTest() : rig_(LoadDefaultRig(Side::kRight)), profile_(SyntheticProfile(Side::kRight, 3)) {
+    options_.letters = {"a", "t", "v"};
+    options_.views = 3;
+    options_.per_view = 2;
+    options_.size = 48;
+    options_.chunk_size = 5;
+    options_.seed = 7;
+  }
+  SynthReport Generate(const std::string& dir, const SynthOptions& options) {
+    return GenerateDatabase(rig_, profile_, PoseLibrary::Builtin(), options, dir);
+  }
+  // Every file of a database folder, name -> bytes (the state file aside).
+  static std::map<std::string, std::string> Files(const std::string& dir) {
+    std::map<std::string, std::string> files;
+    for (const auto& e : fs::directory_iterator(dir)) {
+      const std::string name = e.path().filename().string();
+      if (name == "manifest.json" || name.rfind("chunk-", 0) == 0) files[name] = ReadFileBytes(e.path().string());
+    }
+    return files;
+  }
+  HandRig rig_;
+  UserProfile profile_;
+  SynthOptions options_;
+};
+
+TEST_F(GeneratorTest, CountsLabelsAndViews) {
+  const std::string dir = testing::TempDir("synth") + "/db";
+  const SynthReport report = Generate(dir, options_);
+  EXPECT_EQ(report.samples, 18);
+  EXPECT_EQ(report.chunks_written, 4);
+  const DatabaseReader reader(dir);
+  EXPECT_EQ(reader.manifest().labels, options_.letters);
+  ASSERT_EQ(reader.manifest().views.size(), 3u);
+  EXPECT_EQ(reader.manifest().views[0].first, -40);
+  std::map<int, int> per_label;
+  std::map<std::pair<int, int>, int> per_view;
+  reader.ForEach([&](long index, const Sample& s) {
+    ++per_label[s.params.label];
+    ++per_view[{s.params.label, s.params.view}];
+    EXPECT_EQ(s.params.label, index / 6);
+    EXPECT_EQ(s.params.view_yaw_deg, reader.manifest().views[s.params.view].first);
+    EXPECT_EQ(s.grey.width, 48);
+  });
+  EXPECT_EQ(per_label, (std::map<int, int>{{0, 6}, {1, 6}, {2, 6}}));
+  for (const auto& [key, n] : per_view) EXPECT_EQ(n, 2);
+}
+
+TEST_F(GeneratorTest, SameSeedSameBytesOtherSeedOtherBytes) {
+  const std::string root = testing::TempDir("synth");
+  Generate(root + "/one", options_);
+  SynthOptions threads = options_;
+  threads.threads = 1;  // the thread count does not change the content
+  Generate(root + "/two", threads);
+  EXPECT_EQ(Files(root + "/one"), Files(root + "/two"));
+  SynthOptions other = options_;
+  other.seed = 8;
+  Generate(root + "/three", other);
+  EXPECT_NE(Files(root + "/one")["chunk-000000.bin"], Files(root + "/three")["chunk-000000.bin"]);
+}
+
+TEST_F(GeneratorTest, AnInterruptedRunResumesToTheSameDatabase) {
+  const std::string root = testing::TempDir("synth");
+  Generate(root + "/whole", options_);
+  const std::string dir = root + "/cut";
+  Generate(dir, options_);
+  // As a kill would leave it: the last chunks and the manifest missing, one
+  // chunk damaged, a temporary file lying about.
+  fs::remove(dir + "/manifest.json");
+  fs::remove(dir + "/chunk-000003.bin");
+  fs::remove(dir + "/chunk-000002.bin");
+  std::string damaged = ReadFileBytes(dir + "/chunk-000001.bin");
+  damaged[damaged.size() / 2] ^= 1;
+  WriteFileAtomically(dir + "/chunk-000001.bin", damaged);
+  const SynthReport resumed = Generate(dir, options_);
+  EXPECT_EQ(resumed.chunks_kept, 1);
+  EXPECT_EQ(resumed.chunks_written, 3);
+  EXPECT_EQ(Files(dir), Files(root + "/whole"));
+}
+
+TEST_F(GeneratorTest, OtherOptionsInTheSameFolderAreRefused) {
+  const std::string dir = testing::TempDir("synth") + "/db";
+  Generate(dir, options_);
+  SynthOptions other = options_;
+  other.per_view = 3;
+  EXPECT_THROW(Generate(dir, other), FileError);
+}
+
+TEST_F(GeneratorTest, MergedShardsEqualASingleRun) {
+  const std::string root = testing::TempDir("synth");
+  Generate(root + "/single", options_);
+  for (int i = 0; i < 3; ++i) {
+    SynthOptions shard = options_;
+    shard.shard_index = i;
+    shard.shard_count = 3;
+    Generate(root + "/part" + std::to_string(i), shard);
+    EXPECT_FALSE(fs::exists(root + "/part" + std::to_string(i) + "/manifest.json"));
+  }
+  MergeShards({root + "/part0", root + "/part1", root + "/part2"}, root + "/merged");
+  EXPECT_EQ(Files(root + "/merged"), Files(root + "/single"));
+  EXPECT_THROW(MergeShards({root + "/part0", root + "/part2"}, root + "/incomplete"), FileError);
+}
+
+TEST_F(GeneratorTest, RecordedParametersReRenderTheStoredImages) {
+  const std::string dir = testing::TempDir("synth") + "/db";
+  Generate(dir, options_);
+  Renderer renderer(rig_);
+  const auto texture = std::make_shared<Image8>(profile_.texture);
+  const CollisionChecker checker(rig_);
+  long checked = 0;
+  DatabaseReader(dir).ForEach([&](long, const Sample& s) {
+    const Sample again = RenderSample(renderer, s.params, texture, 48);
+    EXPECT_EQ(again.grey.pixels, s.grey.pixels);
+    EXPECT_EQ(again.mask.pixels, s.mask.pixels);
+    // Perturbed, but within the limits and free of deep collisions.
+    EXPECT_NO_THROW(s.params.pose.Check());
+    EXPECT_FALSE(checker.Collides(s.params.pose));
+    ++checked;
+  });
+  EXPECT_EQ(checked, 18);
+}
+
+TEST_F(GeneratorTest, PerturbationsStayNearTheirOwnLetter) {
+  const CollisionChecker checker(rig_);
+  std::vector<HandPose> letters;
+  for (const std::string& l : StaticLetters()) letters.push_back(PoseLibrary::Builtin().Get(l).pose);
+  int moved = 0;
+  for (int i = 0; i < 24 * 5; ++i) {
+    const int label = i % 24;
+    const SampleParams s = DrawSample(100 + i, label, 0, 0, 0, letters, {}, 0.55, checker, {});
+    double own = ConfigurationDistance2(s.pose, letters[label]);
+    moved += own > 1;
+    for (int k = 0; k < 24; ++k)
+      if (k != label && ConfigurationDistance2(letters[k], letters[label]) > 1e-6)
+        EXPECT_LT(own, ConfigurationDistance2(s.pose, letters[k])) << StaticLetters()[label];
+  }
+  EXPECT_GT(moved, 100);  // most are really perturbed
+}
+
+TEST_F(GeneratorTest, BadOptions) {
+  SynthOptions zero = options_;
+  zero.per_view = 0;
+  EXPECT_THROW(Generate(testing::TempDir("synth") + "/z", zero), OptionError);
+  SynthOptions unknown = options_;
+  unknown.letters = {"a", "zz"};
+  EXPECT_THROW(Generate(testing::TempDir("synth") + "/u", unknown), OptionError);
+  SynthOptions shard = options_;
+  shard.shard_index = 3;
+  shard.shard_count = 3;
+  EXPECT_THROW(Generate(testing::TempDir("synth") + "/s", shard), OptionError);
+}
+
+}  // namespace
+}  // namespace sleight
