@@ -99,6 +99,25 @@ TEST_F(SynthCli, KilledAndResumedEqualsUninterrupted) {
   EXPECT_EQ(Files(cut), Files(root_ + "/whole"));
 }
 
+TEST_F(SynthCli, AFullDiskLeavesNoCorruptDatabase) {
+  const std::string disk = root_ + "/small";
+  fs::create_directories(disk);
+  std::string output;
+  if (testing::RunCommand("mount -t tmpfs -o size=200k tmpfs " + disk, &output) != 0)
+    GTEST_SKIP() << "cannot mount a small tmpfs here (needs root): " << output;
+  const Outcome o = Sleight("synth --profile " + profile_ + " --out " + disk +
+                            "/db --letters a --views 2 --per-view 100 --size 64 --chunk-size 20");
+  EXPECT_EQ(o.exit_code, 1) << o.output;
+  EXPECT_NE(o.output.find("No space left on device"), std::string::npos) << o.output;
+  EXPECT_FALSE(fs::exists(disk + "/db/manifest.json"));
+  // Whatever chunks made it are whole; no temporary file is left.
+  for (const auto& e : fs::directory_iterator(disk + "/db")) {
+    const std::string name = e.path().filename().string();
+    EXPECT_TRUE(name == ".synth-state.json" || name.rfind("chunk-", 0) == 0) << name;
+  }
+  testing::RunCommand("umount " + disk, &output);
+}
+
 TEST_F(SynthCli, BadInput) {
   const std::string out = root_ + "/bad";
   struct Case {
