@@ -105,9 +105,9 @@ int RunRender(int argc, char** argv) {
       request.appearance.texture = std::make_shared<Image8>(profile.texture);
       rig_options.hand = SideName(profile.hand);
     }
-    request.outputs = (out.empty() ? 0 : kOutputColor) | (grey_out.empty() ? 0 : kOutputGrey) |
-                      (mask_out.empty() ? 0 : kOutputMask) | (depth_out.empty() ? 0 : kOutputDepth) |
-                      (labels_out.empty() ? 0 : kOutputLabels);
+    auto bit = [](const std::string& path, RenderOutput output) { return path.empty() ? 0u : unsigned(output); };
+    request.outputs = bit(out, kOutputColor) | bit(grey_out, kOutputGrey) | bit(mask_out, kOutputMask) |
+                      bit(depth_out, kOutputDepth) | bit(labels_out, kOutputLabels);
     CheckRenderRequest(request);
 
     const HandRig rig = rig_options.Load();

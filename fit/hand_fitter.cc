@@ -98,12 +98,6 @@ cv::Mat View(const Image8& image) {
   return cv::Mat(image.height, image.width, CV_8UC1, const_cast<uint8_t*>(image.pixels.data()));
 }
 
-Image8 FromMat(const cv::Mat& m) {
-  Image8 image(m.cols, m.rows, 1);
-  for (int y = 0; y < m.rows; ++y) std::memcpy(image.row(y), m.ptr(y), m.cols);
-  return image;
-}
-
 // The silhouette cost at one resolution: 1 - IoU, plus the mean distance of
 // the disagreeing pixels to the other silhouette (zero where they agree),
 // which is smooth where IoU is piecewise constant.

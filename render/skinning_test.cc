@@ -35,8 +35,9 @@ TEST(Skinning, BendingAFingerMovesOnlyItsSkin) {
     const float moved = glm::length(posed[v].position_in_world - rest[v].position_in_world);
     const int part = rig.vertex_parts[v];
     if (part == PartOfJoint(kMiddleDistal)) moved_middle += moved > 0.005f;
-    if (part == 1 || part == PartOfJoint(kIndexDistal) || part == PartOfJoint(kRingDistal))
+    if (part == 1 || part == PartOfJoint(kIndexDistal) || part == PartOfJoint(kRingDistal)) {
       EXPECT_LT(moved, 1e-6f);
+    }
     EXPECT_NEAR(glm::length(posed[v].normal_in_world), 1.0f, 1e-4f);
   }
   EXPECT_GT(moved_middle, 20);

@@ -148,9 +148,11 @@ TEST_F(GeneratorTest, PerturbationsStayNearTheirOwnLetter) {
     const SampleParams s = DrawSample(100 + i, label, 0, 0, 0, letters, {}, 0.55, checker, {});
     double own = ConfigurationDistance2(s.pose, letters[label]);
     moved += own > 1;
-    for (int k = 0; k < 24; ++k)
-      if (k != label && ConfigurationDistance2(letters[k], letters[label]) > 1e-6)
+    for (int k = 0; k < 24; ++k) {
+      if (k != label && ConfigurationDistance2(letters[k], letters[label]) > 1e-6) {
         EXPECT_LT(own, ConfigurationDistance2(s.pose, letters[k])) << StaticLetters()[label];
+      }
+    }
   }
   EXPECT_GT(moved, 100);  // most are really perturbed
 }

@@ -39,7 +39,9 @@ void ExpectCleanFailure(const std::string& args, int exit_code, const std::strin
   EXPECT_EQ(o.exit_code, exit_code) << o.output;
   EXPECT_EQ(Lines(o.output), 1u) << o.output;
   EXPECT_NE(o.output.find(mentions), std::string::npos) << o.output;
-  if (!out_dir.empty()) EXPECT_TRUE(fs::is_empty(out_dir)) << "left files behind";
+  if (!out_dir.empty()) {
+    EXPECT_TRUE(fs::is_empty(out_dir)) << "left files behind";
+  }
 }
 
 std::string Write(const std::string& dir, const std::string& name, const std::string& text) {

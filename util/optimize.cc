@@ -46,6 +46,7 @@ const char* Describe(nlopt_result result) {
     case NLOPT_OUT_OF_MEMORY: return "out of memory";
     case NLOPT_ROUNDOFF_LIMITED: return "limited by round-off";
     case NLOPT_FORCED_STOP: return "stopped";
+    default: break;
   }
   return "unknown";
 }
