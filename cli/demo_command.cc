@@ -1,13 +1,16 @@
-// sleight demo: the main job on a built-in default. Until the fitting,
-// synthesis and tracking stages exist it draws the renderer's contact sheets
-// (both hands, basic poses, five views), the 24 letters from three views and
-// one set of render outputs.
+// sleight demo: the main job on a built-in default. Until the tracking and
+// animation stages exist it draws the renderer's contact sheets (both hands,
+// basic poses, five views), the 24 letters from three views and one set of
+// render outputs; fits a profile to a rendered photo of a made-up hand; and
+// generates a small training database for it.
 #include <cstdio>
 #include <filesystem>
 
 #include "cli/commands.h"
 #include "cli/common.h"
+#include "fit/synthetic_photo.h"
 #include "models/basic_poses.h"
+#include "synth/generator.h"
 #include "models/pose_library.h"
 #include "models/rig_loader.h"
 #include "render/contact_sheet.h"
@@ -25,6 +28,8 @@ int RunDemo(int argc, char** argv) {
   int threads = 0;
   app.add_option("--out", out_dir, "Folder for the results")->capture_default_str();
   app.add_option("--threads", threads, "Render threads (0: one per core)")->capture_default_str();
+  unsigned seed = 1;
+  app.add_option("--seed", seed, "Seed of the made-up hand and the database")->capture_default_str();
 
   return RunCommand(app, argc, argv, [&] {
     std::error_code ec;
@@ -61,6 +66,36 @@ int RunDemo(int argc, char** argv) {
     WriteImage((dir / "relaxed-depth.exr").string(), result.depth);
     WriteImage((dir / "relaxed-labels.png").string(), result.labels);
     std::printf("wrote %s/relaxed{,-mask,-labels}.png and relaxed-depth.exr\n", out_dir.c_str());
+
+    // A photo of a made-up hand, fitted into a profile.
+    const SyntheticPhoto photo = MakeSyntheticPhoto(rig, PoseLibrary::Builtin().Get("5").pose,
+                                                    PhotoCamera{}, SyntheticPhotoOptions{}, seed);
+    const std::string photo_path = (dir / "photo.png").string();
+    WriteImage(photo_path, photo.rgb);
+    FitProfileOptions fit_options;
+    fit_options.rig = &rig;
+    fit_options.library = &PoseLibrary::Builtin();
+    const FitProfileResult fitted = FitProfileFromPhoto(photo_path, fit_options);
+    const std::string profile_dir = (dir / "profile").string();
+    fitted.profile.Write(profile_dir);
+    WriteImage((dir / "profile" / "overlay.png").string(),
+               DrawFitOverlay(fitted.photo, fitted.fit.fitted_mask, fitted.photo_mask));
+    std::printf("fit %s: %s\n", photo_path.c_str(), fitted.fit.summary.OneLine().c_str());
+    std::printf("  true scale %.3f, fitted %.3f; wrote %s (profile.json, texture.png, overlay.png)\n",
+                photo.shape.scale, fitted.profile.shape.scale, profile_dir.c_str());
+
+    // A small training database for that profile, and a look at it.
+    SynthOptions synth;
+    synth.per_view = 2;
+    synth.seed = seed;
+    synth.threads = threads;
+    const std::string db = (dir / "db").string();
+    fs::remove_all(db, ec);  // the demo's own folder: made anew each run
+    const SynthReport report = GenerateDatabase(rig, fitted.profile, PoseLibrary::Builtin(), synth, db);
+    const std::string db_sheet = (dir / "db-sheet.png").string();
+    WriteImage(db_sheet, DatabaseSheet(DatabaseReader(db), 6, seed, "training samples"));
+    std::printf("synth: %ld samples in %s, %.0f samples/s; wrote %s\n", report.samples, db.c_str(),
+                report.samples_per_s, db_sheet.c_str());
     return 0;
   });
 }

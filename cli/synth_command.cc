@@ -118,31 +118,7 @@ int RunSynthSheet(int argc, char** argv) {
     CheckWritable(out);
     if (per_letter < 1 || per_letter > 64) throw OptionError("--per-letter: must be 1..64");
     const DatabaseReader reader(db);
-    const DatabaseManifest& m = reader.manifest();
-    // Reservoir-sample per letter in one streaming pass.
-    std::mt19937_64 rng(seed);
-    std::vector<std::vector<Sample>> picked(m.labels.size());
-    std::vector<long> seen(m.labels.size(), 0);
-    reader.ForEach([&](long, const Sample& s) {
-      const int label = s.params.label;
-      if (label < 0 || label >= int(m.labels.size())) return;
-      ++seen[label];
-      if (int(picked[label].size()) < per_letter) {
-        picked[label].push_back(s);
-      } else {
-        const long j = std::uniform_int_distribution<long>(0, seen[label] - 1)(rng);
-        if (j < per_letter) picked[label][size_t(j)] = s;
-      }
-    });
-    std::vector<SheetTile> tiles;
-    for (size_t l = 0; l < picked.size(); ++l)
-      for (const Sample& s : picked[l]) {
-        char caption[64];
-        std::snprintf(caption, sizeof caption, "%s %+.0f", m.labels[l].c_str(), s.params.view_yaw_deg);
-        tiles.push_back({s.grey, caption});
-      }
-    if (tiles.empty()) throw FileError(db, "the database has no samples");
-    WriteImage(out, ComposeContactSheet(tiles, per_letter, db));
+    WriteImage(out, DatabaseSheet(reader, per_letter, seed, db));
     return 0;
   });
 }

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <future>
 #include <opencv2/imgproc.hpp>
+#include <random>
 
 #include "models/collision.h"
 #include "render/contact_sheet.h"
@@ -273,6 +274,36 @@ SynthReport GenerateDatabase(const HandRig& rig, const UserProfile& profile,
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   report.samples_per_s = report.seconds > 0 ? report.rendered / report.seconds : 0;
   return report;
+}
+
+Image8 DatabaseSheet(const DatabaseReader& reader, int per_letter, uint64_t seed,
+                     const std::string& title) {
+  if (per_letter < 1 || per_letter > 64) throw OptionError("--per-letter: must be 1..64");
+  const DatabaseManifest& m = reader.manifest();
+  // Reservoir sampling per label.
+  std::mt19937_64 rng(seed);
+  std::vector<std::vector<Sample>> picked(m.labels.size());
+  std::vector<long> seen(m.labels.size(), 0);
+  reader.ForEach([&](long, const Sample& s) {
+    const int label = s.params.label;
+    if (label < 0 || label >= int(m.labels.size())) return;
+    ++seen[label];
+    if (int(picked[label].size()) < per_letter) {
+      picked[label].push_back(s);
+    } else {
+      const long j = std::uniform_int_distribution<long>(0, seen[label] - 1)(rng);
+      if (j < per_letter) picked[label][size_t(j)] = s;
+    }
+  });
+  std::vector<SheetTile> tiles;
+  for (size_t l = 0; l < picked.size(); ++l)
+    for (const Sample& s : picked[l]) {
+      char caption[64];
+      std::snprintf(caption, sizeof caption, "%s %+.0f", m.labels[l].c_str(), s.params.view_yaw_deg);
+      tiles.push_back({s.grey, caption});
+    }
+  if (tiles.empty()) throw FileError(title, "the database has no samples");
+  return ComposeContactSheet(tiles, per_letter, title);
 }
 
 void MergeShards(const std::vector<std::string>& shard_dirs, const std::string& out_dir) {

@@ -56,6 +56,11 @@ SynthReport GenerateDatabase(const HandRig& rig, const UserProfile& profile,
 // Joins shard folders into out_dir: the database a single run would make.
 void MergeShards(const std::vector<std::string>& shard_dirs, const std::string& out_dir);
 
+// A contact sheet of `per_letter` random samples of each label (one
+// streaming pass over the database). FileError if it has no samples.
+Image8 DatabaseSheet(const DatabaseReader& reader, int per_letter, uint64_t seed,
+                     const std::string& title);
+
 // Renders one sample from its parameters (what the generator does for each,
 // and how a test checks a stored image).
 Sample RenderSample(Renderer& renderer, const SampleParams& params,

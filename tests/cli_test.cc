@@ -131,7 +131,8 @@ TEST(Cli, SheetAndDemoWritePictures) {
   EXPECT_EQ(ReadImage8(dir + "/s.png").width, 4 * 52 + 4);  // two poses of two views a row
   o = Sleight("demo --out " + dir + "/demo");
   ASSERT_EQ(o.exit_code, 0) << o.output;
-  for (const char* f : {"sheet-right.png", "sheet-left.png", "letters.png", "relaxed.png", "relaxed-mask.png",
+  for (const char* f : {"sheet-right.png", "sheet-left.png", "letters.png", "photo.png", "profile/profile.json",
+                        "profile/overlay.png", "db/manifest.json", "db-sheet.png", "relaxed.png", "relaxed-mask.png",
                         "relaxed-depth.exr", "relaxed-labels.png"})
     EXPECT_TRUE(fs::exists(dir + "/demo/" + f)) << f;
 }
