@@ -138,9 +138,12 @@ TEST(Cli, SheetAndDemoWritePictures) {
 }
 
 TEST(Cli, BenchRenderPrintsJsonRecords) {
-  const Outcome o = Sleight("bench render --seconds 0.05 --json 2>/dev/null");
+  const Outcome o = Sleight("bench render --seconds 0.05 --json");
   ASSERT_EQ(o.exit_code, 0) << o.output;
-  const Json records = Json::parse(o.output);
+  // The records, whatever else (a sanitizer's report) shares the output.
+  const size_t begin = o.output.find('['), end = o.output.rfind(']');
+  ASSERT_NE(begin, std::string::npos) << o.output;
+  const Json records = Json::parse(o.output.substr(begin, end - begin + 1));
   ASSERT_TRUE(records.is_array());
   EXPECT_GE(records.size(), 4u);
   for (const Json& r : records) {
