@@ -8,6 +8,7 @@
 
 #include "cli/commands.h"
 #include "cli/common.h"
+#include "fit/photo_fit.h"
 #include "fit/synthetic_photo.h"
 #include "models/basic_poses.h"
 #include "synth/generator.h"

@@ -7,6 +7,7 @@
 
 #include "cli/commands.h"
 #include "cli/common.h"
+#include "fit/photo_fit.h"
 #include "util/atomic_file.h"
 #include "util/error.h"
 #include "util/image_io.h"

@@ -20,17 +20,6 @@
 namespace sleight::cli {
 namespace {
 
-double IoU(const Image8& a, const Image8& b) {
-  long both = 0, either = 0;
-  for (size_t i = 0; i < a.pixels.size(); ++i) {
-    both += a.pixels[i] && b.pixels[i];
-    either += a.pixels[i] || b.pixels[i];
-  }
-  return either ? double(both) / either : 1.0;
-}
-
-}  // namespace
-
 std::vector<Image8> FrontSilhouettes(const HandRig& rig, const PoseLibrary& library,
                                      const std::vector<std::string>& names, int size) {
   std::vector<Image8> masks(names.size());
@@ -49,6 +38,8 @@ std::vector<Image8> FrontSilhouettes(const HandRig& rig, const PoseLibrary& libr
       [&](size_t i, RenderResult& r) { masks[i] = std::move(r.mask); });
   return masks;
 }
+
+}  // namespace
 
 int RunLettersCheck(int argc, char** argv) {
   CLI::App app("Check every letter of the library: joint limits, collisions, natural order, "
@@ -107,7 +98,7 @@ int RunLettersCheck(int argc, char** argv) {
       double best = -1;
       for (size_t k = 0; k < letters.size(); ++k) {
         if (k == i) continue;
-        const double iou = IoU(masks[i], masks[k]);
+        const double iou = MaskIoU(masks[i], masks[k]);
         if (iou > best) best = iou, alike = k;
       }
       char contact[64];

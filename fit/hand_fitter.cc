@@ -264,15 +264,6 @@ Image8 DrawFitOverlay(const Image8& photo_rgb, const Image8& fitted_mask, const 
   return out;
 }
 
-double MaskIoU(const Image8& a, const Image8& b) {
-  SLEIGHT_ASSERT(a.pixels.size() == b.pixels.size(), "masks differ in size");
-  long both = 0, either = 0;
-  for (size_t i = 0; i < a.pixels.size(); ++i) {
-    both += a.pixels[i] && b.pixels[i];
-    either += a.pixels[i] || b.pixels[i];
-  }
-  return either ? double(both) / either : 1.0;
-}
 
 FitResult FitHand(const HandRig& rig, const Image8& target_mask, const HandPose& start,
                   const FitOptions& options, const FitProgress& progress) {

@@ -69,8 +69,6 @@ using FitProgress = std::function<void(int stage, int evaluations, double cost, 
 FitResult FitHand(const HandRig& rig, const Image8& target_mask, const HandPose& start,
                   const FitOptions& options = {}, const FitProgress& progress = nullptr);
 
-double MaskIoU(const Image8& a, const Image8& b);
-
 // The photo with the fitted silhouette's outline (green) and the photo's
 // mask outline (magenta) drawn over it.
 Image8 DrawFitOverlay(const Image8& photo_rgb, const Image8& fitted_mask, const Image8& photo_mask);

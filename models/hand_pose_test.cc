@@ -18,14 +18,7 @@ std::string WriteText(const std::string& text) {
   return path;
 }
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "";
-}
+using testing::ErrorOf;
 
 TEST(HandPose, JsonRoundTrip) {
   std::mt19937 rng(testing::kTestSeed);

@@ -9,14 +9,7 @@
 namespace sleight {
 namespace {
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "";
-}
+using testing::ErrorOf;
 
 std::string WriteLibrary(const std::string& poses) {
   const std::string path = testing::TempDir("library") + "/lib.json";

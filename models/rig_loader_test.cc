@@ -16,14 +16,7 @@
 namespace sleight {
 namespace {
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "";
-}
+using testing::ErrorOf;
 
 TEST(RigLoader, DefaultRigHasTheWebXrSkeletonAndSkin) {
   for (Side side : {Side::kLeft, Side::kRight}) {

@@ -22,14 +22,6 @@ long Area(const Image8& mask) {
   return area;
 }
 
-double IoU(const Image8& a, const Image8& b) {
-  long both = 0, either = 0;
-  for (size_t i = 0; i < a.pixels.size(); ++i) {
-    both += a.pixels[i] && b.pixels[i];
-    either += a.pixels[i] || b.pixels[i];
-  }
-  return either ? double(both) / either : 1.0;
-}
 
 Image8 FlipHorizontally(const Image8& image) {
   Image8 flipped = image;
@@ -110,8 +102,8 @@ TEST_F(RendererTest, LeftHandIsTheMirrorOfTheRight) {
   for (const char* name : {"rest", "relaxed", "point"}) {
     const RenderResult right = renderer_->Render(Request(BasicPose(name), 160));
     const RenderResult left = left_renderer.Render(Request(BasicPose(name), 160));
-    EXPECT_GT(IoU(FlipHorizontally(left.mask), right.mask), 0.95) << name;
-    EXPECT_LT(IoU(left.mask, right.mask), 0.85) << name;  // not simply the same image
+    EXPECT_GT(MaskIoU(FlipHorizontally(left.mask), right.mask), 0.95) << name;
+    EXPECT_LT(MaskIoU(left.mask, right.mask), 0.85) << name;  // not simply the same image
   }
 }
 

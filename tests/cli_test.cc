@@ -13,16 +13,8 @@ namespace sleight {
 namespace {
 namespace fs = std::filesystem;
 
-struct Outcome {
-  int exit_code;
-  std::string output;
-};
-
-Outcome Sleight(const std::string& args) {
-  Outcome o;
-  o.exit_code = testing::RunCommand(testing::SleightBinary() + " " + args, &o.output);
-  return o;
-}
+using testing::Outcome;
+using testing::Sleight;
 
 size_t Lines(const std::string& text) {
   size_t n = 0;

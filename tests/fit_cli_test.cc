@@ -16,16 +16,8 @@ namespace sleight {
 namespace {
 namespace fs = std::filesystem;
 
-struct Outcome {
-  int exit_code;
-  std::string output;
-};
-
-Outcome Sleight(const std::string& args) {
-  Outcome o;
-  o.exit_code = testing::RunCommand(testing::SleightBinary() + " " + args, &o.output);
-  return o;
-}
+using testing::Outcome;
+using testing::Sleight;
 
 std::string RenderedPhoto(const std::string& dir) {
   const HandRig rig = LoadDefaultRig(Side::kRight);

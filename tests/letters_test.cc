@@ -18,14 +18,6 @@
 namespace sleight {
 namespace {
 
-double IoU(const Image8& a, const Image8& b) {
-  long both = 0, either = 0;
-  for (size_t i = 0; i < a.pixels.size(); ++i) {
-    both += a.pixels[i] && b.pixels[i];
-    either += a.pixels[i] || b.pixels[i];
-  }
-  return either ? double(both) / either : 1.0;
-}
 
 // Letter pairs whose front silhouettes are alike, and why (README, "The
 // configuration library"). Their difference lies inside the outline: the
@@ -50,7 +42,7 @@ TEST(Letters, FrontSilhouettesDifferExceptDocumentedPairs) {
   const std::vector<RenderResult> masks = pool.RenderAll(requests);
   for (size_t i = 0; i < letters.size(); ++i) {
     for (size_t k = i + 1; k < letters.size(); ++k) {
-      const double iou = IoU(masks[i].mask, masks[k].mask);
+      const double iou = MaskIoU(masks[i].mask, masks[k].mask);
       const bool alike = kAlike.count({letters[i], letters[k]}) > 0;
       // Distinct pairs differ by at least 15% of their union; alike ones by 4%.
       EXPECT_LT(iou, alike ? 0.96 : 0.85) << letters[i] << " vs " << letters[k];
@@ -58,16 +50,8 @@ TEST(Letters, FrontSilhouettesDifferExceptDocumentedPairs) {
   }
 }
 
-struct Outcome {
-  int exit_code;
-  std::string output;
-};
-
-Outcome Sleight(const std::string& args) {
-  Outcome o;
-  o.exit_code = testing::RunCommand(testing::SleightBinary() + " " + args, &o.output);
-  return o;
-}
+using testing::Outcome;
+using testing::Sleight;
 
 TEST(Letters, SheetAndCheckCommands) {
   const std::string dir = testing::TempDir("letters");

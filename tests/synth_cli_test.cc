@@ -16,16 +16,8 @@ namespace sleight {
 namespace {
 namespace fs = std::filesystem;
 
-struct Outcome {
-  int exit_code;
-  std::string output;
-};
-
-Outcome Sleight(const std::string& args) {
-  Outcome o;
-  o.exit_code = testing::RunCommand(testing::SleightBinary() + " " + args, &o.output);
-  return o;
-}
+using testing::Outcome;
+using testing::Sleight;
 
 std::map<std::string, std::string> Files(const std::string& dir) {
   std::map<std::string, std::string> files;

@@ -1,5 +1,5 @@
 sleight_add_library(sleight_util
-  SOURCES error.cc atomic_file.cc json_file.cc image_io.cc progress.cc assets.cc strings.cc
+  SOURCES error.cc image.cc atomic_file.cc json_file.cc image_io.cc progress.cc assets.cc strings.cc
           optimize.cc
   DEPS nlohmann_json::nlohmann_json PkgConfig::OIIO Threads::Threads)
 target_link_libraries(sleight_util PRIVATE NLopt::nlopt)

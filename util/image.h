@@ -31,4 +31,7 @@ struct Image {
 using Image8 = Image<uint8_t>;
 using ImageF = Image<float>;
 
+// Intersection over union of two masks of one size (non-zero is set); 1 if both are empty.
+double MaskIoU(const Image8& a, const Image8& b);
+
 }  // namespace sleight

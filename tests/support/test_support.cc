@@ -57,4 +57,19 @@ int RunCommand(const std::string& command, std::string* output) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
 }
 
+Outcome Sleight(const std::string& args) {
+  Outcome o;
+  o.exit_code = RunCommand(SleightBinary() + " " + args, &o.output);
+  return o;
+}
+
+std::string ErrorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
+}
+
 }  // namespace sleight::testing

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 
 namespace sleight::testing {
@@ -20,5 +21,15 @@ std::string SleightBinary();
 
 // Runs a shell command; returns its exit code and fills stdout+stderr.
 int RunCommand(const std::string& command, std::string* output);
+
+// The sleight binary run with `args`: exit code and everything it printed.
+struct Outcome {
+  int exit_code;
+  std::string output;
+};
+Outcome Sleight(const std::string& args);
+
+// The message of the exception `f` throws, or "" if it throws none.
+std::string ErrorOf(const std::function<void()>& f);
 
 }  // namespace sleight::testing
