@@ -19,8 +19,10 @@ build_type="${BUILD_TYPE:-Release}"
 extra_cmake="${SLEIGHT_CMAKE_ARGS:-}"
 if [ "$action" = sanitize ]; then
   build_dir="${BUILD_DIR:-build-asan}"
-  build_type="${BUILD_TYPE:-RelWithDebInfo}"
-  extra_cmake="$extra_cmake -DSLEIGHT_SANITIZE=ON"
+  # -O1 without debug information: quick to build, fast enough to run, and
+  # the sanitizers' reports still name the functions.
+  build_type="${BUILD_TYPE:-Sanitize}"
+  extra_cmake="$extra_cmake -DSLEIGHT_SANITIZE=ON -DCMAKE_CXX_FLAGS_SANITIZE=-O1 -DCMAKE_C_FLAGS_SANITIZE=-O1"
 fi
 
 packages=(cmake ninja-build g++ pkg-config git
