@@ -1,0 +1,8 @@
+sleight_add_library(sleight_track
+  SOURCES features.cc
+  DEPS sleight_util ${OpenCV_LIBS})
+target_include_directories(sleight_track PUBLIC ${OpenCV_INCLUDE_DIRS})
+
+if(SLEIGHT_BUILD_TESTS)
+  sleight_add_test(track features_test DEPS sleight_track sleight_render sleight_models)
+endif()
