@@ -15,14 +15,7 @@ std::string WriteText(const std::string& name, const std::string& text) {
   return path;
 }
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const FileError& e) {
-    return e.what();
-  }
-  return "";
-}
+using testing::ErrorOf;
 
 TEST(JsonFile, MalformedJsonNamesFileAndLine) {
   const std::string path = WriteText("bad.json", "{\n  \"a\": 1,\n  \"b\": ]\n}\n");
