@@ -19,6 +19,7 @@ struct PhotoIndexRow {
 // FileError names index.csv and the line.
 std::vector<PhotoIndexRow> ReadPhotoIndex(const std::string& data_dir);
 int RunEval(int argc, char** argv);
+int RunEvalLettersCommand(int argc, char** argv);
 int RunSynth(int argc, char** argv);
 
 int RunRender(int argc, char** argv);

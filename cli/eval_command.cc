@@ -118,7 +118,8 @@ int RunEvalFit(int argc, char** argv) {
 
 int RunEval(int argc, char** argv) {
   if (argc >= 2 && std::string(argv[1]) == "fit") return RunEvalFit(argc - 1, argv + 1);
-  std::fprintf(stderr, "sleight eval: error: expected fit\n");
+  if (argc >= 2 && std::string(argv[1]) == "letters") return RunEvalLettersCommand(argc - 1, argv + 1);
+  std::fprintf(stderr, "sleight eval: error: expected fit or letters\n");
   return 2;
 }
 

@@ -19,8 +19,8 @@ constexpr Command kCommands[] = {
     {"sheet", sleight::cli::RunSheet, "render a contact sheet of poses and views"},
     {"letters", sleight::cli::RunLetters, "the pose library: letters sheet, check, convert"},
     {"fit", sleight::cli::RunFit, "fit a user profile to one photo of the open hand"},
-    {"eval", sleight::cli::RunEval, "evaluate on folders of real photos (eval fit)"},
-    {"synth", sleight::cli::RunSynth, "generate a training database (synth, synth merge, synth sheet)"},
+    {"eval", sleight::cli::RunEval, "evaluate on folders of real photos (eval fit, eval letters)"},
+    {"synth", sleight::cli::RunSynth, "training databases and test videos (synth, synth merge, synth sheet, synth sequence)"},
     {"bench", sleight::cli::RunBench, "measure speed (bench render)"},
 };
 

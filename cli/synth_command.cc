@@ -1,16 +1,23 @@
-// sleight synth: the per-user training database (generate, merge, sheet).
+// sleight synth: the per-user training database (generate, merge, sheet) and
+// synthetic fingerspelling videos of known truth (sequence).
+#include <cctype>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
 #include <random>
 
 #include "cli/commands.h"
 #include "cli/common.h"
 #include "fit/user_profile.h"
+#include "models/collision.h"
 #include "models/rig_loader.h"
 #include "render/contact_sheet.h"
 #include "synth/database.h"
 #include "synth/generator.h"
+#include "synth/sequence.h"
 #include "util/atomic_file.h"
 #include "util/error.h"
 #include "util/image_io.h"
@@ -123,11 +130,136 @@ int RunSynthSheet(int argc, char** argv) {
   });
 }
 
+void ParseSize(const std::string& text, SequenceOptions* options) {
+  const std::vector<double> v = ParseNumberList(text, "--size");
+  if (v.size() != 2 || v[0] != std::floor(v[0]) || v[1] != std::floor(v[1]))
+    throw OptionError("--size: expected WIDTH,HEIGHT in pixels, e.g. 640,480, got '" +
+                      text + "'");
+  options->width = int(v[0]);
+  options->height = int(v[1]);
+}
+
+// The codec by the container: MPEG-4 part 2 in .mp4, Motion JPEG in .avi.
+int VideoFourcc(const std::string& path) {
+  const std::string ext = std::filesystem::path(path).extension().string();
+  if (ext == ".mp4") return cv::VideoWriter::fourcc('m', 'p', '4', 'v');
+  if (ext == ".avi") return cv::VideoWriter::fourcc('M', 'J', 'P', 'G');
+  throw OptionError("--out: the video must end in .mp4 or .avi, got '" + path + "'");
+}
+
+std::string FramePath(const std::string& dir, int index) {
+  char name[32];
+  std::snprintf(name, sizeof name, "frame-%06d.png", index);
+  return (std::filesystem::path(dir) / name).string();
+}
+
+int RunSequence(int argc, char** argv) {
+  CLI::App app(
+      "Render a fingerspelled word as a video, with every frame's true pose and letter.",
+      "sleight synth sequence");
+  SequenceOptions options;
+  std::string profile_dir, out, truth_path, labels_path, frames_dir, size = "640,480";
+  unsigned profile_seed = 1;
+  app.add_option("--word", options.word,
+                 "The letters to sign (the 24 static letters a-y without j)")
+      ->capture_default_str();
+  app.add_option("--profile", profile_dir,
+                 "The user profile folder (default: a made-up hand, --profile-seed)");
+  app.add_option("--profile-seed", profile_seed,
+                 "Seed of the made-up right hand without --profile")
+      ->capture_default_str();
+  app.add_option("--out", out, "The video (.mp4: mp4v, .avi: MJPG)")->required();
+  app.add_option("--truth", truth_path,
+                 "Write every frame's pose, label and the camera as JSON");
+  app.add_option("--labels", labels_path,
+                 "Write one line per frame: its letter, or - in a transition");
+  app.add_option("--frames", frames_dir, "Also write each frame as DIR/frame-NNNNNN.png");
+  app.add_option("--size", size, "WIDTH,HEIGHT in pixels")->capture_default_str();
+  app.add_option("--fps", options.fps, "Frames a second")->capture_default_str();
+  app.add_option("--hold", options.hold_frames, "Frames each letter is held")
+      ->capture_default_str();
+  app.add_option("--transition", options.transition_frames, "Frames between two letters")
+      ->capture_default_str();
+  app.add_option("--lead", options.lead_frames,
+                 "Extra frames of the first letter at the start and the last at the end")
+      ->capture_default_str();
+  app.add_option("--yaw-range", options.yaw_range_deg,
+                 "Slow out-of-plane drift within +- degrees")
+      ->capture_default_str();
+  app.add_option("--roll-range", options.roll_range_deg,
+                 "Slow in-plane drift within +- degrees")
+      ->capture_default_str();
+  app.add_option("--drift", options.translation_px,
+                 "Slow drift of the hand in the image within +- pixels")
+      ->capture_default_str();
+  app.add_option("--distance", options.distance_m, "Camera to palm, metres")
+      ->capture_default_str();
+  app.add_option("--perturbation", options.perturbation_scale,
+                 "Per-letter finger variation, a fraction of the database's (0: none)")
+      ->capture_default_str();
+  app.add_option("--noise", options.noise_sigma, "Camera noise sigma, grey levels")
+      ->capture_default_str();
+  app.add_option("--seed", options.seed, "Seed of every random choice")
+      ->capture_default_str();
+  return RunCommand(app, argc, argv, [&] {
+    ParseSize(size, &options);
+    for (char& c : options.word)
+      c = char(std::tolower(static_cast<unsigned char>(c)));  // "Today" too
+    options.Check();
+    const int fourcc = VideoFourcc(out);
+    // The encoders round an odd size down, and the truth would not match the video.
+    if (options.width % 2 || options.height % 2)
+      throw OptionError("--size: the video needs an even width and height");
+    for (const std::string& path : {out, truth_path, labels_path})
+      if (!path.empty()) CheckWritable(path);
+    if (!frames_dir.empty()) {
+      std::error_code ec;
+      std::filesystem::create_directories(frames_dir, ec);
+      if (ec)
+        throw FileError(frames_dir, "cannot create the frames folder: " + ec.message());
+    }
+    const UserProfile profile = profile_dir.empty()
+                                    ? SyntheticProfile(Side::kRight, profile_seed)
+                                    : UserProfile::Read(profile_dir);
+    const HandRig rig = LoadDefaultRig(profile.hand);
+    const CollisionChecker checker(rig, profile.shape);
+    const std::vector<SequenceFrame> frames =
+        PlanSequence(PoseLibrary::Builtin(), checker, options);
+    Progress bar("sequence", long(frames.size()));
+    WriteAtomically(out, [&](const std::string& tmp) {
+      cv::VideoWriter writer(tmp, fourcc, options.fps,
+                             cv::Size(options.width, options.height));
+      if (!writer.isOpened())
+        throw FileError(tmp, "cannot open a video writer for this container and codec");
+      cv::Mat bgr;
+      RenderSequence(rig, profile, frames, options, [&](int index, const Image8& rgb) {
+        const cv::Mat image(rgb.height, rgb.width, CV_8UC3,
+                            const_cast<uint8_t*>(rgb.pixels.data()));
+        cv::cvtColor(image, bgr, cv::COLOR_RGB2BGR);
+        writer.write(bgr);
+        if (!frames_dir.empty()) WriteImage(FramePath(frames_dir, index), rgb);
+        bar.Add();
+      });
+      writer.release();
+    });
+    bar.Finish();
+    if (!labels_path.empty())
+      WriteFileAtomically(labels_path, SequenceLabelsText(frames));
+    if (!truth_path.empty())
+      WriteSequenceTruth(truth_path, MakeSequenceTruth(options, profile, frames));
+    std::printf("%zu frames of '%s' (%.1f s at %g fps) in %s\n", frames.size(),
+                options.word.c_str(), frames.size() / options.fps, options.fps,
+                out.c_str());
+    return 0;
+  });
+}
+
 }  // namespace
 
 int RunSynth(int argc, char** argv) {
   if (argc >= 2 && !std::strcmp(argv[1], "merge")) return RunMerge(argc - 1, argv + 1);
   if (argc >= 2 && !std::strcmp(argv[1], "sheet")) return RunSynthSheet(argc - 1, argv + 1);
+  if (argc >= 2 && !std::strcmp(argv[1], "sequence")) return RunSequence(argc - 1, argv + 1);
   return RunGenerate(argc, argv);
 }
 

@@ -168,6 +168,9 @@ Segmentation SegmentSkin(const Image8& rgb, const SkinColorModel& prior,
     const int background = cv::countNonZero((seeds == cv::GC_BGD) | (seeds == cv::GC_PR_BGD));
     if (background > 100) {
       cv::Mat bgd, fgd;
+      // GrabCut seeds its colour models with k-means on OpenCV's per-thread
+      // generator: fix it, so that a photo segments the same on any thread.
+      cv::theRNG().state = 0x5eed;
       cv::grabCut(image, seeds, cv::Rect(), bgd, fgd, options.grabcut_iterations, cv::GC_INIT_WITH_MASK);
       cv::Mat refined = (seeds == cv::GC_FGD) | (seeds == cv::GC_PR_FGD);
       int components = 0;  // the other hands were seeded as background: keep the prior's count

@@ -1,5 +1,8 @@
 #include "models/kinematics.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include <glm/gtc/matrix_transform.hpp>
 
 namespace sleight {
@@ -38,6 +41,20 @@ glm::dmat4 WorldFromHand(const HandPose& pose, double scale) {
   m = glm::rotate(m, glm::radians(pose.pitch_deg), glm::dvec3(1, 0, 0));
   m = glm::rotate(m, glm::radians(pose.yaw_deg), glm::dvec3(0, 1, 0));
   return glm::scale(m, glm::dvec3(scale));
+}
+
+HandPose ReexpressPose(const HandPose& pose, const glm::dmat4& new_from_world) {
+  const glm::dmat4 m = new_from_world * WorldFromHand(pose);
+  // R = Rz(roll) Rx(pitch) Ry(yaw): its third row is (-cos p sin y, sin p,
+  // cos p cos y) and its second column (-sin r cos p, cos r cos p, sin p).
+  // glm indexes [column][row].
+  HandPose out = pose;
+  out.translation_m = glm::dvec3(m[3]);
+  const double s = std::clamp(m[1][2], -1.0, 1.0);
+  out.pitch_deg = glm::degrees(std::asin(s));
+  out.yaw_deg = glm::degrees(std::atan2(-m[0][2], m[2][2]));
+  out.roll_deg = glm::degrees(std::atan2(-m[1][0], m[1][1]));
+  return out;
 }
 
 glm::dmat3 JointRotation(const HandRig& rig, const HandPose& pose, int joint) {

@@ -24,6 +24,12 @@ struct PosedSkeleton {
 // world_from_hand for a pose: T(translation) * Rz(roll) * Rx(pitch) * Ry(yaw) * scale.
 glm::dmat4 WorldFromHand(const HandPose& pose, double scale = 1.0);
 
+// The same hand seen from another frame: the wrist's translation and
+// yaw/pitch/roll such that WorldFromHand(result) = new_from_world *
+// WorldFromHand(pose) (rigid; the finger angles are unchanged). With
+// new_from_world a camera's cam_from_world, the pose in the camera's frame.
+HandPose ReexpressPose(const HandPose& pose, const glm::dmat4& new_from_world);
+
 // The rotation a joint turns by for the pose, in the joint's local frame.
 glm::dmat3 JointRotation(const HandRig& rig, const HandPose& pose, int joint);
 

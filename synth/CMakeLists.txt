@@ -1,6 +1,6 @@
 find_package(ZLIB REQUIRED)
 sleight_add_library(sleight_synth
-  SOURCES perturbation.cc database.cc generator.cc
+  SOURCES perturbation.cc database.cc generator.cc sequence.cc
   DEPS sleight_fit sleight_render sleight_models sleight_util ${OpenCV_LIBS})
 target_link_libraries(sleight_synth PRIVATE ZLIB::ZLIB)
 target_include_directories(sleight_synth PUBLIC ${OpenCV_INCLUDE_DIRS})
@@ -8,4 +8,6 @@ target_include_directories(sleight_synth PUBLIC ${OpenCV_INCLUDE_DIRS})
 if(SLEIGHT_BUILD_TESTS)
   sleight_add_test(synth database_test DEPS sleight_synth)
   sleight_add_test(synth generator_test DEPS sleight_synth)
+  sleight_add_test(synth sequence_test DEPS sleight_synth)
+  add_dependencies(synth_sequence_test sleight)  # runs `sleight synth sequence`
 endif()

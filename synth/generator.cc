@@ -94,18 +94,26 @@ void Degrade(const SampleParams& s, Image8* grey) {
   }
 }
 
-RenderRequest RequestFor(const HandRig& rig, const SampleParams& s,
-                         const std::shared_ptr<const Image8>& texture, int size) {
-  RenderRequest request;
-  request.pose = s.pose;
-  request.shape = s.shape;
+}  // namespace
+
+Camera SampleCamera(const HandRig& rig, const SampleParams& s, int size) {
   ViewPlacement view;
   view.yaw_deg = s.view_yaw_deg;
   view.pitch_deg = s.view_pitch_deg;
   view.roll_deg = s.camera_roll_deg;
   view.distance_m = s.camera_distance_m;
   view.target_in_world = HandCentre(rig, s.shape, s.pose);
-  request.camera = MakeCamera(size, size, view);
+  return MakeCamera(size, size, view);
+}
+
+namespace {
+
+RenderRequest RequestFor(const HandRig& rig, const SampleParams& s,
+                         const std::shared_ptr<const Image8>& texture, int size) {
+  RenderRequest request;
+  request.pose = s.pose;
+  request.shape = s.shape;
+  request.camera = SampleCamera(rig, s, size);
   request.lighting.direction_in_cam = s.light_direction;
   request.lighting.ambient = s.ambient;
   request.lighting.intensity = s.intensity;

@@ -61,6 +61,9 @@ void MergeShards(const std::vector<std::string>& shard_dirs, const std::string& 
 Image8 DatabaseSheet(const DatabaseReader& reader, int per_letter, uint64_t seed,
                      const std::string& title);
 
+// The camera a sample is rendered with (size x size pixels).
+Camera SampleCamera(const HandRig& rig, const SampleParams& params, int size);
+
 // Renders one sample from its parameters (what the generator does for each,
 // and how a test checks a stored image).
 Sample RenderSample(Renderer& renderer, const SampleParams& params,

@@ -1,6 +1,6 @@
 sleight_add_library(sleight_track
-  SOURCES features.cc
-  DEPS sleight_util ${OpenCV_LIBS})
+  SOURCES features.cc hand_regions.cc classifier.cc model.cc confusion.cc
+  DEPS sleight_synth sleight_fit sleight_util ${OpenCV_LIBS} Eigen3::Eigen)
 target_include_directories(sleight_track PUBLIC ${OpenCV_INCLUDE_DIRS})
 
 if(SLEIGHT_BUILD_TESTS)

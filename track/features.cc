@@ -2,15 +2,58 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <opencv2/imgproc.hpp>
 
 #include "util/error.h"
+#include "util/strings.h"
 
 namespace sleight {
 namespace {
 
 cv::Mat View(const Image8& image) {
   return cv::Mat(image.height, image.width, CV_8UC1, const_cast<uint8_t*>(image.pixels.data()));
+}
+
+// Bilinear sample of a float image (zero outside).
+float Sample(const cv::Mat& image, float x, float y) {
+  const int x0 = int(std::floor(x)), y0 = int(std::floor(y));
+  const float fx = x - x0, fy = y - y0;
+  auto at = [&](int xx, int yy) {
+    return xx < 0 || yy < 0 || xx >= image.cols || yy >= image.rows ? 0.0f : image.at<float>(yy, xx);
+  };
+  return (1 - fy) * ((1 - fx) * at(x0, y0) + fx * at(x0 + 1, y0)) +
+         fy * ((1 - fx) * at(x0, y0 + 1) + fx * at(x0 + 1, y0 + 1));
+}
+
+// The DFT magnitudes of `image` sampled on the concentric circles around
+// the canonical square's centre, appended to `feature`.
+void AppendRings(const cv::Mat& image, const FeatureOptions& options, std::vector<float>* feature) {
+  const int r = options.canonical_radius_px;
+  std::vector<std::complex<float>> samples, spectrum;
+  for (int k = 1; k <= options.circles; ++k) {
+    const int n = options.points_on_innermost * k;
+    const double rho = double(k) / options.circles * r;
+    samples.resize(n);
+    for (int i = 0; i < n; ++i) {
+      const double theta = 2 * M_PI * i / n;
+      // Pixel centres sit at integer + 0.5; the circle's centre at r + 0.5.
+      samples[i] = Sample(image, float(r + rho * std::cos(theta)), float(r + rho * std::sin(theta)));
+    }
+    cv::Mat in(1, n, CV_32FC2, samples.data()), out;
+    cv::dft(in, out);
+    const auto* c = out.ptr<std::complex<float>>();
+    const float norm = 1.0f / std::sqrt(float(n));
+    for (int i = 0; i < n; ++i) feature->push_back(std::abs(c[i]) * norm);
+  }
+}
+
+void NormaliseTail(std::vector<float>* feature, size_t from) {
+  double sum = 0;
+  for (size_t i = from; i < feature->size(); ++i) sum += double((*feature)[i]) * (*feature)[i];
+  if (sum <= 0) return;
+  const float s = float(1.0 / std::sqrt(sum));
+  for (size_t i = from; i < feature->size(); ++i) (*feature)[i] *= s;
 }
 
 }  // namespace
@@ -32,6 +75,33 @@ Circle CircumCircle(const Image8& mask) {
   return {centre.x + 0.5, centre.y + 0.5, radius + 0.5};
 }
 
+Ellipse MomentEllipse(const Image8& mask) {
+  SLEIGHT_ASSERT(mask.channels == 1, "MomentEllipse needs a one-channel mask");
+  const cv::Moments m = cv::moments(View(mask) > 0, true);
+  Ellipse e;
+  if (m.m00 <= 0) return e;
+  e.cx = m.m10 / m.m00 + 0.5;
+  e.cy = m.m01 / m.m00 + 0.5;
+  const double a = m.mu20 / m.m00, b = m.mu11 / m.m00, c = m.mu02 / m.m00;
+  const double root = std::sqrt(4 * b * b + (a - c) * (a - c));
+  const double l1 = (a + c + root) / 2, l2 = std::max(0.0, (a + c - root) / 2);
+  e.major = 4 * std::sqrt(l1);  // a uniform ellipse's axis is 4 standard deviations long
+  e.minor = 4 * std::sqrt(l2);
+  // The direction in (u, v) is atan2(2b, a - c) / 2; flip v for the screen angle.
+  double angle = -0.5 * std::atan2(2 * b, a - c) * 180 / M_PI;
+  if (angle < 0) angle += 180;
+  if (angle >= 180) angle -= 180;
+  e.angle_deg = angle;
+  return e;
+}
+
+FeatureOptions FeatureOptions::Paper() {
+  FeatureOptions options;
+  options.channels = kChannelGrey;
+  options.normalise_channels = false;
+  return options;
+}
+
 void FeatureOptions::Check() const {
   if (circles < 1 || circles > 200) throw OptionError("features: circles must be 1..200");
   if (points_on_innermost < 1 || points_on_innermost > 100)
@@ -40,9 +110,46 @@ void FeatureOptions::Check() const {
     throw OptionError("features: canonical_radius_px must be 8..512");
   if (!(smoothing_width_px >= 0 && smoothing_width_px <= 64))
     throw OptionError("features: smoothing_width_px must be 0..64");
+  if ((channels & (kChannelGrey | kChannelSilhouette | kChannelDetail)) == 0 || channels > 31)
+    throw OptionError("features: channels need grey, silhouette or detail rings");
+  if (grid_size < 2 || grid_size > 64) throw OptionError("features: grid_size must be 2..64");
+  if (!(grid_weight >= 0 && grid_weight <= 100)) throw OptionError("features: grid_weight must be 0..100");
+  if (!(detail_scale > 0 && detail_scale <= 1)) throw OptionError("features: detail_scale must be in (0, 1]");
+  if (!(orientation_weight >= 0 && orientation_weight <= 100))
+    throw OptionError("features: orientation_weight must be 0..100");
 }
 
-int FeatureOptions::dimension() const { return points_on_innermost * circles * (circles + 1) / 2; }
+int FeatureOptions::ring_values() const { return points_on_innermost * circles * (circles + 1) / 2; }
+
+int FeatureOptions::dimension() const {
+  const int rings = ((channels & kChannelGrey) ? 1 : 0) + ((channels & kChannelSilhouette) ? 1 : 0) +
+                    ((channels & kChannelDetail) ? 1 : 0);
+  return rings * ring_values() + ((channels & kChannelOrientation) ? 4 : 0) +
+         ((channels & kChannelGrid) ? grid_size * grid_size : 0);
+}
+
+std::string FeatureOptions::ChannelNames() const {
+  std::vector<std::string> names;
+  if (channels & kChannelGrey) names.push_back("grey");
+  if (channels & kChannelSilhouette) names.push_back("silhouette");
+  if (channels & kChannelDetail) names.push_back("detail");
+  if (channels & kChannelGrid) names.push_back("grid");
+  if (channels & kChannelOrientation) names.push_back("orientation");
+  return JoinStrings(names, "+");
+}
+
+unsigned FeatureOptions::ParseChannels(const std::string& names) {
+  unsigned channels = 0;
+  for (const std::string& name : SplitString(names, '+')) {
+    if (name == "grey") channels |= kChannelGrey;
+    else if (name == "silhouette") channels |= kChannelSilhouette;
+    else if (name == "orientation") channels |= kChannelOrientation;
+    else if (name == "detail") channels |= kChannelDetail;
+    else if (name == "grid") channels |= kChannelGrid;
+    else throw OptionError("features: unknown channel '" + name + "' (grey, silhouette, detail, orientation)");
+  }
+  return channels;
+}
 
 std::vector<float> InvariantFeature(const Image8& grey, const Image8& mask, const FeatureOptions& options) {
   options.Check();
@@ -53,52 +160,104 @@ std::vector<float> InvariantFeature(const Image8& grey, const Image8& mask, cons
   if (circle.radius <= 0) return {};
 
   // Refer the masked grey image to the circle: centre at the middle of a
-  // square of side 2R + 1, circum-radius R.
+  // square of side 2R + 1, circum-radius R (translation and scale, section 4).
   const int r = options.canonical_radius_px, side = 2 * r + 1;
   const double s = r / circle.radius;
   const cv::Mat warp = (cv::Mat_<double>(2, 3) << s, 0, r + 0.5 - s * circle.cx, 0, s, r + 0.5 - s * circle.cy);
-  cv::Mat masked = cv::Mat::zeros(grey.height, grey.width, CV_8UC1);
-  View(grey).copyTo(masked, View(mask) > 0);
+  // Only the circle's square matters: mask the grey image there alone.
+  const cv::Rect square = cv::Rect(int(circle.cx - circle.radius) - 1, int(circle.cy - circle.radius) - 1,
+                                   int(2 * circle.radius) + 3, int(2 * circle.radius) + 3) &
+                          cv::Rect(0, 0, grey.width, grey.height);
+  const cv::Mat mask_roi = View(mask)(square) > 0;
+  cv::Mat masked = cv::Mat::zeros(square.size(), CV_8UC1);
+  View(grey)(square).copyTo(masked, mask_roi);
+  cv::Mat roi_warp = warp.clone();
+  roi_warp.at<double>(0, 2) += s * square.x;
+  roi_warp.at<double>(1, 2) += s * square.y;
+  const int interpolation = s < 1 ? cv::INTER_AREA : cv::INTER_LINEAR;
   cv::Mat canonical, canonical_mask;
-  cv::warpAffine(masked, canonical, warp, cv::Size(side, side), cv::INTER_AREA, cv::BORDER_CONSTANT, 0);
-  cv::warpAffine(View(mask) > 0, canonical_mask, warp, cv::Size(side, side), cv::INTER_LINEAR,
+  cv::warpAffine(masked, canonical, roi_warp, cv::Size(side, side), interpolation, cv::BORDER_CONSTANT, 0);
+  cv::warpAffine(mask_roi, canonical_mask, roi_warp, cv::Size(side, side), cv::INTER_LINEAR,
                  cv::BORDER_CONSTANT, 0);
   canonical_mask = canonical_mask >= 128;
-
-  // Threshold at the hand's median grey level (the paper's lighting
-  // normalisation), then smooth.
-  std::vector<uint8_t> values;
-  for (int y = 0; y < side; ++y)
-    for (int x = 0; x < side; ++x)
-      if (canonical_mask.at<uint8_t>(y, x)) values.push_back(canonical.at<uint8_t>(y, x));
-  if (values.empty()) return {};
-  std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
-  const uint8_t median = values[values.size() / 2];
-  cv::Mat binary = cv::Mat::zeros(side, side, CV_32F);
-  binary.setTo(1.0f, (canonical > median) & canonical_mask);
-  if (options.smoothing_width_px > 0)
-    cv::GaussianBlur(binary, binary, cv::Size(), options.smoothing_width_px / 2.3548);
-
-  // Equidistant points on concentric circles; DFT magnitudes per circle.
+  const double sigma = options.smoothing_width_px / 2.3548;  // full width at half maximum
   std::vector<float> feature;
   feature.reserve(options.dimension());
-  for (int k = 1; k <= options.circles; ++k) {
-    const int n = options.points_on_innermost * k;
-    const double rho = double(k) / options.circles * r;
-    cv::Mat samples(1, n, CV_32F);
-    for (int i = 0; i < n; ++i) {
-      const double theta = 2 * M_PI * i / n;
-      const float x = float(r + rho * std::cos(theta)), y = float(r + rho * std::sin(theta));
-      cv::Mat pixel;
-      cv::getRectSubPix(binary, cv::Size(1, 1), cv::Point2f(x, y), pixel);
-      samples.at<float>(0, i) = pixel.at<float>(0, 0);
-    }
-    cv::Mat spectrum;
-    cv::dft(samples, spectrum, cv::DFT_COMPLEX_OUTPUT);
-    for (int i = 0; i < n; ++i) {
-      const cv::Vec2f c = spectrum.at<cv::Vec2f>(0, i);
-      feature.push_back(std::hypot(c[0], c[1]) / std::sqrt(float(n)));
-    }
+
+  if (options.channels & kChannelGrey) {
+    // Threshold at the hand's median grey level (the paper's lighting
+    // normalisation), then smooth.
+    std::vector<uint8_t> values;
+    values.reserve(side * side);
+    for (int y = 0; y < side; ++y)
+      for (int x = 0; x < side; ++x)
+        if (canonical_mask.at<uint8_t>(y, x)) values.push_back(canonical.at<uint8_t>(y, x));
+    if (values.empty()) return {};
+    std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
+    const uint8_t median = values[values.size() / 2];
+    cv::Mat binary = cv::Mat::zeros(side, side, CV_32F);
+    binary.setTo(1.0f, (canonical > median) & canonical_mask);
+    if (sigma > 0) cv::GaussianBlur(binary, binary, cv::Size(), sigma);
+    AppendRings(binary, options, &feature);
+    if (options.normalise_channels) NormaliseTail(&feature, 0);
+  }
+  if (options.channels & kChannelSilhouette) {
+    cv::Mat silhouette;
+    canonical_mask.convertTo(silhouette, CV_32F, 1.0 / 255);
+    if (sigma > 0) cv::GaussianBlur(silhouette, silhouette, cv::Size(), sigma);
+    const size_t from = feature.size();
+    AppendRings(silhouette, options, &feature);
+    if (options.normalise_channels) NormaliseTail(&feature, from);
+  }
+  if (options.channels & kChannelDetail) {
+    // Directional light shades a whole side of the hand, which the median
+    // threshold turns into a half-moon; the grey level less its local mean
+    // (normalised convolution inside the silhouette) keeps the creases and
+    // the edges of folded fingers and drops the shading.
+    cv::Mat grey_f, inside;
+    canonical.convertTo(grey_f, CV_32F);
+    canonical_mask.convertTo(inside, CV_32F, 1.0 / 255);
+    cv::Mat mean_num, mean_den;
+    const double local = options.detail_scale * r;
+    cv::GaussianBlur(grey_f.mul(inside), mean_num, cv::Size(), local);
+    cv::GaussianBlur(inside, mean_den, cv::Size(), local);
+    cv::Mat detail = grey_f - mean_num / cv::max(mean_den, 1e-3);
+    std::vector<float> values;
+    for (int y = 0; y < side; ++y)
+      for (int x = 0; x < side; ++x)
+        if (canonical_mask.at<uint8_t>(y, x)) values.push_back(detail.at<float>(y, x));
+    if (values.empty()) return {};
+    std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
+    const float median = values[values.size() / 2];
+    cv::Mat binary = cv::Mat::zeros(side, side, CV_32F);
+    binary.setTo(1.0f, (detail > median) & canonical_mask);
+    if (sigma > 0) cv::GaussianBlur(binary, binary, cv::Size(), sigma);
+    const size_t from = feature.size();
+    AppendRings(binary, options, &feature);
+    if (options.normalise_channels) NormaliseTail(&feature, from);
+  }
+  if (options.channels & kChannelGrid) {
+    // The silhouette as it stands, on a coarse grid over the circle's square.
+    cv::Mat silhouette, grid;
+    canonical_mask.convertTo(silhouette, CV_32F, 1.0 / 255);
+    cv::resize(silhouette, grid, cv::Size(options.grid_size, options.grid_size), 0, 0, cv::INTER_AREA);
+    const size_t from = feature.size();
+    for (int y = 0; y < grid.rows; ++y)
+      for (int x = 0; x < grid.cols; ++x) feature.push_back(grid.at<float>(y, x));
+    NormaliseTail(&feature, from);
+    for (size_t i = from; i < feature.size(); ++i) feature[i] *= float(options.grid_weight);
+  }
+  if (options.channels & kChannelOrientation) {
+    // The axis (doubled angle: undirected), weighted by elongation, and the
+    // direction from the circle's centre to the silhouette's centroid
+    // (directed: fingers up or down), in units of the radius.
+    const Ellipse e = MomentEllipse(mask);
+    const double elongation = e.major > 0 ? 1 - e.minor / e.major : 0;
+    const double t = 2 * e.angle_deg * M_PI / 180, w = options.orientation_weight;
+    feature.push_back(float(w * elongation * std::cos(t)));
+    feature.push_back(float(w * elongation * std::sin(t)));
+    feature.push_back(float(w * (e.cx - circle.cx) / circle.radius));
+    feature.push_back(float(w * (e.cy - circle.cy) / circle.radius));
   }
   return feature;
 }

@@ -49,9 +49,9 @@ class FeaturesTest : public ::testing::Test {
   }
   // The feature of the rendered letter after an in-image transform.
   std::vector<float> Feature(const RenderResult& r, double degrees = 0, double scale = 1,
-                             cv::Point2f shift = {0, 0}) {
+                             cv::Point2f shift = {0, 0}, const FeatureOptions& options = FeatureOptions::Paper()) {
     return InvariantFeature(Transform(r.grey, degrees, scale, shift, cv::INTER_LINEAR),
-                            Transform(r.mask, degrees, scale, shift, cv::INTER_NEAREST));
+                            Transform(r.mask, degrees, scale, shift, cv::INTER_NEAREST), options);
   }
   HandRig rig_;
   Renderer renderer_;
@@ -69,8 +69,9 @@ TEST(CircumCircle, OfADisc) {
 }
 
 TEST_F(FeaturesTest, HasThePapersDimension) {
-  EXPECT_EQ(FeatureOptions{}.dimension(), 1050);
-  EXPECT_EQ(Feature(Render("b")).size(), 1050u);
+  EXPECT_EQ(FeatureOptions::Paper().dimension(), 1050);
+  EXPECT_EQ(Feature(Render("b"), 0, 1, {0, 0}, FeatureOptions::Paper()).size(), 1050u);
+  EXPECT_EQ(Feature(Render("b"), 0, 1, {0, 0}, FeatureOptions{}).size(), size_t(FeatureOptions{}.dimension()));
   EXPECT_TRUE(InvariantFeature(Image8(32, 32, 1), Image8(32, 32, 1)).empty());
   FeatureOptions bad;
   bad.circles = 0;

@@ -38,4 +38,11 @@ std::vector<double> ParseNumberList(const std::string& text, const std::string& 
   return values;
 }
 
+
+std::string JoinStrings(const std::vector<std::string>& parts, const std::string& separator) {
+  std::string out;
+  for (size_t i = 0; i < parts.size(); ++i) out += (i ? separator : "") + parts[i];
+  return out;
+}
+
 }  // namespace sleight

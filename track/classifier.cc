@@ -1,0 +1,484 @@
+#include "track/classifier.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <istream>
+#include <map>
+#include <numeric>
+#include <ostream>
+#include <queue>
+#include <random>
+#include <sstream>
+
+#include "util/error.h"
+
+namespace sleight {
+namespace {
+
+using Eigen::MatrixXf;
+using Eigen::VectorXf;
+
+// An orthonormal basis (D x d) of the best d-dimensional subspace through
+// the origin for the rows of x (n x D): the top right singular vectors, by
+// a randomised range finder (Halko, Martinsson, Tropp 2011) with two power
+// iterations; exact enough for the residuals and far cheaper than a full
+// SVD of thousands of 1,000-dimensional rows.
+MatrixXf TopSubspace(const MatrixXf& x, int d, uint64_t seed) {
+  const int n = int(x.rows()), dim = int(x.cols());
+  d = std::min({d, n, dim});
+  if (d <= 0) return MatrixXf(dim, 0);
+  if (n <= 400) {
+    // Small groups: the Gram matrix's eigenvectors directly.
+    const MatrixXf gram = x * x.transpose();
+    Eigen::SelfAdjointEigenSolver<MatrixXf> eig(gram);
+    MatrixXf basis(dim, d);
+    int kept = 0;
+    for (int i = n - 1; i >= 0 && kept < d; --i) {
+      const float lambda = eig.eigenvalues()(i);
+      if (lambda <= 1e-12f) break;
+      basis.col(kept++) = x.transpose() * eig.eigenvectors().col(i) / std::sqrt(lambda);
+    }
+    return basis.leftCols(kept);
+  }
+  const int l = std::min(d + 8, dim);
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<float> normal;
+  MatrixXf omega(dim, l);
+  for (int i = 0; i < omega.size(); ++i) omega.data()[i] = normal(rng);
+  MatrixXf y = x * omega;
+  for (int q = 0; q < 2; ++q) {
+    y = Eigen::HouseholderQR<MatrixXf>(y).householderQ() * MatrixXf::Identity(n, l);
+    y = x * (x.transpose() * y);
+  }
+  const MatrixXf q = Eigen::HouseholderQR<MatrixXf>(y).householderQ() * MatrixXf::Identity(n, l);
+  const MatrixXf b = q.transpose() * x;  // l x D
+  Eigen::SelfAdjointEigenSolver<MatrixXf> eig(b * b.transpose());
+  MatrixXf basis(dim, d);
+  int kept = 0;
+  for (int i = l - 1; i >= 0 && kept < d; --i) {
+    const float lambda = eig.eigenvalues()(i);
+    if (lambda <= 1e-12f) break;
+    basis.col(kept++) = b.transpose() * eig.eigenvectors().col(i) / std::sqrt(lambda);
+  }
+  return basis.leftCols(kept);
+}
+
+// At most `limit` of `members`, evenly spread (deterministic).
+std::vector<int> Subsample(const std::vector<int>& members, int limit) {
+  if (int(members.size()) <= limit) return members;
+  std::vector<int> out(limit);
+  for (int i = 0; i < limit; ++i) out[i] = members[size_t(double(i) * members.size() / limit)];
+  return out;
+}
+
+template <typename T>
+void Put(std::ostream& out, const T& value) {
+  out.write(reinterpret_cast<const char*>(&value), sizeof(T));
+}
+template <typename T>
+T Get(std::istream& in, const std::string& source) {
+  T value{};
+  if (!in.read(reinterpret_cast<char*>(&value), sizeof(T))) throw FileError(source, "truncated classifier");
+  return value;
+}
+void PutFloats(std::ostream& out, const float* data, long n) {
+  Put<int64_t>(out, n);
+  out.write(reinterpret_cast<const char*>(data), std::streamsize(n * sizeof(float)));
+}
+std::vector<float> GetFloats(std::istream& in, const std::string& source, long limit) {
+  const int64_t n = Get<int64_t>(in, source);
+  if (n < 0 || n > limit) throw FileError(source, "corrupt classifier (an array of " + std::to_string(n) + ")");
+  std::vector<float> v(n);
+  if (!in.read(reinterpret_cast<char*>(v.data()), std::streamsize(n * sizeof(float))))
+    throw FileError(source, "truncated classifier");
+  return v;
+}
+
+}  // namespace
+
+void ClassifierOptions::Check() const {
+  if (method != "tree" && method != "nearest")
+    throw OptionError("--method: expected tree or nearest, got '" + method + "'");
+  if (project_dims < 0 || project_dims > 4096) throw OptionError("--project: must be 0..4096");
+  if (subspace_dims < 1 || subspace_dims > 512) throw OptionError("--subspace-dims: must be 1..512");
+  if (!(residual_threshold > 0 && residual_threshold < 1))
+    throw OptionError("--residual-threshold: must be in (0, 1)");
+  if (!(soft_threshold >= 0 && soft_threshold < 1)) throw OptionError("--soft-threshold: must be in [0, 1)");
+  if (search_leaves < 1 || search_leaves > 1024) throw OptionError("--search-leaves: must be 1..1024");
+  if (neighbours < 1 || neighbours > 255) throw OptionError("--neighbours: must be 1..255");
+  if (em_iterations < 1 || em_iterations > 1000) throw OptionError("--em-iterations: must be 1..1000");
+  if (min_leaf < 2) throw OptionError("--min-leaf: must be at least 2");
+  if (max_depth < 0 || max_depth > 64) throw OptionError("--max-depth: must be 0..64");
+  if (fit_samples < 50) throw OptionError("--fit-samples: must be at least 50");
+}
+
+std::string ClassifierSummary::ToString() const {
+  std::ostringstream s;
+  s << samples << " samples of " << dimension << " values";
+  if (projected_dimension != dimension) s << " (projected to " << projected_dimension << ")";
+  if (nodes > 0) s << ", tree of " << nodes << " nodes, " << leaves << " leaves, depth " << depth
+                   << ", " << leaf_members << " leaf members";
+  s << ", " << seconds << " s";
+  return s.str();
+}
+
+double Classifier::Residual(const Node& node, const VectorXf& f) const {
+  const double total = f.squaredNorm();
+  if (total <= 0) return 0;
+  double rest;
+  if (node.mean.size() > 0) {
+    const VectorXf c = f - node.mean;
+    rest = c.squaredNorm() - (node.basis.transpose() * c).squaredNorm();
+  } else {
+    rest = total - (node.basis.transpose() * f).squaredNorm();
+  }
+  return std::sqrt(std::max(0.0, rest) / total);
+}
+
+Classifier::Node Classifier::FitNode(const std::vector<int>& members) const {
+  const std::vector<int> fit = Subsample(members, options_.fit_samples);
+  MatrixXf x(fit.size(), samples_.cols());
+  for (size_t i = 0; i < fit.size(); ++i) x.row(i) = samples_.row(fit[i]);
+  Node node;
+  if (options_.centre_subspaces) {
+    node.mean = x.colwise().mean().transpose();
+    x.rowwise() -= node.mean.transpose();
+  }
+  node.basis = TopSubspace(x, options_.subspace_dims, options_.seed + members.size());
+  return node;
+}
+
+// VQPCA with k = 2 (Kambhatla and Leen): start from the two halves along the
+// group's principal direction, then alternate fitting each half's subspace
+// and moving every sample to the subspace with the smaller residual.
+void Classifier::Split(const std::vector<int>& members, std::vector<int>* a, std::vector<int>* b) const {
+  const std::vector<int> fit = Subsample(members, options_.fit_samples);
+  MatrixXf x(fit.size(), samples_.cols());
+  for (size_t i = 0; i < fit.size(); ++i) x.row(i) = samples_.row(fit[i]);
+  const VectorXf mean = x.colwise().mean().transpose();
+  MatrixXf centred = x.rowwise() - mean.transpose();
+  const MatrixXf axis = TopSubspace(centred, 1, options_.seed + 7 * members.size());
+  std::vector<int> side(fit.size(), 0);
+  if (axis.cols() == 1) {
+    VectorXf t = centred * axis.col(0);
+    std::vector<float> sorted(t.data(), t.data() + t.size());
+    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+    const float median = sorted[sorted.size() / 2];
+    for (size_t i = 0; i < fit.size(); ++i) side[i] = t(i) > median ? 1 : 0;
+  } else {
+    for (size_t i = 0; i < fit.size(); ++i) side[i] = int(i % 2);
+  }
+  Node nodes[2];
+  auto refit = [&] {
+    for (int s = 0; s < 2; ++s) {
+      std::vector<int> group;
+      for (size_t i = 0; i < fit.size(); ++i)
+        if (side[i] == s) group.push_back(fit[i]);
+      nodes[s] = FitNode(group);
+    }
+  };
+  for (int iteration = 0; iteration < options_.em_iterations; ++iteration) {
+    refit();
+    int moved = 0, count1 = 0;
+    for (size_t i = 0; i < fit.size(); ++i) {
+      const VectorXf f = samples_.row(fit[i]).transpose();
+      const int s = Residual(nodes[1], f) < Residual(nodes[0], f) ? 1 : 0;
+      moved += s != side[i];
+      side[i] = s;
+      count1 += s;
+    }
+    if (count1 == 0 || count1 == int(fit.size())) break;  // collapsed: the caller makes a leaf
+    if (moved == 0) break;
+  }
+  refit();
+  // Every member (not only the fitted ones) to its better subspace; softened,
+  // to both when both residuals are small.
+  a->clear();
+  b->clear();
+  for (int m : members) {
+    const VectorXf f = samples_.row(m).transpose();
+    const double r0 = Residual(nodes[0], f), r1 = Residual(nodes[1], f);
+    const double soft = options_.soft_threshold;
+    if (soft > 0 && r0 < soft && r1 < soft) {
+      a->push_back(m);
+      b->push_back(m);
+    } else {
+      (r1 < r0 ? b : a)->push_back(m);
+    }
+  }
+}
+
+int Classifier::Build(const std::vector<int>& members, int depth) {
+  const int index = int(nodes_.size());
+  nodes_.push_back(FitNode(members));
+  summary_.depth = std::max(summary_.depth, depth);
+  double worst = 0;
+  for (int m : members) worst = std::max(worst, Residual(nodes_[index], samples_.row(m).transpose()));
+  std::vector<int> a, b;
+  const bool split = worst >= options_.residual_threshold && int(members.size()) >= options_.min_leaf &&
+                     depth < options_.max_depth;
+  if (split) Split(members, &a, &b);
+  // A split that leaves a side empty, or (softened) gives a side everything, stops.
+  if (!split || a.empty() || b.empty() || a.size() == members.size() || b.size() == members.size()) {
+    nodes_[index].members = members;
+    summary_.leaves++;
+    summary_.leaf_members += long(members.size());
+    return index;
+  }
+  const int left = Build(a, depth + 1);
+  const int right = Build(b, depth + 1);
+  nodes_[index].left = left;
+  nodes_[index].right = right;
+  return index;
+}
+
+Classifier Classifier::Train(const FeatureMatrix& features, const std::vector<int>& labels,
+                             const ClassifierOptions& options) {
+  options.Check();
+  if (features.rows() == 0) throw OptionError("train: no samples");
+  SLEIGHT_ASSERT(long(labels.size()) == features.rows(), "one label per sample");
+  const auto start = std::chrono::steady_clock::now();
+  Classifier c;
+  c.options_ = options;
+  c.dimension_ = int(features.cols());
+  c.labels_ = labels;
+  if (options.project_dims > 0 && options.project_dims < features.cols()) {
+    std::vector<int> all(features.rows());
+    std::iota(all.begin(), all.end(), 0);
+    const std::vector<int> fit = Subsample(all, std::max(options.fit_samples, 4 * options.project_dims));
+    MatrixXf x(fit.size(), features.cols());
+    for (size_t i = 0; i < fit.size(); ++i) x.row(i) = features.row(fit[i]);
+    c.projection_mean_ = x.colwise().mean().transpose();
+    x.rowwise() -= c.projection_mean_.transpose();
+    c.projection_ = TopSubspace(x, options.project_dims, options.seed);
+    c.samples_ = (features.rowwise() - c.projection_mean_.transpose()) * c.projection_;
+  } else {
+    c.samples_ = features;
+  }
+  c.norms2_ = c.samples_.rowwise().squaredNorm();
+  if (options.method == "tree") {
+    std::vector<int> all(features.rows());
+    std::iota(all.begin(), all.end(), 0);
+    c.Build(all, 0);
+  }
+  c.summary_.samples = long(features.rows());
+  c.summary_.dimension = c.dimension_;
+  c.summary_.projected_dimension = int(c.samples_.cols());
+  c.summary_.nodes = int(c.nodes_.size());
+  c.summary_.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return c;
+}
+
+// The k nearest of `members` (all samples if null) by Euclidean distance,
+// merged into `best` (its `candidates` counts the samples compared).
+void Classifier::Nearest(const VectorXf& f, const std::vector<int>* members, long exclude,
+                         Prediction* best) const {
+  const float f2 = f.squaredNorm();
+  const int k = options_.neighbours;
+  std::vector<std::pair<float, int>> found;
+  auto consider = [&](int i, float d2) {
+    if (i == exclude) return;
+    if (int(found.size()) < k) {
+      found.emplace_back(d2, i);
+      std::push_heap(found.begin(), found.end());
+    } else if (d2 < found.front().first) {
+      std::pop_heap(found.begin(), found.end());
+      found.back() = {d2, i};
+      std::push_heap(found.begin(), found.end());
+    }
+  };
+  if (members == nullptr) {
+    const VectorXf dots = samples_ * f;
+    for (long i = 0; i < samples_.rows(); ++i) consider(int(i), norms2_(i) + f2 - 2 * dots(i));
+    best->candidates += samples_.rows();
+  } else {
+    for (int i : *members) consider(i, norms2_(i) + f2 - 2 * samples_.row(i).dot(f));
+    best->candidates += long(members->size());
+  }
+  std::sort(found.begin(), found.end());
+  if (found.empty()) return;
+  best->sample = found.front().second;
+  best->distance = std::sqrt(std::max(0.0f, found.front().first));
+  best->label = labels_[best->sample];
+  if (k > 1) {
+    // Vote, weighted by rank so that ties go to the nearer; the reported
+    // sample is the nearest of the winning label.
+    std::map<int, double> votes;
+    for (size_t r = 0; r < found.size(); ++r) votes[labels_[found[r].second]] += 1.0 + 1e-3 * (k - double(r));
+    best->label = std::max_element(votes.begin(), votes.end(), [](auto& a, auto& b) {
+                    return a.second < b.second;
+                  })->first;
+    for (const auto& [d2, i] : found)
+      if (labels_[i] == best->label) {
+        best->sample = i;
+        best->distance = std::sqrt(std::max(0.0f, d2));
+        break;
+      }
+  }
+}
+
+Prediction Classifier::Predict(const float* feature, long exclude) const {
+  SLEIGHT_ASSERT(!labels_.empty(), "Predict on an untrained classifier");
+  VectorXf f = Eigen::Map<const VectorXf>(feature, dimension_);
+  if (projection_.size() > 0) f = projection_.transpose() * (f - projection_mean_);
+  Prediction best;
+  if (nodes_.empty()) {
+    Nearest(f, nullptr, exclude, &best);
+    return best;
+  }
+  // Best-first descent by residual: with one leaf, the paper's greedy
+  // descent; with more, the next most promising branches as well.
+  using Entry = std::pair<double, int>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> frontier;
+  frontier.push({Residual(nodes_[0], f), 0});
+  std::vector<int> candidates;
+  int leaves = 0;
+  while (!frontier.empty() && leaves < options_.search_leaves) {
+    const auto [residual, index] = frontier.top();
+    frontier.pop();
+    const Node& node = nodes_[index];
+    if (node.leaf()) {
+      if (leaves == 0) best.residual = residual, best.leaf = index;
+      candidates.insert(candidates.end(), node.members.begin(), node.members.end());
+      ++leaves;
+      continue;
+    }
+    frontier.push({Residual(nodes_[node.left], f), node.left});
+    frontier.push({Residual(nodes_[node.right], f), node.right});
+  }
+  if (leaves > 1) {
+    std::sort(candidates.begin(), candidates.end());
+    candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
+  }
+  const double residual = best.residual;
+  const int leaf = best.leaf;
+  Nearest(f, &candidates, exclude, &best);
+  best.residual = residual;
+  best.leaf = leaf;
+  return best;
+}
+
+Prediction Classifier::Predict(const std::vector<float>& feature) const {
+  SLEIGHT_ASSERT(int(feature.size()) == dimension_, "feature of the classifier's dimension");
+  return Predict(feature.data());
+}
+
+// Layout: options as text, then the dimension, labels, projection, samples
+// and nodes; the model file around it holds the magic, version and CRC.
+void Classifier::Write(std::ostream& out) const {
+  std::ostringstream o;
+  o << options_.method << ' ' << options_.project_dims << ' ' << options_.subspace_dims << ' '
+    << options_.residual_threshold << ' ' << options_.soft_threshold << ' ' << options_.centre_subspaces << ' '
+    << options_.search_leaves << ' ' << options_.neighbours << ' ' << options_.em_iterations << ' '
+    << options_.min_leaf << ' ' << options_.max_depth << ' ' << options_.fit_samples << ' ' << options_.seed;
+  const std::string text = o.str();
+  Put<uint32_t>(out, uint32_t(text.size()));
+  out.write(text.data(), std::streamsize(text.size()));
+  Put<int32_t>(out, dimension_);
+  Put<int64_t>(out, int64_t(labels_.size()));
+  out.write(reinterpret_cast<const char*>(labels_.data()), std::streamsize(labels_.size() * sizeof(int)));
+  PutFloats(out, projection_mean_.data(), projection_mean_.size());
+  Put<int32_t>(out, int32_t(projection_.cols()));
+  PutFloats(out, projection_.data(), projection_.size());
+  Put<int32_t>(out, int32_t(samples_.cols()));
+  PutFloats(out, samples_.data(), samples_.size());
+  Put<int32_t>(out, int32_t(nodes_.size()));
+  for (const Node& node : nodes_) {
+    Put<int32_t>(out, node.left);
+    Put<int32_t>(out, node.right);
+    PutFloats(out, node.mean.data(), node.mean.size());
+    Put<int32_t>(out, int32_t(node.basis.cols()));
+    PutFloats(out, node.basis.data(), node.basis.size());
+    Put<int64_t>(out, int64_t(node.members.size()));
+    out.write(reinterpret_cast<const char*>(node.members.data()),
+              std::streamsize(node.members.size() * sizeof(int)));
+  }
+  const ClassifierSummary& s = summary_;
+  Put(out, s.depth);
+  Put(out, s.leaves);
+  Put(out, s.leaf_members);
+  Put(out, s.seconds);
+}
+
+Classifier Classifier::Read(std::istream& in, const std::string& source) {
+  auto corrupt = [&](const std::string& what) { return FileError(source, "corrupt classifier (" + what + ")"); };
+  Classifier c;
+  const uint32_t text_size = Get<uint32_t>(in, source);
+  if (text_size > 4096) throw corrupt("options");
+  std::string text(text_size, '\0');
+  if (!in.read(text.data(), text_size)) throw FileError(source, "truncated classifier");
+  std::istringstream o(text);
+  ClassifierOptions& op = c.options_;
+  o >> op.method >> op.project_dims >> op.subspace_dims >> op.residual_threshold >> op.soft_threshold >>
+      op.centre_subspaces >> op.search_leaves >> op.neighbours >> op.em_iterations >> op.min_leaf >>
+      op.max_depth >> op.fit_samples >> op.seed;
+  if (!o) throw corrupt("options");
+  try {
+    op.Check();
+  } catch (const OptionError& e) {
+    throw corrupt(e.what());
+  }
+  const long kLimit = 1L << 36;
+  c.dimension_ = Get<int32_t>(in, source);
+  const int64_t n = Get<int64_t>(in, source);
+  if (c.dimension_ <= 0 || c.dimension_ > 1 << 20 || n <= 0 || n > kLimit) throw corrupt("sizes");
+  c.labels_.resize(n);
+  if (!in.read(reinterpret_cast<char*>(c.labels_.data()), std::streamsize(n * sizeof(int))))
+    throw FileError(source, "truncated classifier");
+  for (int label : c.labels_)
+    if (label < 0) throw corrupt("a negative label");
+  std::vector<float> mean = GetFloats(in, source, c.dimension_);
+  const int pcols = Get<int32_t>(in, source);
+  std::vector<float> proj = GetFloats(in, source, kLimit);
+  if (pcols < 0 || long(proj.size()) != long(pcols) * (mean.empty() ? 0 : c.dimension_) ||
+      (!mean.empty() && long(mean.size()) != c.dimension_))
+    throw corrupt("projection");
+  c.projection_mean_ = Eigen::Map<VectorXf>(mean.data(), long(mean.size()));
+  c.projection_ = Eigen::Map<MatrixXf>(proj.data(), mean.empty() ? 0 : c.dimension_, pcols);
+  const int cols = Get<int32_t>(in, source);
+  std::vector<float> samples = GetFloats(in, source, kLimit);
+  if (cols != (mean.empty() ? c.dimension_ : pcols) || long(samples.size()) != n * cols) throw corrupt("samples");
+  c.samples_ = Eigen::Map<FeatureMatrix>(samples.data(), n, cols);
+  c.norms2_ = c.samples_.rowwise().squaredNorm();
+  const int nodes = Get<int32_t>(in, source);
+  if (nodes < 0 || nodes > 4 * n + 1) throw corrupt("node count");
+  c.nodes_.resize(nodes);
+  for (int i = 0; i < nodes; ++i) {
+    Node& node = c.nodes_[i];
+    node.left = Get<int32_t>(in, source);
+    node.right = Get<int32_t>(in, source);
+    // Children come after their parent: the descent cannot loop.
+    if ((node.left >= 0) != (node.right >= 0) || (node.left >= 0 && (node.left <= i || node.left >= nodes)) ||
+        (node.right >= 0 && (node.right <= i || node.right >= nodes)))
+      throw corrupt("node links");
+    std::vector<float> m = GetFloats(in, source, cols);
+    if (!m.empty() && long(m.size()) != cols) throw corrupt("node mean");
+    node.mean = Eigen::Map<VectorXf>(m.data(), long(m.size()));
+    const int bcols = Get<int32_t>(in, source);
+    std::vector<float> basis = GetFloats(in, source, long(cols) * 512);
+    if (bcols < 0 || long(basis.size()) != long(bcols) * cols) throw corrupt("node basis");
+    node.basis = Eigen::Map<MatrixXf>(basis.data(), cols, bcols);
+    const int64_t count = Get<int64_t>(in, source);
+    if (count < 0 || count > n) throw corrupt("leaf size");
+    node.members.resize(count);
+    if (!in.read(reinterpret_cast<char*>(node.members.data()), std::streamsize(count * sizeof(int))))
+      throw FileError(source, "truncated classifier");
+    for (int member : node.members)
+      if (member < 0 || member >= n) throw corrupt("leaf member");
+    if (node.leaf() && node.members.empty()) throw corrupt("an empty leaf");
+  }
+  if (op.method == "tree" && nodes == 0) throw corrupt("no tree");
+  c.summary_.depth = Get<int>(in, source);
+  c.summary_.leaves = Get<int>(in, source);
+  c.summary_.leaf_members = Get<long>(in, source);
+  c.summary_.seconds = Get<double>(in, source);
+  c.summary_.samples = n;
+  c.summary_.dimension = c.dimension_;
+  c.summary_.projected_dimension = cols;
+  c.summary_.nodes = nodes;
+  return c;
+}
+
+}  // namespace sleight

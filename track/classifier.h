@@ -1,0 +1,109 @@
+// The classifier (paper, section 5): a binary tree of linear subspaces built
+// by recursive VQPCA with k = 2 (EM on the normalised projection residual),
+// split until every member's residual is below a threshold, optionally
+// softened (a sample near both subspaces goes to both children); a query
+// descends by the better residual and is classified by nearest neighbour at
+// the leaf. Exact nearest neighbour over all samples is the other method.
+//
+// Beyond the paper, and measured in `sleight bench classify`: subspaces may
+// be centred on their members' mean, the search may visit several leaves
+// (best first by residual), and a global PCA may first project every feature
+// to fewer dimensions (which makes both methods faster and, on real photos,
+// more accurate).
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <functional>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+namespace sleight {
+
+using FeatureMatrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+struct ClassifierOptions {
+  std::string method = "tree";       // "tree" (the paper's) or "nearest" (exact)
+  int project_dims = 0;              // global PCA first, to this many dimensions (0: none)
+  int subspace_dims = 16;            // the paper's 16-dimensional PCAs
+  double residual_threshold = 0.1;   // stop splitting when every member is below this
+  double soft_threshold = 0;         // > 0: a sample below it for both children goes to both
+  bool centre_subspaces = false;     // the paper's subspaces pass through the origin
+  int search_leaves = 1;             // leaves visited per query (1: the paper's descent)
+  int neighbours = 1;                // k of the k-nearest-neighbour vote (1: nearest)
+  int em_iterations = 12;
+  int min_leaf = 24;                 // a group this small is not split
+  int max_depth = 24;
+  int fit_samples = 3000;            // members a node's PCA and EM are fitted on, at most
+  uint64_t seed = 1;
+  void Check() const;                // OptionError naming the option
+};
+
+struct Prediction {
+  long sample = -1;        // index of the nearest training sample
+  int label = -1;          // its label (or the k-NN vote's)
+  double distance = 0;     // Euclidean, in the (projected) feature space
+  double residual = 0;     // normalised projection residual at the leaf (0 for "nearest")
+  int leaf = -1;           // node index of the best leaf (-1 for "nearest")
+  long candidates = 0;     // samples compared
+};
+
+struct ClassifierSummary {
+  long samples = 0;
+  int dimension = 0, projected_dimension = 0;
+  int nodes = 0, leaves = 0, depth = 0;
+  long leaf_members = 0;   // summed: above `samples` when softened
+  double seconds = 0;
+  std::string ToString() const;
+};
+
+class Classifier {
+ public:
+  Classifier() = default;
+  // `features` is N x D, `labels` N values in [0, number of labels).
+  static Classifier Train(const FeatureMatrix& features, const std::vector<int>& labels,
+                          const ClassifierOptions& options);
+
+  // `dimension()` values; `exclude` a training sample to leave out (the
+  // leave-one-out checks of the database).
+  Prediction Predict(const float* feature, long exclude = -1) const;
+  Prediction Predict(const std::vector<float>& feature) const;
+
+  int dimension() const { return dimension_; }
+  long size() const { return long(labels_.size()); }
+  const ClassifierOptions& options() const { return options_; }
+  const ClassifierSummary& summary() const { return summary_; }
+  const std::vector<int>& labels() const { return labels_; }
+
+  // Binary (de)serialisation of everything above, for the model file.
+  void Write(std::ostream& out) const;
+  // FileError naming `source` if the bytes are short or inconsistent.
+  static Classifier Read(std::istream& in, const std::string& source);
+
+ private:
+  struct Node {
+    Eigen::VectorXf mean;    // empty: the subspace passes through the origin
+    Eigen::MatrixXf basis;   // columns: an orthonormal basis of the subspace
+    int left = -1, right = -1;
+    std::vector<int> members;  // a leaf's samples
+    bool leaf() const { return left < 0; }
+  };
+  double Residual(const Node& node, const Eigen::VectorXf& f) const;
+  int Build(const std::vector<int>& members, int depth);
+  void Split(const std::vector<int>& members, std::vector<int>* a, std::vector<int>* b) const;
+  Node FitNode(const std::vector<int>& members) const;
+  void Nearest(const Eigen::VectorXf& f, const std::vector<int>* members, long exclude, Prediction* best) const;
+
+  ClassifierOptions options_;
+  ClassifierSummary summary_;
+  int dimension_ = 0;
+  Eigen::VectorXf projection_mean_;  // global PCA (empty: none)
+  Eigen::MatrixXf projection_;       // D x project_dims
+  FeatureMatrix samples_;            // N x (projected) dimension
+  Eigen::VectorXf norms2_;           // squared norm of each sample
+  std::vector<int> labels_;
+  std::vector<Node> nodes_;          // nodes_[0] is the root
+};
+
+}  // namespace sleight

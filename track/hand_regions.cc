@@ -1,0 +1,155 @@
+#include "track/hand_regions.h"
+
+#include <algorithm>
+#include <cstring>
+#include <numeric>
+#include <opencv2/imgproc.hpp>
+
+#include "util/error.h"
+
+namespace sleight {
+namespace {
+
+cv::Mat View(const Image8& image) {
+  return cv::Mat(image.height, image.width, CV_8UC(image.channels), const_cast<uint8_t*>(image.pixels.data()));
+}
+
+Image8 ToImage(const cv::Mat& mat) {
+  SLEIGHT_ASSERT(mat.depth() == CV_8U, "8-bit image");
+  Image8 out(mat.cols, mat.rows, mat.channels());
+  for (int y = 0; y < mat.rows; ++y) std::memcpy(out.row(y), mat.ptr(y), size_t(mat.cols) * mat.channels());
+  return out;
+}
+
+// Geometry of a mask crop, moved to input pixels: offset (x0, y0) in working
+// pixels, `scale` working pixels per input pixel.
+void SetGeometry(const Image8& mask, double x0, double y0, double scale, HandRegion* region) {
+  const Circle c = CircumCircle(mask);
+  region->circle = {(c.cx + x0) / scale, (c.cy + y0) / scale, c.radius / scale};
+  Ellipse e = MomentEllipse(mask);
+  e.cx = (e.cx + x0) / scale;
+  e.cy = (e.cy + y0) / scale;
+  e.major /= scale;
+  e.minor /= scale;
+  region->ellipse = e;
+}
+
+}  // namespace
+
+void RegionOptions::Check() const {
+  if (!(blur_sigma_px >= 0 && blur_sigma_px <= 20)) throw OptionError("regions: blur_sigma_px must be 0..20");
+  if (!(skin_threshold > 0 && skin_threshold <= 1000)) throw OptionError("--skin-threshold: must be in (0, 1000]");
+  if (!(closing_fraction >= 0 && closing_fraction <= 0.1)) throw OptionError("regions: closing_fraction must be 0..0.1");
+  if (!(min_area_fraction >= 0 && min_area_fraction < max_area_fraction && max_area_fraction <= 1))
+    throw OptionError("--min-area: must be in [0, max area) and max area at most 1");
+  if (max_regions < 1 || max_regions > 16) throw OptionError("regions: max_regions must be 1..16");
+  if (work_width != 0 && (work_width < 64 || work_width > 8192))
+    throw OptionError("--work-width: must be 0 or 64..8192");
+}
+
+HandRegionFinder::HandRegionFinder(const SkinColorModel& skin, const RegionOptions& options)
+    : options_(options), table_(256 * 256) {
+  options.Check();
+  skin.Check();
+  for (int cr = 0; cr < 256; ++cr)
+    for (int cb = 0; cb < 256; ++cb)
+      table_[cr * 256 + cb] = skin.Distance2(cr, cb) <= options.skin_threshold ? 255 : 0;
+}
+
+std::vector<HandRegion> HandRegionFinder::Find(const Image8& rgb) const {
+  SLEIGHT_ASSERT(rgb.channels == 3, "Find needs an RGB frame");
+  cv::Mat frame = View(rgb), work;
+  double scale = 1;
+  if (options_.work_width > 0 && rgb.width > options_.work_width) {
+    scale = double(options_.work_width) / rgb.width;
+    cv::resize(frame, work, cv::Size(options_.work_width, std::max(1, int(std::lround(rgb.height * scale)))), 0,
+               0, cv::INTER_AREA);
+  } else {
+    work = frame;
+  }
+  cv::Mat smooth = work;
+  const double sigma = options_.blur_sigma_px * scale;
+  if (sigma > 0.3) cv::GaussianBlur(work, smooth, cv::Size(), sigma);
+  cv::Mat ycrcb, grey;
+  cv::cvtColor(smooth, ycrcb, cv::COLOR_RGB2YCrCb);
+  cv::cvtColor(work, grey, cv::COLOR_RGB2GRAY);
+  cv::Mat skin(work.rows, work.cols, CV_8UC1);
+  for (int y = 0; y < work.rows; ++y) {
+    const uint8_t* p = ycrcb.ptr<uint8_t>(y);
+    uint8_t* s = skin.ptr<uint8_t>(y);
+    for (int x = 0; x < work.cols; ++x) s[x] = table_[p[3 * x + 1] * 256 + p[3 * x + 2]];
+  }
+  const int radius = std::max(1, int(std::lround(options_.closing_fraction * std::max(work.cols, work.rows))));
+  const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * radius + 1, 2 * radius + 1));
+  cv::morphologyEx(skin, skin, cv::MORPH_CLOSE, kernel);
+
+  cv::Mat labels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(skin, labels, stats, centroids, 8, CV_32S);
+  const double pixels = double(work.rows) * work.cols;
+  std::vector<int> keep;
+  for (int i = 1; i < n; ++i) {
+    const double area = stats.at<int>(i, cv::CC_STAT_AREA);
+    if (area >= options_.min_area_fraction * pixels && area <= options_.max_area_fraction * pixels) keep.push_back(i);
+  }
+  std::sort(keep.begin(), keep.end(), [&](int a, int b) {
+    return stats.at<int>(a, cv::CC_STAT_AREA) > stats.at<int>(b, cv::CC_STAT_AREA);
+  });
+  if (int(keep.size()) > options_.max_regions) keep.resize(options_.max_regions);
+
+  std::vector<HandRegion> regions;
+  for (int label : keep) {
+    const cv::Rect box(stats.at<int>(label, cv::CC_STAT_LEFT), stats.at<int>(label, cv::CC_STAT_TOP),
+                       stats.at<int>(label, cv::CC_STAT_WIDTH), stats.at<int>(label, cv::CC_STAT_HEIGHT));
+    HandRegion region;
+    region.work_scale = scale;
+    region.area_px = stats.at<int>(label, cv::CC_STAT_AREA) / (scale * scale);
+    region.x = int(box.x / scale);
+    region.y = int(box.y / scale);
+    region.width = int(std::ceil(box.width / scale));
+    region.height = int(std::ceil(box.height / scale));
+    region.mask = ToImage(labels(box) == label);
+    region.grey = ToImage(grey(box));
+    SetGeometry(region.mask, box.x, box.y, scale, &region);
+    regions.push_back(std::move(region));
+  }
+  return regions;
+}
+
+HandRegion RegionFromMask(const Image8& grey, const Image8& mask) {
+  SLEIGHT_ASSERT(grey.channels == 1 && mask.channels == 1 && grey.width == mask.width &&
+                     grey.height == mask.height,
+                 "RegionFromMask needs a grey image and a mask of one size");
+  HandRegion region;
+  cv::Mat labels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(View(mask) > 0, labels, stats, centroids, 8, CV_32S);
+  int best = 0;
+  for (int i = 1; i < n; ++i)
+    if (best == 0 || stats.at<int>(i, cv::CC_STAT_AREA) > stats.at<int>(best, cv::CC_STAT_AREA)) best = i;
+  if (best == 0) return region;
+  const cv::Rect box(stats.at<int>(best, cv::CC_STAT_LEFT), stats.at<int>(best, cv::CC_STAT_TOP),
+                     stats.at<int>(best, cv::CC_STAT_WIDTH), stats.at<int>(best, cv::CC_STAT_HEIGHT));
+  region.x = box.x;
+  region.y = box.y;
+  region.width = box.width;
+  region.height = box.height;
+  region.area_px = stats.at<int>(best, cv::CC_STAT_AREA);
+  region.mask = ToImage(labels(box) == best);
+  region.grey = ToImage(View(grey)(box));
+  SetGeometry(region.mask, box.x, box.y, 1, &region);
+  return region;
+}
+
+HandRegion RegionOfPhoto(const Image8& rgb, const SkinColorModel& prior, const SegmentationOptions& options) {
+  const Segmentation s = SegmentSkin(rgb, prior, options);
+  if (s.mask.empty()) return {};
+  return RegionFromMask(GreyOf(rgb), s.mask);
+}
+
+Image8 GreyOf(const Image8& rgb) {
+  SLEIGHT_ASSERT(rgb.channels == 3, "GreyOf needs an RGB image");
+  cv::Mat grey;
+  cv::cvtColor(View(rgb), grey, cv::COLOR_RGB2GRAY);
+  return ToImage(grey);
+}
+
+}  // namespace sleight

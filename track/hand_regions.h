@@ -1,0 +1,68 @@
+// Hand regions in a frame (paper, sections 2 and 4): Gaussian smoothing
+// (sigma 2), the user's skin likelihood, a threshold, morphological closing,
+// connected components and a size filter; each region's circum-circle and
+// ellipse. The video path is a lookup table on chrominance at a working
+// resolution (hundreds of frames a second); still photos may use the
+// fitter's slower segmentation with GrabCut refinement instead.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "fit/skin_segmentation.h"
+#include "track/features.h"
+#include "util/image.h"
+
+namespace sleight {
+
+struct RegionOptions {
+  double blur_sigma_px = 2.0;        // the paper's Gaussian, in input pixels
+  double skin_threshold = 9.0;       // squared Mahalanobis distance counted as skin
+  double closing_fraction = 0.0075;  // closing radius as a fraction of the image's larger side
+  double min_area_fraction = 0.01;   // smaller components are not hands (section 2)
+  double max_area_fraction = 0.9;    // nor is a frame that is all skin
+  int max_regions = 1;               // the largest ones
+  int work_width = 320;              // frames wider than this are reduced first (0: never)
+  void Check() const;                // OptionError naming the field
+};
+
+// One candidate hand, in the input frame's pixels.
+struct HandRegion {
+  int x = 0, y = 0, width = 0, height = 0;  // bounding box
+  double area_px = 0;
+  Circle circle;
+  Ellipse ellipse;
+  // Grey image and mask of the box at the working resolution; the feature
+  // needs nothing else.
+  Image8 grey, mask;
+  double work_scale = 1;  // working pixels per input pixel
+};
+
+// The fast skin classifier for video: a 256 x 256 table on (Cr, Cb).
+class HandRegionFinder {
+ public:
+  HandRegionFinder(const SkinColorModel& skin, const RegionOptions& options = {});
+  // Regions of an RGB frame, largest first; empty if no hand.
+  std::vector<HandRegion> Find(const Image8& rgb) const;
+  const RegionOptions& options() const { return options_; }
+
+ private:
+  RegionOptions options_;
+  std::vector<uint8_t> table_;  // [cr * 256 + cb]: 255 skin, 0 not
+};
+
+// A region from a mask the caller already has (a rendered database image,
+// a segmented photo): the largest component and its geometry.
+HandRegion RegionFromMask(const Image8& grey, const Image8& mask);
+
+// A still photo's hand by the fitter's segmentation (skin prior, GrabCut
+// refinement): slower than the finder, better on a single image. Empty
+// (area 0) if no hand was found.
+HandRegion RegionOfPhoto(const Image8& rgb, const SkinColorModel& prior = {},
+                         const SegmentationOptions& options = {});
+
+// Grey levels of an RGB image (ITU-R BT.601 luma).
+Image8 GreyOf(const Image8& rgb);
+
+}  // namespace sleight

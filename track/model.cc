@@ -1,0 +1,342 @@
+#include "track/model.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstring>
+#include <map>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include "models/kinematics.h"
+#include "synth/database.h"
+#include "synth/generator.h"
+#include "util/atomic_file.h"
+#include "util/error.h"
+
+namespace sleight {
+namespace {
+
+constexpr char kMagic[8] = {'S', 'L', 'T', 'R', 'K', 'M', 'D', 'L'};
+constexpr int kRecordValues = HandPose::kNumParams + 3 + 5 + 2 + 1;
+
+template <typename T>
+void Put(std::ostream& out, const T& value) {
+  out.write(reinterpret_cast<const char*>(&value), sizeof(T));
+}
+template <typename T>
+T Get(std::istream& in, const std::string& source) {
+  T value{};
+  if (!in.read(reinterpret_cast<char*>(&value), sizeof(T))) throw FileError(source, "truncated model");
+  return value;
+}
+
+void PutRecord(std::ostream& out, const SampleRecord& r) {
+  Put<int32_t>(out, r.label);
+  Put<int32_t>(out, r.view);
+  Put<int32_t>(out, r.has_pose ? 1 : 0);
+  std::array<double, kRecordValues> v{};
+  const auto pose = r.pose_in_camera.ToVector();
+  std::copy(pose.begin(), pose.end(), v.begin());
+  int i = HandPose::kNumParams;
+  for (double x : {r.circle.cx, r.circle.cy, r.circle.radius, r.ellipse.cx, r.ellipse.cy, r.ellipse.major,
+                   r.ellipse.minor, r.ellipse.angle_deg, r.wrist_u, r.wrist_v, r.focal_px})
+    v[i++] = x;
+  out.write(reinterpret_cast<const char*>(v.data()), sizeof(v));
+}
+
+SampleRecord GetRecord(std::istream& in, const std::string& source, int labels) {
+  SampleRecord r;
+  r.label = Get<int32_t>(in, source);
+  r.view = Get<int32_t>(in, source);
+  r.has_pose = Get<int32_t>(in, source) != 0;
+  std::array<double, kRecordValues> v{};
+  if (!in.read(reinterpret_cast<char*>(v.data()), sizeof(v))) throw FileError(source, "truncated model");
+  for (double x : v)
+    if (!std::isfinite(x)) throw FileError(source, "corrupt model (a non-finite sample value)");
+  if (r.label < 0 || r.label >= labels || r.view < 0) throw FileError(source, "corrupt model (a sample's label)");
+  std::array<double, HandPose::kNumParams> pose;
+  std::copy(v.begin(), v.begin() + HandPose::kNumParams, pose.begin());
+  r.pose_in_camera = HandPose::FromVector(pose);
+  int i = HandPose::kNumParams;
+  r.circle = {v[i], v[i + 1], v[i + 2]};
+  i += 3;
+  r.ellipse.cx = v[i++];
+  r.ellipse.cy = v[i++];
+  r.ellipse.major = v[i++];
+  r.ellipse.minor = v[i++];
+  r.ellipse.angle_deg = v[i++];
+  r.wrist_u = v[i++];
+  r.wrist_v = v[i++];
+  r.focal_px = v[i++];
+  return r;
+}
+
+Json FeatureOptionsJson(const FeatureOptions& f) {
+  return Json{{"circles", f.circles},
+              {"points_on_innermost", f.points_on_innermost},
+              {"canonical_radius_px", f.canonical_radius_px},
+              {"smoothing_width_px", f.smoothing_width_px},
+              {"channels", f.ChannelNames()},
+              {"orientation_weight", f.orientation_weight},
+              {"normalise_channels", f.normalise_channels}};
+}
+
+FeatureOptions FeatureOptionsFromJson(const JsonView& j) {
+  FeatureOptions f;
+  f.circles = j.At("circles").IntIn(1, 200);
+  f.points_on_innermost = j.At("points_on_innermost").IntIn(1, 100);
+  f.canonical_radius_px = j.At("canonical_radius_px").IntIn(8, 512);
+  f.smoothing_width_px = j.At("smoothing_width_px").NumberIn(0, 64);
+  try {
+    f.channels = FeatureOptions::ParseChannels(j.At("channels").String());
+  } catch (const OptionError& e) {
+    j.At("channels").Fail(e.what());
+  }
+  f.orientation_weight = j.At("orientation_weight").NumberIn(0, 100);
+  f.normalise_channels = j.At("normalise_channels").Bool();
+  return f;
+}
+
+double Percentile(std::vector<double> values, double p) {
+  if (values.empty()) return 0;
+  const size_t k = std::min(values.size() - 1, size_t(p * values.size()));
+  std::nth_element(values.begin(), values.begin() + k, values.end());
+  return values[k];
+}
+
+}  // namespace
+
+void TrainOptions::Check() const {
+  features.Check();
+  classifier.Check();
+  if (!(ambiguous_fraction > 0 && ambiguous_fraction <= 1)) throw OptionError("--ambiguous-fraction: must be in (0, 1]");
+  if (!(familiar_factor > 0 && familiar_factor <= 100)) throw OptionError("--familiar-factor: must be in (0, 100]");
+  if (threads < 0 || threads > 256) throw OptionError("--threads: must be 0..256");
+}
+
+ModelBuilder::ModelBuilder(const TrainOptions& options) : options_(options) { options.Check(); }
+
+int ModelBuilder::LabelIndex(const std::string& name) {
+  const auto it = std::find(labels_.begin(), labels_.end(), name);
+  if (it != labels_.end()) return int(it - labels_.begin());
+  labels_.push_back(name);
+  return int(labels_.size()) - 1;
+}
+
+bool ModelBuilder::Add(const Image8& grey, const Image8& mask, SampleRecord record) {
+  const HandRegion region = RegionFromMask(grey, mask);
+  if (region.area_px <= 0) return false;
+  std::vector<float> feature = InvariantFeature(region.grey, region.mask, options_.features);
+  if (feature.empty()) return false;
+  record.circle = region.circle;
+  record.ellipse = region.ellipse;
+  records_.push_back(record);
+  features_.push_back(std::move(feature));
+  return true;
+}
+
+long ModelBuilder::AddMany(long count, const SampleMaker& make, const std::function<void(long)>& progress) {
+  const int threads = options_.threads > 0 ? options_.threads : int(std::max(1u, std::thread::hardware_concurrency()));
+  struct Made {
+    bool ok = false;
+    SampleRecord record;
+    std::vector<float> feature;
+  };
+  std::vector<Made> made(count);
+  std::atomic<long> next{0}, done{0};
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
+  auto work = [&] {
+    for (long i; (i = next++) < count;) {
+      try {
+        Image8 grey, mask;
+        SampleRecord record;
+        if (make(i, &grey, &mask, &record)) {
+          const HandRegion region = RegionFromMask(grey, mask);
+          if (region.area_px > 0) {
+            made[i].feature = InvariantFeature(region.grey, region.mask, options_.features);
+            record.circle = region.circle;
+            record.ellipse = region.ellipse;
+            made[i].record = record;
+            made[i].ok = !made[i].feature.empty();
+          }
+        }
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(failure_mutex);
+        if (!failure) failure = std::current_exception();
+        next = count;
+      }
+      const long d = ++done;
+      if (progress) progress(d);
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+  long added = 0;
+  for (Made& m : made) {
+    if (!m.ok) continue;
+    records_.push_back(m.record);
+    features_.push_back(std::move(m.feature));
+    ++added;
+  }
+  return added;
+}
+
+TrackModel ModelBuilder::Finish(Json provenance) {
+  if (records_.empty()) throw OptionError("train: no training sample has a hand");
+  TrackModel model;
+  model.labels = labels_;
+  model.features = options_.features;
+  model.provenance = std::move(provenance);
+  const int dim = int(features_[0].size());
+  FeatureMatrix matrix(long(features_.size()), dim);
+  std::vector<int> labels(records_.size());
+  for (size_t i = 0; i < features_.size(); ++i) {
+    std::memcpy(matrix.row(long(i)).data(), features_[i].data(), sizeof(float) * dim);
+    labels[i] = records_[i].label;
+  }
+  features_.clear();
+  features_.shrink_to_fit();
+  model.classifier = Classifier::Train(matrix, labels, options_.classifier);
+
+  // Leave-one-out on (at most) a few thousand samples, evenly spread: the
+  // typical distance to the nearest other sample sets the unfamiliar
+  // threshold, and the cells whose samples are often nearest to another
+  // letter's are the ambiguous views.
+  const long n = matrix.rows();
+  const long checks = std::min<long>(n, 6000);
+  std::map<std::pair<int, int>, std::pair<int, int>> cells;  // (label, view) -> (wrong, checked)
+  std::vector<double> distances;
+  for (long c = 0; c < checks; ++c) {
+    const long i = long(double(c) * n / checks);
+    const Prediction p = model.classifier.Predict(matrix.row(i).data(), i);
+    if (p.sample < 0) continue;
+    distances.push_back(p.distance);
+    auto& cell = cells[{records_[i].label, records_[i].view}];
+    cell.first += p.label != records_[i].label;
+    cell.second += 1;
+  }
+  for (const auto& [key, counts] : cells)
+    if (counts.second >= 3 && counts.first > options_.ambiguous_fraction * counts.second)
+      model.ambiguous_views.insert(key);
+  model.familiar_distance = options_.familiar_factor * std::max(1e-6, Percentile(distances, 0.95));
+  model.samples = std::move(records_);
+  return model;
+}
+
+void TrackModel::Write(const std::string& path) const {
+  Json header{{"format", "sleight-model"},
+              {"version", kModelVersion},
+              {"labels", labels},
+              {"features", FeatureOptionsJson(features)},
+              {"familiar_distance", familiar_distance},
+              {"provenance", provenance}};
+  Json ambiguous = Json::array();
+  for (const auto& [label, view] : ambiguous_views) ambiguous.push_back({label, view});
+  header["ambiguous_views"] = ambiguous;
+  std::ostringstream out;
+  out.write(kMagic, 8);
+  Put<uint32_t>(out, kModelVersion);
+  const std::string text = header.dump();
+  Put<uint64_t>(out, text.size());
+  out << text;
+  Put<uint64_t>(out, samples.size());
+  for (const SampleRecord& r : samples) PutRecord(out, r);
+  classifier.Write(out);
+  std::string bytes = out.str();
+  const uint32_t crc = Crc32(bytes);
+  bytes.append(reinterpret_cast<const char*>(&crc), 4);
+  WriteFileAtomically(path, bytes);
+}
+
+TrackModel TrackModel::Read(const std::string& path) {
+  std::string bytes = ReadFileBytes(path);
+  if (bytes.size() < 16 || std::memcmp(bytes.data(), kMagic, 8) != 0)
+    throw FileError(path, "not a Sleight model (train one with sleight train)");
+  uint32_t version = 0;
+  std::memcpy(&version, bytes.data() + 8, 4);
+  if (version != kModelVersion)
+    throw FileError(path, "a model of version " + std::to_string(version) + "; this Sleight reads version " +
+                              std::to_string(kModelVersion) + " (train it again)");
+  uint32_t crc = 0;
+  std::memcpy(&crc, bytes.data() + bytes.size() - 4, 4);
+  bytes.resize(bytes.size() - 4);
+  if (Crc32(bytes) != crc) throw FileError(path, "corrupt or truncated model (CRC mismatch)");
+  std::istringstream in(bytes);
+  in.seekg(12);
+  const uint64_t text_size = Get<uint64_t>(in, path);
+  if (text_size > bytes.size()) throw FileError(path, "corrupt model (header size)");
+  std::string text(text_size, '\0');
+  in.read(text.data(), std::streamsize(text_size));
+  Json header;
+  try {
+    header = Json::parse(text);
+  } catch (const std::exception&) {
+    throw FileError(path, "corrupt model (header)");
+  }
+  const JsonView h(header, path);
+  h.CheckFormat("sleight-model", int(kModelVersion));
+  TrackModel model;
+  for (const JsonView& label : h.At("labels").Elements()) model.labels.push_back(label.String());
+  if (model.labels.empty()) h.At("labels").Fail("no labels");
+  model.features = FeatureOptionsFromJson(h.At("features"));
+  model.familiar_distance = h.At("familiar_distance").NumberIn(0, 1e9);
+  model.provenance = h.Has("provenance") ? h.At("provenance").json() : Json::object();
+  for (const JsonView& cell : h.At("ambiguous_views").Elements()) {
+    const std::vector<double> v = cell.Numbers(2);
+    model.ambiguous_views.insert({int(v[0]), int(v[1])});
+  }
+  const uint64_t n = Get<uint64_t>(in, path);
+  if (n == 0 || n > bytes.size() / (3 * 4 + 8 * kRecordValues)) throw FileError(path, "corrupt model (sample count)");
+  model.samples.reserve(n);
+  for (uint64_t i = 0; i < n; ++i) model.samples.push_back(GetRecord(in, path, int(model.labels.size())));
+  model.classifier = Classifier::Read(in, path);
+  if (model.classifier.size() != long(n) || model.classifier.dimension() != model.features.dimension())
+    throw FileError(path, "corrupt model (the classifier does not match its samples)");
+  for (long i = 0; i < long(n); ++i)
+    if (model.classifier.labels()[i] != model.samples[i].label) throw FileError(path, "corrupt model (labels)");
+  return model;
+}
+
+TrackModel TrainFromDatabase(const HandRig& rig, const std::string& db_dir, const TrainOptions& options,
+                             const std::function<void(long done, long total)>& progress) {
+  const DatabaseReader reader(db_dir);
+  const DatabaseManifest& m = reader.manifest();
+  ModelBuilder builder(options);
+  for (const std::string& label : m.labels) builder.LabelIndex(label);
+  const double focal = m.height / 2.0 / std::tan(15.0 * M_PI / 180);  // MakeCamera's 30-degree fov
+  long done_before = 0;
+  for (size_t c = 0; c < m.chunks.size(); ++c) {
+    const std::vector<Sample> samples = reader.ReadChunk(c);
+    builder.AddMany(
+        long(samples.size()),
+        [&](long i, Image8* grey, Image8* mask, SampleRecord* record) {
+          const Sample& s = samples[i];
+          *grey = s.grey;
+          *mask = s.mask;
+          record->label = s.params.label;
+          record->view = s.params.view;
+          const Camera camera = SampleCamera(rig, s.params, m.width);
+          record->pose_in_camera = ReexpressPose(s.params.pose, camera.cam_from_world);
+          record->has_pose = true;
+          const glm::dvec2 wrist = camera.Project(s.params.pose.translation_m);
+          record->wrist_u = wrist.x;
+          record->wrist_v = wrist.y;
+          record->focal_px = focal;
+          return true;
+        },
+        [&](long done) {
+          if (progress) progress(done_before + done, m.samples);
+        });
+    done_before += long(samples.size());
+  }
+  Json provenance{{"database", db_dir}, {"samples", m.samples}, {"generator", m.generator}};
+  return builder.Finish(provenance);
+}
+
+}  // namespace sleight

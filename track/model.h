@@ -1,0 +1,100 @@
+// The tracker's model: the database's features in a classifier, and for
+// every training sample what the tracker retrieves when a frame matches it
+// (paper, section 2.2): its letter and view, the hand's pose in the
+// camera's frame, and the geometry of its image (for depth and in-plane
+// rotation, section 2.1). Views marked ambiguous between letters (section
+// 6) and the distance beyond which a frame is unfamiliar come with it.
+//
+// model.bin, little-endian: "SLTRKMDL", uint32 version (kModelVersion),
+// uint64 n, n bytes of JSON (labels, feature options, samples' records,
+// ambiguous views, thresholds, provenance), the classifier's bytes, and a
+// CRC-32 of everything before it.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <set>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "models/hand_pose.h"
+#include "models/hand_rig.h"
+#include "track/classifier.h"
+#include "track/features.h"
+#include "track/hand_regions.h"
+#include "util/json_file.h"
+
+namespace sleight {
+
+inline constexpr uint32_t kModelVersion = 1;
+
+// What a training sample contributes besides its feature.
+struct SampleRecord {
+  int label = 0;
+  int view = 0;                // index into the database's views (0 for photos)
+  HandPose pose_in_camera;     // wrist in the camera's frame (camera at the origin looking down -Z)
+  bool has_pose = false;       // false for photos: the letter's library pose stands in
+  Circle circle;               // in the sample image's pixels
+  Ellipse ellipse;
+  double wrist_u = 0, wrist_v = 0;  // the wrist's projection, pixels
+  double focal_px = 0;         // the sample camera's focal length (0: unknown)
+};
+
+struct TrackModel {
+  std::vector<std::string> labels;
+  FeatureOptions features;
+  std::vector<SampleRecord> samples;
+  Classifier classifier;
+  // (label, view) cells of the database whose samples are often taken for
+  // another letter's: a match there keeps the previous interpretation.
+  std::set<std::pair<int, int>> ambiguous_views;
+  double familiar_distance = 0;  // matches farther than this are unfamiliar
+  Json provenance;               // what it was trained on, and how
+
+  // Atomically; FileError if unwritable.
+  void Write(const std::string& path) const;
+  // FileError naming the file: missing, truncated, corrupt, another format or version.
+  static TrackModel Read(const std::string& path);
+};
+
+struct TrainOptions {
+  FeatureOptions features;
+  ClassifierOptions classifier;
+  // A (label, view) cell is ambiguous when more than this fraction of its
+  // samples have their nearest other sample in another letter.
+  double ambiguous_fraction = 0.35;
+  // The unfamiliar threshold: this multiple of the 95th percentile of the
+  // training samples' distances to their nearest other sample.
+  double familiar_factor = 2.0;
+  int threads = 0;  // feature extraction (0: one per core)
+  void Check() const;
+};
+
+// Collects features and records, then trains.
+class ModelBuilder {
+ public:
+  explicit ModelBuilder(const TrainOptions& options);
+  // The label's index, added if new.
+  int LabelIndex(const std::string& name);
+  // False (and nothing added) if the mask holds no hand.
+  bool Add(const Image8& grey, const Image8& mask, SampleRecord record);
+  // Adds many at once on several threads: `make(i, &grey, &mask, &record)`
+  // fills sample i, or returns false to skip it.
+  using SampleMaker = std::function<bool(long i, Image8* grey, Image8* mask, SampleRecord* record)>;
+  long AddMany(long count, const SampleMaker& make, const std::function<void(long done)>& progress = nullptr);
+  long size() const { return long(records_.size()); }
+  TrackModel Finish(Json provenance);
+
+ private:
+  TrainOptions options_;
+  std::vector<std::string> labels_;
+  std::vector<SampleRecord> records_;
+  std::vector<std::vector<float>> features_;
+};
+
+// Trains on a database folder (sleight synth).
+TrackModel TrainFromDatabase(const HandRig& rig, const std::string& db_dir, const TrainOptions& options,
+                             const std::function<void(long done, long total)>& progress = nullptr);
+
+}  // namespace sleight
