@@ -21,6 +21,9 @@ std::vector<PhotoIndexRow> ReadPhotoIndex(const std::string& data_dir);
 int RunEval(int argc, char** argv);
 int RunEvalLettersCommand(int argc, char** argv);
 int RunSynth(int argc, char** argv);
+int RunTrainCommand(int argc, char** argv);
+int RunClassifyCommand(int argc, char** argv);
+int RunTrackCommand(int argc, char** argv);
 
 int RunRender(int argc, char** argv);
 int RunSheet(int argc, char** argv);

@@ -21,6 +21,9 @@ constexpr Command kCommands[] = {
     {"fit", sleight::cli::RunFit, "fit a user profile to one photo of the open hand"},
     {"eval", sleight::cli::RunEval, "evaluate on folders of real photos (eval fit, eval letters)"},
     {"synth", sleight::cli::RunSynth, "training databases and test videos (synth, synth merge, synth sheet, synth sequence)"},
+    {"train", sleight::cli::RunTrainCommand, "train the tracker's model on a database or photos"},
+    {"classify", sleight::cli::RunClassifyCommand, "classify still photos with a model"},
+    {"track", sleight::cli::RunTrackCommand, "track a hand in a video: letters and 26 pose parameters"},
     {"bench", sleight::cli::RunBench, "measure speed (bench render)"},
 };
 

@@ -254,9 +254,26 @@ int RunSequence(int argc, char** argv) {
   });
 }
 
+int RunSynthProfile(int argc, char** argv) {
+  CLI::App app("Write a made-up user profile (a random skin texture on the rig's shape), for trying the "
+               "pipeline without a photo.", "sleight synth profile");
+  std::string out, hand = "right";
+  unsigned seed = 1;
+  app.add_option("--out", out, "The profile folder")->required();
+  app.add_option("--seed", seed, "Seed of the texture")->capture_default_str();
+  app.add_option("--hand", hand, "left or right")->capture_default_str();
+  return RunCommand(app, argc, argv, [&] {
+    if (hand != "left" && hand != "right") throw OptionError("--hand: expected left or right, got '" + hand + "'");
+    SyntheticProfile(hand == "left" ? Side::kLeft : Side::kRight, seed).Write(out);
+    std::printf("synth profile: wrote %s\n", out.c_str());
+    return 0;
+  });
+}
+
 }  // namespace
 
 int RunSynth(int argc, char** argv) {
+  if (argc >= 2 && !std::strcmp(argv[1], "profile")) return RunSynthProfile(argc - 1, argv + 1);
   if (argc >= 2 && !std::strcmp(argv[1], "merge")) return RunMerge(argc - 1, argv + 1);
   if (argc >= 2 && !std::strcmp(argv[1], "sheet")) return RunSynthSheet(argc - 1, argv + 1);
   if (argc >= 2 && !std::strcmp(argv[1], "sequence")) return RunSequence(argc - 1, argv + 1);

@@ -1,5 +1,5 @@
 sleight_add_library(sleight_track
-  SOURCES features.cc hand_regions.cc classifier.cc model.cc confusion.cc
+  SOURCES features.cc hand_regions.cc classifier.cc model.cc confusion.cc tracker.cc video.cc
   DEPS sleight_synth sleight_fit sleight_util ${OpenCV_LIBS} Eigen3::Eigen)
 target_include_directories(sleight_track PUBLIC ${OpenCV_INCLUDE_DIRS})
 

@@ -1,0 +1,231 @@
+// sleight train, classify and track: the tracker's model, still images, video.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+
+#include "cli/commands.h"
+#include "cli/common.h"
+#include "cli/track_options.h"
+#include "fit/user_profile.h"
+#include "models/collision.h"
+#include "models/pose_library.h"
+#include "track/hand_regions.h"
+#include "track/model.h"
+#include "track/tracker.h"
+#include "track/video.h"
+#include "util/atomic_file.h"
+#include "util/error.h"
+#include "util/image_io.h"
+#include "util/json_file.h"
+#include "util/progress.h"
+#include "util/strings.h"
+
+namespace sleight::cli {
+namespace fs = std::filesystem;
+namespace {
+
+// Adds the letter photos of a folder with index.csv (the Massey layout):
+// segmented, no pose (the letter's library configuration stands in).
+long AddPhotos(const std::string& dir, ModelBuilder* builder) {
+  std::vector<PhotoIndexRow> rows;
+  const std::vector<std::string>& letters = StaticLetters();
+  for (const PhotoIndexRow& row : ReadPhotoIndex(dir))
+    if (std::find(letters.begin(), letters.end(), row.label) != letters.end()) rows.push_back(row);
+  if (rows.empty()) throw FileError(dir + "/index.csv", "no photos of the 24 static letters");
+  std::vector<int> labels;
+  for (const PhotoIndexRow& row : rows) labels.push_back(builder->LabelIndex(row.label));
+  Progress bar("photos", long(rows.size()));
+  const long added = builder->AddMany(
+      long(rows.size()),
+      [&](long i, Image8* grey, Image8* mask, SampleRecord* record) {
+        const Image8 rgb = ReadImage8(rows[i].path, 3);
+        const Segmentation s = SegmentSkin(rgb);
+        if (s.mask.empty()) return false;
+        *grey = GreyOf(rgb);
+        *mask = s.mask;
+        record->label = labels[i];
+        return true;
+      },
+      [&](long) { bar.Add(); });
+  bar.Finish();
+  return added;
+}
+
+int RunTrain(int argc, char** argv) {
+  CLI::App app("Train the tracker's model on a database (sleight synth) and/or labelled photos.", "sleight train");
+  std::string db, images, out;
+  ModelOptions model_options;
+  model_options.AddTo(app);
+  RigOptions rig_options;
+  rig_options.AddTo(app);
+  int threads = 0;
+  app.add_option("database", db, "A database folder (sleight synth)");
+  app.add_option("--images", images, "A folder of labelled photos with index.csv (path, class, person, ...)");
+  app.add_option("--out", out, "The model file")->required();
+  app.add_option("--threads", threads, "Feature threads (0: one per core)")->capture_default_str();
+  return RunCommand(app, argc, argv, [&] {
+    TrainOptions options = model_options.Resolve();
+    options.threads = threads;
+    options.Check();
+    if (db.empty() && images.empty()) throw OptionError("train: give a database folder, --images, or both");
+    CheckWritable(out);
+    TrackModel model;
+    Json provenance = Json::object();
+    ModelBuilder builder(options);
+    if (!db.empty()) {
+      const HandRig rig = rig_options.Load();
+      Progress bar("train", 0);
+      long last = 0;
+      model = TrainFromDatabase(rig, db, options, [&](long done, long total) {
+        (void)total;
+        bar.Add(done - last);
+        last = done;
+      });
+      bar.Finish();
+    }
+    if (!images.empty()) {
+      if (!db.empty()) throw OptionError("--images: with a database, train two models (photos carry no pose)");
+      const long added = AddPhotos(images, &builder);
+      std::fprintf(stderr, "train: %ld photos with a hand\n", added);
+      model = builder.Finish({{"images", images}});
+    }
+    model.Write(out);
+    std::printf("train: %s; %zu ambiguous views; unfamiliar beyond %.4g; wrote %s\n",
+                model.classifier.summary().ToString().c_str(), model.ambiguous_views.size(), model.familiar_distance,
+                out.c_str());
+    return 0;
+  });
+}
+
+int RunClassify(int argc, char** argv) {
+  CLI::App app("Classify still photos of a hand with a trained model.", "sleight classify");
+  std::string model_path;
+  std::vector<std::string> images;
+  bool json = false;
+  app.add_option("model", model_path, "The model file (sleight train)")->required();
+  app.add_option("images", images, "Photos")->required();
+  app.add_flag("--json", json, "Print JSON lines instead of text");
+  return RunCommand(app, argc, argv, [&] {
+    const TrackModel model = TrackModel::Read(model_path);
+    int failures = 0;
+    for (const std::string& path : images) {
+      const Image8 rgb = ReadImage8(path, 3);
+      const HandRegion region = RegionOfPhoto(rgb);
+      const std::vector<float> feature =
+          region.area_px > 0 ? InvariantFeature(region.grey, region.mask, model.features) : std::vector<float>{};
+      if (feature.empty()) {
+        std::fprintf(stderr, "sleight classify: error: %s: no hand found\n", path.c_str());
+        ++failures;
+        continue;
+      }
+      const Prediction p = model.classifier.Predict(feature);
+      const SampleRecord& s = model.samples[p.sample];
+      const bool familiar = p.distance <= model.familiar_distance;
+      if (json) {
+        const Json line{{"image", path}, {"letter", model.labels[p.label]}, {"familiar", familiar},
+                        {"view", s.view}, {"yaw_deg", s.pose_in_camera.yaw_deg}, {"distance", p.distance},
+                        {"residual", p.residual}, {"sample", p.sample}};
+        std::printf("%s\n", line.dump().c_str());
+      } else {
+        std::printf("%s: %s%s (view %d, yaw %.0f, distance %.4f, residual %.4f)\n", path.c_str(),
+                    model.labels[p.label].c_str(), familiar ? "" : " [unfamiliar]", s.view, s.pose_in_camera.yaw_deg,
+                    p.distance, p.residual);
+      }
+    }
+    return failures ? 1 : 0;
+  });
+}
+
+void PrintFigure7(const LabelComparison& c) {
+  const size_t width = 90;
+  for (size_t at = 0; at < c.desired.size(); at += width) {
+    std::printf("desired  %s\n", c.desired.substr(at, width).c_str());
+    std::printf("raw      %s\n", c.raw.substr(at, width).c_str());
+    std::printf("filtered %s\n\n", c.filtered.substr(at, width).c_str());
+  }
+  std::printf("accuracy %.3f (%ld of %ld frames given a letter); %ld of %ld desired-letter frames recovered\n",
+              c.accuracy(), c.correct, c.labelled, c.recovered, c.desired_letters);
+}
+
+int RunTrack(int argc, char** argv) {
+  CLI::App app("Track a hand in a video: per frame the letter and all 26 pose parameters.", "sleight track");
+  std::string video, profile_dir, model_path, out, labels_path, report;
+  TrackerOptions options;
+  RigOptions rig_options;
+  rig_options.AddTo(app);
+  app.add_option("video", video, "The video (anything FFmpeg reads)")->required();
+  app.add_option("--profile", profile_dir, "The user profile folder (sleight fit): skin colour and hand shape")->required();
+  app.add_option("--model", model_path, "The model file (sleight train)")->required();
+  app.add_option("--out", out, "The track file (JSON)")->required();
+  app.add_option("--labels", labels_path, "Desired letters, one line per frame (- for none): prints figure 7");
+  app.add_option("--report", report, "Write the figures as JSON");
+  app.add_option("--window", options.majority_window, "Majority filter window, frames")->capture_default_str();
+  app.add_option("--f-min", options.f_min, "Minimum transition, frames")->capture_default_str();
+  app.add_option("--smoothing", options.smoothing, "Exponential smoother's rho (0: none)")->capture_default_str();
+  app.add_option("--familiar-factor", options.familiar_factor, "Scales the model's unfamiliar distance")->capture_default_str();
+  app.add_option("--fov", options.vertical_fov_deg, "The video camera's vertical field of view, degrees")->capture_default_str();
+  app.add_option("--configuration", options.configuration, "Finger angles of familiar frames: letter or sample")->capture_default_str();
+  app.add_option("--skin-threshold", options.regions.skin_threshold, "Squared Mahalanobis distance counted as skin")->capture_default_str();
+  app.add_option("--work-width", options.regions.work_width, "Frames are reduced to this width first (0: never)")->capture_default_str();
+  return RunCommand(app, argc, argv, [&] {
+    options.Check();
+    CheckWritable(out);
+    if (!report.empty()) CheckWritable(report);
+    const std::vector<std::string> desired = labels_path.empty() ? std::vector<std::string>{} : ReadLabels(labels_path);
+    const UserProfile profile = UserProfile::Read(profile_dir);
+    const TrackModel model = TrackModel::Read(model_path);
+    RigOptions rig_for_profile = rig_options;
+    if (rig_for_profile.rig_path.empty()) rig_for_profile.hand = SideName(profile.hand);
+    const HandRig rig = rig_for_profile.Load();
+    const CollisionChecker checker(rig, profile.shape);
+    const Tracker tracker(model, PoseLibrary::Builtin(), checker, profile.skin, options);
+
+    VideoReader reader(video);
+    Progress bar("track", reader.frame_count());
+    std::vector<FrameObservation> frames;
+    Image8 rgb;
+    double observe_seconds = 0;
+    while (reader.Read(&rgb)) {
+      const auto t0 = std::chrono::steady_clock::now();
+      frames.push_back(tracker.Observe(rgb));
+      observe_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      bar.Add();
+    }
+    bar.Finish();
+    if (frames.empty()) throw FileError(video, "no frame could be decoded");
+    TrackResult track = tracker.Solve(frames, reader.width(), reader.height(), reader.fps());
+    if (track.frames_with_hand() == 0)
+      throw FileError(video, "no hand found in any of its " + std::to_string(frames.size()) +
+                                 " frames (is the profile's skin colour right for this light?)");
+    track.provenance = {{"video", video}, {"profile", profile_dir}, {"model", model_path},
+                        {"hand", SideName(profile.hand)},
+                        {"options", {{"window", options.majority_window}, {"f_min", options.f_min},
+                                     {"smoothing", options.smoothing}, {"configuration", options.configuration}}}};
+    WriteTrack(out, track);
+    std::printf("track: %zu frames, hand in %d, familiar %d, %.0f frames/s (decoding excluded); wrote %s\n",
+                frames.size(), track.frames_with_hand(), track.familiar_frames(),
+                frames.size() / std::max(1e-9, observe_seconds), out.c_str());
+    Json summary{{"format", "sleight-track-report"}, {"version", 1}, {"video", video}, {"frames", frames.size()},
+                 {"frames_with_hand", track.frames_with_hand()}, {"familiar_frames", track.familiar_frames()},
+                 {"observe_fps", frames.size() / std::max(1e-9, observe_seconds)}};
+    if (!desired.empty()) {
+      const LabelComparison c = CompareLabels(track, desired);
+      PrintFigure7(c);
+      summary["accuracy"] = c.accuracy();
+      summary["labelled"] = c.labelled;
+      summary["recall"] = c.recall();
+      summary["figure7"] = {{"desired", c.desired}, {"raw", c.raw}, {"filtered", c.filtered}};
+    }
+    if (!report.empty()) WriteJsonFile(report, summary);
+    return 0;
+  });
+}
+
+}  // namespace
+
+int RunTrainCommand(int argc, char** argv) { return RunTrain(argc, argv); }
+int RunClassifyCommand(int argc, char** argv) { return RunClassify(argc, argv); }
+int RunTrackCommand(int argc, char** argv) { return RunTrack(argc, argv); }
+
+}  // namespace sleight::cli

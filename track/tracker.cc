@@ -1,0 +1,440 @@
+#include "track/tracker.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+
+#include "models/transitions.h"
+#include "util/atomic_file.h"
+#include "util/error.h"
+#include "util/strings.h"
+
+namespace sleight {
+namespace {
+
+// An undirected axis's angle difference, in (-90, 90].
+double Wrap90(double degrees) {
+  double d = std::fmod(degrees, 180.0);
+  if (d > 90) d -= 180;
+  if (d <= -90) d += 180;
+  return d;
+}
+// An angle difference in (-180, 180].
+double Wrap180(double degrees) {
+  double d = std::fmod(degrees, 360.0);
+  if (d > 180) d -= 360;
+  if (d <= -180) d += 360;
+  return d;
+}
+
+// The geometric parameters a familiar frame reads off its matched view, and
+// the unfamiliar ones interpolate.
+struct ViewGeometry {
+  double yaw = 0, pitch = 0, roll = 0;  // the hand in the camera, degrees (roll before the in-plane correction)
+  double size = 0;                      // wrist depth x circum-radius / focal (metres): depth = size * f / r
+  double offset_u = 0, offset_v = 0;    // (wrist - circle bottom) / circum-radius, in the view's image
+  double rotation_gain = 0;             // section 2.1's rho for this view
+};
+
+ViewGeometry Lerp(const ViewGeometry& a, const ViewGeometry& b, double t) {
+  ViewGeometry g;
+  g.yaw = a.yaw + t * Wrap180(b.yaw - a.yaw);
+  g.pitch = a.pitch + t * Wrap180(b.pitch - a.pitch);
+  g.roll = a.roll + t * Wrap180(b.roll - a.roll);
+  g.size = a.size + t * (b.size - a.size);
+  g.offset_u = a.offset_u + t * (b.offset_u - a.offset_u);
+  g.offset_v = a.offset_v + t * (b.offset_v - a.offset_v);
+  g.rotation_gain = a.rotation_gain + t * (b.rotation_gain - a.rotation_gain);
+  return g;
+}
+
+// Fills the unset entries of `values` by linear interpolation between set
+// ones and by copying the nearest set one at the ends (section 3: the ends
+// of a sequence are extrapolated). False if none is set.
+template <typename T, typename LerpFn>
+bool FillGaps(std::vector<T>* values, const std::vector<bool>& set, LerpFn lerp) {
+  const int n = int(values->size());
+  int previous = -1;
+  for (int k = 0; k < n; ++k) {
+    if (!set[k]) continue;
+    if (previous < 0) {
+      for (int j = 0; j < k; ++j) (*values)[j] = (*values)[k];
+    } else {
+      for (int j = previous + 1; j < k; ++j)
+        (*values)[j] = lerp((*values)[previous], (*values)[k], double(j - previous) / (k - previous));
+    }
+    previous = k;
+  }
+  if (previous < 0) return false;
+  for (int j = previous + 1; j < n; ++j) (*values)[j] = (*values)[previous];
+  return true;
+}
+
+std::string Name(const TrackModel& model, int label) { return label < 0 ? "" : model.labels[label]; }
+
+}  // namespace
+
+void TrackerOptions::Check() const {
+  regions.Check();
+  if (!(familiar_factor > 0 && familiar_factor <= 100)) throw OptionError("--familiar-factor: must be in (0, 100]");
+  if (majority_window < 1 || majority_window > 301) throw OptionError("--window: must be 1..301");
+  if (f_min < 0 || f_min > 100) throw OptionError("--f-min: must be 0..100");
+  if (!(smoothing >= 0 && smoothing < 1)) throw OptionError("--smoothing: must be in [0, 1)");
+  if (!(rotation_ratio_low >= 1 && rotation_ratio_high > rotation_ratio_low))
+    throw OptionError("tracker: rotation ratios must satisfy 1 <= low < high");
+  if (!(vertical_fov_deg > 1 && vertical_fov_deg < 170)) throw OptionError("--fov: must be in (1, 170) degrees");
+  if (configuration != "letter" && configuration != "sample")
+    throw OptionError("--configuration: expected letter or sample, got '" + configuration + "'");
+}
+
+int TrackResult::frames_with_hand() const {
+  return int(std::count_if(frames.begin(), frames.end(), [](const TrackFrame& f) { return f.found; }));
+}
+int TrackResult::familiar_frames() const {
+  return int(std::count_if(frames.begin(), frames.end(), [](const TrackFrame& f) { return f.familiar; }));
+}
+
+Tracker::Tracker(const TrackModel& model, const PoseLibrary& library, const CollisionChecker& checker,
+                 const SkinColorModel& skin, const TrackerOptions& options)
+    : model_(model), library_(library), checker_(checker), options_(options), finder_(skin, options.regions) {
+  options.Check();
+  familiar_distance_ = model.familiar_distance * options.familiar_factor;
+}
+
+FrameObservation Tracker::Observe(const Image8& rgb) const {
+  FrameObservation o;
+  const std::vector<HandRegion> regions = finder_.Find(rgb);
+  if (regions.empty()) return o;
+  const HandRegion& r = regions[0];
+  const std::vector<float> feature = InvariantFeature(r.grey, r.mask, model_.features);
+  if (feature.empty()) return o;
+  o.found = true;
+  o.circle = r.circle;
+  o.ellipse = r.ellipse;
+  o.area_px = r.area_px;
+  o.match = model_.classifier.Predict(feature);
+  return o;
+}
+
+std::vector<int> MajorityFilter(const std::vector<int>& labels, int window) {
+  const int n = int(labels.size()), half = window / 2;
+  std::vector<int> out(n, -1);
+  std::map<int, int> counts;
+  for (int k = 0; k < n; ++k) {
+    counts.clear();
+    const int lo = std::max(0, k - half), hi = std::min(n - 1, k + half);
+    for (int j = lo; j <= hi; ++j)
+      if (labels[j] >= 0) ++counts[labels[j]];
+    for (const auto& [label, count] : counts)
+      if (2 * count > hi - lo + 1) out[k] = label;  // an absolute majority of the window
+  }
+  return out;
+}
+
+void EnforceMinimumTransition(std::vector<int>* labels, int f_min) {
+  std::vector<int>& l = *labels;
+  const int n = int(l.size());
+  // Runs of one letter: [start, end].
+  std::vector<std::pair<int, int>> runs;
+  for (int k = 0; k < n; ++k) {
+    if (l[k] < 0) continue;
+    if (!runs.empty() && runs.back().second == k - 1 && l[runs.back().first] == l[k]) runs.back().second = k;
+    else runs.push_back({k, k});
+  }
+  for (size_t i = 0; i + 1 < runs.size(); ++i) {
+    auto& a = runs[i];
+    auto& b = runs[i + 1];
+    if (l[a.first] == l[b.first]) continue;
+    const int gap = b.first - a.second - 1;
+    if (gap >= f_min) continue;
+    // Widen the gap about its middle, keeping a frame of each letter.
+    const int need = f_min - gap;
+    const int from_a = std::min((need + 1) / 2, a.second - a.first);
+    const int from_b = std::min(need - from_a, b.second - b.first);
+    for (int k = 0; k < from_a; ++k) l[a.second - k] = -1;
+    for (int k = 0; k < from_b; ++k) l[b.first + k] = -1;
+    a.second -= from_a;
+    b.first += from_b;
+  }
+}
+
+std::vector<int> Tracker::DecideLetters(const std::vector<FrameObservation>& frames, std::vector<int>* raw) const {
+  const int n = int(frames.size());
+  raw->assign(n, -1);
+  std::vector<int> interpreted(n, -1);
+  int last_unambiguous = -1;
+  for (int k = 0; k < n; ++k) {
+    const FrameObservation& f = frames[k];
+    if (!f.found || f.match.sample < 0 || f.match.distance > familiar_distance_) continue;
+    (*raw)[k] = f.match.label;
+    // Section 6: a view known to be ambiguous keeps the previous
+    // unambiguous interpretation.
+    const SampleRecord& s = model_.samples[f.match.sample];
+    const bool ambiguous = model_.ambiguous_views.count({s.label, s.view}) > 0;
+    if (ambiguous && last_unambiguous >= 0) {
+      interpreted[k] = last_unambiguous;
+    } else {
+      interpreted[k] = f.match.label;
+      if (!ambiguous) last_unambiguous = f.match.label;
+    }
+  }
+  std::vector<int> filtered = MajorityFilter(interpreted, options_.majority_window);
+  EnforceMinimumTransition(&filtered, options_.f_min);
+  return filtered;
+}
+
+const TransitionPlan& Tracker::Plan(int from, int to) const {
+  const auto key = std::make_pair(from, to);
+  auto it = plans_.find(key);
+  if (it == plans_.end()) {
+    const std::string& a = model_.labels[from];
+    const std::string& b = model_.labels[to];
+    TransitionPlan plan;
+    if (library_.Has(a) && library_.Has(b)) plan = PlanTransition(library_, checker_, a, b);
+    it = plans_.emplace(key, std::move(plan)).first;
+  }
+  return it->second;
+}
+
+TrackResult Tracker::Solve(const std::vector<FrameObservation>& frames, int width, int height, double fps) const {
+  const int n = int(frames.size());
+  TrackResult result;
+  result.fps = fps;
+  result.width = width;
+  result.height = height;
+  result.vertical_fov_deg = options_.vertical_fov_deg;
+  result.frames.resize(n);
+  if (n == 0) return result;
+  std::vector<int> raw;
+  const std::vector<int> letters = DecideLetters(frames, &raw);
+  const Intrinsics camera = IntrinsicsFromFov(width, height, options_.vertical_fov_deg);
+
+  // Configurations of the familiar frames (section 2.2), then interpolated
+  // between them through the planned keys (section 3).
+  std::vector<HandPose> config(n);
+  std::vector<bool> is_key(n, false);
+  for (int k = 0; k < n; ++k) {
+    if (letters[k] < 0) continue;
+    const std::string& name = model_.labels[letters[k]];
+    const Prediction& m = frames[k].match;
+    const SampleRecord* s = m.sample >= 0 ? &model_.samples[m.sample] : nullptr;
+    const bool own_sample = s != nullptr && s->label == letters[k] && s->has_pose;
+    if (options_.configuration == "sample" && own_sample) config[k] = s->pose_in_camera;
+    else if (library_.Has(name)) config[k] = library_.Get(name).pose;
+    else if (own_sample) config[k] = s->pose_in_camera;
+    is_key[k] = true;
+  }
+  int previous = -1;
+  for (int k = 0; k < n; ++k) {
+    if (!is_key[k]) continue;
+    if (previous >= 0 && k > previous + 1) {
+      std::vector<HandPose> keys{config[previous], config[k]};
+      if (letters[previous] != letters[k]) {
+        const TransitionPlan& plan = Plan(letters[previous], letters[k]);
+        if (plan.keys.size() > 2) {
+          keys = plan.keys;
+          keys.front() = config[previous];
+          keys.back() = config[k];
+        }
+      }
+      // Key i of m at frame round(previous + (k - previous) i / m): one
+      // disengagement lands on the rounded midpoint, as in the paper.
+      const int m = int(keys.size()) - 1;
+      std::vector<int> at(m + 1);
+      for (int i = 0; i <= m; ++i) at[i] = int(std::lround(previous + double(k - previous) * i / m));
+      for (int j = previous + 1; j < k; ++j) {
+        int i = 0;
+        while (i + 1 < m && at[i + 1] <= j) ++i;
+        const double span = at[i + 1] - at[i];
+        config[j] = span > 0 ? Interpolate(keys[i], keys[i + 1], (j - at[i]) / span) : keys[i + 1];
+      }
+    }
+    previous = k;
+  }
+  if (!FillGaps(&config, is_key, [](const HandPose& a, const HandPose& b, double t) { return Interpolate(a, b, t); })) {
+    const HandPose rest = library_.Has("relaxed") ? library_.Get("relaxed").pose : HandPose{};
+    std::fill(config.begin(), config.end(), rest);
+  }
+
+  // The geometry of the matched views, where the match is the frame's
+  // letter and the view has a pose, then interpolated.
+  std::vector<ViewGeometry> view(n);
+  std::vector<bool> has_view(n, false);
+  std::vector<double> omega(n, 0);
+  double w = 0;
+  for (int k = 0; k < n; ++k) {
+    const Prediction& m = frames[k].match;
+    if (letters[k] >= 0 && m.sample >= 0) {
+      const SampleRecord& s = model_.samples[m.sample];
+      if (s.label == letters[k] && s.has_pose && s.focal_px > 0 && s.circle.radius > 0) {
+        ViewGeometry& g = view[k];
+        g.yaw = s.pose_in_camera.yaw_deg;
+        g.pitch = s.pose_in_camera.pitch_deg;
+        g.roll = s.pose_in_camera.roll_deg;
+        g.size = -s.pose_in_camera.translation_m.z * s.circle.radius / s.focal_px;
+        g.offset_u = (s.wrist_u - s.circle.bottom_x()) / s.circle.radius;
+        g.offset_v = (s.wrist_v - s.circle.bottom_y()) / s.circle.radius;
+        const double ratio = s.ellipse.axis_ratio();
+        g.rotation_gain = std::clamp((ratio - options_.rotation_ratio_low) /
+                                         (options_.rotation_ratio_high - options_.rotation_ratio_low),
+                                     0.0, 1.0);
+        has_view[k] = true;
+        // Section 2.1: w_k = w_{k-1} + rho (alpha - w_{k-1}), alpha the
+        // angle between the frame's and the view's major axes.
+        const double alpha = Wrap90(frames[k].ellipse.angle_deg - s.ellipse.angle_deg);
+        w += g.rotation_gain * Wrap90(alpha - w);
+      }
+    }
+    omega[k] = w;
+  }
+  if (!FillGaps(&view, has_view, Lerp)) {
+    // Nothing familiar: a front view at the database's typical size.
+    ViewGeometry g;
+    std::vector<double> sizes;
+    for (const SampleRecord& s : model_.samples)
+      if (s.has_pose && s.focal_px > 0) sizes.push_back(-s.pose_in_camera.translation_m.z * s.circle.radius / s.focal_px);
+    std::sort(sizes.begin(), sizes.end());
+    g.size = sizes.empty() ? 0.06 : sizes[sizes.size() / 2];
+    g.offset_v = -0.3;
+    std::fill(view.begin(), view.end(), g);
+  }
+
+  // Translation from the circle's bottom point (section 2.1) and depth from
+  // the radius (weak perspective); frames without a hand interpolate.
+  std::vector<glm::dvec3> wrist(n);
+  std::vector<bool> found(n);
+  for (int k = 0; k < n; ++k) {
+    found[k] = frames[k].found;
+    if (!found[k]) continue;
+    const Circle& c = frames[k].circle;
+    const ViewGeometry& g = view[k];
+    const double z = g.size * camera.fy / c.radius;
+    const double a = omega[k] * M_PI / 180;
+    // The view's wrist offset, turned by the in-plane correction on screen.
+    const double du = g.offset_u * std::cos(a) + g.offset_v * std::sin(a);
+    const double dv = -g.offset_u * std::sin(a) + g.offset_v * std::cos(a);
+    const double u = c.bottom_x() + du * c.radius, v = c.bottom_y() + dv * c.radius;
+    wrist[k] = {(u - camera.cx) / camera.fx * z, -(v - camera.cy) / camera.fy * z, -z};
+  }
+  if (!FillGaps(&wrist, found, [](const glm::dvec3& a, const glm::dvec3& b, double t) { return a + t * (b - a); }))
+    std::fill(wrist.begin(), wrist.end(), glm::dvec3(0, 0, -0.55));
+
+  // Section 6's exponential smoother on the geometric parameters.
+  const double rho = options_.smoothing;
+  std::array<double, 6> s{};
+  for (int k = 0; k < n; ++k) {
+    const std::array<double, 6> q{wrist[k].x, wrist[k].y, wrist[k].z, view[k].yaw, view[k].pitch,
+                                  view[k].roll + omega[k]};
+    for (int i = 0; i < 6; ++i) {
+      if (k == 0) { s[i] = q[i]; continue; }
+      const double target = i >= 3 ? s[i] + Wrap180(q[i] - s[i]) : q[i];
+      s[i] = (1 - rho) * target + rho * s[i];
+    }
+    TrackFrame& out = result.frames[k];
+    out.index = k;
+    out.found = frames[k].found;
+    out.raw = Name(model_, raw[k]);
+    out.letter = Name(model_, letters[k]);
+    out.familiar = letters[k] >= 0;
+    out.distance = frames[k].found ? frames[k].match.distance : 0;
+    out.circle = frames[k].circle;
+    HandPose pose = config[k];
+    pose.translation_m = {s[0], s[1], s[2]};
+    pose.yaw_deg = Wrap180(s[3]);
+    pose.pitch_deg = Wrap180(s[4]);
+    pose.roll_deg = Wrap180(s[5]);
+    pose.Clamp();
+    out.pose = pose;
+  }
+  return result;
+}
+
+void WriteTrack(const std::string& path, const TrackResult& track) {
+  Json frames = Json::array();
+  for (const TrackFrame& f : track.frames)
+    frames.push_back({{"index", f.index}, {"found", f.found}, {"raw", f.raw}, {"letter", f.letter},
+                      {"familiar", f.familiar}, {"distance", f.distance},
+                      {"circle", {f.circle.cx, f.circle.cy, f.circle.radius}}, {"pose", PoseToJson(f.pose)}});
+  const Json j{{"format", "sleight-track"}, {"version", 1}, {"fps", track.fps}, {"width", track.width},
+               {"height", track.height},
+               {"camera", {{"vertical_fov_deg", track.vertical_fov_deg}, {"cam_from_world", "identity"}}},
+               {"provenance", track.provenance}, {"frames", frames}};
+  WriteJsonFile(path, j);
+}
+
+TrackResult ReadTrack(const std::string& path) {
+  const Json json = ReadJsonFile(path);
+  const JsonView j(json, path);
+  j.CheckFormat("sleight-track", 1);
+  TrackResult t;
+  t.fps = j.At("fps").NumberIn(0.01, 1000);
+  t.width = j.At("width").IntIn(1, 16384);
+  t.height = j.At("height").IntIn(1, 16384);
+  t.vertical_fov_deg = j.At("camera").At("vertical_fov_deg").NumberIn(1, 170);
+  t.provenance = j.Has("provenance") ? j.At("provenance").json() : Json::object();
+  int index = 0;
+  for (const JsonView& f : j.At("frames").Elements()) {
+    TrackFrame frame;
+    frame.index = f.At("index").IntIn(index, index);
+    frame.found = f.At("found").Bool();
+    frame.raw = f.At("raw").String();
+    frame.letter = f.At("letter").String();
+    frame.familiar = f.At("familiar").Bool();
+    frame.distance = f.At("distance").NumberIn(0, 1e9);
+    const std::vector<double> c = f.At("circle").Numbers(3);
+    frame.circle = {c[0], c[1], c[2]};
+    frame.pose = PoseFromJson(f.At("pose"));
+    t.frames.push_back(frame);
+    ++index;
+  }
+  if (t.frames.empty()) j.At("frames").Fail("no frames");
+  return t;
+}
+
+std::vector<std::string> ReadLabels(const std::string& path) {
+  std::vector<std::string> labels;
+  int line_number = 0;
+  for (std::string line : SplitString(ReadFileBytes(path), '\n')) {
+    ++line_number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty()) continue;
+    if (line.find_first_of(" \t,") != std::string::npos)
+      throw FileError(path, "line " + std::to_string(line_number) + ": expected one label (or -) per line");
+    labels.push_back(line == "-" ? "" : line);
+  }
+  if (labels.empty()) throw FileError(path, "no labels");
+  return labels;
+}
+
+LabelComparison CompareLabels(const TrackResult& track, const std::vector<std::string>& desired) {
+  if (desired.size() != track.frames.size())
+    throw OptionError("--labels: " + std::to_string(desired.size()) + " labels for " +
+                      std::to_string(track.frames.size()) + " frames");
+  LabelComparison c;
+  const int n = int(desired.size());
+  auto letter = [](const std::string& s) { return s.empty() ? '-' : s[0]; };
+  for (int k = 0; k < n; ++k) {
+    c.desired += letter(desired[k]);
+    c.raw += letter(track.frames[k].raw);
+    c.filtered += letter(track.frames[k].letter);
+    const std::string& got = track.frames[k].letter;
+    if (!desired[k].empty()) {
+      ++c.desired_letters;
+      c.recovered += got == desired[k];
+    }
+    if (got.empty()) continue;
+    ++c.labelled;
+    if (!desired[k].empty()) {
+      c.correct += got == desired[k];
+      continue;
+    }
+    // A transition frame: right if it is either letter the hand moves between.
+    std::string before, after;
+    for (int j = k; j >= 0 && before.empty(); --j) before = desired[j];
+    for (int j = k; j < n && after.empty(); ++j) after = desired[j];
+    c.correct += got == before || got == after;
+  }
+  return c;
+}
+
+}  // namespace sleight

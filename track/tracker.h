@@ -1,0 +1,129 @@
+// The tracker (paper, sections 2, 3 and 6): per frame, the hand region, its
+// feature and the database's nearest view; over the sequence, the frame
+// decisions (unfamiliar, ambiguous views, the majority filter, the minimum
+// transition), interpolation of the configuration between familiar frames
+// through the planned key configurations, and the four easy parameters
+// (in-plane position, depth, in-plane rotation) plus the out-of-plane angles
+// from the matched view, exponentially smoothed.
+//
+// Frames: the output poses are in the video camera's frame (the camera at
+// the origin looking down -Z, +Y up), a pinhole camera with the options'
+// vertical field of view: render them with cam_from_world = identity.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "models/collision.h"
+#include "models/pose_library.h"
+#include "models/transitions.h"
+#include "render/camera.h"
+#include "track/hand_regions.h"
+#include "track/model.h"
+#include "util/json_file.h"
+
+namespace sleight {
+
+struct TrackerOptions {
+  RegionOptions regions;
+  double familiar_factor = 1.0;  // multiplies the model's unfamiliar distance
+  int majority_window = 15;      // section 6: a letter needs an absolute majority in this window
+  int f_min = 4;                 // section 3: every transition takes at least this many frames
+  double smoothing = 0.5;        // section 6: s_k = (1 - rho) q_k + rho s_{k-1} (0: none)
+  // Section 2.1's rho for in-plane rotation, from the database view's axis
+  // ratio: 0 at or below `rotation_ratio_low`, 1 at or above `..._high`.
+  double rotation_ratio_low = 1.15, rotation_ratio_high = 1.8;
+  double vertical_fov_deg = 30;  // the video camera's
+  // The finger angles of a familiar frame: "letter" (the library's
+  // configuration of the recognised letter, as in the paper) or "sample"
+  // (the matched database sample's own, perturbed, angles).
+  std::string configuration = "letter";
+  void Check() const;  // OptionError naming the option
+};
+
+// What one frame gives on its own.
+struct FrameObservation {
+  bool found = false;
+  Circle circle;    // input pixels
+  Ellipse ellipse;
+  double area_px = 0;
+  Prediction match;  // valid if found
+};
+
+struct TrackFrame {
+  int index = 0;
+  bool found = false;      // a hand region in the frame
+  std::string raw;         // the nearest view's letter ("" if no hand or unfamiliar)
+  std::string letter;      // after the frame decisions ("" = unfamiliar: interpolated)
+  bool familiar = false;   // `letter` is set
+  double distance = 0;     // to the nearest view
+  Circle circle;
+  HandPose pose;           // all 26 parameters
+};
+
+struct TrackResult {
+  double fps = 30;
+  int width = 0, height = 0;
+  double vertical_fov_deg = 30;
+  std::vector<TrackFrame> frames;
+  Json provenance;  // video, model, profile, options
+  int frames_with_hand() const;
+  int familiar_frames() const;
+};
+
+class Tracker {
+ public:
+  // Keeps references to the model, library and checker.
+  Tracker(const TrackModel& model, const PoseLibrary& library, const CollisionChecker& checker,
+          const SkinColorModel& skin, const TrackerOptions& options = {});
+
+  // The per-frame work (hundreds of frames a second).
+  FrameObservation Observe(const Image8& rgb) const;
+  // The sequence-level decisions and interpolation over buffered frames
+  // (the paper accepts the latency, section 3).
+  TrackResult Solve(const std::vector<FrameObservation>& frames, int width, int height, double fps) const;
+
+  const TrackerOptions& options() const { return options_; }
+
+ private:
+  std::vector<int> DecideLetters(const std::vector<FrameObservation>& frames, std::vector<int>* raw) const;
+  const TransitionPlan& Plan(int from, int to) const;
+
+  const TrackModel& model_;
+  const PoseLibrary& library_;
+  const CollisionChecker& checker_;
+  TrackerOptions options_;
+  HandRegionFinder finder_;
+  double familiar_distance_;
+  mutable std::map<std::pair<int, int>, TransitionPlan> plans_;
+};
+
+// Frame decisions on their own, for tests: the majority filter (-1 for no
+// letter) and the minimum-transition relabelling.
+std::vector<int> MajorityFilter(const std::vector<int>& labels, int window);
+void EnforceMinimumTransition(std::vector<int>* labels, int f_min);
+
+// track.json: {"format": "sleight-track", "version": 1, "fps", "width",
+//  "height", "camera": {"vertical_fov_deg", "cam_from_world": "identity"},
+//  "provenance": {...}, "frames": [{"index", "found", "raw", "letter",
+//  "familiar", "distance", "circle": [cx, cy, r], "pose": <sleight-pose>}]}
+void WriteTrack(const std::string& path, const TrackResult& track);
+TrackResult ReadTrack(const std::string& path);  // FileError naming the file and key
+
+// A label file: one line per frame, a letter or "-" for none.
+std::vector<std::string> ReadLabels(const std::string& path);
+
+// The paper's figure 7 lines and the accuracy of the filtered letters
+// against the desired ones.
+struct LabelComparison {
+  std::string desired, raw, filtered;  // one character per frame, '-' for none
+  long labelled = 0;   // frames the tracker gave a letter
+  long correct = 0;    // ... that were right (a transition frame: either neighbouring letter)
+  long desired_letters = 0, recovered = 0;  // frames with a desired letter, and those given it
+  double accuracy() const { return labelled ? double(correct) / labelled : 0; }
+  double recall() const { return desired_letters ? double(recovered) / desired_letters : 0; }
+};
+LabelComparison CompareLabels(const TrackResult& track, const std::vector<std::string>& desired);
+
+}  // namespace sleight
