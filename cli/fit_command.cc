@@ -5,6 +5,7 @@
 
 #include "cli/commands.h"
 #include "cli/common.h"
+#include "track/video.h"
 #include "fit/photo_fit.h"
 #include "fit/hand_fitter.h"
 #include "fit/skin_segmentation.h"
@@ -20,6 +21,24 @@
 namespace sleight::cli {
 namespace fs = std::filesystem;
 
+namespace {
+
+// Frame `index` of a video, saved as DIR/photo.png: the profile's photo.
+std::string ExtractFrame(const std::string& video, int index, const std::string& dir) {
+  VideoReader reader(video);
+  Image8 rgb;
+  for (int i = 0; i <= index; ++i)
+    if (!reader.Read(&rgb))
+      throw OptionError("--frame: " + video + " has only " + std::to_string(i) + " frames");
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  const std::string path = (fs::path(dir) / "photo.png").string();
+  WriteImage(path, rgb);
+  return path;
+}
+
+}  // namespace
+
 int RunFit(int argc, char** argv) {
   CLI::App app("Fit the hand model to one photo of the user's open hand; write a user profile.",
                "sleight fit");
@@ -27,7 +46,9 @@ int RunFit(int argc, char** argv) {
   rig_options.AddTo(app);
   std::string photo, out_dir, report, library_path;
   FitProfileOptions options;
-  app.add_option("photo", photo, "Photo of the open hand, palm to the camera")->required();
+  int frame = -1;
+  app.add_option("photo", photo, "Photo of the open hand, palm to the camera (or a video, with --frame)")->required();
+  app.add_option("--frame", frame, "The photo is a video: fit this frame of it (0 is the first)");
   app.add_option("--out", out_dir, "Profile folder to write")->required();
   app.add_option("--start", options.start, "Library configuration to start from")->capture_default_str();
   app.add_option("--library", library_path, "A pose library file to add to the built-in one");
@@ -48,6 +69,7 @@ int RunFit(int argc, char** argv) {
     } else {
       CheckWritable(out_dir);  // its parent folder must exist and be writable
     }
+    if (frame >= 0) photo = ExtractFrame(photo, frame, out_dir);
     const PoseLibrary library = LoadPoseLibrary(library_path);
     library.Get(options.start);  // an unknown start fails before any work
     const HandRig rig = rig_options.Load();

@@ -299,6 +299,9 @@ void Classifier::Nearest(const VectorXf& f, const std::vector<int>* members, lon
   }
   std::sort(found.begin(), found.end());
   if (found.empty()) return;
+  // The expanded form ranks well but loses digits to cancellation: the
+  // reported distances are computed directly.
+  for (auto& [d2, i] : found) d2 = (samples_.row(i).transpose() - f).squaredNorm();
   best->sample = found.front().second;
   best->distance = std::sqrt(std::max(0.0f, found.front().first));
   best->label = labels_[best->sample];

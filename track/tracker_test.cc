@@ -1,0 +1,171 @@
+#include "track/tracker.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "fit/user_profile.h"
+#include "models/collision.h"
+#include "models/rig_loader.h"
+#include "synth/generator.h"
+#include "synth/sequence.h"
+#include "tests/support/test_support.h"
+#include "util/error.h"
+
+namespace sleight {
+namespace {
+
+TEST(MajorityFilter, NeedsAnAbsoluteMajorityOfTheWindow) {
+  // 5 a's, then noise, then 5 b's; window 5.
+  const std::vector<int> raw{0, 0, 0, 0, 0, 1, -1, 2, 1, 1, 1, 1, 1};
+  const std::vector<int> f = MajorityFilter(raw, 5);
+  EXPECT_EQ(f[2], 0);
+  EXPECT_EQ(f[6], -1);  // window {0, 1, -1, 2, 1}: no letter has 3 of 5
+  EXPECT_EQ(f[10], 1);
+  // An isolated wrong frame inside a run is outvoted.
+  const std::vector<int> g = MajorityFilter({0, 0, 0, 3, 0, 0, 0}, 5);
+  EXPECT_EQ(g[3], 0);
+}
+
+TEST(MinimumTransition, WidensAbruptChanges) {
+  std::vector<int> l{0, 0, 0, 0, 0, 1, 1, 1, 1, 1};  // a -> b with no frame between
+  EnforceMinimumTransition(&l, 4);
+  EXPECT_EQ(l, (std::vector<int>{0, 0, 0, -1, -1, -1, -1, 1, 1, 1}));
+  std::vector<int> slow{0, 0, -1, -1, -1, -1, 1, 1};  // already 4 frames: unchanged
+  EnforceMinimumTransition(&slow, 4);
+  EXPECT_EQ(slow, (std::vector<int>{0, 0, -1, -1, -1, -1, 1, 1}));
+  std::vector<int> same{0, 0, -1, 0, 0};  // the same letter again is no transition
+  EnforceMinimumTransition(&same, 4);
+  EXPECT_EQ(same, (std::vector<int>{0, 0, -1, 0, 0}));
+}
+
+// The acceptance test of the tracker on footage of known motion: a user's
+// made-up hand, a database rendered with it, a spelled word rendered with a
+// seed the database never saw, at 30 fps with fast transitions and noise.
+class SyntheticSequence : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    rig_ = new HandRig(LoadDefaultRig(Side::kRight));
+    profile_ = new UserProfile(SyntheticProfile(Side::kRight, testing::kTestSeed % 1000));
+    const std::string dir = testing::TempDir("tracker-db");
+    SynthOptions synth;
+    synth.per_view = 6;
+    synth.seed = testing::kTestSeed;
+    GenerateDatabase(*rig_, *profile_, PoseLibrary::Builtin(), synth, dir);
+    model_ = new TrackModel(TrainFromDatabase(*rig_, dir, TrainOptions{}));
+  }
+  static void TearDownTestSuite() {
+    delete model_;
+    delete profile_;
+    delete rig_;
+  }
+  struct Run {
+    std::vector<SequenceFrame> truth;
+    TrackResult track;
+  };
+  Run Track(const std::string& word, uint64_t seed, const TrackerOptions& options = {}) {
+    SequenceOptions s;
+    s.word = word;
+    s.seed = seed;
+    s.transition_frames = 5;  // fast: a sixth of a second
+    const CollisionChecker checker(*rig_, profile_->shape);
+    Run run;
+    run.truth = PlanSequence(PoseLibrary::Builtin(), checker, s);
+    const Tracker tracker(*model_, PoseLibrary::Builtin(), checker, profile_->skin, options);
+    std::vector<FrameObservation> observed;
+    RenderSequence(*rig_, *profile_, run.truth, s, [&](int, const Image8& rgb) { observed.push_back(tracker.Observe(rgb)); });
+    run.track = tracker.Solve(observed, s.width, s.height, s.fps);
+    return run;
+  }
+  static std::vector<std::string> Labels(const std::vector<SequenceFrame>& truth) {
+    std::vector<std::string> l;
+    for (const SequenceFrame& f : truth) l.push_back(f.label);
+    return l;
+  }
+  static double JointRms(const Run& run) {
+    double sum = 0;
+    long n = 0;
+    for (size_t k = 0; k < run.truth.size(); ++k)
+      for (int d = 0; d < kNumFingerDofs; ++d, ++n)
+        sum += std::pow(run.track.frames[k].pose.angles_deg[d] - run.truth[k].pose.angles_deg[d], 2);
+    return std::sqrt(sum / n);
+  }
+  static HandRig* rig_;
+  static UserProfile* profile_;
+  static TrackModel* model_;
+};
+HandRig* SyntheticSequence::rig_ = nullptr;
+UserProfile* SyntheticSequence::profile_ = nullptr;
+TrackModel* SyntheticSequence::model_ = nullptr;
+
+TEST_F(SyntheticSequence, SpelledWordsAreTrackedWithinTheAcceptance) {
+  for (const char* word : {"today", "vowel", "shrimp"}) {
+    SCOPED_TRACE(word);
+    const Run run = Track(word, testing::kTestSeed + 99);
+    ASSERT_EQ(run.track.frames.size(), run.truth.size());
+    EXPECT_EQ(run.track.frames_with_hand(), int(run.truth.size()));
+    const LabelComparison c = CompareLabels(run.track, Labels(run.truth));
+    std::printf("%s\n  %s\n  %s\n  accuracy %.3f, recall %.3f, joint RMS %.2f deg\n", c.desired.c_str(),
+                c.raw.c_str(), c.filtered.c_str(), c.accuracy(), c.recall(), JointRms(run));
+    EXPECT_GE(c.accuracy(), 0.95);
+    EXPECT_GE(c.recall(), 0.6);  // most held frames get their letter
+    EXPECT_LE(JointRms(run), 10.0);
+    // The four easy parameters: the wrist within a couple of centimetres
+    // and the depth within a few percent on average (weak perspective on a
+    // circle that changes with the configuration is approximate).
+    double xy = 0, depth = 0, worst_xy = 0, worst_depth = 0;
+    for (size_t k = 0; k < run.truth.size(); ++k) {
+      const glm::dvec3 a = run.track.frames[k].pose.translation_m, b = run.truth[k].pose.translation_m;
+      const double e_xy = std::hypot(a.x - b.x, a.y - b.y), e_depth = std::abs(a.z / b.z - 1);
+      xy += e_xy / run.truth.size();
+      depth += e_depth / run.truth.size();
+      worst_xy = std::max(worst_xy, e_xy);
+      worst_depth = std::max(worst_depth, e_depth);
+    }
+    std::printf("  wrist: mean %.1f mm in the image plane (worst %.1f), depth %.1f%% (worst %.1f%%)\n", xy * 1000,
+                worst_xy * 1000, depth * 100, worst_depth * 100);
+    EXPECT_LT(xy, 0.02);
+    EXPECT_LT(depth, 0.06);
+    EXPECT_LT(worst_xy, 0.06);
+    EXPECT_LT(worst_depth, 0.25);
+  }
+}
+
+TEST_F(SyntheticSequence, FiltersMatter) {
+  // Without the majority filter and the minimum transition, more frames are
+  // wrong: the filters are doing the work the paper gives them.
+  TrackerOptions raw;
+  raw.majority_window = 1;
+  raw.f_min = 0;
+  const Run unfiltered = Track("today", testing::kTestSeed + 5, raw);
+  const Run filtered = Track("today", testing::kTestSeed + 5);
+  const auto labels = Labels(filtered.truth);
+  EXPECT_LE(CompareLabels(unfiltered.track, labels).accuracy(), CompareLabels(filtered.track, labels).accuracy());
+  // Every transition the tracker makes takes at least f_min frames.
+  const auto& frames = filtered.track.frames;
+  for (size_t k = 1; k < frames.size(); ++k)
+    if (!frames[k - 1].letter.empty() && !frames[k].letter.empty())
+      EXPECT_EQ(frames[k - 1].letter, frames[k].letter) << "abrupt change at frame " << k;
+}
+
+TEST_F(SyntheticSequence, TrackFilesRoundTrip) {
+  const Run run = Track("ab", testing::kTestSeed + 7);
+  const std::string path = testing::TempDir("track-file") + "/t.json";
+  WriteTrack(path, run.track);
+  const TrackResult back = ReadTrack(path);
+  ASSERT_EQ(back.frames.size(), run.track.frames.size());
+  for (size_t k = 0; k < back.frames.size(); ++k) {
+    EXPECT_EQ(back.frames[k].letter, run.track.frames[k].letter);
+    EXPECT_NEAR(back.frames[k].pose.translation_m.z, run.track.frames[k].pose.translation_m.z, 1e-9);
+  }
+  // A model written and read back tracks the same.
+  const std::string model_path = testing::TempDir("model-file") + "/m.bin";
+  model_->Write(model_path);
+  const TrackModel again = TrackModel::Read(model_path);
+  EXPECT_EQ(again.samples.size(), model_->samples.size());
+  EXPECT_EQ(again.ambiguous_views, model_->ambiguous_views);
+}
+
+}  // namespace
+}  // namespace sleight
