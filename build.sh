@@ -57,7 +57,8 @@ case "$action" in
     # Mesa keeps some of its own allocations to the end (.ci/lsan.supp).
     ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
     LSAN_OPTIONS="suppressions=$PWD/.ci/lsan.supp:print_suppressions=0" \
+    # The real-photo evaluations (label "slow") ran in the normal build.
     UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-      ctest --test-dir "$build_dir" --output-on-failure -j "$(nproc)" ;;
+      ctest --test-dir "$build_dir" --output-on-failure -j "$(nproc)" -LE slow ;;
   build) ;;
 esac

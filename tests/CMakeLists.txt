@@ -7,3 +7,8 @@ sleight_add_test(tests fit_cli_test DEPS sleight_fit sleight_render sleight_mode
 add_dependencies(tests_fit_cli_test sleight)
 sleight_add_test(tests synth_cli_test DEPS sleight_fit sleight_util)
 add_dependencies(tests_synth_cli_test sleight)
+sleight_add_test(tests track_cli_test DEPS sleight_util ${OpenCV_LIBS})
+target_include_directories(tests_track_cli_test PRIVATE ${OpenCV_INCLUDE_DIRS})
+add_dependencies(tests_track_cli_test sleight)
+sleight_add_test(tests massey_letters_test DEPS sleight_util LABELS slow)
+add_dependencies(tests_massey_letters_test sleight)

@@ -1,0 +1,154 @@
+// End-to-end: sleight train, classify, track and eval letters through the
+// binary, on rendered footage and on the real photos and videos in
+// ../shared/data; every kind of bad input gets one error line.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <opencv2/videoio.hpp>
+
+#include "tests/support/test_support.h"
+#include "util/atomic_file.h"
+#include "util/image_io.h"
+#include "util/json_file.h"
+
+namespace sleight {
+namespace {
+namespace fs = std::filesystem;
+
+using testing::Outcome;
+using testing::Sleight;
+
+int ErrorLines(const std::string& output) {
+  int n = 0;
+  for (size_t at = 0; (at = output.find("error:", at)) != std::string::npos; ++at) ++n;
+  return n;
+}
+
+void ExpectOneError(const Outcome& o, int code, const std::string& needle) {
+  EXPECT_EQ(o.exit_code, code) << o.output;
+  EXPECT_EQ(ErrorLines(o.output), 1) << o.output;
+  EXPECT_NE(o.output.find(needle), std::string::npos) << o.output;
+}
+
+// A made-up user, a small database, a model, and a rendered word.
+class TrackCli : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    root_ = new std::string(testing::TempDir("trackcli"));
+    const std::string& r = *root_;
+    ASSERT_EQ(Sleight("synth profile --seed 5 --out " + r + "/prof").exit_code, 0);
+    ASSERT_EQ(Sleight("synth --profile " + r + "/prof --out " + r + "/db --per-view 4 --seed 3").exit_code, 0);
+    const Outcome train = Sleight("train " + r + "/db --out " + r + "/model.bin");
+    ASSERT_EQ(train.exit_code, 0) << train.output;
+    const Outcome seq = Sleight("synth sequence --word cab --profile " + r + "/prof --out " + r + "/cab.mp4 --labels " +
+                                r + "/cab.txt --frames " + r + "/frames --seed 77");
+    ASSERT_EQ(seq.exit_code, 0) << seq.output;
+  }
+  static void TearDownTestSuite() { delete root_; }
+  static std::string Path(const std::string& name) { return *root_ + "/" + name; }
+  static std::string* root_;
+};
+std::string* TrackCli::root_ = nullptr;
+
+TEST_F(TrackCli, TracksARenderedWordAndPrintsFigure7) {
+  const Outcome o = Sleight("track " + Path("cab.mp4") + " --profile " + Path("prof") + " --model " + Path("model.bin") +
+                            " --out " + Path("cab.json") + " --labels " + Path("cab.txt") + " --report " + Path("r.json"));
+  ASSERT_EQ(o.exit_code, 0) << o.output;
+  EXPECT_NE(o.output.find("desired  cccc"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("filtered "), std::string::npos) << o.output;
+  const Json report = ReadJsonFile(Path("r.json"));
+  EXPECT_GE(report["accuracy"].get<double>(), 0.95);
+  const Json track = ReadJsonFile(Path("cab.json"));
+  EXPECT_EQ(track["format"], "sleight-track");
+  std::ifstream labels(Path("cab.txt"));
+  int lines = 0;
+  for (std::string line; std::getline(labels, line);) ++lines;
+  EXPECT_EQ(int(track["frames"].size()), lines);
+  EXPECT_EQ(track["frames"][0]["pose"]["format"], "sleight-pose");
+}
+
+TEST_F(TrackCli, ClassifiesStillImages) {
+  // Frame 3 holds the c; frame 40 or so the a.
+  const Outcome o = Sleight("classify " + Path("model.bin") + " " + Path("frames/frame-000003.png") + " --json");
+  ASSERT_EQ(o.exit_code, 0) << o.output;
+  const Json line = Json::parse(o.output.substr(o.output.find('{')));
+  EXPECT_EQ(line["letter"], "c");
+}
+
+TEST_F(TrackCli, BadInputGetsOneErrorLine) {
+  const std::string model = Path("model.bin"), prof = Path("prof");
+  const std::string track_args = " --profile " + prof + " --model " + model + " --out " + Path("bad.json");
+  // A missing video, a file that is no video, a truncated one.
+  ExpectOneError(Sleight("track " + Path("nothing.mp4") + track_args), 1, "nothing.mp4");
+  WriteFileAtomically(Path("text.mp4"), "this is not a video\n");
+  ExpectOneError(Sleight("track " + Path("text.mp4") + track_args), 1, "text.mp4");
+  const std::string video = ReadFileBytes(Path("cab.mp4"));
+  WriteFileAtomically(Path("half.mp4"), video.substr(0, video.size() / 2));
+  ExpectOneError(Sleight("track " + Path("half.mp4") + track_args), 1, "half.mp4");
+  // A video without a hand: a plain wall.
+  {
+    cv::VideoWriter writer(Path("wall.avi"), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 30, cv::Size(320, 240));
+    ASSERT_TRUE(writer.isOpened());
+    for (int i = 0; i < 20; ++i) writer.write(cv::Mat(240, 320, CV_8UC3, cv::Scalar(180, 170, 160)));
+  }
+  ExpectOneError(Sleight("track " + Path("wall.avi") + track_args), 1, "no hand found");
+  EXPECT_FALSE(fs::exists(Path("bad.json")));
+  // A model of another version, and a damaged one.
+  std::string bytes = ReadFileBytes(model);
+  std::string other = bytes;
+  const uint32_t version = 99;
+  std::memcpy(other.data() + 8, &version, 4);
+  WriteFileAtomically(Path("v99.bin"), other);
+  ExpectOneError(Sleight("classify " + Path("v99.bin") + " " + Path("frames/frame-000003.png")), 1, "version 99");
+  std::string damaged = bytes;
+  damaged[damaged.size() / 2] ^= 0x5a;
+  WriteFileAtomically(Path("damaged.bin"), damaged);
+  ExpectOneError(Sleight("track " + Path("cab.mp4") + " --profile " + prof + " --model " + Path("damaged.bin") +
+                         " --out " + Path("bad.json")),
+                 1, "damaged.bin");
+  WriteFileAtomically(Path("short.bin"), bytes.substr(0, 100));
+  ExpectOneError(Sleight("classify " + Path("short.bin") + " " + Path("frames/frame-000003.png")), 1, "short.bin");
+  // An image that is not one, and one without a hand.
+  WriteFileAtomically(Path("notes.png"), "not an image");
+  ExpectOneError(Sleight("classify " + model + " " + Path("notes.png")), 1, "notes.png");
+  WriteImage(Path("wall.png"), Image8(200, 150, 3, 170));
+  ExpectOneError(Sleight("classify " + model + " " + Path("wall.png")), 1, "no hand found");
+  // Absurd options, labels that do not fit the video, no database.
+  ExpectOneError(Sleight("track " + Path("cab.mp4") + track_args + " --window 0"), 2, "--window");
+  ExpectOneError(Sleight("track " + Path("cab.mp4") + track_args + " --configuration best"), 2, "--configuration");
+  WriteFileAtomically(Path("few.txt"), "a\nb\n");
+  ExpectOneError(Sleight("track " + Path("cab.mp4") + track_args + " --labels " + Path("few.txt")), 2, "--labels");
+  ExpectOneError(Sleight("train " + Path("no-db") + " --out " + Path("m.bin")), 1, "no-db");
+  ExpectOneError(Sleight("train " + Path("db") + " --out " + Path("m.bin") + " --method forest"), 2, "--method");
+  EXPECT_FALSE(fs::exists(Path("m.bin")));
+}
+
+TEST_F(TrackCli, RealVideosAreTrackedFrameByFrame) {
+  const std::string data = testing::SharedDataDir();
+  if (data.empty() || !fs::exists(data + "/videos")) {
+    if (std::getenv("CI")) FAIL() << "../shared/data/videos is missing under CI";
+    GTEST_SKIP() << "../shared/data/videos is not here";
+  }
+  for (const std::string name : {"open-close-rotate", "palm-to-thumbs-up"}) {
+    SCOPED_TRACE(name);
+    const std::string video = data + "/videos/" + name + ".mp4";
+    const std::string prof = Path("prof-" + name);
+    const Outcome fit = Sleight("fit " + video + " --frame 0 --out " + prof);
+    ASSERT_EQ(fit.exit_code, 0) << fit.output;
+    const Outcome o = Sleight("track " + video + " --profile " + prof + " --model " + Path("model.bin") + " --out " +
+                              Path(name + ".json"));
+    ASSERT_EQ(o.exit_code, 0) << o.output;
+    const Json track = ReadJsonFile(Path(name + ".json"));
+    const int frames = int(track["frames"].size());
+    EXPECT_GE(frames, name == "open-close-rotate" ? 270 : 158);
+    // The hand is in view throughout both videos.
+    int found = 0;
+    for (const Json& f : track["frames"]) found += f["found"].get<bool>();
+    EXPECT_EQ(found, frames);
+  }
+}
+
+}  // namespace
+}  // namespace sleight
