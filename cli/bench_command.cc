@@ -11,6 +11,8 @@
 #include "bench/fit_bench.h"
 #include "bench/render_bench.h"
 #include "bench/synth_bench.h"
+#include "bench/track_bench.h"
+#include "util/strings.h"
 #endif
 
 namespace sleight::cli {
@@ -21,12 +23,19 @@ int RunBench(int argc, char** argv) {
   return 2;
 #else
   CLI::App app("Measure speed. Targets: render (renders a second), fit (seconds a photo, with "
-               "the accuracy on rendered photos of known truth), synth (database samples a second).",
+               "the accuracy on rendered photos of known truth), synth (database samples a second), track "
+               "(frames a second on 640x480 video; the classifiers compared at several database sizes).",
                "sleight bench");
   std::string target;
   bool json = false;
   RenderBenchOptions options;
-  app.add_option("target", target, "What to measure: render, fit or synth")->required();
+  app.add_option("target", target, "What to measure: render, fit, synth or track")->required();
+  TrackBenchOptions track_options;
+  std::string track_sizes = "3600,36000";
+  bool speed_only = false;
+  app.add_option("--sizes", track_sizes, "track: training database sizes to compare the classifiers at")->capture_default_str();
+  app.add_option("--test-samples", track_options.test_samples, "track: held-out samples")->capture_default_str();
+  app.add_flag("--speed-only", speed_only, "track: only the frames a second");
   FitBenchOptions fit_options;
   long synth_samples = 8000;
   int synth_size = 128;
@@ -38,6 +47,38 @@ int RunBench(int argc, char** argv) {
   app.add_option("--threads", options.max_threads, "Most threads to measure (0: all cores)")->capture_default_str();
   app.add_option("--seed", options.seed, "Seed of the random poses")->capture_default_str();
   return RunCommand(app, argc, argv, [&] {
+    if (target == "track") {
+      track_options.sizes.clear();
+      for (double v : ParseNumberList(track_sizes, "--sizes")) track_options.sizes.push_back(long(v));
+      track_options.classifiers = !speed_only;
+      if (app.count("--seconds")) track_options.seconds = options.seconds_per_case;
+      const TrackBenchResult r =
+          RunTrackBench(track_options, [&](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); });
+      const TrackSpeed& s = r.speed;
+      Json rows = Json::array();
+      for (const ClassifierRow& c : r.classifiers)
+        rows.push_back({{"name", c.name}, {"database", c.database}, {"accuracy", c.accuracy},
+                        {"view_accuracy", c.view_accuracy}, {"queries_per_s", std::round(c.queries_per_s)},
+                        {"candidates", std::round(c.candidates)}, {"leaves", c.leaves}, {"train_s", c.train_s}});
+      if (json) {
+        std::printf("%s\n", Json{{"frames", s.frames}, {"width", s.width}, {"height", s.height},
+                                 {"observe_fps", std::round(s.observe_fps)},
+                                 {"decode_observe_fps", std::round(s.decode_observe_fps)},
+                                 {"solve_ms_per_frame", s.solve_ms_per_frame}, {"accuracy", s.accuracy},
+                                 {"classifiers", rows}}.dump(2).c_str());
+        return 0;
+      }
+      std::printf("track %dx%d, one thread: %.0f frames/s decoding excluded, %.0f included; frame decisions and "
+                  "interpolation %.3f ms a frame; the rendered word %.3f right\n",
+                  s.width, s.height, s.observe_fps, s.decode_observe_fps, s.solve_ms_per_frame, s.accuracy);
+      if (!r.classifiers.empty())
+        std::printf("%-48s %8s %8s %6s %10s %10s %7s %8s\n", "classifier", "database", "accuracy", "view",
+                    "queries/s", "candidates", "leaves", "train s");
+      for (const ClassifierRow& c : r.classifiers)
+        std::printf("%-48s %8ld %8.3f %6.3f %10.0f %10.0f %7d %8.1f\n", c.name.c_str(), c.database, c.accuracy,
+                    c.view_accuracy, c.queries_per_s, c.candidates, c.leaves, c.train_s);
+      return 0;
+    }
     if (target == "synth") {
       const SynthBenchResult r = RunSynthBench(synth_samples, synth_size, options.max_threads);
       if (json) {
@@ -75,7 +116,7 @@ int RunBench(int argc, char** argv) {
       }
       return 0;
     }
-    if (target != "render") throw OptionError("bench: unknown target '" + target + "' (render, fit, synth)");
+    if (target != "render") throw OptionError("bench: unknown target '" + target + "' (render, fit, synth, track)");
     const auto records = RunRenderBench(options);
     if (json) {
       Json list = Json::array();

@@ -10,6 +10,7 @@
 #include "fit/user_profile.h"
 #include "models/collision.h"
 #include "models/pose_library.h"
+#include "synth/database.h"
 #include "track/hand_regions.h"
 #include "track/model.h"
 #include "track/tracker.h"
@@ -75,7 +76,7 @@ int RunTrain(int argc, char** argv) {
     ModelBuilder builder(options);
     if (!db.empty()) {
       const HandRig rig = rig_options.Load();
-      Progress bar("train", 0);
+      Progress bar("train", DatabaseReader(db).manifest().samples);
       long last = 0;
       model = TrainFromDatabase(rig, db, options, [&](long done, long total) {
         (void)total;

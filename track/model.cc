@@ -147,7 +147,8 @@ long ModelBuilder::AddMany(long count, const SampleMaker& make, const std::funct
   std::vector<Made> made(count);
   std::atomic<long> next{0}, done{0};
   std::exception_ptr failure;
-  std::mutex failure_mutex;
+  std::mutex failure_mutex, progress_mutex;
+  long reported = 0;
   auto work = [&] {
     for (long i; (i = next++) < count;) {
       try {
@@ -169,7 +170,12 @@ long ModelBuilder::AddMany(long count, const SampleMaker& make, const std::funct
         next = count;
       }
       const long d = ++done;
-      if (progress) progress(d);
+      if (progress) {
+        // One caller at a time, counts only going up: the callback may be a
+        // progress bar that adds differences.
+        std::lock_guard<std::mutex> lock(progress_mutex);
+        if (d > reported) progress(reported = d);
+      }
     }
   };
   std::vector<std::thread> pool;
@@ -303,23 +309,25 @@ TrackModel TrackModel::Read(const std::string& path) {
   return model;
 }
 
-TrackModel TrainFromDatabase(const HandRig& rig, const std::string& db_dir, const TrainOptions& options,
-                             const std::function<void(long done, long total)>& progress) {
+Json AddDatabase(const HandRig& rig, const std::string& db_dir, ModelBuilder* builder,
+                 const std::function<void(long done, long total)>& progress) {
   const DatabaseReader reader(db_dir);
   const DatabaseManifest& m = reader.manifest();
-  ModelBuilder builder(options);
-  for (const std::string& label : m.labels) builder.LabelIndex(label);
+  std::vector<int> label_of;
+  for (const std::string& label : m.labels) label_of.push_back(builder->LabelIndex(label));
   const double focal = m.height / 2.0 / std::tan(15.0 * M_PI / 180);  // MakeCamera's 30-degree fov
   long done_before = 0;
   for (size_t c = 0; c < m.chunks.size(); ++c) {
     const std::vector<Sample> samples = reader.ReadChunk(c);
-    builder.AddMany(
+    builder->AddMany(
         long(samples.size()),
         [&](long i, Image8* grey, Image8* mask, SampleRecord* record) {
           const Sample& s = samples[i];
+          if (s.params.label < 0 || s.params.label >= int(label_of.size()))
+            throw FileError(db_dir, "a sample's label is not in the manifest");
           *grey = s.grey;
           *mask = s.mask;
-          record->label = s.params.label;
+          record->label = label_of[s.params.label];
           record->view = s.params.view;
           const Camera camera = SampleCamera(rig, s.params, m.width);
           record->pose_in_camera = ReexpressPose(s.params.pose, camera.cam_from_world);
@@ -335,7 +343,13 @@ TrackModel TrainFromDatabase(const HandRig& rig, const std::string& db_dir, cons
         });
     done_before += long(samples.size());
   }
-  Json provenance{{"database", db_dir}, {"samples", m.samples}, {"generator", m.generator}};
+  return Json{{"database", db_dir}, {"samples", m.samples}, {"generator", m.generator}};
+}
+
+TrackModel TrainFromDatabase(const HandRig& rig, const std::string& db_dir, const TrainOptions& options,
+                             const std::function<void(long done, long total)>& progress) {
+  ModelBuilder builder(options);
+  const Json provenance = AddDatabase(rig, db_dir, &builder, progress);
   return builder.Finish(provenance);
 }
 

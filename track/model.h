@@ -84,6 +84,9 @@ class ModelBuilder {
   using SampleMaker = std::function<bool(long i, Image8* grey, Image8* mask, SampleRecord* record)>;
   long AddMany(long count, const SampleMaker& make, const std::function<void(long done)>& progress = nullptr);
   long size() const { return long(records_.size()); }
+  const std::vector<SampleRecord>& records() const { return records_; }
+  const std::vector<std::vector<float>>& features() const { return features_; }
+  const std::vector<std::string>& labels() const { return labels_; }
   TrackModel Finish(Json provenance);
 
  private:
@@ -93,7 +96,12 @@ class ModelBuilder {
   std::vector<std::vector<float>> features_;
 };
 
-// Trains on a database folder (sleight synth).
+// Adds every sample of a database folder (sleight synth); returns the
+// database's manifest as provenance.
+Json AddDatabase(const HandRig& rig, const std::string& db_dir, ModelBuilder* builder,
+                 const std::function<void(long done, long total)>& progress = nullptr);
+
+// Trains on a database folder alone.
 TrackModel TrainFromDatabase(const HandRig& rig, const std::string& db_dir, const TrainOptions& options,
                              const std::function<void(long done, long total)>& progress = nullptr);
 

@@ -1,0 +1,210 @@
+#include "bench/track_bench.h"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cstring>
+#include <filesystem>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "fit/user_profile.h"
+#include "models/collision.h"
+#include "models/rig_loader.h"
+#include "synth/generator.h"
+#include "synth/sequence.h"
+#include "track/model.h"
+#include "track/tracker.h"
+#include "track/video.h"
+#include "util/error.h"
+
+namespace sleight {
+namespace fs = std::filesystem;
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// A temporary folder removed when it goes out of scope.
+struct ScratchDir {
+  std::string path = (fs::temp_directory_path() / ("sleight-bench-track-" + std::to_string(::getpid()))).string();
+  ScratchDir() { fs::remove_all(path); fs::create_directories(path); }
+  ~ScratchDir() { std::error_code ec; fs::remove_all(path, ec); }
+  std::string operator/(const std::string& name) const { return path + "/" + name; }
+};
+
+ModelBuilder Features(const HandRig& rig, const UserProfile& profile, long samples, uint64_t seed,
+                      const std::string& dir, const TrainOptions& train) {
+  SynthOptions synth;
+  synth.per_view = int(std::max(1L, (samples + 359) / 360));
+  synth.seed = seed;
+  GenerateDatabase(rig, profile, PoseLibrary::Builtin(), synth, dir);
+  ModelBuilder builder(train);
+  AddDatabase(rig, dir, &builder);
+  fs::remove_all(dir);
+  return builder;
+}
+
+FeatureMatrix Matrix(const ModelBuilder& b) {
+  const auto& f = b.features();
+  FeatureMatrix m(long(f.size()), long(f[0].size()));
+  for (size_t i = 0; i < f.size(); ++i) std::memcpy(m.row(long(i)).data(), f[i].data(), sizeof(float) * m.cols());
+  return m;
+}
+
+TrackSpeed MeasureSpeed(const HandRig& rig, const UserProfile& profile, const TrackBenchOptions& o,
+                        const ScratchDir& scratch) {
+  SynthOptions synth;
+  synth.per_view = 10;
+  GenerateDatabase(rig, profile, PoseLibrary::Builtin(), synth, scratch / "speed-db");
+  const TrackModel model = TrainFromDatabase(rig, scratch / "speed-db", TrainOptions{});
+  const CollisionChecker checker(rig, profile.shape);
+  SequenceOptions s;
+  s.word = "today";
+  s.width = o.width;
+  s.height = o.height;
+  s.seed = 99;
+  const std::vector<SequenceFrame> plan = PlanSequence(PoseLibrary::Builtin(), checker, s);
+  std::vector<Image8> frames;
+  RenderSequence(rig, profile, plan, s, [&](int, const Image8& rgb) { frames.push_back(rgb); });
+  const std::string video = scratch / "today.mp4";
+  {
+    cv::VideoWriter writer(video, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), s.fps, cv::Size(o.width, o.height));
+    if (!writer.isOpened()) throw ResourceError("bench track: cannot write a test video");
+    for (const Image8& f : frames) {
+      cv::Mat rgb(f.height, f.width, CV_8UC3, const_cast<uint8_t*>(f.pixels.data())), bgr;
+      cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+      writer.write(bgr);
+    }
+  }
+  const Tracker tracker(model, PoseLibrary::Builtin(), checker, profile.skin);
+  TrackSpeed speed;
+  speed.frames = int(frames.size());
+  speed.width = o.width;
+  speed.height = o.height;
+  std::vector<FrameObservation> observed;
+  long n = 0;
+  auto start = Clock::now();
+  while (Since(start) < o.seconds) {
+    observed.clear();
+    for (const Image8& f : frames) observed.push_back(tracker.Observe(f));
+    n += long(frames.size());
+  }
+  speed.observe_fps = n / Since(start);
+  n = 0;
+  start = Clock::now();
+  while (Since(start) < o.seconds) {
+    VideoReader reader(video);
+    Image8 rgb;
+    while (reader.Read(&rgb)) {
+      tracker.Observe(rgb);
+      ++n;
+    }
+  }
+  speed.decode_observe_fps = n / Since(start);
+  start = Clock::now();
+  int solves = 0;
+  TrackResult track;
+  while (Since(start) < 0.5 || solves == 0) {
+    track = tracker.Solve(observed, o.width, o.height, s.fps);
+    ++solves;
+  }
+  speed.solve_ms_per_frame = 1000 * Since(start) / (solves * double(frames.size()));
+  std::vector<std::string> labels;
+  for (const SequenceFrame& f : plan) labels.push_back(f.label);
+  speed.accuracy = CompareLabels(track, labels).accuracy();
+  return speed;
+}
+
+struct Config {
+  std::string name;
+  ClassifierOptions options;
+};
+
+std::vector<Config> Configs() {
+  std::vector<Config> configs;
+  ClassifierOptions nearest;
+  nearest.method = "nearest";
+  configs.push_back({"nearest, exact", nearest});
+  nearest.project_dims = 64;
+  configs.push_back({"nearest, PCA 64 (default)", nearest});
+  ClassifierOptions tree;  // the paper's: 16-D, residual 0.1, through the origin, one leaf
+  configs.push_back({"tree (paper)", tree});
+  tree.centre_subspaces = true;
+  configs.push_back({"tree, centred", tree});
+  tree.search_leaves = 4;
+  configs.push_back({"tree, centred, 4 leaves", tree});
+  tree.project_dims = 64;
+  tree.residual_threshold = 0.05;
+  configs.push_back({"tree, PCA 64, centred, 4 leaves, residual 0.05", tree});
+  return configs;
+}
+
+}  // namespace
+
+void TrackBenchOptions::Check() const {
+  if (sizes.empty()) throw OptionError("--sizes: at least one size");
+  for (long s : sizes)
+    if (s < 360 || s > 2000000) throw OptionError("--sizes: each must be 360..2000000");
+  if (test_samples < 360 || test_samples > 1000000) throw OptionError("--test-samples: must be 360..1000000");
+  if (!(seconds > 0 && seconds <= 600)) throw OptionError("--seconds: must be in (0, 600]");
+  if (width < 64 || height < 64 || width > 4096 || height > 4096 || width % 2 || height % 2)
+    throw OptionError("--size: even, 64..4096");
+}
+
+TrackBenchResult RunTrackBench(const TrackBenchOptions& o, const std::function<void(const std::string&)>& log) {
+  o.Check();
+  const HandRig rig = LoadDefaultRig(Side::kRight);
+  const UserProfile profile = SyntheticProfile(Side::kRight, 1);
+  const ScratchDir scratch;
+  TrackBenchResult result;
+  if (log) log("tracking speed on rendered 640x480 video");
+  result.speed = MeasureSpeed(rig, profile, o, scratch);
+  if (!o.classifiers) return result;
+
+  TrainOptions train;
+  if (log) log("held-out samples: " + std::to_string(o.test_samples));
+  const ModelBuilder test = Features(rig, profile, o.test_samples, 2, scratch / "test-db", train);
+  for (long size : o.sizes) {
+    if (log) log("database of " + std::to_string(size) + " samples");
+    const ModelBuilder db = Features(rig, profile, size, 1, scratch / "train-db", train);
+    const FeatureMatrix x = Matrix(db);
+    std::vector<int> labels;
+    for (const SampleRecord& r : db.records()) labels.push_back(r.label);
+    for (const Config& config : Configs()) {
+      ClassifierRow row;
+      row.name = config.name;
+      row.database = x.rows();
+      auto start = Clock::now();
+      const Classifier c = Classifier::Train(x, labels, config.options);
+      row.train_s = Since(start);
+      row.leaves = c.summary().leaves;
+      long right = 0, right_view = 0;
+      double candidates = 0;
+      start = Clock::now();
+      const auto& features = test.features();
+      for (size_t i = 0; i < features.size(); ++i) {
+        const Prediction p = c.Predict(features[i]);
+        const SampleRecord& truth = test.records()[i];
+        right += p.label == truth.label;
+        right_view += p.label == truth.label && std::abs(db.records()[p.sample].view - truth.view) <= 1;
+        candidates += double(p.candidates);
+      }
+      row.queries_per_s = features.size() / Since(start);
+      row.accuracy = double(right) / features.size();
+      row.view_accuracy = double(right_view) / features.size();
+      row.candidates = candidates / features.size();
+      result.classifiers.push_back(row);
+      if (log) {
+        char line[256];
+        std::snprintf(line, sizeof line, "  %-48s acc %.3f view %.3f %9.0f q/s %9.0f cand %5d leaves train %.1f s",
+                      row.name.c_str(), row.accuracy, row.view_accuracy, row.queries_per_s, row.candidates, row.leaves,
+                      row.train_s);
+        log(line);
+      }
+    }
+  }
+  return result;
+}
+
+}  // namespace sleight
