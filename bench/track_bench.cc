@@ -124,11 +124,11 @@ struct Config {
 std::vector<Config> Configs() {
   std::vector<Config> configs;
   ClassifierOptions nearest;
-  nearest.method = "nearest";
+  nearest.project_dims = 0;
   configs.push_back({"nearest, exact", nearest});
-  nearest.project_dims = 64;
-  configs.push_back({"nearest, PCA 64 (default)", nearest});
-  ClassifierOptions tree;  // the paper's: 16-D, residual 0.1, through the origin, one leaf
+  nearest.project_dims = 128;
+  configs.push_back({"nearest, PCA 128 (default)", nearest});
+  ClassifierOptions tree = ClassifierOptions::Paper();  // 16-D, residual 0.1, through the origin, one leaf
   configs.push_back({"tree (paper)", tree});
   tree.centre_subspaces = true;
   configs.push_back({"tree, centred", tree});

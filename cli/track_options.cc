@@ -2,17 +2,12 @@
 
 namespace sleight::cli {
 
-TrainOptions ModelOptions::Defaults() {
-  TrainOptions o;
-  o.classifier.method = "nearest";
-  o.classifier.project_dims = 64;
-  return o;
-}
+TrainOptions ModelOptions::Defaults() { return TrainOptions{}; }
 
 TrainOptions ModelOptions::Paper() {
   TrainOptions o;
   o.features = FeatureOptions::Paper();
-  o.classifier = ClassifierOptions{};  // the tree, 16 dimensions, threshold 0.1
+  o.classifier = ClassifierOptions::Paper();  // the tree, 16 dimensions, threshold 0.1
   return o;
 }
 
@@ -44,8 +39,8 @@ TrainOptions ModelOptions::Resolve() const {
     const TrainOptions p = Paper();
     o.features.channels = p.features.channels;
     o.features.normalise_channels = false;
-    o.classifier.method = "tree";
-    o.classifier.project_dims = 0;
+    o.classifier.method = p.classifier.method;
+    o.classifier.project_dims = p.classifier.project_dims;
   }
   if (!channels.empty()) o.features.channels = FeatureOptions::ParseChannels(channels);
   o.Check();

@@ -114,6 +114,13 @@ void ClassifierOptions::Check() const {
   if (fit_samples < 50) throw OptionError("--fit-samples: must be at least 50");
 }
 
+ClassifierOptions ClassifierOptions::Paper() {
+  ClassifierOptions o;
+  o.method = "tree";
+  o.project_dims = 0;
+  return o;
+}
+
 std::string ClassifierSummary::ToString() const {
   std::ostringstream s;
   s << samples << " samples of " << dimension << " values";

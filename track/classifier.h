@@ -23,9 +23,12 @@ namespace sleight {
 
 using FeatureMatrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
+// The defaults are the best configuration measured (README, "Letters on real
+// photos"): exact nearest neighbour after a 128-D PCA. The tree's own
+// parameters default to the paper's values; Paper() selects its method.
 struct ClassifierOptions {
-  std::string method = "tree";       // "tree" (the paper's) or "nearest" (exact)
-  int project_dims = 0;              // global PCA first, to this many dimensions (0: none)
+  std::string method = "nearest";    // "tree" (the paper's) or "nearest" (exact)
+  int project_dims = 128;            // global PCA first, to this many dimensions (0: none)
   int subspace_dims = 16;            // the paper's 16-dimensional PCAs
   double residual_threshold = 0.1;   // stop splitting when every member is below this
   double soft_threshold = 0;         // > 0: a sample below it for both children goes to both
@@ -38,6 +41,7 @@ struct ClassifierOptions {
   int fit_samples = 3000;            // members a node's PCA and EM are fitted on, at most
   uint64_t seed = 1;
   void Check() const;                // OptionError naming the option
+  static ClassifierOptions Paper();  // the VQPCA tree on the full features
 };
 
 struct Prediction {

@@ -45,6 +45,7 @@ TEST(Classifier, NearestNeighbourIsExact) {
   const Data train = Clusters(6, 40, 50, testing::kTestSeed);
   ClassifierOptions options;
   options.method = "nearest";
+  options.project_dims = 0;
   const Classifier c = Classifier::Train(train.x, train.labels, options);
   for (long i = 0; i < train.x.rows(); i += 17) {
     const Prediction p = c.Predict(train.x.row(i).data());
@@ -58,7 +59,7 @@ TEST(Classifier, NearestNeighbourIsExact) {
 
 TEST(Classifier, TreeSplitsUntilResidualsAreSmallAndStaysAccurate) {
   const Data train = Clusters(8, 60, 64, testing::kTestSeed);
-  ClassifierOptions options;
+  ClassifierOptions options = ClassifierOptions::Paper();
   options.subspace_dims = 2;        // one class's spread is two-dimensional
   options.residual_threshold = 0.05;
   options.min_leaf = 10;
@@ -78,7 +79,7 @@ TEST(Classifier, TreeSplitsUntilResidualsAreSmallAndStaysAccurate) {
 
 TEST(Classifier, SoftenedTreeSharesSamples) {
   const Data train = Clusters(8, 60, 64, testing::kTestSeed);
-  ClassifierOptions options;
+  ClassifierOptions options = ClassifierOptions::Paper();
   options.subspace_dims = 2;
   options.residual_threshold = 0.05;
   options.min_leaf = 10;
@@ -121,6 +122,9 @@ TEST(Classifier, RejectsBadOptions) {
   EXPECT_NE(testing::ErrorOf([&] { Classifier::Train(train.x, train.labels, o); }).find("--method"), std::string::npos);
   o = {};
   o.residual_threshold = 1.5;
+  EXPECT_THROW(Classifier::Train(train.x, train.labels, o), OptionError);
+  o = {};
+  o.project_dims = -1;
   EXPECT_THROW(Classifier::Train(train.x, train.labels, o), OptionError);
   o = {};
   EXPECT_THROW(Classifier::Train(FeatureMatrix(0, 4), {}, o), OptionError);

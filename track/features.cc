@@ -110,7 +110,7 @@ void FeatureOptions::Check() const {
     throw OptionError("features: canonical_radius_px must be 8..512");
   if (!(smoothing_width_px >= 0 && smoothing_width_px <= 64))
     throw OptionError("features: smoothing_width_px must be 0..64");
-  if ((channels & (kChannelGrey | kChannelSilhouette | kChannelDetail)) == 0 || channels > 31)
+  if ((channels & (kChannelGrey | kChannelSilhouette | kChannelDetail)) == 0 || channels > 63)
     throw OptionError("features: channels need grey, silhouette or detail rings");
   if (grid_size < 2 || grid_size > 64) throw OptionError("features: grid_size must be 2..64");
   if (!(grid_weight >= 0 && grid_weight <= 100)) throw OptionError("features: grid_weight must be 0..100");
@@ -125,7 +125,8 @@ int FeatureOptions::dimension() const {
   const int rings = ((channels & kChannelGrey) ? 1 : 0) + ((channels & kChannelSilhouette) ? 1 : 0) +
                     ((channels & kChannelDetail) ? 1 : 0);
   return rings * ring_values() + ((channels & kChannelOrientation) ? 4 : 0) +
-         ((channels & kChannelGrid) ? grid_size * grid_size : 0);
+         ((channels & kChannelGrid) ? grid_size * grid_size : 0) +
+         ((channels & kChannelDetailGrid) ? grid_size * grid_size : 0);
 }
 
 std::string FeatureOptions::ChannelNames() const {
@@ -134,6 +135,7 @@ std::string FeatureOptions::ChannelNames() const {
   if (channels & kChannelSilhouette) names.push_back("silhouette");
   if (channels & kChannelDetail) names.push_back("detail");
   if (channels & kChannelGrid) names.push_back("grid");
+  if (channels & kChannelDetailGrid) names.push_back("detail-grid");
   if (channels & kChannelOrientation) names.push_back("orientation");
   return JoinStrings(names, "+");
 }
@@ -146,6 +148,7 @@ unsigned FeatureOptions::ParseChannels(const std::string& names) {
     else if (name == "orientation") channels |= kChannelOrientation;
     else if (name == "detail") channels |= kChannelDetail;
     else if (name == "grid") channels |= kChannelGrid;
+    else if (name == "detail-grid") channels |= kChannelDetailGrid;
     else throw OptionError("features: unknown channel '" + name + "' (grey, silhouette, detail, orientation)");
   }
   return channels;
@@ -209,7 +212,8 @@ std::vector<float> InvariantFeature(const Image8& grey, const Image8& mask, cons
     AppendRings(silhouette, options, &feature);
     if (options.normalise_channels) NormaliseTail(&feature, from);
   }
-  if (options.channels & kChannelDetail) {
+  cv::Mat detail_binary;
+  if (options.channels & (kChannelDetail | kChannelDetailGrid)) {
     // Directional light shades a whole side of the hand, which the median
     // threshold turns into a half-moon; the grey level less its local mean
     // (normalised convolution inside the silhouette) keeps the creases and
@@ -232,8 +236,11 @@ std::vector<float> InvariantFeature(const Image8& grey, const Image8& mask, cons
     cv::Mat binary = cv::Mat::zeros(side, side, CV_32F);
     binary.setTo(1.0f, (detail > median) & canonical_mask);
     if (sigma > 0) cv::GaussianBlur(binary, binary, cv::Size(), sigma);
+    detail_binary = binary;
+  }
+  if (options.channels & kChannelDetail) {
     const size_t from = feature.size();
-    AppendRings(binary, options, &feature);
+    AppendRings(detail_binary, options, &feature);
     if (options.normalise_channels) NormaliseTail(&feature, from);
   }
   if (options.channels & kChannelGrid) {
@@ -241,6 +248,15 @@ std::vector<float> InvariantFeature(const Image8& grey, const Image8& mask, cons
     cv::Mat silhouette, grid;
     canonical_mask.convertTo(silhouette, CV_32F, 1.0 / 255);
     cv::resize(silhouette, grid, cv::Size(options.grid_size, options.grid_size), 0, 0, cv::INTER_AREA);
+    const size_t from = feature.size();
+    for (int y = 0; y < grid.rows; ++y)
+      for (int x = 0; x < grid.cols; ++x) feature.push_back(grid.at<float>(y, x));
+    NormaliseTail(&feature, from);
+    for (size_t i = from; i < feature.size(); ++i) feature[i] *= float(options.grid_weight);
+  }
+  if (options.channels & kChannelDetailGrid) {
+    cv::Mat grid;
+    cv::resize(detail_binary, grid, cv::Size(options.grid_size, options.grid_size), 0, 0, cv::INTER_AREA);
     const size_t from = feature.size();
     for (int y = 0; y < grid.rows; ++y)
       for (int x = 0; x < grid.cols; ++x) feature.push_back(grid.at<float>(y, x));

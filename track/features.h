@@ -48,6 +48,7 @@ enum FeatureChannel : unsigned {
   kChannelOrientation = 4, // the hand's direction in the image (not rotation invariant)
   kChannelDetail = 8,      // grey detail: the grey image less its local mean, thresholded at its median
   kChannelGrid = 16,       // the canonical silhouette on a coarse grid (not rotation invariant)
+  kChannelDetailGrid = 32, // the detail image on the same grid (not rotation invariant)
 };
 
 struct FeatureOptions {
@@ -60,7 +61,7 @@ struct FeatureOptions {
   unsigned channels = kChannelSilhouette | kChannelDetail | kChannelGrid | kChannelOrientation;
   double orientation_weight = 0.5;  // of the orientation values, relative to a ring channel's norm
   int grid_size = 12;               // the grid channel's cells per side
-  double grid_weight = 1.0;         // of the grid channel, relative to a ring channel
+  double grid_weight = 1.5;         // of the grid channel, relative to a ring channel
   double detail_scale = 0.08;       // the local mean's Gaussian sigma, as a fraction of the circum-radius
   // Each ring channel scaled to unit length, so that neither dominates and
   // the overall contrast of the hand does not count.
