@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 
 #include "cli/commands.h"
 #include "cli/common.h"
@@ -11,6 +12,7 @@
 #include "models/collision.h"
 #include "models/pose_library.h"
 #include "synth/database.h"
+#include "synth/sequence.h"
 #include "track/hand_regions.h"
 #include "track/model.h"
 #include "track/tracker.h"
@@ -151,7 +153,7 @@ void PrintFigure7(const LabelComparison& c) {
 
 int RunTrack(int argc, char** argv) {
   CLI::App app("Track a hand in a video: per frame the letter and all 26 pose parameters.", "sleight track");
-  std::string video, profile_dir, model_path, out, labels_path, report;
+  std::string video, profile_dir, model_path, out, labels_path, report, truth_path;
   TrackerOptions options;
   RigOptions rig_options;
   rig_options.AddTo(app);
@@ -161,6 +163,7 @@ int RunTrack(int argc, char** argv) {
   app.add_option("--out", out, "The track file (JSON)")->required();
   app.add_option("--labels", labels_path, "Desired letters, one line per frame (- for none): prints figure 7");
   app.add_option("--report", report, "Write the figures as JSON");
+  app.add_option("--truth", truth_path, "Every frame's true pose (sleight synth sequence --truth): joint-angle error");
   app.add_option("--window", options.majority_window, "Majority filter window, frames")->capture_default_str();
   app.add_option("--f-min", options.f_min, "Minimum transition, frames")->capture_default_str();
   app.add_option("--smoothing", options.smoothing, "Exponential smoother's rho (0: none)")->capture_default_str();
@@ -174,6 +177,9 @@ int RunTrack(int argc, char** argv) {
     CheckWritable(out);
     if (!report.empty()) CheckWritable(report);
     const std::vector<std::string> desired = labels_path.empty() ? std::vector<std::string>{} : ReadLabels(labels_path);
+    std::vector<HandPose> truth;
+    if (!truth_path.empty())
+      for (const SequenceFrame& f : ReadSequenceTruth(truth_path).frames) truth.push_back(f.pose);
     const UserProfile profile = UserProfile::Read(profile_dir);
     const TrackModel model = TrackModel::Read(model_path);
     RigOptions rig_for_profile = rig_options;
@@ -203,21 +209,35 @@ int RunTrack(int argc, char** argv) {
                         {"hand", SideName(profile.hand)},
                         {"options", {{"window", options.majority_window}, {"f_min", options.f_min},
                                      {"smoothing", options.smoothing}, {"configuration", options.configuration}}}};
-    WriteTrack(out, track);
-    std::printf("track: %zu frames, hand in %d, familiar %d, %.0f frames/s (decoding excluded); wrote %s\n",
-                frames.size(), track.frames_with_hand(), track.familiar_frames(),
-                frames.size() / std::max(1e-9, observe_seconds), out.c_str());
+    // Everything that can still fail (labels or truth of another length)
+    // before anything is written.
+    const double observe_fps = frames.size() / std::max(1e-9, observe_seconds);
     Json summary{{"format", "sleight-track-report"}, {"version", 1}, {"video", video}, {"frames", frames.size()},
                  {"frames_with_hand", track.frames_with_hand()}, {"familiar_frames", track.familiar_frames()},
-                 {"observe_fps", frames.size() / std::max(1e-9, observe_seconds)}};
+                 {"observe_fps", observe_fps}};
+    std::optional<LabelComparison> labels;
     if (!desired.empty()) {
-      const LabelComparison c = CompareLabels(track, desired);
-      PrintFigure7(c);
-      summary["accuracy"] = c.accuracy();
-      summary["labelled"] = c.labelled;
-      summary["recall"] = c.recall();
-      summary["figure7"] = {{"desired", c.desired}, {"raw", c.raw}, {"filtered", c.filtered}};
+      labels = CompareLabels(track, desired);
+      summary["accuracy"] = labels->accuracy();
+      summary["labelled"] = labels->labelled;
+      summary["recall"] = labels->recall();
+      summary["figure7"] = {{"desired", labels->desired}, {"raw", labels->raw}, {"filtered", labels->filtered}};
     }
+    std::optional<PoseComparison> poses;
+    if (!truth.empty()) {
+      poses = ComparePoses(track, truth);
+      summary["joint_rms_deg"] = poses->joint_rms_deg;
+      summary["frame_joint_rms_deg"] = poses->frame_joint_rms_deg;
+      summary["wrist_mm"] = poses->wrist_mm;
+      summary["depth_error"] = poses->depth_error;
+    }
+    WriteTrack(out, track);
+    std::printf("track: %zu frames, hand in %d, familiar %d, %.0f frames/s (decoding excluded); wrote %s\n",
+                frames.size(), track.frames_with_hand(), track.familiar_frames(), observe_fps, out.c_str());
+    if (labels) PrintFigure7(*labels);
+    if (poses)
+      std::printf("joint angles: RMS %.2f degrees over all %zu frames; wrist %.1f mm in the image plane, depth "
+                  "%.1f%% (means)\n", poses->joint_rms_deg, truth.size(), poses->wrist_mm, 100 * poses->depth_error);
     if (!report.empty()) WriteJsonFile(report, summary);
     return 0;
   });

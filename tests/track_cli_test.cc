@@ -43,7 +43,7 @@ class TrackCli : public ::testing::Test {
     const Outcome train = Sleight("train " + r + "/db --out " + r + "/model.bin");
     ASSERT_EQ(train.exit_code, 0) << train.output;
     const Outcome seq = Sleight("synth sequence --word cab --profile " + r + "/prof --out " + r + "/cab.mp4 --labels " +
-                                r + "/cab.txt --frames " + r + "/frames --seed 77");
+                                r + "/cab.txt --truth " + r + "/cab-truth.json --frames " + r + "/frames --seed 77");
     ASSERT_EQ(seq.exit_code, 0) << seq.output;
   }
   static void TearDownTestSuite() { delete root_; }
@@ -54,12 +54,15 @@ std::string* TrackCli::root_ = nullptr;
 
 TEST_F(TrackCli, TracksARenderedWordAndPrintsFigure7) {
   const Outcome o = Sleight("track " + Path("cab.mp4") + " --profile " + Path("prof") + " --model " + Path("model.bin") +
-                            " --out " + Path("cab.json") + " --labels " + Path("cab.txt") + " --report " + Path("r.json"));
+                            " --out " + Path("cab.json") + " --labels " + Path("cab.txt") + " --truth " +
+                            Path("cab-truth.json") + " --report " + Path("r.json"));
   ASSERT_EQ(o.exit_code, 0) << o.output;
   EXPECT_NE(o.output.find("desired  cccc"), std::string::npos) << o.output;
   EXPECT_NE(o.output.find("filtered "), std::string::npos) << o.output;
   const Json report = ReadJsonFile(Path("r.json"));
   EXPECT_GE(report["accuracy"].get<double>(), 0.95);
+  EXPECT_LE(report["joint_rms_deg"].get<double>(), 10.0);
+  EXPECT_NE(o.output.find("joint angles: RMS"), std::string::npos) << o.output;
   const Json track = ReadJsonFile(Path("cab.json"));
   EXPECT_EQ(track["format"], "sleight-track");
   std::ifstream labels(Path("cab.txt"));
@@ -120,6 +123,7 @@ TEST_F(TrackCli, BadInputGetsOneErrorLine) {
   ExpectOneError(Sleight("track " + Path("cab.mp4") + track_args + " --configuration best"), 2, "--configuration");
   WriteFileAtomically(Path("few.txt"), "a\nb\n");
   ExpectOneError(Sleight("track " + Path("cab.mp4") + track_args + " --labels " + Path("few.txt")), 2, "--labels");
+  EXPECT_FALSE(fs::exists(Path("bad.json")));
   ExpectOneError(Sleight("train " + Path("no-db") + " --out " + Path("m.bin")), 1, "no-db");
   ExpectOneError(Sleight("train " + Path("db") + " --out " + Path("m.bin") + " --method forest"), 2, "--method");
   EXPECT_FALSE(fs::exists(Path("m.bin")));

@@ -437,4 +437,24 @@ LabelComparison CompareLabels(const TrackResult& track, const std::vector<std::s
   return c;
 }
 
+PoseComparison ComparePoses(const TrackResult& track, const std::vector<HandPose>& truth) {
+  if (truth.size() != track.frames.size())
+    throw OptionError("--truth: " + std::to_string(truth.size()) + " true poses for " +
+                      std::to_string(track.frames.size()) + " frames");
+  PoseComparison c;
+  double sum = 0;
+  for (size_t k = 0; k < truth.size(); ++k) {
+    const HandPose& a = track.frames[k].pose;
+    double frame = 0;
+    for (int d = 0; d < kNumFingerDofs; ++d) frame += std::pow(a.angles_deg[d] - truth[k].angles_deg[d], 2);
+    sum += frame;
+    c.frame_joint_rms_deg.push_back(std::sqrt(frame / kNumFingerDofs));
+    const glm::dvec3 t = truth[k].translation_m;
+    c.wrist_mm += 1000 * std::hypot(a.translation_m.x - t.x, a.translation_m.y - t.y) / truth.size();
+    c.depth_error += (t.z != 0 ? std::abs(a.translation_m.z / t.z - 1) : 0) / truth.size();
+  }
+  c.joint_rms_deg = truth.empty() ? 0 : std::sqrt(sum / (truth.size() * kNumFingerDofs));
+  return c;
+}
+
 }  // namespace sleight

@@ -126,4 +126,14 @@ struct LabelComparison {
 };
 LabelComparison CompareLabels(const TrackResult& track, const std::vector<std::string>& desired);
 
+// Errors against the true poses of every frame (a rendered sequence's truth,
+// in the same camera frame).
+struct PoseComparison {
+  double joint_rms_deg = 0;              // over all frames and the 20 angles
+  std::vector<double> frame_joint_rms_deg;
+  double wrist_mm = 0;                   // mean distance in the image plane (x, y)
+  double depth_error = 0;                // mean |z / z_true - 1|
+};
+PoseComparison ComparePoses(const TrackResult& track, const std::vector<HandPose>& truth);
+
 }  // namespace sleight
