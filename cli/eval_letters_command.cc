@@ -45,8 +45,9 @@ struct Fold {
 HandRegion PhotoRegion(const Photo& photo, const std::string& data, const std::string& cache) {
   const Image8 rgb = ReadImage8(photo.row.path, 3);
   if (cache.empty()) return RegionOfPhoto(rgb);
-  std::string name = fs::relative(photo.row.path, data).string();
-  std::replace(name.begin(), name.end(), '/', '_');
+  // The photo's path in the folder, escaped into one file name.
+  std::string name;
+  for (char c : fs::relative(photo.row.path, data).string()) name += c == '%' ? "%25" : c == '/' ? "%2F" : std::string(1, c);
   const std::string path = (fs::path(cache) / (name + ".mask.png")).string();
   std::error_code ec;
   if (fs::exists(path, ec)) {
@@ -72,12 +73,12 @@ void ComputeFeatures(std::vector<Photo>* photos, const FeatureOptions& features,
         Photo& p = (*photos)[i];
         const HandRegion region = PhotoRegion(p, data, cache);
         if (region.area_px > 0) p.feature = InvariantFeature(region.grey, region.mask, features);
+        bar.Add();
       } catch (...) {
         std::lock_guard<std::mutex> lock(mutex);
         if (!failure) failure = std::current_exception();
         next = photos->size();
       }
-      bar.Add();
     }
   };
   std::vector<std::thread> pool;
@@ -144,7 +145,8 @@ Classifier TrainOn(const std::vector<Photo>& photos, const std::vector<int>& ind
   std::vector<int> used;
   for (int i : indices)
     if (!photos[i].feature.empty()) used.push_back(i);
-  if (used.empty()) throw FileError("index.csv", "a fold has no training photo with a hand");
+  if (used.empty())
+    throw OptionError("--protocol: a fold has no training photo with a hand (a person with one lighting condition?)");
   FeatureMatrix x(long(used.size()), long(photos[used[0]].feature.size()));
   std::vector<int> labels;
   for (size_t r = 0; r < used.size(); ++r) {
@@ -187,7 +189,7 @@ TrackModel Sim2RealModel(const std::vector<PhotoIndexRow>& rows, const std::stri
     if (r.person == person && r.label == "5" && (open == nullptr || r.lighting == "dif")) {
       if (open == nullptr || open->lighting != "dif") open = &r;
     }
-  if (open == nullptr) throw FileError("index.csv", "sim2real: person '" + person + "' has no class 5 photo to fit");
+  if (open == nullptr) throw OptionError("--protocol sim2real: person '" + person + "' has no class 5 photo to fit");
   FitProfileOptions fit;
   fit.rig = &rig;
   fit.library = &PoseLibrary::Builtin();
@@ -263,6 +265,14 @@ int RunEvalLetters(int argc, char** argv) {
       const HandRig rig = rig_options.Load();
       std::string work = work_dir;
       if (work.empty()) work = (fs::temp_directory_path() / ("sleight-sim2real-" + std::to_string(::getpid()))).string();
+      // A temporary work folder goes, however the evaluation ends.
+      struct Cleanup {
+        std::string dir;
+        ~Cleanup() {
+          std::error_code ec;
+          if (!dir.empty()) fs::remove_all(dir, ec);
+        }
+      } cleanup{work_dir.empty() ? work : ""};
       synth.threads = nthreads;
       for (const std::string& person : People(photos)) {
         const TrackModel model = Sim2RealModel(rows, person, rig, train, synth, work);
@@ -275,7 +285,6 @@ int RunEvalLetters(int argc, char** argv) {
         }, "sim2real " + person, &tally);
         std::fprintf(stderr, "sim2real %s: %.3f\n", person.c_str(), tally.folds.back()["accuracy"].get<double>());
       }
-      if (work_dir.empty()) fs::remove_all(work);
     } else {
       const std::vector<Fold> folds = protocol == "person-cv" ? PersonFolds(photos, 5)
                                       : protocol == "lighting" ? LightingFolds(photos)

@@ -56,7 +56,7 @@ long AddPhotos(const std::string& dir, ModelBuilder* builder) {
 }
 
 int RunTrain(int argc, char** argv) {
-  CLI::App app("Train the tracker's model on a database (sleight synth) and/or labelled photos.", "sleight train");
+  CLI::App app("Train the tracker's model on a database (sleight synth) or on labelled photos.", "sleight train");
   std::string db, images, out;
   ModelOptions model_options;
   model_options.AddTo(app);
@@ -64,14 +64,16 @@ int RunTrain(int argc, char** argv) {
   rig_options.AddTo(app);
   int threads = 0;
   app.add_option("database", db, "A database folder (sleight synth)");
-  app.add_option("--images", images, "A folder of labelled photos with index.csv (path, class, person, ...)");
+  app.add_option("--images", images, "Instead: a folder of labelled photos with index.csv (path, class, person, ...)");
   app.add_option("--out", out, "The model file")->required();
   app.add_option("--threads", threads, "Feature threads (0: one per core)")->capture_default_str();
   return RunCommand(app, argc, argv, [&] {
     TrainOptions options = model_options.Resolve();
     options.threads = threads;
     options.Check();
-    if (db.empty() && images.empty()) throw OptionError("train: give a database folder, --images, or both");
+    if (db.empty() && images.empty()) throw OptionError("train: give a database folder or --images");
+    if (!db.empty() && !images.empty())
+      throw OptionError("--images: give a database or photos, not both (photos carry no pose; train two models)");
     CheckWritable(out);
     TrackModel model;
     Json provenance = Json::object();
@@ -88,7 +90,6 @@ int RunTrain(int argc, char** argv) {
       bar.Finish();
     }
     if (!images.empty()) {
-      if (!db.empty()) throw OptionError("--images: with a database, train two models (photos carry no pose)");
       const long added = AddPhotos(images, &builder);
       std::fprintf(stderr, "train: %ld photos with a hand\n", added);
       model = builder.Finish({{"images", images}});

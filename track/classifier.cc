@@ -35,9 +35,12 @@ MatrixXf TopSubspace(const MatrixXf& x, int d, uint64_t seed) {
     Eigen::SelfAdjointEigenSolver<MatrixXf> eig(gram);
     MatrixXf basis(dim, d);
     int kept = 0;
+    // Relative cutoff: float noise in a rank-deficient group must not pass
+    // for a direction (the basis would not be orthonormal).
+    const float floor = 1e-6f * std::max(1e-30f, eig.eigenvalues()(n - 1));
     for (int i = n - 1; i >= 0 && kept < d; --i) {
       const float lambda = eig.eigenvalues()(i);
-      if (lambda <= 1e-12f) break;
+      if (lambda <= floor) break;
       basis.col(kept++) = x.transpose() * eig.eigenvectors().col(i) / std::sqrt(lambda);
     }
     return basis.leftCols(kept);
@@ -57,9 +60,10 @@ MatrixXf TopSubspace(const MatrixXf& x, int d, uint64_t seed) {
   Eigen::SelfAdjointEigenSolver<MatrixXf> eig(b * b.transpose());
   MatrixXf basis(dim, d);
   int kept = 0;
+  const float floor = 1e-6f * std::max(1e-30f, eig.eigenvalues()(l - 1));
   for (int i = l - 1; i >= 0 && kept < d; --i) {
     const float lambda = eig.eigenvalues()(i);
-    if (lambda <= 1e-12f) break;
+    if (lambda <= floor) break;
     basis.col(kept++) = b.transpose() * eig.eigenvectors().col(i) / std::sqrt(lambda);
   }
   return basis.leftCols(kept);
@@ -87,9 +91,20 @@ void PutFloats(std::ostream& out, const float* data, long n) {
   Put<int64_t>(out, n);
   out.write(reinterpret_cast<const char*>(data), std::streamsize(n * sizeof(float)));
 }
+// Bytes left in the stream: every count read from a file is checked against
+// it before anything is allocated (a crafted file must not exhaust memory).
+long Remaining(std::istream& in) {
+  const auto here = in.tellg();
+  in.seekg(0, std::ios::end);
+  const auto end = in.tellg();
+  in.seekg(here);
+  return here < 0 || end < 0 ? 0 : long(end - here);
+}
+
 std::vector<float> GetFloats(std::istream& in, const std::string& source, long limit) {
   const int64_t n = Get<int64_t>(in, source);
-  if (n < 0 || n > limit) throw FileError(source, "corrupt classifier (an array of " + std::to_string(n) + ")");
+  if (n < 0 || n > limit || n > Remaining(in) / long(sizeof(float)))
+    throw FileError(source, "corrupt classifier (an array of " + std::to_string(n) + ")");
   std::vector<float> v(n);
   if (!in.read(reinterpret_cast<char*>(v.data()), std::streamsize(n * sizeof(float))))
     throw FileError(source, "truncated classifier");
@@ -433,7 +448,8 @@ Classifier Classifier::Read(std::istream& in, const std::string& source) {
   const long kLimit = 1L << 36;
   c.dimension_ = Get<int32_t>(in, source);
   const int64_t n = Get<int64_t>(in, source);
-  if (c.dimension_ <= 0 || c.dimension_ > 1 << 20 || n <= 0 || n > kLimit) throw corrupt("sizes");
+  if (c.dimension_ <= 0 || c.dimension_ > 1 << 20 || n <= 0 || n > kLimit || n > Remaining(in) / 4)
+    throw corrupt("sizes");
   c.labels_.resize(n);
   if (!in.read(reinterpret_cast<char*>(c.labels_.data()), std::streamsize(n * sizeof(int))))
     throw FileError(source, "truncated classifier");
@@ -442,18 +458,20 @@ Classifier Classifier::Read(std::istream& in, const std::string& source) {
   std::vector<float> mean = GetFloats(in, source, c.dimension_);
   const int pcols = Get<int32_t>(in, source);
   std::vector<float> proj = GetFloats(in, source, kLimit);
-  if (pcols < 0 || long(proj.size()) != long(pcols) * (mean.empty() ? 0 : c.dimension_) ||
+  if (pcols < 0 || (!mean.empty() && pcols < 1) || long(proj.size()) != long(pcols) * (mean.empty() ? 0 : c.dimension_) ||
       (!mean.empty() && long(mean.size()) != c.dimension_))
     throw corrupt("projection");
   c.projection_mean_ = Eigen::Map<VectorXf>(mean.data(), long(mean.size()));
   c.projection_ = Eigen::Map<MatrixXf>(proj.data(), mean.empty() ? 0 : c.dimension_, pcols);
   const int cols = Get<int32_t>(in, source);
   std::vector<float> samples = GetFloats(in, source, kLimit);
-  if (cols != (mean.empty() ? c.dimension_ : pcols) || long(samples.size()) != n * cols) throw corrupt("samples");
+  if (cols < 1 || cols != (mean.empty() ? c.dimension_ : pcols) || long(samples.size()) != n * cols)
+    throw corrupt("samples");
   c.samples_ = Eigen::Map<FeatureMatrix>(samples.data(), n, cols);
   c.norms2_ = c.samples_.rowwise().squaredNorm();
   const int nodes = Get<int32_t>(in, source);
-  if (nodes < 0 || nodes > 4 * n + 1) throw corrupt("node count");
+  // A node takes at least 36 bytes (links, three counts).
+  if (nodes < 0 || nodes > Remaining(in) / 36) throw corrupt("node count");
   c.nodes_.resize(nodes);
   for (int i = 0; i < nodes; ++i) {
     Node& node = c.nodes_[i];
@@ -471,7 +489,7 @@ Classifier Classifier::Read(std::istream& in, const std::string& source) {
     if (bcols < 0 || long(basis.size()) != long(bcols) * cols) throw corrupt("node basis");
     node.basis = Eigen::Map<MatrixXf>(basis.data(), cols, bcols);
     const int64_t count = Get<int64_t>(in, source);
-    if (count < 0 || count > n) throw corrupt("leaf size");
+    if (count < 0 || count > n || count > Remaining(in) / 4) throw corrupt("leaf size");
     node.members.resize(count);
     if (!in.read(reinterpret_cast<char*>(node.members.data()), std::streamsize(count * sizeof(int))))
       throw FileError(source, "truncated classifier");

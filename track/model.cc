@@ -164,17 +164,17 @@ long ModelBuilder::AddMany(long count, const SampleMaker& make, const std::funct
             made[i].ok = !made[i].feature.empty();
           }
         }
+        const long d = ++done;
+        if (progress) {
+          // One caller at a time, counts only going up: the callback may be
+          // a progress bar that adds differences.
+          std::lock_guard<std::mutex> lock(progress_mutex);
+          if (d > reported) progress(reported = d);
+        }
       } catch (...) {
         std::lock_guard<std::mutex> lock(failure_mutex);
         if (!failure) failure = std::current_exception();
         next = count;
-      }
-      const long d = ++done;
-      if (progress) {
-        // One caller at a time, counts only going up: the callback may be a
-        // progress bar that adds differences.
-        std::lock_guard<std::mutex> lock(progress_mutex);
-        if (d > reported) progress(reported = d);
       }
     }
   };
@@ -216,20 +216,31 @@ TrackModel ModelBuilder::Finish(Json provenance) {
   // letter's are the ambiguous views.
   const long n = matrix.rows();
   const long checks = std::min<long>(n, 6000);
-  std::map<std::pair<int, int>, std::pair<int, int>> cells;  // (label, view) -> (wrong, checked)
+  struct Cell {
+    int wrong = 0, checked = 0;
+    std::map<int, int> taken_for;  // the other letters, and how often
+  };
+  std::map<std::pair<int, int>, Cell> cells;
   std::vector<double> distances;
   for (long c = 0; c < checks; ++c) {
     const long i = long(double(c) * n / checks);
     const Prediction p = model.classifier.Predict(matrix.row(i).data(), i);
     if (p.sample < 0) continue;
     distances.push_back(p.distance);
-    auto& cell = cells[{records_[i].label, records_[i].view}];
-    cell.first += p.label != records_[i].label;
-    cell.second += 1;
+    // Views only mean something for rendered samples; photos all share view 0.
+    if (!records_[i].has_pose) continue;
+    Cell& cell = cells[{records_[i].label, records_[i].view}];
+    cell.checked += 1;
+    if (p.label != records_[i].label) {
+      cell.wrong += 1;
+      cell.taken_for[p.label] += 1;
+    }
   }
-  for (const auto& [key, counts] : cells)
-    if (counts.second >= 3 && counts.first > options_.ambiguous_fraction * counts.second)
-      model.ambiguous_views.insert(key);
+  for (const auto& [key, cell] : cells) {
+    if (cell.checked < 3 || cell.wrong <= options_.ambiguous_fraction * cell.checked) continue;
+    std::set<int>& partners = model.ambiguous_views[key];
+    for (const auto& [label, count] : cell.taken_for) partners.insert(label);
+  }
   model.familiar_distance = options_.familiar_factor * std::max(1e-6, Percentile(distances, 0.95));
   model.samples = std::move(records_);
   return model;
@@ -243,7 +254,8 @@ void TrackModel::Write(const std::string& path) const {
               {"familiar_distance", familiar_distance},
               {"provenance", provenance}};
   Json ambiguous = Json::array();
-  for (const auto& [label, view] : ambiguous_views) ambiguous.push_back({label, view});
+  for (const auto& [cell, partners] : ambiguous_views)
+    ambiguous.push_back({cell.first, cell.second, Json(std::vector<int>(partners.begin(), partners.end()))});
   header["ambiguous_views"] = ambiguous;
   std::ostringstream out;
   out.write(kMagic, 8);
@@ -293,9 +305,12 @@ TrackModel TrackModel::Read(const std::string& path) {
   model.features = FeatureOptionsFromJson(h.At("features"));
   model.familiar_distance = h.At("familiar_distance").NumberIn(0, 1e9);
   model.provenance = h.Has("provenance") ? h.At("provenance").json() : Json::object();
+  const int labels = int(model.labels.size());
   for (const JsonView& cell : h.At("ambiguous_views").Elements()) {
-    const std::vector<double> v = cell.Numbers(2);
-    model.ambiguous_views.insert({int(v[0]), int(v[1])});
+    const std::vector<JsonView> parts = cell.Elements();
+    if (parts.size() != 3) cell.Fail("expected [label, view, [letters]]");
+    std::set<int>& partners = model.ambiguous_views[{parts[0].IntIn(0, labels - 1), parts[1].IntIn(0, 1 << 20)}];
+    for (const JsonView& partner : parts[2].Elements()) partners.insert(partner.IntIn(0, labels - 1));
   }
   const uint64_t n = Get<uint64_t>(in, path);
   if (n == 0 || n > bytes.size() / (3 * 4 + 8 * kRecordValues)) throw FileError(path, "corrupt model (sample count)");
@@ -315,7 +330,6 @@ Json AddDatabase(const HandRig& rig, const std::string& db_dir, ModelBuilder* bu
   const DatabaseManifest& m = reader.manifest();
   std::vector<int> label_of;
   for (const std::string& label : m.labels) label_of.push_back(builder->LabelIndex(label));
-  const double focal = m.height / 2.0 / std::tan(15.0 * M_PI / 180);  // MakeCamera's 30-degree fov
   long done_before = 0;
   for (size_t c = 0; c < m.chunks.size(); ++c) {
     const std::vector<Sample> samples = reader.ReadChunk(c);
@@ -323,8 +337,8 @@ Json AddDatabase(const HandRig& rig, const std::string& db_dir, ModelBuilder* bu
         long(samples.size()),
         [&](long i, Image8* grey, Image8* mask, SampleRecord* record) {
           const Sample& s = samples[i];
-          if (s.params.label < 0 || s.params.label >= int(label_of.size()))
-            throw FileError(db_dir, "a sample's label is not in the manifest");
+          if (s.params.label < 0 || s.params.label >= int(label_of.size()) || s.params.view < 0)
+            throw FileError(db_dir, "a sample's label or view is not in the manifest");
           *grey = s.grey;
           *mask = s.mask;
           record->label = label_of[s.params.label];
@@ -335,7 +349,7 @@ Json AddDatabase(const HandRig& rig, const std::string& db_dir, ModelBuilder* bu
           const glm::dvec2 wrist = camera.Project(s.params.pose.translation_m);
           record->wrist_u = wrist.x;
           record->wrist_v = wrist.y;
-          record->focal_px = focal;
+          record->focal_px = camera.intrinsics.fy;
           return true;
         },
         [&](long done) {

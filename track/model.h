@@ -13,6 +13,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <set>
 #include <string>
 #include <utility>
@@ -47,8 +48,10 @@ struct TrackModel {
   std::vector<SampleRecord> samples;
   Classifier classifier;
   // (label, view) cells of the database whose samples are often taken for
-  // another letter's: a match there keeps the previous interpretation.
-  std::set<std::pair<int, int>> ambiguous_views;
+  // another letter's, with those letters: a match there keeps the previous
+  // interpretation if it is one of them (section 6: a side view of v after
+  // a w stays w).
+  std::map<std::pair<int, int>, std::set<int>> ambiguous_views;
   double familiar_distance = 0;  // matches farther than this are unfamiliar
   Json provenance;               // what it was trained on, and how
 

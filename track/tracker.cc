@@ -32,7 +32,7 @@ double Wrap180(double degrees) {
 struct ViewGeometry {
   double yaw = 0, pitch = 0, roll = 0;  // the hand in the camera, degrees (roll before the in-plane correction)
   double size = 0;                      // wrist depth x circum-radius / focal (metres): depth = size * f / r
-  double offset_u = 0, offset_v = 0;    // (wrist - circle bottom) / circum-radius, in the view's image
+  double offset_u = 0, offset_v = 0;    // (wrist - circle centre) / circum-radius, in the view's image
   double rotation_gain = 0;             // section 2.1's rho for this view
 };
 
@@ -77,7 +77,8 @@ std::string Name(const TrackModel& model, int label) { return label < 0 ? "" : m
 void TrackerOptions::Check() const {
   regions.Check();
   if (!(familiar_factor > 0 && familiar_factor <= 100)) throw OptionError("--familiar-factor: must be in (0, 100]");
-  if (majority_window < 1 || majority_window > 301) throw OptionError("--window: must be 1..301");
+  if (majority_window < 1 || majority_window > 301 || majority_window % 2 == 0)
+    throw OptionError("--window: must be odd, 1..301 (centred on the frame)");
   if (f_min < 0 || f_min > 100) throw OptionError("--f-min: must be 0..100");
   if (!(smoothing >= 0 && smoothing < 1)) throw OptionError("--smoothing: must be in [0, 1)");
   if (!(rotation_ratio_low >= 1 && rotation_ratio_high > rotation_ratio_low))
@@ -165,13 +166,17 @@ std::vector<int> Tracker::DecideLetters(const std::vector<FrameObservation>& fra
   int last_unambiguous = -1;
   for (int k = 0; k < n; ++k) {
     const FrameObservation& f = frames[k];
-    if (!f.found || f.match.sample < 0 || f.match.distance > familiar_distance_) continue;
+    if (!f.found || f.match.sample < 0 || f.match.distance > familiar_distance_) {
+      last_unambiguous = -1;  // the interpretation does not carry across unfamiliar frames
+      continue;
+    }
     (*raw)[k] = f.match.label;
-    // Section 6: a view known to be ambiguous keeps the previous
-    // unambiguous interpretation.
+    // Section 6: a view known to be ambiguous with the previous unambiguous
+    // interpretation keeps it.
     const SampleRecord& s = model_.samples[f.match.sample];
-    const bool ambiguous = model_.ambiguous_views.count({s.label, s.view}) > 0;
-    if (ambiguous && last_unambiguous >= 0) {
+    const auto cell = model_.ambiguous_views.find({s.label, s.view});
+    const bool ambiguous = cell != model_.ambiguous_views.end();
+    if (ambiguous && last_unambiguous >= 0 && cell->second.count(last_unambiguous)) {
       interpreted[k] = last_unambiguous;
     } else {
       interpreted[k] = f.match.label;
@@ -185,6 +190,7 @@ std::vector<int> Tracker::DecideLetters(const std::vector<FrameObservation>& fra
 
 const TransitionPlan& Tracker::Plan(int from, int to) const {
   const auto key = std::make_pair(from, to);
+  std::lock_guard<std::mutex> lock(plans_mutex_);
   auto it = plans_.find(key);
   if (it == plans_.end()) {
     const std::string& a = model_.labels[from];
@@ -260,33 +266,38 @@ TrackResult Tracker::Solve(const std::vector<FrameObservation>& frames, int widt
   // letter and the view has a pose, then interpolated.
   std::vector<ViewGeometry> view(n);
   std::vector<bool> has_view(n, false);
+  // Section 2.1: the in-plane rotation w_k = w_{k-1} + rho (alpha' - w_{k-1}),
+  // where alpha' is the matched view's own roll turned by the angle between
+  // the frame's and the view's major axes, and rho grows with the view's
+  // elongation (a round view says little about rotation).
   std::vector<double> omega(n, 0);
+  std::vector<bool> has_omega(n, false);
   double w = 0;
+  bool started = false;
   for (int k = 0; k < n; ++k) {
     const Prediction& m = frames[k].match;
-    if (letters[k] >= 0 && m.sample >= 0) {
-      const SampleRecord& s = model_.samples[m.sample];
-      if (s.label == letters[k] && s.has_pose && s.focal_px > 0 && s.circle.radius > 0) {
-        ViewGeometry& g = view[k];
-        g.yaw = s.pose_in_camera.yaw_deg;
-        g.pitch = s.pose_in_camera.pitch_deg;
-        g.roll = s.pose_in_camera.roll_deg;
-        g.size = -s.pose_in_camera.translation_m.z * s.circle.radius / s.focal_px;
-        g.offset_u = (s.wrist_u - s.circle.bottom_x()) / s.circle.radius;
-        g.offset_v = (s.wrist_v - s.circle.bottom_y()) / s.circle.radius;
-        const double ratio = s.ellipse.axis_ratio();
-        g.rotation_gain = std::clamp((ratio - options_.rotation_ratio_low) /
-                                         (options_.rotation_ratio_high - options_.rotation_ratio_low),
-                                     0.0, 1.0);
-        has_view[k] = true;
-        // Section 2.1: w_k = w_{k-1} + rho (alpha - w_{k-1}), alpha the
-        // angle between the frame's and the view's major axes.
-        const double alpha = Wrap90(frames[k].ellipse.angle_deg - s.ellipse.angle_deg);
-        w += g.rotation_gain * Wrap90(alpha - w);
-      }
-    }
+    if (letters[k] < 0 || m.sample < 0) continue;
+    const SampleRecord& s = model_.samples[m.sample];
+    if (s.label != letters[k] || !s.has_pose || s.focal_px <= 0 || s.circle.radius <= 0) continue;
+    ViewGeometry& g = view[k];
+    g.yaw = s.pose_in_camera.yaw_deg;
+    g.pitch = s.pose_in_camera.pitch_deg;
+    g.roll = s.pose_in_camera.roll_deg;
+    g.size = -s.pose_in_camera.translation_m.z * s.circle.radius / s.focal_px;
+    g.offset_u = (s.wrist_u - s.circle.cx) / s.circle.radius;
+    g.offset_v = (s.wrist_v - s.circle.cy) / s.circle.radius;
+    const double ratio = s.ellipse.axis_ratio();
+    g.rotation_gain = std::clamp(
+        (ratio - options_.rotation_ratio_low) / (options_.rotation_ratio_high - options_.rotation_ratio_low), 0.0, 1.0);
+    has_view[k] = true;
+    const double target = g.roll + Wrap90(frames[k].ellipse.angle_deg - s.ellipse.angle_deg);
+    w = started ? w + g.rotation_gain * Wrap180(target - w) : target;
+    started = true;
     omega[k] = w;
+    has_omega[k] = true;
   }
+  const auto lerp_angle = [](double a, double b, double t) { return a + t * Wrap180(b - a); };
+  FillGaps(&omega, has_omega, lerp_angle);
   if (!FillGaps(&view, has_view, Lerp)) {
     // Nothing familiar: a front view at the database's typical size.
     ViewGeometry g;
@@ -295,12 +306,14 @@ TrackResult Tracker::Solve(const std::vector<FrameObservation>& frames, int widt
       if (s.has_pose && s.focal_px > 0) sizes.push_back(-s.pose_in_camera.translation_m.z * s.circle.radius / s.focal_px);
     std::sort(sizes.begin(), sizes.end());
     g.size = sizes.empty() ? 0.06 : sizes[sizes.size() / 2];
-    g.offset_v = -0.3;
+    g.offset_v = 0.7;  // the wrist below the centre
     std::fill(view.begin(), view.end(), g);
   }
 
-  // Translation from the circle's bottom point (section 2.1) and depth from
-  // the radius (weak perspective); frames without a hand interpolate.
+  // Translation from the circle (section 2.1: its bottom point moves with the
+  // hand; its centre, which also turns with it, anchors the view's wrist
+  // offset) and depth from its radius (weak perspective); frames without a
+  // hand interpolate.
   std::vector<glm::dvec3> wrist(n);
   std::vector<bool> found(n);
   for (int k = 0; k < n; ++k) {
@@ -309,11 +322,12 @@ TrackResult Tracker::Solve(const std::vector<FrameObservation>& frames, int widt
     const Circle& c = frames[k].circle;
     const ViewGeometry& g = view[k];
     const double z = g.size * camera.fy / c.radius;
-    const double a = omega[k] * M_PI / 180;
-    // The view's wrist offset, turned by the in-plane correction on screen.
+    // The view's wrist offset, turned on screen by the frame's in-plane
+    // angle less the view's own.
+    const double a = Wrap180(omega[k] - g.roll) * M_PI / 180;
     const double du = g.offset_u * std::cos(a) + g.offset_v * std::sin(a);
     const double dv = -g.offset_u * std::sin(a) + g.offset_v * std::cos(a);
-    const double u = c.bottom_x() + du * c.radius, v = c.bottom_y() + dv * c.radius;
+    const double u = c.cx + du * c.radius, v = c.cy + dv * c.radius;
     wrist[k] = {(u - camera.cx) / camera.fx * z, -(v - camera.cy) / camera.fy * z, -z};
   }
   if (!FillGaps(&wrist, found, [](const glm::dvec3& a, const glm::dvec3& b, double t) { return a + t * (b - a); }))
@@ -323,8 +337,7 @@ TrackResult Tracker::Solve(const std::vector<FrameObservation>& frames, int widt
   const double rho = options_.smoothing;
   std::array<double, 6> s{};
   for (int k = 0; k < n; ++k) {
-    const std::array<double, 6> q{wrist[k].x, wrist[k].y, wrist[k].z, view[k].yaw, view[k].pitch,
-                                  view[k].roll + omega[k]};
+    const std::array<double, 6> q{wrist[k].x, wrist[k].y, wrist[k].z, view[k].yaw, view[k].pitch, omega[k]};
     for (int i = 0; i < 6; ++i) {
       if (k == 0) { s[i] = q[i]; continue; }
       const double target = i >= 3 ? s[i] + Wrap180(q[i] - s[i]) : q[i];
@@ -393,11 +406,14 @@ TrackResult ReadTrack(const std::string& path) {
 
 std::vector<std::string> ReadLabels(const std::string& path) {
   std::vector<std::string> labels;
+  std::string text = ReadFileBytes(path);
+  while (!text.empty() && (text.back() == '\n' || text.back() == '\r')) text.pop_back();
   int line_number = 0;
-  for (std::string line : SplitString(ReadFileBytes(path), '\n')) {
+  for (std::string line : SplitString(text, '\n')) {
     ++line_number;
     if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty()) continue;
+    if (line.empty())
+      throw FileError(path, "line " + std::to_string(line_number) + ": empty (write - for a frame without a letter)");
     if (line.find_first_of(" \t,") != std::string::npos)
       throw FileError(path, "line " + std::to_string(line_number) + ": expected one label (or -) per line");
     labels.push_back(line == "-" ? "" : line);

@@ -12,6 +12,7 @@
 #pragma once
 
 #include <map>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -96,6 +97,7 @@ class Tracker {
   TrackerOptions options_;
   HandRegionFinder finder_;
   double familiar_distance_;
+  mutable std::mutex plans_mutex_;  // Solve may run on several threads
   mutable std::map<std::pair<int, int>, TransitionPlan> plans_;
 };
 

@@ -114,8 +114,10 @@ TEST_F(SyntheticSequence, SpelledWordsAreTrackedWithinTheAcceptance) {
     // The four easy parameters: the wrist within a couple of centimetres
     // and the depth within a few percent on average (weak perspective on a
     // circle that changes with the configuration is approximate).
-    double xy = 0, depth = 0, worst_xy = 0, worst_depth = 0;
+    double xy = 0, depth = 0, worst_xy = 0, worst_depth = 0, roll = 0;
     for (size_t k = 0; k < run.truth.size(); ++k) {
+      roll += std::abs(std::remainder(run.track.frames[k].pose.roll_deg - run.truth[k].pose.roll_deg, 360.0)) /
+              run.truth.size();
       const glm::dvec3 a = run.track.frames[k].pose.translation_m, b = run.truth[k].pose.translation_m;
       const double e_xy = std::hypot(a.x - b.x, a.y - b.y), e_depth = std::abs(a.z / b.z - 1);
       xy += e_xy / run.truth.size();
@@ -123,8 +125,9 @@ TEST_F(SyntheticSequence, SpelledWordsAreTrackedWithinTheAcceptance) {
       worst_xy = std::max(worst_xy, e_xy);
       worst_depth = std::max(worst_depth, e_depth);
     }
-    std::printf("  wrist: mean %.1f mm in the image plane (worst %.1f), depth %.1f%% (worst %.1f%%)\n", xy * 1000,
-                worst_xy * 1000, depth * 100, worst_depth * 100);
+    std::printf("  wrist: mean %.1f mm in the image plane (worst %.1f), depth %.1f%% (worst %.1f%%); in-plane "
+                "rotation %.1f degrees\n", xy * 1000, worst_xy * 1000, depth * 100, worst_depth * 100, roll);
+    EXPECT_LT(roll, 8.0);
     EXPECT_LT(xy, 0.02);
     EXPECT_LT(depth, 0.06);
     EXPECT_LT(worst_xy, 0.06);

@@ -13,6 +13,7 @@ namespace sleight {
 struct VideoReader::Impl {
   cv::VideoCapture capture;
   cv::Mat bgr, rgb;
+  bool pending = false;  // bgr holds the first frame, read to learn the size
 };
 
 VideoReader::VideoReader(const std::string& path) : impl_(std::make_unique<Impl>()), path_(path) {
@@ -23,8 +24,13 @@ VideoReader::VideoReader(const std::string& path) : impl_(std::make_unique<Impl>
   setenv("OPENCV_FFMPEG_LOGLEVEL", "-8", 0);
   if (!impl_->capture.open(path, cv::CAP_FFMPEG) || !impl_->capture.isOpened())
     throw FileError(path, "cannot decode this video (not a video, damaged, or an unsupported codec)");
-  width_ = int(impl_->capture.get(cv::CAP_PROP_FRAME_WIDTH));
-  height_ = int(impl_->capture.get(cv::CAP_PROP_FRAME_HEIGHT));
+  // The size of the frames as decoded (a phone video's rotation tag turns
+  // them; the container's width and height would not).
+  if (!impl_->capture.read(impl_->bgr) || impl_->bgr.empty())
+    throw FileError(path, "cannot decode this video (no frame could be read)");
+  impl_->pending = true;
+  width_ = impl_->bgr.cols;
+  height_ = impl_->bgr.rows;
   const double fps = impl_->capture.get(cv::CAP_PROP_FPS);
   fps_ = fps > 0 && fps < 1000 ? fps : 30;
   frame_count_ = std::max(0L, long(impl_->capture.get(cv::CAP_PROP_FRAME_COUNT)));
@@ -34,7 +40,8 @@ VideoReader::VideoReader(const std::string& path) : impl_(std::make_unique<Impl>
 VideoReader::~VideoReader() = default;
 
 bool VideoReader::Read(Image8* rgb) {
-  if (!impl_->capture.read(impl_->bgr) || impl_->bgr.empty()) return false;
+  if (impl_->pending) impl_->pending = false;
+  else if (!impl_->capture.read(impl_->bgr) || impl_->bgr.empty()) return false;
   if (impl_->bgr.channels() == 1) cv::cvtColor(impl_->bgr, impl_->rgb, cv::COLOR_GRAY2RGB);
   else cv::cvtColor(impl_->bgr, impl_->rgb, cv::COLOR_BGR2RGB);
   const cv::Mat& m = impl_->rgb;
