@@ -55,9 +55,9 @@ case "$action" in
   test) ctest --test-dir "$build_dir" --output-on-failure -j "$(nproc)" ;;
   sanitize)
     # Mesa keeps some of its own allocations to the end (.ci/lsan.supp).
+    # The real-photo evaluations (label "slow") ran in the normal build.
     ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
     LSAN_OPTIONS="suppressions=$PWD/.ci/lsan.supp:print_suppressions=0" \
-    # The real-photo evaluations (label "slow") ran in the normal build.
     UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
       ctest --test-dir "$build_dir" --output-on-failure -j "$(nproc)" -LE slow ;;
   build) ;;

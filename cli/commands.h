@@ -24,6 +24,8 @@ int RunSynth(int argc, char** argv);
 int RunTrainCommand(int argc, char** argv);
 int RunClassifyCommand(int argc, char** argv);
 int RunTrackCommand(int argc, char** argv);
+int RunAnimateCommand(int argc, char** argv);
+int RunExportCommand(int argc, char** argv);
 
 int RunRender(int argc, char** argv);
 int RunSheet(int argc, char** argv);

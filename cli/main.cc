@@ -24,6 +24,8 @@ constexpr Command kCommands[] = {
     {"train", sleight::cli::RunTrainCommand, "train the tracker's model on a database or photos"},
     {"classify", sleight::cli::RunClassifyCommand, "classify still photos with a model"},
     {"track", sleight::cli::RunTrackCommand, "track a hand in a video: letters and 26 pose parameters"},
+    {"animate", sleight::cli::RunAnimateCommand, "render a track: alone, beside the video or over it"},
+    {"export", sleight::cli::RunExportCommand, "export a track as BVH or CSV"},
     {"bench", sleight::cli::RunBench, "measure speed (bench render)"},
 };
 

@@ -45,16 +45,25 @@ glm::dmat4 WorldFromHand(const HandPose& pose, double scale) {
 
 HandPose ReexpressPose(const HandPose& pose, const glm::dmat4& new_from_world) {
   const glm::dmat4 m = new_from_world * WorldFromHand(pose);
-  // R = Rz(roll) Rx(pitch) Ry(yaw): its third row is (-cos p sin y, sin p,
-  // cos p cos y) and its second column (-sin r cos p, cos r cos p, sin p).
-  // glm indexes [column][row].
   HandPose out = pose;
   out.translation_m = glm::dvec3(m[3]);
-  const double s = std::clamp(m[1][2], -1.0, 1.0);
-  out.pitch_deg = glm::degrees(std::asin(s));
-  out.yaw_deg = glm::degrees(std::atan2(-m[0][2], m[2][2]));
-  out.roll_deg = glm::degrees(std::atan2(-m[1][0], m[1][1]));
+  const glm::dvec3 zxy = EulerZxyDeg(glm::dmat3(m));
+  out.roll_deg = zxy.x;
+  out.pitch_deg = zxy.y;
+  out.yaw_deg = zxy.z;
   return out;
+}
+
+// R's third row is (-cos x sin y, sin x, cos x cos y) and its second column
+// (-sin z cos x, cos z cos x, sin x); glm indexes [column][row].
+glm::dvec3 EulerZxyDeg(const glm::dmat3& m) {
+  const double s = std::clamp(m[1][2], -1.0, 1.0);
+  return {glm::degrees(std::atan2(-m[1][0], m[1][1])), glm::degrees(std::asin(s)),
+          glm::degrees(std::atan2(-m[0][2], m[2][2]))};
+}
+
+glm::dmat3 RotationZxyDeg(double z, double x, double y) {
+  return AxisAngle({0, 0, 1}, z) * AxisAngle({1, 0, 0}, x) * AxisAngle({0, 1, 0}, y);
 }
 
 glm::dmat3 JointRotation(const HandRig& rig, const HandPose& pose, int joint) {

@@ -30,6 +30,12 @@ glm::dmat4 WorldFromHand(const HandPose& pose, double scale = 1.0);
 // new_from_world a camera's cam_from_world, the pose in the camera's frame.
 HandPose ReexpressPose(const HandPose& pose, const glm::dmat4& new_from_world);
 
+// A rotation as R = Rz(z) * Rx(x) * Ry(y), degrees: (z, x, y). The hand's
+// roll, pitch and yaw are these angles of world_from_hand; BVH's
+// "Zrotation Xrotation Yrotation" channels are too.
+glm::dvec3 EulerZxyDeg(const glm::dmat3& r);
+glm::dmat3 RotationZxyDeg(double z, double x, double y);
+
 // The rotation a joint turns by for the pose, in the joint's local frame.
 glm::dmat3 JointRotation(const HandRig& rig, const HandPose& pose, int joint);
 

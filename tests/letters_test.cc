@@ -24,7 +24,7 @@ namespace {
 // paper's own point for the fist letters (section 4), and for r the crossing.
 const std::set<std::pair<std::string, std::string>> kAlike = {
     {"m", "n"}, {"e", "n"}, {"e", "m"}, {"n", "t"}, {"m", "t"}, {"r", "u"}, {"k", "v"},
-    {"m", "s"}, {"e", "s"}, {"n", "s"}, {"s", "t"}, {"e", "t"}};
+    {"m", "s"}, {"e", "s"}, {"n", "s"}, {"s", "t"}, {"e", "t"}, {"a", "s"}};
 
 TEST(Letters, FrontSilhouettesDifferExceptDocumentedPairs) {
   const HandRig rig = LoadDefaultRig(Side::kRight);

@@ -129,6 +129,58 @@ TEST_F(TrackCli, BadInputGetsOneErrorLine) {
   EXPECT_FALSE(fs::exists(Path("m.bin")));
 }
 
+TEST_F(TrackCli, AnimatesAndExports) {
+  const std::string track = Path("anim-track.json"), prof = Path("prof");
+  ASSERT_EQ(Sleight("track " + Path("cab.mp4") + " --profile " + prof + " --model " + Path("model.bin") + " --out " +
+                    track).exit_code, 0);
+  const int frames = int(ReadJsonFile(track)["frames"].size());
+  Outcome o = Sleight("animate " + track + " --profile " + prof + " --out " + Path("sbs.mp4") + " --side-by-side " +
+                      Path("cab.mp4"));
+  ASSERT_EQ(o.exit_code, 0) << o.output;
+  cv::VideoCapture video(Path("sbs.mp4"));
+  ASSERT_TRUE(video.isOpened());
+  EXPECT_EQ(int(video.get(cv::CAP_PROP_FRAME_WIDTH)), 2 * 640);
+  int read = 0;
+  for (cv::Mat m; video.read(m);) ++read;
+  EXPECT_EQ(read, frames);
+  o = Sleight("animate " + track + " --profile " + prof + " --out " + Path("view") + " --view 30,10 --size 320,240 --overlay");
+  ASSERT_EQ(o.exit_code, 0) << o.output;
+  EXPECT_TRUE(fs::exists(Path("view/frame-000000.png")));
+  EXPECT_TRUE(fs::exists(Path("view/frame-" + std::string(6 - std::to_string(frames - 1).size(), '0') +
+                              std::to_string(frames - 1) + ".png")));
+  o = Sleight("export " + track + " --profile " + prof + " --bvh " + Path("m.bvh") + " --csv " + Path("m.csv"));
+  ASSERT_EQ(o.exit_code, 0) << o.output;
+  const std::string bvh = ReadFileBytes(Path("m.bvh"));
+  EXPECT_NE(bvh.find("Frames: " + std::to_string(frames)), std::string::npos);
+  int joints = 0;
+  for (size_t at = 0; (at = bvh.find("JOINT ", at)) != std::string::npos; ++at) ++joints;
+  EXPECT_EQ(joints + 1, 25);
+  const std::string csv = ReadFileBytes(Path("m.csv"));
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), frames + 1);
+
+  // Bad input: an empty track, one made for the other hand, an unwritable
+  // output, an absurd size.
+  Json empty = ReadJsonFile(track);
+  empty["frames"] = Json::array();
+  WriteFileAtomically(Path("empty.json"), empty.dump());
+  ExpectOneError(Sleight("animate " + Path("empty.json") + " --profile " + prof + " --out " + Path("e.mp4")), 1,
+                 "empty.json");
+  Json left = ReadJsonFile(track);
+  left["provenance"]["hand"] = "left";
+  WriteFileAtomically(Path("left.json"), left.dump());
+  ExpectOneError(Sleight("animate " + Path("left.json") + " --profile " + prof + " --out " + Path("l.mp4")), 1,
+                 "left hand");
+  ExpectOneError(Sleight("export " + Path("left.json") + " --profile " + prof + " --bvh " + Path("l.bvh")), 1,
+                 "left hand");
+  ExpectOneError(Sleight("animate " + track + " --profile " + prof + " --out " + Path("no/such/dir/x.mp4")), 1,
+                 "no/such/dir");
+  ExpectOneError(Sleight("animate " + track + " --profile " + prof + " --out " + Path("x.mp4") + " --size 321,240"), 2,
+                 "--size");
+  EXPECT_FALSE(fs::exists(Path("e.mp4")));
+  EXPECT_FALSE(fs::exists(Path("l.mp4")));
+  EXPECT_FALSE(fs::exists(Path("x.mp4")));
+}
+
 TEST_F(TrackCli, RealVideosAreTrackedFrameByFrame) {
   const std::string data = testing::SharedDataDir();
   if (data.empty() || !fs::exists(data + "/videos")) {

@@ -1,0 +1,8 @@
+sleight_add_library(sleight_anim
+  SOURCES animate.cc export.cc
+  DEPS sleight_track sleight_render sleight_models sleight_util ${OpenCV_LIBS})
+target_include_directories(sleight_anim PUBLIC ${OpenCV_INCLUDE_DIRS})
+
+if(SLEIGHT_BUILD_TESTS)
+  sleight_add_test(anim export_test DEPS sleight_anim)
+endif()

@@ -1,0 +1,114 @@
+#include "anim/export.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "models/kinematics.h"
+#include "models/rig_loader.h"
+#include "render/renderer.h"
+#include "tests/support/test_support.h"
+#include "util/error.h"
+#include "util/image.h"
+
+namespace sleight {
+namespace {
+
+std::vector<HandPose> RandomPoses(int n, uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::vector<HandPose> poses;
+  for (int i = 0; i < n; ++i) {
+    HandPose p;
+    for (int d = 0; d < kNumFingerDofs; ++d) {
+      const DofLimit& l = DofLimits(d);
+      p.angles_deg[d] = std::uniform_real_distribution<double>(l.min_deg, l.max_deg)(rng);
+    }
+    std::uniform_real_distribution<double> angle(-80, 80);
+    p.yaw_deg = angle(rng);
+    p.pitch_deg = angle(rng) / 2;
+    p.roll_deg = angle(rng) * 2;
+    p.translation_m = {0.02 * angle(rng) / 80, 0.03, -0.5};
+    poses.push_back(p);
+  }
+  return poses;
+}
+
+class BvhTest : public ::testing::Test {
+ protected:
+  BvhTest() : rig_(LoadDefaultRig(Side::kRight)) { shape_.finger_length[1] = 1.1; shape_.scale = 1.2; }
+  HandRig rig_;
+  HandShape shape_;
+};
+
+TEST_F(BvhTest, RoundTripsThePosesExactly) {
+  const std::vector<HandPose> poses = RandomPoses(12, testing::kTestSeed);
+  const BvhMotion motion = MakeBvh(rig_, shape_, poses, 30);
+  const BvhMotion parsed = ParseBvh(BvhText(motion), "mem.bvh");
+  ASSERT_EQ(parsed.joints.size(), size_t(kNumJoints));
+  ASSERT_EQ(parsed.frames.size(), poses.size());
+  EXPECT_NEAR(parsed.frame_time, 1.0 / 30, 1e-9);
+  EXPECT_EQ(parsed.channel_count(), 6 + 3 * (kNumJoints - 1));
+  const std::vector<HandPose> back = PosesFromBvh(rig_, shape_, parsed, "mem.bvh");
+  for (size_t i = 0; i < poses.size(); ++i) {
+    for (int d = 0; d < kNumFingerDofs; ++d) EXPECT_NEAR(back[i].angles_deg[d], poses[i].angles_deg[d], 1e-3) << d;
+    EXPECT_NEAR(glm::length(back[i].translation_m - poses[i].translation_m), 0, 1e-7);
+    EXPECT_NEAR(std::remainder(back[i].roll_deg - poses[i].roll_deg, 360), 0, 1e-3);
+    EXPECT_NEAR(back[i].pitch_deg, poses[i].pitch_deg, 1e-3);
+  }
+}
+
+TEST_F(BvhTest, JointsLandWhereTheRigPutsThem) {
+  // Forward kinematics of the BVH itself: offsets turned by the ancestors'
+  // rotations reach the rig's joint positions.
+  const std::vector<HandPose> poses = RandomPoses(3, testing::kTestSeed + 1);
+  const BvhMotion m = MakeBvh(rig_, shape_, poses, 30);
+  for (size_t f = 0; f < poses.size(); ++f) {
+    const PosedSkeleton s = PoseSkeleton(rig_, shape_, poses[f]);
+    std::vector<glm::dmat3> g(kNumJoints);
+    std::vector<glm::dvec3> p(kNumJoints);
+    size_t v = 3;
+    for (int j = 0; j < kNumJoints; ++j, v += 3) {
+      const glm::dmat3 local = RotationZxyDeg(m.frames[f][v], m.frames[f][v + 1], m.frames[f][v + 2]);
+      const int parent = m.joints[j].parent;
+      g[j] = parent < 0 ? local : g[parent] * local;
+      p[j] = parent < 0 ? glm::dvec3(m.frames[f][0], m.frames[f][1], m.frames[f][2]) / 100.0
+                        : p[parent] + g[parent] * m.joints[j].offset / 100.0;
+      EXPECT_NEAR(glm::length(p[j] - s.joint_in_world(j)), 0, 1e-6) << JointName(j);
+    }
+  }
+}
+
+TEST_F(BvhTest, ARenderOfTheExportMatchesTheDirectRender) {
+  const std::vector<HandPose> poses = RandomPoses(4, testing::kTestSeed + 2);
+  const std::vector<HandPose> back =
+      PosesFromBvh(rig_, shape_, ParseBvh(BvhText(MakeBvh(rig_, shape_, poses, 30)), "mem.bvh"), "mem.bvh");
+  Renderer renderer(rig_);
+  for (size_t i = 0; i < poses.size(); ++i) {
+    RenderRequest request;
+    request.shape = shape_;
+    request.camera.intrinsics = IntrinsicsFromFov(160, 120, 30);
+    request.pose = poses[i];
+    const Image8 direct = renderer.Render(request).mask;
+    request.pose = back[i];
+    EXPECT_GT(MaskIoU(direct, renderer.Render(request).mask), 0.995);
+  }
+}
+
+TEST(Bvh, MalformedFilesNameTheLine) {
+  const auto error = [](const std::string& text) { return testing::ErrorOf([&] { ParseBvh(text, "x.bvh"); }); };
+  EXPECT_NE(error("").find("x.bvh"), std::string::npos);
+  EXPECT_NE(error("HIERARCHY\nROOT a\n{\nOFFSET 0 0 zero").find("line 4"), std::string::npos);
+  EXPECT_NE(error("HIERARCHY\nROOT a\n{\n OFFSET 0 0 0\n CHANNELS 1 Wrotation\n}\n").find("Wrotation"),
+            std::string::npos);
+  const std::string ok = "HIERARCHY\nROOT a\n{\n OFFSET 0 0 0\n CHANNELS 1 Xrotation\n}\nMOTION\nFrames: 2\nFrame Time: 0.1\n";
+  EXPECT_NO_THROW(ParseBvh(ok + "1\n2\n", "x.bvh"));
+  EXPECT_NE(error(ok + "1\n").find("x.bvh"), std::string::npos);          // too few values
+  EXPECT_NE(error(ok + "1\n2\n3\n").find("more values"), std::string::npos);
+  EXPECT_NE(error("HIERARCHY\nROOT a\n{\n OFFSET 0 0 0\n CHANNELS 9").find("count"), std::string::npos);
+  // Not this hand's skeleton.
+  const HandRig rig = LoadDefaultRig(Side::kRight);
+  EXPECT_THROW(PosesFromBvh(rig, {}, ParseBvh(ok + "1\n2\n", "x.bvh"), "x.bvh"), FileError);
+}
+
+}  // namespace
+}  // namespace sleight

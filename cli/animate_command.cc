@@ -1,0 +1,133 @@
+// sleight animate and sleight export: the tracked motion rendered, and in
+// formats other tools open.
+#include <cstdio>
+#include <filesystem>
+
+#include "anim/animate.h"
+#include "anim/export.h"
+#include "cli/commands.h"
+#include "cli/common.h"
+#include "fit/user_profile.h"
+#include "models/rig_loader.h"
+#include "track/tracker.h"
+#include "track/video.h"
+#include "util/atomic_file.h"
+#include "util/error.h"
+#include "util/progress.h"
+#include "util/strings.h"
+
+namespace sleight::cli {
+namespace fs = std::filesystem;
+namespace {
+
+void ParseSize(const std::string& text, AnimateOptions* o) {
+  if (text.empty()) return;
+  const std::vector<double> v = ParseNumberList(text, "--size");
+  if (v.size() != 2 || v[0] != std::floor(v[0]) || v[1] != std::floor(v[1]) || v[0] < 2 || v[1] < 2)
+    throw OptionError("--size: expected WIDTH,HEIGHT in pixels, e.g. 640,480, got '" + text + "'");
+  o->width = int(v[0]);
+  o->height = int(v[1]);
+}
+
+void ParseView(const std::string& text, AnimateOptions* o) {
+  if (text.empty()) return;
+  const std::vector<double> v = ParseNumberList(text, "--view");
+  if (v.size() != 2) throw OptionError("--view: expected YAW,PITCH in degrees, e.g. 30,10, got '" + text + "'");
+  o->view_yaw_deg = v[0];
+  o->view_pitch_deg = v[1];
+}
+
+HandRig RigFor(const UserProfile& profile) { return LoadDefaultRig(profile.hand); }
+
+int RunAnimate(int argc, char** argv) {
+  CLI::App app("Render a track as an animation of the user's hand: alone, beside the input video, or over it.",
+               "sleight animate");
+  std::string track_path, profile_dir, out, size, view, light, side_by_side;
+  bool overlay = false;
+  AnimateOptions options;
+  app.add_option("track", track_path, "The track file (sleight track)")->required();
+  app.add_option("--profile", profile_dir, "The user profile folder: shape and texture")->required();
+  app.add_option("--out", out, "A video (.mp4, .avi) or a folder for frame-NNNNNN.png")->required();
+  app.add_option("--size", size, "WIDTH,HEIGHT of the rendering (default: the track's)");
+  app.add_option("--view", view, "YAW,PITCH: another viewpoint, degrees about the hand's mean position");
+  app.add_option("--light", light, "X,Y,Z: the light's direction in the camera's frame");
+  app.add_option("--ambient", options.lighting.ambient, "Ambient light")->capture_default_str();
+  app.add_option("--intensity", options.lighting.intensity, "Directional light")->capture_default_str();
+  app.add_option("--side-by-side", side_by_side, "The input video, shown to the left of the rendering");
+  app.add_flag("--overlay", overlay, "Draw the hand over the input video (--side-by-side's, or the track's own)");
+  app.add_option("--opacity", options.overlay_opacity, "Overlay: the hand's opacity")->capture_default_str();
+  return RunCommand(app, argc, argv, [&] {
+    ParseSize(size, &options);
+    ParseView(view, &options);
+    if (!light.empty()) options.lighting.direction_in_cam = ParseVec3(light, "--light");
+    std::string video = side_by_side;
+    options.layout = overlay ? AnimationLayout::kOverlay
+                     : video.empty() ? AnimationLayout::kAlone
+                                     : AnimationLayout::kSideBySide;
+    options.Check();
+    const TrackResult track = ReadTrack(track_path);
+    if (overlay && video.empty()) {
+      if (!track.provenance.contains("video")) throw OptionError("--overlay: give the video with --side-by-side");
+      video = track.provenance["video"].get<std::string>();
+    }
+    const UserProfile profile = UserProfile::Read(profile_dir);
+    const HandRig rig = RigFor(profile);
+    std::unique_ptr<VideoReader> reader;
+    if (!video.empty()) reader = std::make_unique<VideoReader>(video);
+    TrackAnimator animator(rig, profile, track, options);
+    FrameSink sink(out, track.fps);
+    Progress bar("animate", long(track.frames.size()));
+    Image8 rendered, mask, input;
+    int shown = 0;
+    for (size_t k = 0; k < track.frames.size(); ++k) {
+      animator.Render(int(k), &rendered, &mask);
+      const bool have_input = reader && reader->Read(&input);
+      sink.Write(animator.Compose(rendered, mask, have_input ? &input : nullptr));
+      shown += have_input;
+      bar.Add();
+    }
+    bar.Finish();
+    if (reader && shown < int(track.frames.size()))
+      throw FileError(video, "has " + std::to_string(shown) + " frames; the track has " +
+                                 std::to_string(track.frames.size()));
+    sink.Finish();
+    std::printf("animate: %zu frames at %dx%d%s; wrote %s\n", track.frames.size(), animator.width(),
+                animator.height(), reader ? (overlay ? ", over the video" : ", beside the video") : "", out.c_str());
+    return 0;
+  });
+}
+
+int RunExport(int argc, char** argv) {
+  CLI::App app("Export a track: BVH motion, glTF with an animation, CSV of the 26 parameters.", "sleight export");
+  std::string track_path, profile_dir, bvh, csv;
+  app.add_option("track", track_path, "The track file (sleight track)")->required();
+  app.add_option("--profile", profile_dir, "The user profile folder (the skeleton's shape)")->required();
+  app.add_option("--bvh", bvh, "Write BVH motion (centimetres, the camera's frame)");
+  app.add_option("--csv", csv, "Write the 26 parameters per frame as CSV");
+  return RunCommand(app, argc, argv, [&] {
+    if (bvh.empty() && csv.empty()) throw OptionError("export: give --bvh and/or --csv");
+    for (const std::string& path : {bvh, csv})
+      if (!path.empty()) CheckWritable(path);
+    const TrackResult track = ReadTrack(track_path);
+    const UserProfile profile = UserProfile::Read(profile_dir);
+    if (track.provenance.contains("hand") && track.provenance["hand"].is_string() &&
+        track.provenance["hand"].get<std::string>() != SideName(profile.hand))
+      throw FileError(track_path, "made for a " + track.provenance["hand"].get<std::string>() +
+                                      " hand; the profile is a " + SideName(profile.hand) + " hand");
+    if (!csv.empty()) WriteFileAtomically(csv, TrackCsv(track));
+    if (!bvh.empty()) {
+      const HandRig rig = RigFor(profile);
+      WriteFileAtomically(bvh, BvhText(MakeBvh(rig, profile.shape, TrackPoses(track), track.fps)));
+    }
+    std::printf("export: %zu frames%s%s\n", track.frames.size(), bvh.empty() ? "" : (" -> " + bvh).c_str(),
+                csv.empty() ? "" : (" -> " + csv).c_str());
+    return 0;
+  });
+}
+
+}  // namespace
+
+int RunAnimateCommand(int argc, char** argv) { return RunAnimate(argc, argv); }
+int RunExportCommand(int argc, char** argv) { return RunExport(argc, argv); }
+
+}  // namespace sleight::cli
