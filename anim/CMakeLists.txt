@@ -1,5 +1,5 @@
 sleight_add_library(sleight_anim
-  SOURCES animate.cc export.cc
+  SOURCES animate.cc export.cc report.cc
   DEPS sleight_track sleight_render sleight_models sleight_util ${OpenCV_LIBS})
 target_include_directories(sleight_anim PUBLIC ${OpenCV_INCLUDE_DIRS})
 

@@ -1,8 +1,8 @@
-// sleight demo: the main job on a built-in default. Until the tracking and
-// animation stages exist it draws the renderer's contact sheets (both hands,
-// basic poses, five views), the 24 letters from three views and one set of
-// render outputs; fits a profile to a rendered photo of a made-up hand; and
-// generates a small training database for it.
+// sleight demo: the whole pipeline on a built-in default (or the user's own
+// photo and video): the renderer's contact sheets and the 24 letters; a
+// profile fitted to a photo of a hand; a training database rendered with
+// it; the tracker's model; a spelled word rendered with known truth (or the
+// user's video), tracked, animated side by side; and a one-page report.
 #include <cstdio>
 #include <filesystem>
 
@@ -18,9 +18,127 @@
 #include "render/renderer.h"
 #include "util/error.h"
 #include "util/image_io.h"
+#include "anim/animate.h"
+#include "anim/report.h"
+#include "models/collision.h"
+#include "synth/sequence.h"
+#include "track/model.h"
+#include "track/tracker.h"
+#include "track/video.h"
+#include "util/progress.h"
+#include "util/strings.h"
+#include "util/atomic_file.h"
 
 namespace sleight::cli {
 namespace fs = std::filesystem;
+
+namespace {
+
+// The figure 7 lines as HTML.
+std::string Figure7Html(const LabelComparison& c) {
+  std::string pre = "<pre>";
+  for (size_t at = 0; at < c.desired.size(); at += 100)
+    pre += "desired  " + c.desired.substr(at, 100) + "\nraw      " + c.raw.substr(at, 100) + "\nfiltered " +
+           c.filtered.substr(at, 100) + "\n\n";
+  return pre + "</pre>";
+}
+
+// Train, make or take the video, track, animate, report.
+void TrackAndReport(const HandRig& rig, const FitProfileResult& fitted, const fs::path& dir,
+                    const std::string& user_video, const SequenceOptions& sequence, const std::string& photo_label) {
+  const UserProfile& profile = fitted.profile;
+  const std::string model_path = (dir / "model.bin").string();
+  const TrackModel model = TrainFromDatabase(rig, (dir / "db").string(), TrainOptions{});
+  model.Write(model_path);
+  std::printf("train: %s; wrote %s\n", model.classifier.summary().ToString().c_str(), model_path.c_str());
+
+  const CollisionChecker checker(rig, profile.shape);
+  std::string video = user_video;
+  std::vector<std::string> desired;
+  std::vector<HandPose> truth;
+  if (video.empty()) {
+    // A spelled word with known truth, rendered with a seed the database never saw.
+    const std::vector<SequenceFrame> frames = PlanSequence(PoseLibrary::Builtin(), checker, sequence);
+    video = (dir / "input.mp4").string();
+    FrameSink sink(video, sequence.fps);
+    RenderSequence(rig, profile, frames, sequence, [&](int, const Image8& rgb) { sink.Write(rgb); });
+    sink.Finish();
+    for (const SequenceFrame& f : frames) desired.push_back(f.label), truth.push_back(f.pose);
+    WriteFileAtomically((dir / "input-labels.txt").string(), SequenceLabelsText(frames));
+    WriteSequenceTruth((dir / "input-truth.json").string(), MakeSequenceTruth(sequence, profile, frames));
+    std::printf("sequence: '%s', %zu frames; wrote %s (and input-labels.txt, input-truth.json)\n",
+                sequence.word.c_str(), frames.size(), video.c_str());
+  }
+  const Tracker tracker(model, PoseLibrary::Builtin(), checker, profile.skin);
+  double observe_seconds = 0;
+  TrackResult track = TrackVideoFile(tracker, video, nullptr, &observe_seconds);
+  track.provenance = {{"video", video}, {"profile", (dir / "profile").string()}, {"model", model_path},
+                      {"hand", SideName(profile.hand)}};
+  const std::string track_path = (dir / "track.json").string();
+  WriteTrack(track_path, track);
+  const double fps = track.frames.size() / std::max(1e-9, observe_seconds);
+  std::printf("track: %zu frames, hand in %d, familiar %d, %.0f frames/s; wrote %s\n", track.frames.size(),
+              track.frames_with_hand(), track.familiar_frames(), fps, track_path.c_str());
+
+  // Side by side: the input and the rendered hand.
+  AnimateOptions animate;
+  animate.layout = AnimationLayout::kSideBySide;
+  TrackAnimator animator(rig, profile, track, animate);
+  const std::string animation = (dir / "side-by-side.mp4").string();
+  FrameSink sink(animation, track.fps);
+  VideoReader input(video);
+  Image8 rendered, mask, frame;
+  std::vector<SheetTile> stills;
+  const size_t step = std::max<size_t>(1, track.frames.size() / 6);
+  for (size_t k = 0; k < track.frames.size(); ++k) {
+    animator.Render(int(k), &rendered, &mask);
+    const bool have = input.Read(&frame);
+    const Image8 both = animator.Compose(rendered, mask, have ? &frame : nullptr);
+    sink.Write(both);
+    if (k % step == step / 2 && stills.size() < 6) {
+      Image8 small(both.width / 2, both.height / 2, 3);
+      for (int y = 0; y < small.height; ++y)
+        for (int x = 0; x < small.width; ++x)
+          for (int c = 0; c < 3; ++c) small.at(x, y, c) = both.at(2 * x, 2 * y, c);
+      const std::string& letter = track.frames[k].letter;
+      stills.push_back({small, "frame " + std::to_string(k) + (letter.empty() ? "" : ": " + letter)});
+    }
+  }
+  sink.Finish();
+  WriteImage((dir / "side-by-side.png").string(), ComposeContactSheet(stills, 2, "input | tracked hand"));
+  std::printf("animate: wrote %s and side-by-side.png\n", animation.c_str());
+
+  std::vector<ReportSection> sections;
+  std::string summary = "<table><tr><th>frames</th><td>" + std::to_string(track.frames.size()) +
+                        "</td></tr><tr><th>hand found</th><td>" + std::to_string(track.frames_with_hand()) +
+                        "</td></tr><tr><th>familiar</th><td>" + std::to_string(track.familiar_frames()) +
+                        "</td></tr><tr><th>tracking speed</th><td>" + FormatNumber(std::round(fps)) +
+                        " frames/s (one core, decoding excluded)</td></tr>";
+  if (!desired.empty()) {
+    const LabelComparison c = CompareLabels(track, desired);
+    const PoseComparison p = ComparePoses(track, truth);
+    summary += "<tr><th>letter accuracy</th><td>" + FormatNumber(std::round(c.accuracy() * 1000) / 1000) + " (" +
+               std::to_string(c.correct) + " of " + std::to_string(c.labelled) +
+               " frames given a letter)</td></tr><tr><th>joint-angle RMS</th><td>" +
+               FormatNumber(std::round(p.joint_rms_deg * 100) / 100) + " degrees over all frames</td></tr>";
+    std::printf("accuracy %.3f; joint angles RMS %.2f degrees\n", c.accuracy(), p.joint_rms_deg);
+    WriteImage((dir / "joint-error.png").string(),
+               PlotSeries(p.frame_joint_rms_deg, "joint-angle RMS error per frame (degrees)", "frame"));
+    sections.push_back({"Letters (the paper's figure 7)", Figure7Html(c)});
+    sections.push_back({"Joint-angle error over time", "<img src=\"joint-error.png\">"});
+  }
+  sections.insert(sections.begin(), {"Summary", summary + "</table>"});
+  sections.push_back({"Tracked motion", "<video src=\"side-by-side.mp4\" controls loop></video>"
+                                        "<p>(an MPEG-4 part 2 file; if the browser does not play it, "
+                                        "side-by-side.png shows frames)</p><img src=\"side-by-side.png\">"});
+  sections.push_back({"Fit of the user's hand (" + EscapeHtml(photo_label) + ")",
+                      "<p>" + EscapeHtml(fitted.fit.summary.OneLine()) + "</p><img src=\"profile/overlay.png\">"});
+  sections.push_back({"Training database", "<img src=\"db-sheet.png\">"});
+  WriteHtmlReport((dir / "report.html").string(), "Sleight demo", sections);
+  std::printf("wrote %s\n", (dir / "report.html").string().c_str());
+}
+
+}  // namespace
 
 int RunDemo(int argc, char** argv) {
   CLI::App app("Run the pipeline on its built-in default and write the results to a folder.",
@@ -31,8 +149,21 @@ int RunDemo(int argc, char** argv) {
   app.add_option("--threads", threads, "Render threads (0: one per core)")->capture_default_str();
   unsigned seed = 1;
   app.add_option("--seed", seed, "Seed of the made-up hand and the database")->capture_default_str();
+  std::string user_photo, user_video, word = "today";
+  int per_view = 8;
+  app.add_option("--photo", user_photo, "Your own photo of the open hand (instead of a rendered one)");
+  app.add_option("--video", user_video, "Your own video to track (instead of a rendered word; no truth then)");
+  app.add_option("--word", word, "The word the rendered test video spells")->capture_default_str();
+  app.add_option("--per-view", per_view, "Database perturbations per letter and view")->capture_default_str();
 
   return RunCommand(app, argc, argv, [&] {
+    if (per_view < 1 || per_view > 1000) throw OptionError("--per-view: must be 1..1000");
+    if (!user_photo.empty()) ReadImage8(user_photo, 3);  // a bad photo fails before any work
+    if (!user_video.empty()) VideoReader check(user_video);
+    SequenceOptions sequence;
+    sequence.word = word;
+    sequence.seed = seed + 1000;  // never the database's
+    sequence.Check();
     std::error_code ec;
     fs::create_directories(out_dir, ec);
     if (ec) throw FileError(out_dir, "cannot create the folder: " + ec.message());
@@ -71,8 +202,11 @@ int RunDemo(int argc, char** argv) {
     // A photo of a made-up hand, fitted into a profile.
     const SyntheticPhoto photo = MakeSyntheticPhoto(rig, PoseLibrary::Builtin().Get("5").pose,
                                                     PhotoCamera{}, SyntheticPhotoOptions{}, seed);
-    const std::string photo_path = (dir / "photo.png").string();
-    WriteImage(photo_path, photo.rgb);
+    std::string photo_path = user_photo;
+    if (photo_path.empty()) {
+      photo_path = (dir / "photo.png").string();
+      WriteImage(photo_path, photo.rgb);
+    }
     FitProfileOptions fit_options;
     fit_options.rig = &rig;
     fit_options.library = &PoseLibrary::Builtin();
@@ -82,12 +216,13 @@ int RunDemo(int argc, char** argv) {
     WriteImage((dir / "profile" / "overlay.png").string(),
                DrawFitOverlay(fitted.photo, fitted.fit.fitted_mask, fitted.photo_mask));
     std::printf("fit %s: %s\n", photo_path.c_str(), fitted.fit.summary.OneLine().c_str());
-    std::printf("  true scale %.3f, fitted %.3f; wrote %s (profile.json, texture.png, overlay.png)\n",
-                photo.shape.scale, fitted.profile.shape.scale, profile_dir.c_str());
+    if (user_photo.empty())
+      std::printf("  true scale %.3f, fitted %.3f; wrote %s (profile.json, texture.png, overlay.png)\n",
+                  photo.shape.scale, fitted.profile.shape.scale, profile_dir.c_str());
 
     // A small training database for that profile, and a look at it.
     SynthOptions synth;
-    synth.per_view = 2;
+    synth.per_view = per_view;
     synth.seed = seed;
     synth.threads = threads;
     const std::string db = (dir / "db").string();
@@ -97,6 +232,7 @@ int RunDemo(int argc, char** argv) {
     WriteImage(db_sheet, DatabaseSheet(DatabaseReader(db), 6, seed, "training samples"));
     std::printf("synth: %ld samples in %s, %.0f samples/s; wrote %s\n", report.samples, db.c_str(),
                 report.samples_per_s, db_sheet.c_str());
+    TrackAndReport(rig, fitted, dir, user_video, sequence, user_photo.empty() ? "a rendered photo" : user_photo);
     return 0;
   });
 }

@@ -189,23 +189,14 @@ int RunTrack(int argc, char** argv) {
     const CollisionChecker checker(rig, profile.shape);
     const Tracker tracker(model, PoseLibrary::Builtin(), checker, profile.skin, options);
 
-    VideoReader reader(video);
-    Progress bar("track", reader.frame_count());
-    std::vector<FrameObservation> frames;
-    Image8 rgb;
+    std::unique_ptr<Progress> bar;
     double observe_seconds = 0;
-    while (reader.Read(&rgb)) {
-      const auto t0 = std::chrono::steady_clock::now();
-      frames.push_back(tracker.Observe(rgb));
-      observe_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      bar.Add();
-    }
-    bar.Finish();
-    if (frames.empty()) throw FileError(video, "no frame could be decoded");
-    TrackResult track = tracker.Solve(frames, reader.width(), reader.height(), reader.fps());
-    if (track.frames_with_hand() == 0)
-      throw FileError(video, "no hand found in any of its " + std::to_string(frames.size()) +
-                                 " frames (is the profile's skin colour right for this light?)");
+    TrackResult track = TrackVideoFile(tracker, video, [&](long done, long expected) {
+      if (!bar) bar = std::make_unique<Progress>("track", expected);
+      bar->Add();
+    }, &observe_seconds);
+    if (bar) bar->Finish();
+    const std::vector<TrackFrame>& frames = track.frames;
     track.provenance = {{"video", video}, {"profile", profile_dir}, {"model", model_path},
                         {"hand", SideName(profile.hand)},
                         {"options", {{"window", options.majority_window}, {"f_min", options.f_min},

@@ -125,8 +125,30 @@ TEST(Cli, SheetAndDemoWritePictures) {
   ASSERT_EQ(o.exit_code, 0) << o.output;
   for (const char* f : {"sheet-right.png", "sheet-left.png", "letters.png", "photo.png", "profile/profile.json",
                         "profile/overlay.png", "db/manifest.json", "db-sheet.png", "relaxed.png", "relaxed-mask.png",
-                        "relaxed-depth.exr", "relaxed-labels.png"})
+                        "relaxed-depth.exr", "relaxed-labels.png", "model.bin", "input.mp4", "input-labels.txt",
+                        "input-truth.json", "track.json", "side-by-side.mp4", "side-by-side.png", "joint-error.png",
+                        "report.html"})
     EXPECT_TRUE(fs::exists(dir + "/demo/" + f)) << f;
+  // The report's figures are sleight track's for the same inputs.
+  const std::string report = ReadFileBytes(dir + "/demo/report.html");
+  EXPECT_NE(report.find("letter accuracy"), std::string::npos);
+  EXPECT_NE(report.find("desired  "), std::string::npos);
+  const std::string d = dir + "/demo/";
+  const Outcome t = Sleight("track " + d + "input.mp4 --profile " + d + "profile --model " + d + "model.bin --out " +
+                            dir + "/t.json --labels " + d + "input-labels.txt --truth " + d + "input-truth.json");
+  ASSERT_EQ(t.exit_code, 0) << t.output;
+  const size_t at = t.output.find("accuracy ");
+  ASSERT_NE(at, std::string::npos);
+  const std::string key = "letter accuracy</th><td>";
+  const size_t in_report = report.find(key);
+  ASSERT_NE(in_report, std::string::npos);
+  EXPECT_NEAR(std::stod(report.substr(in_report + key.size(), 8)), std::stod(t.output.substr(at + 9, 8)), 5e-4);
+  // Bad input for the user's own material: one error line, nothing done.
+  o = Sleight("demo --out " + dir + "/demo2 --photo " + dir + "/nothing.jpg");
+  EXPECT_EQ(o.exit_code, 1) << o.output;
+  EXPECT_NE(o.output.find("nothing.jpg"), std::string::npos) << o.output;
+  o = Sleight("demo --out " + dir + "/demo2 --word jazz");
+  EXPECT_EQ(o.exit_code, 2) << o.output;
 }
 
 TEST(Cli, BenchRenderPrintsJsonRecords) {

@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <chrono>
 #include <fstream>
 
 #include "models/transitions.h"
+#include "track/video.h"
 #include "util/atomic_file.h"
 #include "util/error.h"
 #include "util/strings.h"
@@ -360,6 +362,27 @@ TrackResult Tracker::Solve(const std::vector<FrameObservation>& frames, int widt
     out.pose = pose;
   }
   return result;
+}
+
+TrackResult TrackVideoFile(const Tracker& tracker, const std::string& path,
+                           const std::function<void(long, long)>& per_frame, double* observe_seconds) {
+  VideoReader reader(path);
+  std::vector<FrameObservation> frames;
+  Image8 rgb;
+  double seconds = 0;
+  while (reader.Read(&rgb)) {
+    const auto t0 = std::chrono::steady_clock::now();
+    frames.push_back(tracker.Observe(rgb));
+    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (per_frame) per_frame(long(frames.size()), reader.frame_count());
+  }
+  if (observe_seconds) *observe_seconds = seconds;
+  if (frames.empty()) throw FileError(path, "no frame could be decoded");
+  TrackResult track = tracker.Solve(frames, reader.width(), reader.height(), reader.fps());
+  if (track.frames_with_hand() == 0)
+    throw FileError(path, "no hand found in any of its " + std::to_string(frames.size()) +
+                              " frames (is the profile's skin colour right for this light?)");
+  return track;
 }
 
 void WriteTrack(const std::string& path, const TrackResult& track) {

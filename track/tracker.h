@@ -11,6 +11,7 @@
 // vertical field of view: render them with cam_from_world = identity.
 #pragma once
 
+#include <functional>
 #include <map>
 #include <mutex>
 #include <string>
@@ -100,6 +101,15 @@ class Tracker {
   mutable std::mutex plans_mutex_;  // Solve may run on several threads
   mutable std::map<std::pair<int, int>, TransitionPlan> plans_;
 };
+
+// Reads every frame of a video, observes it and solves the sequence: what
+// `sleight track` and the demo do. FileError for a video that cannot be
+// decoded or has no hand in any frame. `per_frame` (optional) is called
+// after each frame, `observe_seconds` (optional) gets the time spent
+// observing, decoding excluded.
+TrackResult TrackVideoFile(const Tracker& tracker, const std::string& path,
+                           const std::function<void(long frames, long expected)>& per_frame = nullptr,
+                           double* observe_seconds = nullptr);
 
 // Frame decisions on their own, for tests: the majority filter (-1 for no
 // letter) and the minimum-transition relabelling.

@@ -147,9 +147,11 @@ TEST_F(SyntheticSequence, FiltersMatter) {
   EXPECT_LE(CompareLabels(unfiltered.track, labels).accuracy(), CompareLabels(filtered.track, labels).accuracy());
   // Every transition the tracker makes takes at least f_min frames.
   const auto& frames = filtered.track.frames;
-  for (size_t k = 1; k < frames.size(); ++k)
-    if (!frames[k - 1].letter.empty() && !frames[k].letter.empty())
+  for (size_t k = 1; k < frames.size(); ++k) {
+    if (!frames[k - 1].letter.empty() && !frames[k].letter.empty()) {
       EXPECT_EQ(frames[k - 1].letter, frames[k].letter) << "abrupt change at frame " << k;
+    }
+  }
 }
 
 TEST_F(SyntheticSequence, TrackFilesRoundTrip) {
