@@ -32,9 +32,11 @@ TEST(PoseLibrary, BuiltinHasEveryStaticLetterAndTheBasics) {
   EXPECT_FALSE(library.Has("j"));
   EXPECT_FALSE(library.Has("z"));
   EXPECT_NO_THROW(library.CheckReferences("builtin"));
-  // g, h point sideways and p, q down: the wrist carries the letter's orientation.
+  // g, h point sideways, p sideways and down (as the Massey signers hold
+  // it), q down: the wrist carries the letter's orientation.
   EXPECT_NEAR(library.Get("g").pose.roll_deg, 90, 1e-9);
-  EXPECT_GT(std::abs(library.Get("p").pose.roll_deg), 120);
+  EXPECT_GE(std::abs(library.Get("p").pose.roll_deg), 90);
+  EXPECT_GT(std::abs(library.Get("q").pose.roll_deg), 120);
 }
 
 TEST(PoseLibrary, RoundTripAndUserOverrides) {
