@@ -1,12 +1,20 @@
 #include "anim/export.h"
 
+#include <assimp/Importer.hpp>
+#include <assimp/scene.h>
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <functional>
+#include <map>
 #include <random>
 
+#include "anim/gltf_export.h"
+#include "fit/user_profile.h"
 #include "models/kinematics.h"
 #include "models/rig_loader.h"
 #include "render/renderer.h"
+#include "render/skinning.h"
 #include "tests/support/test_support.h"
 #include "util/error.h"
 #include "util/image.h"
@@ -92,6 +100,76 @@ TEST_F(BvhTest, ARenderOfTheExportMatchesTheDirectRender) {
     request.pose = back[i];
     EXPECT_GT(MaskIoU(direct, renderer.Render(request).mask), 0.995);
   }
+}
+
+TEST_F(BvhTest, GltfLoadsBackWithTheAnimationAndReRendersTheSame) {
+  const std::vector<HandPose> poses = RandomPoses(5, testing::kTestSeed + 3);
+  UserProfile profile = SyntheticProfile(Side::kRight, 3);
+  profile.shape = shape_;
+  const std::string dir = testing::TempDir("gltf");
+  for (const char* name : {"/m.gltf", "/m.glb"}) {
+    SCOPED_TRACE(name);
+    WriteGltf(dir + name, rig_, profile, poses, 30);
+    int frames = 0, joints = 0;
+    const std::vector<HandPose> back = PosesFromGltf(dir + name, rig_, shape_, &frames, &joints);
+    EXPECT_EQ(frames, int(poses.size()));
+    EXPECT_EQ(joints, kNumJoints);
+    Renderer renderer(rig_);
+    for (size_t i = 0; i < poses.size(); ++i) {
+      for (int d = 0; d < kNumFingerDofs; ++d) EXPECT_NEAR(back[i].angles_deg[d], poses[i].angles_deg[d], 0.05) << d;
+      RenderRequest request;
+      request.shape = shape_;
+      request.camera.intrinsics = IntrinsicsFromFov(160, 120, 30);
+      request.pose = poses[i];
+      const Image8 direct = renderer.Render(request).mask;
+      request.pose = back[i];
+      EXPECT_GT(MaskIoU(direct, renderer.Render(request).mask), 0.99);
+    }
+  }
+  EXPECT_TRUE(std::filesystem::exists(dir + "/m.bin"));  // the .gltf's buffer beside it
+  // A viewer's skinning of the exported mesh (node transforms from the
+  // animation's keys times the bones' offsets) puts the vertices where
+  // Sleight's renderer does.
+  Assimp::Importer importer;
+  const aiScene* scene = importer.ReadFile(dir + "/m.glb", 0);
+  ASSERT_NE(scene, nullptr) << importer.GetErrorString();
+  ASSERT_EQ(scene->mNumMeshes, 1u);
+  const aiMesh* mesh = scene->mMeshes[0];
+  ASSERT_EQ(mesh->mNumVertices, rig_.num_vertices());
+  const aiAnimation* animation = scene->mAnimations[0];
+  for (size_t f = 0; f < poses.size(); f += 2) {
+    std::map<std::string, aiMatrix4x4> local;
+    for (unsigned c = 0; c < animation->mNumChannels; ++c) {
+      const aiNodeAnim* a = animation->mChannels[c];
+      aiMatrix4x4 t, r(a->mRotationKeys[f].mValue.GetMatrix());
+      aiMatrix4x4::Translation(a->mPositionKeys[std::min<size_t>(f, a->mNumPositionKeys - 1)].mValue, t);
+      local[a->mNodeName.C_Str()] = t * r;
+    }
+    std::map<std::string, aiMatrix4x4> global;
+    std::function<void(const aiNode*, const aiMatrix4x4&)> walk = [&](const aiNode* node, const aiMatrix4x4& parent) {
+      const auto it = local.find(node->mName.C_Str());
+      const aiMatrix4x4 g = parent * (it == local.end() ? node->mTransformation : it->second);
+      global[node->mName.C_Str()] = g;
+      for (unsigned i = 0; i < node->mNumChildren; ++i) walk(node->mChildren[i], g);
+    };
+    walk(scene->mRootNode, aiMatrix4x4());
+    std::vector<aiVector3D> skinned(mesh->mNumVertices, aiVector3D(0, 0, 0));
+    for (unsigned b = 0; b < mesh->mNumBones; ++b) {
+      const aiBone* bone = mesh->mBones[b];
+      const aiMatrix4x4 m = global[bone->mName.C_Str()] * bone->mOffsetMatrix;
+      for (unsigned w = 0; w < bone->mNumWeights; ++w)
+        skinned[bone->mWeights[w].mVertexId] += bone->mWeights[w].mWeight * (m * mesh->mVertices[bone->mWeights[w].mVertexId]);
+    }
+    std::vector<SkinnedVertex> ours;
+    SkinMesh(rig_, PoseSkeleton(rig_, shape_, poses[f]), &ours, false);
+    double worst = 0;
+    for (size_t v = 0; v < ours.size(); ++v) {
+      const glm::vec3 p = ours[v].position_in_world;
+      worst = std::max(worst, double((skinned[v] - aiVector3D(p.x, p.y, p.z)).Length()));
+    }
+    EXPECT_LT(worst, 5e-4) << "frame " << f;  // half a millimetre
+  }
+  EXPECT_THROW(WriteGltf(dir + "/m.obj", rig_, profile, poses, 30), OptionError);
 }
 
 TEST(Bvh, MalformedFilesNameTheLine) {

@@ -5,6 +5,7 @@
 
 #include "anim/animate.h"
 #include "anim/export.h"
+#include "anim/gltf_export.h"
 #include "cli/commands.h"
 #include "cli/common.h"
 #include "fit/user_profile.h"
@@ -98,15 +99,18 @@ int RunAnimate(int argc, char** argv) {
 }
 
 int RunExport(int argc, char** argv) {
-  CLI::App app("Export a track: BVH motion, glTF with an animation, CSV of the 26 parameters.", "sleight export");
-  std::string track_path, profile_dir, bvh, csv;
+  CLI::App app("Export a track: BVH motion, glTF with the skinned hand and an animation, CSV of the 26 parameters.", "sleight export");
+  std::string track_path, profile_dir, bvh, csv, gltf;
   app.add_option("track", track_path, "The track file (sleight track)")->required();
   app.add_option("--profile", profile_dir, "The user profile folder (the skeleton's shape)")->required();
   app.add_option("--bvh", bvh, "Write BVH motion (centimetres, the camera's frame)");
   app.add_option("--csv", csv, "Write the 26 parameters per frame as CSV");
+  app.add_option("--gltf", gltf, "Write glTF 2.0 (.gltf with its .bin, or .glb): the skinned hand and its animation");
   return RunCommand(app, argc, argv, [&] {
-    if (bvh.empty() && csv.empty()) throw OptionError("export: give --bvh and/or --csv");
-    for (const std::string& path : {bvh, csv})
+    if (bvh.empty() && csv.empty() && gltf.empty()) throw OptionError("export: give --bvh, --gltf and/or --csv");
+    if (!gltf.empty() && fs::path(gltf).extension() != ".gltf" && fs::path(gltf).extension() != ".glb")
+      throw OptionError("--gltf: the file must end in .gltf or .glb");
+    for (const std::string& path : {bvh, csv, gltf})
       if (!path.empty()) CheckWritable(path);
     const TrackResult track = ReadTrack(track_path);
     const UserProfile profile = UserProfile::Read(profile_dir);
@@ -115,12 +119,11 @@ int RunExport(int argc, char** argv) {
       throw FileError(track_path, "made for a " + track.provenance["hand"].get<std::string>() +
                                       " hand; the profile is a " + SideName(profile.hand) + " hand");
     if (!csv.empty()) WriteFileAtomically(csv, TrackCsv(track));
-    if (!bvh.empty()) {
-      const HandRig rig = RigFor(profile);
-      WriteFileAtomically(bvh, BvhText(MakeBvh(rig, profile.shape, TrackPoses(track), track.fps)));
-    }
-    std::printf("export: %zu frames%s%s\n", track.frames.size(), bvh.empty() ? "" : (" -> " + bvh).c_str(),
-                csv.empty() ? "" : (" -> " + csv).c_str());
+    const HandRig rig = RigFor(profile);
+    if (!bvh.empty()) WriteFileAtomically(bvh, BvhText(MakeBvh(rig, profile.shape, TrackPoses(track), track.fps)));
+    if (!gltf.empty()) WriteGltf(gltf, rig, profile, TrackPoses(track), track.fps);
+    std::printf("export: %zu frames%s%s%s\n", track.frames.size(), bvh.empty() ? "" : (" -> " + bvh).c_str(),
+                gltf.empty() ? "" : (" -> " + gltf).c_str(), csv.empty() ? "" : (" -> " + csv).c_str());
     return 0;
   });
 }

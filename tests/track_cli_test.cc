@@ -148,13 +148,16 @@ TEST_F(TrackCli, AnimatesAndExports) {
   EXPECT_TRUE(fs::exists(Path("view/frame-000000.png")));
   EXPECT_TRUE(fs::exists(Path("view/frame-" + std::string(6 - std::to_string(frames - 1).size(), '0') +
                               std::to_string(frames - 1) + ".png")));
-  o = Sleight("export " + track + " --profile " + prof + " --bvh " + Path("m.bvh") + " --csv " + Path("m.csv"));
+  o = Sleight("export " + track + " --profile " + prof + " --bvh " + Path("m.bvh") + " --csv " + Path("m.csv") +
+              " --gltf " + Path("m.glb"));
   ASSERT_EQ(o.exit_code, 0) << o.output;
   const std::string bvh = ReadFileBytes(Path("m.bvh"));
   EXPECT_NE(bvh.find("Frames: " + std::to_string(frames)), std::string::npos);
   int joints = 0;
   for (size_t at = 0; (at = bvh.find("JOINT ", at)) != std::string::npos; ++at) ++joints;
   EXPECT_EQ(joints + 1, 25);
+  EXPECT_GT(fs::file_size(Path("m.glb")), 10000u);
+  ExpectOneError(Sleight("export " + track + " --profile " + prof + " --gltf " + Path("m.fbx")), 2, "--gltf");
   const std::string csv = ReadFileBytes(Path("m.csv"));
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), frames + 1);
 
