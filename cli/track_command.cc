@@ -56,7 +56,7 @@ long AddPhotos(const std::string& dir, ModelBuilder* builder) {
 }
 
 int RunTrain(int argc, char** argv) {
-  CLI::App app("Train the tracker's model on a database (sleight synth) or on labelled photos.", "sleight train");
+  CLI::App app("Train the tracker's model on a database (sleight synth), labelled photos, or both.", "sleight train");
   std::string db, images, out;
   ModelOptions model_options;
   model_options.AddTo(app);
@@ -64,26 +64,24 @@ int RunTrain(int argc, char** argv) {
   rig_options.AddTo(app);
   int threads = 0;
   app.add_option("database", db, "A database folder (sleight synth)");
-  app.add_option("--images", images, "Instead: a folder of labelled photos with index.csv (path, class, person, ...)");
+  app.add_option("--images", images, "A folder of labelled photos with index.csv (path, class, person, ...)");
   app.add_option("--out", out, "The model file")->required();
   app.add_option("--threads", threads, "Feature threads (0: one per core)")->capture_default_str();
   return RunCommand(app, argc, argv, [&] {
     TrainOptions options = model_options.Resolve();
     options.threads = threads;
     options.Check();
-    if (db.empty() && images.empty()) throw OptionError("train: give a database folder or --images");
-    if (!db.empty() && !images.empty())
-      throw OptionError("--images: give a database or photos, not both (photos carry no pose; train two models)");
+    if (db.empty() && images.empty()) throw OptionError("train: give a database folder, --images, or both");
     CheckWritable(out);
-    TrackModel model;
-    Json provenance = Json::object();
+    // Photos join the database's samples without a pose: a frame matching
+    // one takes its letter's library configuration and interpolated geometry.
     ModelBuilder builder(options);
+    Json provenance = Json::object();
     if (!db.empty()) {
       const HandRig rig = rig_options.Load();
       Progress bar("train", DatabaseReader(db).manifest().samples);
       long last = 0;
-      model = TrainFromDatabase(rig, db, options, [&](long done, long total) {
-        (void)total;
+      provenance = AddDatabase(rig, db, &builder, [&](long done, long) {
         bar.Add(done - last);
         last = done;
       });
@@ -92,8 +90,9 @@ int RunTrain(int argc, char** argv) {
     if (!images.empty()) {
       const long added = AddPhotos(images, &builder);
       std::fprintf(stderr, "train: %ld photos with a hand\n", added);
-      model = builder.Finish({{"images", images}});
+      provenance["images"] = images;
     }
+    const TrackModel model = builder.Finish(provenance);
     model.Write(out);
     std::printf("train: %s; %zu ambiguous views; unfamiliar beyond %.4g; wrote %s\n",
                 model.classifier.summary().ToString().c_str(), model.ambiguous_views.size(), model.familiar_distance,

@@ -72,6 +72,25 @@ TEST_F(TrackCli, TracksARenderedWordAndPrintsFigure7) {
   EXPECT_EQ(track["frames"][0]["pose"]["format"], "sleight-pose");
 }
 
+TEST_F(TrackCli, TrainsOnADatabaseAndLabelledPhotosTogether) {
+  // Three of the rendered frames as a folder of labelled photos.
+  const std::string dir = Path("photos");
+  fs::create_directories(dir);
+  std::string index = "path,class,person\n";
+  for (const auto& [frame, letter] : std::vector<std::pair<int, std::string>>{{3, "c"}, {4, "c"}, {5, "c"}}) {
+    const std::string name = "frame-00000" + std::to_string(frame) + ".png";
+    fs::copy_file(Path("frames/" + name), dir + "/" + name, fs::copy_options::overwrite_existing);
+    index += name + "," + letter + ",me\n";
+  }
+  WriteFileAtomically(dir + "/index.csv", index);
+  const Outcome o = Sleight("train " + Path("db") + " --images " + dir + " --out " + Path("both.bin"));
+  ASSERT_EQ(o.exit_code, 0) << o.output;
+  EXPECT_NE(o.output.find("3 photos with a hand"), std::string::npos) << o.output;
+  const Outcome c = Sleight("classify " + Path("both.bin") + " " + Path("frames/frame-000003.png"));
+  ASSERT_EQ(c.exit_code, 0) << c.output;
+  EXPECT_NE(c.output.find(": c"), std::string::npos) << c.output;
+}
+
 TEST_F(TrackCli, ClassifiesStillImages) {
   // Frame 3 holds the c; frame 40 or so the a.
   const Outcome o = Sleight("classify " + Path("model.bin") + " " + Path("frames/frame-000003.png") + " --json");

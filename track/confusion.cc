@@ -58,8 +58,9 @@ Image8 ConfusionMatrix::Draw(const std::string& title) const {
       const long c = Count(t, p);
       if (c == 0) continue;
       const double f = row ? double(c) / row : 0;
+      // The canvas holds RGB: green on the diagonal, red off it.
       const cv::Scalar colour = t == p ? cv::Scalar(255 - 180 * f, 255 - 60 * f, 255 - 180 * f)
-                                       : cv::Scalar(255 - 200 * f, 255 - 200 * f, 255 - 30 * f);
+                                       : cv::Scalar(255 - 30 * f, 255 - 200 * f, 255 - 200 * f);
       const cv::Rect r(margin + cell * p, top + cell * t, cell, cell);
       cv::rectangle(canvas, r, colour, cv::FILLED);
       text(std::to_string(c), r.x + cell / 2, r.y + cell / 2, 0.33, {20, 20, 20});
@@ -71,7 +72,6 @@ Image8 ConfusionMatrix::Draw(const std::string& title) const {
   }
   text("rows: truth, columns: prediction", side / 2, top + cell * n() + 16, 0.4, {90, 90, 90});
   Image8 out(canvas.cols, canvas.rows, 3);
-  // OpenCV's colours above are RGB already (we never show the Mat).
   for (int y = 0; y < canvas.rows; ++y) std::memcpy(out.row(y), canvas.ptr(y), size_t(canvas.cols) * 3);
   return out;
 }
