@@ -20,13 +20,13 @@ constexpr Command kCommands[] = {
     {"letters", sleight::cli::RunLetters, "the pose library: letters sheet, check, convert"},
     {"fit", sleight::cli::RunFit, "fit a user profile to one photo of the open hand"},
     {"eval", sleight::cli::RunEval, "evaluate on folders of real photos (eval fit, eval letters)"},
-    {"synth", sleight::cli::RunSynth, "training databases and test videos (synth, synth merge, synth sheet, synth sequence)"},
+    {"synth", sleight::cli::RunSynth, "training databases and test videos (synth, merge, sheet, sequence, profile)"},
     {"train", sleight::cli::RunTrainCommand, "train the tracker's model on a database or photos"},
     {"classify", sleight::cli::RunClassifyCommand, "classify still photos with a model"},
     {"track", sleight::cli::RunTrackCommand, "track a hand in a video: letters and 26 pose parameters"},
     {"animate", sleight::cli::RunAnimateCommand, "render a track: alone, beside the video or over it"},
-    {"export", sleight::cli::RunExportCommand, "export a track as BVH or CSV"},
-    {"bench", sleight::cli::RunBench, "measure speed (bench render)"},
+    {"export", sleight::cli::RunExportCommand, "export a track as BVH, glTF or CSV"},
+    {"bench", sleight::cli::RunBench, "measure speed (bench render, fit, synth, track)"},
 };
 
 void PrintUsage(std::FILE* out) {
