@@ -12,6 +12,7 @@
 #include <random>
 #include <sstream>
 
+#include "util/binary_io.h"
 #include "util/error.h"
 
 namespace sleight {
@@ -79,13 +80,11 @@ std::vector<int> Subsample(const std::vector<int>& members, int limit) {
 
 template <typename T>
 void Put(std::ostream& out, const T& value) {
-  out.write(reinterpret_cast<const char*>(&value), sizeof(T));
+  PutBinary(out, value);
 }
 template <typename T>
 T Get(std::istream& in, const std::string& source) {
-  T value{};
-  if (!in.read(reinterpret_cast<char*>(&value), sizeof(T))) throw FileError(source, "truncated classifier");
-  return value;
+  return GetBinary<T>(in, source, "classifier");
 }
 void PutFloats(std::ostream& out, const float* data, long n) {
   Put<int64_t>(out, n);

@@ -48,12 +48,38 @@ void AppendRings(const cv::Mat& image, const FeatureOptions& options, std::vecto
   }
 }
 
+// 1 where `values` (CV_32F) exceed their median inside `mask`, 0 elsewhere,
+// smoothed by `sigma`; empty if the mask is (section 4's lighting normalisation).
+cv::Mat AboveMedian(const cv::Mat& values, const cv::Mat& mask, double sigma) {
+  std::vector<float> inside;
+  for (int y = 0; y < values.rows; ++y)
+    for (int x = 0; x < values.cols; ++x)
+      if (mask.at<uint8_t>(y, x)) inside.push_back(values.at<float>(y, x));
+  if (inside.empty()) return {};
+  std::nth_element(inside.begin(), inside.begin() + inside.size() / 2, inside.end());
+  cv::Mat binary = cv::Mat::zeros(values.size(), CV_32F);
+  binary.setTo(1.0f, (values > inside[inside.size() / 2]) & mask);
+  if (sigma > 0) cv::GaussianBlur(binary, binary, cv::Size(), sigma);
+  return binary;
+}
+
 void NormaliseTail(std::vector<float>* feature, size_t from) {
   double sum = 0;
   for (size_t i = from; i < feature->size(); ++i) sum += double((*feature)[i]) * (*feature)[i];
   if (sum <= 0) return;
   const float s = float(1.0 / std::sqrt(sum));
   for (size_t i = from; i < feature->size(); ++i) (*feature)[i] *= s;
+}
+
+// `image` resampled to the options' grid, unit length times the grid weight.
+void AppendGrid(const cv::Mat& image, const FeatureOptions& options, std::vector<float>* feature) {
+  cv::Mat grid;
+  cv::resize(image, grid, cv::Size(options.grid_size, options.grid_size), 0, 0, cv::INTER_AREA);
+  const size_t from = feature->size();
+  for (int y = 0; y < grid.rows; ++y)
+    for (int x = 0; x < grid.cols; ++x) feature->push_back(grid.at<float>(y, x));
+  NormaliseTail(feature, from);
+  for (size_t i = from; i < feature->size(); ++i) (*feature)[i] *= float(options.grid_weight);
 }
 
 }  // namespace
@@ -190,17 +216,10 @@ std::vector<float> InvariantFeature(const Image8& grey, const Image8& mask, cons
   if (options.channels & kChannelGrey) {
     // Threshold at the hand's median grey level (the paper's lighting
     // normalisation), then smooth.
-    std::vector<uint8_t> values;
-    values.reserve(side * side);
-    for (int y = 0; y < side; ++y)
-      for (int x = 0; x < side; ++x)
-        if (canonical_mask.at<uint8_t>(y, x)) values.push_back(canonical.at<uint8_t>(y, x));
-    if (values.empty()) return {};
-    std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
-    const uint8_t median = values[values.size() / 2];
-    cv::Mat binary = cv::Mat::zeros(side, side, CV_32F);
-    binary.setTo(1.0f, (canonical > median) & canonical_mask);
-    if (sigma > 0) cv::GaussianBlur(binary, binary, cv::Size(), sigma);
+    cv::Mat grey_f;
+    canonical.convertTo(grey_f, CV_32F);
+    const cv::Mat binary = AboveMedian(grey_f, canonical_mask, sigma);
+    if (binary.empty()) return {};
     AppendRings(binary, options, &feature);
     if (options.normalise_channels) NormaliseTail(&feature, 0);
   }
@@ -225,18 +244,9 @@ std::vector<float> InvariantFeature(const Image8& grey, const Image8& mask, cons
     const double local = options.detail_scale * r;
     cv::GaussianBlur(grey_f.mul(inside), mean_num, cv::Size(), local);
     cv::GaussianBlur(inside, mean_den, cv::Size(), local);
-    cv::Mat detail = grey_f - mean_num / cv::max(mean_den, 1e-3);
-    std::vector<float> values;
-    for (int y = 0; y < side; ++y)
-      for (int x = 0; x < side; ++x)
-        if (canonical_mask.at<uint8_t>(y, x)) values.push_back(detail.at<float>(y, x));
-    if (values.empty()) return {};
-    std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
-    const float median = values[values.size() / 2];
-    cv::Mat binary = cv::Mat::zeros(side, side, CV_32F);
-    binary.setTo(1.0f, (detail > median) & canonical_mask);
-    if (sigma > 0) cv::GaussianBlur(binary, binary, cv::Size(), sigma);
-    detail_binary = binary;
+    const cv::Mat detail = grey_f - mean_num / cv::max(mean_den, 1e-3);
+    detail_binary = AboveMedian(detail, canonical_mask, sigma);
+    if (detail_binary.empty()) return {};
   }
   if (options.channels & kChannelDetail) {
     const size_t from = feature.size();
@@ -245,24 +255,11 @@ std::vector<float> InvariantFeature(const Image8& grey, const Image8& mask, cons
   }
   if (options.channels & kChannelGrid) {
     // The silhouette as it stands, on a coarse grid over the circle's square.
-    cv::Mat silhouette, grid;
+    cv::Mat silhouette;
     canonical_mask.convertTo(silhouette, CV_32F, 1.0 / 255);
-    cv::resize(silhouette, grid, cv::Size(options.grid_size, options.grid_size), 0, 0, cv::INTER_AREA);
-    const size_t from = feature.size();
-    for (int y = 0; y < grid.rows; ++y)
-      for (int x = 0; x < grid.cols; ++x) feature.push_back(grid.at<float>(y, x));
-    NormaliseTail(&feature, from);
-    for (size_t i = from; i < feature.size(); ++i) feature[i] *= float(options.grid_weight);
+    AppendGrid(silhouette, options, &feature);
   }
-  if (options.channels & kChannelDetailGrid) {
-    cv::Mat grid;
-    cv::resize(detail_binary, grid, cv::Size(options.grid_size, options.grid_size), 0, 0, cv::INTER_AREA);
-    const size_t from = feature.size();
-    for (int y = 0; y < grid.rows; ++y)
-      for (int x = 0; x < grid.cols; ++x) feature.push_back(grid.at<float>(y, x));
-    NormaliseTail(&feature, from);
-    for (size_t i = from; i < feature.size(); ++i) feature[i] *= float(options.grid_weight);
-  }
+  if (options.channels & kChannelDetailGrid) AppendGrid(detail_binary, options, &feature);
   if (options.channels & kChannelOrientation) {
     // The axis (doubled angle: undirected), weighted by elongation, and the
     // direction from the circle's centre to the silhouette's centroid

@@ -13,6 +13,7 @@
 #include "synth/database.h"
 #include "synth/generator.h"
 #include "util/atomic_file.h"
+#include "util/binary_io.h"
 #include "util/error.h"
 
 namespace sleight {
@@ -23,13 +24,11 @@ constexpr int kRecordValues = HandPose::kNumParams + 3 + 5 + 2 + 1;
 
 template <typename T>
 void Put(std::ostream& out, const T& value) {
-  out.write(reinterpret_cast<const char*>(&value), sizeof(T));
+  PutBinary(out, value);
 }
 template <typename T>
 T Get(std::istream& in, const std::string& source) {
-  T value{};
-  if (!in.read(reinterpret_cast<char*>(&value), sizeof(T))) throw FileError(source, "truncated model");
-  return value;
+  return GetBinary<T>(in, source, "model");
 }
 
 void PutRecord(std::ostream& out, const SampleRecord& r) {
