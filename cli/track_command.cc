@@ -11,6 +11,7 @@
 #include "fit/user_profile.h"
 #include "models/collision.h"
 #include "models/pose_library.h"
+#include "render/contact_sheet.h"
 #include "synth/database.h"
 #include "synth/sequence.h"
 #include "track/hand_regions.h"
@@ -151,9 +152,27 @@ void PrintFigure7(const LabelComparison& c) {
               c.accuracy(), c.correct, c.labelled, c.recovered, c.desired_letters);
 }
 
+// A contact sheet of evenly spaced frames with the hand regions drawn on
+// them and each frame's letter: what the skin detector and the forearm cut
+// found.
+Image8 RegionSheet(const std::string& video, const Tracker& tracker, const TrackResult& track, int tiles) {
+  VideoReader reader(video);
+  const size_t n = track.frames.size(), step = std::max<size_t>(1, (n + tiles - 1) / tiles);
+  const int tile_width = 320;
+  std::vector<SheetTile> sheet;
+  Image8 rgb;
+  for (size_t k = 0; k < n && reader.Read(&rgb); ++k) {
+    if (k % step != step / 2) continue;
+    const TrackFrame& f = track.frames[k];
+    sheet.push_back({DrawRegions(rgb, tracker.finder().Find(rgb), tile_width), "frame " + std::to_string(k) + (f.letter.empty() ? "" : ": " + f.letter) +
+                         (f.raw.empty() || f.raw == f.letter ? "" : " (raw " + f.raw + ")")});
+  }
+  return ComposeContactSheet(sheet, 4, "hand regions: outline, circum-circle, ellipse axis");
+}
+
 int RunTrack(int argc, char** argv) {
   CLI::App app("Track a hand in a video: per frame the letter and all 26 pose parameters.", "sleight track");
-  std::string video, profile_dir, model_path, out, labels_path, report, truth_path;
+  std::string video, profile_dir, model_path, out, labels_path, report, truth_path, regions_sheet;
   TrackerOptions options;
   RigOptions rig_options;
   rig_options.AddTo(app);
@@ -172,8 +191,13 @@ int RunTrack(int argc, char** argv) {
   app.add_option("--configuration", options.configuration, "Finger angles of familiar frames: letter or sample")->capture_default_str();
   app.add_option("--skin-threshold", options.regions.skin_threshold, "Squared Mahalanobis distance counted as skin")->capture_default_str();
   app.add_option("--work-width", options.regions.work_width, "Frames are reduced to this width first (0: never)")->capture_default_str();
+  app.add_option("--forearm-cut", options.regions.forearm_cut_radii,
+                 "A region entering across the border is cut this many palm radii beyond the palm (0: never)")
+      ->capture_default_str();
+  app.add_option("--regions", regions_sheet, "Also write a PNG sheet of 12 frames with the hand regions drawn");
   return RunCommand(app, argc, argv, [&] {
     options.Check();
+    if (!regions_sheet.empty()) CheckWritable(regions_sheet);
     CheckWritable(out);
     if (!report.empty()) CheckWritable(report);
     const std::vector<std::string> desired = labels_path.empty() ? std::vector<std::string>{} : ReadLabels(labels_path);
@@ -230,6 +254,10 @@ int RunTrack(int argc, char** argv) {
       std::printf("joint angles: RMS %.2f degrees over all %zu frames; wrist %.1f mm in the image plane, depth "
                   "%.1f%% (means)\n", poses->joint_rms_deg, truth.size(), poses->wrist_mm, 100 * poses->depth_error);
     if (!report.empty()) WriteJsonFile(report, summary);
+    if (!regions_sheet.empty()) {
+      WriteImage(regions_sheet, RegionSheet(video, tracker, track, 12));
+      std::printf("wrote %s\n", regions_sheet.c_str());
+    }
     return 0;
   });
 }

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include "fit/skin_segmentation.h"
 
 #include <cmath>
@@ -84,6 +85,44 @@ cv::Mat Likely(const cv::Mat& ycrcb, const SkinColorModel& model, double thresho
   return mask;
 }
 
+// The histogram of the photo away from the hand (a margin of a few closing
+// radii keeps its blurred edge out), lightly spread to the neighbouring
+// bins so that the next frame's slightly different floor still counts.
+BackgroundColors BackgroundOf(const cv::Mat& ycrcb, const cv::Mat& hand, int radius, double hand_fraction) {
+  BackgroundColors b;
+  cv::Mat near_hand;
+  const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * radius + 1, 2 * radius + 1));
+  cv::dilate(hand, near_hand, kernel, {-1, -1}, 3);
+  std::vector<double> counts(BackgroundColors::kBins, 0.0);
+  double total = 0;
+  for (int y = 0; y < ycrcb.rows; ++y) {
+    const uint8_t* p = ycrcb.ptr<uint8_t>(y);
+    const uint8_t* m = near_hand.ptr<uint8_t>(y);
+    for (int x = 0; x < ycrcb.cols; ++x)
+      if (!m[x]) counts[BackgroundColors::Bin(p[3 * x], p[3 * x + 1], p[3 * x + 2])] += 1, total += 1;
+  }
+  if (total < 100) return b;
+  b.hand_fraction = hand_fraction;
+  b.fraction.assign(BackgroundColors::kBins, 0.0f);
+  constexpr int Y = BackgroundColors::kYBins, C = BackgroundColors::kCBins;
+  // A 3 x 3 x 3 box spread, each bin keeping half its own count.
+  for (int iy = 0; iy < Y; ++iy)
+    for (int ir = 0; ir < C; ++ir)
+      for (int ib = 0; ib < C; ++ib) {
+        const double c = counts[(iy * C + ir) * C + ib];
+        if (c == 0) continue;
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dr = -1; dr <= 1; ++dr)
+            for (int db = -1; db <= 1; ++db) {
+              const int y = iy + dy, r = ir + dr, bb = ib + db;
+              if (y < 0 || y >= Y || r < 0 || r >= C || bb < 0 || bb >= C) continue;
+              const double share = dy == 0 && dr == 0 && db == 0 ? 0.5 : 0.5 / 26;
+              b.fraction[(y * C + r) * C + bb] += float(share * c / total);
+            }
+      }
+  return b;
+}
+
 }  // namespace
 
 double SkinColorModel::Distance2(double cr, double cb) const {
@@ -92,20 +131,62 @@ double SkinColorModel::Distance2(double cr, double cb) const {
   return (var_cb * dr * dr - 2 * cov_crcb * dr * db + var_cr * db * db) / det;
 }
 
+bool SkinColorModel::BackgroundLikelier(int y, int cr, int cb) const {
+  if (background.fraction.empty()) return false;
+  const float b = background.fraction[BackgroundColors::Bin(y, cr, cb)];
+  if (b <= 0) return false;
+  // The Gaussian's mass in this bin's 8 x 8 chrominance square, spread over
+  // the 16 brightness bins.
+  const double det = var_cr * var_cb - cov_crcb * cov_crcb;
+  const double density = std::exp(-0.5 * Distance2(cr, cb)) / (2 * M_PI * std::sqrt(det));
+  const double skin = density * 64 / BackgroundColors::kYBins;
+  const double h = std::clamp(background.hand_fraction, 0.01, 0.99);
+  return (1 - h) * b > h * skin;
+}
+
 void SkinColorModel::Check() const {
   if (!(var_cr > 0 && var_cb > 0 && var_cr * var_cb - cov_crcb * cov_crcb > 0))
     throw OptionError("skin model: the covariance must be positive definite");
 }
 
 Json SkinModelToJson(const SkinColorModel& m) {
-  return Json{{"space", "YCrCb"},
-              {"mean_crcb", {m.mean_cr, m.mean_cb}},
-              {"covariance_crcb", {m.var_cr, m.cov_crcb, m.var_cb}},
-              {"mean_rgb", {m.mean_rgb[0], m.mean_rgb[1], m.mean_rgb[2]}}};
+  Json json{{"space", "YCrCb"},
+            {"mean_crcb", {m.mean_cr, m.mean_cb}},
+            {"covariance_crcb", {m.var_cr, m.cov_crcb, m.var_cb}},
+            {"mean_rgb", {m.mean_rgb[0], m.mean_rgb[1], m.mean_rgb[2]}}};
+  if (!m.background.fraction.empty()) {
+    // Sparse: [bin, fraction] pairs of the occupied bins.
+    Json bins = Json::array();
+    for (int i = 0; i < BackgroundColors::kBins; ++i)
+      if (m.background.fraction[i] > 0) bins.push_back({i, m.background.fraction[i]});
+    json["background"] = {{"bins", "y/16,cr/8,cb/8"}, {"hand_fraction", m.background.hand_fraction},
+                          {"fractions", bins}};
+  }
+  return json;
 }
 
+namespace {
+
+BackgroundColors BackgroundFromJson(const JsonView& json) {
+  json.RejectUnknownKeys({"bins", "hand_fraction", "fractions"});
+  if (json.At("bins").String() != "y/16,cr/8,cb/8") json.At("bins").Fail("expected \"y/16,cr/8,cb/8\"");
+  BackgroundColors b;
+  b.hand_fraction = json.At("hand_fraction").NumberIn(0, 1);
+  b.fraction.assign(BackgroundColors::kBins, 0.0f);
+  for (const JsonView& pair : json.At("fractions").Elements()) {
+    const std::vector<double> v = pair.Numbers(2);
+    if (v[0] < 0 || v[0] >= BackgroundColors::kBins || v[0] != std::floor(v[0]))
+      pair.Fail("a bin must be an integer in 0.." + std::to_string(BackgroundColors::kBins - 1));
+    if (!(v[1] >= 0 && v[1] <= 1)) pair.Fail("a fraction must be in [0, 1]");
+    b.fraction[size_t(v[0])] = float(v[1]);
+  }
+  return b;
+}
+
+}  // namespace
+
 SkinColorModel SkinModelFromJson(const JsonView& json) {
-  json.RejectUnknownKeys({"space", "mean_crcb", "covariance_crcb", "mean_rgb"});
+  json.RejectUnknownKeys({"space", "mean_crcb", "covariance_crcb", "mean_rgb", "background"});
   if (json.At("space").String() != "YCrCb") json.At("space").Fail("expected \"YCrCb\"");
   SkinColorModel m;
   const auto mean = json.At("mean_crcb").Numbers(2);
@@ -114,6 +195,7 @@ SkinColorModel SkinModelFromJson(const JsonView& json) {
   m.mean_cr = mean[0], m.mean_cb = mean[1];
   m.var_cr = cov[0], m.cov_crcb = cov[1], m.var_cb = cov[2];
   for (int k = 0; k < 3; ++k) m.mean_rgb[k] = rgb[k];
+  if (const auto background = json.Find("background")) m.background = BackgroundFromJson(*background);
   try {
     m.Check();
   } catch (const OptionError&) {
@@ -184,6 +266,7 @@ Segmentation SegmentSkin(const Image8& rgb, const SkinColorModel& prior,
 
   result.skin = skin;
   result.area_fraction = double(cv::countNonZero(mask)) / (rgb.width * rgb.height);
+  result.skin.background = BackgroundOf(ycrcb, mask, radius, result.area_fraction);
   if (result.area_fraction < options.min_area_fraction) {
     result.warning = "no hand found (no skin-coloured region of at least " +
                      std::to_string(int(100 * options.min_area_fraction)) + "% of the image)";

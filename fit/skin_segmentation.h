@@ -6,11 +6,24 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "util/image.h"
 #include "util/json_file.h"
 
 namespace sleight {
+
+// The colours of a photo's background as a coarse histogram in (Y, Cr, Cb).
+// A wooden floor or a cardboard box can share skin's chrominance at another
+// brightness; where the photo's background was likelier than its hand, the
+// tracker's skin detector says "not skin".
+struct BackgroundColors {
+  static constexpr int kYBins = 16, kCBins = 32;  // Y / 16, Cr / 8, Cb / 8
+  static constexpr int kBins = kYBins * kCBins * kCBins;
+  std::vector<float> fraction;  // kBins, summing to 1; empty: no background known
+  double hand_fraction = 0;     // of the photo: the prior odds of skin
+  static int Bin(int y, int cr, int cb) { return ((y >> 4) * kCBins + (cr >> 3)) * kCBins + (cb >> 3); }
+};
 
 // A Gaussian in (Cr, Cb) of YCrCb (OpenCV's 8-bit scaling).
 struct SkinColorModel {
@@ -21,8 +34,14 @@ struct SkinColorModel {
   double var_cr = 64.0, var_cb = 100.0, cov_crcb = 0.0;
   double mean_rgb[3] = {200, 150, 130};  // mean skin colour, 0..255 (texture fill)
 
+  BackgroundColors background;  // of the photo the model was refined on
+
   // Squared Mahalanobis distance of a colour from the model.
   double Distance2(double cr, double cb) const;
+  // Whether the photo's background was likelier than skin for this colour:
+  // its share of the background times its odds against the Gaussian's share
+  // of the hand (brightness taken as uniform). False without a background.
+  bool BackgroundLikelier(int y, int cr, int cb) const;
   void Check() const;  // OptionError for a non-positive-definite covariance
 };
 

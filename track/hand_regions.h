@@ -24,6 +24,11 @@ struct RegionOptions {
   double max_area_fraction = 0.9;    // nor is a frame that is all skin
   int max_regions = 1;               // the largest ones
   int work_width = 320;              // frames wider than this are reduced first (0: never)
+  // A region entering across the frame's border is a hand on its forearm:
+  // cut it this many palm radii beyond the palm's centre, where the
+  // database's renders end (0: never cut).
+  double forearm_cut_radii = 1.3;
+  bool use_background = true;        // reject colours the profile photo's background made likelier
   void Check() const;                // OptionError naming the field
 };
 
@@ -39,7 +44,9 @@ struct HandRegion {
   double work_scale = 1;  // working pixels per input pixel
 };
 
-// The fast skin classifier for video: a 256 x 256 table on (Cr, Cb).
+// The fast skin classifier for video: a table on (Y / 16, Cr, Cb): the
+// Gaussian's threshold, less the colours the profile photo's background
+// made likelier.
 class HandRegionFinder {
  public:
   HandRegionFinder(const SkinColorModel& skin, const RegionOptions& options = {});
@@ -49,8 +56,19 @@ class HandRegionFinder {
 
  private:
   RegionOptions options_;
-  std::vector<uint8_t> table_;  // [cr * 256 + cb]: 255 skin, 0 not
+  std::vector<uint8_t> table_;  // [((y >> 4) * 256 + cr) * 256 + cb]: 255 skin, 0 not
 };
+
+// The forearm cut of a region's mask: the palm is the largest inscribed
+// circle not too far from the region's farthest point from where the arm
+// enters (`entry`, in mask pixels); everything beyond `cut_radii` palm radii
+// from its centre towards the entry goes. Returns false, leaving the mask
+// alone, if no palm is found.
+struct ForearmCut {
+  double palm_x = 0, palm_y = 0, palm_radius = 0;  // mask pixels
+  double entry_x = 0, entry_y = 0;
+};
+bool CutForearm(Image8* mask, double entry_x, double entry_y, double cut_radii, ForearmCut* cut = nullptr);
 
 // A region from a mask the caller already has (a rendered database image,
 // a segmented photo): the largest component and its geometry.
@@ -61,6 +79,11 @@ HandRegion RegionFromMask(const Image8& grey, const Image8& mask);
 // (area 0) if no hand was found.
 HandRegion RegionOfPhoto(const Image8& rgb, const SkinColorModel& prior = {},
                          const SegmentationOptions& options = {});
+
+// The frame with each region drawn on it (a look at what the tracker
+// sees): the outline in green, the circum-circle in yellow, the ellipse's
+// major axis in magenta. Reduced to `out_width` pixels wide if it is wider.
+Image8 DrawRegions(const Image8& rgb, const std::vector<HandRegion>& regions, int out_width = 0);
 
 // Grey levels of an RGB image (ITU-R BT.601 luma).
 Image8 GreyOf(const Image8& rgb);

@@ -82,6 +82,7 @@ class Tracker {
 
   // The per-frame work (hundreds of frames a second).
   FrameObservation Observe(const Image8& rgb) const;
+  const HandRegionFinder& finder() const { return finder_; }
   // The sequence-level decisions and interpolation over buffered frames
   // (the paper accepts the latency, section 3).
   TrackResult Solve(const std::vector<FrameObservation>& frames, int width, int height, double fps) const;

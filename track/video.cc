@@ -1,5 +1,6 @@
 #include "track/video.h"
 
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -12,9 +13,34 @@ namespace sleight {
 
 struct VideoReader::Impl {
   cv::VideoCapture capture;
-  cv::Mat bgr, rgb;
+  cv::Mat coded, bgr, rgb;
+  int rotate_code = -1;  // cv::RotateFlags turning a coded frame upright, or -1
   bool pending = false;  // bgr holds the first frame, read to learn the size
+
+  bool ReadUpright() {
+    if (!capture.read(coded) || coded.empty()) return false;
+    if (rotate_code < 0) bgr = coded;
+    else cv::rotate(coded, bgr, rotate_code);
+    return true;
+  }
 };
+
+namespace {
+
+// A phone's video carries a display matrix saying how to turn its frames
+// upright; OpenCV reports its counter-clockwise angle (FFmpeg's, modulo 360).
+// OpenCV 4.6, Debian 12's, turns the frames the other way (upside down for
+// a phone held upright), so the reader turns them itself.
+int RotateCodeForDisplayAngle(double counter_clockwise_deg) {
+  switch ((int(std::lround(counter_clockwise_deg)) % 360 + 360) % 360) {
+    case 90: return cv::ROTATE_90_COUNTERCLOCKWISE;
+    case 180: return cv::ROTATE_180;
+    case 270: return cv::ROTATE_90_CLOCKWISE;
+    default: return -1;
+  }
+}
+
+}  // namespace
 
 VideoReader::VideoReader(const std::string& path) : impl_(std::make_unique<Impl>()), path_(path) {
   std::error_code ec;
@@ -24,9 +50,11 @@ VideoReader::VideoReader(const std::string& path) : impl_(std::make_unique<Impl>
   setenv("OPENCV_FFMPEG_LOGLEVEL", "-8", 0);
   if (!impl_->capture.open(path, cv::CAP_FFMPEG) || !impl_->capture.isOpened())
     throw FileError(path, "cannot decode this video (not a video, damaged, or an unsupported codec)");
-  // The size of the frames as decoded (a phone video's rotation tag turns
+  impl_->capture.set(cv::CAP_PROP_ORIENTATION_AUTO, 0);
+  impl_->rotate_code = RotateCodeForDisplayAngle(impl_->capture.get(cv::CAP_PROP_ORIENTATION_META));
+  // The size of the frames upright (a phone video's display matrix turns
   // them; the container's width and height would not).
-  if (!impl_->capture.read(impl_->bgr) || impl_->bgr.empty())
+  if (!impl_->ReadUpright())
     throw FileError(path, "cannot decode this video (no frame could be read)");
   impl_->pending = true;
   width_ = impl_->bgr.cols;
@@ -41,7 +69,7 @@ VideoReader::~VideoReader() = default;
 
 bool VideoReader::Read(Image8* rgb) {
   if (impl_->pending) impl_->pending = false;
-  else if (!impl_->capture.read(impl_->bgr) || impl_->bgr.empty()) return false;
+  else if (!impl_->ReadUpright()) return false;
   if (impl_->bgr.channels() == 1) cv::cvtColor(impl_->bgr, impl_->rgb, cv::COLOR_GRAY2RGB);
   else cv::cvtColor(impl_->bgr, impl_->rgb, cv::COLOR_BGR2RGB);
   const cv::Mat& m = impl_->rgb;
