@@ -1,15 +1,21 @@
 #include "cli/common.h"
 
+
 #include <cstdio>
+#include <filesystem>
 
 #include "models/rig_loader.h"
+#include "track/video.h"
 #include "util/error.h"
+#include "util/image_io.h"
 #include "util/strings.h"
 
 namespace sleight::cli {
 
-void RigOptions::AddTo(CLI::App& app) {
-  app.add_option("--hand", hand, "Which hand: left or right")->capture_default_str();
+void RigOptions::AddTo(CLI::App& app, bool allow_auto) {
+  app.add_option("--hand", hand, allow_auto ? "Which hand: left, right or auto (fit both, keep the better)"
+                                            : "Which hand: left or right")
+      ->capture_default_str();
   app.add_option("--rig", rig_path, "A rigged hand to use instead of the default (glTF, FBX, ...)");
   app.add_option("--rig-mapping", mapping_path, "JSON mapping the rig's joint names to ours");
 }
@@ -69,6 +75,20 @@ int RunCommand(CLI::App& app, int argc, char** argv, const std::function<int()>&
     std::fprintf(stderr, "%s: error: %s\n", name.c_str(), OneLine(e.what()).c_str());
     return 1;
   }
+}
+
+// Frame `index` of a video, saved as DIR/photo.png: the profile's photo.
+std::string ExtractFrame(const std::string& video, int index, const std::string& dir) {
+  VideoReader reader(video);
+  Image8 rgb;
+  for (int i = 0; i <= index; ++i)
+    if (!reader.Read(&rgb))
+      throw OptionError("--frame: " + video + " has only " + std::to_string(i) + " frames");
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  const std::string path = (std::filesystem::path(dir) / "photo.png").string();
+  WriteImage(path, rgb);
+  return path;
 }
 
 }  // namespace sleight::cli

@@ -15,9 +15,13 @@ struct RigOptions {
   std::string hand = "right";
   std::string rig_path;
   std::string mapping_path;
-  void AddTo(CLI::App& app);
+  void AddTo(CLI::App& app, bool allow_auto = false);  // allow_auto: --hand auto (the caller handles it)
   HandRig Load() const;
 };
+
+// Frame `index` of a video, saved as DIR/photo.png (DIR is made): the
+// profile's photo. OptionError naming --frame if the video is shorter.
+std::string ExtractFrame(const std::string& video, int index, const std::string& dir);
 
 // "r,g,b" or "x,y,z" into a vector; OptionError names `option`.
 glm::dvec3 ParseVec3(const std::string& text, const std::string& option);

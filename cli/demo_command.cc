@@ -151,15 +151,23 @@ int RunDemo(int argc, char** argv) {
   app.add_option("--seed", seed, "Seed of the made-up hand and the database")->capture_default_str();
   std::string user_photo, user_video, word = "today";
   int per_view = 8;
-  app.add_option("--photo", user_photo, "Your own photo of the open hand (instead of a rendered one)");
+  app.add_option("--photo", user_photo,
+                 "Your own photo of the open hand (default: a rendered one, or with --video its --frame)");
+  int photo_frame = 0;
+  app.add_option("--frame", photo_frame, "With --video and no --photo: the frame to fit the profile to")
+      ->capture_default_str();
   app.add_option("--video", user_video, "Your own video to track (instead of a rendered word; no truth then)");
   app.add_option("--word", word, "The word the rendered test video spells")->capture_default_str();
   app.add_option("--per-view", per_view, "Database perturbations per letter and view")->capture_default_str();
+  std::string configurations;
+  app.add_option("--letters", configurations,
+                 "The database's configurations (default: the 24 letters; with --video 1-5, relaxed, c, o, fist)");
 
   return RunCommand(app, argc, argv, [&] {
     if (per_view < 1 || per_view > 1000) throw OptionError("--per-view: must be 1..1000");
     if (!user_photo.empty()) ReadImage8(user_photo, 3);  // a bad photo fails before any work
     if (!user_video.empty()) VideoReader check(user_video);
+    if (photo_frame < 0) throw OptionError("--frame: must be 0 or more");
     SequenceOptions sequence;
     sequence.word = word;
     sequence.seed = seed + 1000;  // never the database's
@@ -202,6 +210,7 @@ int RunDemo(int argc, char** argv) {
     // A photo of a made-up hand, fitted into a profile.
     const SyntheticPhoto photo = MakeSyntheticPhoto(rig, PoseLibrary::Builtin().Get("5").pose,
                                                     PhotoCamera{}, SyntheticPhotoOptions{}, seed);
+    if (user_photo.empty() && !user_video.empty()) user_photo = ExtractFrame(user_video, photo_frame, out_dir);
     std::string photo_path = user_photo;
     if (photo_path.empty()) {
       photo_path = (dir / "photo.png").string();
@@ -210,7 +219,11 @@ int RunDemo(int argc, char** argv) {
     FitProfileOptions fit_options;
     fit_options.rig = &rig;
     fit_options.library = &PoseLibrary::Builtin();
-    const FitProfileResult fitted = FitProfileFromPhoto(photo_path, fit_options);
+    // The user's own photo may show either hand: fit both, keep the better.
+    const HandRig left = LoadDefaultRig(Side::kLeft);
+    const FitProfileResult fitted = user_photo.empty() ? FitProfileFromPhoto(photo_path, fit_options)
+                                                       : FitProfileEitherHand(photo_path, rig, left, fit_options);
+    const HandRig& user_rig = fitted.profile.hand == Side::kLeft ? left : rig;
     const std::string profile_dir = (dir / "profile").string();
     fitted.profile.Write(profile_dir);
     WriteImage((dir / "profile" / "overlay.png").string(),
@@ -225,14 +238,27 @@ int RunDemo(int argc, char** argv) {
     synth.per_view = per_view;
     synth.seed = seed;
     synth.threads = threads;
+    if (!configurations.empty()) {
+      synth.letters = SplitString(configurations, ',');
+    } else if (!user_video.empty()) {
+      // Footage that is not fingerspelling: open, half-closed and closed
+      // hands (one closed fist, so that closed frames agree in the majority
+      // filter rather than split among a, e, m, n, s and t).
+      synth.letters = {"1", "2", "3", "4", "5", "relaxed", "c", "o", "fist"};
+    }
+    // A user's hand turns in the image plane well beyond a signer's.
+    if (!user_video.empty()) synth.perturbation.roll_deg = 90;
+    for (const std::string& l : synth.letters)
+      if (!PoseLibrary::Builtin().Has(l)) throw OptionError("--letters: the pose library has no entry '" + l + "'");
     const std::string db = (dir / "db").string();
     fs::remove_all(db, ec);  // the demo's own folder: made anew each run
-    const SynthReport report = GenerateDatabase(rig, fitted.profile, PoseLibrary::Builtin(), synth, db);
+    const SynthReport report = GenerateDatabase(user_rig, fitted.profile, PoseLibrary::Builtin(), synth, db);
     const std::string db_sheet = (dir / "db-sheet.png").string();
     WriteImage(db_sheet, DatabaseSheet(DatabaseReader(db), 6, seed, "training samples"));
     std::printf("synth: %ld samples in %s, %.0f samples/s; wrote %s\n", report.samples, db.c_str(),
                 report.samples_per_s, db_sheet.c_str());
-    TrackAndReport(rig, fitted, dir, user_video, sequence, user_photo.empty() ? "a rendered photo" : user_photo);
+    std::printf("hand: %s\n", SideName(fitted.profile.hand));
+    TrackAndReport(user_rig, fitted, dir, user_video, sequence, user_photo.empty() ? "a rendered photo" : user_photo);
     return 0;
   });
 }

@@ -12,6 +12,7 @@
 #include "fit/texture_projection.h"
 #include "fit/user_profile.h"
 #include "models/pose_library.h"
+#include "models/rig_loader.h"
 #include "util/atomic_file.h"
 #include "util/error.h"
 #include "util/image_io.h"
@@ -23,19 +24,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Frame `index` of a video, saved as DIR/photo.png: the profile's photo.
-std::string ExtractFrame(const std::string& video, int index, const std::string& dir) {
-  VideoReader reader(video);
-  Image8 rgb;
-  for (int i = 0; i <= index; ++i)
-    if (!reader.Read(&rgb))
-      throw OptionError("--frame: " + video + " has only " + std::to_string(i) + " frames");
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  const std::string path = (fs::path(dir) / "photo.png").string();
-  WriteImage(path, rgb);
-  return path;
-}
 
 }  // namespace
 
@@ -43,7 +31,7 @@ int RunFit(int argc, char** argv) {
   CLI::App app("Fit the hand model to one photo of the user's open hand; write a user profile.",
                "sleight fit");
   RigOptions rig_options;
-  rig_options.AddTo(app);
+  rig_options.AddTo(app, /*allow_auto=*/true);
   std::string photo, out_dir, report, library_path;
   FitProfileOptions options;
   int frame = -1;
@@ -72,16 +60,29 @@ int RunFit(int argc, char** argv) {
     if (frame >= 0) photo = ExtractFrame(photo, frame, out_dir);
     const PoseLibrary library = LoadPoseLibrary(library_path);
     library.Get(options.start);  // an unknown start fails before any work
-    const HandRig rig = rig_options.Load();
-    options.rig = &rig;
     options.library = &library;
-    Progress bar("fit", options.fit.max_evaluations);
+    const bool either_hand = rig_options.hand == "auto";
+    if (either_hand && !rig_options.rig_path.empty()) throw OptionError("--hand auto: give left or right with --rig");
+    Progress bar("fit", options.fit.max_evaluations * (either_hand ? 2 : 1));
     int last = 0;
-    const FitProfileResult result = FitProfileFromPhoto(photo, options, [&](int, int n, double, double) {
+    const FitProgress progress = [&](int, int n, double, double) {
       bar.Add(n - last);
       last = n;
-    });
+    };
+    FitProfileResult result;
+    double other_iou = 0;
+    if (either_hand) {
+      const HandRig right = LoadDefaultRig(Side::kRight), left = LoadDefaultRig(Side::kLeft);
+      result = FitProfileEitherHand(photo, right, left, options, progress, &other_iou);
+    } else {
+      const HandRig rig = rig_options.Load();
+      options.rig = &rig;
+      result = FitProfileFromPhoto(photo, options, progress);
+    }
     bar.Finish();
+    if (either_hand)
+      std::printf("hand: %s (IoU %.3f; as the other hand %.3f)\n", SideName(result.profile.hand),
+                  result.fit.summary.photo_iou, other_iou);
     for (const std::string& w : result.warnings) std::fprintf(stderr, "sleight fit: warning: %s\n", w.c_str());
     result.profile.Write(out_dir);
     WriteImage((fs::path(out_dir) / "overlay.png").string(),

@@ -1,6 +1,6 @@
 sleight_add_library(sleight_fit
   SOURCES skin_segmentation.cc hand_fitter.cc texture_projection.cc user_profile.cc synthetic_photo.cc
-          photo_fit.cc
+          photo_fit.cc forearm.cc
   DEPS sleight_render sleight_models sleight_util ${OpenCV_LIBS})
 target_include_directories(sleight_fit PUBLIC ${OpenCV_INCLUDE_DIRS})
 

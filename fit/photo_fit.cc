@@ -3,6 +3,7 @@
 #include <cstring>
 #include <opencv2/imgproc.hpp>
 
+#include "fit/forearm.h"
 #include "fit/skin_segmentation.h"
 #include "util/error.h"
 #include "util/image_io.h"
@@ -44,6 +45,8 @@ FitProfileResult FitProfileFromPhoto(const std::string& photo_path, const FitPro
   if (segmentation.mask.empty() || segmentation.area_fraction < 0.01)
     throw FileError(photo_path, segmentation.warning.empty() ? "no hand found" : segmentation.warning);
   if (!segmentation.warning.empty()) out.warnings.push_back(segmentation.warning);
+  if (options.forearm_cut_radii > 0 && CutForearmOfFrameMask(&segmentation.mask, options.forearm_cut_radii))
+    out.warnings.push_back("the forearm entering across the photo's border was cut off at the wrist");
 
   const HandRig& rig = *options.rig;
   const HandPose start = options.library->Get(options.start).pose;
@@ -75,6 +78,20 @@ FitProfileResult FitProfileFromPhoto(const std::string& photo_path, const FitPro
   out.photo = photo;
   out.photo_mask = segmentation.mask;
   return out;
+}
+
+FitProfileResult FitProfileEitherHand(const std::string& photo_path, const HandRig& right, const HandRig& left,
+                                      FitProfileOptions options, const FitProgress& progress, double* other_iou) {
+  options.rig = &right;
+  FitProfileResult best = FitProfileFromPhoto(photo_path, options, progress);
+  const int first_evaluations = best.fit.summary.evaluations;
+  options.rig = &left;
+  FitProfileResult other = FitProfileFromPhoto(photo_path, options, [&](int stage, int n, double cost, double iou) {
+    if (progress) progress(stage, first_evaluations + n, cost, iou);
+  });
+  if (other.fit.summary.photo_iou > best.fit.summary.photo_iou) std::swap(best, other);
+  if (other_iou) *other_iou = other.fit.summary.photo_iou;
+  return best;
 }
 
 }  // namespace sleight

@@ -16,6 +16,9 @@ struct FitProfileOptions {
   const HandRig* rig = nullptr;
   const PoseLibrary* library = nullptr;
   std::string start = "5";  // the configuration to start from
+  // An arm entering across the photo's border is cut this many palm radii
+  // beyond the palm (the model ends at the wrist); 0: never.
+  double forearm_cut_radii = 1.3;
   FitOptions fit;
   TextureOptions texture;
 };
@@ -32,5 +35,12 @@ struct FitProfileResult {
 // unreadable photo or one without a hand.
 FitProfileResult FitProfileFromPhoto(const std::string& photo_path, const FitProfileOptions& options,
                                      const FitProgress& progress = nullptr);
+
+// A photo does not say which hand it shows: fits both rigs and keeps the
+// fit with the higher IoU (options.rig is ignored). The other hand's IoU
+// goes to `other_iou`; `progress` sees the evaluations of both, in turn.
+FitProfileResult FitProfileEitherHand(const std::string& photo_path, const HandRig& right, const HandRig& left,
+                                      FitProfileOptions options, const FitProgress& progress = nullptr,
+                                      double* other_iou = nullptr);
 
 }  // namespace sleight

@@ -35,99 +35,7 @@ void SetGeometry(const Image8& mask, double x0, double y0, double scale, HandReg
   region->ellipse = e;
 }
 
-// Where the arm enters: the middle of the longest run of the component's
-// pixels along the frame's border (a thumb or a fingertip may touch the
-// border too, in shorter runs). In box pixels; false if it does not touch.
-bool BorderEntry(const cv::Mat& component, const cv::Rect& box, cv::Size frame, double* x, double* y) {
-  // The frame's perimeter as one closed path, clockwise from the top left.
-  std::vector<cv::Point> path;
-  for (int u = 0; u < frame.width; ++u) path.emplace_back(u, 0);
-  for (int v = 1; v < frame.height; ++v) path.emplace_back(frame.width - 1, v);
-  for (int u = frame.width - 2; u >= 0; --u) path.emplace_back(u, frame.height - 1);
-  for (int v = frame.height - 2; v > 0; --v) path.emplace_back(0, v);
-  const int n = int(path.size());
-  auto on = [&](int i) {
-    const cv::Point p = path[((i % n) + n) % n];
-    return box.contains(p) && component.at<uint8_t>(p.y - box.y, p.x - box.x) != 0;
-  };
-  // Start the walk just after a pixel off the component, so no run wraps.
-  int start = 0;
-  while (start < n && on(start)) ++start;
-  if (start == n) return false;  // the component is the whole border
-  int best_begin = 0, best_length = 0;
-  for (int i = 1; i <= n;) {
-    if (!on(start + i)) { ++i; continue; }
-    int length = 0;
-    while (i + length <= n && on(start + i + length)) ++length;
-    if (length > best_length) best_begin = start + i, best_length = length;
-    i += length;
-  }
-  if (best_length < 3) return false;
-  double sx = 0, sy = 0;
-  for (int k = 0; k < best_length; ++k) {
-    const cv::Point p = path[(best_begin + k) % n];
-    sx += p.x - box.x;
-    sy += p.y - box.y;
-  }
-  *x = sx / best_length;
-  *y = sy / best_length;
-  return true;
-}
-
-// The palm-to-tip distance is about three to four inscribed palm radii for
-// an open hand, one for a fist, and six or more on the forearm.
-constexpr double kMaxTipDistanceInPalmRadii = 4.5;
-// A "palm" much thinner than the region's thickest part is a fingertip:
-// the search failed, and the region is left whole.
-constexpr double kMinPalmToThickest = 0.5;
-
 }  // namespace
-
-bool CutForearm(Image8* mask, double entry_x, double entry_y, double cut_radii, ForearmCut* cut) {
-  cv::Mat m = View(*mask);
-  // The farthest pixel from the entry: a fingertip, or the fist's end.
-  double tip_x = 0, tip_y = 0, far2 = -1;
-  for (int y = 0; y < m.rows; ++y)
-    for (int x = 0; x < m.cols; ++x) {
-      if (!m.at<uint8_t>(y, x)) continue;
-      const double d2 = (x - entry_x) * (x - entry_x) + (y - entry_y) * (y - entry_y);
-      if (d2 > far2) far2 = d2, tip_x = x, tip_y = y;
-    }
-  if (far2 < 0) return false;
-  // Inscribed radii; the padding makes the frame's border count as outside.
-  cv::Mat padded, distance;
-  cv::copyMakeBorder(m, padded, 1, 1, 1, 1, cv::BORDER_CONSTANT, 0);
-  cv::distanceTransform(padded, distance, cv::DIST_L2, cv::DIST_MASK_5);
-  double best = 0, palm_x = 0, palm_y = 0, thickest = 0;
-  for (int y = 0; y < m.rows; ++y) {
-    const float* d = distance.ptr<float>(y + 1) + 1;
-    for (int x = 0; x < m.cols; ++x) {
-      thickest = std::max<double>(thickest, d[x]);
-      if (d[x] <= best) continue;
-      const double to_tip = std::hypot(x - tip_x, y - tip_y);
-      if (to_tip <= kMaxTipDistanceInPalmRadii * d[x]) best = d[x], palm_x = x, palm_y = y;
-    }
-  }
-  if (best < 2 || best < kMinPalmToThickest * thickest) return false;
-  double ux = entry_x - palm_x, uy = entry_y - palm_y;
-  const double length = std::hypot(ux, uy);
-  if (length < 1e-6) return false;
-  ux /= length;
-  uy /= length;
-  const double limit = cut_radii * best;
-  for (int y = 0; y < m.rows; ++y) {
-    uint8_t* row = m.ptr<uint8_t>(y);
-    for (int x = 0; x < m.cols; ++x)
-      if (row[x] && (x - palm_x) * ux + (y - palm_y) * uy > limit) row[x] = 0;
-  }
-  // What stays on the palm's side of the cut, in one piece.
-  cv::Mat labels;
-  cv::connectedComponents(m, labels, 8, CV_32S);
-  const int palm_label = labels.at<int>(int(palm_y), int(palm_x));
-  if (palm_label > 0) m.setTo(0, labels != palm_label);
-  if (cut) *cut = {palm_x, palm_y, best, entry_x, entry_y};
-  return true;
-}
 
 void RegionOptions::Check() const {
   if (!(blur_sigma_px >= 0 && blur_sigma_px <= 20)) throw OptionError("regions: blur_sigma_px must be 0..20");
@@ -200,9 +108,10 @@ std::vector<HandRegion> HandRegionFinder::Find(const Image8& rgb) const {
     cv::Rect box(stats.at<int>(label, cv::CC_STAT_LEFT), stats.at<int>(label, cv::CC_STAT_TOP),
                  stats.at<int>(label, cv::CC_STAT_WIDTH), stats.at<int>(label, cv::CC_STAT_HEIGHT));
     Image8 mask = ToImage(labels(box) == label);
-    double entry_x, entry_y;
-    if (options_.forearm_cut_radii > 0 && BorderEntry(View(mask), box, work.size(), &entry_x, &entry_y) &&
-        CutForearm(&mask, entry_x, entry_y, options_.forearm_cut_radii)) {
+    double entry_x, entry_y, entry_width;
+    if (options_.forearm_cut_radii > 0 &&
+        BorderEntry(View(mask), box, work.size(), &entry_x, &entry_y, &entry_width) &&
+        CutForearm(&mask, entry_x, entry_y, entry_width, options_.forearm_cut_radii)) {
       const cv::Rect kept = cv::boundingRect(View(mask));
       if (kept.area() == 0) continue;
       mask = ToImage(View(mask)(kept));

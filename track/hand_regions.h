@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "fit/forearm.h"
 #include "fit/skin_segmentation.h"
 #include "track/features.h"
 #include "util/image.h"
@@ -58,17 +59,6 @@ class HandRegionFinder {
   RegionOptions options_;
   std::vector<uint8_t> table_;  // [((y >> 4) * 256 + cr) * 256 + cb]: 255 skin, 0 not
 };
-
-// The forearm cut of a region's mask: the palm is the largest inscribed
-// circle not too far from the region's farthest point from where the arm
-// enters (`entry`, in mask pixels); everything beyond `cut_radii` palm radii
-// from its centre towards the entry goes. Returns false, leaving the mask
-// alone, if no palm is found.
-struct ForearmCut {
-  double palm_x = 0, palm_y = 0, palm_radius = 0;  // mask pixels
-  double entry_x = 0, entry_y = 0;
-};
-bool CutForearm(Image8* mask, double entry_x, double entry_y, double cut_radii, ForearmCut* cut = nullptr);
 
 // A region from a mask the caller already has (a rendered database image,
 // a segmented photo): the largest component and its geometry.

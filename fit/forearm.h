@@ -1,0 +1,37 @@
+// Cutting the forearm off a skin region. The paper's regions are hands
+// alone (section 2); in real footage the arm enters across the frame's
+// border and joins the hand's region, while the renders the database and
+// the fitter compare with end at the wrist.
+#pragma once
+
+#include <opencv2/core.hpp>
+
+#include "util/image.h"
+
+namespace sleight {
+
+// The forearm cut of a region's mask: the palm is the largest inscribed
+// circle not too far from the region's farthest point from where the arm
+// enters (`entry`, in mask pixels, crossing the border `entry_width` pixels
+// wide); everything beyond `cut_radii` palm radii from its centre towards
+// the entry goes. Returns false, leaving the mask alone, if no palm is found
+// or the entry is too narrow for an arm (fingers leaving the frame).
+struct ForearmCut {
+  double palm_x = 0, palm_y = 0, palm_radius = 0;  // mask pixels
+  double entry_x = 0, entry_y = 0;
+};
+bool CutForearm(Image8* mask, double entry_x, double entry_y, double entry_width, double cut_radii,
+                ForearmCut* cut = nullptr);
+
+// Where the arm enters a component (in `box` pixels, `box` placing the
+// component's crop in a frame of `frame` size): the middle of the longest
+// run of its pixels along the frame's border, and the run's length. False if
+// it does not touch the border.
+bool BorderEntry(const cv::Mat& component, const cv::Rect& box, cv::Size frame, double* x, double* y,
+                 double* width);
+
+// Both: the forearm cut of a whole-frame mask's component, if it enters
+// across the border. The mask is changed in place; false if nothing was cut.
+bool CutForearmOfFrameMask(Image8* mask, double cut_radii);
+
+}  // namespace sleight
