@@ -10,6 +10,11 @@
 
 namespace sleight {
 
+// Where the renders end, in palm radii beyond the palm's centre: measured on
+// rendered hands with a drawn forearm (fit/forearm_test; 1.7-1.9 keep an
+// IoU of 0.93-0.99 with the render for open, relaxed and closed hands).
+constexpr double kForearmCutRadii = 1.8;
+
 // The forearm cut of a region's mask: the palm is the largest inscribed
 // circle not too far from the region's farthest point from where the arm
 // enters (`entry`, in mask pixels, crossing the border `entry_width` pixels

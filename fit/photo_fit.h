@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "fit/forearm.h"
 #include "fit/hand_fitter.h"
 #include "fit/texture_projection.h"
 #include "fit/user_profile.h"
@@ -18,7 +19,7 @@ struct FitProfileOptions {
   std::string start = "5";  // the configuration to start from
   // An arm entering across the photo's border is cut this many palm radii
   // beyond the palm (the model ends at the wrist); 0: never.
-  double forearm_cut_radii = 1.3;
+  double forearm_cut_radii = kForearmCutRadii;
   FitOptions fit;
   TextureOptions texture;
 };

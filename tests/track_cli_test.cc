@@ -6,6 +6,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <opencv2/videoio.hpp>
 
 #include "tests/support/test_support.h"
@@ -226,6 +227,47 @@ TEST_F(TrackCli, RealVideosAreTrackedFrameByFrame) {
     for (const Json& f : track["frames"]) found += f["found"].get<bool>();
     EXPECT_EQ(found, frames);
   }
+}
+
+}  // namespace
+}  // namespace sleight
+
+namespace sleight {
+namespace {
+namespace fs = std::filesystem;
+using testing::Outcome;
+using testing::Sleight;
+
+// Issue 7's acceptance on real footage: `sleight demo --video` fits the
+// video's first frame (a left hand, which it must tell), and the tracked
+// hand opens and closes with the real one.
+TEST(DemoOnRealVideo, FollowsTheOpeningAndClosingHand) {
+  const std::string data = testing::SharedDataDir();
+  if (data.empty() || !fs::exists(data + "/videos")) {
+    if (std::getenv("CI")) FAIL() << "../shared/data/videos is missing under CI";
+    GTEST_SKIP() << "../shared/data/videos is not here";
+  }
+  const std::string out = testing::TempDir("demo-video");
+  const Outcome o = Sleight("demo --video " + data + "/videos/open-close-rotate.mp4 --out " + out);
+  ASSERT_EQ(o.exit_code, 0) << o.output;
+  EXPECT_NE(o.output.find("hand: left"), std::string::npos) << o.output;
+  EXPECT_TRUE(fs::exists(out + "/report.html"));
+  const Json track = ReadJsonFile(out + "/track.json");
+  const Json& frames = track["frames"];
+  ASSERT_GE(frames.size(), 270u);
+  auto count = [&](size_t from, size_t to, const std::set<std::string>& letters) {
+    int n = 0;
+    for (size_t k = from; k < to && k < frames.size(); ++k) n += letters.count(frames[k]["letter"].get<std::string>());
+    return n;
+  };
+  const std::set<std::string> open{"5", "4", "relaxed"}, closed{"o", "c", "fist"};
+  // Frames 0-80: the open hand; 104-128: it closes (a fist at about 112).
+  EXPECT_GE(count(0, 80, open), 60);
+  EXPECT_GE(count(104, 128, closed), 8);
+  EXPECT_EQ(count(104, 128, open), 0) << "the closed hand tracked as an open one";
+  int familiar = 0;
+  for (const Json& f : frames) familiar += f["familiar"].get<bool>();
+  EXPECT_GE(familiar, 150);
 }
 
 }  // namespace

@@ -28,7 +28,7 @@ struct RegionOptions {
   // A region entering across the frame's border is a hand on its forearm:
   // cut it this many palm radii beyond the palm's centre, where the
   // database's renders end (0: never cut).
-  double forearm_cut_radii = 1.3;
+  double forearm_cut_radii = kForearmCutRadii;
   bool use_background = true;        // reject colours the profile photo's background made likelier
   void Check() const;                // OptionError naming the field
 };
