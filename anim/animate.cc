@@ -104,6 +104,7 @@ struct FrameSink::Impl {
   std::string path, tmp;
   double fps = 30;
   bool video = false, finished = false;
+  VideoUse use = VideoUse::kWatch;
   cv::VideoWriter writer;
   int index = 0, width = 0, height = 0;
   cv::Mat bgr;
@@ -114,9 +115,10 @@ bool FrameSink::IsVideoPath(const std::string& path) {
   return ext == ".mp4" || ext == ".avi";
 }
 
-FrameSink::FrameSink(const std::string& path, double fps) : impl_(std::make_unique<Impl>()) {
+FrameSink::FrameSink(const std::string& path, double fps, VideoUse use) : impl_(std::make_unique<Impl>()) {
   impl_->path = path;
   impl_->fps = fps;
+  impl_->use = use;
   impl_->video = IsVideoPath(path);
   if (impl_->video) {
     CheckWritable(path);
@@ -149,11 +151,17 @@ void FrameSink::Write(const Image8& rgb) {
   }
   if (!impl_->writer.isOpened()) {
     const bool mp4 = fs::path(impl_->path).extension() == ".mp4";
-    const int fourcc = mp4 ? cv::VideoWriter::fourcc('m', 'p', '4', 'v') : cv::VideoWriter::fourcc('M', 'J', 'P', 'G');
     impl_->width = rgb.width;
     impl_->height = rgb.height;
-    if (!impl_->writer.open(impl_->tmp, fourcc, impl_->fps, cv::Size(rgb.width, rgb.height)))
-      throw FileError(impl_->path, "cannot open a video writer for this container and codec");
+    // To watch: H.264 in an .mp4 (Debian's FFmpeg has libx264), else
+    // MPEG-4 part 2; Motion JPEG in anything else.
+    const int h264 = cv::VideoWriter::fourcc('a', 'v', 'c', '1'), mpeg4 = cv::VideoWriter::fourcc('m', 'p', '4', 'v');
+    std::vector<int> codecs{cv::VideoWriter::fourcc('M', 'J', 'P', 'G')};
+    if (mp4) codecs = impl_->use == VideoUse::kWatch ? std::vector<int>{h264, mpeg4} : std::vector<int>{mpeg4};
+    bool opened = false;
+    for (size_t i = 0; i < codecs.size() && !opened; ++i)
+      opened = impl_->writer.open(impl_->tmp, codecs[i], impl_->fps, cv::Size(rgb.width, rgb.height));
+    if (!opened) throw FileError(impl_->path, "cannot open a video writer for this container and codec");
   }
   SLEIGHT_ASSERT(rgb.width == impl_->width && rgb.height == impl_->height, "frames of one size");
   cv::cvtColor(View(rgb), impl_->bgr, cv::COLOR_RGB2BGR);

@@ -53,11 +53,16 @@ class TrackAnimator {
   int width_, height_;
 };
 
-// Writes frames to a video (.mp4: MPEG-4, .avi: Motion JPEG; written to a
-// temporary file, renamed by Finish) or to a folder of frame-NNNNNN.png.
+// How a video is to be used: watched (.mp4 in H.264, which browsers play)
+// or tracked again (.mp4 in MPEG-4 part 2, as `synth sequence` writes: at
+// the writer's default quality H.264 blurs the detail the tracker reads).
+enum class VideoUse { kWatch, kTrack };
+
+// Writes frames to a video (.mp4 as `use` says, .avi: Motion JPEG; written
+// to a temporary file, renamed by Finish) or to a folder of frame-NNNNNN.png.
 class FrameSink {
  public:
-  FrameSink(const std::string& path, double fps);
+  FrameSink(const std::string& path, double fps, VideoUse use = VideoUse::kWatch);
   ~FrameSink();  // without Finish, removes what it wrote
   void Write(const Image8& rgb);
   void Finish();

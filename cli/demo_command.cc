@@ -60,7 +60,7 @@ void TrackAndReport(const HandRig& rig, const FitProfileResult& fitted, const fs
     // A spelled word with known truth, rendered with a seed the database never saw.
     const std::vector<SequenceFrame> frames = PlanSequence(PoseLibrary::Builtin(), checker, sequence);
     video = (dir / "input.mp4").string();
-    FrameSink sink(video, sequence.fps);
+    FrameSink sink(video, sequence.fps, VideoUse::kTrack);
     RenderSequence(rig, profile, frames, sequence, [&](int, const Image8& rgb) { sink.Write(rgb); });
     sink.Finish();
     for (const SequenceFrame& f : frames) desired.push_back(f.label), truth.push_back(f.pose);
@@ -106,6 +106,7 @@ void TrackAndReport(const HandRig& rig, const FitProfileResult& fitted, const fs
   }
   sink.Finish();
   WriteImage((dir / "side-by-side.png").string(), ComposeContactSheet(stills, 2, "input | tracked hand"));
+  WriteImage((dir / "regions.png").string(), RegionSheet(video, tracker, track, 12));
   std::printf("animate: wrote %s and side-by-side.png\n", animation.c_str());
 
   std::vector<ReportSection> sections;
@@ -129,8 +130,8 @@ void TrackAndReport(const HandRig& rig, const FitProfileResult& fitted, const fs
   }
   sections.insert(sections.begin(), {"Summary", summary + "</table>"});
   sections.push_back({"Tracked motion", "<video src=\"side-by-side.mp4\" controls loop></video>"
-                                        "<p>(an MPEG-4 part 2 file; if the browser does not play it, "
-                                        "side-by-side.png shows frames)</p><img src=\"side-by-side.png\">"});
+                                        "<img src=\"side-by-side.png\">"});
+  sections.push_back({"Hand regions found", "<img src=\"regions.png\">"});
   sections.push_back({"Fit of the user's hand (" + EscapeHtml(photo_label) + ")",
                       "<p>" + EscapeHtml(fitted.fit.summary.OneLine()) + "</p><img src=\"profile/overlay.png\">"});
   sections.push_back({"Training database", "<img src=\"db-sheet.png\">"});

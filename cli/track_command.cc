@@ -152,24 +152,6 @@ void PrintFigure7(const LabelComparison& c) {
               c.accuracy(), c.correct, c.labelled, c.recovered, c.desired_letters);
 }
 
-// A contact sheet of evenly spaced frames with the hand regions drawn on
-// them and each frame's letter: what the skin detector and the forearm cut
-// found.
-Image8 RegionSheet(const std::string& video, const Tracker& tracker, const TrackResult& track, int tiles) {
-  VideoReader reader(video);
-  const size_t n = track.frames.size(), step = std::max<size_t>(1, (n + tiles - 1) / tiles);
-  const int tile_width = 320;
-  std::vector<SheetTile> sheet;
-  Image8 rgb;
-  for (size_t k = 0; k < n && reader.Read(&rgb); ++k) {
-    if (k % step != step / 2) continue;
-    const TrackFrame& f = track.frames[k];
-    sheet.push_back({DrawRegions(rgb, tracker.finder().Find(rgb), tile_width), "frame " + std::to_string(k) + (f.letter.empty() ? "" : ": " + f.letter) +
-                         (f.raw.empty() || f.raw == f.letter ? "" : " (raw " + f.raw + ")")});
-  }
-  return ComposeContactSheet(sheet, 4, "hand regions: outline, circum-circle, ellipse axis");
-}
-
 int RunTrack(int argc, char** argv) {
   CLI::App app("Track a hand in a video: per frame the letter and all 26 pose parameters.", "sleight track");
   std::string video, profile_dir, model_path, out, labels_path, report, truth_path, regions_sheet;

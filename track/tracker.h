@@ -122,7 +122,12 @@ void EnforceMinimumTransition(std::vector<int>* labels, int f_min);
 //  "provenance": {...}, "frames": [{"index", "found", "raw", "letter",
 //  "familiar", "distance", "circle": [cx, cy, r], "pose": <sleight-pose>}]}
 void WriteTrack(const std::string& path, const TrackResult& track);
-TrackResult ReadTrack(const std::string& path);  // FileError naming the file and key
+TrackResult ReadTrack(const std::string& path);
+
+// A contact sheet of `tiles` evenly spaced frames of the video with the hand
+// regions drawn on them (DrawRegions) and each frame's letter: what the
+// skin detector and the forearm cut found.
+Image8 RegionSheet(const std::string& video, const Tracker& tracker, const TrackResult& track, int tiles);  // FileError naming the file and key
 
 // A label file: one line per frame, a letter or "-" for none.
 std::vector<std::string> ReadLabels(const std::string& path);
