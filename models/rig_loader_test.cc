@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <functional>
 
 #include "tests/support/test_support.h"
 #include "util/atomic_file.h"
@@ -158,6 +159,60 @@ TEST(RigLoader, AnotherFormatWithAMappingLoadsTheSameHand) {
     const std::string error = ErrorOf([&] { LoadHandRig(path, Side::kRight, ReadRigMapping(missing)); });
     EXPECT_NE(error.find(missing + ": key 'joints.wrist'"), std::string::npos) << error;
   }
+}
+
+// The default rig changed by `edit` and exported as glb, as a damaged rig
+// from another tool would arrive.
+std::string ExportEditedRig(const std::string& name, const std::function<void(aiScene*)>& edit) {
+  Assimp::Importer importer;
+  importer.ReadFile(DefaultRigPath(Side::kRight), 0);
+  aiScene* scene = importer.GetOrphanedScene();
+  EXPECT_NE(scene, nullptr);
+  edit(scene);
+  const std::string path = testing::TempDir("rig") + "/" + name + ".glb";
+  Assimp::Exporter exporter;
+  EXPECT_EQ(exporter.Export(scene, "glb2", path), AI_SUCCESS) << exporter.GetErrorString();
+  delete scene;
+  return path;
+}
+
+aiNode* FindNode(aiNode* node, const std::string& name) {
+  if (name == node->mName.C_Str()) return node;
+  for (unsigned i = 0; i < node->mNumChildren; ++i)
+    if (aiNode* found = FindNode(node->mChildren[i], name)) return found;
+  return nullptr;
+}
+
+TEST(RigLoader, ARigWithoutSkinWeightsIsAClearError) {
+  const std::string path = ExportEditedRig("unweighted", [](aiScene* scene) {
+    for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+      aiMesh* mesh = scene->mMeshes[m];
+      for (unsigned b = 0; b < mesh->mNumBones; ++b) delete mesh->mBones[b];
+      delete[] mesh->mBones;
+      mesh->mBones = nullptr;
+      mesh->mNumBones = 0;
+    }
+  });
+  const std::string error = ErrorOf([&] { LoadHandRig(path, Side::kRight); });
+  EXPECT_NE(error.find(path), std::string::npos) << error;
+  EXPECT_TRUE(error.find("no skin weights") != std::string::npos ||
+              error.find("no skinned triangle mesh") != std::string::npos)
+      << error;
+}
+
+TEST(RigLoader, ARigMissingOneJointNamesIt) {
+  const std::string path = ExportEditedRig("no-index-tip", [](aiScene* scene) {
+    aiNode* tip = FindNode(scene->mRootNode, "index-finger-tip");
+    ASSERT_NE(tip, nullptr);
+    tip->mName.Set("something-else");
+    for (unsigned m = 0; m < scene->mNumMeshes; ++m)
+      for (unsigned b = 0; b < scene->mMeshes[m]->mNumBones; ++b)
+        if (std::string(scene->mMeshes[m]->mBones[b]->mName.C_Str()) == "index-finger-tip")
+          scene->mMeshes[m]->mBones[b]->mName.Set("something-else");
+  });
+  const std::string error = ErrorOf([&] { LoadHandRig(path, Side::kRight); });
+  EXPECT_NE(error.find(path), std::string::npos) << error;
+  EXPECT_NE(error.find("has no joint 'index-finger-tip'"), std::string::npos) << error;
 }
 
 TEST(RigLoader, MappingTwoJointsToOneNodeIsAnError) {
