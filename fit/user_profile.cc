@@ -42,7 +42,13 @@ UserProfile UserProfile::Read(const std::string& dir) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) throw FileError(dir, "no such profile folder");
   const Json json = ReadJsonFile(path);
-  const JsonView root(json, path);
+  std::string texture_file;
+  UserProfile p = FromJson(JsonView(json, path), &texture_file);
+  p.texture = ReadImage8((fs::path(dir) / texture_file).string(), 3);
+  return p;
+}
+
+UserProfile UserProfile::FromJson(const JsonView& root, std::string* texture_file) {
   root.CheckFormat("sleight-profile", kProfileVersion);
   root.RejectUnknownKeys({"format", "version", "hand", "shape", "fitted_pose", "skin", "camera",
                           "photo", "texture", "fit", "notes"});
@@ -65,7 +71,7 @@ UserProfile UserProfile::Read(const std::string& dir) {
   if (file.empty() || file.find('/') != std::string::npos || file.find("..") != std::string::npos)
     texture.At("file").Fail("must be a file name inside the profile folder");
   p.texture_coverage = texture.At("coverage").NumberIn(0, 1);
-  p.texture = ReadImage8((fs::path(dir) / file).string(), 3);
+  *texture_file = file;
   if (const auto fit = root.Find("fit")) {
     p.iou = fit->At("iou").NumberIn(0, 1);
     p.evaluations = fit->At("evaluations").IntIn(0, 1 << 30);

@@ -11,6 +11,7 @@
 #include "models/hand_rig.h"
 #include "models/hand_shape.h"
 #include "util/image.h"
+#include "util/json_file.h"
 
 namespace sleight {
 
@@ -36,6 +37,9 @@ struct UserProfile {
   void Write(const std::string& dir) const;
   // FileError names the file and key for anything missing or malformed.
   static UserProfile Read(const std::string& dir);
+  // profile.json alone, without the texture: sets *texture_file to the
+  // texture's name inside the profile folder.
+  static UserProfile FromJson(const JsonView& root, std::string* texture_file);
 };
 
 // A profile without a photo: the rig's shape and a made-up skin texture (for

@@ -46,11 +46,14 @@ struct Influence {
 
 RigMapping ReadRigMapping(const std::string& path) {
   const Json json = ReadJsonFile(path);
-  const JsonView root(json, path);
+  return RigMappingFromJson(JsonView(json, path));
+}
+
+RigMapping RigMappingFromJson(const JsonView& root) {
   root.CheckFormat("sleight-rig-mapping", kMappingVersion);
   root.RejectUnknownKeys({"format", "version", "side", "metres_per_unit", "joints", "notes"});
   RigMapping mapping;
-  mapping.source = path;
+  mapping.source = root.file();
   if (auto side = root.Find("side")) {
     const std::string text = side->String();
     if (text != "left" && text != "right") side->Fail("expected \"left\" or \"right\"");

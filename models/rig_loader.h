@@ -7,6 +7,7 @@
 #include <string>
 
 #include "models/hand_rig.h"
+#include "util/json_file.h"
 
 namespace sleight {
 
@@ -24,6 +25,7 @@ struct RigMapping {
   std::map<int, std::string> node_by_joint;  // our Joint id -> the rig's node name
 };
 RigMapping ReadRigMapping(const std::string& path);
+RigMapping RigMappingFromJson(const JsonView& root);  // the source is root.file()
 
 // Loads a rig; every failure is a FileError naming `path` (or the mapping).
 HandRig LoadHandRig(const std::string& path, Side side, const RigMapping& mapping = {});

@@ -314,6 +314,21 @@ Image8 DatabaseSheet(const DatabaseReader& reader, int per_letter, uint64_t seed
   return ComposeContactSheet(tiles, per_letter, title);
 }
 
+ShardManifest ShardManifestFromJson(const JsonView& view) {
+  view.CheckFormat("sleight-db-shard", 1);
+  ShardManifest shard;
+  shard.json = view.json();
+  shard.generator = view.At("generator").json();
+  shard.total_chunks = size_t(view.At("total_chunks").IntIn(0, 1 << 30));
+  for (const JsonView& c : view.At("chunks").Elements()) {
+    const size_t index = size_t(c.At("index").IntIn(0, int(shard.total_chunks) - 1));
+    shard.chunks.push_back({index, {c.At("file").String(), c.At("count").IntIn(0, 1 << 20),
+                                    uint32_t(c.At("crc32").json().get<uint64_t>()),
+                                    long(c.At("bytes").json().get<int64_t>())}});
+  }
+  return shard;
+}
+
 void MergeShards(const std::vector<std::string>& shard_dirs, const std::string& out_dir) {
   if (shard_dirs.empty()) throw OptionError("synth merge: give the shard folders");
   Json first;
@@ -331,25 +346,21 @@ void MergeShards(const std::vector<std::string>& shard_dirs, const std::string& 
     }
     if (manifests.empty()) throw FileError(dir, "no shard manifest (shard-I-of-N.json): unfinished shard?");
     for (const std::string& path : manifests) {
-      Json shard = ReadJsonFile(path);
-      const JsonView view(shard, path);
-      view.CheckFormat("sleight-db-shard", 1);
-      const size_t total_chunks = size_t(view.At("total_chunks").IntIn(0, 1 << 30));
+      const Json json = ReadJsonFile(path);
+      const ShardManifest shard = ShardManifestFromJson(JsonView(json, path));
       if (first.is_null()) {
-        first = shard;
+        first = shard.json;
         first_source = path;
-        chunks.resize(total_chunks);
-        chunk_dirs.resize(total_chunks);
-        seen.assign(total_chunks, false);
-      } else if (shard["generator"] != first["generator"] || shard["total_chunks"] != first["total_chunks"]) {
+        chunks.resize(shard.total_chunks);
+        chunk_dirs.resize(shard.total_chunks);
+        seen.assign(shard.total_chunks, false);
+      } else if (shard.generator != first["generator"] || shard.total_chunks != chunks.size()) {
         throw FileError(path, "made with other options than " + first_source);
       }
-      for (const JsonView& c : view.At("chunks").Elements()) {
-        const size_t index = size_t(c.At("index").IntIn(0, int(total_chunks) - 1));
-        if (seen[index]) c.Fail("chunk " + std::to_string(index) + " is in two shards");
+      for (const auto& [index, info] : shard.chunks) {
+        if (seen[index]) throw FileError(path, "chunk " + std::to_string(index) + " is in two shards");
         seen[index] = true;
-        chunks[index] = {c.At("file").String(), c.At("count").IntIn(0, 1 << 20),
-                         uint32_t(c.At("crc32").json().get<uint64_t>()), long(c.At("bytes").json().get<int64_t>())};
+        chunks[index] = info;
         chunk_dirs[index] = dir;
       }
     }

@@ -53,6 +53,17 @@ SynthReport GenerateDatabase(const HandRig& rig, const UserProfile& profile,
                              const PoseLibrary& library, const SynthOptions& options,
                              const std::string& out_dir, const SynthProgress& progress = nullptr);
 
+// shard-I-of-N.json: a manifest.json of format "sleight-db-shard" whose
+// chunks carry their "index" in the whole database, plus "total_chunks".
+struct ShardManifest {
+  Json json;                 // the file (its labels and views become the merged manifest's)
+  Json generator;            // the options it was made with: the same in every shard
+  size_t total_chunks = 0;
+  std::vector<std::pair<size_t, ChunkInfo>> chunks;  // (index in the database, chunk)
+};
+// FileError naming the file and key for anything missing or malformed.
+ShardManifest ShardManifestFromJson(const JsonView& view);
+
 // Joins shard folders into out_dir: the database a single run would make.
 void MergeShards(const std::vector<std::string>& shard_dirs, const std::string& out_dir);
 

@@ -385,7 +385,10 @@ void WriteSequenceTruth(const std::string& path, const SequenceTruth& truth) {
 
 SequenceTruth ReadSequenceTruth(const std::string& path) {
   const Json json = ReadJsonFile(path);
-  const JsonView view(json, path);
+  return SequenceTruthFromJson(JsonView(json, path));
+}
+
+SequenceTruth SequenceTruthFromJson(const JsonView& view) {
   view.CheckFormat("sleight-sequence", kTruthVersion);
   SequenceTruth truth;
   truth.word = view.At("word").String();

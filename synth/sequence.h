@@ -24,6 +24,7 @@
 #include "models/pose_library.h"
 #include "render/camera.h"
 #include "util/image.h"
+#include "util/json_file.h"
 
 namespace sleight {
 
@@ -100,6 +101,7 @@ SequenceTruth MakeSequenceTruth(const SequenceOptions& options,
 void WriteSequenceTruth(const std::string& path, const SequenceTruth& truth);  // atomic
 // FileError naming the file and key for anything missing or malformed.
 SequenceTruth ReadSequenceTruth(const std::string& path);
+SequenceTruth SequenceTruthFromJson(const JsonView& view);
 
 // One line per frame: its letter, or "-" for a transition frame.
 std::string SequenceLabelsText(const std::vector<SequenceFrame>& frames);

@@ -271,8 +271,9 @@ void TrackModel::Write(const std::string& path) const {
   WriteFileAtomically(path, bytes);
 }
 
-TrackModel TrackModel::Read(const std::string& path) {
-  std::string bytes = ReadFileBytes(path);
+TrackModel TrackModel::Read(const std::string& path) { return FromBytes(ReadFileBytes(path), path); }
+
+TrackModel TrackModel::FromBytes(std::string bytes, const std::string& path) {
   if (bytes.size() < 16 || std::memcmp(bytes.data(), kMagic, 8) != 0)
     throw FileError(path, "not a Sleight model (train one with sleight train)");
   uint32_t version = 0;

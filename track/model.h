@@ -59,6 +59,8 @@ struct TrackModel {
   void Write(const std::string& path) const;
   // FileError naming the file: missing, truncated, corrupt, another format or version.
   static TrackModel Read(const std::string& path);
+  // The same for a model file's bytes; `source` names it in errors.
+  static TrackModel FromBytes(std::string bytes, const std::string& source);
 };
 
 struct TrainOptions {

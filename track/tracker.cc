@@ -400,7 +400,10 @@ void WriteTrack(const std::string& path, const TrackResult& track) {
 
 TrackResult ReadTrack(const std::string& path) {
   const Json json = ReadJsonFile(path);
-  const JsonView j(json, path);
+  return TrackFromJson(JsonView(json, path));
+}
+
+TrackResult TrackFromJson(const JsonView& j) {
   j.CheckFormat("sleight-track", 1);
   TrackResult t;
   t.fps = j.At("fps").NumberIn(0.01, 1000);
@@ -427,21 +430,22 @@ TrackResult ReadTrack(const std::string& path) {
   return t;
 }
 
-std::vector<std::string> ReadLabels(const std::string& path) {
+std::vector<std::string> ReadLabels(const std::string& path) { return ParseLabels(ReadFileBytes(path), path); }
+
+std::vector<std::string> ParseLabels(std::string text, const std::string& source) {
   std::vector<std::string> labels;
-  std::string text = ReadFileBytes(path);
   while (!text.empty() && (text.back() == '\n' || text.back() == '\r')) text.pop_back();
   int line_number = 0;
   for (std::string line : SplitString(text, '\n')) {
     ++line_number;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty())
-      throw FileError(path, "line " + std::to_string(line_number) + ": empty (write - for a frame without a letter)");
+      throw FileError(source, "line " + std::to_string(line_number) + ": empty (write - for a frame without a letter)");
     if (line.find_first_of(" \t,") != std::string::npos)
-      throw FileError(path, "line " + std::to_string(line_number) + ": expected one label (or -) per line");
+      throw FileError(source, "line " + std::to_string(line_number) + ": expected one label (or -) per line");
     labels.push_back(line == "-" ? "" : line);
   }
-  if (labels.empty()) throw FileError(path, "no labels");
+  if (labels.empty()) throw FileError(source, "no labels");
   return labels;
 }
 

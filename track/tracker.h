@@ -122,9 +122,12 @@ void EnforceMinimumTransition(std::vector<int>* labels, int f_min);
 //  "familiar", "distance", "circle": [cx, cy, r], "pose": <sleight-pose>}]}
 void WriteTrack(const std::string& path, const TrackResult& track);
 TrackResult ReadTrack(const std::string& path);  // FileError naming the file and key
+TrackResult TrackFromJson(const JsonView& j);
 
 // A label file: one line per frame, a letter or "-" for none.
 std::vector<std::string> ReadLabels(const std::string& path);
+// The same for text in memory; `source` names it in errors.
+std::vector<std::string> ParseLabels(std::string text, const std::string& source);
 
 // The paper's figure 7 lines and the accuracy of the filtered letters
 // against the desired ones.

@@ -17,15 +17,16 @@ int LineOfByte(const std::string& text, size_t byte) {
 }
 }  // namespace
 
-Json ReadJsonFile(const std::string& path) {
-  const std::string text = ReadFileBytes(path);
+Json ReadJsonFile(const std::string& path) { return ParseJson(ReadFileBytes(path), path); }
+
+Json ParseJson(const std::string& text, const std::string& source) {
   try {
     return Json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
     const size_t byte = e.byte > 0 ? e.byte - 1 : 0;
-    throw FileError(path, "line " + std::to_string(LineOfByte(text, byte)) +
-                              ": malformed JSON (" + std::string(e.what()).substr(
-                                  std::string(e.what()).find(':') + 2) + ")");
+    throw FileError(source, "line " + std::to_string(LineOfByte(text, byte)) +
+                                ": malformed JSON (" + std::string(e.what()).substr(
+                                    std::string(e.what()).find(':') + 2) + ")");
   }
 }
 

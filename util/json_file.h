@@ -14,6 +14,8 @@ using Json = nlohmann::ordered_json;
 
 // Parses a JSON file; a FileError gives the path and line on a syntax error.
 Json ReadJsonFile(const std::string& path);
+// The same for text already in memory; `source` names it in errors.
+Json ParseJson(const std::string& text, const std::string& source);
 
 // Writes pretty JSON atomically (temporary file, then rename).
 void WriteJsonFile(const std::string& path, const Json& json);
