@@ -8,3 +8,5 @@ target_link_libraries(sleight_anim PRIVATE assimp::assimp)
 if(SLEIGHT_BUILD_TESTS)
   sleight_add_test(anim export_test DEPS sleight_anim sleight_fit assimp::assimp)
 endif()
+
+sleight_add_fuzzer(anim bvh DEPS sleight_anim)

@@ -8,3 +8,5 @@ if(SLEIGHT_BUILD_TESTS)
   sleight_add_test(fit skin_segmentation_test DEPS sleight_fit)
   sleight_add_test(fit hand_fitter_test DEPS sleight_fit)
 endif()
+
+sleight_add_fuzzer(fit profile DEPS sleight_fit)

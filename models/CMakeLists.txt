@@ -21,3 +21,8 @@ if(SLEIGHT_BUILD_TESTS)
   sleight_add_test(models collision_test DEPS sleight_models)
   sleight_add_test(models transitions_test DEPS sleight_models)
 endif()
+
+sleight_add_fuzzer(models pose DEPS sleight_models)
+sleight_add_fuzzer(models shape DEPS sleight_models)
+sleight_add_fuzzer(models pose_library DEPS sleight_models)
+sleight_add_fuzzer(models rig_mapping DEPS sleight_models)

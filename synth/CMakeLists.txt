@@ -11,3 +11,8 @@ if(SLEIGHT_BUILD_TESTS)
   sleight_add_test(synth sequence_test DEPS sleight_synth)
   add_dependencies(synth_sequence_test sleight)  # runs `sleight synth sequence`
 endif()
+
+sleight_add_fuzzer(synth manifest DEPS sleight_synth)
+sleight_add_fuzzer(synth shard DEPS sleight_synth)
+sleight_add_fuzzer(synth chunk DEPS sleight_synth)
+sleight_add_fuzzer(synth sequence DEPS sleight_synth)

@@ -10,3 +10,8 @@ if(SLEIGHT_BUILD_TESTS)
   sleight_add_test(track classifier_test DEPS sleight_track)
   sleight_add_test(track tracker_test DEPS sleight_track sleight_synth sleight_render sleight_models)
 endif()
+
+sleight_add_fuzzer(track classifier DEPS sleight_track)
+sleight_add_fuzzer(track model DEPS sleight_track)
+sleight_add_fuzzer(track track DEPS sleight_track)
+sleight_add_fuzzer(track labels DEPS sleight_track)

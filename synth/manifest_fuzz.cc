@@ -1,0 +1,17 @@
+// Fuzz target: a database's manifest.json (DatabaseManifest::FromJson). What
+// it accepts reads back from what ToJson writes.
+#include "synth/database.h"
+#include "tests/support/fuzz.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  using namespace sleight;
+  const auto json = fuzz::JsonInput(data, size);
+  if (!json) return 0;
+  const auto manifest = fuzz::Parsed([&] { return DatabaseManifest::FromJson(JsonView(*json, fuzz::kSource)); });
+  if (!manifest) return 0;
+  const Json again = ParseJson(manifest->ToJson().dump(), "written");
+  const DatabaseManifest back = DatabaseManifest::FromJson(JsonView(again, "written"));
+  SLEIGHT_ASSERT(back.chunks.size() == manifest->chunks.size() && back.samples == manifest->samples,
+                 "a manifest reads back as written");
+  return 0;
+}
