@@ -5,30 +5,40 @@
 #   ./build.sh demo     install what is missing, build, run `sleight demo`
 #   ./build.sh test     install what is missing, build, run the whole test suite
 #   ./build.sh build    install what is missing and build
-#   ./build.sh sanitize build with AddressSanitizer and UndefinedBehaviorSanitizer
-#                       in build-asan/ and run the whole test suite under them
+#   ./build.sh sanitize build with clang, AddressSanitizer and UndefinedBehaviorSanitizer
+#                       in build-asan/ (the fuzz targets too) and run the whole
+#                       test suite under them
+#   ./build.sh fuzz     the same build; run every fuzz target for FUZZ_SECONDS
+#                       from a copy of its corpus, FUZZ_JOBS at a time
 #
 # Environment: BUILD_DIR (default build), BUILD_TYPE (default Release),
-# SLEIGHT_CMAKE_ARGS (extra CMake arguments).
+# SLEIGHT_CMAKE_ARGS (extra CMake arguments), FUZZ_SECONDS (default 60 per
+# target), FUZZ_JOBS (default: the number of cores).
 set -euo pipefail
 cd "$(dirname "$0")"
 action="${1:-build}"
-case "$action" in demo|test|build|sanitize) ;; *) echo "usage: ./build.sh demo|test|build|sanitize" >&2; exit 2;; esac
+case "$action" in demo|test|build|sanitize|fuzz) ;; *) echo "usage: ./build.sh demo|test|build|sanitize|fuzz" >&2; exit 2;; esac
 build_dir="${BUILD_DIR:-build}"
 build_type="${BUILD_TYPE:-Release}"
 extra_cmake="${SLEIGHT_CMAKE_ARGS:-}"
-if [ "$action" = sanitize ]; then
+sanitized=false
+if [ "$action" = sanitize ] || [ "$action" = fuzz ]; then
+  sanitized=true
   build_dir="${BUILD_DIR:-build-asan}"
+  # clang, for libFuzzer: one build gives the sanitized suite and the fuzzers.
+  export CC=clang CXX=clang++
   # -O1 without debug information: quick to build, fast enough to run, and
   # the sanitizers' reports still name the functions.
   build_type="${BUILD_TYPE:-Sanitize}"
-  extra_cmake="$extra_cmake -DSLEIGHT_SANITIZE=ON -DCMAKE_CXX_FLAGS_SANITIZE=-O1 -DCMAKE_C_FLAGS_SANITIZE=-O1"
+  extra_cmake="$extra_cmake -DSLEIGHT_FUZZ=ON -DCMAKE_CXX_FLAGS_SANITIZE=-O1 -DCMAKE_C_FLAGS_SANITIZE=-O1"
 fi
 
 packages=(cmake ninja-build g++ pkg-config git
           libosmesa6-dev libassimp-dev libglm-dev libeigen3-dev libnlopt-cxx-dev
           libopencv-dev libopenimageio-dev openimageio-tools
           nlohmann-json3-dev libcli11-dev libgtest-dev zlib1g-dev)
+# clang's sanitizer and libFuzzer runtimes, and llvm-symbolizer for their reports.
+$sanitized && packages+=(clang libclang-rt-14-dev llvm)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -44,11 +54,51 @@ fi
 
 scripts/fetch-rig.sh
 
+if $sanitized && [ -f "$build_dir/CMakeCache.txt" ] && ! grep -q '^SLEIGHT_FUZZ:BOOL=ON' "$build_dir/CMakeCache.txt"; then
+  echo "build.sh: $build_dir/ was configured without clang and SLEIGHT_FUZZ; remove it and run again" >&2
+  exit 1
+fi
 if [ ! -f "$build_dir/build.ninja" ]; then
   # shellcheck disable=SC2086
   cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE="$build_type" $extra_cmake >/dev/null
 fi
 cmake --build "$build_dir"
+
+# One fuzz target for FUZZ_SECONDS on a copy of its corpus (new inputs stay
+# in the copy); writes NAME.log and NAME.result (one line) in $2.
+fuzz_one() {
+  local name="$1" out="$2" binary="$3" corpus="$4" dict="$5" seconds="$6"
+  local tag="${name//\//_}" status=0
+  mkdir -p "$out/$tag.corpus"
+  cp -r "$corpus/." "$out/$tag.corpus/"
+  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
+  LSAN_OPTIONS="suppressions=$PWD/.ci/lsan.supp:print_suppressions=0" \
+  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+    "$binary" -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=10 -print_final_stats=1 \
+    ${dict:+-dict="$dict"} -artifact_prefix="$out/$tag-" "$out/$tag.corpus" >"$out/$tag.log" 2>&1 || status=$?
+  local runs cov corp result=ok
+  runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$out/$tag.log" | tail -1)
+  cov=$(grep -o 'cov: [0-9]*' "$out/$tag.log" | tail -1 | cut -d' ' -f2 || true)
+  corp=$(grep -o 'corp: [0-9]*' "$out/$tag.log" | tail -1 | cut -d' ' -f2 || true)
+  [ "$status" -eq 0 ] || result="FAILED (exit $status; see $out/$tag.log)"
+  printf '%-22s %10s runs  cov %6s  corpus %5s  %s\n' "$name" "${runs:-?}" "${cov:-?}" "${corp:-?}" "$result" \
+    >"$out/$tag.result"
+}
+
+run_fuzzers() {
+  local seconds="${FUZZ_SECONDS:-60}" jobs="${FUZZ_JOBS:-$(nproc)}" out="$build_dir/fuzz-out" running=0
+  rm -rf "$out"
+  mkdir -p "$out"
+  echo "build.sh: fuzzing each target for $seconds s, $jobs at a time (logs in $out)" >&2
+  while IFS=$'\t' read -r name binary corpus dict; do
+    fuzz_one "$name" "$out" "$binary" "$corpus" "$dict" "$seconds" </dev/null &
+    running=$((running + 1))
+    if [ "$running" -ge "$jobs" ]; then wait -n || true; running=$((running - 1)); fi
+  done <"$build_dir/fuzzers.txt"
+  wait
+  cat "$out"/*.result
+  ! grep -q FAILED "$out"/*.result
+}
 
 case "$action" in
   demo) "$build_dir/sleight" demo --out demo-out ;;
@@ -60,5 +110,6 @@ case "$action" in
     LSAN_OPTIONS="suppressions=$PWD/.ci/lsan.supp:print_suppressions=0" \
     UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
       ctest --test-dir "$build_dir" --output-on-failure -j "$(nproc)" -LE slow ;;
+  fuzz) run_fuzzers ;;
   build) ;;
 esac
