@@ -27,6 +27,13 @@ Json ParseJson(const std::string& text, const std::string& source) {
     throw FileError(source, "line " + std::to_string(LineOfByte(text, byte)) +
                                 ": malformed JSON (" + std::string(e.what()).substr(
                                     std::string(e.what()).find(':') + 2) + ")");
+  } catch (const nlohmann::json::out_of_range& e) {
+    // A number beyond a double ("number overflow parsing '1e400'"): the
+    // exception has no position, so the line is where the number first appears.
+    const std::string what = e.what(), detail = what.substr(what.find(']') + 2);
+    const size_t open = detail.find('\''), close = detail.rfind('\'');
+    const size_t at = open < close ? text.find(detail.substr(open + 1, close - open - 1)) : 0;
+    throw FileError(source, "line " + std::to_string(LineOfByte(text, at)) + ": malformed JSON (" + detail + ")");
   }
 }
 

@@ -24,6 +24,14 @@ TEST(JsonFile, MalformedJsonNamesFileAndLine) {
   EXPECT_NE(error.find("line 3"), std::string::npos) << error;
 }
 
+TEST(JsonFile, NumberBeyondADoubleNamesFileAndLine) {
+  // Found by models/pose_fuzz: nlohmann throws out_of_range, not parse_error.
+  const std::string path = WriteText("big.json", "{\n  \"a\": 1,\n  \"b\": 1e400\n}\n");
+  const std::string error = ErrorOf([&] { ReadJsonFile(path); });
+  EXPECT_NE(error.find(path + ": line 3: malformed JSON (number overflow parsing '1e400')"),
+            std::string::npos) << error;
+}
+
 TEST(JsonFile, MissingFileIsAFileError) {
   EXPECT_NE(ErrorOf([] { ReadJsonFile("/nonexistent/x.json"); }).find("no such file"),
             std::string::npos);
