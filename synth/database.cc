@@ -2,6 +2,7 @@
 
 #include <zlib.h>
 
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 
@@ -136,7 +137,10 @@ std::vector<Sample> DecodeChunk(const std::string& bytes, const std::string& sou
     const uint64_t seed = in.Get<uint64_t>();
     const int label = int(in.Get<uint32_t>()), view = int(in.Get<uint32_t>());
     std::array<double, SampleParams::kNumValues> values{};
-    for (double& v : values) v = in.Get<double>();
+    for (double& v : values) {
+      v = in.Get<double>();
+      if (!std::isfinite(v)) throw FileError(source, "corrupt chunk (a non-finite sample value)");
+    }
     Sample s;
     s.params = SampleParams::FromValues(values, seed, label, view);
     s.grey = Decompress(in, width, height, source, with_images);
