@@ -131,6 +131,11 @@ std::vector<Sample> DecodeChunk(const std::string& bytes, const std::string& sou
   if (in.Get<uint32_t>() != uint32_t(SampleParams::kNumValues))
     throw FileError(source, "chunk with another sample layout");
   if (width < 1 || height < 1 || width > 4096 || height > 4096) throw FileError(source, "bad image size");
+  // Each sample holds at least its seed, label, view, values and two stream
+  // sizes: a count the bytes cannot hold is corrupt, and is not allocated.
+  constexpr size_t kLeastSampleBytes = 8 + 4 + 4 + 8 * SampleParams::kNumValues + 4 + 4;
+  if (count > (bytes.size() - 4 - in.pos()) / kLeastSampleBytes)
+    throw FileError(source, "corrupt chunk (" + std::to_string(count) + " samples do not fit in it)");
   std::vector<Sample> samples;
   samples.reserve(count);
   for (uint32_t i = 0; i < count; ++i) {
