@@ -167,6 +167,17 @@ Json DatabaseManifest::ToJson() const {
               {"chunk_size", chunk_size}, {"generator", generator}, {"chunks", chunk_list}};
 }
 
+ChunkInfo ChunkInfoFromJson(const JsonView& c) {
+  ChunkInfo info;
+  info.file = c.At("file").String();
+  if (info.file.empty() || info.file.find('/') != std::string::npos || info.file.find("..") != std::string::npos)
+    c.At("file").Fail("must be a file name inside the database folder");
+  info.count = c.At("count").IntIn(0, 1 << 20);
+  info.crc32 = uint32_t(c.At("crc32").Int64In(0, UINT32_MAX));
+  info.bytes = long(c.At("bytes").Int64In(0, INT64_MAX));
+  return info;
+}
+
 DatabaseManifest DatabaseManifest::FromJson(const JsonView& root) {
   root.CheckFormat("sleight-db", kManifestVersion);
   DatabaseManifest m;
@@ -177,22 +188,13 @@ DatabaseManifest DatabaseManifest::FromJson(const JsonView& root) {
     const std::vector<double> yp = v.Numbers(2);
     m.views.push_back({yp[0], yp[1]});
   }
-  if (!root.At("samples").json().is_number_integer() || root.At("samples").json().get<long>() < 0)
-    root.At("samples").Fail("expected a count");
-  m.samples = root.At("samples").json().get<long>();
+  m.samples = long(root.At("samples").Int64In(0, INT64_MAX));
   m.chunk_size = root.At("chunk_size").IntIn(1, 1 << 20);
   m.generator = root.At("generator").json();
   long total = 0;
   for (const JsonView& c : root.At("chunks").Elements()) {
-    ChunkInfo info;
-    info.file = c.At("file").String();
-    if (info.file.find('/') != std::string::npos || info.file.find("..") != std::string::npos)
-      c.At("file").Fail("must be a file name inside the database folder");
-    info.count = c.At("count").IntIn(0, 1 << 20);
-    info.crc32 = uint32_t(c.At("crc32").json().get<uint64_t>());
-    info.bytes = long(c.At("bytes").json().get<int64_t>());
-    total += info.count;
-    m.chunks.push_back(info);
+    m.chunks.push_back(ChunkInfoFromJson(c));
+    total += m.chunks.back().count;
   }
   if (total != m.samples) root.At("samples").Fail("does not match the chunks' counts");
   return m;

@@ -52,6 +52,10 @@ struct ChunkInfo {
   long bytes = 0;
 };
 
+// One entry of a manifest's "chunks": {file, count, crc32, bytes}; the file
+// is a name inside the database folder. FileError naming the key if not.
+ChunkInfo ChunkInfoFromJson(const JsonView& json);
+
 // manifest.json: {"format": "sleight-db", "version": 1, "width", "height",
 //  "labels": [...], "views": [[yaw, pitch], ...], "samples", "chunk_size",
 //  "generator": {all options, seed, profile}, "chunks": [{file, count, crc32, bytes}]}

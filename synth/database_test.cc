@@ -84,6 +84,15 @@ TEST(Database, ManifestJsonRoundTripAndChecks) {
   bad = json;
   bad["chunks"][0]["file"] = "../../etc/passwd";
   EXPECT_THROW(DatabaseManifest::FromJson(JsonView(bad, "manifest.json")), FileError);
+  // Found by synth/manifest_fuzz: these escaped as nlohmann's type_error.
+  bad = json;
+  bad["chunks"][1]["bytes"] = false;
+  EXPECT_NE(testing::ErrorOf([&] { DatabaseManifest::FromJson(JsonView(bad, "manifest.json")); })
+                .find("manifest.json: key 'chunks[1].bytes': expected an integer"),
+            std::string::npos);
+  bad = json;
+  bad["chunks"][0]["crc32"] = 1LL << 32;
+  EXPECT_THROW(DatabaseManifest::FromJson(JsonView(bad, "manifest.json")), FileError);
   EXPECT_THROW(DatabaseReader("/nonexistent-db"), FileError);
   EXPECT_THROW(DatabaseReader(testing::TempDir("db")), FileError);  // no manifest: unfinished
 }

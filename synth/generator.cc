@@ -322,9 +322,7 @@ ShardManifest ShardManifestFromJson(const JsonView& view) {
   shard.total_chunks = size_t(view.At("total_chunks").IntIn(0, 1 << 30));
   for (const JsonView& c : view.At("chunks").Elements()) {
     const size_t index = size_t(c.At("index").IntIn(0, int(shard.total_chunks) - 1));
-    shard.chunks.push_back({index, {c.At("file").String(), c.At("count").IntIn(0, 1 << 20),
-                                    uint32_t(c.At("crc32").json().get<uint64_t>()),
-                                    long(c.At("bytes").json().get<int64_t>())}});
+    shard.chunks.push_back({index, ChunkInfoFromJson(c)});
   }
   return shard;
 }

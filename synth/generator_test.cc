@@ -117,6 +117,12 @@ TEST_F(GeneratorTest, MergedShardsEqualASingleRun) {
   MergeShards({root + "/part0", root + "/part1", root + "/part2"}, root + "/merged");
   EXPECT_EQ(Files(root + "/merged"), Files(root + "/single"));
   EXPECT_THROW(MergeShards({root + "/part0", root + "/part2"}, root + "/incomplete"), FileError);
+  // A shard's chunk must be a file in its folder: merging reads and writes it there.
+  Json shard = ReadJsonFile(root + "/part1/shard-1-of-3.json");
+  shard["chunks"][0]["file"] = "../outside.bin";
+  EXPECT_NE(testing::ErrorOf([&] { ShardManifestFromJson(JsonView(shard, "s.json")); })
+                .find("s.json: key 'chunks[0].file': must be a file name inside the database folder"),
+            std::string::npos);
 }
 
 TEST_F(GeneratorTest, RecordedParametersReRenderTheStoredImages) {

@@ -116,6 +116,15 @@ int JsonView::IntIn(int lo, int hi) const {
   return v;
 }
 
+int64_t JsonView::Int64In(int64_t lo, int64_t hi) const {
+  if (!json_->is_number_integer()) Fail("expected an integer");
+  if (json_->is_number_unsigned() && json_->get<uint64_t>() > uint64_t(INT64_MAX)) Fail("integer out of range");
+  const int64_t v = json_->get<int64_t>();
+  if (v < lo || v > hi)
+    Fail("value " + std::to_string(v) + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  return v;
+}
+
 bool JsonView::Bool() const {
   if (!json_->is_boolean()) Fail("expected true or false");
   return json_->get<bool>();

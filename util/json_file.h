@@ -2,6 +2,7 @@
 // Every on-disk JSON format of ours carries {"format": NAME, "version": N}.
 #pragma once
 
+#include <cstdint>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -37,6 +38,7 @@ class JsonView {
   double NumberIn(double lo, double hi) const;
   int Int() const;
   int IntIn(int lo, int hi) const;
+  int64_t Int64In(int64_t lo, int64_t hi) const;  // counts and sizes beyond int
   bool Bool() const;
   std::string String() const;
   std::vector<double> Numbers(size_t count) const;  // an array of `count` numbers
