@@ -5,6 +5,7 @@
 #include <cstring>
 #include <filesystem>
 #include <future>
+#include <map>
 #include <opencv2/imgproc.hpp>
 #include <random>
 
@@ -331,9 +332,10 @@ void MergeShards(const std::vector<std::string>& shard_dirs, const std::string& 
   if (shard_dirs.empty()) throw OptionError("synth merge: give the shard folders");
   Json first;
   std::string first_source;
-  std::vector<ChunkInfo> chunks;
-  std::vector<std::string> chunk_dirs;
-  std::vector<bool> seen;
+  size_t total_chunks = 0;
+  // By index: the chunk and its shard's folder. Only what the shards list
+  // is held, whatever total they claim.
+  std::map<size_t, std::pair<ChunkInfo, std::string>> chunks;
   for (const std::string& dir : shard_dirs) {
     std::vector<std::string> manifests;
     std::error_code ec;
@@ -349,31 +351,27 @@ void MergeShards(const std::vector<std::string>& shard_dirs, const std::string& 
       if (first.is_null()) {
         first = shard.json;
         first_source = path;
-        chunks.resize(shard.total_chunks);
-        chunk_dirs.resize(shard.total_chunks);
-        seen.assign(shard.total_chunks, false);
-      } else if (shard.generator != first["generator"] || shard.total_chunks != chunks.size()) {
+        total_chunks = shard.total_chunks;
+      } else if (shard.generator != first["generator"] || shard.total_chunks != total_chunks) {
         throw FileError(path, "made with other options than " + first_source);
       }
-      for (const auto& [index, info] : shard.chunks) {
-        if (seen[index]) throw FileError(path, "chunk " + std::to_string(index) + " is in two shards");
-        seen[index] = true;
-        chunks[index] = info;
-        chunk_dirs[index] = dir;
-      }
+      for (const auto& [index, info] : shard.chunks)
+        if (!chunks.emplace(index, std::make_pair(info, dir)).second)
+          throw FileError(path, "chunk " + std::to_string(index) + " is in two shards");
     }
   }
-  for (size_t c = 0; c < seen.size(); ++c)
-    if (!seen[c]) throw FileError(shard_dirs.front(), "chunk " + std::to_string(c) + " is in none of the shards: a shard is missing");
+  for (size_t c = 0; c < total_chunks; ++c)
+    if (!chunks.count(c)) throw FileError(shard_dirs.front(), "chunk " + std::to_string(c) + " is in none of the shards: a shard is missing");
   std::error_code ec;
   fs::create_directories(out_dir, ec);
   if (ec) throw FileError(out_dir, "cannot create the database folder: " + ec.message());
-  for (size_t c = 0; c < chunks.size(); ++c) {
-    const std::string from = (fs::path(chunk_dirs[c]) / chunks[c].file).string();
+  for (const auto& [index, chunk] : chunks) {
+    const auto& [info, dir] = chunk;
+    const std::string from = (fs::path(dir) / info.file).string();
     const std::string bytes = ReadFileBytes(from);
-    if (long(bytes.size()) != chunks[c].bytes || Crc32(bytes) != chunks[c].crc32)
+    if (long(bytes.size()) != info.bytes || Crc32(bytes) != info.crc32)
       throw FileError(from, "corrupt or truncated (differs from its shard manifest)");
-    const std::string to = (fs::path(out_dir) / chunks[c].file).string();
+    const std::string to = (fs::path(out_dir) / info.file).string();
     if (fs::absolute(from) != fs::absolute(to)) WriteFileAtomically(to, bytes);
   }
   DatabaseManifest manifest = DatabaseManifest::FromJson(JsonView([&] {
@@ -383,7 +381,8 @@ void MergeShards(const std::vector<std::string>& shard_dirs, const std::string& 
     m.erase("total_chunks");
     m["chunks"] = Json::array();
     long total = 0;
-    for (const ChunkInfo& c : chunks) {
+    for (const auto& [index, chunk] : chunks) {
+      const ChunkInfo& c = chunk.first;
       m["chunks"].push_back({{"file", c.file}, {"count", c.count}, {"crc32", c.crc32}, {"bytes", c.bytes}});
       total += c.count;
     }

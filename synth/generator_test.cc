@@ -123,6 +123,15 @@ TEST_F(GeneratorTest, MergedShardsEqualASingleRun) {
   EXPECT_NE(testing::ErrorOf([&] { ShardManifestFromJson(JsonView(shard, "s.json")); })
                 .find("s.json: key 'chunks[0].file': must be a file name inside the database folder"),
             std::string::npos);
+  // A shard that claims 2^30 chunks is answered from what it lists, not by
+  // allocating for all of them.
+  shard = ReadJsonFile(root + "/part1/shard-1-of-3.json");
+  shard["total_chunks"] = 1 << 30;
+  fs::create_directories(root + "/huge");
+  WriteJsonFile(root + "/huge/shard-1-of-3.json", shard);
+  EXPECT_NE(testing::ErrorOf([&] { MergeShards({root + "/huge"}, root + "/merged-huge"); })
+                .find("chunk 0 is in none of the shards"),
+            std::string::npos);
 }
 
 TEST_F(GeneratorTest, RecordedParametersReRenderTheStoredImages) {
