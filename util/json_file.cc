@@ -15,11 +15,35 @@ int LineOfByte(const std::string& text, size_t byte) {
   byte = std::min(byte, text.size());
   return 1 + static_cast<int>(std::count(text.begin(), text.begin() + byte, '\n'));
 }
+
+// The byte where brackets outside strings first nest deeper than `limit`, or npos.
+size_t TooDeep(const std::string& text, int limit) {
+  int depth = 0;
+  bool in_string = false, escaped = false;
+  for (size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (in_string) {
+      if (escaped) escaped = false;
+      else if (c == '\\') escaped = true;
+      else if (c == '"') in_string = false;
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > limit) return i;
+    } else if (c == ']' || c == '}') {
+      --depth;
+    }
+  }
+  return std::string::npos;
+}
 }  // namespace
 
 Json ReadJsonFile(const std::string& path) { return ParseJson(ReadFileBytes(path), path); }
 
 Json ParseJson(const std::string& text, const std::string& source) {
+  if (const size_t at = TooDeep(text, kMaxJsonDepth); at != std::string::npos)
+    throw FileError(source, "line " + std::to_string(LineOfByte(text, at)) + ": nested deeper than " +
+                                std::to_string(kMaxJsonDepth) + " levels");
   try {
     return Json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {

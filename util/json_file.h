@@ -16,7 +16,10 @@ using Json = nlohmann::ordered_json;
 // Parses a JSON file; a FileError gives the path and line on a syntax error.
 Json ReadJsonFile(const std::string& path);
 // The same for text already in memory; `source` names it in errors.
+// Arrays and objects nested deeper than kMaxJsonDepth are refused: copying,
+// printing or comparing such a value recurses once per level.
 Json ParseJson(const std::string& text, const std::string& source);
+inline constexpr int kMaxJsonDepth = 256;
 
 // Writes pretty JSON atomically (temporary file, then rename).
 void WriteJsonFile(const std::string& path, const Json& json);

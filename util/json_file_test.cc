@@ -32,6 +32,17 @@ TEST(JsonFile, NumberBeyondADoubleNamesFileAndLine) {
             std::string::npos) << error;
 }
 
+TEST(JsonFile, DeepNestingIsRefusedBeforeItOverflowsTheStack) {
+  // Found by review, crashed every reader that copies a value (a database's
+  // "generator"): 100,000 levels in a 200 KB file overflowed the stack.
+  const std::string deep = std::string(100000, '[') + std::string(100000, ']');
+  const std::string path = WriteText("deep.json", "{\"a\": \"[[[\",\n \"b\": " + deep + "}\n");
+  EXPECT_NE(ErrorOf([&] { ReadJsonFile(path); }).find(path + ": line 2: nested deeper than 256 levels"),
+            std::string::npos);
+  const std::string ok = std::string(kMaxJsonDepth, '[') + std::string(kMaxJsonDepth, ']');
+  EXPECT_EQ(ParseJson(ok, "ok.json").dump(), ok);
+}
+
 TEST(JsonFile, MissingFileIsAFileError) {
   EXPECT_NE(ErrorOf([] { ReadJsonFile("/nonexistent/x.json"); }).find("no such file"),
             std::string::npos);
