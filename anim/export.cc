@@ -135,6 +135,7 @@ class Tokens {
     }
   }
   bool done() const { return at_ >= tokens_.size(); }
+  size_t left() const { return tokens_.size() - std::min(at_, tokens_.size()); }
   const std::string& Peek() const {
     static const std::string end = "<end of file>";
     return done() ? end : tokens_[at_].first;
@@ -220,12 +221,14 @@ BvhMotion ParseBvh(const std::string& text, const std::string& source) {
   t.Expect("MOTION");
   t.Expect("Frames:");
   const long frames = t.Count(10000000);
+  const int channels = m.channel_count();
+  // Frames are allocated only for values that are there.
+  if (channels == 0 && frames > 0) t.Fail("frames, but no joint has channels", -1);
   t.Expect("Frame");
   t.Expect("Time:");
   m.frame_time = t.Number();
   if (!(m.frame_time > 0)) t.Fail("the frame time must be positive", -1);
-  const int channels = m.channel_count();
-  if (long(text.size()) < frames * channels) t.Fail("fewer values than Frames x channels");
+  if (t.left() < size_t(frames) * channels) t.Fail("fewer values than Frames x channels");
   m.frames.reserve(frames);
   for (long f = 0; f < frames; ++f) {
     std::vector<double> values(channels);

@@ -183,6 +183,10 @@ TEST(Bvh, MalformedFilesNameTheLine) {
   EXPECT_NE(error(ok + "1\n").find("x.bvh"), std::string::npos);          // too few values
   EXPECT_NE(error(ok + "1\n2\n3\n").find("more values"), std::string::npos);
   EXPECT_NE(error("HIERARCHY\nROOT a\n{\n OFFSET 0 0 0\n CHANNELS 9").find("count"), std::string::npos);
+  // Ten million frames of nothing took 800 MB and 6 s (found by review of anim/bvh_fuzz).
+  EXPECT_NE(error("HIERARCHY\nROOT a\n{\n OFFSET 0 0 0\n CHANNELS 0\n}\nMOTION\nFrames: 10000000\nFrame Time: 0.1\n")
+                .find("line 8: frames, but no joint has channels"),
+            std::string::npos);
   // Not this hand's skeleton.
   const HandRig rig = LoadDefaultRig(Side::kRight);
   EXPECT_THROW(PosesFromBvh(rig, {}, ParseBvh(ok + "1\n2\n", "x.bvh"), "x.bvh"), FileError);
