@@ -19,8 +19,10 @@ quiet "$bin" synth --profile "$tmp/profile" --out "$tmp/db" --per-view 2 "${synt
 quiet "$bin" synth --profile "$tmp/profile" --out "$tmp/part" --per-view 2 "${synth[@]}" --shard 1/3
 quiet "$bin" synth --profile "$tmp/profile" --out "$tmp/db3" --letters a,b,c --per-view 2 "${synth[@]}"
 quiet "$bin" synth --profile "$tmp/profile" --out "$tmp/db1" --letters a --per-view 2 "${synth[@]}"
-# Nearest neighbour after a global PCA; the VQPCA tree (5 nodes); no PCA.
+# Nearest neighbour after a global PCA; the VQPCA tree (5 nodes); no PCA;
+# a grid channel of another size.
 quiet "$bin" train "$tmp/db3" --out "$tmp/nearest.bin" --features silhouette --project 2
+quiet "$bin" train "$tmp/db3" --out "$tmp/grid6.bin" --features silhouette+grid --grid-size 6 --project 2
 quiet "$bin" train "$tmp/db" --out "$tmp/tree.bin" --features silhouette --project 3 --method tree \
   --subspace-dims 1 --search-leaves 2
 quiet "$bin" train "$tmp/db1" --out "$tmp/plain.bin" --features silhouette --project 0
@@ -72,7 +74,7 @@ def classifier_part(model):
     (count,) = struct.unpack_from("<Q", model, at)
     return model[at + 8 + count * (12 + 8 * 37):-4]
 
-for name in ("nearest", "tree", "plain"):
+for name in ("nearest", "tree", "plain", "grid6"):
     model = open(f"{tmp}/{name}.bin", "rb").read()
     put("track/fuzz_corpus/model", f"seed-{name}.bin", model)
     put("track/fuzz_corpus/classifier", f"seed-{name}.bin", classifier_part(model))

@@ -8,6 +8,7 @@ if(SLEIGHT_BUILD_TESTS)
 endif()
 if(SLEIGHT_BUILD_TESTS)
   sleight_add_test(track classifier_test DEPS sleight_track)
+  sleight_add_test(track model_test DEPS sleight_track)
   sleight_add_test(track tracker_test DEPS sleight_track sleight_synth sleight_render sleight_models)
 endif()
 

@@ -79,6 +79,9 @@ Json FeatureOptionsJson(const FeatureOptions& f) {
               {"smoothing_width_px", f.smoothing_width_px},
               {"channels", f.ChannelNames()},
               {"orientation_weight", f.orientation_weight},
+              {"grid_size", f.grid_size},
+              {"grid_weight", f.grid_weight},
+              {"detail_scale", f.detail_scale},
               {"normalise_channels", f.normalise_channels}};
 }
 
@@ -94,7 +97,16 @@ FeatureOptions FeatureOptionsFromJson(const JsonView& j) {
     j.At("channels").Fail(e.what());
   }
   f.orientation_weight = j.At("orientation_weight").NumberIn(0, 100);
+  // Models written before these three were kept used the defaults.
+  if (const auto v = j.Find("grid_size")) f.grid_size = v->IntIn(2, 64);
+  if (const auto v = j.Find("grid_weight")) f.grid_weight = v->NumberIn(0, 100);
+  if (const auto v = j.Find("detail_scale")) f.detail_scale = v->NumberIn(0, 1);
   f.normalise_channels = j.At("normalise_channels").Bool();
+  try {
+    f.Check();
+  } catch (const OptionError& e) {
+    j.Fail(e.what());
+  }
   return f;
 }
 

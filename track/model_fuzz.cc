@@ -1,7 +1,8 @@
 // Fuzz target: a model file, model.bin (TrackModel::FromBytes). The input's
 // last four bytes are replaced by the CRC-32 of the others, as a writer
 // would, so that mutations reach the parser instead of the CRC check. What
-// it accepts answers a query with one of its labels.
+// it accepts has valid feature options and answers a query with one of its
+// labels.
 #include "synth/database.h"
 #include "tests/support/fuzz.h"
 #include "track/model.h"
@@ -15,6 +16,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   }
   const auto model = fuzz::Parsed([&] { return TrackModel::FromBytes(bytes, fuzz::kSource); });
   if (!model) return 0;
+  model->features.Check();
   const Prediction p = model->classifier.Predict(std::vector<float>(model->features.dimension(), 0.5f));
   SLEIGHT_ASSERT(p.sample >= 0 && p.sample < long(model->samples.size()), "a query finds a training sample");
   SLEIGHT_ASSERT(p.label >= 0 && p.label < int(model->labels.size()), "a query finds one of the labels");
