@@ -9,3 +9,5 @@ if(SLEIGHT_BUILD_TESTS)
   sleight_add_test(fit hand_fitter_test DEPS sleight_fit)
   sleight_add_test(fit forearm_test DEPS sleight_fit sleight_render sleight_models)
 endif()
+
+sleight_add_fuzzer(fit profile DEPS sleight_fit)

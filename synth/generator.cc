@@ -5,6 +5,7 @@
 #include <cstring>
 #include <filesystem>
 #include <future>
+#include <map>
 #include <opencv2/imgproc.hpp>
 #include <random>
 
@@ -314,13 +315,27 @@ Image8 DatabaseSheet(const DatabaseReader& reader, int per_letter, uint64_t seed
   return ComposeContactSheet(tiles, per_letter, title);
 }
 
+ShardManifest ShardManifestFromJson(const JsonView& view) {
+  view.CheckFormat("sleight-db-shard", 1);
+  ShardManifest shard;
+  shard.json = view.json();
+  shard.generator = view.At("generator").json();
+  shard.total_chunks = size_t(view.At("total_chunks").IntIn(0, 1 << 30));
+  for (const JsonView& c : view.At("chunks").Elements()) {
+    const size_t index = size_t(c.At("index").IntIn(0, int(shard.total_chunks) - 1));
+    shard.chunks.push_back({index, ChunkInfoFromJson(c)});
+  }
+  return shard;
+}
+
 void MergeShards(const std::vector<std::string>& shard_dirs, const std::string& out_dir) {
   if (shard_dirs.empty()) throw OptionError("synth merge: give the shard folders");
   Json first;
   std::string first_source;
-  std::vector<ChunkInfo> chunks;
-  std::vector<std::string> chunk_dirs;
-  std::vector<bool> seen;
+  size_t total_chunks = 0;
+  // By index: the chunk and its shard's folder. Only what the shards list
+  // is held, whatever total they claim.
+  std::map<size_t, std::pair<ChunkInfo, std::string>> chunks;
   for (const std::string& dir : shard_dirs) {
     std::vector<std::string> manifests;
     std::error_code ec;
@@ -331,40 +346,32 @@ void MergeShards(const std::vector<std::string>& shard_dirs, const std::string& 
     }
     if (manifests.empty()) throw FileError(dir, "no shard manifest (shard-I-of-N.json): unfinished shard?");
     for (const std::string& path : manifests) {
-      Json shard = ReadJsonFile(path);
-      const JsonView view(shard, path);
-      view.CheckFormat("sleight-db-shard", 1);
-      const size_t total_chunks = size_t(view.At("total_chunks").IntIn(0, 1 << 30));
+      const Json json = ReadJsonFile(path);
+      const ShardManifest shard = ShardManifestFromJson(JsonView(json, path));
       if (first.is_null()) {
-        first = shard;
+        first = shard.json;
         first_source = path;
-        chunks.resize(total_chunks);
-        chunk_dirs.resize(total_chunks);
-        seen.assign(total_chunks, false);
-      } else if (shard["generator"] != first["generator"] || shard["total_chunks"] != first["total_chunks"]) {
+        total_chunks = shard.total_chunks;
+      } else if (shard.generator != first["generator"] || shard.total_chunks != total_chunks) {
         throw FileError(path, "made with other options than " + first_source);
       }
-      for (const JsonView& c : view.At("chunks").Elements()) {
-        const size_t index = size_t(c.At("index").IntIn(0, int(total_chunks) - 1));
-        if (seen[index]) c.Fail("chunk " + std::to_string(index) + " is in two shards");
-        seen[index] = true;
-        chunks[index] = {c.At("file").String(), c.At("count").IntIn(0, 1 << 20),
-                         uint32_t(c.At("crc32").json().get<uint64_t>()), long(c.At("bytes").json().get<int64_t>())};
-        chunk_dirs[index] = dir;
-      }
+      for (const auto& [index, info] : shard.chunks)
+        if (!chunks.emplace(index, std::make_pair(info, dir)).second)
+          throw FileError(path, "chunk " + std::to_string(index) + " is in two shards");
     }
   }
-  for (size_t c = 0; c < seen.size(); ++c)
-    if (!seen[c]) throw FileError(shard_dirs.front(), "chunk " + std::to_string(c) + " is in none of the shards: a shard is missing");
+  for (size_t c = 0; c < total_chunks; ++c)
+    if (!chunks.count(c)) throw FileError(shard_dirs.front(), "chunk " + std::to_string(c) + " is in none of the shards: a shard is missing");
   std::error_code ec;
   fs::create_directories(out_dir, ec);
   if (ec) throw FileError(out_dir, "cannot create the database folder: " + ec.message());
-  for (size_t c = 0; c < chunks.size(); ++c) {
-    const std::string from = (fs::path(chunk_dirs[c]) / chunks[c].file).string();
+  for (const auto& [index, chunk] : chunks) {
+    const auto& [info, dir] = chunk;
+    const std::string from = (fs::path(dir) / info.file).string();
     const std::string bytes = ReadFileBytes(from);
-    if (long(bytes.size()) != chunks[c].bytes || Crc32(bytes) != chunks[c].crc32)
+    if (long(bytes.size()) != info.bytes || Crc32(bytes) != info.crc32)
       throw FileError(from, "corrupt or truncated (differs from its shard manifest)");
-    const std::string to = (fs::path(out_dir) / chunks[c].file).string();
+    const std::string to = (fs::path(out_dir) / info.file).string();
     if (fs::absolute(from) != fs::absolute(to)) WriteFileAtomically(to, bytes);
   }
   DatabaseManifest manifest = DatabaseManifest::FromJson(JsonView([&] {
@@ -374,7 +381,8 @@ void MergeShards(const std::vector<std::string>& shard_dirs, const std::string& 
     m.erase("total_chunks");
     m["chunks"] = Json::array();
     long total = 0;
-    for (const ChunkInfo& c : chunks) {
+    for (const auto& [index, chunk] : chunks) {
+      const ChunkInfo& c = chunk.first;
       m["chunks"].push_back({{"file", c.file}, {"count", c.count}, {"crc32", c.crc32}, {"bytes", c.bytes}});
       total += c.count;
     }

@@ -79,6 +79,9 @@ Json FeatureOptionsJson(const FeatureOptions& f) {
               {"smoothing_width_px", f.smoothing_width_px},
               {"channels", f.ChannelNames()},
               {"orientation_weight", f.orientation_weight},
+              {"grid_size", f.grid_size},
+              {"grid_weight", f.grid_weight},
+              {"detail_scale", f.detail_scale},
               {"normalise_channels", f.normalise_channels}};
 }
 
@@ -94,7 +97,16 @@ FeatureOptions FeatureOptionsFromJson(const JsonView& j) {
     j.At("channels").Fail(e.what());
   }
   f.orientation_weight = j.At("orientation_weight").NumberIn(0, 100);
+  // Models written before these three were kept used the defaults.
+  if (const auto v = j.Find("grid_size")) f.grid_size = v->IntIn(2, 64);
+  if (const auto v = j.Find("grid_weight")) f.grid_weight = v->NumberIn(0, 100);
+  if (const auto v = j.Find("detail_scale")) f.detail_scale = v->NumberIn(0, 1);
   f.normalise_channels = j.At("normalise_channels").Bool();
+  try {
+    f.Check();
+  } catch (const OptionError& e) {
+    j.Fail(e.what());
+  }
   return f;
 }
 
@@ -271,8 +283,9 @@ void TrackModel::Write(const std::string& path) const {
   WriteFileAtomically(path, bytes);
 }
 
-TrackModel TrackModel::Read(const std::string& path) {
-  std::string bytes = ReadFileBytes(path);
+TrackModel TrackModel::Read(const std::string& path) { return FromBytes(ReadFileBytes(path), path); }
+
+TrackModel TrackModel::FromBytes(std::string bytes, const std::string& path) {
   if (bytes.size() < 16 || std::memcmp(bytes.data(), kMagic, 8) != 0)
     throw FileError(path, "not a Sleight model (train one with sleight train)");
   uint32_t version = 0;

@@ -15,17 +15,49 @@ int LineOfByte(const std::string& text, size_t byte) {
   byte = std::min(byte, text.size());
   return 1 + static_cast<int>(std::count(text.begin(), text.begin() + byte, '\n'));
 }
+
+// The byte where brackets outside strings first nest deeper than `limit`, or npos.
+size_t TooDeep(const std::string& text, int limit) {
+  int depth = 0;
+  bool in_string = false, escaped = false;
+  for (size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (in_string) {
+      if (escaped) escaped = false;
+      else if (c == '\\') escaped = true;
+      else if (c == '"') in_string = false;
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > limit) return i;
+    } else if (c == ']' || c == '}') {
+      --depth;
+    }
+  }
+  return std::string::npos;
+}
 }  // namespace
 
-Json ReadJsonFile(const std::string& path) {
-  const std::string text = ReadFileBytes(path);
+Json ReadJsonFile(const std::string& path) { return ParseJson(ReadFileBytes(path), path); }
+
+Json ParseJson(const std::string& text, const std::string& source) {
+  if (const size_t at = TooDeep(text, kMaxJsonDepth); at != std::string::npos)
+    throw FileError(source, "line " + std::to_string(LineOfByte(text, at)) + ": nested deeper than " +
+                                std::to_string(kMaxJsonDepth) + " levels");
   try {
     return Json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
     const size_t byte = e.byte > 0 ? e.byte - 1 : 0;
-    throw FileError(path, "line " + std::to_string(LineOfByte(text, byte)) +
-                              ": malformed JSON (" + std::string(e.what()).substr(
-                                  std::string(e.what()).find(':') + 2) + ")");
+    throw FileError(source, "line " + std::to_string(LineOfByte(text, byte)) +
+                                ": malformed JSON (" + std::string(e.what()).substr(
+                                    std::string(e.what()).find(':') + 2) + ")");
+  } catch (const nlohmann::json::out_of_range& e) {
+    // A number beyond a double ("number overflow parsing '1e400'"): the
+    // exception has no position, so the line is where the number first appears.
+    const std::string what = e.what(), detail = what.substr(what.find(']') + 2);
+    const size_t open = detail.find('\''), close = detail.rfind('\'');
+    const size_t at = open < close ? text.find(detail.substr(open + 1, close - open - 1)) : 0;
+    throw FileError(source, "line " + std::to_string(LineOfByte(text, at)) + ": malformed JSON (" + detail + ")");
   }
 }
 
@@ -105,6 +137,15 @@ int JsonView::IntIn(int lo, int hi) const {
   if (v < lo || v > hi)
     Fail("value " + FormatNumber(v) + " is outside [" + FormatNumber(lo) + ", " +
          FormatNumber(hi) + "]");
+  return v;
+}
+
+int64_t JsonView::Int64In(int64_t lo, int64_t hi) const {
+  if (!json_->is_number_integer()) Fail("expected an integer");
+  if (json_->is_number_unsigned() && json_->get<uint64_t>() > uint64_t(INT64_MAX)) Fail("integer out of range");
+  const int64_t v = json_->get<int64_t>();
+  if (v < lo || v > hi)
+    Fail("value " + std::to_string(v) + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
   return v;
 }
 

@@ -2,6 +2,7 @@
 // Every on-disk JSON format of ours carries {"format": NAME, "version": N}.
 #pragma once
 
+#include <cstdint>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -14,6 +15,11 @@ using Json = nlohmann::ordered_json;
 
 // Parses a JSON file; a FileError gives the path and line on a syntax error.
 Json ReadJsonFile(const std::string& path);
+// The same for text already in memory; `source` names it in errors.
+// Arrays and objects nested deeper than kMaxJsonDepth are refused: copying,
+// printing or comparing such a value recurses once per level.
+Json ParseJson(const std::string& text, const std::string& source);
+inline constexpr int kMaxJsonDepth = 256;
 
 // Writes pretty JSON atomically (temporary file, then rename).
 void WriteJsonFile(const std::string& path, const Json& json);
@@ -35,6 +41,7 @@ class JsonView {
   double NumberIn(double lo, double hi) const;
   int Int() const;
   int IntIn(int lo, int hi) const;
+  int64_t Int64In(int64_t lo, int64_t hi) const;  // counts and sizes beyond int
   bool Bool() const;
   std::string String() const;
   std::vector<double> Numbers(size_t count) const;  // an array of `count` numbers

@@ -24,6 +24,25 @@ TEST(JsonFile, MalformedJsonNamesFileAndLine) {
   EXPECT_NE(error.find("line 3"), std::string::npos) << error;
 }
 
+TEST(JsonFile, NumberBeyondADoubleNamesFileAndLine) {
+  // Found by models/pose_fuzz: nlohmann throws out_of_range, not parse_error.
+  const std::string path = WriteText("big.json", "{\n  \"a\": 1,\n  \"b\": 1e400\n}\n");
+  const std::string error = ErrorOf([&] { ReadJsonFile(path); });
+  EXPECT_NE(error.find(path + ": line 3: malformed JSON (number overflow parsing '1e400')"),
+            std::string::npos) << error;
+}
+
+TEST(JsonFile, DeepNestingIsRefusedBeforeItOverflowsTheStack) {
+  // Found by review, crashed every reader that copies a value (a database's
+  // "generator"): 100,000 levels in a 200 KB file overflowed the stack.
+  const std::string deep = std::string(100000, '[') + std::string(100000, ']');
+  const std::string path = WriteText("deep.json", "{\"a\": \"[[[\",\n \"b\": " + deep + "}\n");
+  EXPECT_NE(ErrorOf([&] { ReadJsonFile(path); }).find(path + ": line 2: nested deeper than 256 levels"),
+            std::string::npos);
+  const std::string ok = std::string(kMaxJsonDepth, '[') + std::string(kMaxJsonDepth, ']');
+  EXPECT_EQ(ParseJson(ok, "ok.json").dump(), ok);
+}
+
 TEST(JsonFile, MissingFileIsAFileError) {
   EXPECT_NE(ErrorOf([] { ReadJsonFile("/nonexistent/x.json"); }).find("no such file"),
             std::string::npos);
