@@ -59,6 +59,10 @@ put("models/fuzz_corpus/rig_mapping", "seed-readme.json",
     {"format": "sleight-rig-mapping", "version": 1, "side": "right", "metres_per_unit": 0.01,
      "joints": {"wrist": "Hand_R", "thumb-metacarpal": "Thumb1_R", "index-finger-tip": "Index4_R"}})
 put("fit/fuzz_corpus/profile", "seed-synthetic.json", profile)
+# A profile fitted to a photo also keeps the photo's background colours.
+profile["skin"]["background"] = {"bins": "y/16,cr/8,cb/8", "hand_fraction": 0.25,
+                                 "fractions": [[0, 0.5], [9000, 1.0], [16383, 0.0]]}
+put("fit/fuzz_corpus/profile", "seed-background.json", profile)
 
 put("synth/fuzz_corpus/manifest", "seed-db.json", load("db/manifest.json"))
 put("synth/fuzz_corpus/shard", "seed-shard-1-of-3.json", load("part/shard-1-of-3.json"))
