@@ -26,6 +26,36 @@ void WriteWithOiio(const std::string& path, const Image<T>& image, OIIO::TypeDes
       throw FileError(path, "cannot write: " + out->geterror());
   });
 }
+bool IsMarkerInEntropyData(uint8_t second) { return second == 0x00 || (second >= 0xD0 && second <= 0xD7); }
+
+// libjpeg fills the rows a truncated JPEG lacks with grey and only warns
+// ("Premature end of JPEG file"); OpenImageIO 2.4 does not pass the warning
+// on. So walk the markers from SOI to EOI ourselves: segments carry their
+// length, and after each SOS the entropy-coded data runs to the next marker
+// (0xFF00 is a stuffed byte, 0xFFD0-D7 restart markers). Bytes after EOI
+// (camera trailers) are allowed.
+bool JpegReachesItsEnd(const std::string& bytes) {
+  const auto at = [&](size_t k) { return uint8_t(bytes[k]); };
+  size_t i = 2;  // after SOI
+  while (i + 1 < bytes.size()) {
+    if (at(i) != 0xFF) return false;
+    const uint8_t marker = at(i + 1);
+    if (marker == 0xFF) {  // a fill byte before a marker
+      ++i;
+      continue;
+    }
+    i += 2;
+    if (marker == 0xD9) return true;                                   // EOI
+    if (marker == 0x01 || (marker >= 0xD0 && marker <= 0xD7)) continue;  // no length
+    if (i + 1 >= bytes.size()) return false;
+    const size_t length = size_t(at(i)) << 8 | at(i + 1);
+    if (length < 2) return false;
+    i += length;
+    if (marker == 0xDA)  // SOS
+      while (i + 1 < bytes.size() && !(at(i) == 0xFF && !IsMarkerInEntropyData(at(i + 1)))) ++i;
+  }
+  return false;
+}
 }  // namespace
 
 void CheckImageOutput(const std::string& path, bool needs_float) {
@@ -55,6 +85,8 @@ Image8 ReadImage8(const std::string& path, int channels) {
   if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::UINT8, file.pixels.data()))
     throw FileError(path, "corrupt image (" + in->geterror() + ")");
   in->close();
+  if (std::string(in->format_name()) == "jpeg" && !JpegReachesItsEnd(ReadFileBytes(path)))
+    throw FileError(path, "corrupt image (the JPEG data ends before the end of the image: truncated?)");
   if (channels == 0 || channels == file.channels) return file;
   Image8 out(file.width, file.height, channels);
   for (int y = 0; y < file.height; ++y) {

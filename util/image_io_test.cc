@@ -1,0 +1,61 @@
+#include "util/image_io.h"
+
+#include <gtest/gtest.h>
+
+#include "tests/support/test_support.h"
+#include "util/atomic_file.h"
+#include "util/error.h"
+
+namespace sleight {
+namespace {
+
+// A picture with detail everywhere, so that every row costs JPEG bytes.
+Image8 Gradient() {
+  Image8 image(160, 120, 3);
+  for (int y = 0; y < image.height; ++y)
+    for (int x = 0; x < image.width; ++x)
+      for (int c = 0; c < 3; ++c) image.at(x, y, c) = uint8_t((x * 7 + y * 13 + c * 50 + x * y) & 255);
+  return image;
+}
+
+TEST(ImageIo, WritesAndReadsBackPng) {
+  const std::string path = testing::TempDir("image") + "/a.png";
+  const Image8 image = Gradient();
+  WriteImage(path, image);
+  const Image8 back = ReadImage8(path);
+  EXPECT_EQ(back.pixels, image.pixels);
+  EXPECT_EQ(ReadImage8(path, 1).channels, 1);
+}
+
+// libjpeg decodes a truncated JPEG into grey rows with only a warning: the
+// reader must refuse it, whatever the cut, and still read whole files, with
+// bytes after the end of the image too (some cameras append a trailer).
+TEST(ImageIo, TruncatedJpegIsAnErrorNamingTheFile) {
+  const std::string dir = testing::TempDir("image");
+  WriteImage(dir + "/whole.jpg", Gradient());
+  const std::string bytes = ReadFileBytes(dir + "/whole.jpg");
+  EXPECT_EQ(ReadImage8(dir + "/whole.jpg").width, 160);
+  WriteFileAtomically(dir + "/trailer.jpg", bytes + std::string(300, '\0') + "TRAILER");
+  EXPECT_EQ(ReadImage8(dir + "/trailer.jpg").width, 160);
+  for (const double kept : {0.3, 0.6, 0.9}) {
+    const std::string cut = dir + "/cut.jpg";
+    WriteFileAtomically(cut, bytes.substr(0, size_t(kept * bytes.size())));
+    const std::string error = testing::ErrorOf([&] { ReadImage8(cut); });
+    EXPECT_NE(error.find(cut + ": corrupt image"), std::string::npos) << kept << ": " << error;
+  }
+  // Without its last two bytes (the end-of-image marker) too.
+  WriteFileAtomically(dir + "/no-eoi.jpg", bytes.substr(0, bytes.size() - 2));
+  EXPECT_NE(testing::ErrorOf([&] { ReadImage8(dir + "/no-eoi.jpg"); }).find("truncated"), std::string::npos);
+}
+
+TEST(ImageIo, TruncatedPngIsAnErrorNamingTheFile) {
+  const std::string dir = testing::TempDir("image");
+  WriteImage(dir + "/whole.png", Gradient());
+  const std::string bytes = ReadFileBytes(dir + "/whole.png");
+  WriteFileAtomically(dir + "/cut.png", bytes.substr(0, bytes.size() / 2));
+  EXPECT_NE(testing::ErrorOf([&] { ReadImage8(dir + "/cut.png"); }).find(dir + "/cut.png: corrupt image"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace sleight
