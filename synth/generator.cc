@@ -191,6 +191,7 @@ SynthReport GenerateDatabase(const HandRig& rig, const UserProfile& profile,
     const Json state = ReadJsonFile(state_path);
     if (!state.contains("generator") || state["generator"] != generator)
       throw FileError(out_dir, "holds a generation with other options or another profile; use a new folder");
+    RemoveStaleTemporaries(out_dir);  // the chunk a killed run was writing
   } else {
     WriteJsonFile(state_path, Json{{"format", "sleight-synth-state"}, {"version", kStateVersion},
                                    {"generator", generator}});

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <filesystem>
 #include <map>
+#include <random>
 #include <thread>
 
 #include "fit/user_profile.h"
@@ -65,30 +66,65 @@ TEST_F(SynthCli, GenerateShardMergeAndSheet) {
   EXPECT_EQ(ReadImage8(root_ + "/sheet.png").width, 4 * (40 + 4) + 4);
 }
 
-TEST_F(SynthCli, KilledAndResumedEqualsUninterrupted) {
+// Starts `args` in the background, waits until `dir` holds `chunks` chunks,
+// then a further `extra_ms`, and SIGKILLs it. Returns its pid, or 0 if the
+// run ended first.
+int KillMidway(const std::string& args, const std::string& dir, int chunks, int extra_ms) {
+  std::string pid;
+  testing::RunCommand(testing::SleightBinary() + " " + args + " >/dev/null 2>&1 & echo $!", &pid);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (Chunks(dir) < chunks && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  std::this_thread::sleep_for(std::chrono::milliseconds(extra_ms));
+  std::string ignored;
+  const bool killed = testing::RunCommand("kill -9 " + pid, &ignored) == 0;
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  return killed && !fs::exists(dir + "/manifest.json") ? std::stoi(pid) : 0;
+}
+
+// Files in `dir` other than chunks, the manifest and the resume state: the
+// temporaries a killed run left.
+std::vector<std::string> Leftovers(const std::string& dir) {
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    if (name != "manifest.json" && name != ".synth-state.json" && name.rfind("chunk-", 0) != 0)
+      names.push_back(name);
+  }
+  return names;
+}
+
+TEST_F(SynthCli, KilledAtRandomPointsAndResumedEqualsUninterrupted) {
   const std::string common = " --profile " + profile_ + " --per-view 8 --size 48 --chunk-size 150";
   Outcome o = Sleight("synth" + common + " --out " + root_ + "/whole");
   ASSERT_EQ(o.exit_code, 0) << o.output;
   const int total_chunks = Chunks(root_ + "/whole");
   ASSERT_GT(total_chunks, 10);
-  // Start the same run in the background and SIGKILL it midway.
+  // Kill the same run three times, each at a point drawn from the test seed:
+  // after a random number of further chunks and a random 0-40 ms.
   const std::string cut = root_ + "/cut";
-  std::string pid;
-  testing::RunCommand(testing::SleightBinary() + " synth" + common + " --out " + cut +
-                          " >/dev/null 2>&1 & echo $!", &pid);
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (Chunks(cut) < 3 && std::chrono::steady_clock::now() < deadline)
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  std::string ignored;
-  testing::RunCommand("kill -9 " + pid, &ignored);
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  const int left = Chunks(cut);
-  EXPECT_GE(left, 3);
-  EXPECT_LT(left, total_chunks) << "the run finished before it was killed";
-  EXPECT_FALSE(fs::exists(cut + "/manifest.json"));
+  std::mt19937 random(testing::kTestSeed);
+  int chunks = 0, killed_pid = 0;
+  for (int kill = 0; kill < 3; ++kill) {
+    chunks += std::uniform_int_distribution<int>(1, total_chunks / 4)(random);
+    const int extra_ms = std::uniform_int_distribution<int>(0, 40)(random);
+    SCOPED_TRACE("kill " + std::to_string(kill) + " after " + std::to_string(chunks) + " chunks and " +
+                 std::to_string(extra_ms) + " ms");
+    killed_pid = KillMidway("synth" + common + " --out " + cut, cut, chunks, extra_ms);
+    ASSERT_NE(killed_pid, 0) << "the run finished before it was killed";
+    EXPECT_GE(Chunks(cut), chunks);
+    EXPECT_LT(Chunks(cut), total_chunks);
+  }
+  // A kill inside a chunk's writing leaves its temporary (the write is too
+  // quick to hit by chance): plant one under the killed run's pid.
+  const std::string half = ReadFileBytes(root_ + "/whole/chunk-000001.bin");
+  WriteFileAtomically(cut + "/.chunk-000001.tmp" + std::to_string(killed_pid) + "_0.bin",
+                      half.substr(0, half.size() / 2));
   o = Sleight("synth" + common + " --out " + cut);
   ASSERT_EQ(o.exit_code, 0) << o.output;
+  EXPECT_NE(o.output.find("kept"), std::string::npos) << o.output;
   EXPECT_EQ(Files(cut), Files(root_ + "/whole"));
+  EXPECT_EQ(Leftovers(cut), std::vector<std::string>{}) << "a killed run's temporary was left behind";
 }
 
 TEST_F(SynthCli, AFullDiskLeavesNoCorruptDatabase) {

@@ -1,5 +1,6 @@
 #include "util/atomic_file.h"
 
+#include <signal.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -20,6 +21,38 @@ std::string TemporaryPathFor(const std::string& path) {
   const std::string stem = p.stem().string();
   const std::string tag = ".tmp" + std::to_string(::getpid()) + "_" + std::to_string(counter++);
   return (p.parent_path() / ("." + stem + tag + p.extension().string())).string();
+}
+
+namespace {
+// Whether a process `pid` runs. A killed process stays a zombie until its
+// parent reaps it: that counts as ended.
+bool IsRunning(pid_t pid) {
+  if (::kill(pid, 0) != 0 && errno == ESRCH) return false;
+  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+  std::string line;
+  if (!std::getline(stat, line)) return true;  // no /proc: trust kill()
+  const size_t name_end = line.rfind(')');
+  return !(name_end != std::string::npos && name_end + 2 < line.size() && line[name_end + 2] == 'Z');
+}
+}  // namespace
+
+int RemoveStaleTemporaries(const std::string& dir) {
+  std::error_code ec;
+  int removed = 0;
+  for (const auto& entry : fs::directory_iterator(dir, ec)) {
+    // TemporaryPathFor's names: ".STEM.tmpPID_COUNTER.EXT".
+    const std::string name = entry.path().filename().string();
+    const size_t tag = name.rfind(".tmp");
+    if (name.empty() || name[0] != '.' || tag == std::string::npos || tag == 0) continue;
+    const size_t underscore = name.find('_', tag);
+    if (underscore == std::string::npos || underscore == tag + 4) continue;
+    const std::string pid_text = name.substr(tag + 4, underscore - tag - 4);
+    if (pid_text.find_first_not_of("0123456789") != std::string::npos || pid_text.size() > 9) continue;
+    const pid_t pid = pid_t(std::stol(pid_text));
+    if (pid == ::getpid() || IsRunning(pid)) continue;  // still being written
+    removed += fs::remove(entry.path(), ec);
+  }
+  return removed;
 }
 
 void WriteAtomically(const std::string& path,

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <filesystem>
 
 #include "tests/support/test_support.h"
@@ -51,6 +54,24 @@ TEST(AtomicFile, ErrorNamesTheDestination) {
 TEST(AtomicFile, TemporaryKeepsTheExtension) {
   EXPECT_EQ(fs::path(TemporaryPathFor("/a/b/hand.png")).extension(), ".png");
   EXPECT_EQ(fs::path(TemporaryPathFor("/a/b/hand.png")).parent_path(), "/a/b");
+}
+
+TEST(AtomicFile, RemovesOnlyTheTemporariesOfDeadWriters) {
+  const std::string dir = testing::TempDir("atomic");
+  // A pid that was running and is no more: a child that has exited.
+  const pid_t child = ::fork();
+  if (child == 0) ::_exit(0);
+  ::waitpid(child, nullptr, 0);
+  const std::string dead = ".chunk-000003.tmp" + std::to_string(child) + "_7.bin";
+  const std::string alive = ".chunk-000004.tmp" + std::to_string(::getppid()) + "_0.bin";
+  const std::string mine = fs::path(TemporaryPathFor(dir + "/chunk-000005.bin")).filename().string();
+  for (const std::string& name : {dead, alive, mine, std::string(".synth-state.json"),
+                                  std::string("chunk-000001.bin"), std::string(".x.tmpabc_1.bin")})
+    WriteFileAtomically(dir + "/" + name, "x");
+  EXPECT_EQ(RemoveStaleTemporaries(dir), 1);
+  EXPECT_FALSE(fs::exists(dir + "/" + dead));
+  EXPECT_EQ(FilesIn(dir), 5u);
+  EXPECT_EQ(RemoveStaleTemporaries("/nonexistent-dir"), 0);
 }
 
 TEST(AtomicFile, CheckWritable) {
