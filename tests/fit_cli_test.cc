@@ -73,6 +73,10 @@ TEST(FitCli, BadPhotosAndOptions) {
   WriteImage(dir + "/wall.png", Image8(320, 240, 3, 140));
   WriteImage(dir + "/tiny.png", Image8(8, 8, 3, 200));
   const std::string photo = RenderedPhoto(dir);
+  // The photo as a JPEG cut at 60%: libjpeg would fill the rest with grey.
+  WriteImage(dir + "/whole.jpg", ReadImage8(photo));
+  const std::string jpeg = ReadFileBytes(dir + "/whole.jpg");
+  WriteFileAtomically(dir + "/truncated.jpg", jpeg.substr(0, jpeg.size() * 6 / 10));
   struct Case {
     std::string args;
     int exit_code;
@@ -82,6 +86,7 @@ TEST(FitCli, BadPhotosAndOptions) {
       {"fit /nonexistent.jpg --out " + out, 1, "/nonexistent.jpg"},
       {"fit " + dir + "/corrupt.jpg --out " + out, 1, "corrupt.jpg"},
       {"fit " + dir + "/empty.png --out " + out, 1, "empty.png"},
+      {"fit " + dir + "/truncated.jpg --out " + out, 1, "truncated.jpg: corrupt image"},
       {"fit " + dir + "/wall.png --out " + out, 1, "no hand"},
       {"fit " + dir + "/tiny.png --out " + out, 1, "too small"},
       {"fit " + photo + " --out " + out + " --start zz", 2, "'zz'"},
