@@ -10,4 +10,10 @@ if(SLEIGHT_BUILD_TESTS)
   sleight_add_test(util atomic_file_test DEPS sleight_util)
   sleight_add_test(util optimize_test DEPS sleight_util)
   sleight_add_test(util image_io_test DEPS sleight_util)
+  # OpenImageIO 2.4's PNG reader leaks its error message when libpng
+  # longjmps out of a truncated file (suppressed in .ci/lsan.supp by its
+  # frame, PNGInput::PngReadCallback); the full unwinder lets the suppression
+  # see that frame through the uninstrumented libraries.
+  set_property(TEST util/image_io_test APPEND PROPERTY ENVIRONMENT
+               "ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:fast_unwind_on_malloc=0")
 endif()
