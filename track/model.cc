@@ -303,12 +303,9 @@ TrackModel TrackModel::FromBytes(std::string bytes, const std::string& path) {
   if (text_size > bytes.size()) throw FileError(path, "corrupt model (header size)");
   std::string text(text_size, '\0');
   in.read(text.data(), std::streamsize(text_size));
-  Json header;
-  try {
-    header = Json::parse(text);
-  } catch (const std::exception&) {
-    throw FileError(path, "corrupt model (header)");
-  }
+  // ParseJson, as every JSON reader: it also refuses nesting that would
+  // overflow the stack when the provenance is copied.
+  const Json header = ParseJson(text, path + " (header)");
   const JsonView h(header, path);
   h.CheckFormat("sleight-model", int(kModelVersion));
   TrackModel model;

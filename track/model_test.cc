@@ -67,5 +67,20 @@ TEST(TrackModel, FeatureOptionsThatFailTheirCheckAreACorruptModel) {
             std::string::npos);
 }
 
+TEST(TrackModel, HeaderNestedTooDeepIsRefused) {
+  // The header is JSON: like every JSON file it is refused past 256 levels,
+  // before a copy of the provenance could overflow the stack.
+  TrainOptions options;
+  options.classifier.project_dims = 0;
+  Json deep = Json::array();
+  for (int i = 0; i < 300; ++i) deep = Json::array({deep});
+  TrackModel model = TwoSampleModel(options);
+  model.provenance = Json{{"notes", deep}};
+  const std::string path = testing::TempDir("model") + "/deep.bin";
+  model.Write(path);
+  EXPECT_NE(testing::ErrorOf([&] { TrackModel::Read(path); }).find("deep.bin (header): line 1: nested deeper than 256"),
+            std::string::npos);
+}
+
 }  // namespace
 }  // namespace sleight
