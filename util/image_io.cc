@@ -32,13 +32,16 @@ bool IsMarkerInEntropyData(uint8_t second) { return second == 0x00 || (second >=
 // ("Premature end of JPEG file"); OpenImageIO 2.4 does not pass the warning
 // on. So walk the markers from SOI to EOI ourselves: segments carry their
 // length, and after each SOS the entropy-coded data runs to the next marker
-// (0xFF00 is a stuffed byte, 0xFFD0-D7 restart markers). Bytes after EOI
-// (camera trailers) are allowed.
+// (0xFF00 is a stuffed byte, 0xFFD0-D7 restart markers). Bytes between
+// segments and after EOI (camera trailers) are allowed.
 bool JpegReachesItsEnd(const std::string& bytes) {
   const auto at = [&](size_t k) { return uint8_t(bytes[k]); };
   size_t i = 2;  // after SOI
   while (i + 1 < bytes.size()) {
-    if (at(i) != 0xFF) return false;
+    if (at(i) != 0xFF) {  // padding between segments: libjpeg skips it too (with a warning)
+      ++i;
+      continue;
+    }
     const uint8_t marker = at(i + 1);
     if (marker == 0xFF) {  // a fill byte before a marker
       ++i;

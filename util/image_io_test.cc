@@ -37,6 +37,10 @@ TEST(ImageIo, TruncatedJpegIsAnErrorNamingTheFile) {
   EXPECT_EQ(ReadImage8(dir + "/whole.jpg").width, 160);
   WriteFileAtomically(dir + "/trailer.jpg", bytes + std::string(300, '\0') + "TRAILER");
   EXPECT_EQ(ReadImage8(dir + "/trailer.jpg").width, 160);
+  // Padding between two segments (after the first, at 4 + its length).
+  const size_t first_end = 4 + (size_t(uint8_t(bytes[4])) << 8 | uint8_t(bytes[5]));
+  WriteFileAtomically(dir + "/padded.jpg", bytes.substr(0, first_end) + std::string(2, '\0') + bytes.substr(first_end));
+  EXPECT_EQ(ReadImage8(dir + "/padded.jpg").width, 160);
   for (const double kept : {0.3, 0.6, 0.9}) {
     const std::string cut = dir + "/cut.jpg";
     WriteFileAtomically(cut, bytes.substr(0, size_t(kept * bytes.size())));
