@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <set>
 
 #include "util/atomic_file.h"
 #include "util/error.h"
@@ -116,7 +117,8 @@ std::string EncodeChunk(const std::vector<PackedSample>& samples, int width, int
   return out;
 }
 
-std::vector<Sample> DecodeChunk(const std::string& bytes, const std::string& source, bool with_images) {
+std::vector<Sample> DecodeChunk(const std::string& bytes, const std::string& source, bool with_images,
+                                ImageSize size) {
   if (bytes.size() < sizeof kMagic + 24 || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0)
     throw FileError(source, "not a Sleight database chunk");
   uint32_t stored_crc;
@@ -131,6 +133,10 @@ std::vector<Sample> DecodeChunk(const std::string& bytes, const std::string& sou
   if (in.Get<uint32_t>() != uint32_t(SampleParams::kNumValues))
     throw FileError(source, "chunk with another sample layout");
   if (width < 1 || height < 1 || width > 4096 || height > 4096) throw FileError(source, "bad image size");
+  if ((size.width && width != size.width) || (size.height && height != size.height))
+    throw FileError(source, "corrupt chunk (" + std::to_string(width) + "x" + std::to_string(height) +
+                                " images in a " + std::to_string(size.width) + "x" +
+                                std::to_string(size.height) + " database)");
   // Each sample holds at least its seed, label, view, values and two stream
   // sizes: a count the bytes cannot hold is corrupt, and is not allocated.
   constexpr size_t kLeastSampleBytes = 8 + 4 + 4 + 8 * SampleParams::kNumValues + 4 + 4;
@@ -192,8 +198,10 @@ DatabaseManifest DatabaseManifest::FromJson(const JsonView& root) {
   m.chunk_size = root.At("chunk_size").IntIn(1, 1 << 20);
   m.generator = root.At("generator").json();
   long total = 0;
+  std::set<std::string> files;
   for (const JsonView& c : root.At("chunks").Elements()) {
     m.chunks.push_back(ChunkInfoFromJson(c));
+    if (!files.insert(m.chunks.back().file).second) c.At("file").Fail("names a chunk listed before");
     total += m.chunks.back().count;
   }
   if (total != m.samples) root.At("samples").Fail("does not match the chunks' counts");
@@ -217,7 +225,7 @@ std::vector<Sample> DatabaseReader::ReadChunk(size_t chunk, bool with_images) co
   const std::string bytes = ReadFileBytes(path);
   if (long(bytes.size()) != info.bytes) throw FileError(path, "truncated or extended (size differs from the manifest)");
   if (Crc32(bytes) != info.crc32) throw FileError(path, "corrupt (CRC differs from the manifest)");
-  std::vector<Sample> samples = DecodeChunk(bytes, path, with_images);
+  std::vector<Sample> samples = DecodeChunk(bytes, path, with_images, {manifest_.width, manifest_.height});
   if (long(samples.size()) != info.count) throw FileError(path, "sample count differs from the manifest");
   return samples;
 }

@@ -40,9 +40,15 @@ PackedSample Pack(const Sample& sample);
 // Serialises samples (all of one size) into a chunk's bytes, and back.
 std::string EncodeChunk(const std::vector<Sample>& samples, int width, int height);
 std::string EncodeChunk(const std::vector<PackedSample>& samples, int width, int height);
-// FileError naming `source` if the bytes are truncated, corrupt or of another version.
+// FileError naming `source` if the bytes are truncated, corrupt or of another
+// version, or (when `size` is given, as the manifest's width and height) hold
+// images of another size: checked before any image is inflated, so that a
+// crafted chunk cannot make a small database decode into gigabytes.
+struct ImageSize {
+  int width = 0, height = 0;  // 0: any
+};
 std::vector<Sample> DecodeChunk(const std::string& bytes, const std::string& source,
-                                bool with_images = true);
+                                bool with_images = true, ImageSize size = {});
 uint32_t Crc32(const std::string& bytes);
 
 struct ChunkInfo {

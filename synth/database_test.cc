@@ -67,6 +67,16 @@ TEST(Database, CorruptAndTruncatedChunksAreDetected) {
   EXPECT_NE(error_of("").find("not a Sleight"), std::string::npos);
 }
 
+// Found by review: 16 KB of zlib data inflates to 32 MB of 4096x4096 image,
+// so a chunk's image size is checked against the manifest's before decoding.
+TEST(Database, ChunkOfAnotherImageSizeIsRefusedBeforeDecoding) {
+  const std::string bytes = EncodeChunk(SomeSamples(2, 16), 16, 16);
+  EXPECT_EQ(DecodeChunk(bytes, "c.bin", true, {16, 16}).size(), 2u);
+  EXPECT_NE(testing::ErrorOf([&] { DecodeChunk(bytes, "c.bin", true, {64, 64}); })
+                .find("c.bin: corrupt chunk (16x16 images in a 64x64 database)"),
+            std::string::npos);
+}
+
 TEST(Database, ManifestJsonRoundTripAndChecks) {
   DatabaseManifest m;
   m.labels = {"a", "b"};
@@ -93,6 +103,12 @@ TEST(Database, ManifestJsonRoundTripAndChecks) {
   bad = json;
   bad["chunks"][0]["crc32"] = 1LL << 32;
   EXPECT_THROW(DatabaseManifest::FromJson(JsonView(bad, "manifest.json")), FileError);
+  // Found by review: one chunk listed twice.
+  bad = json;
+  bad["chunks"][1]["file"] = "chunk-000000.bin";
+  EXPECT_NE(testing::ErrorOf([&] { DatabaseManifest::FromJson(JsonView(bad, "manifest.json")); })
+                .find("key 'chunks[1].file': names a chunk listed before"),
+            std::string::npos);
   EXPECT_THROW(DatabaseReader("/nonexistent-db"), FileError);
   EXPECT_THROW(DatabaseReader(testing::TempDir("db")), FileError);  // no manifest: unfinished
 }

@@ -324,7 +324,11 @@ ShardManifest ShardManifestFromJson(const JsonView& view) {
   shard.total_chunks = size_t(view.At("total_chunks").IntIn(0, 1 << 30));
   for (const JsonView& c : view.At("chunks").Elements()) {
     const size_t index = size_t(c.At("index").IntIn(0, int(shard.total_chunks) - 1));
-    shard.chunks.push_back({index, ChunkInfoFromJson(c)});
+    ChunkInfo info = ChunkInfoFromJson(c);
+    // Merge copies each chunk under its name: a name that is not its index's
+    // could overwrite another chunk, or the manifest.
+    if (info.file != ChunkName(index)) c.At("file").Fail("expected " + ChunkName(index) + " for index " + std::to_string(index));
+    shard.chunks.push_back({index, std::move(info)});
   }
   return shard;
 }

@@ -123,6 +123,13 @@ TEST_F(GeneratorTest, MergedShardsEqualASingleRun) {
   EXPECT_NE(testing::ErrorOf([&] { ShardManifestFromJson(JsonView(shard, "s.json")); })
                 .find("s.json: key 'chunks[0].file': must be a file name inside the database folder"),
             std::string::npos);
+  // A chunk under another index's name would overwrite that chunk (or the
+  // manifest) in the merged folder.
+  shard = ReadJsonFile(root + "/part1/shard-1-of-3.json");
+  shard["chunks"][0]["file"] = "manifest.json";
+  EXPECT_NE(testing::ErrorOf([&] { ShardManifestFromJson(JsonView(shard, "s.json")); })
+                .find("s.json: key 'chunks[0].file': expected chunk-000001.bin for index 1"),
+            std::string::npos);
   // A shard that claims 2^30 chunks is answered from what it lists, not by
   // allocating for all of them.
   shard = ReadJsonFile(root + "/part1/shard-1-of-3.json");

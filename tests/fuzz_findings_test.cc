@@ -36,6 +36,7 @@ std::string DatabaseWith(const std::string& chunk_path) {
   const std::string dir = testing::TempDir("findings-db");
   WriteFileAtomically(dir + "/chunk-000000.bin", bytes);
   DatabaseManifest m;
+  m.width = m.height = 32;  // the corpus chunks' size
   m.labels = {"a"};
   m.views = {{0, 0}};
   m.samples = 4;
