@@ -1,6 +1,8 @@
 #include "util/atomic_file.h"
 
+#include <fcntl.h>
 #include <signal.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -48,9 +50,16 @@ int RemoveStaleTemporaries(const std::string& dir) {
     if (underscore == std::string::npos || underscore == tag + 4) continue;
     const std::string pid_text = name.substr(tag + 4, underscore - tag - 4);
     if (pid_text.find_first_not_of("0123456789") != std::string::npos || pid_text.size() > 9) continue;
+    // The writer holds a lock on it (WriteFileAtomically) until it is renamed:
+    // a lock we can take means no writer, on this host or another sharing the
+    // folder. The pid covers the instant between its creation and locking;
+    // our own pid is a killed run's in a container, where every run is pid 1.
     const pid_t pid = pid_t(std::stol(pid_text));
-    if (pid == ::getpid() || IsRunning(pid)) continue;  // still being written
-    removed += fs::remove(entry.path(), ec);
+    if (pid != ::getpid() && IsRunning(pid)) continue;
+    const int fd = ::open(entry.path().c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) continue;
+    if (::flock(fd, LOCK_EX | LOCK_NB) == 0) removed += fs::remove(entry.path(), ec);
+    ::close(fd);
   }
   return removed;
 }
@@ -84,15 +93,26 @@ void WriteAtomically(const std::string& path,
 }
 
 void WriteFileAtomically(const std::string& path, std::string_view bytes) {
+  // The temporary stays locked until it is renamed (the descriptor closes
+  // after WriteAtomically), so RemoveStaleTemporaries never takes it.
+  int fd = -1;
+  struct Closer {
+    int& fd;
+    ~Closer() {
+      if (fd >= 0) ::close(fd);
+    }
+  } closer{fd};
   WriteAtomically(path, [&](const std::string& tmp) {
-    std::FILE* f = std::fopen(tmp.c_str(), "wb");
-    if (!f) throw FileError(path, std::string("cannot write: ") + std::strerror(errno));
-    const size_t written = std::fwrite(bytes.data(), 1, bytes.size(), f);
-    const bool flushed = std::fflush(f) == 0 && ::fsync(fileno(f)) == 0;
-    const int saved_errno = errno;
-    std::fclose(f);
-    if (written != bytes.size() || !flushed)
-      throw FileError(path, std::string("cannot write: ") + std::strerror(saved_errno));
+    const auto fail = [&] { throw FileError(path, std::string("cannot write: ") + std::strerror(errno)); };
+    fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd < 0 || ::flock(fd, LOCK_EX) != 0) fail();
+    for (size_t done = 0; done < bytes.size();) {
+      const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) fail();
+      done += size_t(n);
+    }
+    if (::fsync(fd) != 0) fail();
   });
 }
 

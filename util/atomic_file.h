@@ -12,9 +12,10 @@ namespace sleight {
 // extension (image writers choose the format by it).
 std::string TemporaryPathFor(const std::string& path);
 
-// Removes the temporary files in `dir` that a killed process left (those
-// whose writer, named by the pid in the file name, is no longer running);
-// returns how many. A resumed job calls it on its output folder.
+// Removes the temporary files of WriteFileAtomically in `dir` that a killed
+// process left: those no writer holds locked (and whose pid, in the name,
+// runs no other process here). Returns how many. A resumed job calls it on
+// its output folder.
 int RemoveStaleTemporaries(const std::string& dir);
 
 // Calls write(tmp_path) and renames tmp_path to path. If write throws, or the

@@ -2,10 +2,15 @@
 
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
+#include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <atomic>
+#include <chrono>
 #include <filesystem>
+#include <thread>
 
 #include "tests/support/test_support.h"
 #include "util/error.h"
@@ -62,16 +67,54 @@ TEST(AtomicFile, RemovesOnlyTheTemporariesOfDeadWriters) {
   const pid_t child = ::fork();
   if (child == 0) ::_exit(0);
   ::waitpid(child, nullptr, 0);
-  const std::string dead = ".chunk-000003.tmp" + std::to_string(child) + "_7.bin";
-  const std::string alive = ".chunk-000004.tmp" + std::to_string(::getppid()) + "_0.bin";
-  const std::string mine = fs::path(TemporaryPathFor(dir + "/chunk-000005.bin")).filename().string();
-  for (const std::string& name : {dead, alive, mine, std::string(".synth-state.json"),
+  const std::string tmp = ".chunk-00000";
+  const std::string dead = tmp + "1.tmp" + std::to_string(child) + "_7.bin";
+  // Our own pid: a killed run's, in a container where every run is pid 1.
+  const std::string mine = tmp + "2.tmp" + std::to_string(::getpid()) + "_0.bin";
+  // A live process's: its writer may still be between creating and locking.
+  const std::string alive = tmp + "3.tmp" + std::to_string(::getppid()) + "_0.bin";
+  // A dead pid, but locked: a writer on another host or in another container.
+  const std::string locked = tmp + "4.tmp" + std::to_string(child) + "_1.bin";
+  for (const std::string& name : {dead, mine, alive, locked, std::string(".synth-state.json"),
                                   std::string("chunk-000001.bin"), std::string(".x.tmpabc_1.bin")})
     WriteFileAtomically(dir + "/" + name, "x");
-  EXPECT_EQ(RemoveStaleTemporaries(dir), 1);
+  const int held = ::open((dir + "/" + locked).c_str(), O_RDONLY);
+  ASSERT_EQ(::flock(held, LOCK_EX), 0);
+  EXPECT_EQ(RemoveStaleTemporaries(dir), 2);
+  ::close(held);
   EXPECT_FALSE(fs::exists(dir + "/" + dead));
+  EXPECT_FALSE(fs::exists(dir + "/" + mine));
   EXPECT_EQ(FilesIn(dir), 5u);
   EXPECT_EQ(RemoveStaleTemporaries("/nonexistent-dir"), 0);
+}
+
+// While WriteFileAtomically writes, and until it renames, its temporary is
+// locked: a resumed run started beside it cannot take it.
+TEST(AtomicFile, TemporaryIsLockedWhileWritten) {
+  const std::string dir = testing::TempDir("atomic");
+  std::atomic<bool> stop{false};
+  std::thread writer([&] {
+    const std::string big(8 << 20, 'x');  // long enough to be seen mid-write
+    while (!stop) WriteFileAtomically(dir + "/big.bin", big);
+  });
+  int seen = 0, locked_by_us = 0;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while (seen < 20 && std::chrono::steady_clock::now() < deadline) {
+    for (const auto& e : fs::directory_iterator(dir)) {
+      if (e.path().filename().string().rfind(".big.tmp", 0) != 0) continue;
+      const int fd = ::open(e.path().c_str(), O_RDONLY);
+      if (fd < 0) continue;  // renamed meanwhile
+      const bool took = ::flock(fd, LOCK_EX | LOCK_NB) == 0;
+      ::close(fd);
+      if (!fs::exists(e.path())) continue;  // renamed between our open and lock: not an observation
+      ++seen;
+      locked_by_us += took;
+    }
+  }
+  stop = true;
+  writer.join();
+  EXPECT_GT(seen, 0);
+  EXPECT_EQ(locked_by_us, 0) << "a temporary being written could be taken by another";
 }
 
 TEST(AtomicFile, CheckWritable) {
