@@ -7,26 +7,13 @@
 #include <opencv2/videoio.hpp>
 
 #include "render/camera.h"
+#include "render/cv_image.h"
 #include "util/atomic_file.h"
 #include "util/error.h"
 #include "util/image_io.h"
 
 namespace sleight {
 namespace fs = std::filesystem;
-namespace {
-
-cv::Mat View(const Image8& image) {
-  return cv::Mat(image.height, image.width, CV_8UC(image.channels), const_cast<uint8_t*>(image.pixels.data()));
-}
-
-Image8 ToImage(const cv::Mat& mat) {
-  Image8 out(mat.cols, mat.rows, mat.channels());
-  for (int y = 0; y < mat.rows; ++y) std::memcpy(out.row(y), mat.ptr(y), size_t(mat.cols) * mat.channels());
-  return out;
-}
-
-}  // namespace
-
 void AnimateOptions::Check() const {
   if (width < 0 || height < 0 || width > 8192 || height > 8192 || (width == 0) != (height == 0))
     throw OptionError("--size: expected WIDTH,HEIGHT up to 8192, e.g. 640,480");

@@ -5,12 +5,10 @@
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
+#include "render/cv_image.h"
+
 namespace sleight {
 namespace {
-
-cv::Mat View(const Image8& image) {
-  return cv::Mat(image.height, image.width, CV_8UC(image.channels), const_cast<uint8_t*>(image.pixels.data()));
-}
 
 // The palm-to-tip distance is about three to four inscribed palm radii for
 // an open hand, one for a fist, and six or more on the forearm.
@@ -113,7 +111,6 @@ bool CutForearm(Image8* mask, double entry_x, double entry_y, double entry_width
   if (cut) *cut = {palm_x, palm_y, best, entry_x, entry_y};
   return true;
 }
-
 
 bool CutForearmOfFrameMask(Image8* mask, double cut_radii) {
   cv::Mat m = View(*mask);

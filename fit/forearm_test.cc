@@ -6,13 +6,12 @@
 
 #include "models/basic_poses.h"
 #include "models/rig_loader.h"
+#include "render/cv_image.h"
 #include "render/renderer.h"
 #include "tests/support/test_support.h"
 
 namespace sleight {
 namespace {
-
-cv::Mat View(Image8& image) { return cv::Mat(image.height, image.width, CV_8UC1, image.pixels.data()); }
 
 long Count(const Image8& mask) {
   long n = 0;

@@ -6,6 +6,7 @@
 #include <opencv2/imgproc.hpp>
 #include <random>
 
+#include "render/cv_image.h"
 #include "render/renderer.h"
 #include "util/error.h"
 
@@ -92,10 +93,6 @@ void FromParams(const std::vector<double>& x, HandPose* pose, HandShape* shape) 
   pose->angle(kThumbCmcAbd) = x[kThumbCmcAbdP];
   pose->angle(kThumbMcpFlex) = x[kThumbMcpP];
   pose->angle(kThumbIpFlex) = x[kThumbIpP];
-}
-
-cv::Mat View(const Image8& image) {
-  return cv::Mat(image.height, image.width, CV_8UC1, const_cast<uint8_t*>(image.pixels.data()));
 }
 
 // The silhouette cost at one resolution: 1 - IoU, plus the mean distance of
@@ -263,7 +260,6 @@ Image8 DrawFitOverlay(const Image8& photo_rgb, const Image8& fitted_mask, const 
   std::memcpy(out.pixels.data(), canvas.data, out.pixels.size());
   return out;
 }
-
 
 FitResult FitHand(const HandRig& rig, const Image8& target_mask, const HandPose& start,
                   const FitOptions& options, const FitProgress& progress) {

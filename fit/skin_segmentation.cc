@@ -5,15 +5,11 @@
 #include <cstring>
 #include <opencv2/imgproc.hpp>
 
+#include "render/cv_image.h"
 #include "util/error.h"
 
 namespace sleight {
 namespace {
-
-cv::Mat View(const Image8& image) {
-  return cv::Mat(image.height, image.width, CV_8UC(image.channels),
-                 const_cast<uint8_t*>(image.pixels.data()));
-}
 
 // The largest 8-connected component of a binary mask; counts the others of
 // at least a tenth of its area in `significant`.

@@ -5,15 +5,12 @@
 #include <complex>
 #include <opencv2/imgproc.hpp>
 
+#include "render/cv_image.h"
 #include "util/error.h"
 #include "util/strings.h"
 
 namespace sleight {
 namespace {
-
-cv::Mat View(const Image8& image) {
-  return cv::Mat(image.height, image.width, CV_8UC1, const_cast<uint8_t*>(image.pixels.data()));
-}
 
 // Bilinear sample of a float image (zero outside).
 float Sample(const cv::Mat& image, float x, float y) {

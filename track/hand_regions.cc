@@ -6,21 +6,11 @@
 #include <numeric>
 #include <opencv2/imgproc.hpp>
 
+#include "render/cv_image.h"
 #include "util/error.h"
 
 namespace sleight {
 namespace {
-
-cv::Mat View(const Image8& image) {
-  return cv::Mat(image.height, image.width, CV_8UC(image.channels), const_cast<uint8_t*>(image.pixels.data()));
-}
-
-Image8 ToImage(const cv::Mat& mat) {
-  SLEIGHT_ASSERT(mat.depth() == CV_8U, "8-bit image");
-  Image8 out(mat.cols, mat.rows, mat.channels());
-  for (int y = 0; y < mat.rows; ++y) std::memcpy(out.row(y), mat.ptr(y), size_t(mat.cols) * mat.channels());
-  return out;
-}
 
 // Geometry of a mask crop, moved to input pixels: offset (x0, y0) in working
 // pixels, `scale` working pixels per input pixel.

@@ -1,0 +1,25 @@
+// An Image8 seen as a cv::Mat (no copy) and a cv::Mat copied into an Image8,
+// for the libraries that hand images to OpenCV (render, fit, track, anim).
+#pragma once
+
+#include <cstring>
+#include <opencv2/core.hpp>
+
+#include "util/error.h"
+#include "util/image.h"
+
+namespace sleight {
+
+// A header over the image's pixels: writes through it change the image.
+inline cv::Mat View(const Image8& image) {
+  return cv::Mat(image.height, image.width, CV_8UC(image.channels), const_cast<uint8_t*>(image.pixels.data()));
+}
+
+inline Image8 ToImage(const cv::Mat& mat) {
+  SLEIGHT_ASSERT(mat.depth() == CV_8U, "8-bit image");
+  Image8 out(mat.cols, mat.rows, mat.channels());
+  for (int y = 0; y < mat.rows; ++y) std::memcpy(out.row(y), mat.ptr(y), size_t(mat.cols) * mat.channels());
+  return out;
+}
+
+}  // namespace sleight
