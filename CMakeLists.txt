@@ -10,7 +10,9 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(SLEIGHT_BUILD_TESTS "Build the unit and end-to-end tests" ON)
+option(SLEIGHT_BUILD_CLI "Build the sleight binary and its end-to-end tests (tests/)" ON)
 option(SLEIGHT_BUILD_BENCH "Build the benchmarks behind `sleight bench`" ON)
+option(SLEIGHT_UNITY_BUILD "Compile each folder's sources in a few unity files (about half the build time; OFF for quick rebuilds of one file)" ON)
 option(SLEIGHT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SLEIGHT_FUZZ "Build the fuzz targets with libFuzzer (clang; implies SLEIGHT_SANITIZE)" OFF)
 
@@ -25,6 +27,10 @@ if(SLEIGHT_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# A unity build parses the heavy headers (OpenCV, Eigen, nlohmann-json,
+# CLI11, GoogleTest) once per batch instead of once per file. File-local
+# names must then differ between the files of a folder.
+set(CMAKE_UNITY_BUILD ${SLEIGHT_UNITY_BUILD})
 
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
@@ -56,11 +62,15 @@ add_subdirectory(fit)
 add_subdirectory(synth)
 add_subdirectory(track)
 add_subdirectory(anim)
-if(SLEIGHT_BUILD_BENCH)
-  add_subdirectory(bench)
-endif()
-add_subdirectory(cli)
-if(SLEIGHT_BUILD_TESTS)
-  add_subdirectory(tests)
+# The sanitized build (./build.sh sanitize) leaves out the binary, the
+# benchmarks and the end-to-end tests: those run once, in the normal build.
+if(SLEIGHT_BUILD_CLI)
+  if(SLEIGHT_BUILD_BENCH)
+    add_subdirectory(bench)
+  endif()
+  add_subdirectory(cli)
+  if(SLEIGHT_BUILD_TESTS)
+    add_subdirectory(tests)
+  endif()
 endif()
 sleight_write_fuzzer_list()

@@ -2,18 +2,22 @@
 # Sets up, builds and runs Sleight on Debian 12. Idempotent: a second run
 # installs nothing and rebuilds only what changed.
 #
-#   ./build.sh demo     install what is missing, build, run `sleight demo`
-#   ./build.sh test     install what is missing, build, run the whole test suite
-#   ./build.sh build    install what is missing and build
-#   ./build.sh sanitize build with clang, AddressSanitizer and UndefinedBehaviorSanitizer
-#                       in build-asan/ (the fuzz targets too) and run the whole
-#                       test suite under them
+#   ./build.sh demo     install what is missing, build the sleight binary only,
+#                       run `sleight demo`
+#   ./build.sh test     install what is missing, build everything, run the whole
+#                       test suite (unit, end-to-end, fuzz corpora, real photos)
+#   ./build.sh build    install what is missing and build everything
+#   ./build.sh sanitize build the libraries, their unit tests and the fuzz
+#                       targets with clang, AddressSanitizer and
+#                       UndefinedBehaviorSanitizer in build-asan/, and run those
+#                       tests and every fuzz corpus under them (the binary and
+#                       the end-to-end tests run in the normal build only)
 #   ./build.sh fuzz     the same build; run every fuzz target for FUZZ_SECONDS
 #                       from a copy of its corpus, FUZZ_JOBS at a time
 #
 # Environment: BUILD_DIR (default build), BUILD_TYPE (default Release),
 # SLEIGHT_CMAKE_ARGS (extra CMake arguments), FUZZ_SECONDS (default 60 per
-# target), FUZZ_JOBS (default: the number of cores).
+# target; .ci/run uses 20), FUZZ_JOBS (default: the number of cores).
 set -euo pipefail
 cd "$(dirname "$0")"
 action="${1:-build}"
@@ -30,7 +34,7 @@ if [ "$action" = sanitize ] || [ "$action" = fuzz ]; then
   # -O1 without debug information: quick to build, fast enough to run, and
   # the sanitizers' reports still name the functions.
   build_type="${BUILD_TYPE:-Sanitize}"
-  extra_cmake="$extra_cmake -DSLEIGHT_FUZZ=ON -DCMAKE_CXX_FLAGS_SANITIZE=-O1 -DCMAKE_C_FLAGS_SANITIZE=-O1"
+  extra_cmake="$extra_cmake -DSLEIGHT_FUZZ=ON -DSLEIGHT_BUILD_CLI=OFF -DCMAKE_CXX_FLAGS_SANITIZE=-O1 -DCMAKE_C_FLAGS_SANITIZE=-O1"
 fi
 
 packages=(cmake ninja-build g++ pkg-config git
@@ -39,6 +43,16 @@ packages=(cmake ninja-build g++ pkg-config git
           nlohmann-json3-dev libcli11-dev libgtest-dev zlib1g-dev)
 # clang's sanitizer and libFuzzer runtimes, and llvm-symbolizer for their reports.
 $sanitized && packages+=(clang libclang-rt-14-dev llvm)
+# With SLEIGHT_TIMES=FILE, each phase appends "ACTION PHASE SECONDS" to FILE
+# (.ci/run prints them as a table).
+phase_start=$SECONDS
+phase_done() {
+  local took=$((SECONDS - phase_start))
+  echo "build.sh: $action: $1 took $took s" >&2
+  [ -z "${SLEIGHT_TIMES:-}" ] || echo "$action $1 $took" >>"$SLEIGHT_TIMES"
+  phase_start=$SECONDS
+}
+
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -53,6 +67,7 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 scripts/fetch-rig.sh
+phase_done install
 
 if $sanitized && [ -f "$build_dir/CMakeCache.txt" ] && ! grep -q '^SLEIGHT_FUZZ:BOOL=ON' "$build_dir/CMakeCache.txt"; then
   echo "build.sh: $build_dir/ was configured without clang and SLEIGHT_FUZZ; remove it and run again" >&2
@@ -61,8 +76,17 @@ fi
 if [ ! -f "$build_dir/build.ninja" ]; then
   # shellcheck disable=SC2086
   cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE="$build_type" $extra_cmake >/dev/null
+elif $sanitized && ! grep -q '^SLEIGHT_BUILD_CLI:BOOL=OFF' "$build_dir/CMakeCache.txt"; then
+  # A build-asan/ from before the sanitized build left out the binary.
+  cmake "$build_dir" -DSLEIGHT_BUILD_CLI=OFF >/dev/null
 fi
-cmake --build "$build_dir"
+# The demo needs the binary alone: no test or fuzz target is built for it.
+if [ "$action" = demo ]; then
+  cmake --build "$build_dir" --target sleight
+else
+  cmake --build "$build_dir"
+fi
+phase_done build
 
 # One fuzz target for FUZZ_SECONDS on a copy of its corpus (new inputs stay
 # in the copy); writes NAME.log and NAME.result (one line) in $2.
@@ -105,11 +129,12 @@ case "$action" in
   test) ctest --test-dir "$build_dir" --output-on-failure -j "$(nproc)" ;;
   sanitize)
     # Mesa keeps some of its own allocations to the end (.ci/lsan.supp).
-    # The real-photo evaluations (label "slow") ran in the normal build.
+    # This build holds the libraries' unit tests and the fuzz corpora only.
     ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
     LSAN_OPTIONS="suppressions=$PWD/.ci/lsan.supp:print_suppressions=0" \
     UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-      ctest --test-dir "$build_dir" --output-on-failure -j "$(nproc)" -LE slow ;;
+      ctest --test-dir "$build_dir" --output-on-failure -j "$(nproc)" ;;
   fuzz) run_fuzzers ;;
   build) ;;
 esac
+[ "$action" = build ] || phase_done run

@@ -8,5 +8,7 @@ if(SLEIGHT_BUILD_BENCH)
   target_link_libraries(sleight PRIVATE sleight_bench)
   target_compile_definitions(sleight PRIVATE SLEIGHT_HAVE_BENCH=1)
 endif()
+# Option parsing and glue: -O1 (sleight_glue_code); the libraries keep -O3.
+sleight_glue_code(sleight)
 # The one binary lands at the top of the build folder: build/sleight.
 set_target_properties(sleight PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

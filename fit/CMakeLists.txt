@@ -5,9 +5,9 @@ sleight_add_library(sleight_fit
 target_include_directories(sleight_fit PUBLIC ${OpenCV_INCLUDE_DIRS})
 
 if(SLEIGHT_BUILD_TESTS)
-  sleight_add_test(fit skin_segmentation_test DEPS sleight_fit)
-  sleight_add_test(fit hand_fitter_test DEPS sleight_fit)
-  sleight_add_test(fit forearm_test DEPS sleight_fit sleight_render sleight_models)
+  sleight_add_tests(fit TARGET fit_tests
+    SOURCES skin_segmentation_test.cc hand_fitter_test.cc forearm_test.cc
+    DEPS sleight_fit sleight_render sleight_models)
 endif()
 
 sleight_add_fuzzer(fit profile DEPS sleight_fit)

@@ -12,14 +12,10 @@ sleight_add_library(sleight_models
 target_link_libraries(sleight_models PRIVATE assimp::assimp)
 
 if(SLEIGHT_BUILD_TESTS)
-  sleight_add_test(models joints_test DEPS sleight_models)
-  sleight_add_test(models hand_pose_test DEPS sleight_models)
-  sleight_add_test(models rig_loader_test DEPS sleight_models assimp::assimp)
-  sleight_add_test(models kinematics_test DEPS sleight_models)
-  sleight_add_test(models pose_library_test DEPS sleight_models)
-  sleight_add_test(models inverse_kinematics_test DEPS sleight_models)
-  sleight_add_test(models collision_test DEPS sleight_models)
-  sleight_add_test(models transitions_test DEPS sleight_models)
+  sleight_add_tests(models TARGET models_tests
+    SOURCES joints_test.cc hand_pose_test.cc rig_loader_test.cc kinematics_test.cc pose_library_test.cc
+            inverse_kinematics_test.cc collision_test.cc transitions_test.cc
+    DEPS sleight_models assimp::assimp)
 endif()
 
 sleight_add_fuzzer(models pose DEPS sleight_models)

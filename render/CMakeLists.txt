@@ -7,8 +7,7 @@ target_sources(sleight_render PRIVATE gl_context.cc)
 target_include_directories(sleight_render PRIVATE ${OpenCV_INCLUDE_DIRS})
 
 if(SLEIGHT_BUILD_TESTS)
-  sleight_add_test(render camera_test DEPS sleight_render)
-  sleight_add_test(render skinning_test DEPS sleight_render)
-  sleight_add_test(render renderer_test DEPS sleight_render)
-  sleight_add_test(render contact_sheet_test DEPS sleight_render)
+  sleight_add_tests(render TARGET render_tests
+    SOURCES camera_test.cc skinning_test.cc renderer_test.cc contact_sheet_test.cc
+    DEPS sleight_render)
 endif()

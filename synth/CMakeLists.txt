@@ -6,10 +6,9 @@ target_link_libraries(sleight_synth PRIVATE ZLIB::ZLIB)
 target_include_directories(sleight_synth PUBLIC ${OpenCV_INCLUDE_DIRS})
 
 if(SLEIGHT_BUILD_TESTS)
-  sleight_add_test(synth database_test DEPS sleight_synth)
-  sleight_add_test(synth generator_test DEPS sleight_synth)
-  sleight_add_test(synth sequence_test DEPS sleight_synth)
-  add_dependencies(synth_sequence_test sleight)  # runs `sleight synth sequence`
+  sleight_add_tests(synth TARGET synth_tests
+    SOURCES database_test.cc generator_test.cc sequence_test.cc
+    DEPS sleight_synth)
 endif()
 
 sleight_add_fuzzer(synth manifest DEPS sleight_synth)

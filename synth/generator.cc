@@ -14,19 +14,13 @@
 #include "render/render_pool.h"
 #include "util/atomic_file.h"
 #include "util/error.h"
+#include "util/random.h"
 
 namespace sleight {
 namespace fs = std::filesystem;
 namespace {
 
 constexpr int kStateVersion = 1;
-
-uint64_t SplitMix64(uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
 
 std::string ChunkName(size_t c) {
   char name[32];

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "util/error.h"
+#include "util/random.h"
 
 namespace sleight {
 namespace {
@@ -11,10 +12,6 @@ namespace {
 double Gauss(std::mt19937_64& rng, double sigma) {
   return sigma > 0 ? std::normal_distribution<double>(0, sigma)(rng) : 0.0;
 }
-double Uniform(std::mt19937_64& rng, double lo, double hi) {
-  return std::uniform_real_distribution<double>(lo, hi)(rng);
-}
-
 // Fingers whose three flexions are within 20 degrees of each other's curl
 // alike in this configuration (the curled fingers of a fist, the straight
 // ones of a V) and share their flexion offset.

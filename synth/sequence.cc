@@ -14,6 +14,7 @@
 #include "util/atomic_file.h"
 #include "util/error.h"
 #include "util/json_file.h"
+#include "util/random.h"
 #include "util/strings.h"
 
 namespace sleight {
@@ -23,17 +24,6 @@ constexpr int kTruthVersion = 1;
 // Background colours at least this far from the skin model (squared
 // Mahalanobis distance; the segmentation calls skin what is within 9).
 constexpr double kMinBackgroundSkinDistance2 = 14;
-
-uint64_t SplitMix64(uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
-
-double Uniform(std::mt19937_64& rng, double lo, double hi) {
-  return std::uniform_real_distribution<double>(lo, hi)(rng);
-}
 
 // A slow, smooth random signal in [-1, 1]: three sines of random phase with
 // periods of 2.5-9 s, weights summing to 1 (so the bound holds).

@@ -1,17 +1,13 @@
-# End-to-end tests of the sleight binary.
-sleight_add_test(tests cli_test DEPS sleight_render sleight_models sleight_util)
-add_dependencies(tests_cli_test sleight)
-sleight_add_test(tests letters_test DEPS sleight_render sleight_models sleight_util)
-add_dependencies(tests_letters_test sleight)
-sleight_add_test(tests fit_cli_test DEPS sleight_fit sleight_render sleight_models sleight_util)
-add_dependencies(tests_fit_cli_test sleight)
-sleight_add_test(tests synth_cli_test DEPS sleight_fit sleight_util)
-add_dependencies(tests_synth_cli_test sleight)
-sleight_add_test(tests track_cli_test DEPS sleight_util ${OpenCV_LIBS})
-target_include_directories(tests_track_cli_test PRIVATE ${OpenCV_INCLUDE_DIRS})
-add_dependencies(tests_track_cli_test sleight)
-sleight_add_test(tests massey_letters_test DEPS sleight_util LABELS slow)
-add_dependencies(tests_massey_letters_test sleight)
-sleight_add_test(tests fuzz_findings_test DEPS sleight_synth sleight_models sleight_util)
-target_compile_definitions(tests_fuzz_findings_test PRIVATE SLEIGHT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(tests_fuzz_findings_test sleight)
+# End-to-end tests of the sleight binary: one binary, a CTest test per file.
+sleight_add_tests(tests TARGET e2e_tests
+  SOURCES cli_test.cc letters_test.cc fit_cli_test.cc synth_cli_test.cc track_cli_test.cc
+          sequence_cli_test.cc massey_letters_test.cc fuzz_findings_test.cc
+  DEPS sleight_synth sleight_fit sleight_render sleight_models sleight_util ${OpenCV_LIBS})
+target_include_directories(e2e_tests PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_compile_definitions(e2e_tests PRIVATE SLEIGHT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(e2e_tests sleight)
+# The real-photo evaluation: left out of the sanitized build with the rest
+# of this folder, and started first (COST) because it is the longest.
+set_tests_properties(tests/massey_letters_test PROPERTIES LABELS slow COST 1000)
+set_tests_properties(tests/track_cli_test PROPERTIES COST 500)
+set_tests_properties(tests/fit_cli_test PROPERTIES COST 300)

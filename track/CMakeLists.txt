@@ -4,14 +4,9 @@ sleight_add_library(sleight_track
 target_include_directories(sleight_track PUBLIC ${OpenCV_INCLUDE_DIRS})
 
 if(SLEIGHT_BUILD_TESTS)
-  sleight_add_test(track features_test DEPS sleight_track sleight_render sleight_models)
-endif()
-if(SLEIGHT_BUILD_TESTS)
-  sleight_add_test(track classifier_test DEPS sleight_track)
-  sleight_add_test(track video_test DEPS sleight_track)
-  sleight_add_test(track hand_regions_test DEPS sleight_track sleight_render sleight_models)
-  sleight_add_test(track model_test DEPS sleight_track)
-  sleight_add_test(track tracker_test DEPS sleight_track sleight_synth sleight_render sleight_models)
+  sleight_add_tests(track TARGET track_tests
+    SOURCES features_test.cc classifier_test.cc video_test.cc hand_regions_test.cc model_test.cc tracker_test.cc
+    DEPS sleight_track sleight_synth sleight_render sleight_models)
 endif()
 
 sleight_add_fuzzer(track classifier DEPS sleight_track)

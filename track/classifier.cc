@@ -79,15 +79,11 @@ std::vector<int> Subsample(const std::vector<int>& members, int limit) {
 }
 
 template <typename T>
-void Put(std::ostream& out, const T& value) {
-  PutBinary(out, value);
-}
-template <typename T>
-T Get(std::istream& in, const std::string& source) {
+T GetClassifierValue(std::istream& in, const std::string& source) {
   return GetBinary<T>(in, source, "classifier");
 }
 void PutFloats(std::ostream& out, const float* data, long n) {
-  Put<int64_t>(out, n);
+  PutBinary<int64_t>(out, n);
   out.write(reinterpret_cast<const char*>(data), std::streamsize(n * sizeof(float)));
 }
 // Bytes left in the stream: every count read from a file is checked against
@@ -101,7 +97,7 @@ long Remaining(std::istream& in) {
 }
 
 std::vector<float> GetFloats(std::istream& in, const std::string& source, long limit) {
-  const int64_t n = Get<int64_t>(in, source);
+  const int64_t n = GetClassifierValue<int64_t>(in, source);
   if (n < 0 || n > limit || n > Remaining(in) / long(sizeof(float)))
     throw FileError(source, "corrupt classifier (an array of " + std::to_string(n) + ")");
   std::vector<float> v(n);
@@ -398,38 +394,38 @@ void Classifier::Write(std::ostream& out) const {
     << options_.search_leaves << ' ' << options_.neighbours << ' ' << options_.em_iterations << ' '
     << options_.min_leaf << ' ' << options_.max_depth << ' ' << options_.fit_samples << ' ' << options_.seed;
   const std::string text = o.str();
-  Put<uint32_t>(out, uint32_t(text.size()));
+  PutBinary<uint32_t>(out, uint32_t(text.size()));
   out.write(text.data(), std::streamsize(text.size()));
-  Put<int32_t>(out, dimension_);
-  Put<int64_t>(out, int64_t(labels_.size()));
+  PutBinary<int32_t>(out, dimension_);
+  PutBinary<int64_t>(out, int64_t(labels_.size()));
   out.write(reinterpret_cast<const char*>(labels_.data()), std::streamsize(labels_.size() * sizeof(int)));
   PutFloats(out, projection_mean_.data(), projection_mean_.size());
-  Put<int32_t>(out, int32_t(projection_.cols()));
+  PutBinary<int32_t>(out, int32_t(projection_.cols()));
   PutFloats(out, projection_.data(), projection_.size());
-  Put<int32_t>(out, int32_t(samples_.cols()));
+  PutBinary<int32_t>(out, int32_t(samples_.cols()));
   PutFloats(out, samples_.data(), samples_.size());
-  Put<int32_t>(out, int32_t(nodes_.size()));
+  PutBinary<int32_t>(out, int32_t(nodes_.size()));
   for (const Node& node : nodes_) {
-    Put<int32_t>(out, node.left);
-    Put<int32_t>(out, node.right);
+    PutBinary<int32_t>(out, node.left);
+    PutBinary<int32_t>(out, node.right);
     PutFloats(out, node.mean.data(), node.mean.size());
-    Put<int32_t>(out, int32_t(node.basis.cols()));
+    PutBinary<int32_t>(out, int32_t(node.basis.cols()));
     PutFloats(out, node.basis.data(), node.basis.size());
-    Put<int64_t>(out, int64_t(node.members.size()));
+    PutBinary<int64_t>(out, int64_t(node.members.size()));
     out.write(reinterpret_cast<const char*>(node.members.data()),
               std::streamsize(node.members.size() * sizeof(int)));
   }
   const ClassifierSummary& s = summary_;
-  Put(out, s.depth);
-  Put(out, s.leaves);
-  Put(out, s.leaf_members);
-  Put(out, s.seconds);
+  PutBinary(out, s.depth);
+  PutBinary(out, s.leaves);
+  PutBinary(out, s.leaf_members);
+  PutBinary(out, s.seconds);
 }
 
 Classifier Classifier::Read(std::istream& in, const std::string& source) {
   auto corrupt = [&](const std::string& what) { return FileError(source, "corrupt classifier (" + what + ")"); };
   Classifier c;
-  const uint32_t text_size = Get<uint32_t>(in, source);
+  const uint32_t text_size = GetClassifierValue<uint32_t>(in, source);
   if (text_size > 4096) throw corrupt("options");
   std::string text(text_size, '\0');
   if (!in.read(text.data(), text_size)) throw FileError(source, "truncated classifier");
@@ -445,8 +441,8 @@ Classifier Classifier::Read(std::istream& in, const std::string& source) {
     throw corrupt(e.what());
   }
   const long kLimit = 1L << 36;
-  c.dimension_ = Get<int32_t>(in, source);
-  const int64_t n = Get<int64_t>(in, source);
+  c.dimension_ = GetClassifierValue<int32_t>(in, source);
+  const int64_t n = GetClassifierValue<int64_t>(in, source);
   if (c.dimension_ <= 0 || c.dimension_ > 1 << 20 || n <= 0 || n > kLimit || n > Remaining(in) / 4)
     throw corrupt("sizes");
   c.labels_.resize(n);
@@ -455,27 +451,27 @@ Classifier Classifier::Read(std::istream& in, const std::string& source) {
   for (int label : c.labels_)
     if (label < 0) throw corrupt("a negative label");
   std::vector<float> mean = GetFloats(in, source, c.dimension_);
-  const int pcols = Get<int32_t>(in, source);
+  const int pcols = GetClassifierValue<int32_t>(in, source);
   std::vector<float> proj = GetFloats(in, source, kLimit);
   if (pcols < 0 || (!mean.empty() && pcols < 1) || long(proj.size()) != long(pcols) * (mean.empty() ? 0 : c.dimension_) ||
       (!mean.empty() && long(mean.size()) != c.dimension_))
     throw corrupt("projection");
   c.projection_mean_ = Eigen::Map<VectorXf>(mean.data(), long(mean.size()));
   c.projection_ = Eigen::Map<MatrixXf>(proj.data(), mean.empty() ? 0 : c.dimension_, pcols);
-  const int cols = Get<int32_t>(in, source);
+  const int cols = GetClassifierValue<int32_t>(in, source);
   std::vector<float> samples = GetFloats(in, source, kLimit);
   if (cols < 1 || cols != (mean.empty() ? c.dimension_ : pcols) || long(samples.size()) != n * cols)
     throw corrupt("samples");
   c.samples_ = Eigen::Map<FeatureMatrix>(samples.data(), n, cols);
   c.norms2_ = c.samples_.rowwise().squaredNorm();
-  const int nodes = Get<int32_t>(in, source);
+  const int nodes = GetClassifierValue<int32_t>(in, source);
   // A node takes at least 36 bytes (links, three counts).
   if (nodes < 0 || nodes > Remaining(in) / 36) throw corrupt("node count");
   c.nodes_.resize(nodes);
   for (int i = 0; i < nodes; ++i) {
     Node& node = c.nodes_[i];
-    node.left = Get<int32_t>(in, source);
-    node.right = Get<int32_t>(in, source);
+    node.left = GetClassifierValue<int32_t>(in, source);
+    node.right = GetClassifierValue<int32_t>(in, source);
     // Children come after their parent: the descent cannot loop.
     if ((node.left >= 0) != (node.right >= 0) || (node.left >= 0 && (node.left <= i || node.left >= nodes)) ||
         (node.right >= 0 && (node.right <= i || node.right >= nodes)))
@@ -483,11 +479,11 @@ Classifier Classifier::Read(std::istream& in, const std::string& source) {
     std::vector<float> m = GetFloats(in, source, cols);
     if (!m.empty() && long(m.size()) != cols) throw corrupt("node mean");
     node.mean = Eigen::Map<VectorXf>(m.data(), long(m.size()));
-    const int bcols = Get<int32_t>(in, source);
+    const int bcols = GetClassifierValue<int32_t>(in, source);
     std::vector<float> basis = GetFloats(in, source, long(cols) * 512);
     if (bcols < 0 || long(basis.size()) != long(bcols) * cols) throw corrupt("node basis");
     node.basis = Eigen::Map<MatrixXf>(basis.data(), cols, bcols);
-    const int64_t count = Get<int64_t>(in, source);
+    const int64_t count = GetClassifierValue<int64_t>(in, source);
     if (count < 0 || count > n || count > Remaining(in) / 4) throw corrupt("leaf size");
     node.members.resize(count);
     if (!in.read(reinterpret_cast<char*>(node.members.data()), std::streamsize(count * sizeof(int))))
@@ -497,10 +493,10 @@ Classifier Classifier::Read(std::istream& in, const std::string& source) {
     if (node.leaf() && node.members.empty()) throw corrupt("an empty leaf");
   }
   if (op.method == "tree" && nodes == 0) throw corrupt("no tree");
-  c.summary_.depth = Get<int>(in, source);
-  c.summary_.leaves = Get<int>(in, source);
-  c.summary_.leaf_members = Get<long>(in, source);
-  c.summary_.seconds = Get<double>(in, source);
+  c.summary_.depth = GetClassifierValue<int>(in, source);
+  c.summary_.leaves = GetClassifierValue<int>(in, source);
+  c.summary_.leaf_members = GetClassifierValue<long>(in, source);
+  c.summary_.seconds = GetClassifierValue<double>(in, source);
   c.summary_.samples = n;
   c.summary_.dimension = c.dimension_;
   c.summary_.projected_dimension = cols;

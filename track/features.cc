@@ -13,7 +13,7 @@ namespace sleight {
 namespace {
 
 // Bilinear sample of a float image (zero outside).
-float Sample(const cv::Mat& image, float x, float y) {
+float Bilinear(const cv::Mat& image, float x, float y) {
   const int x0 = int(std::floor(x)), y0 = int(std::floor(y));
   const float fx = x - x0, fy = y - y0;
   auto at = [&](int xx, int yy) {
@@ -35,7 +35,7 @@ void AppendRings(const cv::Mat& image, const FeatureOptions& options, std::vecto
     for (int i = 0; i < n; ++i) {
       const double theta = 2 * M_PI * i / n;
       // Pixel centres sit at integer + 0.5; the circle's centre at r + 0.5.
-      samples[i] = Sample(image, float(r + rho * std::cos(theta)), float(r + rho * std::sin(theta)));
+      samples[i] = Bilinear(image, float(r + rho * std::cos(theta)), float(r + rho * std::sin(theta)));
     }
     cv::Mat in(1, n, CV_32FC2, samples.data()), out;
     cv::dft(in, out);

@@ -23,18 +23,14 @@ constexpr char kMagic[8] = {'S', 'L', 'T', 'R', 'K', 'M', 'D', 'L'};
 constexpr int kRecordValues = HandPose::kNumParams + 3 + 5 + 2 + 1;
 
 template <typename T>
-void Put(std::ostream& out, const T& value) {
-  PutBinary(out, value);
-}
-template <typename T>
-T Get(std::istream& in, const std::string& source) {
+T GetModelValue(std::istream& in, const std::string& source) {
   return GetBinary<T>(in, source, "model");
 }
 
 void PutRecord(std::ostream& out, const SampleRecord& r) {
-  Put<int32_t>(out, r.label);
-  Put<int32_t>(out, r.view);
-  Put<int32_t>(out, r.has_pose ? 1 : 0);
+  PutBinary<int32_t>(out, r.label);
+  PutBinary<int32_t>(out, r.view);
+  PutBinary<int32_t>(out, r.has_pose ? 1 : 0);
   std::array<double, kRecordValues> v{};
   const auto pose = r.pose_in_camera.ToVector();
   std::copy(pose.begin(), pose.end(), v.begin());
@@ -47,9 +43,9 @@ void PutRecord(std::ostream& out, const SampleRecord& r) {
 
 SampleRecord GetRecord(std::istream& in, const std::string& source, int labels) {
   SampleRecord r;
-  r.label = Get<int32_t>(in, source);
-  r.view = Get<int32_t>(in, source);
-  r.has_pose = Get<int32_t>(in, source) != 0;
+  r.label = GetModelValue<int32_t>(in, source);
+  r.view = GetModelValue<int32_t>(in, source);
+  r.has_pose = GetModelValue<int32_t>(in, source) != 0;
   std::array<double, kRecordValues> v{};
   if (!in.read(reinterpret_cast<char*>(v.data()), sizeof(v))) throw FileError(source, "truncated model");
   for (double x : v)
@@ -270,11 +266,11 @@ void TrackModel::Write(const std::string& path) const {
   header["ambiguous_views"] = ambiguous;
   std::ostringstream out;
   out.write(kMagic, 8);
-  Put<uint32_t>(out, kModelVersion);
+  PutBinary<uint32_t>(out, kModelVersion);
   const std::string text = header.dump();
-  Put<uint64_t>(out, text.size());
+  PutBinary<uint64_t>(out, text.size());
   out << text;
-  Put<uint64_t>(out, samples.size());
+  PutBinary<uint64_t>(out, samples.size());
   for (const SampleRecord& r : samples) PutRecord(out, r);
   classifier.Write(out);
   std::string bytes = out.str();
@@ -299,7 +295,7 @@ TrackModel TrackModel::FromBytes(std::string bytes, const std::string& path) {
   if (Crc32(bytes) != crc) throw FileError(path, "corrupt or truncated model (CRC mismatch)");
   std::istringstream in(bytes);
   in.seekg(12);
-  const uint64_t text_size = Get<uint64_t>(in, path);
+  const uint64_t text_size = GetModelValue<uint64_t>(in, path);
   if (text_size > bytes.size()) throw FileError(path, "corrupt model (header size)");
   std::string text(text_size, '\0');
   in.read(text.data(), std::streamsize(text_size));
@@ -321,7 +317,7 @@ TrackModel TrackModel::FromBytes(std::string bytes, const std::string& path) {
     std::set<int>& partners = model.ambiguous_views[{parts[0].IntIn(0, labels - 1), parts[1].IntIn(0, 1 << 20)}];
     for (const JsonView& partner : parts[2].Elements()) partners.insert(partner.IntIn(0, labels - 1));
   }
-  const uint64_t n = Get<uint64_t>(in, path);
+  const uint64_t n = GetModelValue<uint64_t>(in, path);
   if (n == 0 || n > bytes.size() / (3 * 4 + 8 * kRecordValues)) throw FileError(path, "corrupt model (sample count)");
   model.samples.reserve(n);
   for (uint64_t i = 0; i < n; ++i) model.samples.push_back(GetRecord(in, path, int(model.labels.size())));

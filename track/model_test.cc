@@ -9,7 +9,7 @@ namespace sleight {
 namespace {
 
 // A grey ellipse of half-axes (rx, ry) on a black 64x64 frame, and its mask.
-void Ellipse(int rx, int ry, Image8* grey, Image8* mask) {
+void DrawEllipse(int rx, int ry, Image8* grey, Image8* mask) {
   *grey = Image8(64, 64, 1);
   *mask = Image8(64, 64, 1);
   for (int y = 0; y < 64; ++y)
@@ -24,10 +24,10 @@ TrackModel TwoSampleModel(const TrainOptions& options) {
   ModelBuilder builder(options);
   Image8 grey, mask;
   SampleRecord record;
-  Ellipse(20, 28, &grey, &mask);
+  DrawEllipse(20, 28, &grey, &mask);
   record.label = builder.LabelIndex("a");
   EXPECT_TRUE(builder.Add(grey, mask, record));
-  Ellipse(28, 16, &grey, &mask);
+  DrawEllipse(28, 16, &grey, &mask);
   record.label = builder.LabelIndex("b");
   EXPECT_TRUE(builder.Add(grey, mask, record));
   return builder.Finish(Json::object());

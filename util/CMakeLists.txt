@@ -6,10 +6,9 @@ target_link_libraries(sleight_util PRIVATE NLopt::nlopt)
 target_compile_definitions(sleight_util PRIVATE SLEIGHT_ASSET_DIR="${SLEIGHT_ASSET_DIR}")
 
 if(SLEIGHT_BUILD_TESTS)
-  sleight_add_test(util json_file_test DEPS sleight_util)
-  sleight_add_test(util atomic_file_test DEPS sleight_util)
-  sleight_add_test(util optimize_test DEPS sleight_util)
-  sleight_add_test(util image_io_test DEPS sleight_util)
+  sleight_add_tests(util TARGET util_tests
+    SOURCES json_file_test.cc atomic_file_test.cc optimize_test.cc image_io_test.cc
+    DEPS sleight_util)
   # OpenImageIO 2.4's PNG reader leaks its error message when libpng
   # longjmps out of a truncated file (suppressed in .ci/lsan.supp by its
   # frame, PNGInput::PngReadCallback); the full unwinder lets the suppression
