@@ -113,13 +113,21 @@ std::vector<Fold> PersonFolds(const std::vector<Photo>& photos, int folds) {
   return out;
 }
 
-// lighting: within each person, leave one lighting condition out.
-std::vector<Fold> LightingFolds(const std::vector<Photo>& photos) {
+// lighting: within each person, leave one lighting condition out. A person
+// photographed in one lighting condition has nothing to train on: skipped,
+// with a note in `skipped`.
+std::vector<Fold> LightingFolds(const std::vector<Photo>& photos, Json* skipped) {
   std::vector<Fold> out;
   for (const std::string& person : People(photos)) {
     std::set<std::string> lightings;
     for (const Photo& p : photos)
       if (p.row.person == person) lightings.insert(p.row.lighting);
+    if (lightings.size() < 2) {
+      const std::string why = "one lighting condition ('" + *lightings.begin() + "'): nothing to train on";
+      std::fprintf(stderr, "eval letters lighting: skipping %s: %s\n", person.c_str(), why.c_str());
+      skipped->push_back({{"person", person}, {"why", why}});
+      continue;
+    }
     for (const std::string& light : lightings) {
       Fold fold{person + " without " + light, {}, {}};
       for (size_t i = 0; i < photos.size(); ++i)
@@ -158,7 +166,8 @@ Classifier TrainOn(const std::vector<Photo>& photos, const std::vector<int>& ind
 
 struct Tally {
   ConfusionMatrix all;
-  std::map<std::string, std::pair<long, long>> person;  // correct, total
+  std::vector<uint8_t> correct;                           // per tested photo
+  std::map<std::string, std::vector<uint8_t>> person;     // the same, per person
   long no_hand = 0;
   Json folds = Json::array();
 };
@@ -171,9 +180,8 @@ void Score(const std::vector<Photo>& photos, const std::vector<int>& test, const
     const int predicted = p.feature.empty() ? -1 : predict(p);
     tally->no_hand += p.feature.empty();
     tally->all.Add(p.label, predicted);
-    auto& [c, t] = tally->person[p.row.person];
-    c += predicted == p.label;
-    ++t;
+    tally->correct.push_back(predicted == p.label);
+    tally->person[p.row.person].push_back(predicted == p.label);
     correct += predicted == p.label;
   }
   tally->folds.push_back({{"fold", fold_name}, {"tested", test.size()},
@@ -219,6 +227,7 @@ int RunEvalLetters(int argc, char** argv) {
                "sleight eval letters");
   std::string data, protocol = "person-cv", report, confusion, work_dir, cache;
   int threads = 0;
+  BootstrapOptions bootstrap;
   ModelOptions model_options;
   model_options.AddTo(app);
   RigOptions rig_options;
@@ -234,12 +243,16 @@ int RunEvalLetters(int argc, char** argv) {
   app.add_option("--work", work_dir, "sim2real: where profiles and databases go (default: a temporary folder)");
   app.add_option("--per-view", synth.per_view, "sim2real: database perturbations per letter and view")->capture_default_str();
   app.add_option("--seed", synth.seed, "sim2real: the database's seed")->capture_default_str();
+  app.add_option("--bootstrap", bootstrap.resamples, "Resamplings of the photos for the 95% intervals")->capture_default_str();
+  app.add_option("--bootstrap-seed", bootstrap.seed, "The resampling's seed")->capture_default_str();
   return RunCommand(app, argc, argv, [&] {
     const auto start = std::chrono::steady_clock::now();
     const TrainOptions train = model_options.Resolve();
     if (protocol != "person-cv" && protocol != "lighting" && protocol != "cross-person" && protocol != "sim2real")
       throw OptionError("--protocol: expected person-cv, lighting, cross-person or sim2real, got '" + protocol + "'");
     if (threads < 0) throw OptionError("--threads: must be >= 0");
+    if (bootstrap.resamples < 100 || bootstrap.resamples > 1000000)
+      throw OptionError("--bootstrap: expected 100..1000000 resamplings, got " + std::to_string(bootstrap.resamples));
     if (confusion.empty() && !report.empty()) confusion = fs::path(report).replace_extension("").string() + "-confusion.png";
     if (!report.empty()) CheckWritable(report);
     if (!confusion.empty()) CheckImageOutput(confusion);
@@ -258,9 +271,19 @@ int RunEvalLetters(int argc, char** argv) {
       fs::create_directories(cache, ec);
       if (ec) throw FileError(cache, "cannot create the cache folder: " + ec.message());
     }
+    // The folds need only the index: an evaluation that cannot run says so
+    // before the photos are segmented.
+    Json skipped = Json::array();
+    std::vector<Fold> folds;
+    if (protocol != "sim2real") {
+      folds = protocol == "person-cv" ? PersonFolds(photos, 5)
+              : protocol == "lighting" ? LightingFolds(photos, &skipped)
+                                       : CrossPersonFolds(photos);
+      if (folds.empty()) throw OptionError("--protocol lighting: no person in " + data + " has two lighting conditions");
+    }
     ComputeFeatures(&photos, train.features, nthreads, data, cache);
 
-    Tally tally{ConfusionMatrix(letters), {}, 0, Json::array()};
+    Tally tally{ConfusionMatrix(letters), {}, {}, 0, Json::array()};
     if (protocol == "sim2real") {
       const HandRig rig = rig_options.Load();
       std::string work = work_dir;
@@ -286,9 +309,6 @@ int RunEvalLetters(int argc, char** argv) {
         std::fprintf(stderr, "sim2real %s: %.3f\n", person.c_str(), tally.folds.back()["accuracy"].get<double>());
       }
     } else {
-      const std::vector<Fold> folds = protocol == "person-cv" ? PersonFolds(photos, 5)
-                                      : protocol == "lighting" ? LightingFolds(photos)
-                                                               : CrossPersonFolds(photos);
       Progress bar("folds", long(folds.size()));
       for (const Fold& fold : folds) {
         const Classifier classifier = TrainOn(photos, fold.train, train.classifier);
@@ -299,12 +319,15 @@ int RunEvalLetters(int argc, char** argv) {
     }
 
     const ConfusionMatrix& cm = tally.all;
-    std::printf("eval letters %s: accuracy %.3f over %ld photos (%ld without a hand found)\n", protocol.c_str(),
-                cm.accuracy(), cm.total(), tally.no_hand);
-    Json per_person = Json::object(), per_letter = Json::object();
-    for (const auto& [person, ct] : tally.person) {
-      per_person[person] = double(ct.first) / std::max(1L, ct.second);
-      std::printf("  %s: %.3f\n", person.c_str(), double(ct.first) / std::max(1L, ct.second));
+    const AccuracyInterval overall = BootstrapAccuracy(tally.correct, bootstrap);
+    std::printf("eval letters %s: accuracy %.3f (95%% interval %.3f-%.3f) over %ld photos (%ld without a hand found)\n",
+                protocol.c_str(), cm.accuracy(), overall.low, overall.high, cm.total(), tally.no_hand);
+    Json per_person = Json::object(), per_person_interval = Json::object(), per_letter = Json::object();
+    for (const auto& [person, correct] : tally.person) {
+      const AccuracyInterval interval = BootstrapAccuracy(correct, bootstrap);
+      per_person[person] = interval.accuracy;
+      per_person_interval[person] = interval.ToJson();
+      std::printf("  %s: %.3f (%.3f-%.3f)\n", person.c_str(), interval.accuracy, interval.low, interval.high);
     }
     std::string worst;
     for (int l = 0; l < cm.n(); ++l) {
@@ -319,8 +342,9 @@ int RunEvalLetters(int argc, char** argv) {
       WriteImage(confusion, cm.Draw("eval letters " + protocol + ": accuracy " + FormatNumber(std::round(cm.accuracy() * 1000) / 1000)));
     if (!report.empty()) {
       Json j{{"format", "sleight-eval-letters"}, {"version", 1}, {"data", data}, {"protocol", protocol},
-             {"accuracy", cm.accuracy()}, {"photos", cm.total()}, {"no_hand", tally.no_hand},
-             {"per_person", per_person}, {"per_letter", per_letter},
+             {"accuracy", cm.accuracy()}, {"interval", overall.ToJson()}, {"photos", cm.total()},
+             {"no_hand", tally.no_hand}, {"per_person", per_person}, {"per_person_interval", per_person_interval},
+             {"skipped", skipped}, {"per_letter", per_letter},
              {"features", train.features.ChannelNames()}, {"method", train.classifier.method},
              {"project_dims", train.classifier.project_dims}, {"neighbours", train.classifier.neighbours},
              {"folds", tally.folds}, {"confusion", cm.ToJson()}, {"confusion_image", confusion},

@@ -8,7 +8,9 @@
 #include <filesystem>
 
 #include "tests/support/test_support.h"
+#include "util/atomic_file.h"
 #include "util/json_file.h"
+#include "util/strings.h"
 
 namespace sleight {
 namespace {
@@ -31,7 +33,15 @@ class MasseyLetters : public ::testing::Test {
     EXPECT_EQ(o.exit_code, 0) << o.output;
     std::printf("%s", o.output.substr(o.output.find("eval letters")).c_str());
     EXPECT_TRUE(fs::exists(fs::path(report).replace_extension("").string() + "-confusion.png"));
-    return ReadJsonFile(report);
+    const Json r = ReadJsonFile(report);
+    // Every report carries the 95% bootstrap interval, overall and per person.
+    const Json& interval = r["interval"];
+    EXPECT_LE(interval["low"].get<double>(), r["accuracy"].get<double>()) << protocol;
+    EXPECT_GE(interval["high"].get<double>(), r["accuracy"].get<double>()) << protocol;
+    EXPECT_LT(interval["high"].get<double>() - interval["low"].get<double>(), 0.1) << protocol;
+    EXPECT_EQ(interval["level"].get<double>(), 0.95);
+    EXPECT_EQ(r["per_person_interval"].size(), r["per_person"].size());
+    return r;
   }
   std::string data_;
   static std::string cache_;
@@ -61,6 +71,50 @@ TEST_F(MasseyLetters, Sim2RealLearnsFromRenderedHandsAlone) {
   // person: far above chance (1/24), though far from real training data.
   const Json s = Eval("sim2real");
   EXPECT_GE(s["accuracy"].get<double>(), 0.35);
+}
+
+TEST_F(MasseyLetters, LightingSkipsAPersonWithOneLightingCondition) {
+  // hand1 in two lighting conditions, hand2 in one: hand2 is skipped with
+  // a note, hand1 is evaluated; with hand2 alone there is nothing to do.
+  const std::string dir = testing::TempDir("massey-one-light");
+  std::string index = "path,class,person,lighting,rep,static_letter\n";
+  auto add = [&](const std::string& person, const std::string& light, const std::string& letter, int rep) {
+    const std::string name = person + "_" + letter + "_" + light + "_seg_" + std::to_string(rep) + "_cropped.jpeg";
+    fs::create_directories(dir + "/" + letter);
+    fs::create_symlink(data_ + "/massey/" + letter + "/" + name, dir + "/" + letter + "/" + name);
+    index += letter + "/" + name + "," + letter + "," + person + "," + light + "," + std::to_string(rep) + ",yes\n";
+  };
+  for (const char* letter : {"a", "b", "l"})
+    for (int rep : {1, 2}) {
+      add("hand1", "bot", letter, rep);
+      add("hand1", "top", letter, rep);
+      add("hand2", "dif", letter, rep);
+    }
+  WriteFileAtomically(dir + "/index.csv", index);
+  const std::string report = dir + "/r.json";
+  const testing::Outcome o = testing::Sleight("eval letters --data " + dir + " --protocol lighting --report " + report);
+  ASSERT_EQ(o.exit_code, 0) << o.output;
+  EXPECT_NE(o.output.find("skipping hand2: one lighting condition ('dif')"), std::string::npos) << o.output;
+  const Json r = ReadJsonFile(report);
+  EXPECT_EQ(r["photos"].get<int>(), 12);
+  ASSERT_EQ(r["per_person"].size(), 1u);
+  EXPECT_TRUE(r["per_person"].contains("hand1"));
+  ASSERT_EQ(r["skipped"].size(), 1u);
+  EXPECT_EQ(r["skipped"][0]["person"], "hand2");
+
+  std::string only_hand2 = "path,class,person,lighting,rep,static_letter\n";
+  for (const std::string& line : SplitString(index, '\n'))
+    if (line.find(",hand2,") != std::string::npos) only_hand2 += line + "\n";
+  WriteFileAtomically(dir + "/index.csv", only_hand2);
+  const testing::Outcome none = testing::Sleight("eval letters --data " + dir + " --protocol lighting");
+  EXPECT_EQ(none.exit_code, 2) << none.output;
+  EXPECT_NE(none.output.find("no person in " + dir + " has two lighting conditions"), std::string::npos) << none.output;
+}
+
+TEST_F(MasseyLetters, BadBootstrapOptionIsNamed) {
+  const testing::Outcome o = testing::Sleight("eval letters --data " + data_ + "/massey --bootstrap 5");
+  EXPECT_EQ(o.exit_code, 2) << o.output;
+  EXPECT_NE(o.output.find("--bootstrap"), std::string::npos) << o.output;
 }
 
 }  // namespace

@@ -1,8 +1,13 @@
 #include "track/confusion.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <opencv2/imgproc.hpp>
+#include <random>
+
+#include "util/error.h"
+#include "util/random.h"
 
 namespace sleight {
 
@@ -73,6 +78,44 @@ Image8 ConfusionMatrix::Draw(const std::string& title) const {
   text("rows: truth, columns: prediction", side / 2, top + cell * n() + 16, 0.4, {90, 90, 90});
   Image8 out(canvas.cols, canvas.rows, 3);
   for (int y = 0; y < canvas.rows; ++y) std::memcpy(out.row(y), canvas.ptr(y), size_t(canvas.cols) * 3);
+  return out;
+}
+
+Json AccuracyInterval::ToJson() const {
+  return {{"accuracy", accuracy}, {"low", low}, {"high", high}, {"level", level}, {"resamples", resamples}};
+}
+
+void BootstrapOptions::Check() const {
+  if (resamples < 100 || resamples > 1000000) throw OptionError("bootstrap resamples: expected 100..1000000");
+  if (!(level > 0 && level < 1)) throw OptionError("bootstrap level: expected a fraction in (0, 1)");
+}
+
+AccuracyInterval BootstrapAccuracy(const std::vector<uint8_t>& correct, const BootstrapOptions& options) {
+  options.Check();
+  AccuracyInterval out;
+  out.resamples = options.resamples;
+  out.level = options.level;
+  const size_t n = correct.size();
+  if (n == 0) return out;
+  long hits = 0;
+  for (uint8_t c : correct) hits += c != 0;
+  out.accuracy = double(hits) / double(n);
+  std::mt19937_64 rng(SplitMix64(options.seed));
+  std::uniform_int_distribution<size_t> pick(0, n - 1);
+  std::vector<double> means(size_t(options.resamples));
+  for (double& mean : means) {
+    long h = 0;
+    for (size_t i = 0; i < n; ++i) h += correct[pick(rng)] != 0;
+    mean = double(h) / double(n);
+  }
+  std::sort(means.begin(), means.end());
+  // The nearest-rank quantiles of the sorted resampled accuracies.
+  auto quantile = [&](double q) {
+    const long k = std::lround(q * double(means.size() - 1));
+    return means[size_t(std::clamp<long>(k, 0, long(means.size()) - 1))];
+  };
+  out.low = quantile((1 - options.level) / 2);
+  out.high = quantile((1 + options.level) / 2);
   return out;
 }
 

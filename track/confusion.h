@@ -2,6 +2,7 @@
 // the picture the evaluation reports show.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -34,5 +35,29 @@ class ConfusionMatrix {
   std::vector<long> counts_, unanswered_;
   long total_ = 0, correct_ = 0;
 };
+
+// A percentile bootstrap interval of an accuracy (Efron and Tibshirani, "An
+// Introduction to the Bootstrap", 1993, section 13.3): the test items are
+// resampled with replacement `resamples` times and the accuracy's
+// (1 - level) / 2 and (1 + level) / 2 quantiles taken. It says how far the
+// figure could move on another draw of photos like these, not on other
+// people.
+struct AccuracyInterval {
+  double accuracy = 0;       // of the items themselves
+  double low = 0, high = 0;  // the interval; all three 0 without items
+  int resamples = 0;
+  double level = 0;
+  Json ToJson() const;  // {"accuracy", "low", "high", "level", "resamples"}
+};
+
+struct BootstrapOptions {
+  int resamples = 2000;  // resamplings of the test items
+  double level = 0.95;   // the interval's coverage
+  uint64_t seed = 1;     // the resampling's seed
+  void Check() const;    // OptionError naming the field
+};
+
+// `correct`: one entry a test item, nonzero where it was recognised.
+AccuracyInterval BootstrapAccuracy(const std::vector<uint8_t>& correct, const BootstrapOptions& options = {});
 
 }  // namespace sleight
