@@ -4,6 +4,7 @@
 
 #include <fcntl.h>
 #include <sys/file.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -104,6 +105,15 @@ TEST(AtomicFile, TemporaryIsLockedWhileWritten) {
       if (e.path().filename().string().rfind(".big.tmp", 0) != 0) continue;
       const int fd = ::open(e.path().c_str(), O_RDONLY);
       if (fd < 0) continue;  // renamed meanwhile
+      // The writer creates the file, then locks it, then writes: an empty
+      // file may be in the instant before its lock (which the pid covers),
+      // and a loaded machine can stretch that instant over many of our
+      // looks. Bytes in it mean the writer held the lock before our look.
+      struct stat st {};
+      if (::fstat(fd, &st) != 0 || st.st_size == 0) {
+        ::close(fd);
+        continue;
+      }
       const bool took = ::flock(fd, LOCK_EX | LOCK_NB) == 0;
       ::close(fd);
       if (!fs::exists(e.path())) continue;  // renamed between our open and lock: not an observation
