@@ -42,12 +42,15 @@ struct Fold {
 // Features of every photo, on all cores.
 // The photo's hand mask: segmented, or read from `cache` if an earlier run
 // left it there (segmentation is most of an evaluation's time).
-HandRegion PhotoRegion(const Photo& photo, const std::string& data, const std::string& cache) {
+HandRegion PhotoRegion(const Photo& photo, const std::string& data, const std::string& cache,
+                       const SegmentationOptions& segmentation) {
   const Image8 rgb = ReadImage8(photo.row.path, 3);
-  if (cache.empty()) return RegionOfPhoto(rgb);
+  if (cache.empty()) return RegionOfPhoto(rgb, {}, segmentation);
   // The photo's path in the folder, escaped into one file name.
   std::string name;
   for (char c : fs::relative(photo.row.path, data).string()) name += c == '%' ? "%25" : c == '/' ? "%2F" : std::string(1, c);
+  // Masks made with another GrabCut size are other masks.
+  if (segmentation.grabcut_hand_side_px > 0) name += ".gc" + std::to_string(segmentation.grabcut_hand_side_px);
   const std::string path = (fs::path(cache) / (name + ".mask.png")).string();
   std::error_code ec;
   if (fs::exists(path, ec)) {
@@ -55,14 +58,14 @@ HandRegion PhotoRegion(const Photo& photo, const std::string& data, const std::s
     if (mask.width != rgb.width || mask.height != rgb.height) throw FileError(path, "a cached mask of another size");
     return RegionFromMask(GreyOf(rgb), mask);
   }
-  const Segmentation s = SegmentSkin(rgb);
+  const Segmentation s = SegmentSkin(rgb, {}, segmentation);
   Image8 mask = s.mask.empty() ? Image8(rgb.width, rgb.height, 1) : s.mask;
   WriteImage(path, mask);
   return RegionFromMask(GreyOf(rgb), mask);
 }
 
 void ComputeFeatures(std::vector<Photo>* photos, const FeatureOptions& features, int threads,
-                     const std::string& data, const std::string& cache) {
+                     const std::string& data, const std::string& cache, const SegmentationOptions& segmentation) {
   Progress bar("features", long(photos->size()));
   std::atomic<size_t> next{0};
   std::exception_ptr failure;
@@ -71,7 +74,7 @@ void ComputeFeatures(std::vector<Photo>* photos, const FeatureOptions& features,
     for (size_t i; (i = next++) < photos->size();) {
       try {
         Photo& p = (*photos)[i];
-        const HandRegion region = PhotoRegion(p, data, cache);
+        const HandRegion region = PhotoRegion(p, data, cache, segmentation);
         if (region.area_px > 0) p.feature = InvariantFeature(region.grey, region.mask, features);
         bar.Add();
       } catch (...) {
@@ -228,6 +231,7 @@ int RunEvalLetters(int argc, char** argv) {
   std::string data, protocol = "person-cv", report, confusion, work_dir, cache;
   int threads = 0;
   BootstrapOptions bootstrap;
+  SegmentationOptions segmentation;
   ModelOptions model_options;
   model_options.AddTo(app);
   RigOptions rig_options;
@@ -243,6 +247,9 @@ int RunEvalLetters(int argc, char** argv) {
   app.add_option("--work", work_dir, "sim2real: where profiles and databases go (default: a temporary folder)");
   app.add_option("--per-view", synth.per_view, "sim2real: database perturbations per letter and view")->capture_default_str();
   app.add_option("--seed", synth.seed, "sim2real: the database's seed")->capture_default_str();
+  app.add_option("--grabcut-side", segmentation.grabcut_hand_side_px,
+                 "Segment the photos with GrabCut at most this many pixels on a side (0: full size)")
+      ->capture_default_str();
   app.add_option("--bootstrap", bootstrap.resamples, "Resamplings of the photos for the 95% intervals")->capture_default_str();
   app.add_option("--bootstrap-seed", bootstrap.seed, "The resampling's seed")->capture_default_str();
   return RunCommand(app, argc, argv, [&] {
@@ -251,6 +258,9 @@ int RunEvalLetters(int argc, char** argv) {
     if (protocol != "person-cv" && protocol != "lighting" && protocol != "cross-person" && protocol != "sim2real")
       throw OptionError("--protocol: expected person-cv, lighting, cross-person or sim2real, got '" + protocol + "'");
     if (threads < 0) throw OptionError("--threads: must be >= 0");
+    if (segmentation.grabcut_hand_side_px != 0 &&
+        (segmentation.grabcut_hand_side_px < 32 || segmentation.grabcut_hand_side_px > 8192))
+      throw OptionError("--grabcut-side: expected 0 (full size) or 32..8192 pixels");
     if (bootstrap.resamples < 100 || bootstrap.resamples > 1000000)
       throw OptionError("--bootstrap: expected 100..1000000 resamplings, got " + std::to_string(bootstrap.resamples));
     if (confusion.empty() && !report.empty()) confusion = fs::path(report).replace_extension("").string() + "-confusion.png";
@@ -281,7 +291,7 @@ int RunEvalLetters(int argc, char** argv) {
                                        : CrossPersonFolds(photos);
       if (folds.empty()) throw OptionError("--protocol lighting: no person in " + data + " has two lighting conditions");
     }
-    ComputeFeatures(&photos, train.features, nthreads, data, cache);
+    ComputeFeatures(&photos, train.features, nthreads, data, cache, segmentation);
 
     Tally tally{ConfusionMatrix(letters), {}, {}, 0, Json::array()};
     if (protocol == "sim2real") {

@@ -119,6 +119,47 @@ BackgroundColors BackgroundOf(const cv::Mat& ycrcb, const cv::Mat& hand, int rad
   return b;
 }
 
+// GrabCut's foreground (255) for `seeds` (GC_* labels) on `image`. It
+// works on the seeds' uncertain region (all but sure background) with a
+// margin of sure background, scaled down so that this window's longer side
+// is at most options.grabcut_hand_side_px (area averaging for the image,
+// nearest neighbour for the seeds); the result is grown back bilinearly,
+// cut at one half and held to the sure seeds. Outside the window is
+// background, as the seeds say.
+cv::Mat GrabCutForeground(const cv::Mat& image, const cv::Mat& seeds, const SegmentationOptions& options) {
+  cv::Mat bgd, fgd;
+  if (options.grabcut_hand_side_px == 0) {
+    cv::Mat labels = seeds.clone();
+    cv::grabCut(image, labels, cv::Rect(), bgd, fgd, options.grabcut_iterations, cv::GC_INIT_WITH_MASK);
+    return (labels == cv::GC_FGD) | (labels == cv::GC_PR_FGD);
+  }
+  cv::Rect window = cv::boundingRect(seeds != cv::GC_BGD);
+  const int margin = std::max(8, std::max(window.width, window.height) / 8);
+  window = cv::Rect(window.x - margin, window.y - margin, window.width + 2 * margin, window.height + 2 * margin) &
+           cv::Rect(0, 0, image.cols, image.rows);
+  const double scale = std::min(1.0, double(options.grabcut_hand_side_px) / std::max(window.width, window.height));
+  const cv::Size small(std::max(1, int(std::lround(window.width * scale))),
+                       std::max(1, int(std::lround(window.height * scale))));
+  cv::Mat small_image, labels;
+  cv::resize(image(window), small_image, small, 0, 0, cv::INTER_AREA);
+  cv::resize(seeds(window), labels, small, 0, 0, cv::INTER_NEAREST);
+  const int background = cv::countNonZero((labels == cv::GC_BGD) | (labels == cv::GC_PR_BGD));
+  const int foreground = cv::countNonZero((labels == cv::GC_FGD) | (labels == cv::GC_PR_FGD));
+  cv::Mat result = cv::Mat::zeros(seeds.size(), CV_8U);
+  if (background < 50 || foreground < 50) {  // GrabCut needs both kinds of samples
+    result.setTo(255, (seeds == cv::GC_FGD) | (seeds == cv::GC_PR_FGD));
+    return result;
+  }
+  cv::grabCut(small_image, labels, cv::Rect(), bgd, fgd, options.grabcut_iterations, cv::GC_INIT_WITH_MASK);
+  const cv::Mat small_foreground = (labels == cv::GC_FGD) | (labels == cv::GC_PR_FGD);
+  cv::Mat grown;
+  cv::resize(small_foreground, grown, window.size(), 0, 0, cv::INTER_LINEAR);
+  result(window).setTo(255, grown >= 128);
+  result.setTo(0, seeds == cv::GC_BGD);
+  result.setTo(255, seeds == cv::GC_FGD);
+  return result;
+}
+
 }  // namespace
 
 double SkinColorModel::Distance2(double cr, double cb) const {
@@ -205,6 +246,8 @@ void SegmentationOptions::Check() const {
   if (!(prior_threshold > 0)) throw OptionError("segmentation: threshold must be positive");
   if (closing_radius_px < 0 || closing_radius_px > 50) throw OptionError("segmentation: closing radius 0..50");
   if (grabcut_iterations < 0 || grabcut_iterations > 20) throw OptionError("segmentation: GrabCut iterations 0..20");
+  if (grabcut_hand_side_px != 0 && (grabcut_hand_side_px < 32 || grabcut_hand_side_px > 8192))
+    throw OptionError("segmentation: GrabCut's hand side 0 (the whole photo at full size) or 32..8192 pixels");
 }
 
 Segmentation SegmentSkin(const Image8& rgb, const SkinColorModel& prior,
@@ -245,12 +288,10 @@ Segmentation SegmentSkin(const Image8& rgb, const SkinColorModel& prior,
     // the gaps between spread fingers. GrabCut needs both kinds of samples.
     const int background = cv::countNonZero((seeds == cv::GC_BGD) | (seeds == cv::GC_PR_BGD));
     if (background > 100) {
-      cv::Mat bgd, fgd;
       // GrabCut seeds its colour models with k-means on OpenCV's per-thread
       // generator: fix it, so that a photo segments the same on any thread.
       cv::theRNG().state = 0x5eed;
-      cv::grabCut(image, seeds, cv::Rect(), bgd, fgd, options.grabcut_iterations, cv::GC_INIT_WITH_MASK);
-      cv::Mat refined = (seeds == cv::GC_FGD) | (seeds == cv::GC_PR_FGD);
+      const cv::Mat refined = GrabCutForeground(image, seeds, options);
       int components = 0;  // the other hands were seeded as background: keep the prior's count
       cv::Mat candidate = LargestComponent(Close(refined, 1), &components);
       if (cv::countNonZero(candidate) > 0) {

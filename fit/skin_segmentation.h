@@ -54,6 +54,11 @@ struct SegmentationOptions {
   int closing_radius_px = 3;       // morphological closing, scaled to a 400-pixel image
   bool refine_with_grabcut = true; // refine on the photo itself
   int grabcut_iterations = 3;
+  // GrabCut works on the window around the hand's uncertain region,
+  // scaled down so that the window's longer side is at most this many
+  // pixels (0: the whole photo at full size). Most of a photo's
+  // segmentation time is GrabCut, which grows with the pixels it labels.
+  int grabcut_hand_side_px = 0;
   double min_area_fraction = 0.01; // a hand smaller than this fraction of the image is "no hand"
   void Check() const;
 };

@@ -99,8 +99,23 @@ TEST(SkinSegmentation, MasseyPhotosOnBlack) {
     for (int y = 0; y < photo.height; ++y)
       for (int x = 0; x < photo.width; ++x)
         reference.at(x, y) = photo.at(x, y, 0) + photo.at(x, y, 1) + photo.at(x, y, 2) > 60 ? 255 : 0;
-    EXPECT_GT(MaskIoU(SegmentSkin(photo).mask, reference), 0.9) << name;
+    const Image8 full = SegmentSkin(photo).mask;
+    EXPECT_GT(MaskIoU(full, reference), 0.9) << name;
+    // GrabCut on a smaller copy finds nearly the same hand.
+    SegmentationOptions small;
+    small.grabcut_hand_side_px = 160;
+    const Image8 reduced = SegmentSkin(photo, {}, small).mask;
+    EXPECT_GT(MaskIoU(reduced, reference), 0.9) << name;
+    EXPECT_GT(MaskIoU(reduced, full), 0.95) << name;
   }
+}
+
+TEST(SkinSegmentation, GrabCutSideIsChecked) {
+  SegmentationOptions options;
+  options.grabcut_hand_side_px = 8;
+  EXPECT_THROW(options.Check(), OptionError);
+  options.grabcut_hand_side_px = 0;
+  EXPECT_NO_THROW(options.Check());
 }
 
 }  // namespace
