@@ -258,11 +258,17 @@ int RunEvalLetters(int argc, char** argv) {
     if (protocol != "person-cv" && protocol != "lighting" && protocol != "cross-person" && protocol != "sim2real")
       throw OptionError("--protocol: expected person-cv, lighting, cross-person or sim2real, got '" + protocol + "'");
     if (threads < 0) throw OptionError("--threads: must be >= 0");
-    if (segmentation.grabcut_hand_side_px != 0 &&
-        (segmentation.grabcut_hand_side_px < 32 || segmentation.grabcut_hand_side_px > 8192))
-      throw OptionError("--grabcut-side: expected 0 (full size) or 32..8192 pixels");
-    if (bootstrap.resamples < 100 || bootstrap.resamples > 1000000)
-      throw OptionError("--bootstrap: expected 100..1000000 resamplings, got " + std::to_string(bootstrap.resamples));
+    // The libraries' own checks, led by the flag that set the value.
+    try {
+      segmentation.Check();
+    } catch (const OptionError& e) {
+      throw OptionError(std::string("--grabcut-side: ") + e.what());
+    }
+    try {
+      bootstrap.Check();
+    } catch (const OptionError& e) {
+      throw OptionError(std::string("--bootstrap: ") + e.what());
+    }
     if (confusion.empty() && !report.empty()) confusion = fs::path(report).replace_extension("").string() + "-confusion.png";
     if (!report.empty()) CheckWritable(report);
     if (!confusion.empty()) CheckImageOutput(confusion);
@@ -289,7 +295,8 @@ int RunEvalLetters(int argc, char** argv) {
       folds = protocol == "person-cv" ? PersonFolds(photos, 5)
               : protocol == "lighting" ? LightingFolds(photos, &skipped)
                                        : CrossPersonFolds(photos);
-      if (folds.empty()) throw OptionError("--protocol lighting: no person in " + data + " has two lighting conditions");
+      if (protocol == "lighting" && folds.empty())
+        throw OptionError("--protocol lighting: no person in " + data + " has two lighting conditions");
     }
     ComputeFeatures(&photos, train.features, nthreads, data, cache, segmentation);
 
