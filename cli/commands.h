@@ -15,6 +15,7 @@ int RunFit(int argc, char** argv);
 struct PhotoIndexRow {
   std::string path;  // joined with the folder
   std::string label, person, lighting;
+  std::string rep;  // the repetition, if the index has the column ("" if not)
 };
 // FileError names index.csv and the line.
 std::vector<PhotoIndexRow> ReadPhotoIndex(const std::string& data_dir);

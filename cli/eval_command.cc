@@ -46,6 +46,7 @@ std::vector<PhotoIndexRow> ReadPhotoIndex(const std::string& data_dir) {
       else if (header[i] == "class") row.label = cells[i];
       else if (header[i] == "person") row.person = cells[i];
       else if (header[i] == "lighting") row.lighting = cells[i];
+      else if (header[i] == "rep") row.rep = cells[i];
     }
     rows.push_back(row);
   }

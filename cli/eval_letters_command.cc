@@ -7,6 +7,7 @@
 #include <cstring>
 #include <filesystem>
 #include <map>
+#include <opencv2/imgproc.hpp>
 #include <set>
 #include <thread>
 
@@ -15,13 +16,17 @@
 #include "cli/track_options.h"
 #include "fit/photo_fit.h"
 #include "models/pose_library.h"
+#include "render/contact_sheet.h"
+#include "synth/database.h"
 #include "synth/generator.h"
+#include "track/augment.h"
 #include "track/confusion.h"
 #include "track/hand_regions.h"
 #include "util/atomic_file.h"
 #include "util/error.h"
 #include "util/image_io.h"
 #include "util/progress.h"
+#include "util/random.h"
 #include "util/strings.h"
 
 namespace sleight::cli {
@@ -191,44 +196,192 @@ void Score(const std::vector<Photo>& photos, const std::vector<int>& test, const
                           {"accuracy", test.empty() ? 0.0 : double(correct) / test.size()}});
 }
 
-// sim2real, for one person: a profile from one of their open-hand photos,
-// a database rendered with it, a model trained on that alone.
-TrackModel Sim2RealModel(const std::vector<PhotoIndexRow>& rows, const std::string& person, const HandRig& rig,
-                         const TrainOptions& train, const SynthOptions& synth, const std::string& work_dir) {
+// A hand as the feature sees it: the grey image inside its mask, the mask's
+// bounding square scaled to size x size.
+Image8 MaskedTile(const Image8& grey, const Image8& mask, int size) {
+  cv::Mat g(grey.height, grey.width, CV_8UC1, const_cast<uint8_t*>(grey.pixels.data()));
+  cv::Mat m(mask.height, mask.width, CV_8UC1, const_cast<uint8_t*>(mask.pixels.data()));
+  cv::Mat masked = cv::Mat::zeros(g.size(), CV_8UC1);
+  g.copyTo(masked, m);
+  const cv::Rect box = cv::boundingRect(m);
+  cv::Mat tile = cv::Mat::zeros(size, size, CV_8UC1);
+  if (box.area() > 0) {
+    const int side = int(std::max(box.width, box.height) * 1.08) + 1;
+    cv::Mat square = cv::Mat::zeros(side, side, CV_8UC1);
+    masked(box).copyTo(square(cv::Rect((side - box.width) / 2, (side - box.height) / 2, box.width, box.height)));
+    cv::resize(square, tile, tile.size(), 0, 0, cv::INTER_AREA);
+  }
+  Image8 out(size, size, 1);
+  std::memcpy(out.pixels.data(), tile.data, out.pixels.size());
+  return out;
+}
+
+// The pairs picture: real photos of each letter beside the database sample
+// nearest each (what the classifier matched), captioned with the answer.
+struct PairsSheet {
+  int per_letter = 2;  // photos per letter and person
+  void AddPerson(const std::vector<Photo>& photos, const std::vector<int>& test, const TrackModel& model,
+                 const std::string& db, const std::string& data, const std::string& cache,
+                 const SegmentationOptions& segmentation, int letters) {
+    std::unique_ptr<DatabaseReader> reader;
+    if (!db.empty()) reader = std::make_unique<DatabaseReader>(db);
+    const long chunk = reader ? reader->manifest().chunk_size : 1, rendered = reader ? reader->manifest().samples : 0;
+    std::map<int, std::vector<int>> shown;  // letter -> photos
+    for (int i : test)
+      if (!photos[i].feature.empty() && int(shown[photos[i].label].size()) < per_letter) shown[photos[i].label].push_back(i);
+    std::vector<SheetTile> person_tiles;
+    for (int l = 0; l < letters; ++l)
+      for (int k = 0; k < per_letter; ++k) {
+        if (k >= int(shown[l].size())) {
+          person_tiles.push_back({Image8(kTile, kTile, 1), ""});
+          person_tiles.push_back({Image8(kTile, kTile, 1), ""});
+          continue;
+        }
+        const Photo& p = photos[shown[l][k]];
+        const HandRegion region = PhotoRegion(p, data, cache, segmentation);
+        const Prediction match = model.classifier.Predict(p.feature);
+        const std::string& answer = model.labels[match.label];
+        person_tiles.push_back({MaskedTile(region.grey, region.mask, kTile), p.row.person + " " + p.row.label});
+        const char* verdict = answer == p.row.label ? "=" : "->";
+        const std::string& nearest = match.sample >= 0 ? model.labels[model.samples[match.sample].label] : answer;
+        char caption[64];
+        // Samples after the database's are the enrolled photos and their variants
+        // (the model's samples are the database's in order, then those).
+        if (match.sample < 0 || match.sample >= rendered) {
+          std::snprintf(caption, sizeof caption, "%s %s photo", verdict, nearest.c_str());
+          person_tiles.push_back({Image8(kTile, kTile, 1), caption});
+          continue;
+        }
+        const std::vector<Sample> samples = reader->ReadChunk(size_t(match.sample / chunk));
+        const Sample& s = samples[size_t(match.sample % chunk)];
+        std::snprintf(caption, sizeof caption, "%s %s %+.0f", verdict, nearest.c_str(), s.params.view_yaw_deg);
+        person_tiles.push_back({MaskedTile(s.grey, s.mask, kTile), caption});
+      }
+    tiles_by_person.push_back(std::move(person_tiles));
+  }
+  // People side by side: each row is one letter.
+  Image8 Compose(const std::string& title) const {
+    std::vector<SheetTile> all;
+    const size_t per_row = 2 * per_letter;
+    const size_t rows = tiles_by_person.empty() ? 0 : tiles_by_person[0].size() / per_row;
+    for (size_t r = 0; r < rows; ++r)
+      for (const auto& person : tiles_by_person)
+        for (size_t c = 0; c < per_row; ++c) all.push_back(person[r * per_row + c]);
+    return ComposeContactSheet(all, int(per_row * tiles_by_person.size()), title);
+  }
+  static constexpr int kTile = 96;
+  std::vector<std::vector<SheetTile>> tiles_by_person;
+};
+
+// sim2real and enrolled, for one person: a profile from one of their
+// open-hand photos and a database rendered with it. Returns the database's folder.
+std::string RenderPersonDatabase(const std::vector<PhotoIndexRow>& rows, const std::string& person, const HandRig& rig,
+                                 const PoseLibrary& library, const SynthOptions& synth, const std::string& work_dir) {
   const PhotoIndexRow* open = nullptr;
   for (const PhotoIndexRow& r : rows)
     if (r.person == person && r.label == "5" && (open == nullptr || r.lighting == "dif")) {
       if (open == nullptr || open->lighting != "dif") open = &r;
     }
-  if (open == nullptr) throw OptionError("--protocol sim2real: person '" + person + "' has no class 5 photo to fit");
+  if (open == nullptr) throw OptionError("--protocol: person '" + person + "' has no class 5 photo to fit a profile to");
   FitProfileOptions fit;
   fit.rig = &rig;
   fit.library = &PoseLibrary::Builtin();
-  std::fprintf(stderr, "sim2real %s: fitting %s\n", person.c_str(), open->path.c_str());
+  std::fprintf(stderr, "%s: fitting %s\n", person.c_str(), open->path.c_str());
   const FitProfileResult fitted = FitProfileFromPhoto(open->path, fit);
   const std::string db = (fs::path(work_dir) / ("db-" + person)).string();
   fitted.profile.Write((fs::path(work_dir) / ("profile-" + person)).string());
-  {
-    Progress bar("synth " + person, synth.total_samples());
+  Progress bar("synth " + person, synth.total_samples());
+  long last = 0;
+  GenerateDatabase(rig, fitted.profile, library, synth, db, [&](long done, long) {
+    bar.Add(done - last);
+    last = done;
+  });
+  bar.Finish();
+  return db;
+}
+
+// The model of one person: their rendered database (if `db` is given) and
+// their enrolled photos with `augment.variants` variants of each.
+TrackModel PersonModel(const HandRig& rig, const std::string& db, const std::vector<Photo>& photos,
+                       const std::vector<int>& enrolled, const std::string& data, const std::string& cache,
+                       const SegmentationOptions& segmentation, const AugmentOptions& augment,
+                       const TrainOptions& train, const std::string& person) {
+  ModelBuilder builder(train);
+  Json provenance{{"person", person}, {"enrolled_photos", enrolled.size()}, {"variants_per_photo", augment.variants}};
+  if (!db.empty()) {
+    Progress bar("train " + person, DatabaseReader(db).manifest().samples);
     long last = 0;
-    GenerateDatabase(rig, fitted.profile, PoseLibrary::Builtin(), synth, db, [&](long done, long) {
+    provenance["database"] = AddDatabase(rig, db, &builder, [&](long done, long) {
       bar.Add(done - last);
       last = done;
     });
     bar.Finish();
   }
-  Progress bar("train " + person, synth.total_samples());
-  long last = 0;
-  return TrainFromDatabase(rig, db, train, [&](long done, long) {
-    bar.Add(done - last);
-    last = done;
-  });
+  for (size_t k = 0; k < enrolled.size(); ++k) {
+    const Photo& p = photos[enrolled[k]];
+    if (p.feature.empty()) continue;
+    const HandRegion region = PhotoRegion(p, data, cache, segmentation);
+    SampleRecord record;
+    record.label = builder.LabelIndex(p.row.label);
+    builder.Add(region.grey, region.mask, record);
+    AugmentOptions each = augment;
+    each.seed = SplitMix64(augment.seed + k);
+    for (const GreyAndMask& v : AugmentHand(region.grey, region.mask, each)) builder.Add(v.grey, v.mask, record);
+  }
+  return builder.Finish(provenance);
+}
+
+// Repetitions in order: as numbers where both are.
+bool RepBefore(const std::string& a, const std::string& b) {
+  char *end_a = nullptr, *end_b = nullptr;
+  const long x = std::strtol(a.c_str(), &end_a, 10), y = std::strtol(b.c_str(), &end_b, 10);
+  if (!a.empty() && !b.empty() && *end_a == '\0' && *end_b == '\0') return x < y;
+  return a < b;
+}
+
+// enrolled: per person, the first repetition of each letter in one lighting
+// condition (`lighting`, or the person's first if they lack it) enrols; a
+// letter with no photo in it enrols its first photo in another (noted).
+// Every other photo of theirs is tested.
+Fold EnrolmentOf(const std::vector<Photo>& photos, const std::string& person, const std::string& lighting) {
+  std::set<std::string> lightings;
+  for (const Photo& p : photos)
+    if (p.row.person == person) lightings.insert(p.row.lighting);
+  const std::string used = lightings.count(lighting) ? lighting : *lightings.begin();
+  // Per letter the photo to enrol: in `used` first, then by lighting and repetition.
+  auto before = [&](const Photo& a, const Photo& b) {
+    if ((a.row.lighting == used) != (b.row.lighting == used)) return a.row.lighting == used;
+    if (a.row.lighting != b.row.lighting) return a.row.lighting < b.row.lighting;
+    return RepBefore(a.row.rep, b.row.rep);
+  };
+  std::map<int, int> first;  // letter -> photo
+  for (size_t i = 0; i < photos.size(); ++i) {
+    const Photo& p = photos[i];
+    if (p.row.person != person) continue;
+    auto it = first.find(p.label);
+    if (it == first.end() || before(p, photos[it->second])) first[p.label] = int(i);
+  }
+  Fold fold{person + " enrolled in " + used, {}, {}};
+  std::set<int> enrolled;
+  for (const auto& [letter, i] : first) {
+    fold.train.push_back(i);
+    enrolled.insert(i);
+    if (photos[i].row.lighting != used)
+      std::fprintf(stderr, "eval letters enrolled: %s has no '%s' photo of %s; enrolling %s\n", person.c_str(),
+                   used.c_str(), photos[i].row.label.c_str(), photos[i].row.path.c_str());
+  }
+  for (size_t i = 0; i < photos.size(); ++i)
+    if (photos[i].row.person == person && !enrolled.count(int(i))) fold.test.push_back(int(i));
+  return fold;
 }
 
 int RunEvalLetters(int argc, char** argv) {
   CLI::App app("Letter recognition on a folder of labelled photos (index.csv of path, class, person, lighting).",
                "sleight eval letters");
-  std::string data, protocol = "person-cv", report, confusion, work_dir, cache;
+  std::string data, protocol = "person-cv", report, confusion, work_dir, cache, pairs, enrol_lighting = "dif";
+  AugmentOptions augment;
+  augment.variants = 100;  // chosen on hand1 (README)
+  bool enrol_renders = true;
   int threads = 0;
   BootstrapOptions bootstrap;
   SegmentationOptions segmentation;
@@ -236,17 +389,21 @@ int RunEvalLetters(int argc, char** argv) {
   model_options.AddTo(app);
   RigOptions rig_options;
   rig_options.AddTo(app);
-  SynthOptions synth;
-  synth.per_view = 20;
+  DatabaseOptions database(/*per_view=*/20);  // sim2real's
   app.add_option("--data", data, "Folder with index.csv")->required();
-  app.add_option("--protocol", protocol, "person-cv, lighting, cross-person or sim2real")->capture_default_str();
+  app.add_option("--protocol", protocol, "person-cv, lighting, cross-person, sim2real or enrolled")->capture_default_str();
   app.add_option("--report", report, "Write the figures as JSON (and the confusion picture beside it)");
   app.add_option("--confusion", confusion, "Write the confusion matrix picture here");
   app.add_option("--cache", cache, "Keep each photo's segmentation here and reuse it next time");
   app.add_option("--threads", threads, "Feature threads (0: one per core)")->capture_default_str();
-  app.add_option("--work", work_dir, "sim2real: where profiles and databases go (default: a temporary folder)");
-  app.add_option("--per-view", synth.per_view, "sim2real: database perturbations per letter and view")->capture_default_str();
-  app.add_option("--seed", synth.seed, "sim2real: the database's seed")->capture_default_str();
+  app.add_option("--work", work_dir, "sim2real, enrolled: where profiles and databases go (default: a temporary folder)");
+  app.add_option("--pairs", pairs, "sim2real, enrolled: write each letter's photos beside their nearest matches here");
+  app.add_option("--enrol-lighting", enrol_lighting, "enrolled: the lighting condition the enrolment photos come from")
+      ->capture_default_str();
+  app.add_option("--enrol-variants", augment.variants, "enrolled: variants of each enrolment photo in the model")
+      ->capture_default_str();
+  app.add_option("--enrol-renders", enrol_renders, "enrolled: the rendered database in the model too")->capture_default_str();
+  database.AddTo(app);
   app.add_option("--grabcut-side", segmentation.grabcut_hand_side_px,
                  "Segment the photos with GrabCut at most this many pixels on a side (0: full size)")
       ->capture_default_str();
@@ -255,8 +412,16 @@ int RunEvalLetters(int argc, char** argv) {
   return RunCommand(app, argc, argv, [&] {
     const auto start = std::chrono::steady_clock::now();
     const TrainOptions train = model_options.Resolve();
-    if (protocol != "person-cv" && protocol != "lighting" && protocol != "cross-person" && protocol != "sim2real")
-      throw OptionError("--protocol: expected person-cv, lighting, cross-person or sim2real, got '" + protocol + "'");
+    SynthOptions synth = database.Resolve();
+    const PoseLibrary library = database.Library();
+    if (protocol != "person-cv" && protocol != "lighting" && protocol != "cross-person" && protocol != "sim2real" &&
+        protocol != "enrolled")
+      throw OptionError("--protocol: expected person-cv, lighting, cross-person, sim2real or enrolled, got '" + protocol + "'");
+    try {
+      augment.Check();
+    } catch (const OptionError& e) {
+      throw OptionError(std::string("--enrol-variants: ") + e.what());
+    }
     if (threads < 0) throw OptionError("--threads: must be >= 0");
     // The libraries' own checks, led by the flag that set the value.
     try {
@@ -272,6 +437,11 @@ int RunEvalLetters(int argc, char** argv) {
     if (confusion.empty() && !report.empty()) confusion = fs::path(report).replace_extension("").string() + "-confusion.png";
     if (!report.empty()) CheckWritable(report);
     if (!confusion.empty()) CheckImageOutput(confusion);
+    if (!pairs.empty()) {
+      if (protocol != "sim2real" && protocol != "enrolled")
+        throw OptionError("--pairs: only with --protocol sim2real or enrolled");
+      CheckImageOutput(pairs);
+    }
     const int nthreads = threads > 0 ? threads : int(std::max(1u, std::thread::hardware_concurrency()));
 
     const std::vector<PhotoIndexRow> rows = ReadPhotoIndex(data);
@@ -291,7 +461,8 @@ int RunEvalLetters(int argc, char** argv) {
     // before the photos are segmented.
     Json skipped = Json::array();
     std::vector<Fold> folds;
-    if (protocol != "sim2real") {
+    const bool rendered = protocol == "sim2real" || protocol == "enrolled";  // per-person models, made here
+    if (!rendered) {
       folds = protocol == "person-cv" ? PersonFolds(photos, 5)
               : protocol == "lighting" ? LightingFolds(photos, &skipped)
                                        : CrossPersonFolds(photos);
@@ -301,10 +472,10 @@ int RunEvalLetters(int argc, char** argv) {
     ComputeFeatures(&photos, train.features, nthreads, data, cache, segmentation);
 
     Tally tally{ConfusionMatrix(letters), {}, {}, 0, Json::array()};
-    if (protocol == "sim2real") {
+    if (rendered) {
       const HandRig rig = rig_options.Load();
       std::string work = work_dir;
-      if (work.empty()) work = (fs::temp_directory_path() / ("sleight-sim2real-" + std::to_string(::getpid()))).string();
+      if (work.empty()) work = (fs::temp_directory_path() / ("sleight-" + protocol + "-" + std::to_string(::getpid()))).string();
       // A temporary work folder goes, however the evaluation ends.
       struct Cleanup {
         std::string dir;
@@ -314,17 +485,27 @@ int RunEvalLetters(int argc, char** argv) {
         }
       } cleanup{work_dir.empty() ? work : ""};
       synth.threads = nthreads;
+      PairsSheet pairs_sheet;
       for (const std::string& person : People(photos)) {
-        const TrackModel model = Sim2RealModel(rows, person, rig, train, synth, work);
-        std::vector<int> test;
-        for (size_t i = 0; i < photos.size(); ++i)
-          if (photos[i].row.person == person) test.push_back(int(i));
-        Score(photos, test, [&](const Photo& p) {
+        Fold fold{protocol + " " + person, {}, {}};
+        if (protocol == "enrolled") {
+          fold = EnrolmentOf(photos, person, enrol_lighting);
+        } else {
+          for (size_t i = 0; i < photos.size(); ++i)
+            if (photos[i].row.person == person) fold.test.push_back(int(i));
+        }
+        const std::string db =
+            protocol == "enrolled" && !enrol_renders ? "" : RenderPersonDatabase(rows, person, rig, library, synth, work);
+        const TrackModel model = PersonModel(rig, db, photos, fold.train, data, cache, segmentation, augment, train, person);
+        Score(photos, fold.test, [&](const Photo& p) {
           const std::string& name = model.labels[model.classifier.Predict(p.feature).label];
           return int(std::find(letters.begin(), letters.end(), name) - letters.begin());
-        }, "sim2real " + person, &tally);
-        std::fprintf(stderr, "sim2real %s: %.3f\n", person.c_str(), tally.folds.back()["accuracy"].get<double>());
+        }, fold.name, &tally);
+        std::fprintf(stderr, "%s: %.3f\n", fold.name.c_str(), tally.folds.back()["accuracy"].get<double>());
+        if (!pairs.empty())
+          pairs_sheet.AddPerson(photos, fold.test, model, db, data, cache, segmentation, int(letters.size()));
       }
+      if (!pairs.empty()) WriteImage(pairs, pairs_sheet.Compose(protocol + ": photos and their nearest renders"));
     } else {
       Progress bar("folds", long(folds.size()));
       for (const Fold& fold : folds) {

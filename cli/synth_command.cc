@@ -11,6 +11,7 @@
 
 #include "cli/commands.h"
 #include "cli/common.h"
+#include "cli/track_options.h"
 #include "fit/user_profile.h"
 #include "models/collision.h"
 #include "models/rig_loader.h"
@@ -43,43 +44,22 @@ void ParseShard(const std::string& text, SynthOptions* options) {
 int RunGenerate(int argc, char** argv) {
   CLI::App app("Generate a training database for a user profile: letters x views x perturbations.",
                "sleight synth");
-  std::string profile_dir, out, report, letters_arg, pitches = "0", shard, library_path;
-  SynthOptions options;
+  std::string profile_dir, out, report, shard;
+  DatabaseOptions database;
   app.add_option("--profile", profile_dir, "The user profile folder (sleight fit)")->required();
   app.add_option("--out", out, "The database folder")->required();
-  app.add_option("--per-view", options.per_view, "Perturbations per letter and view")->capture_default_str();
-  app.add_option("--views", options.views, "Yaw angles over +- --yaw-range")->capture_default_str();
-  app.add_option("--yaw-range", options.yaw_range_deg, "Degrees either side of the front")->capture_default_str();
-  app.add_option("--pitches", pitches, "Comma-separated camera pitches (a yaw x pitch grid)")->capture_default_str();
-  app.add_option("--letters", letters_arg, "Comma-separated library entries (default: the 24 letters)");
-  app.add_option("--library", library_path, "A pose library file to add to the built-in one");
-  app.add_option("--size", options.size, "Image width and height")->capture_default_str();
-  app.add_option("--seed", options.seed, "Seed of every random choice")->capture_default_str();
-  app.add_option("--threads", options.threads, "Render threads (0: one per core)")->capture_default_str();
+  database.AddTo(app);
+  app.add_option("--threads", database.synth.threads, "Render threads (0: one per core)")->capture_default_str();
   app.add_option("--shard", shard, "Write part i of N (i/N); join the parts with sleight synth merge");
   app.add_option("--report", report, "Write counts and speed as JSON");
-  app.add_option("--chunk-size", options.chunk_size, "Samples per chunk file (the unit of resuming)")->capture_default_str();
-  PerturbationOptions& p = options.perturbation;
-  app.add_option("--group-sigma", p.group_sigma_deg, "Flexion shared by fingers that curl alike, degrees")->capture_default_str();
-  app.add_option("--joint-sigma", p.joint_sigma_deg, "Independent flexion per joint, degrees")->capture_default_str();
-  app.add_option("--thumb-sigma", p.thumb_sigma_deg, "Per thumb DoF, degrees")->capture_default_str();
-  app.add_option("--shape-sigma", p.shape_sigma, "Per shape multiplier, relative")->capture_default_str();
-  app.add_option("--light-angle", p.light_angle_deg, "Light direction jitter, degrees")->capture_default_str();
-  app.add_option("--skin-jitter", p.skin_jitter, "Skin tone jitter per channel, relative")->capture_default_str();
-  app.add_option("--noise", p.noise_sigma_max, "Camera noise up to this sigma, grey levels")->capture_default_str();
-  app.add_option("--defocus", p.defocus_sigma_max, "Defocus blur up to this sigma, pixels")->capture_default_str();
-  app.add_option("--motion-blur", p.motion_blur_max_px, "Motion blur up to this length, pixels")->capture_default_str();
-  app.add_option("--roll", p.roll_deg, "In-plane rotation within +- degrees")->capture_default_str();
-  app.add_option("--scale-jitter", p.scale_jitter, "Camera distance jitter, relative")->capture_default_str();
+  app.add_option("--chunk-size", database.synth.chunk_size, "Samples per chunk file (the unit of resuming)")
+      ->capture_default_str();
   return RunCommand(app, argc, argv, [&] {
-    options.pitches_deg = ParseNumberList(pitches, "--pitches");
-    if (!letters_arg.empty()) options.letters = SplitString(letters_arg, ',');
+    SynthOptions options = database.Resolve();
     ParseShard(shard, &options);
     options.Check();
     if (!report.empty()) CheckWritable(report);
-    const PoseLibrary library = LoadPoseLibrary(library_path);
-    for (const std::string& l : options.letters)
-      if (!library.Has(l)) throw OptionError("--letters: the pose library has no entry '" + l + "'");
+    const PoseLibrary library = database.Library();
     const UserProfile profile = UserProfile::Read(profile_dir);
     const HandRig rig = LoadDefaultRig(profile.hand);
     Progress bar("synth", options.total_samples() / options.shard_count + 1);

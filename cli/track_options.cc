@@ -1,5 +1,8 @@
 #include "cli/track_options.h"
 
+#include "util/error.h"
+#include "util/strings.h"
+
 namespace sleight::cli {
 
 TrainOptions ModelOptions::Defaults() { return TrainOptions{}; }
@@ -45,6 +48,47 @@ TrainOptions ModelOptions::Resolve() const {
   if (!channels.empty()) o.features.channels = FeatureOptions::ParseChannels(channels);
   o.Check();
   return o;
+}
+
+void DatabaseOptions::AddTo(CLI::App& app) {
+  SynthOptions& o = synth;
+  app.add_option("--per-view", o.per_view, "Perturbations per letter and view")->capture_default_str();
+  app.add_option("--views", o.views, "Yaw angles over +- --yaw-range")->capture_default_str();
+  app.add_option("--yaw-range", o.yaw_range_deg, "Degrees either side of the front")->capture_default_str();
+  app.add_option("--pitches", pitches, "Comma-separated camera pitches (a yaw x pitch grid)")->capture_default_str();
+  app.add_option("--letters", letters, "Comma-separated library entries (default: the 24 letters)");
+  app.add_option("--library", library_path, "A pose library file to add to the built-in one");
+  app.add_option("--size", o.size, "Image width and height")->capture_default_str();
+  app.add_option("--seed", o.seed, "Seed of every random choice")->capture_default_str();
+  PerturbationOptions& p = o.perturbation;
+  app.add_option("--group-sigma", p.group_sigma_deg, "Flexion shared by fingers that curl alike, degrees")->capture_default_str();
+  app.add_option("--joint-sigma", p.joint_sigma_deg, "Independent flexion per joint, degrees")->capture_default_str();
+  app.add_option("--spread-sigma", p.spread_sigma_deg, "Abduction shared by all fingers, degrees")->capture_default_str();
+  app.add_option("--thumb-sigma", p.thumb_sigma_deg, "Per thumb DoF, degrees")->capture_default_str();
+  app.add_option("--shape-sigma", p.shape_sigma, "Per shape multiplier, relative")->capture_default_str();
+  app.add_option("--light-angle", p.light_angle_deg, "Light direction jitter, degrees")->capture_default_str();
+  app.add_option("--skin-jitter", p.skin_jitter, "Skin tone jitter per channel, relative")->capture_default_str();
+  app.add_option("--noise", p.noise_sigma_max, "Camera noise up to this sigma, grey levels")->capture_default_str();
+  app.add_option("--defocus", p.defocus_sigma_max, "Defocus blur up to this sigma, pixels")->capture_default_str();
+  app.add_option("--motion-blur", p.motion_blur_max_px, "Motion blur up to this length, pixels")->capture_default_str();
+  app.add_option("--roll", p.roll_deg, "In-plane rotation within +- degrees")->capture_default_str();
+  app.add_option("--scale-jitter", p.scale_jitter, "Camera distance jitter, relative")->capture_default_str();
+}
+
+SynthOptions DatabaseOptions::Resolve() const {
+  SynthOptions o = synth;
+  o.pitches_deg = ParseNumberList(pitches, "--pitches");
+  if (!letters.empty()) o.letters = SplitString(letters, ',');
+  o.Check();
+  return o;
+}
+
+PoseLibrary DatabaseOptions::Library() const {
+  PoseLibrary library = LoadPoseLibrary(library_path);
+  if (!letters.empty())
+    for (const std::string& l : SplitString(letters, ','))
+      if (!library.Has(l)) throw OptionError("--letters: the pose library has no entry '" + l + "'");
+  return library;
 }
 
 }  // namespace sleight::cli

@@ -6,6 +6,8 @@
 #include <CLI/CLI.hpp>
 #include <string>
 
+#include "models/pose_library.h"
+#include "synth/generator.h"
 #include "track/model.h"
 
 namespace sleight::cli {
@@ -19,6 +21,20 @@ struct ModelOptions {
   TrainOptions Resolve() const;
   static TrainOptions Defaults();
   static TrainOptions Paper();
+};
+
+// What a database is rendered with: the options `synth` and `eval letters
+// --protocol sim2real` share (views, perturbations, letters, library).
+struct DatabaseOptions {
+  SynthOptions synth;
+  std::string pitches = "0", letters, library_path;
+  explicit DatabaseOptions(int per_view = SynthOptions{}.per_view) { synth.per_view = per_view; }
+  void AddTo(CLI::App& app);
+  // The options after --pitches and --letters are parsed and checked
+  // (OptionError naming the flag).
+  SynthOptions Resolve() const;
+  // The built-in library plus --library; OptionError for a --letters entry it lacks.
+  PoseLibrary Library() const;
 };
 
 }  // namespace sleight::cli

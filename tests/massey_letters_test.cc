@@ -9,6 +9,7 @@
 
 #include "tests/support/test_support.h"
 #include "util/atomic_file.h"
+#include "util/image_io.h"
 #include "util/json_file.h"
 #include "util/strings.h"
 
@@ -69,8 +70,26 @@ TEST_F(MasseyLetters, DefaultConfigurationMeetsTheFloors) {
 TEST_F(MasseyLetters, Sim2RealLearnsFromRenderedHandsAlone) {
   // Trained only on a database rendered from one open-hand photo per
   // person: far above chance (1/24), though far from real training data.
-  const Json s = Eval("sim2real");
+  const std::string pairs = testing::TempDir("massey-pairs") + "/pairs.png";
+  const Json s = Eval("sim2real", "--pairs " + pairs);
   EXPECT_GE(s["accuracy"].get<double>(), 0.35);
+  // The photos beside their nearest renders: a row per letter, two photos
+  // and their matches per person.
+  const Image8 sheet = ReadImage8(pairs, 3);
+  EXPECT_GE(sheet.width, 8 * 96);
+  EXPECT_GE(sheet.height, 24 * 96);
+}
+
+TEST_F(MasseyLetters, EnrolmentWithOnePhotoPerLetterBeatsRendersAlone) {
+  // One labelled photo per letter (the first repetition in diffuse light)
+  // and their variants, with the rendered database: the rest of the person's
+  // photos, in every lighting. hand2 has no diffuse-light t: its first t in
+  // another lighting enrols instead.
+  const Json e = Eval("enrolled");
+  EXPECT_GE(e["accuracy"].get<double>(), 0.77);
+  EXPECT_EQ(e["photos"].get<int>(), 1195 - 2 * 24);
+  EXPECT_EQ(e["folds"].size(), 2u);
+  EXPECT_NE(e["folds"][0]["fold"].get<std::string>().find("enrolled in dif"), std::string::npos);
 }
 
 TEST_F(MasseyLetters, LightingSkipsAPersonWithOneLightingCondition) {

@@ -1,0 +1,39 @@
+// Variants of one labelled photo's hand: what lets a handful of real photos
+// (the paper's conclusion, section 9: real images and renderings together)
+// stand for the ways the same letter looks another time. Each variant turns
+// the hand a little in the image plane, foreshortens it as a small turn
+// about the vertical would, changes its contrast and sharpness, and moves
+// the mask's edge by a pixel or two, as another segmentation would.
+#pragma once
+
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include "util/image.h"
+
+namespace sleight {
+
+struct AugmentOptions {
+  int variants = 40;            // per photo (the photo itself is not among them)
+  double roll_deg = 12;         // in-plane rotation within +- this
+  double squash = 0.15;         // width times 1 - U(0, squash): a small turn
+  double gain = 0.25;           // grey levels times 1 +- U(0, gain)
+  double gamma = 0.3;           // and raised to exp(+- U(0, gamma))
+  double blur_sigma_max = 1.2;  // Gaussian blur, pixels
+  double noise_sigma_max = 5;   // camera noise, grey levels
+  int mask_edge_px = 2;         // the mask eroded or dilated by up to this
+  uint64_t seed = 1;
+  void Check() const;           // OptionError naming the field
+};
+
+struct GreyAndMask {
+  Image8 grey, mask;  // one size, one channel; mask 255 on the hand
+};
+
+// `variants` variants of the hand in (grey, mask); deterministic in the
+// seed. The images may be of any size; each variant is as large as needed
+// to hold the turned hand.
+std::vector<GreyAndMask> AugmentHand(const Image8& grey, const Image8& mask, const AugmentOptions& options = {});
+
+}  // namespace sleight
