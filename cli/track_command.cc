@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <optional>
 
 #include "cli/commands.h"
@@ -22,7 +23,9 @@
 #include "util/error.h"
 #include "util/image_io.h"
 #include "util/json_file.h"
+#include "track/augment.h"
 #include "util/progress.h"
+#include "util/random.h"
 #include "util/strings.h"
 
 namespace sleight::cli {
@@ -30,8 +33,10 @@ namespace fs = std::filesystem;
 namespace {
 
 // Adds the letter photos of a folder with index.csv (the Massey layout):
-// segmented, no pose (the letter's library configuration stands in).
-long AddPhotos(const std::string& dir, ModelBuilder* builder) {
+// segmented, no pose (the letter's library configuration stands in), and
+// `variants` variants of each (track/augment.h).
+// Returns the photos with a hand and the variants added.
+std::pair<long, long> AddPhotos(const std::string& dir, int variants, uint64_t seed, ModelBuilder* builder) {
   std::vector<PhotoIndexRow> rows;
   const std::vector<std::string>& letters = StaticLetters();
   for (const PhotoIndexRow& row : ReadPhotoIndex(dir))
@@ -39,8 +44,9 @@ long AddPhotos(const std::string& dir, ModelBuilder* builder) {
   if (rows.empty()) throw FileError(dir + "/index.csv", "no photos of the 24 static letters");
   std::vector<int> labels;
   for (const PhotoIndexRow& row : rows) labels.push_back(builder->LabelIndex(row.label));
+  std::vector<GreyAndMask> hands(rows.size());  // kept for the variants
   Progress bar("photos", long(rows.size()));
-  const long added = builder->AddMany(
+  const long photos = builder->AddMany(
       long(rows.size()),
       [&](long i, Image8* grey, Image8* mask, SampleRecord* record) {
         const Image8 rgb = ReadImage8(rows[i].path, 3);
@@ -48,12 +54,45 @@ long AddPhotos(const std::string& dir, ModelBuilder* builder) {
         if (s.mask.empty()) return false;
         *grey = GreyOf(rgb);
         *mask = s.mask;
+        if (variants > 0) hands[i] = {*grey, *mask};
         record->label = labels[i];
         return true;
       },
       [&](long) { bar.Add(); });
   bar.Finish();
-  return added;
+  if (variants == 0) return {photos, 0};
+  Progress variant_bar("variants", long(rows.size()) * variants);
+  const long added = builder->AddMany(
+      long(rows.size()) * variants,
+      [&](long i, Image8* grey, Image8* mask, SampleRecord* record) {
+        const GreyAndMask& hand = hands[i / variants];
+        if (hand.mask.empty()) return false;
+        AugmentOptions one;
+        one.variants = 1;
+        one.seed = SplitMix64(seed + uint64_t(i));
+        std::vector<GreyAndMask> v = AugmentHand(hand.grey, hand.mask, one);
+        if (v.empty()) return false;
+        *grey = std::move(v[0].grey);
+        *mask = std::move(v[0].mask);
+        record->label = labels[i / variants];
+        return true;
+      },
+      [&](long) { variant_bar.Add(); });
+  variant_bar.Finish();
+  return {photos, added};
+}
+
+// Enrolment (a few labelled photos beside a rendered database) wants many
+// variants of each photo; a folder with many photos of each letter has the
+// variety already. Measured on the Massey photos (README, "Enrolment").
+int AutoVariants(const std::string& dir) {
+  std::map<std::string, int> per_letter;
+  const std::vector<std::string>& letters = StaticLetters();
+  for (const PhotoIndexRow& row : ReadPhotoIndex(dir))
+    if (std::find(letters.begin(), letters.end(), row.label) != letters.end()) ++per_letter[row.label];
+  long photos = 0;
+  for (const auto& [letter, n] : per_letter) photos += n;
+  return per_letter.empty() || photos > 3 * long(per_letter.size()) ? 0 : 100;
 }
 
 int RunTrain(int argc, char** argv) {
@@ -63,9 +102,14 @@ int RunTrain(int argc, char** argv) {
   model_options.AddTo(app);
   RigOptions rig_options;
   rig_options.AddTo(app);
-  int threads = 0;
+  int threads = 0, variants = -1;
+  uint64_t seed = 1;
   app.add_option("database", db, "A database folder (sleight synth)");
   app.add_option("--images", images, "A folder of labelled photos with index.csv (path, class, person, ...)");
+  app.add_option("--variants", variants,
+                 "Variants of each photo (-1: 100 for at most 3 photos a letter, as in enrolment, else 0)")
+      ->capture_default_str();
+  app.add_option("--seed", seed, "The variants' seed")->capture_default_str();
   app.add_option("--out", out, "The model file")->required();
   app.add_option("--threads", threads, "Feature threads (0: one per core)")->capture_default_str();
   return RunCommand(app, argc, argv, [&] {
@@ -73,6 +117,9 @@ int RunTrain(int argc, char** argv) {
     options.threads = threads;
     options.Check();
     if (db.empty() && images.empty()) throw OptionError("train: give a database folder, --images, or both");
+    if (variants < -1 || variants > 10000) throw OptionError("--variants: must be -1 (auto) or 0..10000");
+    if (variants != 0 && images.empty()) variants = 0;
+    if (variants == -1) variants = AutoVariants(images);
     CheckWritable(out);
     // Photos join the database's samples without a pose: a frame matching
     // one takes its letter's library configuration and interpolated geometry.
@@ -89,9 +136,10 @@ int RunTrain(int argc, char** argv) {
       bar.Finish();
     }
     if (!images.empty()) {
-      const long added = AddPhotos(images, &builder);
-      std::fprintf(stderr, "train: %ld photos with a hand\n", added);
+      const auto [photos, added] = AddPhotos(images, variants, seed, &builder);
+      std::fprintf(stderr, "train: %ld photos with a hand, and %ld variants of them\n", photos, added);
       provenance["images"] = images;
+      provenance["variants"] = variants;
     }
     const TrackModel model = builder.Finish(provenance);
     model.Write(out);

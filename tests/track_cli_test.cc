@@ -86,7 +86,12 @@ TEST_F(TrackCli, TrainsOnADatabaseAndLabelledPhotosTogether) {
   WriteFileAtomically(dir + "/index.csv", index);
   const Outcome o = Sleight("train " + Path("db") + " --images " + dir + " --out " + Path("both.bin"));
   ASSERT_EQ(o.exit_code, 0) << o.output;
-  EXPECT_NE(o.output.find("3 photos with a hand"), std::string::npos) << o.output;
+  // Three photos of a letter: enrolment, where each photo brings 100 variants.
+  EXPECT_NE(o.output.find("3 photos with a hand, and 300 variants"), std::string::npos) << o.output;
+  const Outcome none = Sleight("train " + Path("db") + " --images " + dir + " --variants 0 --out " + Path("none.bin"));
+  EXPECT_NE(none.output.find("3 photos with a hand, and 0 variants"), std::string::npos) << none.output;
+  ExpectOneError(Sleight("train " + Path("db") + " --images " + dir + " --variants -5 --out " + Path("x.bin")), 2,
+                 "--variants");
   const Outcome c = Sleight("classify " + Path("both.bin") + " " + Path("frames/frame-000003.png"));
   ASSERT_EQ(c.exit_code, 0) << c.output;
   EXPECT_NE(c.output.find(": c"), std::string::npos) << c.output;
