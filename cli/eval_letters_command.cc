@@ -7,6 +7,7 @@
 #include <cstring>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <opencv2/imgproc.hpp>
 #include <set>
 #include <thread>
@@ -17,6 +18,7 @@
 #include "fit/photo_fit.h"
 #include "models/pose_library.h"
 #include "render/contact_sheet.h"
+#include "render/cv_image.h"
 #include "synth/database.h"
 #include "synth/generator.h"
 #include "track/augment.h"
@@ -44,13 +46,16 @@ struct Fold {
   std::vector<int> train, test;  // photo indices
 };
 
-// Features of every photo, on all cores.
 // The photo's hand mask: segmented, or read from `cache` if an earlier run
-// left it there (segmentation is most of an evaluation's time).
-HandRegion PhotoRegion(const Photo& photo, const std::string& data, const std::string& cache,
-                       const SegmentationOptions& segmentation) {
-  const Image8 rgb = ReadImage8(photo.row.path, 3);
-  if (cache.empty()) return RegionOfPhoto(rgb, {}, segmentation);
+// left it there (segmentation is most of an evaluation's time). Empty (all
+// zero) if no hand was found.
+Image8 PhotoMask(const Photo& photo, const Image8& rgb, const std::string& data, const std::string& cache,
+                 const SegmentationOptions& segmentation) {
+  auto segment = [&] {
+    const Segmentation s = SegmentSkin(rgb, {}, segmentation);
+    return s.mask.empty() ? Image8(rgb.width, rgb.height, 1) : s.mask;
+  };
+  if (cache.empty()) return segment();
   // The photo's path in the folder, escaped into one file name.
   std::string name;
   for (char c : fs::relative(photo.row.path, data).string()) name += c == '%' ? "%25" : c == '/' ? "%2F" : std::string(1, c);
@@ -59,16 +64,22 @@ HandRegion PhotoRegion(const Photo& photo, const std::string& data, const std::s
   const std::string path = (fs::path(cache) / (name + ".mask.png")).string();
   std::error_code ec;
   if (fs::exists(path, ec)) {
-    const Image8 mask = ReadImage8(path, 1);
+    Image8 mask = ReadImage8(path, 1);
     if (mask.width != rgb.width || mask.height != rgb.height) throw FileError(path, "a cached mask of another size");
-    return RegionFromMask(GreyOf(rgb), mask);
+    return mask;
   }
-  const Segmentation s = SegmentSkin(rgb, {}, segmentation);
-  Image8 mask = s.mask.empty() ? Image8(rgb.width, rgb.height, 1) : s.mask;
+  Image8 mask = segment();
   WriteImage(path, mask);
-  return RegionFromMask(GreyOf(rgb), mask);
+  return mask;
 }
 
+HandRegion PhotoRegion(const Photo& photo, const std::string& data, const std::string& cache,
+                       const SegmentationOptions& segmentation) {
+  const Image8 rgb = ReadImage8(photo.row.path, 3);
+  return RegionFromMask(GreyOf(rgb), PhotoMask(photo, rgb, data, cache, segmentation));
+}
+
+// Features of every photo, on all cores.
 void ComputeFeatures(std::vector<Photo>* photos, const FeatureOptions& features, int threads,
                      const std::string& data, const std::string& cache, const SegmentationOptions& segmentation) {
   Progress bar("features", long(photos->size()));
@@ -274,9 +285,9 @@ struct PairsSheet {
 };
 
 // sim2real and enrolled, for one person: a profile from one of their
-// open-hand photos and a database rendered with it. Returns the database's folder.
-std::string RenderPersonDatabase(const std::vector<PhotoIndexRow>& rows, const std::string& person, const HandRig& rig,
-                                 const PoseLibrary& library, const SynthOptions& synth, const std::string& work_dir) {
+// open-hand photos (written to work_dir/profile-PERSON).
+UserProfile FitPersonProfile(const std::vector<PhotoIndexRow>& rows, const std::string& person, const HandRig& rig,
+                             const std::string& work_dir) {
   const PhotoIndexRow* open = nullptr;
   for (const PhotoIndexRow& r : rows)
     if (r.person == person && r.label == "5" && (open == nullptr || r.lighting == "dif")) {
@@ -288,11 +299,74 @@ std::string RenderPersonDatabase(const std::vector<PhotoIndexRow>& rows, const s
   fit.library = &PoseLibrary::Builtin();
   std::fprintf(stderr, "%s: fitting %s\n", person.c_str(), open->path.c_str());
   const FitProfileResult fitted = FitProfileFromPhoto(open->path, fit);
-  const std::string db = (fs::path(work_dir) / ("db-" + person)).string();
   fitted.profile.Write((fs::path(work_dir) / ("profile-" + person)).string());
+  return fitted.profile;
+}
+
+// The person's own letters: each enrolment photo's configuration fitted to
+// its silhouette from the library's letter, with the person's shape
+// (FitConfiguration), on all cores. Draws the fits, photo by photo, into
+// `sheet_path`.
+PoseLibrary FitLetters(const HandRig& rig, const PoseLibrary& library, const HandShape& shape,
+                       const std::vector<Photo>& photos, const std::vector<int>& enrolled, const std::string& data,
+                       const std::string& cache, const SegmentationOptions& segmentation, int threads,
+                       const std::string& person, const std::string& sheet_path) {
+  std::vector<FitResult> fits(enrolled.size());
+  std::vector<SheetTile> tiles(enrolled.size());
+  Progress bar("fit letters " + person, long(enrolled.size()));
+  std::atomic<size_t> next{0};
+  std::exception_ptr failure;
+  std::mutex mutex;
+  auto work = [&] {
+    for (size_t k; (k = next++) < enrolled.size();) {
+      try {
+        const Photo& p = photos[enrolled[k]];
+        const Image8 rgb = ReadImage8(p.row.path, 3);
+        const Image8 mask = PhotoMask(p, rgb, data, cache, segmentation);
+        fits[k] = FitConfiguration(rig, mask, shape, library.Get(p.row.label).pose);
+        char caption[64];
+        std::snprintf(caption, sizeof caption, "%s IoU %.2f", p.row.label.c_str(), fits[k].summary.photo_iou);
+        Image8 overlay = DrawFitOverlay(rgb, fits[k].fitted_mask, mask);
+        cv::Mat small;
+        cv::resize(View(overlay), small, cv::Size(160, 160), 0, 0, cv::INTER_AREA);
+        tiles[k] = {ToImage(small), caption};
+        bar.Add();
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (!failure) failure = std::current_exception();
+        next = enrolled.size();
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+  bar.Finish();
+  if (failure) std::rethrow_exception(failure);
+  PoseLibrary own;
+  double iou = 0;
+  for (size_t k = 0; k < enrolled.size(); ++k) {
+    LibraryPose entry = library.Get(photos[enrolled[k]].row.label);
+    entry.pose = fits[k].pose;
+    entry.pose.translation_m = glm::dvec3(0);
+    entry.notes = "fitted to " + photos[enrolled[k]].row.path;
+    own.Set(entry);
+    iou += fits[k].summary.photo_iou;
+  }
+  std::fprintf(stderr, "%s: %zu letters fitted, mean IoU %.3f\n", person.c_str(), enrolled.size(),
+               enrolled.empty() ? 0.0 : iou / enrolled.size());
+  if (!sheet_path.empty()) WriteImage(sheet_path, ComposeContactSheet(tiles, 8, person + ": letters fitted to the enrolment photos"));
+  return own;
+}
+
+// A database of the profile's hand over the library's letters, in work_dir/db-PERSON.
+std::string RenderPersonDatabase(const HandRig& rig, const UserProfile& profile, const PoseLibrary& library,
+                                 const SynthOptions& synth, const std::string& work_dir, const std::string& person) {
+  const std::string db = (fs::path(work_dir) / ("db-" + person)).string();
   Progress bar("synth " + person, synth.total_samples());
   long last = 0;
-  GenerateDatabase(rig, fitted.profile, library, synth, db, [&](long done, long) {
+  GenerateDatabase(rig, profile, library, synth, db, [&](long done, long) {
     bar.Add(done - last);
     last = done;
   });
@@ -381,7 +455,8 @@ int RunEvalLetters(int argc, char** argv) {
   std::string data, protocol = "person-cv", report, confusion, work_dir, cache, pairs, enrol_lighting = "dif";
   AugmentOptions augment;
   augment.variants = 100;  // chosen on hand1 (README)
-  bool enrol_renders = true;
+  bool enrol_renders = true, enrol_fit = true;
+  std::string letters_from;
   int threads = 0;
   BootstrapOptions bootstrap;
   SegmentationOptions segmentation;
@@ -403,6 +478,10 @@ int RunEvalLetters(int argc, char** argv) {
   app.add_option("--enrol-variants", augment.variants, "enrolled: variants of each enrolment photo in the model")
       ->capture_default_str();
   app.add_option("--enrol-renders", enrol_renders, "enrolled: the rendered database in the model too")->capture_default_str();
+  app.add_option("--enrol-fit", enrol_fit, "enrolled: render the person's own letters, fitted to the enrolment photos")
+      ->capture_default_str();
+  app.add_option("--letters-from", letters_from,
+                 "sim2real: render everyone with this person's letters, fitted to their enrolment photos (not tested)");
   database.AddTo(app);
   app.add_option("--grabcut-side", segmentation.grabcut_hand_side_px,
                  "Segment the photos with GrabCut at most this many pixels on a side (0: full size)")
@@ -457,6 +536,13 @@ int RunEvalLetters(int argc, char** argv) {
       fs::create_directories(cache, ec);
       if (ec) throw FileError(cache, "cannot create the cache folder: " + ec.message());
     }
+    if (!letters_from.empty()) {
+      if (protocol != "sim2real") throw OptionError("--letters-from: only with --protocol sim2real");
+      const std::vector<std::string> people = People(photos);
+      if (std::find(people.begin(), people.end(), letters_from) == people.end())
+        throw OptionError("--letters-from: no person '" + letters_from + "' in " + data + "/index.csv");
+      if (people.size() < 2) throw OptionError("--letters-from: nobody else to test in " + data);
+    }
     // The folds need only the index: an evaluation that cannot run says so
     // before the photos are segmented.
     Json skipped = Json::array();
@@ -486,7 +572,18 @@ int RunEvalLetters(int argc, char** argv) {
       } cleanup{work_dir.empty() ? work : ""};
       synth.threads = nthreads;
       PairsSheet pairs_sheet;
+      // sim2real --letters-from Q: Q's letters, fitted to Q's enrolment
+      // photos, stand in for the library's for everyone else (Q is not tested).
+      std::optional<PoseLibrary> borrowed;
+      if (!letters_from.empty()) {
+        const UserProfile q = FitPersonProfile(rows, letters_from, rig, work);
+        borrowed = library;
+        borrowed->Merge(FitLetters(rig, library, q.shape, photos, EnrolmentOf(photos, letters_from, enrol_lighting).train,
+                                   data, cache, segmentation, nthreads, letters_from,
+                                   (fs::path(work) / ("letters-" + letters_from + ".png")).string()));
+      }
       for (const std::string& person : People(photos)) {
+        if (person == letters_from) continue;
         Fold fold{protocol + " " + person, {}, {}};
         if (protocol == "enrolled") {
           fold = EnrolmentOf(photos, person, enrol_lighting);
@@ -494,8 +591,15 @@ int RunEvalLetters(int argc, char** argv) {
           for (size_t i = 0; i < photos.size(); ++i)
             if (photos[i].row.person == person) fold.test.push_back(int(i));
         }
-        const std::string db =
-            protocol == "enrolled" && !enrol_renders ? "" : RenderPersonDatabase(rows, person, rig, library, synth, work);
+        std::string db;
+        if (protocol == "sim2real" || enrol_renders) {
+          const UserProfile profile = FitPersonProfile(rows, person, rig, work);
+          PoseLibrary own = borrowed ? *borrowed : library;
+          if (protocol == "enrolled" && enrol_fit)
+            own.Merge(FitLetters(rig, library, profile.shape, photos, fold.train, data, cache, segmentation, nthreads,
+                                 person, (fs::path(work) / ("letters-" + person + ".png")).string()));
+          db = RenderPersonDatabase(rig, profile, own, synth, work, person);
+        }
         const TrackModel model = PersonModel(rig, db, photos, fold.train, data, cache, segmentation, augment, train, person);
         Score(photos, fold.test, [&](const Photo& p) {
           const std::string& name = model.labels[model.classifier.Predict(p.feature).label];

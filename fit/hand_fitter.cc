@@ -6,6 +6,7 @@
 #include <opencv2/imgproc.hpp>
 #include <random>
 
+#include "models/collision.h"
 #include "render/cv_image.h"
 #include "render/renderer.h"
 #include "util/error.h"
@@ -396,6 +397,173 @@ FitResult FitHand(const HandRig& rig, const Image8& target_mask, const HandPose&
   summary.evaluations = total_evaluations;
 
   FromParams(x, &result.pose, &result.shape);
+  result.camera = options.camera.ForImage(target_mask.width, target_mask.height);
+  RenderRequest request;
+  request.pose = result.pose;
+  request.shape = result.shape;
+  request.camera = result.camera;
+  request.outputs = kOutputMask;
+  result.fitted_mask = renderer.Render(request).mask;
+  Image8 target = target_mask;
+  for (uint8_t& m : target.pixels) m = m >= 128 ? 255 : 0;
+  summary.photo_iou = MaskIoU(result.fitted_mask, target);
+  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return result;
+}
+
+void ConfigurationFitOptions::Check() const {
+  if (resolutions.empty()) throw OptionError("resolutions: give at least one");
+  for (int r : resolutions)
+    if (r < 16 || r > 1024) throw OptionError("resolutions: each must be 16..1024");
+  if (max_evaluations < 100) throw OptionError("max_evaluations: must be at least 100");
+  if (!(edge_weight >= 0)) throw OptionError("edge_weight: must be >= 0");
+  if (!(prior_weight >= 0)) throw OptionError("prior_weight: must be >= 0");
+  if (!(collision_penalty >= 0)) throw OptionError("collision_penalty: must be >= 0");
+  camera.Check();
+}
+
+namespace {
+
+// The configuration fit's parameters: the wrist (absolute), then changes
+// to the start's angles.
+enum : int {
+  kCTx, kCTy, kCRoll, kCYaw, kCPitch, kCScale,
+  kCMcp0,                 // index..pinky MCP flexion change
+  kCPip0 = kCMcp0 + 4,    // index..pinky PIP flexion change (DIP follows at 0.7)
+  kCAbd0 = kCPip0 + 4,    // index..pinky spread change
+  kCThumb0 = kCAbd0 + 4,  // thumb CMC flex, CMC abd, MCP, IP changes
+  kCNumParams = kCThumb0 + 4,
+};
+constexpr int kThumbDofs[4] = {kThumbCmcFlex, kThumbCmcAbd, kThumbMcpFlex, kThumbIpFlex};
+
+HandPose ConfigurationPose(const HandPose& start, const std::vector<double>& x) {
+  HandPose pose = start;
+  pose.translation_m = {x[kCTx], x[kCTy], 0.0};
+  pose.roll_deg = x[kCRoll];
+  pose.yaw_deg = x[kCYaw];
+  pose.pitch_deg = x[kCPitch];
+  auto add = [&](int dof, double change) {
+    const DofLimit& l = DofLimits(dof);
+    pose.angles_deg[dof] = std::clamp(start.angles_deg[dof] + change, l.min_deg, l.max_deg);
+  };
+  for (int f = 0; f < 4; ++f) {
+    const Finger finger = Finger(f + 1);
+    add(FingerDof(finger, 0), x[kCMcp0 + f]);
+    add(FingerDof(finger, 1), x[kCAbd0 + f]);
+    add(FingerDof(finger, 2), x[kCPip0 + f]);
+    add(FingerDof(finger, 3), 0.7 * x[kCPip0 + f]);
+  }
+  for (int k = 0; k < 4; ++k) add(kThumbDofs[k], x[kCThumb0 + k]);
+  return pose;
+}
+
+}  // namespace
+
+FitResult FitConfiguration(const HandRig& rig, const Image8& target_mask, const HandShape& shape,
+                           const HandPose& start, const ConfigurationFitOptions& options) {
+  options.Check();
+  if (target_mask.empty() || target_mask.channels != 1)
+    throw OptionError("fit: the target mask must be a non-empty one-channel image");
+  long area = 0;
+  for (uint8_t m : target_mask.pixels) area += m >= 128;
+  if (area < 64) throw OptionError("fit: the photo's hand mask is empty or too small to fit");
+  const auto t0 = std::chrono::steady_clock::now();
+  Renderer renderer(rig);
+  const CollisionChecker collisions(rig, shape);
+
+  std::vector<double> x(kCNumParams, 0.0), lower(kCNumParams), upper(kCNumParams), step(kCNumParams);
+  x[kCRoll] = start.roll_deg;
+  x[kCYaw] = start.yaw_deg;
+  x[kCPitch] = start.pitch_deg;
+  x[kCScale] = shape.scale;
+  auto bound = [&](int i, double lo, double hi, double s) { lower[i] = lo, upper[i] = hi, step[i] = s; };
+  bound(kCTx, -0.4, 0.4, 0.01);
+  bound(kCTy, -0.4, 0.4, 0.01);
+  bound(kCRoll, start.roll_deg - 60, start.roll_deg + 60, 8);
+  bound(kCYaw, start.yaw_deg - 60, start.yaw_deg + 60, 10);
+  bound(kCPitch, start.pitch_deg - 40, start.pitch_deg + 40, 8);
+  bound(kCScale, 0.4, 2.5, 0.05 * shape.scale);
+  for (int i = kCMcp0; i < kCNumParams; ++i) bound(i, -60, 60, 10);
+  for (int f = 0; f < 4; ++f) bound(kCAbd0 + f, -20, 20, 5);
+
+  auto full_cost = [&](SilhouetteCost& cost, const std::vector<double>& v, double* iou) {
+    const HandPose pose = ConfigurationPose(start, v);
+    HandShape s = shape;
+    s.scale = v[kCScale];
+    double prior = 0;
+    for (int i = kCMcp0; i < kCNumParams; ++i) prior += (v[i] / 30) * (v[i] / 30);
+    double c = cost(pose, s, iou) + options.prior_weight * prior / (kCNumParams - kCMcp0);
+    if (options.collision_penalty > 0 && collisions.Collides(pose)) c += options.collision_penalty;
+    return c;
+  };
+
+  FitResult result;
+  FitSummary& summary = result.summary;
+  int budget = options.max_evaluations, total = 0;
+  auto run = [&](SilhouetteCost& cost, const std::vector<int>& free, int evaluations, int stage) {
+    std::vector<double> sub, lo, hi, st, full = x;
+    for (int i : free) sub.push_back(x[i]), lo.push_back(lower[i]), hi.push_back(upper[i]), st.push_back(step[i]);
+    MinimizeOptions minimize;
+    minimize.algorithm = Optimizer::kNelderMead;
+    minimize.lower = lo;
+    minimize.upper = hi;
+    minimize.initial_step = st;
+    minimize.max_evaluations = std::max(50, std::min(evaluations, budget));
+    minimize.relative_tolerance = 1e-4;
+    minimize.cost_tolerance = 0;
+    const MinimizeSummary s = Minimize(
+        [&](const std::vector<double>& v) {
+          for (size_t k = 0; k < free.size(); ++k) full[free[k]] = v[k];
+          return full_cost(cost, full, nullptr);
+        },
+        &sub, minimize);
+    for (size_t k = 0; k < free.size(); ++k) x[free[k]] = sub[k];
+    budget -= s.evaluations;
+    total += s.evaluations;
+    summary.termination = s.termination;
+    summary.stages.push_back("stage " + std::to_string(stage) + ": " + s.OneLine());
+  };
+
+  const std::vector<int> placement = {kCTx, kCTy, kCRoll, kCScale, kCYaw, kCPitch};
+  std::vector<int> everything(kCNumParams);
+  for (int i = 0; i < kCNumParams; ++i) everything[i] = i;
+  int stage = 0;
+  for (size_t level = 0; level < options.resolutions.size(); ++level) {
+    SilhouetteCost cost(renderer, target_mask, options.resolutions[level], options.camera, options.edge_weight);
+    if (level == 0) {
+      // A first placement from the masks' centroids and areas.
+      const Moments target = MomentsOf(cost.target());
+      const double depth = cost.camera().weak_depth_m;
+      for (int round = 0; round < 3; ++round) {
+        full_cost(cost, x, nullptr);
+        const cv::Mat rendered = View(cost.LastMask()) > 0;
+        if (cv::countNonZero(rendered) == 0) {
+          x[kCTx] = x[kCTy] = 0;
+          continue;
+        }
+        const Moments now = MomentsOf(rendered);
+        if (round == 0) x[kCScale] = std::clamp(x[kCScale] * std::sqrt(target.area / now.area), 0.4, 2.5);
+        x[kCTx] += (target.cx - now.cx) * depth / cost.camera().intrinsics.fx;
+        x[kCTy] -= (target.cy - now.cy) * depth / cost.camera().intrinsics.fy;
+      }
+      summary.initial_cost = full_cost(cost, x, &summary.initial_iou);
+      run(cost, placement, budget / 8, stage++);
+    }
+    const bool finest = level + 1 == options.resolutions.size();
+    if (!finest) {
+      run(cost, everything, budget / 2, stage++);
+      continue;
+    }
+    // Nelder-Mead's simplex collapses in 22 dimensions; a fresh one from
+    // the best point goes on where the first stalled.
+    run(cost, everything, budget / 2, stage++);
+    run(cost, everything, budget, stage++);
+    summary.final_cost = full_cost(cost, x, &summary.final_iou);
+  }
+  summary.evaluations = total;
+  result.pose = ConfigurationPose(start, x);
+  result.shape = shape;
+  result.shape.scale = x[kCScale];
   result.camera = options.camera.ForImage(target_mask.width, target_mask.height);
   RenderRequest request;
   request.pose = result.pose;

@@ -69,6 +69,27 @@ using FitProgress = std::function<void(int stage, int evaluations, double cost, 
 FitResult FitHand(const HandRig& rig, const Image8& target_mask, const HandPose& start,
                   const FitOptions& options = {}, const FitProgress& progress = nullptr);
 
+// Fitting one letter's configuration to a photo of it (enrolment, the
+// issue on rendered databases): the user's shape is kept (its scale still
+// moves, standing in for the unknown distance); the wrist's placement and
+// orientation, each finger's flexion (MCP, and PIP with DIP following) and
+// spread, and the thumb's four joints move away from the letter's library
+// configuration, within the joint limits, pulled back to it by a weak prior,
+// and kept out of deep collision between fingers.
+struct ConfigurationFitOptions {
+  std::vector<int> resolutions{64, 128};  // coarse to fine, the longer image side
+  int max_evaluations = 10000;
+  double edge_weight = 1.0;
+  double prior_weight = 0.05;      // per 30 degrees of change, mean over the angles
+  double collision_penalty = 0.2;  // added while two fingers' phalanges overlap deeply
+  PhotoCamera camera;
+  void Check() const;              // OptionError naming the field
+};
+
+// The fitted pose keeps `start`'s angles where the fit does not move them.
+FitResult FitConfiguration(const HandRig& rig, const Image8& target_mask, const HandShape& shape,
+                           const HandPose& start, const ConfigurationFitOptions& options = {});
+
 // The photo with the fitted silhouette's outline (green) and the photo's
 // mask outline (magenta) drawn over it.
 Image8 DrawFitOverlay(const Image8& photo_rgb, const Image8& fitted_mask, const Image8& photo_mask);

@@ -8,6 +8,7 @@
 #include "fit/user_profile.h"
 #include "models/pose_library.h"
 #include "models/rig_loader.h"
+#include "render/renderer.h"
 #include "tests/support/test_support.h"
 #include "util/atomic_file.h"
 #include "util/error.h"
@@ -45,6 +46,50 @@ TEST_F(FitterTest, RecoversShapeAndPoseOfRenderedPhotos) {
     EXPECT_FALSE(fit.summary.termination.empty());
     EXPECT_GT(fit.summary.stages.size(), 2u);
   }
+}
+
+TEST_F(FitterTest, ConfigurationFitFindsHowThisPersonMakesALetter) {
+  // A "v" made the way the library does not: fingers spread wider, the
+  // thumb further out, the wrist turned. Rendered as a photo's mask, it is
+  // fitted from the library's v with the shape known.
+  const HandPose library_v = PoseLibrary::Builtin().Get("v").pose;
+  HandPose truth = library_v;
+  truth.mcp_abd(Finger::kIndex) += 10;
+  truth.mcp_abd(Finger::kMiddle) -= 8;
+  truth.angle(kThumbCmcAbd) -= 20;
+  truth.roll_deg = 12;
+  truth.yaw_deg = 15;
+  HandShape shape;
+  shape.scale = 1.1;
+  Renderer renderer(rig_);
+  RenderRequest request;
+  request.pose = truth;
+  request.shape = shape;
+  request.camera = PhotoCamera{}.ForImage(240, 240);
+  request.outputs = kOutputMask;
+  const Image8 mask = renderer.Render(request).mask;
+  request.pose = library_v;
+  const double start_iou = MaskIoU(renderer.Render(request).mask, mask);
+  const FitResult fit = FitConfiguration(rig_, mask, shape, library_v);
+  EXPECT_GE(fit.summary.photo_iou, 0.9) << fit.summary.OneLine();
+  EXPECT_GT(fit.summary.photo_iou, start_iou + 0.1);
+  EXPECT_LT(fit.summary.final_cost, fit.summary.initial_cost);
+  // The spread moves toward the truth (a silhouette leaves some of it to
+  // the wrist's turn: the fit recovers half to two thirds of the change).
+  const auto abd = [](const HandPose& p, Finger f) { return p.angles_deg[FingerDof(f, 1)]; };
+  const double spread = abd(fit.pose, Finger::kIndex) - abd(fit.pose, Finger::kMiddle);
+  const double true_spread = abd(truth, Finger::kIndex) - abd(truth, Finger::kMiddle);
+  const double library_spread = abd(library_v, Finger::kIndex) - abd(library_v, Finger::kMiddle);
+  EXPECT_GT(spread, library_spread + 0.4 * (true_spread - library_spread)) << fit.summary.OneLine();
+  EXPECT_LT(spread, true_spread + 5) << fit.summary.OneLine();
+  // Within the joint limits everywhere.
+  for (int d = 0; d < kNumFingerDofs; ++d) {
+    EXPECT_GE(fit.pose.angles_deg[d], DofLimits(d).min_deg) << d;
+    EXPECT_LE(fit.pose.angles_deg[d], DofLimits(d).max_deg) << d;
+  }
+  ConfigurationFitOptions bad;
+  bad.max_evaluations = 5;
+  EXPECT_THROW(FitConfiguration(rig_, mask, shape, library_v, bad), OptionError);
 }
 
 TEST_F(FitterTest, AnEmptyMaskIsAnError) {
