@@ -455,7 +455,7 @@ int RunEvalLetters(int argc, char** argv) {
   std::string data, protocol = "person-cv", report, confusion, work_dir, cache, pairs, enrol_lighting = "dif";
   AugmentOptions augment;
   augment.variants = 100;  // chosen on hand1 (README)
-  bool enrol_renders = true, enrol_fit = true;
+  bool enrol_renders = true, enrol_fit = false;  // the fit: measured, does not pay (README)
   std::string letters_from;
   int threads = 0;
   BootstrapOptions bootstrap;
@@ -476,6 +476,8 @@ int RunEvalLetters(int argc, char** argv) {
   app.add_option("--enrol-lighting", enrol_lighting, "enrolled: the lighting condition the enrolment photos come from")
       ->capture_default_str();
   app.add_option("--enrol-variants", augment.variants, "enrolled: variants of each enrolment photo in the model")
+      ->capture_default_str();
+  app.add_option("--enrol-gradient", augment.gradient, "enrolled: the variants' light gradient across the hand")
       ->capture_default_str();
   app.add_option("--enrol-renders", enrol_renders, "enrolled: the rendered database in the model too")->capture_default_str();
   app.add_option("--enrol-fit", enrol_fit, "enrolled: render the person's own letters, fitted to the enrolment photos")

@@ -16,6 +16,7 @@ void AugmentOptions::Check() const {
   if (!(squash >= 0 && squash < 0.9)) throw OptionError("squash: must be in [0, 0.9)");
   if (!(gain >= 0 && gain < 1)) throw OptionError("gain: must be in [0, 1)");
   if (!(gamma >= 0 && gamma <= 2)) throw OptionError("gamma: must be 0..2");
+  if (!(gradient >= 0 && gradient < 1)) throw OptionError("gradient: must be in [0, 1)");
   if (!(blur_sigma_max >= 0 && blur_sigma_max <= 10)) throw OptionError("blur_sigma_max: must be 0..10");
   if (!(noise_sigma_max >= 0 && noise_sigma_max <= 50)) throw OptionError("noise_sigma_max: must be 0..50");
   if (mask_edge_px < 0 || mask_edge_px > 20) throw OptionError("mask_edge_px: must be 0..20");
@@ -41,6 +42,7 @@ std::vector<GreyAndMask> AugmentHand(const Image8& grey, const Image8& mask, con
     const double blur = Uniform(rng, 0, options.blur_sigma_max);
     const double noise = Uniform(rng, 0, options.noise_sigma_max);
     const int edge = int(std::lround(Uniform(rng, -options.mask_edge_px - 0.49, options.mask_edge_px + 0.49)));
+    const double slope = Uniform(rng, 0, options.gradient), light_angle = Uniform(rng, 0, 2 * M_PI);
     // Squash across the hand's column, then turn, about the mask's centroid.
     cv::Mat a = cv::getRotationMatrix2D(centre, roll, 1.0);
     a.at<double>(0, 0) *= squash;
@@ -61,6 +63,17 @@ std::vector<GreyAndMask> AugmentHand(const Image8& grey, const Image8& mask, con
     g2.convertTo(f, CV_32F, 1 / 255.0);
     cv::pow(f, gamma, f);
     f *= 255 * gain;
+    if (slope > 0) {
+      // The ramp runs across the hand's extent on the canvas (its centroid
+      // is the canvas's centre; the extent about the original's diagonal / 2).
+      const double half = 0.5 * std::hypot(g.cols, g.rows) * squash;
+      const double ux = std::cos(light_angle) / half, uy = std::sin(light_angle) / half;
+      for (int y = 0; y < f.rows; ++y) {
+        float* row = f.ptr<float>(y);
+        for (int x = 0; x < f.cols; ++x)
+          row[x] *= float(std::max(0.0, 1 + slope * ((x - side / 2.0) * ux + (y - side / 2.0) * uy)));
+      }
+    }
     if (blur > 0.05) cv::GaussianBlur(f, f, cv::Size(), blur);
     if (noise > 0.05) {
       cv::Mat n(f.size(), CV_32F);

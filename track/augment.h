@@ -2,7 +2,7 @@
 // (the paper's conclusion, section 9: real images and renderings together)
 // stand for the ways the same letter looks another time. Each variant turns
 // the hand a little in the image plane, foreshortens it as a small turn
-// about the vertical would, changes its contrast and sharpness, and moves
+// about the vertical would, changes its contrast, lighting and sharpness, and moves
 // the mask's edge by a pixel or two, as another segmentation would.
 #pragma once
 
@@ -20,6 +20,9 @@ struct AugmentOptions {
   double squash = 0.15;         // width times 1 - U(0, squash): a small turn
   double gain = 0.25;           // grey levels times 1 +- U(0, gain)
   double gamma = 0.3;           // and raised to exp(+- U(0, gamma))
+  // Light from one side: grey levels times 1 + g t, t from -1 to 1 across
+  // the hand in a random direction, g in U(0, gradient).
+  double gradient = 0;
   double blur_sigma_max = 1.2;  // Gaussian blur, pixels
   double noise_sigma_max = 5;   // camera noise, grey levels
   int mask_edge_px = 2;         // the mask eroded or dilated by up to this
