@@ -501,7 +501,8 @@ int RunEvalLetters(int argc, char** argv) {
     try {
       augment.Check();
     } catch (const OptionError& e) {
-      throw OptionError(std::string("--enrol-variants: ") + e.what());
+      const std::string what = e.what();  // "FIELD: ..."
+      throw OptionError((what.rfind("gradient", 0) == 0 ? "--enrol-gradient: " : "--enrol-variants: ") + what);
     }
     if (threads < 0) throw OptionError("--threads: must be >= 0");
     // The libraries' own checks, led by the flag that set the value.

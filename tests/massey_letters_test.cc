@@ -130,6 +130,25 @@ TEST_F(MasseyLetters, LightingSkipsAPersonWithOneLightingCondition) {
   EXPECT_NE(none.output.find("no person in " + dir + " has two lighting conditions"), std::string::npos) << none.output;
 }
 
+TEST_F(MasseyLetters, BadRenderedProtocolOptionsAreNamedBeforeAnyWork) {
+  // Each refused from the index alone, in well under the seconds that
+  // segmentation would take.
+  const std::string base = "eval letters --data " + data_ + "/massey ";
+  for (const auto& [args, flag] : std::vector<std::pair<std::string, std::string>>{
+           {"--protocol sim2real --letters-from nobody", "--letters-from"},
+           {"--protocol lighting --letters-from hand1", "--letters-from"},
+           {"--protocol enrolled --enrol-variants -3", "--enrol-variants"},
+           {"--protocol enrolled --enrol-gradient 1.5", "--enrol-gradient"},
+           {"--protocol lighting --pairs p.png", "--pairs"},
+           {"--protocol sim2real --per-view 0", "--per-view"},
+           {"--protocol enrolled --pitches 95", "--pitches"},
+           {"--protocol fancy", "--protocol"}}) {
+    const testing::Outcome o = testing::Sleight(base + args);
+    EXPECT_EQ(o.exit_code, 2) << args << ": " << o.output;
+    EXPECT_NE(o.output.find(flag), std::string::npos) << args << ": " << o.output;
+  }
+}
+
 TEST_F(MasseyLetters, BadBootstrapOptionIsNamed) {
   const testing::Outcome o = testing::Sleight("eval letters --data " + data_ + "/massey --bootstrap 5");
   EXPECT_EQ(o.exit_code, 2) << o.output;
