@@ -184,11 +184,17 @@ Classifier TrainOn(const std::vector<Photo>& photos, const std::vector<int>& ind
 }
 
 struct Tally {
-  ConfusionMatrix all;
-  std::vector<uint8_t> correct;                           // per tested photo
-  std::map<std::string, std::vector<uint8_t>> person;     // the same, per person
-  long no_hand = 0;
+  ConfusionMatrix all;                 // every trial (a photo tested with --repeats R counts R times)
+  std::map<int, double> right, trials;  // per tested photo: trials it was right in, of how many
+  std::set<int> no_hand;
   Json folds = Json::array();
+  // Per photo, the fraction of its trials that were right (of `person`'s, or everyone's).
+  std::vector<double> Scores(const std::vector<Photo>& photos, const std::string& person = "") const {
+    std::vector<double> out;
+    for (const auto& [i, n] : trials)
+      if (person.empty() || photos[i].row.person == person) out.push_back(right.at(i) / n);
+    return out;
+  }
 };
 
 void Score(const std::vector<Photo>& photos, const std::vector<int>& test, const std::function<int(const Photo&)>& predict,
@@ -197,10 +203,10 @@ void Score(const std::vector<Photo>& photos, const std::vector<int>& test, const
   for (int i : test) {
     const Photo& p = photos[i];
     const int predicted = p.feature.empty() ? -1 : predict(p);
-    tally->no_hand += p.feature.empty();
+    if (p.feature.empty()) tally->no_hand.insert(i);
     tally->all.Add(p.label, predicted);
-    tally->correct.push_back(predicted == p.label);
-    tally->person[p.row.person].push_back(predicted == p.label);
+    tally->right[i] += predicted == p.label;
+    tally->trials[i] += 1;
     correct += predicted == p.label;
   }
   tally->folds.push_back({{"fold", fold_name}, {"tested", test.size()},
@@ -457,6 +463,7 @@ int RunEvalLetters(int argc, char** argv) {
   augment.variants = 100;  // chosen on hand1 (README)
   bool enrol_renders = true, enrol_fit = false;  // the fit: measured, does not pay (README)
   std::string letters_from;
+  int repeats = 1;
   int threads = 0;
   BootstrapOptions bootstrap;
   SegmentationOptions segmentation;
@@ -481,6 +488,9 @@ int RunEvalLetters(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--enrol-renders", enrol_renders, "enrolled: the rendered database in the model too")->capture_default_str();
   app.add_option("--enrol-fit", enrol_fit, "enrolled: render the person's own letters, fitted to the enrolment photos")
+      ->capture_default_str();
+  app.add_option("--repeats", repeats,
+                 "sim2real, enrolled: databases per person (seeds --seed onward); each photo scored on each")
       ->capture_default_str();
   app.add_option("--letters-from", letters_from,
                  "sim2real: render everyone with this person's letters, fitted to their enrolment photos (not tested)");
@@ -539,6 +549,9 @@ int RunEvalLetters(int argc, char** argv) {
       fs::create_directories(cache, ec);
       if (ec) throw FileError(cache, "cannot create the cache folder: " + ec.message());
     }
+    if (repeats < 1 || repeats > 100) throw OptionError("--repeats: must be 1..100");
+    if (repeats > 1 && protocol != "sim2real" && protocol != "enrolled")
+      throw OptionError("--repeats: only with --protocol sim2real or enrolled (the others render nothing)");
     if (!letters_from.empty()) {
       if (protocol != "sim2real") throw OptionError("--letters-from: only with --protocol sim2real");
       const std::vector<std::string> people = People(photos);
@@ -560,7 +573,7 @@ int RunEvalLetters(int argc, char** argv) {
     }
     ComputeFeatures(&photos, train.features, nthreads, data, cache, segmentation);
 
-    Tally tally{ConfusionMatrix(letters), {}, {}, 0, Json::array()};
+    Tally tally{ConfusionMatrix(letters), {}, {}, {}, Json::array()};
     if (rendered) {
       const HandRig rig = rig_options.Load();
       std::string work = work_dir;
@@ -594,23 +607,29 @@ int RunEvalLetters(int argc, char** argv) {
           for (size_t i = 0; i < photos.size(); ++i)
             if (photos[i].row.person == person) fold.test.push_back(int(i));
         }
-        std::string db;
-        if (protocol == "sim2real" || enrol_renders) {
-          const UserProfile profile = FitPersonProfile(rows, person, rig, work);
-          PoseLibrary own = borrowed ? *borrowed : library;
-          if (protocol == "enrolled" && enrol_fit)
-            own.Merge(FitLetters(rig, library, profile.shape, photos, fold.train, data, cache, segmentation, nthreads,
-                                 person, (fs::path(work) / ("letters-" + person + ".png")).string()));
-          db = RenderPersonDatabase(rig, profile, own, synth, work, person);
+        // --repeats R: R databases (seeds seed .. seed + R - 1), each photo tested on each.
+        const bool render = protocol == "sim2real" || enrol_renders;
+        const UserProfile profile = render ? FitPersonProfile(rows, person, rig, work) : UserProfile{};
+        PoseLibrary own = borrowed ? *borrowed : library;
+        if (protocol == "enrolled" && enrol_fit && render)
+          own.Merge(FitLetters(rig, library, profile.shape, photos, fold.train, data, cache, segmentation, nthreads,
+                               person, (fs::path(work) / ("letters-" + person + ".png")).string()));
+        for (int r = 0; r < repeats; ++r) {
+          SynthOptions this_synth = synth;
+          this_synth.seed = synth.seed + uint64_t(r);
+          const std::string name = repeats > 1 ? person + "-seed" + std::to_string(this_synth.seed) : person;
+          const std::string db = render ? RenderPersonDatabase(rig, profile, own, this_synth, work, name) : "";
+          const TrackModel model =
+              PersonModel(rig, db, photos, fold.train, data, cache, segmentation, augment, train, person);
+          const std::string fold_name = repeats > 1 ? fold.name + " seed " + std::to_string(this_synth.seed) : fold.name;
+          Score(photos, fold.test, [&](const Photo& p) {
+            const std::string& label = model.labels[model.classifier.Predict(p.feature).label];
+            return int(std::find(letters.begin(), letters.end(), label) - letters.begin());
+          }, fold_name, &tally);
+          std::fprintf(stderr, "%s: %.3f\n", fold_name.c_str(), tally.folds.back()["accuracy"].get<double>());
+          if (!pairs.empty() && r == 0)
+            pairs_sheet.AddPerson(photos, fold.test, model, db, data, cache, segmentation, int(letters.size()));
         }
-        const TrackModel model = PersonModel(rig, db, photos, fold.train, data, cache, segmentation, augment, train, person);
-        Score(photos, fold.test, [&](const Photo& p) {
-          const std::string& name = model.labels[model.classifier.Predict(p.feature).label];
-          return int(std::find(letters.begin(), letters.end(), name) - letters.begin());
-        }, fold.name, &tally);
-        std::fprintf(stderr, "%s: %.3f\n", fold.name.c_str(), tally.folds.back()["accuracy"].get<double>());
-        if (!pairs.empty())
-          pairs_sheet.AddPerson(photos, fold.test, model, db, data, cache, segmentation, int(letters.size()));
       }
       if (!pairs.empty()) WriteImage(pairs, pairs_sheet.Compose(protocol + ": photos and their nearest renders"));
     } else {
@@ -624,12 +643,16 @@ int RunEvalLetters(int argc, char** argv) {
     }
 
     const ConfusionMatrix& cm = tally.all;
-    const AccuracyInterval overall = BootstrapAccuracy(tally.correct, bootstrap);
-    std::printf("eval letters %s: accuracy %.3f (95%% interval %.3f-%.3f) over %ld photos (%ld without a hand found)\n",
-                protocol.c_str(), cm.accuracy(), overall.low, overall.high, cm.total(), tally.no_hand);
+    const AccuracyInterval overall = BootstrapAccuracy(tally.Scores(photos), bootstrap);
+    const long tested = long(tally.trials.size()), no_hand = long(tally.no_hand.size());
+    std::printf("eval letters %s: accuracy %.3f (95%% interval %.3f-%.3f) over %ld photos (%ld without a hand found)%s\n",
+                protocol.c_str(), overall.accuracy, overall.low, overall.high, tested, no_hand,
+                repeats > 1 ? (", each on " + std::to_string(repeats) + " databases").c_str() : "");
     Json per_person = Json::object(), per_person_interval = Json::object(), per_letter = Json::object();
-    for (const auto& [person, correct] : tally.person) {
-      const AccuracyInterval interval = BootstrapAccuracy(correct, bootstrap);
+    std::set<std::string> tested_people;
+    for (const auto& [i, n] : tally.trials) tested_people.insert(photos[i].row.person);
+    for (const std::string& person : tested_people) {
+      const AccuracyInterval interval = BootstrapAccuracy(tally.Scores(photos, person), bootstrap);
       per_person[person] = interval.accuracy;
       per_person_interval[person] = interval.ToJson();
       std::printf("  %s: %.3f (%.3f-%.3f)\n", person.c_str(), interval.accuracy, interval.low, interval.high);
@@ -644,11 +667,11 @@ int RunEvalLetters(int argc, char** argv) {
     std::printf("  per letter:%s\n", worst.c_str());
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (!confusion.empty())
-      WriteImage(confusion, cm.Draw("eval letters " + protocol + ": accuracy " + FormatNumber(std::round(cm.accuracy() * 1000) / 1000)));
+      WriteImage(confusion, cm.Draw("eval letters " + protocol + ": accuracy " + FormatNumber(std::round(overall.accuracy * 1000) / 1000)));
     if (!report.empty()) {
       Json j{{"format", "sleight-eval-letters"}, {"version", 1}, {"data", data}, {"protocol", protocol},
-             {"accuracy", cm.accuracy()}, {"interval", overall.ToJson()}, {"photos", cm.total()},
-             {"no_hand", tally.no_hand}, {"per_person", per_person}, {"per_person_interval", per_person_interval},
+             {"accuracy", overall.accuracy}, {"interval", overall.ToJson()}, {"photos", tested}, {"repeats", repeats},
+             {"no_hand", no_hand}, {"per_person", per_person}, {"per_person_interval", per_person_interval},
              {"skipped", skipped}, {"per_letter", per_letter},
              {"features", train.features.ChannelNames()}, {"method", train.classifier.method},
              {"project_dims", train.classifier.project_dims}, {"neighbours", train.classifier.neighbours},

@@ -85,11 +85,14 @@ TEST_F(MasseyLetters, EnrolmentWithOnePhotoPerLetterBeatsRendersAlone) {
   // and their variants, with the rendered database: the rest of the person's
   // photos, in every lighting. hand2 has no diffuse-light t: its first t in
   // another lighting enrols instead.
-  const Json e = Eval("enrolled");
+  // Two databases per person (seeds 1 and 2): each photo scored on both.
+  const Json e = Eval("enrolled", "--repeats 2");
   EXPECT_GE(e["accuracy"].get<double>(), 0.77);
   EXPECT_EQ(e["photos"].get<int>(), 1195 - 2 * 24);
-  EXPECT_EQ(e["folds"].size(), 2u);
-  EXPECT_NE(e["folds"][0]["fold"].get<std::string>().find("enrolled in dif"), std::string::npos);
+  EXPECT_EQ(e["repeats"].get<int>(), 2);
+  ASSERT_EQ(e["folds"].size(), 4u);
+  EXPECT_NE(e["folds"][0]["fold"].get<std::string>().find("enrolled in dif seed 1"), std::string::npos);
+  EXPECT_NE(e["folds"][1]["fold"].get<std::string>().find("seed 2"), std::string::npos);
 }
 
 TEST_F(MasseyLetters, LightingSkipsAPersonWithOneLightingCondition) {
@@ -142,6 +145,8 @@ TEST_F(MasseyLetters, BadRenderedProtocolOptionsAreNamedBeforeAnyWork) {
            {"--protocol lighting --pairs p.png", "--pairs"},
            {"--protocol sim2real --per-view 0", "--per-view"},
            {"--protocol enrolled --pitches 95", "--pitches"},
+           {"--protocol lighting --repeats 3", "--repeats"},
+           {"--protocol sim2real --repeats 0", "--repeats"},
            {"--protocol fancy", "--protocol"}}) {
     const testing::Outcome o = testing::Sleight(base + args);
     EXPECT_EQ(o.exit_code, 2) << args << ": " << o.output;

@@ -91,22 +91,26 @@ void BootstrapOptions::Check() const {
 }
 
 AccuracyInterval BootstrapAccuracy(const std::vector<uint8_t>& correct, const BootstrapOptions& options) {
+  return BootstrapAccuracy(std::vector<double>(correct.begin(), correct.end()), options);
+}
+
+AccuracyInterval BootstrapAccuracy(const std::vector<double>& score, const BootstrapOptions& options) {
   options.Check();
   AccuracyInterval out;
   out.resamples = options.resamples;
   out.level = options.level;
-  const size_t n = correct.size();
+  const size_t n = score.size();
   if (n == 0) return out;
-  long hits = 0;
-  for (uint8_t c : correct) hits += c != 0;
-  out.accuracy = double(hits) / double(n);
+  double hits = 0;
+  for (double s : score) hits += std::clamp(s, 0.0, 1.0);
+  out.accuracy = hits / double(n);
   std::mt19937_64 rng(SplitMix64(options.seed));
   std::uniform_int_distribution<size_t> pick(0, n - 1);
   std::vector<double> means(size_t(options.resamples));
   for (double& mean : means) {
-    long h = 0;
-    for (size_t i = 0; i < n; ++i) h += correct[pick(rng)] != 0;
-    mean = double(h) / double(n);
+    double h = 0;
+    for (size_t i = 0; i < n; ++i) h += std::clamp(score[pick(rng)], 0.0, 1.0);
+    mean = h / double(n);
   }
   std::sort(means.begin(), means.end());
   // The nearest-rank quantiles of the sorted resampled accuracies.

@@ -33,7 +33,7 @@ TEST(BootstrapAccuracy, AllRightOrAllWrongHasNoWidth) {
   const AccuracyInterval wrong = BootstrapAccuracy(Items(50, 0));
   EXPECT_EQ(wrong.low, 0.0);
   EXPECT_EQ(wrong.high, 0.0);
-  const AccuracyInterval none = BootstrapAccuracy({});
+  const AccuracyInterval none = BootstrapAccuracy(std::vector<uint8_t>{});
   EXPECT_EQ(none.accuracy, 0.0);
   EXPECT_EQ(none.high, 0.0);
 }
@@ -52,6 +52,21 @@ TEST(BootstrapAccuracy, SeededAndNarrowerWithMoreItems) {
   EXPECT_LT(half.high - half.low, a.high - a.low);
   EXPECT_LE(half.low, 0.75);
   EXPECT_GE(half.high, 0.75);
+}
+
+TEST(BootstrapAccuracy, RepeatedTrialsResampleTheItemsNotTheTrials) {
+  // 1000 photos, each tested on three databases: agreeing trials are one
+  // photo's outcome, so the interval is the 1000 photos' binomial one, not
+  // that of 3000 independent trials.
+  const std::vector<uint8_t> once = Items(1000, 600);
+  const std::vector<double> thrice(once.begin(), once.end());
+  const AccuracyInterval a = BootstrapAccuracy(once), b = BootstrapAccuracy(thrice);
+  EXPECT_DOUBLE_EQ(a.low, b.low);
+  EXPECT_DOUBLE_EQ(a.high, b.high);
+  // Every photo right in two of its three trials: 2/3, and no width.
+  const AccuracyInterval split = BootstrapAccuracy(std::vector<double>(300, 2.0 / 3));
+  EXPECT_NEAR(split.accuracy, 2.0 / 3, 1e-12);
+  EXPECT_NEAR(split.high - split.low, 0.0, 1e-12);
 }
 
 TEST(BootstrapAccuracy, BadOptionsNameTheField) {
