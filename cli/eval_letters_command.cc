@@ -464,6 +464,7 @@ int RunEvalLetters(int argc, char** argv) {
   bool enrol_renders = true, enrol_fit = false;  // the fit: measured, does not pay (README)
   std::string letters_from;
   int repeats = 1;
+  bool alternates = false;
   int threads = 0;
   BootstrapOptions bootstrap;
   SegmentationOptions segmentation;
@@ -489,6 +490,7 @@ int RunEvalLetters(int argc, char** argv) {
   app.add_option("--enrol-renders", enrol_renders, "enrolled: the rendered database in the model too")->capture_default_str();
   app.add_option("--enrol-fit", enrol_fit, "enrolled: render the person's own letters, fitted to the enrolment photos")
       ->capture_default_str();
+  app.add_flag("--alternates", alternates, "sim2real --letters-from: the fitted letters beside the library's, not instead");
   app.add_option("--repeats", repeats,
                  "sim2real, enrolled: databases per person (seeds --seed onward); each photo scored on each")
       ->capture_default_str();
@@ -549,6 +551,7 @@ int RunEvalLetters(int argc, char** argv) {
       fs::create_directories(cache, ec);
       if (ec) throw FileError(cache, "cannot create the cache folder: " + ec.message());
     }
+    if (alternates && letters_from.empty()) throw OptionError("--alternates: only with --letters-from");
     if (repeats < 1 || repeats > 100) throw OptionError("--repeats: must be 1..100");
     if (repeats > 1 && protocol != "sim2real" && protocol != "enrolled")
       throw OptionError("--repeats: only with --protocol sim2real or enrolled (the others render nothing)");
@@ -594,9 +597,22 @@ int RunEvalLetters(int argc, char** argv) {
       if (!letters_from.empty()) {
         const UserProfile q = FitPersonProfile(rows, letters_from, rig, work);
         borrowed = library;
-        borrowed->Merge(FitLetters(rig, library, q.shape, photos, EnrolmentOf(photos, letters_from, enrol_lighting).train,
-                                   data, cache, segmentation, nthreads, letters_from,
-                                   (fs::path(work) / ("letters-" + letters_from + ".png")).string()));
+        const PoseLibrary fitted =
+            FitLetters(rig, library, q.shape, photos, EnrolmentOf(photos, letters_from, enrol_lighting).train, data,
+                       cache, segmentation, nthreads, letters_from,
+                       (fs::path(work) / ("letters-" + letters_from + ".png")).string());
+        if (!alternates) {
+          borrowed->Merge(fitted);
+        } else {
+          // Beside the library's letters, as alternates (LETTER~PERSON).
+          if (synth.letters.empty()) synth.letters = StaticLetters();
+          for (LibraryPose entry : fitted.entries()) {
+            entry.name += "~" + letters_from;
+            entry.disengagement.clear();
+            borrowed->Set(entry);
+            synth.letters.push_back(entry.name);
+          }
+        }
       }
       for (const std::string& person : People(photos)) {
         if (person == letters_from) continue;

@@ -33,6 +33,11 @@ const char* PoseKindName(PoseKind kind) {
   return "custom";
 }
 
+std::string LabelOfEntry(const std::string& name) {
+  const size_t tilde = name.find('~');
+  return tilde == std::string::npos || tilde == 0 ? name : name.substr(0, tilde);
+}
+
 const std::vector<std::string>& StaticLetters() {
   static const std::vector<std::string> kLetters = {"a", "b", "c", "d", "e", "f", "g", "h",
                                                     "i", "k", "l", "m", "n", "o", "p", "q",

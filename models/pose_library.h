@@ -30,6 +30,11 @@ struct LibraryPose {
 // The 24 static fingerspelling letters: a-y without j (j and z are motions).
 const std::vector<std::string>& StaticLetters();
 
+// An entry named LETTER~FORM is another way of making LETTER (an alternate:
+// a person's own a, say): what it is recognised as is LETTER. The label of
+// any other name is the name itself.
+std::string LabelOfEntry(const std::string& name);
+
 class PoseLibrary {
  public:
   // models/poses/library.json as built into the binary.

@@ -1,5 +1,6 @@
 #include "synth/generator.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -167,9 +168,16 @@ SynthReport GenerateDatabase(const HandRig& rig, const UserProfile& profile,
   const auto start = std::chrono::steady_clock::now();
   const std::vector<std::string> letters = options.letters.empty() ? StaticLetters() : options.letters;
   std::vector<HandPose> letter_poses;
+  // Alternates (LETTER~FORM) share their letter's label.
+  std::vector<std::string> labels;
+  std::vector<int> label_of_entry;
   for (const std::string& name : letters) {
     if (!library.Has(name)) throw OptionError("--letters: the pose library has no entry '" + name + "'");
     letter_poses.push_back(library.Get(name).pose);
+    const std::string label = LabelOfEntry(name);
+    const auto it = std::find(labels.begin(), labels.end(), label);
+    label_of_entry.push_back(int(it - labels.begin()));
+    if (it == labels.end()) labels.push_back(label);
   }
   const std::vector<std::pair<double, double>> views = Views(options);
   const long total = options.total_samples();
@@ -227,6 +235,7 @@ SynthReport GenerateDatabase(const HandRig& rig, const UserProfile& profile,
                                    label, view, views[view].first, views[view].second,
                                    letter_poses, profile.shape, distance, checker,
                                    options.perturbation);
+            params[k].label = label_of_entry[size_t(label)];
             return RequestFor(rig, params[k], texture, options.size);
           },
           [&](size_t k, RenderResult& r) {
@@ -254,7 +263,7 @@ SynthReport GenerateDatabase(const HandRig& rig, const UserProfile& profile,
 
   DatabaseManifest manifest;
   manifest.width = manifest.height = options.size;
-  manifest.labels = letters;
+  manifest.labels = labels;
   manifest.views = views;
   manifest.samples = total;
   manifest.chunk_size = options.chunk_size;

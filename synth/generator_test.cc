@@ -64,6 +64,35 @@ TEST_F(GeneratorTest, CountsLabelsAndViews) {
   for (const auto& [key, n] : per_view) EXPECT_EQ(n, 2);
 }
 
+TEST_F(GeneratorTest, AlternatesShareTheirLettersLabel) {
+  // A wider v (an alternate, "v~wide") beside the library's: one label v,
+  // its samples rendered from the wider configuration.
+  PoseLibrary library = PoseLibrary::Builtin();
+  LibraryPose wide = library.Get("v");
+  wide.name = "v~wide";
+  wide.disengagement.clear();
+  wide.pose.mcp_abd(Finger::kIndex) += 6;  // 18, within the limit of 20
+  library.Set(wide);
+  SynthOptions options = options_;
+  options.letters = {"a", "v", "v~wide"};
+  options.perturbation.spread_sigma_deg = options.perturbation.joint_sigma_deg = 0;
+  const std::string dir = testing::TempDir("synth-alternates") + "/db";
+  GenerateDatabase(rig_, profile_, library, options, dir);
+  const DatabaseReader reader(dir);
+  EXPECT_EQ(reader.manifest().labels, (std::vector<std::string>{"a", "v"}));
+  std::map<int, int> per_label;
+  double index_spread_of_last = 0;
+  reader.ForEach([&](long index, const Sample& s) {
+    ++per_label[s.params.label];
+    if (index == 17) index_spread_of_last = s.params.pose.angles_deg[FingerDof(Finger::kIndex, 1)];
+  }, /*with_images=*/false);
+  EXPECT_EQ(per_label, (std::map<int, int>{{0, 6}, {1, 12}}));
+  EXPECT_NEAR(index_spread_of_last, wide.pose.angles_deg[FingerDof(Finger::kIndex, 1)], 0.01);
+  EXPECT_EQ(LabelOfEntry("v~wide"), "v");
+  EXPECT_EQ(LabelOfEntry("t-out"), "t-out");
+  EXPECT_EQ(LabelOfEntry("~odd"), "~odd");
+}
+
 TEST_F(GeneratorTest, SameSeedSameBytesOtherSeedOtherBytes) {
   const std::string root = testing::TempDir("synth");
   Generate(root + "/one", options_);
