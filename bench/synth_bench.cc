@@ -12,11 +12,12 @@
 
 namespace sleight {
 
-SynthBenchResult RunSynthBench(long samples, int size, int threads) {
+SynthBenchResult RunSynthBench(long samples, int size, int threads, bool segment) {
   if (samples < 360 || samples > 10000000) throw OptionError("--samples: must be 360..10000000");
   SynthOptions options;
   options.size = size;
   options.threads = threads;
+  options.segment = segment;
   options.per_view = int((samples + 359) / 360);  // 24 letters x 15 views
   options.Check();
   const HandRig rig = LoadDefaultRig(Side::kRight);

@@ -13,7 +13,8 @@ struct SynthBenchResult {
 };
 
 // Generates `samples` (rounded up to whole letters x views) at `size` pixels
-// into a temporary folder, which it removes.
-SynthBenchResult RunSynthBench(long samples, int size, int threads);
+// into a temporary folder, which it removes; `segment`: with segmentation
+// in the loop (SynthOptions::segment).
+SynthBenchResult RunSynthBench(long samples, int size, int threads, bool segment = false);
 
 }  // namespace sleight

@@ -80,13 +80,18 @@ int RunBench(int argc, char** argv) {
       return 0;
     }
     if (target == "synth") {
+      // Both paths in one run, so that their ratio is free of the machine's noise.
       const SynthBenchResult r = RunSynthBench(synth_samples, synth_size, options.max_threads);
+      const SynthBenchResult s = RunSynthBench(synth_samples, synth_size, options.max_threads, /*segment=*/true);
       if (json) {
         std::printf("%s\n", Json{{"samples", r.samples}, {"size", r.size}, {"threads", r.threads},
-                                 {"seconds", r.seconds}, {"samples_per_s", std::round(r.samples_per_s)}}.dump(2).c_str());
+                                 {"seconds", r.seconds}, {"samples_per_s", std::round(r.samples_per_s)},
+                                 {"segmented_seconds", s.seconds},
+                                 {"segmented_samples_per_s", std::round(s.samples_per_s)}}.dump(2).c_str());
       } else {
-        std::printf("%ld samples at %dx%d on %d threads in %.1f s: %.0f samples/s\n", r.samples, r.size,
-                    r.size, r.threads, r.seconds, r.samples_per_s);
+        std::printf("%ld samples at %dx%d on %d threads in %.1f s: %.0f samples/s; with segmentation in the loop "
+                    "(--segment) %.1f s: %.0f samples/s\n",
+                    r.samples, r.size, r.size, r.threads, r.seconds, r.samples_per_s, s.seconds, s.samples_per_s);
       }
       return 0;
     }

@@ -242,7 +242,16 @@ struct PairsSheet {
                  const SegmentationOptions& segmentation, int letters) {
     std::unique_ptr<DatabaseReader> reader;
     if (!db.empty()) reader = std::make_unique<DatabaseReader>(db);
-    const long chunk = reader ? reader->manifest().chunk_size : 1, rendered = reader ? reader->manifest().samples : 0;
+    const long chunk = reader ? reader->manifest().chunk_size : 1;
+    // The model's samples are the database's with a hand in their mask, in
+    // order (training leaves the empty ones out), then the enrolled photos.
+    std::vector<long> database_index;
+    if (reader)
+      reader->ForEach([&](long index, const Sample& s) {
+        if (std::any_of(s.mask.pixels.begin(), s.mask.pixels.end(), [](uint8_t m) { return m != 0; }))
+          database_index.push_back(index);
+      });
+    const long rendered = long(database_index.size());
     std::map<int, std::vector<int>> shown;  // letter -> photos
     for (int i : test)
       if (!photos[i].feature.empty() && int(shown[photos[i].label].size()) < per_letter) shown[photos[i].label].push_back(i);
@@ -262,15 +271,14 @@ struct PairsSheet {
         const char* verdict = answer == p.row.label ? "=" : "->";
         const std::string& nearest = match.sample >= 0 ? model.labels[model.samples[match.sample].label] : answer;
         char caption[64];
-        // Samples after the database's are the enrolled photos and their variants
-        // (the model's samples are the database's in order, then those).
         if (match.sample < 0 || match.sample >= rendered) {
           std::snprintf(caption, sizeof caption, "%s %s photo", verdict, nearest.c_str());
           person_tiles.push_back({Image8(kTile, kTile, 1), caption});
           continue;
         }
-        const std::vector<Sample> samples = reader->ReadChunk(size_t(match.sample / chunk));
-        const Sample& s = samples[size_t(match.sample % chunk)];
+        const long index = database_index[size_t(match.sample)];
+        const std::vector<Sample> samples = reader->ReadChunk(size_t(index / chunk));
+        const Sample& s = samples[size_t(index % chunk)];
         std::snprintf(caption, sizeof caption, "%s %s %+.0f", verdict, nearest.c_str(), s.params.view_yaw_deg);
         person_tiles.push_back({MaskedTile(s.grey, s.mask, kTile), caption});
       }

@@ -60,6 +60,8 @@ void DatabaseOptions::AddTo(CLI::App& app) {
   app.add_option("--library", library_path, "A pose library file to add to the built-in one");
   app.add_option("--size", o.size, "Image width and height")->capture_default_str();
   app.add_option("--seed", o.seed, "Seed of every random choice")->capture_default_str();
+  app.add_flag("--segment", o.segment,
+               "Segmentation in the loop: colour over random backgrounds, masks by the profile's skin model");
   PerturbationOptions& p = o.perturbation;
   app.add_option("--group-sigma", p.group_sigma_deg, "Flexion shared by fingers that curl alike, degrees")->capture_default_str();
   app.add_option("--joint-sigma", p.joint_sigma_deg, "Independent flexion per joint, degrees")->capture_default_str();

@@ -45,7 +45,7 @@ std::vector<std::pair<double, double>> Views(const SynthOptions& o) {
 Json GeneratorJson(const SynthOptions& o, const std::vector<std::string>& letters,
                    const UserProfile& profile) {
   const PerturbationOptions& p = o.perturbation;
-  return Json{{"seed", o.seed},
+  Json j{{"seed", o.seed},
               {"per_view", o.per_view},
               {"views", o.views},
               {"yaw_range_deg", o.yaw_range_deg},
@@ -65,6 +65,9 @@ Json GeneratorJson(const SynthOptions& o, const std::vector<std::string>& letter
               {"profile",
                {{"hand", SideName(profile.hand)}, {"shape", ShapeToJson(profile.shape)},
                 {"texture_crc32", Crc32(std::string(profile.texture.pixels.begin(), profile.texture.pixels.end()))}}}};
+  // Only when on, so that databases made before the option resume as they were.
+  if (o.segment) j["segment"] = {{"skin", SkinModelToJson(profile.skin)}};
+  return j;
 }
 
 void Degrade(const SampleParams& s, Image8* grey) {
@@ -105,7 +108,8 @@ Camera SampleCamera(const HandRig& rig, const SampleParams& s, int size) {
 namespace {
 
 RenderRequest RequestFor(const HandRig& rig, const SampleParams& s,
-                         const std::shared_ptr<const Image8>& texture, int size) {
+                         const std::shared_ptr<const Image8>& texture, int size,
+                         const SkinColorModel* segment_with = nullptr) {
   RenderRequest request;
   request.pose = s.pose;
   request.shape = s.shape;
@@ -117,7 +121,26 @@ RenderRequest RequestFor(const HandRig& rig, const SampleParams& s,
   request.appearance.albedo_gain = s.skin_gain;
   request.appearance.background_rgb = glm::dvec3(s.background);
   request.outputs = kOutputGrey | kOutputMask;
+  if (segment_with) {
+    request.appearance.background_rgb = SegmentedBackground(s, *segment_with);
+    request.outputs |= kOutputColor;
+  }
   return request;
+}
+
+// The sample's mask as a frame's segmentation would find it in the colour
+// render: no GrabCut (the video path's per-pixel test).
+void SegmentInTheLoop(const SkinColorModel& skin, RenderResult* r) {
+  SegmentationOptions options;
+  options.refine_with_grabcut = false;
+  const Segmentation s = SegmentSkin(r->color, skin, options);
+  // A frame that is nearly all skin has no hand the tracker would see
+  // (RegionOptions::max_area_fraction): an empty mask, left out in training.
+  if (s.mask.empty() || s.area_fraction > 0.9) {
+    r->mask = Image8(r->color.width, r->color.height, 1);
+    return;
+  }
+  r->mask = s.mask;
 }
 
 bool ChunkIsComplete(const std::string& path, long expected) {
@@ -153,9 +176,22 @@ long SynthOptions::total_samples() const {
   return long(letter_count) * views * long(pitches_deg.size()) * per_view;
 }
 
+glm::dvec3 SegmentedBackground(const SampleParams& params, const SkinColorModel& skin) {
+  std::mt19937_64 rng(SplitMix64(params.seed ^ 0xbac6c0105ULL));
+  // One in ten near the skin's own colour (where segmentation errs), the
+  // rest anywhere; each channel 0..1.
+  if (Uniform(rng, 0, 1) < 0.1) {
+    glm::dvec3 c;
+    for (int k = 0; k < 3; ++k) c[k] = std::clamp(skin.mean_rgb[k] / 255.0 * Uniform(rng, 0.6, 1.25), 0.0, 1.0);
+    return c;
+  }
+  return {Uniform(rng, 0, 1), Uniform(rng, 0, 1), Uniform(rng, 0, 1)};
+}
+
 Sample RenderSample(Renderer& renderer, const SampleParams& params,
-                    const std::shared_ptr<const Image8>& texture, int size) {
-  RenderResult result = renderer.Render(RequestFor(renderer.rig(), params, texture, size));
+                    const std::shared_ptr<const Image8>& texture, int size, const SkinColorModel* segment_with) {
+  RenderResult result = renderer.Render(RequestFor(renderer.rig(), params, texture, size, segment_with));
+  if (segment_with) SegmentInTheLoop(*segment_with, &result);
   Sample sample{params, std::move(result.grey), std::move(result.mask)};
   Degrade(params, &sample.grey);
   return sample;
@@ -236,9 +272,10 @@ SynthReport GenerateDatabase(const HandRig& rig, const UserProfile& profile,
                                    letter_poses, profile.shape, distance, checker,
                                    options.perturbation);
             params[k].label = label_of_entry[size_t(label)];
-            return RequestFor(rig, params[k], texture, options.size);
+            return RequestFor(rig, params[k], texture, options.size, options.segment ? &profile.skin : nullptr);
           },
           [&](size_t k, RenderResult& r) {
+            if (options.segment) SegmentInTheLoop(profile.skin, &r);
             // Degrade and compress here, on the render threads.
             Sample sample{params[k], std::move(r.grey), std::move(r.mask)};
             Degrade(sample.params, &sample.grey);

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "fit/skin_segmentation.h"
 #include "fit/user_profile.h"
 #include "models/hand_rig.h"
 #include "models/pose_library.h"
@@ -30,6 +31,12 @@ struct SynthOptions {
   int chunk_size = 2048;             // samples per chunk file
   int shard_index = 0, shard_count = 1;
   PerturbationOptions perturbation;
+  // Segmentation in the loop (the issue on rendered databases): each sample
+  // is rendered in colour over a background of a random colour (now and
+  // then one near skin), and its mask is what the skin segmentation of a
+  // frame finds there with the profile's skin model (smoothing, threshold,
+  // closing, largest component), not the renderer's exact silhouette.
+  bool segment = false;
   void Check() const;                // OptionError naming the field
   long total_samples() const;
 };
@@ -76,8 +83,13 @@ Image8 DatabaseSheet(const DatabaseReader& reader, int per_letter, uint64_t seed
 Camera SampleCamera(const HandRig& rig, const SampleParams& params, int size);
 
 // Renders one sample from its parameters (what the generator does for each,
-// and how a test checks a stored image).
+// and how a test checks a stored image); `segment_with` the profile's skin
+// model if the database was made with `segment`.
 Sample RenderSample(Renderer& renderer, const SampleParams& params,
-                    const std::shared_ptr<const Image8>& texture, int size);
+                    const std::shared_ptr<const Image8>& texture, int size,
+                    const SkinColorModel* segment_with = nullptr);
+
+// The background colour a segmented sample is rendered over, from its seed.
+glm::dvec3 SegmentedBackground(const SampleParams& params, const SkinColorModel& skin);
 
 }  // namespace sleight

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <map>
+#include <set>
 
 #include "models/collision.h"
 #include "models/rig_loader.h"
@@ -187,6 +188,41 @@ TEST_F(GeneratorTest, RecordedParametersReRenderTheStoredImages) {
     ++checked;
   });
   EXPECT_EQ(checked, 18);
+}
+
+TEST_F(GeneratorTest, SegmentationInTheLoopGivesAFramesMaskNotTheExactOne) {
+  // The masks come from the skin segmentation of a colour render over a
+  // random background: near the exact silhouette, not equal to it, and the
+  // parameters still re-render them.
+  SynthOptions options = options_;
+  options.segment = true;
+  options.size = 96;
+  const std::string dir = testing::TempDir("synth-segment") + "/db";
+  GenerateDatabase(rig_, profile_, PoseLibrary::Builtin(), options, dir);
+  Renderer renderer(rig_);
+  const auto texture = std::make_shared<Image8>(profile_.texture);
+  double iou_sum = 0;
+  int differ = 0, found = 0;
+  std::set<std::vector<double>> backgrounds;
+  DatabaseReader(dir).ForEach([&](long, const Sample& s) {
+    const Sample again = RenderSample(renderer, s.params, texture, 96, &profile_.skin);
+    EXPECT_EQ(again.mask.pixels, s.mask.pixels);
+    const Sample exact = RenderSample(renderer, s.params, texture, 96);
+    const double iou = MaskIoU(s.mask, exact.mask);
+    const bool any = std::count(s.mask.pixels.begin(), s.mask.pixels.end(), 255) > 0;
+    iou_sum += any ? iou : 0;
+    differ += s.mask.pixels != exact.mask.pixels;
+    found += any;
+    EXPECT_TRUE(!any || iou > 0.5) << iou;
+    const glm::dvec3 b = SegmentedBackground(s.params, profile_.skin);
+    backgrounds.insert({b.x, b.y, b.z});
+  });
+  EXPECT_GE(found, 15);            // of 18: a skin-coloured wall leaves no hand to see
+  EXPECT_GT(iou_sum / found, 0.75);
+  EXPECT_GE(differ, 15);           // the frame's artefacts, not the render's edge
+  EXPECT_EQ(backgrounds.size(), 18u);
+  // Another generation over the same folder without segmentation is refused.
+  EXPECT_THROW(GenerateDatabase(rig_, profile_, PoseLibrary::Builtin(), options_, dir), FileError);
 }
 
 TEST_F(GeneratorTest, PerturbationsStayNearTheirOwnLetter) {

@@ -151,6 +151,16 @@ TEST(Cli, SheetAndDemoWritePictures) {
   EXPECT_EQ(o.exit_code, 2) << o.output;
 }
 
+TEST(Cli, BenchSynthMeasuresBothPaths) {
+  // The plain renders and segmentation in the loop, in one run.
+  const Outcome o = Sleight("bench synth --samples 360 --size 64 --json");
+  ASSERT_EQ(o.exit_code, 0) << o.output;
+  const Json j = Json::parse(o.output.substr(o.output.find('{')));
+  EXPECT_EQ(j["samples"].get<long>(), 360);
+  EXPECT_GT(j["samples_per_s"].get<double>(), 0);
+  EXPECT_GT(j["segmented_samples_per_s"].get<double>(), 0);
+}
+
 TEST(Cli, BenchRenderPrintsJsonRecords) {
   const Outcome o = Sleight("bench render --seconds 0.05 --json");
   ASSERT_EQ(o.exit_code, 0) << o.output;
