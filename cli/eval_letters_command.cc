@@ -1,7 +1,6 @@
 // sleight eval letters: letter recognition on a folder of labelled photos
 // (the Massey layout), under the four protocols.
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -27,6 +26,7 @@
 #include "util/atomic_file.h"
 #include "util/error.h"
 #include "util/image_io.h"
+#include "util/parallel.h"
 #include "util/progress.h"
 #include "util/random.h"
 #include "util/strings.h"
@@ -83,29 +83,13 @@ HandRegion PhotoRegion(const Photo& photo, const std::string& data, const std::s
 void ComputeFeatures(std::vector<Photo>* photos, const FeatureOptions& features, int threads,
                      const std::string& data, const std::string& cache, const SegmentationOptions& segmentation) {
   Progress bar("features", long(photos->size()));
-  std::atomic<size_t> next{0};
-  std::exception_ptr failure;
-  std::mutex mutex;
-  auto work = [&] {
-    for (size_t i; (i = next++) < photos->size();) {
-      try {
-        Photo& p = (*photos)[i];
-        const HandRegion region = PhotoRegion(p, data, cache, segmentation);
-        if (region.area_px > 0) p.feature = InvariantFeature(region.grey, region.mask, features);
-        bar.Add();
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (!failure) failure = std::current_exception();
-        next = photos->size();
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
+  ParallelFor(photos->size(), threads, [&](size_t i) {
+    Photo& p = (*photos)[i];
+    const HandRegion region = PhotoRegion(p, data, cache, segmentation);
+    if (region.area_px > 0) p.feature = InvariantFeature(region.grey, region.mask, features);
+    bar.Add();
+  });
   bar.Finish();
-  if (failure) std::rethrow_exception(failure);
 }
 
 std::vector<std::string> People(const std::vector<Photo>& photos) {
@@ -328,36 +312,20 @@ PoseLibrary FitLetters(const HandRig& rig, const PoseLibrary& library, const Han
   std::vector<FitResult> fits(enrolled.size());
   std::vector<SheetTile> tiles(enrolled.size());
   Progress bar("fit letters " + person, long(enrolled.size()));
-  std::atomic<size_t> next{0};
-  std::exception_ptr failure;
-  std::mutex mutex;
-  auto work = [&] {
-    for (size_t k; (k = next++) < enrolled.size();) {
-      try {
-        const Photo& p = photos[enrolled[k]];
-        const Image8 rgb = ReadImage8(p.row.path, 3);
-        const Image8 mask = PhotoMask(p, rgb, data, cache, segmentation);
-        fits[k] = FitConfiguration(rig, mask, shape, library.Get(p.row.label).pose);
-        char caption[64];
-        std::snprintf(caption, sizeof caption, "%s IoU %.2f", p.row.label.c_str(), fits[k].summary.photo_iou);
-        Image8 overlay = DrawFitOverlay(rgb, fits[k].fitted_mask, mask);
-        cv::Mat small;
-        cv::resize(View(overlay), small, cv::Size(160, 160), 0, 0, cv::INTER_AREA);
-        tiles[k] = {ToImage(small), caption};
-        bar.Add();
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (!failure) failure = std::current_exception();
-        next = enrolled.size();
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
+  ParallelFor(enrolled.size(), threads, [&](size_t k) {
+    const Photo& p = photos[enrolled[k]];
+    const Image8 rgb = ReadImage8(p.row.path, 3);
+    const Image8 mask = PhotoMask(p, rgb, data, cache, segmentation);
+    fits[k] = FitConfiguration(rig, mask, shape, library.Get(p.row.label).pose);
+    char caption[64];
+    std::snprintf(caption, sizeof caption, "%s IoU %.2f", p.row.label.c_str(), fits[k].summary.photo_iou);
+    const Image8 overlay = DrawFitOverlay(rgb, fits[k].fitted_mask, mask);
+    cv::Mat small;
+    cv::resize(View(overlay), small, cv::Size(160, 160), 0, 0, cv::INTER_AREA);
+    tiles[k] = {ToImage(small), caption};
+    bar.Add();
+  });
   bar.Finish();
-  if (failure) std::rethrow_exception(failure);
   PoseLibrary own;
   double iou = 0;
   for (size_t k = 0; k < enrolled.size(); ++k) {

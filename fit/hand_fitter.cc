@@ -262,14 +262,40 @@ Image8 DrawFitOverlay(const Image8& photo_rgb, const Image8& fitted_mask, const 
   return out;
 }
 
-FitResult FitHand(const HandRig& rig, const Image8& target_mask, const HandPose& start,
-                  const FitOptions& options, const FitProgress& progress) {
-  options.Check();
+namespace {
+
+// OptionError unless the mask is one channel and holds a hand to fit.
+void CheckTargetMask(const Image8& target_mask) {
   if (target_mask.empty() || target_mask.channels != 1)
     throw OptionError("fit: the target mask must be a non-empty one-channel image");
   long area = 0;
   for (uint8_t m : target_mask.pixels) area += m >= 128;
   if (area < 64) throw OptionError("fit: the photo's hand mask is empty or too small to fit");
+}
+
+// The fit's result at the photo's resolution: its camera, the fitted mask
+// and its IoU with the photo's, and the time since `t0`.
+void FinishFit(Renderer& renderer, const Image8& target_mask, const PhotoCamera& camera,
+               std::chrono::steady_clock::time_point t0, FitResult* result) {
+  result->camera = camera.ForImage(target_mask.width, target_mask.height);
+  RenderRequest request;
+  request.pose = result->pose;
+  request.shape = result->shape;
+  request.camera = result->camera;
+  request.outputs = kOutputMask;
+  result->fitted_mask = renderer.Render(request).mask;
+  Image8 target = target_mask;
+  for (uint8_t& m : target.pixels) m = m >= 128 ? 255 : 0;
+  result->summary.photo_iou = MaskIoU(result->fitted_mask, target);
+  result->summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+FitResult FitHand(const HandRig& rig, const Image8& target_mask, const HandPose& start,
+                  const FitOptions& options, const FitProgress& progress) {
+  options.Check();
+  CheckTargetMask(target_mask);
   const auto t0 = std::chrono::steady_clock::now();
 
   Renderer renderer(rig);
@@ -397,17 +423,7 @@ FitResult FitHand(const HandRig& rig, const Image8& target_mask, const HandPose&
   summary.evaluations = total_evaluations;
 
   FromParams(x, &result.pose, &result.shape);
-  result.camera = options.camera.ForImage(target_mask.width, target_mask.height);
-  RenderRequest request;
-  request.pose = result.pose;
-  request.shape = result.shape;
-  request.camera = result.camera;
-  request.outputs = kOutputMask;
-  result.fitted_mask = renderer.Render(request).mask;
-  Image8 target = target_mask;
-  for (uint8_t& m : target.pixels) m = m >= 128 ? 255 : 0;
-  summary.photo_iou = MaskIoU(result.fitted_mask, target);
-  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  FinishFit(renderer, target_mask, options.camera, t0, &result);
   return result;
 }
 
@@ -462,11 +478,7 @@ HandPose ConfigurationPose(const HandPose& start, const std::vector<double>& x) 
 FitResult FitConfiguration(const HandRig& rig, const Image8& target_mask, const HandShape& shape,
                            const HandPose& start, const ConfigurationFitOptions& options) {
   options.Check();
-  if (target_mask.empty() || target_mask.channels != 1)
-    throw OptionError("fit: the target mask must be a non-empty one-channel image");
-  long area = 0;
-  for (uint8_t m : target_mask.pixels) area += m >= 128;
-  if (area < 64) throw OptionError("fit: the photo's hand mask is empty or too small to fit");
+  CheckTargetMask(target_mask);
   const auto t0 = std::chrono::steady_clock::now();
   Renderer renderer(rig);
   const CollisionChecker collisions(rig, shape);
@@ -564,17 +576,7 @@ FitResult FitConfiguration(const HandRig& rig, const Image8& target_mask, const 
   result.pose = ConfigurationPose(start, x);
   result.shape = shape;
   result.shape.scale = x[kCScale];
-  result.camera = options.camera.ForImage(target_mask.width, target_mask.height);
-  RenderRequest request;
-  request.pose = result.pose;
-  request.shape = result.shape;
-  request.camera = result.camera;
-  request.outputs = kOutputMask;
-  result.fitted_mask = renderer.Render(request).mask;
-  Image8 target = target_mask;
-  for (uint8_t& m : target.pixels) m = m >= 128 ? 255 : 0;
-  summary.photo_iou = MaskIoU(result.fitted_mask, target);
-  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  FinishFit(renderer, target_mask, options.camera, t0, &result);
   return result;
 }
 
