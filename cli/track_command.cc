@@ -82,6 +82,14 @@ std::pair<long, long> AddPhotos(const std::string& dir, int variants, uint64_t s
   return {photos, added};
 }
 
+// The hand a database was rendered for ("left", "right"), from its
+// generator record; "" if it does not say.
+std::string HandOfGenerator(const Json& generator) {
+  if (!generator.is_object() || !generator.contains("profile") || !generator["profile"].is_object()) return "";
+  const Json& profile = generator["profile"];
+  return profile.contains("hand") && profile["hand"].is_string() ? profile["hand"].get<std::string>() : "";
+}
+
 // Enrolment (a few labelled photos beside a rendered database) wants many
 // variants of each photo; a folder with many photos of each letter has the
 // variety already. Measured on the Massey photos (README, "Enrolment").
@@ -126,8 +134,18 @@ int RunTrain(int argc, char** argv) {
     ModelBuilder builder(options);
     Json provenance = Json::object();
     if (!db.empty()) {
-      const HandRig rig = rig_options.Load();
-      Progress bar("train", DatabaseReader(db).manifest().samples);
+      // The rig is the database's hand; a --hand that says otherwise is refused.
+      const DatabaseReader reader(db);
+      const std::string db_hand = HandOfGenerator(reader.manifest().generator);
+      RigOptions rig_for_db = rig_options;
+      if (!db_hand.empty() && rig_options.rig_path.empty()) {
+        if (app.count("--hand") > 0 && rig_options.hand != db_hand)
+          throw OptionError("--hand " + rig_options.hand + ": the database " + db + " was rendered for a " + db_hand +
+                            " hand");
+        rig_for_db.hand = db_hand;
+      }
+      const HandRig rig = rig_for_db.Load();
+      Progress bar("train", reader.manifest().samples);
       long last = 0;
       provenance = AddDatabase(rig, db, &builder, [&](long done, long) {
         bar.Add(done - last);
@@ -236,6 +254,17 @@ int RunTrack(int argc, char** argv) {
       for (const SequenceFrame& f : ReadSequenceTruth(truth_path).frames) truth.push_back(f.pose);
     const UserProfile profile = UserProfile::Read(profile_dir);
     const TrackModel model = TrackModel::Read(model_path);
+    // The profile's hand is the one tracked: a model rendered for the other
+    // hand, or a --hand that says otherwise, is refused, naming both.
+    const std::string profile_hand = SideName(profile.hand);
+    if (app.count("--hand") > 0 && rig_options.rig_path.empty() && rig_options.hand != profile_hand)
+      throw OptionError("--hand " + rig_options.hand + ": the profile " + profile_dir + " is a " + profile_hand + " hand");
+    const std::string model_hand = model.provenance.is_object() && model.provenance.contains("generator")
+                                       ? HandOfGenerator(model.provenance["generator"])
+                                       : "";
+    if (!model_hand.empty() && model_hand != profile_hand)
+      throw OptionError("--model " + model_path + " was trained on a " + model_hand + " hand's database, but --profile " +
+                        profile_dir + " is a " + profile_hand + " hand");
     RigOptions rig_for_profile = rig_options;
     if (rig_for_profile.rig_path.empty()) rig_for_profile.hand = SideName(profile.hand);
     const HandRig rig = rig_for_profile.Load();

@@ -97,6 +97,20 @@ TEST_F(TrackCli, TrainsOnADatabaseAndLabelledPhotosTogether) {
   EXPECT_NE(c.output.find(": c"), std::string::npos) << c.output;
 }
 
+TEST_F(TrackCli, HandsAreCheckedAgainstEachOther) {
+  // The fixture's profile, database and model are a right hand's.
+  ASSERT_EQ(Sleight("synth profile --seed 5 --hand left --out " + Path("left")).exit_code, 0);
+  ExpectOneError(Sleight("train " + Path("db") + " --hand left --out " + Path("l.bin")), 2, "rendered for a right hand");
+  EXPECT_FALSE(fs::exists(Path("l.bin")));
+  ExpectOneError(Sleight("track " + Path("cab.mp4") + " --profile " + Path("left") + " --model " + Path("model.bin") +
+                         " --out " + Path("l.json")),
+                 2, "is a left hand");
+  ExpectOneError(Sleight("track " + Path("cab.mp4") + " --profile " + Path("prof") + " --model " + Path("model.bin") +
+                         " --hand left --out " + Path("l.json")),
+                 2, "--hand left");
+  EXPECT_FALSE(fs::exists(Path("l.json")));
+}
+
 TEST_F(TrackCli, ClassifiesStillImages) {
   // Frame 3 holds the c; frame 40 or so the a.
   const Outcome o = Sleight("classify " + Path("model.bin") + " " + Path("frames/frame-000003.png") + " --json");
