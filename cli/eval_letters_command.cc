@@ -200,8 +200,7 @@ void Score(const std::vector<Photo>& photos, const std::vector<int>& test, const
 // A hand as the feature sees it: the grey image inside its mask, the mask's
 // bounding square scaled to size x size.
 Image8 MaskedTile(const Image8& grey, const Image8& mask, int size) {
-  cv::Mat g(grey.height, grey.width, CV_8UC1, const_cast<uint8_t*>(grey.pixels.data()));
-  cv::Mat m(mask.height, mask.width, CV_8UC1, const_cast<uint8_t*>(mask.pixels.data()));
+  const cv::Mat g = View(grey), m = View(mask);
   cv::Mat masked = cv::Mat::zeros(g.size(), CV_8UC1);
   g.copyTo(masked, m);
   const cv::Rect box = cv::boundingRect(m);
@@ -212,9 +211,7 @@ Image8 MaskedTile(const Image8& grey, const Image8& mask, int size) {
     masked(box).copyTo(square(cv::Rect((side - box.width) / 2, (side - box.height) / 2, box.width, box.height)));
     cv::resize(square, tile, tile.size(), 0, 0, cv::INTER_AREA);
   }
-  Image8 out(size, size, 1);
-  std::memcpy(out.pixels.data(), tile.data, out.pixels.size());
-  return out;
+  return ToImage(tile);
 }
 
 // The pairs picture: real photos of each letter beside the database sample
@@ -224,21 +221,22 @@ struct PairsSheet {
   void AddPerson(const std::vector<Photo>& photos, const std::vector<int>& test, const TrackModel& model,
                  const std::string& db, const std::string& data, const std::string& cache,
                  const SegmentationOptions& segmentation, int letters) {
-    std::unique_ptr<DatabaseReader> reader;
-    if (!db.empty()) reader = std::make_unique<DatabaseReader>(db);
-    const long chunk = reader ? reader->manifest().chunk_size : 1;
-    // The model's samples are the database's with a hand in their mask, in
-    // order (training leaves the empty ones out), then the enrolled photos.
-    std::vector<long> database_index;
-    if (reader)
-      reader->ForEach([&](long index, const Sample& s) {
-        if (std::any_of(s.mask.pixels.begin(), s.mask.pixels.end(), [](uint8_t m) { return m != 0; }))
-          database_index.push_back(index);
-      });
-    const long rendered = long(database_index.size());
     std::map<int, std::vector<int>> shown;  // letter -> photos
     for (int i : test)
       if (!photos[i].feature.empty() && int(shown[photos[i].label].size()) < per_letter) shown[photos[i].label].push_back(i);
+    std::map<int, Prediction> matches;  // photo -> its match
+    std::map<long, Sample> nearest;     // model sample -> the database sample, in one pass below
+    for (const auto& [letter, list] : shown)
+      for (int i : list) nearest.emplace((matches[i] = model.classifier.Predict(photos[i].feature)).sample, Sample{});
+    // The model's samples are the database's with a hand in their mask, in
+    // order (training leaves the empty ones out), then the enrolled photos.
+    long rendered = 0;
+    if (!db.empty())
+      DatabaseReader(db).ForEach([&](long, const Sample& s) {
+        if (!std::any_of(s.mask.pixels.begin(), s.mask.pixels.end(), [](uint8_t m) { return m != 0; })) return;
+        const auto it = nearest.find(rendered++);
+        if (it != nearest.end()) it->second = s;
+      });
     std::vector<SheetTile> person_tiles;
     for (int l = 0; l < letters; ++l)
       for (int k = 0; k < per_letter; ++k) {
@@ -249,21 +247,19 @@ struct PairsSheet {
         }
         const Photo& p = photos[shown[l][k]];
         const HandRegion region = PhotoRegion(p, data, cache, segmentation);
-        const Prediction match = model.classifier.Predict(p.feature);
+        const Prediction& match = matches.at(shown[l][k]);
         const std::string& answer = model.labels[match.label];
         person_tiles.push_back({MaskedTile(region.grey, region.mask, kTile), p.row.person + " " + p.row.label});
         const char* verdict = answer == p.row.label ? "=" : "->";
-        const std::string& nearest = match.sample >= 0 ? model.labels[model.samples[match.sample].label] : answer;
+        const std::string& label = match.sample >= 0 ? model.labels[model.samples[match.sample].label] : answer;
         char caption[64];
         if (match.sample < 0 || match.sample >= rendered) {
-          std::snprintf(caption, sizeof caption, "%s %s photo", verdict, nearest.c_str());
+          std::snprintf(caption, sizeof caption, "%s %s photo", verdict, label.c_str());
           person_tiles.push_back({Image8(kTile, kTile, 1), caption});
           continue;
         }
-        const long index = database_index[size_t(match.sample)];
-        const std::vector<Sample> samples = reader->ReadChunk(size_t(index / chunk));
-        const Sample& s = samples[size_t(index % chunk)];
-        std::snprintf(caption, sizeof caption, "%s %s %+.0f", verdict, nearest.c_str(), s.params.view_yaw_deg);
+        const Sample& s = nearest.at(match.sample);
+        std::snprintf(caption, sizeof caption, "%s %s %+.0f", verdict, label.c_str(), s.params.view_yaw_deg);
         person_tiles.push_back({MaskedTile(s.grey, s.mask, kTile), caption});
       }
     tiles_by_person.push_back(std::move(person_tiles));

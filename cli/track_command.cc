@@ -67,13 +67,14 @@ std::pair<long, long> AddPhotos(const std::string& dir, int variants, uint64_t s
       [&](long i, Image8* grey, Image8* mask, SampleRecord* record) {
         const GreyAndMask& hand = hands[i / variants];
         if (hand.mask.empty()) return false;
-        AugmentOptions one;
-        one.variants = 1;
-        one.seed = SplitMix64(seed + uint64_t(i));
-        std::vector<GreyAndMask> v = AugmentHand(hand.grey, hand.mask, one);
-        if (v.empty()) return false;
-        *grey = std::move(v[0].grey);
-        *mask = std::move(v[0].mask);
+        // Photo k's variants are AugmentHand's with seed SplitMix64(seed + k),
+        // as eval letters --protocol enrolled makes them.
+        AugmentOptions photo;
+        photo.seed = SplitMix64(seed + uint64_t(i / variants));
+        GreyAndMask v;
+        if (!AugmentVariant(hand.grey, hand.mask, photo, int(i % variants), &v)) return false;
+        *grey = std::move(v.grey);
+        *mask = std::move(v.mask);
         record->label = labels[i / variants];
         return true;
       },

@@ -39,4 +39,10 @@ struct GreyAndMask {
 // to hold the turned hand.
 std::vector<GreyAndMask> AugmentHand(const Image8& grey, const Image8& mask, const AugmentOptions& options = {});
 
+// Variant `index` of those alone (the same image as AugmentHand's, when
+// none before it was left empty), for making them one at a time on several
+// threads; false if nothing of the mask is left. `variants` is not read.
+bool AugmentVariant(const Image8& grey, const Image8& mask, const AugmentOptions& options, int index,
+                    GreyAndMask* out);
+
 }  // namespace sleight

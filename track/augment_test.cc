@@ -57,6 +57,12 @@ TEST(AugmentHand, VariantsAreTheSameHandMovedALittle) {
   EXPECT_EQ(again[5].grey.pixels, variants[5].grey.pixels);
   options.seed = 2;
   EXPECT_NE(AugmentHand(hand.grey, hand.mask, options)[5].grey.pixels, variants[5].grey.pixels);
+  // One variant alone is the same image as among the others.
+  options.seed = 1;
+  GreyAndMask alone;
+  ASSERT_TRUE(AugmentVariant(hand.grey, hand.mask, options, 5, &alone));
+  EXPECT_EQ(alone.grey.pixels, variants[5].grey.pixels);
+  EXPECT_EQ(alone.mask.pixels, variants[5].mask.pixels);
 }
 
 TEST(AugmentHand, NoChangeAskedForGivesThePhotoBack) {
