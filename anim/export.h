@@ -13,6 +13,7 @@
 #include "models/hand_rig.h"
 #include "models/hand_shape.h"
 #include "track/tracker.h"
+#include "util/json_file.h"
 
 namespace sleight {
 
@@ -48,5 +49,17 @@ std::vector<HandPose> PosesFromBvh(const HandRig& rig, const HandShape& shape, c
 std::string TrackCsv(const TrackResult& track);
 
 std::vector<HandPose> TrackPoses(const TrackResult& track);
+
+// The track's 21 keypoints per frame alone, for programs that speak
+// MediaPipe's landmarks: {"format": "sleight-landmarks", "version": 1,
+// "width", "height", "fps", "hand": "left"|"right" (the person's),
+// "mediapipe_handedness": "Right"|"Left" (MediaPipe's label for that hand
+// in an unmirrored frame: the other word), "landmark_names",
+// "camera": {"vertical_fov_deg", "fx", "fy", "cx", "cy"}, "frames":
+// [{"frame", "found", "confidence", "points_px": [[u, v] x 21],
+// "camera_m": [[x, y, z] x 21]}]}. A frame without a hand has "found":
+// false, confidence 0 and the interpolated points. Frames of a track
+// written before landmarks existed get them from `rig` and `shape`.
+Json LandmarksJson(const TrackResult& track, const HandRig& rig, const HandShape& shape);
 
 }  // namespace sleight

@@ -100,17 +100,19 @@ int RunAnimate(int argc, char** argv) {
 
 int RunExport(int argc, char** argv) {
   CLI::App app("Export a track: BVH motion, glTF with the skinned hand and an animation, CSV of the 26 parameters.", "sleight export");
-  std::string track_path, profile_dir, bvh, csv, gltf;
+  std::string track_path, profile_dir, bvh, csv, gltf, landmarks;
   app.add_option("track", track_path, "The track file (sleight track)")->required();
   app.add_option("--profile", profile_dir, "The user profile folder (the skeleton's shape)")->required();
   app.add_option("--bvh", bvh, "Write BVH motion (centimetres, the camera's frame)");
   app.add_option("--csv", csv, "Write the 26 parameters per frame as CSV");
   app.add_option("--gltf", gltf, "Write glTF 2.0 (.gltf with its .bin, or .glb): the skinned hand and its animation");
+  app.add_option("--landmarks", landmarks, "Write the 21 MediaPipe keypoints per frame as JSON (pixels and metres)");
   return RunCommand(app, argc, argv, [&] {
-    if (bvh.empty() && csv.empty() && gltf.empty()) throw OptionError("export: give --bvh, --gltf and/or --csv");
+    if (bvh.empty() && csv.empty() && gltf.empty() && landmarks.empty())
+      throw OptionError("export: give --bvh, --gltf, --csv and/or --landmarks");
     if (!gltf.empty() && fs::path(gltf).extension() != ".gltf" && fs::path(gltf).extension() != ".glb")
       throw OptionError("--gltf: the file must end in .gltf or .glb");
-    for (const std::string& path : {bvh, csv, gltf})
+    for (const std::string& path : {bvh, csv, gltf, landmarks})
       if (!path.empty()) CheckWritable(path);
     const TrackResult track = ReadTrack(track_path);
     const UserProfile profile = UserProfile::Read(profile_dir);
@@ -122,8 +124,10 @@ int RunExport(int argc, char** argv) {
     const HandRig rig = RigFor(profile);
     if (!bvh.empty()) WriteFileAtomically(bvh, BvhText(MakeBvh(rig, profile.shape, TrackPoses(track), track.fps)));
     if (!gltf.empty()) WriteGltf(gltf, rig, profile, TrackPoses(track), track.fps);
-    std::printf("export: %zu frames%s%s%s\n", track.frames.size(), bvh.empty() ? "" : (" -> " + bvh).c_str(),
-                gltf.empty() ? "" : (" -> " + gltf).c_str(), csv.empty() ? "" : (" -> " + csv).c_str());
+    if (!landmarks.empty()) WriteJsonFile(landmarks, LandmarksJson(track, rig, profile.shape));
+    std::printf("export: %zu frames%s%s%s%s\n", track.frames.size(), bvh.empty() ? "" : (" -> " + bvh).c_str(),
+                gltf.empty() ? "" : (" -> " + gltf).c_str(), csv.empty() ? "" : (" -> " + csv).c_str(),
+                landmarks.empty() ? "" : (" -> " + landmarks).c_str());
     return 0;
   });
 }

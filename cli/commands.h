@@ -21,6 +21,7 @@ struct PhotoIndexRow {
 std::vector<PhotoIndexRow> ReadPhotoIndex(const std::string& data_dir);
 int RunEval(int argc, char** argv);
 int RunEvalLettersCommand(int argc, char** argv);
+int RunEvalVideo(int argc, char** argv);
 int RunSynth(int argc, char** argv);
 int RunTrainCommand(int argc, char** argv);
 int RunClassifyCommand(int argc, char** argv);
@@ -31,6 +32,22 @@ int RunExportCommand(int argc, char** argv);
 int RunRender(int argc, char** argv);
 int RunSheet(int argc, char** argv);
 int RunDemo(int argc, char** argv);
+
+// What `sleight demo` runs: with `video`, the profile fitted to its `frame`
+// (or to `photo`), a database of open-to-closed configurations, the model,
+// the track (out_dir/track.json), the animation and the report; without,
+// the same on a rendered photo and a rendered word with known truth.
+struct DemoOptions {
+  std::string out_dir = "demo-out";
+  int threads = 0;
+  unsigned seed = 1;
+  std::string photo, video, word = "today";
+  int frame = 0;
+  int per_view = 8;
+  std::string letters;  // comma-separated; "" for the default set
+  bool sheets = true;   // the renderer's contact sheets too
+};
+void RunDemoPipeline(DemoOptions options);
 int RunBench(int argc, char** argv);
 int RunLetters(int argc, char** argv);
 int RunLettersSheet(int argc, char** argv);

@@ -139,127 +139,135 @@ void TrackAndReport(const HandRig& rig, const FitProfileResult& fitted, const fs
   std::printf("wrote %s\n", (dir / "report.html").string().c_str());
 }
 
+// The renderer's contact sheets (both hands in the basic poses, the 24
+// letters) and one rendered pose with every output.
+void WriteSheets(const HandRig& rig, const fs::path& dir, int threads) {
+  const std::string out_dir = dir.string();
+  std::vector<NamedPose> poses;
+  for (const std::string& name : BasicPoseNames()) poses.push_back({name, BasicPose(name)});
+  PoseSheetOptions options;
+  options.threads = threads;
+  options.yaw_views_deg = {-40, -20, 0, 20, 40};
+  for (Side side : {Side::kRight, Side::kLeft}) {
+    const HandRig side_rig = LoadDefaultRig(side);
+    const std::string path = (fs::path(out_dir) / (std::string("sheet-") + SideName(side) + ".png")).string();
+    WriteImage(path, RenderPoseSheet(side_rig, poses, options, std::string(SideName(side)) + " hand"));
+    std::printf("wrote %s\n", path.c_str());
+  }
+  std::vector<NamedPose> letters;
+  for (const std::string& name : StaticLetters()) letters.push_back({name, PoseLibrary::Builtin().Get(name).pose});
+  PoseSheetOptions letter_options;
+  letter_options.threads = threads;
+  const std::string letters_path = (fs::path(out_dir) / "letters.png").string();
+  WriteImage(letters_path, RenderPoseSheet(rig, letters, letter_options, "fingerspelling letters"));
+  std::printf("wrote %s\n", letters_path.c_str());
+  Renderer renderer(rig);
+  RenderRequest request;
+  request.pose = BasicPose("relaxed");
+  request.camera = MakeCamera(256, 256, ViewPlacement{.yaw_deg = 20});
+  request.outputs = kOutputColor | kOutputMask | kOutputDepth | kOutputLabels;
+  const RenderResult result = renderer.Render(request);
+  WriteImage((dir / "relaxed.png").string(), result.color);
+  WriteImage((dir / "relaxed-mask.png").string(), result.mask);
+  WriteImage((dir / "relaxed-depth.exr").string(), result.depth);
+  WriteImage((dir / "relaxed-labels.png").string(), result.labels);
+  std::printf("wrote %s/relaxed{,-mask,-labels}.png and relaxed-depth.exr\n", out_dir.c_str());
+}
+
 }  // namespace
+
+void RunDemoPipeline(DemoOptions o) {
+  if (o.per_view < 1 || o.per_view > 1000) throw OptionError("--per-view: must be 1..1000");
+  if (!o.photo.empty()) ReadImage8(o.photo, 3);  // a bad photo fails before any work
+  if (!o.video.empty()) VideoReader check(o.video);
+  if (o.frame < 0) throw OptionError("--frame: must be 0 or more");
+  SequenceOptions sequence;
+  sequence.word = o.word;
+  sequence.seed = o.seed + 1000;  // never the database's
+  sequence.Check();
+  const std::string& out_dir = o.out_dir;
+  const int threads = o.threads;
+  const unsigned seed = o.seed;
+  std::string user_photo = o.photo;
+  const std::string& user_video = o.video;
+  std::error_code ec;
+  fs::create_directories(out_dir, ec);
+  if (ec) throw FileError(out_dir, "cannot create the folder: " + ec.message());
+  const HandRig rig = LoadDefaultRig(Side::kRight);
+  const fs::path dir(out_dir);
+  if (o.sheets) WriteSheets(rig, dir, threads);
+  // A photo of a made-up hand, fitted into a profile.
+  const SyntheticPhoto photo = MakeSyntheticPhoto(rig, PoseLibrary::Builtin().Get("5").pose,
+                                                  PhotoCamera{}, SyntheticPhotoOptions{}, seed);
+  if (user_photo.empty() && !user_video.empty()) user_photo = ExtractFrame(user_video, o.frame, out_dir);
+  std::string photo_path = user_photo;
+  if (photo_path.empty()) {
+    photo_path = (dir / "photo.png").string();
+    WriteImage(photo_path, photo.rgb);
+  }
+  FitProfileOptions fit_options;
+  fit_options.rig = &rig;
+  fit_options.library = &PoseLibrary::Builtin();
+  // The user's own photo may show either hand: fit both, keep the better.
+  const HandRig left = LoadDefaultRig(Side::kLeft);
+  const FitProfileResult fitted = user_photo.empty() ? FitProfileFromPhoto(photo_path, fit_options)
+                                                     : FitProfileEitherHand(photo_path, rig, left, fit_options);
+  const HandRig& user_rig = fitted.profile.hand == Side::kLeft ? left : rig;
+  const std::string profile_dir = (dir / "profile").string();
+  fitted.profile.Write(profile_dir);
+  WriteImage((dir / "profile" / "overlay.png").string(),
+             DrawFitOverlay(fitted.photo, fitted.fit.fitted_mask, fitted.photo_mask));
+  std::printf("fit %s: %s\n", photo_path.c_str(), fitted.fit.summary.OneLine().c_str());
+  if (user_photo.empty())
+    std::printf("  true scale %.3f, fitted %.3f; wrote %s (profile.json, texture.png, overlay.png)\n",
+                photo.shape.scale, fitted.profile.shape.scale, profile_dir.c_str());
+
+  // A small training database for that profile, and a look at it.
+  SynthOptions synth;
+  synth.per_view = o.per_view;
+  synth.seed = seed;
+  synth.threads = threads;
+  if (!o.letters.empty()) {
+    synth.letters = SplitString(o.letters, ',');
+  } else if (!user_video.empty()) {
+    // Footage that is not fingerspelling: open, half-closed and closed
+    // hands (one closed fist, so that closed frames agree in the majority
+    // filter rather than split among a, e, m, n, s and t).
+    synth.letters = {"1", "2", "3", "4", "5", "relaxed", "c", "o", "fist"};
+  }
+  // A user's hand turns in the image plane well beyond a signer's.
+  if (!user_video.empty()) synth.perturbation.roll_deg = 90;
+  for (const std::string& l : synth.letters)
+    if (!PoseLibrary::Builtin().Has(l)) throw OptionError("--letters: the pose library has no entry '" + l + "'");
+  const std::string db = (dir / "db").string();
+  fs::remove_all(db, ec);  // the demo's own folder: made anew each run
+  const SynthReport report = GenerateDatabase(user_rig, fitted.profile, PoseLibrary::Builtin(), synth, db);
+  const std::string db_sheet = (dir / "db-sheet.png").string();
+  WriteImage(db_sheet, DatabaseSheet(DatabaseReader(db), 6, seed, "training samples"));
+  std::printf("synth: %ld samples in %s, %.0f samples/s; wrote %s\n", report.samples, db.c_str(),
+              report.samples_per_s, db_sheet.c_str());
+  std::printf("hand: %s\n", SideName(fitted.profile.hand));
+  TrackAndReport(user_rig, fitted, dir, user_video, sequence, user_photo.empty() ? "a rendered photo" : user_photo);
+}
 
 int RunDemo(int argc, char** argv) {
   CLI::App app("Run the pipeline on its built-in default and write the results to a folder.",
                "sleight demo");
-  std::string out_dir = "demo-out";
-  int threads = 0;
-  app.add_option("--out", out_dir, "Folder for the results")->capture_default_str();
-  app.add_option("--threads", threads, "Render threads (0: one per core)")->capture_default_str();
-  unsigned seed = 1;
-  app.add_option("--seed", seed, "Seed of the made-up hand and the database")->capture_default_str();
-  std::string user_photo, user_video, word = "today";
-  int per_view = 8;
-  app.add_option("--photo", user_photo,
+  DemoOptions o;
+  app.add_option("--out", o.out_dir, "Folder for the results")->capture_default_str();
+  app.add_option("--threads", o.threads, "Render threads (0: one per core)")->capture_default_str();
+  app.add_option("--seed", o.seed, "Seed of the made-up hand and the database")->capture_default_str();
+  app.add_option("--photo", o.photo,
                  "Your own photo of the open hand (default: a rendered one, or with --video its --frame)");
-  int photo_frame = 0;
-  app.add_option("--frame", photo_frame, "With --video and no --photo: the frame to fit the profile to")
+  app.add_option("--frame", o.frame, "With --video and no --photo: the frame to fit the profile to")
       ->capture_default_str();
-  app.add_option("--video", user_video, "Your own video to track (instead of a rendered word; no truth then)");
-  app.add_option("--word", word, "The word the rendered test video spells")->capture_default_str();
-  app.add_option("--per-view", per_view, "Database perturbations per letter and view")->capture_default_str();
-  std::string configurations;
-  app.add_option("--letters", configurations,
+  app.add_option("--video", o.video, "Your own video to track (instead of a rendered word; no truth then)");
+  app.add_option("--word", o.word, "The word the rendered test video spells")->capture_default_str();
+  app.add_option("--per-view", o.per_view, "Database perturbations per letter and view")->capture_default_str();
+  app.add_option("--letters", o.letters,
                  "The database's configurations (default: the 24 letters; with --video 1-5, relaxed, c, o, fist)");
-
   return RunCommand(app, argc, argv, [&] {
-    if (per_view < 1 || per_view > 1000) throw OptionError("--per-view: must be 1..1000");
-    if (!user_photo.empty()) ReadImage8(user_photo, 3);  // a bad photo fails before any work
-    if (!user_video.empty()) VideoReader check(user_video);
-    if (photo_frame < 0) throw OptionError("--frame: must be 0 or more");
-    SequenceOptions sequence;
-    sequence.word = word;
-    sequence.seed = seed + 1000;  // never the database's
-    sequence.Check();
-    std::error_code ec;
-    fs::create_directories(out_dir, ec);
-    if (ec) throw FileError(out_dir, "cannot create the folder: " + ec.message());
-    std::vector<NamedPose> poses;
-    for (const std::string& name : BasicPoseNames()) poses.push_back({name, BasicPose(name)});
-    PoseSheetOptions options;
-    options.threads = threads;
-    options.yaw_views_deg = {-40, -20, 0, 20, 40};
-    for (Side side : {Side::kRight, Side::kLeft}) {
-      const HandRig rig = LoadDefaultRig(side);
-      const std::string path = (fs::path(out_dir) / (std::string("sheet-") + SideName(side) + ".png")).string();
-      WriteImage(path, RenderPoseSheet(rig, poses, options, std::string(SideName(side)) + " hand"));
-      std::printf("wrote %s\n", path.c_str());
-    }
-    const HandRig rig = LoadDefaultRig(Side::kRight);
-    std::vector<NamedPose> letters;
-    for (const std::string& name : StaticLetters()) letters.push_back({name, PoseLibrary::Builtin().Get(name).pose});
-    PoseSheetOptions letter_options;
-    letter_options.threads = threads;
-    const std::string letters_path = (fs::path(out_dir) / "letters.png").string();
-    WriteImage(letters_path, RenderPoseSheet(rig, letters, letter_options, "fingerspelling letters"));
-    std::printf("wrote %s\n", letters_path.c_str());
-    Renderer renderer(rig);
-    RenderRequest request;
-    request.pose = BasicPose("relaxed");
-    request.camera = MakeCamera(256, 256, ViewPlacement{.yaw_deg = 20});
-    request.outputs = kOutputColor | kOutputMask | kOutputDepth | kOutputLabels;
-    const RenderResult result = renderer.Render(request);
-    const fs::path dir(out_dir);
-    WriteImage((dir / "relaxed.png").string(), result.color);
-    WriteImage((dir / "relaxed-mask.png").string(), result.mask);
-    WriteImage((dir / "relaxed-depth.exr").string(), result.depth);
-    WriteImage((dir / "relaxed-labels.png").string(), result.labels);
-    std::printf("wrote %s/relaxed{,-mask,-labels}.png and relaxed-depth.exr\n", out_dir.c_str());
-
-    // A photo of a made-up hand, fitted into a profile.
-    const SyntheticPhoto photo = MakeSyntheticPhoto(rig, PoseLibrary::Builtin().Get("5").pose,
-                                                    PhotoCamera{}, SyntheticPhotoOptions{}, seed);
-    if (user_photo.empty() && !user_video.empty()) user_photo = ExtractFrame(user_video, photo_frame, out_dir);
-    std::string photo_path = user_photo;
-    if (photo_path.empty()) {
-      photo_path = (dir / "photo.png").string();
-      WriteImage(photo_path, photo.rgb);
-    }
-    FitProfileOptions fit_options;
-    fit_options.rig = &rig;
-    fit_options.library = &PoseLibrary::Builtin();
-    // The user's own photo may show either hand: fit both, keep the better.
-    const HandRig left = LoadDefaultRig(Side::kLeft);
-    const FitProfileResult fitted = user_photo.empty() ? FitProfileFromPhoto(photo_path, fit_options)
-                                                       : FitProfileEitherHand(photo_path, rig, left, fit_options);
-    const HandRig& user_rig = fitted.profile.hand == Side::kLeft ? left : rig;
-    const std::string profile_dir = (dir / "profile").string();
-    fitted.profile.Write(profile_dir);
-    WriteImage((dir / "profile" / "overlay.png").string(),
-               DrawFitOverlay(fitted.photo, fitted.fit.fitted_mask, fitted.photo_mask));
-    std::printf("fit %s: %s\n", photo_path.c_str(), fitted.fit.summary.OneLine().c_str());
-    if (user_photo.empty())
-      std::printf("  true scale %.3f, fitted %.3f; wrote %s (profile.json, texture.png, overlay.png)\n",
-                  photo.shape.scale, fitted.profile.shape.scale, profile_dir.c_str());
-
-    // A small training database for that profile, and a look at it.
-    SynthOptions synth;
-    synth.per_view = per_view;
-    synth.seed = seed;
-    synth.threads = threads;
-    if (!configurations.empty()) {
-      synth.letters = SplitString(configurations, ',');
-    } else if (!user_video.empty()) {
-      // Footage that is not fingerspelling: open, half-closed and closed
-      // hands (one closed fist, so that closed frames agree in the majority
-      // filter rather than split among a, e, m, n, s and t).
-      synth.letters = {"1", "2", "3", "4", "5", "relaxed", "c", "o", "fist"};
-    }
-    // A user's hand turns in the image plane well beyond a signer's.
-    if (!user_video.empty()) synth.perturbation.roll_deg = 90;
-    for (const std::string& l : synth.letters)
-      if (!PoseLibrary::Builtin().Has(l)) throw OptionError("--letters: the pose library has no entry '" + l + "'");
-    const std::string db = (dir / "db").string();
-    fs::remove_all(db, ec);  // the demo's own folder: made anew each run
-    const SynthReport report = GenerateDatabase(user_rig, fitted.profile, PoseLibrary::Builtin(), synth, db);
-    const std::string db_sheet = (dir / "db-sheet.png").string();
-    WriteImage(db_sheet, DatabaseSheet(DatabaseReader(db), 6, seed, "training samples"));
-    std::printf("synth: %ld samples in %s, %.0f samples/s; wrote %s\n", report.samples, db.c_str(),
-                report.samples_per_s, db_sheet.c_str());
-    std::printf("hand: %s\n", SideName(fitted.profile.hand));
-    TrackAndReport(user_rig, fitted, dir, user_video, sequence, user_photo.empty() ? "a rendered photo" : user_photo);
+    RunDemoPipeline(o);
     return 0;
   });
 }

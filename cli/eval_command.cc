@@ -120,7 +120,8 @@ int RunEvalFit(int argc, char** argv) {
 int RunEval(int argc, char** argv) {
   if (argc >= 2 && std::string(argv[1]) == "fit") return RunEvalFit(argc - 1, argv + 1);
   if (argc >= 2 && std::string(argv[1]) == "letters") return RunEvalLettersCommand(argc - 1, argv + 1);
-  std::fprintf(stderr, "sleight eval: error: expected fit or letters\n");
+  if (argc >= 2 && std::string(argv[1]) == "video") return RunEvalVideo(argc - 1, argv + 1);
+  std::fprintf(stderr, "sleight eval: error: expected fit, letters or video\n");
   return 2;
 }
 

@@ -19,7 +19,7 @@ constexpr Command kCommands[] = {
     {"sheet", sleight::cli::RunSheet, "render a contact sheet of poses and views"},
     {"letters", sleight::cli::RunLetters, "the pose library: letters sheet, check, convert"},
     {"fit", sleight::cli::RunFit, "fit a user profile to one photo of the open hand"},
-    {"eval", sleight::cli::RunEval, "evaluate on folders of real photos (eval fit, eval letters)"},
+    {"eval", sleight::cli::RunEval, "evaluate on real photos and videos (eval fit, eval letters, eval video)"},
     {"synth", sleight::cli::RunSynth, "training databases and test videos (synth, merge, sheet, sequence, profile)"},
     {"train", sleight::cli::RunTrainCommand, "train the tracker's model on a database or photos"},
     {"classify", sleight::cli::RunClassifyCommand, "classify still photos with a model"},

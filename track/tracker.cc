@@ -212,6 +212,7 @@ TrackResult Tracker::Solve(const std::vector<FrameObservation>& frames, int widt
   result.width = width;
   result.height = height;
   result.vertical_fov_deg = options_.vertical_fov_deg;
+  result.hand = checker_.rig().side;
   result.frames.resize(n);
   if (n == 0) return result;
   std::vector<int> raw;
@@ -361,6 +362,9 @@ TrackResult Tracker::Solve(const std::vector<FrameObservation>& frames, int widt
     pose.roll_deg = Wrap180(s[5]);
     pose.Clamp();
     out.pose = pose;
+    out.landmarks = ComputeLandmarks(checker_.rig(), checker_.shape(), pose, camera);
+    out.has_landmarks = true;
+    out.confidence = out.found ? std::clamp(1 - 0.5 * out.distance / familiar_distance_, 0.0, 1.0) : 0.0;
   }
   return result;
 }
@@ -386,16 +390,58 @@ TrackResult TrackVideoFile(const Tracker& tracker, const std::string& path,
   return track;
 }
 
+namespace {
+
+Json LandmarksPxJson(const HandLandmarks& l) {
+  Json a = Json::array();
+  for (const glm::dvec2& p : l.image_px) a.push_back({p.x, p.y});
+  return a;
+}
+
+Json LandmarksMJson(const HandLandmarks& l) {
+  Json a = Json::array();
+  for (const glm::dvec3& p : l.camera_m) a.push_back({p.x, p.y, p.z});
+  return a;
+}
+
+HandLandmarks LandmarksFromJson(const JsonView& px, const JsonView& m) {
+  HandLandmarks l;
+  const std::vector<JsonView> pixels = px.Elements(), metres = m.Elements();
+  if (pixels.size() != kNumLandmarks) px.Fail("expected " + std::to_string(kNumLandmarks) + " points");
+  if (metres.size() != kNumLandmarks) m.Fail("expected " + std::to_string(kNumLandmarks) + " points");
+  for (int i = 0; i < kNumLandmarks; ++i) {
+    const std::vector<double> p = pixels[i].Numbers(2), q = metres[i].Numbers(3);
+    for (double v : p)
+      if (!(std::abs(v) < 1e6)) pixels[i].Fail("a pixel coordinate out of range");
+    for (double v : q)
+      if (!(std::abs(v) < 1e3)) metres[i].Fail("a coordinate in metres out of range");
+    l.image_px[i] = {p[0], p[1]};
+    l.camera_m[i] = {q[0], q[1], q[2]};
+  }
+  return l;
+}
+
+}  // namespace
+
 void WriteTrack(const std::string& path, const TrackResult& track) {
   Json frames = Json::array();
-  for (const TrackFrame& f : track.frames)
-    frames.push_back({{"index", f.index}, {"found", f.found}, {"raw", f.raw}, {"letter", f.letter},
-                      {"familiar", f.familiar}, {"distance", f.distance},
-                      {"circle", {f.circle.cx, f.circle.cy, f.circle.radius}}, {"pose", PoseToJson(f.pose)}});
-  const Json j{{"format", "sleight-track"}, {"version", 1}, {"fps", track.fps}, {"width", track.width},
-               {"height", track.height},
+  for (const TrackFrame& f : track.frames) {
+    Json frame{{"index", f.index}, {"found", f.found}, {"raw", f.raw}, {"letter", f.letter},
+               {"familiar", f.familiar}, {"distance", f.distance},
+               {"circle", {f.circle.cx, f.circle.cy, f.circle.radius}}, {"pose", PoseToJson(f.pose)}};
+    if (f.has_landmarks) {
+      frame["confidence"] = f.confidence;
+      frame["landmarks_px"] = LandmarksPxJson(f.landmarks);
+      frame["landmarks_m"] = LandmarksMJson(f.landmarks);
+    }
+    frames.push_back(frame);
+  }
+  Json names = Json::array();
+  for (int i = 0; i < kNumLandmarks; ++i) names.push_back(LandmarkName(i));
+  const Json j{{"format", "sleight-track"}, {"version", 2}, {"fps", track.fps}, {"width", track.width},
+               {"height", track.height}, {"hand", SideName(track.hand)},
                {"camera", {{"vertical_fov_deg", track.vertical_fov_deg}, {"cam_from_world", "identity"}}},
-               {"provenance", track.provenance}, {"frames", frames}};
+               {"landmark_names", names}, {"provenance", track.provenance}, {"frames", frames}};
   WriteJsonFile(path, j);
 }
 
@@ -405,13 +451,18 @@ TrackResult ReadTrack(const std::string& path) {
 }
 
 TrackResult TrackFromJson(const JsonView& j) {
-  j.CheckFormat("sleight-track", 1);
+  const int version = j.CheckFormat("sleight-track", 2);
   TrackResult t;
   t.fps = j.At("fps").NumberIn(0.01, 1000);
   t.width = j.At("width").IntIn(1, 16384);
   t.height = j.At("height").IntIn(1, 16384);
   t.vertical_fov_deg = j.At("camera").At("vertical_fov_deg").NumberIn(1, 170);
   t.provenance = j.Has("provenance") ? j.At("provenance").json() : Json::object();
+  if (version >= 2) {
+    t.hand = ParseSide(j.At("hand").String());
+  } else if (t.provenance.contains("hand") && t.provenance["hand"].is_string()) {
+    t.hand = ParseSide(t.provenance["hand"].get<std::string>());
+  }
   int index = 0;
   for (const JsonView& f : j.At("frames").Elements()) {
     TrackFrame frame;
@@ -424,6 +475,11 @@ TrackResult TrackFromJson(const JsonView& j) {
     const std::vector<double> c = f.At("circle").Numbers(3);
     frame.circle = {c[0], c[1], c[2]};
     frame.pose = PoseFromJson(f.At("pose"));
+    if (version >= 2) {
+      frame.confidence = f.At("confidence").NumberIn(0, 1);
+      frame.landmarks = LandmarksFromJson(f.At("landmarks_px"), f.At("landmarks_m"));
+      frame.has_landmarks = true;
+    }
     t.frames.push_back(frame);
     ++index;
   }

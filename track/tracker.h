@@ -22,6 +22,7 @@
 #include "models/transitions.h"
 #include "render/camera.h"
 #include "track/hand_regions.h"
+#include "track/landmarks.h"
 #include "track/model.h"
 #include "util/json_file.h"
 
@@ -62,12 +63,19 @@ struct TrackFrame {
   double distance = 0;     // to the nearest view
   Circle circle;
   HandPose pose;           // all 26 parameters
+  // The pose's 21 MediaPipe keypoints (track/landmarks.h), and how much to
+  // trust them: 0 without a hand, 1 for an exact match, falling linearly
+  // with the match distance to 0.5 at the model's unfamiliar threshold.
+  bool has_landmarks = false;  // false in tracks written before version 2
+  HandLandmarks landmarks;
+  double confidence = 0;
 };
 
 struct TrackResult {
   double fps = 30;
   int width = 0, height = 0;
   double vertical_fov_deg = 30;
+  Side hand = Side::kRight;  // the tracked hand (the rig's side), as the person has it
   std::vector<TrackFrame> frames;
   Json provenance;  // video, model, profile, options
   int frames_with_hand() const;
@@ -117,10 +125,13 @@ TrackResult TrackVideoFile(const Tracker& tracker, const std::string& path,
 std::vector<int> MajorityFilter(const std::vector<int>& labels, int window);
 void EnforceMinimumTransition(std::vector<int>* labels, int f_min);
 
-// track.json: {"format": "sleight-track", "version": 1, "fps", "width",
-//  "height", "camera": {"vertical_fov_deg", "cam_from_world": "identity"},
+// track.json: {"format": "sleight-track", "version": 2, "fps", "width",
+//  "height", "hand": "left"|"right", "camera": {"vertical_fov_deg",
+//  "cam_from_world": "identity"}, "landmark_names": [21 names],
 //  "provenance": {...}, "frames": [{"index", "found", "raw", "letter",
-//  "familiar", "distance", "circle": [cx, cy, r], "pose": <sleight-pose>}]}
+//  "familiar", "distance", "circle": [cx, cy, r], "pose": <sleight-pose>,
+//  "confidence", "landmarks_px": [[u, v] x 21], "landmarks_m": [[x, y, z]
+//  x 21]}]}. Version 1 (no hand, confidence or landmarks) is still read.
 void WriteTrack(const std::string& path, const TrackResult& track);
 TrackResult ReadTrack(const std::string& path);  // FileError naming the file and key
 TrackResult TrackFromJson(const JsonView& j);

@@ -132,6 +132,20 @@ TEST_F(SyntheticSequence, SpelledWordsAreTrackedWithinTheAcceptance) {
     EXPECT_LT(depth, 0.06);
     EXPECT_LT(worst_xy, 0.06);
     EXPECT_LT(worst_depth, 0.25);
+    // The 21 keypoints against the true pose's, in fractions of the true
+    // hand's size (wrist to middle-finger MCP), as `eval video` judges them.
+    const Intrinsics camera = IntrinsicsFromFov(run.track.width, run.track.height, run.track.vertical_fov_deg);
+    std::vector<double> errors;
+    for (size_t k = 0; k < run.truth.size(); ++k) {
+      ASSERT_TRUE(run.track.frames[k].has_landmarks);
+      const HandLandmarks truth = ComputeLandmarks(*rig_, profile_->shape, run.truth[k].pose, camera);
+      const double size = glm::distance(truth.image_px[0], truth.image_px[kMiddleMcpLandmark]);
+      for (int i = 0; i < kNumLandmarks; ++i)
+        errors.push_back(glm::distance(run.track.frames[k].landmarks.image_px[i], truth.image_px[i]) / size);
+    }
+    std::nth_element(errors.begin(), errors.begin() + errors.size() / 2, errors.end());
+    std::printf("  keypoints: median error %.3f of the hand's size\n", errors[errors.size() / 2]);
+    EXPECT_LT(errors[errors.size() / 2], 0.15);
   }
 }
 
@@ -163,7 +177,13 @@ TEST_F(SyntheticSequence, TrackFilesRoundTrip) {
   for (size_t k = 0; k < back.frames.size(); ++k) {
     EXPECT_EQ(back.frames[k].letter, run.track.frames[k].letter);
     EXPECT_NEAR(back.frames[k].pose.translation_m.z, run.track.frames[k].pose.translation_m.z, 1e-9);
+    EXPECT_NEAR(back.frames[k].confidence, run.track.frames[k].confidence, 1e-9);
+    ASSERT_TRUE(back.frames[k].has_landmarks);
+    for (int i = 0; i < kNumLandmarks; ++i)
+      EXPECT_NEAR(glm::distance(back.frames[k].landmarks.image_px[i], run.track.frames[k].landmarks.image_px[i]), 0,
+                  1e-9);
   }
+  EXPECT_EQ(back.hand, run.track.hand);
   // A model written and read back tracks the same.
   const std::string model_path = testing::TempDir("model-file") + "/m.bin";
   model_->Write(model_path);

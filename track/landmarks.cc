@@ -1,0 +1,52 @@
+#include "track/landmarks.h"
+
+#include "models/joints.h"
+#include "models/kinematics.h"
+#include "util/error.h"
+
+namespace sleight {
+
+namespace {
+
+constexpr std::array<const char*, kNumLandmarks> kNames{
+    "wrist",      "thumb_cmc",  "thumb_mcp",  "thumb_ip",   "thumb_tip",  "index_mcp", "index_pip",
+    "index_dip",  "index_tip",  "middle_mcp", "middle_pip", "middle_dip", "middle_tip", "ring_mcp",
+    "ring_pip",   "ring_dip",   "ring_tip",   "pinky_mcp",  "pinky_pip",  "pinky_dip", "pinky_tip"};
+
+// The WebXR joints at MediaPipe's points: the thumb's four from its
+// metacarpal's base, the fingers' four from the proximal phalanx's base
+// (their metacarpal bases, inside the palm, have no MediaPipe point).
+constexpr std::array<int, kNumLandmarks> kJoints{
+    kWrist,
+    kThumbMetacarpal, kThumbProximal, kThumbDistal, kThumbTip,
+    kIndexProximal, kIndexIntermediate, kIndexDistal, kIndexTip,
+    kMiddleProximal, kMiddleIntermediate, kMiddleDistal, kMiddleTip,
+    kRingProximal, kRingIntermediate, kRingDistal, kRingTip,
+    kPinkyProximal, kPinkyIntermediate, kPinkyDistal, kPinkyTip};
+
+}  // namespace
+
+const char* LandmarkName(int landmark) {
+  SLEIGHT_ASSERT(landmark >= 0 && landmark < kNumLandmarks, "landmark id in range");
+  return kNames[landmark];
+}
+
+int JointOfLandmark(int landmark) {
+  SLEIGHT_ASSERT(landmark >= 0 && landmark < kNumLandmarks, "landmark id in range");
+  return kJoints[landmark];
+}
+
+HandLandmarks ComputeLandmarks(const HandRig& rig, const HandShape& shape, const HandPose& pose_in_camera,
+                               const Intrinsics& camera) {
+  const PosedSkeleton skeleton = PoseSkeleton(rig, shape, pose_in_camera);
+  Camera pinhole;
+  pinhole.intrinsics = camera;
+  HandLandmarks out;
+  for (int i = 0; i < kNumLandmarks; ++i) {
+    out.camera_m[i] = skeleton.joint_in_world(kJoints[i]);
+    out.image_px[i] = pinhole.Project(out.camera_m[i]);
+  }
+  return out;
+}
+
+}  // namespace sleight

@@ -1,0 +1,46 @@
+// The 21 hand keypoints in MediaPipe Hands' order (wrist, then thumb to
+// pinky, four each, from the palm out), from a posed skeleton: what
+// another program that speaks MediaPipe's landmarks can take from a track.
+//
+// Frames: `camera_m` is in the video camera's frame (at the origin looking
+// down -Z, +Y up, metres), `image_px` in the frame's pixels (origin at the
+// top-left corner, v down), through the track's pinhole camera.
+#pragma once
+
+#include <array>
+#include <glm/glm.hpp>
+
+#include "models/hand_pose.h"
+#include "models/hand_rig.h"
+#include "models/hand_shape.h"
+#include "render/camera.h"
+
+namespace sleight {
+
+constexpr int kNumLandmarks = 21;
+
+// MediaPipe's names: "wrist", "thumb_cmc", ..., "pinky_tip".
+const char* LandmarkName(int landmark);
+// The rig's joint at each landmark: the wrist, the thumb's metacarpal
+// (CMC), proximal (MCP), distal (IP) and tip, and per finger its proximal
+// (MCP), intermediate (PIP), distal (DIP) and tip joints.
+int JointOfLandmark(int landmark);
+
+// The landmarks MediaPipe's accuracy figures single out: the wrist and
+// the five fingertips.
+constexpr std::array<int, 6> kWristAndTips{0, 4, 8, 12, 16, 20};
+// The middle finger's MCP: with the wrist, the hand's size (MediaPipe's own
+// normalisation uses the same two points).
+constexpr int kMiddleMcpLandmark = 9;
+
+struct HandLandmarks {
+  std::array<glm::dvec3, kNumLandmarks> camera_m{};
+  std::array<glm::dvec2, kNumLandmarks> image_px{};
+};
+
+// The landmarks of the shaped hand in `pose_in_camera`, projected by the
+// pinhole `camera` (cam_from_world = identity).
+HandLandmarks ComputeLandmarks(const HandRig& rig, const HandShape& shape, const HandPose& pose_in_camera,
+                               const Intrinsics& camera);
+
+}  // namespace sleight
