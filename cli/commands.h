@@ -45,6 +45,7 @@ struct DemoOptions {
   int frame = 0;
   int per_view = 8;
   std::string letters;  // comma-separated; "" for the default set
+  bool back_views = false;  // the database also from behind (SynthOptions::back_views)
   bool sheets = true;   // the renderer's contact sheets too
 };
 void RunDemoPipeline(DemoOptions options);

@@ -228,15 +228,16 @@ void RunDemoPipeline(DemoOptions o) {
   synth.seed = seed;
   synth.threads = threads;
   if (!o.letters.empty()) {
-    synth.letters = SplitString(o.letters, ',');
+    synth.letters = ConfigurationSet(o.letters);
   } else if (!user_video.empty()) {
     // Footage that is not fingerspelling: open, half-closed and closed
-    // hands (one closed fist, so that closed frames agree in the majority
-    // filter rather than split among a, e, m, n, s and t).
-    synth.letters = {"1", "2", "3", "4", "5", "relaxed", "c", "o", "fist"};
+    // hands. Chosen on open-close-rotate.mp4 over the "motion" set, which
+    // measured worse on both shared videos (README).
+    synth.letters = ConfigurationSet("video");
   }
   // A user's hand turns in the image plane well beyond a signer's.
   if (!user_video.empty()) synth.perturbation.roll_deg = 90;
+  synth.back_views = o.back_views;
   for (const std::string& l : synth.letters)
     if (!PoseLibrary::Builtin().Has(l)) throw OptionError("--letters: the pose library has no entry '" + l + "'");
   const std::string db = (dir / "db").string();
@@ -265,7 +266,9 @@ int RunDemo(int argc, char** argv) {
   app.add_option("--word", o.word, "The word the rendered test video spells")->capture_default_str();
   app.add_option("--per-view", o.per_view, "Database perturbations per letter and view")->capture_default_str();
   app.add_option("--letters", o.letters,
-                 "The database's configurations (default: the 24 letters; with --video 1-5, relaxed, c, o, fist)");
+                 "The database's configurations: names and sets (letters, motion, video); default letters, "
+                 "with --video the video set");
+  app.add_flag("--back", o.back_views, "The database also sees every view from behind (the back of the hand)");
   return RunCommand(app, argc, argv, [&] {
     RunDemoPipeline(o);
     return 0;

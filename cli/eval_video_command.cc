@@ -4,6 +4,7 @@
 // how often a hand is reported where the reference sees none, and the 21
 // keypoints' error in fractions of the reference hand's size.
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 
 #include "anim/report.h"
@@ -65,13 +66,25 @@ int RunEvalVideo(int argc, char** argv) {
   app.add_option("--seed", demo.seed, "Seed of the database rendered for the video")->capture_default_str();
   app.add_option("--frame", demo.frame, "The frame the profile is fitted to")->capture_default_str();
   app.add_option("--per-view", demo.per_view, "Database perturbations per letter and view")->capture_default_str();
-  app.add_option("--letters", demo.letters, "The database's configurations (default: the demo's for video)");
+  app.add_option("--letters", demo.letters, "The database's configurations (default: the demo's video set)");
+  app.add_flag("--back", demo.back_views, "The database also sees every view from behind (the back of the hand)");
   return RunCommand(app, argc, argv, [&] {
     if (!(threshold > 0 && threshold <= 10)) throw OptionError("--pck: must be in (0, 10]");
     if (!report.empty()) CheckWritable(report);
-    { VideoReader check(video); }
     // Everything that can fail on the inputs fails before the pipeline runs.
     const ReferenceLandmarks reference = ReadReferenceLandmarks(reference_path);
+    {
+      const VideoReader reader(video);
+      if (reader.width() != reference.width || reader.height() != reference.height)
+        throw FileError(reference_path, "frames of " + std::to_string(reference.width) + "x" +
+                                            std::to_string(reference.height) + ", the video " + video + "'s are " +
+                                            std::to_string(reader.width()) + "x" + std::to_string(reader.height()));
+      // The container's count may be off by a frame or two; the exact check
+      // follows the track.
+      if (reader.frame_count() > 0 && std::abs(reader.frame_count() - long(reference.frames.size())) > 2)
+        throw FileError(reference_path, std::to_string(reference.frames.size()) + " frames, the video " + video +
+                                            " about " + std::to_string(reader.frame_count()));
+    }
     if (track_path.empty()) {
       demo.out_dir = out_dir;
       demo.video = video;

@@ -56,10 +56,12 @@ void DatabaseOptions::AddTo(CLI::App& app) {
   app.add_option("--views", o.views, "Yaw angles over +- --yaw-range")->capture_default_str();
   app.add_option("--yaw-range", o.yaw_range_deg, "Degrees either side of the front")->capture_default_str();
   app.add_option("--pitches", pitches, "Comma-separated camera pitches (a yaw x pitch grid)")->capture_default_str();
-  app.add_option("--letters", letters, "Comma-separated library entries (default: the 24 letters)");
+  app.add_option("--letters", letters,
+                 "Comma-separated library entries, or a named set: letters (the default, the 24 letters) or motion");
   app.add_option("--library", library_path, "A pose library file to add to the built-in one");
   app.add_option("--size", o.size, "Image width and height")->capture_default_str();
   app.add_option("--seed", o.seed, "Seed of every random choice")->capture_default_str();
+  app.add_flag("--back", o.back_views, "Every view also from behind (yaw + 180): the back of the hand");
   app.add_flag("--segment", o.segment,
                "Segmentation in the loop: colour over random backgrounds, masks by the profile's skin model");
   PerturbationOptions& p = o.perturbation;
@@ -80,7 +82,7 @@ void DatabaseOptions::AddTo(CLI::App& app) {
 SynthOptions DatabaseOptions::Resolve() const {
   SynthOptions o = synth;
   o.pitches_deg = ParseNumberList(pitches, "--pitches");
-  if (!letters.empty()) o.letters = SplitString(letters, ',');
+  if (!letters.empty()) o.letters = ConfigurationSet(letters);
   o.Check();
   return o;
 }
@@ -88,7 +90,7 @@ SynthOptions DatabaseOptions::Resolve() const {
 PoseLibrary DatabaseOptions::Library() const {
   PoseLibrary library = LoadPoseLibrary(library_path);
   if (!letters.empty())
-    for (const std::string& l : SplitString(letters, ','))
+    for (const std::string& l : ConfigurationSet(letters))
       if (!library.Has(l)) throw OptionError("--letters: the pose library has no entry '" + l + "'");
   return library;
 }

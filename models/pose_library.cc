@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "util/error.h"
+#include "util/strings.h"
 
 namespace sleight {
 
@@ -43,6 +44,30 @@ const std::vector<std::string>& StaticLetters() {
                                                     "i", "k", "l", "m", "n", "o", "p", "q",
                                                     "r", "s", "t", "u", "v", "w", "x", "y"};
   return kLetters;
+}
+
+const std::vector<std::string>& MotionConfigurations() {
+  static const std::vector<std::string> kMotion = {"5",  "relaxed", "half",      "fist", "point", "pinch",
+                                                   "ok", "thumbs-up", "1",       "2",    "3",     "4"};
+  return kMotion;
+}
+
+const std::vector<std::string>& VideoConfigurations() {
+  static const std::vector<std::string> kVideo = {"1", "2", "3", "4", "5", "relaxed", "c", "o", "fist"};
+  return kVideo;
+}
+
+std::vector<std::string> ConfigurationSet(const std::string& spec) {
+  std::vector<std::string> names;
+  for (const std::string& token : SplitString(spec, ',')) {
+    const std::vector<std::string> add = token == "letters"  ? StaticLetters()
+                                         : token == "motion" ? MotionConfigurations()
+                                         : token == "video"  ? VideoConfigurations()
+                                                             : std::vector<std::string>{token};
+    for (const std::string& name : add)
+      if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
+  }
+  return names;
 }
 
 PoseLibrary PoseLibrary::FromJson(const JsonView& root, bool check_references) {

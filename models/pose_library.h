@@ -30,6 +30,21 @@ struct LibraryPose {
 // The 24 static fingerspelling letters: a-y without j (j and z are motions).
 const std::vector<std::string>& StaticLetters();
 
+// Configurations for ordinary hand motion rather than fingerspelling (the
+// issue on real video): open (5), relaxed, half-closed, fist, point, pinch,
+// OK, thumbs-up and counting 1-4.
+const std::vector<std::string>& MotionConfigurations();
+// What `demo --video` renders for a user's footage: open, half-closed and
+// closed hands (1-5, relaxed, c, o, and one fist, so that closed frames
+// agree in the majority filter rather than split among a, e, m, n, s, t).
+const std::vector<std::string>& VideoConfigurations();
+
+// A --letters value: comma-separated entry names and named sets
+// ("letters": the 24 static letters, "motion": MotionConfigurations,
+// "video": VideoConfigurations), each
+// name once, in order ("motion,c,o").
+std::vector<std::string> ConfigurationSet(const std::string& spec);
+
 // An entry named LETTER~FORM is another way of making LETTER (an alternate:
 // a person's own a, say): what it is recognised as is LETTER. The label of
 // any other name is the name itself.

@@ -39,6 +39,22 @@ TEST(PoseLibrary, BuiltinHasEveryStaticLetterAndTheBasics) {
   EXPECT_GT(std::abs(library.Get("q").pose.roll_deg), 120);
 }
 
+TEST(PoseLibrary, NamedConfigurationSets) {
+  EXPECT_EQ(ConfigurationSet("letters"), StaticLetters());
+  EXPECT_EQ(ConfigurationSet("motion"), MotionConfigurations());
+  EXPECT_EQ(ConfigurationSet("video"), VideoConfigurations());
+  EXPECT_EQ(ConfigurationSet("a,b"), (std::vector<std::string>{"a", "b"}));
+  // Sets mix with names, and each name comes once.
+  const std::vector<std::string> mixed = ConfigurationSet("motion,c,5,o");
+  EXPECT_EQ(mixed.size(), MotionConfigurations().size() + 2);
+  EXPECT_EQ(mixed.back(), "o");
+  for (const std::vector<std::string>* set : {&MotionConfigurations(), &VideoConfigurations()})
+    for (const std::string& name : *set) EXPECT_TRUE(PoseLibrary::Builtin().Has(name)) << name;
+  for (const char* name : {"point", "pinch", "ok", "thumbs-up", "half"})
+    EXPECT_NE(std::find(MotionConfigurations().begin(), MotionConfigurations().end(), name),
+              MotionConfigurations().end()) << name;
+}
+
 TEST(PoseLibrary, RoundTripAndUserOverrides) {
   const std::string path = testing::TempDir("library") + "/copy.json";
   PoseLibrary::Builtin().Write(path);

@@ -38,6 +38,14 @@ std::vector<std::pair<double, double>> Views(const SynthOptions& o) {
   for (double pitch : o.pitches_deg)
     for (int k = 0; k < o.views; ++k)
       views.push_back({o.views == 1 ? 0.0 : -o.yaw_range_deg + 2 * o.yaw_range_deg * k / (o.views - 1), pitch});
+  if (o.back_views) {
+    // The same views from behind: yaw + 180 degrees, wrapped to (-180, 180].
+    const size_t front = views.size();
+    for (size_t i = 0; i < front; ++i) {
+      const double yaw = views[i].first + 180;
+      views.push_back({yaw > 180 ? yaw - 360 : yaw, views[i].second});
+    }
+  }
   return views;
 }
 
@@ -67,6 +75,7 @@ Json GeneratorJson(const SynthOptions& o, const std::vector<std::string>& letter
                 {"texture_crc32", Crc32(std::string(profile.texture.pixels.begin(), profile.texture.pixels.end()))}}}};
   // Only when on, so that databases made before the option resume as they were.
   if (o.segment) j["segment"] = {{"skin", SkinModelToJson(profile.skin)}};
+  if (o.back_views) j["back_views"] = true;  // only when on: older databases keep their identity
   return j;
 }
 
@@ -173,7 +182,7 @@ void SynthOptions::Check() const {
 
 long SynthOptions::total_samples() const {
   const size_t letter_count = letters.empty() ? StaticLetters().size() : letters.size();
-  return long(letter_count) * views * long(pitches_deg.size()) * per_view;
+  return long(letter_count) * views * long(pitches_deg.size()) * (back_views ? 2 : 1) * per_view;
 }
 
 glm::dvec3 SegmentedBackground(const SampleParams& params, const SkinColorModel& skin) {

@@ -37,6 +37,9 @@ struct SynthOptions {
   // frame finds there with the profile's skin model (smoothing, threshold,
   // closing, largest component), not the renderer's exact silhouette.
   bool segment = false;
+  // Every view also from behind (yaw + 180): the back of the hand, for
+  // footage where the hand turns (the issue on real video).
+  bool back_views = false;
   void Check() const;                // OptionError naming the field
   long total_samples() const;
 };

@@ -65,6 +65,37 @@ TEST_F(GeneratorTest, CountsLabelsAndViews) {
   for (const auto& [key, n] : per_view) EXPECT_EQ(n, 2);
 }
 
+TEST_F(GeneratorTest, BackViewsAddEveryViewFromBehind) {
+  SynthOptions options = options_;
+  options.back_views = true;
+  EXPECT_EQ(options.total_samples(), 36);
+  const std::string dir = testing::TempDir("synth-back") + "/db";
+  EXPECT_EQ(Generate(dir, options).samples, 36);
+  const DatabaseReader reader(dir);
+  const std::vector<std::pair<double, double>> expected{{-40, 0}, {0, 0}, {40, 0}, {140, 0}, {180, 0}, {-140, 0}};
+  EXPECT_EQ(reader.manifest().views, expected);
+  EXPECT_TRUE(reader.manifest().generator.contains("back_views"));
+  // From behind, the same letter's silhouette is about its front one
+  // mirrored (the camera is on the other side of the hand).
+  std::map<int, Image8> front, back;
+  reader.ForEach([&](long, const Sample& s) {
+    if (s.params.view == 1) front.emplace(s.params.label, s.mask);
+    if (s.params.view == 4) back.emplace(s.params.label, s.mask);
+  });
+  ASSERT_EQ(front.size(), 3u);
+  for (const auto& [label, mask] : front) {
+    Image8 mirrored = back.at(label);
+    for (int y = 0; y < mirrored.height; ++y)
+      for (int x = 0; x < mirrored.width; ++x) mirrored.at(x, y) = back.at(label).at(mirrored.width - 1 - x, y);
+    EXPECT_GT(MaskIoU(mask, mirrored), 0.6) << options.letters[label];
+    EXPECT_LT(MaskIoU(mask, mirrored), 0.999) << "a perturbed sample, not the same render";
+  }
+  // Without back views the generator's record is what it was.
+  const std::string plain = testing::TempDir("synth-front") + "/db";
+  Generate(plain, options_);
+  EXPECT_FALSE(DatabaseReader(plain).manifest().generator.contains("back_views"));
+}
+
 TEST_F(GeneratorTest, AlternatesShareTheirLettersLabel) {
   // A wider v (an alternate, "v~wide") beside the library's: one label v,
   // its samples rendered from the wider configuration.

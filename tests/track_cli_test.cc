@@ -287,6 +287,61 @@ TEST(DemoOnRealVideo, FollowsTheOpeningAndClosingHand) {
   int familiar = 0;
   for (const Json& f : frames) familiar += f["familiar"].get<bool>();
   EXPECT_GE(familiar, 150);
+
+  // The track's 21 keypoints against MediaPipe's on the same frames (the
+  // issue on real video, item 5). Floors a little under what was measured
+  // (0.425 PCK@0.2, median 0.233 hand sizes): a guard, not the target.
+  EXPECT_EQ(track["hand"], "left");
+  ASSERT_EQ(frames[0]["landmarks_px"].size(), 21u);
+  const std::string video = data + "/videos/open-close-rotate.mp4";
+  const Outcome eval = Sleight("eval video " + video + " --reference " + data +
+                               "/videos/open-close-rotate.landmarks.json --track " + out + "/track.json --out " + out +
+                               "/eval --report " + out + "/eval.json");
+  ASSERT_EQ(eval.exit_code, 0) << eval.output;
+  const Json score = ReadJsonFile(out + "/eval.json");
+  EXPECT_GE(score["found_fraction"].get<double>(), 0.98) << eval.output;
+  EXPECT_GE(score["pck"].get<double>(), 0.35) << eval.output;
+  EXPECT_LE(score["median_error"].get<double>(), 0.30) << eval.output;
+  EXPECT_TRUE(fs::exists(out + "/eval/landmarks.png"));
+  EXPECT_TRUE(fs::exists(out + "/eval/landmark-error.png"));
+  // The landmarks alone, for other programs.
+  const Outcome exported =
+      Sleight("export " + out + "/track.json --profile " + out + "/profile --landmarks " + out + "/lm.json");
+  ASSERT_EQ(exported.exit_code, 0) << exported.output;
+  const Json lm = ReadJsonFile(out + "/lm.json");
+  EXPECT_EQ(lm["format"], "sleight-landmarks");
+  EXPECT_EQ(lm["hand"], "left");
+  EXPECT_EQ(lm["mediapipe_handedness"], "Right");
+  EXPECT_EQ(lm["landmark_names"][4], "thumb_tip");
+  ASSERT_EQ(lm["frames"].size(), frames.size());
+  EXPECT_EQ(lm["frames"][10]["points_px"], frames[10]["landmarks_px"]);
+  // A reference for another video is refused before any work.
+  const Outcome wrong = Sleight("eval video " + video + " --reference " + data +
+                                "/videos/palm-to-thumbs-up.landmarks.json --out " + out + "/wrong");
+  ExpectOneError(wrong, 1, "palm-to-thumbs-up.landmarks.json");
+  EXPECT_FALSE(fs::exists(out + "/wrong"));
+}
+
+// `eval video` runs the whole pipeline on the other shared video (a right
+// hand that turns palm to back and ends in a thumbs-up, over clutter). Its
+// defaults were chosen on open-close-rotate: this is the held-out figure.
+TEST(EvalVideo, TracksTheHeldOutVideoAgainstItsReference) {
+  const std::string data = testing::SharedDataDir();
+  if (data.empty() || !fs::exists(data + "/videos")) {
+    if (std::getenv("CI")) FAIL() << "../shared/data/videos is missing under CI";
+    GTEST_SKIP() << "../shared/data/videos is not here";
+  }
+  const std::string out = testing::TempDir("eval-video");
+  const Outcome o = Sleight("eval video " + data + "/videos/palm-to-thumbs-up.mp4 --reference " + data +
+                            "/videos/palm-to-thumbs-up.landmarks.json --out " + out + " --report " + out + "/r.json");
+  ASSERT_EQ(o.exit_code, 0) << o.output;
+  EXPECT_NE(o.output.find("hand: right"), std::string::npos) << o.output;
+  const Json score = ReadJsonFile(out + "/r.json");
+  EXPECT_EQ(score["frames"], 160);
+  EXPECT_GE(score["found_fraction"].get<double>(), 0.98) << o.output;
+  EXPECT_GE(score["pck"].get<double>(), 0.07) << o.output;  // measured 0.10: far from the 0.80 target
+  ASSERT_EQ(score["frame_median_error"].size(), 160u);
+  EXPECT_TRUE(fs::exists(out + "/landmarks.png"));
 }
 
 }  // namespace
