@@ -458,10 +458,18 @@ TrackResult TrackFromJson(const JsonView& j) {
   t.height = j.At("height").IntIn(1, 16384);
   t.vertical_fov_deg = j.At("camera").At("vertical_fov_deg").NumberIn(1, 170);
   t.provenance = j.Has("provenance") ? j.At("provenance").json() : Json::object();
+  // The side through the view, so that a bad one is a FileError naming the
+  // file and key (ParseSide's OptionError names an option).
+  const auto side = [](const JsonView& v) {
+    const std::string text = v.String();
+    if (text != "left" && text != "right") v.Fail("'" + text + "' is not left or right");
+    return ParseSide(text);
+  };
   if (version >= 2) {
-    t.hand = ParseSide(j.At("hand").String());
-  } else if (t.provenance.contains("hand") && t.provenance["hand"].is_string()) {
-    t.hand = ParseSide(t.provenance["hand"].get<std::string>());
+    t.hand = side(j.At("hand"));
+  } else if (j.Has("provenance") && j.At("provenance").IsObject() && j.At("provenance").Has("hand") &&
+             j.At("provenance").At("hand").json().is_string()) {
+    t.hand = side(j.At("provenance").At("hand"));
   }
   int index = 0;
   for (const JsonView& f : j.At("frames").Elements()) {
