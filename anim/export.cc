@@ -327,22 +327,17 @@ namespace sleight {
 
 Json LandmarksJson(const TrackResult& track, const HandRig& rig, const HandShape& shape) {
   const Intrinsics camera = IntrinsicsFromFov(track.width, track.height, track.vertical_fov_deg);
-  Json names = Json::array(), frames = Json::array();
-  for (int i = 0; i < kNumLandmarks; ++i) names.push_back(LandmarkName(i));
+  Json frames = Json::array();
   for (const TrackFrame& f : track.frames) {
     const HandLandmarks l = f.has_landmarks ? f.landmarks : ComputeLandmarks(rig, shape, f.pose, camera);
-    Json px = Json::array(), m = Json::array();
-    for (int i = 0; i < kNumLandmarks; ++i) {
-      px.push_back({l.image_px[i].x, l.image_px[i].y});
-      m.push_back({l.camera_m[i].x, l.camera_m[i].y, l.camera_m[i].z});
-    }
+    // A version 1 track has no match distance scale: familiar 1, else 0.5.
     const double confidence = f.has_landmarks ? f.confidence : (f.found ? (f.familiar ? 1.0 : 0.5) : 0.0);
-    frames.push_back({{"frame", f.index}, {"found", f.found}, {"confidence", confidence}, {"points_px", px},
-                      {"camera_m", m}});
+    frames.push_back({{"frame", f.index}, {"found", f.found}, {"confidence", confidence},
+                      {"points_px", ImagePointsJson(l)}, {"camera_m", CameraPointsJson(l)}});
   }
   return {{"format", "sleight-landmarks"}, {"version", 1}, {"width", track.width}, {"height", track.height},
           {"fps", track.fps}, {"hand", SideName(track.hand)},
-          {"mediapipe_handedness", track.hand == Side::kLeft ? "Right" : "Left"}, {"landmark_names", names},
+          {"mediapipe_handedness", track.hand == Side::kLeft ? "Right" : "Left"}, {"landmark_names", LandmarkNamesJson()},
           {"camera", {{"vertical_fov_deg", track.vertical_fov_deg}, {"fx", camera.fx}, {"fy", camera.fy},
                       {"cx", camera.cx}, {"cy", camera.cy}}},
           {"frames", frames}};

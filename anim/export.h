@@ -59,7 +59,8 @@ std::vector<HandPose> TrackPoses(const TrackResult& track);
 // [{"frame", "found", "confidence", "points_px": [[u, v] x 21],
 // "camera_m": [[x, y, z] x 21]}]}. A frame without a hand has "found":
 // false, confidence 0 and the interpolated points. Frames of a track
-// written before landmarks existed get them from `rig` and `shape`.
+// written before landmarks existed get them from `rig` and `shape`, and a
+// confidence of 1 if familiar, 0.5 if not.
 Json LandmarksJson(const TrackResult& track, const HandRig& rig, const HandShape& shape);
 
 }  // namespace sleight

@@ -49,4 +49,22 @@ HandLandmarks ComputeLandmarks(const HandRig& rig, const HandShape& shape, const
   return out;
 }
 
+Json LandmarkNamesJson() {
+  Json names = Json::array();
+  for (const char* name : kNames) names.push_back(name);
+  return names;
+}
+
+Json ImagePointsJson(const HandLandmarks& landmarks) {
+  Json a = Json::array();
+  for (const glm::dvec2& p : landmarks.image_px) a.push_back({p.x, p.y});
+  return a;
+}
+
+Json CameraPointsJson(const HandLandmarks& landmarks) {
+  Json a = Json::array();
+  for (const glm::dvec3& p : landmarks.camera_m) a.push_back({p.x, p.y, p.z});
+  return a;
+}
+
 }  // namespace sleight

@@ -14,6 +14,7 @@
 #include "models/hand_rig.h"
 #include "models/hand_shape.h"
 #include "render/camera.h"
+#include "util/json_file.h"
 
 namespace sleight {
 
@@ -42,5 +43,11 @@ struct HandLandmarks {
 // pinhole `camera` (cam_from_world = identity).
 HandLandmarks ComputeLandmarks(const HandRig& rig, const HandShape& shape, const HandPose& pose_in_camera,
                                const Intrinsics& camera);
+
+// The JSON forms track.json and the landmarks export share: the 21 names,
+// [[u, v] x 21] pixels and [[x, y, z] x 21] metres.
+Json LandmarkNamesJson();
+Json ImagePointsJson(const HandLandmarks& landmarks);
+Json CameraPointsJson(const HandLandmarks& landmarks);
 
 }  // namespace sleight

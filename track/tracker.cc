@@ -392,18 +392,6 @@ TrackResult TrackVideoFile(const Tracker& tracker, const std::string& path,
 
 namespace {
 
-Json LandmarksPxJson(const HandLandmarks& l) {
-  Json a = Json::array();
-  for (const glm::dvec2& p : l.image_px) a.push_back({p.x, p.y});
-  return a;
-}
-
-Json LandmarksMJson(const HandLandmarks& l) {
-  Json a = Json::array();
-  for (const glm::dvec3& p : l.camera_m) a.push_back({p.x, p.y, p.z});
-  return a;
-}
-
 HandLandmarks LandmarksFromJson(const JsonView& px, const JsonView& m) {
   HandLandmarks l;
   const std::vector<JsonView> pixels = px.Elements(), metres = m.Elements();
@@ -431,17 +419,15 @@ void WriteTrack(const std::string& path, const TrackResult& track) {
                {"circle", {f.circle.cx, f.circle.cy, f.circle.radius}}, {"pose", PoseToJson(f.pose)}};
     if (f.has_landmarks) {
       frame["confidence"] = f.confidence;
-      frame["landmarks_px"] = LandmarksPxJson(f.landmarks);
-      frame["landmarks_m"] = LandmarksMJson(f.landmarks);
+      frame["landmarks_px"] = ImagePointsJson(f.landmarks);
+      frame["landmarks_m"] = CameraPointsJson(f.landmarks);
     }
     frames.push_back(frame);
   }
-  Json names = Json::array();
-  for (int i = 0; i < kNumLandmarks; ++i) names.push_back(LandmarkName(i));
   const Json j{{"format", "sleight-track"}, {"version", 2}, {"fps", track.fps}, {"width", track.width},
                {"height", track.height}, {"hand", SideName(track.hand)},
                {"camera", {{"vertical_fov_deg", track.vertical_fov_deg}, {"cam_from_world", "identity"}}},
-               {"landmark_names", names}, {"provenance", track.provenance}, {"frames", frames}};
+               {"landmark_names", LandmarkNamesJson()}, {"provenance", track.provenance}, {"frames", frames}};
   WriteJsonFile(path, j);
 }
 
