@@ -39,7 +39,7 @@ find_package(assimp CONFIG REQUIRED)
 find_package(glm CONFIG REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(NLopt REQUIRED)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc videoio)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc videoio objdetect)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(Threads REQUIRED)
@@ -47,6 +47,14 @@ find_package(Threads REQUIRED)
 # Where the product looks for its default assets (the rig) when neither
 # --rig nor SLEIGHT_ASSETS says otherwise.
 set(SLEIGHT_ASSET_DIR "${CMAKE_CURRENT_SOURCE_DIR}/assets" CACHE PATH "Default asset folder")
+# OpenCV's frontal face cascade (Debian's opencv-data), which keeps faces out
+# of the hand regions; SLEIGHT_FACE_CASCADE in the environment overrides it.
+find_file(SLEIGHT_FACE_CASCADE haarcascade_frontalface_default.xml
+  PATHS /usr/share/opencv4/haarcascades /usr/local/share/opencv4/haarcascades
+  DOC "OpenCV's haarcascade_frontalface_default.xml")
+if(NOT SLEIGHT_FACE_CASCADE)
+  message(FATAL_ERROR "haarcascade_frontalface_default.xml not found: install Debian's opencv-data (./build.sh does)")
+endif()
 
 include(cmake/sleight.cmake)
 if(SLEIGHT_BUILD_TESTS)

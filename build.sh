@@ -39,7 +39,7 @@ fi
 
 packages=(cmake ninja-build g++ pkg-config git
           libosmesa6-dev libassimp-dev libglm-dev libeigen3-dev libnlopt-cxx-dev
-          libopencv-dev libopenimageio-dev openimageio-tools
+          libopencv-dev opencv-data libopenimageio-dev openimageio-tools
           nlohmann-json3-dev libcli11-dev libgtest-dev zlib1g-dev)
 # clang's sanitizer and libFuzzer runtimes, and llvm-symbolizer for their reports.
 $sanitized && packages+=(clang libclang-rt-14-dev llvm)

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "track/tracker.h"
 
 namespace sleight::cli {
 
@@ -47,6 +48,7 @@ struct DemoOptions {
   std::string letters;  // comma-separated; "" for the default set
   bool back_views = false;  // the database also from behind (SynthOptions::back_views)
   bool sheets = true;   // the renderer's contact sheets too
+  TrackerOptions tracker;
 };
 void RunDemoPipeline(DemoOptions options);
 int RunBench(int argc, char** argv);

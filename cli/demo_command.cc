@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "cli/commands.h"
+#include "cli/track_options.h"
 #include "cli/common.h"
 #include "fit/photo_fit.h"
 #include "fit/synthetic_photo.h"
@@ -45,7 +46,8 @@ std::string Figure7Html(const LabelComparison& c) {
 
 // Train, make or take the video, track, animate, report.
 void TrackAndReport(const HandRig& rig, const FitProfileResult& fitted, const fs::path& dir,
-                    const std::string& user_video, const SequenceOptions& sequence, const std::string& photo_label) {
+                    const std::string& user_video, const SequenceOptions& sequence, const std::string& photo_label,
+                    const TrackerOptions& tracker_options) {
   const UserProfile& profile = fitted.profile;
   const std::string model_path = (dir / "model.bin").string();
   const TrackModel model = TrainFromDatabase(rig, (dir / "db").string(), TrainOptions{});
@@ -69,7 +71,7 @@ void TrackAndReport(const HandRig& rig, const FitProfileResult& fitted, const fs
     std::printf("sequence: '%s', %zu frames; wrote %s (and input-labels.txt, input-truth.json)\n",
                 sequence.word.c_str(), frames.size(), video.c_str());
   }
-  const Tracker tracker(model, PoseLibrary::Builtin(), checker, profile.skin);
+  const Tracker tracker(model, PoseLibrary::Builtin(), checker, profile.skin, tracker_options);
   double observe_seconds = 0;
   TrackResult track = TrackVideoFile(tracker, video, nullptr, &observe_seconds);
   track.provenance = {{"video", video}, {"profile", (dir / "profile").string()}, {"model", model_path},
@@ -181,6 +183,7 @@ void RunDemoPipeline(DemoOptions o) {
   if (!o.photo.empty()) ReadImage8(o.photo, 3);  // a bad photo fails before any work
   if (!o.video.empty()) VideoReader check(o.video);
   if (o.frame < 0) throw OptionError("--frame: must be 0 or more");
+  o.tracker.Check();
   SequenceOptions sequence;
   sequence.word = o.word;
   sequence.seed = o.seed + 1000;  // never the database's
@@ -248,7 +251,8 @@ void RunDemoPipeline(DemoOptions o) {
   std::printf("synth: %ld samples in %s, %.0f samples/s; wrote %s\n", report.samples, db.c_str(),
               report.samples_per_s, db_sheet.c_str());
   std::printf("hand: %s\n", SideName(fitted.profile.hand));
-  TrackAndReport(user_rig, fitted, dir, user_video, sequence, user_photo.empty() ? "a rendered photo" : user_photo);
+  TrackAndReport(user_rig, fitted, dir, user_video, sequence, user_photo.empty() ? "a rendered photo" : user_photo,
+                 o.tracker);
 }
 
 int RunDemo(int argc, char** argv) {
@@ -269,6 +273,7 @@ int RunDemo(int argc, char** argv) {
                  "The database's configurations: names and sets (letters, motion, video); default letters, "
                  "with --video the video set");
   app.add_flag("--back", o.back_views, "The database also sees every view from behind (the back of the hand)");
+  AddHandChoiceOptions(app, &o.tracker);
   return RunCommand(app, argc, argv, [&] {
     RunDemoPipeline(o);
     return 0;

@@ -9,6 +9,7 @@
 
 #include "anim/report.h"
 #include "cli/commands.h"
+#include "cli/track_options.h"
 #include "cli/common.h"
 #include "track/reference_landmarks.h"
 #include "track/tracker.h"
@@ -68,6 +69,7 @@ int RunEvalVideo(int argc, char** argv) {
   app.add_option("--per-view", demo.per_view, "Database perturbations per letter and view")->capture_default_str();
   app.add_option("--letters", demo.letters, "The database's configurations (default: the demo's video set)");
   app.add_flag("--back", demo.back_views, "The database also sees every view from behind (the back of the hand)");
+  AddHandChoiceOptions(app, &demo.tracker);
   return RunCommand(app, argc, argv, [&] {
     if (!(threshold > 0 && threshold <= 10)) throw OptionError("--pck: must be in (0, 10]");
     if (!report.empty()) CheckWritable(report);

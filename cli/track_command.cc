@@ -244,6 +244,7 @@ int RunTrack(int argc, char** argv) {
                  "A region entering across the border is cut this many palm radii beyond the palm (0: never)")
       ->capture_default_str();
   app.add_option("--regions", regions_sheet, "Also write a PNG sheet of 12 frames with the hand regions drawn");
+  AddHandChoiceOptions(app, &options);
   return RunCommand(app, argc, argv, [&] {
     options.Check();
     if (!regions_sheet.empty()) CheckWritable(regions_sheet);
@@ -283,7 +284,9 @@ int RunTrack(int argc, char** argv) {
     track.provenance = {{"video", video}, {"profile", profile_dir}, {"model", model_path},
                         {"hand", SideName(profile.hand)},
                         {"options", {{"window", options.majority_window}, {"f_min", options.f_min},
-                                     {"smoothing", options.smoothing}, {"configuration", options.configuration}}}};
+                                     {"smoothing", options.smoothing}, {"configuration", options.configuration},
+                                     {"faces", options.erase_faces}, {"face_interval", options.face_interval},
+                                     {"candidates", options.candidates}}}};
     // Everything that can still fail (labels or truth of another length)
     // before anything is written.
     const double observe_fps = frames.size() / std::max(1e-9, observe_seconds);

@@ -95,4 +95,14 @@ PoseLibrary DatabaseOptions::Library() const {
   return library;
 }
 
+void AddHandChoiceOptions(CLI::App& app, TrackerOptions* options) {
+  app.add_flag("!--no-faces", options->erase_faces,
+               "Do not look for faces (OpenCV's cascade) to keep their skin out of the hand");
+  app.add_option("--face-interval", options->face_interval, "Look for faces every this many frames")
+      ->capture_default_str();
+  app.add_option("--candidates", options->candidates,
+                 "Skin regions per frame that may be the hand (1: the largest, as before)")
+      ->capture_default_str();
+}
+
 }  // namespace sleight::cli

@@ -9,6 +9,7 @@
 #include "models/pose_library.h"
 #include "synth/generator.h"
 #include "track/model.h"
+#include "track/tracker.h"
 
 namespace sleight::cli {
 
@@ -36,5 +37,9 @@ struct DatabaseOptions {
   // The built-in library plus --library; OptionError for a --letters entry it lacks.
   PoseLibrary Library() const;
 };
+
+// Which region of a frame is the hand (TrackerOptions): the face detector,
+// the candidates and their weights, shared by track, demo and eval video.
+void AddHandChoiceOptions(CLI::App& app, TrackerOptions* options);
 
 }  // namespace sleight::cli

@@ -1,10 +1,11 @@
-#include <algorithm>
 #include "fit/skin_segmentation.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <opencv2/imgproc.hpp>
 
+#include "fit/face_detector.h"
 #include "render/cv_image.h"
 #include "util/error.h"
 
@@ -268,8 +269,11 @@ Segmentation SegmentSkin(const Image8& rgb, const SkinColorModel& prior,
   const int radius = std::max(1, int(std::lround(options.closing_radius_px *
                                                  std::max(rgb.width, rgb.height) / 400.0)));
 
-  cv::Mat mask = LargestComponent(Close(Likely(ycrcb, prior, options.prior_threshold), radius),
-                                  &result.components);
+  cv::Mat likely = Likely(ycrcb, prior, options.prior_threshold);
+  cv::Mat face_region;  // where faces were erased: GrabCut must not take them back
+  if (options.erase_faces)
+    result.faces = EraseFaces(FaceDetector::Shared().Detect(rgb), 1.0, &likely, &face_region);
+  cv::Mat mask = LargestComponent(Close(likely, radius), &result.components);
   SkinColorModel skin = ModelOf(ycrcb, smooth, mask, prior);
 
   if (options.refine_with_grabcut && cv::countNonZero(mask) > 100) {
@@ -283,6 +287,7 @@ Segmentation SegmentSkin(const Image8& rgb, const SkinColorModel& prior,
     seeds.setTo(cv::GC_BGD, halo == 0);
     seeds.setTo(cv::GC_PR_FGD, mask);
     seeds.setTo(cv::GC_FGD, core);
+    if (!face_region.empty()) seeds.setTo(cv::GC_BGD, face_region);
     // On the unsmoothed photo, and with only a light closing afterwards: the
     // boundary it finds is sharper than the prior's, and closing would fill
     // the gaps between spread fingers. GrabCut needs both kinds of samples.
@@ -304,14 +309,19 @@ Segmentation SegmentSkin(const Image8& rgb, const SkinColorModel& prior,
   result.skin = skin;
   result.area_fraction = double(cv::countNonZero(mask)) / (rgb.width * rgb.height);
   result.skin.background = BackgroundOf(ycrcb, mask, radius, result.area_fraction);
+  const std::string faces_left_out =
+      result.faces == 0 ? "" : result.faces == 1 ? "a face was left out" : std::to_string(result.faces) + " faces were left out";
   if (result.area_fraction < options.min_area_fraction) {
     result.warning = "no hand found (no skin-coloured region of at least " +
-                     std::to_string(int(100 * options.min_area_fraction)) + "% of the image)";
+                     std::to_string(int(100 * options.min_area_fraction)) + "% of the image" +
+                     (faces_left_out.empty() ? "" : "; " + faces_left_out) + ")";
     mask.setTo(0);
   } else if (result.components > 1) {
     result.warning = std::to_string(result.components) +
                      " skin-coloured regions of similar size (two hands, or a face?); kept the largest";
   }
+  if (!faces_left_out.empty() && result.area_fraction >= options.min_area_fraction)
+    result.warning += (result.warning.empty() ? "" : "; ") + faces_left_out;
   result.mask = Image8(rgb.width, rgb.height, 1);
   std::memcpy(result.mask.pixels.data(), mask.data, result.mask.pixels.size());
   return result;

@@ -60,6 +60,10 @@ struct SegmentationOptions {
   // segmentation time is GrabCut, which grows with the pixels it labels.
   int grabcut_hand_side_px = 0;
   double min_area_fraction = 0.01; // a hand smaller than this fraction of the image is "no hand"
+  // Faces found by OpenCV's cascade are erased from the skin before the
+  // hand is chosen (fit/face_detector.h): the face of a person filming
+  // themselves is skin of their colour, and often the largest.
+  bool erase_faces = true;
   void Check() const;
 };
 
@@ -68,6 +72,7 @@ struct Segmentation {
   SkinColorModel skin;         // refined on this photo
   double area_fraction = 0;    // of the image
   int components = 0;          // skin components of at least a tenth of the largest's area
+  int faces = 0;               // faces erased from the skin
   std::string warning;         // e.g. "two hands?"; empty if none
 };
 

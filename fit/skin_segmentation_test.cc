@@ -55,6 +55,22 @@ TEST(SkinSegmentation, NoHandAndTwoHands) {
   EXPECT_NE(both.warning.find("two hands"), std::string::npos) << both.warning;
 }
 
+TEST(SkinSegmentation, LeavesTheFaceOutAndFindsTheHand) {
+  const HandRig rig = LoadDefaultRig(Side::kRight);
+  for (unsigned seed : {1u, 2u}) {
+    SCOPED_TRACE(seed);
+    const SyntheticPhoto photo = MakeHandBesideAFace(rig, seed);
+    const Segmentation s = SegmentSkin(photo.rgb);
+    EXPECT_EQ(s.faces, 1);
+    EXPECT_GT(MaskIoU(s.mask, photo.mask), 0.9);
+    EXPECT_NE(s.warning.find("a face was left out"), std::string::npos) << s.warning;
+    // Without the face detector the face is the largest skin region.
+    SegmentationOptions blind;
+    blind.erase_faces = false;
+    EXPECT_LT(MaskIoU(SegmentSkin(photo.rgb, {}, blind).mask, photo.mask), 0.3);
+  }
+}
+
 TEST(SkinSegmentation, SkinModelJson) {
   SkinColorModel m;
   m.mean_cr = 150;

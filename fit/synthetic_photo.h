@@ -39,4 +39,15 @@ SyntheticPhoto MakeSyntheticPhoto(const HandRig& rig, const HandPose& configurat
                                   const PhotoCamera& camera, const SyntheticPhotoOptions& options,
                                   unsigned seed);
 
+// A drawn face (oval of `skin_rgb` with hair, brows, eyes, nose and mouth)
+// `height` pixels tall about (cx, cy), painted into an RGB image: what the
+// face detector must find and the skin detector takes for skin. Tests put
+// it beside a rendered hand, as a person filming themselves has it.
+void DrawFace(Image8* rgb, double cx, double cy, double height, const glm::dvec3& skin_rgb);
+
+// A 1000x400 photo: a rendered open hand (seed's shape, nearly centred)
+// and at the left a drawn face of the hand's mean colour, larger than the
+// hand and not touching it. `mask` is the hand's alone.
+SyntheticPhoto MakeHandBesideAFace(const HandRig& rig, unsigned seed);
+
 }  // namespace sleight

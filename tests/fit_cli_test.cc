@@ -107,6 +107,31 @@ TEST(FitCli, BadPhotosAndOptions) {
   }
 }
 
+TEST(FitCli, FitsTheHandAndNotTheFaceBesideIt) {
+  // A person's face beside their open hand, larger than it (issue 14).
+  const std::string dir = testing::TempDir("fitface");
+  const SyntheticPhoto photo = MakeHandBesideAFace(LoadDefaultRig(Side::kRight), 3);
+  WriteImage(dir + "/selfie.png", photo.rgb);
+  const Outcome o = Sleight("fit " + dir + "/selfie.png --out " + dir + "/p");
+  ASSERT_EQ(o.exit_code, 0) << o.output;
+  EXPECT_NE(o.output.find("a face was left out"), std::string::npos) << o.output;
+  const UserProfile profile = UserProfile::Read(dir + "/p");
+  EXPECT_GT(profile.iou, 0.85);
+  // The fitted hand is where the rendered one is, not on the face.
+  EXPECT_NEAR(profile.fitted_pose.translation_m.x, photo.pose.translation_m.x, 0.02);
+  EXPECT_NEAR(profile.fitted_pose.translation_m.y, photo.pose.translation_m.y, 0.02);
+
+  // The face alone: no hand, and the error says a face was left out.
+  Image8 face_only(640, 480, 3, 150);
+  DrawFace(&face_only, 320, 240, 300, glm::dvec3(0.8, 0.6, 0.5));
+  WriteImage(dir + "/face.png", face_only);
+  const Outcome none = Sleight("fit " + dir + "/face.png --out " + dir + "/q");
+  EXPECT_EQ(none.exit_code, 1) << none.output;
+  EXPECT_NE(none.output.find("no hand found"), std::string::npos) << none.output;
+  EXPECT_NE(none.output.find("a face was left out"), std::string::npos) << none.output;
+  EXPECT_FALSE(fs::exists(dir + "/q/profile.json"));
+}
+
 TEST(FitCli, AHugePhotoIsScaledWithAWarning) {
   const std::string dir = testing::TempDir("fitcli");
   const HandRig rig = LoadDefaultRig(Side::kRight);

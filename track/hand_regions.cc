@@ -53,7 +53,8 @@ HandRegionFinder::HandRegionFinder(const SkinColorModel& skin, const RegionOptio
     }
 }
 
-std::vector<HandRegion> HandRegionFinder::Find(const Image8& rgb) const {
+std::vector<HandRegion> HandRegionFinder::Find(const Image8& rgb, const std::vector<FaceBox>& faces,
+                                               int* faces_erased) const {
   SLEIGHT_ASSERT(rgb.channels == 3, "Find needs an RGB frame");
   cv::Mat frame = View(rgb), work;
   double scale = 1;
@@ -76,6 +77,9 @@ std::vector<HandRegion> HandRegionFinder::Find(const Image8& rgb) const {
     uint8_t* s = skin.ptr<uint8_t>(y);
     for (int x = 0; x < work.cols; ++x) s[x] = table_[((p[3 * x] >> 4) * 256 + p[3 * x + 1]) * 256 + p[3 * x + 2]];
   }
+  // Before the closing, which would fill the eyes' holes that tell a face.
+  const int erased = faces.empty() ? 0 : EraseFaces(faces, scale, &skin);
+  if (faces_erased) *faces_erased = erased;
   const int radius = std::max(1, int(std::lround(options_.closing_fraction * std::max(work.cols, work.rows))));
   const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * radius + 1, 2 * radius + 1));
   cv::morphologyEx(skin, skin, cv::MORPH_CLOSE, kernel);

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "fit/face_detector.h"
 #include "fit/forearm.h"
 #include "fit/skin_segmentation.h"
 #include "track/features.h"
@@ -51,8 +52,12 @@ struct HandRegion {
 class HandRegionFinder {
  public:
   HandRegionFinder(const SkinColorModel& skin, const RegionOptions& options = {});
-  // Regions of an RGB frame, largest first; empty if no hand.
-  std::vector<HandRegion> Find(const Image8& rgb) const;
+  // Regions of an RGB frame, largest first; empty if no hand. The skin of
+  // `faces` (found in this frame or a recent one, in its pixels) is erased
+  // first where it has a face's pattern (EraseFaces); `faces_erased` gets
+  // how many were.
+  std::vector<HandRegion> Find(const Image8& rgb, const std::vector<FaceBox>& faces = {},
+                               int* faces_erased = nullptr) const;
   const RegionOptions& options() const { return options_; }
 
  private:

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <chrono>
 #include <fstream>
+#include <limits>
 
 #include "models/transitions.h"
 #include "render/contact_sheet.h"
@@ -89,6 +90,77 @@ void TrackerOptions::Check() const {
   if (!(vertical_fov_deg > 1 && vertical_fov_deg < 170)) throw OptionError("--fov: must be in (1, 170) degrees");
   if (configuration != "letter" && configuration != "sample")
     throw OptionError("--configuration: expected letter or sample, got '" + configuration + "'");
+  if (face_interval < 1 || face_interval > 300) throw OptionError("tracker: face_interval must be 1..300 frames");
+  if (candidates < 1 || candidates > 16) throw OptionError("tracker: candidates must be 1..16 regions");
+  if (!(area_weight >= 0 && area_weight <= 100)) throw OptionError("tracker: area_weight must be in [0, 100]");
+  if (!(continuity_weight >= 0 && continuity_weight <= 100))
+    throw OptionError("tracker: continuity_weight must be in [0, 100]");
+}
+
+void FrameObservation::Choose(int candidate) {
+  SLEIGHT_ASSERT(candidate >= 0 && candidate < int(candidates.size()), "Choose: no such candidate");
+  const RegionCandidate& c = candidates[candidate];
+  chosen = candidate;
+  found = true;
+  circle = c.circle;
+  ellipse = c.ellipse;
+  area_px = c.area_px;
+  match = c.match;
+}
+
+namespace {
+
+// How far a region jumps from the previous frame's: centre distance in the
+// previous radius, plus the log of the radius ratio.
+double Jump(const Circle& from, const Circle& to) {
+  const double r = std::max(1.0, from.radius);
+  return std::hypot(to.cx - from.cx, to.cy - from.cy) / r + std::abs(std::log(std::max(1.0, to.radius) / r));
+}
+
+}  // namespace
+
+void SelectHandRegions(std::vector<FrameObservation>* frames, double familiar_distance,
+                       const TrackerOptions& options) {
+  std::vector<FrameObservation>& f = *frames;
+  const int n = int(f.size());
+  const double unit = std::max(familiar_distance, 1e-9);
+  const auto own_cost = [&](const FrameObservation& o, int i) {
+    const RegionCandidate& c = o.candidates[i];
+    const double largest = o.candidates[0].area_px;
+    const double distance = c.match.sample < 0 ? 3.0 : std::min(3.0, c.match.distance / unit);
+    return distance + options.area_weight * std::log(std::max(1.0, largest) / std::max(1.0, c.area_px));
+  };
+  // Runs of frames with regions; each run is a Viterbi path of its own.
+  for (int start = 0; start < n;) {
+    if (f[start].candidates.empty()) { ++start; continue; }
+    int end = start;
+    while (end + 1 < n && !f[end + 1].candidates.empty()) ++end;
+    std::vector<std::vector<double>> cost(end - start + 1);
+    std::vector<std::vector<int>> back(end - start + 1);
+    for (int k = start; k <= end; ++k) {
+      const int m = int(f[k].candidates.size()), j = k - start;
+      cost[j].assign(m, 0);
+      back[j].assign(m, 0);
+      for (int i = 0; i < m; ++i) {
+        double best = 0;
+        if (j > 0) {
+          best = std::numeric_limits<double>::infinity();
+          for (int p = 0; p < int(f[k - 1].candidates.size()); ++p) {
+            const double c = cost[j - 1][p] + options.continuity_weight *
+                                                  std::min(4.0, Jump(f[k - 1].candidates[p].circle, f[k].candidates[i].circle));
+            if (c < best) best = c, back[j][i] = p;
+          }
+        }
+        cost[j][i] = best + own_cost(f[k], i);
+      }
+    }
+    int i = int(std::min_element(cost.back().begin(), cost.back().end()) - cost.back().begin());
+    for (int k = end; k >= start; --k) {
+      f[k].Choose(i);
+      i = back[k - start][i];
+    }
+    start = end + 1;
+  }
 }
 
 int TrackResult::frames_with_hand() const {
@@ -100,24 +172,36 @@ int TrackResult::familiar_frames() const {
 
 Tracker::Tracker(const TrackModel& model, const PoseLibrary& library, const CollisionChecker& checker,
                  const SkinColorModel& skin, const TrackerOptions& options)
-    : model_(model), library_(library), checker_(checker), options_(options), finder_(skin, options.regions) {
+    : model_(model),
+      library_(library),
+      checker_(checker),
+      options_(options),
+      finder_(skin, WithCandidates(options)) {
   options.Check();
+  if (options.erase_faces) faces_ = &FaceDetector::Shared();
   familiar_distance_ = model.familiar_distance * options.familiar_factor;
 }
 
-FrameObservation Tracker::Observe(const Image8& rgb) const {
+RegionOptions Tracker::WithCandidates(const TrackerOptions& options) {
+  RegionOptions regions = options.regions;
+  regions.max_regions = std::clamp(std::max(regions.max_regions, options.candidates), 1, 16);
+  return regions;
+}
+
+FrameObservation Tracker::Observe(const Image8& rgb, const std::vector<FaceBox>& faces) const {
   FrameObservation o;
-  const std::vector<HandRegion> regions = finder_.Find(rgb);
-  if (regions.empty()) return o;
-  const HandRegion& r = regions[0];
-  const std::vector<float> feature = InvariantFeature(r.grey, r.mask, model_.features);
-  if (feature.empty()) return o;
-  o.found = true;
-  o.circle = r.circle;
-  o.ellipse = r.ellipse;
-  o.area_px = r.area_px;
-  o.match = model_.classifier.Predict(feature);
+  const std::vector<HandRegion> regions = finder_.Find(rgb, faces, &o.faces);
+  for (const HandRegion& r : regions) {
+    const std::vector<float> feature = InvariantFeature(r.grey, r.mask, model_.features);
+    if (feature.empty()) continue;
+    o.candidates.push_back({r.circle, r.ellipse, r.area_px, model_.classifier.Predict(feature)});
+  }
+  if (!o.candidates.empty()) o.Choose(0);
   return o;
+}
+
+std::vector<FaceBox> Tracker::DetectFaces(const Image8& rgb) const {
+  return faces_ ? faces_->Detect(rgb) : std::vector<FaceBox>{};
 }
 
 std::vector<int> MajorityFilter(const std::vector<int>& labels, int window) {
@@ -205,7 +289,10 @@ const TransitionPlan& Tracker::Plan(int from, int to) const {
   return it->second;
 }
 
-TrackResult Tracker::Solve(const std::vector<FrameObservation>& frames, int width, int height, double fps) const {
+TrackResult Tracker::Solve(const std::vector<FrameObservation>& observed, int width, int height,
+                           double fps) const {
+  std::vector<FrameObservation> frames = observed;
+  SelectHandRegions(&frames, familiar_distance_, options_);
   const int n = int(frames.size());
   TrackResult result;
   result.fps = fps;
@@ -375,9 +462,11 @@ TrackResult TrackVideoFile(const Tracker& tracker, const std::string& path,
   std::vector<FrameObservation> frames;
   Image8 rgb;
   double seconds = 0;
+  std::vector<FaceBox> faces;
   while (reader.Read(&rgb)) {
     const auto t0 = std::chrono::steady_clock::now();
-    frames.push_back(tracker.Observe(rgb));
+    if (frames.size() % tracker.options().face_interval == 0) faces = tracker.DetectFaces(rgb);
+    frames.push_back(tracker.Observe(rgb, faces));
     seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (per_frame) per_frame(long(frames.size()), reader.frame_count());
   }

@@ -42,7 +42,31 @@ struct TrackerOptions {
   // configuration of the recognised letter, as in the paper) or "sample"
   // (the matched database sample's own, perturbed, angles).
   std::string configuration = "letter";
+  // The hand, not other skin (issue 14). Faces are looked for every
+  // `face_interval` frames and their skin erased (fit/face_detector.h);
+  // each frame keeps up to `candidates` regions, and the sequence takes the
+  // path through them that looks most like a hand and moves least
+  // (SelectHandRegions).
+  bool erase_faces = true;
+  int face_interval = 5;
+  int candidates = 3;
+  // The path's cost per frame: the match distance in units of the
+  // unfamiliar threshold (section 6: "regions that are not hands are
+  // unlikely to be consistently recognized as hands"), plus
+  // `area_weight` * ln(largest area / area), plus `continuity_weight` *
+  // the jump from the previous frame's region (centre distance in its
+  // radii plus |ln| of the radius ratio).
+  double area_weight = 0.5;
+  double continuity_weight = 1.0;
   void Check() const;  // OptionError naming the option
+};
+
+// One region of a frame that may be the hand, with its nearest view.
+struct RegionCandidate {
+  Circle circle;    // input pixels
+  Ellipse ellipse;
+  double area_px = 0;
+  Prediction match;
 };
 
 // What one frame gives on its own.
@@ -52,7 +76,19 @@ struct FrameObservation {
   Ellipse ellipse;
   double area_px = 0;
   Prediction match;  // valid if found
+  // Every region kept, largest first; the fields above are one of them
+  // (the largest until SelectHandRegions chooses).
+  std::vector<RegionCandidate> candidates;
+  int chosen = 0;
+  int faces = 0;     // faces erased from this frame's skin
+  void Choose(int candidate);
 };
+
+// Chooses each frame's region among its candidates (Viterbi over the
+// sequence, the costs of TrackerOptions); frames without a region break
+// the path. `familiar_distance` is the model's unfamiliar threshold.
+void SelectHandRegions(std::vector<FrameObservation>* frames, double familiar_distance,
+                       const TrackerOptions& options);
 
 struct TrackFrame {
   int index = 0;
@@ -88,8 +124,12 @@ class Tracker {
   Tracker(const TrackModel& model, const PoseLibrary& library, const CollisionChecker& checker,
           const SkinColorModel& skin, const TrackerOptions& options = {});
 
-  // The per-frame work (hundreds of frames a second).
-  FrameObservation Observe(const Image8& rgb) const;
+  // The per-frame work (hundreds of frames a second). `faces`: found in
+  // this frame or a recent one (DetectFaces), whose skin is left out.
+  FrameObservation Observe(const Image8& rgb, const std::vector<FaceBox>& faces = {}) const;
+  // Faces in a frame (none if options().erase_faces is off): some tens of
+  // milliseconds, so a video looks every options().face_interval frames.
+  std::vector<FaceBox> DetectFaces(const Image8& rgb) const;
   const HandRegionFinder& finder() const { return finder_; }
   // The sequence-level decisions and interpolation over buffered frames
   // (the paper accepts the latency, section 3).
@@ -98,6 +138,7 @@ class Tracker {
   const TrackerOptions& options() const { return options_; }
 
  private:
+  static RegionOptions WithCandidates(const TrackerOptions& options);
   std::vector<int> DecideLetters(const std::vector<FrameObservation>& frames, std::vector<int>* raw) const;
   const TransitionPlan& Plan(int from, int to) const;
 
@@ -106,13 +147,15 @@ class Tracker {
   const CollisionChecker& checker_;
   TrackerOptions options_;
   HandRegionFinder finder_;
+  const FaceDetector* faces_ = nullptr;
   double familiar_distance_;
   mutable std::mutex plans_mutex_;  // Solve may run on several threads
   mutable std::map<std::pair<int, int>, TransitionPlan> plans_;
 };
 
-// Reads every frame of a video, observes it and solves the sequence: what
-// `sleight track` and the demo do. FileError for a video that cannot be
+// Reads every frame of a video, looks for faces every face_interval frames,
+// observes each frame and solves the sequence: what `sleight track` and
+// the demo do. FileError for a video that cannot be
 // decoded or has no hand in any frame. `per_frame` (optional) is called
 // after each frame, `observe_seconds` (optional) gets the time spent
 // observing, decoding excluded.

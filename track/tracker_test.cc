@@ -4,10 +4,14 @@
 
 #include <cmath>
 #include <filesystem>
+#include <functional>
+#include <opencv2/imgproc.hpp>
 
+#include "fit/synthetic_photo.h"
 #include "fit/user_profile.h"
 #include "models/collision.h"
 #include "models/rig_loader.h"
+#include "render/cv_image.h"
 #include "synth/generator.h"
 #include "synth/sequence.h"
 #include "tests/support/test_support.h"
@@ -64,8 +68,11 @@ class SyntheticSequence : public ::testing::Test {
     std::vector<SequenceFrame> truth;
     TrackResult track;
   };
-  Run Track(const std::string& word, uint64_t seed, const TrackerOptions& options = {}) {
+  // `paint` (optional) draws on each frame before it is tracked.
+  Run Track(const std::string& word, uint64_t seed, const TrackerOptions& options = {},
+            const std::function<void(Image8*)>& paint = nullptr, int width = 640) {
     SequenceOptions s;
+    s.width = width;
     s.word = word;
     s.seed = seed;
     s.transition_frames = 5;  // fast: a sixth of a second
@@ -74,7 +81,13 @@ class SyntheticSequence : public ::testing::Test {
     run.truth = PlanSequence(PoseLibrary::Builtin(), checker, s);
     const Tracker tracker(*model_, PoseLibrary::Builtin(), checker, profile_->skin, options);
     std::vector<FrameObservation> observed;
-    RenderSequence(*rig_, *profile_, run.truth, s, [&](int, const Image8& rgb) { observed.push_back(tracker.Observe(rgb)); });
+    std::vector<FaceBox> faces;
+    RenderSequence(*rig_, *profile_, run.truth, s, [&](int k, const Image8& rendered) {
+      Image8 rgb = rendered;
+      if (paint) paint(&rgb);
+      if (k % options.face_interval == 0) faces = tracker.DetectFaces(rgb);  // as TrackVideoFile does
+      observed.push_back(tracker.Observe(rgb, faces));
+    });
     run.track = tracker.Solve(observed, s.width, s.height, s.fps);
     return run;
   }
@@ -147,6 +160,99 @@ TEST_F(SyntheticSequence, SpelledWordsAreTrackedWithinTheAcceptance) {
     std::printf("  keypoints: median error %.3f of the hand's size\n", errors[errors.size() / 2]);
     EXPECT_LT(errors[errors.size() / 2], 0.15);
   }
+}
+
+// The mean distance of the tracked wrist from the true one, in the image
+// plane (metres).
+double MeanWristError(const std::vector<SequenceFrame>& truth, const TrackResult& track) {
+  double sum = 0;
+  for (size_t k = 0; k < truth.size(); ++k) {
+    const glm::dvec3 a = track.frames[k].pose.translation_m, b = truth[k].pose.translation_m;
+    sum += std::hypot(a.x - b.x, a.y - b.y) / truth.size();
+  }
+  return sum;
+}
+
+TEST_F(SyntheticSequence, FollowsTheHandAndNotAFaceBesideIt) {
+  // A person filming themselves: their face, larger than the hand and of
+  // the same skin, beside it in every frame (issue 14).
+  const glm::dvec3 skin(profile_->skin.mean_rgb[0] / 255, profile_->skin.mean_rgb[1] / 255,
+                        profile_->skin.mean_rgb[2] / 255);
+  // The hand in the middle of a wide frame, the face at the left: larger
+  // than the hand, not touching it.
+  const auto face = [&](Image8* rgb) { DrawFace(rgb, 140, 240, 250, skin); };
+  const Run plain = Track("today", testing::kTestSeed + 11, {}, nullptr, 800);
+  const Run beside = Track("today", testing::kTestSeed + 11, {}, face, 800);
+  TrackerOptions blind;  // what the tracker did before: the largest skin region
+  blind.erase_faces = false;
+  blind.candidates = 1;
+  const Run taken = Track("today", testing::kTestSeed + 11, blind, face, 800);
+  const auto labels = Labels(plain.truth);
+  const double a_plain = CompareLabels(plain.track, labels).accuracy();
+  const double a_beside = CompareLabels(beside.track, labels).accuracy();
+  const double a_taken = CompareLabels(taken.track, labels).accuracy();
+  const double w_plain = MeanWristError(plain.truth, plain.track), w_beside = MeanWristError(beside.truth, beside.track),
+               w_taken = MeanWristError(taken.truth, taken.track);
+  std::printf("alone: accuracy %.3f, wrist %.1f mm; beside a face: %.3f, %.1f mm; the largest region: %.3f, "
+              "%.1f mm\n", a_plain, 1000 * w_plain, a_beside, 1000 * w_beside, a_taken, 1000 * w_taken);
+  EXPECT_GE(a_beside, a_plain - 0.05);
+  EXPECT_LT(w_beside, w_plain + 0.005);
+  EXPECT_GT(w_taken, 0.05) << "the face was not taken for the hand without the face detector: the test shows nothing";
+}
+
+TEST_F(SyntheticSequence, FollowsTheHandAndNotALargerSkinColouredThing) {
+  // No face to find: a skin-coloured oval (a bare shoulder, a beige
+  // cushion) larger than the hand. The database distance and the path's
+  // continuity choose the hand.
+  const cv::Scalar colour(profile_->skin.mean_rgb[0], profile_->skin.mean_rgb[1], profile_->skin.mean_rgb[2]);
+  const auto oval = [&](Image8* rgb) {
+    cv::Mat image = View(*rgb);
+    cv::ellipse(image, cv::Point(560, 300), cv::Size(75, 150), 10, 0, 360, colour, -1, cv::LINE_AA);
+  };
+  const Run plain = Track("vowel", testing::kTestSeed + 12);
+  const Run beside = Track("vowel", testing::kTestSeed + 12, {}, oval);
+  TrackerOptions largest;
+  largest.candidates = 1;
+  const Run taken = Track("vowel", testing::kTestSeed + 12, largest, oval);
+  const auto labels = Labels(plain.truth);
+  const double a_plain = CompareLabels(plain.track, labels).accuracy();
+  const double a_beside = CompareLabels(beside.track, labels).accuracy();
+  const double w_beside = MeanWristError(beside.truth, beside.track), w_taken = MeanWristError(taken.truth, taken.track);
+  std::printf("alone: accuracy %.3f; beside an oval: %.3f, wrist %.1f mm; the largest region: wrist %.1f mm\n",
+              a_plain, a_beside, 1000 * w_beside, 1000 * w_taken);
+  EXPECT_GE(a_beside, a_plain - 0.05);
+  EXPECT_LT(w_beside, MeanWristError(plain.truth, plain.track) + 0.01);
+  EXPECT_GT(w_taken, 0.05) << "the oval was not the largest region: the test shows nothing";
+}
+
+TEST(SelectHandRegions, PrefersTheRegionThatContinuesAndLooksLikeAHand) {
+  // Two regions a frame: a hand moving slowly on the left (close matches)
+  // and a larger blob on the right (far from every view).
+  std::vector<FrameObservation> frames(6);
+  for (int k = 0; k < 6; ++k) {
+    RegionCandidate blob, hand;
+    blob.circle = {500, 200, 90};
+    blob.area_px = 20000;
+    blob.match.sample = 0;
+    blob.match.distance = 2.5;
+    hand.circle = {100 + 3.0 * k, 200, 50};
+    hand.area_px = 8000;
+    hand.match.sample = 1;
+    hand.match.distance = k == 3 ? 2.8 : 0.4;  // one frame where the hand looks odd
+    frames[k].candidates = {blob, hand};
+    frames[k].Choose(0);
+  }
+  SelectHandRegions(&frames, 1.0, TrackerOptions{});
+  for (int k = 0; k < 6; ++k) {
+    EXPECT_EQ(frames[k].chosen, 1) << "frame " << k;
+    EXPECT_DOUBLE_EQ(frames[k].circle.cx, 100 + 3.0 * k);
+  }
+  // A frame with no region breaks the path; a lone region is taken.
+  frames[2].candidates.clear();
+  frames[2].found = false;
+  SelectHandRegions(&frames, 1.0, TrackerOptions{});
+  EXPECT_FALSE(frames[2].found);
+  EXPECT_EQ(frames[3].chosen, 1);
 }
 
 TEST_F(SyntheticSequence, FiltersMatter) {
