@@ -121,10 +121,18 @@ FrameSink::FrameSink(const std::string& path, double fps, VideoUse use) : impl_(
 }
 
 FrameSink::~FrameSink() {
-  if (impl_->video && !impl_->finished) {
+  if (impl_->finished) return;
+  std::error_code ec;
+  if (impl_->video) {
     impl_->writer.release();
-    std::error_code ec;
     fs::remove(impl_->tmp, ec);
+    return;
+  }
+  // A folder: the frames this sink wrote (a failed run leaves no new output).
+  for (int i = 0; i < impl_->index; ++i) {
+    char name[32];
+    std::snprintf(name, sizeof name, "frame-%06d.png", i);
+    fs::remove(fs::path(impl_->path) / name, ec);
   }
 }
 

@@ -75,6 +75,14 @@ int RunAnimate(int argc, char** argv) {
     const HandRig rig = RigFor(profile);
     std::unique_ptr<VideoReader> reader;
     if (!video.empty()) reader = std::make_unique<VideoReader>(video);
+    const auto too_short = [&](long frames) {
+      return FileError(video, "has " + std::to_string(frames) + " frames; the track has " +
+                                  std::to_string(track.frames.size()));
+    };
+    // A video that says it is shorter than the track is refused before any
+    // frame is rendered; one that runs out early, at its last frame.
+    if (reader && reader->frame_count() > 0 && reader->frame_count() < long(track.frames.size()))
+      throw too_short(reader->frame_count());
     TrackAnimator animator(rig, profile, track, options);
     FrameSink sink(out, track.fps);
     Progress bar("animate", long(track.frames.size()));
@@ -83,14 +91,12 @@ int RunAnimate(int argc, char** argv) {
     for (size_t k = 0; k < track.frames.size(); ++k) {
       animator.Render(int(k), &rendered, &mask);
       const bool have_input = reader && reader->Read(&input);
+      if (reader && !have_input) throw too_short(shown);  // the sink removes what it wrote
       sink.Write(animator.Compose(rendered, mask, have_input ? &input : nullptr));
       shown += have_input;
       bar.Add();
     }
     bar.Finish();
-    if (reader && shown < int(track.frames.size()))
-      throw FileError(video, "has " + std::to_string(shown) + " frames; the track has " +
-                                 std::to_string(track.frames.size()));
     sink.Finish();
     std::printf("animate: %zu frames at %dx%d%s; wrote %s\n", track.frames.size(), animator.width(),
                 animator.height(), reader ? (overlay ? ", over the video" : ", beside the video") : "", out.c_str());

@@ -2,7 +2,7 @@
 sleight_add_tests(tests TARGET e2e_tests
   SOURCES cli_test.cc letters_test.cc fit_cli_test.cc synth_cli_test.cc track_cli_test.cc
           sequence_cli_test.cc massey_letters_test.cc fuzz_findings_test.cc
-  DEPS sleight_synth sleight_fit sleight_render sleight_models sleight_util ${OpenCV_LIBS})
+  DEPS sleight_anim sleight_track sleight_synth sleight_fit sleight_render sleight_models sleight_util ${OpenCV_LIBS})
 target_include_directories(e2e_tests PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_compile_definitions(e2e_tests PRIVATE SLEIGHT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(e2e_tests sleight)

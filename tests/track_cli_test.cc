@@ -9,7 +9,11 @@
 #include <set>
 #include <opencv2/videoio.hpp>
 
+#include "anim/animate.h"
+#include "fit/synthetic_photo.h"
+#include "fit/user_profile.h"
 #include "tests/support/test_support.h"
+#include "track/video.h"
 #include "util/atomic_file.h"
 #include "util/image_io.h"
 #include "util/json_file.h"
@@ -73,6 +77,50 @@ TEST_F(TrackCli, TracksARenderedWordAndPrintsFigure7) {
   EXPECT_EQ(track["frames"][0]["pose"]["format"], "sleight-pose");
 }
 
+TEST_F(TrackCli, FitsAndTracksTheHandAndNotTheFaceBesideIt) {
+  // The rendered word in a wider frame, a drawn face of the user's skin at
+  // its left: a person filming themselves (issue 14).
+  const std::string video = Path("cab-face.mp4");
+  {
+    const UserProfile profile = UserProfile::Read(Path("prof"));
+    const glm::dvec3 skin(profile.skin.mean_rgb[0] / 255, profile.skin.mean_rgb[1] / 255, profile.skin.mean_rgb[2] / 255);
+    VideoReader reader(Path("cab.mp4"));
+    FrameSink sink(video, reader.fps(), VideoUse::kTrack);
+    Image8 frame;
+    while (reader.Read(&frame)) {
+      Image8 wide(frame.width + 320, frame.height, 3);
+      for (int y = 0; y < frame.height; ++y)
+        for (int x = 0; x < wide.width; ++x)
+          for (int c = 0; c < 3; ++c) wide.at(x, y, c) = x < 320 ? frame.at(0, y, c) : frame.at(x - 320, y, c);
+      DrawFace(&wide, 150, 240, 260, skin);
+      sink.Write(wide);
+    }
+    sink.Finish();
+  }
+  const Outcome fit = Sleight("fit " + video + " --frame 0 --out " + Path("fit-face"));
+  ASSERT_EQ(fit.exit_code, 0) << fit.output;
+  EXPECT_NE(fit.output.find("a face was left out"), std::string::npos) << fit.output;
+  EXPECT_GT(UserProfile::Read(Path("fit-face")).iou, 0.8);
+
+  // Frames whose region is on the hand's side (the face ends near x = 290).
+  const auto on_hand = [&](const std::string& flags, const std::string& name) {
+    const Outcome o = Sleight("track " + video + " --profile " + Path("prof") + " --model " + Path("model.bin") +
+                              " --labels " + Path("cab.txt") + " --out " + Path(name) + " " + flags);
+    EXPECT_EQ(o.exit_code, 0) << o.output;
+    const Json track = ReadJsonFile(Path(name));
+    int n = 0;
+    for (const Json& f : track["frames"]) n += f["circle"][0].get<double>() > 340;
+    return double(n) / track["frames"].size();
+  };
+  EXPECT_EQ(on_hand("", "face.json"), 1.0);
+  // Without the face detector and with the largest region, the face is
+  // tracked: what the test guards against.
+  EXPECT_LT(on_hand("--no-faces --candidates 1", "face-blind.json"), 0.2);
+  const Outcome regions = Sleight("track " + video + " --profile " + Path("prof") + " --model " + Path("model.bin") +
+                                  " --out " + Path("face2.json") + " --regions " + Path("face-regions.png"));
+  EXPECT_EQ(regions.exit_code, 0) << regions.output;
+}
+
 TEST_F(TrackCli, TrainsOnADatabaseAndLabelledPhotosTogether) {
   // Three of the rendered frames as a folder of labelled photos.
   const std::string dir = Path("photos");
@@ -129,6 +177,17 @@ TEST_F(TrackCli, BadInputGetsOneErrorLine) {
   const std::string video = ReadFileBytes(Path("cab.mp4"));
   WriteFileAtomically(Path("half.mp4"), video.substr(0, video.size() / 2));
   ExpectOneError(Sleight("track " + Path("half.mp4") + track_args), 1, "half.mp4");
+  // Cut in half where the header (with the frame count) comes first, as in
+  // an AVI or a faststart mp4: it opens, and ends early.
+  {
+    VideoReader reader(Path("cab.mp4"));
+    FrameSink sink(Path("cab.avi"), reader.fps());
+    for (Image8 frame; reader.Read(&frame);) sink.Write(frame);
+    sink.Finish();
+    const std::string avi = ReadFileBytes(Path("cab.avi"));
+    WriteFileAtomically(Path("half.avi"), avi.substr(0, avi.size() / 2));
+  }
+  ExpectOneError(Sleight("track " + Path("half.avi") + track_args), 1, "half.avi: ends after");
   // A video without a hand: a plain wall.
   {
     cv::VideoWriter writer(Path("wall.avi"), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 30, cv::Size(320, 240));
@@ -221,6 +280,37 @@ TEST_F(TrackCli, AnimatesAndExports) {
   EXPECT_FALSE(fs::exists(Path("e.mp4")));
   EXPECT_FALSE(fs::exists(Path("l.mp4")));
   EXPECT_FALSE(fs::exists(Path("x.mp4")));
+
+  // An input video shorter than the track (it aborted once, leaving its
+  // temporary), and one cut short that still claims every frame: one error
+  // line, no output and no temporary left.
+  const std::string dir = Path("short-videos");
+  fs::create_directories(dir);
+  {
+    VideoReader reader(Path("cab.mp4"));
+    FrameSink shorter(dir + "/short.mp4", reader.fps(), VideoUse::kTrack), all(dir + "/all.avi", reader.fps());
+    Image8 frame;
+    for (int k = 0; reader.Read(&frame); ++k) {
+      if (k + 1 < frames) shorter.Write(frame);
+      all.Write(frame);
+    }
+    shorter.Finish();
+    all.Finish();
+    const std::string avi = ReadFileBytes(dir + "/all.avi");
+    WriteFileAtomically(dir + "/cut.avi", avi.substr(0, avi.size() * 2 / 3));
+  }
+  const std::string out = Path("short-out");
+  fs::create_directories(out);
+  for (const std::string& flags : {" --side-by-side " + dir + "/short.mp4 --out " + out + "/s.mp4",
+                                   " --overlay --side-by-side " + dir + "/short.mp4 --out " + out + "/s.avi",
+                                   " --side-by-side " + dir + "/cut.avi --out " + out + "/c.mp4",
+                                   " --overlay --side-by-side " + dir + "/cut.avi --out " + out + "/frames"}) {
+    SCOPED_TRACE(flags);
+    ExpectOneError(Sleight("animate " + track + " --profile " + prof + flags), 1, flags.find("short.mp4") != std::string::npos ? "short.mp4: has" : "cut.avi: ends after");
+  }
+  int leftovers = 0;
+  for (const auto& entry : fs::recursive_directory_iterator(out)) leftovers += entry.is_regular_file();
+  EXPECT_EQ(leftovers, 0) << "files left in " << out;
 }
 
 TEST_F(TrackCli, RealVideosAreTrackedFrameByFrame) {

@@ -156,10 +156,14 @@ HandRegion RegionOfPhoto(const Image8& rgb, const SkinColorModel& prior, const S
   return RegionFromMask(GreyOf(rgb), s.mask);
 }
 
-Image8 DrawRegions(const Image8& rgb, const std::vector<HandRegion>& regions, int out_width) {
+Image8 DrawRegions(const Image8& rgb, const std::vector<HandRegion>& regions, int out_width,
+                   const std::vector<FaceBox>& faces) {
   SLEIGHT_ASSERT(rgb.channels == 3, "DrawRegions needs an RGB image");
   cv::Mat out = View(rgb).clone();
   const int thickness = std::max(1, int(std::lround(std::max(out.cols, out.rows) / 300.0)));
+  for (const FaceBox& f : faces)
+    cv::rectangle(out, cv::Rect(int(f.x), int(f.y), int(f.width), int(f.height)), cv::Scalar(230, 40, 40), thickness,
+                  cv::LINE_AA);
   for (const HandRegion& r : regions) {
     std::vector<std::vector<cv::Point>> contours;
     cv::findContours(View(r.mask).clone(), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);

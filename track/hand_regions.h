@@ -77,8 +77,10 @@ HandRegion RegionOfPhoto(const Image8& rgb, const SkinColorModel& prior = {},
 
 // The frame with each region drawn on it (a look at what the tracker
 // sees): the outline in green, the circum-circle in yellow, the ellipse's
-// major axis in magenta. Reduced to `out_width` pixels wide if it is wider.
-Image8 DrawRegions(const Image8& rgb, const std::vector<HandRegion>& regions, int out_width = 0);
+// major axis in magenta; `faces` whose skin was left out as red boxes.
+// Reduced to `out_width` pixels wide if it is wider.
+Image8 DrawRegions(const Image8& rgb, const std::vector<HandRegion>& regions, int out_width = 0,
+                   const std::vector<FaceBox>& faces = {});
 
 // Grey levels of an RGB image (ITU-R BT.601 luma).
 Image8 GreyOf(const Image8& rgb);

@@ -652,10 +652,17 @@ Image8 RegionSheet(const std::string& video, const Tracker& tracker, const Track
   for (size_t k = 0; k < n && reader.Read(&rgb); ++k) {
     if (k % step != step / 2) continue;
     const TrackFrame& f = track.frames[k];
-    sheet.push_back({DrawRegions(rgb, tracker.finder().Find(rgb), tile_width), "frame " + std::to_string(k) + (f.letter.empty() ? "" : ": " + f.letter) +
+    // The faces this frame's own look finds (the track looked every
+    // face_interval frames), those whose skin was left out.
+    const std::vector<FaceBox> found = tracker.DetectFaces(rgb);
+    std::vector<FaceBox> erased;
+    int count = 0;
+    const std::vector<HandRegion> regions = tracker.finder().Find(rgb, found, &count);
+    if (count > 0) erased = found;
+    sheet.push_back({DrawRegions(rgb, regions, tile_width, erased), "frame " + std::to_string(k) + (f.letter.empty() ? "" : ": " + f.letter) +
                          (f.raw.empty() || f.raw == f.letter ? "" : " (raw " + f.raw + ")")});
   }
-  return ComposeContactSheet(sheet, 4, "hand regions: outline, circum-circle, ellipse axis");
+  return ComposeContactSheet(sheet, 4, "hand regions: outline, circum-circle, ellipse axis; faces left out in red");
 }
 
 }  // namespace sleight

@@ -68,11 +68,24 @@ VideoReader::VideoReader(const std::string& path) : impl_(std::make_unique<Impl>
 VideoReader::~VideoReader() = default;
 
 bool VideoReader::Read(Image8* rgb) {
-  if (impl_->pending) impl_->pending = false;
-  else if (!impl_->ReadUpright()) return false;
+  if (impl_->pending) {
+    impl_->pending = false;
+  } else if (!impl_->ReadUpright()) {
+    // Containers' counts can be a frame or two off (a count estimated from
+    // the duration); a file cut in half is far off.
+    if (frame_count_ > 0 && frames_read_ < frame_count_ - std::max(2L, frame_count_ / 20))
+      throw FileError(path_, "ends after " + std::to_string(frames_read_) + " of the " +
+                                 std::to_string(frame_count_) + " frames it claims (cut short?)");
+    return false;
+  }
   if (impl_->bgr.channels() == 1) cv::cvtColor(impl_->bgr, impl_->rgb, cv::COLOR_GRAY2RGB);
   else cv::cvtColor(impl_->bgr, impl_->rgb, cv::COLOR_BGR2RGB);
   const cv::Mat& m = impl_->rgb;
+  if (m.cols != width_ || m.rows != height_)
+    throw FileError(path_, "frame " + std::to_string(frames_read_) + " is " + std::to_string(m.cols) + "x" +
+                               std::to_string(m.rows) + ", the video's first " + std::to_string(width_) + "x" +
+                               std::to_string(height_));
+  ++frames_read_;
   if (rgb->width != m.cols || rgb->height != m.rows || rgb->channels != 3) *rgb = Image8(m.cols, m.rows, 3);
   for (int y = 0; y < m.rows; ++y) std::memcpy(rgb->row(y), m.ptr(y), size_t(m.cols) * 3);
   return true;

@@ -13,7 +13,9 @@ class VideoReader {
   // FileError naming the file if it is missing or cannot be decoded.
   explicit VideoReader(const std::string& path);
   ~VideoReader();
-  // The next frame, or false at the end.
+  // The next frame, or false at the end. FileError naming the file if the
+  // video ends well before the frames its container claims (a file cut
+  // short) or a frame changes size.
   bool Read(Image8* rgb);
   double fps() const { return fps_; }
   int width() const { return width_; }
@@ -27,6 +29,7 @@ class VideoReader {
   double fps_ = 30;
   int width_ = 0, height_ = 0;
   long frame_count_ = 0;
+  long frames_read_ = 0;
 };
 
 }  // namespace sleight
