@@ -182,11 +182,13 @@ int RunClassify(int argc, char** argv) {
     int failures = 0;
     for (const std::string& path : images) {
       const Image8 rgb = ReadImage8(path, 3);
-      const HandRegion region = RegionOfPhoto(rgb);
+      std::string warning;
+      const HandRegion region = RegionOfPhoto(rgb, {}, {}, &warning);
       const std::vector<float> feature =
           region.area_px > 0 ? InvariantFeature(region.grey, region.mask, model.features) : std::vector<float>{};
       if (feature.empty()) {
-        std::fprintf(stderr, "sleight classify: error: %s: no hand found\n", path.c_str());
+        const bool why = warning.rfind("no hand found", 0) == 0;
+        std::fprintf(stderr, "sleight classify: error: %s: %s\n", path.c_str(), why ? warning.c_str() : "no hand found");
         ++failures;
         continue;
       }

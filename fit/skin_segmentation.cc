@@ -251,12 +251,24 @@ void SegmentationOptions::Check() const {
     throw OptionError("segmentation: GrabCut's hand side 0 (the whole photo at full size) or 32..8192 pixels");
 }
 
+bool SpansTheImage(const cv::Rect& box, double area_px, const cv::Size& image, double max_fraction) {
+  const bool every_border =
+      box.x <= 0 && box.y <= 0 && box.x + box.width >= image.width && box.y + box.height >= image.height;
+  return every_border || area_px > max_fraction * double(image.width) * image.height;
+}
+
 Segmentation SegmentSkin(const Image8& rgb, const SkinColorModel& prior,
                          const SegmentationOptions& options) {
   options.Check();
   prior.Check();
   SLEIGHT_ASSERT(rgb.channels == 3 && !rgb.empty(), "SegmentSkin needs an RGB image");
   Segmentation result;
+  if (rgb.width < 32 || rgb.height < 32) {
+    result.warning = "no hand found (the image is " + std::to_string(rgb.width) + "x" + std::to_string(rgb.height) +
+                     ": too small to hold a hand; at least 32x32)";
+    result.mask = Image8(rgb.width, rgb.height, 1);
+    return result;
+  }
   const cv::Mat image = View(rgb);
   cv::Mat smooth;
   if (options.blur_sigma_px > 0) {
@@ -311,7 +323,15 @@ Segmentation SegmentSkin(const Image8& rgb, const SkinColorModel& prior,
   result.skin.background = BackgroundOf(ycrcb, mask, radius, result.area_fraction);
   const std::string faces_left_out =
       result.faces == 0 ? "" : result.faces == 1 ? "a face was left out" : std::to_string(result.faces) + " faces were left out";
-  if (result.area_fraction < options.min_area_fraction) {
+  const bool spans = cv::countNonZero(mask) > 0 &&
+                     SpansTheImage(cv::boundingRect(mask), cv::countNonZero(mask), mask.size());
+  if (spans) {
+    result.warning = "no hand found (the skin-coloured region " +
+                     std::string(result.area_fraction > 0.9 ? "covers most of the image" : "touches every border") +
+                     ": a wall, or skin filling the view, not a hand)";
+    mask.setTo(0);
+    result.area_fraction = 0;
+  } else if (result.area_fraction < options.min_area_fraction) {
     result.warning = "no hand found (no skin-coloured region of at least " +
                      std::to_string(int(100 * options.min_area_fraction)) + "% of the image" +
                      (faces_left_out.empty() ? "" : "; " + faces_left_out) + ")";
@@ -320,7 +340,7 @@ Segmentation SegmentSkin(const Image8& rgb, const SkinColorModel& prior,
     result.warning = std::to_string(result.components) +
                      " skin-coloured regions of similar size (two hands, or a face?); kept the largest";
   }
-  if (!faces_left_out.empty() && result.area_fraction >= options.min_area_fraction)
+  if (!faces_left_out.empty() && !spans && result.area_fraction >= options.min_area_fraction)
     result.warning += (result.warning.empty() ? "" : "; ") + faces_left_out;
   result.mask = Image8(rgb.width, rgb.height, 1);
   std::memcpy(result.mask.pixels.data(), mask.data, result.mask.pixels.size());

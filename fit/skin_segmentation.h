@@ -6,6 +6,8 @@
 #pragma once
 
 #include <string>
+
+#include <opencv2/core.hpp>
 #include <vector>
 
 #include "util/image.h"
@@ -77,9 +79,17 @@ struct Segmentation {
 };
 
 // A photo without a hand is a normal outcome (the tracker meets many), so
-// it gives an empty mask and a `warning`, not an exception. `rgb` must have
-// three channels.
+// it gives an empty mask and a `warning`, not an exception: no skin of at
+// least min_area_fraction, an image under 32 pixels a side (too small to
+// hold a hand), or skin that touches all four borders or covers over 90%
+// of the image (a wall, or skin filling the view: SpansTheImage). `rgb`
+// must have three channels.
 Segmentation SegmentSkin(const Image8& rgb, const SkinColorModel& prior = {},
                          const SegmentationOptions& options = {});
+
+// Whether a skin region is no hand because it spans the image: it touches
+// all four borders, or covers more than `max_fraction` of it. A hand held
+// up to a camera enters from one border, at most three.
+bool SpansTheImage(const cv::Rect& box, double area_px, const cv::Size& image, double max_fraction = 0.9);
 
 }  // namespace sleight

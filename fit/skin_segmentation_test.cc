@@ -71,6 +71,33 @@ TEST(SkinSegmentation, LeavesTheFaceOutAndFindsTheHand) {
   }
 }
 
+TEST(SkinSegmentation, SkinFillingTheImageOrATinyImageIsNoHand) {
+  // A beige wall, or a close-up of skin: skin touching every border.
+  const Image8 skin(320, 240, 3);
+  Image8 wall = skin;
+  for (size_t i = 0; i < wall.pixels.size(); i += 3) {
+    wall.pixels[i] = 200;
+    wall.pixels[i + 1] = 150;
+    wall.pixels[i + 2] = 130;
+  }
+  const Segmentation s = SegmentSkin(wall);
+  EXPECT_NE(s.warning.find("no hand found (the skin-coloured region covers most of the image"), std::string::npos)
+      << s.warning;
+  EXPECT_EQ(s.area_fraction, 0);
+  // A frame of skin with a darker middle: no more than 90%, but on every border.
+  Image8 frame = wall;
+  for (int y = 60; y < 180; ++y)
+    for (int x = 60; x < 260; ++x)
+      for (int c = 0; c < 3; ++c) frame.at(x, y, c) = 40;
+  const Segmentation f = SegmentSkin(frame);
+  EXPECT_NE(f.warning.find("touches every border"), std::string::npos) << f.warning;
+  // Too small to hold a hand.
+  Image8 tiny(3, 3, 3);
+  for (size_t i = 0; i < tiny.pixels.size(); ++i) tiny.pixels[i] = wall.pixels[i];
+  EXPECT_NE(SegmentSkin(tiny).warning.find("too small to hold a hand"), std::string::npos);
+  EXPECT_EQ(SegmentSkin(tiny).area_fraction, 0);
+}
+
 TEST(SkinSegmentation, SkinModelJson) {
   SkinColorModel m;
   m.mean_cr = 150;

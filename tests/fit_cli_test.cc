@@ -72,6 +72,9 @@ TEST(FitCli, BadPhotosAndOptions) {
   WriteFileAtomically(dir + "/empty.png", "");
   WriteImage(dir + "/wall.png", Image8(320, 240, 3, 140));
   WriteImage(dir + "/tiny.png", Image8(8, 8, 3, 200));
+  Image8 beige(320, 240, 3);
+  for (size_t i = 0; i < beige.pixels.size(); i += 3) beige.pixels[i] = 200, beige.pixels[i + 1] = 150, beige.pixels[i + 2] = 130;
+  WriteImage(dir + "/beige.png", beige);  // fitted once with IoU 0.9997 at the largest scale
   const std::string photo = RenderedPhoto(dir);
   // The photo as a JPEG cut at 60%: libjpeg would fill the rest with grey.
   WriteImage(dir + "/whole.jpg", ReadImage8(photo));
@@ -88,6 +91,7 @@ TEST(FitCli, BadPhotosAndOptions) {
       {"fit " + dir + "/empty.png --out " + out, 1, "empty.png"},
       {"fit " + dir + "/truncated.jpg --out " + out, 1, "truncated.jpg: corrupt image"},
       {"fit " + dir + "/wall.png --out " + out, 1, "no hand"},
+      {"fit " + dir + "/beige.png --out " + out, 1, "no hand found (the skin-coloured region covers most"},
       {"fit " + dir + "/tiny.png --out " + out, 1, "too small"},
       {"fit " + photo + " --out " + out + " --start zz", 2, "'zz'"},
       {"fit " + photo + " --out " + out + " --fov 0", 2, "--fov"},

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <set>
+#include <tuple>
 #include <opencv2/videoio.hpp>
 
 #include "anim/animate.h"
@@ -216,6 +217,17 @@ TEST_F(TrackCli, BadInputGetsOneErrorLine) {
   ExpectOneError(Sleight("classify " + model + " " + Path("notes.png")), 1, "notes.png");
   WriteImage(Path("wall.png"), Image8(200, 150, 3, 170));
   ExpectOneError(Sleight("classify " + model + " " + Path("wall.png")), 1, "no hand found");
+  // Skin and nothing else is no hand: a 1x1 and a 3x3 image, a uniform
+  // skin-coloured one (they were read as "a", "s" and "h", familiar).
+  for (const auto& [name, width, height, says] :
+       std::vector<std::tuple<std::string, int, int, std::string>>{{"one.png", 1, 1, "too small"},
+                                                                    {"three.png", 3, 3, "too small"},
+                                                                    {"beige.png", 320, 240, "covers most of the image"}}) {
+    Image8 skin(width, height, 3);
+    for (size_t i = 0; i < skin.pixels.size(); i += 3) skin.pixels[i] = 200, skin.pixels[i + 1] = 150, skin.pixels[i + 2] = 130;
+    WriteImage(Path(name), skin);
+    ExpectOneError(Sleight("classify " + model + " " + Path(name)), 1, says);
+  }
   // Absurd options, labels that do not fit the video, no database.
   ExpectOneError(Sleight("track " + Path("cab.mp4") + track_args + " --window 0"), 2, "--window");
   ExpectOneError(Sleight("track " + Path("cab.mp4") + track_args + " --configuration best"), 2, "--configuration");

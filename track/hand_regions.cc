@@ -90,7 +90,11 @@ std::vector<HandRegion> HandRegionFinder::Find(const Image8& rgb, const std::vec
   std::vector<int> keep;
   for (int i = 1; i < n; ++i) {
     const double area = stats.at<int>(i, cv::CC_STAT_AREA);
-    if (area >= options_.min_area_fraction * pixels && area <= options_.max_area_fraction * pixels) keep.push_back(i);
+    const cv::Rect box(stats.at<int>(i, cv::CC_STAT_LEFT), stats.at<int>(i, cv::CC_STAT_TOP),
+                       stats.at<int>(i, cv::CC_STAT_WIDTH), stats.at<int>(i, cv::CC_STAT_HEIGHT));
+    // Skin touching all four borders is a wall or a close-up, not a hand.
+    if (area >= options_.min_area_fraction * pixels && !SpansTheImage(box, area, work.size(), options_.max_area_fraction))
+      keep.push_back(i);
   }
   std::sort(keep.begin(), keep.end(), [&](int a, int b) {
     return stats.at<int>(a, cv::CC_STAT_AREA) > stats.at<int>(b, cv::CC_STAT_AREA);
@@ -150,8 +154,10 @@ HandRegion RegionFromMask(const Image8& grey, const Image8& mask) {
   return region;
 }
 
-HandRegion RegionOfPhoto(const Image8& rgb, const SkinColorModel& prior, const SegmentationOptions& options) {
+HandRegion RegionOfPhoto(const Image8& rgb, const SkinColorModel& prior, const SegmentationOptions& options,
+                         std::string* warning) {
   const Segmentation s = SegmentSkin(rgb, prior, options);
+  if (warning) *warning = s.warning;
   if (s.mask.empty()) return {};
   return RegionFromMask(GreyOf(rgb), s.mask);
 }

@@ -71,9 +71,10 @@ HandRegion RegionFromMask(const Image8& grey, const Image8& mask);
 
 // A still photo's hand by the fitter's segmentation (skin prior, GrabCut
 // refinement): slower than the finder, better on a single image. Empty
-// (area 0) if no hand was found.
+// (area 0) if no hand was found; `warning` (optional) gets the
+// segmentation's (why there is no hand, say).
 HandRegion RegionOfPhoto(const Image8& rgb, const SkinColorModel& prior = {},
-                         const SegmentationOptions& options = {});
+                         const SegmentationOptions& options = {}, std::string* warning = nullptr);
 
 // The frame with each region drawn on it (a look at what the tracker
 // sees): the outline in green, the circum-circle in yellow, the ellipse's
