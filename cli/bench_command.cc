@@ -45,7 +45,7 @@ int RunBench(int argc, char** argv) {
   app.add_flag("--json", json, "Print a JSON list of records");
   app.add_option("--seconds", options.seconds_per_case, "Measuring time per record")->capture_default_str();
   app.add_option("--threads", options.max_threads, "Most threads to measure (0: all cores)")->capture_default_str();
-  app.add_option("--seed", options.seed, "Seed of the random poses")->capture_default_str();
+  app.add_option("--seed", options.seed, "Seed of the random poses")->capture_default_str()->check(SeedCheck());
   return RunCommand(app, argc, argv, [&] {
     if (target == "track") {
       track_options.sizes.clear();

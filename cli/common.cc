@@ -1,7 +1,9 @@
 #include "cli/common.h"
 
-
+#include <algorithm>
+#include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 
 #include "models/rig_loader.h"
@@ -89,6 +91,20 @@ std::string ExtractFrame(const std::string& video, int index, const std::string&
   const std::string path = (std::filesystem::path(dir) / "photo.png").string();
   WriteImage(path, rgb);
   return path;
+}
+
+const CLI::Validator& SeedCheck() {
+  static const CLI::Validator check(
+      [](std::string& text) -> std::string {
+        const bool digits = !text.empty() && text.size() <= 20 &&
+                            std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
+        errno = 0;
+        if (digits) std::strtoull(text.c_str(), nullptr, 10);
+        if (!digits || errno == ERANGE) return "a seed is a whole number from 0 to 18446744073709551615, got '" + text + "'";
+        return "";
+      },
+      "SEED");
+  return check;
 }
 
 }  // namespace sleight::cli

@@ -31,4 +31,8 @@ glm::dvec3 ParseVec3(const std::string& text, const std::string& option);
 // missing file or a failed resource, 2 a bad option.
 int RunCommand(CLI::App& app, int argc, char** argv, const std::function<int()>& body);
 
+// A seed is a whole number from 0 to 2^64 - 1, written in digits: CLI11
+// alone turns -1 and 2^64 into 2^64 - 1.
+const CLI::Validator& SeedCheck();
+
 }  // namespace sleight::cli

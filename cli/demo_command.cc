@@ -261,7 +261,7 @@ int RunDemo(int argc, char** argv) {
   DemoOptions o;
   app.add_option("--out", o.out_dir, "Folder for the results")->capture_default_str();
   app.add_option("--threads", o.threads, "Render threads (0: one per core)")->capture_default_str();
-  app.add_option("--seed", o.seed, "Seed of the made-up hand and the database")->capture_default_str();
+  app.add_option("--seed", o.seed, "Seed of the made-up hand and the database")->capture_default_str()->check(SeedCheck());
   app.add_option("--photo", o.photo,
                  "Your own photo of the open hand (default: a rendered one, or with --video its --frame)");
   app.add_option("--frame", o.frame, "With --video and no --photo: the frame to fit the profile to")

@@ -67,7 +67,7 @@ int RunEvalFit(int argc, char** argv) {
   app.add_option("--class", label, "Which class to fit")->capture_default_str();
   app.add_option("--limit", limit, "At most this many photos (0: all)")->capture_default_str();
   app.add_option("--report", report, "Write the per-photo results as JSON");
-  app.add_option("--seed", options.fit.seed, "Seed of the restarts")->capture_default_str();
+  app.add_option("--seed", options.fit.seed, "Seed of the restarts")->capture_default_str()->check(SeedCheck());
   return RunCommand(app, argc, argv, [&] {
     if (!report.empty()) CheckWritable(report);
     if (limit < 0) throw OptionError("--limit: must be >= 0");

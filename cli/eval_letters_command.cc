@@ -473,7 +473,7 @@ int RunEvalLetters(int argc, char** argv) {
                  "Segment the photos with GrabCut at most this many pixels on a side (0: full size)")
       ->capture_default_str();
   app.add_option("--bootstrap", bootstrap.resamples, "Resamplings of the photos for the 95% intervals")->capture_default_str();
-  app.add_option("--bootstrap-seed", bootstrap.seed, "The resampling's seed")->capture_default_str();
+  app.add_option("--bootstrap-seed", bootstrap.seed, "The resampling's seed")->capture_default_str()->check(SeedCheck());
   return RunCommand(app, argc, argv, [&] {
     const auto start = std::chrono::steady_clock::now();
     const TrainOptions train = model_options.Resolve();

@@ -64,7 +64,7 @@ int RunEvalVideo(int argc, char** argv) {
   app.add_option("--report", report, "Write the figures as JSON");
   app.add_option("--pck", threshold, "PCK's threshold, in hand sizes (wrist to middle-finger MCP)")
       ->capture_default_str();
-  app.add_option("--seed", demo.seed, "Seed of the database rendered for the video")->capture_default_str();
+  app.add_option("--seed", demo.seed, "Seed of the database rendered for the video")->capture_default_str()->check(SeedCheck());
   app.add_option("--frame", demo.frame, "The frame the profile is fitted to")->capture_default_str();
   app.add_option("--per-view", demo.per_view, "Database perturbations per letter and view")->capture_default_str();
   app.add_option("--letters", demo.letters, "The database's configurations (default: the demo's video set)");

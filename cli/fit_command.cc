@@ -45,7 +45,7 @@ int RunFit(int argc, char** argv) {
   app.add_option("--distance", options.fit.camera.distance_m, "Distance from the camera to the hand, metres")->capture_default_str();
   app.add_option("--restarts", options.fit.restarts, "Extra starts at the finest resolution")->capture_default_str();
   app.add_option("--max-evaluations", options.fit.max_evaluations, "Silhouette evaluations in all")->capture_default_str();
-  app.add_option("--seed", options.fit.seed, "Seed of the restarts")->capture_default_str();
+  app.add_option("--seed", options.fit.seed, "Seed of the restarts")->capture_default_str()->check(SeedCheck());
   app.add_option("--texture-size", options.texture.size, "Texture width and height, pixels")->capture_default_str();
   return RunCommand(app, argc, argv, [&] {
     options.fit.Check();
@@ -57,6 +57,7 @@ int RunFit(int argc, char** argv) {
     } else {
       CheckWritable(out_dir);  // its parent folder must exist and be writable
     }
+    if (app.count("--frame") > 0 && frame < 0) throw OptionError("--frame: must be 0 or more, got " + std::to_string(frame));
     if (frame >= 0) photo = ExtractFrame(photo, frame, out_dir);
     const PoseLibrary library = LoadPoseLibrary(library_path);
     library.Get(options.start);  // an unknown start fails before any work

@@ -44,6 +44,10 @@ int main(int argc, char** argv) {
     return argc < 2 ? 2 : 0;
   }
   if (!std::strcmp(argv[1], "version") || !std::strcmp(argv[1], "--version")) {
+    if (argc > 2) {
+      std::fprintf(stderr, "sleight version: error: takes no arguments, got '%s'\n", argv[2]);
+      return 2;
+    }
     std::printf("sleight %s\n", SLEIGHT_VERSION);
     return 0;
   }

@@ -100,7 +100,7 @@ int RunSynthSheet(int argc, char** argv) {
   app.add_option("db", db, "The database folder")->required();
   app.add_option("--out", out, "The sheet image")->required();
   app.add_option("--per-letter", per_letter, "Samples per letter")->capture_default_str();
-  app.add_option("--seed", seed, "Which random samples")->capture_default_str();
+  app.add_option("--seed", seed, "Which random samples")->capture_default_str()->check(SeedCheck());
   return RunCommand(app, argc, argv, [&] {
     CheckWritable(out);
     if (per_letter < 1 || per_letter > 64) throw OptionError("--per-letter: must be 1..64");
@@ -180,7 +180,7 @@ int RunSequence(int argc, char** argv) {
   app.add_option("--noise", options.noise_sigma, "Camera noise sigma, grey levels")
       ->capture_default_str();
   app.add_option("--seed", options.seed, "Seed of every random choice")
-      ->capture_default_str();
+      ->capture_default_str()->check(SeedCheck());
   return RunCommand(app, argc, argv, [&] {
     ParseSize(size, &options);
     for (char& c : options.word)
@@ -240,7 +240,7 @@ int RunSynthProfile(int argc, char** argv) {
   std::string out, hand = "right";
   unsigned seed = 1;
   app.add_option("--out", out, "The profile folder")->required();
-  app.add_option("--seed", seed, "Seed of the texture")->capture_default_str();
+  app.add_option("--seed", seed, "Seed of the texture")->capture_default_str()->check(SeedCheck());
   app.add_option("--hand", hand, "left or right")->capture_default_str();
   return RunCommand(app, argc, argv, [&] {
     if (hand != "left" && hand != "right") throw OptionError("--hand: expected left or right, got '" + hand + "'");

@@ -118,7 +118,7 @@ int RunTrain(int argc, char** argv) {
   app.add_option("--variants", variants,
                  "Variants of each photo (-1: 100 for at most 3 photos a letter, as in enrolment, else 0)")
       ->capture_default_str();
-  app.add_option("--seed", seed, "The variants' seed")->capture_default_str();
+  app.add_option("--seed", seed, "The variants' seed")->capture_default_str()->check(SeedCheck());
   app.add_option("--out", out, "The model file")->required();
   app.add_option("--threads", threads, "Feature threads (0: one per core)")->capture_default_str();
   return RunCommand(app, argc, argv, [&] {

@@ -60,7 +60,7 @@ void DatabaseOptions::AddTo(CLI::App& app) {
                  "Comma-separated library entries, or a named set: letters (the default, the 24 letters) or motion");
   app.add_option("--library", library_path, "A pose library file to add to the built-in one");
   app.add_option("--size", o.size, "Image width and height")->capture_default_str();
-  app.add_option("--seed", o.seed, "Seed of every random choice")->capture_default_str();
+  app.add_option("--seed", o.seed, "Seed of every random choice")->capture_default_str()->check(SeedCheck());
   app.add_flag("--back", o.back_views, "Every view also from behind (yaw + 180): the back of the hand");
   app.add_flag("--segment", o.segment,
                "Segmentation in the loop: colour over random backgrounds, masks by the profile's skin model");

@@ -114,6 +114,13 @@ TEST(Cli, BadInputGetsOneClearLine) {
   ExpectCleanFailure("sheet --poses rest,,fist --out " + png, 2, "--poses", out);
   ExpectCleanFailure("bench teapot", 2, "teapot", "");
   ExpectCleanFailure("paint", 2, "unknown command", "");
+  // Seeds are whole numbers in range (CLI11 alone made -1 and 2^64 into
+  // 2^64 - 1); a negative frame is not "no frame".
+  ExpectCleanFailure("synth profile --seed -1 --out " + out + "/p", 2, "--seed", out);
+  ExpectCleanFailure("synth profile --seed 18446744073709551616 --out " + out + "/p", 2, "--seed", out);
+  ExpectCleanFailure("bench render --seed 1e3", 2, "--seed", "");
+  ExpectCleanFailure("fit " + png + " --frame -1 --out " + out + "/p", 2, "--frame", out);
+  ExpectCleanFailure("version --bogus", 2, "--bogus", "");
 }
 
 TEST(Cli, SheetAndDemoWritePictures) {
