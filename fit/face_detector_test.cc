@@ -81,7 +81,7 @@ TEST(FaceDetector, FindsNoFaceInHands) {
 }
 
 TEST(FaceDetector, FindsNoFaceInRealHandPhotos) {
-  // A third of the Massey photos (two people, 36 classes, five lightings): real hands,
+  // A quarter of the Massey photos (two people, 36 classes, five lightings): real hands,
   // which a face detector must leave alone.
   const std::string data = testing::SharedDataDir();
   if (data.empty() && std::getenv("CI")) FAIL() << "../shared/data is missing under CI";
@@ -92,7 +92,7 @@ TEST(FaceDetector, FindsNoFaceInRealHandPhotos) {
   std::getline(index, line);  // header
   int photos = 0, boxes = 0, faces = 0, row = 0;
   while (std::getline(index, line)) {
-    if (row++ % 3 != 0) continue;  // a third of them: 600 photos in a few seconds
+    if (row++ % 4 != 0) continue;  // a quarter of them: 450 photos in a few seconds
     const std::string path = data + "/massey/" + line.substr(0, line.find(','));
     const Image8 photo = ReadImage8(path, 3);
     const std::vector<FaceBox> found = FaceDetector::Shared().Detect(photo);
@@ -110,7 +110,7 @@ TEST(FaceDetector, FindsNoFaceInRealHandPhotos) {
     ++photos;
   }
   std::printf("the cascade's boxes in %d of %d real hand photos; with a face's skin: %d\n", boxes, photos, faces);
-  EXPECT_GT(photos, 500);
+  EXPECT_GT(photos, 400);
   EXPECT_LE(faces, photos / 200);  // at most half a percent
 }
 

@@ -270,6 +270,19 @@ TEST_F(TrackCli, AnimatesAndExports) {
   ExpectOneError(Sleight("export " + track + " --profile " + prof + " --gltf " + Path("m.fbx")), 2, "--gltf");
   const std::string csv = ReadFileBytes(Path("m.csv"));
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), frames + 1);
+  // Outputs through a link go to its target; a device is written, never
+  // replaced by a file (as root, /dev/full once became one, exit 0).
+  fs::create_symlink("m.csv", Path("csv-link.csv"));
+  ASSERT_EQ(Sleight("export " + track + " --profile " + prof + " --csv " + Path("csv-link.csv")).exit_code, 0);
+  EXPECT_TRUE(fs::is_symlink(fs::symlink_status(Path("csv-link.csv"))));
+  EXPECT_EQ(ReadFileBytes(Path("m.csv")), csv);
+  const Outcome to_null = Sleight("export " + track + " --profile " + prof + " --csv /dev/null");
+  EXPECT_EQ(to_null.exit_code, 0) << to_null.output;
+  EXPECT_TRUE(fs::is_character_file("/dev/null"));
+  if (fs::exists("/dev/full")) {
+    ExpectOneError(Sleight("export " + track + " --profile " + prof + " --csv /dev/full"), 1, "/dev/full");
+    EXPECT_TRUE(fs::is_character_file("/dev/full"));
+  }
 
   // Bad input: an empty track, one made for the other hand, an unwritable
   // output, an absurd size.

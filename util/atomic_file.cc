@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -64,9 +65,45 @@ int RemoveStaleTemporaries(const std::string& dir) {
   return removed;
 }
 
-void WriteAtomically(const std::string& path,
+namespace {
+
+// Where an output really goes: a symbolic link's final target (the link
+// stays a link), else the path itself.
+std::string FollowLinks(const std::string& path) {
+  fs::path p(path);
+  std::error_code ec;
+  for (int hops = 0; fs::is_symlink(fs::symlink_status(p, ec)); ++hops) {
+    if (hops == 40) throw FileError(path, "cannot write: too many levels of symbolic links");
+    const fs::path target = fs::read_symlink(p, ec);
+    if (ec) throw FileError(path, "cannot write: " + ec.message());
+    p = target.is_absolute() ? target : p.parent_path() / target;
+  }
+  return p.string();
+}
+
+// What kind of thing an output path names: nothing yet or a regular file
+// (written through a temporary and a rename), or a FIFO, character device
+// or socket (written in place: /dev/stdout, a pipe). Anything else is an
+// error.
+bool WrittenInPlace(const std::string& path, const std::string& shown) {
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (!fs::exists(st) || fs::is_regular_file(st)) return false;
+  if (fs::is_fifo(st) || fs::is_character_file(st) || fs::is_socket(st)) return true;
+  throw FileError(shown, fs::is_directory(st) ? "cannot write: is a folder" : "cannot write: not a regular file");
+}
+
+}  // namespace
+
+void WriteAtomically(const std::string& requested,
                      const std::function<void(const std::string&)>& write) {
-  if (path.empty()) throw FileError(path, "empty output path");
+  if (requested.empty()) throw FileError(requested, "empty output path");
+  // Through a link to its target; never a rename over a device or a FIFO.
+  const std::string path = FollowLinks(requested);
+  if (WrittenInPlace(path, requested)) {
+    write(path);
+    return;
+  }
   const std::string tmp = TemporaryPathFor(path);
   try {
     write(tmp);
@@ -78,7 +115,7 @@ void WriteAtomically(const std::string& path,
     std::string what = e.what();
     const std::string prefix = tmp + ": ";
     if (what.rfind(prefix, 0) == 0) what = what.substr(prefix.size());
-    throw FileError(path, what);
+    throw FileError(requested, what);
   } catch (...) {
     std::error_code ignored;
     fs::remove(tmp, ignored);
@@ -88,7 +125,7 @@ void WriteAtomically(const std::string& path,
     const std::string reason = std::strerror(errno);
     std::error_code ignored;
     fs::remove(tmp, ignored);
-    throw FileError(path, "cannot write: " + reason);
+    throw FileError(requested, "cannot write: " + reason);
   }
 }
 
@@ -104,15 +141,18 @@ void WriteFileAtomically(const std::string& path, std::string_view bytes) {
   } closer{fd};
   WriteAtomically(path, [&](const std::string& tmp) {
     const auto fail = [&] { throw FileError(path, std::string("cannot write: ") + std::strerror(errno)); };
-    fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-    if (fd < 0 || ::flock(fd, LOCK_EX) != 0) fail();
+    struct stat st;
+    const bool in_place = ::stat(tmp.c_str(), &st) == 0 && !S_ISREG(st.st_mode);  // a device or a FIFO
+    fd = in_place ? ::open(tmp.c_str(), O_WRONLY | O_CLOEXEC)
+                  : ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd < 0 || (!in_place && ::flock(fd, LOCK_EX) != 0)) fail();
     for (size_t done = 0; done < bytes.size();) {
       const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
       if (n < 0 && errno == EINTR) continue;
       if (n <= 0) fail();
       done += size_t(n);
     }
-    if (::fsync(fd) != 0) fail();
+    if (!in_place && ::fsync(fd) != 0) fail();
   });
 }
 
@@ -127,8 +167,13 @@ std::string ReadFileBytes(const std::string& path) {
   return bytes;
 }
 
-void CheckWritable(const std::string& path) {
-  if (path.empty()) throw FileError(path, "empty output path");
+void CheckWritable(const std::string& requested) {
+  if (requested.empty()) throw FileError(requested, "empty output path");
+  const std::string path = FollowLinks(requested);
+  if (WrittenInPlace(path, requested)) {
+    if (::access(path.c_str(), W_OK) != 0) throw FileError(requested, "cannot write: permission denied");
+    return;
+  }
   fs::path parent = fs::path(path).parent_path();
   if (parent.empty()) parent = ".";
   std::error_code ec;

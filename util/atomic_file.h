@@ -20,6 +20,10 @@ int RemoveStaleTemporaries(const std::string& dir);
 
 // Calls write(tmp_path) and renames tmp_path to path. If write throws, or the
 // rename fails, the temporary file is removed and a FileError names `path`.
+// A symbolic link is written through, to its target (the link stays); a
+// FIFO, character device or socket (/dev/stdout, a pipe) is written in
+// place, write(path) with no rename; a folder or other non-regular file is
+// a FileError. Nothing is ever renamed over anything but a regular file.
 void WriteAtomically(const std::string& path,
                      const std::function<void(const std::string& tmp_path)>& write);
 

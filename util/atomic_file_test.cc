@@ -134,6 +134,50 @@ TEST(AtomicFile, CheckWritable) {
   EXPECT_THROW(CheckWritable(dir), FileError);  // a folder
 }
 
+TEST(AtomicFile, WritesThroughLinksAndIntoDevicesAndFifos) {
+  const std::string dir = testing::TempDir("atomic-links");
+  // A link to a file: the target gets the bytes, the link stays a link.
+  WriteFileAtomically(dir + "/target.txt", "old");
+  fs::create_symlink("target.txt", dir + "/link.txt");
+  WriteFileAtomically(dir + "/link.txt", "new");
+  EXPECT_TRUE(fs::is_symlink(fs::symlink_status(dir + "/link.txt")));
+  EXPECT_EQ(ReadFileBytes(dir + "/target.txt"), "new");
+  // A dangling link: its target is created.
+  fs::create_symlink("later.txt", dir + "/dangling.txt");
+  CheckWritable(dir + "/dangling.txt");
+  WriteFileAtomically(dir + "/dangling.txt", "made");
+  EXPECT_EQ(ReadFileBytes(dir + "/later.txt"), "made");
+  EXPECT_TRUE(fs::is_symlink(fs::symlink_status(dir + "/dangling.txt")));
+  // A character device is written in place and stays a device; /dev/full
+  // says it is full (it once became a regular file, exit 0).
+  CheckWritable("/dev/null");
+  WriteFileAtomically("/dev/null", "gone");
+  EXPECT_TRUE(fs::is_character_file("/dev/null"));
+  if (fs::exists("/dev/full")) {
+    EXPECT_NE(testing::ErrorOf([] { WriteFileAtomically("/dev/full", "x"); }).find("/dev/full"), std::string::npos);
+    EXPECT_TRUE(fs::is_character_file("/dev/full"));
+  }
+  // A link to a device (as /proc/self/fd/1 is): written through.
+  fs::create_symlink("/dev/null", dir + "/null-link");
+  WriteFileAtomically(dir + "/null-link", "gone");
+  EXPECT_TRUE(fs::is_symlink(fs::symlink_status(dir + "/null-link")));
+  // A FIFO: a reader gets the bytes, and it stays a FIFO.
+  const std::string fifo = dir + "/pipe";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  std::string got;
+  std::thread reader([&] { got = ReadFileBytes(fifo); });
+  WriteFileAtomically(fifo, "through the pipe");
+  reader.join();
+  EXPECT_EQ(got, "through the pipe");
+  EXPECT_TRUE(fs::is_fifo(fifo));
+  // A folder, or a link to one, is refused by name.
+  fs::create_directory(dir + "/folder");
+  fs::create_symlink("folder", dir + "/folder-link");
+  EXPECT_NE(testing::ErrorOf([&] { WriteFileAtomically(dir + "/folder-link", "x"); }).find("folder-link: cannot write: is a folder"),
+            std::string::npos);
+  EXPECT_TRUE(fs::is_directory(dir + "/folder"));
+}
+
 TEST(AtomicFile, ReadMissingFile) {
   EXPECT_THROW(ReadFileBytes("/nonexistent-file"), FileError);
 }
