@@ -319,12 +319,12 @@ Segmentation SegmentSkin(const Image8& rgb, const SkinColorModel& prior,
   }
 
   result.skin = skin;
-  result.area_fraction = double(cv::countNonZero(mask)) / (rgb.width * rgb.height);
+  const int mask_area = cv::countNonZero(mask);
+  result.area_fraction = double(mask_area) / (rgb.width * rgb.height);
   result.skin.background = BackgroundOf(ycrcb, mask, radius, result.area_fraction);
   const std::string faces_left_out =
       result.faces == 0 ? "" : result.faces == 1 ? "a face was left out" : std::to_string(result.faces) + " faces were left out";
-  const bool spans = cv::countNonZero(mask) > 0 &&
-                     SpansTheImage(cv::boundingRect(mask), cv::countNonZero(mask), mask.size());
+  const bool spans = mask_area > 0 && SpansTheImage(cv::boundingRect(mask), mask_area, mask.size());
   if (spans) {
     result.warning = "no hand found (the skin-coloured region " +
                      std::string(result.area_fraction > 0.9 ? "covers most of the image" : "touches every border") +
