@@ -274,6 +274,16 @@ int RunTrack(int argc, char** argv) {
     const HandRig rig = rig_for_profile.Load();
     const CollisionChecker checker(rig, profile.shape);
     const Tracker tracker(model, PoseLibrary::Builtin(), checker, profile.skin, options);
+    // The labels against the model and the video before any frame is tracked:
+    // a label the model cannot give, or a count far from the video's length
+    // (the container's claim; exact after tracking).
+    if (!desired.empty()) {
+      CheckLabelsKnown(desired, model.labels, labels_path);
+      const long claimed = VideoReader(video).frame_count();
+      if (claimed > 0 && std::abs(claimed - long(desired.size())) > std::max(2L, claimed / 20))
+        throw OptionError("--labels: " + std::to_string(desired.size()) + " labels for " + video + "'s " +
+                          std::to_string(claimed) + " frames");
+    }
 
     std::unique_ptr<Progress> bar;
     double observe_seconds = 0;

@@ -142,6 +142,17 @@ TEST_F(FitterTest, ProfileRoundTripAndBadProfiles) {
   EXPECT_EQ(back.camera.vertical_fov_deg, 40);
   EXPECT_EQ(back.texture.pixels, profile.texture.pixels);
   EXPECT_EQ(back.warnings, profile.warnings);
+  // No run time in the file (#18 item 10): the same fit gives the same bytes.
+  const std::string bytes = ReadFileBytes(dir + "/profile.json");
+  profile.seconds = 12.5;
+  profile.Write(dir);
+  EXPECT_EQ(ReadFileBytes(dir + "/profile.json"), bytes);
+  // A second "hand" is refused, not read as whichever came last (#18 item 8).
+  std::string twice = bytes;
+  twice.insert(twice.find("\"hand\""), "\"hand\": \"right\",\n  ");
+  WriteFileAtomically(dir + "/profile.json", twice);
+  EXPECT_NE(testing::ErrorOf([&] { UserProfile::Read(dir); }).find("duplicate key 'hand'"), std::string::npos)
+      << testing::ErrorOf([&] { UserProfile::Read(dir); });
 
   EXPECT_THROW(UserProfile::Read(dir + "-missing"), FileError);
   WriteFileAtomically(dir + "/profile.json", "{\"format\": \"sleight-profile\", \"version\": 1}");

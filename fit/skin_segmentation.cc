@@ -8,6 +8,7 @@
 #include "fit/face_detector.h"
 #include "render/cv_image.h"
 #include "util/error.h"
+#include "util/strings.h"
 
 namespace sleight {
 namespace {
@@ -211,13 +212,20 @@ BackgroundColors BackgroundFromJson(const JsonView& json) {
   BackgroundColors b;
   b.hand_fraction = json.At("hand_fraction").NumberIn(0, 1);
   b.fraction.assign(BackgroundColors::kBins, 0.0f);
+  double total = 0;
   for (const JsonView& pair : json.At("fractions").Elements()) {
     const std::vector<double> v = pair.Numbers(2);
     if (v[0] < 0 || v[0] >= BackgroundColors::kBins || v[0] != std::floor(v[0]))
       pair.Fail("a bin must be an integer in 0.." + std::to_string(BackgroundColors::kBins - 1));
     if (!(v[1] >= 0 && v[1] <= 1)) pair.Fail("a fraction must be in [0, 1]");
+    if (b.fraction[size_t(v[0])] > 0) pair.Fail("bin " + FormatNumber(v[0]) + " is listed twice");
     b.fraction[size_t(v[0])] = float(v[1]);
+    total += v[1];
   }
+  // The fractions of the background's pixels in each bin: they add up to 1
+  // (a little over, from rounding to float), or to 0 with no background.
+  if (total > 1.001)
+    json.At("fractions").Fail("the fractions add up to " + FormatNumber(total) + ", more than 1");
   return b;
 }
 
@@ -230,6 +238,11 @@ SkinColorModel SkinModelFromJson(const JsonView& json) {
   const auto mean = json.At("mean_crcb").Numbers(2);
   const auto cov = json.At("covariance_crcb").Numbers(3);
   const auto rgb = json.At("mean_rgb").Numbers(3);
+  // Colours of 8-bit images: anything outside 0..255 is not a skin colour.
+  for (double v : mean)
+    if (v < 0 || v > 255) json.At("mean_crcb").Fail("value " + FormatNumber(v) + " is outside [0, 255]");
+  for (double v : rgb)
+    if (v < 0 || v > 255) json.At("mean_rgb").Fail("value " + FormatNumber(v) + " is outside [0, 255]");
   m.mean_cr = mean[0], m.mean_cb = mean[1];
   m.var_cr = cov[0], m.cov_crcb = cov[1], m.var_cb = cov[2];
   for (int k = 0; k < 3; ++k) m.mean_rgb[k] = rgb[k];

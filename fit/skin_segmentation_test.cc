@@ -109,6 +109,24 @@ TEST(SkinSegmentation, SkinModelJson) {
   Json bad = json;
   bad["covariance_crcb"] = {1, 5, 1};
   EXPECT_THROW(SkinModelFromJson(JsonView(bad, "skin.json")), FileError);
+  // From the hostile run (#18 item 8): colours outside 8 bits, background
+  // fractions adding up to 500, a bin twice.
+  const auto error = [&](const Json& j) { return testing::ErrorOf([&] { SkinModelFromJson(JsonView(j, "skin.json")); }); };
+  bad = json;
+  bad["mean_rgb"] = {-1000, 100, 100};
+  EXPECT_NE(error(bad).find("key 'mean_rgb': value -1000 is outside [0, 255]"), std::string::npos) << error(bad);
+  bad = json;
+  bad["mean_crcb"] = {1e300, 100};
+  EXPECT_NE(error(bad).find("key 'mean_crcb'"), std::string::npos) << error(bad);
+  bad = json;
+  bad["background"] = {{"bins", "y/16,cr/8,cb/8"}, {"hand_fraction", 0.5}, {"fractions", Json::array()}};
+  for (int bin = 0; bin < 500; ++bin) bad["background"]["fractions"].push_back({bin, 1.0});
+  EXPECT_NE(error(bad).find("key 'background.fractions': the fractions add up to 500, more than 1"),
+            std::string::npos) << error(bad);
+  bad["background"]["fractions"] = {{3, 0.25}, {3, 0.25}};
+  EXPECT_NE(error(bad).find("bin 3 is listed twice"), std::string::npos) << error(bad);
+  bad["background"]["fractions"] = {{3, 0.5}, {4, 0.5}};
+  EXPECT_NO_THROW(SkinModelFromJson(JsonView(bad, "skin.json")));
 }
 
 TEST(SkinSegmentation, ThePriorSeparatesTheUciSkinSamples) {

@@ -32,7 +32,7 @@ void UserProfile::Write(const std::string& dir) const {
       {"camera", {{"vertical_fov_deg", camera.vertical_fov_deg}, {"distance_m", camera.distance_m}}},
       {"photo", {{"path", photo}, {"width", photo_width}, {"height", photo_height}}},
       {"texture", {{"file", kTextureFile}, {"coverage", texture_coverage}}},
-      {"fit", {{"iou", iou}, {"evaluations", evaluations}, {"seconds", seconds},
+      {"fit", {{"iou", iou}, {"evaluations", evaluations},
                {"termination", termination}, {"warnings", warnings_json}}}};
   WriteJsonFile((fs::path(dir) / "profile.json").string(), json);
 }
@@ -75,7 +75,10 @@ UserProfile UserProfile::FromJson(const JsonView& root, std::string* texture_fil
   if (const auto fit = root.Find("fit")) {
     p.iou = fit->At("iou").NumberIn(0, 1);
     p.evaluations = fit->At("evaluations").IntIn(0, 1 << 30);
-    p.seconds = fit->At("seconds").NumberIn(0, 1e9);
+    // Profiles before #18 item 10 stored the fit's seconds; the fit's report
+    // keeps them now, so that the same photo gives the same bytes.
+    fit->RejectUnknownKeys({"iou", "evaluations", "seconds", "termination", "warnings"});
+    if (const auto seconds = fit->Find("seconds")) p.seconds = seconds->NumberIn(0, 1e9);
     p.termination = fit->At("termination").String();
     for (const JsonView& w : fit->At("warnings").Elements()) p.warnings.push_back(w.String());
   }

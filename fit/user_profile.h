@@ -28,7 +28,7 @@ struct UserProfile {
   // The fit's figures, as in the report.
   double iou = 0;
   int evaluations = 0;
-  double seconds = 0;
+  double seconds = 0;  // this run's; not written (the same photo gives the same bytes)
   std::string termination;
   std::vector<std::string> warnings;
 

@@ -2,13 +2,16 @@
 
 #include <zlib.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <set>
 
+#include "models/pose_library.h"
 #include "util/atomic_file.h"
 #include "util/error.h"
+#include "util/strings.h"
 
 namespace sleight {
 namespace fs = std::filesystem;
@@ -184,19 +187,57 @@ ChunkInfo ChunkInfoFromJson(const JsonView& c) {
   return info;
 }
 
+namespace {
+// The labels and views the generator says it made (synth's manifests record
+// both): a hand-edited manifest whose lists disagree would label samples
+// with letters that were never rendered.
+void CheckAgainstGenerator(const DatabaseManifest& m, const JsonView& root) {
+  const JsonView generator = root.At("generator");
+  if (!generator.IsObject()) return;
+  if (const auto letters = generator.Find("letters")) {
+    std::vector<std::string> made;  // alternates (LETTER~FORM) share their letter's label
+    for (const JsonView& l : letters->Elements())
+      if (const std::string label = LabelOfEntry(l.String()); std::find(made.begin(), made.end(), label) == made.end())
+        made.push_back(label);
+    if (made != m.labels)
+      root.At("labels").Fail("[" + JoinStrings(m.labels, ", ") + "] differ from the labels of the generator's letters [" +
+                             JoinStrings(made, ", ") + "]");
+  }
+  if (generator.Has("views") && generator.Has("pitches_deg")) {
+    const long per_pitch = generator.At("views").IntIn(1, 1 << 20);
+    const long pitches = long(generator.At("pitches_deg").Elements().size());
+    const bool back = generator.Has("back_views") && generator.At("back_views").Bool();
+    const long expected = per_pitch * pitches * (back ? 2 : 1);
+    if (long(m.views.size()) != expected)
+      root.At("views").Fail(std::to_string(m.views.size()) + " views; the generator made " + std::to_string(expected));
+  }
+}
+}  // namespace
+
 DatabaseManifest DatabaseManifest::FromJson(const JsonView& root) {
   root.CheckFormat("sleight-db", kManifestVersion);
+  root.RejectUnknownKeys({"format", "version", "width", "height", "labels", "views", "samples", "chunk_size",
+                          "generator", "chunks"});
   DatabaseManifest m;
   m.width = root.At("width").IntIn(8, 4096);
   m.height = root.At("height").IntIn(8, 4096);
-  for (const JsonView& l : root.At("labels").Elements()) m.labels.push_back(l.String());
+  std::set<std::string> seen;
+  for (const JsonView& l : root.At("labels").Elements()) {
+    m.labels.push_back(l.String());
+    if (m.labels.back().empty()) l.Fail("an empty label");
+    if (!seen.insert(m.labels.back()).second) l.Fail("the label '" + m.labels.back() + "' is listed twice");
+  }
+  if (m.labels.empty()) root.At("labels").Fail("no labels");
   for (const JsonView& v : root.At("views").Elements()) {
     const std::vector<double> yp = v.Numbers(2);
+    if (std::abs(yp[0]) > 180 || std::abs(yp[1]) > 90) v.Fail("a view is [yaw in -180..180, pitch in -90..90] degrees");
     m.views.push_back({yp[0], yp[1]});
   }
+  if (m.views.empty()) root.At("views").Fail("no views");
   m.samples = long(root.At("samples").Int64In(0, INT64_MAX));
   m.chunk_size = root.At("chunk_size").IntIn(1, 1 << 20);
   m.generator = root.At("generator").json();
+  CheckAgainstGenerator(m, root);
   long total = 0;
   std::set<std::string> files;
   for (const JsonView& c : root.At("chunks").Elements()) {
@@ -227,6 +268,10 @@ std::vector<Sample> DatabaseReader::ReadChunk(size_t chunk, bool with_images) co
   if (Crc32(bytes) != info.crc32) throw FileError(path, "corrupt (CRC differs from the manifest)");
   std::vector<Sample> samples = DecodeChunk(bytes, path, with_images, {manifest_.width, manifest_.height});
   if (long(samples.size()) != info.count) throw FileError(path, "sample count differs from the manifest");
+  for (const Sample& sample : samples)
+    if (sample.params.label < 0 || sample.params.label >= int(manifest_.labels.size()) || sample.params.view < 0 ||
+        sample.params.view >= int(manifest_.views.size()))
+      throw FileError(path, "a sample's label or view is not in the manifest");
   return samples;
 }
 

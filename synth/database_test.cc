@@ -109,6 +109,27 @@ TEST(Database, ManifestJsonRoundTripAndChecks) {
   EXPECT_NE(testing::ErrorOf([&] { DatabaseManifest::FromJson(JsonView(bad, "manifest.json")); })
                 .find("key 'chunks[1].file': names a chunk listed before"),
             std::string::npos);
+  // From the hostile run (#18 item 8): an unknown key, a label twice, a
+  // label the generator never rendered, fewer views than it made.
+  const auto error = [](const Json& j) {
+    return testing::ErrorOf([&] { DatabaseManifest::FromJson(JsonView(j, "manifest.json")); });
+  };
+  bad = json;
+  bad["colour"] = "red";
+  EXPECT_NE(error(bad).find("key 'colour': unknown key"), std::string::npos) << error(bad);
+  bad = json;
+  bad["labels"] = {"a", "a"};
+  EXPECT_NE(error(bad).find("key 'labels[1]': the label 'a' is listed twice"), std::string::npos) << error(bad);
+  Json made = json;
+  made["generator"] = {{"letters", {"a", "b~spread"}}, {"views", 2}, {"pitches_deg", {0}}};
+  EXPECT_NO_THROW(DatabaseManifest::FromJson(JsonView(made, "manifest.json")));  // b~spread is labelled b
+  bad = made;
+  bad["labels"] = {"a", "zz"};
+  EXPECT_NE(error(bad).find("key 'labels': [a, zz] differ from the labels of the generator's letters [a, b]"),
+            std::string::npos) << error(bad);
+  bad = made;
+  bad["views"] = {{-40, 0}};
+  EXPECT_NE(error(bad).find("key 'views': 1 views; the generator made 2"), std::string::npos) << error(bad);
   EXPECT_THROW(DatabaseReader("/nonexistent-db"), FileError);
   EXPECT_THROW(DatabaseReader(testing::TempDir("db")), FileError);  // no manifest: unfinished
 }

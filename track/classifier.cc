@@ -419,7 +419,9 @@ void Classifier::Write(std::ostream& out) const {
   PutBinary(out, s.depth);
   PutBinary(out, s.leaves);
   PutBinary(out, s.leaf_members);
-  PutBinary(out, s.seconds);
+  // The training time is the summary's, not the model's: 0 on disk, so that
+  // the same inputs give the same bytes (#18 item 10).
+  PutBinary(out, 0.0);
 }
 
 Classifier Classifier::Read(std::istream& in, const std::string& source) {

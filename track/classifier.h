@@ -58,7 +58,7 @@ struct ClassifierSummary {
   int dimension = 0, projected_dimension = 0;
   int nodes = 0, leaves = 0, depth = 0;
   long leaf_members = 0;   // summed: above `samples` when softened
-  double seconds = 0;
+  double seconds = 0;      // the training's; 0 for a classifier read from a file
   std::string ToString() const;
 };
 

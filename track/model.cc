@@ -304,8 +304,14 @@ TrackModel TrackModel::FromBytes(std::string bytes, const std::string& path) {
   const Json header = ParseJson(text, path + " (header)");
   const JsonView h(header, path);
   h.CheckFormat("sleight-model", int(kModelVersion));
+  h.RejectUnknownKeys({"format", "version", "labels", "features", "familiar_distance", "provenance", "ambiguous_views"});
   TrackModel model;
-  for (const JsonView& label : h.At("labels").Elements()) model.labels.push_back(label.String());
+  for (const JsonView& label : h.At("labels").Elements()) {
+    model.labels.push_back(label.String());
+    if (model.labels.back().empty()) label.Fail("an empty label");
+    if (std::count(model.labels.begin(), model.labels.end(), model.labels.back()) > 1)
+      label.Fail("the label '" + model.labels.back() + "' is listed twice");
+  }
   if (model.labels.empty()) h.At("labels").Fail("no labels");
   model.features = FeatureOptionsFromJson(h.At("features"));
   model.familiar_distance = h.At("familiar_distance").NumberIn(0, 1e9);

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "tests/support/test_support.h"
+#include "util/atomic_file.h"
 #include "util/error.h"
 
 namespace sleight {
@@ -79,6 +80,24 @@ TEST(TrackModel, HeaderNestedTooDeepIsRefused) {
   const std::string path = testing::TempDir("model") + "/deep.bin";
   model.Write(path);
   EXPECT_NE(testing::ErrorOf([&] { TrackModel::Read(path); }).find("deep.bin (header): line 1: nested deeper than 256"),
+            std::string::npos);
+}
+
+TEST(TrackModel, HeaderLabelsAreUniqueAndTheSameBytesComeBack) {
+  // From the hostile run (#18 items 8 and 10): a model whose labels name one
+  // letter twice is refused; the file stores no run time, so the same
+  // samples give the same bytes.
+  TrainOptions options;
+  options.classifier.project_dims = 0;
+  TrackModel model = TwoSampleModel(options);
+  const std::string dir = testing::TempDir("model");
+  model.Write(dir + "/one.bin");
+  TwoSampleModel(options).Write(dir + "/two.bin");
+  EXPECT_EQ(ReadFileBytes(dir + "/one.bin"), ReadFileBytes(dir + "/two.bin"));
+  EXPECT_EQ(TrackModel::Read(dir + "/one.bin").labels, (std::vector<std::string>{"a", "b"}));
+  model.labels = {"a", "a"};
+  model.Write(dir + "/twice.bin");
+  EXPECT_NE(testing::ErrorOf([&] { TrackModel::Read(dir + "/twice.bin"); }).find("the label 'a' is listed twice"),
             std::string::npos);
 }
 

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <fstream>
 #include <limits>
+#include <set>
 
 #include "models/transitions.h"
 #include "render/contact_sheet.h"
@@ -295,6 +296,7 @@ TrackResult Tracker::Solve(const std::vector<FrameObservation>& observed, int wi
   SelectHandRegions(&frames, familiar_distance_, options_);
   const int n = int(frames.size());
   TrackResult result;
+  result.labels = model_.labels;
   result.fps = fps;
   result.width = width;
   result.height = height;
@@ -513,8 +515,8 @@ void WriteTrack(const std::string& path, const TrackResult& track) {
     }
     frames.push_back(frame);
   }
-  const Json j{{"format", "sleight-track"}, {"version", 2}, {"fps", track.fps}, {"width", track.width},
-               {"height", track.height}, {"hand", SideName(track.hand)},
+  const Json j{{"format", "sleight-track"}, {"version", 3}, {"fps", track.fps}, {"width", track.width},
+               {"height", track.height}, {"hand", SideName(track.hand)}, {"labels", track.labels},
                {"camera", {{"vertical_fov_deg", track.vertical_fov_deg}, {"cam_from_world", "identity"}}},
                {"landmark_names", LandmarkNamesJson()}, {"provenance", track.provenance}, {"frames", frames}};
   WriteJsonFile(path, j);
@@ -526,12 +528,37 @@ TrackResult ReadTrack(const std::string& path) {
 }
 
 TrackResult TrackFromJson(const JsonView& j) {
-  const int version = j.CheckFormat("sleight-track", 2);
+  const int version = j.CheckFormat("sleight-track", 3);
+  j.RejectUnknownKeys({"format", "version", "fps", "width", "height", "hand", "labels", "camera", "landmark_names",
+                       "provenance", "frames"});
   TrackResult t;
   t.fps = j.At("fps").NumberIn(0.01, 1000);
   t.width = j.At("width").IntIn(1, 16384);
   t.height = j.At("height").IntIn(1, 16384);
-  t.vertical_fov_deg = j.At("camera").At("vertical_fov_deg").NumberIn(1, 170);
+  const JsonView camera = j.At("camera");
+  camera.RejectUnknownKeys({"vertical_fov_deg", "cam_from_world"});
+  t.vertical_fov_deg = camera.At("vertical_fov_deg").NumberIn(1, 170);
+  // Poses are in the camera's frame: the world is the camera (the one value
+  // written); anything else would need a transform this reader does not apply.
+  if (const auto world = camera.Find("cam_from_world"); world && world->String() != "identity")
+    world->Fail("expected \"identity\" (poses are in the camera's frame), got \"" + world->String() + "\"");
+  // Version 3 names the model's labels; every frame's letter is one of them.
+  std::set<std::string> labels;
+  if (version >= 3) {
+    for (const JsonView& label : j.At("labels").Elements()) {
+      const std::string name = label.String();
+      if (name.empty()) label.Fail("an empty label");
+      if (!labels.insert(name).second) label.Fail("the label '" + name + "' is listed twice");
+      t.labels.push_back(name);
+    }
+    if (t.labels.empty()) j.At("labels").Fail("no labels");
+  }
+  const auto label_of = [&](const JsonView& v) {
+    const std::string text = v.String();
+    if (!text.empty() && version >= 3 && !labels.count(text))
+      v.Fail("'" + text + "' is not one of the track's labels (" + JoinStrings(t.labels, ", ") + ")");
+    return text;
+  };
   t.provenance = j.Has("provenance") ? j.At("provenance").json() : Json::object();
   // The side through the view, so that a bad one is a FileError naming the
   // file and key (ParseSide's OptionError names an option).
@@ -548,11 +575,13 @@ TrackResult TrackFromJson(const JsonView& j) {
   }
   int index = 0;
   for (const JsonView& f : j.At("frames").Elements()) {
+    f.RejectUnknownKeys({"index", "found", "raw", "letter", "familiar", "distance", "circle", "pose", "confidence",
+                         "landmarks_px", "landmarks_m"});
     TrackFrame frame;
     frame.index = f.At("index").IntIn(index, index);
     frame.found = f.At("found").Bool();
-    frame.raw = f.At("raw").String();
-    frame.letter = f.At("letter").String();
+    frame.raw = label_of(f.At("raw"));
+    frame.letter = label_of(f.At("letter"));
     frame.familiar = f.At("familiar").Bool();
     frame.distance = f.At("distance").NumberIn(0, 1e9);
     const std::vector<double> c = f.At("circle").Numbers(3);
@@ -574,6 +603,8 @@ std::vector<std::string> ReadLabels(const std::string& path) { return ParseLabel
 
 std::vector<std::string> ParseLabels(std::string text, const std::string& source) {
   std::vector<std::string> labels;
+  // A UTF-8 byte-order mark (some editors write one) is not part of the first label.
+  if (text.rfind("\xEF\xBB\xBF", 0) == 0) text.erase(0, 3);
   while (!text.empty() && (text.back() == '\n' || text.back() == '\r')) text.pop_back();
   int line_number = 0;
   for (std::string line : SplitString(text, '\n')) {
@@ -587,6 +618,15 @@ std::vector<std::string> ParseLabels(std::string text, const std::string& source
   }
   if (labels.empty()) throw FileError(source, "no labels");
   return labels;
+}
+
+void CheckLabelsKnown(const std::vector<std::string>& labels, const std::vector<std::string>& known,
+                      const std::string& source) {
+  if (known.empty()) return;
+  for (size_t k = 0; k < labels.size(); ++k)
+    if (!labels[k].empty() && std::find(known.begin(), known.end(), labels[k]) == known.end())
+      throw FileError(source, "line " + std::to_string(k + 1) + ": '" + labels[k] +
+                                  "' is not one of the model's labels (" + JoinStrings(known, ", ") + ")");
 }
 
 LabelComparison CompareLabels(const TrackResult& track, const std::vector<std::string>& desired) {

@@ -112,6 +112,7 @@ struct TrackResult {
   int width = 0, height = 0;
   double vertical_fov_deg = 30;
   Side hand = Side::kRight;  // the tracked hand (the rig's side), as the person has it
+  std::vector<std::string> labels;  // the model's: every frame's raw and letter is one of them or ""
   std::vector<TrackFrame> frames;
   Json provenance;  // video, model, profile, options
   int frames_with_hand() const;
@@ -188,6 +189,10 @@ Image8 RegionSheet(const std::string& video, const Tracker& tracker, const Track
 std::vector<std::string> ReadLabels(const std::string& path);
 // The same for text in memory; `source` names it in errors.
 std::vector<std::string> ParseLabels(std::string text, const std::string& source);
+// Fails, naming `source` and the line, on a label that is not in `known`
+// (the model's labels; case matters, so "A" is not "a"). Empty `known`: no check.
+void CheckLabelsKnown(const std::vector<std::string>& labels, const std::vector<std::string>& known,
+                      const std::string& source);
 
 // The paper's figure 7 lines and the accuracy of the filtered letters
 // against the desired ones.

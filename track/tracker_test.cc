@@ -16,6 +16,7 @@
 #include "synth/sequence.h"
 #include "tests/support/test_support.h"
 #include "util/error.h"
+#include "util/json_file.h"
 
 namespace sleight {
 namespace {
@@ -290,6 +291,34 @@ TEST_F(SyntheticSequence, TrackFilesRoundTrip) {
                   1e-9);
   }
   EXPECT_EQ(back.hand, run.track.hand);
+  EXPECT_EQ(back.labels, model_->labels);
+  // From the hostile run (#18 item 8): an unknown key, a letter the model
+  // cannot give, a camera in another frame, a label twice; each names the key.
+  const Json good = ReadJsonFile(path);
+  const auto error = [&](const std::function<void(Json&)>& edit) {
+    Json j = good;
+    edit(j);
+    return testing::ErrorOf([&] { TrackFromJson(JsonView(j, "t.json")); });
+  };
+  EXPECT_NE(error([](Json& j) { j["colour"] = 1; }).find("t.json: key 'colour': unknown key"), std::string::npos);
+  EXPECT_NE(error([](Json& j) { j["frames"][0]["extra"] = 1; }).find("key 'frames[0].extra': unknown key"),
+            std::string::npos);
+  EXPECT_NE(error([](Json& j) { j["frames"][3]["letter"] = "j"; })
+                .find("key 'frames[3].letter': 'j' is not one of the track's labels (a, b"),
+            std::string::npos);
+  EXPECT_NE(error([](Json& j) { j["frames"][0]["raw"] = "zz"; }).find("'zz' is not one of"), std::string::npos);
+  EXPECT_NE(error([](Json& j) { j["camera"]["cam_from_world"] = "other"; })
+                .find("key 'camera.cam_from_world': expected \"identity\""),
+            std::string::npos);
+  EXPECT_NE(error([](Json& j) { j["labels"].push_back("a"); }).find("the label 'a' is listed twice"),
+            std::string::npos);
+  // A labels file: a byte-order mark is not part of the first label, and a
+  // label the model cannot give (uppercase, or another letter) names its line.
+  EXPECT_EQ(ParseLabels("\xEF\xBB\xBF" "a\n-\nb\n", "l.txt"), (std::vector<std::string>{"a", "", "b"}));
+  EXPECT_NO_THROW(CheckLabelsKnown({"a", "", "b"}, model_->labels, "l.txt"));
+  EXPECT_NE(testing::ErrorOf([&] { CheckLabelsKnown({"a", "", "A"}, model_->labels, "l.txt"); })
+                .find("l.txt: line 3: 'A' is not one of the model's labels (a, b"),
+            std::string::npos);
   // A model written and read back tracks the same.
   const std::string model_path = testing::TempDir("model-file") + "/m.bin";
   model_->Write(model_path);

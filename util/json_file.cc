@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <map>
+#include <set>
 
 #include "util/atomic_file.h"
 #include "util/error.h"
@@ -36,6 +38,18 @@ size_t TooDeep(const std::string& text, int limit) {
   }
   return std::string::npos;
 }
+
+// Where `"key"` occurs for the n-th time (1-based), or the end of the text: a
+// duplicate key's line, as near as the parser's callback lets us tell.
+size_t NthKeyByte(const std::string& text, const std::string& key, int n) {
+  const std::string quoted = "\"" + key + "\"";
+  size_t at = 0;
+  for (int i = 0; i < n; ++i, ++at) {
+    at = text.find(quoted, at);
+    if (at == std::string::npos) return text.size();
+  }
+  return at - 1;
+}
 }  // namespace
 
 Json ReadJsonFile(const std::string& path) { return ParseJson(ReadFileBytes(path), path); }
@@ -44,8 +58,28 @@ Json ParseJson(const std::string& text, const std::string& source) {
   if (const size_t at = TooDeep(text, kMaxJsonDepth); at != std::string::npos)
     throw FileError(source, "line " + std::to_string(LineOfByte(text, at)) + ": nested deeper than " +
                                 std::to_string(kMaxJsonDepth) + " levels");
+  // Keys seen in each object being parsed, innermost last: a key given twice
+  // is an error (nlohmann keeps the last silently, so {"hand": "left",
+  // "hand": "right"} would mean whatever the writer put second).
+  std::vector<std::set<std::string>> open_objects;
+  std::map<std::string, int> key_occurrences;
+  const auto refuse_duplicate_keys = [&](int, nlohmann::json::parse_event_t event, Json& parsed) {
+    using Event = nlohmann::json::parse_event_t;
+    if (event == Event::object_start) {
+      open_objects.emplace_back();
+    } else if (event == Event::object_end) {
+      if (!open_objects.empty()) open_objects.pop_back();
+    } else if (event == Event::key && !open_objects.empty()) {
+      const std::string key = parsed.get<std::string>();
+      const int occurrence = ++key_occurrences[key];
+      if (!open_objects.back().insert(key).second)
+        throw FileError(source, "line " + std::to_string(LineOfByte(text, NthKeyByte(text, key, occurrence))) +
+                                    ": duplicate key '" + key + "'");
+    }
+    return true;
+  };
   try {
-    return Json::parse(text);
+    return Json::parse(text, refuse_duplicate_keys);
   } catch (const nlohmann::json::parse_error& e) {
     const size_t byte = e.byte > 0 ? e.byte - 1 : 0;
     throw FileError(source, "line " + std::to_string(LineOfByte(text, byte)) +

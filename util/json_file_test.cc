@@ -43,6 +43,18 @@ TEST(JsonFile, DeepNestingIsRefusedBeforeItOverflowsTheStack) {
   EXPECT_EQ(ParseJson(ok, "ok.json").dump(), ok);
 }
 
+TEST(JsonFile, DuplicateKeysAreRefusedWithTheirLine) {
+  // Found by the hostile run (#18 item 8): a profile with "hand" twice was
+  // read as whichever came last.
+  const std::string path = WriteText("dup.json", "{\n  \"hand\": \"left\",\n  \"x\": {\"hand\": 1},\n  \"hand\": \"right\"\n}\n");
+  EXPECT_NE(ErrorOf([&] { ReadJsonFile(path); }).find(path + ": line 4: duplicate key 'hand'"), std::string::npos)
+      << ErrorOf([&] { ReadJsonFile(path); });
+  // The same key in different objects, and in objects side by side, is fine.
+  EXPECT_EQ(ParseJson("{\"a\": {\"a\": 1}, \"b\": [{\"a\": 1}, {\"a\": 2}]}", "ok.json")["b"][1]["a"], 2);
+  EXPECT_NE(ErrorOf([] { ParseJson("[{\"a\": 1, \"b\": 2, \"a\": 3}]", "arr.json"); }).find("duplicate key 'a'"),
+            std::string::npos);
+}
+
 TEST(JsonFile, MissingFileIsAFileError) {
   EXPECT_NE(ErrorOf([] { ReadJsonFile("/nonexistent/x.json"); }).find("no such file"),
             std::string::npos);
