@@ -43,6 +43,7 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc videoio objdetect)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(Threads REQUIRED)
+find_package(PNG REQUIRED)
 
 # Where the product looks for its default assets (the rig) when neither
 # --rig nor SLEIGHT_ASSETS says otherwise.

@@ -17,7 +17,7 @@
 #
 # Environment: BUILD_DIR (default build), BUILD_TYPE (default Release),
 # SLEIGHT_CMAKE_ARGS (extra CMake arguments), FUZZ_SECONDS (default 60 per
-# target; .ci/run uses 20), FUZZ_JOBS (default: the number of cores).
+# target; .ci/run uses 10), FUZZ_JOBS (default: the number of cores).
 set -euo pipefail
 cd "$(dirname "$0")"
 action="${1:-build}"
@@ -40,7 +40,7 @@ fi
 packages=(cmake ninja-build g++ pkg-config git
           libosmesa6-dev libassimp-dev libglm-dev libeigen3-dev libnlopt-cxx-dev
           libopencv-dev opencv-data libopenimageio-dev openimageio-tools
-          nlohmann-json3-dev libcli11-dev libgtest-dev zlib1g-dev)
+          nlohmann-json3-dev libcli11-dev libgtest-dev zlib1g-dev libpng-dev)
 # clang's sanitizer and libFuzzer runtimes, and llvm-symbolizer for their reports.
 $sanitized && packages+=(clang libclang-rt-14-dev llvm)
 # With SLEIGHT_TIMES=FILE, each phase appends "ACTION PHASE SECONDS" to FILE

@@ -79,18 +79,22 @@ int RunCommand(CLI::App& app, int argc, char** argv, const std::function<int()>&
   }
 }
 
-// Frame `index` of a video, saved as DIR/photo.png: the profile's photo.
-std::string ExtractFrame(const std::string& video, int index, const std::string& dir) {
+std::string ExtractFrame(const std::string& video, int index, const std::string& path) {
   VideoReader reader(video);
   Image8 rgb;
   for (int i = 0; i <= index; ++i)
     if (!reader.Read(&rgb))
       throw OptionError("--frame: " + video + " has only " + std::to_string(i) + " frames");
   std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  const std::string path = (std::filesystem::path(dir) / "photo.png").string();
+  std::filesystem::create_directories(std::filesystem::path(path).parent_path(), ec);
   WriteImage(path, rgb);
   return path;
+}
+
+RemovedUnlessKept::~RemovedUnlessKept() {
+  if (path_.empty()) return;
+  std::error_code ignored;
+  std::filesystem::remove(path_, ignored);
 }
 
 const CLI::Validator& SeedCheck() {

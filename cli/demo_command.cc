@@ -202,7 +202,7 @@ void RunDemoPipeline(DemoOptions o) {
   // A photo of a made-up hand, fitted into a profile.
   const SyntheticPhoto photo = MakeSyntheticPhoto(rig, PoseLibrary::Builtin().Get("5").pose,
                                                   PhotoCamera{}, SyntheticPhotoOptions{}, seed);
-  if (user_photo.empty() && !user_video.empty()) user_photo = ExtractFrame(user_video, o.frame, out_dir);
+  if (user_photo.empty() && !user_video.empty()) user_photo = ExtractFrame(user_video, o.frame, (dir / "photo.png").string());
   std::string photo_path = user_photo;
   if (photo_path.empty()) {
     photo_path = (dir / "photo.png").string();

@@ -1,5 +1,7 @@
 // sleight fit: a user profile from one photo of the open hand.
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <opencv2/imgproc.hpp>
 
@@ -51,14 +53,15 @@ int RunFit(int argc, char** argv) {
     options.fit.Check();
     options.texture.Check();
     if (!report.empty()) CheckWritable(report);
-    if (fs::exists(out_dir)) {
-      if (!fs::is_directory(out_dir)) throw FileError(out_dir, "exists and is not a folder");
-      CheckWritable((fs::path(out_dir) / "profile.json").string());
-    } else {
-      CheckWritable(out_dir);  // its parent folder must exist and be writable
-    }
+    CheckWritableFolder(out_dir);  // an existing folder, or a new one in an existing parent
     if (app.count("--frame") > 0 && frame < 0) throw OptionError("--frame: must be 0 or more, got " + std::to_string(frame));
-    if (frame >= 0) photo = ExtractFrame(photo, frame, out_dir);
+    // A video's frame is fitted from a temporary beside the profile folder,
+    // and becomes the profile's photo.png only once the fit has succeeded:
+    // a failed fit leaves no folder and changes no earlier photo.
+    const fs::path parent = fs::path(out_dir).parent_path().empty() ? fs::path(".") : fs::path(out_dir).parent_path();
+    RemovedUnlessKept frame_photo(frame >= 0 ? TemporaryPathFor((parent / "photo.png").string()) : "");
+    const std::string frame_photo_final = (fs::path(out_dir) / "photo.png").string();
+    if (frame >= 0) photo = ExtractFrame(photo, frame, frame_photo.path());
     const PoseLibrary library = LoadPoseLibrary(library_path);
     library.Get(options.start);  // an unknown start fails before any work
     options.library = &library;
@@ -85,7 +88,14 @@ int RunFit(int argc, char** argv) {
       std::printf("hand: %s (IoU %.3f; as the other hand %.3f)\n", SideName(result.profile.hand),
                   result.fit.summary.photo_iou, other_iou);
     for (const std::string& w : result.warnings) std::fprintf(stderr, "sleight fit: warning: %s\n", w.c_str());
+    if (frame >= 0) result.profile.photo = frame_photo_final;
     result.profile.Write(out_dir);
+    if (frame >= 0) {
+      if (std::rename(frame_photo.path().c_str(), frame_photo_final.c_str()) != 0)
+        throw FileError(frame_photo_final, std::string("cannot write: ") + std::strerror(errno));
+      frame_photo.Keep();
+      photo = frame_photo_final;
+    }
     WriteImage((fs::path(out_dir) / "overlay.png").string(),
                DrawFitOverlay(result.photo, result.fit.fitted_mask, result.photo_mask));
     WriteImage((fs::path(out_dir) / "mask.png").string(), result.photo_mask);

@@ -9,6 +9,8 @@
 #include <opencv2/videoio.hpp>
 #include <random>
 
+#include <memory>
+
 #include "cli/commands.h"
 #include "cli/common.h"
 #include "cli/track_options.h"
@@ -59,16 +61,19 @@ int RunGenerate(int argc, char** argv) {
     ParseShard(shard, &options);
     options.Check();
     if (!report.empty()) CheckWritable(report);
+    CheckWritableFolder(out);
     const PoseLibrary library = database.Library();
     const UserProfile profile = UserProfile::Read(profile_dir);
     const HandRig rig = LoadDefaultRig(profile.hand);
-    Progress bar("synth", options.total_samples() / options.shard_count + 1);
+    // The total from the generator: this shard's samples, exactly.
+    std::unique_ptr<Progress> bar;
     long last = 0;
     const SynthReport r = GenerateDatabase(rig, profile, library, options, out, [&](long done, long total) {
-      bar.Add(done - last);
+      if (!bar) bar = std::make_unique<Progress>("synth", total);
+      bar->Add(done - last);
       last = done;
     });
-    bar.Finish();
+    if (bar) bar->Finish();
     std::printf("%ld samples in %s (%ld rendered now, %d chunks kept from an earlier run), %.0f samples/s\n",
                 r.samples, out.c_str(), r.rendered, r.chunks_kept, r.samples_per_s);
     if (!report.empty())
@@ -86,6 +91,7 @@ int RunMerge(int argc, char** argv) {
   app.add_option("parts", parts, "The shard folders")->required();
   app.add_option("--out", out, "The database folder to write")->required();
   return RunCommand(app, argc, argv, [&] {
+    CheckWritableFolder(out);
     MergeShards(parts, out);
     std::printf("merged %zu shard folders into %s\n", parts.size(), out.c_str());
     return 0;

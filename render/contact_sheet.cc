@@ -8,6 +8,7 @@
 #include "models/kinematics.h"
 #include "render/render_pool.h"
 #include "util/error.h"
+#include "util/strings.h"
 
 namespace sleight {
 namespace {
@@ -77,11 +78,23 @@ void PoseSheetOptions::Check() const {
   lighting.Check();
 }
 
+double SheetBytes(long tiles, int width, int height) { return 2.0 * 3 * double(tiles) * width * height; }
+
+void CheckSheetMemory(long tiles, int width, int height, const std::string& options) {
+  const double bytes = SheetBytes(tiles, width, height);
+  if (bytes > kMaxSheetBytes)
+    throw OptionError(options + ": " + std::to_string(tiles) + " tiles of " + std::to_string(width) + "x" +
+                      std::to_string(height) + " need about " + FormatNumber(std::round(bytes / 1e8) / 10) +
+                      " GB; at most " + FormatNumber(std::round(kMaxSheetBytes / 1e8) / 10) +
+                      " GB: fewer tiles or smaller ones");
+}
+
 Image8 RenderPoseSheet(const HandRig& rig, const std::vector<NamedPose>& poses,
                        const PoseSheetOptions& options, const std::string& title) {
   options.Check();
   if (poses.empty()) throw OptionError("sheet: no poses to draw");
   const size_t views = options.yaw_views_deg.size();
+  CheckSheetMemory(long(poses.size() * views), options.tile_size, options.tile_size, "--poses x --views at --size");
   std::vector<SheetTile> tiles(poses.size() * views);
   RenderPool pool(rig, options.threads);
   pool.Run(

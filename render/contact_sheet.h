@@ -18,6 +18,14 @@ struct SheetTile {
   std::string caption;  // drawn under the tile
 };
 
+// The memory a sheet of `tiles` RGB tiles of width x height takes while it
+// is made (the tiles and the sheet, about twice the tiles' pixels), and the
+// most any sheet may ask for. CheckSheetMemory throws an OptionError naming
+// `options` (the flags that set the size) with the figure, before any work.
+inline constexpr double kMaxSheetBytes = 2.0 * (1 << 30);
+double SheetBytes(long tiles, int width, int height);
+void CheckSheetMemory(long tiles, int width, int height, const std::string& options);
+
 // Tiles in rows of `columns`, each captioned, with an optional title line.
 // Returns an RGB image.
 Image8 ComposeContactSheet(const std::vector<SheetTile>& tiles, int columns,

@@ -231,6 +231,11 @@ SynthReport GenerateDatabase(const HandRig& rig, const UserProfile& profile,
   std::error_code ec;
   fs::create_directories(out_dir, ec);
   if (ec) throw FileError(out_dir, "cannot create the database folder: " + ec.message());
+  // One run per folder (per shard) at a time: a second would do the whole
+  // job again beside the first.
+  const FolderLock lock(out_dir, options.shard_count > 1 ? ".synth-lock-" + std::to_string(options.shard_index) + "-of-" +
+                                                               std::to_string(options.shard_count)
+                                                         : ".synth-lock");
   // The options this folder's chunks were made with: a resumed run must match.
   const Json generator = GeneratorJson(options, letters, profile);
   const std::string state_path = (fs::path(out_dir) / ".synth-state.json").string();
@@ -339,6 +344,7 @@ Image8 DatabaseSheet(const DatabaseReader& reader, int per_letter, uint64_t seed
                      const std::string& title) {
   if (per_letter < 1 || per_letter > 64) throw OptionError("--per-letter: must be 1..64");
   const DatabaseManifest& m = reader.manifest();
+  CheckSheetMemory(long(m.labels.size()) * per_letter, m.width, m.height, "--per-letter");
   // Reservoir sampling per label.
   std::mt19937_64 rng(seed);
   std::vector<std::vector<Sample>> picked(m.labels.size());
@@ -416,18 +422,8 @@ void MergeShards(const std::vector<std::string>& shard_dirs, const std::string& 
   }
   for (size_t c = 0; c < total_chunks; ++c)
     if (!chunks.count(c)) throw FileError(shard_dirs.front(), "chunk " + std::to_string(c) + " is in none of the shards: a shard is missing");
-  std::error_code ec;
-  fs::create_directories(out_dir, ec);
-  if (ec) throw FileError(out_dir, "cannot create the database folder: " + ec.message());
-  for (const auto& [index, chunk] : chunks) {
-    const auto& [info, dir] = chunk;
-    const std::string from = (fs::path(dir) / info.file).string();
-    const std::string bytes = ReadFileBytes(from);
-    if (long(bytes.size()) != info.bytes || Crc32(bytes) != info.crc32)
-      throw FileError(from, "corrupt or truncated (differs from its shard manifest)");
-    const std::string to = (fs::path(out_dir) / info.file).string();
-    if (fs::absolute(from) != fs::absolute(to)) WriteFileAtomically(to, bytes);
-  }
+  // Everything that can fail on the inputs before anything is written: the
+  // joined manifest, and every chunk against its shard's size and CRC.
   DatabaseManifest manifest = DatabaseManifest::FromJson(JsonView([&] {
     Json m = first;
     m["format"] = "sleight-db";
@@ -443,7 +439,35 @@ void MergeShards(const std::vector<std::string>& shard_dirs, const std::string& 
     m["samples"] = total;
     return m;
   }(), first_source));
-  WriteJsonFile((fs::path(out_dir) / "manifest.json").string(), manifest.ToJson());
+  const auto verified_bytes = [](const ChunkInfo& info, const std::string& from) {
+    std::string bytes = ReadFileBytes(from);
+    if (long(bytes.size()) != info.bytes || Crc32(bytes) != info.crc32)
+      throw FileError(from, "corrupt or truncated (differs from its shard manifest)");
+    return bytes;
+  };
+  for (const auto& [index, chunk] : chunks) verified_bytes(chunk.first, (fs::path(chunk.second) / chunk.first.file).string());
+
+  // Then the copies; a failure (a full disk) takes back what this merge wrote.
+  std::error_code ec;
+  const bool made_folder = !fs::exists(out_dir, ec);
+  fs::create_directories(out_dir, ec);
+  if (ec) throw FileError(out_dir, "cannot create the database folder: " + ec.message());
+  std::vector<std::string> written;
+  try {
+    for (const auto& [index, chunk] : chunks) {
+      const auto& [info, dir] = chunk;
+      const std::string from = (fs::path(dir) / info.file).string();
+      const std::string to = (fs::path(out_dir) / info.file).string();
+      if (fs::absolute(from) == fs::absolute(to)) continue;
+      WriteFileAtomically(to, verified_bytes(info, from));
+      written.push_back(to);
+    }
+    WriteJsonFile((fs::path(out_dir) / "manifest.json").string(), manifest.ToJson());
+  } catch (...) {
+    for (const std::string& path : written) fs::remove(path, ec);
+    if (made_folder) fs::remove(out_dir, ec);  // only if empty: nothing of anyone else's
+    throw;
+  }
 }
 
 }  // namespace sleight

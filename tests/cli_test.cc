@@ -107,6 +107,18 @@ TEST(Cli, BadInputGetsOneClearLine) {
                          bad_mapping + " --out " + png, 1, "joints.elbow", out);
   ExpectCleanFailure("render --hand middle --out " + png, 2, "--hand", out);
   ExpectCleanFailure("render --texture " + malformed + " --out " + png, 1, malformed, out);
+  // A PNG libpng refuses: its own "libpng error" line used to come first
+  // (#18 item 9). A flipped byte in the pixel data; a 0x0 header.
+  WriteImage(scratch + "/good.png", Image8(32, 32, 3, 128));
+  std::string bytes = ReadFileBytes(scratch + "/good.png");
+  std::string flipped = bytes;
+  flipped[flipped.find("IDAT") + 8] ^= 0x5a;
+  const std::string bad_png = Write(scratch, "flipped.png", flipped);
+  ExpectCleanFailure("render --texture " + bad_png + " --out " + png, 1, bad_png + ": ", out);
+  std::string zero = bytes;
+  zero.replace(16, 8, std::string(8, '\0'));  // IHDR width and height
+  const std::string zero_png = Write(scratch, "zero.png", zero);
+  ExpectCleanFailure("render --texture " + zero_png + " --out " + png, 1, zero_png + ": ", out);
   ExpectCleanFailure("render --skin 2,0,0 --out " + png, 2, "--skin", out);
   ExpectCleanFailure("render", 2, "--out", "");
   ExpectCleanFailure("render --frobnicate 3 --out " + png, 2, "frobnicate", out);
@@ -121,6 +133,12 @@ TEST(Cli, BadInputGetsOneClearLine) {
   ExpectCleanFailure("bench render --seed 1e3", 2, "--seed", "");
   ExpectCleanFailure("fit " + png + " --frame -1 --out " + out + "/p", 2, "--frame", out);
   ExpectCleanFailure("version --bogus", 2, "--bogus", "");
+  // Memory an option asks for is bounded, with the figure (#18 item 5): 400
+  // tiles of 1024 px used 4 GB.
+  std::string many = "rest";
+  for (int i = 1; i < 100; ++i) many += ",rest";
+  ExpectCleanFailure("sheet --poses " + many + " --views -40,-20,20,40 --size 1024 --out " + png, 2,
+                     "--poses x --views at --size: 400 tiles of 1024x1024 need about 2.5 GB; at most 2.1 GB", out);
 }
 
 TEST(Cli, SheetAndDemoWritePictures) {

@@ -85,14 +85,43 @@ TEST_F(MasseyLetters, EnrolmentWithOnePhotoPerLetterBeatsRendersAlone) {
   // and their variants, with the rendered database: the rest of the person's
   // photos, in every lighting. hand2 has no diffuse-light t: its first t in
   // another lighting enrols instead.
-  // Two databases per person (seeds 1 and 2): each photo scored on both.
-  const Json e = Eval("enrolled", "--repeats 2");
+  // One database per person (measured 0.810; 0.805 over two seeds with
+  // --repeats 2, which RepeatsScoreEachPhotoOnEachDatabase tests on a few
+  // photos, at half the time).
+  const Json e = Eval("enrolled");
   EXPECT_GE(e["accuracy"].get<double>(), 0.77);
   EXPECT_EQ(e["photos"].get<int>(), 1195 - 2 * 24);
-  EXPECT_EQ(e["repeats"].get<int>(), 2);
-  ASSERT_EQ(e["folds"].size(), 4u);
-  EXPECT_NE(e["folds"][0]["fold"].get<std::string>().find("enrolled in dif seed 1"), std::string::npos);
-  EXPECT_NE(e["folds"][1]["fold"].get<std::string>().find("seed 2"), std::string::npos);
+  EXPECT_EQ(e["repeats"].get<int>(), 1);
+  ASSERT_EQ(e["folds"].size(), 2u);
+  EXPECT_NE(e["folds"][0]["fold"].get<std::string>().find("enrolled in dif"), std::string::npos);
+}
+
+TEST_F(MasseyLetters, RepeatsScoreEachPhotoOnEachDatabase) {
+  // Two people's open hands and three letters: sim2real with two small
+  // databases per person (seeds 1 and 2), each photo scored on both.
+  const std::string dir = testing::TempDir("massey-repeats");
+  std::string index = "path,class,person,lighting,rep,static_letter\n";
+  for (const char* person : {"hand1", "hand2"})
+    for (const char* letter : {"5", "a", "b", "l"})
+      for (int rep : {1, 2}) {
+        const std::string name = std::string(person) + "_" + letter + "_dif_seg_" + std::to_string(rep) + "_cropped.jpeg";
+        fs::create_directories(dir + "/" + letter);
+        fs::create_symlink(data_ + "/massey/" + letter + "/" + name, dir + "/" + letter + "/" + name);
+        index += std::string(letter) + "/" + name + "," + letter + "," + person + ",dif," + std::to_string(rep) + "," +
+                 (std::string(letter) == "5" ? "no" : "yes") + "\n";
+      }
+  WriteFileAtomically(dir + "/index.csv", index);
+  const std::string report = dir + "/r.json";
+  const testing::Outcome o = testing::Sleight("eval letters --data " + dir + " --protocol sim2real --repeats 2 " +
+                                              "--letters a,b,l --per-view 2 --views 3 --report " + report);
+  ASSERT_EQ(o.exit_code, 0) << o.output;
+  const Json r = ReadJsonFile(report);
+  EXPECT_EQ(r["repeats"].get<int>(), 2);
+  EXPECT_EQ(r["photos"].get<int>(), 2 * 3 * 2);  // the static letters' photos
+  ASSERT_EQ(r["folds"].size(), 4u);
+  EXPECT_NE(r["folds"][0]["fold"].get<std::string>().find("sim2real hand1 seed 1"), std::string::npos) << r["folds"];
+  EXPECT_NE(r["folds"][1]["fold"].get<std::string>().find("sim2real hand1 seed 2"), std::string::npos) << r["folds"];
+  EXPECT_NE(o.output.find("each on 2 databases"), std::string::npos) << o.output;
 }
 
 TEST_F(MasseyLetters, LightingSkipsAPersonWithOneLightingCondition) {

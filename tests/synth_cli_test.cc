@@ -82,13 +82,13 @@ int KillMidway(const std::string& args, const std::string& dir, int chunks, int 
   return killed && !fs::exists(dir + "/manifest.json") ? std::stoi(pid) : 0;
 }
 
-// Files in `dir` other than chunks, the manifest and the resume state: the
-// temporaries a killed run left.
+// Files in `dir` other than chunks, the manifest, the resume state and the
+// lock: the temporaries a killed run left.
 std::vector<std::string> Leftovers(const std::string& dir) {
   std::vector<std::string> names;
   for (const auto& e : fs::directory_iterator(dir)) {
     const std::string name = e.path().filename().string();
-    if (name != "manifest.json" && name != ".synth-state.json" && name.rfind("chunk-", 0) != 0)
+    if (name != "manifest.json" && name != ".synth-state.json" && name != ".synth-lock" && name.rfind("chunk-", 0) != 0)
       names.push_back(name);
   }
   return names;
@@ -141,9 +141,55 @@ TEST_F(SynthCli, AFullDiskLeavesNoCorruptDatabase) {
   // Whatever chunks made it are whole; no temporary file is left.
   for (const auto& e : fs::directory_iterator(disk + "/db")) {
     const std::string name = e.path().filename().string();
-    EXPECT_TRUE(name == ".synth-state.json" || name.rfind("chunk-", 0) == 0) << name;
+    EXPECT_TRUE(name == ".synth-state.json" || name == ".synth-lock" || name.rfind("chunk-", 0) == 0) << name;
   }
   testing::RunCommand("umount " + disk, &output);
+}
+
+TEST_F(SynthCli, OneRunAFolderAndAFailedMergeLeavesNothing) {
+  // #18 "Also": a second synth into a folder another is writing is refused,
+  // naming the folder and the first run's pid, and renders nothing.
+  const std::string db = root_ + "/db";
+  const std::string args = "synth --profile " + profile_ + " --per-view 40 --size 48 --chunk-size 50 --out " + db;
+  std::string pid;
+  testing::RunCommand(testing::SleightBinary() + " " + args + " >/dev/null 2>&1 & echo $!", &pid);
+  while (pid.back() == '\n') pid.pop_back();
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (Chunks(db) < 1 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  const Outcome second = Sleight(args);
+  std::string ignored;
+  testing::RunCommand("kill -9 " + pid, &ignored);
+  EXPECT_EQ(second.exit_code, 1) << second.output;
+  EXPECT_NE(second.output.find(db + ": another run (pid " + pid + ") is writing this folder"), std::string::npos)
+      << second.output;
+  EXPECT_EQ(std::count(second.output.begin(), second.output.end(), '\n'), 1) << second.output;
+  // (Once a run is killed its folder is free: KilledAtRandomPoints resumes one.)
+
+  // No command makes missing parents (#18 item 10): synth, like fit.
+  const Outcome nested = Sleight("synth --profile " + profile_ + " --letters a --out " + root_ + "/no/such/db");
+  EXPECT_EQ(nested.exit_code, 1) << nested.output;
+  EXPECT_NE(nested.output.find("folder " + root_ + "/no/such does not exist"), std::string::npos) << nested.output;
+  EXPECT_FALSE(fs::exists(root_ + "/no"));
+
+  // A merge whose second shard's chunk is corrupt writes nothing (#18 item
+  // 7): it used to leave chunk-000000.bin in a new folder.
+  const std::string common = " --profile " + profile_ + " --letters a,b --views 2 --per-view 2 --size 32 --chunk-size 2";
+  for (int i = 0; i < 2; ++i) {
+    const Outcome part = Sleight("synth" + common + " --out " + root_ + "/part" + std::to_string(i) + " --shard " +
+                                 std::to_string(i) + "/2");
+    ASSERT_EQ(part.exit_code, 0) << part.output;
+    // The progress counts this shard's 4 samples, not one more (#18 item 10).
+    EXPECT_NE(part.output.find("synth: 4/4 (100%)"), std::string::npos) << part.output;
+  }
+  const std::string chunk = root_ + "/part1/chunk-000001.bin";
+  std::string bytes = ReadFileBytes(chunk);
+  bytes[bytes.size() / 2] ^= 0x40;
+  WriteFileAtomically(chunk, bytes);
+  const Outcome merge = Sleight("synth merge " + root_ + "/part0 " + root_ + "/part1 --out " + root_ + "/merged");
+  EXPECT_EQ(merge.exit_code, 1) << merge.output;
+  EXPECT_NE(merge.output.find("chunk-000001.bin: corrupt or truncated"), std::string::npos) << merge.output;
+  EXPECT_FALSE(fs::exists(root_ + "/merged"));
 }
 
 TEST_F(SynthCli, BadInput) {

@@ -102,6 +102,26 @@ TEST_F(TrackCli, FitsAndTracksTheHandAndNotTheFaceBesideIt) {
   ASSERT_EQ(fit.exit_code, 0) << fit.output;
   EXPECT_NE(fit.output.find("a face was left out"), std::string::npos) << fit.output;
   EXPECT_GT(UserProfile::Read(Path("fit-face")).iou, 0.8);
+  // The frame becomes the profile's photo once the fit has succeeded.
+  EXPECT_EQ(UserProfile::Read(Path("fit-face")).photo, Path("fit-face") + "/photo.png");
+  EXPECT_EQ(ReadImage8(Path("fit-face") + "/photo.png").width, VideoReader(video).width());
+  // A frame whose fit fails (its only skin is the face) leaves no profile
+  // folder and no temporary frame beside it (#18 item 7).
+  {
+    FrameSink sink(Path("face-only.mp4"), 30, VideoUse::kTrack);
+    const UserProfile profile = UserProfile::Read(Path("prof"));
+    const glm::dvec3 skin(profile.skin.mean_rgb[0] / 255, profile.skin.mean_rgb[1] / 255, profile.skin.mean_rgb[2] / 255);
+    Image8 frame(480, 360, 3, 60);
+    DrawFace(&frame, 240, 180, 260, skin);
+    for (int k = 0; k < 3; ++k) sink.Write(frame);
+    sink.Finish();
+  }
+  const Outcome face_only = Sleight("fit " + Path("face-only.mp4") + " --frame 1 --out " + Path("fit-none"));
+  EXPECT_EQ(face_only.exit_code, 1) << face_only.output;
+  EXPECT_NE(face_only.output.find("a face was left out"), std::string::npos) << face_only.output;
+  EXPECT_FALSE(fs::exists(Path("fit-none")));
+  for (const auto& e : fs::directory_iterator(*root_))
+    EXPECT_EQ(e.path().filename().string().find(".photo.tmp"), std::string::npos) << e.path();
 
   // Frames whose region is on the hand's side (the face ends near x = 290).
   const auto on_hand = [&](const std::string& flags, const std::string& name) {

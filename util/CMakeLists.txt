@@ -2,7 +2,8 @@ sleight_add_library(sleight_util
   SOURCES error.cc image.cc atomic_file.cc json_file.cc image_io.cc progress.cc assets.cc strings.cc
           optimize.cc
   DEPS nlohmann_json::nlohmann_json PkgConfig::OIIO Threads::Threads)
-target_link_libraries(sleight_util PRIVATE NLopt::nlopt)
+# libpng's simplified API checks a PNG without printing on stderr (image_io.cc).
+target_link_libraries(sleight_util PRIVATE NLopt::nlopt PNG::PNG)
 target_compile_definitions(sleight_util PRIVATE SLEIGHT_ASSET_DIR="${SLEIGHT_ASSET_DIR}")
 
 if(SLEIGHT_BUILD_TESTS)

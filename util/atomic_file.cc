@@ -167,6 +167,25 @@ std::string ReadFileBytes(const std::string& path) {
   return bytes;
 }
 
+namespace {
+// Creates and removes a file in `folder`: the permission bits alone do not
+// say whether a file can be made there (root passes every access() check,
+// /proc and read-only mounts refuse anyway). Failures name `output`.
+void ProbeFolder(const fs::path& folder, const std::string& output) {
+  static std::atomic<int> counter{0};
+  const fs::path probe = folder / (".sleight-probe-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
+  const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
+  if (fd < 0) {
+    const int error = errno;
+    if (error == EACCES || error == EPERM)
+      throw FileError(output, "cannot write: folder " + folder.string() + " is not writable");
+    throw FileError(output, "cannot write in folder " + folder.string() + ": " + std::strerror(error));
+  }
+  ::close(fd);
+  ::unlink(probe.c_str());
+}
+}  // namespace
+
 void CheckWritable(const std::string& requested) {
   if (requested.empty()) throw FileError(requested, "empty output path");
   const std::string path = FollowLinks(requested);
@@ -179,9 +198,44 @@ void CheckWritable(const std::string& requested) {
   std::error_code ec;
   if (!fs::is_directory(parent, ec))
     throw FileError(path, "cannot write: folder " + parent.string() + " does not exist");
-  if (::access(parent.c_str(), W_OK) != 0)
-    throw FileError(path, "cannot write: folder " + parent.string() + " is not writable");
   if (fs::is_directory(path, ec)) throw FileError(path, "cannot write: is a folder");
+  ProbeFolder(parent, path);
+}
+
+void CheckWritableFolder(const std::string& requested) {
+  if (requested.empty()) throw FileError(requested, "empty output path");
+  const std::string path = FollowLinks(requested);
+  std::error_code ec;
+  if (!fs::exists(path, ec)) {
+    CheckWritable(requested);  // made by the command: its parent must exist and take a new entry
+    return;
+  }
+  if (!fs::is_directory(path, ec)) throw FileError(requested, "exists and is not a folder");
+  ProbeFolder(path, requested);
+}
+
+FolderLock::FolderLock(const std::string& dir, const std::string& name) {
+  const std::string path = (fs::path(dir) / name).string();
+  fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw FileError(dir, std::string("cannot take the folder's lock: ") + std::strerror(errno));
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    char holder[32] = {0};
+    const ssize_t n = ::pread(fd_, holder, sizeof holder - 1, 0);
+    std::string pid = n > 0 ? std::string(holder, size_t(n)) : "";
+    while (!pid.empty() && (pid.back() == '\n' || pid.back() == ' ')) pid.pop_back();
+    ::close(fd_);
+    fd_ = -1;
+    throw FileError(dir, "another run" + (pid.empty() ? std::string() : " (pid " + pid + ")") +
+                             " is writing this folder; wait for it to finish, or use another folder");
+  }
+  const std::string pid = std::to_string(::getpid()) + "\n";
+  if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, pid.data(), pid.size(), 0) < 0) {
+    // The pid is for the message only: the lock holds without it.
+  }
+}
+
+FolderLock::~FolderLock() {
+  if (fd_ >= 0) ::close(fd_);
 }
 
 }  // namespace sleight

@@ -33,8 +33,27 @@ void WriteFileAtomically(const std::string& path, std::string_view bytes);
 // Whole file as bytes; a FileError names the path if it cannot be read.
 std::string ReadFileBytes(const std::string& path);
 
-// Throws FileError unless `path` can be created (its folder exists and is
-// writable). Checked before long work so that it fails early.
+// Throws FileError unless `path` can be created: its folder exists and a
+// file can be made there (tried, not read off the permission bits). Checked
+// before long work so that it fails early.
 void CheckWritable(const std::string& path);
+// The same for an output folder: an existing folder must take a new file; a
+// new one needs its parent to exist (no command makes missing parents).
+void CheckWritableFolder(const std::string& path);
+
+// An exclusive hold on a folder for one job (flock on DIR/NAME, which
+// stays, with the holder's pid in it): a second job that asks for the same
+// lock while the first runs gets a FileError naming the folder and that
+// pid. The kernel lets go when the process ends, however it ends.
+class FolderLock {
+ public:
+  FolderLock(const std::string& dir, const std::string& name);
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+  ~FolderLock();
+
+ private:
+  int fd_ = -1;
+};
 
 }  // namespace sleight

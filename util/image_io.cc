@@ -4,7 +4,11 @@
 #include <OpenImageIO/imagebufalgo.h>
 #include <OpenImageIO/imageio.h>
 
+#include <png.h>
+
+#include <cstdint>
 #include <filesystem>
+#include <vector>
 
 #include "util/atomic_file.h"
 #include "util/error.h"
@@ -73,9 +77,37 @@ void CheckImageOutput(const std::string& path, bool needs_float) {
   }
 }
 
+namespace {
+// A PNG is decoded once by libpng's simplified API first, which keeps its
+// errors in png_image::message: OpenImageIO's reader lets libpng print
+// "libpng error: ..." on stderr before it fails, a second line beside ours.
+void CheckPngQuietly(const std::string& path) {
+  const std::string bytes = ReadFileBytes(path);
+  static const char kSignature[] = "\x89PNG\r\n\x1a\n";
+  if (bytes.size() < 8 || bytes.compare(0, 8, kSignature, 8) != 0) return;  // not a PNG: OIIO decides
+  png_image image{};
+  image.version = PNG_IMAGE_VERSION;
+  const auto fail = [&](const std::string& what) {
+    const std::string message = image.message;
+    png_image_free(&image);
+    throw FileError(path, what + " (" + message + ")");
+  };
+  if (!png_image_begin_read_from_memory(&image, bytes.data(), bytes.size())) fail("not a readable image");
+  if (image.width == 0 || image.height == 0) fail("image has no pixels");
+  if (uint64_t(image.width) * image.height > uint64_t(1) << 28)
+    throw FileError(path, "image is too large (" + std::to_string(image.width) + "x" +
+                              std::to_string(image.height) + ")");
+  image.format = PNG_FORMAT_GRAY;  // the cheapest decode that still reads every row
+  std::vector<uint8_t> pixels(PNG_IMAGE_SIZE(image));
+  if (!png_image_finish_read(&image, nullptr, pixels.data(), 0, nullptr)) fail("corrupt image");
+  png_image_free(&image);
+}
+}  // namespace
+
 Image8 ReadImage8(const std::string& path, int channels) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw FileError(path, "no such file");
+  if (!std::filesystem::is_directory(path, ec)) CheckPngQuietly(path);
   auto in = OIIO::ImageInput::open(path);
   if (!in) throw FileError(path, "not a readable image (" + OIIO::geterror() + ")");
   const OIIO::ImageSpec& spec = in->spec();
