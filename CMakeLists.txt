@@ -24,6 +24,7 @@ if(SLEIGHT_FUZZ)
 endif()
 if(SLEIGHT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_compile_definitions(SLEIGHT_SANITIZED=1)  # testing::kUnderSanitizers
   add_link_options(-fsanitize=address,undefined)
 endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)

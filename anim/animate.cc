@@ -109,6 +109,7 @@ FrameSink::FrameSink(const std::string& path, double fps, VideoUse use) : impl_(
   impl_->video = IsVideoPath(path);
   if (impl_->video) {
     CheckWritable(path);
+    RemoveStaleTemporariesOf(path);  // a killed animate's video
     impl_->tmp = TemporaryPathFor(path);
   } else {
     if (fs::path(path).has_extension())

@@ -16,6 +16,7 @@
 #include "render/renderer.h"
 #include "render/skinning.h"
 #include "tests/support/test_support.h"
+#include "util/json_file.h"
 #include "util/error.h"
 #include "util/image.h"
 
@@ -170,6 +171,44 @@ TEST_F(BvhTest, GltfLoadsBackWithTheAnimationAndReRendersTheSame) {
     EXPECT_LT(worst, 5e-4) << "frame " << f;  // half a millimetre
   }
   EXPECT_THROW(WriteGltf(dir + "/m.obj", rig_, profile, poses, 30), OptionError);
+  // A .gltf's buffer URI is percent-encoded (#18 item 10): "my hand.bin"
+  // is not a valid URI, "my%20hand.bin" is.
+  WriteGltf(dir + "/my hand.gltf", rig_, profile, poses, 30);
+  EXPECT_TRUE(std::filesystem::exists(dir + "/my hand.bin"));
+  EXPECT_EQ(ReadJsonFile(dir + "/my hand.gltf")["buffers"][0]["uri"], "my%20hand.bin");
+}
+
+TEST_F(BvhTest, FbxLoadsBackWithTheSkeletonAndEveryFrame) {
+  // #15 item 5: FBX through assimp's exporter, for Maya and Unity (ASCII:
+  // Debian's assimp 5.2.5 writes binary FBX it cannot read back, its
+  // issue 4686). Read back
+  // with assimp: the 25 joints, one animation, a key per frame, the poses.
+  const std::vector<HandPose> poses = RandomPoses(6, testing::kTestSeed + 4);
+  UserProfile profile = SyntheticProfile(Side::kRight, 3);
+  profile.shape = shape_;
+  const std::string path = testing::TempDir("fbx") + "/m.fbx";
+  WriteFbx(path, rig_, profile, poses, 30);
+  int frames = 0, joints = 0;
+  const std::vector<HandPose> back = PosesFromGltf(path, rig_, shape_, &frames, &joints);
+  EXPECT_EQ(frames, int(poses.size()));
+  EXPECT_EQ(joints, kNumJoints);
+  Renderer renderer(rig_);
+  for (size_t i = 0; i < poses.size(); ++i) {
+    RenderRequest request;
+    request.shape = shape_;
+    request.camera.intrinsics = IntrinsicsFromFov(160, 120, 30);
+    request.pose = poses[i];
+    const Image8 direct = renderer.Render(request).mask;
+    request.pose = back[i];
+    EXPECT_GT(MaskIoU(direct, renderer.Render(request).mask), 0.99) << "frame " << i;
+  }
+  Assimp::Importer importer;
+  const aiScene* scene = importer.ReadFile(path, 0);
+  ASSERT_NE(scene, nullptr) << importer.GetErrorString();
+  ASSERT_EQ(scene->mNumMeshes, 1u);
+  EXPECT_EQ(scene->mMeshes[0]->mNumFaces, rig_.num_triangles());  // (FBX's vertices are per corner)
+  EXPECT_GE(scene->mMeshes[0]->mNumBones, 16u);  // the joints that carry skin weights
+  EXPECT_THROW(WriteFbx(testing::TempDir("fbx") + "/m.glb", rig_, profile, poses, 30), OptionError);
 }
 
 TEST(Bvh, MalformedFilesNameTheLine) {

@@ -1,10 +1,12 @@
 #include "anim/gltf_export.h"
 
 #include <assimp/Exporter.hpp>
+#include <assimp/config.h>
 #include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
+#include <cctype>
 #include <filesystem>
 #include <functional>
 #include <map>
@@ -13,6 +15,7 @@
 #include "render/skinning.h"
 #include "util/atomic_file.h"
 #include "util/error.h"
+#include "util/json_file.h"
 
 namespace sleight {
 namespace fs = std::filesystem;
@@ -98,6 +101,40 @@ aiMesh* SkinnedMesh(const HandRig& rig, const HandShape& shape, const UserProfil
   return mesh;
 }
 
+// A glTF's "uri" is a URI reference: assimp writes the buffer's file name
+// as it is, so "my hand.bin" would be an invalid URI. Percent-encode every
+// byte outside RFC 3986's unreserved set (data: URIs are left alone).
+std::string PercentEncoded(const std::string& name) {
+  static const char kHex[] = "0123456789ABCDEF";
+  std::string out;
+  for (unsigned char c : name) {
+    if (std::isalnum(c) || c == '-' || c == '.' || c == '_' || c == '~') {
+      out += char(c);
+    } else {
+      out += '%';
+      out += kHex[c >> 4];
+      out += kHex[c & 15];
+    }
+  }
+  return out;
+}
+
+void PercentEncodeUris(const std::string& gltf_path) {
+  Json gltf = ReadJsonFile(gltf_path);
+  for (const char* list : {"buffers", "images"})
+    if (gltf.contains(list) && gltf[list].is_array())
+      for (Json& item : gltf[list])
+        if (item.contains("uri") && item["uri"].is_string() && item["uri"].get<std::string>().rfind("data:", 0) != 0)
+          item["uri"] = PercentEncoded(item["uri"].get<std::string>());
+  WriteJsonFile(gltf_path, gltf);
+}
+
+}  // namespace
+
+namespace {
+void ExportAnimatedHand(const std::string& path, const char* format, const std::string& format_name,
+                        const HandRig& rig, const UserProfile& profile, const std::vector<HandPose>& poses,
+                        double fps);
 }  // namespace
 
 void WriteGltf(const std::string& path, const HandRig& rig, const UserProfile& profile,
@@ -105,6 +142,23 @@ void WriteGltf(const std::string& path, const HandRig& rig, const UserProfile& p
   const std::string ext = fs::path(path).extension().string();
   if (ext != ".gltf" && ext != ".glb") throw OptionError("--gltf: the file must end in .gltf or .glb");
   if (poses.empty()) throw OptionError("--gltf: no frames");
+  ExportAnimatedHand(path, ext == ".glb" ? "glb2" : "gltf2", "glTF", rig, profile, poses, fps);
+}
+
+void WriteFbx(const std::string& path, const HandRig& rig, const UserProfile& profile,
+              const std::vector<HandPose>& poses, double fps) {
+  if (fs::path(path).extension() != ".fbx") throw OptionError("--fbx: the file must end in .fbx");
+  if (poses.empty()) throw OptionError("--fbx: no frames");
+  ExportAnimatedHand(path, "fbxa", "FBX", rig, profile, poses, fps);
+}
+
+namespace {
+// The skinned hand and its animation as one scene, written by assimp's
+// exporter `format` ("gltf2", "glb2", "fbx").
+void ExportAnimatedHand(const std::string& path, const char* format, const std::string& format_name,
+                        const HandRig& rig, const UserProfile& profile, const std::vector<HandPose>& poses,
+                        double fps) {
+  const std::string ext = fs::path(path).extension().string();
   const BvhMotion m = MakeBvh(rig, profile.shape, poses, fps);
   aiScene scene;
   scene.mRootNode = new aiNode("scene");
@@ -156,6 +210,7 @@ void WriteGltf(const std::string& path, const HandRig& rig, const UserProfile& p
   // assimp writes a .gltf's buffer beside it under the same stem: write both
   // in a temporary folder and move them into place.
   const fs::path target(path);
+  RemoveStaleTemporariesOf(path);  // a killed export's folder
   const fs::path tmp_dir = target.parent_path().empty() ? fs::path(TemporaryPathFor(path) + ".d")
                                                           : fs::path(TemporaryPathFor(path) + ".d");
   std::error_code ec;
@@ -163,11 +218,12 @@ void WriteGltf(const std::string& path, const HandRig& rig, const UserProfile& p
   if (ec) throw FileError(path, "cannot write beside it: " + ec.message());
   const fs::path tmp = tmp_dir / target.filename();
   Assimp::Exporter exporter;
-  const aiReturn r = exporter.Export(&scene, ext == ".glb" ? "glb2" : "gltf2", tmp.string());
+  const aiReturn r = exporter.Export(&scene, format, tmp.string());
   if (r != AI_SUCCESS) {
     fs::remove_all(tmp_dir, ec);
-    throw FileError(path, std::string("assimp could not write glTF: ") + exporter.GetErrorString());
+    throw FileError(path, "assimp could not write " + format_name + ": " + exporter.GetErrorString());
   }
+  if (ext == ".gltf") PercentEncodeUris(tmp.string());
   for (const auto& entry : fs::directory_iterator(tmp_dir)) {
     fs::rename(entry.path(), (target.parent_path().empty() ? fs::path(".") : target.parent_path()) / entry.path().filename(), ec);
     if (ec) break;
@@ -175,10 +231,13 @@ void WriteGltf(const std::string& path, const HandRig& rig, const UserProfile& p
   fs::remove_all(tmp_dir);
   if (ec) throw FileError(path, "cannot move the export into place: " + ec.message());
 }
+}  // namespace
 
 std::vector<HandPose> PosesFromGltf(const std::string& path, const HandRig& rig, const HandShape& shape,
                                     int* frames_in_file, int* joints_in_file) {
   Assimp::Importer importer;
+  // FBX: the joints as the nodes they are, without assimp's pivot helpers.
+  importer.SetPropertyBool(AI_CONFIG_IMPORT_FBX_PRESERVE_PIVOTS, false);
   const aiScene* scene = importer.ReadFile(path, 0);
   if (scene == nullptr) throw FileError(path, std::string("assimp cannot read it: ") + importer.GetErrorString());
   if (scene->mNumAnimations != 1) throw FileError(path, "not a Sleight export (expected one animation)");

@@ -19,8 +19,16 @@ namespace sleight {
 void WriteGltf(const std::string& path, const HandRig& rig, const UserProfile& profile,
                const std::vector<HandPose>& poses, double fps);
 
-// The poses back from such a file, loaded with assimp (for checking an
-// export; FileError if it is not one of ours).
+// The same scene as FBX 7.4, ASCII (assimp's "fbxa" exporter), for Maya,
+// Unity and MotionBuilder: `path` ending in .fbx. Not binary: the binary
+// FBX of Debian 12's assimp (5.2.5) misses the null records that end each
+// nested list (assimp issue 4686), and no reader takes it. Blender reads
+// only binary FBX: give it the glTF.
+void WriteFbx(const std::string& path, const HandRig& rig, const UserProfile& profile,
+              const std::vector<HandPose>& poses, double fps);
+
+// The poses back from such a file (glTF or FBX), loaded with assimp (for
+// checking an export; FileError if it is not one of ours).
 std::vector<HandPose> PosesFromGltf(const std::string& path, const HandRig& rig, const HandShape& shape,
                                     int* frames_in_file = nullptr, int* joints_in_file = nullptr);
 

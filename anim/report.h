@@ -8,9 +8,11 @@
 
 namespace sleight {
 
-// A line plot of `values` (one per frame) with a title and a y axis from 0.
-Image8 PlotSeries(const std::vector<double>& values, const std::string& title, const std::string& y_label,
-                  int width = 720, int height = 220);
+// A line plot of `values` (one per frame) with a title, a y axis from 0
+// with labelled ticks and its unit ("degrees"), and an x axis with labelled
+// ticks and its unit ("frame (30 fps)").
+Image8 PlotSeries(const std::vector<double>& values, const std::string& title, const std::string& y_unit,
+                  const std::string& x_unit, int width = 720, int height = 240);
 
 struct ReportSection {
   std::string heading;

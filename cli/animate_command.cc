@@ -105,20 +105,22 @@ int RunAnimate(int argc, char** argv) {
 }
 
 int RunExport(int argc, char** argv) {
-  CLI::App app("Export a track: BVH motion, glTF with the skinned hand and an animation, CSV of the 26 parameters.", "sleight export");
-  std::string track_path, profile_dir, bvh, csv, gltf, landmarks;
+  CLI::App app("Export a track: BVH motion, glTF or FBX with the skinned hand and an animation, CSV of the 26 parameters.", "sleight export");
+  std::string track_path, profile_dir, bvh, csv, gltf, fbx, landmarks;
   app.add_option("track", track_path, "The track file (sleight track)")->required();
   app.add_option("--profile", profile_dir, "The user profile folder (the skeleton's shape)")->required();
   app.add_option("--bvh", bvh, "Write BVH motion (centimetres, the camera's frame)");
   app.add_option("--csv", csv, "Write the 26 parameters per frame as CSV");
   app.add_option("--gltf", gltf, "Write glTF 2.0 (.gltf with its .bin, or .glb): the skinned hand and its animation");
+  app.add_option("--fbx", fbx, "Write FBX (ASCII 7.4): the skinned hand and its animation, for Maya and Unity");
   app.add_option("--landmarks", landmarks, "Write the 21 MediaPipe keypoints per frame as JSON (pixels and metres)");
   return RunCommand(app, argc, argv, [&] {
-    if (bvh.empty() && csv.empty() && gltf.empty() && landmarks.empty())
-      throw OptionError("export: give --bvh, --gltf, --csv and/or --landmarks");
+    if (bvh.empty() && csv.empty() && gltf.empty() && fbx.empty() && landmarks.empty())
+      throw OptionError("export: give --bvh, --gltf, --fbx, --csv and/or --landmarks");
     if (!gltf.empty() && fs::path(gltf).extension() != ".gltf" && fs::path(gltf).extension() != ".glb")
       throw OptionError("--gltf: the file must end in .gltf or .glb");
-    for (const std::string& path : {bvh, csv, gltf, landmarks})
+    if (!fbx.empty() && fs::path(fbx).extension() != ".fbx") throw OptionError("--fbx: the file must end in .fbx");
+    for (const std::string& path : {bvh, csv, gltf, fbx, landmarks})
       if (!path.empty()) CheckWritable(path);
     const TrackResult track = ReadTrack(track_path);
     const UserProfile profile = UserProfile::Read(profile_dir);
@@ -126,13 +128,21 @@ int RunExport(int argc, char** argv) {
         track.provenance["hand"].get<std::string>() != SideName(profile.hand))
       throw FileError(track_path, "made for a " + track.provenance["hand"].get<std::string>() +
                                       " hand; the profile is a " + SideName(profile.hand) + " hand");
-    if (!csv.empty()) WriteFileAtomically(csv, TrackCsv(track));
+    // Every output made in memory before any is written: a failure or a
+    // kill while computing leaves the old files as they were, not some new
+    // and some old (#18 item 7). The glTF and FBX, which assimp writes itself, last.
     const HandRig rig = RigFor(profile);
-    if (!bvh.empty()) WriteFileAtomically(bvh, BvhText(MakeBvh(rig, profile.shape, TrackPoses(track), track.fps)));
+    const std::string csv_text = csv.empty() ? "" : TrackCsv(track);
+    const std::string bvh_text = bvh.empty() ? "" : BvhText(MakeBvh(rig, profile.shape, TrackPoses(track), track.fps));
+    const Json landmarks_json = landmarks.empty() ? Json() : LandmarksJson(track, rig, profile.shape);
+    if (!csv.empty()) WriteFileAtomically(csv, csv_text);
+    if (!bvh.empty()) WriteFileAtomically(bvh, bvh_text);
+    if (!landmarks.empty()) WriteJsonFile(landmarks, landmarks_json);
     if (!gltf.empty()) WriteGltf(gltf, rig, profile, TrackPoses(track), track.fps);
-    if (!landmarks.empty()) WriteJsonFile(landmarks, LandmarksJson(track, rig, profile.shape));
-    std::printf("export: %zu frames%s%s%s%s\n", track.frames.size(), bvh.empty() ? "" : (" -> " + bvh).c_str(),
-                gltf.empty() ? "" : (" -> " + gltf).c_str(), csv.empty() ? "" : (" -> " + csv).c_str(),
+    if (!fbx.empty()) WriteFbx(fbx, rig, profile, TrackPoses(track), track.fps);
+    std::printf("export: %zu frames%s%s%s%s%s\n", track.frames.size(), bvh.empty() ? "" : (" -> " + bvh).c_str(),
+                gltf.empty() ? "" : (" -> " + gltf).c_str(), fbx.empty() ? "" : (" -> " + fbx).c_str(),
+                csv.empty() ? "" : (" -> " + csv).c_str(),
                 landmarks.empty() ? "" : (" -> " + landmarks).c_str());
     return 0;
   });

@@ -126,7 +126,8 @@ void TrackAndReport(const HandRig& rig, const FitProfileResult& fitted, const fs
                FormatNumber(std::round(p.joint_rms_deg * 100) / 100) + " degrees over all frames</td></tr>";
     std::printf("accuracy %.3f; joint angles RMS %.2f degrees\n", c.accuracy(), p.joint_rms_deg);
     WriteImage((dir / "joint-error.png").string(),
-               PlotSeries(p.frame_joint_rms_deg, "joint-angle RMS error per frame (degrees)", "frame"));
+               PlotSeries(p.frame_joint_rms_deg, "joint-angle RMS error per frame", "degrees",
+                          "frame (" + FormatNumber(std::round(track.fps)) + " fps)"));
     sections.push_back({"Letters (the paper's figure 7)", Figure7Html(c)});
     sections.push_back({"Joint-angle error over time", "<img src=\"joint-error.png\">"});
   }

@@ -105,7 +105,7 @@ int RunEvalVideo(int argc, char** argv) {
     WriteImage(sheet, LandmarkSheet(video, track, reference, score, 12));
     std::vector<double> series;
     for (double e : score.frame_median) series.push_back(std::max(0.0, e));
-    WriteImage(plot, PlotSeries(series, "median keypoint error per frame (hand sizes)", "frame"));
+    WriteImage(plot, PlotSeries(series, "median keypoint error per frame", "hand sizes", "frame"));
     std::printf("wrote %s and %s\n", sheet.c_str(), plot.c_str());
     if (!report.empty()) WriteJsonFile(report, ScoreJson(score, video, reference_path, track_path));
     return 0;

@@ -210,15 +210,15 @@ int RunClassify(int argc, char** argv) {
   });
 }
 
-void PrintFigure7(const LabelComparison& c) {
+void PrintFigure7(const LabelComparison& c, FILE* out = stdout) {
   const size_t width = 90;
   for (size_t at = 0; at < c.desired.size(); at += width) {
-    std::printf("desired  %s\n", c.desired.substr(at, width).c_str());
-    std::printf("raw      %s\n", c.raw.substr(at, width).c_str());
-    std::printf("filtered %s\n\n", c.filtered.substr(at, width).c_str());
+    std::fprintf(out, "desired  %s\n", c.desired.substr(at, width).c_str());
+    std::fprintf(out, "raw      %s\n", c.raw.substr(at, width).c_str());
+    std::fprintf(out, "filtered %s\n\n", c.filtered.substr(at, width).c_str());
   }
-  std::printf("accuracy %.3f (%ld of %ld frames given a letter); %ld of %ld desired-letter frames recovered\n",
-              c.accuracy(), c.correct, c.labelled, c.recovered, c.desired_letters);
+  std::fprintf(out, "accuracy %.3f (%ld of %ld frames given a letter); %ld of %ld desired-letter frames recovered\n",
+               c.accuracy(), c.correct, c.labelled, c.recovered, c.desired_letters);
 }
 
 int RunTrack(int argc, char** argv) {
@@ -227,10 +227,17 @@ int RunTrack(int argc, char** argv) {
   TrackerOptions options;
   RigOptions rig_options;
   rig_options.AddTo(app);
-  app.add_option("video", video, "The video (anything FFmpeg reads)")->required();
+  app.add_option("video", video,
+                 "The video: a file FFmpeg reads, an image sequence (frames/%06d.png, or a folder of "
+                 "frame-NNNNNN.png), a camera (0, /dev/video0) or a URL")
+      ->required();
   app.add_option("--profile", profile_dir, "The user profile folder (sleight fit): skin colour and hand shape")->required();
   app.add_option("--model", model_path, "The model file (sleight train)")->required();
-  app.add_option("--out", out, "The track file (JSON)")->required();
+  bool stream = false;
+  app.add_option("--out", out, "The track file (JSON); optional with --stream");
+  app.add_flag("--stream", stream,
+               "Print each frame as a JSON line on standard output as soon as it is final (window / 2 + f-min "
+               "frames late); any other text goes to standard error");
   app.add_option("--labels", labels_path, "Desired letters, one line per frame (- for none): prints figure 7");
   app.add_option("--report", report, "Write the figures as JSON");
   app.add_option("--truth", truth_path, "Every frame's true pose (sleight synth sequence --truth): joint-angle error");
@@ -249,8 +256,9 @@ int RunTrack(int argc, char** argv) {
   AddHandChoiceOptions(app, &options);
   return RunCommand(app, argc, argv, [&] {
     options.Check();
+    if (out.empty() && !stream) throw OptionError("--out: the track file is required (or --stream)");
     if (!regions_sheet.empty()) CheckWritable(regions_sheet);
-    CheckWritable(out);
+    if (!out.empty()) CheckWritable(out);
     if (!report.empty()) CheckWritable(report);
     const std::vector<std::string> desired = labels_path.empty() ? std::vector<std::string>{} : ReadLabels(labels_path);
     std::vector<HandPose> truth;
@@ -279,7 +287,7 @@ int RunTrack(int argc, char** argv) {
     // (the container's claim; exact after tracking).
     if (!desired.empty()) {
       CheckLabelsKnown(desired, model.labels, labels_path);
-      const long claimed = VideoReader(video).frame_count();
+      const long claimed = ParseVideoSource(video).kind == VideoSource::kCamera ? 0 : VideoReader(video).frame_count();
       if (claimed > 0 && std::abs(claimed - long(desired.size())) > std::max(2L, claimed / 20))
         throw OptionError("--labels: " + std::to_string(desired.size()) + " labels for " + video + "'s " +
                           std::to_string(claimed) + " frames");
@@ -287,18 +295,28 @@ int RunTrack(int argc, char** argv) {
 
     std::unique_ptr<Progress> bar;
     double observe_seconds = 0;
-    TrackResult track = TrackVideoFile(tracker, video, [&](long done, long expected) {
-      if (!bar) bar = std::make_unique<Progress>("track", expected);
-      bar->Add();
-    }, &observe_seconds);
+    TrackResult track;
+    if (stream) {
+      // Standard output carries the frames alone, each line as soon as it is final.
+      track = TrackVideoStream(tracker, video, [](const TrackResult&, const TrackFrame& frame) {
+        std::fputs((TrackFrameToJson(frame).dump() + "\n").c_str(), stdout);
+        std::fflush(stdout);
+      }, &observe_seconds);
+    } else {
+      track = TrackVideoFile(tracker, video, [&](long done, long expected) {
+        if (!bar) bar = std::make_unique<Progress>("track", expected);
+        bar->Add();
+      }, &observe_seconds);
+    }
     if (bar) bar->Finish();
+    FILE* text = stream ? stderr : stdout;
     const std::vector<TrackFrame>& frames = track.frames;
     track.provenance = {{"video", video}, {"profile", profile_dir}, {"model", model_path},
                         {"hand", SideName(profile.hand)},
                         {"options", {{"window", options.majority_window}, {"f_min", options.f_min},
                                      {"smoothing", options.smoothing}, {"configuration", options.configuration},
                                      {"faces", options.erase_faces}, {"face_interval", options.face_interval},
-                                     {"candidates", options.candidates}}}};
+                                     {"candidates", options.candidates}, {"stream", stream}}}};
     // Everything that can still fail (labels or truth of another length)
     // before anything is written.
     const double observe_fps = frames.size() / std::max(1e-9, observe_seconds);
@@ -321,17 +339,18 @@ int RunTrack(int argc, char** argv) {
       summary["wrist_mm"] = poses->wrist_mm;
       summary["depth_error"] = poses->depth_error;
     }
-    WriteTrack(out, track);
-    std::printf("track: %zu frames, hand in %d, familiar %d, %.0f frames/s (decoding excluded); wrote %s\n",
-                frames.size(), track.frames_with_hand(), track.familiar_frames(), observe_fps, out.c_str());
-    if (labels) PrintFigure7(*labels);
+    if (!out.empty()) WriteTrack(out, track);
+    std::fprintf(text, "track: %zu frames, hand in %d, familiar %d, %.0f frames/s (decoding excluded)%s%s\n",
+                 frames.size(), track.frames_with_hand(), track.familiar_frames(), observe_fps,
+                 out.empty() ? "" : "; wrote ", out.c_str());
+    if (labels) PrintFigure7(*labels, text);
     if (poses)
-      std::printf("joint angles: RMS %.2f degrees over all %zu frames; wrist %.1f mm in the image plane, depth "
-                  "%.1f%% (means)\n", poses->joint_rms_deg, truth.size(), poses->wrist_mm, 100 * poses->depth_error);
+      std::fprintf(text, "joint angles: RMS %.2f degrees over all %zu frames; wrist %.1f mm in the image plane, depth "
+                   "%.1f%% (means)\n", poses->joint_rms_deg, truth.size(), poses->wrist_mm, 100 * poses->depth_error);
     if (!report.empty()) WriteJsonFile(report, summary);
     if (!regions_sheet.empty()) {
       WriteImage(regions_sheet, RegionSheet(video, tracker, track, 12));
-      std::printf("wrote %s\n", regions_sheet.c_str());
+      std::fprintf(text, "wrote %s\n", regions_sheet.c_str());
     }
     return 0;
   });

@@ -28,7 +28,10 @@ TEST_F(FitterTest, RecoversShapeAndPoseOfRenderedPhotos) {
   // The acceptance case: random shape (scale +-15%, fingers +-10%) and wrist,
   // open hand, textured, neutral wall, camera noise. A few seeds of
   // `sleight bench fit`'s ten.
-  for (unsigned seed : {100u, 103u, 106u}) {
+  // One seed under the sanitizers (each fit is about 40 s there).
+  const std::vector<unsigned> seeds =
+      testing::kUnderSanitizers ? std::vector<unsigned>{100u} : std::vector<unsigned>{100u, 103u, 106u};
+  for (unsigned seed : seeds) {
     const SyntheticPhoto photo =
         MakeSyntheticPhoto(rig_, open_, PhotoCamera{}, SyntheticPhotoOptions{}, seed);
     const Segmentation segmentation = SegmentSkin(photo.rgb);

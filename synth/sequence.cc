@@ -240,8 +240,15 @@ void SequenceOptions::Check() const {
   if (word.empty()) throw OptionError("--word: give at least one letter");
   if (word.size() > 1000) throw OptionError("--word: at most 1000 letters");
   const std::vector<std::string>& letters = StaticLetters();
-  for (char c : word) {
-    const std::string letter(1, c);
+  for (size_t i = 0; i < word.size(); ++i) {
+    const char c = word[i];
+    // A multi-byte UTF-8 character is named whole ("ä", not a lone byte).
+    size_t length = 1;
+    while ((static_cast<unsigned char>(c) & 0xC0) == 0xC0 && i + length < word.size() &&
+           (static_cast<unsigned char>(word[i + length]) & 0xC0) == 0x80 && length < 4)
+      ++length;
+    const std::string letter = word.substr(i, length);
+    i += length - 1;
     if (c == 'j' || c == 'z')
       throw OptionError("--word: '" + letter +
                         "' is a moving letter; only the 24 static letters (a-y without "

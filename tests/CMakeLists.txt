@@ -11,3 +11,9 @@ add_dependencies(e2e_tests sleight)
 set_tests_properties(tests/massey_letters_test PROPERTIES LABELS slow COST 1000)
 set_tests_properties(tests/track_cli_test PROPERTIES COST 500)
 set_tests_properties(tests/fit_cli_test PROPERTIES COST 300)
+# The hostile run (scripts/hostile_run.py): every command with a table of
+# bad inputs, from a demo's output; one error line, nothing left or changed.
+find_program(SLEIGHT_PYTHON3 NAMES python3 HINTS /usr/bin REQUIRED)
+add_test(NAME scripts/hostile_run COMMAND ${SLEIGHT_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/hostile_run.py
+         --bin $<TARGET_FILE:sleight>)
+set_tests_properties(scripts/hostile_run PROPERTIES COST 400)

@@ -18,6 +18,7 @@
 #include "util/atomic_file.h"
 #include "util/image_io.h"
 #include "util/json_file.h"
+#include "util/strings.h"
 
 namespace sleight {
 namespace {
@@ -76,6 +77,46 @@ TEST_F(TrackCli, TracksARenderedWordAndPrintsFigure7) {
   for (std::string line; std::getline(labels, line);) ++lines;
   EXPECT_EQ(int(track["frames"].size()), lines);
   EXPECT_EQ(track["frames"][0]["pose"]["format"], "sleight-pose");
+}
+
+TEST_F(TrackCli, ImageSequencesAndTheLiveStream) {
+  // Issue 14 item 6, on files: the frames of the word as an image sequence
+  // (a folder of frame-NNNNNN.png, or its printf pattern), and --stream,
+  // one JSON line a frame on standard output as soon as it is final.
+  const std::string args = " --profile " + Path("prof") + " --model " + Path("model.bin");
+  const Outcome folder = Sleight("track " + Path("frames") + args + " --out " + Path("seq.json") + " --labels " +
+                                 Path("cab.txt"));
+  ASSERT_EQ(folder.exit_code, 0) << folder.output;
+  const Json batch = ReadJsonFile(Path("seq.json"));
+  std::ifstream labels(Path("cab.txt"));
+  int lines = 0;
+  for (std::string line; std::getline(labels, line);) ++lines;
+  ASSERT_EQ(int(batch["frames"].size()), lines);
+  const Outcome pattern = Sleight("track " + Path("frames/frame-%06d.png") + args + " --out " + Path("seq2.json"));
+  ASSERT_EQ(pattern.exit_code, 0) << pattern.output;
+  EXPECT_EQ(ReadJsonFile(Path("seq2.json"))["frames"], batch["frames"]);
+
+  std::string out;
+  // In a subshell, so that RunCommand's own 2>&1 does not undo ours.
+  const int code = testing::RunCommand("(" + testing::SleightBinary() + " track " + Path("frames") + args +
+                                           " --stream 2>" + Path("stream.err") + ")", &out);
+  ASSERT_EQ(code, 0) << ReadFileBytes(Path("stream.err"));
+  const std::vector<std::string> streamed = SplitString(out.substr(0, out.find_last_not_of('\n') + 1), '\n');
+  ASSERT_EQ(int(streamed.size()), lines) << out.substr(0, 500);
+  int same_letter = 0;
+  for (size_t k = 0; k < streamed.size(); ++k) {
+    const Json frame = ParseJson(streamed[k], "line " + std::to_string(k + 1));
+    EXPECT_EQ(frame["index"].get<int>(), int(k));
+    same_letter += frame["letter"] == batch["frames"][k]["letter"];
+  }
+  EXPECT_EQ(same_letter, lines) << "a letter differs from the whole video's";
+  EXPECT_NE(ReadFileBytes(Path("stream.err")).find("track: " + std::to_string(lines) + " frames"), std::string::npos);
+
+  // Sources that are not there: one line naming each.
+  ExpectOneError(Sleight("track " + Path("frames/none-%06d.png") + args + " --stream"), 1, "none-%06d.png");
+  ExpectOneError(Sleight("track " + Path("frames/frame-%s.png") + args + " --stream"), 1, "one %d");
+  ExpectOneError(Sleight("track /dev/video63" + args + " --stream"), 1, "cannot open camera 63");
+  ExpectOneError(Sleight("track " + Path("cab.mp4") + args), 2, "--out");
 }
 
 TEST_F(TrackCli, FitsAndTracksTheHandAndNotTheFaceBesideIt) {
@@ -279,8 +320,9 @@ TEST_F(TrackCli, AnimatesAndExports) {
   EXPECT_TRUE(fs::exists(Path("view/frame-" + std::string(6 - std::to_string(frames - 1).size(), '0') +
                               std::to_string(frames - 1) + ".png")));
   o = Sleight("export " + track + " --profile " + prof + " --bvh " + Path("m.bvh") + " --csv " + Path("m.csv") +
-              " --gltf " + Path("m.glb"));
+              " --gltf " + Path("m.glb") + " --fbx " + Path("m.fbx"));
   ASSERT_EQ(o.exit_code, 0) << o.output;
+  EXPECT_NE(ReadFileBytes(Path("m.fbx")).find("FBXHeaderExtension"), std::string::npos);
   const std::string bvh = ReadFileBytes(Path("m.bvh"));
   EXPECT_NE(bvh.find("Frames: " + std::to_string(frames)), std::string::npos);
   int joints = 0;

@@ -481,6 +481,65 @@ TrackResult TrackVideoFile(const Tracker& tracker, const std::string& path,
   return track;
 }
 
+StreamingSolver::StreamingSolver(const Tracker& tracker, int width, int height, double fps, int history)
+    : tracker_(tracker), width_(width), height_(height), fps_(fps), history_(std::max(0, history)),
+      latency_(tracker.options().majority_window / 2 + tracker.options().f_min) {
+  track_ = tracker.Solve({}, width, height, fps);  // the header: labels, camera, hand
+}
+
+std::vector<TrackFrame> StreamingSolver::Add(FrameObservation observation) {
+  window_.push_back(std::move(observation));
+  std::vector<TrackFrame> out;
+  while (next_ + latency_ < first_ + long(window_.size())) out.push_back(Finalize(next_++));
+  return out;
+}
+
+std::vector<TrackFrame> StreamingSolver::Finish() {
+  std::vector<TrackFrame> out;
+  while (next_ < first_ + long(window_.size())) out.push_back(Finalize(next_++));
+  return out;
+}
+
+TrackFrame StreamingSolver::Finalize(long k) {
+  // Frames older than the history are no longer needed.
+  const long keep_from = std::max(first_, k - history_);
+  window_.erase(window_.begin(), window_.begin() + (keep_from - first_));
+  first_ = keep_from;
+  const long to = std::min(first_ + long(window_.size()), k + latency_ + 1);
+  const std::vector<FrameObservation> part(window_.begin(), window_.begin() + (to - first_));
+  TrackFrame frame = tracker_.Solve(part, width_, height_, fps_).frames[size_t(k - first_)];
+  frame.index = int(k);
+  track_.frames.push_back(frame);
+  return frame;
+}
+
+TrackResult TrackVideoStream(const Tracker& tracker, const std::string& path,
+                             const std::function<void(const TrackResult& track, const TrackFrame& frame)>& emit,
+                             double* observe_seconds) {
+  VideoReader reader(path);
+  StreamingSolver stream(tracker, reader.width(), reader.height(), reader.fps());
+  Image8 rgb;
+  double seconds = 0;
+  long read = 0;
+  std::vector<FaceBox> faces;
+  while (reader.Read(&rgb)) {
+    const auto t0 = std::chrono::steady_clock::now();
+    if (read % tracker.options().face_interval == 0) faces = tracker.DetectFaces(rgb);
+    const std::vector<TrackFrame> final_frames = stream.Add(tracker.Observe(rgb, faces));
+    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    ++read;
+    for (const TrackFrame& f : final_frames) emit(stream.track(), f);
+  }
+  for (const TrackFrame& f : stream.Finish()) emit(stream.track(), f);
+  if (observe_seconds) *observe_seconds = seconds;
+  if (read == 0) throw FileError(path, "no frame could be decoded");
+  TrackResult track = stream.track();
+  if (track.frames_with_hand() == 0)
+    throw FileError(path, "no hand found in any of its " + std::to_string(read) +
+                              " frames (is the profile's skin colour right for this light?)");
+  return track;
+}
+
 namespace {
 
 HandLandmarks LandmarksFromJson(const JsonView& px, const JsonView& m) {
@@ -502,19 +561,21 @@ HandLandmarks LandmarksFromJson(const JsonView& px, const JsonView& m) {
 
 }  // namespace
 
+Json TrackFrameToJson(const TrackFrame& f) {
+  Json frame{{"index", f.index}, {"found", f.found}, {"raw", f.raw}, {"letter", f.letter},
+             {"familiar", f.familiar}, {"distance", f.distance},
+             {"circle", {f.circle.cx, f.circle.cy, f.circle.radius}}, {"pose", PoseToJson(f.pose)}};
+  if (f.has_landmarks) {
+    frame["confidence"] = f.confidence;
+    frame["landmarks_px"] = ImagePointsJson(f.landmarks);
+    frame["landmarks_m"] = CameraPointsJson(f.landmarks);
+  }
+  return frame;
+}
+
 void WriteTrack(const std::string& path, const TrackResult& track) {
   Json frames = Json::array();
-  for (const TrackFrame& f : track.frames) {
-    Json frame{{"index", f.index}, {"found", f.found}, {"raw", f.raw}, {"letter", f.letter},
-               {"familiar", f.familiar}, {"distance", f.distance},
-               {"circle", {f.circle.cx, f.circle.cy, f.circle.radius}}, {"pose", PoseToJson(f.pose)}};
-    if (f.has_landmarks) {
-      frame["confidence"] = f.confidence;
-      frame["landmarks_px"] = ImagePointsJson(f.landmarks);
-      frame["landmarks_m"] = CameraPointsJson(f.landmarks);
-    }
-    frames.push_back(frame);
-  }
+  for (const TrackFrame& f : track.frames) frames.push_back(TrackFrameToJson(f));
   const Json j{{"format", "sleight-track"}, {"version", 3}, {"fps", track.fps}, {"width", track.width},
                {"height", track.height}, {"hand", SideName(track.hand)}, {"labels", track.labels},
                {"camera", {{"vertical_fov_deg", track.vertical_fov_deg}, {"cam_from_world", "identity"}}},

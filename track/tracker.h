@@ -154,6 +154,44 @@ class Tracker {
   mutable std::map<std::pair<int, int>, TransitionPlan> plans_;
 };
 
+// Live tracking (issue 14 item 6): observations in, one at a time; each
+// frame out as soon as its decision is final. The majority filter looks
+// majority_window / 2 frames ahead and the minimum transition f_min more,
+// so frame k is final once frame k + latency() has been observed. It is
+// then solved (Tracker::Solve) over the `history` frames before it and
+// the latency's after. Letters equal the whole video's; poses do too,
+// except inside an unfamiliar run longer than the latency, whose far end
+// is not seen yet: the stream holds the last familiar configuration there.
+class StreamingSolver {
+ public:
+  StreamingSolver(const Tracker& tracker, int width, int height, double fps, int history = 60);
+  int latency() const { return latency_; }
+  // The next frame's observation; returns the frames that became final
+  // (none while the first latency() frames come in, then one a frame).
+  std::vector<TrackFrame> Add(FrameObservation observation);
+  // At the end of the input: every frame not yet final.
+  std::vector<TrackFrame> Finish();
+  // Everything emitted so far, as a track (labels, camera, hand).
+  const TrackResult& track() const { return track_; }
+
+ private:
+  TrackFrame Finalize(long k);
+  const Tracker& tracker_;
+  int width_, height_;
+  double fps_;
+  int history_, latency_;
+  std::vector<FrameObservation> window_;  // frames first_ .. first_ + size - 1
+  long first_ = 0, next_ = 0;             // the window's first frame; the next frame to emit
+  TrackResult track_;
+};
+
+// A video (any VideoSource: a camera too) tracked live: `emit` gets each
+// frame as soon as it is final, in order; returns the whole track at the
+// end. FileError as TrackVideoFile.
+TrackResult TrackVideoStream(const Tracker& tracker, const std::string& path,
+                             const std::function<void(const TrackResult& track, const TrackFrame& frame)>& emit,
+                             double* observe_seconds = nullptr);
+
 // Reads every frame of a video, looks for faces every face_interval frames,
 // observes each frame and solves the sequence: what `sleight track` and
 // the demo do. FileError for a video that cannot be
@@ -179,6 +217,8 @@ void EnforceMinimumTransition(std::vector<int>* labels, int f_min);
 void WriteTrack(const std::string& path, const TrackResult& track);
 TrackResult ReadTrack(const std::string& path);  // FileError naming the file and key
 TrackResult TrackFromJson(const JsonView& j);
+// One frame as track.json holds it (what `track --stream` prints a line of).
+Json TrackFrameToJson(const TrackFrame& frame);
 
 // A contact sheet of `tiles` evenly spaced frames of the video with the hand
 // regions drawn on them (DrawRegions) and each frame's letter: what the

@@ -68,6 +68,7 @@ class SyntheticSequence : public ::testing::Test {
   struct Run {
     std::vector<SequenceFrame> truth;
     TrackResult track;
+    std::vector<FrameObservation> observed;
   };
   // `paint` (optional) draws on each frame before it is tracked.
   Run Track(const std::string& word, uint64_t seed, const TrackerOptions& options = {},
@@ -90,6 +91,7 @@ class SyntheticSequence : public ::testing::Test {
       observed.push_back(tracker.Observe(rgb, faces));
     });
     run.track = tracker.Solve(observed, s.width, s.height, s.fps);
+    run.observed = std::move(observed);
     return run;
   }
   static std::vector<std::string> Labels(const std::vector<SequenceFrame>& truth) {
@@ -114,7 +116,10 @@ UserProfile* SyntheticSequence::profile_ = nullptr;
 TrackModel* SyntheticSequence::model_ = nullptr;
 
 TEST_F(SyntheticSequence, SpelledWordsAreTrackedWithinTheAcceptance) {
-  for (const char* word : {"today", "vowel", "shrimp"}) {
+  // One word under the sanitizers: the same code on other letters.
+  const std::vector<std::string> words =
+      testing::kUnderSanitizers ? std::vector<std::string>{"today"} : std::vector<std::string>{"today", "vowel", "shrimp"};
+  for (const std::string& word : words) {
     SCOPED_TRACE(word);
     const Run run = Track(word, testing::kTestSeed + 99);
     ASSERT_EQ(run.track.frames.size(), run.truth.size());
@@ -273,6 +278,40 @@ TEST_F(SyntheticSequence, FiltersMatter) {
       EXPECT_EQ(frames[k - 1].letter, frames[k].letter) << "abrupt change at frame " << k;
     }
   }
+}
+
+TEST_F(SyntheticSequence, StreamedFramesAreFinalAfterTheLatencyAndMatchTheWholeVideo) {
+  // Issue 14 item 6: live tracking. Each frame comes out window / 2 + f_min
+  // frames after it went in, with the letter the whole video gives it and
+  // nearly the same pose.
+  const Run run = Track("today", testing::kTestSeed + 11);
+  const CollisionChecker checker(*rig_, profile_->shape);
+  const Tracker tracker(*model_, PoseLibrary::Builtin(), checker, profile_->skin);
+  StreamingSolver stream(tracker, 640, 480, 30);
+  EXPECT_EQ(stream.latency(), TrackerOptions{}.majority_window / 2 + TrackerOptions{}.f_min);
+  std::vector<TrackFrame> out;
+  for (size_t k = 0; k < run.observed.size(); ++k) {
+    const std::vector<TrackFrame> now = stream.Add(run.observed[k]);
+    // Nothing for the first `latency` frames, then exactly one: frame k - latency.
+    ASSERT_EQ(now.size(), k < size_t(stream.latency()) ? 0u : 1u) << k;
+    for (const TrackFrame& f : now) {
+      EXPECT_EQ(f.index, int(k) - stream.latency());
+      out.push_back(f);
+    }
+  }
+  for (const TrackFrame& f : stream.Finish()) out.push_back(f);
+  ASSERT_EQ(out.size(), run.track.frames.size());
+  int close = 0;
+  double worst_mm = 0;
+  for (size_t k = 0; k < out.size(); ++k) {
+    EXPECT_EQ(out[k].letter, run.track.frames[k].letter) << "frame " << k;
+    const double mm = 1000 * glm::distance(out[k].pose.translation_m, run.track.frames[k].pose.translation_m);
+    worst_mm = std::max(worst_mm, mm);
+    close += mm < 2;
+  }
+  EXPECT_GE(close, int(0.9 * out.size())) << "worst " << worst_mm << " mm";
+  EXPECT_EQ(stream.track().frames.size(), out.size());
+  EXPECT_EQ(stream.track().labels, model_->labels);
 }
 
 TEST_F(SyntheticSequence, TrackFilesRoundTrip) {

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <opencv2/imgproc.hpp>
@@ -42,14 +43,82 @@ int RotateCodeForDisplayAngle(double counter_clockwise_deg) {
 
 }  // namespace
 
-VideoReader::VideoReader(const std::string& path) : impl_(std::make_unique<Impl>()), path_(path) {
+VideoSource ParseVideoSource(const std::string& path) {
+  VideoSource source;
+  const bool digits = !path.empty() && path.size() <= 3 && path.find_first_not_of("0123456789") == std::string::npos;
+  const std::string device = "/dev/video";
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) throw FileError(path, "no such video file");
+  if (digits || (path.rfind(device, 0) == 0 && path.size() > device.size() && path.size() <= device.size() + 3 &&
+                 path.find_first_not_of("0123456789", device.size()) == std::string::npos)) {
+    source.kind = VideoSource::kCamera;
+    source.camera = std::stoi(digits ? path : path.substr(device.size()));
+  } else if (path.find("://") != std::string::npos) {
+    source.kind = VideoSource::kUrl;
+  } else if (path.find('%') != std::string::npos) {
+    source.kind = VideoSource::kSequence;
+    source.pattern = path;
+  } else if (std::filesystem::is_directory(path, ec)) {
+    // A folder of frames as `animate --out DIR` and `synth sequence --frames` write them.
+    source.kind = VideoSource::kSequence;
+    source.pattern = (std::filesystem::path(path) / "frame-%06d.png").string();
+  } else {
+    source.kind = VideoSource::kFile;
+  }
+  return source;
+}
+
+namespace {
+// The first frame of an image sequence: OpenCV starts at the first of
+// indices 0 to 4 that exists.
+bool SequenceHasAFrame(const std::string& pattern) {
+  for (int first = 0; first < 5; ++first) {
+    char name[4096];
+    if (std::snprintf(name, sizeof name, pattern.c_str(), first) < 0) return false;
+    std::error_code ec;
+    if (std::filesystem::is_regular_file(name, ec)) return true;
+  }
+  return false;
+}
+}  // namespace
+
+VideoReader::VideoReader(const std::string& path) : impl_(std::make_unique<Impl>()), path_(path) {
   // FFmpeg's own complaints about a damaged file would precede our one
   // clear line; keep them quiet unless the user asks for them.
   setenv("OPENCV_FFMPEG_LOGLEVEL", "-8", 0);
-  if (!impl_->capture.open(path, cv::CAP_FFMPEG) || !impl_->capture.isOpened())
-    throw FileError(path, "cannot decode this video (not a video, damaged, or an unsupported codec)");
+  source_ = ParseVideoSource(path);
+  std::error_code ec;
+  switch (source_.kind) {
+    case VideoSource::kFile:
+      if (!std::filesystem::is_regular_file(path, ec)) throw FileError(path, "no such video file");
+      if (!impl_->capture.open(path, cv::CAP_FFMPEG) || !impl_->capture.isOpened())
+        throw FileError(path, "cannot decode this video (not a video, damaged, or an unsupported codec)");
+      break;
+    case VideoSource::kSequence: {
+      // Only "%d"-style patterns: anything else in a printf format is refused.
+      const size_t percent = source_.pattern.find('%');
+      const size_t d = source_.pattern.find('d', percent);
+      if (d == std::string::npos || source_.pattern.find('%', percent + 1) != std::string::npos ||
+          source_.pattern.find_first_not_of("0123456789", percent + 1) != d)
+        throw FileError(path, "an image sequence is a pattern with one %d or %0Nd, such as frames/%06d.png");
+      if (!SequenceHasAFrame(source_.pattern)) throw FileError(path, "no frame of this image sequence exists");
+      if (!impl_->capture.open(source_.pattern, cv::CAP_IMAGES) || !impl_->capture.isOpened())
+        throw FileError(path, "cannot read this image sequence");
+      break;
+    }
+    case VideoSource::kCamera:
+      // Checked first: OpenCV would print its own warning for a missing device.
+      if (!std::filesystem::exists("/dev/video" + std::to_string(source_.camera), ec))
+        throw FileError(path, "cannot open camera " + std::to_string(source_.camera) + " (no /dev/video" +
+                                  std::to_string(source_.camera) + ")");
+      if (!impl_->capture.open(source_.camera, cv::CAP_V4L2) || !impl_->capture.isOpened())
+        throw FileError(path, "cannot open camera " + std::to_string(source_.camera) + " (/dev/video" +
+                                  std::to_string(source_.camera) + ": no such device, or in use)");
+      break;
+    case VideoSource::kUrl:
+      if (!impl_->capture.open(path, cv::CAP_FFMPEG) || !impl_->capture.isOpened())
+        throw FileError(path, "cannot open this stream");
+      break;
+  }
   impl_->capture.set(cv::CAP_PROP_ORIENTATION_AUTO, 0);
   impl_->rotate_code = RotateCodeForDisplayAngle(impl_->capture.get(cv::CAP_PROP_ORIENTATION_META));
   // The size of the frames upright (a phone video's display matrix turns
@@ -61,7 +130,8 @@ VideoReader::VideoReader(const std::string& path) : impl_(std::make_unique<Impl>
   height_ = impl_->bgr.rows;
   const double fps = impl_->capture.get(cv::CAP_PROP_FPS);
   fps_ = fps > 0 && fps < 1000 ? fps : 30;
-  frame_count_ = std::max(0L, long(impl_->capture.get(cv::CAP_PROP_FRAME_COUNT)));
+  // A camera or a stream has no length; a file's and a sequence's is claimed.
+  frame_count_ = live() ? 0 : std::max(0L, long(impl_->capture.get(cv::CAP_PROP_FRAME_COUNT)));
   if (width_ <= 0 || height_ <= 0) throw FileError(path, "cannot decode this video (no frame size)");
 }
 

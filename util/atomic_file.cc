@@ -12,6 +12,8 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
+#include <set>
 
 #include "util/error.h"
 
@@ -39,7 +41,24 @@ bool IsRunning(pid_t pid) {
 }
 }  // namespace
 
-int RemoveStaleTemporaries(const std::string& dir) {
+int RemoveStaleTemporariesOf(const std::string& path) {
+  // Once per folder and process: a folder of 10,000 frames is scanned once,
+  // not once a frame.
+  static std::mutex mutex;
+  static std::set<std::string> cleaned;
+  const fs::path p(path);
+  std::error_code ec;
+  const std::string dir = fs::weakly_canonical(p.parent_path().empty() ? fs::path(".") : p.parent_path(), ec).string();
+  {
+    const std::lock_guard<std::mutex> lock(mutex);
+    if (!cleaned.insert(dir).second) return 0;
+  }
+  // Not our own pid's: another thread of this run may be writing one (an
+  // image writer holds no lock on its temporary).
+  return RemoveStaleTemporaries(dir, /*own_pid_is_stale=*/false);
+}
+
+int RemoveStaleTemporaries(const std::string& dir, bool own_pid_is_stale) {
   std::error_code ec;
   int removed = 0;
   for (const auto& entry : fs::directory_iterator(dir, ec)) {
@@ -56,10 +75,14 @@ int RemoveStaleTemporaries(const std::string& dir) {
     // folder. The pid covers the instant between its creation and locking;
     // our own pid is a killed run's in a container, where every run is pid 1.
     const pid_t pid = pid_t(std::stol(pid_text));
-    if (pid != ::getpid() && IsRunning(pid)) continue;
-    const int fd = ::open(entry.path().c_str(), O_RDONLY | O_CLOEXEC);
+    if (pid == ::getpid() ? !own_pid_is_stale : IsRunning(pid)) continue;
+    // A temporary folder (".NAME.tmpPID_N.EXT.d": the glTF export's) goes
+    // whole; a link goes alone, never what it points to.
+    const bool folder = entry.is_directory(ec) && !entry.is_symlink(ec);
+    const int fd = ::open(entry.path().c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW);
     if (fd < 0) continue;
-    if (::flock(fd, LOCK_EX | LOCK_NB) == 0) removed += fs::remove(entry.path(), ec);
+    if (::flock(fd, LOCK_EX | LOCK_NB) == 0)
+      removed += folder ? fs::remove_all(entry.path(), ec) > 0 : fs::remove(entry.path(), ec);
     ::close(fd);
   }
   return removed;
@@ -104,6 +127,7 @@ void WriteAtomically(const std::string& requested,
     write(path);
     return;
   }
+  RemoveStaleTemporariesOf(path);  // a killed earlier run's, in this folder
   const std::string tmp = TemporaryPathFor(path);
   try {
     write(tmp);

@@ -14,9 +14,15 @@ std::string TemporaryPathFor(const std::string& path);
 
 // Removes the temporary files of WriteFileAtomically in `dir` that a killed
 // process left: those no writer holds locked (and whose pid, in the name,
-// runs no other process here). Returns how many. A resumed job calls it on
-// its output folder.
-int RemoveStaleTemporaries(const std::string& dir);
+// runs no other process here), and their temporary folders (".NAME.tmp
+// PID_N.EXT.d"). Returns how many. A resumed job calls it on its output
+// folder; every command that writes a file calls it on the file's folder.
+// With `own_pid_is_stale` false, never those named with this process's pid.
+int RemoveStaleTemporaries(const std::string& dir, bool own_pid_is_stale = true);
+// The stale temporaries in `path`'s folder, the first time this process
+// writes there: WriteAtomically and every other writer of ours call it
+// before writing, so a killed run's leftovers go with the next run's output.
+int RemoveStaleTemporariesOf(const std::string& path);
 
 // Calls write(tmp_path) and renames tmp_path to path. If write throws, or the
 // rename fails, the temporary file is removed and a FileError names `path`.

@@ -11,6 +11,7 @@
 #include <atomic>
 #include <chrono>
 #include <filesystem>
+#include <fstream>
 #include <thread>
 
 #include "tests/support/test_support.h"
@@ -89,6 +90,25 @@ TEST(AtomicFile, RemovesOnlyTheTemporariesOfDeadWriters) {
   EXPECT_EQ(RemoveStaleTemporaries("/nonexistent-dir"), 0);
 }
 
+TEST(AtomicFile, AWriteTakesAwayAKilledRunsLeftoversInItsFolder) {
+  // #18 item 7: a killed animate left ".NAME.tmpPID_0.mp4", a killed export
+  // ".m.tmpPID_2.glb.d/". The next write into that folder removes them.
+  const std::string dir = testing::TempDir("atomic-leftovers");
+  const pid_t child = ::fork();
+  if (child == 0) ::_exit(0);
+  ::waitpid(child, nullptr, 0);
+  const std::string pid = std::to_string(child);
+  fs::create_directories(dir + "/.m.tmp" + pid + "_2.glb.d");
+  WriteFileAtomically(dir + "/.m.tmp" + pid + "_2.glb.d/m.glb", "half");
+  std::ofstream(dir + "/.s.tmp" + pid + "_0.mp4") << "half";
+  std::ofstream(dir + "/.mine.tmp" + std::to_string(::getpid()) + "_9.png") << "another thread's";
+  WriteFileAtomically(dir + "/out.json", "{}");
+  EXPECT_FALSE(fs::exists(dir + "/.m.tmp" + pid + "_2.glb.d"));
+  EXPECT_FALSE(fs::exists(dir + "/.s.tmp" + pid + "_0.mp4"));
+  EXPECT_TRUE(fs::exists(dir + "/.mine.tmp" + std::to_string(::getpid()) + "_9.png"));  // this run's: kept
+  EXPECT_EQ(FilesIn(dir), 2u);
+}
+
 // While WriteFileAtomically writes, and until it renames, its temporary is
 // locked: a resumed run started beside it cannot take it.
 TEST(AtomicFile, TemporaryIsLockedWhileWritten) {
@@ -132,6 +152,47 @@ TEST(AtomicFile, CheckWritable) {
   const std::string dir = testing::TempDir("atomic");
   EXPECT_NO_THROW(CheckWritable(dir + "/x.png"));
   EXPECT_THROW(CheckWritable(dir), FileError);  // a folder
+  EXPECT_EQ(FilesIn(dir), 0u);                  // the probe file is gone
+  // Permission bits are not enough (#18 item 9): as root every access()
+  // check passes, yet no file can be made in /proc. The check makes one.
+  const std::string in_proc = testing::ErrorOf([] { CheckWritable("/proc/sleight-output.json"); });
+  EXPECT_NE(in_proc.find("/proc/sleight-output.json: cannot write"), std::string::npos) << in_proc;
+  // Output folders: an existing one, or a new one in an existing parent.
+  EXPECT_NO_THROW(CheckWritableFolder(dir));
+  EXPECT_NO_THROW(CheckWritableFolder(dir + "/new"));
+  EXPECT_NE(testing::ErrorOf([&] { CheckWritableFolder(dir + "/no/such"); }).find("folder " + dir + "/no does not exist"),
+            std::string::npos);
+  EXPECT_FALSE(fs::exists(dir + "/new"));
+  WriteFileAtomically(dir + "/file", "x");
+  EXPECT_NE(testing::ErrorOf([&] { CheckWritableFolder(dir + "/file"); }).find("exists and is not a folder"),
+            std::string::npos);
+  EXPECT_THROW(CheckWritableFolder("/proc/sleight-db"), FileError);
+}
+
+TEST(AtomicFile, FolderLockIsHeldByOneJobAtATime) {
+  const std::string dir = testing::TempDir("lock");
+  {
+    const FolderLock held(dir, ".lock");
+    // Another process asks for the same lock: refused, naming our pid.
+    const pid_t child = ::fork();
+    if (child == 0) {
+      int status = 3;
+      try {
+        const FolderLock second(dir, ".lock");
+        status = 1;
+      } catch (const FileError& e) {
+        status = std::string(e.what()).find("another run (pid " + std::to_string(::getppid()) + ")") !=
+                         std::string::npos ? 0 : 2;
+      }
+      ::_exit(status);
+    }
+    int status = -1;
+    ::waitpid(child, &status, 0);
+    EXPECT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 0) << "1: the second lock was granted; 2: the message did not name the holder";
+  }
+  // Released when the holder goes: the next one gets it.
+  EXPECT_NO_THROW(FolderLock(dir, ".lock"));
 }
 
 TEST(AtomicFile, WritesThroughLinksAndIntoDevicesAndFifos) {

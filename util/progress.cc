@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <exception>
 
 namespace sleight {
 namespace {
@@ -26,9 +27,23 @@ void Progress::SetEnabled(bool enabled) { g_enabled = enabled; }
 Progress::Progress(std::string label, long total, std::FILE* out)
     : label_(std::move(label)), total_(std::max(total, 1L)), out_(out),
       tty_(::isatty(fileno(out)) != 0), start_(std::chrono::steady_clock::now()),
-      last_draw_(start_) {}
+      last_draw_(start_), exceptions_at_start_(std::uncaught_exceptions()) {}
 
-Progress::~Progress() { Finish(); }
+Progress::~Progress() {
+  if (std::uncaught_exceptions() <= exceptions_at_start_) {
+    Finish();
+    return;
+  }
+  // Unwinding from an error: no "done" line before the error's own (#18
+  // item 9); on a terminal, the half-drawn bar is erased.
+  std::lock_guard lock(mutex_);
+  if (finished_) return;
+  finished_ = true;
+  if (g_enabled && tty_ && drawn_) {
+    std::fprintf(out_, "\r\033[K");
+    std::fflush(out_);
+  }
+}
 
 void Progress::Add(long done) {
   done_ += done;
@@ -45,11 +60,15 @@ void Progress::Finish() {
   std::lock_guard lock(mutex_);
   if (finished_) return;
   finished_ = true;
+  // Work that ended before its estimate (a fit that converged within its
+  // evaluation budget) is done: the last line says so, not "53%".
+  if (done_.load() > 0) total_ = std::min(total_, done_.load());
   Draw(true);
 }
 
 void Progress::Draw(bool final) {
   if (!g_enabled) return;
+  drawn_ = true;
   const long done = std::min(done_.load(), total_);
   const double elapsed =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();

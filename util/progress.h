@@ -14,8 +14,11 @@ class Progress {
  public:
   // `total` units of work, shown as `label`; writes to `out` (stderr).
   Progress(std::string label, long total, std::FILE* out = stderr);
+  // Finish(), unless an exception is unwinding: then nothing is printed
+  // (the error is the one line), and a terminal's bar is erased.
   ~Progress();
   void Add(long done = 1);
+  // The last line, "done in"; work that ended early counts as all done.
   void Finish();
   // Turns progress output off (tests, --quiet).
   static void SetEnabled(bool enabled);
@@ -30,6 +33,8 @@ class Progress {
   std::mutex mutex_;
   std::chrono::steady_clock::time_point start_, last_draw_;
   bool finished_ = false;
+  bool drawn_ = false;           // something was printed
+  int exceptions_at_start_ = 0;  // std::uncaught_exceptions() when made
 };
 
 }  // namespace sleight

@@ -10,6 +10,17 @@ namespace sleight::testing {
 // The one seed every test's randomness starts from (COLMAP's gtest_main habit).
 constexpr uint32_t kTestSeed = 20261212;
 
+// Whether this build runs under AddressSanitizer and UBSan (./build.sh
+// sanitize). Tests that repeat one code path on many inputs (three fits
+// where one exercises every line) take fewer there: the sanitizers look
+// for memory and UB errors on the paths, and the normal build checks the
+// figures on all the inputs.
+#ifdef SLEIGHT_SANITIZED
+constexpr bool kUnderSanitizers = true;
+#else
+constexpr bool kUnderSanitizers = false;
+#endif
+
 // A fresh empty folder under the system's temp dir, removed at exit.
 std::string TempDir(const std::string& tag);
 

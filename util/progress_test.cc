@@ -1,0 +1,59 @@
+#include "util/progress.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <stdexcept>
+#include <string>
+
+namespace sleight {
+namespace {
+
+std::string Contents(std::FILE* f) {
+  std::rewind(f);
+  std::string text;
+  char buffer[256];
+  for (size_t n; (n = std::fread(buffer, 1, sizeof buffer, f)) > 0;) text.append(buffer, n);
+  return text;
+}
+
+// The tests' main turns progress off; these turn it on for themselves.
+struct ProgressOn {
+  ProgressOn() { Progress::SetEnabled(true); }
+  ~ProgressOn() { Progress::SetEnabled(false); }
+};
+
+TEST(Progress, WorkThatEndsEarlyIsAllDone) {
+  const ProgressOn on;
+  // #18 item 10: a fit that converged in 53% of its evaluation budget
+  // ended on "53% done".
+  std::FILE* out = std::tmpfile();
+  {
+    Progress bar("fit", 100, out);
+    bar.Add(53);
+    bar.Finish();
+  }
+  EXPECT_EQ(Contents(out).rfind("fit: 53/53 (100%)", 0), 0u) << Contents(out);
+  std::fclose(out);
+}
+
+TEST(Progress, AnErrorIsNotPrecededByADoneLine) {
+  const ProgressOn on;
+  // #18 item 9: a command that failed at once printed "fit: 0/16000 (0%)
+  // done in 0s" before its one error line.
+  std::FILE* out = std::tmpfile();
+  try {
+    Progress bar("fit", 16000, out);
+    throw std::runtime_error("the photo is corrupt");
+  } catch (const std::runtime_error&) {
+  }
+  EXPECT_EQ(Contents(out), "");
+  {
+    Progress bar("fit", 16000, out);  // the same without the error: its line
+  }
+  EXPECT_NE(Contents(out).find("fit: 0/16000 (0%)"), std::string::npos) << Contents(out);
+  std::fclose(out);
+}
+
+}  // namespace
+}  // namespace sleight
