@@ -15,6 +15,7 @@ option(SLEIGHT_BUILD_BENCH "Build the benchmarks behind `sleight bench`" ON)
 option(SLEIGHT_UNITY_BUILD "Compile each folder's sources in a few unity files (about half the build time; OFF for quick rebuilds of one file)" ON)
 option(SLEIGHT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SLEIGHT_FUZZ "Build the fuzz targets with libFuzzer (clang; implies SLEIGHT_SANITIZE)" OFF)
+option(SLEIGHT_FUZZ_REPLAY "Without SLEIGHT_FUZZ: build the fuzz targets as corpus replays and test them (.ci/run turns this off: its sanitized build replays every corpus)" ON)
 
 if(SLEIGHT_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")

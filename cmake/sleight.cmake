@@ -79,7 +79,7 @@ endfunction()
 # CTest test FOLDER/NAME_fuzz runs the whole corpus, so that an input that
 # once crashed, kept there, fails the suite if the crash comes back.
 function(sleight_add_fuzzer folder name)
-  if(NOT SLEIGHT_FUZZ AND NOT SLEIGHT_BUILD_TESTS)
+  if(NOT SLEIGHT_FUZZ AND (NOT SLEIGHT_BUILD_TESTS OR NOT SLEIGHT_FUZZ_REPLAY))
     return()
   endif()
   cmake_parse_arguments(ARG "" "" "DEPS" ${ARGN})

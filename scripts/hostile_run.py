@@ -213,7 +213,7 @@ def main():
     base, x = f"{work}/base", f"{work}/bad"
     start = time.time()
     if not os.path.exists(f"{base}/report.html"):
-        code, err, _ = run(binary, ["demo", "--out", base])
+        code, err, _ = run(binary, ["demo", "--word", "ab", "--out", base])
         if code != 0:
             sys.exit(f"hostile_run: the demo failed ({code}): {err.strip()}")
     shutil.rmtree(x, ignore_errors=True)
