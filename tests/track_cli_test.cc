@@ -250,6 +250,18 @@ TEST_F(TrackCli, BadInputGetsOneErrorLine) {
     WriteFileAtomically(Path("half.avi"), avi.substr(0, avi.size() / 2));
   }
   ExpectOneError(Sleight("track " + Path("half.avi") + track_args), 1, "half.avi: ends after");
+  {
+    // Streamed, what was tracked before the cut is kept: its frames come
+    // out, then the one error line (issue 14, bad input).
+    std::string out;
+    const int code = testing::RunCommand("(" + testing::SleightBinary() + " track " + Path("half.avi") + track_args +
+                                             " --stream 2>" + Path("half.err") + ")", &out);
+    EXPECT_EQ(code, 1);
+    EXPECT_GT(std::count(out.begin(), out.end(), '\n'), 10) << out.substr(0, 300);
+    const std::string err = ReadFileBytes(Path("half.err"));
+    EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+    EXPECT_NE(err.find("half.avi: ends after"), std::string::npos) << err;
+  }
   // A video without a hand: a plain wall.
   {
     cv::VideoWriter writer(Path("wall.avi"), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 30, cv::Size(320, 240));

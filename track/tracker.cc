@@ -522,7 +522,17 @@ TrackResult TrackVideoStream(const Tracker& tracker, const std::string& path,
   double seconds = 0;
   long read = 0;
   std::vector<FaceBox> faces;
-  while (reader.Read(&rgb)) {
+  const auto next = [&] {
+    try {
+      return reader.Read(&rgb);
+    } catch (const FileError&) {
+      // A stream that breaks (a frame of another size, a file cut short):
+      // the frames read so far go out first, then the one error line.
+      for (const TrackFrame& f : stream.Finish()) emit(stream.track(), f);
+      throw;
+    }
+  };
+  while (next()) {
     const auto t0 = std::chrono::steady_clock::now();
     if (read % tracker.options().face_interval == 0) faces = tracker.DetectFaces(rgb);
     const std::vector<TrackFrame> final_frames = stream.Add(tracker.Observe(rgb, faces));

@@ -187,7 +187,9 @@ class StreamingSolver {
 
 // A video (any VideoSource: a camera too) tracked live: `emit` gets each
 // frame as soon as it is final, in order; returns the whole track at the
-// end. FileError as TrackVideoFile.
+// end. FileError as TrackVideoFile; a source that breaks mid-way (a frame
+// of another size, a file cut short) has every frame read so far emitted
+// before its FileError.
 TrackResult TrackVideoStream(const Tracker& tracker, const std::string& path,
                              const std::function<void(const TrackResult& track, const TrackFrame& frame)>& emit,
                              double* observe_seconds = nullptr);
