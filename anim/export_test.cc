@@ -45,6 +45,21 @@ std::vector<HandPose> RandomPoses(int n, uint64_t seed) {
 class BvhTest : public ::testing::Test {
  protected:
   BvhTest() : rig_(LoadDefaultRig(Side::kRight)) { shape_.finger_length[1] = 1.1; shape_.scale = 1.2; }
+  // Each pose read back from an export renders like the pose itself: the
+  // masks overlap with an IoU above `min_iou`.
+  void ExpectRendersAlike(const std::vector<HandPose>& poses, const std::vector<HandPose>& back, double min_iou) {
+    ASSERT_EQ(back.size(), poses.size());
+    Renderer renderer(rig_);
+    for (size_t i = 0; i < poses.size(); ++i) {
+      RenderRequest request;
+      request.shape = shape_;
+      request.camera.intrinsics = IntrinsicsFromFov(160, 120, 30);
+      request.pose = poses[i];
+      const Image8 direct = renderer.Render(request).mask;
+      request.pose = back[i];
+      EXPECT_GT(MaskIoU(direct, renderer.Render(request).mask), min_iou) << "frame " << i;
+    }
+  }
   HandRig rig_;
   HandShape shape_;
 };
@@ -91,16 +106,7 @@ TEST_F(BvhTest, ARenderOfTheExportMatchesTheDirectRender) {
   const std::vector<HandPose> poses = RandomPoses(4, testing::kTestSeed + 2);
   const std::vector<HandPose> back =
       PosesFromBvh(rig_, shape_, ParseBvh(BvhText(MakeBvh(rig_, shape_, poses, 30)), "mem.bvh"), "mem.bvh");
-  Renderer renderer(rig_);
-  for (size_t i = 0; i < poses.size(); ++i) {
-    RenderRequest request;
-    request.shape = shape_;
-    request.camera.intrinsics = IntrinsicsFromFov(160, 120, 30);
-    request.pose = poses[i];
-    const Image8 direct = renderer.Render(request).mask;
-    request.pose = back[i];
-    EXPECT_GT(MaskIoU(direct, renderer.Render(request).mask), 0.995);
-  }
+  ExpectRendersAlike(poses, back, 0.995);
 }
 
 TEST_F(BvhTest, GltfLoadsBackWithTheAnimationAndReRendersTheSame) {
@@ -115,17 +121,9 @@ TEST_F(BvhTest, GltfLoadsBackWithTheAnimationAndReRendersTheSame) {
     const std::vector<HandPose> back = PosesFromGltf(dir + name, rig_, shape_, &frames, &joints);
     EXPECT_EQ(frames, int(poses.size()));
     EXPECT_EQ(joints, kNumJoints);
-    Renderer renderer(rig_);
-    for (size_t i = 0; i < poses.size(); ++i) {
+    for (size_t i = 0; i < poses.size(); ++i)
       for (int d = 0; d < kNumFingerDofs; ++d) EXPECT_NEAR(back[i].angles_deg[d], poses[i].angles_deg[d], 0.05) << d;
-      RenderRequest request;
-      request.shape = shape_;
-      request.camera.intrinsics = IntrinsicsFromFov(160, 120, 30);
-      request.pose = poses[i];
-      const Image8 direct = renderer.Render(request).mask;
-      request.pose = back[i];
-      EXPECT_GT(MaskIoU(direct, renderer.Render(request).mask), 0.99);
-    }
+    ExpectRendersAlike(poses, back, 0.99);
   }
   EXPECT_TRUE(std::filesystem::exists(dir + "/m.bin"));  // the .gltf's buffer beside it
   // A viewer's skinning of the exported mesh (node transforms from the
@@ -192,16 +190,7 @@ TEST_F(BvhTest, FbxLoadsBackWithTheSkeletonAndEveryFrame) {
   const std::vector<HandPose> back = PosesFromGltf(path, rig_, shape_, &frames, &joints);
   EXPECT_EQ(frames, int(poses.size()));
   EXPECT_EQ(joints, kNumJoints);
-  Renderer renderer(rig_);
-  for (size_t i = 0; i < poses.size(); ++i) {
-    RenderRequest request;
-    request.shape = shape_;
-    request.camera.intrinsics = IntrinsicsFromFov(160, 120, 30);
-    request.pose = poses[i];
-    const Image8 direct = renderer.Render(request).mask;
-    request.pose = back[i];
-    EXPECT_GT(MaskIoU(direct, renderer.Render(request).mask), 0.99) << "frame " << i;
-  }
+  ExpectRendersAlike(poses, back, 0.99);
   Assimp::Importer importer;
   const aiScene* scene = importer.ReadFile(path, 0);
   ASSERT_NE(scene, nullptr) << importer.GetErrorString();
