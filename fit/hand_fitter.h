@@ -59,9 +59,10 @@ struct FitResult {
   FitSummary summary;
 };
 
-// Called now and then with the stage, the evaluations so far, and the cost
-// and IoU of the best point found.
-using FitProgress = std::function<void(int stage, int evaluations, double cost, double iou)>;
+// Called now and then with the stage, the evaluations so far, the cost of
+// the best point found and 1 - that cost: the silhouette IoU less the edge
+// term's penalty (a lower bound on the IoU, which is not computed here).
+using FitProgress = std::function<void(int stage, int evaluations, double cost, double score)>;
 
 // `target_mask` is the photo's hand (255) at the photo's resolution; `start`
 // the configuration to start from (the open hand "5" of the library by default).

@@ -5,7 +5,8 @@
 // descends by the better residual and is classified by nearest neighbour at
 // the leaf. Exact nearest neighbour over all samples is the other method.
 //
-// Beyond the paper, and measured in `sleight bench classify`: subspaces may
+// Beyond the paper, and measured in `sleight bench track` (its classifier
+// table, README "Speed"): subspaces may
 // be centred on their members' mean, the search may visit several leaves
 // (best first by residual), and a global PCA may first project every feature
 // to fewer dimensions (which makes both methods faster and, on real photos,

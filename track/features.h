@@ -5,9 +5,12 @@
 // magnitudes of each circle's samples (in-plane rotation).
 //
 // Beyond the paper, the same rings can sample the silhouette itself (a
-// second channel that does not depend on lighting at all), and a few values
-// can describe the hand's absolute orientation in the image (which the
-// rings discard, yet which tells h from u and p from k).
+// second channel that does not depend on lighting at all) and the grey
+// image's detail, a coarse grid can hold the canonical silhouette, and a few
+// values can describe the hand's absolute orientation in the image (which
+// the rings discard, yet which tells h from u and p from k). The default
+// (FeatureOptions::channels) is silhouette + detail + grid + orientation,
+// the paper's grey rings left out: the best measured on real photos.
 #pragma once
 
 #include <string>
