@@ -17,7 +17,7 @@
 #
 # Environment: BUILD_DIR (default build), BUILD_TYPE (default Release),
 # SLEIGHT_CMAKE_ARGS (extra CMake arguments), FUZZ_SECONDS (default 60 per
-# target; .ci/run uses 10), FUZZ_JOBS (default: the number of cores).
+# target; .ci/run uses 8), FUZZ_JOBS (default: the number of cores).
 set -euo pipefail
 cd "$(dirname "$0")"
 action="${1:-build}"
