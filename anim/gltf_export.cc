@@ -129,32 +129,8 @@ void PercentEncodeUris(const std::string& gltf_path) {
   WriteJsonFile(gltf_path, gltf);
 }
 
-}  // namespace
-
-namespace {
-void ExportAnimatedHand(const std::string& path, const char* format, const std::string& format_name,
-                        const HandRig& rig, const UserProfile& profile, const std::vector<HandPose>& poses,
-                        double fps);
-}  // namespace
-
-void WriteGltf(const std::string& path, const HandRig& rig, const UserProfile& profile,
-               const std::vector<HandPose>& poses, double fps) {
-  const std::string ext = fs::path(path).extension().string();
-  if (ext != ".gltf" && ext != ".glb") throw OptionError("--gltf: the file must end in .gltf or .glb");
-  if (poses.empty()) throw OptionError("--gltf: no frames");
-  ExportAnimatedHand(path, ext == ".glb" ? "glb2" : "gltf2", "glTF", rig, profile, poses, fps);
-}
-
-void WriteFbx(const std::string& path, const HandRig& rig, const UserProfile& profile,
-              const std::vector<HandPose>& poses, double fps) {
-  if (fs::path(path).extension() != ".fbx") throw OptionError("--fbx: the file must end in .fbx");
-  if (poses.empty()) throw OptionError("--fbx: no frames");
-  ExportAnimatedHand(path, "fbxa", "FBX", rig, profile, poses, fps);
-}
-
-namespace {
 // The skinned hand and its animation as one scene, written by assimp's
-// exporter `format` ("gltf2", "glb2", "fbx").
+// exporter `format` ("gltf2", "glb2", "fbxa").
 void ExportAnimatedHand(const std::string& path, const char* format, const std::string& format_name,
                         const HandRig& rig, const UserProfile& profile, const std::vector<HandPose>& poses,
                         double fps) {
@@ -232,6 +208,21 @@ void ExportAnimatedHand(const std::string& path, const char* format, const std::
   if (ec) throw FileError(path, "cannot move the export into place: " + ec.message());
 }
 }  // namespace
+
+void WriteGltf(const std::string& path, const HandRig& rig, const UserProfile& profile,
+               const std::vector<HandPose>& poses, double fps) {
+  const std::string ext = fs::path(path).extension().string();
+  if (ext != ".gltf" && ext != ".glb") throw OptionError("--gltf: the file must end in .gltf or .glb");
+  if (poses.empty()) throw OptionError("--gltf: no frames");
+  ExportAnimatedHand(path, ext == ".glb" ? "glb2" : "gltf2", "glTF", rig, profile, poses, fps);
+}
+
+void WriteFbx(const std::string& path, const HandRig& rig, const UserProfile& profile,
+              const std::vector<HandPose>& poses, double fps) {
+  if (fs::path(path).extension() != ".fbx") throw OptionError("--fbx: the file must end in .fbx");
+  if (poses.empty()) throw OptionError("--fbx: no frames");
+  ExportAnimatedHand(path, "fbxa", "FBX", rig, profile, poses, fps);
+}
 
 std::vector<HandPose> PosesFromGltf(const std::string& path, const HandRig& rig, const HandShape& shape,
                                     int* frames_in_file, int* joints_in_file) {

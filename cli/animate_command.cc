@@ -132,14 +132,15 @@ int RunExport(int argc, char** argv) {
     // kill while computing leaves the old files as they were, not some new
     // and some old (#18 item 7). The glTF and FBX, which assimp writes itself, last.
     const HandRig rig = RigFor(profile);
+    const std::vector<HandPose> poses = TrackPoses(track);
     const std::string csv_text = csv.empty() ? "" : TrackCsv(track);
-    const std::string bvh_text = bvh.empty() ? "" : BvhText(MakeBvh(rig, profile.shape, TrackPoses(track), track.fps));
+    const std::string bvh_text = bvh.empty() ? "" : BvhText(MakeBvh(rig, profile.shape, poses, track.fps));
     const Json landmarks_json = landmarks.empty() ? Json() : LandmarksJson(track, rig, profile.shape);
     if (!csv.empty()) WriteFileAtomically(csv, csv_text);
     if (!bvh.empty()) WriteFileAtomically(bvh, bvh_text);
     if (!landmarks.empty()) WriteJsonFile(landmarks, landmarks_json);
-    if (!gltf.empty()) WriteGltf(gltf, rig, profile, TrackPoses(track), track.fps);
-    if (!fbx.empty()) WriteFbx(fbx, rig, profile, TrackPoses(track), track.fps);
+    if (!gltf.empty()) WriteGltf(gltf, rig, profile, poses, track.fps);
+    if (!fbx.empty()) WriteFbx(fbx, rig, profile, poses, track.fps);
     std::printf("export: %zu frames%s%s%s%s%s\n", track.frames.size(), bvh.empty() ? "" : (" -> " + bvh).c_str(),
                 gltf.empty() ? "" : (" -> " + gltf).c_str(), fbx.empty() ? "" : (" -> " + fbx).c_str(),
                 csv.empty() ? "" : (" -> " + csv).c_str(),

@@ -46,9 +46,9 @@ int RemoveStaleTemporariesOf(const std::string& path) {
   // not once a frame.
   static std::mutex mutex;
   static std::set<std::string> cleaned;
-  const fs::path p(path);
-  std::error_code ec;
-  const std::string dir = fs::weakly_canonical(p.parent_path().empty() ? fs::path(".") : p.parent_path(), ec).string();
+  // Keyed by the folder as written: another spelling of it is scanned once more, harmlessly.
+  const fs::path parent = fs::path(path).parent_path();
+  const std::string dir = parent.empty() ? "." : parent.string();
   {
     const std::lock_guard<std::mutex> lock(mutex);
     if (!cleaned.insert(dir).second) return 0;
