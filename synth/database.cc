@@ -171,9 +171,11 @@ Json DatabaseManifest::ToJson() const {
     chunk_list.push_back({{"file", c.file}, {"count", c.count}, {"crc32", c.crc32}, {"bytes", c.bytes}});
   Json view_list = Json::array();
   for (const auto& [yaw, pitch] : views) view_list.push_back({yaw, pitch});
+  Json value_names = Json::array();
+  for (const std::string& name : SampleParams::ValueNames()) value_names.push_back(name);
   return Json{{"format", "sleight-db"}, {"version", kManifestVersion}, {"width", width},
-              {"height", height}, {"labels", labels}, {"views", view_list}, {"samples", samples},
-              {"chunk_size", chunk_size}, {"generator", generator}, {"chunks", chunk_list}};
+              {"height", height}, {"labels", labels}, {"views", view_list}, {"values", value_names},
+              {"samples", samples}, {"chunk_size", chunk_size}, {"generator", generator}, {"chunks", chunk_list}};
 }
 
 ChunkInfo ChunkInfoFromJson(const JsonView& c) {
@@ -217,7 +219,17 @@ void CheckAgainstGenerator(const DatabaseManifest& m, const JsonView& root) {
 DatabaseManifest DatabaseManifest::FromJson(const JsonView& root) {
   root.CheckFormat("sleight-db", kManifestVersion);
   root.RejectUnknownKeys({"format", "version", "width", "height", "labels", "views", "samples", "chunk_size",
-                          "generator", "chunks"});
+                          "generator", "chunks", "values"});
+  // "values" names each sample's doubles (older manifests leave it out); a
+  // database of another layout cannot be read by this build.
+  if (const auto values = root.Find("values")) {
+    std::vector<std::string> names;
+    for (const JsonView& v : values->Elements()) names.push_back(v.String());
+    const auto& expected = SampleParams::ValueNames();
+    if (names != std::vector<std::string>(expected.begin(), expected.end()))
+      values->Fail("are not this build's " + std::to_string(expected.size()) +
+                   " per-sample values (a database of another Sleight version)");
+  }
   DatabaseManifest m;
   m.width = root.At("width").IntIn(8, 4096);
   m.height = root.At("height").IntIn(8, 4096);

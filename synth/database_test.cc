@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
+#include <set>
 
 #include "tests/support/test_support.h"
 #include "util/error.h"
@@ -132,6 +134,41 @@ TEST(Database, ManifestJsonRoundTripAndChecks) {
   EXPECT_NE(error(bad).find("key 'views': 1 views; the generator made 2"), std::string::npos) << error(bad);
   EXPECT_THROW(DatabaseReader("/nonexistent-db"), FileError);
   EXPECT_THROW(DatabaseReader(testing::TempDir("db")), FileError);  // no manifest: unfinished
+}
+
+// The manifest names each sample's values (#15 item 4), so that another
+// program needs no Sleight code to read them; a layout that differs from
+// this build's is refused, and a manifest from before the names is read.
+TEST(Database, ManifestNamesEachSamplesValues) {
+  DatabaseManifest m;
+  m.labels = {"a"};
+  m.views = {{0, 0}};
+  const Json json = m.ToJson();
+  const auto& names = SampleParams::ValueNames();
+  ASSERT_EQ(json["values"].size(), size_t(SampleParams::kNumValues));
+  EXPECT_EQ(json["values"][0], "view_yaw_deg");
+  EXPECT_EQ(json["values"][14], "pose_tx_m");
+  EXPECT_EQ(json["values"][17], "pose_yaw_deg");
+  EXPECT_EQ(json["values"][SampleParams::kNumValues - 1], "motion_angle_deg");
+  EXPECT_EQ(std::set<std::string>(names.begin(), names.end()).size(), names.size());
+  // The named value is the value: the wrist's yaw and the camera distance.
+  SampleParams s;
+  s.pose.yaw_deg = 33;
+  s.camera_distance_m = 0.61;
+  const auto values = s.ToValues();
+  const auto at = [&](const std::string& name) {
+    return values[size_t(std::find(names.begin(), names.end(), name) - names.begin())];
+  };
+  EXPECT_EQ(at("pose_yaw_deg"), 33);
+  EXPECT_EQ(at("camera_distance_m"), 0.61);
+  Json old = json;
+  old.erase("values");
+  EXPECT_NO_THROW(DatabaseManifest::FromJson(JsonView(old, "manifest.json")));
+  Json other = json;
+  other["values"][3] = "palm";
+  EXPECT_NE(testing::ErrorOf([&] { DatabaseManifest::FromJson(JsonView(other, "manifest.json")); })
+                .find("key 'values': are not this build's 52 per-sample values"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -164,6 +164,26 @@ std::array<double, SampleParams::kNumValues> SampleParams::ToValues() const {
   return v;
 }
 
+const std::array<std::string, SampleParams::kNumValues>& SampleParams::ValueNames() {
+  static const std::array<std::string, kNumValues> names = [] {
+    std::array<std::string, kNumValues> n;
+    int i = 0;
+    for (const char* name : {"view_yaw_deg", "view_pitch_deg", "shape_scale", "shape_palm_width", "shape_palm_length",
+                             "shape_thickness"})
+      n[i++] = name;
+    for (int f = 0; f < kNumFingers; ++f) n[i++] = std::string("shape_finger_length_") + FingerName(Finger(f));
+    for (const char* name : {"ambient", "intensity", "background"}) n[i++] = name;
+    for (int p = 0; p < HandPose::kNumParams; ++p) n[i++] = std::string("pose_") + HandPose::ParamName(p) + (p < 3 ? "_m" : "_deg");
+    for (const char* name : {"light_direction_x", "light_direction_y", "light_direction_z", "skin_gain_r", "skin_gain_g",
+                             "skin_gain_b", "camera_roll_deg", "camera_distance_m", "noise_sigma", "defocus_sigma_px",
+                             "motion_length_px", "motion_angle_deg"})
+      n[i++] = name;
+    SLEIGHT_ASSERT(i == kNumValues, "SampleParams::ValueNames layout");
+    return n;
+  }();
+  return names;
+}
+
 SampleParams SampleParams::FromValues(const std::array<double, kNumValues>& v, uint64_t seed,
                                       int label, int view) {
   SampleParams s;

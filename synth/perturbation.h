@@ -58,6 +58,11 @@ struct SampleParams {
   std::array<double, kNumValues> ToValues() const;
   static SampleParams FromValues(const std::array<double, kNumValues>& values, uint64_t seed,
                                  int label, int view);
+  // The name of each of ToValues' values, with its unit where it has one:
+  // "view_yaw_deg", "shape_scale", ..., "pose_tx_m", "pose_yaw_deg",
+  // "pose_index_mcp_flex_deg", ..., "motion_angle_deg" (the manifest's
+  // "values", so that another program reads a sample without this code).
+  static const std::array<std::string, kNumValues>& ValueNames();
 };
 
 // Draws a perturbation of `letter` (its finger angles and wrist orientation)
