@@ -1,13 +1,13 @@
 sleight_add_library(sleight_track
   SOURCES features.cc hand_regions.cc classifier.cc model.cc confusion.cc tracker.cc video.cc augment.cc
-          landmarks.cc reference_landmarks.cc
+          reference_landmarks.cc
   DEPS sleight_synth sleight_fit sleight_util ${OpenCV_LIBS} Eigen3::Eigen)
 target_include_directories(sleight_track PUBLIC ${OpenCV_INCLUDE_DIRS})
 
 if(SLEIGHT_BUILD_TESTS)
   sleight_add_tests(track TARGET track_tests
     SOURCES features_test.cc classifier_test.cc video_test.cc hand_regions_test.cc model_test.cc tracker_test.cc
-            confusion_test.cc augment_test.cc landmarks_test.cc reference_landmarks_test.cc
+            confusion_test.cc augment_test.cc reference_landmarks_test.cc
     DEPS sleight_track sleight_synth sleight_render sleight_models)
 endif()
 

@@ -10,7 +10,7 @@
 
 #include <glm/glm.hpp>
 
-#include "track/landmarks.h"
+#include "render/landmarks.h"
 #include "track/tracker.h"
 #include "util/json_file.h"
 

@@ -22,7 +22,7 @@
 #include "models/transitions.h"
 #include "render/camera.h"
 #include "track/hand_regions.h"
-#include "track/landmarks.h"
+#include "render/landmarks.h"
 #include "track/model.h"
 #include "util/json_file.h"
 
@@ -99,7 +99,7 @@ struct TrackFrame {
   double distance = 0;     // to the nearest view
   Circle circle;
   HandPose pose;           // all 26 parameters
-  // The pose's 21 MediaPipe keypoints (track/landmarks.h), and how much to
+  // The pose's 21 MediaPipe keypoints (render/landmarks.h), and how much to
   // trust them: 0 without a hand, 1 for an exact match, falling linearly
   // with the match distance to 0.5 at the model's unfamiliar threshold.
   bool has_landmarks = false;  // false in tracks written before version 2

@@ -1,4 +1,4 @@
-#include "track/landmarks.h"
+#include "render/landmarks.h"
 
 #include <gtest/gtest.h>
 
