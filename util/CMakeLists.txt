@@ -1,5 +1,5 @@
 sleight_add_library(sleight_util
-  SOURCES error.cc image.cc atomic_file.cc json_file.cc image_io.cc progress.cc assets.cc strings.cc
+  SOURCES error.cc image.cc atomic_file.cc json_file.cc image_io.cc progress.cc assets.cc strings.cc tar_writer.cc
           optimize.cc
   DEPS nlohmann_json::nlohmann_json PkgConfig::OIIO Threads::Threads)
 # libpng's simplified API checks a PNG without printing on stderr (image_io.cc).
@@ -8,7 +8,7 @@ target_compile_definitions(sleight_util PRIVATE SLEIGHT_ASSET_DIR="${SLEIGHT_ASS
 
 if(SLEIGHT_BUILD_TESTS)
   sleight_add_tests(util TARGET util_tests
-    SOURCES json_file_test.cc atomic_file_test.cc optimize_test.cc image_io_test.cc progress_test.cc
+    SOURCES json_file_test.cc atomic_file_test.cc optimize_test.cc image_io_test.cc progress_test.cc tar_writer_test.cc
     DEPS sleight_util)
   # OpenImageIO 2.4's PNG reader leaks its error message when libpng
   # longjmps out of a truncated file (suppressed in .ci/lsan.supp by its

@@ -6,8 +6,11 @@
 
 #include <png.h>
 
+#include <algorithm>
+#include <csetjmp>
 #include <cstdint>
 #include <filesystem>
+#include <new>
 #include <vector>
 
 #include "util/atomic_file.h"
@@ -30,6 +33,49 @@ void WriteWithOiio(const std::string& path, const Image<T>& image, OIIO::TypeDes
       throw FileError(path, "cannot write: " + out->geterror());
   });
 }
+// libpng's full API with a memory sink (its simplified API writes 16-bit
+// grey as linear light, converting the values).
+std::string EncodePngRows(int width, int height, int channels, int bit_depth, const uint8_t* data) {
+  SLEIGHT_ASSERT(width > 0 && height > 0 && channels >= 1 && channels <= 4, "PNG size and channels");
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  png_infop info = png ? png_create_info_struct(png) : nullptr;
+  SLEIGHT_ASSERT(png && info, "libpng allocates its structures");
+  std::string out;
+  const size_t row_bytes = size_t(width) * size_t(channels) * size_t(bit_depth / 8);
+  std::vector<uint8_t> row(row_bytes);
+  if (setjmp(png_jmpbuf(png))) {  // libpng's only error path: out of memory
+    png_destroy_write_struct(&png, &info);
+    throw std::bad_alloc();
+  }
+  png_set_write_fn(
+      png, &out,
+      [](png_structp p, png_bytep bytes, png_size_t n) {
+        static_cast<std::string*>(png_get_io_ptr(p))->append(reinterpret_cast<const char*>(bytes), n);
+      },
+      nullptr);
+  static constexpr int kColorTypes[] = {PNG_COLOR_TYPE_GRAY, PNG_COLOR_TYPE_GRAY_ALPHA, PNG_COLOR_TYPE_RGB,
+                                        PNG_COLOR_TYPE_RGB_ALPHA};
+  png_set_IHDR(png, info, png_uint_32(width), png_uint_32(height), bit_depth, kColorTypes[channels - 1],
+               PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  png_write_info(png, info);
+  for (int y = 0; y < height; ++y) {
+    const uint8_t* src = data + size_t(y) * row_bytes;
+    if (bit_depth == 16) {  // PNG stores 16-bit samples big-endian
+      const uint16_t* values = reinterpret_cast<const uint16_t*>(src);
+      for (size_t i = 0; i < row_bytes / 2; ++i) {
+        row[2 * i] = uint8_t(values[i] >> 8);
+        row[2 * i + 1] = uint8_t(values[i] & 0xFF);
+      }
+    } else {
+      std::copy(src, src + row_bytes, row.begin());
+    }
+    png_write_row(png, row.data());
+  }
+  png_write_end(png, nullptr);
+  png_destroy_write_struct(&png, &info);
+  return out;
+}
+
 bool IsMarkerInEntropyData(uint8_t second) { return second == 0x00 || (second >= 0xD0 && second <= 0xD7); }
 
 // libjpeg fills the rows a truncated JPEG lacks with grey and only warns
@@ -139,6 +185,16 @@ Image8 ReadImage8(const std::string& path, int channels) {
     }
   }
   return out;
+}
+
+std::string EncodePng(const Image8& image) {
+  SLEIGHT_ASSERT(!image.empty(), "encoding an empty image");
+  return EncodePngRows(image.width, image.height, image.channels, 8, image.pixels.data());
+}
+
+std::string EncodePng16(int width, int height, const std::vector<uint16_t>& pixels) {
+  SLEIGHT_ASSERT(pixels.size() == size_t(width) * size_t(height), "16-bit PNG pixel count");
+  return EncodePngRows(width, height, 1, 16, reinterpret_cast<const uint8_t*>(pixels.data()));
 }
 
 void WriteImage(const std::string& path, const Image8& image) {

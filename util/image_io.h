@@ -2,7 +2,9 @@
 // atomic; every failure is a FileError naming the file.
 #pragma once
 
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include "util/image.h"
 
@@ -17,6 +19,12 @@ Image8 ReadImage8(const std::string& path, int channels = 0);
 void CheckImageOutput(const std::string& path, bool needs_float = false);
 
 void WriteImage(const std::string& path, const Image8& image);
+// A PNG file's bytes, in memory (for archives): 8-bit grey, grey+alpha, RGB
+// or RGBA by the image's channels; `EncodePng16` 16-bit grey, row by row
+// from `pixels` (width * height values). Deterministic: the same pixels
+// give the same bytes.
+std::string EncodePng(const Image8& image);
+std::string EncodePng16(int width, int height, const std::vector<uint16_t>& pixels);
 // Float images (depth); the format must hold floats (EXR, TIFF, HDR).
 void WriteImage(const std::string& path, const ImageF& image);
 

@@ -1,6 +1,9 @@
 #include "util/image_io.h"
 
+#include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
+
+#include <vector>
 
 #include "tests/support/test_support.h"
 #include "util/atomic_file.h"
@@ -25,6 +28,30 @@ TEST(ImageIo, WritesAndReadsBackPng) {
   const Image8 back = ReadImage8(path);
   EXPECT_EQ(back.pixels, image.pixels);
   EXPECT_EQ(ReadImage8(path, 1).channels, 1);
+}
+
+// PNGs made in memory (the dataset export's archives) read back as they
+// were, 16-bit values too, and the same pixels give the same bytes.
+TEST(ImageIo, EncodesPngInMemory) {
+  const std::string dir = testing::TempDir("png-memory");
+  const Image8 rgb = Gradient();
+  Image8 grey(rgb.width, rgb.height, 1);
+  for (size_t i = 0; i < grey.pixels.size(); ++i) grey.pixels[i] = rgb.pixels[3 * i];
+  for (const Image8* image : std::vector<const Image8*>{&rgb, &grey}) {
+    const std::string bytes = EncodePng(*image);
+    EXPECT_EQ(bytes, EncodePng(*image));
+    WriteFileAtomically(dir + "/a.png", bytes);
+    EXPECT_EQ(ReadImage8(dir + "/a.png").pixels, image->pixels);
+  }
+  std::vector<uint16_t> depth(7 * 5);
+  for (size_t i = 0; i < depth.size(); ++i) depth[i] = uint16_t(i * 1871 + 3);
+  WriteFileAtomically(dir + "/d.png", EncodePng16(7, 5, depth));
+  auto in = OIIO_NAMESPACE::ImageInput::open(dir + "/d.png");
+  ASSERT_TRUE(in);
+  EXPECT_EQ(in->spec().format, OIIO_NAMESPACE::TypeDesc::UINT16);
+  std::vector<uint16_t> back(depth.size());
+  ASSERT_TRUE(in->read_image(0, 0, 0, 1, OIIO_NAMESPACE::TypeDesc::UINT16, back.data()));
+  EXPECT_EQ(back, depth);
 }
 
 // libjpeg decodes a truncated JPEG into grey rows with only a warning: the
