@@ -49,6 +49,18 @@ HandLandmarks ComputeLandmarks(const HandRig& rig, const HandShape& shape, const
   return out;
 }
 
+HandLandmarks ComputeLandmarks(const HandRig& rig, const HandShape& shape, const HandPose& pose_in_world,
+                               const Camera& camera) {
+  const PosedSkeleton skeleton = PoseSkeleton(rig, shape, pose_in_world);
+  HandLandmarks out;
+  for (int i = 0; i < kNumLandmarks; ++i) {
+    const glm::dvec3 p = skeleton.joint_in_world(kJoints[i]);
+    out.camera_m[i] = glm::dvec3(camera.cam_from_world * glm::dvec4(p, 1.0));
+    out.image_px[i] = camera.Project(p);
+  }
+  return out;
+}
+
 Json LandmarkNamesJson() {
   Json names = Json::array();
   for (const char* name : kNames) names.push_back(name);

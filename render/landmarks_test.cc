@@ -7,6 +7,7 @@
 
 #include "models/basic_poses.h"
 #include "models/joints.h"
+#include "models/kinematics.h"
 #include "models/rig_loader.h"
 #include "render/renderer.h"
 
@@ -25,6 +26,17 @@ TEST(Landmarks, FollowMediaPipesOrder) {
 
 // Every point lies on the rendered hand, for both hands and a shaped one:
 // the skeleton the landmarks come from is the one the mesh is skinned to.
+// Within 2 pixels of the mask: tips sit on the mesh's end.
+bool NearTheMask(const Image8& mask, const glm::dvec2& point_px) {
+  const int u = int(point_px.x), v = int(point_px.y);
+  for (int dy = -2; dy <= 2; ++dy)
+    for (int dx = -2; dx <= 2; ++dx) {
+      const int x = std::clamp(u + dx, 0, mask.width - 1), y = std::clamp(v + dy, 0, mask.height - 1);
+      if (mask.at(x, y) > 0) return true;
+    }
+  return false;
+}
+
 TEST(Landmarks, LieOnTheRenderedHand) {
   for (Side side : {Side::kRight, Side::kLeft}) {
     const HandRig rig = LoadDefaultRig(side);
@@ -40,17 +52,32 @@ TEST(Landmarks, LieOnTheRenderedHand) {
       const Image8 mask = renderer.Render(request).mask;
       const HandLandmarks l = ComputeLandmarks(rig, request.shape, request.pose, request.camera.intrinsics);
       EXPECT_NEAR(l.camera_m[0].z, -0.5, 1e-9);  // the wrist is the pose's translation
-      for (int i = 0; i < kNumLandmarks; ++i) {
-        const int u = int(l.image_px[i].x), v = int(l.image_px[i].y);
-        bool on_hand = false;  // within 2 pixels: tips sit on the mesh's end
-        for (int dy = -2; dy <= 2; ++dy)
-          for (int dx = -2; dx <= 2; ++dx) {
-            const int x = std::clamp(u + dx, 0, mask.width - 1), y = std::clamp(v + dy, 0, mask.height - 1);
-            on_hand = on_hand || mask.at(x, y) > 0;
-          }
-        EXPECT_TRUE(on_hand) << SideName(side) << " " << name << " " << LandmarkName(i) << " at " << u << ", " << v;
-      }
+      for (int i = 0; i < kNumLandmarks; ++i)
+        EXPECT_TRUE(NearTheMask(mask, l.image_px[i])) << SideName(side) << " " << name << " " << LandmarkName(i);
     }
+  }
+}
+
+// A camera placed around the hand (a database sample's): the points are in
+// its frame and on its image of the hand.
+TEST(Landmarks, FollowAPlacedCamera) {
+  const HandRig rig = LoadDefaultRig(Side::kRight);
+  Renderer renderer(rig);
+  RenderRequest request;
+  request.pose = BasicPose("relaxed");
+  ViewPlacement view;
+  view.yaw_deg = 35;
+  view.pitch_deg = -15;
+  view.roll_deg = 10;
+  request.camera = MakeCamera(160, 160, view);
+  const Image8 mask = renderer.Render(request).mask;
+  const HandLandmarks l = ComputeLandmarks(rig, request.shape, request.pose, request.camera);
+  const PosedSkeleton skeleton = PoseSkeleton(rig, request.shape, request.pose);
+  const glm::dvec3 wrist = glm::dvec3(request.camera.cam_from_world * glm::dvec4(skeleton.joint_in_world(kWrist), 1));
+  EXPECT_NEAR(glm::length(l.camera_m[0] - wrist), 0, 1e-12);
+  for (int i = 0; i < kNumLandmarks; ++i) {
+    EXPECT_LT(l.camera_m[i].z, -0.4) << LandmarkName(i);  // in front of the camera, about 0.55 m away
+    EXPECT_TRUE(NearTheMask(mask, l.image_px[i])) << LandmarkName(i);
   }
 }
 

@@ -79,8 +79,11 @@ Json GeneratorJson(const SynthOptions& o, const std::vector<std::string>& letter
   return j;
 }
 
-void Degrade(const SampleParams& s, Image8* grey) {
-  cv::Mat image(grey->height, grey->width, CV_8UC1, grey->pixels.data());
+}  // namespace
+
+void DegradeSample(const SampleParams& s, Image8* image_in_out) {
+  cv::Mat image(image_in_out->height, image_in_out->width, CV_8UC(image_in_out->channels),
+                image_in_out->pixels.data());
   if (s.defocus_sigma > 0.05) cv::GaussianBlur(image, image, cv::Size(), s.defocus_sigma);
   if (s.motion_length >= 1) {
     const int n = int(std::ceil(s.motion_length)) | 1;
@@ -93,7 +96,7 @@ void Degrade(const SampleParams& s, Image8* grey) {
   }
   if (s.noise_sigma > 0.05) {
     cv::RNG rng(s.seed ^ 0x5eedULL);
-    cv::Mat noise(image.size(), CV_16S);
+    cv::Mat noise(image.size(), CV_16SC(image_in_out->channels));
     rng.fill(noise, cv::RNG::NORMAL, 0, s.noise_sigma);
     cv::Mat sum;
     image.convertTo(sum, CV_16S);
@@ -101,8 +104,6 @@ void Degrade(const SampleParams& s, Image8* grey) {
     sum.convertTo(image, CV_8U);
   }
 }
-
-}  // namespace
 
 Camera SampleCamera(const HandRig& rig, const SampleParams& s, int size) {
   ViewPlacement view;
@@ -114,11 +115,9 @@ Camera SampleCamera(const HandRig& rig, const SampleParams& s, int size) {
   return MakeCamera(size, size, view);
 }
 
-namespace {
-
-RenderRequest RequestFor(const HandRig& rig, const SampleParams& s,
-                         const std::shared_ptr<const Image8>& texture, int size,
-                         const SkinColorModel* segment_with = nullptr) {
+RenderRequest SampleRequest(const HandRig& rig, const SampleParams& s,
+                            const std::shared_ptr<const Image8>& texture, int size,
+                            const SkinColorModel* segment_with) {
   RenderRequest request;
   request.pose = s.pose;
   request.shape = s.shape;
@@ -136,6 +135,8 @@ RenderRequest RequestFor(const HandRig& rig, const SampleParams& s,
   }
   return request;
 }
+
+namespace {
 
 // The sample's mask as a frame's segmentation would find it in the colour
 // render: no GrabCut (the video path's per-pixel test).
@@ -199,10 +200,10 @@ glm::dvec3 SegmentedBackground(const SampleParams& params, const SkinColorModel&
 
 Sample RenderSample(Renderer& renderer, const SampleParams& params,
                     const std::shared_ptr<const Image8>& texture, int size, const SkinColorModel* segment_with) {
-  RenderResult result = renderer.Render(RequestFor(renderer.rig(), params, texture, size, segment_with));
+  RenderResult result = renderer.Render(SampleRequest(renderer.rig(), params, texture, size, segment_with));
   if (segment_with) SegmentInTheLoop(*segment_with, &result);
   Sample sample{params, std::move(result.grey), std::move(result.mask)};
-  Degrade(params, &sample.grey);
+  DegradeSample(params, &sample.grey);
   return sample;
 }
 
@@ -286,13 +287,13 @@ SynthReport GenerateDatabase(const HandRig& rig, const UserProfile& profile,
                                    letter_poses, profile.shape, distance, checker,
                                    options.perturbation);
             params[k].label = label_of_entry[size_t(label)];
-            return RequestFor(rig, params[k], texture, options.size, options.segment ? &profile.skin : nullptr);
+            return SampleRequest(rig, params[k], texture, options.size, options.segment ? &profile.skin : nullptr);
           },
           [&](size_t k, RenderResult& r) {
             if (options.segment) SegmentInTheLoop(profile.skin, &r);
             // Degrade and compress here, on the render threads.
             Sample sample{params[k], std::move(r.grey), std::move(r.mask)};
-            Degrade(sample.params, &sample.grey);
+            DegradeSample(sample.params, &sample.grey);
             samples[k] = Pack(sample);
           });
       // Write this chunk while the next one renders.

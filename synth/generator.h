@@ -85,6 +85,16 @@ Image8 DatabaseSheet(const DatabaseReader& reader, int per_letter, uint64_t seed
 // The camera a sample is rendered with (size x size pixels).
 Camera SampleCamera(const HandRig& rig, const SampleParams& params, int size);
 
+// The request that renders a sample (grey and mask; colour too when
+// `segment_with`); callers may add outputs.
+RenderRequest SampleRequest(const HandRig& rig, const SampleParams& params,
+                            const std::shared_ptr<const Image8>& texture, int size,
+                            const SkinColorModel* segment_with = nullptr);
+
+// The camera's degradations of a sample (defocus, motion blur, noise, all
+// from its parameters) on its grey image, or on each channel of a colour one.
+void DegradeSample(const SampleParams& params, Image8* image_in_out);
+
 // Renders one sample from its parameters (what the generator does for each,
 // and how a test checks a stored image); `segment_with` the profile's skin
 // model if the database was made with `segment`.
