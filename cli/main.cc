@@ -20,7 +20,7 @@ constexpr Command kCommands[] = {
     {"letters", sleight::cli::RunLetters, "the pose library: letters sheet, check, convert"},
     {"fit", sleight::cli::RunFit, "fit a user profile to one photo of the open hand"},
     {"eval", sleight::cli::RunEval, "evaluate on real photos and videos (eval fit, eval letters, eval video)"},
-    {"synth", sleight::cli::RunSynth, "training databases and test videos (synth, merge, sheet, sequence, profile)"},
+    {"synth", sleight::cli::RunSynth, "training databases, datasets and test videos (synth, merge, sheet, export, sequence, profile)"},
     {"train", sleight::cli::RunTrainCommand, "train the tracker's model on a database or photos"},
     {"classify", sleight::cli::RunClassifyCommand, "classify still photos with a model"},
     {"track", sleight::cli::RunTrackCommand, "track a hand in a video: letters and 26 pose parameters"},

@@ -1,4 +1,4 @@
-// sleight synth: the per-user training database (generate, merge, sheet) and
+// sleight synth: the per-user training database (generate, merge, sheet, export) and
 // synthetic fingerspelling videos of known truth (sequence).
 #include <cctype>
 #include <cmath>
@@ -19,6 +19,7 @@
 #include "models/rig_loader.h"
 #include "render/contact_sheet.h"
 #include "synth/database.h"
+#include "synth/dataset_export.h"
 #include "synth/generator.h"
 #include "synth/sequence.h"
 #include "util/atomic_file.h"
@@ -240,6 +241,42 @@ int RunSequence(int argc, char** argv) {
   });
 }
 
+int RunSynthExport(int argc, char** argv) {
+  CLI::App app("Export a database as a dataset other tools read: PNG images and one JSON per sample (folder), "
+               "COCO keypoint JSON (coco) or WebDataset tar shards (wds), with each sample's named parameters, "
+               "camera matrix and 21 keypoints.",
+               "sleight synth export");
+  std::string db, out, format = "folder", profile_dir;
+  DatasetExportOptions options;
+  app.add_option("db", db, "The database folder")->required();
+  app.add_option("--out", out, "The dataset folder to write (must not exist)")->required();
+  app.add_option("--format", format, "folder, coco or wds")->capture_default_str();
+  app.add_flag("--rgb", options.rgb, "Colour images too, rendered again with the profile's texture (needs --profile)");
+  app.add_flag("--depth", options.depth, "Depth images too (16-bit PNG, 0.1 mm a unit, 0 off the hand)");
+  app.add_flag("--labels", options.labels, "Part-label images too (0 off the hand, models/joints.h)");
+  app.add_option("--profile", profile_dir, "The profile the database was rendered with (for --rgb)");
+  app.add_option("--threads", options.threads, "Render threads (0: one per core)")->capture_default_str();
+  return RunCommand(app, argc, argv, [&] {
+    options.format = ParseDatasetFormat(format);
+    options.Check();
+    const UserProfile profile = profile_dir.empty() ? UserProfile{} : UserProfile::Read(profile_dir);
+    const HandRig rig = LoadDefaultRig(DatabaseHand(db));
+    std::unique_ptr<Progress> bar;
+    long last = 0;
+    const DatasetExportSummary summary =
+        ExportDataset(rig, db, profile_dir.empty() ? nullptr : &profile.texture, options, out, [&](long done, long total) {
+          if (!bar) bar = std::make_unique<Progress>("export", total);
+          bar->Add(done - last);
+          last = done;
+        });
+    if (bar) bar->Finish();
+    std::printf("%ld samples of %s as a %s dataset in %s (%d of %d parts kept from an earlier run), %.0f samples/s\n",
+                summary.samples, db.c_str(), DatasetFormatName(options.format), out.c_str(), summary.parts_kept,
+                summary.parts, summary.samples_per_s);
+    return 0;
+  });
+}
+
 int RunSynthProfile(int argc, char** argv) {
   CLI::App app("Write a made-up user profile (a random skin texture on the rig's shape), for trying the "
                "pipeline without a photo.", "sleight synth profile");
@@ -262,6 +299,7 @@ int RunSynth(int argc, char** argv) {
   if (argc >= 2 && !std::strcmp(argv[1], "profile")) return RunSynthProfile(argc - 1, argv + 1);
   if (argc >= 2 && !std::strcmp(argv[1], "merge")) return RunMerge(argc - 1, argv + 1);
   if (argc >= 2 && !std::strcmp(argv[1], "sheet")) return RunSynthSheet(argc - 1, argv + 1);
+  if (argc >= 2 && !std::strcmp(argv[1], "export")) return RunSynthExport(argc - 1, argv + 1);
   if (argc >= 2 && !std::strcmp(argv[1], "sequence")) return RunSequence(argc - 1, argv + 1);
   return RunGenerate(argc, argv);
 }

@@ -17,3 +17,7 @@ find_program(SLEIGHT_PYTHON3 NAMES python3 HINTS /usr/bin REQUIRED)
 add_test(NAME scripts/hostile_run COMMAND ${SLEIGHT_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/hostile_run.py
          --bin $<TARGET_FILE:sleight>)
 set_tests_properties(scripts/hostile_run PROPERTIES COST 400)
+# The dataset export read back with Python's json, tarfile and zlib alone.
+add_test(NAME tests/dataset_export_test COMMAND ${SLEIGHT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/dataset_export_test.py
+         --bin $<TARGET_FILE:sleight>)
+set_tests_properties(tests/dataset_export_test PROPERTIES ENVIRONMENT "SLEIGHT_ASSETS=${SLEIGHT_ASSET_DIR}")

@@ -57,6 +57,9 @@ std::string EncodePngRows(int width, int height, int channels, int bit_depth, co
                                         PNG_COLOR_TYPE_RGB_ALPHA};
   png_set_IHDR(png, info, png_uint_32(width), png_uint_32(height), bit_depth, kColorTypes[channels - 1],
                PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  // Speed over the last few percent of size: level 6, libpng's default,
+  // spent two thirds of a dataset export's time in zlib.
+  png_set_compression_level(png, 2);
   png_write_info(png, info);
   for (int y = 0; y < height; ++y) {
     const uint8_t* src = data + size_t(y) * row_bytes;
