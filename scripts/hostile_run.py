@@ -66,6 +66,12 @@ CASES = [
     (1, "no shard manifest", "synth merge {B}/db --out {O}/m"),
     (2, "--per-letter", "synth sheet {B}/db --per-letter 0 --out {O}/s.png"),
     (1, "zz", "synth sheet {X}/db-zz --out {O}/s.png"),
+    (2, "--format", "synth export {B}/db --format tfrecord --out {O}/ds"),
+    (2, "--rgb needs --profile", "synth export {B}/db --rgb --out {O}/ds"),
+    (2, "--profile: its texture is not the one", "synth export {B}/db --rgb --profile {X}/left --out {O}/ds"),
+    (1, "exists; the export writes a new folder", "synth export {B}/db --out {O}"),
+    (1, "does not exist", "synth export {B}/db --out {O}/no/such/ds"),
+    (1, "zz", "synth export {X}/db-zz --out {O}/ds"),
     (2, "--word", "synth sequence --word \u00e4b --out {O}/v.mp4"),
     # train, classify
     (1, "zz", "train {X}/db-zz --out {O}/m.bin"),
