@@ -5,9 +5,11 @@
 #include <chrono>
 #include <cstring>
 #include <filesystem>
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "fit/photo_fit.h"
 #include "fit/user_profile.h"
 #include "models/collision.h"
 #include "models/rig_loader.h"
@@ -17,6 +19,7 @@
 #include "track/tracker.h"
 #include "track/video.h"
 #include "util/error.h"
+#include "util/image_io.h"
 
 namespace sleight {
 namespace fs = std::filesystem;
@@ -50,6 +53,62 @@ FeatureMatrix Matrix(const ModelBuilder& b) {
   FeatureMatrix m(long(f.size()), long(f[0].size()));
   for (size_t i = 0; i < f.size(); ++i) std::memcpy(m.row(long(i)).data(), f[i].data(), sizeof(float) * m.cols());
   return m;
+}
+
+// Frames a second of the tracker's whole per-frame work on decoded frames.
+double TrackFps(const Tracker& tracker, const std::vector<Image8>& frames, double seconds) {
+  long n = 0;
+  const auto start = Clock::now();
+  while (Since(start) < seconds) {
+    std::vector<FaceBox> faces;
+    for (size_t k = 0; k < frames.size(); ++k) {
+      if (k % size_t(tracker.options().face_interval) == 0) faces = tracker.DetectFaces(frames[k]);
+      tracker.Observe(frames[k], faces);
+    }
+    n += long(frames.size());
+  }
+  return n / Since(start);
+}
+
+// The demo's pipeline on a real video (fit frame 0 with either hand, the
+// video configuration set, the roll a user's hand turns through), then its
+// speed on the decoded frames.
+TrackSpeed MeasureRealSpeed(const TrackBenchOptions& o, const ScratchDir& scratch) {
+  std::vector<Image8> frames;
+  {
+    VideoReader reader(o.real_video);
+    Image8 rgb;
+    while (reader.Read(&rgb)) frames.push_back(rgb);
+  }
+  if (frames.empty()) throw FileError(o.real_video, "no frames");
+  const std::string photo = scratch / "frame0.png";
+  WriteImage(photo, frames[0]);
+  const HandRig right = LoadDefaultRig(Side::kRight), left = LoadDefaultRig(Side::kLeft);
+  FitProfileOptions fit;
+  fit.library = &PoseLibrary::Builtin();
+  const FitProfileResult fitted = FitProfileEitherHand(photo, right, left, fit);
+  const HandRig& rig = fitted.profile.hand == Side::kLeft ? left : right;
+  SynthOptions synth;
+  synth.per_view = 8;
+  synth.letters = ConfigurationSet("video");
+  synth.perturbation.roll_deg = 90;
+  GenerateDatabase(rig, fitted.profile, PoseLibrary::Builtin(), synth, scratch / "real-db");
+  const TrackModel model = TrainFromDatabase(rig, scratch / "real-db", TrainOptions{});
+  const CollisionChecker checker(rig, fitted.profile.shape);
+  const Tracker tracker(model, PoseLibrary::Builtin(), checker, fitted.profile.skin);
+  TrackSpeed speed;
+  speed.frames = int(frames.size());
+  speed.width = frames[0].width;
+  speed.height = frames[0].height;
+  long n = 0;
+  const auto start = Clock::now();
+  while (Since(start) < o.seconds) {
+    for (const Image8& f : frames) tracker.Observe(f);
+    n += long(frames.size());
+  }
+  speed.observe_fps = n / Since(start);
+  speed.track_fps = TrackFps(tracker, frames, o.seconds);
+  return speed;
 }
 
 TrackSpeed MeasureSpeed(const HandRig& rig, const UserProfile& profile, const TrackBenchOptions& o,
@@ -91,6 +150,7 @@ TrackSpeed MeasureSpeed(const HandRig& rig, const UserProfile& profile, const Tr
     n += long(frames.size());
   }
   speed.observe_fps = n / Since(start);
+  speed.track_fps = TrackFps(tracker, frames, o.seconds);
   n = 0;
   start = Clock::now();
   while (Since(start) < o.seconds) {
@@ -143,6 +203,7 @@ std::vector<Config> Configs() {
 }  // namespace
 
 void TrackBenchOptions::Check() const {
+  if (!real_video.empty() && !fs::is_regular_file(real_video)) throw FileError(real_video, "no such video");
   if (sizes.empty()) throw OptionError("--sizes: at least one size");
   for (long s : sizes)
     if (s < 360 || s > 2000000) throw OptionError("--sizes: each must be 360..2000000");
@@ -158,8 +219,19 @@ TrackBenchResult RunTrackBench(const TrackBenchOptions& o, const std::function<v
   const UserProfile profile = SyntheticProfile(Side::kRight, 1);
   const ScratchDir scratch;
   TrackBenchResult result;
+  // One core: OpenCV's own threads would otherwise share the frame's work.
+  const int cv_threads = cv::getNumThreads();
+  cv::setNumThreads(1);
+  struct RestoreThreads {
+    int n;
+    ~RestoreThreads() { cv::setNumThreads(n); }
+  } restore{cv_threads};
   if (log) log("tracking speed on rendered 640x480 video");
   result.speed = MeasureSpeed(rig, profile, o, scratch);
+  if (!o.real_video.empty()) {
+    if (log) log("tracking speed on " + o.real_video + " (fit, database, then the decoded frames)");
+    result.real = MeasureRealSpeed(o, scratch);
+  }
   if (!o.classifiers) return result;
 
   TrainOptions train;

@@ -1,5 +1,5 @@
-// The tracker's speed on 640x480 video (one core, decoding excluded and
-// included) and its classifiers compared (paper, section 5: the VQPCA tree
+// The tracker's speed on 640x480 video and on a real one (one core,
+// decoding excluded and included) and its classifiers compared (paper, section 5: the VQPCA tree
 // against exact nearest neighbour) for accuracy and speed at several
 // database sizes, on rendered samples of known truth.
 #pragma once
@@ -16,12 +16,19 @@ struct TrackBenchOptions {
   double seconds = 2.0;                  // per speed record
   int width = 640, height = 480;
   bool classifiers = true;               // the comparison (the slow part)
+  // Real footage measured in the same run (the issue on real video): the
+  // demo's pipeline fits frame 0 and renders the video set for it; the
+  // frames are decoded first, so decoding is excluded.
+  std::string real_video;
   void Check() const;
 };
 
 struct TrackSpeed {
-  int frames = 0, width = 0, height = 0;
+  int frames = 0, width = 0, height = 0;  // upright
   double observe_fps = 0;          // region, feature, classification: decoding excluded
+  // What `sleight track` does a frame, decoding excluded: faces looked for
+  // every face_interval frames, then observed (regions, features, matches).
+  double track_fps = 0;
   double decode_observe_fps = 0;   // the same with decoding the mp4
   double solve_ms_per_frame = 0;   // frame decisions and interpolation, per frame
   double accuracy = 0;             // of the rendered word, as a sanity check
@@ -40,6 +47,7 @@ struct ClassifierRow {
 
 struct TrackBenchResult {
   TrackSpeed speed;
+  TrackSpeed real;  // frames 0 without --real
   std::vector<ClassifierRow> classifiers;
 };
 

@@ -12,6 +12,7 @@
 #include "bench/render_bench.h"
 #include "bench/synth_bench.h"
 #include "bench/track_bench.h"
+#include "track/tracker.h"
 #include "util/strings.h"
 #endif
 
@@ -36,6 +37,8 @@ int RunBench(int argc, char** argv) {
   app.add_option("--sizes", track_sizes, "track: training database sizes to compare the classifiers at")->capture_default_str();
   app.add_option("--test-samples", track_options.test_samples, "track: held-out samples")->capture_default_str();
   app.add_flag("--speed-only", speed_only, "track: only the frames a second");
+  app.add_option("--real", track_options.real_video,
+                 "track: also a real video, in the same run (the demo's fit and database for it; decoding excluded)");
   FitBenchOptions fit_options;
   long synth_samples = 8000;
   int synth_size = 128;
@@ -61,8 +64,14 @@ int RunBench(int argc, char** argv) {
                         {"view_accuracy", c.view_accuracy}, {"queries_per_s", std::round(c.queries_per_s)},
                         {"candidates", std::round(c.candidates)}, {"leaves", c.leaves}, {"train_s", c.train_s}});
       if (json) {
+        Json real = nullptr;
+        if (r.real.frames > 0)
+          real = {{"video", track_options.real_video}, {"frames", r.real.frames}, {"width", r.real.width},
+                  {"height", r.real.height}, {"observe_fps", std::round(r.real.observe_fps)},
+                  {"track_fps", std::round(r.real.track_fps)}, {"track_fps_ratio", r.real.track_fps / s.track_fps}};
         std::printf("%s\n", Json{{"frames", s.frames}, {"width", s.width}, {"height", s.height},
-                                 {"observe_fps", std::round(s.observe_fps)},
+                                 {"observe_fps", std::round(s.observe_fps)}, {"track_fps", std::round(s.track_fps)},
+                                 {"real", real},
                                  {"decode_observe_fps", std::round(s.decode_observe_fps)},
                                  {"solve_ms_per_frame", s.solve_ms_per_frame}, {"accuracy", s.accuracy},
                                  {"classifiers", rows}}.dump(2).c_str());
@@ -71,6 +80,13 @@ int RunBench(int argc, char** argv) {
       std::printf("track %dx%d, one thread: %.0f frames/s decoding excluded, %.0f included; frame decisions and "
                   "interpolation %.3f ms a frame; the rendered word %.3f right\n",
                   s.width, s.height, s.observe_fps, s.decode_observe_fps, s.solve_ms_per_frame, s.accuracy);
+      std::printf("track's per-frame work (faces every %d frames, regions, features, matches), decoding excluded: "
+                  "rendered %dx%d %.0f frames/s",
+                  TrackerOptions{}.face_interval, s.width, s.height, s.track_fps);
+      if (r.real.frames > 0)
+        std::printf("; %s %dx%d %.0f frames/s (%.2f of the rendered; observing alone %.0f)", track_options.real_video.c_str(),
+                    r.real.width, r.real.height, r.real.track_fps, r.real.track_fps / s.track_fps, r.real.observe_fps);
+      std::printf("\n");
       if (!r.classifiers.empty())
         std::printf("%-48s %8s %8s %6s %10s %10s %7s %8s\n", "classifier", "database", "accuracy", "view",
                     "queries/s", "candidates", "leaves", "train s");

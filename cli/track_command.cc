@@ -248,7 +248,9 @@ int RunTrack(int argc, char** argv) {
   app.add_option("--fov", options.vertical_fov_deg, "The video camera's vertical field of view, degrees")->capture_default_str();
   app.add_option("--configuration", options.configuration, "Finger angles of familiar frames: letter or sample")->capture_default_str();
   app.add_option("--skin-threshold", options.regions.skin_threshold, "Squared Mahalanobis distance counted as skin")->capture_default_str();
-  app.add_option("--work-width", options.regions.work_width, "Frames are reduced to this width first (0: never)")->capture_default_str();
+  app.add_option("--work-side", options.regions.work_side,
+                 "Frames are reduced first so that their longer side is at most this (0: never)")
+      ->capture_default_str();
   app.add_option("--forearm-cut", options.regions.forearm_cut_radii,
                  "A region entering across the border is cut this many palm radii beyond the palm (0: never)")
       ->capture_default_str();

@@ -16,9 +16,9 @@ struct FaceDetector::Cascade {
 };
 
 void FaceOptions::Check() const {
-  if (detect_width < 64 || detect_width > 4096) throw OptionError("faces: detect_width must be 64..4096 pixels");
-  if (min_face_px < 24 || min_face_px > detect_width)
-    throw OptionError("faces: min_face_px must be from 24 (the cascade's window) to detect_width");
+  if (detect_side < 64 || detect_side > 4096) throw OptionError("faces: detect_side must be 64..4096 pixels");
+  if (min_face_px < 24 || min_face_px > detect_side)
+    throw OptionError("faces: min_face_px must be from 24 (the cascade's window) to detect_side");
   if (min_neighbors < 1 || min_neighbors > 50) throw OptionError("faces: min_neighbors must be 1..50");
 }
 
@@ -70,10 +70,9 @@ std::vector<FaceBox> FaceDetector::Detect(const Image8& image) const {
   cv::Mat grey;
   if (image.channels == 3) cv::cvtColor(View(image), grey, cv::COLOR_RGB2GRAY);
   else grey = View(image);
-  const double scale = std::min(1.0, double(options_.detect_width) / image.width);
   cv::Mat small;
-  if (scale < 1) cv::resize(grey, small, cv::Size(), scale, scale, cv::INTER_AREA);
-  else small = grey;
+  const double scale = ReduceToSide(grey, options_.detect_side, &small);
+  if (scale == 1) small = grey.clone();  // equalizeHist writes in place
   if (small.cols < options_.min_face_px || small.rows < options_.min_face_px) return faces;
   cv::equalizeHist(small, small);
   std::vector<cv::Rect> boxes;

@@ -24,13 +24,14 @@ struct FaceBox {
 };
 
 struct FaceOptions {
-  // Faces are looked for in the frame reduced to this width: the cascade's
-  // cost grows with the pixels, and a face next to a hand held up to the
-  // camera is large.
-  int detect_width = 192;
+  // Faces are looked for in the frame reduced so that its longer side is
+  // at most this (192x144 for 640x480, 108x192 for a 480x852 phone frame):
+  // the cascade's cost grows with the pixels, and a face next to a hand
+  // held up to the camera is large.
+  int detect_side = 192;
   // The smallest face, in pixels of the reduced frame (the cascade's own
-  // window is 24): faces narrower than 24 / detect_width of the frame's
-  // width are not found.
+  // window is 24): faces narrower than 24 / detect_side of the frame's
+  // longer side are not found.
   int min_face_px = 24;
   // Overlapping detections a face needs (OpenCV's minNeighbors): 4 keeps
   // the few chance boxes on hands and wood grain out.

@@ -22,4 +22,13 @@ inline Image8 ToImage(const cv::Mat& mat) {
   return out;
 }
 
+// The image reduced so that its longer side is at most `max_side` pixels,
+// its shape kept, and quickly: halved by averaging 2x2 blocks (OpenCV's
+// fast INTER_AREA path) while it is still at least twice the target's
+// size, then bilinear for the rest. (INTER_AREA at a ratio that is not a
+// whole number costs ten times as much: 5 ms of a 480x852 frame's 10.)
+// Returns the scale, output pixels per input pixel along x; 1, with `out`
+// sharing `image`'s pixels, if it is no larger.
+double ReduceToSide(const cv::Mat& image, int max_side, cv::Mat* out);
+
 }  // namespace sleight

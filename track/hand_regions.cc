@@ -34,8 +34,8 @@ void RegionOptions::Check() const {
   if (!(min_area_fraction >= 0 && min_area_fraction < max_area_fraction && max_area_fraction <= 1))
     throw OptionError("--min-area: must be in [0, max area) and max area at most 1");
   if (max_regions < 1 || max_regions > 16) throw OptionError("regions: max_regions must be 1..16");
-  if (work_width != 0 && (work_width < 64 || work_width > 8192))
-    throw OptionError("--work-width: must be 0 or 64..8192");
+  if (work_side != 0 && (work_side < 64 || work_side > 8192))
+    throw OptionError("--work-side: must be 0 or 64..8192");
   if (!(forearm_cut_radii == 0 || (forearm_cut_radii >= 0.5 && forearm_cut_radii <= 10)))
     throw OptionError("--forearm-cut: must be 0 (never) or 0.5..10 palm radii");
 }
@@ -56,15 +56,9 @@ HandRegionFinder::HandRegionFinder(const SkinColorModel& skin, const RegionOptio
 std::vector<HandRegion> HandRegionFinder::Find(const Image8& rgb, const std::vector<FaceBox>& faces,
                                                int* faces_erased) const {
   SLEIGHT_ASSERT(rgb.channels == 3, "Find needs an RGB frame");
-  cv::Mat frame = View(rgb), work;
-  double scale = 1;
-  if (options_.work_width > 0 && rgb.width > options_.work_width) {
-    scale = double(options_.work_width) / rgb.width;
-    cv::resize(frame, work, cv::Size(options_.work_width, std::max(1, int(std::lround(rgb.height * scale)))), 0,
-               0, cv::INTER_AREA);
-  } else {
-    work = frame;
-  }
+  cv::Mat work;
+  const double scale = options_.work_side > 0 ? ReduceToSide(View(rgb), options_.work_side, &work) : 1;
+  if (options_.work_side == 0) work = View(rgb);
   cv::Mat smooth = work;
   const double sigma = options_.blur_sigma_px * scale;
   if (sigma > 0.3) cv::GaussianBlur(work, smooth, cv::Size(), sigma);

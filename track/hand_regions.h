@@ -25,7 +25,10 @@ struct RegionOptions {
   double min_area_fraction = 0.01;   // smaller components are not hands (section 2)
   double max_area_fraction = 0.9;    // nor is a frame that is all skin
   int max_regions = 1;               // the largest ones
-  int work_width = 320;              // frames wider than this are reduced first (0: never)
+  // Frames are reduced first so that their longer side is at most this (0:
+  // never): 320x240 for a 640x480 frame, 180x320 for a 480x852 phone
+  // frame, so that a frame's cost does not grow with its size or turn.
+  int work_side = 320;
   // A region entering across the frame's border is a hand on its forearm:
   // cut it this many palm radii beyond the palm's centre, where the
   // database's renders end (0: never cut).

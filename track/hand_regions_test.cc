@@ -62,7 +62,7 @@ TEST(HandRegions, TheProfilePhotosBackgroundIsNotSkin) {
   long hand_px = 0;
   for (uint8_t v : hand.pixels) hand_px += v != 0;
   RegionOptions options;
-  options.work_width = 0;
+  options.work_side = 0;
   const std::vector<HandRegion> with = HandRegionFinder(skin, options).Find(photo);
   ASSERT_FALSE(with.empty());
   EXPECT_NEAR(with[0].area_px, hand_px, 0.1 * hand_px);
