@@ -48,8 +48,12 @@ find_package(Threads REQUIRED)
 find_package(PNG REQUIRED)
 
 # Where the product looks for its default assets (the rig) when neither
-# --rig nor SLEIGHT_ASSETS says otherwise.
+# --rig nor SLEIGHT_ASSETS says otherwise: programs of this build tree in
+# the source tree's folder, installed ones in share/sleight of their prefix
+# (util/assets.h).
+include(GNUInstallDirs)
 set(SLEIGHT_ASSET_DIR "${CMAKE_CURRENT_SOURCE_DIR}/assets" CACHE PATH "Default asset folder")
+set(SLEIGHT_INSTALL_ASSET_DIR "${CMAKE_INSTALL_FULL_DATADIR}/sleight")
 # OpenCV's frontal face cascade (Debian's opencv-data), which keeps faces out
 # of the hand regions; SLEIGHT_FACE_CASCADE in the environment overrides it.
 find_file(SLEIGHT_FACE_CASCADE haarcascade_frontalface_default.xml
