@@ -89,3 +89,5 @@ if(SLEIGHT_BUILD_CLI)
   endif()
 endif()
 sleight_write_fuzzer_list()
+# cmake --install: the libraries, headers, assets, CMake package and sleight.pc.
+include(cmake/install.cmake)

@@ -3,7 +3,14 @@
 function(sleight_add_library name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
   add_library(${name} STATIC ${ARG_SOURCES})
-  target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR})
+  # Installed, the headers are include/sleight/FOLDER/*.h: consumers write
+  # <sleight/render/renderer.h>, and the headers' own "util/error.h" resolve
+  # through include/sleight.
+  target_include_directories(${name} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/sleight>)
+  target_compile_features(${name} PUBLIC cxx_std_20)
   target_link_libraries(${name} PUBLIC ${ARG_DEPS})
   if(SLEIGHT_FUZZ)
     target_compile_options(${name} PRIVATE -fsanitize=fuzzer-no-link)
