@@ -21,3 +21,10 @@ set_tests_properties(scripts/hostile_run PROPERTIES COST 400)
 add_test(NAME tests/dataset_export_test COMMAND ${SLEIGHT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/dataset_export_test.py
          --bin $<TARGET_FILE:sleight>)
 set_tests_properties(tests/dataset_export_test PROPERTIES ENVIRONMENT "SLEIGHT_ASSETS=${SLEIGHT_ASSET_DIR}")
+# The installed tree (cmake/install.cmake): a program built against it with
+# find_package and with pkg-config renders from the installed assets and
+# reads a database; the binary without its assets fails in one line.
+add_test(NAME tests/install
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh "${PROJECT_BINARY_DIR}" "${CMAKE_INSTALL_LIBDIR}"
+          "${CMAKE_COMMAND}" "${CMAKE_CXX_COMPILER}" "${CMAKE_GENERATOR}" "${CMAKE_MAKE_PROGRAM}")
+set_tests_properties(tests/install PROPERTIES COST 200)
