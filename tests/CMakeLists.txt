@@ -26,5 +26,6 @@ set_tests_properties(tests/dataset_export_test PROPERTIES ENVIRONMENT "SLEIGHT_A
 # reads a database; the binary without its assets fails in one line.
 add_test(NAME tests/install
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh "${PROJECT_BINARY_DIR}" "${CMAKE_INSTALL_LIBDIR}"
-          "${CMAKE_COMMAND}" "${CMAKE_CXX_COMPILER}" "${CMAKE_GENERATOR}" "${CMAKE_MAKE_PROGRAM}")
+          "${CMAKE_COMMAND}" "${CMAKE_CXX_COMPILER}" "${CMAKE_GENERATOR}" "${CMAKE_MAKE_PROGRAM}"
+          "${SLEIGHT_INSTALL_ASSET_DIR}")
 set_tests_properties(tests/install PROPERTIES COST 200)

@@ -4,14 +4,17 @@
 # with find_package(Sleight) and with pkg-config, run from the prefix's bin/
 # with SLEIGHT_ASSETS unset: it loads the default rig from the installed
 # share/sleight, renders a pose to a mask and reads a database the installed
-# binary made. Then the installed binary without its assets, and with a
-# SLEIGHT_ASSETS naming no folder: one error line each, exit 1. It never
-# skips: everything it uses is installed by ./build.sh.
+# binary made. Then the installed binary without its assets, with a
+# SLEIGHT_ASSETS naming an empty folder and one naming no folder: one error
+# line each, exit 1. It never skips: everything it uses is installed by
+# ./build.sh. INSTALLED_ASSETS is the data folder of the prefix the build
+# was configured with (PREFIX/share/sleight), the lookup's last resort.
 #
-#   install_test.sh BUILD_DIR LIBDIR CMAKE CXX GENERATOR MAKE_PROGRAM
+#   install_test.sh BUILD_DIR LIBDIR CMAKE CXX GENERATOR MAKE_PROGRAM INSTALLED_ASSETS
 set -euo pipefail
-[ $# -eq 6 ] || { echo "usage: install_test.sh BUILD_DIR LIBDIR CMAKE CXX GENERATOR MAKE_PROGRAM" >&2; exit 2; }
-build=$1 libdir=$2 cmake=$3 cxx=$4 generator=$5 make_program=$6
+usage="usage: install_test.sh BUILD_DIR LIBDIR CMAKE CXX GENERATOR MAKE_PROGRAM INSTALLED_ASSETS"
+[ $# -eq 7 ] || { echo "$usage" >&2; exit 2; }
+build=$1 libdir=$2 cmake=$3 cxx=$4 generator=$5 make_program=$6 installed_assets=$7
 here=$(cd "$(dirname "$0")" && pwd)
 tmp=$(mktemp -d "${TMPDIR:-/tmp}/sleight-install.XXXXXX")
 trap 'rm -rf "$tmp"' EXIT
@@ -93,12 +96,24 @@ expect_one_error() {
 
 step "the installed binary without its assets"
 mv "$assets" "$tmp/assets-aside"
-expect_one_error "no share/sleight" "$assets/rig/right.glb: missing asset" \
-  "$prefix/bin/sleight" render --out "$tmp/hand.png"
-expect_one_error "no share/sleight (consumer)" "$assets/rig/right.glb: missing asset" \
-  "$prefix/bin/consumer-pc" "$tmp/db"
+if [ -d "$installed_assets" ]; then
+  # A Sleight installed with the build's own prefix: the lookup rightly
+  # falls back on it, so the error cannot show here (it can on CI's fresh
+  # machine); the empty SLEIGHT_ASSETS below still gives it.
+  echo "  $installed_assets exists: the prefix without share/sleight uses it"
+  out=$(cd "$tmp" && "$prefix/bin/consumer-pc" "$tmp/db") || fail "consumer-pc: $out"
+  grep -qx "assets: $installed_assets" <<<"$out" || fail "consumer-pc did not fall back on $installed_assets: $out"
+else
+  expect_one_error "no share/sleight" "$assets/rig/right.glb: missing asset" \
+    "$prefix/bin/sleight" render --out "$tmp/hand.png"
+  expect_one_error "no share/sleight (consumer)" "$assets/rig/right.glb: missing asset" \
+    "$prefix/bin/consumer-pc" "$tmp/db"
+fi
 SLEIGHT_ASSETS=$tmp/assets-aside "$prefix/bin/sleight" render --out "$tmp/hand.png" ||
   fail "SLEIGHT_ASSETS did not override the lookup"
+mkdir "$tmp/empty"
+expect_one_error "SLEIGHT_ASSETS naming an empty folder" "$tmp/empty/rig/right.glb: missing asset" \
+  env SLEIGHT_ASSETS="$tmp/empty" "$prefix/bin/sleight" render --out "$tmp/hand.png"
 expect_one_error "SLEIGHT_ASSETS naming no folder" \
   "$tmp/nowhere: SLEIGHT_ASSETS names a folder that does not exist" \
   env SLEIGHT_ASSETS="$tmp/nowhere" "$prefix/bin/sleight" render --out "$tmp/hand.png"
