@@ -83,14 +83,6 @@ std::pair<long, long> AddPhotos(const std::string& dir, int variants, uint64_t s
   return {photos, added};
 }
 
-// The hand a database was rendered for ("left", "right"), from its
-// generator record; "" if it does not say.
-std::string HandOfGenerator(const Json& generator) {
-  if (!generator.is_object() || !generator.contains("profile") || !generator["profile"].is_object()) return "";
-  const Json& profile = generator["profile"];
-  return profile.contains("hand") && profile["hand"].is_string() ? profile["hand"].get<std::string>() : "";
-}
-
 // Enrolment (a few labelled photos beside a rendered database) wants many
 // variants of each photo; a folder with many photos of each letter has the
 // variety already. Measured on the Massey photos (README, "Enrolment").
@@ -181,20 +173,15 @@ int RunClassify(int argc, char** argv) {
     const TrackModel model = TrackModel::Read(model_path);
     int failures = 0;
     for (const std::string& path : images) {
-      const Image8 rgb = ReadImage8(path, 3);
-      std::string warning;
-      const HandRegion region = RegionOfPhoto(rgb, {}, {}, &warning);
-      const std::vector<float> feature =
-          region.area_px > 0 ? InvariantFeature(region.grey, region.mask, model.features) : std::vector<float>{};
-      if (feature.empty()) {
-        const bool why = warning.rfind("no hand found", 0) == 0;
-        std::fprintf(stderr, "sleight classify: error: %s: %s\n", path.c_str(), why ? warning.c_str() : "no hand found");
+      const ImageMatch match = ClassifyPhoto(model, ReadImage8(path, 3));
+      if (!match.found) {
+        std::fprintf(stderr, "sleight classify: error: %s: %s\n", path.c_str(), match.no_hand.c_str());
         ++failures;
         continue;
       }
-      const Prediction p = model.classifier.Predict(feature);
+      const Prediction& p = match.prediction;
       const SampleRecord& s = model.samples[p.sample];
-      const bool familiar = p.distance <= model.familiar_distance;
+      const bool familiar = match.familiar;
       if (json) {
         const Json line{{"image", path}, {"letter", model.labels[p.label]}, {"familiar", familiar},
                         {"view", s.view}, {"yaw_deg", s.pose_in_camera.yaw_deg}, {"distance", p.distance},

@@ -261,6 +261,12 @@ DatabaseManifest DatabaseManifest::FromJson(const JsonView& root) {
   return m;
 }
 
+std::string HandOfGenerator(const Json& generator) {
+  if (!generator.is_object() || !generator.contains("profile") || !generator["profile"].is_object()) return "";
+  const Json& profile = generator["profile"];
+  return profile.contains("hand") && profile["hand"].is_string() ? profile["hand"].get<std::string>() : "";
+}
+
 DatabaseReader::DatabaseReader(const std::string& dir) : dir_(dir) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) throw FileError(dir, "no such database folder");

@@ -78,6 +78,10 @@ struct DatabaseManifest {
   static DatabaseManifest FromJson(const JsonView& json);
 };
 
+// The hand a database was rendered for ("left", "right"), from its
+// manifest's "generator" record; "" if it does not say.
+std::string HandOfGenerator(const Json& generator);
+
 class DatabaseReader {
  public:
   // Reads and checks the manifest; FileError names the file and key.

@@ -378,4 +378,35 @@ TrackModel TrainFromDatabase(const HandRig& rig, const std::string& db_dir, cons
   return builder.Finish(provenance);
 }
 
+namespace {
+
+ImageMatch MatchRegion(const TrackModel& model, const HandRegion& region) {
+  ImageMatch match;
+  const std::vector<float> feature =
+      region.area_px > 0 ? InvariantFeature(region.grey, region.mask, model.features) : std::vector<float>{};
+  if (feature.empty()) {
+    match.no_hand = "no hand found";
+    return match;
+  }
+  match.found = true;
+  match.prediction = model.classifier.Predict(feature);
+  match.familiar = match.prediction.distance <= model.familiar_distance;
+  return match;
+}
+
+}  // namespace
+
+ImageMatch ClassifyPhoto(const TrackModel& model, const Image8& rgb) {
+  std::string warning;
+  const HandRegion region = RegionOfPhoto(rgb, {}, {}, &warning);
+  ImageMatch match = MatchRegion(model, region);
+  // The segmentation's own words when it says why there is no hand.
+  if (!match.found && warning.rfind("no hand found", 0) == 0) match.no_hand = warning;
+  return match;
+}
+
+ImageMatch ClassifyMasked(const TrackModel& model, const Image8& grey, const Image8& mask) {
+  return MatchRegion(model, RegionFromMask(grey, mask));
+}
+
 }  // namespace sleight

@@ -110,4 +110,18 @@ Json AddDatabase(const HandRig& rig, const std::string& db_dir, ModelBuilder* bu
 TrackModel TrainFromDatabase(const HandRig& rig, const std::string& db_dir, const TrainOptions& options,
                              const std::function<void(long done, long total)>& progress = nullptr);
 
+// One still image's nearest training sample (what `sleight classify` prints).
+struct ImageMatch {
+  bool found = false;    // a hand in the image; if not, `no_hand` says why
+  std::string no_hand;
+  Prediction prediction;  // valid if found
+  bool familiar = false;  // within the model's unfamiliar distance
+};
+// A photo: its hand region by RegionOfPhoto (segmented as `sleight
+// classify` does), its feature, the classifier's answer.
+ImageMatch ClassifyPhoto(const TrackModel& model, const Image8& rgb);
+// A grey image and its hand mask (a database sample's): the region as
+// training takes it (RegionFromMask).
+ImageMatch ClassifyMasked(const TrackModel& model, const Image8& grey, const Image8& mask);
+
 }  // namespace sleight
