@@ -5,6 +5,8 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# The static libraries also go into the Python module (a shared object).
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
@@ -15,6 +17,10 @@ option(SLEIGHT_BUILD_BENCH "Build the benchmarks behind `sleight bench`" ON)
 option(SLEIGHT_UNITY_BUILD "Compile each folder's sources in a few unity files (about half the build time; OFF for quick rebuilds of one file)" ON)
 option(SLEIGHT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SLEIGHT_FUZZ "Build the fuzz targets with libFuzzer (clang; implies SLEIGHT_SANITIZE)" OFF)
+# The Python module (python/): needs pybind11-dev and python3-dev. Off in
+# the sanitized build (an ASan module needs the sanitizer runtime preloaded
+# into python3).
+option(SLEIGHT_BUILD_PYTHON "Build the Python module sleight (python/) and its pytest tests" ON)
 option(SLEIGHT_FUZZ_REPLAY "Without SLEIGHT_FUZZ: build the fuzz targets as corpus replays and test them (.ci/run turns this off: its sanitized build replays every corpus)" ON)
 
 if(SLEIGHT_FUZZ)
@@ -24,6 +30,7 @@ if(SLEIGHT_FUZZ)
   set(SLEIGHT_SANITIZE ON)
 endif()
 if(SLEIGHT_SANITIZE)
+  set(SLEIGHT_BUILD_PYTHON OFF)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_compile_definitions(SLEIGHT_SANITIZED=1)  # testing::kUnderSanitizers
   add_link_options(-fsanitize=address,undefined)
@@ -73,6 +80,9 @@ add_subdirectory(fit)
 add_subdirectory(synth)
 add_subdirectory(track)
 add_subdirectory(anim)
+if(SLEIGHT_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 # The sanitized build (./build.sh sanitize) leaves out the binary, the
 # benchmarks and the end-to-end tests: those run once, in the normal build.
 if(SLEIGHT_BUILD_CLI)

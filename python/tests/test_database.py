@@ -1,0 +1,56 @@
+"""sleight.Database and sleight.synth: a database as named arrays."""
+import json
+import os
+
+import numpy as np
+
+import sleight
+from conftest import LETTERS
+
+
+def test_synth_makes_every_letter_view_and_perturbation(database):
+    assert len(database) == len(LETTERS) * 5 * 8
+    assert database.labels == LETTERS
+    assert [yaw for yaw, _ in database.views] == [-40, -20, 0, 20, 40]
+    assert (database.width, database.height) == (64, 64)
+    assert os.path.exists(os.path.join(database.path, "manifest.json"))
+
+
+def test_values_are_named_as_in_the_manifest(database):
+    with open(os.path.join(database.path, "manifest.json")) as f:
+        manifest = json.load(f)
+    assert database.value_names == manifest["values"] == sleight.value_names()
+    assert database.manifest["samples"] == manifest["samples"] == len(database)
+    values = database.values
+    assert values.shape == (len(database), 52) and values.dtype == np.float64
+    assert database.label.dtype == np.int32 and database.view.dtype == np.int32
+    assert database.seed.dtype == np.uint64 and len(set(database.seed.tolist())) == len(database)
+    column = {name: values[:, i] for i, name in enumerate(database.value_names)}
+    # Each sample's view angles are its view's, and its letter is one of the labels.
+    views = np.array(database.views)
+    assert np.allclose(column["view_yaw_deg"], views[database.view, 0])
+    assert np.allclose(column["view_pitch_deg"], views[database.view, 1])
+    assert set(database.label.tolist()) == set(range(len(LETTERS)))
+    params = database.params(17)
+    assert list(params) == database.value_names
+    assert np.allclose([params[n] for n in database.value_names], values[17])
+    assert database.params(-1) == database.params(len(database) - 1)
+
+
+def test_images_masks_and_samples(database):
+    images, masks = database.images(), database.masks()
+    assert images.shape == masks.shape == (len(database), 64, 64) and images.dtype == np.uint8
+    assert set(np.unique(masks)) == {0, 255}
+    assert (masks.reshape(len(database), -1) > 0).sum(axis=1).min() > 50  # a hand in every sample
+    sample = database[9]
+    assert (sample["image"] == images[9]).all() and (sample["mask"] == masks[9]).all()
+    assert sample["letter"] == database.labels[database.label[9]]
+    chunk = database.chunk(0)
+    assert database.num_chunks == 1
+    assert (chunk["images"] == images).all() and (chunk["values"] == database.values).all()
+    assert (chunk["index"] == np.arange(len(database))).all()
+
+
+def test_reopened_database_reads_the_same(database):
+    again = sleight.Database(database.path)
+    assert (again.values == database.values).all() and again.labels == database.labels

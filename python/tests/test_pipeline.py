@@ -1,0 +1,64 @@
+"""fit_photo, train, Model.classify and track on real data."""
+import json
+import os
+
+import numpy as np
+
+import sleight
+from conftest import LETTERS
+
+
+def test_fit_a_real_open_palm(fitted):
+    assert fitted["iou"] > 0.88
+    assert fitted["hand"] == "right" and fitted["evaluations"] > 100
+    folder = fitted["profile"].path
+    for name in ("profile.json", "texture.png", "overlay.png", "mask.png"):
+        assert os.path.exists(os.path.join(folder, name)), name
+    profile = sleight.Profile(folder)
+    assert profile.hand == "right" and abs(profile.iou - fitted["iou"]) < 1e-12
+    assert profile.shape == fitted["shape"] and profile.fitted_pose == fitted["pose"]
+    assert profile.texture.shape[2] == 3 and profile.texture.dtype == np.uint8
+    assert profile.texture_coverage > 0.2
+
+
+def test_the_profile_renders(fitted):
+    r = sleight.render(letter="5", profile=fitted["profile"], outputs=["color", "mask"])
+    on = r["mask"] == 255
+    # Skin from the photo: red over blue, as skin is.
+    assert r["color"][on][:, 0].mean() > r["color"][on][:, 2].mean()
+
+
+def test_classify_database_samples_and_rendered_photos(model, database, fitted):
+    assert model.labels == LETTERS and len(model) == len(database)
+    assert model.provenance["database"] == database.path
+    sample = database[25]
+    exact = model.classify(sample["image"], mask=sample["mask"])
+    assert exact["found"] and exact["letter"] == sample["letter"] and exact["distance"] < 1e-3
+    for letter in LETTERS:
+        photo = sleight.render(letter=letter, profile=fitted["profile"], width=200, height=200,
+                               background=(0.5, 0.5, 0.5), outputs=["color"])["color"]
+        match = model.classify(photo)
+        assert match["found"] and match["letter"] == letter, (letter, match)
+    again = sleight.Model(model.path).classify(photo)
+    assert again == match
+
+
+def test_a_photo_without_a_hand(model):
+    match = model.classify(np.full((120, 160, 3), 128, np.uint8))
+    assert match["found"] is False and match["letter"] is None and "no hand" in match["reason"]
+
+
+def test_track_a_real_video(left_track, work):
+    frames = left_track["frames"]
+    assert len(frames) == 273 and [f["index"] for f in frames] == list(range(273))
+    assert sum(f["found"] for f in frames) > 250
+    assert sum(f["familiar"] for f in frames) > 100
+    assert left_track["hand"] == "left" and left_track["labels"] == ["5", "fist", "c"]
+    assert {f["letter"] for f in frames if f["familiar"]} <= {"5", "fist", "c"}
+    frame = frames[100]
+    assert list(frame["params"]) == sleight.pose_names()
+    assert len(frame["landmarks_px"]) == 21 and len(frame["landmarks_m"]) == 21
+    assert frame["params"]["tz"] < 0  # in front of the camera
+    with open(work / "track.json") as f:
+        written = json.load(f)
+    assert len(written["frames"]) == 273 and written["frames"][100]["letter"] == frame["letter"]
