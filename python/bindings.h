@@ -27,6 +27,9 @@ struct Model {
 // A profile argument: a sleight.Profile or a profile folder's path.
 UserProfile ProfileArgument(const py::handle& value, const std::string& what);
 
+// A database argument: a sleight.Database or a database folder's path.
+std::string DatabaseArgument(const py::handle& value, const std::string& what);
+
 void BindRender(py::module_& m);    // Renderer, render, pose_names, letters, ...
 void BindData(py::module_& m);      // Profile, Database, synth, synthetic_profile
 void BindPipeline(py::module_& m);  // fit_photo, train, Model, track

@@ -49,10 +49,11 @@ std::string ExpectedImage(int channels) {
 }  // namespace
 
 double NumberFromPython(const py::handle& value, const std::string& what) {
-  if (!py::isinstance<py::float_>(value) && !py::isinstance<py::int_>(value) &&
-      !(IsArray(value) && py::array(py::reinterpret_borrow<py::object>(value)).ndim() == 0))
+  // int, float, a numpy scalar or 0-d array; not a str (nor bytes, which
+  // PyNumber_Check refuses too).
+  if (py::isinstance<py::str>(value) || !PyNumber_Check(value.ptr()))
     throw py::type_error(what + ": expected a number, got " + Describe(value));
-  return value.cast<double>();
+  return py::float_(py::reinterpret_borrow<py::object>(value)).cast<double>();
 }
 
 // The values of a sequence or 1-D array of exactly `count` numbers.

@@ -4,6 +4,7 @@
 
 #include <cstring>
 #include <filesystem>
+#include <mutex>
 
 #include "models/pose_library.h"
 #include "models/rig_loader.h"
@@ -31,13 +32,15 @@ class Database {
   const DatabaseManifest& manifest() const { return reader_.manifest(); }
   long size() const { return manifest().samples; }
 
-  // The per-sample parameters, read once (no image is inflated).
+  // The per-sample parameters, read once (no image is inflated). Without
+  // the GIL, so another thread may come in: the mutex is taken after the
+  // GIL is let go and given back before it is taken again (no deadlock).
   const std::vector<Sample>& Params() {
-    if (params_.size() != size_t(size())) {
-      py::gil_scoped_release release;
-      std::vector<Sample> all;
-      reader_.ForEach([&](long, const Sample& s) { all.push_back(s); }, /*with_images=*/false);
-      params_ = std::move(all);
+    py::gil_scoped_release release;
+    const std::lock_guard<std::mutex> lock(params_mutex_);
+    if (!params_read_) {
+      reader_.ForEach([&](long, const Sample& s) { params_.push_back(s); }, /*with_images=*/false);
+      params_read_ = true;
     }
     return params_;
   }
@@ -158,7 +161,9 @@ class Database {
   std::string path_;
   DatabaseReader reader_;
   std::vector<long> chunk_starts_;  // the index of each chunk's first sample
-  std::vector<Sample> params_;      // without images, once read
+  std::mutex params_mutex_;
+  bool params_read_ = false;
+  std::vector<Sample> params_;  // without images, once read
 };
 
 py::list Views(const DatabaseManifest& m) {
@@ -190,6 +195,11 @@ std::vector<std::string> Letters(const py::handle& letters, const PoseLibrary& l
 }
 
 }  // namespace
+
+std::string DatabaseArgument(const py::handle& value, const std::string& what) {
+  if (py::isinstance<Database>(value)) return value.cast<const Database&>().path();
+  return PathFromPython(value, what + " (a sleight.Database or a database folder)");
+}
 
 UserProfile ProfileArgument(const py::handle& value, const std::string& what) {
   if (py::isinstance<Profile>(value)) return value.cast<const Profile&>().profile;

@@ -255,9 +255,7 @@ and reason says why.)")
       "train",
       [](const py::object& database, const py::object& out, const std::string& method, double familiar_factor,
          int threads) {
-        const std::string db = py::hasattr(database, "labels") && py::hasattr(database, "chunk")
-                                   ? database.attr("path").cast<std::string>()
-                                   : PathFromPython(database, "train: database (a sleight.Database or a folder)");
+        const std::string db = DatabaseArgument(database, "train: database");
         Model model;
         model.path = PathFromPython(out, "train: out");
         TrainOptions options;

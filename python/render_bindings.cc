@@ -58,6 +58,8 @@ RenderRequest MakeRequest(const RenderArgs& a, std::optional<Side>* profile_hand
   if (!(a.view.distance_m > 0.01 && a.view.distance_m < 1000))
     throw OptionError("render: distance: must be between 0.01 and 1000 metres");
   RenderRequest request;
+  if (!a.letter.is_none() && !py::isinstance<py::str>(a.letter))
+    throw py::type_error("render: letter: expected a library entry's name (str), got " + Describe(a.letter));
   const std::string letter = a.letter.is_none() ? "" : a.letter.cast<std::string>();
   request.pose = PoseFromPython(a.pose, letter, "render: pose");
   request.shape = ShapeFromPython(a.shape, "render: shape");

@@ -53,6 +53,10 @@ def test_wrong_arrays_name_the_argument_and_what_was_given(model):
         model.classify(np.zeros((64, 64), np.uint8), mask=np.zeros((32, 64), np.uint8))
     with pytest.raises(TypeError, match=r"classify: image \(a photo\): .*got int64 array of shape \(4, 4, 3\)"):
         model.classify(np.zeros((4, 4, 3), np.int64))
+    with pytest.raises(TypeError, match=r"render: letter: expected a library entry's name \(str\), got int"):
+        sleight.render(letter=3)
+    with pytest.raises(TypeError, match=r"render: pose\['yaw'\]: expected a number, got str"):
+        sleight.render({"yaw": "30"})
     with pytest.raises(sleight.OptionError, match="render: side: expected 'left' or 'right', got 'middle'"):
         sleight.render(side="middle")
 

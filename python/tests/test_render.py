@@ -64,7 +64,7 @@ def test_a_pose_by_name_by_array_and_by_letter_are_one_pose():
     bent = sleight.render({"index_pip_flex": 80}, outputs=["mask"])["mask"]
     assert (bent != sleight.render(outputs=["mask"])["mask"]).any()
     # A dict on top of a letter changes only what it names.
-    turned = sleight.render({"yaw": 30}, letter="a")["pose"]
+    turned = sleight.render({"yaw": np.int64(30)}, letter="a")["pose"]  # numpy scalars are numbers
     assert turned["yaw"] == 30 and turned["index_mcp_flex"] == a["index_mcp_flex"]
 
 
