@@ -1,6 +1,7 @@
 // sleight.Renderer and sleight.render: a pose to numpy arrays.
 #include <pybind11/stl.h>
 
+#include <cmath>
 #include <map>
 #include <memory>
 #include <thread>
@@ -57,6 +58,9 @@ RenderRequest MakeRequest(const RenderArgs& a, std::optional<Side>* profile_hand
   if (!(a.fov > 1 && a.fov < 170)) throw OptionError("render: fov: must be between 1 and 170 degrees");
   if (!(a.view.distance_m > 0.01 && a.view.distance_m < 1000))
     throw OptionError("render: distance: must be between 0.01 and 1000 metres");
+  for (const auto& [name, v] : {std::pair{"yaw", a.view.yaw_deg}, {"pitch", a.view.pitch_deg}, {"roll", a.view.roll_deg}})
+    if (!(std::abs(v) <= 360))
+      throw OptionError(std::string("render: ") + name + ": must be a number of degrees within [-360, 360]");
   RenderRequest request;
   if (!a.letter.is_none() && !py::isinstance<py::str>(a.letter))
     throw py::type_error("render: letter: expected a library entry's name (str), got " + Describe(a.letter));
