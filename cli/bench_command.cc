@@ -68,7 +68,8 @@ int RunBench(int argc, char** argv) {
         if (r.real.frames > 0)
           real = {{"video", track_options.real_video}, {"frames", r.real.frames}, {"width", r.real.width},
                   {"height", r.real.height}, {"observe_fps", std::round(r.real.observe_fps)},
-                  {"track_fps", std::round(r.real.track_fps)}, {"track_fps_ratio", r.real.track_fps / s.track_fps}};
+                  {"track_fps", std::round(r.real.track_fps)}, {"track_fps_ratio", r.real.track_fps / s.track_fps},
+                  {"observe_fps_ratio", r.real.observe_fps / s.observe_fps}};
         std::printf("%s\n", Json{{"frames", s.frames}, {"width", s.width}, {"height", s.height},
                                  {"observe_fps", std::round(s.observe_fps)}, {"track_fps", std::round(s.track_fps)},
                                  {"real", real},
@@ -81,11 +82,12 @@ int RunBench(int argc, char** argv) {
                   "interpolation %.3f ms a frame; the rendered word %.3f right\n",
                   s.width, s.height, s.observe_fps, s.decode_observe_fps, s.solve_ms_per_frame, s.accuracy);
       std::printf("track's per-frame work (faces every %d frames, regions, features, matches), decoding excluded: "
-                  "rendered %dx%d %.0f frames/s",
-                  TrackerOptions{}.face_interval, s.width, s.height, s.track_fps);
+                  "rendered %dx%d %.0f frames/s (observing alone %.0f)",
+                  TrackerOptions{}.face_interval, s.width, s.height, s.track_fps, s.observe_fps);
       if (r.real.frames > 0)
-        std::printf("; %s %dx%d %.0f frames/s (%.2f of the rendered; observing alone %.0f)", track_options.real_video.c_str(),
-                    r.real.width, r.real.height, r.real.track_fps, r.real.track_fps / s.track_fps, r.real.observe_fps);
+        std::printf("; %s %dx%d %.0f frames/s, %.2f of the rendered (observing alone %.0f, %.2f)",
+                    track_options.real_video.c_str(), r.real.width, r.real.height, r.real.track_fps,
+                    r.real.track_fps / s.track_fps, r.real.observe_fps, r.real.observe_fps / s.observe_fps);
       std::printf("\n");
       if (!r.classifiers.empty())
         std::printf("%-48s %8s %8s %6s %10s %10s %7s %8s\n", "classifier", "database", "accuracy", "view",

@@ -67,12 +67,12 @@ std::vector<FaceBox> FaceDetector::Detect(const Image8& image) const {
   SLEIGHT_ASSERT(image.channels == 1 || image.channels == 3, "Detect needs a grey or RGB image");
   std::vector<FaceBox> faces;
   if (image.width < 24 || image.height < 24) return faces;
-  cv::Mat grey;
-  if (image.channels == 3) cv::cvtColor(View(image), grey, cv::COLOR_RGB2GRAY);
-  else grey = View(image);
-  cv::Mat small;
-  const double scale = ReduceToSide(grey, options_.detect_side, &small);
-  if (scale == 1) small = grey.clone();  // equalizeHist writes in place
+  // Reduced first, then grey: the colour conversion of a large frame costs
+  // more than the reduction.
+  cv::Mat reduced, small;
+  const double scale = ReduceToSide(View(image), options_.detect_side, &reduced);
+  if (image.channels == 3) cv::cvtColor(reduced, small, cv::COLOR_RGB2GRAY);
+  else small = reduced.clone();  // equalizeHist writes in place
   if (small.cols < options_.min_face_px || small.rows < options_.min_face_px) return faces;
   cv::equalizeHist(small, small);
   std::vector<cv::Rect> boxes;
