@@ -5,12 +5,14 @@
 #include <cstring>
 #include <filesystem>
 #include <mutex>
+#include <optional>
 
 #include "models/pose_library.h"
 #include "models/rig_loader.h"
 #include "python/bindings.h"
 #include "python/convert.h"
 #include "synth/database.h"
+#include "synth/dataset_export.h"
 #include "synth/generator.h"
 #include "util/atomic_file.h"
 #include "util/error.h"
@@ -334,6 +336,43 @@ profile: a sleight.Profile or a profile folder. letters: None (the 24 static let
 +- yaw_range degrees; pitches: camera pitches (a yaw x pitch grid); per_view: perturbations per
 letter and view; size: image width and height; back_views: every view also from behind;
 segment: masks by the profile's skin model over random backgrounds; threads: 0 for one per core.)");
+  m.def(
+      "export_dataset",
+      [](const py::object& database, const py::object& out, const std::string& format, bool rgb, bool depth,
+         bool labels, const py::object& profile, int threads) {
+        const std::string db = DatabaseArgument(database, "export_dataset: database");
+        const std::string out_dir = PathFromPython(out, "export_dataset: out");
+        DatasetExportOptions options;
+        options.format = ParseDatasetFormat(format);
+        options.rgb = rgb;
+        options.depth = depth;
+        options.labels = labels;
+        options.threads = threads;
+        options.Check();
+        const std::optional<UserProfile> user =
+            profile.is_none() ? std::nullopt : std::optional<UserProfile>(ProfileArgument(profile, "export_dataset: profile"));
+        DatasetExportSummary summary;
+        {
+          py::gil_scoped_release release;
+          const HandRig rig = LoadDefaultRig(DatabaseHand(db));
+          summary = ExportDataset(rig, db, user ? &user->texture : nullptr, options, out_dir);
+        }
+        py::dict result;
+        result["samples"] = summary.samples;
+        result["parts"] = summary.parts;
+        result["parts_kept"] = summary.parts_kept;
+        result["seconds"] = summary.seconds;
+        result["path"] = out_dir;
+        return result;
+      },
+      py::arg("database"), py::arg("out"), py::kw_only(), py::arg("format") = "folder", py::arg("rgb") = false,
+      py::arg("depth") = false, py::arg("labels") = false, py::arg("profile") = py::none(), py::arg("threads") = 0,
+      R"(Exports a database as a dataset into the new folder `out`, as `sleight synth export` does:
+format "folder" (PNG images and one JSON per sample), "coco" (COCO keypoint annotations.json) or
+"wds" (WebDataset tar shards), with each sample's named parameters, camera matrix and 21 keypoints
+(dataset.json describes it). rgb: colour images rendered again (needs the profile the database was
+made with); depth: 16-bit PNG, 0.1 mm a unit; labels: part labels. Resumes an interrupted export.
+Returns {samples, parts, parts_kept, seconds, path}.)");
 }
 
 }  // namespace sleight::python

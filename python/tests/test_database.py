@@ -54,3 +54,27 @@ def test_images_masks_and_samples(database):
 def test_reopened_database_reads_the_same(database):
     again = sleight.Database(database.path)
     assert (again.values == database.values).all() and again.labels == database.labels
+
+
+def test_export_dataset_as_webdataset(database, tmp_path):
+    import tarfile
+    out = tmp_path / "wds"
+    summary = sleight.export_dataset(database, out, format="wds", depth=True)
+    assert summary["samples"] == len(database) and summary["parts_kept"] == 0
+    with open(out / "dataset.json") as f:
+        dataset = json.load(f)
+    assert dataset["values"] == database.value_names and dataset["images"] == ["grey", "mask", "depth"]
+    names = []
+    for part in dataset["parts"]:
+        with tarfile.open(out / (part["name"] + ".tar")) as tar:
+            names += tar.getnames()
+    assert len([n for n in names if n.endswith(".json")]) == len(database)
+    record_name = sorted(n for n in names if n.endswith(".json"))[5]
+    with tarfile.open(out / (dataset["parts"][0]["name"] + ".tar")) as tar:
+        record = json.load(tar.extractfile(record_name))
+    assert np.allclose([record["params"][n] for n in database.value_names], database.values[5])
+    try:
+        sleight.export_dataset(database, out)
+        assert False, "an existing folder must be refused"
+    except sleight.FileError as e:
+        assert "exists; the export writes a new folder" in str(e)
