@@ -3,7 +3,7 @@ sleight_add_library(sleight_util
           optimize.cc
   DEPS nlohmann_json::nlohmann_json PkgConfig::OIIO Threads::Threads)
 # libpng's simplified API checks a PNG without printing on stderr (image_io.cc).
-target_link_libraries(sleight_util PRIVATE NLopt::nlopt PNG::PNG)
+target_link_libraries(sleight_util PRIVATE NLopt::nlopt PNG::PNG ${CMAKE_DL_LIBS})
 # The asset lookup (assets.cc): the source tree's folder for programs of this
 # build tree, share/sleight beside an installed program, the installed one.
 file(RELATIVE_PATH sleight_assets_from_bin ${CMAKE_INSTALL_FULL_BINDIR} ${SLEIGHT_INSTALL_ASSET_DIR})

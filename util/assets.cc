@@ -1,5 +1,8 @@
 #include "util/assets.h"
 
+#include <dlfcn.h>
+#include <link.h>
+
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
@@ -44,13 +47,27 @@ std::string Joined(const std::vector<std::string>& items) {
   return text;
 }
 
+// The program, or the shared object this code was loaded in (the Python
+// module sleight*.so, run by a python3 outside the build tree).
+std::string CodeFile() {
+  Dl_info info{};
+  link_map* object = nullptr;
+  if (dladdr1(reinterpret_cast<void*>(&CodeFile), &info, reinterpret_cast<void**>(&object), RTLD_DL_LINKMAP) != 0 &&
+      object != nullptr && object->l_name != nullptr && object->l_name[0] != '\0') {
+    std::error_code ec;
+    const fs::path path = fs::weakly_canonical(object->l_name, ec);
+    if (!ec) return path.string();
+  }
+  std::error_code ec;  // the main program's link map has no name
+  return fs::read_symlink("/proc/self/exe", ec).string();
+}
+
 }  // namespace
 
 AssetSearch CurrentAssetSearch() {
   AssetSearch search;
   if (const char* env = std::getenv("SLEIGHT_ASSETS")) search.environment = env;
-  std::error_code ec;
-  search.executable = fs::read_symlink("/proc/self/exe", ec).string();
+  search.executable = CodeFile();
   search.beside_executable = SLEIGHT_ASSETS_FROM_BIN;
   search.installed = SLEIGHT_INSTALLED_ASSET_DIR;
   search.build_tree = SLEIGHT_BUILD_DIR;

@@ -10,7 +10,10 @@ namespace sleight {
 // process, tests build their own.
 struct AssetSearch {
   std::string environment;  // $SLEIGHT_ASSETS; "" when unset
-  std::string executable;   // the running program (/proc/self/exe); "" if unknown
+  // The file this code runs from: the program (/proc/self/exe) when the
+  // library is linked into it, the shared object that holds it otherwise
+  // (the Python module); "" if unknown.
+  std::string executable;
   std::string beside_executable = "../share/sleight";  // relative to the executable's folder
   std::string installed;    // the install prefix's data folder, PREFIX/share/sleight
   std::string build_tree;   // the build folder this library was built in

@@ -1,4 +1,5 @@
 """sleight.render and sleight.Renderer: a pose to numpy arrays."""
+import os
 import threading
 
 import numpy as np
@@ -110,3 +111,16 @@ def test_names():
     assert len(sleight.letters()) == 24 and "j" not in sleight.letters()
     assert {"a", "5", "fist"} <= set(sleight.library())
     assert len(sleight.value_names()) == 52
+
+
+def test_finds_its_assets_without_sleight_assets():
+    """The module in the build tree, run by a python3 outside it, finds the
+    checkout's rig with SLEIGHT_ASSETS unset (the README's example)."""
+    import subprocess
+    import sys
+    env = {k: v for k, v in os.environ.items() if k != "SLEIGHT_ASSETS"}
+    env["PYTHONPATH"] = os.path.dirname(sleight.__file__)
+    code = "import sleight; print(int((sleight.render(letter='a', width=64, height=64)['mask'] > 0).sum()))"
+    result = subprocess.run([sys.executable, "-c", code], env=env, cwd="/", capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr
+    assert int(result.stdout) > 100
