@@ -6,6 +6,7 @@
 #include "cli/common.h"
 #include "fit/user_profile.h"
 #include "models/basic_poses.h"
+#include "render/camera.h"
 #include "render/renderer.h"
 #include "util/atomic_file.h"
 #include "util/error.h"
@@ -22,7 +23,7 @@ int RunRender(int argc, char** argv) {
   std::string out, grey_out, mask_out, depth_out, labels_out;
   int size = 256, width = 0, height = 0;
   ViewPlacement view;
-  double fov = 30;
+  double fov = kDefaultVerticalFovDeg;
   std::string intrinsics;
   bool weak = false;
   std::string skin = "0.87,0.67,0.55", background = "0,0,0", light = "-0.35,0.45,1";

@@ -19,8 +19,8 @@ namespace sleight {
 // What is assumed of the photo's camera: where the hand is and how wide the
 // view is. The hand's absolute size is only as right as these.
 struct PhotoCamera {
-  double vertical_fov_deg = 30.0;  // of the whole photo
-  double distance_m = 0.55;        // from the camera to the palm
+  double vertical_fov_deg = kDefaultVerticalFovDeg;  // of the whole photo
+  double distance_m = kDefaultCameraDistanceM;       // from the camera to the palm
   void Check() const;
   // The camera for an image of this size (the photo or a scaled copy).
   Camera ForImage(int width, int height) const;

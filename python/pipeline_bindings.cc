@@ -11,6 +11,7 @@
 #include "models/rig_loader.h"
 #include "python/bindings.h"
 #include "python/convert.h"
+#include "render/camera.h"
 #include "synth/database.h"
 #include "track/tracker.h"
 #include "util/atomic_file.h"
@@ -210,7 +211,7 @@ void BindPipeline(py::module_& m) {
       },
       py::arg("photo"), py::arg("out"), py::kw_only(), py::arg("hand") = "right", py::arg("start") = "5",
       py::arg("seed") = 1, py::arg("restarts") = FitOptions{}.restarts,
-      py::arg("max_evaluations") = FitOptions{}.max_evaluations, py::arg("fov") = 30.0, py::arg("distance") = 0.55,
+      py::arg("max_evaluations") = FitOptions{}.max_evaluations, py::arg("fov") = kDefaultVerticalFovDeg, py::arg("distance") = kDefaultCameraDistanceM,
       py::arg("texture_size") = TextureOptions{}.size,
       R"(Fits the hand model to a photo of the open hand (a path) and writes the profile folder `out`
 (profile.json, texture.png, overlay.png, mask.png), as `sleight fit` does: each file atomically,

@@ -12,6 +12,7 @@
 #include "models/rig_loader.h"
 #include "python/bindings.h"
 #include "python/convert.h"
+#include "render/camera.h"
 #include "render/landmarks.h"
 #include "render/renderer.h"
 #include "synth/perturbation.h"
@@ -47,7 +48,7 @@ struct RenderArgs {
   py::object pose, letter, shape, profile, texture, skin, background;
   int width = 256, height = 256;
   ViewPlacement view;
-  double fov = 30;
+  double fov = kDefaultVerticalFovDeg;
   std::vector<std::string> outputs;
 };
 
@@ -173,7 +174,7 @@ frame (sleight.landmark_names()), and pose (the named parameters rendered).)";
 #define SLEIGHT_RENDER_ARGUMENTS                                                                                   \
   py::arg("pose") = py::none(), py::kw_only(), py::arg("letter") = py::none(), py::arg("shape") = py::none(),   \
       py::arg("profile") = py::none(), py::arg("width") = 256, py::arg("height") = 256, py::arg("yaw") = 0.0,   \
-      py::arg("pitch") = 0.0, py::arg("roll") = 0.0, py::arg("distance") = 0.55, py::arg("fov") = 30.0,        \
+      py::arg("pitch") = 0.0, py::arg("roll") = 0.0, py::arg("distance") = kDefaultCameraDistanceM, py::arg("fov") = kDefaultVerticalFovDeg,        \
       py::arg("outputs") = std::vector<std::string>{"color", "mask", "depth", "labels"},                        \
       py::arg("texture") = py::none(), py::arg("skin") = py::make_tuple(0.87, 0.67, 0.55),                      \
       py::arg("background") = py::make_tuple(0.0, 0.0, 0.0)

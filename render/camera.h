@@ -13,6 +13,13 @@ namespace sleight {
 
 enum class Projection { kPerspective, kWeakPerspective };
 
+// The camera every part of Sleight assumes unless told otherwise: a
+// phone's or webcam's vertical field of view, and the hand at arm's length
+// (the fit's, the database's and the tracker's start; the paper's own
+// camera is not given).
+constexpr double kDefaultVerticalFovDeg = 30.0;
+constexpr double kDefaultCameraDistanceM = 0.55;
+
 struct Intrinsics {
   int width = 256;
   int height = 256;
@@ -32,7 +39,7 @@ struct ViewPlacement {
   double yaw_deg = 0;
   double pitch_deg = 0;
   double roll_deg = 0;
-  double distance_m = 0.55;
+  double distance_m = kDefaultCameraDistanceM;
   glm::dvec3 target_in_world{0.0, 0.085, 0.0};  // about the palm's centre at rest
 };
 
@@ -41,7 +48,7 @@ struct Camera {
   Projection projection = Projection::kPerspective;
   glm::dmat4 cam_from_world{1.0};
   // Weak perspective: every point is projected as if at this depth.
-  double weak_depth_m = 0.55;
+  double weak_depth_m = kDefaultCameraDistanceM;
   double near_m = 0.02;
   double far_m = 20.0;
 
@@ -61,6 +68,6 @@ glm::dmat4 CamFromWorld(const ViewPlacement& view);
 // field of view (weak perspective: the same scale at the target's depth).
 Camera MakeCamera(int width, int height, const ViewPlacement& view,
                   Projection projection = Projection::kPerspective,
-                  double vertical_fov_deg = 30.0);
+                  double vertical_fov_deg = kDefaultVerticalFovDeg);
 
 }  // namespace sleight

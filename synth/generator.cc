@@ -252,7 +252,7 @@ SynthReport GenerateDatabase(const HandRig& rig, const UserProfile& profile,
 
   const std::shared_ptr<const Image8> texture = std::make_shared<Image8>(profile.texture);
   const CollisionChecker checker(rig, profile.shape);
-  const double distance = 0.55 * profile.shape.scale;
+  const double distance = kDefaultCameraDistanceM * profile.shape.scale;
   RenderPool pool(rig, options.threads);
 
   SynthReport report;

@@ -15,6 +15,7 @@
 #include "models/hand_pose.h"
 #include "models/hand_shape.h"
 #include "models/pose_library.h"
+#include "render/camera.h"
 
 namespace sleight {
 
@@ -50,7 +51,7 @@ struct SampleParams {
   double ambient = 0.3, intensity = 0.8;
   glm::dvec3 skin_gain{1, 1, 1};  // multiplies the profile's texture
   double background = 0.5;        // grey level
-  double camera_roll_deg = 0, camera_distance_m = 0.55;
+  double camera_roll_deg = 0, camera_distance_m = kDefaultCameraDistanceM;
   double noise_sigma = 0, defocus_sigma = 0, motion_length = 0, motion_angle_deg = 0;
 
   // A flat record of doubles (the database's per-sample manifest).

@@ -424,7 +424,7 @@ TrackResult Tracker::Solve(const std::vector<FrameObservation>& observed, int wi
     wrist[k] = {(u - camera.cx) / camera.fx * z, -(v - camera.cy) / camera.fy * z, -z};
   }
   if (!FillGaps(&wrist, found, [](const glm::dvec3& a, const glm::dvec3& b, double t) { return a + t * (b - a); }))
-    std::fill(wrist.begin(), wrist.end(), glm::dvec3(0, 0, -0.55));
+    std::fill(wrist.begin(), wrist.end(), glm::dvec3(0, 0, -kDefaultCameraDistanceM));
 
   // Section 6's exponential smoother on the geometric parameters.
   const double rho = options_.smoothing;

@@ -37,7 +37,7 @@ struct TrackerOptions {
   // Section 2.1's rho for in-plane rotation, from the database view's axis
   // ratio: 0 at or below `rotation_ratio_low`, 1 at or above `..._high`.
   double rotation_ratio_low = 1.15, rotation_ratio_high = 1.8;
-  double vertical_fov_deg = 30;  // the video camera's
+  double vertical_fov_deg = kDefaultVerticalFovDeg;  // the video camera's
   // The finger angles of a familiar frame: "letter" (the library's
   // configuration of the recognised letter, as in the paper) or "sample"
   // (the matched database sample's own, perturbed, angles).
@@ -110,7 +110,7 @@ struct TrackFrame {
 struct TrackResult {
   double fps = 30;
   int width = 0, height = 0;
-  double vertical_fov_deg = 30;
+  double vertical_fov_deg = kDefaultVerticalFovDeg;
   Side hand = Side::kRight;  // the tracked hand (the rig's side), as the person has it
   std::vector<std::string> labels;  // the model's: every frame's raw and letter is one of them or ""
   std::vector<TrackFrame> frames;
