@@ -6,7 +6,7 @@ target_include_directories(sleight_anim PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(sleight_anim PRIVATE assimp::assimp)
 
 if(SLEIGHT_BUILD_TESTS)
-  sleight_add_tests(anim TARGET anim_tests SOURCES export_test.cc report_test.cc DEPS sleight_anim sleight_fit assimp::assimp)
+  sleight_add_tests(anim TARGET anim_tests SOURCES export_test.cc report_test.cc animate_test.cc DEPS sleight_anim sleight_fit assimp::assimp)
 endif()
 
 sleight_add_fuzzer(anim bvh DEPS sleight_anim)

@@ -88,7 +88,7 @@ Image8 TrackAnimator::Compose(const Image8& rendered, const Image8& mask, const 
 }
 
 struct FrameSink::Impl {
-  std::string path, tmp;
+  std::string path, target, tmp;  // as given, the file renamed over, the temporary
   double fps = 30;
   bool video = false, finished = false;
   VideoUse use = VideoUse::kWatch;
@@ -109,8 +109,10 @@ FrameSink::FrameSink(const std::string& path, double fps, VideoUse use) : impl_(
   impl_->video = IsVideoPath(path);
   if (impl_->video) {
     CheckWritable(path);
-    RemoveStaleTemporariesOf(path);  // a killed animate's video
-    impl_->tmp = TemporaryPathFor(path);
+    // Through a link to its target (the link stays), never over a device.
+    impl_->target = RenameTarget(path);
+    RemoveStaleTemporariesOf(impl_->target);  // a killed animate's video
+    impl_->tmp = TemporaryPathFor(impl_->target);
   } else {
     if (fs::path(path).has_extension())
       throw OptionError("--out: a video ends in .mp4 or .avi; anything else is a folder of PNGs, got '" + path + "'");
@@ -175,7 +177,7 @@ void FrameSink::Finish() {
     fs::remove(impl_->tmp, ec);
     throw FileError(impl_->path, "the video writer wrote nothing (disk full?)");
   }
-  fs::rename(impl_->tmp, impl_->path, ec);
+  fs::rename(impl_->tmp, impl_->target, ec);
   if (ec) {
     fs::remove(impl_->tmp, ec);
     throw FileError(impl_->path, "cannot move the finished video into place: " + ec.message());

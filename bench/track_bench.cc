@@ -6,9 +6,8 @@
 #include <cstring>
 #include <filesystem>
 #include <opencv2/core/utility.hpp>
-#include <opencv2/imgproc.hpp>
-#include <opencv2/videoio.hpp>
 
+#include "anim/animate.h"
 #include "fit/photo_fit.h"
 #include "fit/user_profile.h"
 #include "models/collision.h"
@@ -128,13 +127,9 @@ TrackSpeed MeasureSpeed(const HandRig& rig, const UserProfile& profile, const Tr
   RenderSequence(rig, profile, plan, s, [&](int, const Image8& rgb) { frames.push_back(rgb); });
   const std::string video = scratch / "today.mp4";
   {
-    cv::VideoWriter writer(video, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), s.fps, cv::Size(o.width, o.height));
-    if (!writer.isOpened()) throw ResourceError("bench track: cannot write a test video");
-    for (const Image8& f : frames) {
-      cv::Mat rgb(f.height, f.width, CV_8UC3, const_cast<uint8_t*>(f.pixels.data())), bgr;
-      cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
-      writer.write(bgr);
-    }
+    FrameSink sink(video, s.fps, VideoUse::kTrack);
+    for (const Image8& f : frames) sink.Write(f);
+    sink.Finish();
   }
   const Tracker tracker(model, PoseLibrary::Builtin(), checker, profile.skin);
   TrackSpeed speed;

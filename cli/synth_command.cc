@@ -5,12 +5,11 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <opencv2/imgproc.hpp>
-#include <opencv2/videoio.hpp>
 #include <random>
 
 #include <memory>
 
+#include "anim/animate.h"
 #include "cli/commands.h"
 #include "cli/common.h"
 #include "cli/track_options.h"
@@ -126,14 +125,6 @@ void ParseSize(const std::string& text, SequenceOptions* options) {
   options->height = int(v[1]);
 }
 
-// The codec by the container: MPEG-4 part 2 in .mp4, Motion JPEG in .avi.
-int VideoFourcc(const std::string& path) {
-  const std::string ext = std::filesystem::path(path).extension().string();
-  if (ext == ".mp4") return cv::VideoWriter::fourcc('m', 'p', '4', 'v');
-  if (ext == ".avi") return cv::VideoWriter::fourcc('M', 'J', 'P', 'G');
-  throw OptionError("--out: the video must end in .mp4 or .avi, got '" + path + "'");
-}
-
 std::string FramePath(const std::string& dir, int index) {
   char name[32];
   std::snprintf(name, sizeof name, "frame-%06d.png", index);
@@ -193,7 +184,8 @@ int RunSequence(int argc, char** argv) {
     for (char& c : options.word)
       c = char(std::tolower(static_cast<unsigned char>(c)));  // "Today" too
     options.Check();
-    const int fourcc = VideoFourcc(out);
+    if (!FrameSink::IsVideoPath(out))
+      throw OptionError("--out: the video must end in .mp4 or .avi, got '" + out + "'");
     // The encoders round an odd size down, and the truth would not match the video.
     if (options.width % 2 || options.height % 2)
       throw OptionError("--size: the video needs an even width and height");
@@ -213,22 +205,15 @@ int RunSequence(int argc, char** argv) {
     const std::vector<SequenceFrame> frames =
         PlanSequence(PoseLibrary::Builtin(), checker, options);
     Progress bar("sequence", long(frames.size()));
-    WriteAtomically(out, [&](const std::string& tmp) {
-      cv::VideoWriter writer(tmp, fourcc, options.fps,
-                             cv::Size(options.width, options.height));
-      if (!writer.isOpened())
-        throw FileError(tmp, "cannot open a video writer for this container and codec");
-      cv::Mat bgr;
-      RenderSequence(rig, profile, frames, options, [&](int index, const Image8& rgb) {
-        const cv::Mat image(rgb.height, rgb.width, CV_8UC3,
-                            const_cast<uint8_t*>(rgb.pixels.data()));
-        cv::cvtColor(image, bgr, cv::COLOR_RGB2BGR);
-        writer.write(bgr);
-        if (!frames_dir.empty()) WriteImage(FramePath(frames_dir, index), rgb);
-        bar.Add();
-      });
-      writer.release();
+    // MPEG-4 part 2 in .mp4 (the tracker's input: H.264 at the writer's
+    // default quality blurs the detail it reads), Motion JPEG in .avi.
+    FrameSink sink(out, options.fps, VideoUse::kTrack);
+    RenderSequence(rig, profile, frames, options, [&](int index, const Image8& rgb) {
+      sink.Write(rgb);
+      if (!frames_dir.empty()) WriteImage(FramePath(frames_dir, index), rgb);
+      bar.Add();
     });
+    sink.Finish();
     bar.Finish();
     if (!labels_path.empty())
       WriteFileAtomically(labels_path, SequenceLabelsText(frames));

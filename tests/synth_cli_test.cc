@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <random>
 #include <thread>
@@ -69,16 +70,38 @@ TEST_F(SynthCli, GenerateShardMergeAndSheet) {
 // Starts `args` in the background, waits until `dir` holds `chunks` chunks,
 // then a further `extra_ms`, and SIGKILLs it. Returns its pid, or 0 if the
 // run ended first.
+// Whether any thread of process `pid` is left: its files (the folder's
+// lock) close with the last one. A killed process's main thread turns
+// zombie first, while its other threads still exit; and a zombie whose
+// threads are all gone holds nothing (a container's init may never reap it).
+bool Running(const std::string& pid) {
+  std::error_code ec;
+  int alive = 0;
+  for (const auto& task : fs::directory_iterator("/proc/" + pid + "/task", ec)) {
+    std::ifstream status(task.path() / "status");
+    std::string line;
+    while (std::getline(status, line))
+      if (line.rfind("State:", 0) == 0) alive += line.find('Z') == std::string::npos && line.find('X') == std::string::npos;
+  }
+  return alive > 0;
+}
+
 int KillMidway(const std::string& args, const std::string& dir, int chunks, int extra_ms) {
   std::string pid;
   testing::RunCommand(testing::SleightBinary() + " " + args + " >/dev/null 2>&1 & echo $!", &pid);
+  while (!pid.empty() && (pid.back() == '\n' || pid.back() == ' ')) pid.pop_back();
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
   while (Chunks(dir) < chunks && std::chrono::steady_clock::now() < deadline)
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   std::this_thread::sleep_for(std::chrono::milliseconds(extra_ms));
   std::string ignored;
   const bool killed = testing::RunCommand("kill -9 " + pid, &ignored) == 0;
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  // Until it is gone: a loaded machine takes a while to tear down a killed
+  // process of many threads, and until then it holds the folder's lock
+  // (the next run would find "another run is writing this folder").
+  const auto gone_by = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (Running(pid) && std::chrono::steady_clock::now() < gone_by)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
   return killed && !fs::exists(dir + "/manifest.json") ? std::stoi(pid) : 0;
 }
 

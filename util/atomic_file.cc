@@ -153,6 +153,14 @@ void WriteAtomically(const std::string& requested,
   }
 }
 
+std::string RenameTarget(const std::string& requested) {
+  if (requested.empty()) throw FileError(requested, "empty output path");
+  const std::string path = FollowLinks(requested);
+  if (WrittenInPlace(path, requested))
+    throw FileError(requested, "cannot write: not a regular file (this writer needs a file it can seek in)");
+  return path;
+}
+
 void WriteFileAtomically(const std::string& path, std::string_view bytes) {
   // The temporary stays locked until it is renamed (the descriptor closes
   // after WriteAtomically), so RemoveStaleTemporaries never takes it.

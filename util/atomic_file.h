@@ -33,6 +33,12 @@ int RemoveStaleTemporariesOf(const std::string& path);
 void WriteAtomically(const std::string& path,
                      const std::function<void(const std::string& tmp_path)>& write);
 
+// For writers that make their own temporary (a video encoder): the regular
+// file a rename must replace to write `path`, its symbolic links followed
+// (they stay). FileError for a folder, and for a FIFO, device or socket,
+// which cannot take a rename and where a seeking writer cannot write.
+std::string RenameTarget(const std::string& path);
+
 // Writes bytes to path atomically; a failure is a FileError naming path.
 void WriteFileAtomically(const std::string& path, std::string_view bytes);
 
