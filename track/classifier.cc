@@ -118,10 +118,10 @@ void ClassifierOptions::Check() const {
   if (!(soft_threshold >= 0 && soft_threshold < 1)) throw OptionError("--soft-threshold: must be in [0, 1)");
   if (search_leaves < 1 || search_leaves > 1024) throw OptionError("--search-leaves: must be 1..1024");
   if (neighbours < 1 || neighbours > 255) throw OptionError("--neighbours: must be 1..255");
-  if (em_iterations < 1 || em_iterations > 1000) throw OptionError("--em-iterations: must be 1..1000");
-  if (min_leaf < 2) throw OptionError("--min-leaf: must be at least 2");
-  if (max_depth < 0 || max_depth > 64) throw OptionError("--max-depth: must be 0..64");
-  if (fit_samples < 50) throw OptionError("--fit-samples: must be at least 50");
+  if (em_iterations < 1 || em_iterations > 1000) throw OptionError("classifier: em_iterations must be 1..1000");
+  if (min_leaf < 2) throw OptionError("classifier: min_leaf must be at least 2");
+  if (max_depth < 0 || max_depth > 64) throw OptionError("classifier: max_depth must be 0..64");
+  if (fit_samples < 50) throw OptionError("classifier: fit_samples must be at least 50");
 }
 
 ClassifierOptions ClassifierOptions::Paper() {

@@ -32,7 +32,7 @@ void RegionOptions::Check() const {
   if (!(skin_threshold > 0 && skin_threshold <= 1000)) throw OptionError("--skin-threshold: must be in (0, 1000]");
   if (!(closing_fraction >= 0 && closing_fraction <= 0.1)) throw OptionError("regions: closing_fraction must be 0..0.1");
   if (!(min_area_fraction >= 0 && min_area_fraction < max_area_fraction && max_area_fraction <= 1))
-    throw OptionError("--min-area: must be in [0, max area) and max area at most 1");
+    throw OptionError("regions: min_area_fraction must be in [0, max_area_fraction) and max_area_fraction at most 1");
   if (max_regions < 1 || max_regions > 16) throw OptionError("regions: max_regions must be 1..16");
   if (work_side != 0 && (work_side < 64 || work_side > 8192))
     throw OptionError("--work-side: must be 0 or 64..8192");
