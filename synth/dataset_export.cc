@@ -377,16 +377,15 @@ void DatasetExportOptions::Check() const {
   if (batch < 1 || batch > 1 << 16) throw OptionError("batch: must be 1..65536 samples");
 }
 
-Side DatabaseHand(const std::string& db_dir) {
-  const DatabaseReader reader(db_dir);
-  const Json& generator = reader.manifest().generator;
-  if (!generator.is_object() || !generator.contains("profile") || !generator["profile"].contains("hand"))
-    return Side::kRight;
-  const Json& hand = generator["profile"]["hand"];
-  if (!hand.is_string() || (hand != "left" && hand != "right"))
+Side DatabaseHand(const DatabaseManifest& manifest, const std::string& db_dir) {
+  const std::string hand = HandOfGenerator(manifest.generator);
+  if (hand.empty()) return Side::kRight;
+  if (hand != "left" && hand != "right")
     throw FileError((fs::path(db_dir) / "manifest.json").string(), "key 'generator.profile.hand': expected left or right");
-  return ParseSide(hand.get<std::string>());
+  return ParseSide(hand);
 }
+
+Side DatabaseHand(const std::string& db_dir) { return DatabaseHand(DatabaseReader(db_dir).manifest(), db_dir); }
 
 std::array<int, kNumLandmarks> KeypointVisibility(const HandLandmarks& landmarks, const ImageF& depth,
                                                   const HandShape& shape) {
@@ -424,8 +423,8 @@ DatasetExportSummary ExportDataset(const HandRig& rig, const std::string& db_dir
   const DatabaseReader reader(db_dir);
   const DatabaseManifest& manifest = reader.manifest();
   if (options.rgb) CheckTexture(manifest, texture, db_dir);
-  if (DatabaseHand(db_dir) != rig.side)
-    throw OptionError(db_dir + " was rendered with a " + SideName(DatabaseHand(db_dir)) + " hand, the rig is " +
+  if (const Side hand = DatabaseHand(manifest, db_dir); hand != rig.side)
+    throw OptionError(db_dir + " was rendered with a " + SideName(hand) + " hand, the rig is " +
                       SideName(rig.side));
   std::error_code ec;
   if (fs::exists(fs::symlink_status(out_dir, ec)))

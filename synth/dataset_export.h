@@ -25,6 +25,7 @@
 #include "models/hand_rig.h"
 #include "models/hand_shape.h"
 #include "render/landmarks.h"
+#include "synth/database.h"
 #include "util/image.h"
 #include "util/json_file.h"
 
@@ -86,8 +87,10 @@ DatasetExportSummary ExportDataset(const HandRig& rig, const std::string& db_dir
                                    const DatasetExportOptions& options, const std::string& out_dir,
                                    const DatasetProgress& progress = nullptr);
 
-// The hand (generator.profile.hand) a database was rendered with; right if
-// its manifest does not say.
+// The hand (generator.profile.hand, HandOfGenerator) a database was
+// rendered with; right if its manifest does not say. FileError naming the
+// manifest for another word there.
+Side DatabaseHand(const DatabaseManifest& manifest, const std::string& db_dir);
 Side DatabaseHand(const std::string& db_dir);
 
 // COCO's run-length encoding of a mask ({"size": [h, w], "counts": [...]}:
