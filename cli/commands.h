@@ -48,6 +48,9 @@ struct DemoOptions {
   std::string letters;  // comma-separated; "" for the default set
   bool back_views = false;  // the database also from behind (SynthOptions::back_views)
   bool sheets = true;   // the renderer's contact sheets too
+  // On the user's video, each frame's pose refined against its silhouette
+  // (TrackerOptions::refine): chosen on open-close-rotate.mp4 (README).
+  bool refine_video = true;
   TrackerOptions tracker;
 };
 void RunDemoPipeline(DemoOptions options);

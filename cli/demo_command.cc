@@ -73,7 +73,8 @@ void TrackAndReport(const HandRig& rig, const FitProfileResult& fitted, const fs
   }
   const Tracker tracker(model, PoseLibrary::Builtin(), checker, profile.skin, tracker_options);
   double observe_seconds = 0;
-  TrackResult track = TrackVideoFile(tracker, video, nullptr, &observe_seconds);
+  RefineSummary refined;
+  TrackResult track = TrackVideoFile(tracker, video, nullptr, &observe_seconds, &refined);
   track.provenance = {{"video", video}, {"profile", (dir / "profile").string()}, {"model", model_path},
                       {"hand", SideName(profile.hand)}};
   const std::string track_path = (dir / "track.json").string();
@@ -81,6 +82,7 @@ void TrackAndReport(const HandRig& rig, const FitProfileResult& fitted, const fs
   const double fps = track.frames.size() / std::max(1e-9, observe_seconds);
   std::printf("track: %zu frames, hand in %d, familiar %d, %.0f frames/s; wrote %s\n", track.frames.size(),
               track.frames_with_hand(), track.familiar_frames(), fps, track_path.c_str());
+  if (tracker_options.refine.enabled) std::printf("refine: %s\n", refined.OneLine().c_str());
 
   // Side by side: the input and the rendered hand.
   AnimateOptions animate;
@@ -252,8 +254,10 @@ void RunDemoPipeline(DemoOptions o) {
   std::printf("synth: %ld samples in %s, %.0f samples/s; wrote %s\n", report.samples, db.c_str(),
               report.samples_per_s, db_sheet.c_str());
   std::printf("hand: %s\n", SideName(fitted.profile.hand));
+  TrackerOptions tracker = o.tracker;
+  tracker.refine.enabled = !user_video.empty() && o.refine_video;
   TrackAndReport(user_rig, fitted, dir, user_video, sequence, user_photo.empty() ? "a rendered photo" : user_photo,
-                 o.tracker);
+                 tracker);
 }
 
 int RunDemo(int argc, char** argv) {
@@ -275,6 +279,8 @@ int RunDemo(int argc, char** argv) {
                  "with --video the video set");
   app.add_flag("--back", o.back_views, "The database also sees every view from behind (the back of the hand)");
   AddHandChoiceOptions(app, &o.tracker);
+  app.add_flag("!--no-refine", o.refine_video,
+               "On a video: do not refine each frame's pose against its silhouette (faster, worse keypoints)");
   return RunCommand(app, argc, argv, [&] {
     RunDemoPipeline(o);
     return 0;

@@ -70,6 +70,8 @@ int RunEvalVideo(int argc, char** argv) {
   app.add_option("--letters", demo.letters, "The database's configurations (default: the demo's video set)");
   app.add_flag("--back", demo.back_views, "The database also sees every view from behind (the back of the hand)");
   AddHandChoiceOptions(app, &demo.tracker);
+  app.add_flag("!--no-refine", demo.refine_video,
+               "On a video: do not refine each frame's pose against its silhouette (faster, worse keypoints)");
   return RunCommand(app, argc, argv, [&] {
     if (!(threshold > 0 && threshold <= 10)) throw OptionError("--pck: must be in (0, 10]");
     if (!report.empty()) CheckWritable(report);

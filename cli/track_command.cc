@@ -243,6 +243,9 @@ int RunTrack(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--regions", regions_sheet, "Also write a PNG sheet of 12 frames with the hand regions drawn");
   AddHandChoiceOptions(app, &options);
+  app.add_flag("--refine", options.refine.enabled,
+               "Refine each frame's pose against its hand region's silhouette (analysis by synthesis: better "
+               "keypoints, about a tenth of a second a frame; demo --video and eval video do it by default)");
   return RunCommand(app, argc, argv, [&] {
     options.Check();
     if (out.empty() && !stream) throw OptionError("--out: the track file is required (or --stream)");
@@ -284,6 +287,7 @@ int RunTrack(int argc, char** argv) {
 
     std::unique_ptr<Progress> bar;
     double observe_seconds = 0;
+    RefineSummary refined;
     TrackResult track;
     if (stream) {
       // Standard output carries the frames alone, each line as soon as it is final.
@@ -295,7 +299,7 @@ int RunTrack(int argc, char** argv) {
       track = TrackVideoFile(tracker, video, [&](long done, long expected) {
         if (!bar) bar = std::make_unique<Progress>("track", expected);
         bar->Add();
-      }, &observe_seconds);
+      }, &observe_seconds, &refined);
     }
     if (bar) bar->Finish();
     FILE* text = stream ? stderr : stdout;
@@ -305,7 +309,8 @@ int RunTrack(int argc, char** argv) {
                         {"options", {{"window", options.majority_window}, {"f_min", options.f_min},
                                      {"smoothing", options.smoothing}, {"configuration", options.configuration},
                                      {"faces", options.erase_faces}, {"face_interval", options.face_interval},
-                                     {"candidates", options.candidates}, {"stream", stream}}}};
+                                     {"candidates", options.candidates}, {"stream", stream},
+                                     {"refine", options.refine.enabled}}}};
     // Everything that can still fail (labels or truth of another length)
     // before anything is written.
     const double observe_fps = frames.size() / std::max(1e-9, observe_seconds);
@@ -332,6 +337,7 @@ int RunTrack(int argc, char** argv) {
     std::fprintf(text, "track: %zu frames, hand in %d, familiar %d, %.0f frames/s (decoding excluded)%s%s\n",
                  frames.size(), track.frames_with_hand(), track.familiar_frames(), observe_fps,
                  out.empty() ? "" : "; wrote ", out.c_str());
+    if (options.refine.enabled && !stream) std::fprintf(text, "refine: %s\n", refined.OneLine().c_str());
     if (labels) PrintFigure7(*labels, text);
     if (poses)
       std::fprintf(text, "joint angles: RMS %.2f degrees over all %zu frames; wrist %.1f mm in the image plane, depth "

@@ -479,7 +479,10 @@ TEST(DemoOnRealVideo, FollowsTheOpeningAndClosingHand) {
 
   // The track's 21 keypoints against MediaPipe's on the same frames (the
   // issue on real video, item 5). Floors a little under what was measured
-  // (0.425 PCK@0.2, median 0.233 hand sizes): a guard, not the target.
+  // with each frame's pose refined against its silhouette (0.585 PCK@0.2,
+  // median 0.158 hand sizes; 0.435 and 0.226 without): a guard, not the
+  // target.
+  EXPECT_NE(o.output.find("refine: "), std::string::npos) << o.output;
   EXPECT_EQ(track["hand"], "left");
   ASSERT_EQ(frames[0]["landmarks_px"].size(), 21u);
   const std::string video = data + "/videos/open-close-rotate.mp4";
@@ -489,8 +492,8 @@ TEST(DemoOnRealVideo, FollowsTheOpeningAndClosingHand) {
   ASSERT_EQ(eval.exit_code, 0) << eval.output;
   const Json score = ReadJsonFile(out + "/eval.json");
   EXPECT_GE(score["found_fraction"].get<double>(), 0.98) << eval.output;
-  EXPECT_GE(score["pck"].get<double>(), 0.35) << eval.output;
-  EXPECT_LE(score["median_error"].get<double>(), 0.30) << eval.output;
+  EXPECT_GE(score["pck"].get<double>(), 0.50) << eval.output;
+  EXPECT_LE(score["median_error"].get<double>(), 0.20) << eval.output;
   EXPECT_TRUE(fs::exists(out + "/eval/landmarks.png"));
   EXPECT_TRUE(fs::exists(out + "/eval/landmark-error.png"));
   // The landmarks alone, for other programs.
@@ -528,7 +531,8 @@ TEST(EvalVideo, TracksTheHeldOutVideoAgainstItsReference) {
   const Json score = ReadJsonFile(out + "/r.json");
   EXPECT_EQ(score["frames"], 160);
   EXPECT_GE(score["found_fraction"].get<double>(), 0.98) << o.output;
-  EXPECT_GE(score["pck"].get<double>(), 0.07) << o.output;  // measured 0.10: far from the 0.80 target
+  // Measured 0.169 (0.118 without refinement): far from the 0.80 target.
+  EXPECT_GE(score["pck"].get<double>(), 0.13) << o.output;
   ASSERT_EQ(score["frame_median_error"].size(), 160u);
   EXPECT_TRUE(fs::exists(out + "/landmarks.png"));
 }

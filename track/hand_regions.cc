@@ -111,6 +111,8 @@ std::vector<HandRegion> HandRegionFinder::Find(const Image8& rgb, const std::vec
     }
     HandRegion region;
     region.work_scale = scale;
+    region.work_x = box.x;
+    region.work_y = box.y;
     region.area_px = cv::countNonZero(View(mask)) / (scale * scale);
     region.x = int(box.x / scale);
     region.y = int(box.y / scale);

@@ -47,6 +47,7 @@ struct HandRegion {
   // needs nothing else.
   Image8 grey, mask;
   double work_scale = 1;  // working pixels per input pixel
+  int work_x = 0, work_y = 0;  // the box's corner at the working resolution
 };
 
 // The fast skin classifier for video: a table on (Y / 16, Cr, Cb): the

@@ -81,6 +81,7 @@ std::string Name(const TrackModel& model, int label) { return label < 0 ? "" : m
 
 void TrackerOptions::Check() const {
   regions.Check();
+  refine.Check();
   if (!(familiar_factor > 0 && familiar_factor <= 100)) throw OptionError("--familiar-factor: must be in (0, 100]");
   if (majority_window < 1 || majority_window > 301 || majority_window % 2 == 0)
     throw OptionError("--window: must be odd, 1..301 (centred on the frame)");
@@ -195,7 +196,10 @@ FrameObservation Tracker::Observe(const Image8& rgb, const std::vector<FaceBox>&
   for (const HandRegion& r : regions) {
     const std::vector<float> feature = InvariantFeature(r.grey, r.mask, model_.features);
     if (feature.empty()) continue;
-    o.candidates.push_back({r.circle, r.ellipse, r.area_px, model_.classifier.Predict(feature)});
+    o.candidates.push_back({r.circle, r.ellipse, r.area_px, model_.classifier.Predict(feature), {}});
+    if (options_.refine.enabled)
+      o.candidates.back().silhouette =
+          MakeRegionSilhouette(r.mask, r.work_x, r.work_y, r.work_scale, options_.refine.side);
   }
   if (!o.candidates.empty()) o.Choose(0);
   return o;
@@ -459,7 +463,8 @@ TrackResult Tracker::Solve(const std::vector<FrameObservation>& observed, int wi
 }
 
 TrackResult TrackVideoFile(const Tracker& tracker, const std::string& path,
-                           const std::function<void(long, long)>& per_frame, double* observe_seconds) {
+                           const std::function<void(long, long)>& per_frame, double* observe_seconds,
+                           RefineSummary* refined) {
   VideoReader reader(path);
   std::vector<FrameObservation> frames;
   Image8 rgb;
@@ -475,6 +480,11 @@ TrackResult TrackVideoFile(const Tracker& tracker, const std::string& path,
   if (observe_seconds) *observe_seconds = seconds;
   if (frames.empty()) throw FileError(path, "no frame could be decoded");
   TrackResult track = tracker.Solve(frames, reader.width(), reader.height(), reader.fps());
+  if (tracker.options().refine.enabled) {
+    const RefineSummary summary =
+        RefineTrack(tracker.checker().rig(), tracker.checker().shape(), frames, tracker.options().refine, &track);
+    if (refined) *refined = summary;
+  }
   if (track.frames_with_hand() == 0)
     throw FileError(path, "no hand found in any of its " + std::to_string(frames.size()) +
                               " frames (is the profile's skin colour right for this light?)");
@@ -507,7 +517,16 @@ TrackFrame StreamingSolver::Finalize(long k) {
   first_ = keep_from;
   const long to = std::min(first_ + long(window_.size()), k + latency_ + 1);
   const std::vector<FrameObservation> part(window_.begin(), window_.begin() + (to - first_));
-  TrackFrame frame = tracker_.Solve(part, width_, height_, fps_).frames[size_t(k - first_)];
+  const TrackResult solved = tracker_.Solve(part, width_, height_, fps_);
+  TrackFrame frame = solved.frames[size_t(k - first_)];
+  if (tracker_.options().refine.enabled && frame.found) {
+    // The one frame that is final: the track's refinement of it alone.
+    if (!refiner_)
+      refiner_ = std::make_unique<PoseRefiner>(tracker_.checker().rig(), tracker_.checker().shape(),
+                                               tracker_.options().refine);
+    RefineFrame(*refiner_, part[size_t(k - first_)], IntrinsicsFromFov(width_, height_, solved.vertical_fov_deg),
+                &frame);
+  }
   frame.index = int(k);
   track_.frames.push_back(frame);
   return frame;

@@ -13,6 +13,7 @@
 
 #include <functional>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <vector>
@@ -24,6 +25,7 @@
 #include "track/hand_regions.h"
 #include "render/landmarks.h"
 #include "track/model.h"
+#include "track/refine.h"
 #include "util/json_file.h"
 
 namespace sleight {
@@ -58,6 +60,9 @@ struct TrackerOptions {
   // radii plus |ln| of the radius ratio).
   double area_weight = 0.5;
   double continuity_weight = 1.0;
+  // Each frame's pose refined against its region's silhouette after the
+  // sequence is solved (track/refine.h); off by default.
+  RefineOptions refine;
   void Check() const;  // OptionError naming the option
 };
 
@@ -67,6 +72,7 @@ struct RegionCandidate {
   Ellipse ellipse;
   double area_px = 0;
   Prediction match;
+  RegionSilhouette silhouette;  // kept only when the tracker refines poses
 };
 
 // What one frame gives on its own.
@@ -132,6 +138,7 @@ class Tracker {
   // milliseconds, so a video looks every options().face_interval frames.
   std::vector<FaceBox> DetectFaces(const Image8& rgb) const;
   const HandRegionFinder& finder() const { return finder_; }
+  const CollisionChecker& checker() const { return checker_; }  // the rig and shape tracked
   // The sequence-level decisions and interpolation over buffered frames
   // (the paper accepts the latency, section 3).
   TrackResult Solve(const std::vector<FrameObservation>& frames, int width, int height, double fps) const;
@@ -177,6 +184,7 @@ class StreamingSolver {
  private:
   TrackFrame Finalize(long k);
   const Tracker& tracker_;
+  std::unique_ptr<PoseRefiner> refiner_;  // made on the first frame refined, on the caller's thread
   int width_, height_;
   double fps_;
   int history_, latency_;
@@ -199,10 +207,12 @@ TrackResult TrackVideoStream(const Tracker& tracker, const std::string& path,
 // the demo do. FileError for a video that cannot be
 // decoded or has no hand in any frame. `per_frame` (optional) is called
 // after each frame, `observe_seconds` (optional) gets the time spent
-// observing, decoding excluded.
+// observing, decoding excluded. With options().refine on, each frame's pose
+// is then refined against its silhouette (RefineTrack), summed up in
+// `refined` (optional).
 TrackResult TrackVideoFile(const Tracker& tracker, const std::string& path,
                            const std::function<void(long frames, long expected)>& per_frame = nullptr,
-                           double* observe_seconds = nullptr);
+                           double* observe_seconds = nullptr, RefineSummary* refined = nullptr);
 
 // Frame decisions on their own, for tests: the majority filter (-1 for no
 // letter) and the minimum-transition relabelling.

@@ -1,0 +1,299 @@
+#include "track/refine.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <opencv2/imgproc.hpp>
+
+#include "render/cv_image.h"
+#include "render/landmarks.h"
+#include "render/renderer.h"
+#include "track/tracker.h"
+#include "util/error.h"
+#include "util/optimize.h"
+#include "util/parallel.h"
+
+namespace sleight {
+namespace {
+
+// The refined parameters, as changes from the tracked pose.
+enum RefineParam {
+  kDx, kDy,              // the wrist in the image plane, metres at its depth
+  kLogDepth,             // the whole hand along the wrist's ray: depth * exp(.)
+  kDRoll, kDYaw, kDPitch,
+  kDIndex, kDMiddle, kDRing, kDPinky,  // each finger's flexion, degrees
+  kDThumb,
+  kNumRefineParams
+};
+constexpr int kNumWristParams = kDPitch + 1;
+
+// What one unit of each parameter is worth to the prior.
+constexpr double kPriorUnit[kNumRefineParams] = {0.02, 0.02, 0.2, 30, 30, 30, 30, 30, 30, 30, 30};
+
+HandPose ApplyChange(const HandPose& start, const std::vector<double>& v) {
+  HandPose pose = start;
+  const double depth = std::exp(v[kLogDepth]);
+  pose.translation_m = (start.translation_m + glm::dvec3(v[kDx], v[kDy], 0)) * depth;
+  pose.roll_deg += v[kDRoll];
+  pose.yaw_deg += v[kDYaw];
+  pose.pitch_deg += v[kDPitch];
+  const Finger fingers[4] = {Finger::kIndex, Finger::kMiddle, Finger::kRing, Finger::kPinky};
+  for (int f = 0; f < 4; ++f) {
+    const double d = v[kDIndex + f];
+    pose.mcp_flex(fingers[f]) += d;
+    pose.pip_flex(fingers[f]) += d;
+    pose.dip_flex(fingers[f]) += 0.67 * d;  // the distal joint follows the middle one
+  }
+  pose.thumb_cmc_flex() += 0.5 * v[kDThumb];
+  pose.thumb_mcp_flex() += v[kDThumb];
+  pose.thumb_ip_flex() += v[kDThumb];
+  pose.Clamp();
+  return pose;
+}
+
+double Prior(const std::vector<double>& v) {
+  double sum = 0;
+  for (int i = 0; i < kNumRefineParams; ++i) sum += (v[i] / kPriorUnit[i]) * (v[i] / kPriorUnit[i]);
+  return sum / double(kNumRefineParams);
+}
+
+// 1 - IoU plus the disagreeing pixels' mean distance to the other
+// silhouette in radii of the target (smooth where IoU is piecewise
+// constant), as the fitter's cost.
+class CropCost {
+ public:
+  CropCost(Renderer& renderer, const HandShape& shape, const RegionSilhouette& target, const Intrinsics& frame,
+           double edge_weight)
+      : renderer_(renderer), edge_weight_(edge_weight) {
+    target_ = View(target.mask) >= 128;
+    cv::distanceTransform(target_ == 0, distance_to_target_, cv::DIST_L2, 3);
+    target_area_ = cv::countNonZero(target_);
+    radius_ = std::sqrt(std::max(1L, target_area_) / M_PI);
+    Intrinsics& k = request_.camera.intrinsics;
+    k.width = target.mask.width;
+    k.height = target.mask.height;
+    k.fx = frame.fx * target.scale;
+    k.fy = frame.fy * target.scale;
+    k.cx = (frame.cx - target.x0) * target.scale;
+    k.cy = (frame.cy - target.y0) * target.scale;
+    request_.camera.cam_from_world = glm::dmat4(1.0);  // tracked poses are in the camera's frame
+    request_.shape = shape;
+    request_.outputs = kOutputMask;
+  }
+
+  double operator()(const HandPose& pose, double* iou_out = nullptr) {
+    ++evaluations_;
+    request_.pose = pose;
+    renderer_.Render(request_, &result_);
+    const cv::Mat rendered = View(result_.mask);
+    long both = 0, either = 0, rendered_area = 0;
+    double outside_sum = 0;
+    for (int y = 0; y < target_.rows; ++y) {
+      const uint8_t* r = rendered.ptr(y);
+      const uint8_t* t = target_.ptr(y);
+      const float* d = distance_to_target_.ptr<float>(y);
+      for (int x = 0; x < target_.cols; ++x) {
+        both += r[x] && t[x];
+        either += r[x] || t[x];
+        rendered_area += r[x] != 0;
+        if (r[x] && !t[x]) outside_sum += d[x];
+      }
+    }
+    const double iou = either ? double(both) / either : 0.0;
+    if (iou_out) *iou_out = iou;
+    double missed_sum = 0;
+    if (both < target_area_ && rendered_area > 0) {
+      cv::distanceTransform(rendered == 0, distance_to_rendered_, cv::DIST_L2, 3);
+      for (int y = 0; y < target_.rows; ++y) {
+        const uint8_t* r = rendered.ptr(y);
+        const uint8_t* t = target_.ptr(y);
+        const float* d = distance_to_rendered_.ptr<float>(y);
+        for (int x = 0; x < target_.cols; ++x)
+          if (t[x] && !r[x]) missed_sum += d[x];
+      }
+    } else if (rendered_area == 0) {
+      missed_sum = double(target_area_) * radius_;  // nothing in view: as bad as a radius everywhere
+    }
+    const double edge = (outside_sum + missed_sum) / (std::max(1L, either) * radius_);
+    return 1 - iou + edge_weight_ * edge;
+  }
+
+  int evaluations() const { return evaluations_; }
+
+ private:
+  Renderer& renderer_;
+  double edge_weight_;
+  cv::Mat target_, distance_to_target_, distance_to_rendered_;
+  long target_area_ = 0;
+  double radius_ = 1;
+  RenderRequest request_;
+  RenderResult result_;
+  int evaluations_ = 0;
+};
+
+}  // namespace
+
+RegionSilhouette MakeRegionSilhouette(const Image8& work_mask, int work_x, int work_y, double work_scale, int side,
+                                      double margin) {
+  SLEIGHT_ASSERT(work_mask.channels == 1 && !work_mask.empty() && work_scale > 0 && side > 0,
+                 "MakeRegionSilhouette needs a mask, a scale and a side");
+  const int pad = int(std::ceil(margin * std::max(work_mask.width, work_mask.height)));
+  cv::Mat padded;
+  cv::copyMakeBorder(View(work_mask), padded, pad, pad, pad, pad, cv::BORDER_CONSTANT, 0);
+  const double reduce = std::min(1.0, double(side) / std::max(padded.cols, padded.rows));
+  cv::Mat small = padded;
+  if (reduce < 1) {
+    const int w = std::max(4, int(std::lround(padded.cols * reduce)));
+    const int h = std::max(4, int(std::lround(padded.rows * reduce)));
+    cv::resize(padded, small, cv::Size(w, h), 0, 0, cv::INTER_AREA);
+  }
+  RegionSilhouette s;
+  s.mask = ToImage(small >= 128);
+  // Reduced pixels per work pixel, the same both ways up to rounding.
+  const double to_small = double(small.cols) / padded.cols;
+  s.scale = work_scale * to_small;
+  s.x0 = (work_x - pad) / work_scale;
+  s.y0 = (work_y - pad) / work_scale;
+  return s;
+}
+
+void RefineOptions::Check() const {
+  if (side < 16 || side > 1024) throw OptionError("refine.side: must be between 16 and 1024 pixels");
+  if (wrist_evaluations < 0 || wrist_evaluations > 100000)
+    throw OptionError("refine.wrist_evaluations: must be between 0 and 100000");
+  if (full_evaluations < 0 || full_evaluations > 100000)
+    throw OptionError("refine.full_evaluations: must be between 0 and 100000");
+  if (!(edge_weight >= 0 && edge_weight <= 100)) throw OptionError("refine.edge_weight: must be between 0 and 100");
+  if (!(prior_weight >= 0 && prior_weight <= 100)) throw OptionError("refine.prior_weight: must be between 0 and 100");
+  if (!(max_turn_deg >= 0 && max_turn_deg <= 180)) throw OptionError("refine.max_turn_deg: must be between 0 and 180");
+  if (!(max_flex_deg >= 0 && max_flex_deg <= 180)) throw OptionError("refine.max_flex_deg: must be between 0 and 180");
+  if (threads < 0 || threads > 256) throw OptionError("refine.threads: must be between 0 and 256");
+}
+
+std::string RefineSummary::OneLine() const {
+  char line[200];
+  std::snprintf(line, sizeof line, "%d frames refined, silhouette IoU %.3f -> %.3f (means), %ld evaluations, %.1f s",
+                frames, mean_iou_before, mean_iou_after, evaluations, seconds);
+  return line;
+}
+
+PoseRefiner::PoseRefiner(const HandRig& rig, const HandShape& shape, const RefineOptions& options)
+    : rig_(rig), shape_(shape), options_(options), renderer_(std::make_unique<Renderer>(rig)) {
+  options_.Check();
+}
+
+PoseRefiner::~PoseRefiner() = default;
+
+HandPose PoseRefiner::Refine(const HandPose& start, const RegionSilhouette& target, const Intrinsics& frame_camera,
+                             double* iou_before, double* iou_after, int* evaluations) {
+  SLEIGHT_ASSERT(!target.empty(), "Refine needs a silhouette");
+  CropCost cost(*renderer_, shape_, target, frame_camera, options_.edge_weight);
+  std::vector<double> x(kNumRefineParams, 0.0), lower(kNumRefineParams), upper(kNumRefineParams),
+      step(kNumRefineParams);
+  const double depth = std::max(0.05, -start.translation_m.z);
+  auto bound = [&](int i, double limit, double s) { lower[i] = -limit, upper[i] = limit, step[i] = s; };
+  bound(kDx, 0.3 * depth, 0.01 * depth);
+  bound(kDy, 0.3 * depth, 0.01 * depth);
+  bound(kLogDepth, 0.4, 0.06);
+  for (int i = kDRoll; i <= kDPitch; ++i) bound(i, options_.max_turn_deg, 8);
+  for (int i = kDIndex; i <= kDThumb; ++i) bound(i, options_.max_flex_deg, 15);
+
+  auto objective = [&](const std::vector<double>& v) {
+    return cost(ApplyChange(start, v)) + options_.prior_weight * Prior(v);
+  };
+  if (iou_before) cost(ApplyChange(start, x), iou_before);
+  // Stage one moves the wrist alone: a misplaced hand makes every finger's
+  // change look wrong. Stage two moves everything.
+  auto run = [&](int free_count, int budget) {
+    if (budget <= 0) return;
+    std::vector<double> sub(x.begin(), x.begin() + free_count), full = x;
+    MinimizeOptions minimize;
+    minimize.algorithm = Optimizer::kNelderMead;
+    minimize.lower.assign(lower.begin(), lower.begin() + free_count);
+    minimize.upper.assign(upper.begin(), upper.begin() + free_count);
+    minimize.initial_step.assign(step.begin(), step.begin() + free_count);
+    minimize.max_evaluations = budget;
+    minimize.relative_tolerance = 1e-4;
+    minimize.cost_tolerance = 0;  // IoU is flat over whole steps of the simplex
+    Minimize([&](const std::vector<double>& v) {
+               std::copy(v.begin(), v.end(), full.begin());
+               return objective(full);
+             },
+             &sub, minimize);
+    std::copy(sub.begin(), sub.end(), x.begin());
+  };
+  run(kNumWristParams, options_.wrist_evaluations);
+  const std::vector<double> wrist_only = x;
+  run(kNumRefineParams, options_.full_evaluations);
+  if (options_.open_start) {
+    const std::vector<double> from_tracked = x;
+    x = wrist_only;
+    const Finger fingers[4] = {Finger::kIndex, Finger::kMiddle, Finger::kRing, Finger::kPinky};
+    for (int f = 0; f < 4; ++f)
+      x[kDIndex + f] = std::clamp(-0.5 * (start.angles_deg[FingerDof(fingers[f], 0)] + start.angles_deg[FingerDof(fingers[f], 2)]),
+                                  lower[kDIndex + f], upper[kDIndex + f]);
+    run(kNumRefineParams, options_.full_evaluations);
+    if (objective(from_tracked) <= objective(x)) x = from_tracked;
+  }
+  const HandPose refined = ApplyChange(start, x);
+  if (iou_after) cost(refined, iou_after);
+  if (evaluations) *evaluations = cost.evaluations();
+  return refined;
+}
+
+namespace {
+
+// The silhouette of the region the frame's pose was solved from: the
+// candidate whose circle it carries.
+const RegionSilhouette* ChosenSilhouette(const FrameObservation& o, const TrackFrame& frame) {
+  for (const RegionCandidate& c : o.candidates)
+    if (c.circle.cx == frame.circle.cx && c.circle.cy == frame.circle.cy && c.circle.radius == frame.circle.radius)
+      return c.silhouette.empty() ? nullptr : &c.silhouette;
+  return nullptr;
+}
+
+}  // namespace
+
+bool RefineFrame(PoseRefiner& refiner, const FrameObservation& observation, const Intrinsics& frame_camera,
+                 TrackFrame* frame, double* iou_before, double* iou_after, int* evaluations) {
+  const RegionSilhouette* target = frame->found ? ChosenSilhouette(observation, *frame) : nullptr;
+  if (!target) return false;
+  frame->pose = refiner.Refine(frame->pose, *target, frame_camera, iou_before, iou_after, evaluations);
+  frame->landmarks = ComputeLandmarks(refiner.rig(), refiner.shape(), frame->pose, frame_camera);
+  return true;
+}
+
+RefineSummary RefineTrack(const HandRig& rig, const HandShape& shape, const std::vector<FrameObservation>& observations,
+                          const RefineOptions& options, TrackResult* track) {
+  options.Check();
+  SLEIGHT_ASSERT(observations.size() == track->frames.size(), "RefineTrack needs one observation per frame");
+  const auto t0 = std::chrono::steady_clock::now();
+  const Intrinsics camera = IntrinsicsFromFov(track->width, track->height, track->vertical_fov_deg);
+  std::vector<size_t> todo;
+  for (size_t k = 0; k < track->frames.size(); ++k)
+    if (track->frames[k].found && ChosenSilhouette(observations[k], track->frames[k])) todo.push_back(k);
+  std::vector<double> before(todo.size()), after(todo.size());
+  std::vector<int> evaluations(todo.size());
+  const int threads = options.threads > 0 ? options.threads : int(std::max(1u, std::thread::hardware_concurrency()));
+  std::atomic<size_t> next{0};
+  // One refiner (and OpenGL context) per worker, each taking frames in turn.
+  ParallelFor(size_t(std::min<size_t>(threads, std::max<size_t>(1, todo.size()))), threads, [&](size_t) {
+    PoseRefiner refiner(rig, shape, options);
+    for (size_t i; (i = next++) < todo.size();)
+      RefineFrame(refiner, observations[todo[i]], camera, &track->frames[todo[i]], &before[i], &after[i],
+                  &evaluations[i]);
+  });
+  RefineSummary summary;
+  summary.frames = int(todo.size());
+  for (size_t i = 0; i < todo.size(); ++i) {
+    summary.mean_iou_before += before[i] / todo.size();
+    summary.mean_iou_after += after[i] / todo.size();
+    summary.evaluations += evaluations[i];
+  }
+  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return summary;
+}
+
+}  // namespace sleight

@@ -1,0 +1,104 @@
+// Per-frame refinement of the tracked pose against the frame's own
+// silhouette: the paper's analysis by synthesis (section 8, the fit)
+// applied to every frame, starting from what classification and
+// interpolation gave (sections 2-3). The wrist's placement and turn, each
+// finger's flexion and the thumb's move so that the rendered silhouette
+// overlaps the region the frame was classified from; a weak prior holds them
+// near the tracked pose where the silhouette cannot tell.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "models/hand_rig.h"
+#include "models/hand_shape.h"
+#include "render/camera.h"
+#include "util/image.h"
+
+namespace sleight {
+
+struct HandPose;
+struct TrackResult;
+struct FrameObservation;
+class Renderer;
+
+// A hand region's mask, reduced, with where its pixels lie in the frame.
+struct RegionSilhouette {
+  Image8 mask;             // 255 hand, 0 not; the region's box with a margin
+  double x0 = 0, y0 = 0;   // the frame pixel at the mask's top-left corner
+  double scale = 1;        // mask pixels per frame pixel
+  bool empty() const { return mask.empty(); }
+};
+
+// The region's mask (its box at the working resolution, `work_scale` work
+// pixels per frame pixel, corner at work pixel (work_x, work_y)), padded
+// by `margin` of its larger side on every side and reduced so that its
+// longer side is at most `side` pixels.
+RegionSilhouette MakeRegionSilhouette(const Image8& work_mask, int work_x, int work_y, double work_scale,
+                                      int side, double margin = 0.25);
+
+struct RefineOptions {
+  bool enabled = false;
+  int side = 96;                 // the longer side the silhouettes are compared at, pixels
+  int wrist_evaluations = 120;   // first stage: the wrist's six parameters alone
+  int full_evaluations = 240;    // second stage: the wrist, the fingers' flexion and the thumb
+  double edge_weight = 1.0;      // the disagreeing pixels' mean distance, against 1 - IoU
+  // Pulls the parameters toward the tracked pose: per 30 degrees (and per
+  // 20% of depth, per 2 cm in the image plane), mean of the squares.
+  double prior_weight = 0.02;
+  double max_turn_deg = 40;      // roll, yaw and pitch, either way from the tracked pose
+  double max_flex_deg = 70;      // each finger's flexion, either way (then the joint limits)
+  // The second stage also starts from the fingers straightened (and keeps
+  // the better): interpolation between a fist and an open hand curls
+  // fingers that the frame shows straight, a minimum the simplex does not
+  // leave from the tracked pose.
+  bool open_start = false;
+  int threads = 0;               // 0: one per core
+  void Check() const;            // OptionError naming the field
+};
+
+struct RefineSummary {
+  int frames = 0;                 // refined
+  double mean_iou_before = 0, mean_iou_after = 0;
+  long evaluations = 0;
+  double seconds = 0;
+  std::string OneLine() const;
+};
+
+// Refines one pose (in the camera's frame, the camera at the origin looking
+// down -Z: the tracker's) against `target` as seen by a pinhole camera of
+// the frame's `frame_camera` intrinsics. Bound to the calling thread (it
+// owns a Renderer). The rig must outlive it.
+class PoseRefiner {
+ public:
+  PoseRefiner(const HandRig& rig, const HandShape& shape, const RefineOptions& options);
+  ~PoseRefiner();
+  // The refined pose; `iou_before`/`iou_after` (optional) the silhouettes'.
+  HandPose Refine(const HandPose& start, const RegionSilhouette& target, const Intrinsics& frame_camera,
+                  double* iou_before = nullptr, double* iou_after = nullptr, int* evaluations = nullptr);
+  const HandRig& rig() const { return rig_; }
+  const HandShape& shape() const { return shape_; }
+
+ private:
+  const HandRig& rig_;
+  HandShape shape_;
+  RefineOptions options_;
+  std::unique_ptr<Renderer> renderer_;
+};
+
+// Refines one tracked frame against the silhouette of its chosen region in
+// `observation` (nothing if it has none) and recomputes its keypoints;
+// false if there was nothing to refine.
+struct TrackFrame;
+bool RefineFrame(PoseRefiner& refiner, const FrameObservation& observation, const Intrinsics& frame_camera,
+                 TrackFrame* frame, double* iou_before = nullptr, double* iou_after = nullptr,
+                 int* evaluations = nullptr);
+
+// Refines every frame of `track` that has a hand and whose chosen region's
+// silhouette `observations` kept (Tracker keeps them when refinement is
+// on), on options.threads threads, and recomputes the frames' keypoints.
+// Deterministic: the same for any number of threads.
+RefineSummary RefineTrack(const HandRig& rig, const HandShape& shape, const std::vector<FrameObservation>& observations,
+                          const RefineOptions& options, TrackResult* track);
+
+}  // namespace sleight

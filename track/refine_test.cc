@@ -1,0 +1,156 @@
+#include "track/refine.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+
+#include "models/rig_loader.h"
+#include "render/cv_image.h"
+#include "render/landmarks.h"
+#include "render/renderer.h"
+#include "track/tracker.h"
+#include "util/error.h"
+
+namespace sleight {
+namespace {
+
+constexpr int kWidth = 320, kHeight = 240;
+
+HandPose TruePose() {
+  HandPose p;
+  p.translation_m = {0.02, -0.07, -0.55};
+  p.roll_deg = 15;
+  p.yaw_deg = 10;
+  for (Finger f : {Finger::kMiddle, Finger::kRing}) {
+    p.mcp_flex(f) = 40;
+    p.pip_flex(f) = 50;
+  }
+  return p;
+}
+
+Image8 RenderFrameMask(const HandRig& rig, const HandPose& pose) {
+  Renderer renderer(rig);
+  RenderRequest request;
+  request.pose = pose;
+  request.camera.intrinsics = IntrinsicsFromFov(kWidth, kHeight, kDefaultVerticalFovDeg);
+  request.camera.cam_from_world = glm::dmat4(1.0);
+  return renderer.Render(request).mask;
+}
+
+// The frame's mask as the region finder gives it: the box at a working
+// resolution of `scale` work pixels per frame pixel.
+RegionSilhouette SilhouetteOf(const Image8& frame_mask, double scale, int side) {
+  cv::Mat work;
+  cv::resize(View(frame_mask), work, cv::Size(), scale, scale, cv::INTER_AREA);
+  work = work >= 128;
+  const cv::Rect box = cv::boundingRect(work);
+  return MakeRegionSilhouette(ToImage(work(box)), box.x, box.y, scale, side);
+}
+
+double MeanLandmarkError(const HandLandmarks& a, const HandLandmarks& b) {
+  double sum = 0;
+  for (int i = 0; i < kNumLandmarks; ++i) sum += glm::length(a.image_px[i] - b.image_px[i]);
+  return sum / kNumLandmarks;
+}
+
+TEST(RegionSilhouette, MapsMaskPixelsBackToTheFrame) {
+  // A 40x20 work mask at half resolution, its corner at work pixel (10, 30).
+  const RegionSilhouette s = MakeRegionSilhouette(Image8(40, 20, 1, 255), 10, 30, 0.5, 96, 0.25);
+  // Padded by 10 work pixels on every side: 60x40, below 96, not reduced.
+  EXPECT_EQ(s.mask.width, 60);
+  EXPECT_EQ(s.mask.height, 40);
+  EXPECT_DOUBLE_EQ(s.scale, 0.5);
+  EXPECT_DOUBLE_EQ(s.x0, 0.0);   // (10 - 10) / 0.5
+  EXPECT_DOUBLE_EQ(s.y0, 40.0);  // (30 - 10) / 0.5
+  EXPECT_EQ(s.mask.at(5, 5), 0);
+  EXPECT_EQ(s.mask.at(30, 20), 255);
+  // Reduced to a longer side of 30: half again.
+  const RegionSilhouette small = MakeRegionSilhouette(Image8(40, 20, 1, 255), 10, 30, 0.5, 30, 0.25);
+  EXPECT_EQ(small.mask.width, 30);
+  EXPECT_DOUBLE_EQ(small.scale, 0.25);
+  EXPECT_DOUBLE_EQ(small.x0, 0.0);
+}
+
+TEST(PoseRefiner, RecoversAMisplacedBentHandFromItsSilhouette) {
+  const HandRig rig = LoadDefaultRig(Side::kRight);
+  const HandPose truth = TruePose();
+  const Intrinsics camera = IntrinsicsFromFov(kWidth, kHeight, kDefaultVerticalFovDeg);
+  // What the tracker might say: the hand a little off, too far away,
+  // turned, with the bent fingers straight.
+  HandPose tracked = truth;
+  tracked.translation_m += glm::dvec3(0.012, 0.008, 0);
+  tracked.translation_m *= 1.12;
+  tracked.roll_deg += 12;
+  for (Finger f : {Finger::kMiddle, Finger::kRing}) {
+    tracked.mcp_flex(f) = 0;
+    tracked.pip_flex(f) = 0;
+  }
+  const RegionSilhouette target = SilhouetteOf(RenderFrameMask(rig, truth), 0.75, 96);
+  RefineOptions options;
+  options.enabled = true;
+  PoseRefiner refiner(rig, HandShape{}, options);
+  double before = 0, after = 0;
+  int evaluations = 0;
+  const HandPose refined = refiner.Refine(tracked, target, camera, &before, &after, &evaluations);
+  EXPECT_LT(before, 0.75);
+  EXPECT_GT(after, 0.88);
+  EXPECT_GT(evaluations, 50);
+  EXPECT_LE(evaluations, options.wrist_evaluations + options.full_evaluations + 4);
+  const HandLandmarks true_points = ComputeLandmarks(rig, HandShape{}, truth, camera);
+  const double error_before = MeanLandmarkError(ComputeLandmarks(rig, HandShape{}, tracked, camera), true_points);
+  const double error_after = MeanLandmarkError(ComputeLandmarks(rig, HandShape{}, refined, camera), true_points);
+  EXPECT_LT(error_after, 0.5 * error_before) << error_before << " -> " << error_after << " px";
+  // The bent fingers bend again.
+  HandPose bent = refined;
+  EXPECT_GT(bent.mcp_flex(Finger::kMiddle) + bent.pip_flex(Finger::kMiddle), 40);
+}
+
+TEST(RefineTrack, RefinesFramesWithARegionAndLeavesTheRest) {
+  const HandRig rig = LoadDefaultRig(Side::kRight);
+  const HandPose truth = TruePose();
+  TrackResult track;
+  track.width = kWidth;
+  track.height = kHeight;
+  track.frames.resize(2);
+  std::vector<FrameObservation> observations(2);
+  RegionCandidate candidate;
+  candidate.circle = {150, 100, 40};
+  candidate.silhouette = SilhouetteOf(RenderFrameMask(rig, truth), 0.75, 64);
+  observations[0].candidates = {candidate};
+  HandPose off = truth;
+  off.translation_m.x += 0.015;
+  track.frames[0].found = true;
+  track.frames[0].circle = candidate.circle;
+  track.frames[0].pose = off;
+  track.frames[1].pose = off;  // no hand: left alone
+  RefineOptions options;
+  options.enabled = true;
+  options.side = 64;
+  options.threads = 2;
+  const RefineSummary summary = RefineTrack(rig, HandShape{}, observations, options, &track);
+  EXPECT_EQ(summary.frames, 1);
+  EXPECT_GT(summary.mean_iou_after, summary.mean_iou_before);
+  EXPECT_LT(std::abs(track.frames[0].pose.translation_m.x - truth.translation_m.x), 0.006);
+  EXPECT_TRUE(track.frames[1].pose == off);
+  const Intrinsics camera = IntrinsicsFromFov(kWidth, kHeight, kDefaultVerticalFovDeg);
+  EXPECT_LT(MeanLandmarkError(track.frames[0].landmarks, ComputeLandmarks(rig, HandShape{}, track.frames[0].pose, camera)),
+            1e-9);
+}
+
+TEST(RefineOptions, NameTheFieldThatIsWrong) {
+  RefineOptions o;
+  o.side = 4;
+  try {
+    o.Check();
+    FAIL();
+  } catch (const OptionError& e) {
+    EXPECT_NE(std::string(e.what()).find("refine.side"), std::string::npos);
+  }
+  o = {};
+  o.prior_weight = -1;
+  EXPECT_THROW(o.Check(), OptionError);
+}
+
+}  // namespace
+}  // namespace sleight
