@@ -7,6 +7,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "render/camera.h"
+#include "render/camera_json.h"
 #include "render/cv_image.h"
 #include "util/atomic_file.h"
 #include "util/error.h"
@@ -24,22 +25,19 @@ void AnimateOptions::Check() const {
   if (!(overlay_opacity > 0 && overlay_opacity <= 1)) throw OptionError("--opacity: must be in (0, 1]");
 }
 
-TrackAnimator::TrackAnimator(const HandRig& rig, const UserProfile& profile, const TrackResult& track,
+TrackAnimator::TrackAnimator(const HandRig& rig, const UserProfile& profile, const Track& track,
                              const AnimateOptions& options)
     : profile_(profile), track_(track), options_(options), renderer_(rig) {
   options.Check();
   if (track.frames.empty()) throw OptionError("animate: the track has no frames");
-  if (track.provenance.contains("hand") && track.provenance["hand"].is_string() &&
-      track.provenance["hand"].get<std::string>() != SideName(profile.hand))
-    throw FileError("track", std::string("made for a ") + track.provenance["hand"].get<std::string>() +
-                                 " hand; the profile is a " + SideName(profile.hand) + " hand");
+  CheckTrackHand(track, profile.hand, "track");
   if (rig.side != profile.hand) throw OptionError("animate: the rig and the profile are of different hands");
   texture_ = std::make_shared<Image8>(profile.texture);
   // The track's camera, scaled to the output size: the same field of view.
   width_ = options.width ? options.width : track.width;
   height_ = options.height ? options.height : track.height;
-  camera_.intrinsics = IntrinsicsFromFov(width_, height_, track.vertical_fov_deg);
-  camera_.cam_from_world = glm::dmat4(1.0);
+  camera_ = VideoCamera(width_, height_, track.vertical_fov_deg);
+  camera_.cam_from_world = track.camera.cam_from_world;
   if (options.view_yaw_deg != 0 || options.view_pitch_deg != 0) {
     // Orbit the hand's mean position: the camera turned about it.
     glm::dvec3 centre(0.0);

@@ -33,7 +33,7 @@ struct AnimateOptions {
 class TrackAnimator {
  public:
   // FileError if the track was made for the other hand than the profile's.
-  TrackAnimator(const HandRig& rig, const UserProfile& profile, const TrackResult& track,
+  TrackAnimator(const HandRig& rig, const UserProfile& profile, const Track& track,
                 const AnimateOptions& options);
   // The rendered hand for frame k (RGB, the options' size) and its mask.
   void Render(int k, Image8* rgb, Image8* mask);
@@ -45,7 +45,7 @@ class TrackAnimator {
 
  private:
   const UserProfile& profile_;
-  const TrackResult& track_;
+  const Track& track_;
   AnimateOptions options_;
   Renderer renderer_;
   std::shared_ptr<const Image8> texture_;

@@ -300,7 +300,7 @@ std::vector<HandPose> PosesFromBvh(const HandRig& rig, const HandShape& shape, c
   return poses;
 }
 
-std::string TrackCsv(const TrackResult& track) {
+std::string TrackCsv(const Track& track) {
   std::ostringstream o;
   o.precision(9);
   o << "frame,time_s,found,familiar,raw,letter";
@@ -315,7 +315,7 @@ std::string TrackCsv(const TrackResult& track) {
   return o.str();
 }
 
-std::vector<HandPose> TrackPoses(const TrackResult& track) {
+std::vector<HandPose> TrackPoses(const Track& track) {
   std::vector<HandPose> poses;
   for (const TrackFrame& f : track.frames) poses.push_back(f.pose);
   return poses;
@@ -325,8 +325,9 @@ std::vector<HandPose> TrackPoses(const TrackResult& track) {
 
 namespace sleight {
 
-Json LandmarksJson(const TrackResult& track, const HandRig& rig, const HandShape& shape) {
-  const Intrinsics camera = IntrinsicsFromFov(track.width, track.height, track.vertical_fov_deg);
+Json LandmarksJson(const Track& track, const HandRig& rig, const HandShape& shape) {
+  track.Check();
+  const Intrinsics& camera = track.camera.intrinsics;
   Json frames = Json::array();
   for (const TrackFrame& f : track.frames) {
     const HandLandmarks l = f.has_landmarks ? f.landmarks : ComputeLandmarks(rig, shape, f.pose, camera);

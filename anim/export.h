@@ -46,9 +46,9 @@ std::vector<HandPose> PosesFromBvh(const HandRig& rig, const HandShape& shape, c
                                    const std::string& source);
 
 // frame,time_s,found,familiar,raw,letter, then the 26 parameters by name.
-std::string TrackCsv(const TrackResult& track);
+std::string TrackCsv(const Track& track);
 
-std::vector<HandPose> TrackPoses(const TrackResult& track);
+std::vector<HandPose> TrackPoses(const Track& track);
 
 // The track's 21 keypoints per frame alone, for programs that speak
 // MediaPipe's landmarks: {"format": "sleight-landmarks", "version": 1,
@@ -61,6 +61,6 @@ std::vector<HandPose> TrackPoses(const TrackResult& track);
 // false, confidence 0 and the interpolated points. Frames of a track
 // written before landmarks existed get them from `rig` and `shape`, and a
 // confidence of 1 if familiar, 0.5 if not.
-Json LandmarksJson(const TrackResult& track, const HandRig& rig, const HandShape& shape);
+Json LandmarksJson(const Track& track, const HandRig& rig, const HandShape& shape);
 
 }  // namespace sleight

@@ -159,7 +159,7 @@ TrackSpeed MeasureSpeed(const HandRig& rig, const UserProfile& profile, const Tr
   speed.decode_observe_fps = n / Since(start);
   start = Clock::now();
   int solves = 0;
-  TrackResult track;
+  Track track;
   while (Since(start) < 0.5 || solves == 0) {
     track = tracker.Solve(observed, o.width, o.height, s.fps);
     ++solves;

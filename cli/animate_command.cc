@@ -124,10 +124,7 @@ int RunExport(int argc, char** argv) {
       if (!path.empty()) CheckWritable(path);
     const TrackResult track = ReadTrack(track_path);
     const UserProfile profile = UserProfile::Read(profile_dir);
-    if (track.provenance.contains("hand") && track.provenance["hand"].is_string() &&
-        track.provenance["hand"].get<std::string>() != SideName(profile.hand))
-      throw FileError(track_path, "made for a " + track.provenance["hand"].get<std::string>() +
-                                      " hand; the profile is a " + SideName(profile.hand) + " hand");
+    CheckTrackHand(track, profile.hand, track_path);
     // Every output made in memory before any is written: a failure or a
     // kill while computing leaves the old files as they were, not some new
     // and some old (#18 item 7). The glTF and FBX, which assimp writes itself, last.

@@ -284,10 +284,10 @@ int RunTrack(int argc, char** argv) {
 
     std::unique_ptr<Progress> bar;
     double observe_seconds = 0;
-    TrackResult track;
+    Track track;
     if (stream) {
       // Standard output carries the frames alone, each line as soon as it is final.
-      track = TrackVideoStream(tracker, video, [](const TrackResult&, const TrackFrame& frame) {
+      track = TrackVideoStream(tracker, video, [](const Track&, const TrackFrame& frame) {
         std::fputs((TrackFrameToJson(frame).dump() + "\n").c_str(), stdout);
         std::fflush(stdout);
       }, &observe_seconds);

@@ -12,6 +12,7 @@
 #include "python/bindings.h"
 #include "python/convert.h"
 #include "render/camera.h"
+#include "render/camera_json.h"
 #include "synth/database.h"
 #include "track/tracker.h"
 #include "util/atomic_file.h"
@@ -164,7 +165,7 @@ void CheckSameHand(const UserProfile& profile, const Model& model, const std::st
 
 // track.json's layout (WriteTrack), every frame with its pose also as the
 // 26 named parameters ("params").
-py::dict TrackToDict(const TrackResult& track) {
+py::dict TrackToDict(const Track& track) {
   Json frames = Json::array();
   for (const TrackFrame& f : track.frames) {
     Json frame = TrackFrameToJson(f);
@@ -176,7 +177,7 @@ py::dict TrackToDict(const TrackResult& track) {
   }
   const Json j{{"fps", track.fps}, {"width", track.width}, {"height", track.height}, {"hand", SideName(track.hand)},
                {"labels", track.labels}, {"vertical_fov_deg", track.vertical_fov_deg},
-               {"landmark_names", LandmarkNamesJson()}, {"provenance", track.provenance}, {"frames", frames}};
+               {"camera", VideoCameraToJson(track.camera, track.vertical_fov_deg)}, {"landmark_names", LandmarkNamesJson()}, {"provenance", track.provenance}, {"frames", frames}};
   return JsonToPython(j);
 }
 
@@ -298,7 +299,7 @@ or 'tree'). Returns the sleight.Model.)");
         Model storage;
         const Model& m = ModelArgument(model, "track: model", &storage);
         CheckSameHand(user, m, profile_name);
-        TrackResult track;
+        Track track;
         {
           py::gil_scoped_release release;
           const HandRig rig = LoadDefaultRig(user.hand);
@@ -326,7 +327,8 @@ or 'tree'). Returns the sleight.Model.)");
 
 profile: a sleight.Profile or folder (its skin colour, shape and hand); model: a sleight.Model
 or file (trained for the same hand). Returns track.json's content as a dict: fps, width,
-height, hand, labels, vertical_fov_deg, landmark_names, provenance and frames, a list with one
+height, hand, labels, vertical_fov_deg, camera (intrinsics fx, fy, cx, cy and the 4x4
+cam_from_world, the identity), landmark_names, provenance and frames, a list with one
 dict per frame (index, found, raw, letter, familiar, distance, circle, pose, confidence,
 landmarks_px, landmarks_m, and params: the pose's 26 named parameters).)");
 }

@@ -1,5 +1,5 @@
 sleight_add_library(sleight_render
-  SOURCES camera.cc skinning.cc renderer.cc render_pool.cc contact_sheet.cc landmarks.cc cv_image.cc
+  SOURCES camera.cc camera_json.cc skinning.cc renderer.cc render_pool.cc contact_sheet.cc landmarks.cc cv_image.cc
   DEPS sleight_models sleight_util glm::glm ${OpenCV_LIBS})
 target_link_libraries(sleight_render PRIVATE PkgConfig::OSMESA)
 # gl_context.cc is the one file that sees OSMesa.

@@ -9,6 +9,7 @@
 
 #include "models/kinematics.h"
 #include "models/transitions.h"
+#include "render/camera_json.h"
 #include "render/renderer.h"
 #include "synth/perturbation.h"
 #include "util/atomic_file.h"
@@ -185,50 +186,6 @@ void AddNoise(double sigma, uint64_t seed, Image8* rgb) {
   sum.convertTo(image, CV_8UC3);  // saturates
 }
 
-Json CameraToJson(const Camera& camera, double vertical_fov_deg) {
-  Json rows = Json::array();
-  for (int r = 0; r < 4; ++r) {
-    Json row = Json::array();
-    for (int c = 0; c < 4; ++c)
-      row.push_back(camera.cam_from_world[c][r]);  // glm: [column][row]
-    rows.push_back(row);
-  }
-  const Intrinsics& k = camera.intrinsics;
-  return Json{{"projection", "perspective"},
-              {"vertical_fov_deg", vertical_fov_deg},
-              {"width", k.width},
-              {"height", k.height},
-              {"fx", k.fx},
-              {"fy", k.fy},
-              {"cx", k.cx},
-              {"cy", k.cy},
-              {"cam_from_world", rows}};
-}
-
-Camera CameraFromJson(const JsonView& json, int width, int height,
-                      double* vertical_fov_deg) {
-  if (json.At("projection").String() != "perspective")
-    json.At("projection").Fail("expected \"perspective\"");
-  *vertical_fov_deg = json.At("vertical_fov_deg").NumberIn(1, 179);
-  Camera camera;
-  Intrinsics& k = camera.intrinsics;
-  k.width = json.At("width").Int();
-  k.height = json.At("height").Int();
-  if (k.width != width || k.height != height)
-    json.At("width").Fail("the camera's size differs from the sequence's");
-  k.fx = json.At("fx").NumberIn(1e-3, 1e7);
-  k.fy = json.At("fy").NumberIn(1e-3, 1e7);
-  k.cx = json.At("cx").Number();
-  k.cy = json.At("cy").Number();
-  const std::vector<JsonView> rows = json.At("cam_from_world").Elements();
-  if (rows.size() != 4) json.At("cam_from_world").Fail("expected 4 rows of 4 numbers");
-  for (int r = 0; r < 4; ++r) {
-    const std::vector<double> row = rows[r].Numbers(4);
-    for (int c = 0; c < 4; ++c) camera.cam_from_world[c][r] = row[c];
-  }
-  return camera;
-}
-
 }  // namespace
 
 void SequenceOptions::Check() const {
@@ -308,11 +265,7 @@ std::vector<SequenceFrame> PlanSequence(const PoseLibrary& library,
 }
 
 Camera SequenceCamera(const SequenceOptions& options) {
-  Camera camera;
-  camera.intrinsics =
-      IntrinsicsFromFov(options.width, options.height, options.vertical_fov_deg);
-  camera.projection = Projection::kPerspective;
-  camera.cam_from_world = glm::dmat4(1.0);  // the world frame is the camera frame
+  const Camera camera = VideoCamera(options.width, options.height, options.vertical_fov_deg);
   camera.Check();
   return camera;
 }
@@ -376,7 +329,7 @@ void WriteSequenceTruth(const std::string& path, const SequenceTruth& truth) {
                            {"height", truth.height},
                            {"hand", SideName(truth.hand)},
                            {"shape", ShapeToJson(truth.shape)},
-                           {"camera", CameraToJson(truth.camera, truth.vertical_fov_deg)},
+                           {"camera", VideoCameraToJson(truth.camera, truth.vertical_fov_deg)},
                            {"frames", frames}});
 }
 
@@ -398,8 +351,8 @@ SequenceTruth SequenceTruthFromJson(const JsonView& view) {
     truth.hand = ParseSide(side);
   }
   if (auto shape = view.Find("shape")) truth.shape = ShapeFromJson(*shape);
-  truth.camera = CameraFromJson(view.At("camera"), truth.width, truth.height,
-                                &truth.vertical_fov_deg);
+  truth.camera = VideoCameraFromJson(view.At("camera"), truth.width, truth.height,
+                                     &truth.vertical_fov_deg);
   for (const JsonView& f : view.At("frames").Elements()) {
     SequenceFrame frame;
     frame.index = f.At("index").Int();

@@ -64,8 +64,8 @@ std::vector<SequenceFrame> PlanSequence(const PoseLibrary& library,
                                         const CollisionChecker& checker,
                                         const SequenceOptions& options);
 
-// The fixed camera every frame is rendered with: perspective, the options'
-// size and field of view, cam_from_world the identity.
+// The fixed camera every frame is rendered with: VideoCamera of the
+// options' size and field of view (render/camera_json.h), checked.
 Camera SequenceCamera(const SequenceOptions& options);
 
 // Renders each frame (RGB, width x height): the profile's texture shaded by a
@@ -80,9 +80,7 @@ void RenderSequence(const HandRig& rig, const UserProfile& profile,
 
 // The truth file: {"format": "sleight-sequence", "version": 1, "word": ...,
 // "fps": ..., "width": ..., "height": ..., "hand": "right", "shape": {...},
-// "camera": {"projection": "perspective", "vertical_fov_deg": 30, "width": ...,
-// "height": ..., "fx": ..., "fy": ..., "cx": ..., "cy": ...,
-// "cam_from_world": [[4 numbers] x 4 rows]},
+// "camera": <the video camera block, render/camera_json.h, as track.json's>,
 // "frames": [{"index": 0, "label": "t", "pose": PoseToJson(pose)}, ...]}.
 struct SequenceTruth {
   std::string word;

@@ -1,16 +1,16 @@
 sleight_add_library(sleight_track
   SOURCES features.cc hand_regions.cc classifier.cc model.cc confusion.cc tracker.cc video.cc augment.cc
-          reference_landmarks.cc
+          reference_landmarks.cc track.cc tracker_stages.cc
   DEPS sleight_synth sleight_fit sleight_util ${OpenCV_LIBS} Eigen3::Eigen)
 target_include_directories(sleight_track PUBLIC ${OpenCV_INCLUDE_DIRS})
-# Three unity files, not one of eight sources: this library was the build's
+# Unity files of three sources each, not one of them all: this library was the build's
 # longest step (90 s of CI's 227), with the binary and the tests waiting on it.
 set_target_properties(sleight_track PROPERTIES UNITY_BUILD_BATCH_SIZE 3)
 
 if(SLEIGHT_BUILD_TESTS)
   sleight_add_tests(track TARGET track_tests
     SOURCES features_test.cc classifier_test.cc video_test.cc hand_regions_test.cc model_test.cc tracker_test.cc
-            confusion_test.cc augment_test.cc reference_landmarks_test.cc
+            confusion_test.cc augment_test.cc reference_landmarks_test.cc track_test.cc tracker_stages_test.cc
     DEPS sleight_track sleight_synth sleight_render sleight_models)
 endif()
 

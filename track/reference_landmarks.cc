@@ -67,7 +67,7 @@ ReferenceLandmarks ReferenceFromJson(const JsonView& j) {
   return r;
 }
 
-LandmarkScore CompareLandmarks(const TrackResult& track, const ReferenceLandmarks& reference,
+LandmarkScore CompareLandmarks(const Track& track, const ReferenceLandmarks& reference,
                                const std::string& reference_path, double threshold) {
   if (reference.frames.size() != track.frames.size())
     throw FileError(reference_path, std::to_string(reference.frames.size()) + " frames, the track has " +
@@ -134,7 +134,7 @@ void DrawSkeleton(cv::Mat* image, const std::array<glm::dvec2, kNumLandmarks>& p
 
 }  // namespace
 
-Image8 LandmarkSheet(const std::string& video, const TrackResult& track, const ReferenceLandmarks& reference,
+Image8 LandmarkSheet(const std::string& video, const Track& track, const ReferenceLandmarks& reference,
                      const LandmarkScore& score, int tiles) {
   VideoReader reader(video);
   const size_t n = std::min(track.frames.size(), reference.frames.size());

@@ -58,7 +58,7 @@ struct LandmarkScore {
 };
 
 // FileError if the reference's frame count or size is not the track's.
-LandmarkScore CompareLandmarks(const TrackResult& track, const ReferenceLandmarks& reference,
+LandmarkScore CompareLandmarks(const Track& track, const ReferenceLandmarks& reference,
                                const std::string& reference_path, double threshold = 0.2);
 
 // The bones between landmarks, as MediaPipe draws them.
@@ -67,7 +67,7 @@ const std::vector<std::pair<int, int>>& LandmarkConnections();
 // A contact sheet of `tiles` evenly spaced frames of the video with the
 // reference's skeleton (green) and the track's (magenta), each captioned
 // with the frame's median error.
-Image8 LandmarkSheet(const std::string& video, const TrackResult& track, const ReferenceLandmarks& reference,
+Image8 LandmarkSheet(const std::string& video, const Track& track, const ReferenceLandmarks& reference,
                      const LandmarkScore& score, int tiles);
 
 }  // namespace sleight

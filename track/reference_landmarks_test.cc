@@ -30,7 +30,7 @@ TEST(ReferenceLandmarks, ScoresInHandSizes) {
   const ReferenceLandmarks ref = ReferenceFromJson(JsonView(json, "ref.json"));
   ASSERT_EQ(ref.frames.size(), 4u);
   EXPECT_FALSE(ref.frames[3].hand);
-  TrackResult track;
+  Track track;
   track.width = 320;
   track.height = 240;
   track.frames.resize(4);
@@ -61,7 +61,7 @@ TEST(ReferenceLandmarks, ScoresInHandSizes) {
 TEST(ReferenceLandmarks, MismatchesAndBadFilesNameTheFile) {
   const Json json = ReferenceJson(3, -1);
   const ReferenceLandmarks ref = ReferenceFromJson(JsonView(json, "ref.json"));
-  TrackResult track;
+  Track track;
   track.width = 320;
   track.height = 240;
   track.frames.resize(2);

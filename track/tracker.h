@@ -24,9 +24,12 @@
 #include "track/hand_regions.h"
 #include "render/landmarks.h"
 #include "track/model.h"
+#include "track/track.h"
 #include "util/json_file.h"
 
 namespace sleight {
+
+struct SmoothedGeometry;  // tracker_stages.h
 
 struct TrackerOptions {
   RegionOptions regions;
@@ -90,35 +93,6 @@ struct FrameObservation {
 void SelectHandRegions(std::vector<FrameObservation>* frames, double familiar_distance,
                        const TrackerOptions& options);
 
-struct TrackFrame {
-  int index = 0;
-  bool found = false;      // a hand region in the frame
-  std::string raw;         // the nearest view's letter ("" if no hand or unfamiliar)
-  std::string letter;      // after the frame decisions ("" = unfamiliar: interpolated)
-  bool familiar = false;   // `letter` is set
-  double distance = 0;     // to the nearest view
-  Circle circle;
-  HandPose pose;           // all 26 parameters
-  // The pose's 21 MediaPipe keypoints (render/landmarks.h), and how much to
-  // trust them: 0 without a hand, 1 for an exact match, falling linearly
-  // with the match distance to 0.5 at the model's unfamiliar threshold.
-  bool has_landmarks = false;  // false in tracks written before version 2
-  HandLandmarks landmarks;
-  double confidence = 0;
-};
-
-struct TrackResult {
-  double fps = 30;
-  int width = 0, height = 0;
-  double vertical_fov_deg = kDefaultVerticalFovDeg;
-  Side hand = Side::kRight;  // the tracked hand (the rig's side), as the person has it
-  std::vector<std::string> labels;  // the model's: every frame's raw and letter is one of them or ""
-  std::vector<TrackFrame> frames;
-  Json provenance;  // video, model, profile, options
-  int frames_with_hand() const;
-  int familiar_frames() const;
-};
-
 class Tracker {
  public:
   // Keeps references to the model, library and checker.
@@ -133,15 +107,19 @@ class Tracker {
   std::vector<FaceBox> DetectFaces(const Image8& rgb) const;
   const HandRegionFinder& finder() const { return finder_; }
   // The sequence-level decisions and interpolation over buffered frames
-  // (the paper accepts the latency, section 3).
-  TrackResult Solve(const std::vector<FrameObservation>& frames, int width, int height, double fps) const;
+  // (the paper accepts the latency, section 3), in the stages of
+  // tracker_stages.h. The track's camera is VideoCamera(width, height,
+  // options().vertical_fov_deg), its hand the checker's rig's.
+  Track Solve(const std::vector<FrameObservation>& frames, int width, int height, double fps) const;
 
   const TrackerOptions& options() const { return options_; }
 
  private:
   static RegionOptions WithCandidates(const TrackerOptions& options);
-  std::vector<int> DecideLetters(const std::vector<FrameObservation>& frames, std::vector<int>* raw) const;
   const TransitionPlan& Plan(int from, int to) const;
+  // Frame k of the track from its stages' results (tracker_stages.h).
+  TrackFrame MakeFrame(int k, const FrameObservation& frame, int raw, int letter, const HandPose& configuration,
+                       const SmoothedGeometry& geometry, const Intrinsics& camera) const;
 
   const TrackModel& model_;
   const PoseLibrary& library_;
@@ -172,7 +150,7 @@ class StreamingSolver {
   // At the end of the input: every frame not yet final.
   std::vector<TrackFrame> Finish();
   // Everything emitted so far, as a track (labels, camera, hand).
-  const TrackResult& track() const { return track_; }
+  const Track& track() const { return track_; }
 
  private:
   TrackFrame Finalize(long k);
@@ -182,7 +160,7 @@ class StreamingSolver {
   int history_, latency_;
   std::vector<FrameObservation> window_;  // frames first_ .. first_ + size - 1
   long first_ = 0, next_ = 0;             // the window's first frame; the next frame to emit
-  TrackResult track_;
+  Track track_;
 };
 
 // A video (any VideoSource: a camera too) tracked live: `emit` gets each
@@ -190,9 +168,9 @@ class StreamingSolver {
 // end. FileError as TrackVideoFile; a source that breaks mid-way (a frame
 // of another size, a file cut short) has every frame read so far emitted
 // before its FileError.
-TrackResult TrackVideoStream(const Tracker& tracker, const std::string& path,
-                             const std::function<void(const TrackResult& track, const TrackFrame& frame)>& emit,
-                             double* observe_seconds = nullptr);
+Track TrackVideoStream(const Tracker& tracker, const std::string& path,
+                       const std::function<void(const Track& track, const TrackFrame& frame)>& emit,
+                       double* observe_seconds = nullptr);
 
 // Reads every frame of a video, looks for faces every face_interval frames,
 // observes each frame and solves the sequence: what `sleight track` and
@@ -200,32 +178,14 @@ TrackResult TrackVideoStream(const Tracker& tracker, const std::string& path,
 // decoded or has no hand in any frame. `per_frame` (optional) is called
 // after each frame, `observe_seconds` (optional) gets the time spent
 // observing, decoding excluded.
-TrackResult TrackVideoFile(const Tracker& tracker, const std::string& path,
-                           const std::function<void(long frames, long expected)>& per_frame = nullptr,
-                           double* observe_seconds = nullptr);
-
-// Frame decisions on their own, for tests: the majority filter (-1 for no
-// letter) and the minimum-transition relabelling.
-std::vector<int> MajorityFilter(const std::vector<int>& labels, int window);
-void EnforceMinimumTransition(std::vector<int>* labels, int f_min);
-
-// track.json: {"format": "sleight-track", "version": 2, "fps", "width",
-//  "height", "hand": "left"|"right", "camera": {"vertical_fov_deg",
-//  "cam_from_world": "identity"}, "landmark_names": [21 names],
-//  "provenance": {...}, "frames": [{"index", "found", "raw", "letter",
-//  "familiar", "distance", "circle": [cx, cy, r], "pose": <sleight-pose>,
-//  "confidence", "landmarks_px": [[u, v] x 21], "landmarks_m": [[x, y, z]
-//  x 21]}]}. Version 1 (no hand, confidence or landmarks) is still read.
-void WriteTrack(const std::string& path, const TrackResult& track);
-TrackResult ReadTrack(const std::string& path);  // FileError naming the file and key
-TrackResult TrackFromJson(const JsonView& j);
-// One frame as track.json holds it (what `track --stream` prints a line of).
-Json TrackFrameToJson(const TrackFrame& frame);
+Track TrackVideoFile(const Tracker& tracker, const std::string& path,
+                     const std::function<void(long frames, long expected)>& per_frame = nullptr,
+                     double* observe_seconds = nullptr);
 
 // A contact sheet of `tiles` evenly spaced frames of the video with the hand
 // regions drawn on them (DrawRegions) and each frame's letter: what the
 // skin detector and the forearm cut found.
-Image8 RegionSheet(const std::string& video, const Tracker& tracker, const TrackResult& track, int tiles);
+Image8 RegionSheet(const std::string& video, const Tracker& tracker, const Track& track, int tiles);
 
 // A label file: one line per frame, a letter or "-" for none.
 std::vector<std::string> ReadLabels(const std::string& path);
@@ -246,7 +206,7 @@ struct LabelComparison {
   double accuracy() const { return labelled ? double(correct) / labelled : 0; }
   double recall() const { return desired_letters ? double(recovered) / desired_letters : 0; }
 };
-LabelComparison CompareLabels(const TrackResult& track, const std::vector<std::string>& desired);
+LabelComparison CompareLabels(const Track& track, const std::vector<std::string>& desired);
 
 // Errors against the true poses of every frame (a rendered sequence's truth,
 // in the same camera frame).
@@ -256,6 +216,6 @@ struct PoseComparison {
   double wrist_mm = 0;                   // mean distance in the image plane (x, y)
   double depth_error = 0;                // mean |z / z_true - 1|
 };
-PoseComparison ComparePoses(const TrackResult& track, const std::vector<HandPose>& truth);
+PoseComparison ComparePoses(const Track& track, const std::vector<HandPose>& truth);
 
 }  // namespace sleight

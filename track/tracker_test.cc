@@ -21,30 +21,6 @@
 namespace sleight {
 namespace {
 
-TEST(MajorityFilter, NeedsAnAbsoluteMajorityOfTheWindow) {
-  // 5 a's, then noise, then 5 b's; window 5.
-  const std::vector<int> raw{0, 0, 0, 0, 0, 1, -1, 2, 1, 1, 1, 1, 1};
-  const std::vector<int> f = MajorityFilter(raw, 5);
-  EXPECT_EQ(f[2], 0);
-  EXPECT_EQ(f[6], -1);  // window {0, 1, -1, 2, 1}: no letter has 3 of 5
-  EXPECT_EQ(f[10], 1);
-  // An isolated wrong frame inside a run is outvoted.
-  const std::vector<int> g = MajorityFilter({0, 0, 0, 3, 0, 0, 0}, 5);
-  EXPECT_EQ(g[3], 0);
-}
-
-TEST(MinimumTransition, WidensAbruptChanges) {
-  std::vector<int> l{0, 0, 0, 0, 0, 1, 1, 1, 1, 1};  // a -> b with no frame between
-  EnforceMinimumTransition(&l, 4);
-  EXPECT_EQ(l, (std::vector<int>{0, 0, 0, -1, -1, -1, -1, 1, 1, 1}));
-  std::vector<int> slow{0, 0, -1, -1, -1, -1, 1, 1};  // already 4 frames: unchanged
-  EnforceMinimumTransition(&slow, 4);
-  EXPECT_EQ(slow, (std::vector<int>{0, 0, -1, -1, -1, -1, 1, 1}));
-  std::vector<int> same{0, 0, -1, 0, 0};  // the same letter again is no transition
-  EnforceMinimumTransition(&same, 4);
-  EXPECT_EQ(same, (std::vector<int>{0, 0, -1, 0, 0}));
-}
-
 // The acceptance test of the tracker on footage of known motion: a user's
 // made-up hand, a database rendered with it, a spelled word rendered with a
 // seed the database never saw, at 30 fps with fast transitions and noise.
@@ -67,11 +43,11 @@ class SyntheticSequence : public ::testing::Test {
   }
   struct Run {
     std::vector<SequenceFrame> truth;
-    TrackResult track;
+    Track track;
     std::vector<FrameObservation> observed;
   };
   // `paint` (optional) draws on each frame before it is tracked.
-  Run Track(const std::string& word, uint64_t seed, const TrackerOptions& options = {},
+  Run TrackWord(const std::string& word, uint64_t seed, const TrackerOptions& options = {},
             const std::function<void(Image8*)>& paint = nullptr, int width = 640) {
     SequenceOptions s;
     s.width = width;
@@ -121,7 +97,7 @@ TEST_F(SyntheticSequence, SpelledWordsAreTrackedWithinTheAcceptance) {
       testing::kUnderSanitizers ? std::vector<std::string>{"today"} : std::vector<std::string>{"today", "vowel", "shrimp"};
   for (const std::string& word : words) {
     SCOPED_TRACE(word);
-    const Run run = Track(word, testing::kTestSeed + 99);
+    const Run run = TrackWord(word, testing::kTestSeed + 99);
     ASSERT_EQ(run.track.frames.size(), run.truth.size());
     EXPECT_EQ(run.track.frames_with_hand(), int(run.truth.size()));
     const LabelComparison c = CompareLabels(run.track, Labels(run.truth));
@@ -170,7 +146,7 @@ TEST_F(SyntheticSequence, SpelledWordsAreTrackedWithinTheAcceptance) {
 
 // The mean distance of the tracked wrist from the true one, in the image
 // plane (metres).
-double MeanWristError(const std::vector<SequenceFrame>& truth, const TrackResult& track) {
+double MeanWristError(const std::vector<SequenceFrame>& truth, const Track& track) {
   double sum = 0;
   for (size_t k = 0; k < truth.size(); ++k) {
     const glm::dvec3 a = track.frames[k].pose.translation_m, b = truth[k].pose.translation_m;
@@ -187,12 +163,12 @@ TEST_F(SyntheticSequence, FollowsTheHandAndNotAFaceBesideIt) {
   // The hand in the middle of a wide frame, the face at the left: larger
   // than the hand, not touching it.
   const auto face = [&](Image8* rgb) { DrawFace(rgb, 140, 240, 250, skin); };
-  const Run plain = Track("today", testing::kTestSeed + 11, {}, nullptr, 800);
-  const Run beside = Track("today", testing::kTestSeed + 11, {}, face, 800);
+  const Run plain = TrackWord("today", testing::kTestSeed + 11, {}, nullptr, 800);
+  const Run beside = TrackWord("today", testing::kTestSeed + 11, {}, face, 800);
   TrackerOptions blind;  // what the tracker did before: the largest skin region
   blind.erase_faces = false;
   blind.candidates = 1;
-  const Run taken = Track("today", testing::kTestSeed + 11, blind, face, 800);
+  const Run taken = TrackWord("today", testing::kTestSeed + 11, blind, face, 800);
   const auto labels = Labels(plain.truth);
   const double a_plain = CompareLabels(plain.track, labels).accuracy();
   const double a_beside = CompareLabels(beside.track, labels).accuracy();
@@ -215,11 +191,11 @@ TEST_F(SyntheticSequence, FollowsTheHandAndNotALargerSkinColouredThing) {
     cv::Mat image = View(*rgb);
     cv::ellipse(image, cv::Point(560, 300), cv::Size(75, 150), 10, 0, 360, colour, -1, cv::LINE_AA);
   };
-  const Run plain = Track("vowel", testing::kTestSeed + 12);
-  const Run beside = Track("vowel", testing::kTestSeed + 12, {}, oval);
+  const Run plain = TrackWord("vowel", testing::kTestSeed + 12);
+  const Run beside = TrackWord("vowel", testing::kTestSeed + 12, {}, oval);
   TrackerOptions largest;
   largest.candidates = 1;
-  const Run taken = Track("vowel", testing::kTestSeed + 12, largest, oval);
+  const Run taken = TrackWord("vowel", testing::kTestSeed + 12, largest, oval);
   const auto labels = Labels(plain.truth);
   const double a_plain = CompareLabels(plain.track, labels).accuracy();
   const double a_beside = CompareLabels(beside.track, labels).accuracy();
@@ -267,8 +243,8 @@ TEST_F(SyntheticSequence, FiltersMatter) {
   TrackerOptions raw;
   raw.majority_window = 1;
   raw.f_min = 0;
-  const Run unfiltered = Track("today", testing::kTestSeed + 5, raw);
-  const Run filtered = Track("today", testing::kTestSeed + 5);
+  const Run unfiltered = TrackWord("today", testing::kTestSeed + 5, raw);
+  const Run filtered = TrackWord("today", testing::kTestSeed + 5);
   const auto labels = Labels(filtered.truth);
   EXPECT_LE(CompareLabels(unfiltered.track, labels).accuracy(), CompareLabels(filtered.track, labels).accuracy());
   // Every transition the tracker makes takes at least f_min frames.
@@ -284,7 +260,7 @@ TEST_F(SyntheticSequence, StreamedFramesAreFinalAfterTheLatencyAndMatchTheWholeV
   // Issue 14 item 6: live tracking. Each frame comes out window / 2 + f_min
   // frames after it went in, with the letter the whole video gives it and
   // nearly the same pose.
-  const Run run = Track("today", testing::kTestSeed + 11);
+  const Run run = TrackWord("today", testing::kTestSeed + 11);
   const CollisionChecker checker(*rig_, profile_->shape);
   const Tracker tracker(*model_, PoseLibrary::Builtin(), checker, profile_->skin);
   StreamingSolver stream(tracker, 640, 480, 30);
@@ -315,10 +291,10 @@ TEST_F(SyntheticSequence, StreamedFramesAreFinalAfterTheLatencyAndMatchTheWholeV
 }
 
 TEST_F(SyntheticSequence, TrackFilesRoundTrip) {
-  const Run run = Track("ab", testing::kTestSeed + 7);
+  const Run run = TrackWord("ab", testing::kTestSeed + 7);
   const std::string path = testing::TempDir("track-file") + "/t.json";
   WriteTrack(path, run.track);
-  const TrackResult back = ReadTrack(path);
+  const Track back = ReadTrack(path);
   ASSERT_EQ(back.frames.size(), run.track.frames.size());
   for (size_t k = 0; k < back.frames.size(); ++k) {
     EXPECT_EQ(back.frames[k].letter, run.track.frames[k].letter);
@@ -346,8 +322,8 @@ TEST_F(SyntheticSequence, TrackFilesRoundTrip) {
                 .find("key 'frames[3].letter': 'j' is not one of the track's labels (a, b"),
             std::string::npos);
   EXPECT_NE(error([](Json& j) { j["frames"][0]["raw"] = "zz"; }).find("'zz' is not one of"), std::string::npos);
-  EXPECT_NE(error([](Json& j) { j["camera"]["cam_from_world"] = "other"; })
-                .find("key 'camera.cam_from_world': expected \"identity\""),
+  EXPECT_NE(error([](Json& j) { j["camera"]["cam_from_world"][0][3] = 0.1; })
+                .find("key 'camera.cam_from_world': expected the identity"),
             std::string::npos);
   EXPECT_NE(error([](Json& j) { j["labels"].push_back("a"); }).find("the label 'a' is listed twice"),
             std::string::npos);

@@ -54,6 +54,9 @@ def test_track_a_real_video(left_track, work):
     assert sum(f["found"] for f in frames) > 250
     assert sum(f["familiar"] for f in frames) > 100
     assert left_track["hand"] == "left" and left_track["labels"] == ["5", "fist", "c"]
+    camera = left_track["camera"]
+    assert camera["width"] == left_track["width"] and camera["cx"] == left_track["width"] / 2
+    assert camera["cam_from_world"] == [[1.0 if r == c else 0.0 for c in range(4)] for r in range(4)]
     assert {f["letter"] for f in frames if f["familiar"]} <= {"5", "fist", "c"}
     frame = frames[100]
     assert list(frame["params"]) == sleight.pose_names()
@@ -62,3 +65,4 @@ def test_track_a_real_video(left_track, work):
     with open(work / "track.json") as f:
         written = json.load(f)
     assert len(written["frames"]) == 273 and written["frames"][100]["letter"] == frame["letter"]
+    assert written["version"] == 4 and written["camera"] == camera
