@@ -366,7 +366,7 @@ TEST_F(TrackCli, AnimatesAndExports) {
   ExpectOneError(Sleight("animate " + Path("empty.json") + " --profile " + prof + " --out " + Path("e.mp4")), 1,
                  "empty.json");
   Json left = ReadJsonFile(track);
-  left["provenance"]["hand"] = "left";
+  left["hand"] = "left";  // the track's typed field, whatever its provenance says
   WriteFileAtomically(Path("left.json"), left.dump());
   ExpectOneError(Sleight("animate " + Path("left.json") + " --profile " + prof + " --out " + Path("l.mp4")), 1,
                  "left hand");
