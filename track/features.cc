@@ -177,17 +177,16 @@ unsigned FeatureOptions::ParseChannels(const std::string& names) {
   return channels;
 }
 
-std::vector<float> InvariantFeature(const Image8& grey, const Image8& mask, const FeatureOptions& options) {
-  options.Check();
-  SLEIGHT_ASSERT(grey.channels == 1 && mask.channels == 1 && grey.width == mask.width &&
-                     grey.height == mask.height,
-                 "InvariantFeature needs a grey image and a mask of one size");
-  const Circle circle = CircumCircle(mask);
-  if (circle.radius <= 0) return {};
+namespace {
 
-  // Refer the masked grey image to the circle: centre at the middle of a
-  // square of side 2R + 1, circum-radius R (translation and scale, section 4).
-  const int r = options.canonical_radius_px, side = 2 * r + 1;
+// The hand referred to its circle (section 4: translation and scale): the
+// masked grey image and the mask warped to a square of side 2R + 1 with
+// the circle's centre at its middle and its radius R.
+struct CanonicalHand {
+  cv::Mat grey, mask;  // CV_8UC1; the mask 0 or 255
+};
+CanonicalHand Canonical(const Image8& grey, const Image8& mask, const Circle& circle, int r) {
+  const int side = 2 * r + 1;
   const double s = r / circle.radius;
   const cv::Mat warp = (cv::Mat_<double>(2, 3) << s, 0, r + 0.5 - s * circle.cx, 0, s, r + 0.5 - s * circle.cy);
   // Only the circle's square matters: mask the grey image there alone.
@@ -201,74 +200,88 @@ std::vector<float> InvariantFeature(const Image8& grey, const Image8& mask, cons
   roi_warp.at<double>(0, 2) += s * square.x;
   roi_warp.at<double>(1, 2) += s * square.y;
   const int interpolation = s < 1 ? cv::INTER_AREA : cv::INTER_LINEAR;
-  cv::Mat canonical, canonical_mask;
-  cv::warpAffine(masked, canonical, roi_warp, cv::Size(side, side), interpolation, cv::BORDER_CONSTANT, 0);
-  cv::warpAffine(mask_roi, canonical_mask, roi_warp, cv::Size(side, side), cv::INTER_LINEAR,
-                 cv::BORDER_CONSTANT, 0);
-  canonical_mask = canonical_mask >= 128;
+  CanonicalHand c;
+  cv::warpAffine(masked, c.grey, roi_warp, cv::Size(side, side), interpolation, cv::BORDER_CONSTANT, 0);
+  cv::warpAffine(mask_roi, c.mask, roi_warp, cv::Size(side, side), cv::INTER_LINEAR, cv::BORDER_CONSTANT, 0);
+  c.mask = c.mask >= 128;
+  return c;
+}
+
+// Directional light shades a whole side of the hand, which the median
+// threshold turns into a half-moon; the grey level less its local mean
+// (normalised convolution inside the silhouette, at `local` pixels) keeps
+// the creases and the edges of folded fingers and drops the shading.
+// Empty if the hand has no grey levels to threshold.
+cv::Mat DetailBinary(const CanonicalHand& c, double local, double sigma) {
+  cv::Mat grey_f, inside;
+  c.grey.convertTo(grey_f, CV_32F);
+  c.mask.convertTo(inside, CV_32F, 1.0 / 255);
+  cv::Mat mean_num, mean_den;
+  cv::GaussianBlur(grey_f.mul(inside), mean_num, cv::Size(), local);
+  cv::GaussianBlur(inside, mean_den, cv::Size(), local);
+  const cv::Mat detail = grey_f - mean_num / cv::max(mean_den, 1e-3);
+  return AboveMedian(detail, c.mask, sigma);
+}
+
+// The axis (doubled angle: undirected), weighted by elongation, and the
+// direction from the circle's centre to the silhouette's centroid
+// (directed: fingers up or down), in units of the radius.
+void AppendOrientation(const Image8& mask, const Circle& circle, double weight, std::vector<float>* feature) {
+  const Ellipse e = MomentEllipse(mask);
+  const double elongation = e.major > 0 ? 1 - e.minor / e.major : 0;
+  const double t = 2 * e.angle_deg * M_PI / 180, w = weight;
+  feature->push_back(float(w * elongation * std::cos(t)));
+  feature->push_back(float(w * elongation * std::sin(t)));
+  feature->push_back(float(w * (e.cx - circle.cx) / circle.radius));
+  feature->push_back(float(w * (e.cy - circle.cy) / circle.radius));
+}
+
+}  // namespace
+
+std::vector<float> InvariantFeature(const Image8& grey, const Image8& mask, const FeatureOptions& options) {
+  options.Check();
+  SLEIGHT_ASSERT(grey.channels == 1 && mask.channels == 1 && grey.width == mask.width &&
+                     grey.height == mask.height,
+                 "InvariantFeature needs a grey image and a mask of one size");
+  const Circle circle = CircumCircle(mask);
+  if (circle.radius <= 0) return {};
+  const int r = options.canonical_radius_px;
+  const CanonicalHand canonical = Canonical(grey, mask, circle, r);
   const double sigma = options.smoothing_width_px / 2.3548;  // full width at half maximum
   std::vector<float> feature;
   feature.reserve(options.dimension());
-
+  // One channel's rings, each channel scaled to unit length if asked.
+  const auto rings = [&](const cv::Mat& image) {
+    const size_t from = feature.size();
+    AppendRings(image, options, &feature);
+    if (options.normalise_channels) NormaliseTail(&feature, from);
+  };
   if (options.channels & kChannelGrey) {
     // Threshold at the hand's median grey level (the paper's lighting
     // normalisation), then smooth.
     cv::Mat grey_f;
-    canonical.convertTo(grey_f, CV_32F);
-    const cv::Mat binary = AboveMedian(grey_f, canonical_mask, sigma);
+    canonical.grey.convertTo(grey_f, CV_32F);
+    const cv::Mat binary = AboveMedian(grey_f, canonical.mask, sigma);
     if (binary.empty()) return {};
-    AppendRings(binary, options, &feature);
-    if (options.normalise_channels) NormaliseTail(&feature, 0);
+    rings(binary);
   }
+  cv::Mat silhouette;
+  canonical.mask.convertTo(silhouette, CV_32F, 1.0 / 255);
   if (options.channels & kChannelSilhouette) {
-    cv::Mat silhouette;
-    canonical_mask.convertTo(silhouette, CV_32F, 1.0 / 255);
-    if (sigma > 0) cv::GaussianBlur(silhouette, silhouette, cv::Size(), sigma);
-    const size_t from = feature.size();
-    AppendRings(silhouette, options, &feature);
-    if (options.normalise_channels) NormaliseTail(&feature, from);
+    cv::Mat smooth = silhouette.clone();
+    if (sigma > 0) cv::GaussianBlur(smooth, smooth, cv::Size(), sigma);
+    rings(smooth);
   }
   cv::Mat detail_binary;
   if (options.channels & (kChannelDetail | kChannelDetailGrid)) {
-    // Directional light shades a whole side of the hand, which the median
-    // threshold turns into a half-moon; the grey level less its local mean
-    // (normalised convolution inside the silhouette) keeps the creases and
-    // the edges of folded fingers and drops the shading.
-    cv::Mat grey_f, inside;
-    canonical.convertTo(grey_f, CV_32F);
-    canonical_mask.convertTo(inside, CV_32F, 1.0 / 255);
-    cv::Mat mean_num, mean_den;
-    const double local = options.detail_scale * r;
-    cv::GaussianBlur(grey_f.mul(inside), mean_num, cv::Size(), local);
-    cv::GaussianBlur(inside, mean_den, cv::Size(), local);
-    const cv::Mat detail = grey_f - mean_num / cv::max(mean_den, 1e-3);
-    detail_binary = AboveMedian(detail, canonical_mask, sigma);
+    detail_binary = DetailBinary(canonical, options.detail_scale * r, sigma);
     if (detail_binary.empty()) return {};
   }
-  if (options.channels & kChannelDetail) {
-    const size_t from = feature.size();
-    AppendRings(detail_binary, options, &feature);
-    if (options.normalise_channels) NormaliseTail(&feature, from);
-  }
-  if (options.channels & kChannelGrid) {
-    // The silhouette as it stands, on a coarse grid over the circle's square.
-    cv::Mat silhouette;
-    canonical_mask.convertTo(silhouette, CV_32F, 1.0 / 255);
-    AppendGrid(silhouette, options, &feature);
-  }
+  if (options.channels & kChannelDetail) rings(detail_binary);
+  // The silhouette as it stands, on a coarse grid over the circle's square.
+  if (options.channels & kChannelGrid) AppendGrid(silhouette, options, &feature);
   if (options.channels & kChannelDetailGrid) AppendGrid(detail_binary, options, &feature);
-  if (options.channels & kChannelOrientation) {
-    // The axis (doubled angle: undirected), weighted by elongation, and the
-    // direction from the circle's centre to the silhouette's centroid
-    // (directed: fingers up or down), in units of the radius.
-    const Ellipse e = MomentEllipse(mask);
-    const double elongation = e.major > 0 ? 1 - e.minor / e.major : 0;
-    const double t = 2 * e.angle_deg * M_PI / 180, w = options.orientation_weight;
-    feature.push_back(float(w * elongation * std::cos(t)));
-    feature.push_back(float(w * elongation * std::sin(t)));
-    feature.push_back(float(w * (e.cx - circle.cx) / circle.radius));
-    feature.push_back(float(w * (e.cy - circle.cy) / circle.radius));
-  }
+  if (options.channels & kChannelOrientation) AppendOrientation(mask, circle, options.orientation_weight, &feature);
   return feature;
 }
 
