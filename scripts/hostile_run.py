@@ -180,7 +180,7 @@ def make_bad_inputs(binary, base, x):
     write(f"{x}/few.txt", "\n".join(labels[:3]) + "\n")
     edit_json(f"{base}/track.json", f"{x}/track-j.json", lambda t: t["frames"][3].__setitem__("letter", "j"))
     edit_json(f"{base}/track.json", f"{x}/track-camera.json",
-              lambda t: t["camera"].__setitem__("cam_from_world", "other"))
+              lambda t: t["camera"]["cam_from_world"][0].__setitem__(3, 0.1))  # the camera moved
     edit_json(f"{base}/track.json", f"{x}/track-unknown.json", lambda t: t.__setitem__("colour", "red"))
     os.makedirs(f"{x}/nodata", exist_ok=True)
 
