@@ -53,6 +53,70 @@ HandRegionFinder::HandRegionFinder(const SkinColorModel& skin, const RegionOptio
     }
 }
 
+namespace {
+
+// The skin pixels of a YCrCb image through the finder's table (255 skin, 0 not).
+cv::Mat LookUpSkin(const cv::Mat& ycrcb, const std::vector<uint8_t>& table) {
+  cv::Mat skin(ycrcb.rows, ycrcb.cols, CV_8UC1);
+  for (int y = 0; y < ycrcb.rows; ++y) {
+    const uint8_t* p = ycrcb.ptr<uint8_t>(y);
+    uint8_t* s = skin.ptr<uint8_t>(y);
+    for (int x = 0; x < ycrcb.cols; ++x) s[x] = table[((p[3 * x] >> 4) * 256 + p[3 * x + 1]) * 256 + p[3 * x + 2]];
+  }
+  return skin;
+}
+
+cv::Rect Box(const cv::Mat& stats, int label) {
+  return cv::Rect(stats.at<int>(label, cv::CC_STAT_LEFT), stats.at<int>(label, cv::CC_STAT_TOP),
+                  stats.at<int>(label, cv::CC_STAT_WIDTH), stats.at<int>(label, cv::CC_STAT_HEIGHT));
+}
+
+// The labels of the components that may be hands, largest first, at most
+// options.max_regions: large enough, and not skin across the whole image.
+std::vector<int> CandidateComponents(const cv::Mat& stats, int n, const cv::Size& size, const RegionOptions& options) {
+  const double pixels = double(size.height) * size.width;
+  std::vector<int> keep;
+  for (int i = 1; i < n; ++i) {
+    const double area = stats.at<int>(i, cv::CC_STAT_AREA);
+    // Skin touching all four borders is a wall or a close-up, not a hand.
+    if (area >= options.min_area_fraction * pixels && !SpansTheImage(Box(stats, i), area, size, options.max_area_fraction))
+      keep.push_back(i);
+  }
+  std::sort(keep.begin(), keep.end(), [&](int a, int b) {
+    return stats.at<int>(a, cv::CC_STAT_AREA) > stats.at<int>(b, cv::CC_STAT_AREA);
+  });
+  if (int(keep.size()) > options.max_regions) keep.resize(options.max_regions);
+  return keep;
+}
+
+// Component `label` of the work image as a region in input pixels, its
+// forearm cut off if it enters from the border; false if nothing is left.
+bool ComponentRegion(const cv::Mat& labels, const cv::Mat& stats, int label, const cv::Mat& grey, double scale,
+                     const RegionOptions& options, HandRegion* region) {
+  cv::Rect box = Box(stats, label);
+  Image8 mask = ToImage(labels(box) == label);
+  double entry_x, entry_y, entry_width;
+  if (options.forearm_cut_radii > 0 && BorderEntry(View(mask), box, grey.size(), &entry_x, &entry_y, &entry_width) &&
+      CutForearm(&mask, entry_x, entry_y, entry_width, options.forearm_cut_radii)) {
+    const cv::Rect kept = cv::boundingRect(View(mask));
+    if (kept.area() == 0) return false;
+    mask = ToImage(View(mask)(kept));
+    box = cv::Rect(box.x + kept.x, box.y + kept.y, kept.width, kept.height);
+  }
+  region->work_scale = scale;
+  region->area_px = cv::countNonZero(View(mask)) / (scale * scale);
+  region->x = int(box.x / scale);
+  region->y = int(box.y / scale);
+  region->width = int(std::ceil(box.width / scale));
+  region->height = int(std::ceil(box.height / scale));
+  region->mask = std::move(mask);
+  region->grey = ToImage(grey(box));
+  SetGeometry(region->mask, box.x, box.y, scale, region);
+  return true;
+}
+
+}  // namespace
+
 std::vector<HandRegion> HandRegionFinder::Find(const Image8& rgb, const std::vector<FaceBox>& faces,
                                                int* faces_erased) const {
   SLEIGHT_ASSERT(rgb.channels == 3, "Find needs an RGB frame");
@@ -65,12 +129,7 @@ std::vector<HandRegion> HandRegionFinder::Find(const Image8& rgb, const std::vec
   cv::Mat ycrcb, grey;
   cv::cvtColor(smooth, ycrcb, cv::COLOR_RGB2YCrCb);
   cv::cvtColor(work, grey, cv::COLOR_RGB2GRAY);
-  cv::Mat skin(work.rows, work.cols, CV_8UC1);
-  for (int y = 0; y < work.rows; ++y) {
-    const uint8_t* p = ycrcb.ptr<uint8_t>(y);
-    uint8_t* s = skin.ptr<uint8_t>(y);
-    for (int x = 0; x < work.cols; ++x) s[x] = table_[((p[3 * x] >> 4) * 256 + p[3 * x + 1]) * 256 + p[3 * x + 2]];
-  }
+  cv::Mat skin = LookUpSkin(ycrcb, table_);
   // Before the closing, which would fill the eyes' holes that tell a face.
   const int erased = faces.empty() ? 0 : EraseFaces(faces, scale, &skin);
   if (faces_erased) *faces_erased = erased;
@@ -80,46 +139,10 @@ std::vector<HandRegion> HandRegionFinder::Find(const Image8& rgb, const std::vec
 
   cv::Mat labels, stats, centroids;
   const int n = cv::connectedComponentsWithStats(skin, labels, stats, centroids, 8, CV_32S);
-  const double pixels = double(work.rows) * work.cols;
-  std::vector<int> keep;
-  for (int i = 1; i < n; ++i) {
-    const double area = stats.at<int>(i, cv::CC_STAT_AREA);
-    const cv::Rect box(stats.at<int>(i, cv::CC_STAT_LEFT), stats.at<int>(i, cv::CC_STAT_TOP),
-                       stats.at<int>(i, cv::CC_STAT_WIDTH), stats.at<int>(i, cv::CC_STAT_HEIGHT));
-    // Skin touching all four borders is a wall or a close-up, not a hand.
-    if (area >= options_.min_area_fraction * pixels && !SpansTheImage(box, area, work.size(), options_.max_area_fraction))
-      keep.push_back(i);
-  }
-  std::sort(keep.begin(), keep.end(), [&](int a, int b) {
-    return stats.at<int>(a, cv::CC_STAT_AREA) > stats.at<int>(b, cv::CC_STAT_AREA);
-  });
-  if (int(keep.size()) > options_.max_regions) keep.resize(options_.max_regions);
-
   std::vector<HandRegion> regions;
-  for (int label : keep) {
-    cv::Rect box(stats.at<int>(label, cv::CC_STAT_LEFT), stats.at<int>(label, cv::CC_STAT_TOP),
-                 stats.at<int>(label, cv::CC_STAT_WIDTH), stats.at<int>(label, cv::CC_STAT_HEIGHT));
-    Image8 mask = ToImage(labels(box) == label);
-    double entry_x, entry_y, entry_width;
-    if (options_.forearm_cut_radii > 0 &&
-        BorderEntry(View(mask), box, work.size(), &entry_x, &entry_y, &entry_width) &&
-        CutForearm(&mask, entry_x, entry_y, entry_width, options_.forearm_cut_radii)) {
-      const cv::Rect kept = cv::boundingRect(View(mask));
-      if (kept.area() == 0) continue;
-      mask = ToImage(View(mask)(kept));
-      box = cv::Rect(box.x + kept.x, box.y + kept.y, kept.width, kept.height);
-    }
+  for (int label : CandidateComponents(stats, n, work.size(), options_)) {
     HandRegion region;
-    region.work_scale = scale;
-    region.area_px = cv::countNonZero(View(mask)) / (scale * scale);
-    region.x = int(box.x / scale);
-    region.y = int(box.y / scale);
-    region.width = int(std::ceil(box.width / scale));
-    region.height = int(std::ceil(box.height / scale));
-    region.mask = std::move(mask);
-    region.grey = ToImage(grey(box));
-    SetGeometry(region.mask, box.x, box.y, scale, &region);
-    regions.push_back(std::move(region));
+    if (ComponentRegion(labels, stats, label, grey, scale, options_, &region)) regions.push_back(std::move(region));
   }
   return regions;
 }
