@@ -266,7 +266,7 @@ bool RefineFrame(PoseRefiner& refiner, const FrameObservation& observation, cons
 }
 
 RefineSummary RefineTrack(const HandRig& rig, const HandShape& shape, const std::vector<FrameObservation>& observations,
-                          const RefineOptions& options, TrackResult* track) {
+                          const RefineOptions& options, Track* track) {
   options.Check();
   SLEIGHT_ASSERT(observations.size() == track->frames.size(), "RefineTrack needs one observation per frame");
   const auto t0 = std::chrono::steady_clock::now();

@@ -18,7 +18,7 @@
 namespace sleight {
 
 struct HandPose;
-struct TrackResult;
+struct Track;
 struct FrameObservation;
 class Renderer;
 
@@ -99,6 +99,6 @@ bool RefineFrame(PoseRefiner& refiner, const FrameObservation& observation, cons
 // on), on options.threads threads, and recomputes the frames' keypoints.
 // Deterministic: the same for any number of threads.
 RefineSummary RefineTrack(const HandRig& rig, const HandShape& shape, const std::vector<FrameObservation>& observations,
-                          const RefineOptions& options, TrackResult* track);
+                          const RefineOptions& options, Track* track);
 
 }  // namespace sleight

@@ -109,7 +109,7 @@ TEST(PoseRefiner, RecoversAMisplacedBentHandFromItsSilhouette) {
 TEST(RefineTrack, RefinesFramesWithARegionAndLeavesTheRest) {
   const HandRig rig = LoadDefaultRig(Side::kRight);
   const HandPose truth = TruePose();
-  TrackResult track;
+  Track track;
   track.width = kWidth;
   track.height = kHeight;
   track.frames.resize(2);
