@@ -1,5 +1,7 @@
 // Fitting speed and accuracy on rendered photos with known truth: the fit
-// issue's acceptance figures (IoU, scale and finger-length errors).
+// issue's acceptance figures (IoU, scale and finger-length errors). Each
+// photo is fitted twice in the same run, silhouettes rasterised on the CPU
+// (the default) and drawn with OpenGL, so that their ratio is measured.
 #pragma once
 
 #include <vector>
@@ -8,6 +10,7 @@ namespace sleight {
 
 struct FitBenchRecord {
   unsigned seed;
+  bool cpu_silhouettes;       // the fit's silhouette path (FitOptions)
   double seconds;
   double iou;                 // fitted silhouette vs the true one
   double scale_error;         // fitted / true - 1
@@ -18,6 +21,7 @@ struct FitBenchRecord {
 struct FitBenchOptions {
   int photos = 10;
   unsigned first_seed = 100;
+  bool compare_opengl = true;  // also fit each photo with OpenGL's silhouettes
   void Check() const;
 };
 

@@ -75,14 +75,19 @@ std::vector<RenderBenchRecord> RunRenderBench(const RenderBenchOptions& options)
   std::vector<int> thread_counts{1};
   if (cores > 1) thread_counts.push_back(cores);
   std::vector<RenderBenchRecord> records;
+  RendererOptions opengl;
+  opengl.cpu_silhouettes = false;
   for (int threads : thread_counts) {
-    RenderPool pool(rig, threads);
+    RenderPool pool(rig, threads), opengl_pool(rig, threads, opengl);
     for (int size : options.sizes) {
-      for (const auto& [name, outputs] :
-           {std::pair<const char*, unsigned>{"silhouette", kOutputMask}, {"shaded", kOutputGrey}}) {
-        records.push_back({size, name, threads,
-                           Measure(pool, poses, size, outputs, options.seconds_per_case)});
-      }
+      // The two silhouette paths one after the other, so that their ratio
+      // sees the same machine.
+      records.push_back({size, "silhouette", "cpu", threads,
+                         Measure(pool, poses, size, kOutputMask, options.seconds_per_case)});
+      records.push_back({size, "silhouette", "opengl", threads,
+                         Measure(opengl_pool, poses, size, kOutputMask, options.seconds_per_case)});
+      records.push_back({size, "shaded", "opengl", threads,
+                         Measure(pool, poses, size, kOutputGrey, options.seconds_per_case)});
     }
   }
   return records;

@@ -1,5 +1,7 @@
 // Render throughput: renders a second for silhouettes and shaded images at
 // 128 and 256 pixels, one thread and all cores, read-back included.
+// Silhouettes are measured on both paths in the same run: rasterised on the
+// CPU (the default, render/silhouette_raster.h) and drawn with OpenGL.
 #pragma once
 
 #include <string>
@@ -10,6 +12,7 @@ namespace sleight {
 struct RenderBenchRecord {
   int size;
   std::string output;  // "silhouette" or "shaded"
+  std::string path;    // "cpu" (silhouettes rasterised on the CPU) or "opengl"
   int threads;
   double renders_per_s;
 };

@@ -116,26 +116,41 @@ int RunBench(int argc, char** argv) {
     if (target == "fit") {
       const auto records = RunFitBench(fit_options);
       Json list = Json::array();
-      double total = 0, worst = 0;
-      int ok = 0;
-      if (!json) std::printf("%-6s %8s %7s %8s %8s  %s\n", "seed", "seconds", "IoU", "scale", "fingers", "ok");
+      // Per path: [0] silhouettes on the CPU, [1] with OpenGL.
+      double total[2] = {0, 0}, worst[2] = {0, 0};
+      int ok[2] = {0, 0}, count[2] = {0, 0};
+      if (!json)
+        std::printf("%-6s %-7s %8s %7s %8s %8s  %s\n", "seed", "path", "seconds", "IoU", "scale", "fingers", "ok");
       for (const auto& r : records) {
-        total += r.seconds;
-        worst = std::max(worst, r.seconds);
-        ok += r.ok();
-        list.push_back({{"seed", r.seed}, {"seconds", r.seconds}, {"iou", r.iou},
+        const int p = r.cpu_silhouettes ? 0 : 1;
+        const char* path = r.cpu_silhouettes ? "cpu" : "opengl";
+        total[p] += r.seconds;
+        worst[p] = std::max(worst[p], r.seconds);
+        ok[p] += r.ok();
+        ++count[p];
+        list.push_back({{"seed", r.seed}, {"path", path}, {"seconds", r.seconds}, {"iou", r.iou},
                         {"scale_error", r.scale_error}, {"max_finger_error", r.max_finger_error},
                         {"ok", r.ok()}});
         if (!json)
-          std::printf("%-6u %8.2f %7.3f %+7.1f%% %7.1f%%  %s\n", r.seed, r.seconds, r.iou,
+          std::printf("%-6u %-7s %8.2f %7.3f %+7.1f%% %7.1f%%  %s\n", r.seed, path, r.seconds, r.iou,
                       100 * r.scale_error, 100 * r.max_finger_error, r.ok() ? "yes" : "NO");
       }
       if (json) {
-        std::printf("%s\n", Json{{"photos", list}, {"seconds_per_photo", total / records.size()},
-                                 {"worst_seconds", worst}, {"ok", ok}}.dump(2).c_str());
+        Json out = {{"photos", list}, {"seconds_per_photo", total[0] / count[0]},
+                    {"worst_seconds", worst[0]}, {"ok", ok[0]}};
+        if (count[1] > 0)
+          out["opengl"] = {{"seconds_per_photo", total[1] / count[1]}, {"worst_seconds", worst[1]},
+                           {"ok", ok[1]}, {"speedup", (total[1] / count[1]) / (total[0] / count[0])}};
+        std::printf("%s\n", out.dump(2).c_str());
       } else {
-        std::printf("%d/%zu within IoU >= 0.95, scale 5%%, fingers 8%%; %.2f s per photo (worst %.2f), one thread\n",
-                    ok, records.size(), total / records.size(), worst);
+        for (int p = 0; p < 2; ++p)
+          if (count[p] > 0)
+            std::printf("%s silhouettes: %d/%d within IoU >= 0.95, scale 5%%, fingers 8%%; %.2f s per photo "
+                        "(worst %.2f), one thread\n",
+                        p == 0 ? "cpu" : "opengl", ok[p], count[p], total[p] / count[p], worst[p]);
+        if (count[1] > 0)
+          std::printf("cpu silhouettes fit %.2fx as fast as opengl's, in this run\n",
+                      (total[1] / count[1]) / (total[0] / count[0]));
       }
       return 0;
     }
@@ -144,13 +159,20 @@ int RunBench(int argc, char** argv) {
     if (json) {
       Json list = Json::array();
       for (const auto& r : records)
-        list.push_back({{"size", r.size}, {"output", r.output}, {"threads", r.threads},
+        list.push_back({{"size", r.size}, {"output", r.output}, {"path", r.path}, {"threads", r.threads},
                         {"renders_per_s", std::round(r.renders_per_s)}});
       std::printf("%s\n", list.dump(2).c_str());
     } else {
-      std::printf("%-6s %-11s %-8s %s\n", "size", "output", "threads", "renders/s");
-      for (const auto& r : records)
-        std::printf("%-6d %-11s %-8d %.0f\n", r.size, r.output.c_str(), r.threads, r.renders_per_s);
+      std::printf("%-6s %-11s %-7s %-8s %s\n", "size", "output", "path", "threads", "renders/s");
+      for (size_t i = 0; i < records.size(); ++i) {
+        const RenderBenchRecord& r = records[i];
+        std::printf("%-6d %-11s %-7s %-8d %.0f", r.size, r.output.c_str(), r.path.c_str(), r.threads,
+                    r.renders_per_s);
+        // The CPU silhouettes' record is followed by OpenGL's of the same case.
+        if (r.path == "cpu" && i + 1 < records.size() && records[i + 1].path == "opengl")
+          std::printf("  (%.2fx OpenGL's)", r.renders_per_s / records[i + 1].renders_per_s);
+        std::printf("\n");
+      }
     }
     return 0;
   });

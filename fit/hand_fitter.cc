@@ -298,7 +298,7 @@ FitResult FitHand(const HandRig& rig, const Image8& target_mask, const HandPose&
   CheckTargetMask(target_mask);
   const auto t0 = std::chrono::steady_clock::now();
 
-  Renderer renderer(rig);
+  Renderer renderer(rig, RendererOptions{.cpu_silhouettes = options.cpu_silhouettes});
   const std::vector<Param> params = Params();
   std::vector<double> lower, upper;
   for (const Param& p : params) lower.push_back(p.lo), upper.push_back(p.hi);

@@ -36,6 +36,9 @@ struct FitOptions {
   // (a longer finger bent toward the camera looks like a shorter straight one).
   double prior_weight = 0.02;
   unsigned seed = 1;            // for the restarts' perturbations
+  // Silhouettes rasterised on the CPU (RendererOptions::cpu_silhouettes);
+  // false draws them with OpenGL, the path `bench fit` compares.
+  bool cpu_silhouettes = true;
   PhotoCamera camera;
   void Check() const;
 };

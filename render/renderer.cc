@@ -4,12 +4,14 @@
 #include <GL/gl.h>
 #include <GL/glext.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
 
 #include "models/kinematics.h"
 #include "render/gl_context.h"
+#include "render/silhouette_raster.h"
 #include "render/skinning.h"
 #include "util/error.h"
 
@@ -147,6 +149,7 @@ struct Renderer::Impl {
   std::shared_ptr<const Image8> uploaded_texture;
   int fbo_width = 0, fbo_height = 0;
   std::vector<SkinnedVertex> skinned;
+  std::vector<glm::vec4> clip_positions;
   std::vector<float> depth_scratch;
 
   Impl(const HandRig& r, RendererOptions o) : rig(r), options(o) {
@@ -346,6 +349,32 @@ struct Renderer::Impl {
     glDrawElements(GL_TRIANGLES, GLsizei(rig.indices.size()), GL_UNSIGNED_INT, nullptr);
   }
 
+  // A mask-only request on the CPU; false if OpenGL must clip it.
+  bool RasterizeOnCpu(const RenderRequest& request, RenderResult* result) {
+    const PosedSkeleton skeleton = PoseSkeleton(rig, request.shape, request.pose);
+    SkinMesh(rig, skeleton, &skinned, /*with_normals=*/false);
+    // In float, as the vertex shader computes it.
+    const Camera& camera = request.camera;
+    const glm::mat4 clip_from_world = ToFloat(camera.ClipFromCam() * camera.cam_from_world);
+    clip_positions.resize(skinned.size());
+    for (size_t v = 0; v < skinned.size(); ++v)
+      clip_positions[v] = clip_from_world * glm::vec4(skinned[v].position_in_world, 1.0f);
+    const int width = camera.intrinsics.width, height = camera.intrinsics.height;
+    Image8& mask = result->mask;
+    if (mask.width != width || mask.height != height || mask.channels != 1 ||
+        mask.pixels.size() != size_t(width) * height)
+      mask = Image8(width, height, 1);
+    else
+      std::fill(mask.pixels.begin(), mask.pixels.end(), uint8_t(0));
+    if (!RasterizeSilhouette(clip_positions, rig.indices, options.cull_back_faces, &mask))
+      return false;
+    result->grey = {};
+    result->color = {};
+    result->labels = {};
+    result->depth = {};
+    return true;
+  }
+
   void ReadAttachment(GLuint framebuffer, int index, GLenum format, int channels, Image8* image) {
     const int width = fbo_width, height = fbo_height;
     if (image->width != width || image->height != height || image->channels != channels ||
@@ -412,6 +441,9 @@ RenderResult Renderer::Render(const RenderRequest& request) {
 
 void Renderer::Render(const RenderRequest& request, RenderResult* result) {
   CheckRenderRequest(request);
+  if (impl_->options.cpu_silhouettes && request.outputs == kOutputMask &&
+      impl_->RasterizeOnCpu(request, result))
+    return;
   impl_->context.EnsureCurrent();
   impl_->Draw(request);
   impl_->Read(request, result);

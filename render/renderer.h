@@ -58,6 +58,10 @@ struct RenderResult {
 
 struct RendererOptions {
   bool cull_back_faces = true;  // the rig winds outward faces counter-clockwise
+  // Mask-only requests rasterised on the CPU (render/silhouette_raster.h),
+  // several times faster than through llvmpipe; false draws them with
+  // OpenGL as every other output is (the path `bench render` compares).
+  bool cpu_silhouettes = true;
 };
 
 // Bound to the thread that constructs it (its OSMesa context is current

@@ -192,11 +192,61 @@ TEST_F(RendererTest, PartLabelsPartitionTheMask) {
 }
 
 TEST_F(RendererTest, MaskProgramAgreesWithTheShadedPass) {
+  Renderer opengl(*right_, RendererOptions{.cpu_silhouettes = false});
   for (const HandPose& pose : RandomPoses(6)) {
-    const Image8 alone = renderer_->Render(Request(pose, 128, kOutputMask)).mask;
-    const Image8 shaded = renderer_->Render(Request(pose, 128, kOutputMask | kOutputGrey)).mask;
+    const Image8 alone = opengl.Render(Request(pose, 128, kOutputMask)).mask;
+    const Image8 shaded = opengl.Render(Request(pose, 128, kOutputMask | kOutputGrey)).mask;
     EXPECT_EQ(alone.pixels, shaded.pixels);
   }
+}
+
+// The CPU silhouettes against llvmpipe's: the same pixels but for centres
+// within rounding of an edge (about one pixel in 300,000 set ones when
+// measured over 512 poses at 32 to 256 pixels).
+TEST_F(RendererTest, CpuSilhouettesAgreeWithOpenGl) {
+  for (bool culled : {true, false}) {
+    Renderer opengl(*right_, RendererOptions{.cull_back_faces = culled, .cpu_silhouettes = false});
+    Renderer cpu(*right_, RendererOptions{.cull_back_faces = culled});
+    for (Projection projection : {Projection::kPerspective, Projection::kWeakPerspective}) {
+      long differing = 0, set = 0;
+      double worst_iou = 1;
+      std::mt19937 rng(testing::kTestSeed);
+      for (const HandPose& random : RandomPoses(24)) {
+        HandPose pose = random;
+        pose.roll_deg = std::uniform_real_distribution<double>(-90, 90)(rng);
+        pose.translation_m.x = std::uniform_real_distribution<double>(-0.12, 0.12)(rng);
+        for (int size : {40, 128, 256}) {
+          RenderRequest request = Request(pose, size);
+          request.camera = MakeCamera(size, size + 8, ViewPlacement{}, projection);
+          const Image8 a = opengl.Render(request).mask, b = cpu.Render(request).mask;
+          ASSERT_EQ(a.width, b.width);
+          ASSERT_EQ(a.height, b.height);
+          for (size_t i = 0; i < a.pixels.size(); ++i) {
+            differing += a.pixels[i] != b.pixels[i];
+            set += a.pixels[i] != 0;
+          }
+          worst_iou = std::min(worst_iou, MaskIoU(a, b));
+        }
+      }
+      EXPECT_GT(set, 100000);
+      EXPECT_LE(differing, set / 20000) << "culled " << culled;
+      EXPECT_GE(worst_iou, 0.995) << "culled " << culled;
+    }
+  }
+}
+
+TEST_F(RendererTest, CpuSilhouettesLeaveWhatOpenGlMustClipToOpenGl) {
+  // A camera inside the hand: vertices behind it and across the near plane,
+  // which the CPU path does not clip; the request is drawn with OpenGL.
+  RenderRequest inside = Request(BasicPose("rest"), 64);
+  inside.camera = MakeCamera(64, 64, ViewPlacement{.distance_m = 0.001,
+                                                   .target_in_world = {0.0, 0.045, 0.0}});
+  inside.camera.near_m = 0.0002;
+  Renderer opengl(*right_, RendererOptions{.cull_back_faces = false, .cpu_silhouettes = false});
+  Renderer cpu(*right_, RendererOptions{.cull_back_faces = false});
+  const Image8 expected = opengl.Render(inside).mask;
+  EXPECT_GT(Area(expected), 0.95 * 64 * 64);
+  EXPECT_EQ(cpu.Render(inside).mask.pixels, expected.pixels);
 }
 
 TEST_F(RendererTest, CullingHidesOnlyTheFacesAwayFromTheCamera) {

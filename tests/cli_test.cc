@@ -194,11 +194,16 @@ TEST(Cli, BenchRenderPrintsJsonRecords) {
   ASSERT_NE(begin, std::string::npos) << o.output;
   const Json records = Json::parse(o.output.substr(begin, end - begin + 1));
   ASSERT_TRUE(records.is_array());
-  EXPECT_GE(records.size(), 4u);
+  EXPECT_GE(records.size(), 6u);
+  int cpu_silhouettes = 0, opengl_silhouettes = 0;
   for (const Json& r : records) {
-    EXPECT_TRUE(r.contains("size") && r.contains("output") && r.contains("threads"));
+    EXPECT_TRUE(r.contains("size") && r.contains("output") && r.contains("path") && r.contains("threads"));
     EXPECT_GT(r["renders_per_s"].get<double>(), 0);
+    if (r["output"] == "silhouette") (r["path"] == "cpu" ? cpu_silhouettes : opengl_silhouettes)++;
   }
+  // Both silhouette paths, in the same run.
+  EXPECT_GT(cpu_silhouettes, 0);
+  EXPECT_EQ(cpu_silhouettes, opengl_silhouettes);
 }
 
 TEST(Cli, HelpAndVersion) {
