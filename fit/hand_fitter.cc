@@ -113,6 +113,7 @@ class SilhouetteCost {
     cv::distanceTransform(target_ == 0, distance_to_target_, cv::DIST_L2, 3);
     target_area_ = cv::countNonZero(target_);
     SLEIGHT_ASSERT(target_area_ > 0, "empty target at the fitting resolution");
+    target_box_ = cv::boundingRect(target_);
     radius_ = std::sqrt(target_area_ / M_PI);
     camera_ = camera.ForImage(w, h);
   }
@@ -125,13 +126,21 @@ class SilhouetteCost {
     request_.outputs = kOutputMask;
     renderer_.Render(request_, &result_);
     const cv::Mat rendered = View(result_.mask);
+    // Pixels outside both silhouettes add nothing: only the box around
+    // them is read, and the distance transform (the fit's costliest step
+    // once silhouettes are rasterised on the CPU) runs on that box alone.
+    // Its values there are the whole image's: a 3x3 chamfer path between two
+    // pixels of a box stays in the box.
+    const cv::Rect rendered_box = cv::boundingRect(rendered);
+    const cv::Rect box =
+        rendered_box.empty() ? cv::Rect(0, 0, rendered.cols, rendered.rows) : target_box_ | rendered_box;
     long both = 0, either = 0;
     double outside_sum = 0;
-    for (int y = 0; y < target_.rows; ++y) {
+    for (int y = box.y; y < box.y + box.height; ++y) {
       const uint8_t* r = rendered.ptr(y);
       const uint8_t* t = target_.ptr(y);
       const float* d = distance_to_target_.ptr<float>(y);
-      for (int x = 0; x < target_.cols; ++x) {
+      for (int x = box.x; x < box.x + box.width; ++x) {
         both += r[x] && t[x];
         either += r[x] || t[x];
         if (r[x] && !t[x]) outside_sum += d[x];
@@ -141,12 +150,12 @@ class SilhouetteCost {
     if (iou_out) *iou_out = iou;
     double missed_sum = 0;
     if (both < target_area_) {
-      cv::distanceTransform(rendered == 0, distance_to_rendered_, cv::DIST_L2, 3);
-      for (int y = 0; y < target_.rows; ++y) {
+      cv::distanceTransform(rendered(box) == 0, distance_to_rendered_, cv::DIST_L2, 3);
+      for (int y = box.y; y < box.y + box.height; ++y) {
         const uint8_t* r = rendered.ptr(y);
         const uint8_t* t = target_.ptr(y);
-        const float* d = distance_to_rendered_.ptr<float>(y);
-        for (int x = 0; x < target_.cols; ++x)
+        const float* d = distance_to_rendered_.ptr<float>(y - box.y) - box.x;
+        for (int x = box.x; x < box.x + box.width; ++x)
           if (t[x] && !r[x]) missed_sum += d[x];
       }
     }
@@ -162,6 +171,7 @@ class SilhouetteCost {
   Renderer& renderer_;
   double edge_weight_;
   cv::Mat target_, distance_to_target_, distance_to_rendered_;
+  cv::Rect target_box_;  // of the target's pixels
   long target_area_ = 0;
   double radius_ = 1;
   Camera camera_;
