@@ -1,5 +1,6 @@
 #include "bench/render_bench.h"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <random>
@@ -46,8 +47,9 @@ double Measure(RenderPool& pool, const std::vector<HandPose>& poses, int size, u
   using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
   size_t rendered = 0;
-  const size_t batch = 512;
-  while (std::chrono::duration<double>(Clock::now() - start).count() < seconds) {
+  // Batches grow to 512, so that a short record (a test's) stays short.
+  for (size_t batch = 64; std::chrono::duration<double>(Clock::now() - start).count() < seconds;
+       batch = std::min<size_t>(512, 2 * batch)) {
     pool.Run(batch, make, consume);
     rendered += batch;
   }
