@@ -48,12 +48,12 @@ void FillTriangle(FixedVertex a, FixedVertex b, FixedVertex c, int width, int he
   // edges (horizontal, going left): the bias makes e >= 0 the test.
   int64_t step_x[3], step_y[3], row_start[3];
   const FixedVertex from[3] = {a, b, c}, to[3] = {b, c, a};
-  const int64_t sx = min_x << kSubpixelBits, sy = min_y << kSubpixelBits;
+  const int64_t sx = min_x * (1 << kSubpixelBits), sy = min_y * (1 << kSubpixelBits);
   for (int e = 0; e < 3; ++e) {
     const int64_t dx = int64_t(to[e].x) - from[e].x, dy = int64_t(to[e].y) - from[e].y;
     const bool top_left = dy < 0 || (dy == 0 && dx < 0);
-    step_x[e] = -dy << kSubpixelBits;
-    step_y[e] = dx << kSubpixelBits;
+    step_x[e] = -dy * (1 << kSubpixelBits);
+    step_y[e] = dx * (1 << kSubpixelBits);
     row_start[e] = dx * (sy - from[e].y) - dy * (sx - from[e].x) - (top_left ? 0 : 1);
   }
   for (int64_t y = min_y; y <= max_y; ++y) {
