@@ -278,7 +278,7 @@ or 'tree'). Returns the sleight.Model.)");
       "track",
       [](const py::object& video, const py::object& profile, const py::object& model, int window, int f_min,
          double smoothing, double familiar_factor, double fov, const std::string& configuration, bool faces,
-         int face_interval, int candidates, const py::object& out) {
+         int face_interval, int candidates, bool refine, const py::object& out) {
         const std::string video_path = PathFromPython(video, "track: video");
         const std::string profile_name =
             py::isinstance<Profile>(profile) ? profile.cast<const Profile&>().path : PathFromPython(profile, "track: profile");
@@ -293,6 +293,7 @@ or 'tree'). Returns the sleight.Model.)");
         options.erase_faces = faces;
         options.face_interval = face_interval;
         options.candidates = candidates;
+        options.refine.enabled = refine;
         options.Check();
         if (!out_path.empty()) CheckWritable(out_path);
         const UserProfile user = ProfileArgument(profile, "track: profile");
@@ -311,7 +312,7 @@ or 'tree'). Returns the sleight.Model.)");
                               {"options", {{"window", window}, {"f_min", f_min}, {"smoothing", smoothing},
                                            {"configuration", configuration}, {"faces", faces},
                                            {"face_interval", face_interval}, {"candidates", candidates},
-                                           {"stream", false}}}};
+                                           {"stream", false}, {"refine", refine}}}};
           if (!out_path.empty()) WriteTrack(out_path, track);
         }
         return TrackToDict(track);
@@ -321,9 +322,10 @@ or 'tree'). Returns the sleight.Model.)");
       py::arg("smoothing") = TrackerOptions{}.smoothing, py::arg("familiar_factor") = TrackerOptions{}.familiar_factor,
       py::arg("fov") = TrackerOptions{}.vertical_fov_deg, py::arg("configuration") = TrackerOptions{}.configuration,
       py::arg("faces") = TrackerOptions{}.erase_faces, py::arg("face_interval") = TrackerOptions{}.face_interval,
-      py::arg("candidates") = TrackerOptions{}.candidates, py::arg("out") = py::none(),
+      py::arg("candidates") = TrackerOptions{}.candidates, py::arg("refine") = false, py::arg("out") = py::none(),
       R"(Tracks the hand through a video (a file, an image sequence, a camera, a URL), as
 `sleight track VIDEO --profile P --model M` does; with out= also writes track.json there.
+refine=True refines each frame's pose against its silhouette (track --refine).
 
 profile: a sleight.Profile or folder (its skin colour, shape and hand); model: a sleight.Model
 or file (trained for the same hand). Returns track.json's content as a dict: fps, width,
