@@ -177,8 +177,14 @@ void InterpolateConfigurations(const std::vector<int>& letters, const Transition
     }
     previous = k;
   }
-  if (!FillGaps(&config, is_key, [](const HandPose& a, const HandPose& b, double t) { return Interpolate(a, b, t); }))
+  const auto first = std::find(is_key.begin(), is_key.end(), true);
+  if (first == is_key.end()) {
     std::fill(config.begin(), config.end(), rest);
+    return;
+  }
+  const int a = int(first - is_key.begin()), b = previous;
+  for (int j = 0; j < a; ++j) config[j] = config[a];
+  for (int j = b + 1; j < n; ++j) config[j] = config[b];
 }
 
 ViewGeometry LerpView(const ViewGeometry& a, const ViewGeometry& b, double t) {

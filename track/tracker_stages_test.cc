@@ -122,13 +122,14 @@ struct Transition {
   }
 };
 
-TEST(InterpolateConfigurations, StraightBetweenFamiliarFramesAndCopiedAtTheEnds) {
-  // What Solve does today: the keyed path is computed and then replaced by
-  // the straight one (FillGaps after the keys; DISABLED_ test below).
+// Section 3 and the README: between two letters the fingers pass through
+// the planned key, key i of m at frame round(1 + 6 i / m) (here frame 4);
+// the ends are held.
+TEST(InterpolateConfigurations, ThroughThePlannedKeysAndHeldAtTheEnds) {
   Transition t;
   const std::vector<HandPose> config = t.Interpolated();
   EXPECT_EQ(t.plan_calls, 1);
-  const std::vector<double> expected{0, 0, 20.0 / 6, 40.0 / 6, 10, 80.0 / 6, 100.0 / 6, 20, 20};
+  const std::vector<double> expected{0, 0, 40.0 / 3, 80.0 / 3, 40, 100.0 / 3, 80.0 / 3, 20, 20};
   for (size_t k = 0; k < config.size(); ++k) EXPECT_NEAR(config[k].angles_deg[0], expected[k], 1e-9) << k;
   // The same letter again: straight, no plan.
   std::vector<HandPose> straight{t.a, HandPose{}, t.a};
@@ -143,17 +144,6 @@ TEST(InterpolateConfigurations, StraightBetweenFamiliarFramesAndCopiedAtTheEnds)
   std::vector<HandPose> none(3);
   InterpolateConfigurations({-1, -1, -1}, nullptr, t.via, &none);
   for (const HandPose& p : none) EXPECT_EQ(p.angles_deg[0], 40);
-}
-
-// Section 3 and the README: the fingers pass through the planned key, key i
-// of m at frame round(1 + 6 i / m) (here frame 4). Disabled: Solve has
-// never done this (the straight fill overwrites it); enabling it is a
-// change of behaviour, left to its own commit.
-TEST(InterpolateConfigurations, DISABLED_ThroughThePlannedKeys) {
-  Transition t;
-  const std::vector<HandPose> config = t.Interpolated();
-  const std::vector<double> expected{0, 0, 40.0 / 3, 80.0 / 3, 40, 100.0 / 3, 80.0 / 3, 20, 20};
-  for (size_t k = 0; k < config.size(); ++k) EXPECT_NEAR(config[k].angles_deg[0], expected[k], 1e-9) << k;
 }
 
 TEST(MatchViews, ReadsTheSamplesGeometryWhereTheMatchIsTheLetter) {
