@@ -1,5 +1,5 @@
 sleight_add_library(sleight_anim
-  SOURCES animate.cc export.cc report.cc gltf_export.cc
+  SOURCES animate.cc animate_track.cc export.cc report.cc gltf_export.cc
   DEPS sleight_track sleight_render sleight_models sleight_util ${OpenCV_LIBS})
 target_include_directories(sleight_anim PUBLIC ${OpenCV_INCLUDE_DIRS})
 # assimp also writes the glTF exports (models/ reads rigs with it).

@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "anim/animate.h"
+#include "anim/animate_track.h"
 #include "anim/export.h"
 #include "anim/gltf_export.h"
 #include "cli/commands.h"
@@ -11,10 +12,8 @@
 #include "fit/user_profile.h"
 #include "models/rig_loader.h"
 #include "track/tracker.h"
-#include "track/video.h"
 #include "util/atomic_file.h"
 #include "util/error.h"
-#include "util/progress.h"
 #include "util/strings.h"
 
 namespace sleight::cli {
@@ -73,33 +72,12 @@ int RunAnimate(int argc, char** argv) {
     }
     const UserProfile profile = UserProfile::Read(profile_dir);
     const HandRig rig = RigFor(profile);
-    std::unique_ptr<VideoReader> reader;
-    if (!video.empty()) reader = std::make_unique<VideoReader>(video);
-    const auto too_short = [&](long frames) {
-      return FileError(video, "has " + std::to_string(frames) + " frames; the track has " +
-                                  std::to_string(track.frames.size()));
-    };
-    // A video that says it is shorter than the track is refused before any
-    // frame is rendered; one that runs out early, at its last frame.
-    if (reader && reader->frame_count() > 0 && reader->frame_count() < long(track.frames.size()))
-      throw too_short(reader->frame_count());
-    TrackAnimator animator(rig, profile, track, options);
-    FrameSink sink(out, track.fps);
-    Progress bar("animate", long(track.frames.size()));
-    Image8 rendered, mask, input;
-    int shown = 0;
-    for (size_t k = 0; k < track.frames.size(); ++k) {
-      animator.Render(int(k), &rendered, &mask);
-      const bool have_input = reader && reader->Read(&input);
-      if (reader && !have_input) throw too_short(shown);  // the sink removes what it wrote
-      sink.Write(animator.Compose(rendered, mask, have_input ? &input : nullptr));
-      shown += have_input;
-      bar.Add();
-    }
-    bar.Finish();
-    sink.Finish();
-    std::printf("animate: %zu frames at %dx%d%s; wrote %s\n", track.frames.size(), animator.width(),
-                animator.height(), reader ? (overlay ? ", over the video" : ", beside the video") : "", out.c_str());
+    TrackAnimationOptions animation;
+    animation.animate = options;
+    animation.out = out;
+    animation.video = video;
+    const TrackAnimationSummary summary = AnimateTrack(rig, profile, track, animation);
+    std::printf("animate: %s\n", summary.OneLine().c_str());
     return 0;
   });
 }

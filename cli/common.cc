@@ -97,6 +97,31 @@ RemovedUnlessKept::~RemovedUnlessKept() {
   std::filesystem::remove(path_, ignored);
 }
 
+namespace {
+bool FieldAt(const std::string& text, size_t at, const std::string& field) {
+  if (text.compare(at, field.size(), field) != 0) return false;
+  const size_t end = at + field.size();
+  return end == text.size() || text[end] == ':' || text[end] == ' ' || text[end] == ')' || text[end] == ',';
+}
+}  // namespace
+
+void WithFlags(const FlagOfField& flags, const std::function<void()>& body) {
+  try {
+    body();
+  } catch (const OptionError& e) {
+    std::string message = e.what();
+    for (const auto& [field, flag] : flags)
+      if (FieldAt(message, 0, field)) {
+        message.replace(0, field.size(), flag);
+        break;
+      }
+    for (const auto& [field, flag] : flags)
+      for (size_t at = message.find("with " + field); at != std::string::npos; at = message.find("with " + field, at + 1))
+        if (FieldAt(message, at + 5, field)) message.replace(at + 5, field.size(), flag);
+    throw OptionError(message);
+  }
+}
+
 const CLI::Validator& SeedCheck() {
   static const CLI::Validator check(
       [](std::string& text) -> std::string {

@@ -6,6 +6,7 @@
 #include <glm/glm.hpp>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "models/hand_rig.h"
 
@@ -47,6 +48,15 @@ glm::dvec3 ParseVec3(const std::string& text, const std::string& option);
 // line "sleight NAME: error: ..." on stderr. Exit codes: 0 ok, 1 a bad or
 // missing file or a failed resource, 2 a bad option.
 int RunCommand(CLI::App& app, int argc, char** argv, const std::function<int()>& body);
+
+// A library option's field and the flag that sets it.
+using FlagOfField = std::vector<std::pair<std::string, std::string>>;
+
+// Runs `body` (a library's Check() or pipeline), turning an OptionError
+// that names a field of `flags` into one naming its flag: the leading
+// field ("repeats: ..." or "protocol lighting: ...") and one after "with "
+// ("only with letters_from") become the flags. Others pass unchanged.
+void WithFlags(const FlagOfField& flags, const std::function<void()>& body);
 
 // A seed is a whole number from 0 to 2^64 - 1, written in digits: CLI11
 // alone turns -1 and 2^64 into 2^64 - 1.

@@ -7,6 +7,7 @@
 
 #include "cli/commands.h"
 #include "cli/common.h"
+#include "eval/photo_index.h"
 #include "fit/photo_fit.h"
 #include "util/atomic_file.h"
 #include "util/error.h"
@@ -17,41 +18,6 @@
 
 namespace sleight::cli {
 namespace fs = std::filesystem;
-
-std::vector<PhotoIndexRow> ReadPhotoIndex(const std::string& data_dir) {
-  const std::string path = (fs::path(data_dir) / "index.csv").string();
-  const std::string text = ReadFileBytes(path);
-  std::vector<PhotoIndexRow> rows;
-  std::vector<std::string> header;
-  int line_number = 0;
-  for (const std::string& line : SplitString(text, '\n')) {
-    ++line_number;
-    std::string clean = line;
-    if (!clean.empty() && clean.back() == '\r') clean.pop_back();
-    if (clean.empty()) continue;
-    const std::vector<std::string> cells = SplitString(clean, ',');
-    if (header.empty()) {
-      header = cells;
-      for (const char* need : {"path", "class", "person"})
-        if (std::find(header.begin(), header.end(), need) == header.end())
-          throw FileError(path, std::string("line 1: no column '") + need + "'");
-      continue;
-    }
-    if (cells.size() != header.size())
-      throw FileError(path, "line " + std::to_string(line_number) + ": expected " +
-                                std::to_string(header.size()) + " columns");
-    PhotoIndexRow row;
-    for (size_t i = 0; i < header.size(); ++i) {
-      if (header[i] == "path") row.path = (fs::path(data_dir) / cells[i]).string();
-      else if (header[i] == "class") row.label = cells[i];
-      else if (header[i] == "person") row.person = cells[i];
-      else if (header[i] == "lighting") row.lighting = cells[i];
-      else if (header[i] == "rep") row.rep = cells[i];
-    }
-    rows.push_back(row);
-  }
-  return rows;
-}
 
 namespace {
 

@@ -9,6 +9,7 @@
 #include "cli/commands.h"
 #include "cli/common.h"
 #include "cli/track_options.h"
+#include "eval/photo_training.h"
 #include "fit/user_profile.h"
 #include "models/collision.h"
 #include "models/pose_library.h"
@@ -32,70 +33,6 @@ namespace sleight::cli {
 namespace fs = std::filesystem;
 namespace {
 
-// Adds the letter photos of a folder with index.csv (the Massey layout):
-// segmented, no pose (the letter's library configuration stands in), and
-// `variants` variants of each (track/augment.h).
-// Returns the photos with a hand and the variants added.
-std::pair<long, long> AddPhotos(const std::string& dir, int variants, uint64_t seed, ModelBuilder* builder) {
-  std::vector<PhotoIndexRow> rows;
-  const std::vector<std::string>& letters = StaticLetters();
-  for (const PhotoIndexRow& row : ReadPhotoIndex(dir))
-    if (std::find(letters.begin(), letters.end(), row.label) != letters.end()) rows.push_back(row);
-  if (rows.empty()) throw FileError(dir + "/index.csv", "no photos of the 24 static letters");
-  std::vector<int> labels;
-  for (const PhotoIndexRow& row : rows) labels.push_back(builder->LabelIndex(row.label));
-  std::vector<GreyAndMask> hands(rows.size());  // kept for the variants
-  Progress bar("photos", long(rows.size()));
-  const long photos = builder->AddMany(
-      long(rows.size()),
-      [&](long i, Image8* grey, Image8* mask, SampleRecord* record) {
-        const Image8 rgb = ReadImage8(rows[i].path, 3);
-        const Segmentation s = SegmentSkin(rgb);
-        if (s.mask.empty()) return false;
-        *grey = GreyOf(rgb);
-        *mask = s.mask;
-        if (variants > 0) hands[i] = {*grey, *mask};
-        record->label = labels[i];
-        return true;
-      },
-      [&](long) { bar.Add(); });
-  bar.Finish();
-  if (variants == 0) return {photos, 0};
-  Progress variant_bar("variants", long(rows.size()) * variants);
-  const long added = builder->AddMany(
-      long(rows.size()) * variants,
-      [&](long i, Image8* grey, Image8* mask, SampleRecord* record) {
-        const GreyAndMask& hand = hands[i / variants];
-        if (hand.mask.empty()) return false;
-        // Photo k's variants are AugmentHand's with seed SplitMix64(seed + k),
-        // as eval letters --protocol enrolled makes them.
-        AugmentOptions photo;
-        photo.seed = SplitMix64(seed + uint64_t(i / variants));
-        GreyAndMask v;
-        if (!AugmentVariant(hand.grey, hand.mask, photo, int(i % variants), &v)) return false;
-        *grey = std::move(v.grey);
-        *mask = std::move(v.mask);
-        record->label = labels[i / variants];
-        return true;
-      },
-      [&](long) { variant_bar.Add(); });
-  variant_bar.Finish();
-  return {photos, added};
-}
-
-// Enrolment (a few labelled photos beside a rendered database) wants many
-// variants of each photo; a folder with many photos of each letter has the
-// variety already. Measured on the Massey photos (README, "Enrolment").
-int AutoVariants(const std::string& dir) {
-  std::map<std::string, int> per_letter;
-  const std::vector<std::string>& letters = StaticLetters();
-  for (const PhotoIndexRow& row : ReadPhotoIndex(dir))
-    if (std::find(letters.begin(), letters.end(), row.label) != letters.end()) ++per_letter[row.label];
-  long photos = 0;
-  for (const auto& [letter, n] : per_letter) photos += n;
-  return per_letter.empty() || photos > 3 * long(per_letter.size()) ? 0 : 100;
-}
-
 int RunTrain(int argc, char** argv) {
   CLI::App app("Train the tracker's model on a database (sleight synth), labelled photos, or both.", "sleight train");
   std::string db, images, out;
@@ -114,22 +51,20 @@ int RunTrain(int argc, char** argv) {
   app.add_option("--out", out, "The model file")->required();
   app.add_option("--threads", threads, "Feature threads (0: one per core)")->capture_default_str();
   return RunCommand(app, argc, argv, [&] {
-    TrainOptions options = model_options.Resolve();
-    options.threads = threads;
-    options.Check();
+    ModelTrainingOptions options;
+    options.train = model_options.Resolve();
+    options.train.threads = threads;
+    options.database = db;
+    options.images = images;
+    options.variants = variants;  // of photos: none without
+    options.seed = seed;
     if (db.empty() && images.empty()) throw OptionError("train: give a database folder, --images, or both");
-    if (variants < -1 || variants > 10000) throw OptionError("--variants: must be -1 (auto) or 0..10000");
-    if (variants != 0 && images.empty()) variants = 0;
-    if (variants == -1) variants = AutoVariants(images);
+    WithFlags({{"variants", "--variants"}}, [&] { options.Check(); });
     CheckWritable(out);
-    // Photos join the database's samples without a pose: a frame matching
-    // one takes its letter's library configuration and interpolated geometry.
-    ModelBuilder builder(options);
-    Json provenance = Json::object();
+    // The rig is the database's hand; a --hand that says otherwise is refused.
+    std::optional<HandRig> rig;
     if (!db.empty()) {
-      // The rig is the database's hand; a --hand that says otherwise is refused.
-      const DatabaseReader reader(db);
-      const std::string db_hand = HandOfGenerator(reader.manifest().generator);
+      const std::string db_hand = HandOfGenerator(DatabaseReader(db).manifest().generator);
       RigOptions rig_for_db = rig_options;
       if (!db_hand.empty() && rig_options.rig_path.empty()) {
         if (app.count("--hand") > 0 && rig_options.hand != db_hand)
@@ -137,22 +72,11 @@ int RunTrain(int argc, char** argv) {
                             " hand");
         rig_for_db.hand = db_hand;
       }
-      const HandRig rig = rig_for_db.Load();
-      Progress bar("train", reader.manifest().samples);
-      long last = 0;
-      provenance = AddDatabase(rig, db, &builder, [&](long done, long) {
-        bar.Add(done - last);
-        last = done;
-      });
-      bar.Finish();
+      rig = rig_for_db.Load();
     }
-    if (!images.empty()) {
-      const auto [photos, added] = AddPhotos(images, variants, seed, &builder);
-      std::fprintf(stderr, "train: %ld photos with a hand, and %ld variants of them\n", photos, added);
-      provenance["images"] = images;
-      provenance["variants"] = variants;
-    }
-    const TrackModel model = builder.Finish(provenance);
+    ModelTrainingSummary summary;
+    const TrackModel model = TrainModel(rig ? &*rig : nullptr, options, &summary);
+    if (!images.empty()) std::fprintf(stderr, "train: %s\n", summary.PhotosLine().c_str());
     model.Write(out);
     std::printf("train: %s; %zu ambiguous views; unfamiliar beyond %.4g; wrote %s\n",
                 model.classifier.summary().ToString().c_str(), model.ambiguous_views.size(), model.familiar_distance,

@@ -1,5 +1,7 @@
 #include "cli/track_options.h"
 
+#include <cstdio>
+
 #include "util/error.h"
 #include "util/strings.h"
 
@@ -104,5 +106,12 @@ void AddHandChoiceOptions(CLI::App& app, TrackerOptions* options) {
                  "Skin regions per frame that may be the hand (1: the largest, as before)")
       ->capture_default_str();
 }
+
+const FlagOfField& DemoFlags() {
+  static const FlagOfField flags{{"per_view", "--per-view"}, {"frame", "--frame"}, {"letters", "--letters"}};
+  return flags;
+}
+
+void PrintLine(const std::string& line) { std::printf("%s\n", line.c_str()); }
 
 }  // namespace sleight::cli

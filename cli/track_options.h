@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 #include <string>
 
+#include "cli/common.h"
 #include "models/pose_library.h"
 #include "synth/generator.h"
 #include "track/model.h"
@@ -41,5 +42,11 @@ struct DatabaseOptions {
 // Which region of a frame is the hand (TrackerOptions): the face detector,
 // the candidates and their weights, shared by track, demo and eval video.
 void AddHandChoiceOptions(CLI::App& app, TrackerOptions* options);
+
+// DemoOptions' fields and their flags (demo, eval video).
+const FlagOfField& DemoFlags();
+
+// Prints a pipeline's step (DemoOptions::log) on standard output, a line.
+void PrintLine(const std::string& line);
 
 }  // namespace sleight::cli

@@ -1,7 +1,7 @@
 # cmake --install BUILD [--prefix P]: the static libraries in P/lib, their
 # headers in P/include/sleight/FOLDER/, the sleight binary in P/bin, the
 # assets in P/share/sleight, the CMake package (find_package(Sleight):
-# Sleight::util ... Sleight::anim and Sleight::sleight, all of them) in
+# Sleight::util ... Sleight::eval and Sleight::sleight, all of them) in
 # P/lib/cmake/Sleight and P/lib/pkgconfig/sleight.pc. Tests, fuzz targets,
 # the test support and the benchmarks are not installed. The package is
 # relocatable: tests/install/install_test.sh installs into a temporary
@@ -9,7 +9,7 @@
 include(CMakePackageConfigHelpers)
 
 # In link order: each library before the ones it uses.
-set(SLEIGHT_INSTALLED_FOLDERS anim track synth fit render models util)
+set(SLEIGHT_INSTALLED_FOLDERS eval anim track synth fit render models util)
 set(SLEIGHT_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/Sleight)
 
 # The assets the lookup finds beside an installed program (util/assets.h);

@@ -29,8 +29,9 @@ expect_file() { [ -f "$prefix/$1" ] || fail "$prefix/$1 was not installed"; }
 
 step "cmake --install $build --prefix $prefix"
 "$cmake" --install "$build" --prefix "$prefix" >"$tmp/install.log" || { cat "$tmp/install.log"; fail "cmake --install"; }
-for f in bin/sleight "$libdir"/libsleight_util.a "$libdir"/libsleight_anim.a \
+for f in bin/sleight "$libdir"/libsleight_util.a "$libdir"/libsleight_anim.a "$libdir"/libsleight_eval.a \
          include/sleight/util/error.h include/sleight/render/renderer.h include/sleight/anim/export.h \
+         include/sleight/eval/letter_eval.h include/sleight/eval/photo_index.h \
          share/sleight/rig/left.glb share/sleight/rig/right.glb share/sleight/LICENSE \
          share/sleight/LICENSE-webxr-generic-hand.txt \
          "$libdir"/cmake/Sleight/SleightConfig.cmake "$libdir"/cmake/Sleight/SleightConfigVersion.cmake \

@@ -1,0 +1,59 @@
+// What `sleight demo` runs, the whole pipeline of the paper (figure 1): a
+// profile fitted to a photo of the open hand (section 3), a training
+// database rendered with it (section 6), the tracker's model (sections 4,
+// 5), a video tracked (section 7) and animated beside its input, and a
+// one-page report. Without a video, on a rendered photo and a rendered
+// word with known truth (the paper's figure 7 and the joint-angle error);
+// with one, fitted to its `frame` (or to `photo`).
+#pragma once
+
+#include <functional>
+#include <string>
+
+#include "models/hand_rig.h"
+#include "track/tracker.h"
+
+namespace sleight {
+
+struct DemoOptions {
+  std::string out_dir = "demo-out";
+  int threads = 0;  // render threads (0: one per core)
+  unsigned seed = 1;  // the made-up hand's and the database's; the word's is seed + 1000
+  std::string photo, video, word = "today";
+  int frame = 0;  // with a video and no photo: the frame the profile is fitted to
+  int per_view = 8;
+  std::string letters;  // the database's configurations, comma-separated; "" for the default
+  bool back_views = false;  // the database also from behind (SynthOptions::back_views)
+  bool sheets = true;       // the renderer's contact sheets too
+  TrackerOptions tracker;
+  // Each step's line ("fit PHOTO: ...", "synth: ...", "track: ...") as it
+  // is done; nullptr: none.
+  std::function<void(const std::string& line)> log;
+  void Check() const;  // OptionError naming the field (per_view, frame, word, tracker's)
+
+  // The database's configurations for a video of the user's, which is not
+  // fingerspelling: open, half-closed and closed hands. Chosen on
+  // open-close-rotate.mp4 over the "motion" set, which measured worse on
+  // both shared videos (README).
+  static constexpr const char* kVideoConfigurations = "video";
+};
+
+struct DemoSummary {
+  std::string out_dir, photo, video;  // the photo fitted and the video tracked
+  std::string track_path, report_path;
+  Side hand = Side::kRight;
+  std::string fit;  // the fit's one line
+  long database_samples = 0;
+  long frames = 0, frames_with_hand = 0, familiar_frames = 0;
+  double track_fps = 0;  // decoding excluded
+  bool truth = false;    // the rendered word: the two figures below are set
+  double accuracy = 0, joint_rms_deg = 0;
+  // "demo: N frames, hand in H, familiar F[; accuracy A, joint angles RMS R degrees]; wrote REPORT".
+  std::string OneLine() const;
+};
+
+// Runs the demo into options.out_dir (made if missing; its db/ made anew).
+// FileError naming a bad photo or video, before any long work.
+DemoSummary RunDemoPipeline(const DemoOptions& options);
+
+}  // namespace sleight

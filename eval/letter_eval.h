@@ -1,0 +1,94 @@
+// Letter recognition on a folder of labelled photos (the Massey layout,
+// eval/photo_index.h) under five protocols: what `sleight eval letters`
+// runs. The photos are segmented (fit/skin_segmentation.h) and described
+// by the tracker's feature (section 4); a classifier (section 5) is trained
+// per fold and scored on the fold's held-out photos:
+//   person-cv     within each person, 5 folds stratified by letter;
+//   lighting      within each person, one lighting condition left out;
+//   cross-person  one person left out;
+//   sim2real      per person, a database rendered from a profile fitted to
+//                 one of their open-hand photos (sections 3, 6), no photo
+//                 in training;
+//   enrolled      sim2real plus one photo of each letter (and its variants,
+//                 track/augment.h), tested on the person's other photos.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "fit/skin_segmentation.h"
+#include "models/hand_rig.h"
+#include "models/pose_library.h"
+#include "synth/generator.h"
+#include "track/augment.h"
+#include "track/confusion.h"
+#include "track/model.h"
+#include "util/json_file.h"
+
+namespace sleight {
+
+struct LetterEvalOptions {
+  std::string data;  // the folder with index.csv
+  std::string protocol = "person-cv";  // person-cv, lighting, cross-person, sim2real or enrolled
+  std::string cache;  // each photo's segmentation kept here and reused ("" none)
+  int threads = 0;    // feature threads (0: one per core)
+  TrainOptions train;  // features and classifier
+  SegmentationOptions segmentation;
+  BootstrapOptions bootstrap;  // the 95% intervals
+
+  // sim2real and enrolled (the rendered protocols).
+  const HandRig* rig = nullptr;        // the hand rendered; required by them
+  const PoseLibrary* library = nullptr;  // the letters rendered (nullptr: the built-in library)
+  SynthOptions synth = Sim2RealSynth();  // the databases' (seed: the first's)
+  std::string work;   // where profiles and databases go ("" a temporary folder, removed)
+  std::string pairs;  // the photos beside their nearest renders, as a picture ("" none)
+  int repeats = 1;    // databases per person (seeds synth.seed onward); each photo scored on each
+  // sim2real: everyone rendered with this person's letters, fitted to their
+  // enrolment photos (not tested); with `alternates`, beside the library's.
+  std::string letters_from;
+  bool alternates = false;
+  // enrolled: the enrolment photos' lighting, their variants, whether the
+  // rendered database is in the model too, and whether the person's own
+  // letters are fitted to the enrolment photos (measured: does not pay).
+  std::string enrol_lighting = "dif";
+  AugmentOptions augment = EnrolmentAugment();
+  bool enrol_renders = true, enrol_fit = false;
+
+  // OptionError naming the field: "protocol: ...", "repeats: ...",
+  // "augment.variants: variants: ...", "segmentation: ...", "bootstrap: ...".
+  // Needs no file; EvaluateLetters checks the index against letters_from.
+  void Check() const;
+  bool Rendered() const { return protocol == "sim2real" || protocol == "enrolled"; }
+  static SynthOptions Sim2RealSynth();  // 20 perturbations a letter and view
+  static AugmentOptions EnrolmentAugment();  // 100 variants a photo (chosen on hand1, README)
+};
+
+struct LetterEvalSummary {
+  std::string data, protocol;
+  int repeats = 1;
+  TrainOptions train;
+  std::vector<std::string> letters;  // the 24 static letters, the confusion's order
+  ConfusionMatrix confusion{std::vector<std::string>{}};  // every trial
+  AccuracyInterval overall;                      // per photo, bootstrapped
+  std::map<std::string, AccuracyInterval> per_person;
+  long photos = 0;   // tested
+  long no_hand = 0;  // of them, without a hand found
+  Json folds = Json::array();    // {"fold", "tested", "accuracy"} each
+  Json skipped = Json::array();  // {"person", "why"}: people a protocol could not test
+  double seconds = 0;
+  // "eval letters P: accuracy A (95% interval L-H) over N photos (M without a hand found)[, each on R databases]".
+  std::string OneLine() const;
+  // OneLine, then per person "  PERSON: A (L-H)" and "  per letter: a 0.97 b ...", a line each.
+  std::string Report() const;
+  // The report file (format sleight-eval-letters, version 1).
+  Json ToJson(const std::string& confusion_image) const;
+};
+
+// Runs the evaluation. OptionError naming the field for options the index
+// contradicts (a lighting protocol with nobody in two lightings, a
+// letters_from nobody); FileError naming a missing or bad index or photo.
+// Progress and per-fold notes go to standard error.
+LetterEvalSummary EvaluateLetters(const LetterEvalOptions& options);
+
+}  // namespace sleight
