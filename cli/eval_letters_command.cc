@@ -91,16 +91,16 @@ int RunEvalLetters(int argc, char** argv) {
     options.synth = database.Resolve();
     const PoseLibrary library = database.Library();
     options.library = &library;
-    WithFlags(EvalLettersFlags(), [&] { options.Check(); });
-    if (confusion.empty() && !report.empty()) confusion = fs::path(report).replace_extension("").string() + "-confusion.png";
-    if (!report.empty()) CheckWritable(report);
-    if (!confusion.empty()) CheckImageOutput(confusion);
-    if (!options.pairs.empty()) CheckImageOutput(options.pairs);
     HandRig rig;
     if (options.Rendered()) {
       rig = rig_options.Load();
       options.rig = &rig;
     }
+    WithFlags(EvalLettersFlags(), [&] { options.Check(); });
+    if (confusion.empty() && !report.empty()) confusion = fs::path(report).replace_extension("").string() + "-confusion.png";
+    if (!report.empty()) CheckWritable(report);
+    if (!confusion.empty()) CheckImageOutput(confusion);
+    if (!options.pairs.empty()) CheckImageOutput(options.pairs);
     LetterEvalSummary summary;
     WithFlags(EvalLettersFlags(), [&] { summary = EvaluateLetters(options); });
     std::printf("%s", summary.Report().c_str());
