@@ -1,19 +1,15 @@
 // sleight eval: evaluations on folders of real photos laid out like
 // ../shared/data/massey (an index.csv of path, class, person, lighting, rep, static_letter).
-#include <algorithm>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 
 #include "cli/commands.h"
 #include "cli/common.h"
-#include "eval/photo_index.h"
+#include "eval/fit_eval.h"
 #include "fit/photo_fit.h"
 #include "util/atomic_file.h"
 #include "util/error.h"
-#include "util/image_io.h"
 #include "util/json_file.h"
-#include "util/progress.h"
 #include "util/strings.h"
 
 namespace sleight::cli {
@@ -36,47 +32,18 @@ int RunEvalFit(int argc, char** argv) {
   app.add_option("--seed", options.fit.seed, "Seed of the restarts")->capture_default_str()->check(SeedCheck());
   return RunCommand(app, argc, argv, [&] {
     if (!report.empty()) CheckWritable(report);
-    if (limit < 0) throw OptionError("--limit: must be >= 0");
-    std::vector<PhotoIndexRow> rows;
-    for (const PhotoIndexRow& row : ReadPhotoIndex(data))
-      if (row.label == label) rows.push_back(row);
-    if (rows.empty()) throw OptionError("--class: no photos of class '" + label + "' in " + data);
-    if (limit > 0 && int(rows.size()) > limit) rows.resize(limit);
-    const PoseLibrary& library = PoseLibrary::Builtin();
+    FitEvalOptions o;
+    o.data = data;
+    o.label = label;
+    o.limit = limit;
+    o.fit = options;
     const HandRig rig = rig_options.Load();
-    options.rig = &rig;
-    options.library = &library;
-    Progress bar("eval fit", long(rows.size()));
-    std::vector<double> ious;
-    Json results = Json::array();
-    double seconds = 0;
-    for (const PhotoIndexRow& row : rows) {
-      Json item = {{"path", row.path}, {"person", row.person}, {"lighting", row.lighting}};
-      try {
-        const FitProfileResult r = FitProfileFromPhoto(row.path, options);
-        ious.push_back(r.fit.summary.photo_iou);
-        seconds += r.fit.summary.seconds;
-        item["iou"] = r.fit.summary.photo_iou;
-        item["seconds"] = r.fit.summary.seconds;
-        item["evaluations"] = r.fit.summary.evaluations;
-      } catch (const FileError& e) {
-        ious.push_back(0);
-        item["iou"] = 0;
-        item["error"] = e.what();
-      }
-      results.push_back(item);
-      bar.Add();
-    }
-    bar.Finish();
-    std::vector<double> sorted = ious;
-    std::sort(sorted.begin(), sorted.end());
-    const double median = sorted[sorted.size() / 2];
-    std::printf("%zu photos of class %s: median IoU %.3f, worst %.3f, best %.3f, %.2f s per photo\n",
-                sorted.size(), label.c_str(), median, sorted.front(), sorted.back(), seconds / sorted.size());
-    if (!report.empty())
-      WriteJsonFile(report, Json{{"class", label}, {"photos", int(sorted.size())}, {"median_iou", median},
-                                 {"worst_iou", sorted.front()}, {"seconds_per_photo", seconds / sorted.size()},
-                                 {"results", results}});
+    o.fit.rig = &rig;
+    o.fit.library = &PoseLibrary::Builtin();
+    FitEvalSummary summary;
+    WithFlags({{"label", "--class"}, {"limit", "--limit"}}, [&] { summary = EvaluateFit(o); });
+    std::printf("%s\n", summary.OneLine().c_str());
+    if (!report.empty()) WriteJsonFile(report, summary.ToJson());
     return 0;
   });
 }
