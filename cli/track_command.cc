@@ -3,7 +3,6 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <map>
 #include <optional>
 
 #include "cli/commands.h"
@@ -24,9 +23,7 @@
 #include "util/error.h"
 #include "util/image_io.h"
 #include "util/json_file.h"
-#include "track/augment.h"
 #include "util/progress.h"
-#include "util/random.h"
 #include "util/strings.h"
 
 namespace sleight::cli {
