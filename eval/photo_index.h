@@ -1,7 +1,7 @@
 // A folder of labelled photos laid out like the Massey set
 // (../shared/data/massey): an index.csv whose header names its columns
 // (path, class and person required; lighting and rep optional; others
-// ignored), one photo a line, paths relative to the folder.
+// ignored), one photo a line, paths relative to the folder (or absolute).
 #pragma once
 
 #include <string>
@@ -16,8 +16,8 @@ struct PhotoIndexRow {
   std::string rep;  // the repetition, if the index has the column ("" if not)
 };
 
-// The rows of `text`, an index.csv of the folder `data_dir` (its paths are
-// joined with it). FileError naming `source` and the line for a header
+// The rows of `text`, an index.csv of the folder `data_dir` (its relative
+// paths are joined with it). FileError naming `source` and the line for a header
 // without path, class or person, or a row with another number of cells.
 std::vector<PhotoIndexRow> ParsePhotoIndex(const std::string& text, const std::string& data_dir,
                                            const std::string& source);
