@@ -59,8 +59,6 @@ struct Track {
   int frames_with_hand() const;
   int familiar_frames() const;
 };
-// The name before the track was a type of its own; new code says Track.
-using TrackResult = Track;
 
 // FileError naming `source` if the track was made for the other hand than
 // `profile_hand` (a track animated or exported with the wrong profile).
