@@ -53,6 +53,8 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(Threads REQUIRED)
 find_package(PNG REQUIRED)
+# hnswlib (header-only, no CMake config): the approximate index of track/classifier.
+find_path(HNSWLIB_INCLUDE_DIR hnswlib/hnswlib.h REQUIRED)
 
 # Where the product looks for its default assets (the rig) when neither
 # --rig nor SLEIGHT_ASSETS says otherwise: programs of this build tree in

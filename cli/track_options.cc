@@ -23,7 +23,14 @@ void ModelOptions::AddTo(CLI::App& app) {
   app.add_option("--detail-scale", f.detail_scale, "Detail channel: local mean's sigma / circum-radius")->capture_default_str();
   app.add_option("--grid-size", f.grid_size, "Grid channel: cells per side")->capture_default_str();
   app.add_option("--grid-weight", f.grid_weight, "Grid channel: weight")->capture_default_str();
-  app.add_option("--method", c.method, "Classifier: tree (VQPCA) or nearest (exact)")->capture_default_str();
+  app.add_option("--method", c.method, "Classifier: tree (VQPCA), nearest (exact) or hnsw (approximate, for large databases)")
+      ->capture_default_str();
+  app.add_option("--hnsw-links", c.hnsw_links, "hnsw: links per node")->capture_default_str();
+  app.add_option("--hnsw-build-candidates", c.hnsw_build_candidates, "hnsw: candidate list while building")
+      ->capture_default_str();
+  app.add_option("--hnsw-search-candidates", c.hnsw_search_candidates,
+                 "hnsw: candidate list while searching (more: slower, closer to exact)")
+      ->capture_default_str();
   app.add_option("--project", c.project_dims, "Global PCA to this many dimensions first (0: none)")->capture_default_str();
   app.add_option("--subspace-dims", c.subspace_dims, "Dimensions of each tree node's PCA")->capture_default_str();
   app.add_option("--residual-threshold", c.residual_threshold, "Stop splitting below this residual")->capture_default_str();

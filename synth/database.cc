@@ -121,7 +121,7 @@ std::string EncodeChunk(const std::vector<PackedSample>& samples, int width, int
 }
 
 std::vector<Sample> DecodeChunk(const std::string& bytes, const std::string& source, bool with_images,
-                                ImageSize size) {
+                                ImageSize size, const std::function<bool(long)>& inflate) {
   if (bytes.size() < sizeof kMagic + 24 || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0)
     throw FileError(source, "not a Sleight database chunk");
   uint32_t stored_crc;
@@ -157,8 +157,9 @@ std::vector<Sample> DecodeChunk(const std::string& bytes, const std::string& sou
     }
     Sample s;
     s.params = SampleParams::FromValues(values, seed, label, view);
-    s.grey = Decompress(in, width, height, source, with_images);
-    s.mask = Decompress(in, width, height, source, with_images);
+    const bool keep = with_images && (!inflate || inflate(long(i)));
+    s.grey = Decompress(in, width, height, source, keep);
+    s.mask = Decompress(in, width, height, source, keep);
     samples.push_back(std::move(s));
   }
   if (in.pos() != bytes.size() - 4) throw FileError(source, "trailing bytes in chunk");
@@ -277,14 +278,15 @@ DatabaseReader::DatabaseReader(const std::string& dir) : dir_(dir) {
   manifest_ = DatabaseManifest::FromJson(JsonView(json, path));
 }
 
-std::vector<Sample> DatabaseReader::ReadChunk(size_t chunk, bool with_images) const {
+std::vector<Sample> DatabaseReader::ReadChunk(size_t chunk, bool with_images,
+                                              const std::function<bool(long)>& inflate) const {
   SLEIGHT_ASSERT(chunk < manifest_.chunks.size(), "chunk index out of range");
   const ChunkInfo& info = manifest_.chunks[chunk];
   const std::string path = (fs::path(dir_) / info.file).string();
   const std::string bytes = ReadFileBytes(path);
   if (long(bytes.size()) != info.bytes) throw FileError(path, "truncated or extended (size differs from the manifest)");
   if (Crc32(bytes) != info.crc32) throw FileError(path, "corrupt (CRC differs from the manifest)");
-  std::vector<Sample> samples = DecodeChunk(bytes, path, with_images, {manifest_.width, manifest_.height});
+  std::vector<Sample> samples = DecodeChunk(bytes, path, with_images, {manifest_.width, manifest_.height}, inflate);
   if (long(samples.size()) != info.count) throw FileError(path, "sample count differs from the manifest");
   for (const Sample& sample : samples)
     if (sample.params.label < 0 || sample.params.label >= int(manifest_.labels.size()) || sample.params.view < 0 ||

@@ -47,8 +47,11 @@ std::string EncodeChunk(const std::vector<PackedSample>& samples, int width, int
 struct ImageSize {
   int width = 0, height = 0;  // 0: any
 };
+// `inflate`, if given, chooses the samples (by index in the chunk) whose
+// images are decoded (with_images must be true); the others have none.
 std::vector<Sample> DecodeChunk(const std::string& bytes, const std::string& source,
-                                bool with_images = true, ImageSize size = {});
+                                bool with_images = true, ImageSize size = {},
+                                const std::function<bool(long)>& inflate = nullptr);
 uint32_t Crc32(const std::string& bytes);
 
 struct ChunkInfo {
@@ -91,7 +94,8 @@ class DatabaseReader {
   // size and CRC are checked against the manifest before it is decoded.
   void ForEach(const std::function<void(long index, const Sample& sample)>& visit,
                bool with_images = true) const;
-  std::vector<Sample> ReadChunk(size_t chunk, bool with_images = true) const;
+  std::vector<Sample> ReadChunk(size_t chunk, bool with_images = true,
+                                const std::function<bool(long)>& inflate = nullptr) const;
 
  private:
   std::string dir_;

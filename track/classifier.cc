@@ -4,8 +4,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
 #include <istream>
 #include <map>
+#include <mutex>
 #include <numeric>
 #include <ostream>
 #include <queue>
@@ -14,6 +17,15 @@
 
 #include "util/binary_io.h"
 #include "util/error.h"
+
+// hnswlib 0.6.2 (Debian's libhnswlib-dev, header-only); its own warnings are not ours.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wall"
+#pragma GCC diagnostic ignored "-Wextra"
+#pragma GCC diagnostic ignored "-Wunused-parameter"
+#pragma GCC diagnostic ignored "-Wsign-compare"
+#include <hnswlib/hnswlib.h>
+#pragma GCC diagnostic pop
 
 namespace sleight {
 namespace {
@@ -108,9 +120,154 @@ std::vector<float> GetFloats(std::istream& in, const std::string& source, long l
 
 }  // namespace
 
+// The HNSW index over the (projected) samples. hnswlib's own loadIndex trusts
+// its bytes, so the graph is stored in our format (Write) and checked in
+// full (Read) before it is copied into hnswlib's structures: every link in
+// range and to a node that has the link's layer, the entry point on the
+// top layer, no list longer than hnswlib's room for it.
+class Classifier::Graph {
+ public:
+  // Built by adding the rows in order on one thread: the graph depends only
+  // on the samples and the seed (the same inputs give the same model bytes).
+  Graph(const FeatureMatrix& samples, const ClassifierOptions& o) : Graph(samples, o, 0) {
+    for (long i = 0; i < samples.rows(); ++i) index_->addPoint(samples.row(i).data(), hnswlib::labeltype(i));
+  }
+
+  // Nearest `k` rows (by hnswlib's search with the options' candidate
+  // list), and how many distances it computed.
+  std::vector<int> Search(const float* f, int k, long* compared) const {
+    const long before = index_->metric_distance_computations;
+    auto found = index_->searchKnn(f, size_t(k));
+    *compared = index_->metric_distance_computations - before;
+    std::vector<int> ids;
+    while (!found.empty()) {
+      ids.push_back(int(found.top().second));
+      found.pop();
+    }
+    return ids;
+  }
+
+  long MemoryBytes() const {
+    const auto& h = *index_;
+    long bytes = long(h.max_elements_ * h.size_data_per_element_) + long(h.max_elements_) * long(sizeof(void*) + sizeof(int) + sizeof(std::mutex));
+    for (size_t i = 0; i < h.cur_element_count; ++i) bytes += long(h.size_links_per_element_) * h.element_levels_[i];
+    return bytes + long(h.max_elements_) * 2;  // a visited list
+  }
+
+  // Layout: int32 links, int32 entry point, int32 levels[n], int64 words,
+  // then per node and layer 0..level: uint32 count, count uint32 neighbours.
+  void Write(std::ostream& out) const {
+    const auto& h = *index_;
+    PutBinary<int32_t>(out, int32_t(h.M_));
+    PutBinary<int32_t>(out, int32_t(h.enterpoint_node_));
+    std::vector<uint32_t> words;
+    for (size_t i = 0; i < h.cur_element_count; ++i) {
+      PutBinary<int32_t>(out, h.element_levels_[i]);
+      for (int level = 0; level <= h.element_levels_[i]; ++level) {
+        hnswlib::linklistsizeint* list = h.get_linklist_at_level(hnswlib::tableint(i), level);
+        const unsigned short count = h.getListCount(list);
+        const auto* ids = reinterpret_cast<const hnswlib::tableint*>(list + 1);
+        words.push_back(count);
+        words.insert(words.end(), ids, ids + count);
+      }
+    }
+    PutBinary<int64_t>(out, int64_t(words.size()));
+    out.write(reinterpret_cast<const char*>(words.data()), std::streamsize(words.size() * sizeof(uint32_t)));
+  }
+
+  // FileError naming `source` unless the stored graph is one hnswlib can
+  // search safely over `samples`.
+  static std::shared_ptr<const Graph> Read(std::istream& in, const std::string& source, const FeatureMatrix& samples,
+                                           const ClassifierOptions& o) {
+    auto corrupt = [&](const std::string& what) { return FileError(source, "corrupt classifier (" + what + ")"); };
+    const long n = samples.rows();
+    const int links = GetClassifierValue<int32_t>(in, source);
+    const int entry = GetClassifierValue<int32_t>(in, source);
+    if (links != o.hnsw_links) throw corrupt("graph links");
+    if (entry < 0 || entry >= n) throw corrupt("graph entry point");
+    if (n > Remaining(in) / 4) throw corrupt("graph levels");
+    std::vector<int32_t> levels(n);
+    if (!in.read(reinterpret_cast<char*>(levels.data()), std::streamsize(n * sizeof(int32_t))))
+      throw FileError(source, "truncated classifier");
+    int top = 0;
+    for (int32_t level : levels) {
+      if (level < 0 || level > 32) throw corrupt("graph level");
+      top = std::max(top, level);
+    }
+    if (levels[entry] != top) throw corrupt("graph entry point below the top layer");
+    const int64_t total = GetClassifierValue<int64_t>(in, source);
+    if (total < n || total > Remaining(in) / 4) throw corrupt("graph size");
+    std::vector<uint32_t> words(total);
+    if (!in.read(reinterpret_cast<char*>(words.data()), std::streamsize(total * sizeof(uint32_t))))
+      throw FileError(source, "truncated classifier");
+    long p = 0;
+    for (long i = 0; i < n; ++i)
+      for (int level = 0; level <= levels[i]; ++level) {
+        if (p >= total) throw corrupt("graph lists");
+        const uint32_t count = words[p++];
+        if (count > uint32_t(level == 0 ? 2 * links : links) || long(count) > total - p) throw corrupt("graph list length");
+        for (uint32_t k = 0; k < count; ++k, ++p)
+          if (words[p] >= uint64_t(n) || levels[words[p]] < level) throw corrupt("graph link");
+      }
+    if (p != total) throw corrupt("graph lists");
+    auto graph = std::shared_ptr<Graph>(new Graph(samples, o, 0));
+    graph->Fill(samples, levels, words, entry, top);
+    return graph;
+  }
+
+ private:
+  Graph(const FeatureMatrix& samples, const ClassifierOptions& o, int)
+      : space_(size_t(samples.cols())),
+        index_(std::make_unique<hnswlib::HierarchicalNSW<float>>(&space_, size_t(samples.rows()), size_t(o.hnsw_links),
+                                                                 size_t(o.hnsw_build_candidates), size_t(o.seed))) {
+    index_->setEf(size_t(o.hnsw_search_candidates));
+    index_->metric_distance_computations = 0;  // hnswlib leaves its counters unset
+    index_->metric_hops = 0;
+  }
+
+  // Checked levels and lists into hnswlib's memory, as its loadIndex would.
+  void Fill(const FeatureMatrix& samples, const std::vector<int32_t>& levels, const std::vector<uint32_t>& words,
+            int entry, int top) {
+    auto& h = *index_;
+    long p = 0;
+    for (size_t i = 0; i < levels.size(); ++i) {
+      char* base = h.data_level0_memory_ + i * h.size_data_per_element_;
+      std::memset(base, 0, h.size_links_level0_);
+      std::memcpy(base + h.offsetData_, samples.row(long(i)).data(), h.data_size_);
+      const hnswlib::labeltype label = i;
+      std::memcpy(base + h.label_offset_, &label, sizeof label);
+      h.element_levels_[i] = levels[i];
+      h.linkLists_[i] = nullptr;
+      if (levels[i] > 0) {
+        h.linkLists_[i] = static_cast<char*>(std::calloc(size_t(levels[i]), h.size_links_per_element_));
+        if (h.linkLists_[i] == nullptr) throw std::bad_alloc();
+      }
+      h.cur_element_count = i + 1;  // the destructor frees what is filled so far
+      for (int level = 0; level <= levels[i]; ++level) {
+        hnswlib::linklistsizeint* list = h.get_linklist_at_level(hnswlib::tableint(i), level);
+        const uint32_t count = words[p++];
+        h.setListCount(list, static_cast<unsigned short>(count));
+        std::memcpy(list + 1, &words[p], count * sizeof(uint32_t));
+        p += count;
+      }
+    }
+    h.enterpoint_node_ = hnswlib::tableint(entry);
+    h.maxlevel_ = top;
+  }
+
+  hnswlib::L2Space space_;
+  std::unique_ptr<hnswlib::HierarchicalNSW<float>> index_;
+};
+
+std::vector<float> Projection::Apply(const float* feature) const {
+  const VectorXf f = Eigen::Map<const VectorXf>(feature, mean.size());
+  const VectorXf p = basis.transpose() * (f - mean);
+  return std::vector<float>(p.data(), p.data() + p.size());
+}
+
 void ClassifierOptions::Check() const {
-  if (method != "tree" && method != "nearest")
-    throw OptionError("--method: expected tree or nearest, got '" + method + "'");
+  if (method != "tree" && method != "nearest" && method != "hnsw")
+    throw OptionError("--method: expected tree, nearest or hnsw, got '" + method + "'");
   if (project_dims < 0 || project_dims > 4096) throw OptionError("--project: must be 0..4096");
   if (subspace_dims < 1 || subspace_dims > 512) throw OptionError("--subspace-dims: must be 1..512");
   if (!(residual_threshold > 0 && residual_threshold < 1))
@@ -122,6 +279,11 @@ void ClassifierOptions::Check() const {
   if (min_leaf < 2) throw OptionError("classifier: min_leaf must be at least 2");
   if (max_depth < 0 || max_depth > 64) throw OptionError("classifier: max_depth must be 0..64");
   if (fit_samples < 50) throw OptionError("classifier: fit_samples must be at least 50");
+  if (hnsw_links < 2 || hnsw_links > 128) throw OptionError("--hnsw-links: must be 2..128");
+  if (hnsw_build_candidates < 8 || hnsw_build_candidates > 4096)
+    throw OptionError("--hnsw-build-candidates: must be 8..4096");
+  if (hnsw_search_candidates < 1 || hnsw_search_candidates > 4096)
+    throw OptionError("--hnsw-search-candidates: must be 1..4096");
 }
 
 ClassifierOptions ClassifierOptions::Paper() {
@@ -251,41 +413,86 @@ int Classifier::Build(const std::vector<int>& members, int depth) {
   return index;
 }
 
+long Classifier::ProjectionSamples(const ClassifierOptions& options) {
+  return std::max(options.fit_samples, 4 * options.project_dims);
+}
+
+Projection Classifier::FitProjection(const FeatureMatrix& sample, const ClassifierOptions& options) {
+  options.Check();
+  Projection p;
+  if (options.project_dims <= 0 || options.project_dims >= sample.cols() || sample.rows() == 0) return p;
+  MatrixXf x = sample;
+  p.mean = x.colwise().mean().transpose();
+  x.rowwise() -= p.mean.transpose();
+  p.basis = TopSubspace(x, options.project_dims, options.seed);
+  return p;
+}
+
 Classifier Classifier::Train(const FeatureMatrix& features, const std::vector<int>& labels,
                              const ClassifierOptions& options) {
   options.Check();
   if (features.rows() == 0) throw OptionError("train: no samples");
   SLEIGHT_ASSERT(long(labels.size()) == features.rows(), "one label per sample");
   const auto start = std::chrono::steady_clock::now();
-  Classifier c;
-  c.options_ = options;
-  c.dimension_ = int(features.cols());
-  c.labels_ = labels;
+  Projection projection;
+  FeatureMatrix projected;
   if (options.project_dims > 0 && options.project_dims < features.cols()) {
     std::vector<int> all(features.rows());
     std::iota(all.begin(), all.end(), 0);
-    const std::vector<int> fit = Subsample(all, std::max(options.fit_samples, 4 * options.project_dims));
-    MatrixXf x(fit.size(), features.cols());
+    const std::vector<int> fit = Subsample(all, int(std::min<long>(ProjectionSamples(options), INT32_MAX)));
+    FeatureMatrix x(fit.size(), features.cols());
     for (size_t i = 0; i < fit.size(); ++i) x.row(i) = features.row(fit[i]);
-    c.projection_mean_ = x.colwise().mean().transpose();
-    x.rowwise() -= c.projection_mean_.transpose();
-    c.projection_ = TopSubspace(x, options.project_dims, options.seed);
-    c.samples_ = (features.rowwise() - c.projection_mean_.transpose()) * c.projection_;
+    projection = FitProjection(x, options);
+    projected = (features.rowwise() - projection.mean.transpose()) * projection.basis;
   } else {
-    c.samples_ = features;
+    projected = features;
   }
+  Classifier c = TrainProjected(int(features.cols()), std::move(projection), std::move(projected), labels, options);
+  c.summary_.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return c;
+}
+
+Classifier Classifier::TrainProjected(int dimension, Projection projection, FeatureMatrix projected,
+                                      const std::vector<int>& labels, const ClassifierOptions& options) {
+  options.Check();
+  if (projected.rows() == 0) throw OptionError("train: no samples");
+  SLEIGHT_ASSERT(long(labels.size()) == projected.rows(), "one label per sample");
+  SLEIGHT_ASSERT(projection.empty() ? projected.cols() == dimension
+                                    : projection.mean.size() == dimension && projection.basis.rows() == dimension &&
+                                          projection.basis.cols() == projected.cols(),
+                 "projected features of the projection's dimension");
+  const auto start = std::chrono::steady_clock::now();
+  Classifier c;
+  c.options_ = options;
+  c.dimension_ = dimension;
+  c.labels_ = labels;
+  c.projection_mean_ = std::move(projection.mean);
+  c.projection_ = std::move(projection.basis);
+  c.samples_ = std::move(projected);
   c.norms2_ = c.samples_.rowwise().squaredNorm();
   if (options.method == "tree") {
-    std::vector<int> all(features.rows());
+    std::vector<int> all(c.samples_.rows());
     std::iota(all.begin(), all.end(), 0);
     c.Build(all, 0);
+  } else if (options.method == "hnsw") {
+    c.graph_ = std::make_shared<const Graph>(c.samples_, options);
   }
-  c.summary_.samples = long(features.rows());
+  c.summary_.samples = long(c.samples_.rows());
   c.summary_.dimension = c.dimension_;
   c.summary_.projected_dimension = int(c.samples_.cols());
   c.summary_.nodes = int(c.nodes_.size());
   c.summary_.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return c;
+}
+
+long Classifier::MemoryBytes() const {
+  long bytes = long(sizeof(float)) * (samples_.size() + norms2_.size() + projection_.size() + projection_mean_.size());
+  bytes += long(sizeof(int)) * long(labels_.size());
+  for (const Node& node : nodes_)
+    bytes += long(sizeof(Node)) + long(sizeof(float)) * (node.mean.size() + node.basis.size()) +
+             long(sizeof(int)) * long(node.members.size());
+  if (graph_) bytes += graph_->MemoryBytes();
+  return bytes;
 }
 
 // The k nearest of `members` (all samples if null) by Euclidean distance,
@@ -343,7 +550,25 @@ Prediction Classifier::Predict(const float* feature, long exclude) const {
   SLEIGHT_ASSERT(!labels_.empty(), "Predict on an untrained classifier");
   VectorXf f = Eigen::Map<const VectorXf>(feature, dimension_);
   if (projection_.size() > 0) f = projection_.transpose() * (f - projection_mean_);
+  return Search(f, exclude);
+}
+
+Prediction Classifier::PredictProjected(const float* projected, long exclude) const {
+  SLEIGHT_ASSERT(!labels_.empty(), "Predict on an untrained classifier");
+  return Search(Eigen::Map<const VectorXf>(projected, samples_.cols()), exclude);
+}
+
+Prediction Classifier::Search(const VectorXf& f, long exclude) const {
   Prediction best;
+  if (graph_) {
+    // The graph's nearest (one more when one is left out), ranked and voted
+    // on exactly as the exact search does.
+    long compared = 0;
+    const std::vector<int> found = graph_->Search(f.data(), options_.neighbours + (exclude >= 0 ? 1 : 0), &compared);
+    Nearest(f, &found, exclude, &best);
+    best.candidates = compared;
+    return best;
+  }
   if (nodes_.empty()) {
     Nearest(f, nullptr, exclude, &best);
     return best;
@@ -392,7 +617,8 @@ void Classifier::Write(std::ostream& out) const {
   o << options_.method << ' ' << options_.project_dims << ' ' << options_.subspace_dims << ' '
     << options_.residual_threshold << ' ' << options_.soft_threshold << ' ' << options_.centre_subspaces << ' '
     << options_.search_leaves << ' ' << options_.neighbours << ' ' << options_.em_iterations << ' '
-    << options_.min_leaf << ' ' << options_.max_depth << ' ' << options_.fit_samples << ' ' << options_.seed;
+    << options_.min_leaf << ' ' << options_.max_depth << ' ' << options_.fit_samples << ' ' << options_.seed << ' '
+    << options_.hnsw_links << ' ' << options_.hnsw_build_candidates << ' ' << options_.hnsw_search_candidates;
   const std::string text = o.str();
   PutBinary<uint32_t>(out, uint32_t(text.size()));
   out.write(text.data(), std::streamsize(text.size()));
@@ -422,9 +648,12 @@ void Classifier::Write(std::ostream& out) const {
   // The training time is the summary's, not the model's: 0 on disk, so that
   // the same inputs give the same bytes (#18 item 10).
   PutBinary(out, 0.0);
+  // Version 2: the HNSW graph, if any.
+  PutBinary<int32_t>(out, graph_ ? 1 : 0);
+  if (graph_) graph_->Write(out);
 }
 
-Classifier Classifier::Read(std::istream& in, const std::string& source) {
+Classifier Classifier::Read(std::istream& in, const std::string& source, uint32_t version) {
   auto corrupt = [&](const std::string& what) { return FileError(source, "corrupt classifier (" + what + ")"); };
   Classifier c;
   const uint32_t text_size = GetClassifierValue<uint32_t>(in, source);
@@ -436,7 +665,8 @@ Classifier Classifier::Read(std::istream& in, const std::string& source) {
   o >> op.method >> op.project_dims >> op.subspace_dims >> op.residual_threshold >> op.soft_threshold >>
       op.centre_subspaces >> op.search_leaves >> op.neighbours >> op.em_iterations >> op.min_leaf >>
       op.max_depth >> op.fit_samples >> op.seed;
-  if (!o) throw corrupt("options");
+  if (version >= 2) o >> op.hnsw_links >> op.hnsw_build_candidates >> op.hnsw_search_candidates;
+  if (!o || (version < 2 && op.method == "hnsw")) throw corrupt("options");
   try {
     op.Check();
   } catch (const OptionError& e) {
@@ -499,6 +729,11 @@ Classifier Classifier::Read(std::istream& in, const std::string& source) {
   c.summary_.leaves = GetClassifierValue<int>(in, source);
   c.summary_.leaf_members = GetClassifierValue<long>(in, source);
   c.summary_.seconds = GetClassifierValue<double>(in, source);
+  if (version >= 2) {
+    const int32_t has_graph = GetClassifierValue<int32_t>(in, source);
+    if (has_graph != (op.method == "hnsw" ? 1 : 0)) throw corrupt("graph");
+    if (has_graph) c.graph_ = Graph::Read(in, source, c.samples_, op);
+  }
   c.summary_.samples = n;
   c.summary_.dimension = c.dimension_;
   c.summary_.projected_dimension = cols;

@@ -11,12 +11,18 @@
 // (best first by residual), and a global PCA may first project every feature
 // to fewer dimensions (which makes both methods faster and, on real photos,
 // more accurate).
+//
+// Beyond the paper, for databases of a million samples (issue #17): an
+// approximate nearest-neighbour index, HNSW (Malkov and Yashunin 2018, by
+// hnswlib), over the projected features; its graph is stored in the model
+// in our own format and checked in full before hnswlib sees it.
 #pragma once
 
 #include <Eigen/Core>
 #include <cstdint>
 #include <functional>
 #include <iosfwd>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -28,7 +34,7 @@ using FeatureMatrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen
 // photos"): exact nearest neighbour after a 128-D PCA. The tree's own
 // parameters default to the paper's values; Paper() selects its method.
 struct ClassifierOptions {
-  std::string method = "nearest";    // "tree" (the paper's) or "nearest" (exact)
+  std::string method = "nearest";    // "tree" (the paper's), "nearest" (exact) or "hnsw" (approximate)
   int project_dims = 128;            // global PCA first, to this many dimensions (0: none)
   int subspace_dims = 16;            // the paper's 16-dimensional PCAs
   double residual_threshold = 0.1;   // stop splitting when every member is below this
@@ -40,6 +46,11 @@ struct ClassifierOptions {
   int min_leaf = 24;                 // a group this small is not split
   int max_depth = 24;
   int fit_samples = 3000;            // members a node's PCA and EM are fitted on, at most
+  // "hnsw": links per node (2x on the bottom layer), the candidate list's
+  // length while building and while searching (more: slower, more exact).
+  int hnsw_links = 16;
+  int hnsw_build_candidates = 100;
+  int hnsw_search_candidates = 64;
   uint64_t seed = 1;
   void Check() const;                // OptionError naming the option
   static ClassifierOptions Paper();  // the VQPCA tree on the full features
@@ -63,6 +74,15 @@ struct ClassifierSummary {
   std::string ToString() const;
 };
 
+// The global PCA (ClassifierOptions::project_dims): a feature f of D values
+// becomes basis^T (f - mean). Empty: none (the features are used as they are).
+struct Projection {
+  Eigen::VectorXf mean;    // D
+  Eigen::MatrixXf basis;   // D x project_dims, orthonormal columns
+  bool empty() const { return basis.size() == 0; }
+  std::vector<float> Apply(const float* feature) const;  // mean.size() values in, basis.cols() out
+};
+
 class Classifier {
  public:
   Classifier() = default;
@@ -70,10 +90,28 @@ class Classifier {
   static Classifier Train(const FeatureMatrix& features, const std::vector<int>& labels,
                           const ClassifierOptions& options);
 
+  // Training that streams (issue #17): the projection fitted on a sample of
+  // the features (at most ProjectionSamples(options) rows, evenly spread),
+  // then a classifier on features already projected with it, so that the
+  // raw features of a large database are never held at once. Train is
+  // FitProjection on its evenly spread rows, then TrainProjected.
+  static long ProjectionSamples(const ClassifierOptions& options);
+  static Projection FitProjection(const FeatureMatrix& sample, const ClassifierOptions& options);
+  static Classifier TrainProjected(int dimension, Projection projection, FeatureMatrix projected,
+                                   const std::vector<int>& labels, const ClassifierOptions& options);
+
   // `dimension()` values; `exclude` a training sample to leave out (the
   // leave-one-out checks of the database).
   Prediction Predict(const float* feature, long exclude = -1) const;
   Prediction Predict(const std::vector<float>& feature) const;
+  // A feature already projected (`projected_dimension()` values).
+  Prediction PredictProjected(const float* projected, long exclude = -1) const;
+  // Training sample i's own (projected) feature, leaving it out.
+  Prediction PredictSample(long i) const { return PredictProjected(samples_.row(i).data(), i); }
+
+  int projected_dimension() const { return int(samples_.cols()); }
+  // Bytes held for queries: samples, projection, tree or graph.
+  long MemoryBytes() const;
 
   int dimension() const { return dimension_; }
   long size() const { return long(labels_.size()); }
@@ -84,7 +122,8 @@ class Classifier {
   // Binary (de)serialisation of everything above, for the model file.
   void Write(std::ostream& out) const;
   // FileError naming `source` if the bytes are short or inconsistent.
-  static Classifier Read(std::istream& in, const std::string& source);
+  // `version` is the model file's: version 1 has no HNSW options or graph.
+  static Classifier Read(std::istream& in, const std::string& source, uint32_t version = 2);
 
  private:
   struct Node {
@@ -99,6 +138,8 @@ class Classifier {
   void Split(const std::vector<int>& members, std::vector<int>* a, std::vector<int>* b) const;
   Node FitNode(const std::vector<int>& members) const;
   void Nearest(const Eigen::VectorXf& f, const std::vector<int>* members, long exclude, Prediction* best) const;
+  Prediction Search(const Eigen::VectorXf& f, long exclude) const;
+  class Graph;  // the HNSW index (classifier.cc)
 
   ClassifierOptions options_;
   ClassifierSummary summary_;
@@ -109,6 +150,7 @@ class Classifier {
   Eigen::VectorXf norms2_;           // squared norm of each sample
   std::vector<int> labels_;
   std::vector<Node> nodes_;          // nodes_[0] is the root
+  std::shared_ptr<const Graph> graph_;  // "hnsw" only; read-only once built, shared by copies
 };
 
 }  // namespace sleight

@@ -132,13 +132,27 @@ int ModelBuilder::LabelIndex(const std::string& name) {
   return int(labels_.size()) - 1;
 }
 
-bool ModelBuilder::Add(const Image8& grey, const Image8& mask, SampleRecord record) {
+std::vector<float> ModelBuilder::RawFeature(const Image8& grey, const Image8& mask, SampleRecord* record) const {
   const HandRegion region = RegionFromMask(grey, mask);
-  if (region.area_px <= 0) return false;
+  if (region.area_px <= 0) return {};
   std::vector<float> feature = InvariantFeature(region.grey, region.mask, options_.features);
+  record->circle = region.circle;
+  record->ellipse = region.ellipse;
+  return feature;
+}
+
+void ModelBuilder::FitProjection(const FeatureMatrix& sample) {
+  SLEIGHT_ASSERT(!projected(), "one projection per builder");
+  projection_ = Classifier::FitProjection(sample, options_.classifier);
+  if (projection_.empty()) return;
+  raw_dimension_ = int(sample.cols());
+  for (std::vector<float>& f : features_) f = projection_.Apply(f.data());
+}
+
+bool ModelBuilder::Add(const Image8& grey, const Image8& mask, SampleRecord record) {
+  std::vector<float> feature = RawFeature(grey, mask, &record);
   if (feature.empty()) return false;
-  record.circle = region.circle;
-  record.ellipse = region.ellipse;
+  if (projected()) feature = projection_.Apply(feature.data());
   records_.push_back(record);
   features_.push_back(std::move(feature));
   return true;
@@ -162,14 +176,10 @@ long ModelBuilder::AddMany(long count, const SampleMaker& make, const std::funct
         Image8 grey, mask;
         SampleRecord record;
         if (make(i, &grey, &mask, &record)) {
-          const HandRegion region = RegionFromMask(grey, mask);
-          if (region.area_px > 0) {
-            made[i].feature = InvariantFeature(region.grey, region.mask, options_.features);
-            record.circle = region.circle;
-            record.ellipse = region.ellipse;
-            made[i].record = record;
-            made[i].ok = !made[i].feature.empty();
-          }
+          made[i].feature = RawFeature(grey, mask, &record);
+          made[i].ok = !made[i].feature.empty();
+          if (made[i].ok && projected()) made[i].feature = projection_.Apply(made[i].feature.data());
+          made[i].record = record;
         }
         const long d = ++done;
         if (progress) {
@@ -215,13 +225,18 @@ TrackModel ModelBuilder::Finish(Json provenance) {
   }
   features_.clear();
   features_.shrink_to_fit();
-  model.classifier = Classifier::Train(matrix, labels, options_.classifier);
+  if (projected()) {
+    model.classifier = Classifier::TrainProjected(raw_dimension_, projection_, std::move(matrix), labels,
+                                                  options_.classifier);
+  } else {
+    model.classifier = Classifier::Train(matrix, labels, options_.classifier);
+  }
 
   // Leave-one-out on (at most) a few thousand samples, evenly spread: the
   // typical distance to the nearest other sample sets the unfamiliar
   // threshold, and the cells whose samples are often nearest to another
   // letter's are the ambiguous views.
-  const long n = matrix.rows();
+  const long n = long(labels.size());
   const long checks = std::min<long>(n, 6000);
   struct Cell {
     int wrong = 0, checked = 0;
@@ -231,7 +246,8 @@ TrackModel ModelBuilder::Finish(Json provenance) {
   std::vector<double> distances;
   for (long c = 0; c < checks; ++c) {
     const long i = long(double(c) * n / checks);
-    const Prediction p = model.classifier.Predict(matrix.row(i).data(), i);
+    // Projected features were moved into the classifier: its own row.
+    const Prediction p = projected() ? model.classifier.PredictSample(i) : model.classifier.Predict(matrix.row(i).data(), i);
     if (p.sample < 0) continue;
     distances.push_back(p.distance);
     // Views only mean something for rendered samples; photos all share view 0.
@@ -286,8 +302,8 @@ TrackModel TrackModel::FromBytes(std::string bytes, const std::string& path) {
     throw FileError(path, "not a Sleight model (train one with sleight train)");
   uint32_t version = 0;
   std::memcpy(&version, bytes.data() + 8, 4);
-  if (version != kModelVersion)
-    throw FileError(path, "a model of version " + std::to_string(version) + "; this Sleight reads version " +
+  if (version < 1 || version > kModelVersion)
+    throw FileError(path, "a model of version " + std::to_string(version) + "; this Sleight reads versions 1 to " +
                               std::to_string(kModelVersion) + " (train it again)");
   uint32_t crc = 0;
   std::memcpy(&crc, bytes.data() + bytes.size() - 4, 4);
@@ -303,7 +319,8 @@ TrackModel TrackModel::FromBytes(std::string bytes, const std::string& path) {
   // overflow the stack when the provenance is copied.
   const Json header = ParseJson(text, path + " (header)");
   const JsonView h(header, path);
-  h.CheckFormat("sleight-model", int(kModelVersion));
+  if (h.CheckFormat("sleight-model", int(kModelVersion)) != int(version))
+    h.At("version").Fail("differs from the file's version " + std::to_string(version));
   h.RejectUnknownKeys({"format", "version", "labels", "features", "familiar_distance", "provenance", "ambiguous_views"});
   TrackModel model;
   for (const JsonView& label : h.At("labels").Elements()) {
@@ -327,7 +344,7 @@ TrackModel TrackModel::FromBytes(std::string bytes, const std::string& path) {
   if (n == 0 || n > bytes.size() / (3 * 4 + 8 * kRecordValues)) throw FileError(path, "corrupt model (sample count)");
   model.samples.reserve(n);
   for (uint64_t i = 0; i < n; ++i) model.samples.push_back(GetRecord(in, path, int(model.labels.size())));
-  model.classifier = Classifier::Read(in, path);
+  model.classifier = Classifier::Read(in, path, version);
   if (model.classifier.size() != long(n) || model.classifier.dimension() != model.features.dimension())
     throw FileError(path, "corrupt model (the classifier does not match its samples)");
   for (long i = 0; i < long(n); ++i)
@@ -335,12 +352,69 @@ TrackModel TrackModel::FromBytes(std::string bytes, const std::string& path) {
   return model;
 }
 
+namespace {
+
+// What a database sample contributes besides its feature; false if the
+// manifest does not know its label or view.
+bool DatabaseRecord(const HandRig& rig, const DatabaseManifest& m, const std::vector<int>& label_of, const Sample& s,
+                    SampleRecord* record) {
+  if (s.params.label < 0 || s.params.label >= int(label_of.size()) || s.params.view < 0) return false;
+  record->label = label_of[s.params.label];
+  record->view = s.params.view;
+  const Camera camera = SampleCamera(rig, s.params, m.width);
+  record->pose_in_camera = ReexpressPose(s.params.pose, camera.cam_from_world);
+  record->has_pose = true;
+  const glm::dvec2 wrist = camera.Project(s.params.pose.translation_m);
+  record->wrist_u = wrist.x;
+  record->wrist_v = wrist.y;
+  record->focal_px = camera.intrinsics.fy;
+  return true;
+}
+
+// Streaming's first pass: the raw features of `want` samples evenly spread
+// over the database (the rows Classifier::Train would fit its PCA on; only
+// their images are inflated), and the builder's projection fitted on them.
+void FitProjectionOnDatabase(const DatabaseReader& reader, long want, ModelBuilder* builder) {
+  const DatabaseManifest& m = reader.manifest();
+  std::vector<long> picks;
+  for (long i = 0; i < want; ++i) picks.push_back(long(double(i) * m.samples / want));
+  picks.erase(std::unique(picks.begin(), picks.end()), picks.end());
+  std::vector<std::vector<float>> rows;
+  size_t next = 0;
+  long start = 0;
+  for (size_t c = 0; c < m.chunks.size() && next < picks.size(); ++c) {
+    const long end = start + m.chunks[c].count;
+    if (picks[next] < end) {
+      std::vector<char> chosen(size_t(m.chunks[c].count), 0);
+      for (size_t k = next; k < picks.size() && picks[k] < end; ++k) chosen[size_t(picks[k] - start)] = 1;
+      const std::vector<Sample> samples = reader.ReadChunk(c, true, [&](long k) { return chosen[size_t(k)] != 0; });
+      for (; next < picks.size() && picks[next] < end; ++next) {
+        const Sample& s = samples[size_t(picks[next] - start)];
+        SampleRecord record;
+        std::vector<float> f = builder->RawFeature(s.grey, s.mask, &record);
+        if (!f.empty()) rows.push_back(std::move(f));
+      }
+    }
+    start = end;
+  }
+  if (rows.empty()) return;
+  FeatureMatrix sample(long(rows.size()), long(rows[0].size()));
+  for (size_t i = 0; i < rows.size(); ++i) std::memcpy(sample.row(long(i)).data(), rows[i].data(), sizeof(float) * sample.cols());
+  builder->FitProjection(sample);
+}
+
+}  // namespace
+
 Json AddDatabase(const HandRig& rig, const std::string& db_dir, ModelBuilder* builder,
                  const std::function<void(long done, long total)>& progress) {
   const DatabaseReader reader(db_dir);
   const DatabaseManifest& m = reader.manifest();
   std::vector<int> label_of;
   for (const std::string& label : m.labels) label_of.push_back(builder->LabelIndex(label));
+  const ClassifierOptions& classifier = builder->options().classifier;
+  if (builder->options().stream && !builder->projected() && classifier.project_dims > 0 &&
+      m.samples > Classifier::ProjectionSamples(classifier))
+    FitProjectionOnDatabase(reader, Classifier::ProjectionSamples(classifier), builder);
   long done_before = 0;
   for (size_t c = 0; c < m.chunks.size(); ++c) {
     const std::vector<Sample> samples = reader.ReadChunk(c);
@@ -348,19 +422,10 @@ Json AddDatabase(const HandRig& rig, const std::string& db_dir, ModelBuilder* bu
         long(samples.size()),
         [&](long i, Image8* grey, Image8* mask, SampleRecord* record) {
           const Sample& s = samples[i];
-          if (s.params.label < 0 || s.params.label >= int(label_of.size()) || s.params.view < 0)
+          if (!DatabaseRecord(rig, m, label_of, s, record))
             throw FileError(db_dir, "a sample's label or view is not in the manifest");
           *grey = s.grey;
           *mask = s.mask;
-          record->label = label_of[s.params.label];
-          record->view = s.params.view;
-          const Camera camera = SampleCamera(rig, s.params, m.width);
-          record->pose_in_camera = ReexpressPose(s.params.pose, camera.cam_from_world);
-          record->has_pose = true;
-          const glm::dvec2 wrist = camera.Project(s.params.pose.translation_m);
-          record->wrist_u = wrist.x;
-          record->wrist_v = wrist.y;
-          record->focal_px = camera.intrinsics.fy;
           return true;
         },
         [&](long done) {

@@ -8,7 +8,8 @@
 // model.bin, little-endian: "SLTRKMDL", uint32 version (kModelVersion),
 // uint64 n, n bytes of JSON (labels, feature options, samples' records,
 // ambiguous views, thresholds, provenance), the classifier's bytes, and a
-// CRC-32 of everything before it.
+// CRC-32 of everything before it. Version 2 adds the HNSW options and graph
+// to the classifier's bytes; version 1 files are still read.
 #pragma once
 
 #include <cstdint>
@@ -28,7 +29,7 @@
 
 namespace sleight {
 
-inline constexpr uint32_t kModelVersion = 1;
+inline constexpr uint32_t kModelVersion = 2;
 
 // What a training sample contributes besides its feature.
 struct SampleRecord {
@@ -73,6 +74,11 @@ struct TrainOptions {
   // training samples' distances to their nearest other sample.
   double familiar_factor = 2.0;
   int threads = 0;  // feature extraction (0: one per core)
+  // A database larger than the projection's sample (with project_dims > 0)
+  // streams (issue #17): the PCA is fitted on an evenly spread sample of it
+  // first, and every feature is projected as it is read, so only projected
+  // features are held. False keeps the raw features (ModelBuilder::features()).
+  bool stream = true;
   void Check() const;
 };
 
@@ -90,7 +96,17 @@ class ModelBuilder {
   long AddMany(long count, const SampleMaker& make, const std::function<void(long done)>& progress = nullptr);
   long size() const { return long(records_.size()); }
   const std::vector<SampleRecord>& records() const { return records_; }
+  // Raw features, or projected ones once FitProjection was called.
   const std::vector<std::vector<float>>& features() const { return features_; }
+  // From now on (and for the features already added) features are held
+  // projected; `sample` holds raw features (rows) the PCA is fitted on.
+  void FitProjection(const FeatureMatrix& sample);
+  bool projected() const { return !projection_.empty(); }
+  const Projection& projection() const { return projection_; }
+  const TrainOptions& options() const { return options_; }
+  // The raw feature of a sample image (empty if the mask holds no hand), and
+  // its region's circle and ellipse in `record`.
+  std::vector<float> RawFeature(const Image8& grey, const Image8& mask, SampleRecord* record) const;
   const std::vector<std::string>& labels() const { return labels_; }
   TrackModel Finish(Json provenance);
 
@@ -99,6 +115,8 @@ class ModelBuilder {
   std::vector<std::string> labels_;
   std::vector<SampleRecord> records_;
   std::vector<std::vector<float>> features_;
+  Projection projection_;
+  int raw_dimension_ = 0;
 };
 
 // Adds every sample of a database folder (sleight synth); returns the
