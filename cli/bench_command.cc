@@ -10,6 +10,7 @@
 #ifdef SLEIGHT_HAVE_BENCH
 #include "bench/fit_bench.h"
 #include "bench/render_bench.h"
+#include "bench/scale_bench.h"
 #include "bench/synth_bench.h"
 #include "bench/track_bench.h"
 #include "track/tracker.h"
@@ -25,12 +26,14 @@ int RunBench(int argc, char** argv) {
 #else
   CLI::App app("Measure speed. Targets: render (renders a second), fit (seconds a photo, with "
                "the accuracy on rendered photos of known truth), synth (database samples a second), track "
-               "(frames a second on 640x480 video; the classifiers compared at several database sizes).",
+               "(frames a second on 640x480 video; the classifiers compared at several database sizes), train "
+               "(time and peak memory of training on a database), index (exact, tree and hnsw on the same "
+               "projected features at several sizes: accuracy, queries/s, build time, memory).",
                "sleight bench");
   std::string target;
   bool json = false;
   RenderBenchOptions options;
-  app.add_option("target", target, "What to measure: render, fit, synth or track")->required();
+  app.add_option("target", target, "What to measure: render, fit, synth, track, train or index")->required();
   TrackBenchOptions track_options;
   std::string track_sizes = "3600,36000";
   bool speed_only = false;
@@ -42,7 +45,16 @@ int RunBench(int argc, char** argv) {
   FitBenchOptions fit_options;
   long synth_samples = 8000;
   int synth_size = 128;
-  app.add_option("--samples", synth_samples, "synth: samples to generate")->capture_default_str();
+  app.add_option("--samples", synth_samples, "synth: samples to generate; train: the database's (default 36000)")
+      ->capture_default_str();
+  TrainBenchOptions train_options;
+  IndexBenchOptions index_options;
+  std::string database, search_candidates = "16,32,64";
+  app.add_option("--database", database, "train, index: an existing database folder instead of rendering one");
+  app.add_option("--method", train_options.classifier.method, "train: the classifier (nearest, tree or hnsw)")
+      ->capture_default_str();
+  app.add_option("--search-candidates", search_candidates, "index: hnsw candidate lists to measure")
+      ->capture_default_str();
   app.add_option("--size", synth_size, "synth: image size")->capture_default_str();
   app.add_option("--photos", fit_options.photos, "fit: how many rendered photos")->capture_default_str();
   app.add_flag("--json", json, "Print a JSON list of records");
@@ -97,6 +109,56 @@ int RunBench(int argc, char** argv) {
                     c.view_accuracy, c.queries_per_s, c.candidates, c.leaves, c.train_s);
       return 0;
     }
+    if (target == "train") {
+      if (app.count("--samples")) train_options.samples = synth_samples;
+      train_options.database = database;
+      train_options.threads = options.max_threads;
+      const TrainBenchResult r =
+          RunTrainBench(train_options, [&](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); });
+      if (json) {
+        std::printf("%s\n", Json{{"samples", r.samples}, {"method", train_options.classifier.method},
+                                 {"synth_s", r.synth_s}, {"train_s", r.train_s}, {"write_s", r.write_s},
+                                 {"peak_rss_mb", std::round(r.peak_rss_bytes / 1e6)},
+                                 {"model_mb", std::round(r.model_bytes / 1e6)},
+                                 {"index_mb", std::round(r.index_bytes / 1e6)}}.dump(2).c_str());
+      } else {
+        std::printf("train %s on %ld samples: %.1f s (writing %.1f s), peak memory %.0f MB, model file %.0f MB, "
+                    "index %.0f MB in memory; %s\n",
+                    train_options.classifier.method.c_str(), r.samples, r.train_s, r.write_s, r.peak_rss_bytes / 1e6,
+                    r.model_bytes / 1e6, r.index_bytes / 1e6, r.summary.c_str());
+      }
+      return 0;
+    }
+    if (target == "index") {
+      if (app.count("--sizes")) {
+        index_options.sizes.clear();
+        for (double v : ParseNumberList(track_sizes, "--sizes")) index_options.sizes.push_back(long(v));
+      }
+      index_options.database = database;
+      if (app.count("--test-samples")) index_options.test_samples = track_options.test_samples;
+      index_options.search_candidates.clear();
+      for (double v : ParseNumberList(search_candidates, "--search-candidates"))
+        index_options.search_candidates.push_back(int(v));
+      const IndexBenchResult r =
+          RunIndexBench(index_options, [&](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); });
+      Json rows = Json::array();
+      for (const IndexRow& c : r.rows)
+        rows.push_back({{"name", c.name}, {"database", c.database}, {"accuracy", c.accuracy},
+                        {"view_accuracy", c.view_accuracy}, {"same_as_exact", c.same_as_exact},
+                        {"queries_per_s", std::round(c.queries_per_s)}, {"candidates", std::round(c.candidates)},
+                        {"build_s", c.build_s}, {"memory_mb", std::round(c.memory_bytes / 1e6)}});
+      if (json) {
+        std::printf("%s\n", Json{{"rows", rows}, {"peak_rss_mb", std::round(r.peak_rss_bytes / 1e6)}}.dump(2).c_str());
+        return 0;
+      }
+      std::printf("%-40s %8s %8s %6s %6s %10s %10s %8s %8s\n", "index (PCA 128, one thread)", "database", "accuracy",
+                  "view", "same", "queries/s", "distances", "build s", "MB");
+      for (const IndexRow& c : r.rows)
+        std::printf("%-40s %8ld %8.3f %6.3f %6.3f %10.0f %10.0f %8.1f %8.0f\n", c.name.c_str(), c.database, c.accuracy,
+                    c.view_accuracy, c.same_as_exact, c.queries_per_s, c.candidates, c.build_s, c.memory_bytes / 1e6);
+      std::printf("peak memory %.0f MB\n", r.peak_rss_bytes / 1e6);
+      return 0;
+    }
     if (target == "synth") {
       // Both paths in one run, so that their ratio is free of the machine's noise.
       const SynthBenchResult r = RunSynthBench(synth_samples, synth_size, options.max_threads);
@@ -139,7 +201,7 @@ int RunBench(int argc, char** argv) {
       }
       return 0;
     }
-    if (target != "render") throw OptionError("bench: unknown target '" + target + "' (render, fit, synth, track)");
+    if (target != "render") throw OptionError("bench: unknown target '" + target + "' (render, fit, synth, track, train, index)");
     const auto records = RunRenderBench(options);
     if (json) {
       Json list = Json::array();

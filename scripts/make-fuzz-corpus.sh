@@ -26,6 +26,8 @@ quiet "$bin" train "$tmp/db3" --out "$tmp/grid6.bin" --features silhouette+grid 
 quiet "$bin" train "$tmp/db" --out "$tmp/tree.bin" --features silhouette --project 3 --method tree \
   --subspace-dims 1 --search-leaves 2
 quiet "$bin" train "$tmp/db1" --out "$tmp/plain.bin" --features silhouette --project 0
+# The HNSW graph (model version 2); the version-1 seeds (seed-v1-*) stay as they are.
+quiet "$bin" train "$tmp/db3" --out "$tmp/hnsw.bin" --features silhouette --project 2 --method hnsw --hnsw-links 4
 quiet "$bin" synth sequence --word ab --profile "$tmp/profile" --out "$tmp/ab.mp4" --truth "$tmp/truth.json" \
   --labels "$tmp/labels.txt" --size 160,120 --hold 3 --transition 2 --lead 1
 quiet "$bin" track "$tmp/ab.mp4" --profile "$tmp/profile" --model "$tmp/tree.bin" --out "$tmp/track.json"
@@ -78,7 +80,7 @@ def classifier_part(model):
     (count,) = struct.unpack_from("<Q", model, at)
     return model[at + 8 + count * (12 + 8 * 37):-4]
 
-for name in ("nearest", "tree", "plain", "grid6"):
+for name in ("nearest", "tree", "plain", "grid6", "hnsw"):
     model = open(f"{tmp}/{name}.bin", "rb").read()
     put("track/fuzz_corpus/model", f"seed-{name}.bin", model)
     put("track/fuzz_corpus/classifier", f"seed-{name}.bin", classifier_part(model))

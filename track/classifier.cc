@@ -177,7 +177,7 @@ class Classifier::Graph {
 
   // FileError naming `source` unless the stored graph is one hnswlib can
   // search safely over `samples`.
-  static std::shared_ptr<const Graph> Read(std::istream& in, const std::string& source, const FeatureMatrix& samples,
+  static std::shared_ptr<Graph> Read(std::istream& in, const std::string& source, const FeatureMatrix& samples,
                                            const ClassifierOptions& o) {
     auto corrupt = [&](const std::string& what) { return FileError(source, "corrupt classifier (" + what + ")"); };
     const long n = samples.rows();
@@ -255,11 +255,15 @@ class Classifier::Graph {
     h.maxlevel_ = top;
   }
 
+ public:
+  void SetSearchCandidates(int candidates) { index_->setEf(size_t(candidates)); }
+
+ private:
   hnswlib::L2Space space_;
   std::unique_ptr<hnswlib::HierarchicalNSW<float>> index_;
 };
 
-std::vector<float> Projection::Apply(const float* feature) const {
+std::vector<float> FeatureProjection::Apply(const float* feature) const {
   const VectorXf f = Eigen::Map<const VectorXf>(feature, mean.size());
   const VectorXf p = basis.transpose() * (f - mean);
   return std::vector<float>(p.data(), p.data() + p.size());
@@ -417,9 +421,9 @@ long Classifier::ProjectionSamples(const ClassifierOptions& options) {
   return std::max(options.fit_samples, 4 * options.project_dims);
 }
 
-Projection Classifier::FitProjection(const FeatureMatrix& sample, const ClassifierOptions& options) {
+FeatureProjection Classifier::FitProjection(const FeatureMatrix& sample, const ClassifierOptions& options) {
   options.Check();
-  Projection p;
+  FeatureProjection p;
   if (options.project_dims <= 0 || options.project_dims >= sample.cols() || sample.rows() == 0) return p;
   MatrixXf x = sample;
   p.mean = x.colwise().mean().transpose();
@@ -434,7 +438,7 @@ Classifier Classifier::Train(const FeatureMatrix& features, const std::vector<in
   if (features.rows() == 0) throw OptionError("train: no samples");
   SLEIGHT_ASSERT(long(labels.size()) == features.rows(), "one label per sample");
   const auto start = std::chrono::steady_clock::now();
-  Projection projection;
+  FeatureProjection projection;
   FeatureMatrix projected;
   if (options.project_dims > 0 && options.project_dims < features.cols()) {
     std::vector<int> all(features.rows());
@@ -452,7 +456,7 @@ Classifier Classifier::Train(const FeatureMatrix& features, const std::vector<in
   return c;
 }
 
-Classifier Classifier::TrainProjected(int dimension, Projection projection, FeatureMatrix projected,
+Classifier Classifier::TrainProjected(int dimension, FeatureProjection projection, FeatureMatrix projected,
                                       const std::vector<int>& labels, const ClassifierOptions& options) {
   options.Check();
   if (projected.rows() == 0) throw OptionError("train: no samples");
@@ -475,7 +479,7 @@ Classifier Classifier::TrainProjected(int dimension, Projection projection, Feat
     std::iota(all.begin(), all.end(), 0);
     c.Build(all, 0);
   } else if (options.method == "hnsw") {
-    c.graph_ = std::make_shared<const Graph>(c.samples_, options);
+    c.graph_ = std::make_shared<Graph>(c.samples_, options);
   }
   c.summary_.samples = long(c.samples_.rows());
   c.summary_.dimension = c.dimension_;
@@ -483,6 +487,14 @@ Classifier Classifier::TrainProjected(int dimension, Projection projection, Feat
   c.summary_.nodes = int(c.nodes_.size());
   c.summary_.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return c;
+}
+
+void Classifier::SetSearchCandidates(int candidates) {
+  ClassifierOptions o = options_;
+  o.hnsw_search_candidates = candidates;
+  o.Check();
+  options_ = o;
+  if (graph_) graph_->SetSearchCandidates(candidates);
 }
 
 long Classifier::MemoryBytes() const {

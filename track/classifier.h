@@ -76,7 +76,7 @@ struct ClassifierSummary {
 
 // The global PCA (ClassifierOptions::project_dims): a feature f of D values
 // becomes basis^T (f - mean). Empty: none (the features are used as they are).
-struct Projection {
+struct FeatureProjection {
   Eigen::VectorXf mean;    // D
   Eigen::MatrixXf basis;   // D x project_dims, orthonormal columns
   bool empty() const { return basis.size() == 0; }
@@ -96,8 +96,8 @@ class Classifier {
   // raw features of a large database are never held at once. Train is
   // FitProjection on its evenly spread rows, then TrainProjected.
   static long ProjectionSamples(const ClassifierOptions& options);
-  static Projection FitProjection(const FeatureMatrix& sample, const ClassifierOptions& options);
-  static Classifier TrainProjected(int dimension, Projection projection, FeatureMatrix projected,
+  static FeatureProjection FitProjection(const FeatureMatrix& sample, const ClassifierOptions& options);
+  static Classifier TrainProjected(int dimension, FeatureProjection projection, FeatureMatrix projected,
                                    const std::vector<int>& labels, const ClassifierOptions& options);
 
   // `dimension()` values; `exclude` a training sample to leave out (the
@@ -110,6 +110,10 @@ class Classifier {
   Prediction PredictSample(long i) const { return PredictProjected(samples_.row(i).data(), i); }
 
   int projected_dimension() const { return int(samples_.cols()); }
+  // "hnsw": the search's candidate list, changed without rebuilding the
+  // graph (copies share the graph, and so this setting); not while another
+  // thread queries.
+  void SetSearchCandidates(int candidates);
   // Bytes held for queries: samples, projection, tree or graph.
   long MemoryBytes() const;
 
@@ -150,7 +154,7 @@ class Classifier {
   Eigen::VectorXf norms2_;           // squared norm of each sample
   std::vector<int> labels_;
   std::vector<Node> nodes_;          // nodes_[0] is the root
-  std::shared_ptr<const Graph> graph_;  // "hnsw" only; read-only once built, shared by copies
+  std::shared_ptr<Graph> graph_;  // "hnsw" only; read-only once built, shared by copies
 };
 
 }  // namespace sleight

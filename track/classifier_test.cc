@@ -90,7 +90,7 @@ TEST(Classifier, SoftenedTreeSharesSamples) {
 
 TEST(Classifier, SavesAndLoads) {
   const Data train = Clusters(5, 30, 40, testing::kTestSeed);
-  for (const char* method : {"tree", "nearest"}) {
+  for (const char* method : {"tree", "nearest", "hnsw"}) {
     ClassifierOptions options;
     options.method = method;
     options.project_dims = 12;
@@ -112,6 +112,99 @@ TEST(Classifier, SavesAndLoads) {
       std::stringstream part(all.substr(0, cut));
       EXPECT_THROW(Classifier::Read(part, "mem"), FileError) << method << " cut at " << cut;
     }
+  }
+}
+
+TEST(Classifier, HnswFindsTheExactNeighbourAndGivesTheSameBytes) {
+  const Data train = Clusters(6, 150, 32, testing::kTestSeed);
+  const Data test = Clusters(6, 20, 32, testing::kTestSeed + 1);
+  ClassifierOptions options;
+  options.project_dims = 16;
+  const Classifier exact = Classifier::Train(train.x, train.labels, options);
+  options.method = "hnsw";
+  const Classifier hnsw = Classifier::Train(train.x, train.labels, options);
+  int same = 0;
+  for (long i = 0; i < test.x.rows(); ++i) {
+    const Prediction a = exact.Predict(test.x.row(i).data()), b = hnsw.Predict(test.x.row(i).data());
+    same += a.sample == b.sample;
+    EXPECT_LT(b.candidates, train.x.rows());
+  }
+  EXPECT_GE(same, 0.95 * test.x.rows());
+  EXPECT_GE(Accuracy(hnsw, test), Accuracy(exact, test) - 0.02);
+  // Left out, a training sample is not its own neighbour.
+  EXPECT_NE(hnsw.PredictSample(5).sample, 5);
+  // One thread, a seed: the same samples give the same graph.
+  std::stringstream one, two;
+  hnsw.Write(one);
+  Classifier::Train(train.x, train.labels, options).Write(two);
+  EXPECT_EQ(one.str(), two.str());
+}
+
+TEST(Classifier, StreamedTrainingIsTrainOnProjectedFeatures) {
+  const Data train = Clusters(5, 40, 30, testing::kTestSeed);
+  ClassifierOptions options;
+  options.project_dims = 8;
+  options.fit_samples = 50;
+  const Classifier whole = Classifier::Train(train.x, train.labels, options);
+  // The rows Train fits its PCA on: ProjectionSamples of them, evenly spread.
+  const long want = Classifier::ProjectionSamples(options);
+  FeatureMatrix sample(want, train.x.cols());
+  for (long i = 0; i < want; ++i) sample.row(i) = train.x.row(long(double(i) * train.x.rows() / want));
+  const FeatureProjection projection = Classifier::FitProjection(sample, options);
+  FeatureMatrix projected(train.x.rows(), 8);
+  for (long i = 0; i < train.x.rows(); ++i) {
+    const std::vector<float> p = projection.Apply(train.x.row(i).data());
+    projected.row(i) = Eigen::Map<const Eigen::RowVectorXf>(p.data(), 8);
+  }
+  const Classifier streamed = Classifier::TrainProjected(30, projection, projected, train.labels, options);
+  EXPECT_EQ(streamed.projected_dimension(), 8);
+  for (long i = 0; i < train.x.rows(); i += 3) {
+    EXPECT_EQ(streamed.Predict(train.x.row(i).data(), i).sample, whole.Predict(train.x.row(i).data(), i).sample);
+    EXPECT_EQ(streamed.PredictSample(i).sample, whole.Predict(train.x.row(i).data(), i).sample);
+  }
+}
+
+TEST(Classifier, EveryDamagedGraphIsAFileErrorOrStillSearchable) {
+  // hnswlib trusts its structures: the graph is checked in full when read.
+  // Every byte of the stored graph changed, and every cut, gives an error
+  // naming the source, or a classifier whose queries find a sample.
+  const Data train = Clusters(3, 30, 8, testing::kTestSeed);
+  ClassifierOptions options;
+  options.method = "hnsw";
+  options.project_dims = 0;
+  options.hnsw_links = 4;
+  std::stringstream bytes, plain;
+  Classifier::Train(train.x, train.labels, options).Write(bytes);
+  const std::string all = bytes.str();
+  // The graph ends the bytes: its size is the difference from the same
+  // classifier without one ("nearest" is three letters longer than "hnsw").
+  options.method = "nearest";
+  Classifier::Train(train.x, train.labels, options).Write(plain);
+  const size_t graph = all.size() - plain.str().size() + 3 + 4;  // and its flag
+  ASSERT_GT(graph, 4 * 90u);
+  int errors = 0, read = 0;
+  for (size_t at = all.size() - graph; at < all.size(); ++at)
+    for (int change : {0, 1, 2}) {
+      std::string damaged = all;
+      damaged[at] = change == 0 ? char(0) : change == 1 ? char(0xff) : char(damaged[at] ^ 1);
+      if (damaged == all) continue;
+      std::stringstream in(damaged);
+      try {
+        const Classifier c = Classifier::Read(in, "mem");
+        const Prediction p = c.Predict(train.x.row(0).data());
+        EXPECT_GE(p.sample, 0);
+        EXPECT_LT(p.sample, c.size());
+        ++read;
+      } catch (const FileError& e) {
+        EXPECT_NE(std::string(e.what()).find("mem"), std::string::npos);
+        ++errors;
+      }
+    }
+  EXPECT_GT(errors, 0);
+  EXPECT_GT(read, 0);
+  for (size_t cut = all.size() - graph; cut < all.size(); cut += 5) {
+    std::stringstream part(all.substr(0, cut));
+    EXPECT_THROW(Classifier::Read(part, "mem"), FileError) << "cut at " << cut;
   }
 }
 

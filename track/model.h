@@ -102,7 +102,7 @@ class ModelBuilder {
   // projected; `sample` holds raw features (rows) the PCA is fitted on.
   void FitProjection(const FeatureMatrix& sample);
   bool projected() const { return !projection_.empty(); }
-  const Projection& projection() const { return projection_; }
+  const FeatureProjection& projection() const { return projection_; }
   const TrainOptions& options() const { return options_; }
   // The raw feature of a sample image (empty if the mask holds no hand), and
   // its region's circle and ellipse in `record`.
@@ -115,7 +115,7 @@ class ModelBuilder {
   std::vector<std::string> labels_;
   std::vector<SampleRecord> records_;
   std::vector<std::vector<float>> features_;
-  Projection projection_;
+  FeatureProjection projection_;
   int raw_dimension_ = 0;
 };
 

@@ -2,6 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <cstring>
+
+#include "fit/user_profile.h"
+#include "models/rig_loader.h"
+#include "synth/database.h"
+#include "synth/generator.h"
 #include "tests/support/test_support.h"
 #include "util/atomic_file.h"
 #include "util/error.h"
@@ -99,6 +105,95 @@ TEST(TrackModel, HeaderLabelsAreUniqueAndTheSameBytesComeBack) {
   model.Write(dir + "/twice.bin");
   EXPECT_NE(testing::ErrorOf([&] { TrackModel::Read(dir + "/twice.bin"); }).find("the label 'a' is listed twice"),
             std::string::npos);
+}
+
+// The bytes a version-1 writer made of the same model: version 1 in the
+// magic's and the header's field, the classifier's options text without the
+// three HNSW values, no graph flag; the CRC again.
+std::string AsVersion1(std::string bytes) {
+  bytes.resize(bytes.size() - 4);
+  const uint32_t one = 1;
+  std::memcpy(&bytes[8], &one, 4);
+  const size_t version = bytes.find("\"version\":2");
+  EXPECT_NE(version, std::string::npos);
+  bytes[version + 10] = '1';
+  uint64_t header = 0, count = 0;
+  std::memcpy(&header, &bytes[12], 8);
+  std::memcpy(&count, &bytes[20 + header], 8);
+  const size_t at = 20 + header + 8 + count * (12 + 8 * 37);  // the classifier's options text
+  uint32_t text_size = 0;
+  std::memcpy(&text_size, &bytes[at], 4);
+  std::string text = bytes.substr(at + 4, text_size);
+  for (int k = 0; k < 3; ++k) text.resize(text.rfind(' '));
+  const uint32_t new_size = uint32_t(text.size());
+  bytes = bytes.substr(0, at) + std::string(reinterpret_cast<const char*>(&new_size), 4) + text +
+          bytes.substr(at + 4 + text_size);
+  bytes.resize(bytes.size() - 4);  // the graph flag (0)
+  const uint32_t crc = Crc32(bytes);
+  return bytes + std::string(reinterpret_cast<const char*>(&crc), 4);
+}
+
+TEST(TrackModel, Version1ModelsAreStillRead) {
+  TrainOptions options;
+  options.classifier.project_dims = 0;
+  const std::string dir = testing::TempDir("model");
+  TwoSampleModel(options).Write(dir + "/v2.bin");
+  const TrackModel v2 = TrackModel::Read(dir + "/v2.bin");
+  const TrackModel v1 = TrackModel::FromBytes(AsVersion1(ReadFileBytes(dir + "/v2.bin")), "v1.bin");
+  EXPECT_EQ(v1.labels, v2.labels);
+  EXPECT_EQ(v1.classifier.options().method, "nearest");
+  const std::vector<float> query(v1.features.dimension(), 0.5f);
+  EXPECT_EQ(v1.classifier.Predict(query).sample, v2.classifier.Predict(query).sample);
+  // A version this build does not know names the versions it reads.
+  std::string v9 = ReadFileBytes(dir + "/v2.bin");
+  v9[8] = 9;
+  EXPECT_NE(testing::ErrorOf([&] { TrackModel::FromBytes(v9, "v9.bin"); }).find("v9.bin: a model of version 9"),
+            std::string::npos);
+}
+
+TEST(TrackModel, DatabaseTrainingStreamsProjectedFeatures) {
+  // Issue #17: a database larger than the PCA's sample is read twice, the
+  // sample's raw features for the PCA first, then every feature projected
+  // as it is read; the model is the one training on raw features gives.
+  const HandRig rig = LoadDefaultRig(Side::kRight);
+  SynthOptions synth;
+  synth.letters = {"a", "b", "5"};
+  synth.views = 3;
+  synth.per_view = 8;  // 72 samples
+  synth.size = 64;
+  synth.chunk_size = 16;
+  synth.seed = testing::kTestSeed;
+  const std::string dir = testing::TempDir("model-stream");
+  GenerateDatabase(rig, SyntheticProfile(Side::kRight, 1), PoseLibrary::Builtin(), synth, dir + "/db");
+  TrainOptions options;
+  options.classifier.project_dims = 8;
+  options.classifier.fit_samples = 50;
+  ModelBuilder streamed(options);
+  AddDatabase(rig, dir + "/db", &streamed);
+  ASSERT_TRUE(streamed.projected());
+  ASSERT_EQ(streamed.size(), 72);
+  EXPECT_EQ(streamed.features()[0].size(), 8u);
+  options.stream = false;
+  ModelBuilder raw(options);
+  AddDatabase(rig, dir + "/db", &raw);
+  EXPECT_FALSE(raw.projected());
+  EXPECT_EQ(raw.features()[0].size(), size_t(options.features.dimension()));
+  const TrackModel a = streamed.Finish(Json::object()), b = raw.Finish(Json::object());
+  EXPECT_EQ(a.classifier.projected_dimension(), 8);
+  EXPECT_EQ(a.classifier.dimension(), b.classifier.dimension());
+  int same = 0;
+  for (long i = 0; i < 72; ++i) same += a.classifier.PredictSample(i).sample == b.classifier.PredictSample(i).sample;
+  EXPECT_GE(same, 70);
+  EXPECT_NEAR(a.familiar_distance, b.familiar_distance, 1e-3 * b.familiar_distance);
+  // With the HNSW index the model writes and reads back with its graph.
+  options.stream = true;
+  options.classifier.method = "hnsw";
+  ModelBuilder hnsw(options);
+  AddDatabase(rig, dir + "/db", &hnsw);
+  hnsw.Finish(Json::object()).Write(dir + "/hnsw.bin");
+  const TrackModel back = TrackModel::Read(dir + "/hnsw.bin");
+  EXPECT_EQ(back.classifier.options().method, "hnsw");
+  EXPECT_EQ(back.classifier.PredictSample(3).sample, a.classifier.PredictSample(3).sample);
 }
 
 }  // namespace

@@ -1,0 +1,229 @@
+#include "bench/scale_bench.h"
+
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <opencv2/core/utility.hpp>
+
+#include "fit/user_profile.h"
+#include "models/rig_loader.h"
+#include "synth/database.h"
+#include "synth/generator.h"
+#include "track/model.h"
+#include "util/error.h"
+
+namespace sleight {
+namespace fs = std::filesystem;
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double SecondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// A temporary folder removed when it goes out of scope.
+struct Scratch {
+  std::string path = (fs::temp_directory_path() / ("sleight-bench-scale-" + std::to_string(::getpid()))).string();
+  Scratch() { fs::remove_all(path); fs::create_directories(path); }
+  ~Scratch() { std::error_code ec; fs::remove_all(path, ec); }
+  std::string operator/(const std::string& name) const { return path + "/" + name; }
+};
+
+// A database of about `samples` samples (24 letters x 15 views x per view).
+double RenderDatabase(const HandRig& rig, long samples, uint64_t seed, const std::string& dir) {
+  SynthOptions synth;
+  synth.per_view = int(std::max(1L, (samples + 359) / 360));
+  synth.seed = seed;
+  const auto start = Clock::now();
+  GenerateDatabase(rig, SyntheticProfile(Side::kRight, 1), PoseLibrary::Builtin(), synth, dir);
+  return SecondsSince(start);
+}
+
+FeatureMatrix RowsOf(const std::vector<std::vector<float>>& f) {
+  FeatureMatrix m(long(f.size()), long(f[0].size()));
+  for (size_t i = 0; i < f.size(); ++i) std::memcpy(m.row(long(i)).data(), f[i].data(), sizeof(float) * m.cols());
+  return m;
+}
+
+struct IndexConfig {
+  std::string name;
+  ClassifierOptions options;
+};
+
+std::vector<IndexConfig> IndexConfigs() {
+  ClassifierOptions exact;  // the default: exact nearest neighbour after PCA 128
+  ClassifierOptions tree = ClassifierOptions::Paper();
+  tree.project_dims = exact.project_dims;
+  ClassifierOptions centred = tree;
+  centred.centre_subspaces = true;
+  centred.search_leaves = 4;
+  ClassifierOptions hnsw;
+  hnsw.method = "hnsw";
+  return {{"exact (default)", exact},
+          {"tree (paper: 16-D, residual 0.1)", tree},
+          {"tree, centred, 4 leaves", centred},
+          {"hnsw", hnsw}};
+}
+
+}  // namespace
+
+void ResetPeakMemory() {
+  std::ofstream clear("/proc/self/clear_refs");
+  if (clear) clear << "5";
+}
+
+long PeakMemoryBytes() {
+  std::ifstream status("/proc/self/status");
+  for (std::string line; std::getline(status, line);)
+    if (line.rfind("VmHWM:", 0) == 0) return std::stol(line.substr(6)) * 1024;
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return long(usage.ru_maxrss) * 1024;
+}
+
+void TrainBenchOptions::Check() const {
+  if (database.empty() && (samples < 360 || samples > 2000000)) throw OptionError("--samples: must be 360..2000000");
+  if (!database.empty() && !fs::is_directory(database)) throw FileError(database, "no such database folder");
+  classifier.Check();
+  if (threads < 0 || threads > 256) throw OptionError("--threads: must be 0..256");
+}
+
+TrainBenchResult RunTrainBench(const TrainBenchOptions& o, const std::function<void(const std::string&)>& log) {
+  o.Check();
+  const HandRig rig = LoadDefaultRig(Side::kRight);
+  const Scratch scratch;
+  TrainBenchResult r;
+  std::string db = o.database;
+  if (db.empty()) {
+    db = scratch / "db";
+    if (log) log("rendering a database of " + std::to_string(o.samples) + " samples");
+    r.synth_s = RenderDatabase(rig, o.samples, 1, db);
+  }
+  TrainOptions train;
+  train.classifier = o.classifier;
+  train.threads = o.threads;
+  if (log) log("training on " + db);
+  ResetPeakMemory();
+  auto start = Clock::now();
+  const TrackModel model = TrainFromDatabase(rig, db, train);
+  r.train_s = SecondsSince(start);
+  start = Clock::now();
+  model.Write(scratch / "model.bin");
+  r.write_s = SecondsSince(start);
+  r.peak_rss_bytes = PeakMemoryBytes();
+  r.samples = model.classifier.size();
+  r.model_bytes = long(fs::file_size(scratch / "model.bin"));
+  r.index_bytes = model.classifier.MemoryBytes();
+  r.summary = model.classifier.summary().ToString();
+  return r;
+}
+
+void IndexBenchOptions::Check() const {
+  if (database.empty()) {
+    if (sizes.empty()) throw OptionError("--sizes: at least one size");
+    for (long s : sizes)
+      if (s < 360 || s > 2000000) throw OptionError("--sizes: each must be 360..2000000");
+  } else if (!fs::is_directory(database)) {
+    throw FileError(database, "no such database folder");
+  }
+  if (test_samples < 360 || test_samples > 1000000) throw OptionError("--test-samples: must be 360..1000000");
+  if (search_candidates.empty()) throw OptionError("--search-candidates: at least one");
+  for (int c : search_candidates)
+    if (c < 1 || c > 4096) throw OptionError("--search-candidates: each must be 1..4096");
+}
+
+IndexBenchResult RunIndexBench(const IndexBenchOptions& o, const std::function<void(const std::string&)>& log) {
+  o.Check();
+  const HandRig rig = LoadDefaultRig(Side::kRight);
+  const Scratch scratch;
+  // One core: OpenCV's own threads would otherwise share the queries' work.
+  const int cv_threads = cv::getNumThreads();
+  cv::setNumThreads(1);
+  struct RestoreThreads {
+    int n;
+    ~RestoreThreads() { cv::setNumThreads(n); }
+  } restore{cv_threads};
+  if (log) log("held-out samples: " + std::to_string(o.test_samples) + " (seed 2)");
+  TrainOptions raw;
+  raw.stream = false;
+  ModelBuilder test(raw);
+  RenderDatabase(rig, o.test_samples, 2, scratch / "test-db");
+  AddDatabase(rig, scratch / "test-db", &test);
+  fs::remove_all(scratch / "test-db");
+  const std::vector<long> sizes = o.database.empty() ? o.sizes : std::vector<long>{0};
+  IndexBenchResult result;
+  ResetPeakMemory();
+  for (long size : sizes) {
+    std::string db = o.database;
+    if (db.empty()) {
+      db = scratch / "train-db";
+      if (log) log("rendering a database of " + std::to_string(size) + " samples (seed 1)");
+      RenderDatabase(rig, size, 1, db);
+    }
+    // The training's own path: features streamed, projected as they are read.
+    ModelBuilder builder{TrainOptions{}};
+    if (log) log("features of " + db);
+    AddDatabase(rig, db, &builder);
+    if (o.database.empty()) fs::remove_all(db);
+    SLEIGHT_ASSERT(builder.projected(), "a database larger than the PCA's sample streams");
+    // The labels are the database's in both builders: the same manifest order.
+    SLEIGHT_ASSERT(builder.labels() == test.labels(), "the held-out samples' labels are the database's");
+    const FeatureMatrix x = RowsOf(builder.features());
+    std::vector<int> labels;
+    for (const SampleRecord& r : builder.records()) labels.push_back(r.label);
+    const int raw_dim = int(builder.projection().mean.size());
+    std::vector<long> exact_nearest;
+    for (const IndexConfig& config : IndexConfigs()) {
+      auto start = Clock::now();
+      Classifier c = Classifier::TrainProjected(raw_dim, builder.projection(), x, labels, config.options);
+      const double build_s = SecondsSince(start);
+      const bool hnsw = config.options.method == "hnsw";
+      for (size_t e = 0; e < (hnsw ? o.search_candidates.size() : 1); ++e) {
+        IndexRow row;
+        row.name = config.name;
+        if (hnsw) {
+          c.SetSearchCandidates(o.search_candidates[e]);
+          row.name += ", " + std::to_string(o.search_candidates[e]) + " candidates";
+        }
+        row.database = x.rows();
+        row.build_s = build_s;
+        row.memory_bytes = c.MemoryBytes();
+        long right = 0, right_view = 0, same = 0;
+        double candidates = 0;
+        const auto& features = test.features();
+        std::vector<long> nearest(features.size());
+        start = Clock::now();
+        for (size_t i = 0; i < features.size(); ++i) {
+          const Prediction p = c.Predict(features[i]);
+          nearest[i] = p.sample;
+          const SampleRecord& truth = test.records()[i];
+          right += p.label == truth.label;
+          right_view += p.label == truth.label && std::abs(builder.records()[p.sample].view - truth.view) <= 1;
+          candidates += double(p.candidates);
+        }
+        row.queries_per_s = features.size() / SecondsSince(start);
+        if (exact_nearest.empty()) exact_nearest = nearest;
+        for (size_t i = 0; i < nearest.size(); ++i) same += nearest[i] == exact_nearest[i];
+        row.accuracy = double(right) / features.size();
+        row.view_accuracy = double(right_view) / features.size();
+        row.same_as_exact = double(same) / features.size();
+        row.candidates = candidates / features.size();
+        result.rows.push_back(row);
+        if (log) {
+          char line[256];
+          std::snprintf(line, sizeof line, "  %-40s acc %.3f view %.3f same %.3f %8.0f q/s %8.0f cand build %.1f s %.0f MB",
+                        row.name.c_str(), row.accuracy, row.view_accuracy, row.same_as_exact, row.queries_per_s,
+                        row.candidates, row.build_s, row.memory_bytes / 1e6);
+          log(line);
+        }
+      }
+    }
+  }
+  result.peak_rss_bytes = PeakMemoryBytes();
+  return result;
+}
+
+}  // namespace sleight
