@@ -49,11 +49,11 @@ FeatureMatrix RowsOf(const std::vector<std::vector<float>>& f) {
 }
 
 struct IndexConfig {
-  std::string name;
+  std::string key, name;
   ClassifierOptions options;
 };
 
-std::vector<IndexConfig> IndexConfigs() {
+std::vector<IndexConfig> IndexConfigs(const std::vector<std::string>& methods) {
   ClassifierOptions exact;  // the default: exact nearest neighbour after PCA 128
   ClassifierOptions tree = ClassifierOptions::Paper();
   tree.project_dims = exact.project_dims;
@@ -62,10 +62,15 @@ std::vector<IndexConfig> IndexConfigs() {
   centred.search_leaves = 4;
   ClassifierOptions hnsw;
   hnsw.method = "hnsw";
-  return {{"exact (default)", exact},
-          {"tree (paper: 16-D, residual 0.1)", tree},
-          {"tree, centred, 4 leaves", centred},
-          {"hnsw", hnsw}};
+  const std::vector<IndexConfig> all{{"exact", "exact (default)", exact},
+                                      {"tree", "tree (paper: 16-D, residual 0.1)", tree},
+                                      {"tree-centred", "tree, centred, 4 leaves", centred},
+                                      {"hnsw", "hnsw", hnsw}};
+  std::vector<IndexConfig> chosen;
+  for (const std::string& m : methods)
+    for (const IndexConfig& c : all)
+      if (c.key == m) chosen.push_back(c);
+  return chosen;
 }
 
 }  // namespace
@@ -133,6 +138,11 @@ void IndexBenchOptions::Check() const {
   if (search_candidates.empty()) throw OptionError("--search-candidates: at least one");
   for (int c : search_candidates)
     if (c < 1 || c > 4096) throw OptionError("--search-candidates: each must be 1..4096");
+  if (methods.empty() || methods[0] != "exact")
+    throw OptionError("--methods: must start with exact (the others are compared with it)");
+  for (const std::string& m : methods)
+    if (m != "exact" && m != "tree" && m != "tree-centred" && m != "hnsw")
+      throw OptionError("--methods: expected exact, tree, tree-centred or hnsw, got '" + m + "'");
 }
 
 IndexBenchResult RunIndexBench(const IndexBenchOptions& o, const std::function<void(const std::string&)>& log) {
@@ -176,7 +186,7 @@ IndexBenchResult RunIndexBench(const IndexBenchOptions& o, const std::function<v
     for (const SampleRecord& r : builder.records()) labels.push_back(r.label);
     const int raw_dim = int(builder.projection().mean.size());
     std::vector<long> exact_nearest;
-    for (const IndexConfig& config : IndexConfigs()) {
+    for (const IndexConfig& config : IndexConfigs(o.methods)) {
       auto start = Clock::now();
       Classifier c = Classifier::TrainProjected(raw_dim, builder.projection(), x, labels, config.options);
       const double build_s = SecondsSince(start);

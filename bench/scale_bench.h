@@ -42,6 +42,9 @@ struct IndexBenchOptions {
   std::string database;            // ... or one existing database instead
   long test_samples = 2400;        // held-out samples (seed 2)
   std::vector<int> search_candidates{16, 32, 64};  // HNSW candidate lists measured
+  // In this order (exact first: the others are compared with it): exact,
+  // tree (the paper's), tree-centred (4 leaves), hnsw.
+  std::vector<std::string> methods{"exact", "tree", "tree-centred", "hnsw"};
   void Check() const;
 };
 

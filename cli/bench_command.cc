@@ -55,6 +55,8 @@ int RunBench(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--search-candidates", search_candidates, "index: hnsw candidate lists to measure")
       ->capture_default_str();
+  std::string methods = "exact,tree,tree-centred,hnsw";
+  app.add_option("--methods", methods, "index: the searches to measure, exact first")->capture_default_str();
   app.add_option("--size", synth_size, "synth: image size")->capture_default_str();
   app.add_option("--photos", fit_options.photos, "fit: how many rendered photos")->capture_default_str();
   app.add_flag("--json", json, "Print a JSON list of records");
@@ -136,6 +138,7 @@ int RunBench(int argc, char** argv) {
       }
       index_options.database = database;
       if (app.count("--test-samples")) index_options.test_samples = track_options.test_samples;
+      index_options.methods = SplitString(methods, ',');
       index_options.search_candidates.clear();
       for (double v : ParseNumberList(search_candidates, "--search-candidates"))
         index_options.search_candidates.push_back(int(v));

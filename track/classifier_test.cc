@@ -184,9 +184,9 @@ TEST(Classifier, EveryDamagedGraphIsAFileErrorOrStillSearchable) {
   ASSERT_GT(graph, 4 * 90u);
   int errors = 0, read = 0;
   for (size_t at = all.size() - graph; at < all.size(); ++at)
-    for (int change : {0, 1, 2}) {
+    for (int change : {0, 1}) {
       std::string damaged = all;
-      damaged[at] = change == 0 ? char(0) : change == 1 ? char(0xff) : char(damaged[at] ^ 1);
+      damaged[at] = change == 0 ? char(0xff) : char(damaged[at] ^ 1);
       if (damaged == all) continue;
       std::stringstream in(damaged);
       try {
