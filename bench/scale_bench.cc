@@ -185,7 +185,7 @@ IndexBenchResult RunIndexBench(const IndexBenchOptions& o, const std::function<v
     std::vector<int> labels;
     for (const SampleRecord& r : builder.records()) labels.push_back(r.label);
     const int raw_dim = int(builder.projection().mean.size());
-    std::vector<long> exact_nearest;
+    std::vector<double> exact_distance;
     for (const IndexConfig& config : IndexConfigs(o.methods)) {
       auto start = Clock::now();
       Classifier c = Classifier::TrainProjected(raw_dim, builder.projection(), x, labels, config.options);
@@ -204,19 +204,21 @@ IndexBenchResult RunIndexBench(const IndexBenchOptions& o, const std::function<v
         long right = 0, right_view = 0, same = 0;
         double candidates = 0;
         const auto& features = test.features();
-        std::vector<long> nearest(features.size());
+        std::vector<double> distance(features.size());
         start = Clock::now();
         for (size_t i = 0; i < features.size(); ++i) {
           const Prediction p = c.Predict(features[i]);
-          nearest[i] = p.sample;
+          distance[i] = p.distance;
           const SampleRecord& truth = test.records()[i];
           right += p.label == truth.label;
           right_view += p.label == truth.label && std::abs(builder.records()[p.sample].view - truth.view) <= 1;
           candidates += double(p.candidates);
         }
         row.queries_per_s = features.size() / SecondsSince(start);
-        if (exact_nearest.empty()) exact_nearest = nearest;
-        for (size_t i = 0; i < nearest.size(); ++i) same += nearest[i] == exact_nearest[i];
+        // A neighbour as near as the exact one (ties count: samples of equal
+        // features are equally right).
+        if (exact_distance.empty()) exact_distance = distance;
+        for (size_t i = 0; i < distance.size(); ++i) same += distance[i] <= exact_distance[i] * (1 + 1e-5) + 1e-9;
         row.accuracy = double(right) / features.size();
         row.view_accuracy = double(right_view) / features.size();
         row.same_as_exact = double(same) / features.size();

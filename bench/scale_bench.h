@@ -53,7 +53,7 @@ struct IndexRow {
   long database = 0;
   double accuracy = 0;        // the held-out samples' letters
   double view_accuracy = 0;   // right letter and view within one step
-  double same_as_exact = 0;   // the same nearest sample as exact search
+  double same_as_exact = 0;   // a neighbour as near as exact search's (recall at 1, ties counted)
   double queries_per_s = 0;   // one thread
   double candidates = 0;      // distances computed a query, mean
   double build_s = 0;         // the index on projected features (the PCA and features excluded)
