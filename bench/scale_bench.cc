@@ -178,17 +178,22 @@ IndexBenchResult RunIndexBench(const IndexBenchOptions& o, const std::function<v
     if (log) log("features of " + db);
     AddDatabase(rig, db, &builder);
     if (o.database.empty()) fs::remove_all(db);
-    SLEIGHT_ASSERT(builder.projected(), "a database larger than the PCA's sample streams");
     // The labels are the database's in both builders: the same manifest order.
-    SLEIGHT_ASSERT(builder.labels() == test.labels(), "the held-out samples' labels are the database's");
-    const FeatureMatrix x = RowsOf(builder.features());
+    if (builder.labels() != test.labels()) throw FileError(db, "not a database of the 24 letters (held-out labels)");
+    FeatureMatrix x = RowsOf(builder.features());
+    const int raw_dim = builder.projected() ? int(builder.projection().mean.size()) : int(x.cols());
+    FeatureProjection projection = builder.projection();
+    if (!builder.projected()) {
+      // A database no larger than the PCA's sample does not stream: all of it is the sample.
+      projection = Classifier::FitProjection(x, ClassifierOptions{});
+      if (!projection.empty()) x = (x.rowwise() - projection.mean.transpose()) * projection.basis;
+    }
     std::vector<int> labels;
     for (const SampleRecord& r : builder.records()) labels.push_back(r.label);
-    const int raw_dim = int(builder.projection().mean.size());
     std::vector<double> exact_distance;
     for (const IndexConfig& config : IndexConfigs(o.methods)) {
       auto start = Clock::now();
-      Classifier c = Classifier::TrainProjected(raw_dim, builder.projection(), x, labels, config.options);
+      Classifier c = Classifier::TrainProjected(raw_dim, projection, x, labels, config.options);
       const double build_s = SecondsSince(start);
       const bool hnsw = config.options.method == "hnsw";
       for (size_t e = 0; e < (hnsw ? o.search_candidates.size() : 1); ++e) {

@@ -120,9 +120,8 @@ int RunBench(int argc, char** argv) {
       if (json) {
         std::printf("%s\n", Json{{"samples", r.samples}, {"method", train_options.classifier.method},
                                  {"synth_s", r.synth_s}, {"train_s", r.train_s}, {"write_s", r.write_s},
-                                 {"peak_rss_mb", std::round(r.peak_rss_bytes / 1e6)},
-                                 {"model_mb", std::round(r.model_bytes / 1e6)},
-                                 {"index_mb", std::round(r.index_bytes / 1e6)}}.dump(2).c_str());
+                                 {"peak_rss_bytes", r.peak_rss_bytes}, {"model_bytes", r.model_bytes},
+                                 {"index_bytes", r.index_bytes}}.dump(2).c_str());
       } else {
         std::printf("train %s on %ld samples: %.1f s (writing %.1f s), peak memory %.0f MB, model file %.0f MB, "
                     "index %.0f MB in memory; %s\n",
@@ -149,9 +148,9 @@ int RunBench(int argc, char** argv) {
         rows.push_back({{"name", c.name}, {"database", c.database}, {"accuracy", c.accuracy},
                         {"view_accuracy", c.view_accuracy}, {"same_as_exact", c.same_as_exact},
                         {"queries_per_s", std::round(c.queries_per_s)}, {"candidates", std::round(c.candidates)},
-                        {"build_s", c.build_s}, {"memory_mb", std::round(c.memory_bytes / 1e6)}});
+                        {"build_s", c.build_s}, {"memory_bytes", c.memory_bytes}});
       if (json) {
-        std::printf("%s\n", Json{{"rows", rows}, {"peak_rss_mb", std::round(r.peak_rss_bytes / 1e6)}}.dump(2).c_str());
+        std::printf("%s\n", Json{{"rows", rows}, {"peak_rss_bytes", r.peak_rss_bytes}}.dump(2).c_str());
         return 0;
       }
       std::printf("%-40s %8s %8s %6s %6s %10s %10s %8s %8s\n", "index (PCA 128, one thread)", "database", "accuracy",

@@ -186,6 +186,32 @@ TEST(Cli, BenchSynthMeasuresBothPaths) {
   EXPECT_GT(j["segmented_samples_per_s"].get<double>(), 0);
 }
 
+TEST(Cli, BenchTrainAndIndexReportTheirFigures) {
+  // Issue #17: training's time and peak memory; the searches on the same
+  // projected features, exact first. Small here: the figures are the
+  // README's, measured at 36,000 and 360,000 samples.
+  Outcome o = Sleight("bench train --samples 360 --method hnsw --json");
+  ASSERT_EQ(o.exit_code, 0) << o.output;
+  Json j = Json::parse(o.output.substr(o.output.find('{')));
+  EXPECT_EQ(j["samples"].get<long>(), 360);
+  EXPECT_GT(j["train_s"].get<double>(), 0);
+  EXPECT_GT(j["peak_rss_bytes"].get<double>(), 10e6);
+  EXPECT_GT(j["model_bytes"].get<double>(), 360 * 128 * 4);
+  o = Sleight("bench index --sizes 360 --test-samples 360 --methods exact,hnsw --search-candidates 8,32 --json");
+  ASSERT_EQ(o.exit_code, 0) << o.output;
+  j = Json::parse(o.output.substr(o.output.find('{')));
+  ASSERT_EQ(j["rows"].size(), 3u);
+  EXPECT_EQ(j["rows"][0]["same_as_exact"].get<double>(), 1.0);
+  for (const Json& row : j["rows"]) {
+    EXPECT_EQ(row["database"].get<long>(), 360);
+    EXPECT_GT(row["accuracy"].get<double>(), 0.5);
+    EXPECT_GT(row["queries_per_s"].get<double>(), 0);
+    EXPECT_GT(row["memory_bytes"].get<double>(), 360 * 128 * 4);
+  }
+  ExpectCleanFailure("bench index --methods hnsw", 2, "--methods", "");
+  ExpectCleanFailure("bench train --samples 5", 2, "--samples", "");
+}
+
 TEST(Cli, BenchRenderPrintsJsonRecords) {
   const Outcome o = Sleight("bench render --seconds 0.05 --json");
   ASSERT_EQ(o.exit_code, 0) << o.output;
