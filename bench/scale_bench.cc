@@ -176,7 +176,14 @@ IndexBenchResult RunIndexBench(const IndexBenchOptions& o, const std::function<v
     // The training's own path: features streamed, projected as they are read.
     ModelBuilder builder{TrainOptions{}};
     if (log) log("features of " + db);
+    const auto features_start = Clock::now();
     AddDatabase(rig, db, &builder);
+    if (log) {
+      char line[160];
+      std::snprintf(line, sizeof line, "  %ld samples' features streamed in %.0f s; peak memory so far %.0f MB",
+                    builder.size(), SecondsSince(features_start), PeakMemoryBytes() / 1e6);
+      log(line);
+    }
     if (o.database.empty()) fs::remove_all(db);
     // The labels are the database's in both builders: the same manifest order.
     if (builder.labels() != test.labels()) throw FileError(db, "not a database of the 24 letters (held-out labels)");
