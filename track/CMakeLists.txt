@@ -3,10 +3,10 @@ sleight_add_library(sleight_track
           reference_landmarks.cc
   DEPS sleight_synth sleight_fit sleight_util ${OpenCV_LIBS} Eigen3::Eigen)
 target_include_directories(sleight_track PUBLIC ${OpenCV_INCLUDE_DIRS})
-target_include_directories(sleight_track PRIVATE ${HNSWLIB_INCLUDE_DIR})
 # Three unity files, not one of eight sources: this library was the build's
 # longest step (90 s of CI's 227), with the binary and the tests waiting on it.
 set_target_properties(sleight_track PROPERTIES UNITY_BUILD_BATCH_SIZE 3)
+target_include_directories(sleight_track PRIVATE ${HNSWLIB_INCLUDE_DIR})
 
 if(SLEIGHT_BUILD_TESTS)
   sleight_add_tests(track TARGET track_tests
