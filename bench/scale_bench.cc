@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <climits>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -108,6 +109,7 @@ TrainBenchResult RunTrainBench(const TrainBenchOptions& o, const std::function<v
     r.synth_s = RenderDatabase(rig, o.samples, 1, db);
   }
   TrainOptions train;
+  train.stream_above = 0;  // streamed at every size, as train streams above 100,000 samples
   train.classifier = o.classifier;
   train.threads = o.threads;
   if (log) log("training on " + db);
@@ -158,7 +160,7 @@ IndexBenchResult RunIndexBench(const IndexBenchOptions& o, const std::function<v
   } restore{cv_threads};
   if (log) log("held-out samples: " + std::to_string(o.test_samples) + " (seed 2)");
   TrainOptions raw;
-  raw.stream = false;
+  raw.stream_above = LONG_MAX;
   ModelBuilder test(raw);
   RenderDatabase(rig, o.test_samples, 2, scratch / "test-db");
   AddDatabase(rig, scratch / "test-db", &test);
@@ -174,7 +176,9 @@ IndexBenchResult RunIndexBench(const IndexBenchOptions& o, const std::function<v
       RenderDatabase(rig, size, 1, db);
     }
     // The training's own path: features streamed, projected as they are read.
-    ModelBuilder builder{TrainOptions{}};
+    TrainOptions streamed;
+    streamed.stream_above = 0;  // as train does with a database of more than 100,000 samples
+    ModelBuilder builder(streamed);
     if (log) log("features of " + db);
     const auto features_start = Clock::now();
     AddDatabase(rig, db, &builder);

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <climits>
 #include <cstring>
 #include <filesystem>
 #include <opencv2/core/utility.hpp>
@@ -230,7 +231,7 @@ TrackBenchResult RunTrackBench(const TrackBenchOptions& o, const std::function<v
   if (!o.classifiers) return result;
 
   TrainOptions train;
-  train.stream = false;  // the raw features: the table compares configurations with and without the PCA
+  train.stream_above = LONG_MAX;  // raw features: the table compares configurations with and without the PCA
   if (log) log("held-out samples: " + std::to_string(o.test_samples));
   const ModelBuilder test = Features(rig, profile, o.test_samples, 2, scratch / "test-db", train);
   for (long size : o.sizes) {

@@ -121,6 +121,7 @@ void TrainOptions::Check() const {
   if (!(ambiguous_fraction > 0 && ambiguous_fraction <= 1)) throw OptionError("train: ambiguous_fraction must be in (0, 1]");
   if (!(familiar_factor > 0 && familiar_factor <= 100)) throw OptionError("--familiar-factor: must be in (0, 100]");
   if (threads < 0 || threads > 256) throw OptionError("--threads: must be 0..256");
+  if (stream_above < 0) throw OptionError("train: stream_above must be at least 0");
 }
 
 ModelBuilder::ModelBuilder(const TrainOptions& options) : options_(options) { options.Check(); }
@@ -412,7 +413,7 @@ Json AddDatabase(const HandRig& rig, const std::string& db_dir, ModelBuilder* bu
   std::vector<int> label_of;
   for (const std::string& label : m.labels) label_of.push_back(builder->LabelIndex(label));
   const ClassifierOptions& classifier = builder->options().classifier;
-  if (builder->options().stream && !builder->projected() && classifier.project_dims > 0 &&
+  if (m.samples > builder->options().stream_above && !builder->projected() && classifier.project_dims > 0 &&
       m.samples > Classifier::ProjectionSamples(classifier))
     FitProjectionOnDatabase(reader, Classifier::ProjectionSamples(classifier), builder);
   long done_before = 0;

@@ -74,11 +74,14 @@ struct TrainOptions {
   // training samples' distances to their nearest other sample.
   double familiar_factor = 2.0;
   int threads = 0;  // feature extraction (0: one per core)
-  // A database larger than the projection's sample (with project_dims > 0)
-  // streams (issue #17): the PCA is fitted on an evenly spread sample of it
-  // first, and every feature is projected as it is read, so only projected
-  // features are held. False keeps the raw features (ModelBuilder::features()).
-  bool stream = true;
+  // A database of more samples than this (and than the projection's sample,
+  // with project_dims > 0) streams (issue #17): the PCA is fitted on an
+  // evenly spread sample of it first, and every feature is projected as it
+  // is read, so only projected features are held. Smaller ones are held raw
+  // (ModelBuilder::features()) and trained on as before, so that the figures
+  // measured on them stay as they were (their PCA is fitted on all samples,
+  // photos included). 0: every database larger than the projection's sample.
+  long stream_above = 100000;
   void Check() const;
 };
 

@@ -168,12 +168,13 @@ TEST(TrackModel, DatabaseTrainingStreamsProjectedFeatures) {
   TrainOptions options;
   options.classifier.project_dims = 8;
   options.classifier.fit_samples = 50;
+  options.stream_above = 0;
   ModelBuilder streamed(options);
   AddDatabase(rig, dir + "/db", &streamed);
   ASSERT_TRUE(streamed.projected());
   ASSERT_EQ(streamed.size(), 72);
   EXPECT_EQ(streamed.features()[0].size(), 8u);
-  options.stream = false;
+  options.stream_above = 72;  // not more than that: held raw
   ModelBuilder raw(options);
   AddDatabase(rig, dir + "/db", &raw);
   EXPECT_FALSE(raw.projected());
@@ -186,7 +187,7 @@ TEST(TrackModel, DatabaseTrainingStreamsProjectedFeatures) {
   EXPECT_GE(same, 70);
   EXPECT_NEAR(a.familiar_distance, b.familiar_distance, 1e-3 * b.familiar_distance);
   // With the HNSW index the model writes and reads back with its graph.
-  options.stream = true;
+  options.stream_above = 0;
   options.classifier.method = "hnsw";
   ModelBuilder hnsw(options);
   AddDatabase(rig, dir + "/db", &hnsw);
