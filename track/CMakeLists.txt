@@ -6,6 +6,7 @@ target_include_directories(sleight_track PUBLIC ${OpenCV_INCLUDE_DIRS})
 # Unity files of three sources each, not one of them all: this library was the build's
 # longest step (90 s of CI's 227), with the binary and the tests waiting on it.
 set_target_properties(sleight_track PROPERTIES UNITY_BUILD_BATCH_SIZE 3)
+target_include_directories(sleight_track PRIVATE ${HNSWLIB_INCLUDE_DIR})
 
 if(SLEIGHT_BUILD_TESTS)
   sleight_add_tests(track TARGET track_tests
