@@ -19,6 +19,17 @@
 #include "util/error.h"
 
 // hnswlib 0.6.2 (Debian's libhnswlib-dev, header-only); its own warnings are not ours.
+// Its SSE prefetches read the link after a full upper-layer list, 4 bytes
+// past that list's malloc (inside the allocator's slack, only to form a
+// prefetch address): harmless in practice, an error under
+// AddressSanitizer, so the sanitized build uses hnswlib's plain code.
+#if defined(__SANITIZE_ADDRESS__)
+#define NO_MANUAL_VECTORIZATION
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define NO_MANUAL_VECTORIZATION
+#endif
+#endif
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wall"
 #pragma GCC diagnostic ignored "-Wextra"
