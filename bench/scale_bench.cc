@@ -16,22 +16,16 @@
 #include "synth/database.h"
 #include "synth/generator.h"
 #include "track/model.h"
+#include "bench/bench_support.h"
 #include "util/error.h"
 
 namespace sleight {
 namespace fs = std::filesystem;
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double SecondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-
-// A temporary folder removed when it goes out of scope.
-struct Scratch {
-  std::string path = (fs::temp_directory_path() / ("sleight-bench-scale-" + std::to_string(::getpid()))).string();
-  Scratch() { fs::remove_all(path); fs::create_directories(path); }
-  ~Scratch() { std::error_code ec; fs::remove_all(path, ec); }
-  std::string operator/(const std::string& name) const { return path + "/" + name; }
-};
+using bench::ScratchDir;
+using bench::SecondsSince;
+using Clock = bench::Clock;
 
 // A database of about `samples` samples (24 letters x 15 views x per view).
 double RenderDatabase(const HandRig& rig, long samples, uint64_t seed, const std::string& dir) {
@@ -100,7 +94,7 @@ void TrainBenchOptions::Check() const {
 TrainBenchResult RunTrainBench(const TrainBenchOptions& o, const std::function<void(const std::string&)>& log) {
   o.Check();
   const HandRig rig = LoadDefaultRig(Side::kRight);
-  const Scratch scratch;
+  const ScratchDir scratch("scale");
   TrainBenchResult r;
   std::string db = o.database;
   if (db.empty()) {
@@ -150,7 +144,7 @@ void IndexBenchOptions::Check() const {
 IndexBenchResult RunIndexBench(const IndexBenchOptions& o, const std::function<void(const std::string&)>& log) {
   o.Check();
   const HandRig rig = LoadDefaultRig(Side::kRight);
-  const Scratch scratch;
+  const ScratchDir scratch("scale");
   // One core: OpenCV's own threads would otherwise share the queries' work.
   const int cv_threads = cv::getNumThreads();
   cv::setNumThreads(1);

@@ -18,6 +18,7 @@
 #include "track/model.h"
 #include "track/tracker.h"
 #include "track/video.h"
+#include "bench/bench_support.h"
 #include "util/error.h"
 #include "util/image_io.h"
 
@@ -25,16 +26,9 @@ namespace sleight {
 namespace fs = std::filesystem;
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-
-// A temporary folder removed when it goes out of scope.
-struct ScratchDir {
-  std::string path = (fs::temp_directory_path() / ("sleight-bench-track-" + std::to_string(::getpid()))).string();
-  ScratchDir() { fs::remove_all(path); fs::create_directories(path); }
-  ~ScratchDir() { std::error_code ec; fs::remove_all(path, ec); }
-  std::string operator/(const std::string& name) const { return path + "/" + name; }
-};
+using bench::ScratchDir;
+using bench::SecondsSince;
+using Clock = bench::Clock;
 
 ModelBuilder Features(const HandRig& rig, const UserProfile& profile, long samples, uint64_t seed,
                       const std::string& dir, const TrainOptions& train) {
@@ -59,7 +53,7 @@ FeatureMatrix Matrix(const ModelBuilder& b) {
 double TrackFps(const Tracker& tracker, const std::vector<Image8>& frames, double seconds) {
   long n = 0;
   const auto start = Clock::now();
-  while (Since(start) < seconds) {
+  while (SecondsSince(start) < seconds) {
     std::vector<FaceBox> faces;
     for (size_t k = 0; k < frames.size(); ++k) {
       if (k % size_t(tracker.options().face_interval) == 0) faces = tracker.DetectFaces(frames[k]);
@@ -67,7 +61,7 @@ double TrackFps(const Tracker& tracker, const std::vector<Image8>& frames, doubl
     }
     n += long(frames.size());
   }
-  return n / Since(start);
+  return n / SecondsSince(start);
 }
 
 // The demo's pipeline on a real video (fit frame 0 with either hand, the
@@ -102,11 +96,11 @@ TrackSpeed MeasureRealSpeed(const TrackBenchOptions& o, const ScratchDir& scratc
   speed.height = frames[0].height;
   long n = 0;
   const auto start = Clock::now();
-  while (Since(start) < o.seconds) {
+  while (SecondsSince(start) < o.seconds) {
     for (const Image8& f : frames) tracker.Observe(f);
     n += long(frames.size());
   }
-  speed.observe_fps = n / Since(start);
+  speed.observe_fps = n / SecondsSince(start);
   speed.track_fps = TrackFps(tracker, frames, o.seconds);
   return speed;
 }
@@ -140,16 +134,16 @@ TrackSpeed MeasureSpeed(const HandRig& rig, const UserProfile& profile, const Tr
   std::vector<FrameObservation> observed;
   long n = 0;
   auto start = Clock::now();
-  while (Since(start) < o.seconds) {
+  while (SecondsSince(start) < o.seconds) {
     observed.clear();
     for (const Image8& f : frames) observed.push_back(tracker.Observe(f));
     n += long(frames.size());
   }
-  speed.observe_fps = n / Since(start);
+  speed.observe_fps = n / SecondsSince(start);
   speed.track_fps = TrackFps(tracker, frames, o.seconds);
   n = 0;
   start = Clock::now();
-  while (Since(start) < o.seconds) {
+  while (SecondsSince(start) < o.seconds) {
     VideoReader reader(video);
     Image8 rgb;
     while (reader.Read(&rgb)) {
@@ -157,15 +151,15 @@ TrackSpeed MeasureSpeed(const HandRig& rig, const UserProfile& profile, const Tr
       ++n;
     }
   }
-  speed.decode_observe_fps = n / Since(start);
+  speed.decode_observe_fps = n / SecondsSince(start);
   start = Clock::now();
   int solves = 0;
   Track track;
-  while (Since(start) < 0.5 || solves == 0) {
+  while (SecondsSince(start) < 0.5 || solves == 0) {
     track = tracker.Solve(observed, o.width, o.height, s.fps);
     ++solves;
   }
-  speed.solve_ms_per_frame = 1000 * Since(start) / (solves * double(frames.size()));
+  speed.solve_ms_per_frame = 1000 * SecondsSince(start) / (solves * double(frames.size()));
   std::vector<std::string> labels;
   for (const SequenceFrame& f : plan) labels.push_back(f.label);
   speed.accuracy = CompareLabels(track, labels).accuracy();
@@ -213,7 +207,7 @@ TrackBenchResult RunTrackBench(const TrackBenchOptions& o, const std::function<v
   o.Check();
   const HandRig rig = LoadDefaultRig(Side::kRight);
   const UserProfile profile = SyntheticProfile(Side::kRight, 1);
-  const ScratchDir scratch;
+  const ScratchDir scratch("track");
   TrackBenchResult result;
   // One core: OpenCV's own threads would otherwise share the frame's work.
   const int cv_threads = cv::getNumThreads();
@@ -246,7 +240,7 @@ TrackBenchResult RunTrackBench(const TrackBenchOptions& o, const std::function<v
       row.database = x.rows();
       auto start = Clock::now();
       const Classifier c = Classifier::Train(x, labels, config.options);
-      row.train_s = Since(start);
+      row.train_s = SecondsSince(start);
       row.leaves = c.summary().leaves;
       long right = 0, right_view = 0;
       double candidates = 0;
@@ -259,7 +253,7 @@ TrackBenchResult RunTrackBench(const TrackBenchOptions& o, const std::function<v
         right_view += p.label == truth.label && std::abs(db.records()[p.sample].view - truth.view) <= 1;
         candidates += double(p.candidates);
       }
-      row.queries_per_s = features.size() / Since(start);
+      row.queries_per_s = features.size() / SecondsSince(start);
       row.accuracy = double(right) / features.size();
       row.view_accuracy = double(right_view) / features.size();
       row.candidates = candidates / features.size();
