@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <thread>
 #include <opencv2/imgproc.hpp>
 
 #include "render/cv_image.h"
@@ -225,18 +226,7 @@ HandPose PoseRefiner::Refine(const HandPose& start, const RegionSilhouette& targ
     std::copy(sub.begin(), sub.end(), x.begin());
   };
   run(kNumWristParams, options_.wrist_evaluations);
-  const std::vector<double> wrist_only = x;
   run(kNumRefineParams, options_.full_evaluations);
-  if (options_.open_start) {
-    const std::vector<double> from_tracked = x;
-    x = wrist_only;
-    const Finger fingers[4] = {Finger::kIndex, Finger::kMiddle, Finger::kRing, Finger::kPinky};
-    for (int f = 0; f < 4; ++f)
-      x[kDIndex + f] = std::clamp(-0.5 * (start.angles_deg[FingerDof(fingers[f], 0)] + start.angles_deg[FingerDof(fingers[f], 2)]),
-                                  lower[kDIndex + f], upper[kDIndex + f]);
-    run(kNumRefineParams, options_.full_evaluations);
-    if (objective(from_tracked) <= objective(x)) x = from_tracked;
-  }
   const HandPose refined = ApplyChange(start, x);
   if (iou_after) cost(refined, iou_after);
   if (evaluations) *evaluations = cost.evaluations();

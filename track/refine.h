@@ -8,6 +8,7 @@
 #pragma once
 
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "models/hand_rig.h"
@@ -48,11 +49,6 @@ struct RefineOptions {
   double prior_weight = 0.02;
   double max_turn_deg = 40;      // roll, yaw and pitch, either way from the tracked pose
   double max_flex_deg = 70;      // each finger's flexion, either way (then the joint limits)
-  // The second stage also starts from the fingers straightened (and keeps
-  // the better): interpolation between a fist and an open hand curls
-  // fingers that the frame shows straight, a minimum the simplex does not
-  // leave from the tracked pose.
-  bool open_start = false;
   int threads = 0;               // 0: one per core
   void Check() const;            // OptionError naming the field
 };
