@@ -24,6 +24,21 @@ constexpr std::array<int, kNumLandmarks> kJoints{
     kRingProximal, kRingIntermediate, kRingDistal, kRingTip,
     kPinkyProximal, kPinkyIntermediate, kPinkyDistal, kPinkyTip};
 
+// MediaPipe's wrist point lies on the wrist crease, nearer the knuckles
+// than the rig's wrist joint (the centre of the hand's rotation, inside
+// the carpus): this fraction of the way from the joint to the middle
+// finger's MCP. Chosen on open-close-rotate's MediaPipe reference (a sweep
+// of 0 to 0.3 in 0.05 steps: its wrist PCK@0.2 0.53 -> 0.69 at 0.1-0.15,
+// median error 0.19 -> 0.12 hand sizes at 0.15); palm-to-thumbs-up, held
+// out, gets wrist PCK 0.13 -> 0.37 (README, "eval video").
+constexpr double kWristCreaseFraction = 0.15;
+
+glm::dvec3 LandmarkInWorld(const PosedSkeleton& skeleton, int landmark) {
+  if (landmark != 0) return skeleton.joint_in_world(kJoints[landmark]);
+  const glm::dvec3 wrist = skeleton.joint_in_world(kWrist);
+  return wrist + kWristCreaseFraction * (skeleton.joint_in_world(kMiddleProximal) - wrist);
+}
+
 }  // namespace
 
 const char* LandmarkName(int landmark) {
@@ -43,7 +58,7 @@ HandLandmarks ComputeLandmarks(const HandRig& rig, const HandShape& shape, const
   pinhole.intrinsics = camera;
   HandLandmarks out;
   for (int i = 0; i < kNumLandmarks; ++i) {
-    out.camera_m[i] = skeleton.joint_in_world(kJoints[i]);
+    out.camera_m[i] = LandmarkInWorld(skeleton, i);
     out.image_px[i] = pinhole.Project(out.camera_m[i]);
   }
   return out;
@@ -54,7 +69,7 @@ HandLandmarks ComputeLandmarks(const HandRig& rig, const HandShape& shape, const
   const PosedSkeleton skeleton = PoseSkeleton(rig, shape, pose_in_world);
   HandLandmarks out;
   for (int i = 0; i < kNumLandmarks; ++i) {
-    const glm::dvec3 p = skeleton.joint_in_world(kJoints[i]);
+    const glm::dvec3 p = LandmarkInWorld(skeleton, i);
     out.camera_m[i] = glm::dvec3(camera.cam_from_world * glm::dvec4(p, 1.0));
     out.image_px[i] = camera.Project(p);
   }

@@ -51,7 +51,12 @@ TEST(Landmarks, LieOnTheRenderedHand) {
       request.camera.intrinsics = IntrinsicsFromFov(320, 240, 30);
       const Image8 mask = renderer.Render(request).mask;
       const HandLandmarks l = ComputeLandmarks(rig, request.shape, request.pose, request.camera.intrinsics);
-      EXPECT_NEAR(l.camera_m[0].z, -0.5, 1e-9);  // the wrist is the pose's translation
+      // The wrist point is 0.15 of the way from the wrist joint (the pose's
+      // translation) to the middle finger's MCP.
+      const PosedSkeleton skeleton = PoseSkeleton(rig, request.shape, request.pose);
+      const glm::dvec3 joint = skeleton.joint_in_world(kWrist);
+      EXPECT_NEAR(glm::length(joint - request.pose.translation_m), 0, 1e-9);
+      EXPECT_NEAR(glm::length(l.camera_m[0] - (joint + 0.15 * (l.camera_m[9] - joint))), 0, 1e-9);
       for (int i = 0; i < kNumLandmarks; ++i)
         EXPECT_TRUE(NearTheMask(mask, l.image_px[i])) << SideName(side) << " " << name << " " << LandmarkName(i);
     }
@@ -73,8 +78,8 @@ TEST(Landmarks, FollowAPlacedCamera) {
   const Image8 mask = renderer.Render(request).mask;
   const HandLandmarks l = ComputeLandmarks(rig, request.shape, request.pose, request.camera);
   const PosedSkeleton skeleton = PoseSkeleton(rig, request.shape, request.pose);
-  const glm::dvec3 wrist = glm::dvec3(request.camera.cam_from_world * glm::dvec4(skeleton.joint_in_world(kWrist), 1));
-  EXPECT_NEAR(glm::length(l.camera_m[0] - wrist), 0, 1e-12);
+  const glm::dvec3 mcp = glm::dvec3(request.camera.cam_from_world * glm::dvec4(skeleton.joint_in_world(kMiddleProximal), 1));
+  EXPECT_NEAR(glm::length(l.camera_m[9] - mcp), 0, 1e-12);
   for (int i = 0; i < kNumLandmarks; ++i) {
     EXPECT_LT(l.camera_m[i].z, -0.4) << LandmarkName(i);  // in front of the camera, about 0.55 m away
     EXPECT_TRUE(NearTheMask(mask, l.image_px[i])) << LandmarkName(i);
