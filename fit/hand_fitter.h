@@ -69,7 +69,7 @@ using FitProgress = std::function<void(int stage, int evaluations, double cost, 
 
 // `target_mask` is the photo's hand (255) at the photo's resolution; `start`
 // the configuration to start from (the open hand "5" of the library by default).
-// Throws OptionError if the mask is empty.
+// Throws OptionError if the mask is empty or has under 64 hand pixels.
 FitResult FitHand(const HandRig& rig, const Image8& target_mask, const HandPose& start,
                   const FitOptions& options = {}, const FitProgress& progress = nullptr);
 

@@ -1,5 +1,5 @@
 // Variants of one labelled photo's hand: what lets a handful of real photos
-// (the paper's conclusion, section 9: real images and renderings together)
+// (the paper's conclusion, section 8: real images and renderings together)
 // stand for the ways the same letter looks another time. Each variant turns
 // the hand a little in the image plane, foreshortens it as a small turn
 // about the vertical would, changes its contrast, lighting and sharpness, and moves

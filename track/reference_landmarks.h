@@ -1,6 +1,6 @@
 // Judging a track's keypoints against another tracker's: the per-frame
-// MediaPipe Hands landmarks of a video ("reference-landmarks" files, as in
-// ../shared/data/videos/), scored in fractions of the reference hand's
+// MediaPipe Hands landmarks of a video ("reference-landmarks" files, as the
+// test videos come with), scored in fractions of the reference hand's
 // size, the measure MediaPipe's own evaluations use.
 #pragma once
 
