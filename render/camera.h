@@ -64,8 +64,8 @@ struct Camera {
 
 glm::dmat4 CamFromWorld(const ViewPlacement& view);
 
-// A camera of the given size placed by `view`, with a 30-degree vertical
-// field of view (weak perspective: the same scale at the target's depth).
+// A camera of the given size placed by `view`, with `vertical_fov_deg`
+// (30 by default; weak perspective: the same scale at the target's depth).
 Camera MakeCamera(int width, int height, const ViewPlacement& view,
                   Projection projection = Projection::kPerspective,
                   double vertical_fov_deg = kDefaultVerticalFovDeg);

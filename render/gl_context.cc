@@ -19,7 +19,7 @@ struct GlContext::Impl {
 
 GlContext::GlContext() : impl_(std::make_unique<Impl>()) {
   // llvmpipe's own raster threads cost more than they give on small frames
-  // (engineering-facts.md: about 2x); we parallelise with one context per
+  // (LP_NUM_THREADS=0 measured about 2x faster); we parallelise with one context per
   // thread instead. A user's own setting wins.
   static std::once_flag once;
   std::call_once(once, [] { ::setenv("LP_NUM_THREADS", "0", /*overwrite=*/0); });

@@ -73,7 +73,8 @@ class Renderer {
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
 
-  // Throws OptionError for a bad camera, lighting or empty output set.
+  // Throws OptionError for a bad camera, lighting, pose (a non-finite value)
+  // or texture, or an empty output set.
   RenderResult Render(const RenderRequest& request);
   // The same, reusing `result`'s buffers.
   void Render(const RenderRequest& request, RenderResult* result);
