@@ -1,5 +1,6 @@
 // Tracked reference poses: the handy.js recordings of WebXR joint positions
-// (../shared/data/poses/handy-poses.json), used to author the pose library.
+// (handy-poses.json, kept outside the repository), used to author the pose
+// library.
 #pragma once
 
 #include <string>
