@@ -1,9 +1,9 @@
-// What `sleight demo` runs, the whole pipeline of the paper (figure 1): a
-// profile fitted to a photo of the open hand (section 3), a training
-// database rendered with it (section 6), the tracker's model (sections 4,
-// 5), a video tracked (section 7) and animated beside its input, and a
-// one-page report. Without a video, on a rendered photo and a rendered
-// word with known truth (the paper's figure 7 and the joint-angle error);
+// What `sleight demo` runs, the whole pipeline of the paper: a profile
+// fitted to a photo of the open hand (section 8, figure 9), a training
+// database rendered with it (section 8), the tracker's model (sections 4,
+// 5), a video tracked (sections 2, 3 and 6) and animated beside its
+// input, and a one-page report. Without a video, on a rendered photo and a
+// rendered word with known truth (the paper's figure 7 and the joint-angle error);
 // with one, fitted to its `frame` (or to `photo`).
 #pragma once
 

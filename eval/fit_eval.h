@@ -1,4 +1,4 @@
-// The profile fit (section 3) on every photo of one class in a photo
+// The profile fit (section 8) on every photo of one class in a photo
 // folder (eval/photo_index.h): the IoU of each fitted silhouette with the
 // photo's mask, and their median and worst. What `sleight eval fit` runs.
 #pragma once

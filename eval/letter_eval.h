@@ -7,7 +7,7 @@
 //   lighting      within each person, one lighting condition left out;
 //   cross-person  one person left out;
 //   sim2real      per person, a database rendered from a profile fitted to
-//                 one of their open-hand photos (sections 3, 6), no photo
+//                 one of their open-hand photos (section 8), no photo
 //                 in training;
 //   enrolled      sim2real plus one photo of each letter (and its variants,
 //                 track/augment.h), tested on the person's other photos.

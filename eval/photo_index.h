@@ -1,5 +1,4 @@
-// A folder of labelled photos laid out like the Massey set
-// (../shared/data/massey): an index.csv whose header names its columns
+// A folder of labelled photos laid out like the Massey set: an index.csv whose header names its columns
 // (path, class and person required; lighting and rep optional; others
 // ignored), one photo a line, paths relative to the folder (or absolute).
 #pragma once

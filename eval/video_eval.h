@@ -1,6 +1,6 @@
 // A video tracked (by the demo's pipeline, eval/demo.h, or a given track)
 // against per-frame reference landmarks from another tracker (MediaPipe
-// Hands in ../shared/data/videos/): how often the hand is found, how often
+// Hands, as the test videos come with): how often the hand is found, how often
 // a hand is reported where the reference sees none, and the 21 keypoints'
 // error in fractions of the reference hand's size. What `sleight eval
 // video` runs.

@@ -56,7 +56,7 @@ struct TrackerOptions {
   int face_interval = 5;
   int candidates = 3;
   // The path's cost per frame: the match distance in units of the
-  // unfamiliar threshold (section 6: "regions that are not hands are
+  // unfamiliar threshold (section 2: "regions that are not hands are
   // unlikely to be consistently recognized as hands"), plus
   // `area_weight` * ln(largest area / area), plus `continuity_weight` *
   // the jump from the previous frame's region (centre distance in its

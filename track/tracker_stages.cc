@@ -24,7 +24,7 @@ double Wrap180(double degrees) {
 }
 
 // Fills the unset entries of `values` by linear interpolation between set
-// ones and by copying the nearest set one at the ends (section 3: the ends
+// ones and by copying the nearest set one at the ends (section 7: the ends
 // of a sequence are extrapolated). False if none is set.
 template <typename T, typename LerpFn>
 bool FillGaps(std::vector<T>* values, const std::vector<bool>& set, LerpFn lerp) {
