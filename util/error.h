@@ -1,7 +1,8 @@
-// The three kinds of failure, kept apart (see STYLE.md):
+// The three kinds of failure, kept apart:
 //  - a programmer's bug: SLEIGHT_ASSERT aborts with the location;
 //  - a user's bad option: OptionError, thrown by an options struct's Check();
-//  - a bad file or failed resource: FileError, carrying the path.
+//  - a bad file or failed resource: FileError, carrying the path, or
+//    ResourceError.
 // The CLI turns the last two into one line on stderr and a non-zero exit.
 #pragma once
 

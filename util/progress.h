@@ -20,7 +20,7 @@ class Progress {
   void Add(long done = 1);
   // The last line, "done in"; work that ended early counts as all done.
   void Finish();
-  // Turns progress output off (tests, --quiet).
+  // Turns progress output off (the tests' main does).
   static void SetEnabled(bool enabled);
 
  private:
