@@ -1,5 +1,5 @@
-// sleight eval: evaluations on folders of real photos laid out like
-// ../shared/data/massey (an index.csv of path, class, person, lighting, rep, static_letter).
+// sleight eval: evaluations on folders of real photos laid out like the
+// Massey set (an index.csv of path, class, person, lighting, rep; eval/photo_index.h).
 #include <cstdio>
 #include <filesystem>
 

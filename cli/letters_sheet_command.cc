@@ -1,4 +1,4 @@
-// sleight letters sheet / check.
+// sleight letters sheet: every letter of the library rendered and labelled.
 #include <cstdio>
 
 #include "cli/commands.h"

@@ -1,5 +1,5 @@
-// sleight synth: the per-user training database (generate, merge, sheet, export) and
-// synthetic fingerspelling videos of known truth (sequence).
+// sleight synth: the per-user training database (synth itself, merge, sheet, export),
+// a made-up profile (profile) and synthetic fingerspelling videos of known truth (sequence).
 #include <cctype>
 #include <cmath>
 #include <cstdio>

@@ -1,5 +1,5 @@
-// The tracker's feature and classifier options, shared by train, eval
-// letters and bench: the defaults are the best configuration measured;
+// The tracker's feature and classifier options, shared by train and eval
+// letters: the defaults are the best configuration measured;
 // --paper selects the paper's own (grey rings only, the VQPCA tree).
 #pragma once
 
