@@ -1,6 +1,6 @@
 // The Python module `sleight`: render, fit, synthesise, train, classify
-// and track from Python, with numpy arrays (python/README in the
-// project's README, "Python").
+// and track from Python, with numpy arrays (the project's README,
+// "Python").
 #include <pybind11/pybind11.h>
 
 #include "python/bindings.h"
