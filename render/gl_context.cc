@@ -19,8 +19,8 @@ struct GlContext::Impl {
 
 GlContext::GlContext() : impl_(std::make_unique<Impl>()) {
   // llvmpipe's own raster threads cost more than they give on small frames
-  // (LP_NUM_THREADS=0 measured about 2x faster); we parallelise with one context per
-  // thread instead. A user's own setting wins.
+  // (LP_NUM_THREADS=0 measured about 2x faster); we parallelise with one
+  // context per thread instead. A user's own setting wins.
   static std::once_flag once;
   std::call_once(once, [] { ::setenv("LP_NUM_THREADS", "0", /*overwrite=*/0); });
   const int attribs[] = {OSMESA_FORMAT,       OSMESA_RGBA,

@@ -43,7 +43,7 @@ struct ClassifierOptions {
   int search_leaves = 1;             // leaves visited per query (1: the paper's descent)
   int neighbours = 1;                // k of the k-nearest-neighbour vote (1: nearest)
   int em_iterations = 12;
-  int min_leaf = 24;                 // a group this small is not split
+  int min_leaf = 24;                 // a group smaller than this is not split
   int max_depth = 24;
   int fit_samples = 3000;            // members a node's PCA and EM are fitted on, at most
   // "hnsw": links per node (2x on the bottom layer), the candidate list's
