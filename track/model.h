@@ -6,10 +6,12 @@
 // 6) and the distance beyond which a frame is unfamiliar come with it.
 //
 // model.bin, little-endian: "SLTRKMDL", uint32 version (kModelVersion),
-// uint64 n, n bytes of JSON (labels, feature options, samples' records,
-// ambiguous views, thresholds, provenance), the classifier's bytes, and a
-// CRC-32 of everything before it. Version 2 adds the HNSW options and graph
-// to the classifier's bytes; version 1 files are still read.
+// uint64 n, n bytes of JSON (labels, feature options, unfamiliar distance,
+// ambiguous views, provenance), uint64 count and the samples' records
+// (int32 label, view, has_pose; 37 doubles: pose, circle, ellipse, wrist,
+// focal length), the classifier's bytes, and a CRC-32 of everything before
+// it. Version 2 adds the HNSW options and graph to the classifier's bytes;
+// version 1 files are still read.
 #pragma once
 
 #include <cstdint>
@@ -68,7 +70,8 @@ struct TrainOptions {
   FeatureOptions features;
   ClassifierOptions classifier;
   // A (label, view) cell is ambiguous when more than this fraction of its
-  // samples have their nearest other sample in another letter.
+  // samples (at least 3 checked) have their nearest other sample in another
+  // letter.
   double ambiguous_fraction = 0.35;
   // The unfamiliar threshold: this multiple of the 95th percentile of the
   // training samples' distances to their nearest other sample.
