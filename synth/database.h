@@ -67,7 +67,8 @@ ChunkInfo ChunkInfoFromJson(const JsonView& json);
 
 // manifest.json: {"format": "sleight-db", "version": 1, "width", "height",
 //  "labels": [...], "views": [[yaw, pitch], ...], "samples", "chunk_size",
-//  "generator": {all options, seed, profile}, "chunks": [{file, count, crc32, bytes}]}
+//  "generator": {all options, seed, profile}, "chunks": [{file, count, crc32, bytes}],
+//  "values": [SampleParams::ValueNames(), the samples' doubles]}
 struct DatabaseManifest {
   int width = 128, height = 128;
   std::vector<std::string> labels;
