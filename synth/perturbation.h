@@ -24,7 +24,7 @@ struct PerturbationOptions {
   double joint_sigma_deg = 2.5;   // independent, per joint
   double spread_sigma_deg = 3.0;  // abduction offset shared by all fingers (spread)
   double thumb_sigma_deg = 5.0;   // per thumb DoF
-  double shape_sigma = 0.03;      // per shape multiplier, relative
+  double shape_sigma = 0.03;      // per shape multiplier but the overall scale, relative
   double light_angle_deg = 25.0;  // light direction within this of the default
   double intensity_jitter = 0.15; // relative
   double ambient_jitter = 0.10;   // relative

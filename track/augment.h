@@ -34,8 +34,8 @@ struct GreyAndMask {
   Image8 grey, mask;  // one size, one channel; mask 255 on the hand
 };
 
-// `variants` variants of the hand in (grey, mask); deterministic in the
-// seed. The images may be of any size; each variant is as large as needed
+// `variants` variants of the hand in (grey, mask), less any whose mask
+// came out empty; deterministic in the seed. The images may be of any size; each variant is as large as needed
 // to hold the turned hand.
 std::vector<GreyAndMask> AugmentHand(const Image8& grey, const Image8& mask, const AugmentOptions& options = {});
 
