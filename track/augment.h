@@ -1,5 +1,5 @@
 // Variants of one labelled photo's hand: what lets a handful of real photos
-// (the paper's conclusion, section 9: real images and renderings together)
+// (the paper's conclusion, section 8: real images and renderings together)
 // stand for the ways the same letter looks another time. Each variant turns
 // the hand a little in the image plane, foreshortens it as a small turn
 // about the vertical would, changes its contrast, lighting and sharpness, and moves
@@ -34,8 +34,8 @@ struct GreyAndMask {
   Image8 grey, mask;  // one size, one channel; mask 255 on the hand
 };
 
-// `variants` variants of the hand in (grey, mask); deterministic in the
-// seed. The images may be of any size; each variant is as large as needed
+// `variants` variants of the hand in (grey, mask), less any whose mask
+// came out empty; deterministic in the seed. The images may be of any size; each variant is as large as needed
 // to hold the turned hand.
 std::vector<GreyAndMask> AugmentHand(const Image8& grey, const Image8& mask, const AugmentOptions& options = {});
 
