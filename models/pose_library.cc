@@ -47,8 +47,8 @@ const std::vector<std::string>& StaticLetters() {
 }
 
 const std::vector<std::string>& MotionConfigurations() {
-  static const std::vector<std::string> kMotion = {"5",  "relaxed", "half",      "fist", "point", "pinch",
-                                                   "ok", "thumbs-up", "1",       "2",    "3",     "4"};
+  static const std::vector<std::string> kMotion = {"5", "relaxed", "half", "c",         "o", "fist", "point",
+                                                   "pinch", "ok", "thumbs-up", "1", "2", "3", "4"};
   return kMotion;
 }
 

@@ -31,8 +31,9 @@ struct LibraryPose {
 const std::vector<std::string>& StaticLetters();
 
 // Configurations for ordinary hand motion rather than fingerspelling (the
-// issue on real video): open (5), relaxed, half-closed, fist, point, pinch,
-// OK, thumbs-up and counting 1-4.
+// issue on real video): open (5), relaxed, half-closed, the curls a closing
+// hand passes through (c, o), fist, point, pinch, OK, thumbs-up and
+// counting 1-4.
 const std::vector<std::string>& MotionConfigurations();
 // What `demo --video` renders for a user's footage: open, half-closed and
 // closed hands (1-5, relaxed, c, o, and one fist, so that closed frames

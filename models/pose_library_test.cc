@@ -45,12 +45,12 @@ TEST(PoseLibrary, NamedConfigurationSets) {
   EXPECT_EQ(ConfigurationSet("video"), VideoConfigurations());
   EXPECT_EQ(ConfigurationSet("a,b"), (std::vector<std::string>{"a", "b"}));
   // Sets mix with names, and each name comes once.
-  const std::vector<std::string> mixed = ConfigurationSet("motion,c,5,o");
+  const std::vector<std::string> mixed = ConfigurationSet("motion,b,5,y");
   EXPECT_EQ(mixed.size(), MotionConfigurations().size() + 2);
-  EXPECT_EQ(mixed.back(), "o");
+  EXPECT_EQ(mixed.back(), "y");
   for (const std::vector<std::string>* set : {&MotionConfigurations(), &VideoConfigurations()})
     for (const std::string& name : *set) EXPECT_TRUE(PoseLibrary::Builtin().Has(name)) << name;
-  for (const char* name : {"point", "pinch", "ok", "thumbs-up", "half"})
+  for (const char* name : {"point", "pinch", "ok", "thumbs-up", "half", "c", "o", "fist"})
     EXPECT_NE(std::find(MotionConfigurations().begin(), MotionConfigurations().end(), name),
               MotionConfigurations().end()) << name;
 }
