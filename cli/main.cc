@@ -4,6 +4,7 @@
 #include <string>
 
 #include "cli/commands.h"
+#include "util/process_defaults.h"
 
 namespace {
 
@@ -38,6 +39,7 @@ void PrintUsage(std::FILE* out) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  sleight::ConfigureProcessDefaults();  // before any thread starts
   if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h") ||
       !std::strcmp(argv[1], "help")) {
     PrintUsage(argc < 2 ? stderr : stdout);

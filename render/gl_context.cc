@@ -2,8 +2,6 @@
 
 #include <GL/osmesa.h>
 
-#include <cstdlib>
-#include <mutex>
 #include <vector>
 
 #include "util/error.h"
@@ -18,11 +16,8 @@ struct GlContext::Impl {
 };
 
 GlContext::GlContext() : impl_(std::make_unique<Impl>()) {
-  // llvmpipe's own raster threads cost more than they give on small frames
-  // (engineering-facts.md: about 2x); we parallelise with one context per
-  // thread instead. A user's own setting wins.
-  static std::once_flag once;
-  std::call_once(once, [] { ::setenv("LP_NUM_THREADS", "0", /*overwrite=*/0); });
+  // llvmpipe's thread count is the process's: ConfigureProcessDefaults()
+  // (util/process_defaults.h) asks for none, the program's main() calls it.
   const int attribs[] = {OSMESA_FORMAT,       OSMESA_RGBA,
                          OSMESA_DEPTH_BITS,   0,
                          OSMESA_PROFILE,      OSMESA_CORE_PROFILE,

@@ -82,9 +82,8 @@ bool SequenceHasAFrame(const std::string& pattern) {
 }  // namespace
 
 VideoReader::VideoReader(const std::string& path) : impl_(std::make_unique<Impl>()), path_(path) {
-  // FFmpeg's own complaints about a damaged file would precede our one
-  // clear line; keep them quiet unless the user asks for them.
-  setenv("OPENCV_FFMPEG_LOGLEVEL", "-8", 0);
+  // FFmpeg's own complaints about a damaged file are kept quiet by the
+  // process's settings (ConfigureProcessDefaults, util/process_defaults.h).
   source_ = ParseVideoSource(path);
   std::error_code ec;
   switch (source_.kind) {

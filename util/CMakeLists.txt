@@ -1,6 +1,6 @@
 sleight_add_library(sleight_util
   SOURCES error.cc image.cc atomic_file.cc json_file.cc image_io.cc progress.cc assets.cc strings.cc tar_writer.cc
-          optimize.cc
+          optimize.cc process_defaults.cc
   DEPS nlohmann_json::nlohmann_json PkgConfig::OIIO Threads::Threads)
 # libpng's simplified API checks a PNG without printing on stderr (image_io.cc).
 target_link_libraries(sleight_util PRIVATE NLopt::nlopt PNG::PNG ${CMAKE_DL_LIBS})

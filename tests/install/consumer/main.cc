@@ -1,5 +1,5 @@
 // A program built against an installed Sleight (tests/install/install_test.sh):
-// loads the default rig through the asset lookup, renders a pose to a mask
+// sets the process defaults, loads the default rig through the asset lookup, renders a pose to a mask
 // and reads a database. Prints what the test checks:
 //   assets: FOLDER
 //   hand pixels: N
@@ -9,6 +9,7 @@
 #include <sleight/render/renderer.h>
 #include <sleight/synth/database.h>
 #include <sleight/util/assets.h>
+#include <sleight/util/process_defaults.h>
 
 #include <cstdio>
 #include <exception>
@@ -34,6 +35,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usage: consumer DATABASE\n");
     return 2;
   }
+  sleight::ConfigureProcessDefaults();  // as the sleight program does, before any thread
   try {
     std::printf("assets: %s\n", sleight::AssetDir().c_str());
     const sleight::HandRig rig = sleight::LoadDefaultRig(sleight::Side::kRight);
