@@ -4,11 +4,11 @@
 #include <atomic>
 #include <chrono>
 #include <random>
-#include <thread>
 
 #include "models/rig_loader.h"
 #include "render/render_pool.h"
 #include "util/error.h"
+#include "util/parallel.h"
 
 namespace sleight {
 namespace {
@@ -72,8 +72,7 @@ std::vector<RenderBenchRecord> RunRenderBench(const RenderBenchOptions& options)
   options.Check();
   const HandRig rig = LoadDefaultRig(Side::kRight);
   const std::vector<HandPose> poses = RandomPoses(1024, options.seed);
-  const int cores = options.max_threads > 0 ? options.max_threads
-                                            : int(std::max(1u, std::thread::hardware_concurrency()));
+  const int cores = ThreadCount(options.max_threads);
   std::vector<int> thread_counts{1};
   if (cores > 1) thread_counts.push_back(cores);
   std::vector<RenderBenchRecord> records;

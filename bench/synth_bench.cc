@@ -3,12 +3,12 @@
 #include <unistd.h>
 
 #include <filesystem>
-#include <thread>
 
 #include "fit/user_profile.h"
 #include "models/rig_loader.h"
 #include "synth/generator.h"
 #include "util/error.h"
+#include "util/parallel.h"
 
 namespace sleight {
 
@@ -33,7 +33,7 @@ SynthBenchResult RunSynthBench(long samples, int size, int threads, bool segment
     throw;
   }
   std::filesystem::remove_all(dir);
-  const int used = threads > 0 ? threads : int(std::max(1u, std::thread::hardware_concurrency()));
+  const int used = ThreadCount(threads);
   return {report.samples, size, used, report.seconds, report.samples_per_s};
 }
 

@@ -12,7 +12,6 @@
 #include <optional>
 #include <opencv2/imgproc.hpp>
 #include <set>
-#include <thread>
 
 #include "eval/photo_index.h"
 #include "fit/photo_fit.h"
@@ -646,7 +645,7 @@ Json LetterEvalSummary::ToJson(const std::string& confusion_image) const {
 LetterEvalSummary EvaluateLetters(const LetterEvalOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   o.Check();
-  const int nthreads = o.threads > 0 ? o.threads : int(std::max(1u, std::thread::hardware_concurrency()));
+  const int nthreads = ThreadCount(o.threads);
   const std::vector<PhotoIndexRow> rows = ReadPhotoIndex(o.data);
   std::vector<Photo> photos = StaticLetterPhotos(rows);
   if (photos.empty()) throw FileError(o.data + "/index.csv", "no photos of the 24 static letters");

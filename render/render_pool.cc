@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "util/error.h"
+#include "util/parallel.h"
 
 namespace sleight {
 
@@ -103,8 +104,7 @@ struct RenderPool::Impl {
 };
 
 RenderPool::RenderPool(const HandRig& rig, int threads, RendererOptions options) {
-  if (threads <= 0) threads = int(std::max(1u, std::thread::hardware_concurrency()));
-  impl_ = std::make_unique<Impl>(rig, threads, options);
+  impl_ = std::make_unique<Impl>(rig, ThreadCount(threads), options);
   if (impl_->startup_error) std::rethrow_exception(impl_->startup_error);
 }
 

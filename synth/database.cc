@@ -10,6 +10,7 @@
 
 #include "models/pose_library.h"
 #include "util/atomic_file.h"
+#include "util/binary_io.h"
 #include "util/error.h"
 #include "util/strings.h"
 
@@ -21,41 +22,6 @@ constexpr char kMagic[8] = {'S', 'L', 'D', 'B', 'C', 'H', 'K', '1'};
 constexpr uint32_t kChunkVersion = 1;
 constexpr int kManifestVersion = 1;
 
-template <typename T>
-void Put(std::string* out, const T& value) {
-  out->append(reinterpret_cast<const char*>(&value), sizeof(T));
-}
-
-class Cursor {
- public:
-  Cursor(const std::string& bytes, size_t end, const std::string& source)
-      : bytes_(bytes), end_(end), source_(source) {}
-  template <typename T>
-  T Get() {
-    T value;
-    Need(sizeof(T));
-    std::memcpy(&value, bytes_.data() + pos_, sizeof(T));
-    pos_ += sizeof(T);
-    return value;
-  }
-  const char* Take(size_t n) {
-    Need(n);
-    const char* p = bytes_.data() + pos_;
-    pos_ += n;
-    return p;
-  }
-  size_t pos() const { return pos_; }
-
- private:
-  void Need(size_t n) {
-    if (pos_ + n > end_) throw FileError(source_, "truncated chunk");
-  }
-  const std::string& bytes_;
-  size_t end_;
-  std::string source_;
-  size_t pos_ = 0;
-};
-
 std::string Compress(const Image8& image) {
   uLongf size = compressBound(uLong(image.pixels.size()));
   std::string buffer(size, '\0');
@@ -66,7 +32,7 @@ std::string Compress(const Image8& image) {
   return buffer;
 }
 
-Image8 Decompress(Cursor& in, int width, int height, const std::string& source, bool keep) {
+Image8 Decompress(BinaryCursor& in, int width, int height, const std::string& source, bool keep) {
   const uint32_t n = in.Get<uint32_t>();
   const char* data = in.Take(n);
   if (!keep) return {};
@@ -100,23 +66,23 @@ std::string EncodeChunk(const std::vector<Sample>& samples, int width, int heigh
 
 std::string EncodeChunk(const std::vector<PackedSample>& samples, int width, int height) {
   std::string out(kMagic, sizeof kMagic);
-  Put(&out, kChunkVersion);
-  Put(&out, uint32_t(samples.size()));
-  Put(&out, uint32_t(width));
-  Put(&out, uint32_t(height));
-  Put(&out, uint32_t(SampleParams::kNumValues));
+  AppendBinary(&out, kChunkVersion);
+  AppendBinary(&out, uint32_t(samples.size()));
+  AppendBinary(&out, uint32_t(width));
+  AppendBinary(&out, uint32_t(height));
+  AppendBinary(&out, uint32_t(SampleParams::kNumValues));
   for (const PackedSample& s : samples) {
     SLEIGHT_ASSERT(s.width == width && s.height == height, "chunk samples differ in size");
-    Put(&out, uint64_t(s.params.seed));
-    Put(&out, uint32_t(s.params.label));
-    Put(&out, uint32_t(s.params.view));
-    for (double v : s.params.ToValues()) Put(&out, v);
-    Put(&out, uint32_t(s.grey_z.size()));
+    AppendBinary(&out, uint64_t(s.params.seed));
+    AppendBinary(&out, uint32_t(s.params.label));
+    AppendBinary(&out, uint32_t(s.params.view));
+    for (double v : s.params.ToValues()) AppendBinary(&out, v);
+    AppendBinary(&out, uint32_t(s.grey_z.size()));
     out += s.grey_z;
-    Put(&out, uint32_t(s.mask_z.size()));
+    AppendBinary(&out, uint32_t(s.mask_z.size()));
     out += s.mask_z;
   }
-  Put(&out, Crc32(out));
+  AppendBinary(&out, Crc32(out));
   return out;
 }
 
@@ -128,7 +94,7 @@ std::vector<Sample> DecodeChunk(const std::string& bytes, const std::string& sou
   std::memcpy(&stored_crc, bytes.data() + bytes.size() - 4, 4);
   if (Crc32(bytes.substr(0, bytes.size() - 4)) != stored_crc)
     throw FileError(source, "corrupt chunk (CRC mismatch)");
-  Cursor in(bytes, bytes.size() - 4, source);
+  BinaryCursor in(bytes, bytes.size() - 4, source, "chunk");
   in.Take(sizeof kMagic);
   if (in.Get<uint32_t>() != kChunkVersion) throw FileError(source, "chunk of another version");
   const uint32_t count = in.Get<uint32_t>();

@@ -7,7 +7,6 @@
 #include <map>
 #include <mutex>
 #include <sstream>
-#include <thread>
 
 #include "models/kinematics.h"
 #include "synth/database.h"
@@ -15,6 +14,7 @@
 #include "util/atomic_file.h"
 #include "util/binary_io.h"
 #include "util/error.h"
+#include "util/parallel.h"
 
 namespace sleight {
 namespace {
@@ -160,47 +160,33 @@ bool ModelBuilder::Add(const Image8& grey, const Image8& mask, SampleRecord reco
 }
 
 long ModelBuilder::AddMany(long count, const SampleMaker& make, const std::function<void(long)>& progress) {
-  const int threads = options_.threads > 0 ? options_.threads : int(std::max(1u, std::thread::hardware_concurrency()));
   struct Made {
     bool ok = false;
     SampleRecord record;
     std::vector<float> feature;
   };
   std::vector<Made> made(count);
-  std::atomic<long> next{0}, done{0};
-  std::exception_ptr failure;
-  std::mutex failure_mutex, progress_mutex;
+  std::atomic<long> done{0};
+  std::mutex progress_mutex;
   long reported = 0;
-  auto work = [&] {
-    for (long i; (i = next++) < count;) {
-      try {
-        Image8 grey, mask;
-        SampleRecord record;
-        if (make(i, &grey, &mask, &record)) {
-          made[i].feature = RawFeature(grey, mask, &record);
-          made[i].ok = !made[i].feature.empty();
-          if (made[i].ok && projected()) made[i].feature = projection_.Apply(made[i].feature.data());
-          made[i].record = record;
-        }
-        const long d = ++done;
-        if (progress) {
-          // One caller at a time, counts only going up: the callback may be
-          // a progress bar that adds differences.
-          std::lock_guard<std::mutex> lock(progress_mutex);
-          if (d > reported) progress(reported = d);
-        }
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(failure_mutex);
-        if (!failure) failure = std::current_exception();
-        next = count;
-      }
+  ParallelFor(size_t(std::max(0L, count)), options_.threads, [&](size_t item) {
+    const long i = long(item);
+    Image8 grey, mask;
+    SampleRecord record;
+    if (make(i, &grey, &mask, &record)) {
+      made[i].feature = RawFeature(grey, mask, &record);
+      made[i].ok = !made[i].feature.empty();
+      if (made[i].ok && projected()) made[i].feature = projection_.Apply(made[i].feature.data());
+      made[i].record = record;
     }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
-  if (failure) std::rethrow_exception(failure);
+    const long d = ++done;
+    if (progress) {
+      // One caller at a time, counts only going up: the callback may be
+      // a progress bar that adds differences.
+      std::lock_guard<std::mutex> lock(progress_mutex);
+      if (d > reported) progress(reported = d);
+    }
+  });
   long added = 0;
   for (Made& m : made) {
     if (!m.ok) continue;
@@ -292,7 +278,7 @@ void TrackModel::Write(const std::string& path) const {
   classifier.Write(out);
   std::string bytes = out.str();
   const uint32_t crc = Crc32(bytes);
-  bytes.append(reinterpret_cast<const char*>(&crc), 4);
+  AppendBinary(&bytes, crc);
   WriteFileAtomically(path, bytes);
 }
 

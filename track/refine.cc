@@ -5,7 +5,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <thread>
 #include <opencv2/imgproc.hpp>
 
 #include "render/cv_image.h"
@@ -266,7 +265,7 @@ RefineSummary RefineTrack(const HandRig& rig, const HandShape& shape, const std:
     if (track->frames[k].found && ChosenSilhouette(observations[k], track->frames[k])) todo.push_back(k);
   std::vector<double> before(todo.size()), after(todo.size());
   std::vector<int> evaluations(todo.size());
-  const int threads = options.threads > 0 ? options.threads : int(std::max(1u, std::thread::hardware_concurrency()));
+  const int threads = ThreadCount(options.threads);
   std::atomic<size_t> next{0};
   // One refiner (and OpenGL context) per worker, each taking frames in turn.
   ParallelFor(size_t(std::min<size_t>(threads, std::max<size_t>(1, todo.size()))), threads, [&](size_t) {

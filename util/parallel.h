@@ -12,11 +12,17 @@
 
 namespace sleight {
 
+// The threads an option's `threads` asks for: itself, or one per core for 0
+// (or less).
+inline int ThreadCount(int threads) {
+  return threads > 0 ? threads : int(std::max(1u, std::thread::hardware_concurrency()));
+}
+
 // body(i) for every i in [0, count), on `threads` threads (the caller's
 // among them; 0: one per core), items taken in order as threads free up.
 // The first exception stops further items and is rethrown here.
 inline void ParallelFor(size_t count, int threads, const std::function<void(size_t)>& body) {
-  if (threads <= 0) threads = int(std::max(1u, std::thread::hardware_concurrency()));
+  threads = ThreadCount(threads);
   std::atomic<size_t> next{0};
   std::exception_ptr failure;
   std::mutex mutex;
