@@ -17,12 +17,12 @@ namespace sleight {
 namespace fs = std::filesystem;
 void AnimateOptions::Check() const {
   if (width < 0 || height < 0 || width > 8192 || height > 8192 || (width == 0) != (height == 0))
-    throw OptionError("--size: expected WIDTH,HEIGHT up to 8192, e.g. 640,480");
-  if (width % 2 || height % 2) throw OptionError("--size: video encoders need even sizes");
+    throw OptionError("width/height", "expected WIDTH,HEIGHT up to 8192, e.g. 640,480");
+  if (width % 2 || height % 2) throw OptionError("width/height", "video encoders need even sizes");
   if (!(std::abs(view_yaw_deg) <= 180 && std::abs(view_pitch_deg) <= 89))
-    throw OptionError("--view: yaw within +-180 and pitch within +-89 degrees");
+    throw OptionError("view_yaw_deg/view_pitch_deg", "yaw within +-180 and pitch within +-89 degrees");
   lighting.Check();
-  if (!(overlay_opacity > 0 && overlay_opacity <= 1)) throw OptionError("--opacity: must be in (0, 1]");
+  if (!(overlay_opacity > 0 && overlay_opacity <= 1)) throw OptionError("overlay_opacity", "must be in (0, 1]");
 }
 
 TrackAnimator::TrackAnimator(const HandRig& rig, const UserProfile& profile, const Track& track,
@@ -113,7 +113,7 @@ FrameSink::FrameSink(const std::string& path, double fps, VideoUse use) : impl_(
     impl_->tmp = TemporaryPathFor(impl_->target);
   } else {
     if (fs::path(path).has_extension())
-      throw OptionError("--out: a video ends in .mp4 or .avi; anything else is a folder of PNGs, got '" + path + "'");
+      throw OptionError("path", "a video ends in .mp4 or .avi; anything else is a folder of PNGs, got '" + path + "'");
     std::error_code ec;
     fs::create_directories(path, ec);
     if (ec || !fs::is_directory(path)) throw FileError(path, "cannot create the frames folder");

@@ -212,15 +212,15 @@ void ExportAnimatedHand(const std::string& path, const char* format, const std::
 void WriteGltf(const std::string& path, const HandRig& rig, const UserProfile& profile,
                const std::vector<HandPose>& poses, double fps) {
   const std::string ext = fs::path(path).extension().string();
-  if (ext != ".gltf" && ext != ".glb") throw OptionError("--gltf: the file must end in .gltf or .glb");
-  if (poses.empty()) throw OptionError("--gltf: no frames");
+  if (ext != ".gltf" && ext != ".glb") throw OptionError("path", "the file must end in .gltf or .glb");
+  if (poses.empty()) throw OptionError("path", "no frames");
   ExportAnimatedHand(path, ext == ".glb" ? "glb2" : "gltf2", "glTF", rig, profile, poses, fps);
 }
 
 void WriteFbx(const std::string& path, const HandRig& rig, const UserProfile& profile,
               const std::vector<HandPose>& poses, double fps) {
-  if (fs::path(path).extension() != ".fbx") throw OptionError("--fbx: the file must end in .fbx");
-  if (poses.empty()) throw OptionError("--fbx: no frames");
+  if (fs::path(path).extension() != ".fbx") throw OptionError("path", "the file must end in .fbx");
+  if (poses.empty()) throw OptionError("path", "no frames");
   ExportAnimatedHand(path, "fbxa", "FBX", rig, profile, poses, fps);
 }
 

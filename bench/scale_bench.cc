@@ -56,7 +56,7 @@ std::vector<IndexConfig> IndexConfigs(const std::vector<std::string>& methods) {
   centred.centre_subspaces = true;
   centred.search_leaves = 4;
   ClassifierOptions hnsw;
-  hnsw.method = "hnsw";
+  hnsw.method = ClassifierMethod::kHnsw;
   const std::vector<IndexConfig> all{{"exact", "exact (default)", exact},
                                       {"tree", "tree (paper: 16-D, residual 0.1)", tree},
                                       {"tree-centred", "tree, centred, 4 leaves", centred},
@@ -200,7 +200,7 @@ IndexBenchResult RunIndexBench(const IndexBenchOptions& o, const std::function<v
       auto start = Clock::now();
       Classifier c = Classifier::TrainProjected(raw_dim, projection, x, labels, config.options);
       const double build_s = SecondsSince(start);
-      const bool hnsw = config.options.method == "hnsw";
+      const bool hnsw = config.options.method == ClassifierMethod::kHnsw;
       for (size_t e = 0; e < (hnsw ? o.search_candidates.size() : 1); ++e) {
         IndexRow row;
         row.name = config.name;

@@ -56,7 +56,12 @@ int RunAnimate(int argc, char** argv) {
   app.add_option("--side-by-side", side_by_side, "The input video, shown to the left of the rendering");
   app.add_flag("--overlay", overlay, "Draw the hand over the input video (--side-by-side's, or the track's own)");
   app.add_option("--opacity", options.overlay_opacity, "Overlay: the hand's opacity")->capture_default_str();
-  return RunCommand(app, argc, argv, [&] {
+  const FlagOfField flags{{"width/height", "--size"},
+                          {"view_yaw_deg/view_pitch_deg", "--view"},
+                          {"overlay_opacity", "--opacity"},
+                          {"direction_in_cam", "--light"},
+                          {"path", "--out"}};
+  return RunCommand(app, argc, argv, flags, [&] {
     ParseSize(size, &options);
     ParseView(view, &options);
     if (!light.empty()) options.lighting.direction_in_cam = ParseVec3(light, "--light");
@@ -114,8 +119,8 @@ int RunExport(int argc, char** argv) {
     if (!csv.empty()) WriteFileAtomically(csv, csv_text);
     if (!bvh.empty()) WriteFileAtomically(bvh, bvh_text);
     if (!landmarks.empty()) WriteJsonFile(landmarks, landmarks_json);
-    if (!gltf.empty()) WriteGltf(gltf, rig, profile, poses, track.fps);
-    if (!fbx.empty()) WriteFbx(fbx, rig, profile, poses, track.fps);
+    if (!gltf.empty()) WithFlags({{"path", "--gltf"}}, [&] { WriteGltf(gltf, rig, profile, poses, track.fps); });
+    if (!fbx.empty()) WithFlags({{"path", "--fbx"}}, [&] { WriteFbx(fbx, rig, profile, poses, track.fps); });
     std::printf("export: %zu frames%s%s%s%s%s\n", track.frames.size(), bvh.empty() ? "" : (" -> " + bvh).c_str(),
                 gltf.empty() ? "" : (" -> " + gltf).c_str(), fbx.empty() ? "" : (" -> " + fbx).c_str(),
                 csv.empty() ? "" : (" -> " + csv).c_str(),

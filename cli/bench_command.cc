@@ -50,8 +50,9 @@ int RunBench(int argc, char** argv) {
   TrainBenchOptions train_options;
   IndexBenchOptions index_options;
   std::string database, search_candidates = "16,32,64";
+  std::string method = ClassifierMethodName(train_options.classifier.method);
   app.add_option("--database", database, "train, index: an existing database folder instead of rendering one");
-  app.add_option("--method", train_options.classifier.method, "train: the classifier (nearest, tree or hnsw)")
+  app.add_option("--method", method, "train: the classifier (nearest, tree or hnsw)")
       ->capture_default_str();
   app.add_option("--search-candidates", search_candidates, "index: hnsw candidate lists to measure")
       ->capture_default_str();
@@ -115,17 +116,18 @@ int RunBench(int argc, char** argv) {
       if (app.count("--samples")) train_options.samples = synth_samples;
       train_options.database = database;
       train_options.threads = options.max_threads;
+      train_options.classifier.method = ParseClassifierMethod(method);
       const TrainBenchResult r =
           RunTrainBench(train_options, [&](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); });
       if (json) {
-        std::printf("%s\n", Json{{"samples", r.samples}, {"method", train_options.classifier.method},
+        std::printf("%s\n", Json{{"samples", r.samples}, {"method", method},
                                  {"synth_s", r.synth_s}, {"train_s", r.train_s}, {"write_s", r.write_s},
                                  {"peak_rss_bytes", r.peak_rss_bytes}, {"model_bytes", r.model_bytes},
                                  {"index_bytes", r.index_bytes}}.dump(2).c_str());
       } else {
         std::printf("train %s on %ld samples: %.1f s (writing %.1f s), peak memory %.0f MB, model file %.0f MB, "
                     "index %.0f MB in memory; %s\n",
-                    train_options.classifier.method.c_str(), r.samples, r.train_s, r.write_s, r.peak_rss_bytes / 1e6,
+                    method.c_str(), r.samples, r.train_s, r.write_s, r.peak_rss_bytes / 1e6,
                     r.model_bytes / 1e6, r.index_bytes / 1e6, r.summary.c_str());
       }
       return 0;

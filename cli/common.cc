@@ -30,7 +30,10 @@ HandRig RigOptions::Load() const {
       throw OptionError("--hand: '" + hand + "' is not left or right");
     }
   }();
-  return LoadRigFromOptions(rig_path, mapping_path, side);
+  HandRig rig;
+  WithFlags({{"rig_path", "--rig"}, {"mapping_path", "--rig-mapping"}},
+            [&] { rig = LoadRigFromOptions(rig_path, mapping_path, side); });
+  return rig;
 }
 
 glm::dvec3 ParseVec3(const std::string& text, const std::string& option) {
@@ -48,7 +51,27 @@ std::string OneLine(std::string text) {
 }
 }  // namespace
 
+std::string FlagOf(const CLI::App& app, const FlagOfField& flags,
+                   const std::string& field) {
+  std::string first;
+  for (const auto& [f, flag] : flags) {
+    if (f != field) continue;
+    const CLI::Option* option = app.get_option_no_throw(flag);
+    if (option != nullptr && option->count() > 0) return flag;
+    if (first.empty()) first = flag;
+  }
+  if (!first.empty()) return first;
+  std::string flag = "--" + field;
+  std::replace(flag.begin(), flag.end(), '_', '-');
+  return app.get_option_no_throw(flag) != nullptr ? flag : "";
+}
+
 int RunCommand(CLI::App& app, int argc, char** argv, const std::function<int()>& body) {
+  return RunCommand(app, argc, argv, {}, body);
+}
+
+int RunCommand(CLI::App& app, int argc, char** argv, const FlagOfField& flags,
+               const std::function<int()>& body) {
   const std::string name = app.get_name();
   try {
     app.parse(argc, argv);
@@ -62,7 +85,9 @@ int RunCommand(CLI::App& app, int argc, char** argv, const std::function<int()>&
   try {
     return body();
   } catch (const OptionError& e) {
-    std::fprintf(stderr, "%s: error: %s\n", name.c_str(), OneLine(e.what()).c_str());
+    const OptionError named =
+        e.Renamed([&](const std::string& field) { return FlagOf(app, flags, field); });
+    std::fprintf(stderr, "%s: error: %s\n", name.c_str(), OneLine(named.what()).c_str());
     return 2;
   } catch (const FileError& e) {
     std::fprintf(stderr, "%s: error: %s\n", name.c_str(), OneLine(e.what()).c_str());
@@ -109,6 +134,8 @@ void WithFlags(const FlagOfField& flags, const std::function<void()>& body) {
   try {
     body();
   } catch (const OptionError& e) {
+    if (!e.field().empty() || !e.mentions().empty())
+      RenamingFields(flags, [&] { throw e; });
     std::string message = e.what();
     for (const auto& [field, flag] : flags)
       if (FieldAt(message, 0, field)) {

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "models/hand_rig.h"
+#include "util/error.h"
 
 namespace sleight::cli {
 
@@ -44,18 +45,32 @@ class RemovedUnlessKept {
 // "r,g,b" or "x,y,z" into a vector; OptionError names `option`.
 glm::dvec3 ParseVec3(const std::string& text, const std::string& option);
 
+// A library option's field and the flag that sets it, as the options
+// structs' Check()s name them (OptionError::field()): {"majority_window",
+// "--window"}. A field may be listed with two flags (a deprecated alias
+// first): the one given on the command line is named.
+using FlagOfField = FieldNames;
+
+// The flag of `app` that sets `field`: from `flags`, else "--" and the field
+// with '-' for '_' if `app` has that flag (familiar_factor: --familiar-factor);
+// empty if none does.
+std::string FlagOf(const CLI::App& app, const FlagOfField& flags,
+                   const std::string& field);
+
 // Parses argv with `app` and runs `body`, turning every failure into one
-// line "sleight NAME: error: ..." on stderr. Exit codes: 0 ok, 1 a bad or
-// missing file or a failed resource, 2 a bad option.
+// line "sleight NAME: error: ..." on stderr, an OptionError's fields named
+// by their flags (FlagOf with `flags`). Exit codes: 0 ok, 1 a bad or missing
+// file or a failed resource, 2 a bad option.
+int RunCommand(CLI::App& app, int argc, char** argv, const FlagOfField& flags,
+               const std::function<int()>& body);
 int RunCommand(CLI::App& app, int argc, char** argv, const std::function<int()>& body);
 
-// A library option's field and the flag that sets it.
-using FlagOfField = std::vector<std::pair<std::string, std::string>>;
-
 // Runs `body` (a library's Check() or pipeline), turning an OptionError
-// that names a field of `flags` into one naming its flag: the leading
-// field ("repeats: ..." or "protocol lighting: ...") and one after "with "
-// ("only with letters_from") become the flags. Others pass unchanged.
+// that names a field of `flags` into one naming its flag, for a field that
+// means one flag only here (a function's `path`: --gltf). An error with no
+// field() is read as text: its leading field ("repeats: ..." or "protocol
+// lighting: ...") and one after "with " ("only with letters_from") become
+// the flags. Others pass unchanged.
 void WithFlags(const FlagOfField& flags, const std::function<void()>& body);
 
 // A seed is a whole number from 0 to 2^64 - 1, written in digits: CLI11

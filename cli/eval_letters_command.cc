@@ -48,7 +48,8 @@ int RunEvalLetters(int argc, char** argv) {
   rig_options.AddTo(app);
   DatabaseOptions database(/*per_view=*/LetterEvalOptions::Sim2RealSynth().per_view);  // sim2real's
   app.add_option("--data", options.data, "Folder with index.csv")->required();
-  app.add_option("--protocol", options.protocol, "person-cv, lighting, cross-person, sim2real or enrolled")
+  std::string protocol = LetterProtocolName(options.protocol);
+  app.add_option("--protocol", protocol, "person-cv, lighting, cross-person, sim2real or enrolled")
       ->capture_default_str();
   app.add_option("--report", report, "Write the figures as JSON (and the confusion picture beside it)");
   app.add_option("--confusion", confusion, "Write the confusion matrix picture here");
@@ -86,11 +87,14 @@ int RunEvalLetters(int argc, char** argv) {
   app.add_option("--bootstrap-seed", options.bootstrap.seed, "The resampling's seed")
       ->capture_default_str()
       ->check(SeedCheck());
-  return RunCommand(app, argc, argv, [&] {
+  FlagOfField flags = ModelOptions::Flags();
+  flags.insert(flags.end(), DatabaseOptions::Flags().begin(), DatabaseOptions::Flags().end());
+  return RunCommand(app, argc, argv, flags, [&] {
     options.train = model_options.Resolve();
     options.synth = database.Resolve();
     const PoseLibrary library = database.Library();
     options.library = &library;
+    options.protocol = ParseLetterProtocol(protocol);
     HandRig rig;
     if (options.Rendered()) {
       rig = rig_options.Load();
@@ -105,7 +109,7 @@ int RunEvalLetters(int argc, char** argv) {
     WithFlags(EvalLettersFlags(), [&] { summary = EvaluateLetters(options); });
     std::printf("%s", summary.Report().c_str());
     if (!confusion.empty())
-      WriteImage(confusion, summary.confusion.Draw("eval letters " + options.protocol + ": accuracy " +
+      WriteImage(confusion, summary.confusion.Draw("eval letters " + protocol + ": accuracy " +
                                                    FormatNumber(std::round(summary.overall.accuracy * 1000) / 1000)));
     if (!report.empty()) WriteJsonFile(report, summary.ToJson(confusion));
     return 0;

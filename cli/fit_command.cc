@@ -49,7 +49,8 @@ int RunFit(int argc, char** argv) {
   app.add_option("--max-evaluations", options.fit.max_evaluations, "Silhouette evaluations in all")->capture_default_str();
   app.add_option("--seed", options.fit.seed, "Seed of the restarts")->capture_default_str()->check(SeedCheck());
   app.add_option("--texture-size", options.texture.size, "Texture width and height, pixels")->capture_default_str();
-  return RunCommand(app, argc, argv, [&] {
+  const FlagOfField flags{{"vertical_fov_deg", "--fov"}, {"distance_m", "--distance"}, {"size", "--texture-size"}};
+  return RunCommand(app, argc, argv, flags, [&] {
     options.fit.Check();
     options.texture.Check();
     if (!report.empty()) CheckWritable(report);

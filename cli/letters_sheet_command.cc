@@ -26,7 +26,8 @@ int RunLettersSheet(int argc, char** argv) {
   app.add_option("--size", options.tile_size, "Tile size in pixels")->capture_default_str();
   app.add_option("--library", library_path, "A pose library file to add to the built-in one");
   app.add_option("--poses", names_arg, "Comma-separated entry names (default: the 24 letters)");
-  return RunCommand(app, argc, argv, [&] {
+  const FlagOfField flags{{"yaw_views_deg", "--views"}, {"pitch_deg", "--pitch"}, {"tile_size", "--size"}};
+  return RunCommand(app, argc, argv, flags, [&] {
     CheckWritable(out);
     options.yaw_views_deg = ParseNumberList(views, "--views");
     options.Check();

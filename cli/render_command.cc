@@ -54,7 +54,8 @@ int RunRender(int argc, char** argv) {
   app.add_option("--depth", depth_out, "Depth in metres, float (EXR or TIFF); inf off the hand");
   app.add_option("--labels", labels_out, "Part labels 0..16 (0 background, 1 palm, then phalanges)");
 
-  return RunCommand(app, argc, argv, [&] {
+  const FlagOfField flags{{"distance_m", "--distance"}, {"direction_in_cam", "--light"}};
+  return RunCommand(app, argc, argv, flags, [&] {
     if (out.empty() && grey_out.empty() && mask_out.empty() && depth_out.empty() && labels_out.empty())
       throw OptionError("--out: give at least one output (--out, --grey, --mask, --depth, --labels)");
     if (size < 1 || size > 8192) throw OptionError("--size: must be 1..8192, got " + std::to_string(size));

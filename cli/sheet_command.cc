@@ -26,7 +26,8 @@ int RunSheet(int argc, char** argv) {
   app.add_option("--threads", options.threads, "Render threads (0: one per core)")->capture_default_str();
   app.add_option("--out", out, "The sheet image (PNG, JPEG, ...)")->required();
 
-  return RunCommand(app, argc, argv, [&] {
+  const FlagOfField flags{{"yaw_views_deg", "--views"}, {"pitch_deg", "--pitch"}, {"tile_size", "--size"}};
+  return RunCommand(app, argc, argv, flags, [&] {
     CheckWritable(out);
     options.yaw_views_deg = ParseNumberList(views_arg, "--views");
     if (!shape_path.empty()) options.shape = ReadShape(shape_path);

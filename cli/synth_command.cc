@@ -56,7 +56,9 @@ int RunGenerate(int argc, char** argv) {
   app.add_option("--report", report, "Write counts and speed as JSON");
   app.add_option("--chunk-size", database.synth.chunk_size, "Samples per chunk file (the unit of resuming)")
       ->capture_default_str();
-  return RunCommand(app, argc, argv, [&] {
+  FlagOfField flags = DatabaseOptions::Flags();
+  flags.push_back({"shard_index", "--shard"});
+  return RunCommand(app, argc, argv, flags, [&] {
     SynthOptions options = database.Resolve();
     ParseShard(shard, &options);
     options.Check();
@@ -179,7 +181,13 @@ int RunSequence(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--seed", options.seed, "Seed of every random choice")
       ->capture_default_str()->check(SeedCheck());
-  return RunCommand(app, argc, argv, [&] {
+  const FlagOfField flags{{"hold_frames", "--hold"},         {"transition_frames", "--transition"},
+                          {"lead_frames", "--lead"},         {"width", "--size"},
+                          {"height", "--size"},              {"yaw_range_deg", "--yaw-range"},
+                          {"roll_range_deg", "--roll-range"}, {"translation_px", "--drift"},
+                          {"distance_m", "--distance"},      {"noise_sigma", "--noise"},
+                          {"perturbation_scale", "--perturbation"}};
+  return RunCommand(app, argc, argv, flags, [&] {
     ParseSize(size, &options);
     for (char& c : options.word)
       c = char(std::tolower(static_cast<unsigned char>(c)));  // "Today" too

@@ -47,7 +47,7 @@ int RunTrain(int argc, char** argv) {
   app.add_option("--seed", seed, "The variants' seed")->capture_default_str()->check(SeedCheck());
   app.add_option("--out", out, "The model file")->required();
   app.add_option("--threads", threads, "Feature threads (0: one per core)")->capture_default_str();
-  return RunCommand(app, argc, argv, [&] {
+  return RunCommand(app, argc, argv, ModelOptions::Flags(), [&] {
     ModelTrainingOptions options;
     options.train = model_options.Resolve();
     options.train.threads = threads;
@@ -152,9 +152,13 @@ int RunTrack(int argc, char** argv) {
   app.add_option("--window", options.majority_window, "Majority filter window, frames")->capture_default_str();
   app.add_option("--f-min", options.f_min, "Minimum transition, frames")->capture_default_str();
   app.add_option("--smoothing", options.smoothing, "Exponential smoother's rho (0: none)")->capture_default_str();
-  app.add_option("--familiar-factor", options.familiar_factor, "Scales the model's unfamiliar distance")->capture_default_str();
+  app.add_option("--familiar-scale", options.familiar_scale, "Multiplies the model's familiar distance")
+      ->capture_default_str();
+  app.add_option("--familiar-factor", options.familiar_scale, "Deprecated: --familiar-scale")->group("");
   app.add_option("--fov", options.vertical_fov_deg, "The video camera's vertical field of view, degrees")->capture_default_str();
-  app.add_option("--configuration", options.configuration, "Finger angles of familiar frames: letter or sample")->capture_default_str();
+  std::string configuration = FingerConfigurationName(options.configuration);
+  app.add_option("--configuration", configuration, "Finger angles of familiar frames: letter or sample")
+      ->capture_default_str();
   app.add_option("--skin-threshold", options.regions.skin_threshold, "Squared Mahalanobis distance counted as skin")->capture_default_str();
   app.add_option("--work-side", options.regions.work_side,
                  "Frames are reduced first so that their longer side is at most this (0: never)")
@@ -167,7 +171,13 @@ int RunTrack(int argc, char** argv) {
   app.add_flag("--refine", options.refine.enabled,
                "Refine each frame's pose against its hand region's silhouette (analysis by synthesis: better "
                "keypoints, about a tenth of a second a frame; demo --video and eval video do it by default)");
-  return RunCommand(app, argc, argv, [&] {
+  const FlagOfField flags{{"majority_window", "--window"},
+                          {"vertical_fov_deg", "--fov"},
+                          {"familiar_scale", "--familiar-scale"},
+                          {"familiar_scale", "--familiar-factor"},
+                          {"forearm_cut_radii", "--forearm-cut"}};
+  return RunCommand(app, argc, argv, flags, [&] {
+    options.configuration = ParseFingerConfiguration(configuration);
     options.Check();
     if (out.empty() && !stream) throw OptionError("--out: the track file is required (or --stream)");
     if (!regions_sheet.empty()) CheckWritable(regions_sheet);
@@ -228,7 +238,7 @@ int RunTrack(int argc, char** argv) {
     track.provenance = {{"video", video}, {"profile", profile_dir}, {"model", model_path},
                         {"hand", SideName(profile.hand)},
                         {"options", {{"window", options.majority_window}, {"f_min", options.f_min},
-                                     {"smoothing", options.smoothing}, {"configuration", options.configuration},
+                                     {"smoothing", options.smoothing}, {"configuration", FingerConfigurationName(options.configuration)},
                                      {"faces", options.erase_faces}, {"face_interval", options.face_interval},
                                      {"candidates", options.candidates}, {"stream", stream},
                                      {"refine", options.refine.enabled}}}};

@@ -25,7 +25,9 @@ void ModelOptions::AddTo(CLI::App& app) {
   app.add_option("--detail-scale", f.detail_scale, "Detail channel: local mean's sigma / circum-radius")->capture_default_str();
   app.add_option("--grid-size", f.grid_size, "Grid channel: cells per side")->capture_default_str();
   app.add_option("--grid-weight", f.grid_weight, "Grid channel: weight")->capture_default_str();
-  app.add_option("--method", c.method, "Classifier: tree (VQPCA), nearest (exact) or hnsw (approximate, for large databases)")
+  app.add_option("--method", method,
+                 "Classifier: tree (VQPCA), nearest (exact) or hnsw (approximate, for "
+                 "large databases)")
       ->capture_default_str();
   app.add_option("--hnsw-links", c.hnsw_links, "hnsw: links per node")->capture_default_str();
   app.add_option("--hnsw-build-candidates", c.hnsw_build_candidates, "hnsw: candidate list while building")
@@ -45,8 +47,14 @@ void ModelOptions::AddTo(CLI::App& app) {
       ->capture_default_str();
 }
 
+const FlagOfField& ModelOptions::Flags() {
+  static const FlagOfField flags{{"project_dims", "--project"}};
+  return flags;
+}
+
 TrainOptions ModelOptions::Resolve() const {
   TrainOptions o = train;
+  o.classifier.method = ParseClassifierMethod(method);
   if (paper) {
     const TrainOptions p = Paper();
     o.features.channels = p.features.channels;
@@ -94,6 +102,12 @@ SynthOptions DatabaseOptions::Resolve() const {
   if (!letters.empty()) o.letters = ConfigurationSet(letters);
   o.Check();
   return o;
+}
+
+const FlagOfField& DatabaseOptions::Flags() {
+  static const FlagOfField flags{{"yaw_range_deg", "--yaw-range"},
+                                 {"pitches_deg", "--pitches"}};
+  return flags;
 }
 
 PoseLibrary DatabaseOptions::Library() const {

@@ -18,11 +18,13 @@ struct ModelOptions {
   TrainOptions train = Defaults();
   bool paper = false;
   std::string channels;  // empty: the default (or the paper's with --paper)
+  std::string method = ClassifierMethodName(Defaults().classifier.method);
   void AddTo(CLI::App& app);
   // The options after --paper and --features are applied.
   TrainOptions Resolve() const;
   static TrainOptions Defaults();
   static TrainOptions Paper();
+  static const FlagOfField& Flags();  // the fields whose flags are not their names
 };
 
 // What a database is rendered with: the options `synth` and `eval letters
@@ -37,6 +39,7 @@ struct DatabaseOptions {
   SynthOptions Resolve() const;
   // The built-in library plus --library; OptionError for a --letters entry it lacks.
   PoseLibrary Library() const;
+  static const FlagOfField& Flags();  // the fields whose flags are not their names
 };
 
 // Which region of a frame is the hand (TrackerOptions): the face detector,

@@ -62,7 +62,7 @@ std::string ExtractVideoFrame(const std::string& video, int index, const std::st
   VideoReader reader(video);
   Image8 rgb;
   for (int i = 0; i <= index; ++i)
-    if (!reader.Read(&rgb)) throw OptionError("frame: " + video + " has only " + std::to_string(i) + " frames");
+    if (!reader.Read(&rgb)) throw OptionError("frame", video + " has only " + std::to_string(i) + " frames");
   WriteImage(path, rgb);
   return path;
 }
@@ -230,15 +230,15 @@ SynthOptions DemoSynth(const DemoOptions& o) {
   if (!o.video.empty()) synth.perturbation.roll_deg = 90;
   synth.back_views = o.back_views;
   for (const std::string& l : synth.letters)
-    if (!PoseLibrary::Builtin().Has(l)) throw OptionError("letters: the pose library has no entry '" + l + "'");
+    if (!PoseLibrary::Builtin().Has(l)) throw OptionError("letters", "the pose library has no entry '" + l + "'");
   return synth;
 }
 
 }  // namespace
 
 void DemoOptions::Check() const {
-  if (per_view < 1 || per_view > 1000) throw OptionError("per_view: must be 1..1000");
-  if (frame < 0) throw OptionError("frame: must be 0 or more");
+  if (per_view < 1 || per_view > 1000) throw OptionError("per_view", "must be 1..1000");
+  if (frame < 0) throw OptionError("frame", "must be 0 or more");
   tracker.Check();
   TestWord(*this).Check();
 }

@@ -10,8 +10,8 @@
 namespace sleight {
 
 void FitEvalOptions::Check() const {
-  if (data.empty()) throw OptionError("data: the folder with index.csv is required");
-  if (limit < 0) throw OptionError("limit: must be >= 0");
+  if (data.empty()) throw OptionError("data", "the folder with index.csv is required");
+  if (limit < 0) throw OptionError("limit", "must be >= 0");
   if (fit.rig == nullptr || fit.library == nullptr) throw OptionError("fit: the rig and the pose library are required");
 }
 
@@ -32,7 +32,7 @@ FitEvalSummary EvaluateFit(const FitEvalOptions& o) {
   std::vector<PhotoIndexRow> rows;
   for (const PhotoIndexRow& row : ReadPhotoIndex(o.data))
     if (row.label == o.label) rows.push_back(row);
-  if (rows.empty()) throw OptionError("label: no photos of class '" + o.label + "' in " + o.data);
+  if (rows.empty()) throw OptionError("label", "no photos of class '" + o.label + "' in " + o.data);
   if (o.limit > 0 && int(rows.size()) > o.limit) rows.resize(o.limit);
   FitEvalSummary s;
   s.label = o.label;

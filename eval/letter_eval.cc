@@ -19,6 +19,7 @@
 #include "render/cv_image.h"
 #include "synth/database.h"
 #include "track/hand_regions.h"
+#include "util/choices.h"
 #include "util/error.h"
 #include "util/image_io.h"
 #include "util/parallel.h"
@@ -152,7 +153,7 @@ Classifier TrainOn(const std::vector<Photo>& photos, const std::vector<int>& ind
   for (int i : indices)
     if (!photos[i].feature.empty()) used.push_back(i);
   if (used.empty())
-    throw OptionError("protocol: a fold has no training photo with a hand (a person with one lighting condition?)");
+    throw OptionError("protocol", "a fold has no training photo with a hand (a person with one lighting condition?)");
   FeatureMatrix x(long(used.size()), long(photos[used[0]].feature.size()));
   std::vector<int> labels;
   for (size_t r = 0; r < used.size(); ++r) {
@@ -282,7 +283,7 @@ UserProfile FitPersonProfile(const std::vector<PhotoIndexRow>& rows, const std::
     if (r.person == person && r.label == "5" && (open == nullptr || r.lighting == "dif")) {
       if (open == nullptr || open->lighting != "dif") open = &r;
     }
-  if (open == nullptr) throw OptionError("protocol: person '" + person + "' has no class 5 photo to fit a profile to");
+  if (open == nullptr) throw OptionError("protocol", "person '" + person + "' has no class 5 photo to fit a profile to");
   FitProfileOptions fit;
   fit.rig = &rig;
   fit.library = &PoseLibrary::Builtin();
@@ -436,10 +437,10 @@ std::vector<Photo> StaticLetterPhotos(const std::vector<PhotoIndexRow>& rows) {
 // The folds of the protocols trained on photos alone (person-cv, lighting,
 // cross-person): from the index, before any photo is segmented.
 std::vector<Fold> PhotoFolds(const LetterEvalOptions& o, const std::vector<Photo>& photos, Json* skipped) {
-  std::vector<Fold> folds = o.protocol == "person-cv" ? PersonFolds(photos, 5)
-                            : o.protocol == "lighting" ? LightingFolds(photos, skipped)
+  std::vector<Fold> folds = o.protocol == LetterProtocol::kPersonCv ? PersonFolds(photos, 5)
+                            : o.protocol == LetterProtocol::kLighting ? LightingFolds(photos, skipped)
                                                        : CrossPersonFolds(photos);
-  if (o.protocol == "lighting" && folds.empty())
+  if (o.protocol == LetterProtocol::kLighting && folds.empty())
     throw OptionError("protocol lighting: no person in " + o.data + " has two lighting conditions");
   return folds;
 }
@@ -476,7 +477,10 @@ void ScoreRenderedFolds(const LetterEvalOptions& o, const std::vector<PhotoIndex
   const std::string& cache = o.cache;
   const SegmentationOptions& segmentation = o.segmentation;
   std::string work = o.work;
-  if (work.empty()) work = (fs::temp_directory_path() / ("sleight-" + o.protocol + "-" + std::to_string(::getpid()))).string();
+  if (work.empty())
+    work = (fs::temp_directory_path() /
+            ("sleight-" + std::string(LetterProtocolName(o.protocol)) + "-" + std::to_string(::getpid())))
+               .string();
   const RemovedFolder cleanup{o.work.empty() ? work : ""};
   SynthOptions synth = o.synth;
   synth.threads = nthreads;
@@ -506,18 +510,18 @@ void ScoreRenderedFolds(const LetterEvalOptions& o, const std::vector<PhotoIndex
   }
   for (const std::string& person : People(photos)) {
     if (person == o.letters_from) continue;
-    Fold fold{o.protocol + " " + person, {}, {}};
-    if (o.protocol == "enrolled") {
+    Fold fold{LetterProtocolName(o.protocol) + (" " + person), {}, {}};
+    if (o.protocol == LetterProtocol::kEnrolled) {
       fold = EnrolmentOf(photos, person, o.enrol_lighting);
     } else {
       for (size_t i = 0; i < photos.size(); ++i)
         if (photos[i].row.person == person) fold.test.push_back(int(i));
     }
     // repeats R: R databases (seeds seed .. seed + R - 1), each photo tested on each.
-    const bool render = o.protocol == "sim2real" || o.enrol_renders;
+    const bool render = o.protocol == LetterProtocol::kSim2Real || o.enrol_renders;
     const UserProfile profile = render ? FitPersonProfile(rows, person, rig, work) : UserProfile{};
     PoseLibrary own = borrowed ? *borrowed : library;
-    if (o.protocol == "enrolled" && o.enrol_fit && render)
+    if (o.protocol == LetterProtocol::kEnrolled && o.enrol_fit && render)
       own.Merge(FitLetters(rig, library, profile.shape, photos, fold.train, data, cache, segmentation, nthreads,
                            person, (fs::path(work) / ("letters-" + person + ".png")).string()));
     for (int r = 0; r < o.repeats; ++r) {
@@ -537,7 +541,9 @@ void ScoreRenderedFolds(const LetterEvalOptions& o, const std::vector<PhotoIndex
         pairs_sheet.AddPerson(photos, fold.test, model, db, data, cache, segmentation, int(letters.size()));
     }
   }
-  if (!o.pairs.empty()) WriteImage(o.pairs, pairs_sheet.Compose(o.protocol + ": photos and their nearest renders"));
+  if (!o.pairs.empty())
+    WriteImage(o.pairs,
+               pairs_sheet.Compose(LetterProtocolName(o.protocol) + std::string(": photos and their nearest renders")));
 }
 
 // The index against the options: what cannot run says so before the
@@ -546,8 +552,8 @@ void CheckAgainstIndex(const LetterEvalOptions& o, const std::vector<Photo>& pho
   if (o.letters_from.empty()) return;
   const std::vector<std::string> people = People(photos);
   if (std::find(people.begin(), people.end(), o.letters_from) == people.end())
-    throw OptionError("letters_from: no person '" + o.letters_from + "' in " + o.data + "/index.csv");
-  if (people.size() < 2) throw OptionError("letters_from: nobody else to test in " + o.data);
+    throw OptionError("letters_from", "no person '" + o.letters_from + "' in " + o.data + "/index.csv");
+  if (people.size() < 2) throw OptionError("letters_from", "nobody else to test in " + o.data);
 }
 
 }  // namespace
@@ -564,11 +570,21 @@ AugmentOptions LetterEvalOptions::EnrolmentAugment() {
   return o;
 }
 
+namespace {
+constexpr NamedChoice<LetterProtocol> kProtocols[] = {{LetterProtocol::kPersonCv, "person-cv"},
+                                                      {LetterProtocol::kLighting, "lighting"},
+                                                      {LetterProtocol::kCrossPerson, "cross-person"},
+                                                      {LetterProtocol::kSim2Real, "sim2real"},
+                                                      {LetterProtocol::kEnrolled, "enrolled"}};
+}  // namespace
+
+LetterProtocol ParseLetterProtocol(const std::string& name) {
+  return ParseChoice<LetterProtocol>(kProtocols, name, "protocol");
+}
+const char* LetterProtocolName(LetterProtocol protocol) { return ChoiceName<LetterProtocol>(kProtocols, protocol); }
+
 void LetterEvalOptions::Check() const {
-  if (protocol != "person-cv" && protocol != "lighting" && protocol != "cross-person" && protocol != "sim2real" &&
-      protocol != "enrolled")
-    throw OptionError("protocol: expected person-cv, lighting, cross-person, sim2real or enrolled, got '" + protocol + "'");
-  if (data.empty()) throw OptionError("data: the folder with index.csv is required");
+  if (data.empty()) throw OptionError("data", "the folder with index.csv is required");
   train.Check();
   synth.Check();
   try {
@@ -577,7 +593,7 @@ void LetterEvalOptions::Check() const {
     const std::string what = e.what();  // "FIELD: ..."
     throw OptionError((what.rfind("gradient", 0) == 0 ? "augment.gradient: " : "augment.variants: ") + what);
   }
-  if (threads < 0) throw OptionError("threads: must be >= 0");
+  if (threads < 0) throw OptionError("threads", "must be >= 0");
   try {
     segmentation.Check();
   } catch (const OptionError& e) {
@@ -588,13 +604,13 @@ void LetterEvalOptions::Check() const {
   } catch (const OptionError& e) {
     throw OptionError(std::string("bootstrap: ") + e.what());
   }
-  if (!pairs.empty() && !Rendered()) throw OptionError("pairs: only with protocol sim2real or enrolled");
-  if (alternates && letters_from.empty()) throw OptionError("alternates: only with letters_from");
-  if (repeats < 1 || repeats > 100) throw OptionError("repeats: must be 1..100");
+  if (!pairs.empty() && !Rendered()) throw OptionError("pairs", "only with protocol sim2real or enrolled", {"protocol"});
+  if (alternates && letters_from.empty()) throw OptionError("alternates", "only with letters_from", {"letters_from"});
+  if (repeats < 1 || repeats > 100) throw OptionError("repeats", "must be 1..100");
   if (repeats > 1 && !Rendered())
-    throw OptionError("repeats: only with protocol sim2real or enrolled (the others render nothing)");
-  if (!letters_from.empty() && protocol != "sim2real") throw OptionError("letters_from: only with protocol sim2real");
-  if (Rendered() && rig == nullptr) throw OptionError("rig: the rendered protocols need the hand's rig");
+    throw OptionError("repeats", "only with protocol sim2real or enrolled (the others render nothing)", {"protocol"});
+  if (!letters_from.empty() && protocol != LetterProtocol::kSim2Real) throw OptionError("letters_from", "only with protocol sim2real", {"protocol"});
+  if (Rendered() && rig == nullptr) throw OptionError("rig", "the rendered protocols need the hand's rig");
   if (library != nullptr)
     for (const std::string& l : synth.letters)
       if (!library->Has(l)) throw OptionError("synth.letters: the pose library has no entry '" + l + "'");
@@ -636,7 +652,7 @@ Json LetterEvalSummary::ToJson(const std::string& confusion_image) const {
           {"accuracy", overall.accuracy}, {"interval", overall.ToJson()}, {"photos", photos}, {"repeats", repeats},
           {"no_hand", no_hand}, {"per_person", per_person_accuracy}, {"per_person_interval", per_person_interval},
           {"skipped", skipped}, {"per_letter", per_letter},
-          {"features", train.features.ChannelNames()}, {"method", train.classifier.method},
+          {"features", train.features.ChannelNames()}, {"method", ClassifierMethodName(train.classifier.method)},
           {"project_dims", train.classifier.project_dims}, {"neighbours", train.classifier.neighbours},
           {"folds", folds}, {"confusion", confusion.ToJson()}, {"confusion_image", confusion_image},
           {"seconds", seconds}};
@@ -669,7 +685,7 @@ LetterEvalSummary EvaluateLetters(const LetterEvalOptions& o) {
   }
 
   summary.data = o.data;
-  summary.protocol = o.protocol;
+  summary.protocol = LetterProtocolName(o.protocol);
   summary.repeats = o.repeats;
   summary.train = o.train;
   summary.letters = letters;

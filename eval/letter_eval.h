@@ -28,9 +28,20 @@
 
 namespace sleight {
 
+// How the photos are split into training and test (the five
+// protocols): leave-one-person-out folds of photos alone (person-cv), one
+// lighting against another (lighting), trained on other people's photos
+// (cross-person), trained on renders of a profile fitted to each person
+// (sim2real), or on their enrolment photos and renders (enrolled).
+enum class LetterProtocol { kPersonCv, kLighting, kCrossPerson, kSim2Real, kEnrolled };
+// "person-cv", "lighting", "cross-person", "sim2real" or "enrolled";
+// OptionError naming `protocol` and the choices otherwise.
+LetterProtocol ParseLetterProtocol(const std::string& name);
+const char* LetterProtocolName(LetterProtocol protocol);
+
 struct LetterEvalOptions {
   std::string data;  // the folder with index.csv
-  std::string protocol = "person-cv";  // person-cv, lighting, cross-person, sim2real or enrolled
+  LetterProtocol protocol = LetterProtocol::kPersonCv;
   std::string cache;  // each photo's segmentation kept here and reused ("" none)
   int threads = 0;    // feature threads (0: one per core)
   TrainOptions train;  // features and classifier
@@ -59,7 +70,9 @@ struct LetterEvalOptions {
   // "augment.variants: variants: ...", "segmentation: ...", "bootstrap: ...".
   // Needs no file; EvaluateLetters checks the index against letters_from.
   void Check() const;
-  bool Rendered() const { return protocol == "sim2real" || protocol == "enrolled"; }
+  bool Rendered() const {
+    return protocol == LetterProtocol::kSim2Real || protocol == LetterProtocol::kEnrolled;
+  }
   static SynthOptions Sim2RealSynth();  // 20 perturbations a letter and view
   static AugmentOptions EnrolmentAugment();  // 100 variants a photo (chosen on hand1, README)
 };

@@ -53,7 +53,7 @@ TEST_F(SmallMassey, LightingProtocolInTheLibrary) {
   const std::string dir = Folder({"bot", "top"});
   LetterEvalOptions options;
   options.data = dir;
-  options.protocol = "lighting";
+  options.protocol = LetterProtocol::kLighting;
   options.cache = dir + "/cache";
   options.bootstrap.resamples = 200;
   const LetterEvalSummary s = EvaluateLetters(options);
@@ -111,14 +111,14 @@ TEST(LetterEvalOptions, ErrorsNameTheirFields) {
     return testing::ErrorOf([&] { o.Check(); });
   };
   EXPECT_EQ(error([](LetterEvalOptions*) {}), "");
-  EXPECT_EQ(error([](LetterEvalOptions* o) { o->protocol = "fancy"; }).rfind("protocol: ", 0), 0u);
+  EXPECT_EQ(testing::ErrorOf([] { ParseLetterProtocol("fancy"); }).rfind("protocol: ", 0), 0u);
   EXPECT_EQ(error([](LetterEvalOptions* o) { o->repeats = 2; }).rfind("repeats: only with protocol sim2real", 0), 0u);
   EXPECT_EQ(error([](LetterEvalOptions* o) { o->pairs = "p.png"; }).rfind("pairs: ", 0), 0u);
   EXPECT_EQ(error([](LetterEvalOptions* o) { o->alternates = true; }), "alternates: only with letters_from");
   EXPECT_EQ(error([](LetterEvalOptions* o) { o->augment.variants = -3; }).rfind("augment.variants: variants: ", 0), 0u);
   EXPECT_EQ(error([](LetterEvalOptions* o) { o->augment.gradient = 1.5; }).rfind("augment.gradient: gradient: ", 0), 0u);
   EXPECT_EQ(error([](LetterEvalOptions* o) { o->bootstrap.resamples = 5; }).rfind("bootstrap: ", 0), 0u);
-  EXPECT_EQ(error([](LetterEvalOptions* o) { o->protocol = "sim2real"; }).rfind("rig: ", 0), 0u);
+  EXPECT_EQ(error([](LetterEvalOptions* o) { o->protocol = LetterProtocol::kSim2Real; }).rfind("rig: ", 0), 0u);
   EXPECT_EQ(error([](LetterEvalOptions* o) { o->data.clear(); }).rfind("data: ", 0), 0u);
   ModelTrainingOptions train;
   EXPECT_EQ(testing::ErrorOf([&] { train.Check(); }).rfind("database: ", 0), 0u);

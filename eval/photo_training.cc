@@ -15,8 +15,8 @@
 namespace sleight {
 
 void ModelTrainingOptions::Check() const {
-  if (database.empty() && images.empty()) throw OptionError("database: give a database folder, images, or both");
-  if (variants < -1 || variants > 10000) throw OptionError("variants: must be -1 (auto) or 0..10000");
+  if (database.empty() && images.empty()) throw OptionError("database", "give a database folder, images, or both");
+  if (variants < -1 || variants > 10000) throw OptionError("variants", "must be -1 (auto) or 0..10000");
   train.Check();
 }
 
@@ -88,7 +88,7 @@ TrackModel TrainModel(const HandRig* rig, const ModelTrainingOptions& options, M
   ModelBuilder builder(options.train);
   Json provenance = Json::object();
   if (!options.database.empty()) {
-    if (rig == nullptr) throw OptionError("database: training on a database needs its rig");
+    if (rig == nullptr) throw OptionError("database", "training on a database needs its rig");
     const DatabaseReader reader(options.database);
     Progress bar("train", reader.manifest().samples);
     long last = 0;

@@ -31,7 +31,7 @@ void CheckReferenceFitsVideo(const ReferenceLandmarks& reference, const VideoEva
 }  // namespace
 
 void VideoEvalOptions::Check() const {
-  if (!(pck_threshold > 0 && pck_threshold <= 10)) throw OptionError("pck_threshold: must be in (0, 10]");
+  if (!(pck_threshold > 0 && pck_threshold <= 10)) throw OptionError("pck_threshold", "must be in (0, 10]");
   if (track.empty()) demo.Check();
 }
 

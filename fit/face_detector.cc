@@ -16,10 +16,10 @@ struct FaceDetector::Cascade {
 };
 
 void FaceOptions::Check() const {
-  if (detect_side < 64 || detect_side > 4096) throw OptionError("faces: detect_side must be 64..4096 pixels");
+  if (detect_side < 64 || detect_side > 4096) throw OptionError("detect_side", "must be 64..4096 pixels");
   if (min_face_px < 24 || min_face_px > detect_side)
-    throw OptionError("faces: min_face_px must be from 24 (the cascade's window) to detect_side");
-  if (min_neighbors < 1 || min_neighbors > 50) throw OptionError("faces: min_neighbors must be 1..50");
+    throw OptionError("min_face_px", "must be from 24 (the cascade's window) to detect_side", {"detect_side"});
+  if (min_neighbors < 1 || min_neighbors > 50) throw OptionError("min_neighbors", "must be 1..50");
 }
 
 std::string DefaultFaceCascadePath() {

@@ -225,8 +225,8 @@ void AlignByMoments(SilhouetteCost& cost, std::vector<double>* x) {
 }  // namespace
 
 void PhotoCamera::Check() const {
-  if (!(vertical_fov_deg > 1 && vertical_fov_deg < 170)) throw OptionError("--fov: must be between 1 and 170 degrees");
-  if (!(distance_m > 0.05 && distance_m < 20)) throw OptionError("--distance: must be between 0.05 and 20 metres");
+  if (!(vertical_fov_deg > 1 && vertical_fov_deg < 170)) throw OptionError("vertical_fov_deg", "must be between 1 and 170 degrees");
+  if (!(distance_m > 0.05 && distance_m < 20)) throw OptionError("distance_m", "must be between 0.05 and 20 metres");
 }
 
 Camera PhotoCamera::ForImage(int width, int height) const {
@@ -236,14 +236,14 @@ Camera PhotoCamera::ForImage(int width, int height) const {
 }
 
 void FitOptions::Check() const {
-  if (resolutions.empty()) throw OptionError("fit: at least one resolution");
+  if (resolutions.empty()) throw OptionError("resolutions", "give at least one");
   for (int r : resolutions)
-    if (r < 16 || r > 1024) throw OptionError("fit: resolutions must be 16..1024");
-  if (restarts < 0 || restarts > 50) throw OptionError("--restarts: must be 0..50");
+    if (r < 16 || r > 1024) throw OptionError("resolutions", "must be 16..1024");
+  if (restarts < 0 || restarts > 50) throw OptionError("restarts", "must be 0..50");
   if (max_evaluations < 100 || max_evaluations > 10000000)
-    throw OptionError("--max-evaluations: must be 100..10000000");
-  if (!(edge_weight >= 0 && edge_weight <= 100)) throw OptionError("fit: edge_weight in [0, 100]");
-  if (!(prior_weight >= 0 && prior_weight <= 100)) throw OptionError("fit: prior_weight in [0, 100]");
+    throw OptionError("max_evaluations", "must be 100..10000000");
+  if (!(edge_weight >= 0 && edge_weight <= 100)) throw OptionError("edge_weight", "must be in [0, 100]");
+  if (!(prior_weight >= 0 && prior_weight <= 100)) throw OptionError("prior_weight", "must be in [0, 100]");
   camera.Check();
 }
 
@@ -438,13 +438,13 @@ FitResult FitHand(const HandRig& rig, const Image8& target_mask, const HandPose&
 }
 
 void ConfigurationFitOptions::Check() const {
-  if (resolutions.empty()) throw OptionError("resolutions: give at least one");
+  if (resolutions.empty()) throw OptionError("resolutions", "give at least one");
   for (int r : resolutions)
-    if (r < 16 || r > 1024) throw OptionError("resolutions: each must be 16..1024");
-  if (max_evaluations < 100) throw OptionError("max_evaluations: must be at least 100");
-  if (!(edge_weight >= 0)) throw OptionError("edge_weight: must be >= 0");
-  if (!(prior_weight >= 0)) throw OptionError("prior_weight: must be >= 0");
-  if (!(collision_penalty >= 0)) throw OptionError("collision_penalty: must be >= 0");
+    if (r < 16 || r > 1024) throw OptionError("resolutions", "each must be 16..1024");
+  if (max_evaluations < 100) throw OptionError("max_evaluations", "must be at least 100");
+  if (!(edge_weight >= 0)) throw OptionError("edge_weight", "must be >= 0");
+  if (!(prior_weight >= 0)) throw OptionError("prior_weight", "must be >= 0");
+  if (!(collision_penalty >= 0)) throw OptionError("collision_penalty", "must be >= 0");
   camera.Check();
 }
 

@@ -257,7 +257,7 @@ SkinColorModel SkinModelFromJson(const JsonView& json) {
 
 void SegmentationOptions::Check() const {
   if (!(blur_sigma_px >= 0 && blur_sigma_px <= 20)) throw OptionError("segmentation: blur sigma in [0, 20]");
-  if (!(prior_threshold > 0)) throw OptionError("segmentation: threshold must be positive");
+  if (!(prior_threshold > 0)) throw OptionError("prior_threshold", "must be positive");
   if (closing_radius_px < 0 || closing_radius_px > 50) throw OptionError("segmentation: closing radius 0..50");
   if (grabcut_iterations < 0 || grabcut_iterations > 20) throw OptionError("segmentation: GrabCut iterations 0..20");
   if (grabcut_hand_side_px != 0 && (grabcut_hand_side_px < 32 || grabcut_hand_side_px > 8192))

@@ -36,7 +36,7 @@ Image8 MakeSkinTexture(int size, const glm::dvec3& base_rgb, unsigned seed) {
 
 void SyntheticPhotoOptions::Check() const {
   if (width < 32 || height < 32 || width > 4096 || height > 4096)
-    throw OptionError("synthetic photo: size must be 32..4096");
+    throw OptionError("size", "must be 32..4096");
   if (scale_range < 0 || scale_range > 0.5 || finger_length_range < 0 || finger_length_range > 0.3)
     throw OptionError("synthetic photo: shape ranges too wide");
   if (noise_sigma < 0 || noise_sigma > 64) throw OptionError("synthetic photo: noise sigma 0..64");

@@ -26,8 +26,8 @@ double Median(std::vector<double> v) {
 }  // namespace
 
 void CollisionOptions::Check() const {
-  if (!(deep_fraction > 0 && deep_fraction <= 2)) throw OptionError("collision: deep_fraction in (0, 2]");
-  if (!(min_deep_m >= 0 && min_deep_m < 0.05)) throw OptionError("collision: min_deep_m in [0, 0.05)");
+  if (!(deep_fraction > 0 && deep_fraction <= 2)) throw OptionError("deep_fraction", "must be in (0, 2]");
+  if (!(min_deep_m >= 0 && min_deep_m < 0.05)) throw OptionError("min_deep_m", "must be in [0, 0.05)");
 }
 
 double SegmentDistance(const glm::dvec3& p0, const glm::dvec3& p1, const glm::dvec3& q0,

@@ -84,7 +84,7 @@ void FillErrors(IkResult* result) {
 }  // namespace
 
 void IkOptions::Check() const {
-  if (!(neutral_weight >= 0)) throw OptionError("ik: neutral_weight must be >= 0");
+  if (!(neutral_weight >= 0)) throw OptionError("neutral_weight", "must be >= 0");
   if (max_evaluations_per_finger < 10) throw OptionError("ik: too few evaluations");
 }
 

@@ -210,7 +210,7 @@ HandRig LoadRigFromOptions(const std::string& rig_path, const std::string& mappi
   RigMapping mapping;
   if (!mapping_path.empty()) mapping = ReadRigMapping(mapping_path);
   if (rig_path.empty()) {
-    if (!mapping_path.empty()) throw OptionError("--rig-mapping needs --rig");
+    if (!mapping_path.empty()) throw OptionError::Needs("mapping_path", "rig_path");
     return LoadDefaultRig(side);
   }
   return LoadHandRig(rig_path, side, mapping);

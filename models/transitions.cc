@@ -99,7 +99,7 @@ int FirstCollision(const CollisionChecker& checker, const HandPose& a, const Han
 
 void TransitionOptions::Check() const {
   if (steps_per_segment < 1 || steps_per_segment > 1000)
-    throw OptionError("transitions: steps_per_segment must be 1..1000");
+    throw OptionError("steps_per_segment", "must be 1..1000");
 }
 
 TransitionPlan PlanTransition(const PoseLibrary& library, const CollisionChecker& checker,

@@ -192,7 +192,7 @@ std::vector<std::string> Letters(const py::handle& letters, const PoseLibrary& l
   }
   const std::vector<std::string> set = ConfigurationSet(spec);
   for (const std::string& l : set)
-    if (!library.Has(l)) throw OptionError("--letters: the pose library has no entry '" + l + "'");
+    if (!library.Has(l)) throw OptionError("letters", "the pose library has no entry '" + l + "'");
   return set;
 }
 
@@ -315,13 +315,13 @@ void BindData(py::module_& m) {
         options.segment = segment;
         options.threads = threads;
         options.chunk_size = chunk_size;
-        options.Check();
-        {
+        RenamingFields({{"yaw_range_deg", "yaw_range"}, {"pitches_deg", "pitches"}}, [&] {
+          options.Check();
           py::gil_scoped_release release;
           CheckWritableFolder(out_dir);
           const HandRig rig = LoadDefaultRig(user.hand);
           GenerateDatabase(rig, user, library, options, out_dir);
-        }
+        });
         return std::make_unique<Database>(out_dir);
       },
       py::arg("profile"), py::arg("out"), py::kw_only(), py::arg("letters") = py::none(), py::arg("views") = 15,

@@ -201,10 +201,10 @@ void BindPipeline(py::module_& m) {
         a.options.fit.camera.distance_m = distance;
         a.options.texture.size = texture_size;
         FitOutcome outcome;
-        {
+        RenamingFields({{"vertical_fov_deg", "fov"}, {"distance_m", "distance"}, {"size", "texture_size"}}, [&] {
           py::gil_scoped_release release;
           outcome = FitAndWrite(a);
-        }
+        });
         py::dict summary = FitSummaryDict(a, outcome);
         Profile p{a.out, outcome.result.profile};
         summary["profile"] = py::cast(std::move(p));
@@ -257,18 +257,18 @@ and reason says why.)")
       "train",
       [](const py::object& database, const py::object& out, const std::string& method, double familiar_factor,
          int threads) {
+        TrainOptions options;
+        options.classifier.method = ParseClassifierMethod(method);
         const std::string db = DatabaseArgument(database, "train: database");
         Model model;
         model.path = PathFromPython(out, "train: out");
-        TrainOptions options;
-        options.classifier.method = method;
         options.familiar_factor = familiar_factor;
         options.threads = threads;
         py::gil_scoped_release release;
         model.model = TrainAndWrite(db, model.path, options);
         return model;
       },
-      py::arg("database"), py::arg("out"), py::kw_only(), py::arg("method") = ClassifierOptions{}.method,
+      py::arg("database"), py::arg("out"), py::kw_only(), py::arg("method") = ClassifierMethodName(ClassifierOptions{}.method),
       py::arg("familiar_factor") = TrainOptions{}.familiar_factor, py::arg("threads") = 0,
       R"(Trains the tracker's model on a database (a sleight.Database or its folder) and writes it to
 `out` atomically, as `sleight train DB --out MODEL` does (the default features; method 'nearest'
@@ -277,7 +277,7 @@ or 'tree'). Returns the sleight.Model.)");
   m.def(
       "track",
       [](const py::object& video, const py::object& profile, const py::object& model, int window, int f_min,
-         double smoothing, double familiar_factor, double fov, const std::string& configuration, bool faces,
+         double smoothing, double familiar_scale, double fov, const std::string& configuration, bool faces,
          int face_interval, int candidates, bool refine, const py::object& out) {
         const std::string video_path = PathFromPython(video, "track: video");
         const std::string profile_name =
@@ -287,14 +287,14 @@ or 'tree'). Returns the sleight.Model.)");
         options.majority_window = window;
         options.f_min = f_min;
         options.smoothing = smoothing;
-        options.familiar_factor = familiar_factor;
+        options.familiar_scale = familiar_scale;
         options.vertical_fov_deg = fov;
-        options.configuration = configuration;
+        options.configuration = ParseFingerConfiguration(configuration);
         options.erase_faces = faces;
         options.face_interval = face_interval;
         options.candidates = candidates;
         options.refine.enabled = refine;
-        options.Check();
+        RenamingFields({{"majority_window", "window"}, {"vertical_fov_deg", "fov"}}, [&] { options.Check(); });
         if (!out_path.empty()) CheckWritable(out_path);
         const UserProfile user = ProfileArgument(profile, "track: profile");
         Model storage;
@@ -319,8 +319,8 @@ or 'tree'). Returns the sleight.Model.)");
       },
       py::arg("video"), py::arg("profile"), py::arg("model"), py::kw_only(),
       py::arg("window") = TrackerOptions{}.majority_window, py::arg("f_min") = TrackerOptions{}.f_min,
-      py::arg("smoothing") = TrackerOptions{}.smoothing, py::arg("familiar_factor") = TrackerOptions{}.familiar_factor,
-      py::arg("fov") = TrackerOptions{}.vertical_fov_deg, py::arg("configuration") = TrackerOptions{}.configuration,
+      py::arg("smoothing") = TrackerOptions{}.smoothing, py::arg("familiar_scale") = TrackerOptions{}.familiar_scale,
+      py::arg("fov") = TrackerOptions{}.vertical_fov_deg, py::arg("configuration") = FingerConfigurationName(TrackerOptions{}.configuration),
       py::arg("faces") = TrackerOptions{}.erase_faces, py::arg("face_interval") = TrackerOptions{}.face_interval,
       py::arg("candidates") = TrackerOptions{}.candidates, py::arg("refine") = false, py::arg("out") = py::none(),
       R"(Tracks the hand through a video (a file, an image sequence, a camera, a URL), as

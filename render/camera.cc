@@ -86,7 +86,7 @@ glm::dmat4 CamFromWorld(const ViewPlacement& view) {
 Camera MakeCamera(int width, int height, const ViewPlacement& view, Projection projection,
                   double vertical_fov_deg) {
   if (!(view.distance_m > 0) || !std::isfinite(view.distance_m))
-    throw OptionError("camera: distance must be positive");
+    throw OptionError("distance_m", "must be positive");
   for (double angle : {view.yaw_deg, view.pitch_deg, view.roll_deg})
     if (!std::isfinite(angle)) throw OptionError("camera: view angles must be finite");
   Camera camera;

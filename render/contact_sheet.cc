@@ -68,25 +68,34 @@ glm::dvec3 HandCentre(const HandRig& rig, const HandShape& shape, const HandPose
 }
 
 void PoseSheetOptions::Check() const {
-  if (yaw_views_deg.empty()) throw OptionError("--views: give at least one yaw angle");
+  if (yaw_views_deg.empty())
+    throw OptionError("yaw_views_deg", "give at least one yaw angle");
   for (double yaw : yaw_views_deg)
-    if (std::abs(yaw) > 180) throw OptionError("--views: yaw angles must be within [-180, 180]");
-  if (std::abs(pitch_deg) > 89) throw OptionError("--pitch: must be within [-89, 89]");
-  if (tile_size < 16 || tile_size > 2048) throw OptionError("--size: tile size must be 16..2048");
-  if (max_columns < 1 || max_columns > 64) throw OptionError("sheet: max_columns must be 1..64");
+    if (std::abs(yaw) > 180)
+      throw OptionError("yaw_views_deg", "yaw angles must be within [-180, 180]");
+  if (std::abs(pitch_deg) > 89)
+    throw OptionError("pitch_deg", "must be within [-89, 89]");
+  if (tile_size < 16 || tile_size > 2048)
+    throw OptionError("tile_size", "tile size must be 16..2048");
+  if (max_columns < 1 || max_columns > 64)
+    throw OptionError("max_columns", "must be 1..64");
   shape.Check();
   lighting.Check();
 }
 
 double SheetBytes(long tiles, int width, int height) { return 2.0 * 3 * double(tiles) * width * height; }
 
-void CheckSheetMemory(long tiles, int width, int height, const std::string& options) {
+void CheckSheetMemory(long tiles, int width, int height, const std::string& what,
+                      const std::vector<std::string>& fields) {
   const double bytes = SheetBytes(tiles, width, height);
   if (bytes > kMaxSheetBytes)
-    throw OptionError(options + ": " + std::to_string(tiles) + " tiles of " + std::to_string(width) + "x" +
-                      std::to_string(height) + " need about " + FormatNumber(std::round(bytes / 1e8) / 10) +
-                      " GB; at most " + FormatNumber(std::round(kMaxSheetBytes / 1e8) / 10) +
-                      " GB: fewer tiles or smaller ones");
+    throw OptionError::Naming(
+        what + ": " + std::to_string(tiles) + " tiles of " + std::to_string(width) + "x" +
+            std::to_string(height) + " need about " +
+            FormatNumber(std::round(bytes / 1e8) / 10) + " GB; at most " +
+            FormatNumber(std::round(kMaxSheetBytes / 1e8) / 10) +
+            " GB: fewer tiles or smaller ones",
+        fields);
 }
 
 Image8 RenderPoseSheet(const HandRig& rig, const std::vector<NamedPose>& poses,
@@ -94,7 +103,9 @@ Image8 RenderPoseSheet(const HandRig& rig, const std::vector<NamedPose>& poses,
   options.Check();
   if (poses.empty()) throw OptionError("sheet: no poses to draw");
   const size_t views = options.yaw_views_deg.size();
-  CheckSheetMemory(long(poses.size() * views), options.tile_size, options.tile_size, "--poses x --views at --size");
+  CheckSheetMemory(long(poses.size() * views), options.tile_size, options.tile_size,
+                   "poses x yaw_views_deg at tile_size",
+                   {"poses", "yaw_views_deg", "tile_size"});
   std::vector<SheetTile> tiles(poses.size() * views);
   RenderPool pool(rig, options.threads);
   pool.Run(

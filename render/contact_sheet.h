@@ -21,10 +21,12 @@ struct SheetTile {
 // The memory a sheet of `tiles` RGB tiles of width x height takes while it
 // is made (the tiles and the sheet, about twice the tiles' pixels), and the
 // most any sheet may ask for. CheckSheetMemory throws an OptionError naming
-// `options` (the flags that set the size) with the figure, before any work.
+// `what` (the fields that set the size, e.g. "poses x yaw_views_deg at
+// tile_size", each one of `fields`) with the figure, before any work.
 inline constexpr double kMaxSheetBytes = 2.0 * (1 << 30);
 double SheetBytes(long tiles, int width, int height);
-void CheckSheetMemory(long tiles, int width, int height, const std::string& options);
+void CheckSheetMemory(long tiles, int width, int height, const std::string& what,
+                      const std::vector<std::string>& fields);
 
 // Tiles in rows of `columns`, each captioned, with an optional title line.
 // Returns an RGB image.

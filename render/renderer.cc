@@ -117,11 +117,11 @@ glm::mat4 ToFloat(const glm::dmat4& m) { return glm::mat4(m); }
 }  // namespace
 
 void Lighting::Check() const {
-  if (!(ambient >= 0 && ambient <= 4)) throw OptionError("lighting: ambient must be in [0, 4]");
+  if (!(ambient >= 0 && ambient <= 4)) throw OptionError("ambient", "must be in [0, 4]");
   if (!(intensity >= 0 && intensity <= 4))
-    throw OptionError("lighting: intensity must be in [0, 4]");
+    throw OptionError("intensity", "must be in [0, 4]");
   if (!(glm::length(direction_in_cam) > 1e-9) || !std::isfinite(glm::length(direction_in_cam)))
-    throw OptionError("lighting: direction must be a non-zero vector");
+    throw OptionError("direction_in_cam", "must be a non-zero vector");
 }
 
 void CheckRenderRequest(const RenderRequest& request) {

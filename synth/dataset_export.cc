@@ -17,6 +17,7 @@
 #include "synth/database.h"
 #include "synth/generator.h"
 #include "util/atomic_file.h"
+#include "util/choices.h"
 #include "util/error.h"
 #include "util/image_io.h"
 #include "util/tar_writer.h"
@@ -324,13 +325,13 @@ void WriteCocoAnnotations(const std::string& partial_dir, const DatabaseManifest
 }
 
 void CheckTexture(const DatabaseManifest& manifest, const Image8* texture, const std::string& db_dir) {
-  if (!texture) throw OptionError("--rgb needs --profile, the profile " + db_dir + " was rendered with");
+  if (!texture) throw OptionError::Needs("rgb", "profile", "the profile " + db_dir + " was rendered with");
   const Json& generator = manifest.generator;
   if (!generator.is_object() || !generator.contains("profile") || !generator["profile"].contains("texture_crc32"))
     return;  // a database that does not record its texture: nothing to check against
   const uint32_t crc = Crc32(std::string(texture->pixels.begin(), texture->pixels.end()));
   if (generator["profile"]["texture_crc32"] != crc)
-    throw OptionError("--profile: its texture is not the one " + db_dir + " was rendered with");
+    throw OptionError("profile", "its texture is not the one " + db_dir + " was rendered with");
 }
 
 // Renders what the options need of each sample (depth always: it decides
@@ -354,27 +355,17 @@ void ExportBatch(const HandRig& rig, RenderPool& pool, const std::vector<Sample>
   for (size_t k = 0; k < n; ++k) writer->Add(exported[k], samples[first + k]);
 }
 
+constexpr NamedChoice<DatasetFormat> kFormats[] = {
+    {DatasetFormat::kFolder, "folder"}, {DatasetFormat::kCoco, "coco"}, {DatasetFormat::kWebDataset, "wds"}};
+
 }  // namespace
 
-DatasetFormat ParseDatasetFormat(const std::string& name) {
-  if (name == "folder") return DatasetFormat::kFolder;
-  if (name == "coco") return DatasetFormat::kCoco;
-  if (name == "wds") return DatasetFormat::kWebDataset;
-  throw OptionError("--format: expected folder, coco or wds, got '" + name + "'");
-}
-
-const char* DatasetFormatName(DatasetFormat format) {
-  switch (format) {
-    case DatasetFormat::kFolder: return "folder";
-    case DatasetFormat::kCoco: return "coco";
-    case DatasetFormat::kWebDataset: return "wds";
-  }
-  return "?";
-}
+DatasetFormat ParseDatasetFormat(const std::string& name) { return ParseChoice<DatasetFormat>(kFormats, name, "format"); }
+const char* DatasetFormatName(DatasetFormat format) { return ChoiceName<DatasetFormat>(kFormats, format); }
 
 void DatasetExportOptions::Check() const {
-  if (threads < 0 || threads > 256) throw OptionError("--threads: must be 0..256");
-  if (batch < 1 || batch > 1 << 16) throw OptionError("batch: must be 1..65536 samples");
+  if (threads < 0 || threads > 256) throw OptionError("threads", "must be 0..256");
+  if (batch < 1 || batch > 1 << 16) throw OptionError("batch", "must be 1..65536 samples");
 }
 
 Side DatabaseHand(const DatabaseManifest& manifest, const std::string& db_dir) {

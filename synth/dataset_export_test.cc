@@ -226,11 +226,11 @@ TEST_F(DatasetExportTest, RefusesBeforeAnyWork) {
   EXPECT_NE(testing::ErrorOf([&] { Export(o, dir + "/exists"); }).find(dir + "/exists: exists; the export writes a new folder"),
             std::string::npos);
   o.rgb = true;
-  EXPECT_NE(testing::ErrorOf([&] { ExportDataset(*rig_, *db_, nullptr, o, dir + "/a"); }).find("--rgb needs --profile"),
+  EXPECT_NE(testing::ErrorOf([&] { ExportDataset(*rig_, *db_, nullptr, o, dir + "/a"); }).find("rgb needs profile"),
             std::string::npos);
   const UserProfile other = SyntheticProfile(Side::kRight, 4);
   EXPECT_NE(testing::ErrorOf([&] { ExportDataset(*rig_, *db_, &other.texture, o, dir + "/a"); })
-                .find("--profile: its texture is not the one"),
+                .find("profile: its texture is not the one"),
             std::string::npos);
   o.rgb = false;
   const HandRig left = LoadDefaultRig(Side::kLeft);

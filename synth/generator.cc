@@ -166,18 +166,18 @@ bool ChunkIsComplete(const std::string& path, long expected) {
 }  // namespace
 
 void SynthOptions::Check() const {
-  if (views < 1 || views > 1000) throw OptionError("--views: must be 1..1000");
-  if (!(yaw_range_deg >= 0 && yaw_range_deg <= 180)) throw OptionError("--yaw-range: must be 0..180");
-  if (pitches_deg.empty() || pitches_deg.size() > 100) throw OptionError("--pitches: give 1..100 angles");
+  if (views < 1 || views > 1000) throw OptionError("views", "must be 1..1000");
+  if (!(yaw_range_deg >= 0 && yaw_range_deg <= 180)) throw OptionError("yaw_range_deg", "must be 0..180");
+  if (pitches_deg.empty() || pitches_deg.size() > 100) throw OptionError("pitches_deg", "give 1..100 angles");
   for (double p : pitches_deg)
-    if (!(std::abs(p) <= 80)) throw OptionError("--pitches: angles within [-80, 80]");
-  if (per_view < 1) throw OptionError("--per-view: must be at least 1 (zero samples asked for)");
-  if (per_view > 1000000) throw OptionError("--per-view: at most 1000000");
-  if (size < 16 || size > 1024) throw OptionError("--size: must be 16..1024");
-  if (threads < 0 || threads > 256) throw OptionError("--threads: must be 0..256");
+    if (!(std::abs(p) <= 80)) throw OptionError("pitches_deg", "angles within [-80, 80]");
+  if (per_view < 1) throw OptionError("per_view", "must be at least 1 (zero samples asked for)");
+  if (per_view > 1000000) throw OptionError("per_view", "at most 1000000");
+  if (size < 16 || size > 1024) throw OptionError("size", "must be 16..1024");
+  if (threads < 0 || threads > 256) throw OptionError("threads", "must be 0..256");
   if (chunk_size < 1 || chunk_size > 65536) throw OptionError("chunk size must be 1..65536");
   if (shard_count < 1 || shard_index < 0 || shard_index >= shard_count)
-    throw OptionError("--shard: expected i/N with 0 <= i < N");
+    throw OptionError("shard_index", "expected i/N with 0 <= i < N");
   perturbation.Check();
 }
 
@@ -218,7 +218,7 @@ SynthReport GenerateDatabase(const HandRig& rig, const UserProfile& profile,
   std::vector<std::string> labels;
   std::vector<int> label_of_entry;
   for (const std::string& name : letters) {
-    if (!library.Has(name)) throw OptionError("--letters: the pose library has no entry '" + name + "'");
+    if (!library.Has(name)) throw OptionError("letters", "the pose library has no entry '" + name + "'");
     letter_poses.push_back(library.Get(name).pose);
     const std::string label = LabelOfEntry(name);
     const auto it = std::find(labels.begin(), labels.end(), label);
@@ -343,9 +343,9 @@ SynthReport GenerateDatabase(const HandRig& rig, const UserProfile& profile,
 
 Image8 DatabaseSheet(const DatabaseReader& reader, int per_letter, uint64_t seed,
                      const std::string& title) {
-  if (per_letter < 1 || per_letter > 64) throw OptionError("--per-letter: must be 1..64");
+  if (per_letter < 1 || per_letter > 64) throw OptionError("per_letter", "must be 1..64");
   const DatabaseManifest& m = reader.manifest();
-  CheckSheetMemory(long(m.labels.size()) * per_letter, m.width, m.height, "--per-letter");
+  CheckSheetMemory(long(m.labels.size()) * per_letter, m.width, m.height, "per_letter", {"per_letter"});
   // Reservoir sampling per label.
   std::mt19937_64 rng(seed);
   std::vector<std::vector<Sample>> picked(m.labels.size());

@@ -191,11 +191,10 @@ void AddNoise(double sigma, uint64_t seed, Image8* rgb) {
 void SequenceOptions::Check() const {
   auto in = [](double v, double lo, double hi, const char* name) {
     if (!(v >= lo && v <= hi))
-      throw OptionError(std::string(name) + ": must be in [" + FormatNumber(lo) + ", " +
-                        FormatNumber(hi) + "]");
+      throw OptionError(name, "must be in [" + FormatNumber(lo) + ", " + FormatNumber(hi) + "]");
   };
-  if (word.empty()) throw OptionError("--word: give at least one letter");
-  if (word.size() > 1000) throw OptionError("--word: at most 1000 letters");
+  if (word.empty()) throw OptionError("word", "give at least one letter");
+  if (word.size() > 1000) throw OptionError("word", "at most 1000 letters");
   const std::vector<std::string>& letters = StaticLetters();
   for (size_t i = 0; i < word.size(); ++i) {
     const char c = word[i];
@@ -207,28 +206,27 @@ void SequenceOptions::Check() const {
     const std::string letter = word.substr(i, length);
     i += length - 1;
     if (c == 'j' || c == 'z')
-      throw OptionError("--word: '" + letter +
+      throw OptionError("word", "'" + letter +
                         "' is a moving letter; only the 24 static letters (a-y without "
                         "j) can be signed");
     if (std::find(letters.begin(), letters.end(), letter) == letters.end())
-      throw OptionError(
-          "--word: '" + letter +
+      throw OptionError("word", "'" + letter +
           "' is not a letter of the pose library (lower-case a-y without j)");
   }
-  in(fps, 1, 240, "--fps (fps)");
-  in(hold_frames, 1, 10000, "--hold (hold_frames)");
-  in(transition_frames, 0, 10000, "--transition (transition_frames)");
-  in(lead_frames, 0, 10000, "--lead (lead_frames)");
-  in(width, 16, 4096, "--size (width)");
-  in(height, 16, 4096, "--size (height)");
-  in(vertical_fov_deg, 5, 120, "--fov (vertical_fov_deg)");
-  in(yaw_range_deg, 0, 90, "--yaw-range (yaw_range_deg)");
-  in(roll_range_deg, 0, 180, "--roll-range (roll_range_deg)");
-  in(translation_px, 0, std::min(width, height) / 2.0, "--drift (translation_px)");
-  in(distance_m, 0.1, 10, "--distance (distance_m)");
-  in(distance_jitter, 0, 0.5, "--distance-jitter (distance_jitter)");
-  in(noise_sigma, 0, 64, "--noise (noise_sigma)");
-  in(perturbation_scale, 0, 3, "--perturbation (perturbation_scale)");
+  in(fps, 1, 240, "fps");
+  in(hold_frames, 1, 10000, "hold_frames");
+  in(transition_frames, 0, 10000, "transition_frames");
+  in(lead_frames, 0, 10000, "lead_frames");
+  in(width, 16, 4096, "width");
+  in(height, 16, 4096, "height");
+  in(vertical_fov_deg, 5, 120, "vertical_fov_deg");
+  in(yaw_range_deg, 0, 90, "yaw_range_deg");
+  in(roll_range_deg, 0, 180, "roll_range_deg");
+  in(translation_px, 0, std::min(width, height) / 2.0, "translation_px");
+  in(distance_m, 0.1, 10, "distance_m");
+  in(distance_jitter, 0, 0.5, "distance_jitter");
+  in(noise_sigma, 0, 64, "noise_sigma");
+  in(perturbation_scale, 0, 3, "perturbation_scale");
 }
 
 std::vector<SequenceFrame> PlanSequence(const PoseLibrary& library,

@@ -146,7 +146,7 @@ TEST_F(SequenceTest, BadOptionsNameTheField) {
     SequenceOptions o = options_;
     o.word = word;
     const std::string error = testing::ErrorOf([&] { Plan(o); });
-    EXPECT_NE(error.find("--word"), std::string::npos) << word << ": " << error;
+    EXPECT_NE(error.find("word: "), std::string::npos) << word << ": " << error;
     EXPECT_THROW(Plan(o), OptionError);
   }
   SequenceOptions o = options_;
@@ -154,7 +154,7 @@ TEST_F(SequenceTest, BadOptionsNameTheField) {
   EXPECT_NE(testing::ErrorOf([&] { o.Check(); }).find("'j'"), std::string::npos);
   // A letter outside ASCII is named whole, not as a lone invalid byte (#18 item 10).
   o.word = "\xC3\xA4" "b";  // "äb"
-  EXPECT_NE(testing::ErrorOf([&] { o.Check(); }).find("--word: '\xC3\xA4' is not a letter"), std::string::npos);
+  EXPECT_NE(testing::ErrorOf([&] { o.Check(); }).find("word: '\xC3\xA4' is not a letter"), std::string::npos);
   o = options_;
   o.hold_frames = 0;
   EXPECT_NE(testing::ErrorOf([&] { o.Check(); }).find("hold_frames"), std::string::npos);

@@ -141,6 +141,39 @@ TEST(Cli, BadInputGetsOneClearLine) {
                      "--poses x --views at --size: 400 tiles of 1024x1024 need about 2.5 GB; at most 2.1 GB", out);
 }
 
+// The libraries name an options field ("tile_size: ..."); each command says
+// it as the flag the user typed, whatever the field is called.
+TEST(Cli, ErrorsNameTheFlagOfTheField) {
+  const std::string out = testing::TempDir("cli-flags");
+  const auto error = [](const std::string& args) {
+    const Outcome o = Sleight(args);
+    EXPECT_EQ(o.exit_code, 2) << args << ": " << o.output;
+    return o.output;
+  };
+  EXPECT_NE(error("sheet --size 8 --out " + out + "/s.png").find("sheet: error: --size: tile size must be 16..2048"),
+            std::string::npos);
+  EXPECT_NE(error("sheet --pitch 95 --out " + out + "/s.png").find("error: --pitch: must be within [-89, 89]"),
+            std::string::npos);
+  EXPECT_NE(error("train db --project -1 --out " + out + "/m.bin").find("error: --project: must be 0..4096"),
+            std::string::npos);
+  EXPECT_NE(error("train db --method svm --out " + out + "/m.bin")
+                .find("error: --method: expected tree, nearest or hnsw, got 'svm'"),
+            std::string::npos);
+  EXPECT_NE(error("synth --profile p --yaw-range 200 --out " + out + "/db").find("error: --yaw-range: must be 0..180"),
+            std::string::npos);
+  const std::string track = "track v.mp4 --profile p --model m.bin --out " + out + "/t.json";
+  EXPECT_NE(error(track + " --familiar-scale 0").find("error: --familiar-scale: must be in (0, 100]"),
+            std::string::npos);
+  // The old spelling still works and is the one named.
+  EXPECT_NE(error(track + " --familiar-factor 0").find("error: --familiar-factor: must be in (0, 100]"),
+            std::string::npos);
+  EXPECT_NE(error(track + " --configuration fancy").find("error: --configuration: expected letter or sample"),
+            std::string::npos);
+  EXPECT_NE(error("eval letters --data d --protocol fancy").find("error: --protocol: expected person-cv"),
+            std::string::npos);
+  EXPECT_TRUE(fs::is_empty(out));
+}
+
 TEST(Cli, SheetAndDemoWritePictures) {
   const std::string dir = testing::TempDir("cli");
   Outcome o = Sleight("sheet --poses rest,fist --views -30,30 --size 48 --out " + dir + "/s.png");

@@ -16,6 +16,7 @@
 #include <sstream>
 
 #include "util/binary_io.h"
+#include "util/choices.h"
 #include "util/error.h"
 
 // hnswlib 0.6.2 (Debian's libhnswlib-dev, header-only); its own warnings are not ours.
@@ -280,30 +281,38 @@ std::vector<float> FeatureProjection::Apply(const float* feature) const {
   return std::vector<float>(p.data(), p.data() + p.size());
 }
 
+namespace {
+constexpr NamedChoice<ClassifierMethod> kMethods[] = {
+    {ClassifierMethod::kTree, "tree"}, {ClassifierMethod::kNearest, "nearest"}, {ClassifierMethod::kHnsw, "hnsw"}};
+}  // namespace
+
+ClassifierMethod ParseClassifierMethod(const std::string& name) {
+  return ParseChoice<ClassifierMethod>(kMethods, name, "method");
+}
+const char* ClassifierMethodName(ClassifierMethod method) { return ChoiceName<ClassifierMethod>(kMethods, method); }
+
 void ClassifierOptions::Check() const {
-  if (method != "tree" && method != "nearest" && method != "hnsw")
-    throw OptionError("--method: expected tree, nearest or hnsw, got '" + method + "'");
-  if (project_dims < 0 || project_dims > 4096) throw OptionError("--project: must be 0..4096");
-  if (subspace_dims < 1 || subspace_dims > 512) throw OptionError("--subspace-dims: must be 1..512");
+  if (project_dims < 0 || project_dims > 4096) throw OptionError("project_dims", "must be 0..4096");
+  if (subspace_dims < 1 || subspace_dims > 512) throw OptionError("subspace_dims", "must be 1..512");
   if (!(residual_threshold > 0 && residual_threshold < 1))
-    throw OptionError("--residual-threshold: must be in (0, 1)");
-  if (!(soft_threshold >= 0 && soft_threshold < 1)) throw OptionError("--soft-threshold: must be in [0, 1)");
-  if (search_leaves < 1 || search_leaves > 1024) throw OptionError("--search-leaves: must be 1..1024");
-  if (neighbours < 1 || neighbours > 255) throw OptionError("--neighbours: must be 1..255");
-  if (em_iterations < 1 || em_iterations > 1000) throw OptionError("classifier: em_iterations must be 1..1000");
-  if (min_leaf < 2) throw OptionError("classifier: min_leaf must be at least 2");
-  if (max_depth < 0 || max_depth > 64) throw OptionError("classifier: max_depth must be 0..64");
-  if (fit_samples < 50) throw OptionError("classifier: fit_samples must be at least 50");
-  if (hnsw_links < 2 || hnsw_links > 128) throw OptionError("--hnsw-links: must be 2..128");
+    throw OptionError("residual_threshold", "must be in (0, 1)");
+  if (!(soft_threshold >= 0 && soft_threshold < 1)) throw OptionError("soft_threshold", "must be in [0, 1)");
+  if (search_leaves < 1 || search_leaves > 1024) throw OptionError("search_leaves", "must be 1..1024");
+  if (neighbours < 1 || neighbours > 255) throw OptionError("neighbours", "must be 1..255");
+  if (em_iterations < 1 || em_iterations > 1000) throw OptionError("em_iterations", "must be 1..1000");
+  if (min_leaf < 2) throw OptionError("min_leaf", "must be at least 2");
+  if (max_depth < 0 || max_depth > 64) throw OptionError("max_depth", "must be 0..64");
+  if (fit_samples < 50) throw OptionError("fit_samples", "must be at least 50");
+  if (hnsw_links < 2 || hnsw_links > 128) throw OptionError("hnsw_links", "must be 2..128");
   if (hnsw_build_candidates < 8 || hnsw_build_candidates > 4096)
-    throw OptionError("--hnsw-build-candidates: must be 8..4096");
+    throw OptionError("hnsw_build_candidates", "must be 8..4096");
   if (hnsw_search_candidates < 1 || hnsw_search_candidates > 4096)
-    throw OptionError("--hnsw-search-candidates: must be 1..4096");
+    throw OptionError("hnsw_search_candidates", "must be 1..4096");
 }
 
 ClassifierOptions ClassifierOptions::Paper() {
   ClassifierOptions o;
-  o.method = "tree";
+  o.method = ClassifierMethod::kTree;
   o.project_dims = 0;
   return o;
 }
@@ -485,11 +494,11 @@ Classifier Classifier::TrainProjected(int dimension, FeatureProjection projectio
   c.projection_ = std::move(projection.basis);
   c.samples_ = std::move(projected);
   c.norms2_ = c.samples_.rowwise().squaredNorm();
-  if (options.method == "tree") {
+  if (options.method == ClassifierMethod::kTree) {
     std::vector<int> all(c.samples_.rows());
     std::iota(all.begin(), all.end(), 0);
     c.Build(all, 0);
-  } else if (options.method == "hnsw") {
+  } else if (options.method == ClassifierMethod::kHnsw) {
     c.graph_ = std::make_shared<Graph>(c.samples_, options);
   }
   c.summary_.samples = long(c.samples_.rows());
@@ -637,7 +646,7 @@ Prediction Classifier::Predict(const std::vector<float>& feature) const {
 // and nodes; the model file around it holds the magic, version and CRC.
 void Classifier::Write(std::ostream& out) const {
   std::ostringstream o;
-  o << options_.method << ' ' << options_.project_dims << ' ' << options_.subspace_dims << ' '
+  o << ClassifierMethodName(options_.method) << ' ' << options_.project_dims << ' ' << options_.subspace_dims << ' '
     << options_.residual_threshold << ' ' << options_.soft_threshold << ' ' << options_.centre_subspaces << ' '
     << options_.search_leaves << ' ' << options_.neighbours << ' ' << options_.em_iterations << ' '
     << options_.min_leaf << ' ' << options_.max_depth << ' ' << options_.fit_samples << ' ' << options_.seed << ' '
@@ -685,11 +694,17 @@ Classifier Classifier::Read(std::istream& in, const std::string& source, uint32_
   if (!in.read(text.data(), text_size)) throw FileError(source, "truncated classifier");
   std::istringstream o(text);
   ClassifierOptions& op = c.options_;
-  o >> op.method >> op.project_dims >> op.subspace_dims >> op.residual_threshold >> op.soft_threshold >>
+  std::string method;
+  o >> method >> op.project_dims >> op.subspace_dims >> op.residual_threshold >> op.soft_threshold >>
       op.centre_subspaces >> op.search_leaves >> op.neighbours >> op.em_iterations >> op.min_leaf >>
       op.max_depth >> op.fit_samples >> op.seed;
   if (version >= 2) o >> op.hnsw_links >> op.hnsw_build_candidates >> op.hnsw_search_candidates;
-  if (!o || (version < 2 && op.method == "hnsw")) throw corrupt("options");
+  try {
+    if (o) op.method = ParseClassifierMethod(method);
+  } catch (const OptionError& e) {
+    throw corrupt(e.what());
+  }
+  if (!o || (version < 2 && op.method == ClassifierMethod::kHnsw)) throw corrupt("options");
   try {
     op.Check();
   } catch (const OptionError& e) {
@@ -747,14 +762,14 @@ Classifier Classifier::Read(std::istream& in, const std::string& source, uint32_
       if (member < 0 || member >= n) throw corrupt("leaf member");
     if (node.leaf() && node.members.empty()) throw corrupt("an empty leaf");
   }
-  if (op.method == "tree" && nodes == 0) throw corrupt("no tree");
+  if (op.method == ClassifierMethod::kTree && nodes == 0) throw corrupt("no tree");
   c.summary_.depth = GetClassifierValue<int>(in, source);
   c.summary_.leaves = GetClassifierValue<int>(in, source);
   c.summary_.leaf_members = GetClassifierValue<long>(in, source);
   c.summary_.seconds = GetClassifierValue<double>(in, source);
   if (version >= 2) {
     const int32_t has_graph = GetClassifierValue<int32_t>(in, source);
-    if (has_graph != (op.method == "hnsw" ? 1 : 0)) throw corrupt("graph");
+    if (has_graph != (op.method == ClassifierMethod::kHnsw ? 1 : 0)) throw corrupt("graph");
     if (has_graph) c.graph_ = Graph::Read(in, source, c.samples_, op);
   }
   c.summary_.samples = n;

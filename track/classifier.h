@@ -33,8 +33,16 @@ using FeatureMatrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen
 // The defaults are the best configuration measured (README, "Letters on real
 // photos"): exact nearest neighbour after a 128-D PCA. The tree's own
 // parameters default to the paper's values; Paper() selects its method.
+// How a query finds its nearest training sample: the paper's VQPCA tree,
+// exact nearest neighbour, or HNSW (approximate, for large databases).
+enum class ClassifierMethod { kTree, kNearest, kHnsw };
+// "tree", "nearest" or "hnsw" (as on the command line and in model files);
+// OptionError naming `method` and the choices otherwise.
+ClassifierMethod ParseClassifierMethod(const std::string& name);
+const char* ClassifierMethodName(ClassifierMethod method);
+
 struct ClassifierOptions {
-  std::string method = "nearest";    // "tree" (the paper's), "nearest" (exact) or "hnsw" (approximate)
+  ClassifierMethod method = ClassifierMethod::kNearest;
   int project_dims = 128;            // global PCA first, to this many dimensions (0: none)
   int subspace_dims = 16;            // the paper's 16-dimensional PCAs
   double residual_threshold = 0.1;   // stop splitting when every member is below this

@@ -44,7 +44,7 @@ double Accuracy(const Classifier& c, const Data& test) {
 TEST(Classifier, NearestNeighbourIsExact) {
   const Data train = Clusters(6, 40, 50, testing::kTestSeed);
   ClassifierOptions options;
-  options.method = "nearest";
+  options.method = ClassifierMethod::kNearest;
   options.project_dims = 0;
   const Classifier c = Classifier::Train(train.x, train.labels, options);
   for (long i = 0; i < train.x.rows(); i += 17) {
@@ -92,7 +92,7 @@ TEST(Classifier, SavesAndLoads) {
   const Data train = Clusters(5, 30, 40, testing::kTestSeed);
   for (const char* method : {"tree", "nearest", "hnsw"}) {
     ClassifierOptions options;
-    options.method = method;
+    options.method = ParseClassifierMethod(method);
     options.project_dims = 12;
     options.subspace_dims = 3;
     options.residual_threshold = 0.02;
@@ -121,7 +121,7 @@ TEST(Classifier, HnswFindsTheExactNeighbourAndGivesTheSameBytes) {
   ClassifierOptions options;
   options.project_dims = 16;
   const Classifier exact = Classifier::Train(train.x, train.labels, options);
-  options.method = "hnsw";
+  options.method = ClassifierMethod::kHnsw;
   const Classifier hnsw = Classifier::Train(train.x, train.labels, options);
   int same = 0;
   for (long i = 0; i < test.x.rows(); ++i) {
@@ -170,7 +170,7 @@ TEST(Classifier, EveryDamagedGraphIsAFileErrorOrStillSearchable) {
   // naming the source, or a classifier whose queries find a sample.
   const Data train = Clusters(3, 30, 8, testing::kTestSeed);
   ClassifierOptions options;
-  options.method = "hnsw";
+  options.method = ClassifierMethod::kHnsw;
   options.project_dims = 0;
   options.hnsw_links = 4;
   std::stringstream bytes, plain;
@@ -178,7 +178,7 @@ TEST(Classifier, EveryDamagedGraphIsAFileErrorOrStillSearchable) {
   const std::string all = bytes.str();
   // The graph ends the bytes: its size is the difference from the same
   // classifier without one ("nearest" is three letters longer than "hnsw").
-  options.method = "nearest";
+  options.method = ClassifierMethod::kNearest;
   Classifier::Train(train.x, train.labels, options).Write(plain);
   const size_t graph = all.size() - plain.str().size() + 3 + 4;  // and its flag
   ASSERT_GT(graph, 4 * 90u);
@@ -211,9 +211,9 @@ TEST(Classifier, EveryDamagedGraphIsAFileErrorOrStillSearchable) {
 TEST(Classifier, RejectsBadOptions) {
   const Data train = Clusters(2, 5, 4, 1);
   ClassifierOptions o;
-  o.method = "svm";
-  EXPECT_NE(testing::ErrorOf([&] { Classifier::Train(train.x, train.labels, o); }).find("--method"), std::string::npos);
-  o = {};
+  EXPECT_EQ(testing::ErrorOf([&] { ParseClassifierMethod("svm"); }), "method: expected tree, nearest or hnsw, got 'svm'");
+  for (ClassifierMethod m : {ClassifierMethod::kTree, ClassifierMethod::kNearest, ClassifierMethod::kHnsw})
+    EXPECT_EQ(ParseClassifierMethod(ClassifierMethodName(m)), m);
   o.residual_threshold = 1.5;
   EXPECT_THROW(Classifier::Train(train.x, train.labels, o), OptionError);
   o = {};

@@ -126,20 +126,20 @@ FeatureOptions FeatureOptions::Paper() {
 }
 
 void FeatureOptions::Check() const {
-  if (circles < 1 || circles > 200) throw OptionError("features: circles must be 1..200");
+  if (circles < 1 || circles > 200) throw OptionError("circles", "must be 1..200");
   if (points_on_innermost < 1 || points_on_innermost > 100)
-    throw OptionError("features: points_on_innermost must be 1..100");
+    throw OptionError("points_on_innermost", "must be 1..100");
   if (canonical_radius_px < 8 || canonical_radius_px > 512)
-    throw OptionError("features: canonical_radius_px must be 8..512");
+    throw OptionError("canonical_radius_px", "must be 8..512");
   if (!(smoothing_width_px >= 0 && smoothing_width_px <= 64))
-    throw OptionError("features: smoothing_width_px must be 0..64");
+    throw OptionError("smoothing_width_px", "must be 0..64");
   if ((channels & (kChannelGrey | kChannelSilhouette | kChannelDetail)) == 0 || channels > 63)
     throw OptionError("features: channels need grey, silhouette or detail rings");
-  if (grid_size < 2 || grid_size > 64) throw OptionError("features: grid_size must be 2..64");
-  if (!(grid_weight >= 0 && grid_weight <= 100)) throw OptionError("features: grid_weight must be 0..100");
-  if (!(detail_scale > 0 && detail_scale <= 1)) throw OptionError("features: detail_scale must be in (0, 1]");
+  if (grid_size < 2 || grid_size > 64) throw OptionError("grid_size", "must be 2..64");
+  if (!(grid_weight >= 0 && grid_weight <= 100)) throw OptionError("grid_weight", "must be 0..100");
+  if (!(detail_scale > 0 && detail_scale <= 1)) throw OptionError("detail_scale", "must be in (0, 1]");
   if (!(orientation_weight >= 0 && orientation_weight <= 100))
-    throw OptionError("features: orientation_weight must be 0..100");
+    throw OptionError("orientation_weight", "must be 0..100");
 }
 
 int FeatureOptions::ring_values() const { return points_on_innermost * circles * (circles + 1) / 2; }

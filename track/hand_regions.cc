@@ -28,16 +28,16 @@ void SetGeometry(const Image8& mask, double x0, double y0, double scale, HandReg
 }  // namespace
 
 void RegionOptions::Check() const {
-  if (!(blur_sigma_px >= 0 && blur_sigma_px <= 20)) throw OptionError("regions: blur_sigma_px must be 0..20");
-  if (!(skin_threshold > 0 && skin_threshold <= 1000)) throw OptionError("--skin-threshold: must be in (0, 1000]");
-  if (!(closing_fraction >= 0 && closing_fraction <= 0.1)) throw OptionError("regions: closing_fraction must be 0..0.1");
+  if (!(blur_sigma_px >= 0 && blur_sigma_px <= 20)) throw OptionError("blur_sigma_px", "must be 0..20");
+  if (!(skin_threshold > 0 && skin_threshold <= 1000)) throw OptionError("skin_threshold", "must be in (0, 1000]");
+  if (!(closing_fraction >= 0 && closing_fraction <= 0.1)) throw OptionError("closing_fraction", "must be 0..0.1");
   if (!(min_area_fraction >= 0 && min_area_fraction < max_area_fraction && max_area_fraction <= 1))
-    throw OptionError("regions: min_area_fraction must be in [0, max_area_fraction) and max_area_fraction at most 1");
-  if (max_regions < 1 || max_regions > 16) throw OptionError("regions: max_regions must be 1..16");
+    throw OptionError("min_area_fraction", "must be in [0, max_area_fraction) and max_area_fraction at most 1", {"max_area_fraction"});
+  if (max_regions < 1 || max_regions > 16) throw OptionError("max_regions", "must be 1..16");
   if (work_side != 0 && (work_side < 64 || work_side > 8192))
-    throw OptionError("--work-side: must be 0 or 64..8192");
+    throw OptionError("work_side", "must be 0 or 64..8192");
   if (!(forearm_cut_radii == 0 || (forearm_cut_radii >= 0.5 && forearm_cut_radii <= 10)))
-    throw OptionError("--forearm-cut: must be 0 (never) or 0.5..10 palm radii");
+    throw OptionError("forearm_cut_radii", "must be 0 (never) or 0.5..10 palm radii");
 }
 
 HandRegionFinder::HandRegionFinder(const SkinColorModel& skin, const RegionOptions& options)

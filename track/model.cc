@@ -118,10 +118,10 @@ double Percentile(std::vector<double> values, double p) {
 void TrainOptions::Check() const {
   features.Check();
   classifier.Check();
-  if (!(ambiguous_fraction > 0 && ambiguous_fraction <= 1)) throw OptionError("train: ambiguous_fraction must be in (0, 1]");
-  if (!(familiar_factor > 0 && familiar_factor <= 100)) throw OptionError("--familiar-factor: must be in (0, 100]");
-  if (threads < 0 || threads > 256) throw OptionError("--threads: must be 0..256");
-  if (stream_above < 0) throw OptionError("train: stream_above must be at least 0");
+  if (!(ambiguous_fraction > 0 && ambiguous_fraction <= 1)) throw OptionError("ambiguous_fraction", "must be in (0, 1]");
+  if (!(familiar_factor > 0 && familiar_factor <= 100)) throw OptionError("familiar_factor", "must be in (0, 100]");
+  if (threads < 0 || threads > 256) throw OptionError("threads", "must be 0..256");
+  if (stream_above < 0) throw OptionError("stream_above", "must be at least 0");
 }
 
 ModelBuilder::ModelBuilder(const TrainOptions& options) : options_(options) { options.Check(); }

@@ -141,7 +141,7 @@ TEST(TrackModel, Version1ModelsAreStillRead) {
   const TrackModel v2 = TrackModel::Read(dir + "/v2.bin");
   const TrackModel v1 = TrackModel::FromBytes(AsVersion1(ReadFileBytes(dir + "/v2.bin")), "v1.bin");
   EXPECT_EQ(v1.labels, v2.labels);
-  EXPECT_EQ(v1.classifier.options().method, "nearest");
+  EXPECT_EQ(v1.classifier.options().method, ClassifierMethod::kNearest);
   const std::vector<float> query(v1.features.dimension(), 0.5f);
   EXPECT_EQ(v1.classifier.Predict(query).sample, v2.classifier.Predict(query).sample);
   // A version this build does not know names the versions it reads.
@@ -188,12 +188,12 @@ TEST(TrackModel, DatabaseTrainingStreamsProjectedFeatures) {
   EXPECT_NEAR(a.familiar_distance, b.familiar_distance, 1e-3 * b.familiar_distance);
   // With the HNSW index the model writes and reads back with its graph.
   options.stream_above = 0;
-  options.classifier.method = "hnsw";
+  options.classifier.method = ClassifierMethod::kHnsw;
   ModelBuilder hnsw(options);
   AddDatabase(rig, dir + "/db", &hnsw);
   hnsw.Finish(Json::object()).Write(dir + "/hnsw.bin");
   const TrackModel back = TrackModel::Read(dir + "/hnsw.bin");
-  EXPECT_EQ(back.classifier.options().method, "hnsw");
+  EXPECT_EQ(back.classifier.options().method, ClassifierMethod::kHnsw);
   EXPECT_EQ(back.classifier.PredictSample(3).sample, a.classifier.PredictSample(3).sample);
 }
 

@@ -26,7 +26,7 @@ void Track::Check() const {
   if (k.fx != v.fx || k.fy != v.fy || k.cx != v.cx || k.cy != v.cy || camera.projection != video.projection)
     throw OptionError("track: the camera's intrinsics are not those of its vertical_fov_deg (Track::SetCamera)");
   if (camera.cam_from_world != video.cam_from_world)
-    throw OptionError("track: cam_from_world must be the identity (the poses are in the video camera's frame)");
+    throw OptionError("cam_from_world", "must be the identity (the poses are in the video camera's frame)");
 }
 
 int Track::frames_with_hand() const {

@@ -12,6 +12,7 @@
 #include "track/tracker_stages.h"
 #include "track/video.h"
 #include "util/atomic_file.h"
+#include "util/choices.h"
 #include "util/error.h"
 #include "util/strings.h"
 
@@ -22,24 +23,34 @@ std::string Name(const TrackModel& model, int label) { return label < 0 ? "" : m
 
 }  // namespace
 
+namespace {
+constexpr NamedChoice<FingerConfiguration> kConfigurations[] = {{FingerConfiguration::kLetter, "letter"},
+                                                                {FingerConfiguration::kSample, "sample"}};
+}  // namespace
+
+FingerConfiguration ParseFingerConfiguration(const std::string& name) {
+  return ParseChoice<FingerConfiguration>(kConfigurations, name, "configuration");
+}
+const char* FingerConfigurationName(FingerConfiguration configuration) {
+  return ChoiceName<FingerConfiguration>(kConfigurations, configuration);
+}
+
 void TrackerOptions::Check() const {
   regions.Check();
   refine.Check();
-  if (!(familiar_factor > 0 && familiar_factor <= 100)) throw OptionError("--familiar-factor: must be in (0, 100]");
+  if (!(familiar_scale > 0 && familiar_scale <= 100)) throw OptionError("familiar_scale", "must be in (0, 100]");
   if (majority_window < 1 || majority_window > 301 || majority_window % 2 == 0)
-    throw OptionError("--window: must be odd, 1..301 (centred on the frame)");
-  if (f_min < 0 || f_min > 100) throw OptionError("--f-min: must be 0..100");
-  if (!(smoothing >= 0 && smoothing < 1)) throw OptionError("--smoothing: must be in [0, 1)");
+    throw OptionError("majority_window", "must be odd, 1..301 (centred on the frame)");
+  if (f_min < 0 || f_min > 100) throw OptionError("f_min", "must be 0..100");
+  if (!(smoothing >= 0 && smoothing < 1)) throw OptionError("smoothing", "must be in [0, 1)");
   if (!(rotation_ratio_low >= 1 && rotation_ratio_high > rotation_ratio_low))
     throw OptionError("tracker: rotation ratios must satisfy 1 <= low < high");
-  if (!(vertical_fov_deg > 1 && vertical_fov_deg < 170)) throw OptionError("--fov: must be in (1, 170) degrees");
-  if (configuration != "letter" && configuration != "sample")
-    throw OptionError("--configuration: expected letter or sample, got '" + configuration + "'");
-  if (face_interval < 1 || face_interval > 300) throw OptionError("tracker: face_interval must be 1..300 frames");
-  if (candidates < 1 || candidates > 16) throw OptionError("tracker: candidates must be 1..16 regions");
-  if (!(area_weight >= 0 && area_weight <= 100)) throw OptionError("tracker: area_weight must be in [0, 100]");
+  if (!(vertical_fov_deg > 1 && vertical_fov_deg < 170)) throw OptionError("vertical_fov_deg", "must be in (1, 170) degrees");
+  if (face_interval < 1 || face_interval > 300) throw OptionError("face_interval", "must be 1..300 frames");
+  if (candidates < 1 || candidates > 16) throw OptionError("candidates", "must be 1..16 regions");
+  if (!(area_weight >= 0 && area_weight <= 100)) throw OptionError("area_weight", "must be in [0, 100]");
   if (!(continuity_weight >= 0 && continuity_weight <= 100))
-    throw OptionError("tracker: continuity_weight must be in [0, 100]");
+    throw OptionError("continuity_weight", "must be in [0, 100]");
 }
 
 void FrameObservation::Choose(int candidate) {
@@ -117,7 +128,7 @@ Tracker::Tracker(const TrackModel& model, const PoseLibrary& library, const Coll
       finder_(skin, WithCandidates(options)) {
   options.Check();
   if (options.erase_faces) faces_ = &FaceDetector::Shared();
-  familiar_distance_ = model.familiar_distance * options.familiar_factor;
+  familiar_distance_ = model.familiar_distance * options.familiar_scale;
 }
 
 RegionOptions Tracker::WithCandidates(const TrackerOptions& options) {
@@ -174,7 +185,7 @@ Track Tracker::Solve(const std::vector<FrameObservation>& observed, int width, i
       DecideFrames(frames, model_, familiar_distance_, options_.majority_window, options_.f_min);
   const std::vector<int>& letters = decisions.letters;
   std::vector<HandPose> configurations =
-      FamiliarConfigurations(frames, letters, model_, library_, options_.configuration == "sample");
+      FamiliarConfigurations(frames, letters, model_, library_, options_.configuration == FingerConfiguration::kSample);
   const HandPose rest = library_.Has("relaxed") ? library_.Get("relaxed").pose : HandPose{};
   InterpolateConfigurations(letters, [this](int from, int to) -> const TransitionPlan& { return Plan(from, to); },
                             rest, &configurations);
@@ -353,7 +364,7 @@ void CheckLabelsKnown(const std::vector<std::string>& labels, const std::vector<
 
 LabelComparison CompareLabels(const Track& track, const std::vector<std::string>& desired) {
   if (desired.size() != track.frames.size())
-    throw OptionError("--labels: " + std::to_string(desired.size()) + " labels for " +
+    throw OptionError("labels", std::to_string(desired.size()) + " labels for " +
                       std::to_string(track.frames.size()) + " frames");
   LabelComparison c;
   const int n = int(desired.size());
@@ -384,7 +395,7 @@ LabelComparison CompareLabels(const Track& track, const std::vector<std::string>
 
 PoseComparison ComparePoses(const Track& track, const std::vector<HandPose>& truth) {
   if (truth.size() != track.frames.size())
-    throw OptionError("--truth: " + std::to_string(truth.size()) + " true poses for " +
+    throw OptionError("truth", std::to_string(truth.size()) + " true poses for " +
                       std::to_string(track.frames.size()) + " frames");
   PoseComparison c;
   double sum = 0;

@@ -33,9 +33,19 @@ namespace sleight {
 
 struct SmoothedGeometry;  // tracker_stages.h
 
+// Where a familiar frame's finger angles come from: kLetter, the library's
+// configuration of the recognised letter (as in the paper); kSample, the
+// matched database sample's own, perturbed, angles.
+enum class FingerConfiguration { kLetter, kSample };
+// "letter" or "sample" (as on the command line and in track.json);
+// OptionError naming `configuration` and the choices otherwise.
+FingerConfiguration ParseFingerConfiguration(const std::string& name);
+const char* FingerConfigurationName(FingerConfiguration configuration);
+
 struct TrackerOptions {
   RegionOptions regions;
-  double familiar_factor = 1.0;  // multiplies the model's unfamiliar distance
+  double familiar_scale = 1.0;   // multiplies the model's familiar distance
+                                 // (TrainOptions::familiar_factor sets it)
   int majority_window = 15;      // section 6: a letter needs an absolute majority in this window
   int f_min = 4;                 // section 3: every transition takes at least this many frames
   double smoothing = 0.5;        // section 6: s_k = (1 - rho) q_k + rho s_{k-1} (0: none)
@@ -43,10 +53,9 @@ struct TrackerOptions {
   // ratio: 0 at or below `rotation_ratio_low`, 1 at or above `..._high`.
   double rotation_ratio_low = 1.15, rotation_ratio_high = 1.8;
   double vertical_fov_deg = kDefaultVerticalFovDeg;  // the video camera's
-  // The finger angles of a familiar frame: "letter" (the library's
-  // configuration of the recognised letter, as in the paper) or "sample"
-  // (the matched database sample's own, perturbed, angles).
-  std::string configuration = "letter";
+  // The finger angles of a familiar frame: the library's configuration of
+  // the recognised letter (as in the paper) or the matched database sample's own.
+  FingerConfiguration configuration = FingerConfiguration::kLetter;
   // The hand, not other skin (issue 14). Faces are looked for every
   // `face_interval` frames and their skin erased (fit/face_detector.h);
   // each frame keeps up to `candidates` regions, and the sequence takes the

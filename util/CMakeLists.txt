@@ -14,7 +14,7 @@ target_compile_definitions(sleight_util PRIVATE
 
 if(SLEIGHT_BUILD_TESTS)
   sleight_add_tests(util TARGET util_tests
-    SOURCES assets_test.cc json_file_test.cc atomic_file_test.cc optimize_test.cc image_io_test.cc progress_test.cc tar_writer_test.cc
+    SOURCES assets_test.cc error_test.cc json_file_test.cc atomic_file_test.cc optimize_test.cc image_io_test.cc progress_test.cc tar_writer_test.cc
     DEPS sleight_util)
   # OpenImageIO 2.4's PNG reader leaks its error message when libpng
   # longjmps out of a truncated file (suppressed in .ci/lsan.supp by its

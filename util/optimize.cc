@@ -61,7 +61,7 @@ void MinimizeOptions::Check(size_t n) const {
     throw OptionError("minimize: initial_step size");
   for (size_t i = 0; i < lower.size() && i < upper.size(); ++i)
     if (!(lower[i] <= upper[i])) throw OptionError("minimize: lower bound above upper bound");
-  if (max_evaluations < 1) throw OptionError("minimize: max_evaluations must be at least 1");
+  if (max_evaluations < 1) throw OptionError("max_evaluations", "must be at least 1");
   if (algorithm == Optimizer::kBobyqa && n < 2)
     throw OptionError("minimize: BOBYQA needs at least two parameters");
 }

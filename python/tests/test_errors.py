@@ -24,9 +24,17 @@ def test_a_missing_file_names_itself(tmp_path, open_it):
 
 
 def test_the_message_is_the_command_line_tools(tmp_path):
-    # `sleight synth --views 0` says the same.
-    with pytest.raises(sleight.OptionError, match=r"^--views: must be 1\.\.1000$"):
+    # `sleight synth --views 0` says the same, in the keyword's name.
+    with pytest.raises(sleight.OptionError, match=r"^views: must be 1\.\.1000$"):
         sleight.synth(sleight.synthetic_profile(tmp_path / "p"), tmp_path / "db", views=0)
+    with pytest.raises(sleight.OptionError, match=r"^yaw_range: must be 0\.\.180$"):
+        sleight.synth(sleight.synthetic_profile(tmp_path / "p2"), tmp_path / "db2", yaw_range=200)
+    with pytest.raises(sleight.OptionError, match=r"^method: expected tree, nearest or hnsw, got 'svm'$"):
+        sleight.train(tmp_path / "db", tmp_path / "m.bin", method="svm")
+    with pytest.raises(sleight.OptionError, match=r"^window: must be odd"):
+        sleight.track("whatever.mp4", tmp_path / "p", tmp_path / "m.bin", window=2)
+    with pytest.raises(sleight.OptionError, match=r"^configuration: expected letter or sample, got 'x'$"):
+        sleight.track("whatever.mp4", tmp_path / "p", tmp_path / "m.bin", configuration="x")
     with pytest.raises(sleight.OptionError, match="pose library: no pose named 'zz'"):
         sleight.render(letter="zz")
     with pytest.raises(sleight.OptionError, match="index_mcp_flex = 400 deg is outside its limits"):
@@ -64,7 +72,7 @@ def test_wrong_arrays_name_the_argument_and_what_was_given(model):
 def test_a_failed_call_writes_nothing(tmp_path, model):
     with pytest.raises(sleight.FileError, match="no-such-photo.jpg"):
         sleight.fit_photo(tmp_path / "no-such-photo.jpg", tmp_path / "profile")
-    with pytest.raises(sleight.OptionError, match="--letters: the pose library has no entry 'zz'"):
+    with pytest.raises(sleight.OptionError, match="letters: the pose library has no entry 'zz'"):
         sleight.synth(sleight.synthetic_profile(tmp_path / "p"), tmp_path / "db", letters=["a", "zz"])
     with pytest.raises(sleight.FileError, match="no-such-db"):
         sleight.train(tmp_path / "no-such-db", tmp_path / "model.bin")
