@@ -50,6 +50,10 @@ std::string VideoEvalSummary::Report() const {
   std::snprintf(line, sizeof line, "\nkeypoints: median error %.3f hand sizes, PCK@%.2g %.3f (wrist and fingertips %.3f)\n",
                 s.median_error, s.threshold, s.pck, s.wrist_and_tips_pck);
   out += line;
+  std::snprintf(line, sizeof line, "palm or back: agrees with the reference in %ld of %ld frames (%.3f); "
+                "the back in %ld of ours, %ld of the reference's\n",
+                s.sides_agree, s.found, s.side_agreement(), s.track_backs, s.reference_backs);
+  out += line;
   out += "  per point, PCK:";
   for (int i : kWristAndTips) {
     std::snprintf(line, sizeof line, " %s %.2f", LandmarkName(i), s.landmark_pck[i]);
@@ -68,7 +72,9 @@ Json VideoEvalSummary::ToJson() const {
           {"found_fraction", s.found_fraction()}, {"reference_empty", s.reference_empty},
           {"false_hands", s.false_hands}, {"false_fraction", s.false_fraction()},
           {"pck_threshold", s.threshold}, {"median_error", s.median_error}, {"pck", s.pck},
-          {"wrist_and_tips_pck", s.wrist_and_tips_pck}, {"per_landmark", per_landmark},
+          {"wrist_and_tips_pck", s.wrist_and_tips_pck}, {"side_agreement", s.side_agreement()},
+          {"sides_agree", s.sides_agree}, {"track_backs", s.track_backs}, {"reference_backs", s.reference_backs},
+          {"per_landmark", per_landmark},
           {"frame_median_error", s.frame_median}};
 }
 

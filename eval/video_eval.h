@@ -29,8 +29,8 @@ struct VideoEvalSummary {
   std::string video, reference, track;  // the track judged
   LandmarkScore score;
   std::string sheet, plot;  // the pictures written
-  // Three lines: hand found (and false hands), the keypoints' median error
-  // and PCK, the wrist's and fingertips' PCK.
+  // Four lines: hand found (and false hands), the keypoints' median error
+  // and PCK, palm or back against the reference, each point's PCK.
   std::string Report() const;
   Json ToJson() const;  // the report file (format sleight-eval-video, version 1)
 };

@@ -79,4 +79,10 @@ Json CameraPointsJson(const HandLandmarks& landmarks) {
   return a;
 }
 
+bool PalmFacesCamera(const std::array<glm::dvec2, kNumLandmarks>& image_px, Side side) {
+  const glm::dvec2 a = image_px[5] - image_px[0], b = image_px[17] - image_px[0];
+  const double cross = a.x * b.y - a.y * b.x;
+  return side == Side::kLeft ? cross > 0 : cross < 0;
+}
+
 }  // namespace sleight

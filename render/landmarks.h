@@ -46,6 +46,12 @@ struct HandLandmarks {
   std::array<glm::dvec2, kNumLandmarks> image_px{};
 };
 
+// Whether the palm (true) or the back of a `side` hand faces the camera,
+// from its image points (v down): the sign of the 2D cross product of the
+// wrist-to-index-MCP and wrist-to-pinky-MCP vectors, positive for a left
+// palm and a right back. What `eval video` compares with a reference's.
+bool PalmFacesCamera(const std::array<glm::dvec2, kNumLandmarks>& image_px, Side side);
+
 // The landmarks of the shaped hand in `pose_in_camera`, projected by the
 // pinhole `camera` (cam_from_world = identity).
 HandLandmarks ComputeLandmarks(const HandRig& rig, const HandShape& shape, const HandPose& pose_in_camera,

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 
 #include "models/basic_poses.h"
@@ -92,6 +93,26 @@ TEST(Landmarks, LeftHandMirrorsTheRight) {
   for (int i = 0; i < kNumLandmarks; ++i) {
     EXPECT_NEAR(l.camera_m[i].x, -r.camera_m[i].x, 5e-3) << LandmarkName(i);
     EXPECT_NEAR(l.camera_m[i].y, r.camera_m[i].y, 5e-3) << LandmarkName(i);
+  }
+}
+
+// The palm faces a camera on +Z at yaw 0 (models/hand_pose.h) and the
+// back at yaw 180, whichever hand, however it is turned in the image.
+TEST(Landmarks, TellThePalmFromTheBack) {
+  const Intrinsics camera = IntrinsicsFromFov(200, 200, 30);
+  for (Side side : {Side::kLeft, Side::kRight}) {
+    const HandRig rig = LoadDefaultRig(side);
+    for (double roll : {0.0, 90.0, 200.0}) {
+      for (double yaw : {-50.0, 0.0, 50.0, 130.0, 180.0, 230.0}) {
+        HandPose pose = BasicPose("relaxed");
+        pose.translation_m = {0, -0.05, -0.5};
+        pose.roll_deg = roll;
+        pose.yaw_deg = yaw;
+        const bool palm = std::cos(yaw * M_PI / 180) > 0;
+        EXPECT_EQ(PalmFacesCamera(ComputeLandmarks(rig, {}, pose, camera).image_px, side), palm)
+            << (side == Side::kLeft ? "left" : "right") << " roll " << roll << " yaw " << yaw;
+      }
+    }
   }
 }
 

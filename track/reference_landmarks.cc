@@ -67,6 +67,16 @@ ReferenceLandmarks ReferenceFromJson(const JsonView& j) {
   return r;
 }
 
+Side ReferenceHand(const ReferenceLandmarks& reference, Side fallback) {
+  long left = 0, right = 0;
+  for (const ReferenceFrame& f : reference.frames) {
+    left += f.hand && f.handedness == "Right";  // a mirrored image's right hand is the person's left
+    right += f.hand && f.handedness == "Left";
+  }
+  if (left == right) return fallback;
+  return left > right ? Side::kLeft : Side::kRight;
+}
+
 LandmarkScore CompareLandmarks(const Track& track, const ReferenceLandmarks& reference,
                                const std::string& reference_path, double threshold) {
   if (reference.frames.size() != track.frames.size())
@@ -82,6 +92,7 @@ LandmarkScore CompareLandmarks(const Track& track, const ReferenceLandmarks& ref
   std::vector<double> all, tips;
   std::array<std::vector<double>, kNumLandmarks> per_landmark;
   s.frame_median.assign(track.frames.size(), -1);
+  const Side reference_hand = ReferenceHand(reference, track.hand);
   for (size_t k = 0; k < track.frames.size(); ++k) {
     const TrackFrame& ours = track.frames[k];
     const ReferenceFrame& ref = reference.frames[k];
@@ -104,6 +115,11 @@ LandmarkScore CompareLandmarks(const Track& track, const ReferenceLandmarks& ref
       if (std::find(kWristAndTips.begin(), kWristAndTips.end(), i) != kWristAndTips.end()) tips.push_back(e);
     }
     s.frame_median[k] = Median(frame);
+    const bool reference_palm = PalmFacesCamera(ref.points_px, reference_hand);
+    const bool our_palm = PalmFacesCamera(ours.landmarks.image_px, track.hand);
+    s.reference_backs += !reference_palm;
+    s.track_backs += !our_palm;
+    s.sides_agree += reference_palm == our_palm;
   }
   s.compared_points = long(all.size());
   s.median_error = Median(all);

@@ -33,6 +33,10 @@ struct ReferenceLandmarks {
   std::vector<ReferenceFrame> frames;
 };
 ReferenceLandmarks ReadReferenceLandmarks(const std::string& path);
+// The person's hand in the reference: its majority handedness label,
+// swapped (MediaPipe's labels assume a mirrored image; these frames are
+// not); `fallback` if no frame carries a label.
+Side ReferenceHand(const ReferenceLandmarks& reference, Side fallback);
 ReferenceLandmarks ReferenceFromJson(const JsonView& json);
 
 struct LandmarkScore {
@@ -53,6 +57,13 @@ struct LandmarkScore {
   std::array<double, kNumLandmarks> landmark_median{};
   std::array<double, kNumLandmarks> landmark_pck{};
   double wrist_and_tips_pck = 0;  // the six points of kWristAndTips together
+  // Palm or back to the camera (PalmFacesCamera), ours from our keypoints
+  // and our hand, the reference's from its points and ReferenceHand, over
+  // the frames both see a hand in.
+  long reference_backs = 0;  // the reference shows the back
+  long track_backs = 0;      // ours does
+  long sides_agree = 0;      // the two agree
+  double side_agreement() const { return found ? double(sides_agree) / found : 0; }
   // Per frame, the median error of its 21 points (-1 where not compared).
   std::vector<double> frame_median;
 };

@@ -58,6 +58,42 @@ TEST(ReferenceLandmarks, ScoresInHandSizes) {
   EXPECT_NEAR(s.wrist_and_tips_pck, 11.0 / 12, 1e-12);
 }
 
+// MediaPipe's "Right" on an unmirrored frame is the person's left hand;
+// its palm has the index MCP left of the pinky's, fingers up.
+TEST(ReferenceLandmarks, ComparesPalmOrBack) {
+  Json json = ReferenceJson(3, -1);
+  for (Json& f : json["per_frame"]) {
+    f["points_px"][5] = {90.0, 160.0};
+    f["points_px"][17] = {120.0, 165.0};
+  }
+  const ReferenceLandmarks ref = ReferenceFromJson(JsonView(json, "ref.json"));
+  EXPECT_EQ(ReferenceHand(ref, Side::kRight), Side::kLeft);
+  EXPECT_TRUE(PalmFacesCamera(ref.frames[0].points_px, Side::kLeft));
+  EXPECT_FALSE(PalmFacesCamera(ref.frames[0].points_px, Side::kRight));
+  Track track;
+  track.width = 320;
+  track.height = 240;
+  track.hand = Side::kLeft;
+  track.frames.resize(3);
+  for (int k = 0; k < 3; ++k) {
+    TrackFrame& f = track.frames[k];
+    f.found = true;
+    f.has_landmarks = true;
+    f.landmarks.image_px = ref.frames[0].points_px;
+    // Frame 1 mirrored about the wrist's column: the back of the left hand.
+    if (k == 1)
+      for (glm::dvec2& p : f.landmarks.image_px) p.x = 200 - p.x;
+  }
+  const LandmarkScore s = CompareLandmarks(track, ref, "ref.json");
+  EXPECT_EQ(s.reference_backs, 0);
+  EXPECT_EQ(s.track_backs, 1);
+  EXPECT_EQ(s.sides_agree, 2);
+  EXPECT_NEAR(s.side_agreement(), 2.0 / 3, 1e-12);
+  // The same points read as a right hand's: every frame disagrees but frame 1.
+  track.hand = Side::kRight;
+  EXPECT_EQ(CompareLandmarks(track, ref, "ref.json").sides_agree, 1);
+}
+
 TEST(ReferenceLandmarks, MismatchesAndBadFilesNameTheFile) {
   const Json json = ReferenceJson(3, -1);
   const ReferenceLandmarks ref = ReferenceFromJson(JsonView(json, "ref.json"));
