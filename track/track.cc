@@ -117,9 +117,10 @@ void TrackHeaderFromJson(const JsonView& j, int version, Track* t) {
   }
 }
 
-TrackFrame TrackFrameFromJson(const JsonView& f, int index, int version, const std::vector<std::string>& labels) {
+TrackFrame TrackFrameFromJson(const JsonView& f, int index, int version, const std::vector<std::string>& labels,
+                              Side hand) {
   f.RejectUnknownKeys({"index", "found", "raw", "letter", "familiar", "distance", "circle", "pose", "confidence",
-                       "landmarks_px", "landmarks_m"});
+                       "landmarks_px", "landmarks_m", "facing", "side_evidence"});
   const auto label_of = [&](const JsonView& v) {
     const std::string text = v.String();
     if (!text.empty() && version >= 3 && std::find(labels.begin(), labels.end(), text) == labels.end())
@@ -140,6 +141,13 @@ TrackFrame TrackFrameFromJson(const JsonView& f, int index, int version, const s
     frame.confidence = f.At("confidence").NumberIn(0, 1);
     frame.landmarks = LandmarksFromJson(f.At("landmarks_px"), f.At("landmarks_m"));
     frame.has_landmarks = true;
+    frame.palm = PalmFacesCamera(frame.landmarks.image_px, hand);
+  }
+  if (version >= 5) {
+    const std::string facing = f.At("facing").String();
+    if (facing != "palm" && facing != "back") f.At("facing").Fail("'" + facing + "' is not palm or back");
+    frame.palm = facing == "palm";
+    frame.side_evidence = f.At("side_evidence").NumberIn(-1e6, 1e6);
   }
   return frame;
 }
@@ -155,6 +163,8 @@ Json TrackFrameToJson(const TrackFrame& f) {
     frame["landmarks_px"] = ImagePointsJson(f.landmarks);
     frame["landmarks_m"] = CameraPointsJson(f.landmarks);
   }
+  frame["facing"] = f.palm ? "palm" : "back";
+  frame["side_evidence"] = f.side_evidence;
   return frame;
 }
 
@@ -181,7 +191,8 @@ Track TrackFromJson(const JsonView& j) {
   Track t;
   TrackHeaderFromJson(j, version, &t);
   int index = 0;
-  for (const JsonView& f : j.At("frames").Elements()) t.frames.push_back(TrackFrameFromJson(f, index++, version, t.labels));
+  for (const JsonView& f : j.At("frames").Elements())
+    t.frames.push_back(TrackFrameFromJson(f, index++, version, t.labels, t.hand));
   if (t.frames.empty()) j.At("frames").Fail("no frames");
   return t;
 }

@@ -37,6 +37,14 @@ struct TrackFrame {
   bool has_landmarks = false;  // false in tracks written before version 2
   HandLandmarks landmarks;
   double confidence = 0;
+  // The palm (true) or the back of the hand faces the camera, as the pose
+  // shows it (PalmFacesCamera of its keypoints); with refinement's side
+  // decision on, the side it chose (track/refine.h).
+  bool palm = true;
+  // The turned pose's refined silhouette cost less the tracked one's, this
+  // frame alone (positive: the tracked side fits better; 0 where
+  // refinement did not compare the two sides).
+  double side_evidence = 0;
 };
 
 struct Track {
@@ -64,17 +72,19 @@ struct Track {
 // `profile_hand` (a track animated or exported with the wrong profile).
 void CheckTrackHand(const Track& track, Side profile_hand, const std::string& source);
 
-// track.json: {"format": "sleight-track", "version": 4, "fps", "width",
+// track.json: {"format": "sleight-track", "version": 5, "fps", "width",
 //  "height", "hand": "left"|"right", "labels": [the model's],
 //  "camera": <the video camera block, render/camera_json.h>,
 //  "landmark_names": [21 names], "provenance": {...}, "frames": [{"index",
 //  "found", "raw", "letter", "familiar", "distance", "circle": [cx, cy, r],
 //  "pose": <sleight-pose>, "confidence", "landmarks_px": [[u, v] x 21],
-//  "landmarks_m": [[x, y, z] x 21]}]}. Still read: version 3 (the camera as
+//  "landmarks_m": [[x, y, z] x 21], "facing": "palm"|"back",
+//  "side_evidence"}]}. Still read: version 4 (no facing: the keypoints'
+//  side, or the palm without them), version 3 (the camera as
 //  {"vertical_fov_deg", "cam_from_world": "identity"}), version 2 (no
 //  labels) and version 1 (no hand but the provenance's, no confidence or
 //  landmarks).
-inline constexpr int kTrackVersion = 4;
+inline constexpr int kTrackVersion = 5;
 void WriteTrack(const std::string& path, const Track& track);  // atomic; Check()s the track
 Track ReadTrack(const std::string& path);  // FileError naming the file and key
 Track TrackFromJson(const JsonView& j);

@@ -68,7 +68,7 @@ TEST(Track, SharesTheCameraBlockWithTheSequenceTruth) {
 
 TEST(Track, OlderVersionsAreStillRead) {
   Json j = TrackFrameToJson(HandMadeTrack().frames[0]);
-  for (const char* key : {"confidence", "landmarks_px", "landmarks_m"}) j.erase(key);
+  for (const char* key : {"confidence", "landmarks_px", "landmarks_m", "facing", "side_evidence"}) j.erase(key);
   const Json v1{{"format", "sleight-track"}, {"version", 1}, {"fps", 30}, {"width", 64}, {"height", 48},
                 {"camera", {{"vertical_fov_deg", 35}, {"cam_from_world", "identity"}}},
                 {"provenance", {{"hand", "left"}}}, {"frames", {j}}};
@@ -91,6 +91,33 @@ TEST(Track, OlderVersionsAreStillRead) {
   EXPECT_NE(testing::ErrorOf([&] { TrackFromJson(JsonView(v3, "v3.json")); })
                 .find("key 'camera.cam_from_world': expected \"identity\""),
             std::string::npos);
+}
+
+// Version 5 carries palm or back; version 4's frames take their keypoints'.
+TEST(Track, CarriesPalmOrBack) {
+  Track t = HandMadeTrack();
+  t.frames[2].palm = false;
+  t.frames[2].side_evidence = 0.25;
+  // A left hand's palm: the index MCP left of the pinky's, fingers up.
+  t.frames[0].landmarks.image_px[5] = {90, 160};
+  t.frames[0].landmarks.image_px[17] = {120, 165};
+  t.frames[0].landmarks.image_px[0] = {100, 200};
+  const std::string path = testing::TempDir("track-facing") + "/t.json";
+  WriteTrack(path, t);
+  Json json = ReadJsonFile(path);
+  EXPECT_EQ(json["frames"][2]["facing"], "back");
+  const Track back = TrackFromJson(JsonView(json, "t.json"));
+  EXPECT_TRUE(back.frames[0].palm);
+  EXPECT_FALSE(back.frames[2].palm);
+  EXPECT_EQ(back.frames[2].side_evidence, 0.25);
+  json["frames"][2]["facing"] = "side";
+  EXPECT_NE(testing::ErrorOf([&] { TrackFromJson(JsonView(json, "t.json")); }).find("'side' is not palm or back"),
+            std::string::npos);
+  json["version"] = 4;
+  for (Json& f : json["frames"]) f.erase("facing"), f.erase("side_evidence");
+  const Track four = TrackFromJson(JsonView(json, "v4.json"));
+  EXPECT_TRUE(four.frames[0].palm);
+  EXPECT_FALSE(four.frames[1].palm);  // every keypoint at the origin: no palm to see
 }
 
 TEST(Track, ACameraThatIsNotTheVideoCamerasNamesItsKey) {

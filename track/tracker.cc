@@ -210,6 +210,7 @@ TrackFrame Tracker::MakeFrame(int k, const FrameObservation& frame, int raw, int
   out.pose = pose;
   out.landmarks = ComputeLandmarks(checker_.rig(), checker_.shape(), pose, camera);
   out.has_landmarks = true;
+  out.palm = PalmFacesCamera(out.landmarks.image_px, checker_.rig().side);
   out.confidence = out.found ? std::clamp(1 - 0.5 * out.distance / familiar_distance_, 0.0, 1.0) : 0.0;
   return out;
 }

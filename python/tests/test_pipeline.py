@@ -65,4 +65,4 @@ def test_track_a_real_video(left_track, work):
     with open(work / "track.json") as f:
         written = json.load(f)
     assert len(written["frames"]) == 273 and written["frames"][100]["letter"] == frame["letter"]
-    assert written["version"] == 4 and written["camera"] == camera
+    assert written["version"] == 5 and written["camera"] == camera
