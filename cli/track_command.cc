@@ -231,7 +231,7 @@ int RunTrack(int argc, char** argv) {
                                      {"smoothing", options.smoothing}, {"configuration", options.configuration},
                                      {"faces", options.erase_faces}, {"face_interval", options.face_interval},
                                      {"candidates", options.candidates}, {"stream", stream},
-                                     {"refine", options.refine.enabled}}}};
+                                     {"refine", options.refine.enabled}, {"decide_side", options.refine.decide_side}}}};
     // Everything that can still fail (labels or truth of another length)
     // before anything is written.
     const double observe_fps = frames.size() / std::max(1e-9, observe_seconds);

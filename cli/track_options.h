@@ -40,7 +40,8 @@ struct DatabaseOptions {
 };
 
 // Which region of a frame is the hand (TrackerOptions): the face detector,
-// the candidates and their weights, shared by track, demo and eval video.
+// the candidates and their weights, and refinement's palm-or-back decision,
+// shared by track, demo and eval video.
 void AddHandChoiceOptions(CLI::App& app, TrackerOptions* options);
 
 // DemoOptions' fields and their flags (demo, eval video).

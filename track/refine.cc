@@ -162,6 +162,8 @@ RegionSilhouette MakeRegionSilhouette(const Image8& work_mask, int work_x, int w
 
 void RefineOptions::Check() const {
   if (side < 16 || side > 1024) throw OptionError("refine.side: must be between 16 and 1024 pixels");
+  if (!(std::abs(side_margin) <= 10)) throw OptionError("refine.side_margin: must be between -10 and 10");
+  if (side_window < 1 || side_window > 301) throw OptionError("refine.side_window: must be between 1 and 301 frames");
   if (wrist_evaluations < 0 || wrist_evaluations > 100000)
     throw OptionError("refine.wrist_evaluations: must be between 0 and 100000");
   if (full_evaluations < 0 || full_evaluations > 100000)
@@ -188,7 +190,7 @@ PoseRefiner::PoseRefiner(const HandRig& rig, const HandShape& shape, const Refin
 PoseRefiner::~PoseRefiner() = default;
 
 HandPose PoseRefiner::Refine(const HandPose& start, const RegionSilhouette& target, const Intrinsics& frame_camera,
-                             double* iou_before, double* iou_after, int* evaluations) {
+                             double* iou_before, double* iou_after, int* evaluations, double* cost_after) {
   SLEIGHT_ASSERT(!target.empty(), "Refine needs a silhouette");
   CropCost cost(*renderer_, shape_, target, frame_camera, options_.edge_weight);
   std::vector<double> x(kNumRefineParams, 0.0), lower(kNumRefineParams), upper(kNumRefineParams),
@@ -228,7 +230,10 @@ HandPose PoseRefiner::Refine(const HandPose& start, const RegionSilhouette& targ
   run(kNumWristParams, options_.wrist_evaluations);
   run(kNumRefineParams, options_.full_evaluations);
   const HandPose refined = ApplyChange(start, x);
-  if (iou_after) cost(refined, iou_after);
+  if (iou_after || cost_after) {
+    const double final_cost = cost(refined, iou_after);
+    if (cost_after) *cost_after = final_cost;
+  }
   if (evaluations) *evaluations = cost.evaluations();
   return refined;
 }
@@ -244,14 +249,57 @@ const RegionSilhouette* ChosenSilhouette(const FrameObservation& o, const TrackF
   return nullptr;
 }
 
+// One frame refined from its tracked pose and, for the side decision, from
+// the turned one too.
+struct BothSides {
+  HandPose kept, turned;
+  double kept_cost = 0, turned_cost = 0;
+  double kept_iou = 0, turned_iou = 0;
+  bool compared = false;
+};
+
+BothSides RefineBothSides(PoseRefiner& refiner, const HandPose& start, const RegionSilhouette& target,
+                          const Intrinsics& frame_camera, bool decide_side, double* iou_before, int* evaluations) {
+  BothSides b;
+  int kept_evaluations = 0, turned_evaluations = 0;
+  b.kept = refiner.Refine(start, target, frame_camera, iou_before, &b.kept_iou, &kept_evaluations, &b.kept_cost);
+  if (decide_side) {
+    b.turned = refiner.Refine(TurnedPose(start), target, frame_camera, nullptr, &b.turned_iou, &turned_evaluations,
+                              &b.turned_cost);
+    b.compared = true;
+  }
+  if (evaluations) *evaluations = kept_evaluations + turned_evaluations;
+  return b;
+}
+
+// Sets the frame's pose to one side's, its keypoints and side.
+void ApplySide(const HandRig& rig, const HandShape& shape, const BothSides& b, bool turned,
+               const Intrinsics& frame_camera, TrackFrame* frame, double* iou_after) {
+  frame->pose = turned ? b.turned : b.kept;
+  frame->landmarks = ComputeLandmarks(rig, shape, frame->pose, frame_camera);
+  frame->palm = PalmFacesCamera(frame->landmarks.image_px, rig.side);
+  frame->side_evidence = b.compared ? b.turned_cost - b.kept_cost : 0;
+  if (iou_after) *iou_after = turned ? b.turned_iou : b.kept_iou;
+}
+
 }  // namespace
+
+HandPose TurnedPose(const HandPose& pose) {
+  HandPose turned = pose;
+  turned.yaw_deg = std::fmod(pose.yaw_deg + 360.0, 360.0) - 180.0;  // yaw + 180, within [-180, 180)
+  return turned;
+}
 
 bool RefineFrame(PoseRefiner& refiner, const FrameObservation& observation, const Intrinsics& frame_camera,
                  TrackFrame* frame, double* iou_before, double* iou_after, int* evaluations) {
   const RegionSilhouette* target = frame->found ? ChosenSilhouette(observation, *frame) : nullptr;
   if (!target) return false;
-  frame->pose = refiner.Refine(frame->pose, *target, frame_camera, iou_before, iou_after, evaluations);
-  frame->landmarks = ComputeLandmarks(refiner.rig(), refiner.shape(), frame->pose, frame_camera);
+  const RefineOptions& o = refiner.options();
+  const BothSides b = RefineBothSides(refiner, frame->pose, *target, frame_camera, o.decide_side, iou_before,
+                                      evaluations);
+  const double margin = b.turned_cost - b.kept_cost;
+  ApplySide(refiner.rig(), refiner.shape(), b, b.compared && -margin > o.side_margin, frame_camera, frame,
+            iou_after);
   return true;
 }
 
@@ -266,15 +314,30 @@ RefineSummary RefineTrack(const HandRig& rig, const HandShape& shape, const std:
     if (track->frames[k].found && ChosenSilhouette(observations[k], track->frames[k])) todo.push_back(k);
   std::vector<double> before(todo.size()), after(todo.size());
   std::vector<int> evaluations(todo.size());
+  std::vector<BothSides> sides(todo.size());
   const int threads = options.threads > 0 ? options.threads : int(std::max(1u, std::thread::hardware_concurrency()));
   std::atomic<size_t> next{0};
   // One refiner (and OpenGL context) per worker, each taking frames in turn.
   ParallelFor(size_t(std::min<size_t>(threads, std::max<size_t>(1, todo.size()))), threads, [&](size_t) {
     PoseRefiner refiner(rig, shape, options);
-    for (size_t i; (i = next++) < todo.size();)
-      RefineFrame(refiner, observations[todo[i]], camera, &track->frames[todo[i]], &before[i], &after[i],
-                  &evaluations[i]);
+    for (size_t i; (i = next++) < todo.size();) {
+      const TrackFrame& frame = track->frames[todo[i]];
+      sides[i] = RefineBothSides(refiner, frame.pose, *ChosenSilhouette(observations[todo[i]], frame), camera,
+                                 options.decide_side, &before[i], &evaluations[i]);
+    }
   });
+  // Each frame's side from the cost differences of the refined frames
+  // within half the window of it.
+  const long half = options.side_window / 2;
+  for (size_t i = 0; i < todo.size(); ++i) {
+    double sum = 0;
+    int count = 0;
+    for (size_t j = 0; j < todo.size(); ++j)
+      if (std::abs(long(todo[j]) - long(todo[i])) <= half) sum += sides[j].turned_cost - sides[j].kept_cost, ++count;
+    const double margin = count ? sum / count : 0;
+    ApplySide(rig, shape, sides[i], options.decide_side && -margin > options.side_margin, camera,
+              &track->frames[todo[i]], &after[i]);
+  }
   RefineSummary summary;
   summary.frames = int(todo.size());
   for (size_t i = 0; i < todo.size(); ++i) {

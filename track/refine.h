@@ -49,6 +49,15 @@ struct RefineOptions {
   double prior_weight = 0.02;
   double max_turn_deg = 40;      // roll, yaw and pitch, either way from the tracked pose
   double max_flex_deg = 70;      // each finger's flexion, either way (then the joint limits)
+  // Palm or back (issue 14): each frame is refined also from its pose
+  // turned about the hand's long axis (yaw + 180 degrees, the other side
+  // to the camera), and the turned result kept where its silhouette cost is
+  // lower by more than `side_margin`, the two costs' difference averaged
+  // over the `side_window` frames around it first (RefineTrack; a stream
+  // decides each frame alone). Twice the refinement's time.
+  bool decide_side = false;
+  double side_margin = 0;
+  int side_window = 1;
   int threads = 0;               // 0: one per core
   void Check() const;            // OptionError naming the field
 };
@@ -70,10 +79,13 @@ class PoseRefiner {
   PoseRefiner(const HandRig& rig, const HandShape& shape, const RefineOptions& options);
   ~PoseRefiner();
   // The refined pose; `iou_before`/`iou_after` (optional) the silhouettes'.
+  // `cost_after` (optional): the refined pose's silhouette cost, the prior left out.
   HandPose Refine(const HandPose& start, const RegionSilhouette& target, const Intrinsics& frame_camera,
-                  double* iou_before = nullptr, double* iou_after = nullptr, int* evaluations = nullptr);
+                  double* iou_before = nullptr, double* iou_after = nullptr, int* evaluations = nullptr,
+                  double* cost_after = nullptr);
   const HandRig& rig() const { return rig_; }
   const HandShape& shape() const { return shape_; }
+  const RefineOptions& options() const { return options_; }
 
  private:
   const HandRig& rig_;
@@ -82,8 +94,13 @@ class PoseRefiner {
   std::unique_ptr<Renderer> renderer_;
 };
 
+// The tracked pose turned about the hand's long axis: yaw + 180 degrees,
+// within [-180, 180).
+HandPose TurnedPose(const HandPose& pose);
+
 // Refines one tracked frame against the silhouette of its chosen region in
-// `observation` (nothing if it has none) and recomputes its keypoints;
+// `observation` (nothing if it has none) and recomputes its keypoints and
+// side (with decide_side, from both starts: TrackFrame::side_evidence);
 // false if there was nothing to refine.
 struct TrackFrame;
 bool RefineFrame(PoseRefiner& refiner, const FrameObservation& observation, const Intrinsics& frame_camera,

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
+#include "models/basic_poses.h"
 #include "models/rig_loader.h"
 #include "render/cv_image.h"
 #include "render/landmarks.h"
@@ -138,6 +139,55 @@ TEST(RefineTrack, RefinesFramesWithARegionAndLeavesTheRest) {
             1e-9);
 }
 
+// Palm or back (issue 14): a left hand's open back, tracked as its palm
+// (what a database of front views gives), is turned; a palm tracked as a
+// palm stays one. Without the decision both stay palms.
+TEST(RefineTrack, DecidesPalmOrBackFromBothSides) {
+  const HandRig rig = LoadDefaultRig(Side::kLeft);
+  HandPose palm = BasicPose("open");
+  palm.translation_m = {0.0, -0.06, -0.5};
+  palm.roll_deg = 10;
+  palm.yaw_deg = 15;
+  const HandPose back = TurnedPose(palm);
+  EXPECT_DOUBLE_EQ(back.yaw_deg, -165);
+  EXPECT_DOUBLE_EQ(TurnedPose(back).yaw_deg, 15);
+  Track track;
+  track.width = kWidth;
+  track.height = kHeight;
+  track.hand = Side::kLeft;
+  track.frames.resize(2);
+  std::vector<FrameObservation> observations(2);
+  const HandPose truths[2] = {back, palm};
+  for (int k = 0; k < 2; ++k) {
+    RegionCandidate candidate;
+    candidate.circle = {150, 100, 40.0 + k};
+    candidate.silhouette = SilhouetteOf(RenderFrameMask(rig, truths[k]), 0.75, 96);
+    observations[k].candidates = {candidate};
+    track.frames[k].found = true;
+    track.frames[k].circle = candidate.circle;
+    track.frames[k].pose = palm;
+    track.frames[k].pose.yaw_deg = 5;  // a little off, as a database view is
+  }
+  const Track tracked = track;
+  RefineOptions options;
+  options.enabled = true;
+  options.threads = 2;
+  RefineTrack(rig, HandShape{}, observations, options, &track);
+  EXPECT_TRUE(track.frames[0].palm);
+  EXPECT_TRUE(track.frames[1].palm);
+  EXPECT_EQ(track.frames[0].side_evidence, 0);
+  track = tracked;
+  options.decide_side = true;
+  RefineTrack(rig, HandShape{}, observations, options, &track);
+  EXPECT_FALSE(track.frames[0].palm);
+  EXPECT_LT(track.frames[0].side_evidence, 0);  // the turned pose fits better
+  EXPECT_TRUE(track.frames[1].palm);
+  EXPECT_GT(track.frames[1].side_evidence, 0);
+  const Intrinsics camera = IntrinsicsFromFov(kWidth, kHeight, kDefaultVerticalFovDeg);
+  EXPECT_EQ(PalmFacesCamera(ComputeLandmarks(rig, HandShape{}, track.frames[0].pose, camera).image_px, Side::kLeft),
+            false);
+}
+
 TEST(RefineOptions, NameTheFieldThatIsWrong) {
   RefineOptions o;
   o.side = 4;
@@ -149,6 +199,9 @@ TEST(RefineOptions, NameTheFieldThatIsWrong) {
   }
   o = {};
   o.prior_weight = -1;
+  EXPECT_THROW(o.Check(), OptionError);
+  o = {};
+  o.side_window = 0;
   EXPECT_THROW(o.Check(), OptionError);
 }
 
