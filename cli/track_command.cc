@@ -194,6 +194,7 @@ int RunTrack(int argc, char** argv) {
     if (rig_for_profile.rig_path.empty()) rig_for_profile.hand = SideName(profile.hand);
     const HandRig rig = rig_for_profile.Load();
     const CollisionChecker checker(rig, profile.shape);
+    if (!profile.texture.empty()) options.refine.appearance.texture = std::make_shared<Image8>(profile.texture);
     const Tracker tracker(model, PoseLibrary::Builtin(), checker, profile.skin, options);
     // The labels against the model and the video before any frame is tracked:
     // a label the model cannot give, or a count far from the video's length

@@ -113,14 +113,18 @@ void AddHandChoiceOptions(CLI::App& app, TrackerOptions* options) {
                  "Skin regions per frame that may be the hand (1: the largest, as before)")
       ->capture_default_str();
   // Palm or back, decided by refinement from both sides (track/refine.h).
-  app.add_flag("--decide-side", options->refine.decide_side,
-               "Refine each frame also turned to show its other side (palm or back) and keep the better "
-               "silhouette (twice the refinement's time)");
+  app.add_flag("!--no-side", options->refine.decide_side,
+               "With refinement: do not refine each frame also turned to show its other side (palm "
+               "or back) and keep the better silhouette (half the refinement's time)");
   app.add_option("--side-margin", options->refine.side_margin,
                  "The turned side is kept where its silhouette cost is lower by more than this")
       ->capture_default_str();
   app.add_option("--side-window", options->refine.side_window,
                  "Frames the two sides' cost difference is averaged over")
+      ->capture_default_str();
+  app.add_option("--shading-weight", options->refine.shading_weight,
+                 "The side decision also weighs how much better the frame's luminance correlates with "
+                 "the hand rendered on one side than the other (0: the silhouette alone)")
       ->capture_default_str();
 }
 

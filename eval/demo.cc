@@ -102,6 +102,7 @@ void TrackAndReport(const HandRig& rig, const FitProfileResult& fitted, const fs
   if (video.empty()) video = RenderTestVideo(rig, profile, checker, sequence, dir, o, &desired, &truth);
   TrackerOptions tracker_options = o.tracker;
   tracker_options.refine.enabled = !user_video.empty() && o.refine_video;
+  if (!profile.texture.empty()) tracker_options.refine.appearance.texture = std::make_shared<Image8>(profile.texture);
   const Tracker tracker(model, PoseLibrary::Builtin(), checker, profile.skin, tracker_options);
   double observe_seconds = 0;
   RefineSummary refined;

@@ -137,7 +137,7 @@ class CropCost {
 }  // namespace
 
 RegionSilhouette MakeRegionSilhouette(const Image8& work_mask, int work_x, int work_y, double work_scale, int side,
-                                      double margin) {
+                                      double margin, const Image8* work_grey) {
   SLEIGHT_ASSERT(work_mask.channels == 1 && !work_mask.empty() && work_scale > 0 && side > 0,
                  "MakeRegionSilhouette needs a mask, a scale and a side");
   const int pad = int(std::ceil(margin * std::max(work_mask.width, work_mask.height)));
@@ -152,6 +152,15 @@ RegionSilhouette MakeRegionSilhouette(const Image8& work_mask, int work_x, int w
   }
   RegionSilhouette s;
   s.mask = ToImage(small >= 128);
+  if (work_grey && !work_grey->empty()) {
+    SLEIGHT_ASSERT(work_grey->channels == 1 && work_grey->width == work_mask.width &&
+                       work_grey->height == work_mask.height,
+                   "MakeRegionSilhouette needs a grey box of the mask's size");
+    cv::Mat grey;
+    cv::copyMakeBorder(View(*work_grey), grey, pad, pad, pad, pad, cv::BORDER_REPLICATE);
+    if (reduce < 1) cv::resize(grey, grey, small.size(), 0, 0, cv::INTER_AREA);
+    s.grey = ToImage(grey);
+  }
   // Reduced pixels per work pixel, the same both ways up to rounding.
   const double to_small = double(small.cols) / padded.cols;
   s.scale = work_scale * to_small;
@@ -163,6 +172,8 @@ RegionSilhouette MakeRegionSilhouette(const Image8& work_mask, int work_x, int w
 void RefineOptions::Check() const {
   if (side < 16 || side > 1024) throw OptionError("refine.side: must be between 16 and 1024 pixels");
   if (!(std::abs(side_margin) <= 10)) throw OptionError("refine.side_margin: must be between -10 and 10");
+  if (!(shading_weight >= 0 && shading_weight <= 100))
+    throw OptionError("refine.shading_weight: must be between 0 and 100");
   if (side_window < 1 || side_window > 301) throw OptionError("refine.side_window: must be between 1 and 301 frames");
   if (wrist_evaluations < 0 || wrist_evaluations > 100000)
     throw OptionError("refine.wrist_evaluations: must be between 0 and 100000");
@@ -238,6 +249,34 @@ HandPose PoseRefiner::Refine(const HandPose& start, const RegionSilhouette& targ
   return refined;
 }
 
+double PoseRefiner::Shading(const HandPose& pose, const RegionSilhouette& target, const Intrinsics& frame) {
+  if (target.grey.empty()) return 0;
+  RenderRequest request;
+  Intrinsics& k = request.camera.intrinsics;
+  k.width = target.mask.width;
+  k.height = target.mask.height;
+  k.fx = frame.fx * target.scale;
+  k.fy = frame.fy * target.scale;
+  k.cx = (frame.cx - target.x0) * target.scale;
+  k.cy = (frame.cy - target.y0) * target.scale;
+  request.camera.cam_from_world = glm::dmat4(1.0);
+  request.pose = pose;
+  request.shape = shape_;
+  request.appearance = options_.appearance;
+  request.outputs = kOutputMask | kOutputGrey;
+  const RenderResult r = renderer_->Render(request);
+  double n = 0, sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0;
+  for (int y = 0; y < k.height; ++y)
+    for (int x = 0; x < k.width; ++x) {
+      if (!r.mask.at(x, y) || !target.mask.at(x, y)) continue;
+      const double a = r.grey.at(x, y), b = target.grey.at(x, y);
+      n += 1, sa += a, sb += b, saa += a * a, sbb += b * b, sab += a * b;
+    }
+  if (n < 16) return 0;
+  const double va = saa - sa * sa / n, vb = sbb - sb * sb / n;
+  return va > 0 && vb > 0 ? (sab - sa * sb / n) / std::sqrt(va * vb) : 0;
+}
+
 namespace {
 
 // The silhouette of the region the frame's pose was solved from: the
@@ -255,7 +294,13 @@ struct BothSides {
   HandPose kept, turned;
   double kept_cost = 0, turned_cost = 0;
   double kept_iou = 0, turned_iou = 0;
+  double kept_shading = 0, turned_shading = 0;  // PoseRefiner::Shading
   bool compared = false;
+  // Positive where the tracked side fits better: the silhouette cost's
+  // difference and the shading cue's, weighted.
+  double Evidence(double shading_weight) const {
+    return turned_cost - kept_cost + shading_weight * (kept_shading - turned_shading);
+  }
 };
 
 BothSides RefineBothSides(PoseRefiner& refiner, const HandPose& start, const RegionSilhouette& target,
@@ -267,6 +312,10 @@ BothSides RefineBothSides(PoseRefiner& refiner, const HandPose& start, const Reg
     b.turned = refiner.Refine(TurnedPose(start), target, frame_camera, nullptr, &b.turned_iou, &turned_evaluations,
                               &b.turned_cost);
     b.compared = true;
+    if (!target.grey.empty()) {
+      b.kept_shading = refiner.Shading(b.kept, target, frame_camera);
+      b.turned_shading = refiner.Shading(b.turned, target, frame_camera);
+    }
   }
   if (evaluations) *evaluations = kept_evaluations + turned_evaluations;
   return b;
@@ -279,6 +328,7 @@ void ApplySide(const HandRig& rig, const HandShape& shape, const BothSides& b, b
   frame->landmarks = ComputeLandmarks(rig, shape, frame->pose, frame_camera);
   frame->palm = PalmFacesCamera(frame->landmarks.image_px, rig.side);
   frame->side_evidence = b.compared ? b.turned_cost - b.kept_cost : 0;
+  frame->shading_evidence = b.compared ? b.kept_shading - b.turned_shading : 0;
   if (iou_after) *iou_after = turned ? b.turned_iou : b.kept_iou;
 }
 
@@ -295,9 +345,9 @@ bool RefineFrame(PoseRefiner& refiner, const FrameObservation& observation, cons
   const RegionSilhouette* target = frame->found ? ChosenSilhouette(observation, *frame) : nullptr;
   if (!target) return false;
   const RefineOptions& o = refiner.options();
-  const BothSides b = RefineBothSides(refiner, frame->pose, *target, frame_camera, o.decide_side, iou_before,
-                                      evaluations);
-  const double margin = b.turned_cost - b.kept_cost;
+  const BothSides b = RefineBothSides(refiner, frame->pose, *target, frame_camera,
+                                      o.decide_side && o.side_window == 1, iou_before, evaluations);
+  const double margin = b.Evidence(o.shading_weight);
   ApplySide(refiner.rig(), refiner.shape(), b, b.compared && -margin > o.side_margin, frame_camera, frame,
             iou_after);
   return true;
@@ -333,7 +383,7 @@ RefineSummary RefineTrack(const HandRig& rig, const HandShape& shape, const std:
     double sum = 0;
     int count = 0;
     for (size_t j = 0; j < todo.size(); ++j)
-      if (std::abs(long(todo[j]) - long(todo[i])) <= half) sum += sides[j].turned_cost - sides[j].kept_cost, ++count;
+      if (std::abs(long(todo[j]) - long(todo[i])) <= half) sum += sides[j].Evidence(options.shading_weight), ++count;
     const double margin = count ? sum / count : 0;
     ApplySide(rig, shape, sides[i], options.decide_side && -margin > options.side_margin, camera,
               &track->frames[todo[i]], &after[i]);

@@ -14,6 +14,7 @@
 #include "models/hand_rig.h"
 #include "models/hand_shape.h"
 #include "render/camera.h"
+#include "render/renderer.h"
 #include "util/image.h"
 
 namespace sleight {
@@ -21,11 +22,11 @@ namespace sleight {
 struct HandPose;
 struct Track;
 struct FrameObservation;
-class Renderer;
 
 // A hand region's mask, reduced, with where its pixels lie in the frame.
 struct RegionSilhouette {
   Image8 mask;             // 255 hand, 0 not; the region's box with a margin
+  Image8 grey;             // the frame's luminance over the same pixels (empty if not given)
   double x0 = 0, y0 = 0;   // the frame pixel at the mask's top-left corner
   double scale = 1;        // mask pixels per frame pixel
   bool empty() const { return mask.empty(); }
@@ -34,9 +35,10 @@ struct RegionSilhouette {
 // The region's mask (its box at the working resolution, `work_scale` work
 // pixels per frame pixel, corner at work pixel (work_x, work_y)), padded
 // by `margin` of its larger side on every side and reduced so that its
-// longer side is at most `side` pixels.
+// longer side is at most `side` pixels. `work_grey` (optional), the box's
+// luminance at the mask's size, is reduced with it.
 RegionSilhouette MakeRegionSilhouette(const Image8& work_mask, int work_x, int work_y, double work_scale,
-                                      int side, double margin = 0.25);
+                                      int side, double margin = 0.25, const Image8* work_grey = nullptr);
 
 struct RefineOptions {
   bool enabled = false;
@@ -53,11 +55,20 @@ struct RefineOptions {
   // turned about the hand's long axis (yaw + 180 degrees, the other side
   // to the camera), and the turned result kept where its silhouette cost is
   // lower by more than `side_margin`, the two costs' difference averaged
-  // over the `side_window` frames around it first (RefineTrack; a stream
-  // decides each frame alone). Twice the refinement's time.
-  bool decide_side = false;
+  // over the `side_window` frames around it first (RefineTrack). Twice the
+  // refinement's time. A stream (RefineFrame) cannot wait for the window's
+  // later frames: it keeps the tracked side unless `side_window` is 1. The
+  // window and margin were chosen on open-close-rotate.mp4 (README).
+  bool decide_side = true;
   double side_margin = 0;
-  int side_window = 1;
+  int side_window = 21;
+  // The shading cue: the evidence also counts, times `shading_weight`, how
+  // much better the frame's luminance inside its region correlates with the
+  // tracked side's render than with the turned one's (normalised
+  // cross-correlation; the hand drawn with `appearance`: the profile's
+  // texture where the demo sets it). 0: the silhouette alone.
+  double shading_weight = 0;
+  Appearance appearance;
   int threads = 0;               // 0: one per core
   void Check() const;            // OptionError naming the field
 };
@@ -86,6 +97,10 @@ class PoseRefiner {
   const HandRig& rig() const { return rig_; }
   const HandShape& shape() const { return shape_; }
   const RefineOptions& options() const { return options_; }
+  // The normalised cross-correlation of `target`'s grey with the hand's
+  // luminance rendered in `pose`, over the pixels both cover (0 without a
+  // grey or with fewer than 16 such pixels).
+  double Shading(const HandPose& pose, const RegionSilhouette& target, const Intrinsics& frame_camera);
 
  private:
   const HandRig& rig_;
@@ -100,8 +115,8 @@ HandPose TurnedPose(const HandPose& pose);
 
 // Refines one tracked frame against the silhouette of its chosen region in
 // `observation` (nothing if it has none) and recomputes its keypoints and
-// side (with decide_side, from both starts: TrackFrame::side_evidence);
-// false if there was nothing to refine.
+// side (with decide_side and a side_window of 1, from both starts:
+// TrackFrame::side_evidence); false if there was nothing to refine.
 struct TrackFrame;
 bool RefineFrame(PoseRefiner& refiner, const FrameObservation& observation, const Intrinsics& frame_camera,
                  TrackFrame* frame, double* iou_before = nullptr, double* iou_after = nullptr,

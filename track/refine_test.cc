@@ -141,7 +141,8 @@ TEST(RefineTrack, RefinesFramesWithARegionAndLeavesTheRest) {
 
 // Palm or back (issue 14): a left hand's open back, tracked as its palm
 // (what a database of front views gives), is turned; a palm tracked as a
-// palm stays one. Without the decision both stay palms.
+// palm stays one. Without the decision both stay palms; with the default
+// window (the mean over both frames) both sides are one.
 TEST(RefineTrack, DecidesPalmOrBackFromBothSides) {
   const HandRig rig = LoadDefaultRig(Side::kLeft);
   HandPose palm = BasicPose("open");
@@ -172,6 +173,8 @@ TEST(RefineTrack, DecidesPalmOrBackFromBothSides) {
   RefineOptions options;
   options.enabled = true;
   options.threads = 2;
+  options.decide_side = false;
+  options.side_window = 1;  // each frame alone: the two frames show different sides
   RefineTrack(rig, HandShape{}, observations, options, &track);
   EXPECT_TRUE(track.frames[0].palm);
   EXPECT_TRUE(track.frames[1].palm);
@@ -186,6 +189,10 @@ TEST(RefineTrack, DecidesPalmOrBackFromBothSides) {
   const Intrinsics camera = IntrinsicsFromFov(kWidth, kHeight, kDefaultVerticalFovDeg);
   EXPECT_EQ(PalmFacesCamera(ComputeLandmarks(rig, HandShape{}, track.frames[0].pose, camera).image_px, Side::kLeft),
             false);
+  track = tracked;
+  options.side_window = RefineOptions{}.side_window;
+  RefineTrack(rig, HandShape{}, observations, options, &track);
+  EXPECT_EQ(track.frames[0].palm, track.frames[1].palm);
 }
 
 TEST(RefineOptions, NameTheFieldThatIsWrong) {

@@ -120,7 +120,8 @@ void TrackHeaderFromJson(const JsonView& j, int version, Track* t) {
 TrackFrame TrackFrameFromJson(const JsonView& f, int index, int version, const std::vector<std::string>& labels,
                               Side hand) {
   f.RejectUnknownKeys({"index", "found", "raw", "letter", "familiar", "distance", "circle", "pose", "confidence",
-                       "landmarks_px", "landmarks_m", "facing", "side_evidence"});
+                       "landmarks_px", "landmarks_m", "facing", "side_evidence",
+                       "shading_evidence"});
   const auto label_of = [&](const JsonView& v) {
     const std::string text = v.String();
     if (!text.empty() && version >= 3 && std::find(labels.begin(), labels.end(), text) == labels.end())
@@ -148,6 +149,7 @@ TrackFrame TrackFrameFromJson(const JsonView& f, int index, int version, const s
     if (facing != "palm" && facing != "back") f.At("facing").Fail("'" + facing + "' is not palm or back");
     frame.palm = facing == "palm";
     frame.side_evidence = f.At("side_evidence").NumberIn(-1e6, 1e6);
+    frame.shading_evidence = f.At("shading_evidence").NumberIn(-2, 2);
   }
   return frame;
 }
@@ -165,6 +167,7 @@ Json TrackFrameToJson(const TrackFrame& f) {
   }
   frame["facing"] = f.palm ? "palm" : "back";
   frame["side_evidence"] = f.side_evidence;
+  frame["shading_evidence"] = f.shading_evidence;
   return frame;
 }
 

@@ -45,6 +45,10 @@ struct TrackFrame {
   // frame alone (positive: the tracked side fits better; 0 where
   // refinement did not compare the two sides).
   double side_evidence = 0;
+  // The shading cue's (RefineOptions::shading_weight): the frame's
+  // luminance's correlation with the tracked side's render less with the
+  // turned one's (0 where not compared).
+  double shading_evidence = 0;
 };
 
 struct Track {
@@ -79,7 +83,7 @@ void CheckTrackHand(const Track& track, Side profile_hand, const std::string& so
 //  "found", "raw", "letter", "familiar", "distance", "circle": [cx, cy, r],
 //  "pose": <sleight-pose>, "confidence", "landmarks_px": [[u, v] x 21],
 //  "landmarks_m": [[x, y, z] x 21], "facing": "palm"|"back",
-//  "side_evidence"}]}. Still read: version 4 (no facing: the keypoints'
+//  "side_evidence", "shading_evidence"}]}. Still read: version 4 (no facing: the keypoints'
 //  side, or the palm without them), version 3 (the camera as
 //  {"vertical_fov_deg", "cam_from_world": "identity"}), version 2 (no
 //  labels) and version 1 (no hand but the provenance's, no confidence or

@@ -68,7 +68,9 @@ TEST(Track, SharesTheCameraBlockWithTheSequenceTruth) {
 
 TEST(Track, OlderVersionsAreStillRead) {
   Json j = TrackFrameToJson(HandMadeTrack().frames[0]);
-  for (const char* key : {"confidence", "landmarks_px", "landmarks_m", "facing", "side_evidence"}) j.erase(key);
+  for (const char* key :
+       {"confidence", "landmarks_px", "landmarks_m", "facing", "side_evidence", "shading_evidence"})
+    j.erase(key);
   const Json v1{{"format", "sleight-track"}, {"version", 1}, {"fps", 30}, {"width", 64}, {"height", 48},
                 {"camera", {{"vertical_fov_deg", 35}, {"cam_from_world", "identity"}}},
                 {"provenance", {{"hand", "left"}}}, {"frames", {j}}};
@@ -114,7 +116,8 @@ TEST(Track, CarriesPalmOrBack) {
   EXPECT_NE(testing::ErrorOf([&] { TrackFromJson(JsonView(json, "t.json")); }).find("'side' is not palm or back"),
             std::string::npos);
   json["version"] = 4;
-  for (Json& f : json["frames"]) f.erase("facing"), f.erase("side_evidence");
+  for (Json& f : json["frames"])
+    for (const char* key : {"facing", "side_evidence", "shading_evidence"}) f.erase(key);
   const Track four = TrackFromJson(JsonView(json, "v4.json"));
   EXPECT_TRUE(four.frames[0].palm);
   EXPECT_FALSE(four.frames[1].palm);  // every keypoint at the origin: no palm to see

@@ -135,7 +135,8 @@ FrameObservation Tracker::Observe(const Image8& rgb, const std::vector<FaceBox>&
     o.candidates.push_back({r.circle, r.ellipse, r.area_px, model_.classifier.Predict(feature), {}});
     if (options_.refine.enabled)
       o.candidates.back().silhouette =
-          MakeRegionSilhouette(r.mask, r.work_x, r.work_y, r.work_scale, options_.refine.side);
+          MakeRegionSilhouette(r.mask, r.work_x, r.work_y, r.work_scale, options_.refine.side, 0.25,
+                               options_.refine.shading_weight > 0 ? &r.grey : nullptr);
   }
   if (!o.candidates.empty()) o.Choose(0);
   return o;
