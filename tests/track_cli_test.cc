@@ -494,6 +494,11 @@ TEST(DemoOnRealVideo, FollowsTheOpeningAndClosingHand) {
   EXPECT_GE(score["found_fraction"].get<double>(), 0.98) << eval.output;
   EXPECT_GE(score["pck"].get<double>(), 0.50) << eval.output;
   EXPECT_LE(score["median_error"].get<double>(), 0.20) << eval.output;
+  // Palm or back, decided by refinement from both sides: measured 0.901
+  // (0.799 without the decision, which shows the palm nearly always).
+  EXPECT_GE(score["side_agreement"].get<double>(), 0.85) << eval.output;
+  EXPECT_EQ(score["reference_backs"], 53);
+  EXPECT_NE(eval.output.find("palm or back: agrees with the reference in"), std::string::npos) << eval.output;
   EXPECT_TRUE(fs::exists(out + "/eval/landmarks.png"));
   EXPECT_TRUE(fs::exists(out + "/eval/landmark-error.png"));
   // The landmarks alone, for other programs.
@@ -531,8 +536,13 @@ TEST(EvalVideo, TracksTheHeldOutVideoAgainstItsReference) {
   const Json score = ReadJsonFile(out + "/r.json");
   EXPECT_EQ(score["frames"], 160);
   EXPECT_GE(score["found_fraction"].get<double>(), 0.98) << o.output;
-  // Measured 0.169 (0.118 without refinement): far from the 0.80 target.
-  EXPECT_GE(score["pck"].get<double>(), 0.13) << o.output;
+  // Measured 0.225 (0.185 without the palm-or-back decision, 0.124
+  // without refinement): far from the 0.80 target.
+  EXPECT_GE(score["pck"].get<double>(), 0.18) << o.output;
+  // The back in 76 frames (the open back, 20-77, and the thumbs-up's end,
+  // 142-159): measured 0.625 (0.500 without the decision).
+  EXPECT_EQ(score["reference_backs"], 76);
+  EXPECT_GE(score["side_agreement"].get<double>(), 0.58) << o.output;
   ASSERT_EQ(score["frame_median_error"].size(), 160u);
   EXPECT_TRUE(fs::exists(out + "/landmarks.png"));
 }
