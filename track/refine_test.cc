@@ -195,6 +195,44 @@ TEST(RefineTrack, DecidesPalmOrBackFromBothSides) {
   EXPECT_EQ(track.frames[0].palm, track.frames[1].palm);
 }
 
+// The shading cue on a rendered frame: the hand's own luminance correlates
+// with its render in the true pose better than with the render of the
+// other side, fist and open hand alike (the cue the side decision may
+// weigh; off by default, README).
+TEST(PoseRefiner, ShadingPrefersTheSideShown) {
+  const HandRig rig = LoadDefaultRig(Side::kLeft);
+  const Intrinsics camera = IntrinsicsFromFov(kWidth, kHeight, kDefaultVerticalFovDeg);
+  RefineOptions options;
+  PoseRefiner refiner(rig, HandShape{}, options);
+  for (const char* name : {"fist", "open"}) {
+    for (double yaw : {10.0, 190.0}) {
+      HandPose truth = BasicPose(name);
+      truth.translation_m = {0.0, -0.06, -0.5};
+      truth.yaw_deg = yaw;
+      Renderer renderer(rig);
+      RenderRequest request;
+      request.pose = truth;
+      request.camera.intrinsics = camera;
+      request.camera.cam_from_world = glm::dmat4(1.0);
+      request.outputs = kOutputMask | kOutputGrey;
+      const RenderResult frame = renderer.Render(request);
+      cv::Mat mask, grey;
+      cv::resize(View(frame.mask), mask, cv::Size(), 0.75, 0.75, cv::INTER_AREA);
+      cv::resize(View(frame.grey), grey, cv::Size(), 0.75, 0.75, cv::INTER_AREA);
+      mask = mask >= 128;
+      const cv::Rect box = cv::boundingRect(mask);
+      const Image8 grey_box = ToImage(grey(box).clone());
+      const RegionSilhouette target =
+          MakeRegionSilhouette(ToImage(mask(box).clone()), box.x, box.y, 0.75, 96, 0.25, &grey_box);
+      ASSERT_EQ(target.grey.width, target.mask.width);
+      const double shown = refiner.Shading(truth, target, camera);
+      const double other = refiner.Shading(TurnedPose(truth), target, camera);
+      EXPECT_GT(shown, 0.8) << name << " yaw " << yaw;
+      EXPECT_GT(shown, other + 0.1) << name << " yaw " << yaw;
+    }
+  }
+}
+
 TEST(RefineOptions, NameTheFieldThatIsWrong) {
   RefineOptions o;
   o.side = 4;
