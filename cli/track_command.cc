@@ -204,6 +204,7 @@ int RunTrack(int argc, char** argv) {
     if (rig_for_profile.rig_path.empty()) rig_for_profile.hand = SideName(profile.hand);
     const HandRig rig = rig_for_profile.Load();
     const CollisionChecker checker(rig, profile.shape);
+    if (!profile.texture.empty()) options.refine.appearance.texture = std::make_shared<Image8>(profile.texture);
     const Tracker tracker(model, PoseLibrary::Builtin(), checker, profile.skin, options);
     // The labels against the model and the video before any frame is tracked:
     // a label the model cannot give, or a count far from the video's length
@@ -241,7 +242,7 @@ int RunTrack(int argc, char** argv) {
                                      {"smoothing", options.smoothing}, {"configuration", FingerConfigurationName(options.configuration)},
                                      {"faces", options.erase_faces}, {"face_interval", options.face_interval},
                                      {"candidates", options.candidates}, {"stream", stream},
-                                     {"refine", options.refine.enabled}}}};
+                                     {"refine", options.refine.enabled}, {"decide_side", options.refine.decide_side}}}};
     // Everything that can still fail (labels or truth of another length)
     // before anything is written.
     const double observe_fps = frames.size() / std::max(1e-9, observe_seconds);

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
+#include "models/basic_poses.h"
 #include "models/rig_loader.h"
 #include "render/cv_image.h"
 #include "render/landmarks.h"
@@ -138,6 +139,100 @@ TEST(RefineTrack, RefinesFramesWithARegionAndLeavesTheRest) {
             1e-9);
 }
 
+// Palm or back (issue 14): a left hand's open back, tracked as its palm
+// (what a database of front views gives), is turned; a palm tracked as a
+// palm stays one. Without the decision both stay palms; with the default
+// window (the mean over both frames) both sides are one.
+TEST(RefineTrack, DecidesPalmOrBackFromBothSides) {
+  const HandRig rig = LoadDefaultRig(Side::kLeft);
+  HandPose palm = BasicPose("open");
+  palm.translation_m = {0.0, -0.06, -0.5};
+  palm.roll_deg = 10;
+  palm.yaw_deg = 15;
+  const HandPose back = TurnedPose(palm);
+  EXPECT_DOUBLE_EQ(back.yaw_deg, -165);
+  EXPECT_DOUBLE_EQ(TurnedPose(back).yaw_deg, 15);
+  Track track;
+  track.width = kWidth;
+  track.height = kHeight;
+  track.hand = Side::kLeft;
+  track.frames.resize(2);
+  std::vector<FrameObservation> observations(2);
+  const HandPose truths[2] = {back, palm};
+  for (int k = 0; k < 2; ++k) {
+    RegionCandidate candidate;
+    candidate.circle = {150, 100, 40.0 + k};
+    candidate.silhouette = SilhouetteOf(RenderFrameMask(rig, truths[k]), 0.75, 96);
+    observations[k].candidates = {candidate};
+    track.frames[k].found = true;
+    track.frames[k].circle = candidate.circle;
+    track.frames[k].pose = palm;
+    track.frames[k].pose.yaw_deg = 5;  // a little off, as a database view is
+  }
+  const Track tracked = track;
+  RefineOptions options;
+  options.enabled = true;
+  options.threads = 2;
+  options.decide_side = false;
+  options.side_window = 1;  // each frame alone: the two frames show different sides
+  RefineTrack(rig, HandShape{}, observations, options, &track);
+  EXPECT_TRUE(track.frames[0].palm);
+  EXPECT_TRUE(track.frames[1].palm);
+  EXPECT_EQ(track.frames[0].side_evidence, 0);
+  track = tracked;
+  options.decide_side = true;
+  RefineTrack(rig, HandShape{}, observations, options, &track);
+  EXPECT_FALSE(track.frames[0].palm);
+  EXPECT_LT(track.frames[0].side_evidence, 0);  // the turned pose fits better
+  EXPECT_TRUE(track.frames[1].palm);
+  EXPECT_GT(track.frames[1].side_evidence, 0);
+  const Intrinsics camera = IntrinsicsFromFov(kWidth, kHeight, kDefaultVerticalFovDeg);
+  EXPECT_EQ(PalmFacesCamera(ComputeLandmarks(rig, HandShape{}, track.frames[0].pose, camera).image_px, Side::kLeft),
+            false);
+  track = tracked;
+  options.side_window = RefineOptions{}.side_window;
+  RefineTrack(rig, HandShape{}, observations, options, &track);
+  EXPECT_EQ(track.frames[0].palm, track.frames[1].palm);
+}
+
+// The shading cue on a rendered frame: the hand's own luminance correlates
+// with its render in the true pose better than with the render of the
+// other side, fist and open hand alike (the cue the side decision may
+// weigh; off by default, README).
+TEST(PoseRefiner, ShadingPrefersTheSideShown) {
+  const HandRig rig = LoadDefaultRig(Side::kLeft);
+  const Intrinsics camera = IntrinsicsFromFov(kWidth, kHeight, kDefaultVerticalFovDeg);
+  RefineOptions options;
+  PoseRefiner refiner(rig, HandShape{}, options);
+  for (const char* name : {"fist", "open"}) {
+    for (double yaw : {10.0, 190.0}) {
+      HandPose truth = BasicPose(name);
+      truth.translation_m = {0.0, -0.06, -0.5};
+      truth.yaw_deg = yaw;
+      Renderer renderer(rig);
+      RenderRequest request;
+      request.pose = truth;
+      request.camera.intrinsics = camera;
+      request.camera.cam_from_world = glm::dmat4(1.0);
+      request.outputs = kOutputMask | kOutputGrey;
+      const RenderResult frame = renderer.Render(request);
+      cv::Mat mask, grey;
+      cv::resize(View(frame.mask), mask, cv::Size(), 0.75, 0.75, cv::INTER_AREA);
+      cv::resize(View(frame.grey), grey, cv::Size(), 0.75, 0.75, cv::INTER_AREA);
+      mask = mask >= 128;
+      const cv::Rect box = cv::boundingRect(mask);
+      const Image8 grey_box = ToImage(grey(box).clone());
+      const RegionSilhouette target =
+          MakeRegionSilhouette(ToImage(mask(box).clone()), box.x, box.y, 0.75, 96, 0.25, &grey_box);
+      ASSERT_EQ(target.grey.width, target.mask.width);
+      const double shown = refiner.Shading(truth, target, camera);
+      const double other = refiner.Shading(TurnedPose(truth), target, camera);
+      EXPECT_GT(shown, 0.8) << name << " yaw " << yaw;
+      EXPECT_GT(shown, other + 0.1) << name << " yaw " << yaw;
+    }
+  }
+}
+
 TEST(RefineOptions, NameTheFieldThatIsWrong) {
   RefineOptions o;
   o.side = 4;
@@ -149,6 +244,9 @@ TEST(RefineOptions, NameTheFieldThatIsWrong) {
   }
   o = {};
   o.prior_weight = -1;
+  EXPECT_THROW(o.Check(), OptionError);
+  o = {};
+  o.side_window = 0;
   EXPECT_THROW(o.Check(), OptionError);
 }
 

@@ -146,7 +146,8 @@ FrameObservation Tracker::Observe(const Image8& rgb, const std::vector<FaceBox>&
     o.candidates.push_back({r.circle, r.ellipse, r.area_px, model_.classifier.Predict(feature), {}});
     if (options_.refine.enabled)
       o.candidates.back().silhouette =
-          MakeRegionSilhouette(r.mask, r.work_x, r.work_y, r.work_scale, options_.refine.side);
+          MakeRegionSilhouette(r.mask, r.work_x, r.work_y, r.work_scale, options_.refine.side, 0.25,
+                               options_.refine.shading_weight > 0 ? &r.grey : nullptr);
   }
   if (!o.candidates.empty()) o.Choose(0);
   return o;
@@ -221,6 +222,7 @@ TrackFrame Tracker::MakeFrame(int k, const FrameObservation& frame, int raw, int
   out.pose = pose;
   out.landmarks = ComputeLandmarks(checker_.rig(), checker_.shape(), pose, camera);
   out.has_landmarks = true;
+  out.palm = PalmFacesCamera(out.landmarks.image_px, checker_.rig().side);
   out.confidence = out.found ? std::clamp(1 - 0.5 * out.distance / familiar_distance_, 0.0, 1.0) : 0.0;
   return out;
 }
