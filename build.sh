@@ -41,7 +41,8 @@ packages=(cmake ninja-build g++ pkg-config git
           libosmesa6-dev libassimp-dev libglm-dev libeigen3-dev libnlopt-cxx-dev
           libopencv-dev opencv-data libopenimageio-dev openimageio-tools
           nlohmann-json3-dev libcli11-dev libgtest-dev zlib1g-dev libpng-dev python3
-          pybind11-dev python3-dev python3-numpy python3-pytest libhnswlib-dev)
+          pybind11-dev python3-dev python3-numpy python3-pytest libhnswlib-dev
+          clang-format)
 # clang's sanitizer and libFuzzer runtimes, and llvm-symbolizer for their reports.
 $sanitized && packages+=(clang libclang-rt-14-dev llvm)
 # With SLEIGHT_TIMES=FILE, each phase appends "ACTION PHASE SECONDS" to FILE
