@@ -29,3 +29,9 @@ add_test(NAME tests/install
           "${CMAKE_COMMAND}" "${CMAKE_CXX_COMPILER}" "${CMAKE_GENERATOR}" "${CMAKE_MAKE_PROGRAM}"
           "${SLEIGHT_INSTALL_ASSET_DIR}")
 set_tests_properties(tests/install PROPERTIES COST 200)
+# The sharded flow run locally (scripts/sharded_flow.sh): 3 synth shards at
+# once, the merge, train; the merge against a single-process synth, byte for byte.
+add_test(NAME tests/sharded_flow_test
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sharded_flow_test.sh $<TARGET_FILE:sleight>
+          ${PROJECT_SOURCE_DIR}/scripts/sharded_flow.sh)
+set_tests_properties(tests/sharded_flow_test PROPERTIES ENVIRONMENT "SLEIGHT_ASSETS=${SLEIGHT_ASSET_DIR}")
