@@ -16,22 +16,27 @@
 namespace sleight {
 namespace fs = std::filesystem;
 void AnimateOptions::Check() const {
-  if (width < 0 || height < 0 || width > 8192 || height > 8192 || (width == 0) != (height == 0))
+  if (width < 0 || height < 0 || width > 8192 || height > 8192 ||
+      (width == 0) != (height == 0))
     throw OptionError("width/height", "expected WIDTH,HEIGHT up to 8192, e.g. 640,480");
-  if (width % 2 || height % 2) throw OptionError("width/height", "video encoders need even sizes");
+  if (width % 2 || height % 2)
+    throw OptionError("width/height", "video encoders need even sizes");
   if (!(std::abs(view_yaw_deg) <= 180 && std::abs(view_pitch_deg) <= 89))
-    throw OptionError("view_yaw_deg/view_pitch_deg", "yaw within +-180 and pitch within +-89 degrees");
+    throw OptionError("view_yaw_deg/view_pitch_deg",
+                      "yaw within +-180 and pitch within +-89 degrees");
   lighting.Check();
-  if (!(overlay_opacity > 0 && overlay_opacity <= 1)) throw OptionError("overlay_opacity", "must be in (0, 1]");
+  if (!(overlay_opacity > 0 && overlay_opacity <= 1))
+    throw OptionError("overlay_opacity", "must be in (0, 1]");
 }
 
-TrackAnimator::TrackAnimator(const HandRig& rig, const UserProfile& profile, const Track& track,
-                             const AnimateOptions& options)
+TrackAnimator::TrackAnimator(const HandRig& rig, const UserProfile& profile,
+                             const Track& track, const AnimateOptions& options)
     : profile_(profile), track_(track), options_(options), renderer_(rig) {
   options.Check();
   if (track.frames.empty()) throw OptionError("animate: the track has no frames");
   CheckTrackHand(track, profile.hand, "track");
-  if (rig.side != profile.hand) throw OptionError("animate: the rig and the profile are of different hands");
+  if (rig.side != profile.hand)
+    throw OptionError("animate: the rig and the profile are of different hands");
   texture_ = std::make_shared<Image8>(profile.texture);
   // The track's camera, scaled to the output size: the same field of view.
   width_ = options.width ? options.width : track.width;
@@ -41,7 +46,8 @@ TrackAnimator::TrackAnimator(const HandRig& rig, const UserProfile& profile, con
   if (options.view_yaw_deg != 0 || options.view_pitch_deg != 0) {
     // Orbit the hand's mean position: the camera turned about it.
     glm::dvec3 centre(0.0);
-    for (const TrackFrame& f : track.frames) centre += f.pose.translation_m / double(track.frames.size());
+    for (const TrackFrame& f : track.frames)
+      centre += f.pose.translation_m / double(track.frames.size());
     ViewPlacement view;
     view.yaw_deg = options.view_yaw_deg;
     view.pitch_deg = options.view_pitch_deg;
@@ -65,15 +71,18 @@ void TrackAnimator::Render(int k, Image8* rgb, Image8* mask) {
   *mask = std::move(r.mask);
 }
 
-Image8 TrackAnimator::Compose(const Image8& rendered, const Image8& mask, const Image8* input) const {
+Image8 TrackAnimator::Compose(const Image8& rendered, const Image8& mask,
+                              const Image8* input) const {
   if (options_.layout == AnimationLayout::kAlone || input == nullptr) return rendered;
   cv::Mat frame;
-  cv::resize(View(*input), frame, cv::Size(rendered.width, rendered.height), 0, 0, cv::INTER_AREA);
+  cv::resize(View(*input), frame, cv::Size(rendered.width, rendered.height), 0, 0,
+             cv::INTER_AREA);
   if (options_.layout == AnimationLayout::kOverlay) {
     // The hand over the video where it is drawn, and its outline.
     const cv::Mat r = View(rendered), m = View(mask);
     cv::Mat blended;
-    cv::addWeighted(r, options_.overlay_opacity, frame, 1 - options_.overlay_opacity, 0, blended);
+    cv::addWeighted(r, options_.overlay_opacity, frame, 1 - options_.overlay_opacity, 0,
+                    blended);
     blended.copyTo(frame, m > 0);
     std::vector<std::vector<cv::Point>> contours;
     cv::findContours(m > 0, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
@@ -100,7 +109,8 @@ bool FrameSink::IsVideoPath(const std::string& path) {
   return ext == ".mp4" || ext == ".avi";
 }
 
-FrameSink::FrameSink(const std::string& path, double fps, VideoUse use) : impl_(std::make_unique<Impl>()) {
+FrameSink::FrameSink(const std::string& path, double fps, VideoUse use)
+    : impl_(std::make_unique<Impl>()) {
   impl_->path = path;
   impl_->fps = fps;
   impl_->use = use;
@@ -113,10 +123,14 @@ FrameSink::FrameSink(const std::string& path, double fps, VideoUse use) : impl_(
     impl_->tmp = TemporaryPathFor(impl_->target);
   } else {
     if (fs::path(path).has_extension())
-      throw OptionError("path", "a video ends in .mp4 or .avi; anything else is a folder of PNGs, got '" + path + "'");
+      throw OptionError(
+          "path",
+          "a video ends in .mp4 or .avi; anything else is a folder of PNGs, got '" +
+              path + "'");
     std::error_code ec;
     fs::create_directories(path, ec);
-    if (ec || !fs::is_directory(path)) throw FileError(path, "cannot create the frames folder");
+    if (ec || !fs::is_directory(path))
+      throw FileError(path, "cannot create the frames folder");
     CheckWritable((fs::path(path) / "frame-000000.png").string());
   }
 }
@@ -151,15 +165,22 @@ void FrameSink::Write(const Image8& rgb) {
     impl_->height = rgb.height;
     // To watch: H.264 in an .mp4 (Debian's FFmpeg has libx264), else
     // MPEG-4 part 2; Motion JPEG in anything else.
-    const int h264 = cv::VideoWriter::fourcc('a', 'v', 'c', '1'), mpeg4 = cv::VideoWriter::fourcc('m', 'p', '4', 'v');
+    const int h264 = cv::VideoWriter::fourcc('a', 'v', 'c', '1'),
+              mpeg4 = cv::VideoWriter::fourcc('m', 'p', '4', 'v');
     std::vector<int> codecs{cv::VideoWriter::fourcc('M', 'J', 'P', 'G')};
-    if (mp4) codecs = impl_->use == VideoUse::kWatch ? std::vector<int>{h264, mpeg4} : std::vector<int>{mpeg4};
+    if (mp4)
+      codecs = impl_->use == VideoUse::kWatch ? std::vector<int>{h264, mpeg4}
+                                              : std::vector<int>{mpeg4};
     bool opened = false;
     for (size_t i = 0; i < codecs.size() && !opened; ++i)
-      opened = impl_->writer.open(impl_->tmp, codecs[i], impl_->fps, cv::Size(rgb.width, rgb.height));
-    if (!opened) throw FileError(impl_->path, "cannot open a video writer for this container and codec");
+      opened = impl_->writer.open(impl_->tmp, codecs[i], impl_->fps,
+                                  cv::Size(rgb.width, rgb.height));
+    if (!opened)
+      throw FileError(impl_->path,
+                      "cannot open a video writer for this container and codec");
   }
-  SLEIGHT_ASSERT(rgb.width == impl_->width && rgb.height == impl_->height, "frames of one size");
+  SLEIGHT_ASSERT(rgb.width == impl_->width && rgb.height == impl_->height,
+                 "frames of one size");
   cv::cvtColor(View(rgb), impl_->bgr, cv::COLOR_RGB2BGR);
   impl_->writer.write(impl_->bgr);
   ++impl_->index;
@@ -171,14 +192,16 @@ void FrameSink::Finish() {
   if (!impl_->video) return;
   impl_->writer.release();
   std::error_code ec;
-  if (impl_->index == 0 || !fs::exists(impl_->tmp, ec) || fs::file_size(impl_->tmp, ec) == 0) {
+  if (impl_->index == 0 || !fs::exists(impl_->tmp, ec) ||
+      fs::file_size(impl_->tmp, ec) == 0) {
     fs::remove(impl_->tmp, ec);
     throw FileError(impl_->path, "the video writer wrote nothing (disk full?)");
   }
   fs::rename(impl_->tmp, impl_->target, ec);
   if (ec) {
     fs::remove(impl_->tmp, ec);
-    throw FileError(impl_->path, "cannot move the finished video into place: " + ec.message());
+    throw FileError(impl_->path,
+                    "cannot move the finished video into place: " + ec.message());
   }
 }
 

@@ -18,7 +18,7 @@ namespace sleight {
 enum class AnimationLayout { kAlone, kSideBySide, kOverlay };
 
 struct AnimateOptions {
-  int width = 0, height = 0;    // 0: the track's frame size
+  int width = 0, height = 0;  // 0: the track's frame size
   // Another viewpoint: the camera turned about the hand's mean position
   // (yaw about the vertical, pitch about the horizontal), degrees.
   double view_yaw_deg = 0, view_pitch_deg = 0;

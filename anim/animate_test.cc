@@ -1,19 +1,18 @@
 #include "anim/animate.h"
 
-#include "anim/animate_track.h"
-
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
 #include <filesystem>
 #include <string>
 
+#include "anim/animate_track.h"
+#include "fit/user_profile.h"
+#include "models/rig_loader.h"
 #include "tests/support/test_support.h"
 #include "track/video.h"
 #include "util/error.h"
 #include "util/image.h"
-#include "models/rig_loader.h"
-#include "fit/user_profile.h"
 
 namespace sleight {
 namespace {
@@ -53,7 +52,9 @@ TEST(FrameSink, WritesThroughASymbolicLink) {
 TEST(FrameSink, RefusesAFifo) {
   const std::string dir = testing::TempDir("sink-fifo");
   ASSERT_EQ(::mkfifo((dir + "/pipe.mp4").c_str(), 0600), 0);
-  EXPECT_NE(testing::ErrorOf([&] { FrameSink sink(dir + "/pipe.mp4", 30); }).find(dir + "/pipe.mp4: cannot write: not a regular file"),
+  EXPECT_NE(testing::ErrorOf([&] {
+              FrameSink sink(dir + "/pipe.mp4", 30);
+            }).find(dir + "/pipe.mp4: cannot write: not a regular file"),
             std::string::npos);
 }
 
@@ -92,7 +93,10 @@ TEST(AnimateTrack, WritesEveryFrameAndRefusesAShortVideo) {
   TrackAnimationOptions beside;
   beside.animate.layout = AnimationLayout::kSideBySide;
   beside.out = dir + "/beside";
-  EXPECT_EQ(testing::ErrorOf([&] { AnimateTrack(rig, profile, track, beside); }).rfind("video: ", 0), 0u);
+  EXPECT_EQ(testing::ErrorOf([&] {
+              AnimateTrack(rig, profile, track, beside);
+            }).rfind("video: ", 0),
+            0u);
   beside.video = dir + "/in.mp4";
   EXPECT_EQ(testing::ErrorOf([&] { AnimateTrack(rig, profile, track, beside); }),
             dir + "/in.mp4: has 3 frames; the track has 5");

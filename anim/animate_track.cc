@@ -19,11 +19,11 @@ void TrackAnimationOptions::Check() const {
 }
 
 std::string TrackAnimationSummary::OneLine() const {
-  const char* with = !with_video                          ? ""
+  const char* with = !with_video                           ? ""
                      : layout == AnimationLayout::kOverlay ? ", over the video"
                                                            : ", beside the video";
-  return std::to_string(frames) + " frames at " + std::to_string(width) + "x" + std::to_string(height) + with +
-         "; wrote " + out;
+  return std::to_string(frames) + " frames at " + std::to_string(width) + "x" +
+         std::to_string(height) + with + "; wrote " + out;
 }
 
 namespace {
@@ -39,7 +39,8 @@ Image8 HalfSize(const Image8& frame) {
 
 }  // namespace
 
-TrackAnimationSummary AnimateTrack(const HandRig& rig, const UserProfile& profile, const Track& track,
+TrackAnimationSummary AnimateTrack(const HandRig& rig, const UserProfile& profile,
+                                   const Track& track,
                                    const TrackAnimationOptions& options) {
   options.Check();
   const std::string& video = options.video;
@@ -57,7 +58,8 @@ TrackAnimationSummary AnimateTrack(const HandRig& rig, const UserProfile& profil
   TrackAnimator animator(rig, profile, track, options.animate);
   FrameSink sink(options.out, track.fps);
   std::optional<Progress> bar;
-  if (!options.progress_label.empty()) bar.emplace(options.progress_label, long(track.frames.size()));
+  if (!options.progress_label.empty())
+    bar.emplace(options.progress_label, long(track.frames.size()));
   TrackAnimationSummary summary;
   summary.frames = long(track.frames.size());
   summary.width = animator.width();
@@ -65,18 +67,22 @@ TrackAnimationSummary AnimateTrack(const HandRig& rig, const UserProfile& profil
   summary.layout = options.animate.layout;
   summary.out = options.out;
   summary.with_video = reader != nullptr;
-  const size_t step = options.stills > 0 ? std::max<size_t>(1, track.frames.size() / options.stills) : 0;
+  const size_t step =
+      options.stills > 0 ? std::max<size_t>(1, track.frames.size() / options.stills) : 0;
   Image8 rendered, mask, input;
   for (size_t k = 0; k < track.frames.size(); ++k) {
     animator.Render(int(k), &rendered, &mask);
     const bool have_input = reader && reader->Read(&input);
-    if (reader && !have_input && options.refuse_short_video) throw too_short(summary.input_frames);  // the sink removes what it wrote
+    if (reader && !have_input && options.refuse_short_video)
+      throw too_short(summary.input_frames);  // the sink removes what it wrote
     const Image8 frame = animator.Compose(rendered, mask, have_input ? &input : nullptr);
     sink.Write(frame);
     summary.input_frames += have_input;
     if (step > 0 && k % step == step / 2 && int(summary.stills.size()) < options.stills) {
       const std::string& letter = track.frames[k].letter;
-      summary.stills.push_back({HalfSize(frame), "frame " + std::to_string(k) + (letter.empty() ? "" : ": " + letter)});
+      summary.stills.push_back(
+          {HalfSize(frame),
+           "frame " + std::to_string(k) + (letter.empty() ? "" : ": " + letter)});
     }
     if (bar) bar->Add();
   }

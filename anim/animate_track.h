@@ -21,7 +21,7 @@ struct TrackAnimationOptions {
   bool refuse_short_video = true;
   int stills = 0;  // this many output frames kept at half size, evenly spread
   std::string progress_label = "animate";  // "": no progress output
-  void Check() const;  // OptionError naming the field
+  void Check() const;                      // OptionError naming the field
 };
 
 struct TrackAnimationSummary {
@@ -39,7 +39,8 @@ struct TrackAnimationSummary {
 // Renders `track` with `profile`'s hand into options.out (written whole or
 // not at all: FrameSink). FileError if the video cannot be read or is too
 // short (above), or the track is of the other hand.
-TrackAnimationSummary AnimateTrack(const HandRig& rig, const UserProfile& profile, const Track& track,
+TrackAnimationSummary AnimateTrack(const HandRig& rig, const UserProfile& profile,
+                                   const Track& track,
                                    const TrackAnimationOptions& options);
 
 }  // namespace sleight

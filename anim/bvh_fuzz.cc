@@ -8,10 +8,12 @@
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace sleight;
   static const HandRig rig = LoadDefaultRig(Side::kRight);
-  const auto motion = fuzz::Parsed([&] { return ParseBvh(fuzz::Text(data, size), fuzz::kSource); });
+  const auto motion =
+      fuzz::Parsed([&] { return ParseBvh(fuzz::Text(data, size), fuzz::kSource); });
   if (!motion) return 0;
   const BvhMotion back = ParseBvh(BvhText(*motion), "written");
-  SLEIGHT_ASSERT(back.joints.size() == motion->joints.size() && back.frames.size() == motion->frames.size(),
+  SLEIGHT_ASSERT(back.joints.size() == motion->joints.size() &&
+                     back.frames.size() == motion->frames.size(),
                  "a BVH reads back as written");
   fuzz::Parsed([&] { return PosesFromBvh(rig, HandShape{}, *motion, fuzz::kSource); });
   return 0;

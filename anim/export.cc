@@ -2,9 +2,8 @@
 
 #include <cmath>
 #include <cstdio>
-#include <sstream>
-
 #include <glm/gtc/matrix_transform.hpp>
+#include <sstream>
 
 #include "models/kinematics.h"
 #include "util/error.h"
@@ -53,7 +52,8 @@ int BvhMotion::channel_count() const {
 // A joint's BVH rotation is G_parent^T G_j, with G_j = R_posed(j) R_rest(j)^T
 // the turn from rest in world axes: the rest skeleton's offsets, turned by
 // the ancestors' G, land the joints where the rig's kinematics put them.
-BvhMotion MakeBvh(const HandRig& rig, const HandShape& shape, const std::vector<HandPose>& poses, double fps) {
+BvhMotion MakeBvh(const HandRig& rig, const HandShape& shape,
+                  const std::vector<HandPose>& poses, double fps) {
   BvhMotion m;
   m.frame_time = 1.0 / fps;
   const Skeleton rest = Posed(rig, shape, HandPose{});
@@ -61,11 +61,14 @@ BvhMotion MakeBvh(const HandRig& rig, const HandShape& shape, const std::vector<
     BvhJoint joint;
     joint.name = JointName(j);
     joint.parent = JointParent(j);
-    if (joint.parent >= 0) joint.offset = kCm * (rest.position[j] - rest.position[joint.parent]);
+    if (joint.parent >= 0)
+      joint.offset = kCm * (rest.position[j] - rest.position[joint.parent]);
     if (joint.parent < 0) joint.channels = {"Xposition", "Yposition", "Zposition"};
-    for (const char* c : {"Zrotation", "Xrotation", "Yrotation"}) joint.channels.push_back(c);
+    for (const char* c : {"Zrotation", "Xrotation", "Yrotation"})
+      joint.channels.push_back(c);
     joint.end_site = !HasChildren(j);
-    if (joint.end_site) joint.end_offset = 0.25 * joint.offset;  // a short nub past the tip
+    if (joint.end_site)
+      joint.end_offset = 0.25 * joint.offset;  // a short nub past the tip
     m.joints.push_back(joint);
   }
   for (const HandPose& pose : poses) {
@@ -79,7 +82,8 @@ BvhMotion MakeBvh(const HandRig& rig, const HandShape& shape, const std::vector<
         const glm::dvec3 p = kCm * s.position[j];
         values.insert(values.end(), {p.x, p.y, p.z});
       }
-      const glm::dvec3 zxy = EulerZxyDeg(parent < 0 ? g[j] : glm::transpose(g[parent]) * g[j]);
+      const glm::dvec3 zxy =
+          EulerZxyDeg(parent < 0 ? g[j] : glm::transpose(g[parent]) * g[j]);
       values.insert(values.end(), {zxy.x, zxy.y, zxy.z});
     }
     m.frames.push_back(values);
@@ -95,15 +99,19 @@ std::string BvhText(const BvhMotion& m) {
     const BvhJoint& j = m.joints[index];
     const std::string pad(2 * depth, ' ');
     o << pad << (j.parent < 0 ? "ROOT " : "JOINT ") << j.name << "\n" << pad << "{\n";
-    o << pad << "  OFFSET " << j.offset.x << " " << j.offset.y << " " << j.offset.z << "\n";
+    o << pad << "  OFFSET " << j.offset.x << " " << j.offset.y << " " << j.offset.z
+      << "\n";
     o << pad << "  CHANNELS " << j.channels.size();
     for (const std::string& c : j.channels) o << " " << c;
     o << "\n";
     for (size_t c = 0; c < m.joints.size(); ++c)
       if (m.joints[c].parent == index) write(int(c), depth + 1);
     if (j.end_site)
-      o << pad << "  End Site\n" << pad << "  {\n" << pad << "    OFFSET " << j.end_offset.x << " " << j.end_offset.y
-        << " " << j.end_offset.z << "\n" << pad << "  }\n";
+      o << pad << "  End Site\n"
+        << pad << "  {\n"
+        << pad << "    OFFSET " << j.end_offset.x << " " << j.end_offset.y << " "
+        << j.end_offset.z << "\n"
+        << pad << "  }\n";
     o << pad << "}\n";
   };
   for (size_t i = 0; i < m.joints.size(); ++i)
@@ -152,16 +160,19 @@ class Tokens {
     const std::string t = Next();
     char* end = nullptr;
     const double v = std::strtod(t.c_str(), &end);
-    if (t.empty() || *end != '\0' || !std::isfinite(v)) Fail("expected a number, got '" + t + "'", -1);
+    if (t.empty() || *end != '\0' || !std::isfinite(v))
+      Fail("expected a number, got '" + t + "'", -1);
     return v;
   }
   long Count(long max) {
     const double v = Number();
-    if (v < 0 || v > max || v != std::floor(v)) Fail("expected a count up to " + std::to_string(max), -1);
+    if (v < 0 || v > max || v != std::floor(v))
+      Fail("expected a count up to " + std::to_string(max), -1);
     return long(v);
   }
   [[noreturn]] void Fail(const std::string& what, int back = 0) const {
-    const size_t i = std::min(tokens_.size() - (tokens_.empty() ? 0 : 1), size_t(std::max(0L, long(at_) + back)));
+    const size_t i = std::min(tokens_.size() - (tokens_.empty() ? 0 : 1),
+                              size_t(std::max(0L, long(at_) + back)));
     const int line = tokens_.empty() ? 1 : tokens_[i].second;
     throw FileError(source_, "line " + std::to_string(line) + ": " + what);
   }
@@ -187,7 +198,8 @@ void ParseJoint(Tokens& t, int parent, BvhMotion* m, int depth) {
     const std::string c = t.Next();
     static const std::vector<std::string> known{"Xposition", "Yposition", "Zposition",
                                                 "Xrotation", "Yrotation", "Zrotation"};
-    if (std::find(known.begin(), known.end(), c) == known.end()) t.Fail("unknown channel '" + c + "'", -1);
+    if (std::find(known.begin(), known.end(), c) == known.end())
+      t.Fail("unknown channel '" + c + "'", -1);
     j.channels.push_back(c);
   }
   const int index = int(m->joints.size());
@@ -239,14 +251,16 @@ BvhMotion ParseBvh(const std::string& text, const std::string& source) {
   return m;
 }
 
-std::vector<HandPose> PosesFromBvh(const HandRig& rig, const HandShape& shape, const BvhMotion& m,
-                                   const std::string& source) {
-  if (int(m.joints.size()) != kNumJoints) throw FileError(source, "not this hand's skeleton (" +
-                                                                  std::to_string(m.joints.size()) + " joints)");
+std::vector<HandPose> PosesFromBvh(const HandRig& rig, const HandShape& shape,
+                                   const BvhMotion& m, const std::string& source) {
+  if (int(m.joints.size()) != kNumJoints)
+    throw FileError(source, "not this hand's skeleton (" +
+                                std::to_string(m.joints.size()) + " joints)");
   for (int j = 0; j < kNumJoints; ++j)
     if (m.joints[j].name != JointName(j) || m.joints[j].parent != JointParent(j) ||
         m.joints[j].channels.size() != (j == 0 ? 6u : 3u))
-      throw FileError(source, std::string("not this hand's skeleton (joint '") + m.joints[j].name + "')");
+      throw FileError(source, std::string("not this hand's skeleton (joint '") +
+                                  m.joints[j].name + "')");
   const Skeleton rest = Posed(rig, shape, HandPose{});
   std::vector<HandPose> poses;
   for (const auto& values : m.frames) {
@@ -269,9 +283,11 @@ std::vector<HandPose> PosesFromBvh(const HandRig& rig, const HandShape& shape, c
     // (kinematics.cc), is abduction after flexion about the rig's axes.
     for (int j = 1; j < kNumJoints; ++j) {
       const int p = JointParent(j);
-      const glm::dmat3 q = glm::transpose(rig.model_from_joint_rotation[j]) * rig.model_from_joint_rotation[p] *
-                           glm::transpose(world[p]) * world[j];
-      const bool has_f = glm::length(rig.flex_axis[j]) > 0, has_a = glm::length(rig.abduction_axis[j]) > 0;
+      const glm::dmat3 q = glm::transpose(rig.model_from_joint_rotation[j]) *
+                           rig.model_from_joint_rotation[p] * glm::transpose(world[p]) *
+                           world[j];
+      const bool has_f = glm::length(rig.flex_axis[j]) > 0,
+                 has_a = glm::length(rig.abduction_axis[j]) > 0;
       const glm::dvec3 f = has_f ? glm::normalize(rig.flex_axis[j]) : glm::dvec3(0);
       const glm::dvec3 a = has_a ? glm::normalize(rig.abduction_axis[j]) : glm::dvec3(0);
       double abduction = 0, flex = 0;
@@ -280,17 +296,22 @@ std::vector<HandPose> PosesFromBvh(const HandRig& rig, const HandShape& shape, c
         // alone; measured in the plane across a (the thumb's axes are not
         // perpendicular).
         const glm::dvec3 turned = q * f;
-        const glm::dvec3 f0 = f - glm::dot(f, a) * a, f1 = turned - glm::dot(turned, a) * a;
-        abduction = glm::degrees(std::atan2(glm::dot(a, glm::cross(f0, f1)), glm::dot(f0, f1)));
+        const glm::dvec3 f0 = f - glm::dot(f, a) * a,
+                         f1 = turned - glm::dot(turned, a) * a;
+        abduction =
+            glm::degrees(std::atan2(glm::dot(a, glm::cross(f0, f1)), glm::dot(f0, f1)));
       }
       glm::dmat3 flex_only = q;
-      if (has_a) flex_only = glm::dmat3(glm::rotate(glm::dmat4(1.0), glm::radians(-abduction), a)) * q;
+      if (has_a)
+        flex_only =
+            glm::dmat3(glm::rotate(glm::dmat4(1.0), glm::radians(-abduction), a)) * q;
       if (has_f) {
         // flex_only turns about f: measure it on a vector across f.
-        const glm::dvec3 across =
-            glm::normalize(std::abs(f.x) < 0.9 ? glm::cross(f, {1, 0, 0}) : glm::cross(f, {0, 1, 0}));
+        const glm::dvec3 across = glm::normalize(
+            std::abs(f.x) < 0.9 ? glm::cross(f, {1, 0, 0}) : glm::cross(f, {0, 1, 0}));
         const glm::dvec3 turned = flex_only * across;
-        flex = glm::degrees(std::atan2(glm::dot(f, glm::cross(across, turned)), glm::dot(across, turned)));
+        flex = glm::degrees(std::atan2(glm::dot(f, glm::cross(across, turned)),
+                                       glm::dot(across, turned)));
       }
       for (int d = 0; d < kNumFingerDofs; ++d)
         if (JointOfDof(d) == j) pose.angles_deg[d] = IsAbduction(d) ? abduction : flex;
@@ -307,8 +328,8 @@ std::string TrackCsv(const Track& track) {
   for (int i = 0; i < HandPose::kNumParams; ++i) o << "," << HandPose::ParamName(i);
   o << "\n";
   for (const TrackFrame& f : track.frames) {
-    o << f.index << "," << f.index / track.fps << "," << f.found << "," << f.familiar << "," << f.raw << ","
-      << f.letter;
+    o << f.index << "," << f.index / track.fps << "," << f.found << "," << f.familiar
+      << "," << f.raw << "," << f.letter;
     for (double v : f.pose.ToVector()) o << "," << v;
     o << "\n";
   }
@@ -330,17 +351,31 @@ Json LandmarksJson(const Track& track, const HandRig& rig, const HandShape& shap
   const Intrinsics& camera = track.camera.intrinsics;
   Json frames = Json::array();
   for (const TrackFrame& f : track.frames) {
-    const HandLandmarks l = f.has_landmarks ? f.landmarks : ComputeLandmarks(rig, shape, f.pose, camera);
+    const HandLandmarks l =
+        f.has_landmarks ? f.landmarks : ComputeLandmarks(rig, shape, f.pose, camera);
     // A version 1 track has no match distance scale: familiar 1, else 0.5.
-    const double confidence = f.has_landmarks ? f.confidence : (f.found ? (f.familiar ? 1.0 : 0.5) : 0.0);
-    frames.push_back({{"frame", f.index}, {"found", f.found}, {"confidence", confidence},
-                      {"points_px", ImagePointsJson(l)}, {"camera_m", CameraPointsJson(l)}});
+    const double confidence =
+        f.has_landmarks ? f.confidence : (f.found ? (f.familiar ? 1.0 : 0.5) : 0.0);
+    frames.push_back({{"frame", f.index},
+                      {"found", f.found},
+                      {"confidence", confidence},
+                      {"points_px", ImagePointsJson(l)},
+                      {"camera_m", CameraPointsJson(l)}});
   }
-  return {{"format", "sleight-landmarks"}, {"version", 1}, {"width", track.width}, {"height", track.height},
-          {"fps", track.fps}, {"hand", SideName(track.hand)},
-          {"mediapipe_handedness", track.hand == Side::kLeft ? "Right" : "Left"}, {"landmark_names", LandmarkNamesJson()},
-          {"camera", {{"vertical_fov_deg", track.vertical_fov_deg}, {"fx", camera.fx}, {"fy", camera.fy},
-                      {"cx", camera.cx}, {"cy", camera.cy}}},
+  return {{"format", "sleight-landmarks"},
+          {"version", 1},
+          {"width", track.width},
+          {"height", track.height},
+          {"fps", track.fps},
+          {"hand", SideName(track.hand)},
+          {"mediapipe_handedness", track.hand == Side::kLeft ? "Right" : "Left"},
+          {"landmark_names", LandmarkNamesJson()},
+          {"camera",
+           {{"vertical_fov_deg", track.vertical_fov_deg},
+            {"fx", camera.fx},
+            {"fy", camera.fy},
+            {"cx", camera.cx},
+            {"cy", camera.cy}}},
           {"frames", frames}};
 }
 

@@ -4,10 +4,9 @@
 // tests and `PosesFromBvh` use to replay an export.
 #pragma once
 
+#include <glm/glm.hpp>
 #include <string>
 #include <vector>
-
-#include <glm/glm.hpp>
 
 #include "models/hand_pose.h"
 #include "models/hand_rig.h"
@@ -20,7 +19,8 @@ namespace sleight {
 struct BvhJoint {
   std::string name;
   int parent = -1;
-  glm::dvec3 offset{0.0};  // from the parent, in the parent's rest axes (which are the world's)
+  glm::dvec3 offset{
+      0.0};  // from the parent, in the parent's rest axes (which are the world's)
   std::vector<std::string> channels;  // e.g. Xposition ... Zrotation Xrotation Yrotation
   bool end_site = false;
   glm::dvec3 end_offset{0.0};
@@ -36,14 +36,15 @@ struct BvhMotion {
 // The hand's 25 joints as a BVH skeleton in centimetres, the wrist the
 // root (position and rotation), every other joint three rotations in
 // ZXY order; one frame per track frame, in the track's camera frame.
-BvhMotion MakeBvh(const HandRig& rig, const HandShape& shape, const std::vector<HandPose>& poses, double fps);
+BvhMotion MakeBvh(const HandRig& rig, const HandShape& shape,
+                  const std::vector<HandPose>& poses, double fps);
 std::string BvhText(const BvhMotion& motion);
 // FileError naming `source` and the line for anything malformed.
 BvhMotion ParseBvh(const std::string& text, const std::string& source);
 // The poses back from a BVH this rig's skeleton wrote (exact up to the
 // printed digits); FileError if its joints are not this skeleton's.
-std::vector<HandPose> PosesFromBvh(const HandRig& rig, const HandShape& shape, const BvhMotion& motion,
-                                   const std::string& source);
+std::vector<HandPose> PosesFromBvh(const HandRig& rig, const HandShape& shape,
+                                   const BvhMotion& motion, const std::string& source);
 
 // frame,time_s,found,familiar,raw,letter, then the 26 parameters by name.
 std::string TrackCsv(const Track& track);

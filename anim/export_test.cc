@@ -1,9 +1,9 @@
 #include "anim/export.h"
 
-#include <assimp/Importer.hpp>
 #include <assimp/scene.h>
 #include <gtest/gtest.h>
 
+#include <assimp/Importer.hpp>
 #include <filesystem>
 #include <functional>
 #include <map>
@@ -16,9 +16,9 @@
 #include "render/renderer.h"
 #include "render/skinning.h"
 #include "tests/support/test_support.h"
-#include "util/json_file.h"
 #include "util/error.h"
 #include "util/image.h"
+#include "util/json_file.h"
 
 namespace sleight {
 namespace {
@@ -44,10 +44,14 @@ std::vector<HandPose> RandomPoses(int n, uint64_t seed) {
 
 class BvhTest : public ::testing::Test {
  protected:
-  BvhTest() : rig_(LoadDefaultRig(Side::kRight)) { shape_.finger_length[1] = 1.1; shape_.scale = 1.2; }
+  BvhTest() : rig_(LoadDefaultRig(Side::kRight)) {
+    shape_.finger_length[1] = 1.1;
+    shape_.scale = 1.2;
+  }
   // Each pose read back from an export renders like the pose itself: the
   // masks overlap with an IoU above `min_iou`.
-  void ExpectRendersAlike(const std::vector<HandPose>& poses, const std::vector<HandPose>& back, double min_iou) {
+  void ExpectRendersAlike(const std::vector<HandPose>& poses,
+                          const std::vector<HandPose>& back, double min_iou) {
     ASSERT_EQ(back.size(), poses.size());
     Renderer renderer(rig_);
     for (size_t i = 0; i < poses.size(); ++i) {
@@ -74,7 +78,8 @@ TEST_F(BvhTest, RoundTripsThePosesExactly) {
   EXPECT_EQ(parsed.channel_count(), 6 + 3 * (kNumJoints - 1));
   const std::vector<HandPose> back = PosesFromBvh(rig_, shape_, parsed, "mem.bvh");
   for (size_t i = 0; i < poses.size(); ++i) {
-    for (int d = 0; d < kNumFingerDofs; ++d) EXPECT_NEAR(back[i].angles_deg[d], poses[i].angles_deg[d], 1e-3) << d;
+    for (int d = 0; d < kNumFingerDofs; ++d)
+      EXPECT_NEAR(back[i].angles_deg[d], poses[i].angles_deg[d], 1e-3) << d;
     EXPECT_NEAR(glm::length(back[i].translation_m - poses[i].translation_m), 0, 1e-7);
     EXPECT_NEAR(std::remainder(back[i].roll_deg - poses[i].roll_deg, 360), 0, 1e-3);
     EXPECT_NEAR(back[i].pitch_deg, poses[i].pitch_deg, 1e-3);
@@ -92,11 +97,13 @@ TEST_F(BvhTest, JointsLandWhereTheRigPutsThem) {
     std::vector<glm::dvec3> p(kNumJoints);
     size_t v = 3;
     for (int j = 0; j < kNumJoints; ++j, v += 3) {
-      const glm::dmat3 local = RotationZxyDeg(m.frames[f][v], m.frames[f][v + 1], m.frames[f][v + 2]);
+      const glm::dmat3 local =
+          RotationZxyDeg(m.frames[f][v], m.frames[f][v + 1], m.frames[f][v + 2]);
       const int parent = m.joints[j].parent;
       g[j] = parent < 0 ? local : g[parent] * local;
-      p[j] = parent < 0 ? glm::dvec3(m.frames[f][0], m.frames[f][1], m.frames[f][2]) / 100.0
-                        : p[parent] + g[parent] * m.joints[j].offset / 100.0;
+      p[j] = parent < 0
+                 ? glm::dvec3(m.frames[f][0], m.frames[f][1], m.frames[f][2]) / 100.0
+                 : p[parent] + g[parent] * m.joints[j].offset / 100.0;
       EXPECT_NEAR(glm::length(p[j] - s.joint_in_world(j)), 0, 1e-6) << JointName(j);
     }
   }
@@ -104,8 +111,9 @@ TEST_F(BvhTest, JointsLandWhereTheRigPutsThem) {
 
 TEST_F(BvhTest, ARenderOfTheExportMatchesTheDirectRender) {
   const std::vector<HandPose> poses = RandomPoses(4, testing::kTestSeed + 2);
-  const std::vector<HandPose> back =
-      PosesFromBvh(rig_, shape_, ParseBvh(BvhText(MakeBvh(rig_, shape_, poses, 30)), "mem.bvh"), "mem.bvh");
+  const std::vector<HandPose> back = PosesFromBvh(
+      rig_, shape_, ParseBvh(BvhText(MakeBvh(rig_, shape_, poses, 30)), "mem.bvh"),
+      "mem.bvh");
   ExpectRendersAlike(poses, back, 0.995);
 }
 
@@ -118,11 +126,13 @@ TEST_F(BvhTest, GltfLoadsBackWithTheAnimationAndReRendersTheSame) {
     SCOPED_TRACE(name);
     WriteGltf(dir + name, rig_, profile, poses, 30);
     int frames = 0, joints = 0;
-    const std::vector<HandPose> back = PosesFromGltf(dir + name, rig_, shape_, &frames, &joints);
+    const std::vector<HandPose> back =
+        PosesFromGltf(dir + name, rig_, shape_, &frames, &joints);
     EXPECT_EQ(frames, int(poses.size()));
     EXPECT_EQ(joints, kNumJoints);
     for (size_t i = 0; i < poses.size(); ++i)
-      for (int d = 0; d < kNumFingerDofs; ++d) EXPECT_NEAR(back[i].angles_deg[d], poses[i].angles_deg[d], 0.05) << d;
+      for (int d = 0; d < kNumFingerDofs; ++d)
+        EXPECT_NEAR(back[i].angles_deg[d], poses[i].angles_deg[d], 0.05) << d;
     ExpectRendersAlike(poses, back, 0.99);
   }
   EXPECT_TRUE(std::filesystem::exists(dir + "/m.bin"));  // the .gltf's buffer beside it
@@ -141,23 +151,28 @@ TEST_F(BvhTest, GltfLoadsBackWithTheAnimationAndReRendersTheSame) {
     for (unsigned c = 0; c < animation->mNumChannels; ++c) {
       const aiNodeAnim* a = animation->mChannels[c];
       aiMatrix4x4 t, r(a->mRotationKeys[f].mValue.GetMatrix());
-      aiMatrix4x4::Translation(a->mPositionKeys[std::min<size_t>(f, a->mNumPositionKeys - 1)].mValue, t);
+      aiMatrix4x4::Translation(
+          a->mPositionKeys[std::min<size_t>(f, a->mNumPositionKeys - 1)].mValue, t);
       local[a->mNodeName.C_Str()] = t * r;
     }
     std::map<std::string, aiMatrix4x4> global;
-    std::function<void(const aiNode*, const aiMatrix4x4&)> walk = [&](const aiNode* node, const aiMatrix4x4& parent) {
-      const auto it = local.find(node->mName.C_Str());
-      const aiMatrix4x4 g = parent * (it == local.end() ? node->mTransformation : it->second);
-      global[node->mName.C_Str()] = g;
-      for (unsigned i = 0; i < node->mNumChildren; ++i) walk(node->mChildren[i], g);
-    };
+    std::function<void(const aiNode*, const aiMatrix4x4&)> walk =
+        [&](const aiNode* node, const aiMatrix4x4& parent) {
+          const auto it = local.find(node->mName.C_Str());
+          const aiMatrix4x4 g =
+              parent * (it == local.end() ? node->mTransformation : it->second);
+          global[node->mName.C_Str()] = g;
+          for (unsigned i = 0; i < node->mNumChildren; ++i) walk(node->mChildren[i], g);
+        };
     walk(scene->mRootNode, aiMatrix4x4());
     std::vector<aiVector3D> skinned(mesh->mNumVertices, aiVector3D(0, 0, 0));
     for (unsigned b = 0; b < mesh->mNumBones; ++b) {
       const aiBone* bone = mesh->mBones[b];
       const aiMatrix4x4 m = global[bone->mName.C_Str()] * bone->mOffsetMatrix;
       for (unsigned w = 0; w < bone->mNumWeights; ++w)
-        skinned[bone->mWeights[w].mVertexId] += bone->mWeights[w].mWeight * (m * mesh->mVertices[bone->mWeights[w].mVertexId]);
+        skinned[bone->mWeights[w].mVertexId] +=
+            bone->mWeights[w].mWeight *
+            (m * mesh->mVertices[bone->mWeights[w].mVertexId]);
     }
     std::vector<SkinnedVertex> ours;
     SkinMesh(rig_, PoseSkeleton(rig_, shape_, poses[f]), &ours, false);
@@ -195,29 +210,40 @@ TEST_F(BvhTest, FbxLoadsBackWithTheSkeletonAndEveryFrame) {
   const aiScene* scene = importer.ReadFile(path, 0);
   ASSERT_NE(scene, nullptr) << importer.GetErrorString();
   ASSERT_EQ(scene->mNumMeshes, 1u);
-  EXPECT_EQ(scene->mMeshes[0]->mNumFaces, rig_.num_triangles());  // (FBX's vertices are per corner)
+  EXPECT_EQ(scene->mMeshes[0]->mNumFaces,
+            rig_.num_triangles());               // (FBX's vertices are per corner)
   EXPECT_GE(scene->mMeshes[0]->mNumBones, 16u);  // the joints that carry skin weights
-  EXPECT_THROW(WriteFbx(testing::TempDir("fbx") + "/m.glb", rig_, profile, poses, 30), OptionError);
+  EXPECT_THROW(WriteFbx(testing::TempDir("fbx") + "/m.glb", rig_, profile, poses, 30),
+               OptionError);
 }
 
 TEST(Bvh, MalformedFilesNameTheLine) {
-  const auto error = [](const std::string& text) { return testing::ErrorOf([&] { ParseBvh(text, "x.bvh"); }); };
+  const auto error = [](const std::string& text) {
+    return testing::ErrorOf([&] { ParseBvh(text, "x.bvh"); });
+  };
   EXPECT_NE(error("").find("x.bvh"), std::string::npos);
-  EXPECT_NE(error("HIERARCHY\nROOT a\n{\nOFFSET 0 0 zero").find("line 4"), std::string::npos);
-  EXPECT_NE(error("HIERARCHY\nROOT a\n{\n OFFSET 0 0 0\n CHANNELS 1 Wrotation\n}\n").find("Wrotation"),
+  EXPECT_NE(error("HIERARCHY\nROOT a\n{\nOFFSET 0 0 zero").find("line 4"),
             std::string::npos);
-  const std::string ok = "HIERARCHY\nROOT a\n{\n OFFSET 0 0 0\n CHANNELS 1 Xrotation\n}\nMOTION\nFrames: 2\nFrame Time: 0.1\n";
+  EXPECT_NE(error("HIERARCHY\nROOT a\n{\n OFFSET 0 0 0\n CHANNELS 1 Wrotation\n}\n")
+                .find("Wrotation"),
+            std::string::npos);
+  const std::string ok =
+      "HIERARCHY\nROOT a\n{\n OFFSET 0 0 0\n CHANNELS 1 Xrotation\n}\nMOTION\nFrames: "
+      "2\nFrame Time: 0.1\n";
   EXPECT_NO_THROW(ParseBvh(ok + "1\n2\n", "x.bvh"));
-  EXPECT_NE(error(ok + "1\n").find("x.bvh"), std::string::npos);          // too few values
+  EXPECT_NE(error(ok + "1\n").find("x.bvh"), std::string::npos);  // too few values
   EXPECT_NE(error(ok + "1\n2\n3\n").find("more values"), std::string::npos);
-  EXPECT_NE(error("HIERARCHY\nROOT a\n{\n OFFSET 0 0 0\n CHANNELS 9").find("count"), std::string::npos);
+  EXPECT_NE(error("HIERARCHY\nROOT a\n{\n OFFSET 0 0 0\n CHANNELS 9").find("count"),
+            std::string::npos);
   // Ten million frames of nothing took 800 MB and 6 s (found by review of anim/bvh_fuzz).
-  EXPECT_NE(error("HIERARCHY\nROOT a\n{\n OFFSET 0 0 0\n CHANNELS 0\n}\nMOTION\nFrames: 10000000\nFrame Time: 0.1\n")
+  EXPECT_NE(error("HIERARCHY\nROOT a\n{\n OFFSET 0 0 0\n CHANNELS 0\n}\nMOTION\nFrames: "
+                  "10000000\nFrame Time: 0.1\n")
                 .find("line 8: frames, but no joint has channels"),
             std::string::npos);
   // Not this hand's skeleton.
   const HandRig rig = LoadDefaultRig(Side::kRight);
-  EXPECT_THROW(PosesFromBvh(rig, {}, ParseBvh(ok + "1\n2\n", "x.bvh"), "x.bvh"), FileError);
+  EXPECT_THROW(PosesFromBvh(rig, {}, ParseBvh(ok + "1\n2\n", "x.bvh"), "x.bvh"),
+               FileError);
 }
 
 }  // namespace

@@ -1,11 +1,11 @@
 #include "anim/gltf_export.h"
 
-#include <assimp/Exporter.hpp>
 #include <assimp/config.h>
-#include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
+#include <assimp/Exporter.hpp>
+#include <assimp/Importer.hpp>
 #include <cctype>
 #include <filesystem>
 #include <functional>
@@ -54,7 +54,8 @@ aiNode* JointNodes(const BvhMotion& m, int joint, aiNode* parent) {
   return node;
 }
 
-aiMesh* SkinnedMesh(const HandRig& rig, const HandShape& shape, const UserProfile& profile) {
+aiMesh* SkinnedMesh(const HandRig& rig, const HandShape& shape,
+                    const UserProfile& profile) {
   // The mesh at rest, in the world-aligned frame the skeleton's rest uses.
   std::vector<SkinnedVertex> vertices;
   const PosedSkeleton rest = PoseSkeleton(rig, shape, HandPose{});
@@ -77,14 +78,16 @@ aiMesh* SkinnedMesh(const HandRig& rig, const HandShape& shape, const UserProfil
   mesh->mFaces = new aiFace[mesh->mNumFaces];
   for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
     mesh->mFaces[f].mNumIndices = 3;
-    mesh->mFaces[f].mIndices = new unsigned[3]{rig.indices[3 * f], rig.indices[3 * f + 1], rig.indices[3 * f + 2]};
+    mesh->mFaces[f].mIndices = new unsigned[3]{rig.indices[3 * f], rig.indices[3 * f + 1],
+                                               rig.indices[3 * f + 2]};
   }
   // One bone a joint with weights; its offset takes a rest vertex into the
   // joint node's (translation-only) rest frame.
   std::map<int, std::vector<aiVertexWeight>> weights;
   for (size_t v = 0; v < rig.num_vertices(); ++v)
     for (int k = 0; k < 4; ++k)
-      if (rig.weights[v][k] > 0) weights[rig.joint_ids[v][k]].push_back({unsigned(v), rig.weights[v][k]});
+      if (rig.weights[v][k] > 0)
+        weights[rig.joint_ids[v][k]].push_back({unsigned(v), rig.weights[v][k]});
   mesh->mNumBones = unsigned(weights.size());
   mesh->mBones = new aiBone*[weights.size()];
   unsigned b = 0;
@@ -124,15 +127,17 @@ void PercentEncodeUris(const std::string& gltf_path) {
   for (const char* list : {"buffers", "images"})
     if (gltf.contains(list) && gltf[list].is_array())
       for (Json& item : gltf[list])
-        if (item.contains("uri") && item["uri"].is_string() && item["uri"].get<std::string>().rfind("data:", 0) != 0)
+        if (item.contains("uri") && item["uri"].is_string() &&
+            item["uri"].get<std::string>().rfind("data:", 0) != 0)
           item["uri"] = PercentEncoded(item["uri"].get<std::string>());
   WriteJsonFile(gltf_path, gltf);
 }
 
 // The skinned hand and its animation as one scene, written by assimp's
 // exporter `format` ("gltf2", "glb2", "fbxa").
-void ExportAnimatedHand(const std::string& path, const char* format, const std::string& format_name,
-                        const HandRig& rig, const UserProfile& profile, const std::vector<HandPose>& poses,
+void ExportAnimatedHand(const std::string& path, const char* format,
+                        const std::string& format_name, const HandRig& rig,
+                        const UserProfile& profile, const std::vector<HandPose>& poses,
                         double fps) {
   const std::string ext = fs::path(path).extension().string();
   const BvhMotion m = MakeBvh(rig, profile.shape, poses, fps);
@@ -146,11 +151,12 @@ void ExportAnimatedHand(const std::string& path, const char* format, const std::
   aiNode* top[] = {skeleton, mesh_node};
   scene.mRootNode->addChildren(2, top);
   scene.mNumMeshes = 1;
-  scene.mMeshes = new aiMesh*[1]{SkinnedMesh(rig, profile.shape, profile)};
+  scene.mMeshes = new aiMesh* [1] { SkinnedMesh(rig, profile.shape, profile) };
   scene.mMeshes[0]->mMaterialIndex = 0;
   scene.mNumMaterials = 1;
-  scene.mMaterials = new aiMaterial*[1]{new aiMaterial};
-  const aiColor4D skin(float(profile.skin.mean_rgb[0] / 255), float(profile.skin.mean_rgb[1] / 255),
+  scene.mMaterials = new aiMaterial* [1] { new aiMaterial };
+  const aiColor4D skin(float(profile.skin.mean_rgb[0] / 255),
+                       float(profile.skin.mean_rgb[1] / 255),
                        float(profile.skin.mean_rgb[2] / 255), 1);
   scene.mMaterials[0]->AddProperty(&skin, 1, AI_MATKEY_BASE_COLOR);
   scene.mMaterials[0]->AddProperty(&skin, 1, AI_MATKEY_COLOR_DIFFUSE);
@@ -171,24 +177,29 @@ void ExportAnimatedHand(const std::string& path, const char* format, const std::
     c->mRotationKeys = new aiQuatKey[n];
     c->mNumScalingKeys = 1;
     c->mScalingKeys = new aiVectorKey[1]{aiVectorKey(0, aiVector3D(1, 1, 1))};
-    const size_t first = j == 0 ? 3 : 6 + 3 * (j - 1);  // the joint's rotation channels in a BVH frame
+    const size_t first =
+        j == 0 ? 3 : 6 + 3 * (j - 1);  // the joint's rotation channels in a BVH frame
     for (size_t f = 0; f < n; ++f) {
       const auto& v = m.frames[f];
-      const glm::dvec3 position = j == 0 ? glm::dvec3(v[0], v[1], v[2]) / 100.0 : m.joints[j].offset / 100.0;
-      c->mPositionKeys[f] = aiVectorKey(double(f), aiVector3D(float(position.x), float(position.y), float(position.z)));
-      c->mRotationKeys[f] = aiQuatKey(double(f), Quaternion(RotationZxyDeg(v[first], v[first + 1], v[first + 2])));
+      const glm::dvec3 position =
+          j == 0 ? glm::dvec3(v[0], v[1], v[2]) / 100.0 : m.joints[j].offset / 100.0;
+      c->mPositionKeys[f] = aiVectorKey(
+          double(f), aiVector3D(float(position.x), float(position.y), float(position.z)));
+      c->mRotationKeys[f] = aiQuatKey(
+          double(f), Quaternion(RotationZxyDeg(v[first], v[first + 1], v[first + 2])));
     }
     animation->mChannels[j] = c;
   }
   scene.mNumAnimations = 1;
-  scene.mAnimations = new aiAnimation*[1]{animation};
+  scene.mAnimations = new aiAnimation* [1] { animation };
 
   // assimp writes a .gltf's buffer beside it under the same stem: write both
   // in a temporary folder and move them into place.
   const fs::path target(path);
   RemoveStaleTemporariesOf(path);  // a killed export's folder
-  const fs::path tmp_dir = target.parent_path().empty() ? fs::path(TemporaryPathFor(path) + ".d")
-                                                          : fs::path(TemporaryPathFor(path) + ".d");
+  const fs::path tmp_dir = target.parent_path().empty()
+                               ? fs::path(TemporaryPathFor(path) + ".d")
+                               : fs::path(TemporaryPathFor(path) + ".d");
   std::error_code ec;
   fs::create_directories(tmp_dir, ec);
   if (ec) throw FileError(path, "cannot write beside it: " + ec.message());
@@ -197,11 +208,15 @@ void ExportAnimatedHand(const std::string& path, const char* format, const std::
   const aiReturn r = exporter.Export(&scene, format, tmp.string());
   if (r != AI_SUCCESS) {
     fs::remove_all(tmp_dir, ec);
-    throw FileError(path, "assimp could not write " + format_name + ": " + exporter.GetErrorString());
+    throw FileError(
+        path, "assimp could not write " + format_name + ": " + exporter.GetErrorString());
   }
   if (ext == ".gltf") PercentEncodeUris(tmp.string());
   for (const auto& entry : fs::directory_iterator(tmp_dir)) {
-    fs::rename(entry.path(), (target.parent_path().empty() ? fs::path(".") : target.parent_path()) / entry.path().filename(), ec);
+    fs::rename(entry.path(),
+               (target.parent_path().empty() ? fs::path(".") : target.parent_path()) /
+                   entry.path().filename(),
+               ec);
     if (ec) break;
   }
   fs::remove_all(tmp_dir);
@@ -212,33 +227,42 @@ void ExportAnimatedHand(const std::string& path, const char* format, const std::
 void WriteGltf(const std::string& path, const HandRig& rig, const UserProfile& profile,
                const std::vector<HandPose>& poses, double fps) {
   const std::string ext = fs::path(path).extension().string();
-  if (ext != ".gltf" && ext != ".glb") throw OptionError("path", "the file must end in .gltf or .glb");
+  if (ext != ".gltf" && ext != ".glb")
+    throw OptionError("path", "the file must end in .gltf or .glb");
   if (poses.empty()) throw OptionError("path", "no frames");
-  ExportAnimatedHand(path, ext == ".glb" ? "glb2" : "gltf2", "glTF", rig, profile, poses, fps);
+  ExportAnimatedHand(path, ext == ".glb" ? "glb2" : "gltf2", "glTF", rig, profile, poses,
+                     fps);
 }
 
 void WriteFbx(const std::string& path, const HandRig& rig, const UserProfile& profile,
               const std::vector<HandPose>& poses, double fps) {
-  if (fs::path(path).extension() != ".fbx") throw OptionError("path", "the file must end in .fbx");
+  if (fs::path(path).extension() != ".fbx")
+    throw OptionError("path", "the file must end in .fbx");
   if (poses.empty()) throw OptionError("path", "no frames");
   ExportAnimatedHand(path, "fbxa", "FBX", rig, profile, poses, fps);
 }
 
-std::vector<HandPose> PosesFromGltf(const std::string& path, const HandRig& rig, const HandShape& shape,
-                                    int* frames_in_file, int* joints_in_file) {
+std::vector<HandPose> PosesFromGltf(const std::string& path, const HandRig& rig,
+                                    const HandShape& shape, int* frames_in_file,
+                                    int* joints_in_file) {
   Assimp::Importer importer;
   // FBX: the joints as the nodes they are, without assimp's pivot helpers.
   importer.SetPropertyBool(AI_CONFIG_IMPORT_FBX_PRESERVE_PIVOTS, false);
   const aiScene* scene = importer.ReadFile(path, 0);
-  if (scene == nullptr) throw FileError(path, std::string("assimp cannot read it: ") + importer.GetErrorString());
-  if (scene->mNumAnimations != 1) throw FileError(path, "not a Sleight export (expected one animation)");
+  if (scene == nullptr)
+    throw FileError(path,
+                    std::string("assimp cannot read it: ") + importer.GetErrorString());
+  if (scene->mNumAnimations != 1)
+    throw FileError(path, "not a Sleight export (expected one animation)");
   const aiAnimation* a = scene->mAnimations[0];
   std::map<std::string, const aiNodeAnim*> channels;
-  for (unsigned c = 0; c < a->mNumChannels; ++c) channels[a->mChannels[c]->mNodeName.C_Str()] = a->mChannels[c];
+  for (unsigned c = 0; c < a->mNumChannels; ++c)
+    channels[a->mChannels[c]->mNodeName.C_Str()] = a->mChannels[c];
   if (joints_in_file) *joints_in_file = int(channels.size());
   // The same skeleton as a BVH motion, then the BVH path back to poses.
   BvhMotion m = MakeBvh(rig, shape, {}, a->mTicksPerSecond > 0 ? a->mTicksPerSecond : 30);
-  const aiNodeAnim* root = channels.count(m.joints[0].name) ? channels[m.joints[0].name] : nullptr;
+  const aiNodeAnim* root =
+      channels.count(m.joints[0].name) ? channels[m.joints[0].name] : nullptr;
   if (root == nullptr) throw FileError(path, "not a Sleight export (no wrist channel)");
   const unsigned frames = root->mNumRotationKeys;
   if (frames_in_file) *frames_in_file = int(frames);
@@ -246,10 +270,12 @@ std::vector<HandPose> PosesFromGltf(const std::string& path, const HandRig& rig,
     std::vector<double> values;
     for (const BvhJoint& joint : m.joints) {
       const auto it = channels.find(joint.name);
-      if (it == channels.end() || it->second->mNumRotationKeys != frames || it->second->mNumPositionKeys < 1)
+      if (it == channels.end() || it->second->mNumRotationKeys != frames ||
+          it->second->mNumPositionKeys < 1)
         throw FileError(path, "not a Sleight export (joint '" + joint.name + "')");
       if (joint.parent < 0) {
-        if (it->second->mNumPositionKeys != frames) throw FileError(path, "not a Sleight export (wrist keys)");
+        if (it->second->mNumPositionKeys != frames)
+          throw FileError(path, "not a Sleight export (wrist keys)");
         const aiVector3D p = it->second->mPositionKeys[f].mValue;
         values.insert(values.end(), {100.0 * p.x, 100.0 * p.y, 100.0 * p.z});
       }

@@ -29,7 +29,8 @@ void WriteFbx(const std::string& path, const HandRig& rig, const UserProfile& pr
 
 // The poses back from such a file (glTF or FBX), loaded with assimp (for
 // checking an export; FileError if it is not one of ours).
-std::vector<HandPose> PosesFromGltf(const std::string& path, const HandRig& rig, const HandShape& shape,
-                                    int* frames_in_file = nullptr, int* joints_in_file = nullptr);
+std::vector<HandPose> PosesFromGltf(const std::string& path, const HandRig& rig,
+                                    const HandShape& shape, int* frames_in_file = nullptr,
+                                    int* joints_in_file = nullptr);
 
 }  // namespace sleight

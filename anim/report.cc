@@ -29,16 +29,22 @@ std::string TickLabel(double v, double step) {
 }
 }  // namespace
 
-Image8 PlotSeries(const std::vector<double>& values, const std::string& title, const std::string& y_unit,
-                  const std::string& x_unit, int width, int height) {
+Image8 PlotSeries(const std::vector<double>& values, const std::string& title,
+                  const std::string& y_unit, const std::string& x_unit, int width,
+                  int height) {
   cv::Mat canvas(height, width, CV_8UC3, cv::Scalar(255, 255, 255));
   const int left = 56, right = 16, top = 40, bottom = 44;
-  const double largest = values.empty() ? 0 : *std::max_element(values.begin(), values.end());
+  const double largest =
+      values.empty() ? 0 : *std::max_element(values.begin(), values.end());
   const double y_step = NiceStep(largest > 0 ? largest * 1.05 : 1, 5);
   const double top_value = y_step * std::max(1.0, std::ceil(largest * 1.05 / y_step));
   const double last = double(std::max<size_t>(1, values.size()) - 1);
-  const auto x_of = [&](double i) { return left + int(std::lround((width - left - right) * i / std::max(1.0, last))); };
-  const auto y_of = [&](double v) { return height - bottom - int(std::lround((height - top - bottom) * v / top_value)); };
+  const auto x_of = [&](double i) {
+    return left + int(std::lround((width - left - right) * i / std::max(1.0, last)));
+  };
+  const auto y_of = [&](double v) {
+    return height - bottom - int(std::lround((height - top - bottom) * v / top_value));
+  };
   const cv::Scalar grey(215, 215, 215), ink(40, 40, 40);
   const auto text = [&](const std::string& t, cv::Point at, double scale) {
     cv::putText(canvas, t, at, cv::FONT_HERSHEY_SIMPLEX, scale, ink, 1, cv::LINE_AA);
@@ -63,13 +69,15 @@ Image8 PlotSeries(const std::vector<double>& values, const std::string& title, c
     const std::string label = TickLabel(i, x_step);
     text(label, {x_of(i) - text_width(label, 0.4) / 2, height - bottom + 18}, 0.4);
   }
-  text(x_unit, {left + (width - left - right - text_width(x_unit, 0.45)) / 2, height - 8}, 0.45);
+  text(x_unit, {left + (width - left - right - text_width(x_unit, 0.45)) / 2, height - 8},
+       0.45);
   for (size_t i = 1; i < values.size(); ++i)
-    cv::line(canvas, {x_of(double(i - 1)), y_of(values[i - 1])}, {x_of(double(i)), y_of(values[i])},
-             cv::Scalar(30, 90, 200), 2, cv::LINE_AA);
+    cv::line(canvas, {x_of(double(i - 1)), y_of(values[i - 1])},
+             {x_of(double(i)), y_of(values[i])}, cv::Scalar(30, 90, 200), 2, cv::LINE_AA);
   text(title, {left, 20}, 0.5);
   Image8 out(width, height, 3);
-  for (int y = 0; y < height; ++y) std::memcpy(out.row(y), canvas.ptr(y), size_t(width) * 3);
+  for (int y = 0; y < height; ++y)
+    std::memcpy(out.row(y), canvas.ptr(y), size_t(width) * 3);
   return out;
 }
 
@@ -77,23 +85,38 @@ std::string EscapeHtml(const std::string& text) {
   std::string out;
   for (char c : text) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
 }
 
-void WriteHtmlReport(const std::string& path, const std::string& title, const std::vector<ReportSection>& sections) {
-  std::string html = "<!doctype html>\n<html><head><meta charset=\"utf-8\"><title>" + EscapeHtml(title) +
-                     "</title>\n<style>body{font-family:sans-serif;max-width:1400px;margin:2em auto;color:#222}"
-                     "pre{background:#f4f4f4;padding:.6em;overflow-x:auto}img,video{max-width:100%}"
-                     "table{border-collapse:collapse}td,th{padding:.2em .8em;border-bottom:1px solid #ddd;text-align:left}"
-                     "</style></head><body>\n<h1>" + EscapeHtml(title) + "</h1>\n";
-  for (const ReportSection& s : sections) html += "<h2>" + EscapeHtml(s.heading) + "</h2>\n" + s.html + "\n";
+void WriteHtmlReport(const std::string& path, const std::string& title,
+                     const std::vector<ReportSection>& sections) {
+  std::string html =
+      "<!doctype html>\n<html><head><meta charset=\"utf-8\"><title>" + EscapeHtml(title) +
+      "</title>\n<style>body{font-family:sans-serif;max-width:1400px;margin:2em "
+      "auto;color:#222}"
+      "pre{background:#f4f4f4;padding:.6em;overflow-x:auto}img,video{max-width:100%}"
+      "table{border-collapse:collapse}td,th{padding:.2em .8em;border-bottom:1px solid "
+      "#ddd;text-align:left}"
+      "</style></head><body>\n<h1>" +
+      EscapeHtml(title) + "</h1>\n";
+  for (const ReportSection& s : sections)
+    html += "<h2>" + EscapeHtml(s.heading) + "</h2>\n" + s.html + "\n";
   html += "</body></html>\n";
   WriteFileAtomically(path, html);
 }

@@ -13,8 +13,10 @@ bool Inked(const Image8& image, int x, int y) {
 TEST(PlotSeries, AxesHaveLabelledTicks) {
   // #15 item 7: ticks on both axes and their units, no "frame / frame".
   std::vector<double> values(100);
-  for (size_t i = 0; i < values.size(); ++i) values[i] = 0.006 * double(i);  // 0 .. 0.59 hand sizes
-  const Image8 plot = PlotSeries(values, "median keypoint error per frame", "hand sizes", "frame", 720, 240);
+  for (size_t i = 0; i < values.size(); ++i)
+    values[i] = 0.006 * double(i);  // 0 .. 0.59 hand sizes
+  const Image8 plot = PlotSeries(values, "median keypoint error per frame", "hand sizes",
+                                 "frame", 720, 240);
   ASSERT_EQ(plot.width, 720);
   ASSERT_EQ(plot.height, 240);
   // The x axis (56 px from the left, 16 from the right, 44 from the bottom)

@@ -11,14 +11,17 @@
 namespace sleight::bench {
 
 using Clock = std::chrono::steady_clock;
-inline double SecondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+inline double SecondsSince(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
 
 // A temporary folder, sleight-bench-TAG-PID, made empty and removed when it
 // goes out of scope.
 class ScratchDir {
  public:
   explicit ScratchDir(const std::string& tag)
-      : path_((std::filesystem::temp_directory_path() / ("sleight-bench-" + tag + "-" + std::to_string(::getpid())))
+      : path_((std::filesystem::temp_directory_path() /
+               ("sleight-bench-" + tag + "-" + std::to_string(::getpid())))
                   .string()) {
     std::filesystem::remove_all(path_);
     std::filesystem::create_directories(path_);

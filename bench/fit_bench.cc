@@ -26,18 +26,24 @@ std::vector<FitBenchRecord> RunFitBench(const FitBenchOptions& options) {
   std::vector<FitBenchRecord> records;
   for (int i = 0; i < options.photos; ++i) {
     const unsigned seed = options.first_seed + unsigned(i);
-    const SyntheticPhoto photo = MakeSyntheticPhoto(rig, open, PhotoCamera{}, SyntheticPhotoOptions{}, seed);
+    const SyntheticPhoto photo =
+        MakeSyntheticPhoto(rig, open, PhotoCamera{}, SyntheticPhotoOptions{}, seed);
     const Segmentation segmentation = SegmentSkin(photo.rgb);
     for (bool cpu : {true, false}) {
       if (!cpu && !options.compare_opengl) continue;
       FitOptions fit_options;
       fit_options.cpu_silhouettes = cpu;
       const FitResult fit = FitHand(rig, segmentation.mask, open, fit_options);
-      FitBenchRecord r{seed, cpu, fit.summary.seconds, MaskIoU(fit.fitted_mask, photo.mask),
-                       fit.shape.scale / photo.shape.scale - 1, 0};
+      FitBenchRecord r{seed,
+                       cpu,
+                       fit.summary.seconds,
+                       MaskIoU(fit.fitted_mask, photo.mask),
+                       fit.shape.scale / photo.shape.scale - 1,
+                       0};
       for (int f = 0; f < kNumFingers; ++f)
         r.max_finger_error = std::max(
-            r.max_finger_error, std::abs(fit.shape.finger_length[f] / photo.shape.finger_length[f] - 1));
+            r.max_finger_error,
+            std::abs(fit.shape.finger_length[f] / photo.shape.finger_length[f] - 1));
       records.push_back(r);
     }
   }

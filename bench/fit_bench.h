@@ -10,12 +10,12 @@ namespace sleight {
 
 struct FitBenchRecord {
   unsigned seed;
-  bool cpu_silhouettes;       // the fit's silhouette path (FitOptions)
+  bool cpu_silhouettes;  // the fit's silhouette path (FitOptions)
   double seconds;
-  double iou;                 // fitted silhouette vs the true one
-  double scale_error;         // fitted / true - 1
-  double max_finger_error;    // worst finger, fitted / true - 1, absolute
-  bool ok() const;            // IoU >= 0.95, scale within 5%, fingers within 8%
+  double iou;               // fitted silhouette vs the true one
+  double scale_error;       // fitted / true - 1
+  double max_finger_error;  // worst finger, fitted / true - 1, absolute
+  bool ok() const;          // IoU >= 0.95, scale within 5%, fingers within 8%
 };
 
 struct FitBenchOptions {

@@ -21,15 +21,16 @@ std::vector<HandPose> RandomPoses(size_t count, unsigned seed) {
   for (HandPose& pose : poses) {
     for (int d = 0; d < kNumFingerDofs; ++d) {
       const DofLimit& limit = DofLimits(d);
-      pose.angles_deg[d] = std::uniform_real_distribution<double>(limit.min_deg, limit.max_deg)(rng);
+      pose.angles_deg[d] =
+          std::uniform_real_distribution<double>(limit.min_deg, limit.max_deg)(rng);
     }
     pose.yaw_deg = std::uniform_real_distribution<double>(-40, 40)(rng);
   }
   return poses;
 }
 
-double Measure(RenderPool& pool, const std::vector<HandPose>& poses, int size, unsigned outputs,
-               double seconds) {
+double Measure(RenderPool& pool, const std::vector<HandPose>& poses, int size,
+               unsigned outputs, double seconds) {
   const Camera camera = MakeCamera(size, size, ViewPlacement{});
   auto make = [&](size_t i) {
     RenderRequest request;
@@ -48,7 +49,8 @@ double Measure(RenderPool& pool, const std::vector<HandPose>& poses, int size, u
   const auto start = Clock::now();
   size_t rendered = 0;
   // Batches grow to 512, so that a short record (a test's) stays short.
-  for (size_t batch = 64; std::chrono::duration<double>(Clock::now() - start).count() < seconds;
+  for (size_t batch = 64;
+       std::chrono::duration<double>(Clock::now() - start).count() < seconds;
        batch = std::min<size_t>(512, 2 * batch)) {
     pool.Run(batch, make, consume);
     rendered += batch;
@@ -65,7 +67,8 @@ void RenderBenchOptions::Check() const {
     throw OptionError("--seconds: must be in (0, 600]");
   for (int s : sizes)
     if (s < 16 || s > 4096) throw OptionError("bench: sizes must be 16..4096");
-  if (max_threads < 0 || max_threads > 256) throw OptionError("--threads: must be 0..256");
+  if (max_threads < 0 || max_threads > 256)
+    throw OptionError("--threads: must be 0..256");
 }
 
 std::vector<RenderBenchRecord> RunRenderBench(const RenderBenchOptions& options) {
@@ -83,12 +86,15 @@ std::vector<RenderBenchRecord> RunRenderBench(const RenderBenchOptions& options)
     for (int size : options.sizes) {
       // The two silhouette paths one after the other, so that their ratio
       // sees the same machine.
-      records.push_back({size, "silhouette", "cpu", threads,
-                         Measure(pool, poses, size, kOutputMask, options.seconds_per_case)});
-      records.push_back({size, "silhouette", "opengl", threads,
-                         Measure(opengl_pool, poses, size, kOutputMask, options.seconds_per_case)});
-      records.push_back({size, "shaded", "opengl", threads,
-                         Measure(pool, poses, size, kOutputGrey, options.seconds_per_case)});
+      records.push_back(
+          {size, "silhouette", "cpu", threads,
+           Measure(pool, poses, size, kOutputMask, options.seconds_per_case)});
+      records.push_back(
+          {size, "silhouette", "opengl", threads,
+           Measure(opengl_pool, poses, size, kOutputMask, options.seconds_per_case)});
+      records.push_back(
+          {size, "shaded", "opengl", threads,
+           Measure(pool, poses, size, kOutputGrey, options.seconds_per_case)});
     }
   }
   return records;

@@ -11,12 +11,12 @@
 #include <fstream>
 #include <opencv2/core/utility.hpp>
 
+#include "bench/bench_support.h"
 #include "fit/user_profile.h"
 #include "models/rig_loader.h"
 #include "synth/database.h"
 #include "synth/generator.h"
 #include "track/model.h"
-#include "bench/bench_support.h"
 #include "util/error.h"
 
 namespace sleight {
@@ -28,18 +28,21 @@ using bench::SecondsSince;
 using Clock = bench::Clock;
 
 // A database of about `samples` samples (24 letters x 15 views x per view).
-double RenderDatabase(const HandRig& rig, long samples, uint64_t seed, const std::string& dir) {
+double RenderDatabase(const HandRig& rig, long samples, uint64_t seed,
+                      const std::string& dir) {
   SynthOptions synth;
   synth.per_view = int(std::max(1L, (samples + 359) / 360));
   synth.seed = seed;
   const auto start = Clock::now();
-  GenerateDatabase(rig, SyntheticProfile(Side::kRight, 1), PoseLibrary::Builtin(), synth, dir);
+  GenerateDatabase(rig, SyntheticProfile(Side::kRight, 1), PoseLibrary::Builtin(), synth,
+                   dir);
   return SecondsSince(start);
 }
 
 FeatureMatrix RowsOf(const std::vector<std::vector<float>>& f) {
   FeatureMatrix m(long(f.size()), long(f[0].size()));
-  for (size_t i = 0; i < f.size(); ++i) std::memcpy(m.row(long(i)).data(), f[i].data(), sizeof(float) * m.cols());
+  for (size_t i = 0; i < f.size(); ++i)
+    std::memcpy(m.row(long(i)).data(), f[i].data(), sizeof(float) * m.cols());
   return m;
 }
 
@@ -58,9 +61,9 @@ std::vector<IndexConfig> IndexConfigs(const std::vector<std::string>& methods) {
   ClassifierOptions hnsw;
   hnsw.method = ClassifierMethod::kHnsw;
   const std::vector<IndexConfig> all{{"exact", "exact (default)", exact},
-                                      {"tree", "tree (paper: 16-D, residual 0.1)", tree},
-                                      {"tree-centred", "tree, centred, 4 leaves", centred},
-                                      {"hnsw", "hnsw", hnsw}};
+                                     {"tree", "tree (paper: 16-D, residual 0.1)", tree},
+                                     {"tree-centred", "tree, centred, 4 leaves", centred},
+                                     {"hnsw", "hnsw", hnsw}};
   std::vector<IndexConfig> chosen;
   for (const std::string& m : methods)
     for (const IndexConfig& c : all)
@@ -85,13 +88,16 @@ long PeakMemoryBytes() {
 }
 
 void TrainBenchOptions::Check() const {
-  if (database.empty() && (samples < 360 || samples > 2000000)) throw OptionError("--samples: must be 360..2000000");
-  if (!database.empty() && !fs::is_directory(database)) throw FileError(database, "no such database folder");
+  if (database.empty() && (samples < 360 || samples > 2000000))
+    throw OptionError("--samples: must be 360..2000000");
+  if (!database.empty() && !fs::is_directory(database))
+    throw FileError(database, "no such database folder");
   classifier.Check();
   if (threads < 0 || threads > 256) throw OptionError("--threads: must be 0..256");
 }
 
-TrainBenchResult RunTrainBench(const TrainBenchOptions& o, const std::function<void(const std::string&)>& log) {
+TrainBenchResult RunTrainBench(const TrainBenchOptions& o,
+                               const std::function<void(const std::string&)>& log) {
   o.Check();
   const HandRig rig = LoadDefaultRig(Side::kRight);
   const ScratchDir scratch("scale");
@@ -103,7 +109,8 @@ TrainBenchResult RunTrainBench(const TrainBenchOptions& o, const std::function<v
     r.synth_s = RenderDatabase(rig, o.samples, 1, db);
   }
   TrainOptions train;
-  train.stream_above = 0;  // streamed at every size, as train streams above 100,000 samples
+  train.stream_above =
+      0;  // streamed at every size, as train streams above 100,000 samples
   train.classifier = o.classifier;
   train.threads = o.threads;
   if (log) log("training on " + db);
@@ -130,18 +137,22 @@ void IndexBenchOptions::Check() const {
   } else if (!fs::is_directory(database)) {
     throw FileError(database, "no such database folder");
   }
-  if (test_samples < 360 || test_samples > 1000000) throw OptionError("--test-samples: must be 360..1000000");
+  if (test_samples < 360 || test_samples > 1000000)
+    throw OptionError("--test-samples: must be 360..1000000");
   if (search_candidates.empty()) throw OptionError("--search-candidates: at least one");
   for (int c : search_candidates)
     if (c < 1 || c > 4096) throw OptionError("--search-candidates: each must be 1..4096");
   if (methods.empty() || methods[0] != "exact")
-    throw OptionError("--methods: must start with exact (the others are compared with it)");
+    throw OptionError(
+        "--methods: must start with exact (the others are compared with it)");
   for (const std::string& m : methods)
     if (m != "exact" && m != "tree" && m != "tree-centred" && m != "hnsw")
-      throw OptionError("--methods: expected exact, tree, tree-centred or hnsw, got '" + m + "'");
+      throw OptionError("--methods: expected exact, tree, tree-centred or hnsw, got '" +
+                        m + "'");
 }
 
-IndexBenchResult RunIndexBench(const IndexBenchOptions& o, const std::function<void(const std::string&)>& log) {
+IndexBenchResult RunIndexBench(const IndexBenchOptions& o,
+                               const std::function<void(const std::string&)>& log) {
   o.Check();
   const HandRig rig = LoadDefaultRig(Side::kRight);
   const ScratchDir scratch("scale");
@@ -166,39 +177,48 @@ IndexBenchResult RunIndexBench(const IndexBenchOptions& o, const std::function<v
     std::string db = o.database;
     if (db.empty()) {
       db = scratch / "train-db";
-      if (log) log("rendering a database of " + std::to_string(size) + " samples (seed 1)");
+      if (log)
+        log("rendering a database of " + std::to_string(size) + " samples (seed 1)");
       RenderDatabase(rig, size, 1, db);
     }
     // The training's own path: features streamed, projected as they are read.
     TrainOptions streamed;
-    streamed.stream_above = 0;  // as train does with a database of more than 100,000 samples
+    streamed.stream_above =
+        0;  // as train does with a database of more than 100,000 samples
     ModelBuilder builder(streamed);
     if (log) log("features of " + db);
     const auto features_start = Clock::now();
     AddDatabase(rig, db, &builder);
     if (log) {
       char line[160];
-      std::snprintf(line, sizeof line, "  %ld samples' features streamed in %.0f s; peak memory so far %.0f MB",
-                    builder.size(), SecondsSince(features_start), PeakMemoryBytes() / 1e6);
+      std::snprintf(
+          line, sizeof line,
+          "  %ld samples' features streamed in %.0f s; peak memory so far %.0f MB",
+          builder.size(), SecondsSince(features_start), PeakMemoryBytes() / 1e6);
       log(line);
     }
     if (o.database.empty()) fs::remove_all(db);
     // The labels are the database's in both builders: the same manifest order.
-    if (builder.labels() != test.labels()) throw FileError(db, "not a database of the 24 letters (held-out labels)");
+    if (builder.labels() != test.labels())
+      throw FileError(db, "not a database of the 24 letters (held-out labels)");
     FeatureMatrix x = RowsOf(builder.features());
-    const int raw_dim = builder.projected() ? int(builder.projection().mean.size()) : int(x.cols());
+    const int raw_dim =
+        builder.projected() ? int(builder.projection().mean.size()) : int(x.cols());
     FeatureProjection projection = builder.projection();
     if (!builder.projected()) {
-      // A database no larger than the PCA's sample does not stream: all of it is the sample.
+      // A database no larger than the PCA's sample does not stream: all of it is the
+      // sample.
       projection = Classifier::FitProjection(x, ClassifierOptions{});
-      if (!projection.empty()) x = (x.rowwise() - projection.mean.transpose()) * projection.basis;
+      if (!projection.empty())
+        x = (x.rowwise() - projection.mean.transpose()) * projection.basis;
     }
     std::vector<int> labels;
     for (const SampleRecord& r : builder.records()) labels.push_back(r.label);
     std::vector<double> exact_distance;
     for (const IndexConfig& config : IndexConfigs(o.methods)) {
       auto start = Clock::now();
-      Classifier c = Classifier::TrainProjected(raw_dim, projection, x, labels, config.options);
+      Classifier c =
+          Classifier::TrainProjected(raw_dim, projection, x, labels, config.options);
       const double build_s = SecondsSince(start);
       const bool hnsw = config.options.method == ClassifierMethod::kHnsw;
       for (size_t e = 0; e < (hnsw ? o.search_candidates.size() : 1); ++e) {
@@ -221,14 +241,16 @@ IndexBenchResult RunIndexBench(const IndexBenchOptions& o, const std::function<v
           distance[i] = p.distance;
           const SampleRecord& truth = test.records()[i];
           right += p.label == truth.label;
-          right_view += p.label == truth.label && std::abs(builder.records()[p.sample].view - truth.view) <= 1;
+          right_view += p.label == truth.label &&
+                        std::abs(builder.records()[p.sample].view - truth.view) <= 1;
           candidates += double(p.candidates);
         }
         row.queries_per_s = features.size() / SecondsSince(start);
         // A neighbour as near as the exact one (ties count: samples of equal
         // features are equally right).
         if (exact_distance.empty()) exact_distance = distance;
-        for (size_t i = 0; i < distance.size(); ++i) same += distance[i] <= exact_distance[i] * (1 + 1e-5) + 1e-9;
+        for (size_t i = 0; i < distance.size(); ++i)
+          same += distance[i] <= exact_distance[i] * (1 + 1e-5) + 1e-9;
         row.accuracy = double(right) / features.size();
         row.view_accuracy = double(right_view) / features.size();
         row.same_as_exact = double(same) / features.size();
@@ -236,9 +258,12 @@ IndexBenchResult RunIndexBench(const IndexBenchOptions& o, const std::function<v
         result.rows.push_back(row);
         if (log) {
           char line[256];
-          std::snprintf(line, sizeof line, "  %-40s acc %.3f view %.3f same %.3f %8.0f q/s %8.0f cand build %.1f s %.0f MB",
-                        row.name.c_str(), row.accuracy, row.view_accuracy, row.same_as_exact, row.queries_per_s,
-                        row.candidates, row.build_s, row.memory_bytes / 1e6);
+          std::snprintf(line, sizeof line,
+                        "  %-40s acc %.3f view %.3f same %.3f %8.0f q/s %8.0f cand build "
+                        "%.1f s %.0f MB",
+                        row.name.c_str(), row.accuracy, row.view_accuracy,
+                        row.same_as_exact, row.queries_per_s, row.candidates, row.build_s,
+                        row.memory_bytes / 1e6);
           log(line);
         }
       }

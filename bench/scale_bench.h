@@ -16,26 +16,27 @@
 namespace sleight {
 
 struct TrainBenchOptions {
-  long samples = 36000;        // rendered first (seed 1; rounded to letters x views) ...
-  std::string database;        // ... unless an existing database folder is given
+  long samples = 36000;  // rendered first (seed 1; rounded to letters x views) ...
+  std::string database;  // ... unless an existing database folder is given
   ClassifierOptions classifier;
-  int threads = 0;             // feature threads (0: one per core)
+  int threads = 0;  // feature threads (0: one per core)
   void Check() const;
 };
 
 struct TrainBenchResult {
   long samples = 0;
-  double synth_s = 0;           // rendering the database (0 with a given one)
-  double train_s = 0;           // reading, features, projection, index, leave-one-out checks
+  double synth_s = 0;  // rendering the database (0 with a given one)
+  double train_s = 0;  // reading, features, projection, index, leave-one-out checks
   double write_s = 0;
-  long peak_rss_bytes = 0;      // the process's peak while training and writing
-  long model_bytes = 0;         // the model file
-  long index_bytes = 0;         // Classifier::MemoryBytes
-  std::string summary;          // ClassifierSummary::ToString
+  long peak_rss_bytes = 0;  // the process's peak while training and writing
+  long model_bytes = 0;     // the model file
+  long index_bytes = 0;     // Classifier::MemoryBytes
+  std::string summary;      // ClassifierSummary::ToString
 };
 
-TrainBenchResult RunTrainBench(const TrainBenchOptions& options,
-                               const std::function<void(const std::string&)>& log = nullptr);
+TrainBenchResult RunTrainBench(
+    const TrainBenchOptions& options,
+    const std::function<void(const std::string&)>& log = nullptr);
 
 struct IndexBenchOptions {
   std::vector<long> sizes{36000};  // training databases rendered with seed 1 ...
@@ -51,13 +52,14 @@ struct IndexBenchOptions {
 struct IndexRow {
   std::string name;
   long database = 0;
-  double accuracy = 0;        // the held-out samples' letters
-  double view_accuracy = 0;   // right letter and view within one step
-  double same_as_exact = 0;   // a neighbour as near as exact search's (recall at 1, ties counted)
-  double queries_per_s = 0;   // one thread
-  double candidates = 0;      // distances computed a query, mean
-  double build_s = 0;         // the index on projected features (the PCA and features excluded)
-  long memory_bytes = 0;      // Classifier::MemoryBytes
+  double accuracy = 0;       // the held-out samples' letters
+  double view_accuracy = 0;  // right letter and view within one step
+  double same_as_exact =
+      0;  // a neighbour as near as exact search's (recall at 1, ties counted)
+  double queries_per_s = 0;  // one thread
+  double candidates = 0;     // distances computed a query, mean
+  double build_s = 0;  // the index on projected features (the PCA and features excluded)
+  long memory_bytes = 0;  // Classifier::MemoryBytes
 };
 
 struct IndexBenchResult {
@@ -65,8 +67,9 @@ struct IndexBenchResult {
   long peak_rss_bytes = 0;
 };
 
-IndexBenchResult RunIndexBench(const IndexBenchOptions& options,
-                               const std::function<void(const std::string&)>& log = nullptr);
+IndexBenchResult RunIndexBench(
+    const IndexBenchOptions& options,
+    const std::function<void(const std::string&)>& log = nullptr);
 
 // The process's peak resident memory since the last ResetPeakMemory (Linux:
 // VmHWM, which writing 5 to /proc/self/clear_refs resets), else since it

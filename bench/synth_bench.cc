@@ -13,7 +13,8 @@
 namespace sleight {
 
 SynthBenchResult RunSynthBench(long samples, int size, int threads, bool segment) {
-  if (samples < 360 || samples > 10000000) throw OptionError("--samples: must be 360..10000000");
+  if (samples < 360 || samples > 10000000)
+    throw OptionError("--samples: must be 360..10000000");
   SynthOptions options;
   options.size = size;
   options.threads = threads;
@@ -23,7 +24,8 @@ SynthBenchResult RunSynthBench(long samples, int size, int threads, bool segment
   const HandRig rig = LoadDefaultRig(Side::kRight);
   const UserProfile profile = SyntheticProfile(Side::kRight, 1);
   const std::string dir = (std::filesystem::temp_directory_path() /
-                           ("sleight-bench-synth-" + std::to_string(::getpid()))).string();
+                           ("sleight-bench-synth-" + std::to_string(::getpid())))
+                              .string();
   std::filesystem::remove_all(dir);
   SynthReport report;
   try {

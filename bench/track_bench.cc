@@ -9,6 +9,7 @@
 #include <opencv2/core/utility.hpp>
 
 #include "anim/animate.h"
+#include "bench/bench_support.h"
 #include "fit/photo_fit.h"
 #include "fit/user_profile.h"
 #include "models/collision.h"
@@ -18,7 +19,6 @@
 #include "track/model.h"
 #include "track/tracker.h"
 #include "track/video.h"
-#include "bench/bench_support.h"
 #include "util/error.h"
 #include "util/image_io.h"
 
@@ -30,8 +30,8 @@ using bench::ScratchDir;
 using bench::SecondsSince;
 using Clock = bench::Clock;
 
-ModelBuilder Features(const HandRig& rig, const UserProfile& profile, long samples, uint64_t seed,
-                      const std::string& dir, const TrainOptions& train) {
+ModelBuilder Features(const HandRig& rig, const UserProfile& profile, long samples,
+                      uint64_t seed, const std::string& dir, const TrainOptions& train) {
   SynthOptions synth;
   synth.per_view = int(std::max(1L, (samples + 359) / 360));
   synth.seed = seed;
@@ -45,18 +45,21 @@ ModelBuilder Features(const HandRig& rig, const UserProfile& profile, long sampl
 FeatureMatrix Matrix(const ModelBuilder& b) {
   const auto& f = b.features();
   FeatureMatrix m(long(f.size()), long(f[0].size()));
-  for (size_t i = 0; i < f.size(); ++i) std::memcpy(m.row(long(i)).data(), f[i].data(), sizeof(float) * m.cols());
+  for (size_t i = 0; i < f.size(); ++i)
+    std::memcpy(m.row(long(i)).data(), f[i].data(), sizeof(float) * m.cols());
   return m;
 }
 
 // Frames a second of the tracker's whole per-frame work on decoded frames.
-double TrackFps(const Tracker& tracker, const std::vector<Image8>& frames, double seconds) {
+double TrackFps(const Tracker& tracker, const std::vector<Image8>& frames,
+                double seconds) {
   long n = 0;
   const auto start = Clock::now();
   while (SecondsSince(start) < seconds) {
     std::vector<FaceBox> faces;
     for (size_t k = 0; k < frames.size(); ++k) {
-      if (k % size_t(tracker.options().face_interval) == 0) faces = tracker.DetectFaces(frames[k]);
+      if (k % size_t(tracker.options().face_interval) == 0)
+        faces = tracker.DetectFaces(frames[k]);
       tracker.Observe(frames[k], faces);
     }
     n += long(frames.size());
@@ -86,7 +89,8 @@ TrackSpeed MeasureRealSpeed(const TrackBenchOptions& o, const ScratchDir& scratc
   synth.per_view = 8;
   synth.letters = ConfigurationSet("video");
   synth.perturbation.roll_deg = 90;
-  GenerateDatabase(rig, fitted.profile, PoseLibrary::Builtin(), synth, scratch / "real-db");
+  GenerateDatabase(rig, fitted.profile, PoseLibrary::Builtin(), synth,
+                   scratch / "real-db");
   const TrackModel model = TrainFromDatabase(rig, scratch / "real-db", TrainOptions{});
   const CollisionChecker checker(rig, fitted.profile.shape);
   const Tracker tracker(model, PoseLibrary::Builtin(), checker, fitted.profile.skin);
@@ -105,8 +109,8 @@ TrackSpeed MeasureRealSpeed(const TrackBenchOptions& o, const ScratchDir& scratc
   return speed;
 }
 
-TrackSpeed MeasureSpeed(const HandRig& rig, const UserProfile& profile, const TrackBenchOptions& o,
-                        const ScratchDir& scratch) {
+TrackSpeed MeasureSpeed(const HandRig& rig, const UserProfile& profile,
+                        const TrackBenchOptions& o, const ScratchDir& scratch) {
   SynthOptions synth;
   synth.per_view = 10;
   GenerateDatabase(rig, profile, PoseLibrary::Builtin(), synth, scratch / "speed-db");
@@ -117,9 +121,11 @@ TrackSpeed MeasureSpeed(const HandRig& rig, const UserProfile& profile, const Tr
   s.width = o.width;
   s.height = o.height;
   s.seed = 99;
-  const std::vector<SequenceFrame> plan = PlanSequence(PoseLibrary::Builtin(), checker, s);
+  const std::vector<SequenceFrame> plan =
+      PlanSequence(PoseLibrary::Builtin(), checker, s);
   std::vector<Image8> frames;
-  RenderSequence(rig, profile, plan, s, [&](int, const Image8& rgb) { frames.push_back(rgb); });
+  RenderSequence(rig, profile, plan, s,
+                 [&](int, const Image8& rgb) { frames.push_back(rgb); });
   const std::string video = scratch / "today.mp4";
   {
     FrameSink sink(video, s.fps, VideoUse::kTrack);
@@ -159,7 +165,8 @@ TrackSpeed MeasureSpeed(const HandRig& rig, const UserProfile& profile, const Tr
     track = tracker.Solve(observed, o.width, o.height, s.fps);
     ++solves;
   }
-  speed.solve_ms_per_frame = 1000 * SecondsSince(start) / (solves * double(frames.size()));
+  speed.solve_ms_per_frame =
+      1000 * SecondsSince(start) / (solves * double(frames.size()));
   std::vector<std::string> labels;
   for (const SequenceFrame& f : plan) labels.push_back(f.label);
   speed.accuracy = CompareLabels(track, labels).accuracy();
@@ -178,7 +185,8 @@ std::vector<Config> Configs() {
   configs.push_back({"nearest, exact", nearest});
   nearest.project_dims = 128;
   configs.push_back({"nearest, PCA 128 (default)", nearest});
-  ClassifierOptions tree = ClassifierOptions::Paper();  // 16-D, residual 0.1, through the origin, one leaf
+  ClassifierOptions tree =
+      ClassifierOptions::Paper();  // 16-D, residual 0.1, through the origin, one leaf
   configs.push_back({"tree (paper)", tree});
   tree.centre_subspaces = true;
   configs.push_back({"tree, centred", tree});
@@ -193,17 +201,22 @@ std::vector<Config> Configs() {
 }  // namespace
 
 void TrackBenchOptions::Check() const {
-  if (!real_video.empty() && !fs::is_regular_file(real_video)) throw FileError(real_video, "no such video");
+  if (!real_video.empty() && !fs::is_regular_file(real_video))
+    throw FileError(real_video, "no such video");
   if (sizes.empty()) throw OptionError("--sizes: at least one size");
   for (long s : sizes)
     if (s < 360 || s > 2000000) throw OptionError("--sizes: each must be 360..2000000");
-  if (test_samples < 360 || test_samples > 1000000) throw OptionError("--test-samples: must be 360..1000000");
-  if (!(seconds > 0 && seconds <= 600)) throw OptionError("--seconds: must be in (0, 600]");
-  if (width < 64 || height < 64 || width > 4096 || height > 4096 || width % 2 || height % 2)
+  if (test_samples < 360 || test_samples > 1000000)
+    throw OptionError("--test-samples: must be 360..1000000");
+  if (!(seconds > 0 && seconds <= 600))
+    throw OptionError("--seconds: must be in (0, 600]");
+  if (width < 64 || height < 64 || width > 4096 || height > 4096 || width % 2 ||
+      height % 2)
     throw OptionError("--size: even, 64..4096");
 }
 
-TrackBenchResult RunTrackBench(const TrackBenchOptions& o, const std::function<void(const std::string&)>& log) {
+TrackBenchResult RunTrackBench(const TrackBenchOptions& o,
+                               const std::function<void(const std::string&)>& log) {
   o.Check();
   const HandRig rig = LoadDefaultRig(Side::kRight);
   const UserProfile profile = SyntheticProfile(Side::kRight, 1);
@@ -219,15 +232,19 @@ TrackBenchResult RunTrackBench(const TrackBenchOptions& o, const std::function<v
   if (log) log("tracking speed on rendered 640x480 video");
   result.speed = MeasureSpeed(rig, profile, o, scratch);
   if (!o.real_video.empty()) {
-    if (log) log("tracking speed on " + o.real_video + " (fit, database, then the decoded frames)");
+    if (log)
+      log("tracking speed on " + o.real_video +
+          " (fit, database, then the decoded frames)");
     result.real = MeasureRealSpeed(o, scratch);
   }
   if (!o.classifiers) return result;
 
   TrainOptions train;
-  train.stream_above = LONG_MAX;  // raw features: the table compares configurations with and without the PCA
+  train.stream_above = LONG_MAX;  // raw features: the table compares configurations with
+                                  // and without the PCA
   if (log) log("held-out samples: " + std::to_string(o.test_samples));
-  const ModelBuilder test = Features(rig, profile, o.test_samples, 2, scratch / "test-db", train);
+  const ModelBuilder test =
+      Features(rig, profile, o.test_samples, 2, scratch / "test-db", train);
   for (long size : o.sizes) {
     if (log) log("database of " + std::to_string(size) + " samples");
     const ModelBuilder db = Features(rig, profile, size, 1, scratch / "train-db", train);
@@ -250,7 +267,8 @@ TrackBenchResult RunTrackBench(const TrackBenchOptions& o, const std::function<v
         const Prediction p = c.Predict(features[i]);
         const SampleRecord& truth = test.records()[i];
         right += p.label == truth.label;
-        right_view += p.label == truth.label && std::abs(db.records()[p.sample].view - truth.view) <= 1;
+        right_view += p.label == truth.label &&
+                      std::abs(db.records()[p.sample].view - truth.view) <= 1;
         candidates += double(p.candidates);
       }
       row.queries_per_s = features.size() / SecondsSince(start);
@@ -260,9 +278,11 @@ TrackBenchResult RunTrackBench(const TrackBenchOptions& o, const std::function<v
       result.classifiers.push_back(row);
       if (log) {
         char line[256];
-        std::snprintf(line, sizeof line, "  %-48s acc %.3f view %.3f %9.0f q/s %9.0f cand %5d leaves train %.1f s",
-                      row.name.c_str(), row.accuracy, row.view_accuracy, row.queries_per_s, row.candidates, row.leaves,
-                      row.train_s);
+        std::snprintf(
+            line, sizeof line,
+            "  %-48s acc %.3f view %.3f %9.0f q/s %9.0f cand %5d leaves train %.1f s",
+            row.name.c_str(), row.accuracy, row.view_accuracy, row.queries_per_s,
+            row.candidates, row.leaves, row.train_s);
         log(line);
       }
     }

@@ -15,11 +15,15 @@
 namespace sleight::cli {
 
 void RigOptions::AddTo(CLI::App& app, bool allow_auto) {
-  app.add_option("--hand", hand, allow_auto ? "Which hand: left, right or auto (fit both, keep the better)"
-                                            : "Which hand: left or right")
+  app.add_option("--hand", hand,
+                 allow_auto
+                     ? "Which hand: left, right or auto (fit both, keep the better)"
+                     : "Which hand: left or right")
       ->capture_default_str();
-  app.add_option("--rig", rig_path, "A rigged hand to use instead of the default (glTF, FBX, ...)");
-  app.add_option("--rig-mapping", mapping_path, "JSON mapping the rig's joint names to ours");
+  app.add_option("--rig", rig_path,
+                 "A rigged hand to use instead of the default (glTF, FBX, ...)");
+  app.add_option("--rig-mapping", mapping_path,
+                 "JSON mapping the rig's joint names to ours");
 }
 
 HandRig RigOptions::Load() const {
@@ -38,7 +42,8 @@ HandRig RigOptions::Load() const {
 
 glm::dvec3 ParseVec3(const std::string& text, const std::string& option) {
   const std::vector<double> v = ParseNumberList(text, option);
-  if (v.size() != 3) throw OptionError(option + ": expected three numbers, e.g. 0.8,0.6,0.5");
+  if (v.size() != 3)
+    throw OptionError(option + ": expected three numbers, e.g. 0.8,0.6,0.5");
   return {v[0], v[1], v[2]};
 }
 
@@ -46,7 +51,8 @@ namespace {
 // Library messages (OpenImageIO's, OpenCV's) may span lines; an error is one.
 std::string OneLine(std::string text) {
   while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();
-  for (size_t i = 0; (i = text.find('\n', i)) != std::string::npos;) text.replace(i, 1, "; ");
+  for (size_t i = 0; (i = text.find('\n', i)) != std::string::npos;)
+    text.replace(i, 1, "; ");
   return text;
 }
 }  // namespace
@@ -109,7 +115,8 @@ std::string ExtractFrame(const std::string& video, int index, const std::string&
   Image8 rgb;
   for (int i = 0; i <= index; ++i)
     if (!reader.Read(&rgb))
-      throw OptionError("--frame: " + video + " has only " + std::to_string(i) + " frames");
+      throw OptionError("--frame: " + video + " has only " + std::to_string(i) +
+                        " frames");
   std::error_code ec;
   std::filesystem::create_directories(std::filesystem::path(path).parent_path(), ec);
   WriteImage(path, rgb);
@@ -126,7 +133,8 @@ namespace {
 bool FieldAt(const std::string& text, size_t at, const std::string& field) {
   if (text.compare(at, field.size(), field) != 0) return false;
   const size_t end = at + field.size();
-  return end == text.size() || text[end] == ':' || text[end] == ' ' || text[end] == ')' || text[end] == ',';
+  return end == text.size() || text[end] == ':' || text[end] == ' ' || text[end] == ')' ||
+         text[end] == ',';
 }
 }  // namespace
 
@@ -143,7 +151,8 @@ void WithFlags(const FlagOfField& flags, const std::function<void()>& body) {
         break;
       }
     for (const auto& [field, flag] : flags)
-      for (size_t at = message.find("with " + field); at != std::string::npos; at = message.find("with " + field, at + 1))
+      for (size_t at = message.find("with " + field); at != std::string::npos;
+           at = message.find("with " + field, at + 1))
         if (FieldAt(message, at + 5, field)) message.replace(at + 5, field.size(), flag);
     throw OptionError(message);
   }
@@ -153,10 +162,13 @@ const CLI::Validator& SeedCheck() {
   static const CLI::Validator check(
       [](std::string& text) -> std::string {
         const bool digits = !text.empty() && text.size() <= 20 &&
-                            std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
+                            std::all_of(text.begin(), text.end(),
+                                        [](char c) { return c >= '0' && c <= '9'; });
         errno = 0;
         if (digits) std::strtoull(text.c_str(), nullptr, 10);
-        if (!digits || errno == ERANGE) return "a seed is a whole number from 0 to 18446744073709551615, got '" + text + "'";
+        if (!digits || errno == ERANGE)
+          return "a seed is a whole number from 0 to 18446744073709551615, got '" + text +
+                 "'";
         return "";
       },
       "SEED");

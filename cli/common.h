@@ -18,7 +18,8 @@ struct RigOptions {
   std::string hand = "right";
   std::string rig_path;
   std::string mapping_path;
-  void AddTo(CLI::App& app, bool allow_auto = false);  // allow_auto: --hand auto (the caller handles it)
+  void AddTo(CLI::App& app,
+             bool allow_auto = false);  // allow_auto: --hand auto (the caller handles it)
   HandRig Load() const;
 };
 

@@ -18,8 +18,10 @@ namespace fs = std::filesystem;
 namespace {
 
 int RunEvalFit(int argc, char** argv) {
-  CLI::App app("Fit every photo of one class (the open hand, 5) and report the IoU of the fitted "
-               "silhouette with the photo's mask.", "sleight eval fit");
+  CLI::App app(
+      "Fit every photo of one class (the open hand, 5) and report the IoU of the fitted "
+      "silhouette with the photo's mask.",
+      "sleight eval fit");
   RigOptions rig_options;
   rig_options.AddTo(app);
   std::string data, label = "5", report;
@@ -27,9 +29,12 @@ int RunEvalFit(int argc, char** argv) {
   FitProfileOptions options;
   app.add_option("--data", data, "Folder with index.csv")->required();
   app.add_option("--class", label, "Which class to fit")->capture_default_str();
-  app.add_option("--limit", limit, "At most this many photos (0: all)")->capture_default_str();
+  app.add_option("--limit", limit, "At most this many photos (0: all)")
+      ->capture_default_str();
   app.add_option("--report", report, "Write the per-photo results as JSON");
-  app.add_option("--seed", options.fit.seed, "Seed of the restarts")->capture_default_str()->check(SeedCheck());
+  app.add_option("--seed", options.fit.seed, "Seed of the restarts")
+      ->capture_default_str()
+      ->check(SeedCheck());
   return RunCommand(app, argc, argv, [&] {
     if (!report.empty()) CheckWritable(report);
     FitEvalOptions o;
@@ -41,7 +46,8 @@ int RunEvalFit(int argc, char** argv) {
     o.fit.rig = &rig;
     o.fit.library = &PoseLibrary::Builtin();
     FitEvalSummary summary;
-    WithFlags({{"label", "--class"}, {"limit", "--limit"}}, [&] { summary = EvaluateFit(o); });
+    WithFlags({{"label", "--class"}, {"limit", "--limit"}},
+              [&] { summary = EvaluateFit(o); });
     std::printf("%s\n", summary.OneLine().c_str());
     if (!report.empty()) WriteJsonFile(report, summary.ToJson());
     return 0;
@@ -52,8 +58,10 @@ int RunEvalFit(int argc, char** argv) {
 
 int RunEval(int argc, char** argv) {
   if (argc >= 2 && std::string(argv[1]) == "fit") return RunEvalFit(argc - 1, argv + 1);
-  if (argc >= 2 && std::string(argv[1]) == "letters") return RunEvalLettersCommand(argc - 1, argv + 1);
-  if (argc >= 2 && std::string(argv[1]) == "video") return RunEvalVideo(argc - 1, argv + 1);
+  if (argc >= 2 && std::string(argv[1]) == "letters")
+    return RunEvalLettersCommand(argc - 1, argv + 1);
+  if (argc >= 2 && std::string(argv[1]) == "video")
+    return RunEvalVideo(argc - 1, argv + 1);
   std::fprintf(stderr, "sleight eval: error: expected fit, letters or video\n");
   return 2;
 }

@@ -38,57 +38,76 @@ const FlagOfField& EvalLettersFlags() {
 }
 
 int RunEvalLetters(int argc, char** argv) {
-  CLI::App app("Letter recognition on a folder of labelled photos (index.csv of path, class, person, lighting).",
-               "sleight eval letters");
+  CLI::App app(
+      "Letter recognition on a folder of labelled photos (index.csv of path, class, "
+      "person, lighting).",
+      "sleight eval letters");
   LetterEvalOptions options;
   std::string report, confusion;
   ModelOptions model_options;
   model_options.AddTo(app);
   RigOptions rig_options;
   rig_options.AddTo(app);
-  DatabaseOptions database(/*per_view=*/LetterEvalOptions::Sim2RealSynth().per_view);  // sim2real's
+  DatabaseOptions database(
+      /*per_view=*/LetterEvalOptions::Sim2RealSynth().per_view);  // sim2real's
   app.add_option("--data", options.data, "Folder with index.csv")->required();
   std::string protocol = LetterProtocolName(options.protocol);
-  app.add_option("--protocol", protocol, "person-cv, lighting, cross-person, sim2real or enrolled")
+  app.add_option("--protocol", protocol,
+                 "person-cv, lighting, cross-person, sim2real or enrolled")
       ->capture_default_str();
-  app.add_option("--report", report, "Write the figures as JSON (and the confusion picture beside it)");
+  app.add_option("--report", report,
+                 "Write the figures as JSON (and the confusion picture beside it)");
   app.add_option("--confusion", confusion, "Write the confusion matrix picture here");
-  app.add_option("--cache", options.cache, "Keep each photo's segmentation here and reuse it next time");
-  app.add_option("--threads", options.threads, "Feature threads (0: one per core)")->capture_default_str();
+  app.add_option("--cache", options.cache,
+                 "Keep each photo's segmentation here and reuse it next time");
+  app.add_option("--threads", options.threads, "Feature threads (0: one per core)")
+      ->capture_default_str();
   app.add_option("--work", options.work,
-                 "sim2real, enrolled: where profiles and databases go (default: a temporary folder)");
-  app.add_option("--pairs", options.pairs,
-                 "sim2real, enrolled: write each letter's photos beside their nearest matches here");
+                 "sim2real, enrolled: where profiles and databases go (default: a "
+                 "temporary folder)");
+  app.add_option(
+      "--pairs", options.pairs,
+      "sim2real, enrolled: write each letter's photos beside their nearest matches here");
   app.add_option("--enrol-lighting", options.enrol_lighting,
                  "enrolled: the lighting condition the enrolment photos come from")
       ->capture_default_str();
-  app.add_option("--enrol-variants", options.augment.variants, "enrolled: variants of each enrolment photo in the model")
+  app.add_option("--enrol-variants", options.augment.variants,
+                 "enrolled: variants of each enrolment photo in the model")
       ->capture_default_str();
-  app.add_option("--enrol-gradient", options.augment.gradient, "enrolled: the variants' light gradient across the hand")
+  app.add_option("--enrol-gradient", options.augment.gradient,
+                 "enrolled: the variants' light gradient across the hand")
       ->capture_default_str();
-  app.add_option("--enrol-renders", options.enrol_renders, "enrolled: the rendered database in the model too")
+  app.add_option("--enrol-renders", options.enrol_renders,
+                 "enrolled: the rendered database in the model too")
       ->capture_default_str();
-  app.add_option("--enrol-fit", options.enrol_fit,
-                 "enrolled: render the person's own letters, fitted to the enrolment photos")
+  app.add_option(
+         "--enrol-fit", options.enrol_fit,
+         "enrolled: render the person's own letters, fitted to the enrolment photos")
       ->capture_default_str();
-  app.add_flag("--alternates", options.alternates,
-               "sim2real --letters-from: the fitted letters beside the library's, not instead");
+  app.add_flag(
+      "--alternates", options.alternates,
+      "sim2real --letters-from: the fitted letters beside the library's, not instead");
   app.add_option("--repeats", options.repeats,
-                 "sim2real, enrolled: databases per person (seeds --seed onward); each photo scored on each")
+                 "sim2real, enrolled: databases per person (seeds --seed onward); each "
+                 "photo scored on each")
       ->capture_default_str();
   app.add_option("--letters-from", options.letters_from,
-                 "sim2real: render everyone with this person's letters, fitted to their enrolment photos (not tested)");
+                 "sim2real: render everyone with this person's letters, fitted to their "
+                 "enrolment photos (not tested)");
   database.AddTo(app);
   app.add_option("--grabcut-side", options.segmentation.grabcut_hand_side_px,
-                 "Segment the photos with GrabCut at most this many pixels on a side (0: full size)")
+                 "Segment the photos with GrabCut at most this many pixels on a side (0: "
+                 "full size)")
       ->capture_default_str();
-  app.add_option("--bootstrap", options.bootstrap.resamples, "Resamplings of the photos for the 95% intervals")
+  app.add_option("--bootstrap", options.bootstrap.resamples,
+                 "Resamplings of the photos for the 95% intervals")
       ->capture_default_str();
   app.add_option("--bootstrap-seed", options.bootstrap.seed, "The resampling's seed")
       ->capture_default_str()
       ->check(SeedCheck());
   FlagOfField flags = ModelOptions::Flags();
-  flags.insert(flags.end(), DatabaseOptions::Flags().begin(), DatabaseOptions::Flags().end());
+  flags.insert(flags.end(), DatabaseOptions::Flags().begin(),
+               DatabaseOptions::Flags().end());
   return RunCommand(app, argc, argv, flags, [&] {
     options.train = model_options.Resolve();
     options.synth = database.Resolve();
@@ -101,7 +120,8 @@ int RunEvalLetters(int argc, char** argv) {
       options.rig = &rig;
     }
     WithFlags(EvalLettersFlags(), [&] { options.Check(); });
-    if (confusion.empty() && !report.empty()) confusion = fs::path(report).replace_extension("").string() + "-confusion.png";
+    if (confusion.empty() && !report.empty())
+      confusion = fs::path(report).replace_extension("").string() + "-confusion.png";
     if (!report.empty()) CheckWritable(report);
     if (!confusion.empty()) CheckImageOutput(confusion);
     if (!options.pairs.empty()) CheckImageOutput(options.pairs);
@@ -109,8 +129,10 @@ int RunEvalLetters(int argc, char** argv) {
     WithFlags(EvalLettersFlags(), [&] { summary = EvaluateLetters(options); });
     std::printf("%s", summary.Report().c_str());
     if (!confusion.empty())
-      WriteImage(confusion, summary.confusion.Draw("eval letters " + protocol + ": accuracy " +
-                                                   FormatNumber(std::round(summary.overall.accuracy * 1000) / 1000)));
+      WriteImage(confusion,
+                 summary.confusion.Draw(
+                     "eval letters " + protocol + ": accuracy " +
+                     FormatNumber(std::round(summary.overall.accuracy * 1000) / 1000)));
     if (!report.empty()) WriteJsonFile(report, summary.ToJson(confusion));
     return 0;
   });

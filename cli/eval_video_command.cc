@@ -14,25 +14,40 @@
 namespace sleight::cli {
 
 int RunEvalVideo(int argc, char** argv) {
-  CLI::App app("Track a video and judge its 21 keypoints per frame against reference landmarks (MediaPipe's).",
-               "sleight eval video");
+  CLI::App app(
+      "Track a video and judge its 21 keypoints per frame against reference landmarks "
+      "(MediaPipe's).",
+      "sleight eval video");
   VideoEvalOptions o;
   std::string report;
   app.add_option("video", o.video, "The video")->required();
-  app.add_option("--reference", o.reference, "The reference landmarks (reference-landmarks JSON)")->required();
-  app.add_option("--track", o.track, "Judge this track (sleight track) instead of tracking the video anew");
-  app.add_option("--out", o.out_dir, "Folder for the pipeline's outputs and the pictures")->capture_default_str();
-  app.add_option("--report", report, "Write the figures as JSON");
-  app.add_option("--pck", o.pck_threshold, "PCK's threshold, in hand sizes (wrist to middle-finger MCP)")
+  app.add_option("--reference", o.reference,
+                 "The reference landmarks (reference-landmarks JSON)")
+      ->required();
+  app.add_option("--track", o.track,
+                 "Judge this track (sleight track) instead of tracking the video anew");
+  app.add_option("--out", o.out_dir, "Folder for the pipeline's outputs and the pictures")
       ->capture_default_str();
-  app.add_option("--seed", o.demo.seed, "Seed of the database rendered for the video")->capture_default_str()->check(SeedCheck());
-  app.add_option("--frame", o.demo.frame, "The frame the profile is fitted to")->capture_default_str();
-  app.add_option("--per-view", o.demo.per_view, "Database perturbations per letter and view")->capture_default_str();
-  app.add_option("--letters", o.demo.letters, "The database's configurations (default: the demo's video set)");
-  app.add_flag("--back", o.demo.back_views, "The database also sees every view from behind (the back of the hand)");
+  app.add_option("--report", report, "Write the figures as JSON");
+  app.add_option("--pck", o.pck_threshold,
+                 "PCK's threshold, in hand sizes (wrist to middle-finger MCP)")
+      ->capture_default_str();
+  app.add_option("--seed", o.demo.seed, "Seed of the database rendered for the video")
+      ->capture_default_str()
+      ->check(SeedCheck());
+  app.add_option("--frame", o.demo.frame, "The frame the profile is fitted to")
+      ->capture_default_str();
+  app.add_option("--per-view", o.demo.per_view,
+                 "Database perturbations per letter and view")
+      ->capture_default_str();
+  app.add_option("--letters", o.demo.letters,
+                 "The database's configurations (default: the demo's video set)");
+  app.add_flag("--back", o.demo.back_views,
+               "The database also sees every view from behind (the back of the hand)");
   AddHandChoiceOptions(app, &o.demo.tracker);
   app.add_flag("!--no-refine", o.demo.refine_video,
-               "On a video: do not refine each frame's pose against its silhouette (faster, worse keypoints)");
+               "On a video: do not refine each frame's pose against its silhouette "
+               "(faster, worse keypoints)");
   return RunCommand(app, argc, argv, [&] {
     FlagOfField flags = DemoFlags();
     flags.push_back({"pck_threshold", "--pck"});

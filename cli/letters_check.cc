@@ -42,16 +42,20 @@ std::vector<Image8> FrontSilhouettes(const HandRig& rig, const PoseLibrary& libr
 }  // namespace
 
 int RunLettersCheck(int argc, char** argv) {
-  CLI::App app("Check every letter of the library: joint limits, collisions, natural order, "
-               "distance to the tracked reference, most similar other letter.",
-               "sleight letters check");
+  CLI::App app(
+      "Check every letter of the library: joint limits, collisions, natural order, "
+      "distance to the tracked reference, most similar other letter.",
+      "sleight letters check");
   RigOptions rig_options;
   rig_options.AddTo(app);
   std::string library_path, reference, report, names_arg;
-  app.add_option("--library", library_path, "A pose library file to add to the built-in one");
-  app.add_option("--reference", reference, "handy-poses.json: report the joint distances to it");
+  app.add_option("--library", library_path,
+                 "A pose library file to add to the built-in one");
+  app.add_option("--reference", reference,
+                 "handy-poses.json: report the joint distances to it");
   app.add_option("--report", report, "Write the table as JSON");
-  app.add_option("--poses", names_arg, "Comma-separated entries to check (default: the 24 letters)");
+  app.add_option("--poses", names_arg,
+                 "Comma-separated entries to check (default: the 24 letters)");
   return RunCommand(app, argc, argv, [&] {
     if (!report.empty()) CheckWritable(report);
     const PoseLibrary library = LoadPoseLibrary(library_path);
@@ -62,7 +66,8 @@ int RunLettersCheck(int argc, char** argv) {
     const std::vector<std::string> letters =
         names_arg.empty() ? StaticLetters() : SplitString(names_arg, ',');
     for (const std::string& name : letters)
-      if (!library.Has(name)) throw OptionError("--poses: the library has no entry '" + name + "'");
+      if (!library.Has(name))
+        throw OptionError("--poses: the library has no entry '" + name + "'");
     const std::vector<Image8> masks = FrontSilhouettes(rig, library, letters, 128);
 
     std::printf("%-4s %-7s %-22s %-34s %-13s %s\n", "name", "limits", "deepest contact",
@@ -83,16 +88,20 @@ int RunLettersCheck(int argc, char** argv) {
       const unsigned violations = NaturalOrderViolations(checker, entry.pose, &order);
       const bool missing_disengagement = violations && entry.disengagement.empty();
       if (!in_limits || deep || missing_disengagement) ++problems;
-      if (violations) order += entry.disengagement.empty() ? " (NO disengagement)" : " -> " + entry.disengagement;
+      if (violations)
+        order += entry.disengagement.empty() ? " (NO disengagement)"
+                                             : " -> " + entry.disengagement;
 
       std::string versus = "-";
       Json tracked_json = nullptr;
       if (const TrackedPose* t = FindTracked(tracked, "asl " + letters[i], rig.side)) {
         const IkResult cmp = CompareToTracked(rig, entry.pose, t->joints);
         char buf[48];
-        std::snprintf(buf, sizeof buf, "%.0f/%.0f mm", 1000 * cmp.mean_error_m, 1000 * cmp.max_error_m);
+        std::snprintf(buf, sizeof buf, "%.0f/%.0f mm", 1000 * cmp.mean_error_m,
+                      1000 * cmp.max_error_m);
         versus = buf;
-        tracked_json = {{"mean_mm", 1000 * cmp.mean_error_m}, {"max_mm", 1000 * cmp.max_error_m}};
+        tracked_json = {{"mean_mm", 1000 * cmp.mean_error_m},
+                        {"max_mm", 1000 * cmp.max_error_m}};
       }
       size_t alike = i;
       double best = -1;
@@ -102,20 +111,26 @@ int RunLettersCheck(int argc, char** argv) {
         if (iou > best) best = iou, alike = k;
       }
       char contact[64];
-      std::snprintf(contact, sizeof contact, "%.1f mm %s%s", 1000 * std::max(0.0, deepest.depth_m),
+      std::snprintf(contact, sizeof contact, "%.1f mm %s%s",
+                    1000 * std::max(0.0, deepest.depth_m),
                     deepest.depth_m > 0 ? FingerName(FingerOfJoint(deepest.joint_a)) : "",
                     deep ? " DEEP" : "");
       std::printf("%-4s %-7s %-22s %-34s %-13s %s %.2f\n", letters[i].c_str(),
                   in_limits ? "ok" : "OUTSIDE", contact, order.c_str(), versus.c_str(),
                   letters[alike].c_str(), best);
-      rows.push_back({{"name", letters[i]}, {"within_limits", in_limits},
-                      {"deepest_mm", 1000 * deepest.depth_m}, {"deep_collision", deep},
-                      {"natural_order", order}, {"disengagement", entry.disengagement},
-                      {"vs_tracked", tracked_json}, {"most_alike", letters[alike]},
+      rows.push_back({{"name", letters[i]},
+                      {"within_limits", in_limits},
+                      {"deepest_mm", 1000 * deepest.depth_m},
+                      {"deep_collision", deep},
+                      {"natural_order", order},
+                      {"disengagement", entry.disengagement},
+                      {"vs_tracked", tracked_json},
+                      {"most_alike", letters[alike]},
                       {"most_alike_iou", best}});
     }
     std::printf("%d problem%s\n", problems, problems == 1 ? "" : "s");
-    if (!report.empty()) WriteJsonFile(report, Json{{"letters", rows}, {"problems", problems}});
+    if (!report.empty())
+      WriteJsonFile(report, Json{{"letters", rows}, {"problems", problems}});
     return problems ? 1 : 0;
   });
 }

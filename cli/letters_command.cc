@@ -21,15 +21,18 @@ int RunConvert(int argc, char** argv) {
   CLI::App app("Convert tracked joint positions (handy.js JSON) to a pose library.",
                "sleight letters convert");
   std::string handy, out;
-  app.add_option("--handy", handy, "handy-poses.json (25 WebXR joint positions per pose)")->required();
+  app.add_option("--handy", handy, "handy-poses.json (25 WebXR joint positions per pose)")
+      ->required();
   app.add_option("--out", out, "The pose library to write")->required();
   return RunCommand(app, argc, argv, [&] {
     CheckWritable(out);
     const std::vector<TrackedPose> tracked = ReadHandyPoses(handy);
-    const HandRig right = LoadDefaultRig(Side::kRight), left = LoadDefaultRig(Side::kLeft);
+    const HandRig right = LoadDefaultRig(Side::kRight),
+                  left = LoadDefaultRig(Side::kLeft);
     std::vector<std::pair<std::string, PoseKind>> names;
     for (const std::string& l : StaticLetters()) names.push_back({l, PoseKind::kLetter});
-    for (const char* d : {"1", "2", "3", "4", "5"}) names.push_back({d, PoseKind::kDigit});
+    for (const char* d : {"1", "2", "3", "4", "5"})
+      names.push_back({d, PoseKind::kDigit});
     PoseLibrary library;
     for (const auto& [name, kind] : names) {
       const TrackedPose* r = FindTracked(tracked, "asl " + name, Side::kRight);
@@ -46,10 +49,11 @@ int RunConvert(int argc, char** argv) {
       for (const auto& [pose, rig] : {std::pair{r, &right}, std::pair{l, &left}}) {
         if (!pose) continue;
         const IkResult ik = SolveFingerAngles(*rig, pose->joints);
-        for (int d = 0; d < kNumFingerDofs; ++d) entry.pose.angles_deg[d] += ik.pose.angles_deg[d];
+        for (int d = 0; d < kNumFingerDofs; ++d)
+          entry.pose.angles_deg[d] += ik.pose.angles_deg[d];
         char buf[96];
-        std::snprintf(buf, sizeof buf, " %s mean %.1f mm, max %.1f mm;", SideName(rig->side),
-                      1000 * ik.mean_error_m, 1000 * ik.max_error_m);
+        std::snprintf(buf, sizeof buf, " %s mean %.1f mm, max %.1f mm;",
+                      SideName(rig->side), 1000 * ik.mean_error_m, 1000 * ik.max_error_m);
         notes += buf;
         ++count;
       }
@@ -66,9 +70,12 @@ int RunConvert(int argc, char** argv) {
 }  // namespace
 
 int RunLetters(int argc, char** argv) {
-  if (argc >= 2 && !std::strcmp(argv[1], "convert")) return RunConvert(argc - 1, argv + 1);
-  if (argc >= 2 && !std::strcmp(argv[1], "sheet")) return RunLettersSheet(argc - 1, argv + 1);
-  if (argc >= 2 && !std::strcmp(argv[1], "check")) return RunLettersCheck(argc - 1, argv + 1);
+  if (argc >= 2 && !std::strcmp(argv[1], "convert"))
+    return RunConvert(argc - 1, argv + 1);
+  if (argc >= 2 && !std::strcmp(argv[1], "sheet"))
+    return RunLettersSheet(argc - 1, argv + 1);
+  if (argc >= 2 && !std::strcmp(argv[1], "check"))
+    return RunLettersCheck(argc - 1, argv + 1);
   std::fprintf(stderr, "sleight letters: error: expected sheet, check or convert\n");
   return 2;
 }

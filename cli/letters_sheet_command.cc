@@ -13,8 +13,9 @@
 namespace sleight::cli {
 
 int RunLettersSheet(int argc, char** argv) {
-  CLI::App app("Every letter of the library rendered and labelled (the paper's figure 2).",
-               "sleight letters sheet");
+  CLI::App app(
+      "Every letter of the library rendered and labelled (the paper's figure 2).",
+      "sleight letters sheet");
   RigOptions rig_options;
   rig_options.AddTo(app);
   std::string out, views = "-40,0,40", library_path, names_arg;
@@ -22,11 +23,16 @@ int RunLettersSheet(int argc, char** argv) {
   options.tile_size = 128;
   app.add_option("--out", out, "The sheet image")->required();
   app.add_option("--views", views, "Camera yaw angles, degrees")->capture_default_str();
-  app.add_option("--pitch", options.pitch_deg, "Camera pitch, degrees")->capture_default_str();
-  app.add_option("--size", options.tile_size, "Tile size in pixels")->capture_default_str();
-  app.add_option("--library", library_path, "A pose library file to add to the built-in one");
-  app.add_option("--poses", names_arg, "Comma-separated entry names (default: the 24 letters)");
-  const FlagOfField flags{{"yaw_views_deg", "--views"}, {"pitch_deg", "--pitch"}, {"tile_size", "--size"}};
+  app.add_option("--pitch", options.pitch_deg, "Camera pitch, degrees")
+      ->capture_default_str();
+  app.add_option("--size", options.tile_size, "Tile size in pixels")
+      ->capture_default_str();
+  app.add_option("--library", library_path,
+                 "A pose library file to add to the built-in one");
+  app.add_option("--poses", names_arg,
+                 "Comma-separated entry names (default: the 24 letters)");
+  const FlagOfField flags{
+      {"yaw_views_deg", "--views"}, {"pitch_deg", "--pitch"}, {"tile_size", "--size"}};
   return RunCommand(app, argc, argv, flags, [&] {
     CheckWritable(out);
     options.yaw_views_deg = ParseNumberList(views, "--views");
@@ -47,6 +53,5 @@ int RunLettersSheet(int argc, char** argv) {
     return 0;
   });
 }
-
 
 }  // namespace sleight::cli

@@ -1,13 +1,13 @@
 // sleight synth: the per-user training database (synth itself, merge, sheet, export),
-// a made-up profile (profile) and synthetic fingerspelling videos of known truth (sequence).
+// a made-up profile (profile) and synthetic fingerspelling videos of known truth
+// (sequence).
 #include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <random>
-
 #include <memory>
+#include <random>
 
 #include "anim/animate.h"
 #include "cli/commands.h"
@@ -44,17 +44,22 @@ void ParseShard(const std::string& text, SynthOptions* options) {
 }
 
 int RunGenerate(int argc, char** argv) {
-  CLI::App app("Generate a training database for a user profile: letters x views x perturbations.",
-               "sleight synth");
+  CLI::App app(
+      "Generate a training database for a user profile: letters x views x perturbations.",
+      "sleight synth");
   std::string profile_dir, out, report, shard;
   DatabaseOptions database;
-  app.add_option("--profile", profile_dir, "The user profile folder (sleight fit)")->required();
+  app.add_option("--profile", profile_dir, "The user profile folder (sleight fit)")
+      ->required();
   app.add_option("--out", out, "The database folder")->required();
   database.AddTo(app);
-  app.add_option("--threads", database.synth.threads, "Render threads (0: one per core)")->capture_default_str();
-  app.add_option("--shard", shard, "Write part i of N (i/N); join the parts with sleight synth merge");
+  app.add_option("--threads", database.synth.threads, "Render threads (0: one per core)")
+      ->capture_default_str();
+  app.add_option("--shard", shard,
+                 "Write part i of N (i/N); join the parts with sleight synth merge");
   app.add_option("--report", report, "Write counts and speed as JSON");
-  app.add_option("--chunk-size", database.synth.chunk_size, "Samples per chunk file (the unit of resuming)")
+  app.add_option("--chunk-size", database.synth.chunk_size,
+                 "Samples per chunk file (the unit of resuming)")
       ->capture_default_str();
   FlagOfField flags = DatabaseOptions::Flags();
   flags.push_back({"shard_index", "--shard"});
@@ -70,24 +75,31 @@ int RunGenerate(int argc, char** argv) {
     // The total from the generator: this shard's samples, exactly.
     std::unique_ptr<Progress> bar;
     long last = 0;
-    const SynthReport r = GenerateDatabase(rig, profile, library, options, out, [&](long done, long total) {
-      if (!bar) bar = std::make_unique<Progress>("synth", total);
-      bar->Add(done - last);
-      last = done;
-    });
+    const SynthReport r =
+        GenerateDatabase(rig, profile, library, options, out, [&](long done, long total) {
+          if (!bar) bar = std::make_unique<Progress>("synth", total);
+          bar->Add(done - last);
+          last = done;
+        });
     if (bar) bar->Finish();
-    std::printf("%ld samples in %s (%ld rendered now, %d chunks kept from an earlier run), %.0f samples/s\n",
-                r.samples, out.c_str(), r.rendered, r.chunks_kept, r.samples_per_s);
+    std::printf(
+        "%ld samples in %s (%ld rendered now, %d chunks kept from an earlier run), %.0f "
+        "samples/s\n",
+        r.samples, out.c_str(), r.rendered, r.chunks_kept, r.samples_per_s);
     if (!report.empty())
-      WriteJsonFile(report, Json{{"samples", r.samples}, {"rendered", r.rendered},
-                                 {"chunks_written", r.chunks_written}, {"chunks_kept", r.chunks_kept},
-                                 {"seconds", r.seconds}, {"samples_per_s", r.samples_per_s}});
+      WriteJsonFile(report, Json{{"samples", r.samples},
+                                 {"rendered", r.rendered},
+                                 {"chunks_written", r.chunks_written},
+                                 {"chunks_kept", r.chunks_kept},
+                                 {"seconds", r.seconds},
+                                 {"samples_per_s", r.samples_per_s}});
     return 0;
   });
 }
 
 int RunMerge(int argc, char** argv) {
-  CLI::App app("Join shard folders (sleight synth --shard i/N) into one database.", "sleight synth merge");
+  CLI::App app("Join shard folders (sleight synth --shard i/N) into one database.",
+               "sleight synth merge");
   std::vector<std::string> parts;
   std::string out;
   app.add_option("parts", parts, "The shard folders")->required();
@@ -108,10 +120,13 @@ int RunSynthSheet(int argc, char** argv) {
   app.add_option("db", db, "The database folder")->required();
   app.add_option("--out", out, "The sheet image")->required();
   app.add_option("--per-letter", per_letter, "Samples per letter")->capture_default_str();
-  app.add_option("--seed", seed, "Which random samples")->capture_default_str()->check(SeedCheck());
+  app.add_option("--seed", seed, "Which random samples")
+      ->capture_default_str()
+      ->check(SeedCheck());
   return RunCommand(app, argc, argv, [&] {
     CheckWritable(out);
-    if (per_letter < 1 || per_letter > 64) throw OptionError("--per-letter: must be 1..64");
+    if (per_letter < 1 || per_letter > 64)
+      throw OptionError("--per-letter: must be 1..64");
     const DatabaseReader reader(db);
     WriteImage(out, DatabaseSheet(reader, per_letter, seed, db));
     return 0;
@@ -180,12 +195,18 @@ int RunSequence(int argc, char** argv) {
   app.add_option("--noise", options.noise_sigma, "Camera noise sigma, grey levels")
       ->capture_default_str();
   app.add_option("--seed", options.seed, "Seed of every random choice")
-      ->capture_default_str()->check(SeedCheck());
-  const FlagOfField flags{{"hold_frames", "--hold"},         {"transition_frames", "--transition"},
-                          {"lead_frames", "--lead"},         {"width", "--size"},
-                          {"height", "--size"},              {"yaw_range_deg", "--yaw-range"},
-                          {"roll_range_deg", "--roll-range"}, {"translation_px", "--drift"},
-                          {"distance_m", "--distance"},      {"noise_sigma", "--noise"},
+      ->capture_default_str()
+      ->check(SeedCheck());
+  const FlagOfField flags{{"hold_frames", "--hold"},
+                          {"transition_frames", "--transition"},
+                          {"lead_frames", "--lead"},
+                          {"width", "--size"},
+                          {"height", "--size"},
+                          {"yaw_range_deg", "--yaw-range"},
+                          {"roll_range_deg", "--roll-range"},
+                          {"translation_px", "--drift"},
+                          {"distance_m", "--distance"},
+                          {"noise_sigma", "--noise"},
                           {"perturbation_scale", "--perturbation"}};
   return RunCommand(app, argc, argv, flags, [&] {
     ParseSize(size, &options);
@@ -235,51 +256,71 @@ int RunSequence(int argc, char** argv) {
 }
 
 int RunSynthExport(int argc, char** argv) {
-  CLI::App app("Export a database as a dataset other tools read: PNG images and one JSON per sample (folder), "
-               "COCO keypoint JSON (coco) or WebDataset tar shards (wds), with each sample's named parameters, "
-               "camera matrix and 21 keypoints.",
-               "sleight synth export");
+  CLI::App app(
+      "Export a database as a dataset other tools read: PNG images and one JSON per "
+      "sample (folder), "
+      "COCO keypoint JSON (coco) or WebDataset tar shards (wds), with each sample's "
+      "named parameters, "
+      "camera matrix and 21 keypoints.",
+      "sleight synth export");
   std::string db, out, format = "folder", profile_dir;
   DatasetExportOptions options;
   app.add_option("db", db, "The database folder")->required();
-  app.add_option("--out", out, "The dataset folder to write (must not exist)")->required();
+  app.add_option("--out", out, "The dataset folder to write (must not exist)")
+      ->required();
   app.add_option("--format", format, "folder, coco or wds")->capture_default_str();
-  app.add_flag("--rgb", options.rgb, "Colour images too, rendered again with the profile's texture (needs --profile)");
-  app.add_flag("--depth", options.depth, "Depth images too (16-bit PNG, 0.1 mm a unit, 0 off the hand)");
-  app.add_flag("--labels", options.labels, "Part-label images too (0 off the hand, models/joints.h)");
-  app.add_option("--profile", profile_dir, "The profile the database was rendered with (for --rgb)");
-  app.add_option("--threads", options.threads, "Render threads (0: one per core)")->capture_default_str();
+  app.add_flag(
+      "--rgb", options.rgb,
+      "Colour images too, rendered again with the profile's texture (needs --profile)");
+  app.add_flag("--depth", options.depth,
+               "Depth images too (16-bit PNG, 0.1 mm a unit, 0 off the hand)");
+  app.add_flag("--labels", options.labels,
+               "Part-label images too (0 off the hand, models/joints.h)");
+  app.add_option("--profile", profile_dir,
+                 "The profile the database was rendered with (for --rgb)");
+  app.add_option("--threads", options.threads, "Render threads (0: one per core)")
+      ->capture_default_str();
   return RunCommand(app, argc, argv, [&] {
     options.format = ParseDatasetFormat(format);
     options.Check();
-    const UserProfile profile = profile_dir.empty() ? UserProfile{} : UserProfile::Read(profile_dir);
+    const UserProfile profile =
+        profile_dir.empty() ? UserProfile{} : UserProfile::Read(profile_dir);
     const HandRig rig = LoadDefaultRig(DatabaseHand(db));
     std::unique_ptr<Progress> bar;
     long last = 0;
     const DatasetExportSummary summary =
-        ExportDataset(rig, db, profile_dir.empty() ? nullptr : &profile.texture, options, out, [&](long done, long total) {
-          if (!bar) bar = std::make_unique<Progress>("export", total);
-          bar->Add(done - last);
-          last = done;
-        });
+        ExportDataset(rig, db, profile_dir.empty() ? nullptr : &profile.texture, options,
+                      out, [&](long done, long total) {
+                        if (!bar) bar = std::make_unique<Progress>("export", total);
+                        bar->Add(done - last);
+                        last = done;
+                      });
     if (bar) bar->Finish();
-    std::printf("%ld samples of %s as a %s dataset in %s (%d of %d parts kept from an earlier run), %.0f samples/s\n",
-                summary.samples, db.c_str(), DatasetFormatName(options.format), out.c_str(), summary.parts_kept,
-                summary.parts, summary.samples_per_s);
+    std::printf(
+        "%ld samples of %s as a %s dataset in %s (%d of %d parts kept from an earlier "
+        "run), %.0f samples/s\n",
+        summary.samples, db.c_str(), DatasetFormatName(options.format), out.c_str(),
+        summary.parts_kept, summary.parts, summary.samples_per_s);
     return 0;
   });
 }
 
 int RunSynthProfile(int argc, char** argv) {
-  CLI::App app("Write a made-up user profile (a random skin texture on the rig's shape), for trying the "
-               "pipeline without a photo.", "sleight synth profile");
+  CLI::App app(
+      "Write a made-up user profile (a random skin texture on the rig's shape), for "
+      "trying the "
+      "pipeline without a photo.",
+      "sleight synth profile");
   std::string out, hand = "right";
   unsigned seed = 1;
   app.add_option("--out", out, "The profile folder")->required();
-  app.add_option("--seed", seed, "Seed of the texture")->capture_default_str()->check(SeedCheck());
+  app.add_option("--seed", seed, "Seed of the texture")
+      ->capture_default_str()
+      ->check(SeedCheck());
   app.add_option("--hand", hand, "left or right")->capture_default_str();
   return RunCommand(app, argc, argv, [&] {
-    if (hand != "left" && hand != "right") throw OptionError("--hand: expected left or right, got '" + hand + "'");
+    if (hand != "left" && hand != "right")
+      throw OptionError("--hand: expected left or right, got '" + hand + "'");
     SyntheticProfile(hand == "left" ? Side::kLeft : Side::kRight, seed).Write(out);
     std::printf("synth profile: wrote %s\n", out.c_str());
     return 0;
@@ -289,11 +330,15 @@ int RunSynthProfile(int argc, char** argv) {
 }  // namespace
 
 int RunSynth(int argc, char** argv) {
-  if (argc >= 2 && !std::strcmp(argv[1], "profile")) return RunSynthProfile(argc - 1, argv + 1);
+  if (argc >= 2 && !std::strcmp(argv[1], "profile"))
+    return RunSynthProfile(argc - 1, argv + 1);
   if (argc >= 2 && !std::strcmp(argv[1], "merge")) return RunMerge(argc - 1, argv + 1);
-  if (argc >= 2 && !std::strcmp(argv[1], "sheet")) return RunSynthSheet(argc - 1, argv + 1);
-  if (argc >= 2 && !std::strcmp(argv[1], "export")) return RunSynthExport(argc - 1, argv + 1);
-  if (argc >= 2 && !std::strcmp(argv[1], "sequence")) return RunSequence(argc - 1, argv + 1);
+  if (argc >= 2 && !std::strcmp(argv[1], "sheet"))
+    return RunSynthSheet(argc - 1, argv + 1);
+  if (argc >= 2 && !std::strcmp(argv[1], "export"))
+    return RunSynthExport(argc - 1, argv + 1);
+  if (argc >= 2 && !std::strcmp(argv[1], "sequence"))
+    return RunSequence(argc - 1, argv + 1);
   return RunGenerate(argc, argv);
 }
 

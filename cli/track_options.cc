@@ -19,31 +19,53 @@ TrainOptions ModelOptions::Paper() {
 void ModelOptions::AddTo(CLI::App& app) {
   ClassifierOptions& c = train.classifier;
   FeatureOptions& f = train.features;
-  app.add_flag("--paper", paper, "The paper's configuration: grey rings only, the VQPCA tree (section 4, 5)");
-  app.add_option("--features", channels, "Feature channels, e.g. grey+silhouette+orientation");
-  app.add_option("--orientation-weight", f.orientation_weight, "Weight of the orientation values")->capture_default_str();
-  app.add_option("--detail-scale", f.detail_scale, "Detail channel: local mean's sigma / circum-radius")->capture_default_str();
-  app.add_option("--grid-size", f.grid_size, "Grid channel: cells per side")->capture_default_str();
-  app.add_option("--grid-weight", f.grid_weight, "Grid channel: weight")->capture_default_str();
+  app.add_flag(
+      "--paper", paper,
+      "The paper's configuration: grey rings only, the VQPCA tree (section 4, 5)");
+  app.add_option("--features", channels,
+                 "Feature channels, e.g. grey+silhouette+orientation");
+  app.add_option("--orientation-weight", f.orientation_weight,
+                 "Weight of the orientation values")
+      ->capture_default_str();
+  app.add_option("--detail-scale", f.detail_scale,
+                 "Detail channel: local mean's sigma / circum-radius")
+      ->capture_default_str();
+  app.add_option("--grid-size", f.grid_size, "Grid channel: cells per side")
+      ->capture_default_str();
+  app.add_option("--grid-weight", f.grid_weight, "Grid channel: weight")
+      ->capture_default_str();
   app.add_option("--method", method,
                  "Classifier: tree (VQPCA), nearest (exact) or hnsw (approximate, for "
                  "large databases)")
       ->capture_default_str();
-  app.add_option("--hnsw-links", c.hnsw_links, "hnsw: links per node")->capture_default_str();
-  app.add_option("--hnsw-build-candidates", c.hnsw_build_candidates, "hnsw: candidate list while building")
+  app.add_option("--hnsw-links", c.hnsw_links, "hnsw: links per node")
+      ->capture_default_str();
+  app.add_option("--hnsw-build-candidates", c.hnsw_build_candidates,
+                 "hnsw: candidate list while building")
       ->capture_default_str();
   app.add_option("--hnsw-search-candidates", c.hnsw_search_candidates,
                  "hnsw: candidate list while searching (more: slower, closer to exact)")
       ->capture_default_str();
-  app.add_option("--project", c.project_dims, "Global PCA to this many dimensions first (0: none)")->capture_default_str();
-  app.add_option("--subspace-dims", c.subspace_dims, "Dimensions of each tree node's PCA")->capture_default_str();
-  app.add_option("--residual-threshold", c.residual_threshold, "Stop splitting below this residual")->capture_default_str();
-  app.add_option("--soft-threshold", c.soft_threshold, "Softened tree: both children below this (0: hard)")->capture_default_str();
-  app.add_flag("--centre-subspaces", c.centre_subspaces, "Centre each node's subspace on its members");
-  app.add_option("--search-leaves", c.search_leaves, "Leaves visited per query")->capture_default_str();
-  app.add_option("--neighbours", c.neighbours, "k of the nearest-neighbour vote")->capture_default_str();
+  app.add_option("--project", c.project_dims,
+                 "Global PCA to this many dimensions first (0: none)")
+      ->capture_default_str();
+  app.add_option("--subspace-dims", c.subspace_dims, "Dimensions of each tree node's PCA")
+      ->capture_default_str();
+  app.add_option("--residual-threshold", c.residual_threshold,
+                 "Stop splitting below this residual")
+      ->capture_default_str();
+  app.add_option("--soft-threshold", c.soft_threshold,
+                 "Softened tree: both children below this (0: hard)")
+      ->capture_default_str();
+  app.add_flag("--centre-subspaces", c.centre_subspaces,
+               "Centre each node's subspace on its members");
+  app.add_option("--search-leaves", c.search_leaves, "Leaves visited per query")
+      ->capture_default_str();
+  app.add_option("--neighbours", c.neighbours, "k of the nearest-neighbour vote")
+      ->capture_default_str();
   app.add_option("--familiar-factor", train.familiar_factor,
-                 "Unfamiliar beyond this multiple of the database's 95th-percentile match distance")
+                 "Unfamiliar beyond this multiple of the database's 95th-percentile "
+                 "match distance")
       ->capture_default_str();
 }
 
@@ -69,31 +91,60 @@ TrainOptions ModelOptions::Resolve() const {
 
 void DatabaseOptions::AddTo(CLI::App& app) {
   SynthOptions& o = synth;
-  app.add_option("--per-view", o.per_view, "Perturbations per letter and view")->capture_default_str();
-  app.add_option("--views", o.views, "Yaw angles over +- --yaw-range")->capture_default_str();
-  app.add_option("--yaw-range", o.yaw_range_deg, "Degrees either side of the front")->capture_default_str();
-  app.add_option("--pitches", pitches, "Comma-separated camera pitches (a yaw x pitch grid)")->capture_default_str();
+  app.add_option("--per-view", o.per_view, "Perturbations per letter and view")
+      ->capture_default_str();
+  app.add_option("--views", o.views, "Yaw angles over +- --yaw-range")
+      ->capture_default_str();
+  app.add_option("--yaw-range", o.yaw_range_deg, "Degrees either side of the front")
+      ->capture_default_str();
+  app.add_option("--pitches", pitches,
+                 "Comma-separated camera pitches (a yaw x pitch grid)")
+      ->capture_default_str();
   app.add_option("--letters", letters,
-                 "Comma-separated library entries, or a named set: letters (the default, the 24 letters) or motion");
-  app.add_option("--library", library_path, "A pose library file to add to the built-in one");
+                 "Comma-separated library entries, or a named set: letters (the default, "
+                 "the 24 letters) or motion");
+  app.add_option("--library", library_path,
+                 "A pose library file to add to the built-in one");
   app.add_option("--size", o.size, "Image width and height")->capture_default_str();
-  app.add_option("--seed", o.seed, "Seed of every random choice")->capture_default_str()->check(SeedCheck());
-  app.add_flag("--back", o.back_views, "Every view also from behind (yaw + 180): the back of the hand");
+  app.add_option("--seed", o.seed, "Seed of every random choice")
+      ->capture_default_str()
+      ->check(SeedCheck());
+  app.add_flag("--back", o.back_views,
+               "Every view also from behind (yaw + 180): the back of the hand");
   app.add_flag("--segment", o.segment,
-               "Segmentation in the loop: colour over random backgrounds, masks by the profile's skin model");
+               "Segmentation in the loop: colour over random backgrounds, masks by the "
+               "profile's skin model");
   PerturbationOptions& p = o.perturbation;
-  app.add_option("--group-sigma", p.group_sigma_deg, "Flexion shared by fingers that curl alike, degrees")->capture_default_str();
-  app.add_option("--joint-sigma", p.joint_sigma_deg, "Independent flexion per joint, degrees")->capture_default_str();
-  app.add_option("--spread-sigma", p.spread_sigma_deg, "Abduction shared by all fingers, degrees")->capture_default_str();
-  app.add_option("--thumb-sigma", p.thumb_sigma_deg, "Per thumb DoF, degrees")->capture_default_str();
-  app.add_option("--shape-sigma", p.shape_sigma, "Per shape multiplier, relative")->capture_default_str();
-  app.add_option("--light-angle", p.light_angle_deg, "Light direction jitter, degrees")->capture_default_str();
-  app.add_option("--skin-jitter", p.skin_jitter, "Skin tone jitter per channel, relative")->capture_default_str();
-  app.add_option("--noise", p.noise_sigma_max, "Camera noise up to this sigma, grey levels")->capture_default_str();
-  app.add_option("--defocus", p.defocus_sigma_max, "Defocus blur up to this sigma, pixels")->capture_default_str();
-  app.add_option("--motion-blur", p.motion_blur_max_px, "Motion blur up to this length, pixels")->capture_default_str();
-  app.add_option("--roll", p.roll_deg, "In-plane rotation within +- degrees")->capture_default_str();
-  app.add_option("--scale-jitter", p.scale_jitter, "Camera distance jitter, relative")->capture_default_str();
+  app.add_option("--group-sigma", p.group_sigma_deg,
+                 "Flexion shared by fingers that curl alike, degrees")
+      ->capture_default_str();
+  app.add_option("--joint-sigma", p.joint_sigma_deg,
+                 "Independent flexion per joint, degrees")
+      ->capture_default_str();
+  app.add_option("--spread-sigma", p.spread_sigma_deg,
+                 "Abduction shared by all fingers, degrees")
+      ->capture_default_str();
+  app.add_option("--thumb-sigma", p.thumb_sigma_deg, "Per thumb DoF, degrees")
+      ->capture_default_str();
+  app.add_option("--shape-sigma", p.shape_sigma, "Per shape multiplier, relative")
+      ->capture_default_str();
+  app.add_option("--light-angle", p.light_angle_deg, "Light direction jitter, degrees")
+      ->capture_default_str();
+  app.add_option("--skin-jitter", p.skin_jitter, "Skin tone jitter per channel, relative")
+      ->capture_default_str();
+  app.add_option("--noise", p.noise_sigma_max,
+                 "Camera noise up to this sigma, grey levels")
+      ->capture_default_str();
+  app.add_option("--defocus", p.defocus_sigma_max,
+                 "Defocus blur up to this sigma, pixels")
+      ->capture_default_str();
+  app.add_option("--motion-blur", p.motion_blur_max_px,
+                 "Motion blur up to this length, pixels")
+      ->capture_default_str();
+  app.add_option("--roll", p.roll_deg, "In-plane rotation within +- degrees")
+      ->capture_default_str();
+  app.add_option("--scale-jitter", p.scale_jitter, "Camera distance jitter, relative")
+      ->capture_default_str();
 }
 
 SynthOptions DatabaseOptions::Resolve() const {
@@ -114,36 +165,44 @@ PoseLibrary DatabaseOptions::Library() const {
   PoseLibrary library = LoadPoseLibrary(library_path);
   if (!letters.empty())
     for (const std::string& l : ConfigurationSet(letters))
-      if (!library.Has(l)) throw OptionError("--letters: the pose library has no entry '" + l + "'");
+      if (!library.Has(l))
+        throw OptionError("--letters: the pose library has no entry '" + l + "'");
   return library;
 }
 
 void AddHandChoiceOptions(CLI::App& app, TrackerOptions* options) {
-  app.add_flag("!--no-faces", options->erase_faces,
-               "Do not look for faces (OpenCV's cascade) to keep their skin out of the hand");
-  app.add_option("--face-interval", options->face_interval, "Look for faces every this many frames")
+  app.add_flag(
+      "!--no-faces", options->erase_faces,
+      "Do not look for faces (OpenCV's cascade) to keep their skin out of the hand");
+  app.add_option("--face-interval", options->face_interval,
+                 "Look for faces every this many frames")
       ->capture_default_str();
-  app.add_option("--candidates", options->candidates,
-                 "Skin regions per frame that may be the hand (1: the largest, as before)")
+  app.add_option(
+         "--candidates", options->candidates,
+         "Skin regions per frame that may be the hand (1: the largest, as before)")
       ->capture_default_str();
   // Palm or back, decided by refinement from both sides (track/refine.h).
   app.add_flag("!--no-side", options->refine.decide_side,
-               "With refinement: do not refine each frame also turned to show its other side (palm "
+               "With refinement: do not refine each frame also turned to show its other "
+               "side (palm "
                "or back) and keep the better silhouette (half the refinement's time)");
-  app.add_option("--side-margin", options->refine.side_margin,
-                 "The turned side is kept where its silhouette cost is lower by more than this")
+  app.add_option(
+         "--side-margin", options->refine.side_margin,
+         "The turned side is kept where its silhouette cost is lower by more than this")
       ->capture_default_str();
   app.add_option("--side-window", options->refine.side_window,
                  "Frames the two sides' cost difference is averaged over")
       ->capture_default_str();
   app.add_option("--shading-weight", options->refine.shading_weight,
-                 "The side decision also weighs how much better the frame's luminance correlates with "
+                 "The side decision also weighs how much better the frame's luminance "
+                 "correlates with "
                  "the hand rendered on one side than the other (0: the silhouette alone)")
       ->capture_default_str();
 }
 
 const FlagOfField& DemoFlags() {
-  static const FlagOfField flags{{"per_view", "--per-view"}, {"frame", "--frame"}, {"letters", "--letters"}};
+  static const FlagOfField flags{
+      {"per_view", "--per-view"}, {"frame", "--frame"}, {"letters", "--letters"}};
   return flags;
 }
 

@@ -32,7 +32,9 @@ struct ModelOptions {
 struct DatabaseOptions {
   SynthOptions synth;
   std::string pitches = "0", letters, library_path;
-  explicit DatabaseOptions(int per_view = SynthOptions{}.per_view) { synth.per_view = per_view; }
+  explicit DatabaseOptions(int per_view = SynthOptions{}.per_view) {
+    synth.per_view = per_view;
+  }
   void AddTo(CLI::App& app);
   // The options after --pitches and --letters are parsed and checked
   // (OptionError naming the flag).

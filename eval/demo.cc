@@ -32,7 +32,8 @@ namespace fs = std::filesystem;
 namespace {
 
 // One line to options.log, printf-style.
-void Say(const DemoOptions& o, const char* format, ...) __attribute__((format(printf, 2, 3)));
+void Say(const DemoOptions& o, const char* format, ...)
+    __attribute__((format(printf, 2, 3)));
 void Say(const DemoOptions& o, const char* format, ...) {
   if (!o.log) return;
   va_list args, copy;
@@ -51,69 +52,85 @@ void Say(const DemoOptions& o, const char* format, ...) {
 std::string Figure7Html(const LabelComparison& c) {
   std::string pre = "<pre>";
   for (size_t at = 0; at < c.desired.size(); at += 100)
-    pre += "desired  " + c.desired.substr(at, 100) + "\nraw      " + c.raw.substr(at, 100) + "\nfiltered " +
-           c.filtered.substr(at, 100) + "\n\n";
+    pre += "desired  " + c.desired.substr(at, 100) + "\nraw      " +
+           c.raw.substr(at, 100) + "\nfiltered " + c.filtered.substr(at, 100) + "\n\n";
   return pre + "</pre>";
 }
 
 // Frame `index` of `video` as the image `path`; OptionError naming the
 // field if the video is shorter.
-std::string ExtractVideoFrame(const std::string& video, int index, const std::string& path) {
+std::string ExtractVideoFrame(const std::string& video, int index,
+                              const std::string& path) {
   VideoReader reader(video);
   Image8 rgb;
   for (int i = 0; i <= index; ++i)
-    if (!reader.Read(&rgb)) throw OptionError("frame", video + " has only " + std::to_string(i) + " frames");
+    if (!reader.Read(&rgb))
+      throw OptionError("frame", video + " has only " + std::to_string(i) + " frames");
   WriteImage(path, rgb);
   return path;
 }
 
 // A spelled word with known truth, rendered with a seed the database never
 // saw, as dir/input.mp4 (and its labels and truth).
-std::string RenderTestVideo(const HandRig& rig, const UserProfile& profile, const CollisionChecker& checker,
-                            const SequenceOptions& sequence, const fs::path& dir, const DemoOptions& o,
-                            std::vector<std::string>* desired, std::vector<HandPose>* truth) {
-  const std::vector<SequenceFrame> frames = PlanSequence(PoseLibrary::Builtin(), checker, sequence);
+std::string RenderTestVideo(const HandRig& rig, const UserProfile& profile,
+                            const CollisionChecker& checker,
+                            const SequenceOptions& sequence, const fs::path& dir,
+                            const DemoOptions& o, std::vector<std::string>* desired,
+                            std::vector<HandPose>* truth) {
+  const std::vector<SequenceFrame> frames =
+      PlanSequence(PoseLibrary::Builtin(), checker, sequence);
   const std::string video = (dir / "input.mp4").string();
   FrameSink sink(video, sequence.fps, VideoUse::kTrack);
-  RenderSequence(rig, profile, frames, sequence, [&](int, const Image8& rgb) { sink.Write(rgb); });
+  RenderSequence(rig, profile, frames, sequence,
+                 [&](int, const Image8& rgb) { sink.Write(rgb); });
   sink.Finish();
-  for (const SequenceFrame& f : frames) desired->push_back(f.label), truth->push_back(f.pose);
+  for (const SequenceFrame& f : frames)
+    desired->push_back(f.label), truth->push_back(f.pose);
   WriteFileAtomically((dir / "input-labels.txt").string(), SequenceLabelsText(frames));
-  WriteSequenceTruth((dir / "input-truth.json").string(), MakeSequenceTruth(sequence, profile, frames));
-  Say(o, "sequence: '%s', %zu frames; wrote %s (and input-labels.txt, input-truth.json)", sequence.word.c_str(),
-      frames.size(), video.c_str());
+  WriteSequenceTruth((dir / "input-truth.json").string(),
+                     MakeSequenceTruth(sequence, profile, frames));
+  Say(o, "sequence: '%s', %zu frames; wrote %s (and input-labels.txt, input-truth.json)",
+      sequence.word.c_str(), frames.size(), video.c_str());
   return video;
 }
 
 // Train, make or take the video, track, animate, report.
-void TrackAndReport(const HandRig& rig, const FitProfileResult& fitted, const fs::path& dir,
-                    const std::string& user_video, const SequenceOptions& sequence, const std::string& photo_label,
+void TrackAndReport(const HandRig& rig, const FitProfileResult& fitted,
+                    const fs::path& dir, const std::string& user_video,
+                    const SequenceOptions& sequence, const std::string& photo_label,
                     const DemoOptions& o, DemoSummary* summary) {
   const UserProfile& profile = fitted.profile;
   const std::string model_path = (dir / "model.bin").string();
   const TrackModel model = TrainFromDatabase(rig, (dir / "db").string(), TrainOptions{});
   model.Write(model_path);
-  Say(o, "train: %s; wrote %s", model.classifier.summary().ToString().c_str(), model_path.c_str());
+  Say(o, "train: %s; wrote %s", model.classifier.summary().ToString().c_str(),
+      model_path.c_str());
 
   const CollisionChecker checker(rig, profile.shape);
   std::string video = user_video;
   std::vector<std::string> desired;
   std::vector<HandPose> truth;
-  if (video.empty()) video = RenderTestVideo(rig, profile, checker, sequence, dir, o, &desired, &truth);
+  if (video.empty())
+    video = RenderTestVideo(rig, profile, checker, sequence, dir, o, &desired, &truth);
   TrackerOptions tracker_options = o.tracker;
   tracker_options.refine.enabled = !user_video.empty() && o.refine_video;
-  if (!profile.texture.empty()) tracker_options.refine.appearance.texture = std::make_shared<Image8>(profile.texture);
-  const Tracker tracker(model, PoseLibrary::Builtin(), checker, profile.skin, tracker_options);
+  if (!profile.texture.empty())
+    tracker_options.refine.appearance.texture = std::make_shared<Image8>(profile.texture);
+  const Tracker tracker(model, PoseLibrary::Builtin(), checker, profile.skin,
+                        tracker_options);
   double observe_seconds = 0;
   RefineSummary refined;
   Track track = TrackVideoFile(tracker, video, nullptr, &observe_seconds, &refined);
-  track.provenance = {{"video", video}, {"profile", (dir / "profile").string()}, {"model", model_path},
+  track.provenance = {{"video", video},
+                      {"profile", (dir / "profile").string()},
+                      {"model", model_path},
                       {"hand", SideName(profile.hand)}};
   const std::string track_path = (dir / "track.json").string();
   WriteTrack(track_path, track);
   const double fps = track.frames.size() / std::max(1e-9, observe_seconds);
-  Say(o, "track: %zu frames, hand in %d, familiar %d, %.0f frames/s; wrote %s", track.frames.size(),
-      track.frames_with_hand(), track.familiar_frames(), fps, track_path.c_str());
+  Say(o, "track: %zu frames, hand in %d, familiar %d, %.0f frames/s; wrote %s",
+      track.frames.size(), track.frames_with_hand(), track.familiar_frames(), fps,
+      track_path.c_str());
   if (tracker_options.refine.enabled) {
     summary->refine = refined.OneLine();
     Say(o, "refine: %s", summary->refine.c_str());
@@ -135,39 +152,46 @@ void TrackAndReport(const HandRig& rig, const FitProfileResult& fitted, const fs
   animation.stills = 6;
   animation.progress_label = "";
   const TrackAnimationSummary animated = AnimateTrack(rig, profile, track, animation);
-  WriteImage((dir / "side-by-side.png").string(), ComposeContactSheet(animated.stills, 2, "input | tracked hand"));
+  WriteImage((dir / "side-by-side.png").string(),
+             ComposeContactSheet(animated.stills, 2, "input | tracked hand"));
   WriteImage((dir / "regions.png").string(), RegionSheet(video, tracker, track, 12));
   Say(o, "animate: wrote %s and side-by-side.png", animation.out.c_str());
 
   std::vector<ReportSection> sections;
-  std::string table = "<table><tr><th>frames</th><td>" + std::to_string(track.frames.size()) +
-                      "</td></tr><tr><th>hand found</th><td>" + std::to_string(track.frames_with_hand()) +
-                      "</td></tr><tr><th>familiar</th><td>" + std::to_string(track.familiar_frames()) +
-                      "</td></tr><tr><th>tracking speed</th><td>" + FormatNumber(std::round(fps)) +
-                      " frames/s (one core, decoding excluded)</td></tr>";
+  std::string table =
+      "<table><tr><th>frames</th><td>" + std::to_string(track.frames.size()) +
+      "</td></tr><tr><th>hand found</th><td>" + std::to_string(track.frames_with_hand()) +
+      "</td></tr><tr><th>familiar</th><td>" + std::to_string(track.familiar_frames()) +
+      "</td></tr><tr><th>tracking speed</th><td>" + FormatNumber(std::round(fps)) +
+      " frames/s (one core, decoding excluded)</td></tr>";
   if (!desired.empty()) {
     const LabelComparison c = CompareLabels(track, desired);
     const PoseComparison p = ComparePoses(track, truth);
-    table += "<tr><th>letter accuracy</th><td>" + FormatNumber(std::round(c.accuracy() * 1000) / 1000) + " (" +
+    table += "<tr><th>letter accuracy</th><td>" +
+             FormatNumber(std::round(c.accuracy() * 1000) / 1000) + " (" +
              std::to_string(c.correct) + " of " + std::to_string(c.labelled) +
              " frames given a letter)</td></tr><tr><th>joint-angle RMS</th><td>" +
-             FormatNumber(std::round(p.joint_rms_deg * 100) / 100) + " degrees over all frames</td></tr>";
+             FormatNumber(std::round(p.joint_rms_deg * 100) / 100) +
+             " degrees over all frames</td></tr>";
     Say(o, "accuracy %.3f; joint angles RMS %.2f degrees", c.accuracy(), p.joint_rms_deg);
     summary->truth = true;
     summary->accuracy = c.accuracy();
     summary->joint_rms_deg = p.joint_rms_deg;
-    WriteImage((dir / "joint-error.png").string(),
-               PlotSeries(p.frame_joint_rms_deg, "joint-angle RMS error per frame", "degrees",
-                          "frame (" + FormatNumber(std::round(track.fps)) + " fps)"));
+    WriteImage(
+        (dir / "joint-error.png").string(),
+        PlotSeries(p.frame_joint_rms_deg, "joint-angle RMS error per frame", "degrees",
+                   "frame (" + FormatNumber(std::round(track.fps)) + " fps)"));
     sections.push_back({"Letters (the paper's figure 7)", Figure7Html(c)});
     sections.push_back({"Joint-angle error over time", "<img src=\"joint-error.png\">"});
   }
   sections.insert(sections.begin(), {"Summary", table + "</table>"});
-  sections.push_back({"Tracked motion", "<video src=\"side-by-side.mp4\" controls loop></video>"
-                                        "<img src=\"side-by-side.png\">"});
+  sections.push_back({"Tracked motion",
+                      "<video src=\"side-by-side.mp4\" controls loop></video>"
+                      "<img src=\"side-by-side.png\">"});
   sections.push_back({"Hand regions found", "<img src=\"regions.png\">"});
   sections.push_back({"Fit of the user's hand (" + EscapeHtml(photo_label) + ")",
-                      "<p>" + EscapeHtml(fitted.fit.summary.OneLine()) + "</p><img src=\"profile/overlay.png\">"});
+                      "<p>" + EscapeHtml(fitted.fit.summary.OneLine()) +
+                          "</p><img src=\"profile/overlay.png\">"});
   sections.push_back({"Training database", "<img src=\"db-sheet.png\">"});
   summary->report_path = (dir / "report.html").string();
   WriteHtmlReport(summary->report_path, "Sleight demo", sections);
@@ -179,22 +203,27 @@ void TrackAndReport(const HandRig& rig, const FitProfileResult& fitted, const fs
 void WriteSheets(const HandRig& rig, const fs::path& dir, const DemoOptions& o) {
   const std::string out_dir = dir.string();
   std::vector<NamedPose> poses;
-  for (const std::string& name : BasicPoseNames()) poses.push_back({name, BasicPose(name)});
+  for (const std::string& name : BasicPoseNames())
+    poses.push_back({name, BasicPose(name)});
   PoseSheetOptions options;
   options.threads = o.threads;
   options.yaw_views_deg = {-40, -20, 0, 20, 40};
   for (Side side : {Side::kRight, Side::kLeft}) {
     const HandRig side_rig = LoadDefaultRig(side);
-    const std::string path = (fs::path(out_dir) / (std::string("sheet-") + SideName(side) + ".png")).string();
-    WriteImage(path, RenderPoseSheet(side_rig, poses, options, std::string(SideName(side)) + " hand"));
+    const std::string path =
+        (fs::path(out_dir) / (std::string("sheet-") + SideName(side) + ".png")).string();
+    WriteImage(path, RenderPoseSheet(side_rig, poses, options,
+                                     std::string(SideName(side)) + " hand"));
     Say(o, "wrote %s", path.c_str());
   }
   std::vector<NamedPose> letters;
-  for (const std::string& name : StaticLetters()) letters.push_back({name, PoseLibrary::Builtin().Get(name).pose});
+  for (const std::string& name : StaticLetters())
+    letters.push_back({name, PoseLibrary::Builtin().Get(name).pose});
   PoseSheetOptions letter_options;
   letter_options.threads = o.threads;
   const std::string letters_path = (fs::path(out_dir) / "letters.png").string();
-  WriteImage(letters_path, RenderPoseSheet(rig, letters, letter_options, "fingerspelling letters"));
+  WriteImage(letters_path,
+             RenderPoseSheet(rig, letters, letter_options, "fingerspelling letters"));
   Say(o, "wrote %s", letters_path.c_str());
   Renderer renderer(rig);
   RenderRequest request;
@@ -231,7 +260,8 @@ SynthOptions DemoSynth(const DemoOptions& o) {
   if (!o.video.empty()) synth.perturbation.roll_deg = 90;
   synth.back_views = o.back_views;
   for (const std::string& l : synth.letters)
-    if (!PoseLibrary::Builtin().Has(l)) throw OptionError("letters", "the pose library has no entry '" + l + "'");
+    if (!PoseLibrary::Builtin().Has(l))
+      throw OptionError("letters", "the pose library has no entry '" + l + "'");
   return synth;
 }
 
@@ -246,13 +276,15 @@ void DemoOptions::Check() const {
 
 std::string DemoSummary::OneLine() const {
   char line[512];
-  std::snprintf(line, sizeof line, "demo: %ld frames, hand in %ld, familiar %ld%s; wrote %s", frames,
-                frames_with_hand, familiar_frames,
-                truth ? ("; accuracy " + FormatNumber(std::round(accuracy * 1000) / 1000) + ", joint angles RMS " +
-                         FormatNumber(std::round(joint_rms_deg * 100) / 100) + " degrees")
-                            .c_str()
-                      : "",
-                report_path.c_str());
+  std::snprintf(
+      line, sizeof line, "demo: %ld frames, hand in %ld, familiar %ld%s; wrote %s",
+      frames, frames_with_hand, familiar_frames,
+      truth ? ("; accuracy " + FormatNumber(std::round(accuracy * 1000) / 1000) +
+               ", joint angles RMS " +
+               FormatNumber(std::round(joint_rms_deg * 100) / 100) + " degrees")
+                  .c_str()
+            : "",
+      report_path.c_str());
   return line;
 }
 
@@ -272,8 +304,9 @@ DemoSummary RunDemoPipeline(const DemoOptions& o) {
   const fs::path dir(o.out_dir);
   if (o.sheets) WriteSheets(rig, dir, o);
   // A photo of a made-up hand, fitted into a profile.
-  const SyntheticPhoto photo = MakeSyntheticPhoto(rig, PoseLibrary::Builtin().Get("5").pose, PhotoCamera{},
-                                                  SyntheticPhotoOptions{}, o.seed);
+  const SyntheticPhoto photo =
+      MakeSyntheticPhoto(rig, PoseLibrary::Builtin().Get("5").pose, PhotoCamera{},
+                         SyntheticPhotoOptions{}, o.seed);
   std::string user_photo = o.photo;
   if (user_photo.empty() && !o.video.empty())
     user_photo = ExtractVideoFrame(o.video, o.frame, (dir / "photo.png").string());
@@ -287,8 +320,9 @@ DemoSummary RunDemoPipeline(const DemoOptions& o) {
   fit_options.library = &PoseLibrary::Builtin();
   // The user's own photo may show either hand: fit both, keep the better.
   const HandRig left = LoadDefaultRig(Side::kLeft);
-  const FitProfileResult fitted = user_photo.empty() ? FitProfileFromPhoto(photo_path, fit_options)
-                                                     : FitProfileEitherHand(photo_path, rig, left, fit_options);
+  const FitProfileResult fitted =
+      user_photo.empty() ? FitProfileFromPhoto(photo_path, fit_options)
+                         : FitProfileEitherHand(photo_path, rig, left, fit_options);
   const HandRig& user_rig = fitted.profile.hand == Side::kLeft ? left : rig;
   const std::string profile_dir = (dir / "profile").string();
   fitted.profile.Write(profile_dir);
@@ -299,21 +333,24 @@ DemoSummary RunDemoPipeline(const DemoOptions& o) {
   summary.fit = fitted.fit.summary.OneLine();
   Say(o, "fit %s: %s", photo_path.c_str(), summary.fit.c_str());
   if (user_photo.empty())
-    Say(o, "  true scale %.3f, fitted %.3f; wrote %s (profile.json, texture.png, overlay.png)", photo.shape.scale,
-        fitted.profile.shape.scale, profile_dir.c_str());
+    Say(o,
+        "  true scale %.3f, fitted %.3f; wrote %s (profile.json, texture.png, "
+        "overlay.png)",
+        photo.shape.scale, fitted.profile.shape.scale, profile_dir.c_str());
 
   // A small training database for that profile, and a look at it.
   const std::string db = (dir / "db").string();
   fs::remove_all(db, ec);  // the demo's own folder: made anew each run
-  const SynthReport report = GenerateDatabase(user_rig, fitted.profile, PoseLibrary::Builtin(), synth, db);
+  const SynthReport report =
+      GenerateDatabase(user_rig, fitted.profile, PoseLibrary::Builtin(), synth, db);
   const std::string db_sheet = (dir / "db-sheet.png").string();
   WriteImage(db_sheet, DatabaseSheet(DatabaseReader(db), 6, o.seed, "training samples"));
   summary.database_samples = report.samples;
-  Say(o, "synth: %ld samples in %s, %.0f samples/s; wrote %s", report.samples, db.c_str(), report.samples_per_s,
-      db_sheet.c_str());
+  Say(o, "synth: %ld samples in %s, %.0f samples/s; wrote %s", report.samples, db.c_str(),
+      report.samples_per_s, db_sheet.c_str());
   Say(o, "hand: %s", SideName(fitted.profile.hand));
-  TrackAndReport(user_rig, fitted, dir, o.video, sequence, user_photo.empty() ? "a rendered photo" : user_photo, o,
-                 &summary);
+  TrackAndReport(user_rig, fitted, dir, o.video, sequence,
+                 user_photo.empty() ? "a rendered photo" : user_photo, o, &summary);
   return summary;
 }
 

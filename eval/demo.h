@@ -17,12 +17,13 @@ namespace sleight {
 
 struct DemoOptions {
   std::string out_dir = "demo-out";
-  int threads = 0;  // render threads (0: one per core)
+  int threads = 0;    // render threads (0: one per core)
   unsigned seed = 1;  // the made-up hand's and the database's; the word's is seed + 1000
   std::string photo, video, word = "today";
   int frame = 0;  // with a video and no photo: the frame the profile is fitted to
   int per_view = 8;
-  std::string letters;  // the database's configurations, comma-separated; "" for the default
+  std::string
+      letters;  // the database's configurations, comma-separated; "" for the default
   bool back_views = false;  // the database also from behind (SynthOptions::back_views)
   bool sheets = true;       // the renderer's contact sheets too
   // On the user's video, each frame's pose refined against its silhouette
@@ -53,7 +54,8 @@ struct DemoSummary {
   std::string refine;    // the refinement's one line ("" if not refined)
   bool truth = false;    // the rendered word: the two figures below are set
   double accuracy = 0, joint_rms_deg = 0;
-  // "demo: N frames, hand in H, familiar F[; accuracy A, joint angles RMS R degrees]; wrote REPORT".
+  // "demo: N frames, hand in H, familiar F[; accuracy A, joint angles RMS R degrees];
+  // wrote REPORT".
   std::string OneLine() const;
 };
 

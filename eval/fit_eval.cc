@@ -12,19 +12,26 @@ namespace sleight {
 void FitEvalOptions::Check() const {
   if (data.empty()) throw OptionError("data", "the folder with index.csv is required");
   if (limit < 0) throw OptionError("limit", "must be >= 0");
-  if (fit.rig == nullptr || fit.library == nullptr) throw OptionError("fit: the rig and the pose library are required");
+  if (fit.rig == nullptr || fit.library == nullptr)
+    throw OptionError("fit: the rig and the pose library are required");
 }
 
 std::string FitEvalSummary::OneLine() const {
   char line[256];
-  std::snprintf(line, sizeof line, "%zu photos of class %s: median IoU %.3f, worst %.3f, best %.3f, %.2f s per photo",
-                ious.size(), label.c_str(), median_iou, worst_iou, best_iou, seconds_per_photo);
+  std::snprintf(
+      line, sizeof line,
+      "%zu photos of class %s: median IoU %.3f, worst %.3f, best %.3f, %.2f s per photo",
+      ious.size(), label.c_str(), median_iou, worst_iou, best_iou, seconds_per_photo);
   return line;
 }
 
 Json FitEvalSummary::ToJson() const {
-  return Json{{"class", label}, {"photos", int(ious.size())}, {"median_iou", median_iou},
-              {"worst_iou", worst_iou}, {"seconds_per_photo", seconds_per_photo}, {"results", results}};
+  return Json{{"class", label},
+              {"photos", int(ious.size())},
+              {"median_iou", median_iou},
+              {"worst_iou", worst_iou},
+              {"seconds_per_photo", seconds_per_photo},
+              {"results", results}};
 }
 
 FitEvalSummary EvaluateFit(const FitEvalOptions& o) {
@@ -32,7 +39,8 @@ FitEvalSummary EvaluateFit(const FitEvalOptions& o) {
   std::vector<PhotoIndexRow> rows;
   for (const PhotoIndexRow& row : ReadPhotoIndex(o.data))
     if (row.label == o.label) rows.push_back(row);
-  if (rows.empty()) throw OptionError("label", "no photos of class '" + o.label + "' in " + o.data);
+  if (rows.empty())
+    throw OptionError("label", "no photos of class '" + o.label + "' in " + o.data);
   if (o.limit > 0 && int(rows.size()) > o.limit) rows.resize(o.limit);
   FitEvalSummary s;
   s.label = o.label;

@@ -21,10 +21,12 @@ struct FitEvalOptions {
 
 struct FitEvalSummary {
   std::string label;
-  std::vector<double> ious;  // per photo, in order; 0 for a photo that could not be fitted
+  std::vector<double>
+      ious;  // per photo, in order; 0 for a photo that could not be fitted
   double median_iou = 0, worst_iou = 0, best_iou = 0;
   double seconds_per_photo = 0;  // of the fits
-  Json results = Json::array();  // per photo: path, person, lighting, iou, seconds, evaluations (or error)
+  Json results = Json::array();  // per photo: path, person, lighting, iou, seconds,
+                                 // evaluations (or error)
   // "N photos of class L: median IoU M, worst W, best B, S s per photo".
   std::string OneLine() const;
   Json ToJson() const;  // the report file

@@ -9,8 +9,8 @@
 #include <filesystem>
 #include <functional>
 #include <map>
-#include <optional>
 #include <opencv2/imgproc.hpp>
+#include <optional>
 #include <set>
 
 #include "eval/photo_index.h"
@@ -33,7 +33,7 @@ namespace {
 
 struct Photo {
   PhotoIndexRow row;
-  int label = -1;  // index into the 24 letters
+  int label = -1;              // index into the 24 letters
   std::vector<float> feature;  // empty: no hand found
 };
 
@@ -45,8 +45,8 @@ struct Fold {
 // The photo's hand mask: segmented, or read from `cache` if an earlier run
 // left it there (segmentation is most of an evaluation's time). Empty (all
 // zero) if no hand was found.
-Image8 PhotoMask(const Photo& photo, const Image8& rgb, const std::string& data, const std::string& cache,
-                 const SegmentationOptions& segmentation) {
+Image8 PhotoMask(const Photo& photo, const Image8& rgb, const std::string& data,
+                 const std::string& cache, const SegmentationOptions& segmentation) {
   auto segment = [&] {
     const Segmentation s = SegmentSkin(rgb, {}, segmentation);
     return s.mask.empty() ? Image8(rgb.width, rgb.height, 1) : s.mask;
@@ -54,14 +54,17 @@ Image8 PhotoMask(const Photo& photo, const Image8& rgb, const std::string& data,
   if (cache.empty()) return segment();
   // The photo's path in the folder, escaped into one file name.
   std::string name;
-  for (char c : fs::relative(photo.row.path, data).string()) name += c == '%' ? "%25" : c == '/' ? "%2F" : std::string(1, c);
+  for (char c : fs::relative(photo.row.path, data).string())
+    name += c == '%' ? "%25" : c == '/' ? "%2F" : std::string(1, c);
   // Masks made with another GrabCut size are other masks.
-  if (segmentation.grabcut_hand_side_px > 0) name += ".gc" + std::to_string(segmentation.grabcut_hand_side_px);
+  if (segmentation.grabcut_hand_side_px > 0)
+    name += ".gc" + std::to_string(segmentation.grabcut_hand_side_px);
   const std::string path = (fs::path(cache) / (name + ".mask.png")).string();
   std::error_code ec;
   if (fs::exists(path, ec)) {
     Image8 mask = ReadImage8(path, 1);
-    if (mask.width != rgb.width || mask.height != rgb.height) throw FileError(path, "a cached mask of another size");
+    if (mask.width != rgb.width || mask.height != rgb.height)
+      throw FileError(path, "a cached mask of another size");
     return mask;
   }
   Image8 mask = segment();
@@ -69,20 +72,23 @@ Image8 PhotoMask(const Photo& photo, const Image8& rgb, const std::string& data,
   return mask;
 }
 
-HandRegion PhotoRegion(const Photo& photo, const std::string& data, const std::string& cache,
+HandRegion PhotoRegion(const Photo& photo, const std::string& data,
+                       const std::string& cache,
                        const SegmentationOptions& segmentation) {
   const Image8 rgb = ReadImage8(photo.row.path, 3);
   return RegionFromMask(GreyOf(rgb), PhotoMask(photo, rgb, data, cache, segmentation));
 }
 
 // Features of every photo, on all cores.
-void ComputeFeatures(std::vector<Photo>* photos, const FeatureOptions& features, int threads,
-                     const std::string& data, const std::string& cache, const SegmentationOptions& segmentation) {
+void ComputeFeatures(std::vector<Photo>* photos, const FeatureOptions& features,
+                     int threads, const std::string& data, const std::string& cache,
+                     const SegmentationOptions& segmentation) {
   Progress bar("features", long(photos->size()));
   ParallelFor(photos->size(), threads, [&](size_t i) {
     Photo& p = (*photos)[i];
     const HandRegion region = PhotoRegion(p, data, cache, segmentation);
-    if (region.area_px > 0) p.feature = InvariantFeature(region.grey, region.mask, features);
+    if (region.area_px > 0)
+      p.feature = InvariantFeature(region.grey, region.mask, features);
     bar.Add();
   });
   bar.Finish();
@@ -122,15 +128,18 @@ std::vector<Fold> LightingFolds(const std::vector<Photo>& photos, Json* skipped)
     for (const Photo& p : photos)
       if (p.row.person == person) lightings.insert(p.row.lighting);
     if (lightings.size() < 2) {
-      const std::string why = "one lighting condition ('" + *lightings.begin() + "'): nothing to train on";
-      std::fprintf(stderr, "eval letters lighting: skipping %s: %s\n", person.c_str(), why.c_str());
+      const std::string why =
+          "one lighting condition ('" + *lightings.begin() + "'): nothing to train on";
+      std::fprintf(stderr, "eval letters lighting: skipping %s: %s\n", person.c_str(),
+                   why.c_str());
       skipped->push_back({{"person", person}, {"why", why}});
       continue;
     }
     for (const std::string& light : lightings) {
       Fold fold{person + " without " + light, {}, {}};
       for (size_t i = 0; i < photos.size(); ++i)
-        if (photos[i].row.person == person) (photos[i].row.lighting == light ? fold.test : fold.train).push_back(int(i));
+        if (photos[i].row.person == person)
+          (photos[i].row.lighting == light ? fold.test : fold.train).push_back(int(i));
       out.push_back(fold);
     }
   }
@@ -142,43 +151,52 @@ std::vector<Fold> CrossPersonFolds(const std::vector<Photo>& photos) {
   std::vector<Fold> out;
   for (const std::string& person : People(photos)) {
     Fold fold{"test " + person, {}, {}};
-    for (size_t i = 0; i < photos.size(); ++i) (photos[i].row.person == person ? fold.test : fold.train).push_back(int(i));
+    for (size_t i = 0; i < photos.size(); ++i)
+      (photos[i].row.person == person ? fold.test : fold.train).push_back(int(i));
     out.push_back(fold);
   }
   return out;
 }
 
-Classifier TrainOn(const std::vector<Photo>& photos, const std::vector<int>& indices, const ClassifierOptions& options) {
+Classifier TrainOn(const std::vector<Photo>& photos, const std::vector<int>& indices,
+                   const ClassifierOptions& options) {
   std::vector<int> used;
   for (int i : indices)
     if (!photos[i].feature.empty()) used.push_back(i);
   if (used.empty())
-    throw OptionError("protocol", "a fold has no training photo with a hand (a person with one lighting condition?)");
+    throw OptionError("protocol",
+                      "a fold has no training photo with a hand (a person with one "
+                      "lighting condition?)");
   FeatureMatrix x(long(used.size()), long(photos[used[0]].feature.size()));
   std::vector<int> labels;
   for (size_t r = 0; r < used.size(); ++r) {
-    std::memcpy(x.row(long(r)).data(), photos[used[r]].feature.data(), sizeof(float) * x.cols());
+    std::memcpy(x.row(long(r)).data(), photos[used[r]].feature.data(),
+                sizeof(float) * x.cols());
     labels.push_back(photos[used[r]].label);
   }
   return Classifier::Train(x, labels, options);
 }
 
 struct Tally {
-  ConfusionMatrix all;                 // every trial (a photo tested with --repeats R counts R times)
-  std::map<int, double> right, trials;  // per tested photo: trials it was right in, of how many
+  ConfusionMatrix all;  // every trial (a photo tested with --repeats R counts R times)
+  std::map<int, double> right,
+      trials;  // per tested photo: trials it was right in, of how many
   std::set<int> no_hand;
   Json folds = Json::array();
   // Per photo, the fraction of its trials that were right (of `person`'s, or everyone's).
-  std::vector<double> Scores(const std::vector<Photo>& photos, const std::string& person = "") const {
+  std::vector<double> Scores(const std::vector<Photo>& photos,
+                             const std::string& person = "") const {
     std::vector<double> out;
     for (const auto& [i, n] : trials)
-      if (person.empty() || photos[i].row.person == person) out.push_back(right.at(i) / n);
+      if (person.empty() || photos[i].row.person == person)
+        out.push_back(right.at(i) / n);
     return out;
   }
 };
 
-void Score(const std::vector<Photo>& photos, const std::vector<int>& test, const std::function<int(const Photo&)>& predict,
-           const std::string& fold_name, Tally* tally) {
+void Score(const std::vector<Photo>& photos, const std::vector<int>& test,
+           const std::function<int(const Photo&)>& predict, const std::string& fold_name,
+           Tally* tally) {
   long correct = 0;
   for (int i : test) {
     const Photo& p = photos[i];
@@ -189,8 +207,10 @@ void Score(const std::vector<Photo>& photos, const std::vector<int>& test, const
     tally->trials[i] += 1;
     correct += predicted == p.label;
   }
-  tally->folds.push_back({{"fold", fold_name}, {"tested", test.size()},
-                          {"accuracy", test.empty() ? 0.0 : double(correct) / test.size()}});
+  tally->folds.push_back(
+      {{"fold", fold_name},
+       {"tested", test.size()},
+       {"accuracy", test.empty() ? 0.0 : double(correct) / test.size()}});
 }
 
 // A hand as the feature sees it: the grey image inside its mask, the mask's
@@ -204,7 +224,8 @@ Image8 MaskedTile(const Image8& grey, const Image8& mask, int size) {
   if (box.area() > 0) {
     const int side = int(std::max(box.width, box.height) * 1.08) + 1;
     cv::Mat square = cv::Mat::zeros(side, side, CV_8UC1);
-    masked(box).copyTo(square(cv::Rect((side - box.width) / 2, (side - box.height) / 2, box.width, box.height)));
+    masked(box).copyTo(square(cv::Rect((side - box.width) / 2, (side - box.height) / 2,
+                                       box.width, box.height)));
     cv::resize(square, tile, tile.size(), 0, 0, cv::INTER_AREA);
   }
   return ToImage(tile);
@@ -214,22 +235,29 @@ Image8 MaskedTile(const Image8& grey, const Image8& mask, int size) {
 // nearest each (what the classifier matched), captioned with the answer.
 struct PairsSheet {
   int per_letter = 2;  // photos per letter and person
-  void AddPerson(const std::vector<Photo>& photos, const std::vector<int>& test, const TrackModel& model,
-                 const std::string& db, const std::string& data, const std::string& cache,
-                 const SegmentationOptions& segmentation, int letters) {
+  void AddPerson(const std::vector<Photo>& photos, const std::vector<int>& test,
+                 const TrackModel& model, const std::string& db, const std::string& data,
+                 const std::string& cache, const SegmentationOptions& segmentation,
+                 int letters) {
     std::map<int, std::vector<int>> shown;  // letter -> photos
     for (int i : test)
-      if (!photos[i].feature.empty() && int(shown[photos[i].label].size()) < per_letter) shown[photos[i].label].push_back(i);
+      if (!photos[i].feature.empty() && int(shown[photos[i].label].size()) < per_letter)
+        shown[photos[i].label].push_back(i);
     std::map<int, Prediction> matches;  // photo -> its match
-    std::map<long, Sample> nearest;     // model sample -> the database sample, in one pass below
+    std::map<long, Sample>
+        nearest;  // model sample -> the database sample, in one pass below
     for (const auto& [letter, list] : shown)
-      for (int i : list) nearest.emplace((matches[i] = model.classifier.Predict(photos[i].feature)).sample, Sample{});
+      for (int i : list)
+        nearest.emplace((matches[i] = model.classifier.Predict(photos[i].feature)).sample,
+                        Sample{});
     // The model's samples are the database's with a hand in their mask, in
     // order (training leaves the empty ones out), then the enrolled photos.
     long rendered = 0;
     if (!db.empty())
       DatabaseReader(db).ForEach([&](long, const Sample& s) {
-        if (!std::any_of(s.mask.pixels.begin(), s.mask.pixels.end(), [](uint8_t m) { return m != 0; })) return;
+        if (!std::any_of(s.mask.pixels.begin(), s.mask.pixels.end(),
+                         [](uint8_t m) { return m != 0; }))
+          return;
         const auto it = nearest.find(rendered++);
         if (it != nearest.end()) it->second = s;
       });
@@ -245,9 +273,11 @@ struct PairsSheet {
         const HandRegion region = PhotoRegion(p, data, cache, segmentation);
         const Prediction& match = matches.at(shown[l][k]);
         const std::string& answer = model.labels[match.label];
-        person_tiles.push_back({MaskedTile(region.grey, region.mask, kTile), p.row.person + " " + p.row.label});
+        person_tiles.push_back({MaskedTile(region.grey, region.mask, kTile),
+                                p.row.person + " " + p.row.label});
         const char* verdict = answer == p.row.label ? "=" : "->";
-        const std::string& label = match.sample >= 0 ? model.labels[model.samples[match.sample].label] : answer;
+        const std::string& label =
+            match.sample >= 0 ? model.labels[model.samples[match.sample].label] : answer;
         char caption[64];
         if (match.sample < 0 || match.sample >= rendered) {
           std::snprintf(caption, sizeof caption, "%s %s photo", verdict, label.c_str());
@@ -255,7 +285,8 @@ struct PairsSheet {
           continue;
         }
         const Sample& s = nearest.at(match.sample);
-        std::snprintf(caption, sizeof caption, "%s %s %+.0f", verdict, label.c_str(), s.params.view_yaw_deg);
+        std::snprintf(caption, sizeof caption, "%s %s %+.0f", verdict, label.c_str(),
+                      s.params.view_yaw_deg);
         person_tiles.push_back({MaskedTile(s.grey, s.mask, kTile), caption});
       }
     tiles_by_person.push_back(std::move(person_tiles));
@@ -276,14 +307,18 @@ struct PairsSheet {
 
 // sim2real and enrolled, for one person: a profile from one of their
 // open-hand photos (written to work_dir/profile-PERSON).
-UserProfile FitPersonProfile(const std::vector<PhotoIndexRow>& rows, const std::string& person, const HandRig& rig,
+UserProfile FitPersonProfile(const std::vector<PhotoIndexRow>& rows,
+                             const std::string& person, const HandRig& rig,
                              const std::string& work_dir) {
   const PhotoIndexRow* open = nullptr;
   for (const PhotoIndexRow& r : rows)
-    if (r.person == person && r.label == "5" && (open == nullptr || r.lighting == "dif")) {
+    if (r.person == person && r.label == "5" &&
+        (open == nullptr || r.lighting == "dif")) {
       if (open == nullptr || open->lighting != "dif") open = &r;
     }
-  if (open == nullptr) throw OptionError("protocol", "person '" + person + "' has no class 5 photo to fit a profile to");
+  if (open == nullptr)
+    throw OptionError("protocol",
+                      "person '" + person + "' has no class 5 photo to fit a profile to");
   FitProfileOptions fit;
   fit.rig = &rig;
   fit.library = &PoseLibrary::Builtin();
@@ -297,10 +332,12 @@ UserProfile FitPersonProfile(const std::vector<PhotoIndexRow>& rows, const std::
 // its silhouette from the library's letter, with the person's shape
 // (FitConfiguration), on all cores. Draws the fits, photo by photo, into
 // `sheet_path`.
-PoseLibrary FitLetters(const HandRig& rig, const PoseLibrary& library, const HandShape& shape,
-                       const std::vector<Photo>& photos, const std::vector<int>& enrolled, const std::string& data,
-                       const std::string& cache, const SegmentationOptions& segmentation, int threads,
-                       const std::string& person, const std::string& sheet_path) {
+PoseLibrary FitLetters(const HandRig& rig, const PoseLibrary& library,
+                       const HandShape& shape, const std::vector<Photo>& photos,
+                       const std::vector<int>& enrolled, const std::string& data,
+                       const std::string& cache, const SegmentationOptions& segmentation,
+                       int threads, const std::string& person,
+                       const std::string& sheet_path) {
   std::vector<FitResult> fits(enrolled.size());
   std::vector<SheetTile> tiles(enrolled.size());
   Progress bar("fit letters " + person, long(enrolled.size()));
@@ -310,7 +347,8 @@ PoseLibrary FitLetters(const HandRig& rig, const PoseLibrary& library, const Han
     const Image8 mask = PhotoMask(p, rgb, data, cache, segmentation);
     fits[k] = FitConfiguration(rig, mask, shape, library.Get(p.row.label).pose);
     char caption[64];
-    std::snprintf(caption, sizeof caption, "%s IoU %.2f", p.row.label.c_str(), fits[k].summary.photo_iou);
+    std::snprintf(caption, sizeof caption, "%s IoU %.2f", p.row.label.c_str(),
+                  fits[k].summary.photo_iou);
     const Image8 overlay = DrawFitOverlay(rgb, fits[k].fitted_mask, mask);
     cv::Mat small;
     cv::resize(View(overlay), small, cv::Size(160, 160), 0, 0, cv::INTER_AREA);
@@ -328,15 +366,19 @@ PoseLibrary FitLetters(const HandRig& rig, const PoseLibrary& library, const Han
     own.Set(entry);
     iou += fits[k].summary.photo_iou;
   }
-  std::fprintf(stderr, "%s: %zu letters fitted, mean IoU %.3f\n", person.c_str(), enrolled.size(),
-               enrolled.empty() ? 0.0 : iou / enrolled.size());
-  if (!sheet_path.empty()) WriteImage(sheet_path, ComposeContactSheet(tiles, 8, person + ": letters fitted to the enrolment photos"));
+  std::fprintf(stderr, "%s: %zu letters fitted, mean IoU %.3f\n", person.c_str(),
+               enrolled.size(), enrolled.empty() ? 0.0 : iou / enrolled.size());
+  if (!sheet_path.empty())
+    WriteImage(sheet_path,
+               ComposeContactSheet(tiles, 8,
+                                   person + ": letters fitted to the enrolment photos"));
   return own;
 }
 
 // A database of the profile's hand over the library's letters, in work_dir/db-PERSON.
-std::string RenderPersonDatabase(const HandRig& rig, const UserProfile& profile, const PoseLibrary& library,
-                                 const SynthOptions& synth, const std::string& work_dir, const std::string& person) {
+std::string RenderPersonDatabase(const HandRig& rig, const UserProfile& profile,
+                                 const PoseLibrary& library, const SynthOptions& synth,
+                                 const std::string& work_dir, const std::string& person) {
   const std::string db = (fs::path(work_dir) / ("db-" + person)).string();
   Progress bar("synth " + person, synth.total_samples());
   long last = 0;
@@ -350,12 +392,16 @@ std::string RenderPersonDatabase(const HandRig& rig, const UserProfile& profile,
 
 // The model of one person: their rendered database (if `db` is given) and
 // their enrolled photos with `augment.variants` variants of each.
-TrackModel PersonModel(const HandRig& rig, const std::string& db, const std::vector<Photo>& photos,
-                       const std::vector<int>& enrolled, const std::string& data, const std::string& cache,
-                       const SegmentationOptions& segmentation, const AugmentOptions& augment,
-                       const TrainOptions& train, const std::string& person) {
+TrackModel PersonModel(const HandRig& rig, const std::string& db,
+                       const std::vector<Photo>& photos, const std::vector<int>& enrolled,
+                       const std::string& data, const std::string& cache,
+                       const SegmentationOptions& segmentation,
+                       const AugmentOptions& augment, const TrainOptions& train,
+                       const std::string& person) {
   ModelBuilder builder(train);
-  Json provenance{{"person", person}, {"enrolled_photos", enrolled.size()}, {"variants_per_photo", augment.variants}};
+  Json provenance{{"person", person},
+                  {"enrolled_photos", enrolled.size()},
+                  {"variants_per_photo", augment.variants}};
   if (!db.empty()) {
     Progress bar("train " + person, DatabaseReader(db).manifest().samples);
     long last = 0;
@@ -374,7 +420,8 @@ TrackModel PersonModel(const HandRig& rig, const std::string& db, const std::vec
     builder.Add(region.grey, region.mask, record);
     AugmentOptions each = augment;
     each.seed = SplitMix64(augment.seed + k);
-    for (const GreyAndMask& v : AugmentHand(region.grey, region.mask, each)) builder.Add(v.grey, v.mask, record);
+    for (const GreyAndMask& v : AugmentHand(region.grey, region.mask, each))
+      builder.Add(v.grey, v.mask, record);
   }
   return builder.Finish(provenance);
 }
@@ -382,7 +429,8 @@ TrackModel PersonModel(const HandRig& rig, const std::string& db, const std::vec
 // Repetitions in order: as numbers where both are.
 bool RepBefore(const std::string& a, const std::string& b) {
   char *end_a = nullptr, *end_b = nullptr;
-  const long x = std::strtol(a.c_str(), &end_a, 10), y = std::strtol(b.c_str(), &end_b, 10);
+  const long x = std::strtol(a.c_str(), &end_a, 10),
+             y = std::strtol(b.c_str(), &end_b, 10);
   if (!a.empty() && !b.empty() && *end_a == '\0' && *end_b == '\0') return x < y;
   return a < b;
 }
@@ -391,14 +439,16 @@ bool RepBefore(const std::string& a, const std::string& b) {
 // condition (`lighting`, or the person's first if they lack it) enrols; a
 // letter with no photo in it enrols its first photo in another (noted).
 // Every other photo of theirs is tested.
-Fold EnrolmentOf(const std::vector<Photo>& photos, const std::string& person, const std::string& lighting) {
+Fold EnrolmentOf(const std::vector<Photo>& photos, const std::string& person,
+                 const std::string& lighting) {
   std::set<std::string> lightings;
   for (const Photo& p : photos)
     if (p.row.person == person) lightings.insert(p.row.lighting);
   const std::string used = lightings.count(lighting) ? lighting : *lightings.begin();
   // Per letter the photo to enrol: in `used` first, then by lighting and repetition.
   auto before = [&](const Photo& a, const Photo& b) {
-    if ((a.row.lighting == used) != (b.row.lighting == used)) return a.row.lighting == used;
+    if ((a.row.lighting == used) != (b.row.lighting == used))
+      return a.row.lighting == used;
     if (a.row.lighting != b.row.lighting) return a.row.lighting < b.row.lighting;
     return RepBefore(a.row.rep, b.row.rep);
   };
@@ -415,11 +465,14 @@ Fold EnrolmentOf(const std::vector<Photo>& photos, const std::string& person, co
     fold.train.push_back(i);
     enrolled.insert(i);
     if (photos[i].row.lighting != used)
-      std::fprintf(stderr, "eval letters enrolled: %s has no '%s' photo of %s; enrolling %s\n", person.c_str(),
-                   used.c_str(), photos[i].row.label.c_str(), photos[i].row.path.c_str());
+      std::fprintf(stderr,
+                   "eval letters enrolled: %s has no '%s' photo of %s; enrolling %s\n",
+                   person.c_str(), used.c_str(), photos[i].row.label.c_str(),
+                   photos[i].row.path.c_str());
   }
   for (size_t i = 0; i < photos.size(); ++i)
-    if (photos[i].row.person == person && !enrolled.count(int(i))) fold.test.push_back(int(i));
+    if (photos[i].row.person == person && !enrolled.count(int(i)))
+      fold.test.push_back(int(i));
   return fold;
 }
 
@@ -436,22 +489,28 @@ std::vector<Photo> StaticLetterPhotos(const std::vector<PhotoIndexRow>& rows) {
 
 // The folds of the protocols trained on photos alone (person-cv, lighting,
 // cross-person): from the index, before any photo is segmented.
-std::vector<Fold> PhotoFolds(const LetterEvalOptions& o, const std::vector<Photo>& photos, Json* skipped) {
-  std::vector<Fold> folds = o.protocol == LetterProtocol::kPersonCv ? PersonFolds(photos, 5)
-                            : o.protocol == LetterProtocol::kLighting ? LightingFolds(photos, skipped)
-                                                       : CrossPersonFolds(photos);
+std::vector<Fold> PhotoFolds(const LetterEvalOptions& o, const std::vector<Photo>& photos,
+                             Json* skipped) {
+  std::vector<Fold> folds =
+      o.protocol == LetterProtocol::kPersonCv   ? PersonFolds(photos, 5)
+      : o.protocol == LetterProtocol::kLighting ? LightingFolds(photos, skipped)
+                                                : CrossPersonFolds(photos);
   if (o.protocol == LetterProtocol::kLighting && folds.empty())
-    throw OptionError("protocol lighting: no person in " + o.data + " has two lighting conditions");
+    throw OptionError("protocol lighting: no person in " + o.data +
+                      " has two lighting conditions");
   return folds;
 }
 
 // person-cv, lighting, cross-person: a classifier per fold.
-void ScorePhotoFolds(const std::vector<Photo>& photos, const std::vector<Fold>& folds, const TrainOptions& train,
-                     Tally* tally) {
+void ScorePhotoFolds(const std::vector<Photo>& photos, const std::vector<Fold>& folds,
+                     const TrainOptions& train, Tally* tally) {
   Progress bar("folds", long(folds.size()));
   for (const Fold& fold : folds) {
     const Classifier classifier = TrainOn(photos, fold.train, train.classifier);
-    Score(photos, fold.test, [&](const Photo& p) { return classifier.Predict(p.feature).label; }, fold.name, tally);
+    Score(
+        photos, fold.test,
+        [&](const Photo& p) { return classifier.Predict(p.feature).label; }, fold.name,
+        tally);
     bar.Add();
   }
   bar.Finish();
@@ -468,7 +527,8 @@ struct RemovedFolder {
 
 // sim2real, enrolled: per person a profile, database(s) and model, made in
 // the work folder; each of the person's test photos scored on each model.
-void ScoreRenderedFolds(const LetterEvalOptions& o, const std::vector<PhotoIndexRow>& rows,
+void ScoreRenderedFolds(const LetterEvalOptions& o,
+                        const std::vector<PhotoIndexRow>& rows,
                         const std::vector<Photo>& photos, int nthreads, Tally* tally) {
   const HandRig& rig = *o.rig;
   const PoseLibrary& library = o.library ? *o.library : PoseLibrary::Builtin();
@@ -479,7 +539,8 @@ void ScoreRenderedFolds(const LetterEvalOptions& o, const std::vector<PhotoIndex
   std::string work = o.work;
   if (work.empty())
     work = (fs::temp_directory_path() /
-            ("sleight-" + std::string(LetterProtocolName(o.protocol)) + "-" + std::to_string(::getpid())))
+            ("sleight-" + std::string(LetterProtocolName(o.protocol)) + "-" +
+             std::to_string(::getpid())))
                .string();
   const RemovedFolder cleanup{o.work.empty() ? work : ""};
   SynthOptions synth = o.synth;
@@ -492,7 +553,8 @@ void ScoreRenderedFolds(const LetterEvalOptions& o, const std::vector<PhotoIndex
     const UserProfile q = FitPersonProfile(rows, o.letters_from, rig, work);
     borrowed = library;
     const PoseLibrary fitted =
-        FitLetters(rig, library, q.shape, photos, EnrolmentOf(photos, o.letters_from, o.enrol_lighting).train, data,
+        FitLetters(rig, library, q.shape, photos,
+                   EnrolmentOf(photos, o.letters_from, o.enrol_lighting).train, data,
                    cache, segmentation, nthreads, o.letters_from,
                    (fs::path(work) / ("letters-" + o.letters_from + ".png")).string());
     if (!o.alternates) {
@@ -519,31 +581,45 @@ void ScoreRenderedFolds(const LetterEvalOptions& o, const std::vector<PhotoIndex
     }
     // repeats R: R databases (seeds seed .. seed + R - 1), each photo tested on each.
     const bool render = o.protocol == LetterProtocol::kSim2Real || o.enrol_renders;
-    const UserProfile profile = render ? FitPersonProfile(rows, person, rig, work) : UserProfile{};
+    const UserProfile profile =
+        render ? FitPersonProfile(rows, person, rig, work) : UserProfile{};
     PoseLibrary own = borrowed ? *borrowed : library;
     if (o.protocol == LetterProtocol::kEnrolled && o.enrol_fit && render)
-      own.Merge(FitLetters(rig, library, profile.shape, photos, fold.train, data, cache, segmentation, nthreads,
-                           person, (fs::path(work) / ("letters-" + person + ".png")).string()));
+      own.Merge(FitLetters(rig, library, profile.shape, photos, fold.train, data, cache,
+                           segmentation, nthreads, person,
+                           (fs::path(work) / ("letters-" + person + ".png")).string()));
     for (int r = 0; r < o.repeats; ++r) {
       SynthOptions this_synth = synth;
       this_synth.seed = synth.seed + uint64_t(r);
-      const std::string name = o.repeats > 1 ? person + "-seed" + std::to_string(this_synth.seed) : person;
-      const std::string db = render ? RenderPersonDatabase(rig, profile, own, this_synth, work, name) : "";
-      const TrackModel model =
-          PersonModel(rig, db, photos, fold.train, data, cache, segmentation, o.augment, o.train, person);
-      const std::string fold_name = o.repeats > 1 ? fold.name + " seed " + std::to_string(this_synth.seed) : fold.name;
-      Score(photos, fold.test, [&](const Photo& p) {
-        const std::string& label = model.labels[model.classifier.Predict(p.feature).label];
-        return int(std::find(letters.begin(), letters.end(), label) - letters.begin());
-      }, fold_name, tally);
-      std::fprintf(stderr, "%s: %.3f\n", fold_name.c_str(), tally->folds.back()["accuracy"].get<double>());
+      const std::string name =
+          o.repeats > 1 ? person + "-seed" + std::to_string(this_synth.seed) : person;
+      const std::string db =
+          render ? RenderPersonDatabase(rig, profile, own, this_synth, work, name) : "";
+      const TrackModel model = PersonModel(rig, db, photos, fold.train, data, cache,
+                                           segmentation, o.augment, o.train, person);
+      const std::string fold_name =
+          o.repeats > 1 ? fold.name + " seed " + std::to_string(this_synth.seed)
+                        : fold.name;
+      Score(
+          photos, fold.test,
+          [&](const Photo& p) {
+            const std::string& label =
+                model.labels[model.classifier.Predict(p.feature).label];
+            return int(std::find(letters.begin(), letters.end(), label) -
+                       letters.begin());
+          },
+          fold_name, tally);
+      std::fprintf(stderr, "%s: %.3f\n", fold_name.c_str(),
+                   tally->folds.back()["accuracy"].get<double>());
       if (!o.pairs.empty() && r == 0)
-        pairs_sheet.AddPerson(photos, fold.test, model, db, data, cache, segmentation, int(letters.size()));
+        pairs_sheet.AddPerson(photos, fold.test, model, db, data, cache, segmentation,
+                              int(letters.size()));
     }
   }
   if (!o.pairs.empty())
     WriteImage(o.pairs,
-               pairs_sheet.Compose(LetterProtocolName(o.protocol) + std::string(": photos and their nearest renders")));
+               pairs_sheet.Compose(LetterProtocolName(o.protocol) +
+                                   std::string(": photos and their nearest renders")));
 }
 
 // The index against the options: what cannot run says so before the
@@ -552,8 +628,10 @@ void CheckAgainstIndex(const LetterEvalOptions& o, const std::vector<Photo>& pho
   if (o.letters_from.empty()) return;
   const std::vector<std::string> people = People(photos);
   if (std::find(people.begin(), people.end(), o.letters_from) == people.end())
-    throw OptionError("letters_from", "no person '" + o.letters_from + "' in " + o.data + "/index.csv");
-  if (people.size() < 2) throw OptionError("letters_from", "nobody else to test in " + o.data);
+    throw OptionError("letters_from",
+                      "no person '" + o.letters_from + "' in " + o.data + "/index.csv");
+  if (people.size() < 2)
+    throw OptionError("letters_from", "nobody else to test in " + o.data);
 }
 
 }  // namespace
@@ -571,17 +649,20 @@ AugmentOptions LetterEvalOptions::EnrolmentAugment() {
 }
 
 namespace {
-constexpr NamedChoice<LetterProtocol> kProtocols[] = {{LetterProtocol::kPersonCv, "person-cv"},
-                                                      {LetterProtocol::kLighting, "lighting"},
-                                                      {LetterProtocol::kCrossPerson, "cross-person"},
-                                                      {LetterProtocol::kSim2Real, "sim2real"},
-                                                      {LetterProtocol::kEnrolled, "enrolled"}};
+constexpr NamedChoice<LetterProtocol> kProtocols[] = {
+    {LetterProtocol::kPersonCv, "person-cv"},
+    {LetterProtocol::kLighting, "lighting"},
+    {LetterProtocol::kCrossPerson, "cross-person"},
+    {LetterProtocol::kSim2Real, "sim2real"},
+    {LetterProtocol::kEnrolled, "enrolled"}};
 }  // namespace
 
 LetterProtocol ParseLetterProtocol(const std::string& name) {
   return ParseChoice<LetterProtocol>(kProtocols, name, "protocol");
 }
-const char* LetterProtocolName(LetterProtocol protocol) { return ChoiceName<LetterProtocol>(kProtocols, protocol); }
+const char* LetterProtocolName(LetterProtocol protocol) {
+  return ChoiceName<LetterProtocol>(kProtocols, protocol);
+}
 
 void LetterEvalOptions::Check() const {
   if (data.empty()) throw OptionError("data", "the folder with index.csv is required");
@@ -591,7 +672,9 @@ void LetterEvalOptions::Check() const {
     augment.Check();
   } catch (const OptionError& e) {
     const std::string what = e.what();  // "FIELD: ..."
-    throw OptionError((what.rfind("gradient", 0) == 0 ? "augment.gradient: " : "augment.variants: ") + what);
+    throw OptionError(
+        (what.rfind("gradient", 0) == 0 ? "augment.gradient: " : "augment.variants: ") +
+        what);
   }
   if (threads < 0) throw OptionError("threads", "must be >= 0");
   try {
@@ -604,24 +687,33 @@ void LetterEvalOptions::Check() const {
   } catch (const OptionError& e) {
     throw OptionError(std::string("bootstrap: ") + e.what());
   }
-  if (!pairs.empty() && !Rendered()) throw OptionError("pairs", "only with protocol sim2real or enrolled", {"protocol"});
-  if (alternates && letters_from.empty()) throw OptionError("alternates", "only with letters_from", {"letters_from"});
+  if (!pairs.empty() && !Rendered())
+    throw OptionError("pairs", "only with protocol sim2real or enrolled", {"protocol"});
+  if (alternates && letters_from.empty())
+    throw OptionError("alternates", "only with letters_from", {"letters_from"});
   if (repeats < 1 || repeats > 100) throw OptionError("repeats", "must be 1..100");
   if (repeats > 1 && !Rendered())
-    throw OptionError("repeats", "only with protocol sim2real or enrolled (the others render nothing)", {"protocol"});
-  if (!letters_from.empty() && protocol != LetterProtocol::kSim2Real) throw OptionError("letters_from", "only with protocol sim2real", {"protocol"});
-  if (Rendered() && rig == nullptr) throw OptionError("rig", "the rendered protocols need the hand's rig");
+    throw OptionError(
+        "repeats", "only with protocol sim2real or enrolled (the others render nothing)",
+        {"protocol"});
+  if (!letters_from.empty() && protocol != LetterProtocol::kSim2Real)
+    throw OptionError("letters_from", "only with protocol sim2real", {"protocol"});
+  if (Rendered() && rig == nullptr)
+    throw OptionError("rig", "the rendered protocols need the hand's rig");
   if (library != nullptr)
     for (const std::string& l : synth.letters)
-      if (!library->Has(l)) throw OptionError("synth.letters: the pose library has no entry '" + l + "'");
+      if (!library->Has(l))
+        throw OptionError("synth.letters: the pose library has no entry '" + l + "'");
 }
 
 std::string LetterEvalSummary::OneLine() const {
   char line[256];
-  std::snprintf(line, sizeof line,
-                "eval letters %s: accuracy %.3f (95%% interval %.3f-%.3f) over %ld photos (%ld without a hand found)%s",
-                protocol.c_str(), overall.accuracy, overall.low, overall.high, photos, no_hand,
-                repeats > 1 ? (", each on " + std::to_string(repeats) + " databases").c_str() : "");
+  std::snprintf(
+      line, sizeof line,
+      "eval letters %s: accuracy %.3f (95%% interval %.3f-%.3f) over %ld photos (%ld "
+      "without a hand found)%s",
+      protocol.c_str(), overall.accuracy, overall.low, overall.high, photos, no_hand,
+      repeats > 1 ? (", each on " + std::to_string(repeats) + " databases").c_str() : "");
   return line;
 }
 
@@ -629,8 +721,8 @@ std::string LetterEvalSummary::Report() const {
   std::string out = OneLine() + "\n";
   char line[256];
   for (const auto& [person, interval] : per_person) {
-    std::snprintf(line, sizeof line, "  %s: %.3f (%.3f-%.3f)\n", person.c_str(), interval.accuracy, interval.low,
-                  interval.high);
+    std::snprintf(line, sizeof line, "  %s: %.3f (%.3f-%.3f)\n", person.c_str(),
+                  interval.accuracy, interval.low, interval.high);
     out += line;
   }
   out += "  per letter:";
@@ -642,19 +734,33 @@ std::string LetterEvalSummary::Report() const {
 }
 
 Json LetterEvalSummary::ToJson(const std::string& confusion_image) const {
-  Json per_person_accuracy = Json::object(), per_person_interval = Json::object(), per_letter = Json::object();
+  Json per_person_accuracy = Json::object(), per_person_interval = Json::object(),
+       per_letter = Json::object();
   for (const auto& [person, interval] : per_person) {
     per_person_accuracy[person] = interval.accuracy;
     per_person_interval[person] = interval.ToJson();
   }
   for (int l = 0; l < confusion.n(); ++l) per_letter[letters[l]] = confusion.Recall(l);
-  return {{"format", "sleight-eval-letters"}, {"version", 1}, {"data", data}, {"protocol", protocol},
-          {"accuracy", overall.accuracy}, {"interval", overall.ToJson()}, {"photos", photos}, {"repeats", repeats},
-          {"no_hand", no_hand}, {"per_person", per_person_accuracy}, {"per_person_interval", per_person_interval},
-          {"skipped", skipped}, {"per_letter", per_letter},
-          {"features", train.features.ChannelNames()}, {"method", ClassifierMethodName(train.classifier.method)},
-          {"project_dims", train.classifier.project_dims}, {"neighbours", train.classifier.neighbours},
-          {"folds", folds}, {"confusion", confusion.ToJson()}, {"confusion_image", confusion_image},
+  return {{"format", "sleight-eval-letters"},
+          {"version", 1},
+          {"data", data},
+          {"protocol", protocol},
+          {"accuracy", overall.accuracy},
+          {"interval", overall.ToJson()},
+          {"photos", photos},
+          {"repeats", repeats},
+          {"no_hand", no_hand},
+          {"per_person", per_person_accuracy},
+          {"per_person_interval", per_person_interval},
+          {"skipped", skipped},
+          {"per_letter", per_letter},
+          {"features", train.features.ChannelNames()},
+          {"method", ClassifierMethodName(train.classifier.method)},
+          {"project_dims", train.classifier.project_dims},
+          {"neighbours", train.classifier.neighbours},
+          {"folds", folds},
+          {"confusion", confusion.ToJson()},
+          {"confusion_image", confusion_image},
           {"seconds", seconds}};
 }
 
@@ -664,7 +770,8 @@ LetterEvalSummary EvaluateLetters(const LetterEvalOptions& o) {
   const int nthreads = ThreadCount(o.threads);
   const std::vector<PhotoIndexRow> rows = ReadPhotoIndex(o.data);
   std::vector<Photo> photos = StaticLetterPhotos(rows);
-  if (photos.empty()) throw FileError(o.data + "/index.csv", "no photos of the 24 static letters");
+  if (photos.empty())
+    throw FileError(o.data + "/index.csv", "no photos of the 24 static letters");
   if (!o.cache.empty()) {
     std::error_code ec;
     fs::create_directories(o.cache, ec);
@@ -697,8 +804,10 @@ LetterEvalSummary EvaluateLetters(const LetterEvalOptions& o) {
   std::set<std::string> tested_people;
   for (const auto& [i, n] : tally.trials) tested_people.insert(photos[i].row.person);
   for (const std::string& person : tested_people)
-    summary.per_person[person] = BootstrapAccuracy(tally.Scores(photos, person), o.bootstrap);
-  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    summary.per_person[person] =
+        BootstrapAccuracy(tally.Scores(photos, person), o.bootstrap);
+  summary.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return summary;
 }
 

@@ -42,19 +42,21 @@ const char* LetterProtocolName(LetterProtocol protocol);
 struct LetterEvalOptions {
   std::string data;  // the folder with index.csv
   LetterProtocol protocol = LetterProtocol::kPersonCv;
-  std::string cache;  // each photo's segmentation kept here and reused ("" none)
-  int threads = 0;    // feature threads (0: one per core)
+  std::string cache;   // each photo's segmentation kept here and reused ("" none)
+  int threads = 0;     // feature threads (0: one per core)
   TrainOptions train;  // features and classifier
   SegmentationOptions segmentation;
   BootstrapOptions bootstrap;  // the 95% intervals
 
   // sim2real and enrolled (the rendered protocols).
-  const HandRig* rig = nullptr;        // the hand rendered; required by them
-  const PoseLibrary* library = nullptr;  // the letters rendered (nullptr: the built-in library)
+  const HandRig* rig = nullptr;  // the hand rendered; required by them
+  const PoseLibrary* library =
+      nullptr;  // the letters rendered (nullptr: the built-in library)
   SynthOptions synth = Sim2RealSynth();  // the databases' (seed: the first's)
   std::string work;   // where profiles and databases go ("" a temporary folder, removed)
   std::string pairs;  // the photos beside their nearest renders, as a picture ("" none)
-  int repeats = 1;    // databases per person (seeds synth.seed onward); each photo scored on each
+  int repeats =
+      1;  // databases per person (seeds synth.seed onward); each photo scored on each
   // sim2real: everyone rendered with this person's letters, fitted to their
   // enrolment photos (not tested); with `alternates`, beside the library's.
   std::string letters_from;
@@ -74,7 +76,8 @@ struct LetterEvalOptions {
     return protocol == LetterProtocol::kSim2Real || protocol == LetterProtocol::kEnrolled;
   }
   static SynthOptions Sim2RealSynth();  // 20 perturbations a letter and view
-  static AugmentOptions EnrolmentAugment();  // 100 variants a photo (chosen on hand1, README)
+  static AugmentOptions
+  EnrolmentAugment();  // 100 variants a photo (chosen on hand1, README)
 };
 
 struct LetterEvalSummary {
@@ -83,16 +86,18 @@ struct LetterEvalSummary {
   TrainOptions train;
   std::vector<std::string> letters;  // the 24 static letters, the confusion's order
   ConfusionMatrix confusion{std::vector<std::string>{}};  // every trial
-  AccuracyInterval overall;                      // per photo, bootstrapped
+  AccuracyInterval overall;                               // per photo, bootstrapped
   std::map<std::string, AccuracyInterval> per_person;
-  long photos = 0;   // tested
-  long no_hand = 0;  // of them, without a hand found
+  long photos = 0;               // tested
+  long no_hand = 0;              // of them, without a hand found
   Json folds = Json::array();    // {"fold", "tested", "accuracy"} each
   Json skipped = Json::array();  // {"person", "why"}: people a protocol could not test
   double seconds = 0;
-  // "eval letters P: accuracy A (95% interval L-H) over N photos (M without a hand found)[, each on R databases]".
+  // "eval letters P: accuracy A (95% interval L-H) over N photos (M without a hand
+  // found)[, each on R databases]".
   std::string OneLine() const;
-  // OneLine, then per person "  PERSON: A (L-H)" and "  per letter: a 0.97 b ...", a line each.
+  // OneLine, then per person "  PERSON: A (L-H)" and "  per letter: a 0.97 b ...", a line
+  // each.
   std::string Report() const;
   // The report file (format sleight-eval-letters, version 1).
   Json ToJson(const std::string& confusion_image) const;

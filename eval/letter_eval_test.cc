@@ -34,10 +34,13 @@ class SmallMassey : public ::testing::Test {
     const std::string dir = testing::TempDir("small-massey");
     std::string index = "path,class,person,lighting,rep,static_letter\n";
     auto add = [&](const std::string& letter, const std::string& light, int rep) {
-      const std::string name = "hand1_" + letter + "_" + light + "_seg_" + std::to_string(rep) + "_cropped.jpeg";
+      const std::string name = "hand1_" + letter + "_" + light + "_seg_" +
+                               std::to_string(rep) + "_cropped.jpeg";
       fs::create_directories(dir + "/" + letter);
-      fs::create_symlink(shared_ + "/massey/" + letter + "/" + name, dir + "/" + letter + "/" + name);
-      index += letter + "/" + name + "," + letter + ",hand1," + light + "," + std::to_string(rep) + ",yes\n";
+      fs::create_symlink(shared_ + "/massey/" + letter + "/" + name,
+                         dir + "/" + letter + "/" + name);
+      index += letter + "/" + name + "," + letter + ",hand1," + light + "," +
+               std::to_string(rep) + ",yes\n";
     };
     for (const char* letter : {"a", "b", "l"})
       for (const std::string& light : lights)
@@ -90,12 +93,14 @@ TEST_F(SmallMassey, TrainsOnThePhotosAndClassifiesThem) {
   EXPECT_EQ(summary.photos, 6);
   EXPECT_EQ(summary.variants, 2);
   EXPECT_GT(summary.photo_variants, 6);
-  EXPECT_EQ(summary.PhotosLine(), "6 photos with a hand, and " + std::to_string(summary.photo_variants) +
+  EXPECT_EQ(summary.PhotosLine(), "6 photos with a hand, and " +
+                                      std::to_string(summary.photo_variants) +
                                       " variants of them");
   EXPECT_EQ(model.labels.size(), 3u);
   EXPECT_EQ(model.provenance["variants"], 2);
   // A training photo is its own nearest sample.
-  const ImageMatch match = ClassifyPhoto(model, ReadImage8(dir + "/b/hand1_b_top_seg_2_cropped.jpeg", 3));
+  const ImageMatch match =
+      ClassifyPhoto(model, ReadImage8(dir + "/b/hand1_b_top_seg_2_cropped.jpeg", 3));
   ASSERT_TRUE(match.found);
   EXPECT_EQ(model.labels[match.prediction.label], "b");
   // 2 photos a letter: enrolment, 100 variants by default; more than 3, none.
@@ -111,14 +116,32 @@ TEST(LetterEvalOptions, ErrorsNameTheirFields) {
     return testing::ErrorOf([&] { o.Check(); });
   };
   EXPECT_EQ(error([](LetterEvalOptions*) {}), "");
-  EXPECT_EQ(testing::ErrorOf([] { ParseLetterProtocol("fancy"); }).rfind("protocol: ", 0), 0u);
-  EXPECT_EQ(error([](LetterEvalOptions* o) { o->repeats = 2; }).rfind("repeats: only with protocol sim2real", 0), 0u);
-  EXPECT_EQ(error([](LetterEvalOptions* o) { o->pairs = "p.png"; }).rfind("pairs: ", 0), 0u);
-  EXPECT_EQ(error([](LetterEvalOptions* o) { o->alternates = true; }), "alternates: only with letters_from");
-  EXPECT_EQ(error([](LetterEvalOptions* o) { o->augment.variants = -3; }).rfind("augment.variants: variants: ", 0), 0u);
-  EXPECT_EQ(error([](LetterEvalOptions* o) { o->augment.gradient = 1.5; }).rfind("augment.gradient: gradient: ", 0), 0u);
-  EXPECT_EQ(error([](LetterEvalOptions* o) { o->bootstrap.resamples = 5; }).rfind("bootstrap: ", 0), 0u);
-  EXPECT_EQ(error([](LetterEvalOptions* o) { o->protocol = LetterProtocol::kSim2Real; }).rfind("rig: ", 0), 0u);
+  EXPECT_EQ(testing::ErrorOf([] { ParseLetterProtocol("fancy"); }).rfind("protocol: ", 0),
+            0u);
+  EXPECT_EQ(error([](LetterEvalOptions* o) {
+              o->repeats = 2;
+            }).rfind("repeats: only with protocol sim2real", 0),
+            0u);
+  EXPECT_EQ(error([](LetterEvalOptions* o) { o->pairs = "p.png"; }).rfind("pairs: ", 0),
+            0u);
+  EXPECT_EQ(error([](LetterEvalOptions* o) { o->alternates = true; }),
+            "alternates: only with letters_from");
+  EXPECT_EQ(error([](LetterEvalOptions* o) {
+              o->augment.variants = -3;
+            }).rfind("augment.variants: variants: ", 0),
+            0u);
+  EXPECT_EQ(error([](LetterEvalOptions* o) {
+              o->augment.gradient = 1.5;
+            }).rfind("augment.gradient: gradient: ", 0),
+            0u);
+  EXPECT_EQ(error([](LetterEvalOptions* o) {
+              o->bootstrap.resamples = 5;
+            }).rfind("bootstrap: ", 0),
+            0u);
+  EXPECT_EQ(error([](LetterEvalOptions* o) {
+              o->protocol = LetterProtocol::kSim2Real;
+            }).rfind("rig: ", 0),
+            0u);
   EXPECT_EQ(error([](LetterEvalOptions* o) { o->data.clear(); }).rfind("data: ", 0), 0u);
   ModelTrainingOptions train;
   EXPECT_EQ(testing::ErrorOf([&] { train.Check(); }).rfind("database: ", 0), 0u);

@@ -10,7 +10,8 @@
 namespace sleight {
 namespace fs = std::filesystem;
 
-std::vector<PhotoIndexRow> ParsePhotoIndex(const std::string& text, const std::string& data_dir,
+std::vector<PhotoIndexRow> ParsePhotoIndex(const std::string& text,
+                                           const std::string& data_dir,
                                            const std::string& source) {
   std::vector<PhotoIndexRow> rows;
   std::vector<std::string> header;
@@ -25,7 +26,8 @@ std::vector<PhotoIndexRow> ParsePhotoIndex(const std::string& text, const std::s
       header = cells;
       for (const char* need : {"path", "class", "person"})
         if (std::find(header.begin(), header.end(), need) == header.end())
-          throw FileError(source, "line " + std::to_string(line_number) + ": no column '" + need + "'");
+          throw FileError(source, "line " + std::to_string(line_number) +
+                                      ": no column '" + need + "'");
       continue;
     }
     if (cells.size() != header.size())
@@ -33,11 +35,16 @@ std::vector<PhotoIndexRow> ParsePhotoIndex(const std::string& text, const std::s
                                   std::to_string(header.size()) + " columns");
     PhotoIndexRow row;
     for (size_t i = 0; i < header.size(); ++i) {
-      if (header[i] == "path") row.path = (fs::path(data_dir) / cells[i]).string();
-      else if (header[i] == "class") row.label = cells[i];
-      else if (header[i] == "person") row.person = cells[i];
-      else if (header[i] == "lighting") row.lighting = cells[i];
-      else if (header[i] == "rep") row.rep = cells[i];
+      if (header[i] == "path")
+        row.path = (fs::path(data_dir) / cells[i]).string();
+      else if (header[i] == "class")
+        row.label = cells[i];
+      else if (header[i] == "person")
+        row.person = cells[i];
+      else if (header[i] == "lighting")
+        row.lighting = cells[i];
+      else if (header[i] == "rep")
+        row.rep = cells[i];
     }
     rows.push_back(row);
   }

@@ -1,5 +1,5 @@
-// A folder of labelled photos laid out like the Massey set: an index.csv whose header names its columns
-// (path, class and person required; lighting and rep optional; others
+// A folder of labelled photos laid out like the Massey set: an index.csv whose header
+// names its columns (path, class and person required; lighting and rep optional; others
 // ignored), one photo a line, paths relative to the folder (or absolute).
 #pragma once
 
@@ -18,7 +18,8 @@ struct PhotoIndexRow {
 // The rows of `text`, an index.csv of the folder `data_dir` (its relative
 // paths are joined with it). FileError naming `source` and the line for a header
 // without path, class or person, or a row with another number of cells.
-std::vector<PhotoIndexRow> ParsePhotoIndex(const std::string& text, const std::string& data_dir,
+std::vector<PhotoIndexRow> ParsePhotoIndex(const std::string& text,
+                                           const std::string& data_dir,
                                            const std::string& source);
 
 // data_dir/index.csv, read and parsed; FileError naming it.

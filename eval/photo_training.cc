@@ -15,31 +15,37 @@
 namespace sleight {
 
 void ModelTrainingOptions::Check() const {
-  if (database.empty() && images.empty()) throw OptionError("database", "give a database folder, images, or both");
-  if (variants < -1 || variants > 10000) throw OptionError("variants", "must be -1 (auto) or 0..10000");
+  if (database.empty() && images.empty())
+    throw OptionError("database", "give a database folder, images, or both");
+  if (variants < -1 || variants > 10000)
+    throw OptionError("variants", "must be -1 (auto) or 0..10000");
   train.Check();
 }
 
 std::string ModelTrainingSummary::PhotosLine() const {
-  return std::to_string(photos) + " photos with a hand, and " + std::to_string(photo_variants) + " variants of them";
+  return std::to_string(photos) + " photos with a hand, and " +
+         std::to_string(photo_variants) + " variants of them";
 }
 
 int AutoPhotoVariants(const std::vector<PhotoIndexRow>& rows) {
   std::map<std::string, int> per_letter;
   const std::vector<std::string>& letters = StaticLetters();
   for (const PhotoIndexRow& row : rows)
-    if (std::find(letters.begin(), letters.end(), row.label) != letters.end()) ++per_letter[row.label];
+    if (std::find(letters.begin(), letters.end(), row.label) != letters.end())
+      ++per_letter[row.label];
   long photos = 0;
   for (const auto& [letter, n] : per_letter) photos += n;
   return per_letter.empty() || photos > 3 * long(per_letter.size()) ? 0 : 100;
 }
 
-std::pair<long, long> AddLabelledPhotos(const std::vector<PhotoIndexRow>& all_rows, const std::string& index_path,
-                                        int variants, uint64_t seed, ModelBuilder* builder) {
+std::pair<long, long> AddLabelledPhotos(const std::vector<PhotoIndexRow>& all_rows,
+                                        const std::string& index_path, int variants,
+                                        uint64_t seed, ModelBuilder* builder) {
   std::vector<PhotoIndexRow> rows;
   const std::vector<std::string>& letters = StaticLetters();
   for (const PhotoIndexRow& row : all_rows)
-    if (std::find(letters.begin(), letters.end(), row.label) != letters.end()) rows.push_back(row);
+    if (std::find(letters.begin(), letters.end(), row.label) != letters.end())
+      rows.push_back(row);
   if (rows.empty()) throw FileError(index_path, "no photos of the 24 static letters");
   std::vector<int> labels;
   for (const PhotoIndexRow& row : rows) labels.push_back(builder->LabelIndex(row.label));
@@ -69,7 +75,8 @@ std::pair<long, long> AddLabelledPhotos(const std::vector<PhotoIndexRow>& all_ro
         AugmentOptions photo;
         photo.seed = SplitMix64(seed + uint64_t(i / variants));
         GreyAndMask v;
-        if (!AugmentVariant(hand.grey, hand.mask, photo, int(i % variants), &v)) return false;
+        if (!AugmentVariant(hand.grey, hand.mask, photo, int(i % variants), &v))
+          return false;
         *grey = std::move(v.grey);
         *mask = std::move(v.mask);
         record->label = labels[i / variants];
@@ -80,7 +87,8 @@ std::pair<long, long> AddLabelledPhotos(const std::vector<PhotoIndexRow>& all_ro
   return {photos, added};
 }
 
-TrackModel TrainModel(const HandRig* rig, const ModelTrainingOptions& options, ModelTrainingSummary* summary) {
+TrackModel TrainModel(const HandRig* rig, const ModelTrainingOptions& options,
+                      ModelTrainingSummary* summary) {
   options.Check();
   ModelTrainingSummary local;
   ModelTrainingSummary& s = summary ? *summary : local;
@@ -88,7 +96,8 @@ TrackModel TrainModel(const HandRig* rig, const ModelTrainingOptions& options, M
   ModelBuilder builder(options.train);
   Json provenance = Json::object();
   if (!options.database.empty()) {
-    if (rig == nullptr) throw OptionError("database", "training on a database needs its rig");
+    if (rig == nullptr)
+      throw OptionError("database", "training on a database needs its rig");
     const DatabaseReader reader(options.database);
     Progress bar("train", reader.manifest().samples);
     long last = 0;
@@ -103,7 +112,8 @@ TrackModel TrainModel(const HandRig* rig, const ModelTrainingOptions& options, M
     const std::vector<PhotoIndexRow> rows = ReadPhotoIndex(options.images);
     s.variants = options.variants == -1 ? AutoPhotoVariants(rows) : options.variants;
     const std::string index_path = options.images + "/index.csv";
-    const auto [photos, added] = AddLabelledPhotos(rows, index_path, s.variants, options.seed, &builder);
+    const auto [photos, added] =
+        AddLabelledPhotos(rows, index_path, s.variants, options.seed, &builder);
     s.photos = photos;
     s.photo_variants = added;
     provenance["images"] = options.images;

@@ -46,11 +46,13 @@ int AutoPhotoVariants(const std::vector<PhotoIndexRow>& rows);
 // with seed SplitMix64(seed + k) as in `eval letters --protocol enrolled`.
 // Returns the photos with a hand and the variants added. FileError naming
 // index_path if it has no photo of the 24 static letters.
-std::pair<long, long> AddLabelledPhotos(const std::vector<PhotoIndexRow>& rows, const std::string& index_path,
-                                        int variants, uint64_t seed, ModelBuilder* builder);
+std::pair<long, long> AddLabelledPhotos(const std::vector<PhotoIndexRow>& rows,
+                                        const std::string& index_path, int variants,
+                                        uint64_t seed, ModelBuilder* builder);
 
 // Trains the model. `rig` is the database's hand (needed with a database
 // only). FileError naming a missing or bad database, index or photo.
-TrackModel TrainModel(const HandRig* rig, const ModelTrainingOptions& options, ModelTrainingSummary* summary = nullptr);
+TrackModel TrainModel(const HandRig* rig, const ModelTrainingOptions& options,
+                      ModelTrainingSummary* summary = nullptr);
 
 }  // namespace sleight

@@ -19,7 +19,7 @@ struct VideoEvalOptions {
   std::string reference;  // the reference landmarks (reference-landmarks JSON)
   std::string track;      // judge this track instead of tracking the video anew ("")
   std::string out_dir = "eval-video-out";  // the pipeline's outputs and the pictures
-  double pck_threshold = 0.2;  // in hand sizes (wrist to middle-finger MCP)
+  double pck_threshold = 0.2;              // in hand sizes (wrist to middle-finger MCP)
   // The pipeline's options without a track (out_dir, video and sheets are set here).
   DemoOptions demo;
   void Check() const;  // OptionError naming the field (pck_threshold, the demo's)

@@ -7,10 +7,9 @@
 
 #include <memory>
 #include <mutex>
+#include <opencv2/core.hpp>
 #include <string>
 #include <vector>
-
-#include <opencv2/core.hpp>
 
 #include "util/image.h"
 
@@ -45,7 +44,8 @@ std::string DefaultFaceCascadePath();
 class FaceDetector {
  public:
   // FileError naming the file if the cascade cannot be read.
-  explicit FaceDetector(const FaceOptions& options = {}, const std::string& cascade = DefaultFaceCascadePath());
+  explicit FaceDetector(const FaceOptions& options = {},
+                        const std::string& cascade = DefaultFaceCascadePath());
   ~FaceDetector();
   // Faces in an RGB or grey image, in its pixels. Safe to call from several
   // threads at once (each borrows its own copy of the cascade).
@@ -76,6 +76,7 @@ bool HasFaceSkin(const FaceBox& face, double scale, const cv::Mat& skin);
 // Erases each face that HasFaceSkin from `skin`: an ellipse about the box
 // grown to the hairline and the chin. Returns the number erased;
 // `erased` (optional) gets a mask of the ellipses.
-int EraseFaces(const std::vector<FaceBox>& faces, double scale, cv::Mat* skin, cv::Mat* erased = nullptr);
+int EraseFaces(const std::vector<FaceBox>& faces, double scale, cv::Mat* skin,
+               cv::Mat* erased = nullptr);
 
 }  // namespace sleight

@@ -5,9 +5,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
-
 #include <opencv2/imgproc.hpp>
+#include <sstream>
 
 #include "fit/synthetic_photo.h"
 #include "models/pose_library.h"
@@ -61,7 +60,8 @@ TEST(FaceDetector, FindsADrawnFaceAndItsSkin) {
     cv::resize(skin, small, cv::Size(320, 240), 0, 0, cv::INTER_NEAREST);
     EXPECT_TRUE(HasFaceSkin(faces[0], 0.5, small));
     EXPECT_EQ(EraseFaces(faces, 0.5, &small), 1);
-    EXPECT_LT(cv::countNonZero(small), 0.05 * height * height / 4);  // hardly a face's skin is left
+    EXPECT_LT(cv::countNonZero(small),
+              0.05 * height * height / 4);  // hardly a face's skin is left
   }
 }
 
@@ -74,8 +74,12 @@ TEST(FaceDetector, FindsNoFaceInHands) {
     for (unsigned seed = 1; seed <= 4; ++seed, ++photos) {
       SyntheticPhotoOptions options;
       options.width = options.height = 400;
-      faces += int(detector.Detect(MakeSyntheticPhoto(rig, PoseLibrary::Builtin().Get(letter).pose, PhotoCamera{},
-                                                     options, seed).rgb).size());
+      faces +=
+          int(detector
+                  .Detect(MakeSyntheticPhoto(rig, PoseLibrary::Builtin().Get(letter).pose,
+                                             PhotoCamera{}, options, seed)
+                              .rgb)
+                  .size());
     }
   EXPECT_EQ(faces, 0) << "of " << photos << " rendered hands";
 }
@@ -109,36 +113,47 @@ TEST(FaceDetector, FindsNoFaceInRealHandPhotos) {
       }
     ++photos;
   }
-  std::printf("the cascade's boxes in %d of %d real hand photos; with a face's skin: %d\n", boxes, photos, faces);
+  std::printf(
+      "the cascade's boxes in %d of %d real hand photos; with a face's skin: %d\n", boxes,
+      photos, faces);
   EXPECT_GT(photos, 400);
   EXPECT_LE(faces, photos / 200);  // at most half a percent
 }
 
 TEST(FaceDetector, ErasesTheFacesSkinAndNotTheHands) {
   cv::Mat skin = cv::Mat::zeros(200, 300, CV_8UC1);
-  cv::ellipse(skin, cv::Point(200, 100), cv::Size(40, 55), 0, 0, 360, cv::Scalar(255), -1);  // a face
-  for (int side : {-1, 1}) cv::ellipse(skin, cv::Point(200 + 15 * side, 93), cv::Size(7, 4), 0, 0, 360, cv::Scalar(0), -1);
+  cv::ellipse(skin, cv::Point(200, 100), cv::Size(40, 55), 0, 0, 360, cv::Scalar(255),
+              -1);  // a face
+  for (int side : {-1, 1})
+    cv::ellipse(skin, cv::Point(200 + 15 * side, 93), cv::Size(7, 4), 0, 0, 360,
+                cv::Scalar(0), -1);
   cv::rectangle(skin, cv::Rect(20, 60, 60, 80), cv::Scalar(255), -1);  // a palm
   const FaceBox face{323, 115, 154, 154};  // found at twice the mask's size
-  const FaceBox on_wall{10, 10, 40, 40};                          // a chance box off the skin
+  const FaceBox on_wall{10, 10, 40, 40};   // a chance box off the skin
   const FaceBox on_palm{25 * 2.0, 70 * 2.0, 50 * 2.0, 50 * 2.0};  // a palm has no eyes
   EXPECT_FALSE(HasFaceSkin(on_palm, 0.5, skin));
   EXPECT_TRUE(HasFaceSkin(face, 0.5, skin));
   EXPECT_EQ(EraseFaces({face, on_wall, on_palm}, 0.5, &skin), 1);
-  EXPECT_EQ(cv::countNonZero(skin(cv::Rect(150, 30, 100, 140))), 0);    // the face is gone
-  EXPECT_EQ(cv::countNonZero(skin(cv::Rect(20, 60, 60, 80))), 60 * 80);  // the palm is whole
+  EXPECT_EQ(cv::countNonZero(skin(cv::Rect(150, 30, 100, 140))), 0);  // the face is gone
+  EXPECT_EQ(cv::countNonZero(skin(cv::Rect(20, 60, 60, 80))),
+            60 * 80);  // the palm is whole
 }
 
 TEST(FaceDetector, BadCascadeAndOptionsAreErrors) {
   const std::string dir = testing::TempDir("faces");
-  EXPECT_NE(testing::ErrorOf([&] { FaceDetector(FaceOptions{}, dir + "/missing.xml"); }).find("missing.xml"),
+  EXPECT_NE(testing::ErrorOf([&] {
+              FaceDetector(FaceOptions{}, dir + "/missing.xml");
+            }).find("missing.xml"),
             std::string::npos);
   std::ofstream(dir + "/bad.xml") << "<opencv_storage>nothing</opencv_storage>";
-  EXPECT_NE(testing::ErrorOf([&] { FaceDetector(FaceOptions{}, dir + "/bad.xml"); }).find("bad.xml"),
+  EXPECT_NE(testing::ErrorOf([&] {
+              FaceDetector(FaceOptions{}, dir + "/bad.xml");
+            }).find("bad.xml"),
             std::string::npos);
   FaceOptions small;
   small.min_face_px = 10;
-  EXPECT_NE(testing::ErrorOf([&] { small.Check(); }).find("min_face_px"), std::string::npos);
+  EXPECT_NE(testing::ErrorOf([&] { small.Check(); }).find("min_face_px"),
+            std::string::npos);
 }
 
 }  // namespace

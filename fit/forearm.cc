@@ -24,8 +24,8 @@ constexpr double kMinEntryWidthInPalmRadii = 1.0;
 // Where the arm enters: the middle of the longest run of the component's
 // pixels along the frame's border (a thumb or a fingertip may touch the
 // border too, in shorter runs). In box pixels; false if it does not touch.
-bool BorderEntry(const cv::Mat& component, const cv::Rect& box, cv::Size frame, double* x, double* y,
-                 double* width) {
+bool BorderEntry(const cv::Mat& component, const cv::Rect& box, cv::Size frame, double* x,
+                 double* y, double* width) {
   // The frame's perimeter as one closed path, clockwise from the top left.
   std::vector<cv::Point> path;
   for (int u = 0; u < frame.width; ++u) path.emplace_back(u, 0);
@@ -43,7 +43,10 @@ bool BorderEntry(const cv::Mat& component, const cv::Rect& box, cv::Size frame, 
   if (start == n) return false;  // the component is the whole border
   int best_begin = 0, best_length = 0;
   for (int i = 1; i <= n;) {
-    if (!on(start + i)) { ++i; continue; }
+    if (!on(start + i)) {
+      ++i;
+      continue;
+    }
     int length = 0;
     while (i + length <= n && on(start + i + length)) ++length;
     if (length > best_length) best_begin = start + i, best_length = length;
@@ -62,8 +65,8 @@ bool BorderEntry(const cv::Mat& component, const cv::Rect& box, cv::Size frame, 
   return true;
 }
 
-bool CutForearm(Image8* mask, double entry_x, double entry_y, double entry_width, double cut_radii,
-                ForearmCut* cut) {
+bool CutForearm(Image8* mask, double entry_x, double entry_y, double entry_width,
+                double cut_radii, ForearmCut* cut) {
   cv::Mat m = View(*mask);
   // The farthest pixel from the entry: a fingertip, or the fist's end.
   double tip_x = 0, tip_y = 0, far2 = -1;
@@ -85,7 +88,8 @@ bool CutForearm(Image8* mask, double entry_x, double entry_y, double entry_width
       thickest = std::max<double>(thickest, d[x]);
       if (d[x] <= best) continue;
       const double to_tip = std::hypot(x - tip_x, y - tip_y);
-      if (to_tip <= kMaxTipDistanceInPalmRadii * d[x]) best = d[x], palm_x = x, palm_y = y;
+      if (to_tip <= kMaxTipDistanceInPalmRadii * d[x])
+        best = d[x], palm_x = x, palm_y = y;
     }
   }
   if (best < 2 || best < kMinPalmToThickest * thickest) return false;
@@ -115,21 +119,26 @@ bool CutForearm(Image8* mask, double entry_x, double entry_y, double entry_width
 bool CutForearmOfFrameMask(Image8* mask, double cut_radii) {
   cv::Mat m = View(*mask);
   cv::Mat labels, stats, centroids;
-  const int n = cv::connectedComponentsWithStats(m > 0, labels, stats, centroids, 8, CV_32S);
+  const int n =
+      cv::connectedComponentsWithStats(m > 0, labels, stats, centroids, 8, CV_32S);
   bool any = false;
   for (int i = 1; i < n; ++i) {
-    const cv::Rect box(stats.at<int>(i, cv::CC_STAT_LEFT), stats.at<int>(i, cv::CC_STAT_TOP),
-                       stats.at<int>(i, cv::CC_STAT_WIDTH), stats.at<int>(i, cv::CC_STAT_HEIGHT));
+    const cv::Rect box(
+        stats.at<int>(i, cv::CC_STAT_LEFT), stats.at<int>(i, cv::CC_STAT_TOP),
+        stats.at<int>(i, cv::CC_STAT_WIDTH), stats.at<int>(i, cv::CC_STAT_HEIGHT));
     const cv::Mat component = labels(box) == i;
     Image8 crop(box.width, box.height, 1);
-    for (int y = 0; y < box.height; ++y) std::copy_n(component.ptr<uint8_t>(y), box.width, crop.row(y));
+    for (int y = 0; y < box.height; ++y)
+      std::copy_n(component.ptr<uint8_t>(y), box.width, crop.row(y));
     double x, y, width;
-    if (!BorderEntry(View(crop), box, m.size(), &x, &y, &width) || !CutForearm(&crop, x, y, width, cut_radii))
+    if (!BorderEntry(View(crop), box, m.size(), &x, &y, &width) ||
+        !CutForearm(&crop, x, y, width, cut_radii))
       continue;
     // Clear what the cut removed.
     for (int r = 0; r < box.height; ++r)
       for (int c = 0; c < box.width; ++c)
-        if (component.at<uint8_t>(r, c) && !crop.at(c, r)) m.at<uint8_t>(box.y + r, box.x + c) = 0;
+        if (component.at<uint8_t>(r, c) && !crop.at(c, r))
+          m.at<uint8_t>(box.y + r, box.x + c) = 0;
     any = true;
   }
   return any;

@@ -25,15 +25,15 @@ struct ForearmCut {
   double palm_x = 0, palm_y = 0, palm_radius = 0;  // mask pixels
   double entry_x = 0, entry_y = 0;
 };
-bool CutForearm(Image8* mask, double entry_x, double entry_y, double entry_width, double cut_radii,
-                ForearmCut* cut = nullptr);
+bool CutForearm(Image8* mask, double entry_x, double entry_y, double entry_width,
+                double cut_radii, ForearmCut* cut = nullptr);
 
 // Where the arm enters a component (in `box` pixels, `box` placing the
 // component's crop in a frame of `frame` size): the middle of the longest
 // run of its pixels along the frame's border, and the run's length. False if
 // it does not touch the border.
-bool BorderEntry(const cv::Mat& component, const cv::Rect& box, cv::Size frame, double* x, double* y,
-                 double* width);
+bool BorderEntry(const cv::Mat& component, const cv::Rect& box, cv::Size frame, double* x,
+                 double* y, double* width);
 
 // Both: the forearm cut of a whole-frame mask's component, if it enters
 // across the border. The mask is changed in place; false if nothing was cut.

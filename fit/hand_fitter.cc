@@ -20,11 +20,22 @@ struct Param {
   double step, lo, hi;
 };
 enum : int {
-  kTx, kTy, kRoll, kYaw, kPitch, kScale, kPalmWidth, kPalmLength, kThickness,
-  kLength0,                       // five finger lengths, thumb first
-  kAbduction0 = kLength0 + 5,     // index, middle, ring, pinky MCP abduction
-  kThumbCmcFlexP = kAbduction0 + 4, kThumbCmcAbdP, kThumbMcpP, kThumbIpP,
-  kMcpFlex0,                      // index..pinky MCP flexion
+  kTx,
+  kTy,
+  kRoll,
+  kYaw,
+  kPitch,
+  kScale,
+  kPalmWidth,
+  kPalmLength,
+  kThickness,
+  kLength0,                    // five finger lengths, thumb first
+  kAbduction0 = kLength0 + 5,  // index, middle, ring, pinky MCP abduction
+  kThumbCmcFlexP = kAbduction0 + 4,
+  kThumbCmcAbdP,
+  kThumbMcpP,
+  kThumbIpP,
+  kMcpFlex0,  // index..pinky MCP flexion
   kNumParams = kMcpFlex0 + 4,
 };
 
@@ -39,7 +50,8 @@ std::vector<Param> Params() {
   p[kPalmWidth] = {"palm_width", 0.05, 0.75, 1.3};
   p[kPalmLength] = {"palm_length", 0.05, 0.75, 1.3};
   p[kThickness] = {"thickness", 0.05, 0.8, 1.25};
-  for (int f = 0; f < kNumFingers; ++f) p[kLength0 + f] = {"finger_length", 0.05, 0.75, 1.3};
+  for (int f = 0; f < kNumFingers; ++f)
+    p[kLength0 + f] = {"finger_length", 0.05, 0.75, 1.3};
   for (int f = 0; f < 4; ++f) {
     const DofLimit& l = DofLimits(FingerDof(Finger(f + 1), 1));
     p[kAbduction0 + f] = {"mcp_abd", 5, l.min_deg, l.max_deg};
@@ -104,7 +116,8 @@ class SilhouetteCost {
   SilhouetteCost(Renderer& renderer, const Image8& target_full, int longer_side,
                  const PhotoCamera& camera, double edge_weight)
       : renderer_(renderer), edge_weight_(edge_weight) {
-    const double s = double(longer_side) / std::max(target_full.width, target_full.height);
+    const double s =
+        double(longer_side) / std::max(target_full.width, target_full.height);
     const int w = std::max(8, int(std::lround(target_full.width * s)));
     const int h = std::max(8, int(std::lround(target_full.height * s)));
     cv::Mat small;
@@ -118,7 +131,8 @@ class SilhouetteCost {
     camera_ = camera.ForImage(w, h);
   }
 
-  double operator()(const HandPose& pose, const HandShape& shape, double* iou_out = nullptr) {
+  double operator()(const HandPose& pose, const HandShape& shape,
+                    double* iou_out = nullptr) {
     ++evaluations_;
     request_.pose = pose;
     request_.shape = shape;
@@ -132,8 +146,9 @@ class SilhouetteCost {
     // Its values there are the whole image's: a 3x3 chamfer path between two
     // pixels of a box stays in the box.
     const cv::Rect rendered_box = cv::boundingRect(rendered);
-    const cv::Rect box =
-        rendered_box.empty() ? cv::Rect(0, 0, rendered.cols, rendered.rows) : target_box_ | rendered_box;
+    const cv::Rect box = rendered_box.empty()
+                             ? cv::Rect(0, 0, rendered.cols, rendered.rows)
+                             : target_box_ | rendered_box;
     long both = 0, either = 0;
     double outside_sum = 0;
     for (int y = box.y; y < box.y + box.height; ++y) {
@@ -159,7 +174,8 @@ class SilhouetteCost {
           if (t[x] && !r[x]) missed_sum += d[x];
       }
     }
-    return (1 - iou) + edge_weight_ * (outside_sum + missed_sum) / (target_area_ * radius_);
+    return (1 - iou) +
+           edge_weight_ * (outside_sum + missed_sum) / (target_area_ * radius_);
   }
 
   const Camera& camera() const { return camera_; }
@@ -187,8 +203,9 @@ struct Moments {
 Moments MomentsOf(const cv::Mat& mask) {
   const cv::Moments m = cv::moments(mask, true);
   Moments out{m.m10 / m.m00, m.m01 / m.m00, m.m00, 0};
-  out.angle_deg = 0.5 * std::atan2(2 * m.mu11, m.mu20 - m.mu02) * 180 / M_PI;  // from the x axis
-  out.angle_deg -= 90;  // from the vertical
+  out.angle_deg =
+      0.5 * std::atan2(2 * m.mu11, m.mu20 - m.mu02) * 180 / M_PI;  // from the x axis
+  out.angle_deg -= 90;                                             // from the vertical
   return out;
 }
 
@@ -209,7 +226,8 @@ void AlignByMoments(SilhouetteCost& cost, std::vector<double>* x) {
     }
     const Moments now = MomentsOf(rendered);
     if (round == 0) {
-      (*x)[kScale] = std::clamp((*x)[kScale] * std::sqrt(target.area / now.area), 0.4, 2.5);
+      (*x)[kScale] =
+          std::clamp((*x)[kScale] * std::sqrt(target.area / now.area), 0.4, 2.5);
       double turn = target.angle_deg - now.angle_deg;
       while (turn > 90) turn -= 180;
       while (turn < -90) turn += 180;
@@ -225,8 +243,10 @@ void AlignByMoments(SilhouetteCost& cost, std::vector<double>* x) {
 }  // namespace
 
 void PhotoCamera::Check() const {
-  if (!(vertical_fov_deg > 1 && vertical_fov_deg < 170)) throw OptionError("vertical_fov_deg", "must be between 1 and 170 degrees");
-  if (!(distance_m > 0.05 && distance_m < 20)) throw OptionError("distance_m", "must be between 0.05 and 20 metres");
+  if (!(vertical_fov_deg > 1 && vertical_fov_deg < 170))
+    throw OptionError("vertical_fov_deg", "must be between 1 and 170 degrees");
+  if (!(distance_m > 0.05 && distance_m < 20))
+    throw OptionError("distance_m", "must be between 0.05 and 20 metres");
 }
 
 Camera PhotoCamera::ForImage(int width, int height) const {
@@ -242,20 +262,25 @@ void FitOptions::Check() const {
   if (restarts < 0 || restarts > 50) throw OptionError("restarts", "must be 0..50");
   if (max_evaluations < 100 || max_evaluations > 10000000)
     throw OptionError("max_evaluations", "must be 100..10000000");
-  if (!(edge_weight >= 0 && edge_weight <= 100)) throw OptionError("edge_weight", "must be in [0, 100]");
-  if (!(prior_weight >= 0 && prior_weight <= 100)) throw OptionError("prior_weight", "must be in [0, 100]");
+  if (!(edge_weight >= 0 && edge_weight <= 100))
+    throw OptionError("edge_weight", "must be in [0, 100]");
+  if (!(prior_weight >= 0 && prior_weight <= 100))
+    throw OptionError("prior_weight", "must be in [0, 100]");
   camera.Check();
 }
 
 std::string FitSummary::OneLine() const {
   char line[256];
-  std::snprintf(line, sizeof line, "IoU %.3f -> %.3f (photo %.3f), cost %.4f -> %.4f, %d evaluations, %.1f s (%s)",
-                initial_iou, final_iou, photo_iou, initial_cost, final_cost, evaluations, seconds,
-                termination.c_str());
+  std::snprintf(
+      line, sizeof line,
+      "IoU %.3f -> %.3f (photo %.3f), cost %.4f -> %.4f, %d evaluations, %.1f s (%s)",
+      initial_iou, final_iou, photo_iou, initial_cost, final_cost, evaluations, seconds,
+      termination.c_str());
   return line;
 }
 
-Image8 DrawFitOverlay(const Image8& photo_rgb, const Image8& fitted_mask, const Image8& photo_mask) {
+Image8 DrawFitOverlay(const Image8& photo_rgb, const Image8& fitted_mask,
+                      const Image8& photo_mask) {
   SLEIGHT_ASSERT(photo_rgb.channels == 3, "overlay needs an RGB photo");
   cv::Mat canvas(photo_rgb.height, photo_rgb.width, CV_8UC3);
   std::memcpy(canvas.data, photo_rgb.pixels.data(), photo_rgb.pixels.size());
@@ -280,7 +305,8 @@ void CheckTargetMask(const Image8& target_mask) {
     throw OptionError("fit: the target mask must be a non-empty one-channel image");
   long area = 0;
   for (uint8_t m : target_mask.pixels) area += m >= 128;
-  if (area < 64) throw OptionError("fit: the photo's hand mask is empty or too small to fit");
+  if (area < 64)
+    throw OptionError("fit: the photo's hand mask is empty or too small to fit");
 }
 
 // The fit's result at the photo's resolution: its camera, the fitted mask
@@ -297,7 +323,8 @@ void FinishFit(Renderer& renderer, const Image8& target_mask, const PhotoCamera&
   Image8 target = target_mask;
   for (uint8_t& m : target.pixels) m = m >= 128 ? 255 : 0;
   result->summary.photo_iou = MaskIoU(result->fitted_mask, target);
-  result->summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  result->summary.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 }  // namespace
@@ -366,11 +393,13 @@ FitResult FitHand(const HandRig& rig, const Image8& target_mask, const HandPose&
     minimize.relative_tolerance = 1e-4;
     minimize.cost_tolerance = 0;
     double best = INFINITY;
-    const MinimizeSummary s = Minimize(objective, &sub, minimize, [&](int n, double c, const std::vector<double>&) {
-      best = std::min(best, c);
-      if (progress && n % 200 == 0) progress(stage, total_evaluations + n, best, 1 - best);
-      return true;
-    });
+    const MinimizeSummary s = Minimize(
+        objective, &sub, minimize, [&](int n, double c, const std::vector<double>&) {
+          best = std::min(best, c);
+          if (progress && n % 200 == 0)
+            progress(stage, total_evaluations + n, best, 1 - best);
+          return true;
+        });
     for (size_t k = 0; k < free.size(); ++k) x[free[k]] = sub[k];
     budget -= s.evaluations;
     total_evaluations += s.evaluations;
@@ -453,7 +482,12 @@ namespace {
 // The configuration fit's parameters: the wrist (absolute), then changes
 // to the start's angles.
 enum : int {
-  kCTx, kCTy, kCRoll, kCYaw, kCPitch, kCScale,
+  kCTx,
+  kCTy,
+  kCRoll,
+  kCYaw,
+  kCPitch,
+  kCScale,
   kCMcp0,                 // index..pinky MCP flexion change
   kCPip0 = kCMcp0 + 4,    // index..pinky PIP flexion change (DIP follows at 0.7)
   kCAbd0 = kCPip0 + 4,    // index..pinky spread change
@@ -470,7 +504,8 @@ HandPose ConfigurationPose(const HandPose& start, const std::vector<double>& x) 
   pose.pitch_deg = x[kCPitch];
   auto add = [&](int dof, double change) {
     const DofLimit& l = DofLimits(dof);
-    pose.angles_deg[dof] = std::clamp(start.angles_deg[dof] + change, l.min_deg, l.max_deg);
+    pose.angles_deg[dof] =
+        std::clamp(start.angles_deg[dof] + change, l.min_deg, l.max_deg);
   };
   for (int f = 0; f < 4; ++f) {
     const Finger finger = Finger(f + 1);
@@ -485,20 +520,24 @@ HandPose ConfigurationPose(const HandPose& start, const std::vector<double>& x) 
 
 }  // namespace
 
-FitResult FitConfiguration(const HandRig& rig, const Image8& target_mask, const HandShape& shape,
-                           const HandPose& start, const ConfigurationFitOptions& options) {
+FitResult FitConfiguration(const HandRig& rig, const Image8& target_mask,
+                           const HandShape& shape, const HandPose& start,
+                           const ConfigurationFitOptions& options) {
   options.Check();
   CheckTargetMask(target_mask);
   const auto t0 = std::chrono::steady_clock::now();
   Renderer renderer(rig);
   const CollisionChecker collisions(rig, shape);
 
-  std::vector<double> x(kCNumParams, 0.0), lower(kCNumParams), upper(kCNumParams), step(kCNumParams);
+  std::vector<double> x(kCNumParams, 0.0), lower(kCNumParams), upper(kCNumParams),
+      step(kCNumParams);
   x[kCRoll] = start.roll_deg;
   x[kCYaw] = start.yaw_deg;
   x[kCPitch] = start.pitch_deg;
   x[kCScale] = shape.scale;
-  auto bound = [&](int i, double lo, double hi, double s) { lower[i] = lo, upper[i] = hi, step[i] = s; };
+  auto bound = [&](int i, double lo, double hi, double s) {
+    lower[i] = lo, upper[i] = hi, step[i] = s;
+  };
   bound(kCTx, -0.4, 0.4, 0.01);
   bound(kCTy, -0.4, 0.4, 0.01);
   bound(kCRoll, start.roll_deg - 60, start.roll_deg + 60, 8);
@@ -515,16 +554,20 @@ FitResult FitConfiguration(const HandRig& rig, const Image8& target_mask, const 
     double prior = 0;
     for (int i = kCMcp0; i < kCNumParams; ++i) prior += (v[i] / 30) * (v[i] / 30);
     double c = cost(pose, s, iou) + options.prior_weight * prior / (kCNumParams - kCMcp0);
-    if (options.collision_penalty > 0 && collisions.Collides(pose)) c += options.collision_penalty;
+    if (options.collision_penalty > 0 && collisions.Collides(pose))
+      c += options.collision_penalty;
     return c;
   };
 
   FitResult result;
   FitSummary& summary = result.summary;
   int budget = options.max_evaluations, total = 0;
-  auto run = [&](SilhouetteCost& cost, const std::vector<int>& free, int evaluations, int stage) {
+  auto run = [&](SilhouetteCost& cost, const std::vector<int>& free, int evaluations,
+                 int stage) {
     std::vector<double> sub, lo, hi, st, full = x;
-    for (int i : free) sub.push_back(x[i]), lo.push_back(lower[i]), hi.push_back(upper[i]), st.push_back(step[i]);
+    for (int i : free)
+      sub.push_back(x[i]), lo.push_back(lower[i]), hi.push_back(upper[i]),
+          st.push_back(step[i]);
     MinimizeOptions minimize;
     minimize.algorithm = Optimizer::kNelderMead;
     minimize.lower = lo;
@@ -551,7 +594,8 @@ FitResult FitConfiguration(const HandRig& rig, const Image8& target_mask, const 
   for (int i = 0; i < kCNumParams; ++i) everything[i] = i;
   int stage = 0;
   for (size_t level = 0; level < options.resolutions.size(); ++level) {
-    SilhouetteCost cost(renderer, target_mask, options.resolutions[level], options.camera, options.edge_weight);
+    SilhouetteCost cost(renderer, target_mask, options.resolutions[level], options.camera,
+                        options.edge_weight);
     if (level == 0) {
       // A first placement from the masks' centroids and areas.
       const Moments target = MomentsOf(cost.target());
@@ -564,7 +608,9 @@ FitResult FitConfiguration(const HandRig& rig, const Image8& target_mask, const 
           continue;
         }
         const Moments now = MomentsOf(rendered);
-        if (round == 0) x[kCScale] = std::clamp(x[kCScale] * std::sqrt(target.area / now.area), 0.4, 2.5);
+        if (round == 0)
+          x[kCScale] =
+              std::clamp(x[kCScale] * std::sqrt(target.area / now.area), 0.4, 2.5);
         x[kCTx] += (target.cx - now.cx) * depth / cost.camera().intrinsics.fx;
         x[kCTy] -= (target.cy - now.cy) * depth / cost.camera().intrinsics.fy;
       }

@@ -27,15 +27,16 @@ struct PhotoCamera {
 };
 
 struct FitOptions {
-  std::vector<int> resolutions{64, 128, 192};  // coarse to fine: the longer image side, pixels
-  int restarts = 3;             // extra starts at the finest resolution, perturbed from the best
+  std::vector<int> resolutions{64, 128,
+                               192};  // coarse to fine: the longer image side, pixels
+  int restarts = 3;  // extra starts at the finest resolution, perturbed from the best
   int max_evaluations = 16000;  // over all stages
   double edge_weight = 1.0;     // weight of the distance-transform term against 1 - IoU
   // Weight of a weak pull of the configuration toward the start and of the
   // shape toward the rig's: it settles what the silhouette cannot tell apart
   // (a longer finger bent toward the camera looks like a shorter straight one).
   double prior_weight = 0.02;
-  unsigned seed = 1;            // for the restarts' perturbations
+  unsigned seed = 1;  // for the restarts' perturbations
   // Silhouettes rasterised on the CPU (RendererOptions::cpu_silhouettes);
   // false draws them with OpenGL, the path `bench fit` compares.
   bool cpu_silhouettes = true;
@@ -65,7 +66,8 @@ struct FitResult {
 // Called now and then with the stage, the evaluations so far, the cost of
 // the best point found and 1 - that cost: the silhouette IoU less the edge
 // term's penalty (a lower bound on the IoU, which is not computed here).
-using FitProgress = std::function<void(int stage, int evaluations, double cost, double score)>;
+using FitProgress =
+    std::function<void(int stage, int evaluations, double cost, double score)>;
 
 // `target_mask` is the photo's hand (255) at the photo's resolution; `start`
 // the configuration to start from (the open hand "5" of the library by default).
@@ -87,15 +89,17 @@ struct ConfigurationFitOptions {
   double prior_weight = 0.05;      // per 30 degrees of change, mean over the angles
   double collision_penalty = 0.2;  // added while two fingers' phalanges overlap deeply
   PhotoCamera camera;
-  void Check() const;              // OptionError naming the field
+  void Check() const;  // OptionError naming the field
 };
 
 // The fitted pose keeps `start`'s angles where the fit does not move them.
-FitResult FitConfiguration(const HandRig& rig, const Image8& target_mask, const HandShape& shape,
-                           const HandPose& start, const ConfigurationFitOptions& options = {});
+FitResult FitConfiguration(const HandRig& rig, const Image8& target_mask,
+                           const HandShape& shape, const HandPose& start,
+                           const ConfigurationFitOptions& options = {});
 
 // The photo with the fitted silhouette's outline (green) and the photo's
 // mask outline (magenta) drawn over it.
-Image8 DrawFitOverlay(const Image8& photo_rgb, const Image8& fitted_mask, const Image8& photo_mask);
+Image8 DrawFitOverlay(const Image8& photo_rgb, const Image8& fitted_mask,
+                      const Image8& photo_mask);
 
 }  // namespace sleight

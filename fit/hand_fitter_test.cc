@@ -19,7 +19,8 @@ namespace {
 
 class FitterTest : public ::testing::Test {
  protected:
-  FitterTest() : rig_(LoadDefaultRig(Side::kRight)), open_(PoseLibrary::Builtin().Get("5").pose) {}
+  FitterTest()
+      : rig_(LoadDefaultRig(Side::kRight)), open_(PoseLibrary::Builtin().Get("5").pose) {}
   HandRig rig_;
   HandPose open_;
 };
@@ -29,8 +30,9 @@ TEST_F(FitterTest, RecoversShapeAndPoseOfRenderedPhotos) {
   // open hand, textured, neutral wall, camera noise. A few seeds of
   // `sleight bench fit`'s ten.
   // One seed under the sanitizers (each fit is about 40 s there).
-  const std::vector<unsigned> seeds =
-      testing::kUnderSanitizers ? std::vector<unsigned>{100u} : std::vector<unsigned>{100u, 103u, 106u};
+  const std::vector<unsigned> seeds = testing::kUnderSanitizers
+                                          ? std::vector<unsigned>{100u}
+                                          : std::vector<unsigned>{100u, 103u, 106u};
   for (unsigned seed : seeds) {
     const SyntheticPhoto photo =
         MakeSyntheticPhoto(rig_, open_, PhotoCamera{}, SyntheticPhotoOptions{}, seed);
@@ -38,7 +40,8 @@ TEST_F(FitterTest, RecoversShapeAndPoseOfRenderedPhotos) {
     int calls = 0;
     const FitResult fit = FitHand(rig_, segmentation.mask, open_, FitOptions{},
                                   [&](int, int, double, double) { ++calls; });
-    EXPECT_GE(MaskIoU(fit.fitted_mask, photo.mask), 0.95) << seed << ": " << fit.summary.OneLine();
+    EXPECT_GE(MaskIoU(fit.fitted_mask, photo.mask), 0.95)
+        << seed << ": " << fit.summary.OneLine();
     EXPECT_NEAR(fit.shape.scale / photo.shape.scale, 1.0, 0.05) << seed;
     for (int f = 0; f < kNumFingers; ++f)
       EXPECT_NEAR(fit.shape.finger_length[f] / photo.shape.finger_length[f], 1.0, 0.08)
@@ -79,11 +82,15 @@ TEST_F(FitterTest, ConfigurationFitFindsHowThisPersonMakesALetter) {
   EXPECT_LT(fit.summary.final_cost, fit.summary.initial_cost);
   // The spread moves toward the truth (a silhouette leaves some of it to
   // the wrist's turn: the fit recovers half to two thirds of the change).
-  const auto abd = [](const HandPose& p, Finger f) { return p.angles_deg[FingerDof(f, 1)]; };
+  const auto abd = [](const HandPose& p, Finger f) {
+    return p.angles_deg[FingerDof(f, 1)];
+  };
   const double spread = abd(fit.pose, Finger::kIndex) - abd(fit.pose, Finger::kMiddle);
   const double true_spread = abd(truth, Finger::kIndex) - abd(truth, Finger::kMiddle);
-  const double library_spread = abd(library_v, Finger::kIndex) - abd(library_v, Finger::kMiddle);
-  EXPECT_GT(spread, library_spread + 0.4 * (true_spread - library_spread)) << fit.summary.OneLine();
+  const double library_spread =
+      abd(library_v, Finger::kIndex) - abd(library_v, Finger::kMiddle);
+  EXPECT_GT(spread, library_spread + 0.4 * (true_spread - library_spread))
+      << fit.summary.OneLine();
   EXPECT_LT(spread, true_spread + 5) << fit.summary.OneLine();
   // Within the joint limits everywhere.
   for (int d = 0; d < kNumFingerDofs; ++d) {
@@ -104,10 +111,12 @@ TEST_F(FitterTest, AnEmptyMaskIsAnError) {
 }
 
 TEST_F(FitterTest, TextureSeesThePalmAndFillsTheRest) {
-  const SyntheticPhoto photo = MakeSyntheticPhoto(rig_, open_, PhotoCamera{}, SyntheticPhotoOptions{}, 7);
+  const SyntheticPhoto photo =
+      MakeSyntheticPhoto(rig_, open_, PhotoCamera{}, SyntheticPhotoOptions{}, 7);
   const Camera camera = PhotoCamera{}.ForImage(photo.rgb.width, photo.rgb.height);
-  const ProjectedTexture texture = ProjectTexture(rig_, photo.shape, photo.pose, camera, photo.rgb,
-                                                  photo.mask, glm::dvec3(10, 20, 30));
+  const ProjectedTexture texture =
+      ProjectTexture(rig_, photo.shape, photo.pose, camera, photo.rgb, photo.mask,
+                     glm::dvec3(10, 20, 30));
   // The front of the hand is about half of its surface.
   EXPECT_GT(texture.coverage, 0.25);
   EXPECT_LT(texture.coverage, 0.75);
@@ -154,16 +163,20 @@ TEST_F(FitterTest, ProfileRoundTripAndBadProfiles) {
   std::string twice = bytes;
   twice.insert(twice.find("\"hand\""), "\"hand\": \"right\",\n  ");
   WriteFileAtomically(dir + "/profile.json", twice);
-  EXPECT_NE(testing::ErrorOf([&] { UserProfile::Read(dir); }).find("duplicate key 'hand'"), std::string::npos)
+  EXPECT_NE(
+      testing::ErrorOf([&] { UserProfile::Read(dir); }).find("duplicate key 'hand'"),
+      std::string::npos)
       << testing::ErrorOf([&] { UserProfile::Read(dir); });
 
   EXPECT_THROW(UserProfile::Read(dir + "-missing"), FileError);
-  WriteFileAtomically(dir + "/profile.json", "{\"format\": \"sleight-profile\", \"version\": 1}");
+  WriteFileAtomically(dir + "/profile.json",
+                      "{\"format\": \"sleight-profile\", \"version\": 1}");
   try {
     UserProfile::Read(dir);
     FAIL();
   } catch (const FileError& e) {
-    EXPECT_NE(std::string(e.what()).find("key 'hand': missing"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("key 'hand': missing"), std::string::npos)
+        << e.what();
   }
   profile.Write(dir);
   std::filesystem::remove(dir + "/texture.png");

@@ -34,14 +34,16 @@ struct FitProfileResult {
 
 // Photo to profile: segment, fit, project the texture. FileError for an
 // unreadable photo or one without a hand.
-FitProfileResult FitProfileFromPhoto(const std::string& photo_path, const FitProfileOptions& options,
+FitProfileResult FitProfileFromPhoto(const std::string& photo_path,
+                                     const FitProfileOptions& options,
                                      const FitProgress& progress = nullptr);
 
 // A photo does not say which hand it shows: fits both rigs and keeps the
 // fit with the higher IoU (options.rig is ignored). The other hand's IoU
 // goes to `other_iou`; `progress` sees the evaluations of both, in turn.
-FitProfileResult FitProfileEitherHand(const std::string& photo_path, const HandRig& right, const HandRig& left,
-                                      FitProfileOptions options, const FitProgress& progress = nullptr,
+FitProfileResult FitProfileEitherHand(const std::string& photo_path, const HandRig& right,
+                                      const HandRig& left, FitProfileOptions options,
+                                      const FitProgress& progress = nullptr,
                                       double* other_iou = nullptr);
 
 }  // namespace sleight

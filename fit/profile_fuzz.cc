@@ -9,8 +9,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const auto json = fuzz::JsonInput(data, size);
   if (!json) return 0;
   std::string texture_file;
-  const auto profile =
-      fuzz::Parsed([&] { return UserProfile::FromJson(JsonView(*json, fuzz::kSource), &texture_file); });
+  const auto profile = fuzz::Parsed([&] {
+    return UserProfile::FromJson(JsonView(*json, fuzz::kSource), &texture_file);
+  });
   if (!profile) return 0;
   profile->shape.Check();
   profile->fitted_pose.Check();

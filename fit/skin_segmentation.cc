@@ -17,7 +17,8 @@ namespace {
 // at least a tenth of its area in `significant`.
 cv::Mat LargestComponent(const cv::Mat& binary, int* significant) {
   cv::Mat labels, stats, centroids;
-  const int n = cv::connectedComponentsWithStats(binary, labels, stats, centroids, 8, CV_32S);
+  const int n =
+      cv::connectedComponentsWithStats(binary, labels, stats, centroids, 8, CV_32S);
   int best = 0, best_area = 0;
   for (int i = 1; i < n; ++i) {
     const int area = stats.at<int>(i, cv::CC_STAT_AREA);
@@ -33,8 +34,8 @@ cv::Mat LargestComponent(const cv::Mat& binary, int* significant) {
 
 cv::Mat Close(const cv::Mat& mask, int radius) {
   if (radius <= 0) return mask;
-  const cv::Mat kernel =
-      cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * radius + 1, 2 * radius + 1));
+  const cv::Mat kernel = cv::getStructuringElement(
+      cv::MORPH_ELLIPSE, cv::Size(2 * radius + 1, 2 * radius + 1));
   cv::Mat closed;
   cv::morphologyEx(mask, closed, cv::MORPH_CLOSE, kernel);
   return closed;
@@ -78,7 +79,8 @@ cv::Mat Likely(const cv::Mat& ycrcb, const SkinColorModel& model, double thresho
     for (int x = 0; x < ycrcb.cols; ++x) {
       const cv::Vec3b c = ycrcb.at<cv::Vec3b>(y, x);
       // Very dark pixels carry no chrominance to speak of.
-      mask.at<uint8_t>(y, x) = c[0] > 30 && model.Distance2(c[1], c[2]) < threshold ? 255 : 0;
+      mask.at<uint8_t>(y, x) =
+          c[0] > 30 && model.Distance2(c[1], c[2]) < threshold ? 255 : 0;
     }
   return mask;
 }
@@ -86,10 +88,12 @@ cv::Mat Likely(const cv::Mat& ycrcb, const SkinColorModel& model, double thresho
 // The histogram of the photo away from the hand (a margin of a few closing
 // radii keeps its blurred edge out), lightly spread to the neighbouring
 // bins so that the next frame's slightly different floor still counts.
-BackgroundColors BackgroundOf(const cv::Mat& ycrcb, const cv::Mat& hand, int radius, double hand_fraction) {
+BackgroundColors BackgroundOf(const cv::Mat& ycrcb, const cv::Mat& hand, int radius,
+                              double hand_fraction) {
   BackgroundColors b;
   cv::Mat near_hand;
-  const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * radius + 1, 2 * radius + 1));
+  const cv::Mat kernel = cv::getStructuringElement(
+      cv::MORPH_ELLIPSE, cv::Size(2 * radius + 1, 2 * radius + 1));
   cv::dilate(hand, near_hand, kernel, {-1, -1}, 3);
   std::vector<double> counts(BackgroundColors::kBins, 0.0);
   double total = 0;
@@ -97,7 +101,9 @@ BackgroundColors BackgroundOf(const cv::Mat& ycrcb, const cv::Mat& hand, int rad
     const uint8_t* p = ycrcb.ptr<uint8_t>(y);
     const uint8_t* m = near_hand.ptr<uint8_t>(y);
     for (int x = 0; x < ycrcb.cols; ++x)
-      if (!m[x]) counts[BackgroundColors::Bin(p[3 * x], p[3 * x + 1], p[3 * x + 2])] += 1, total += 1;
+      if (!m[x])
+        counts[BackgroundColors::Bin(p[3 * x], p[3 * x + 1], p[3 * x + 2])] += 1,
+            total += 1;
   }
   if (total < 100) return b;
   b.hand_fraction = hand_fraction;
@@ -128,31 +134,38 @@ BackgroundColors BackgroundOf(const cv::Mat& ycrcb, const cv::Mat& hand, int rad
 // nearest neighbour for the seeds); the result is grown back bilinearly,
 // cut at one half and held to the sure seeds. Outside the window is
 // background, as the seeds say.
-cv::Mat GrabCutForeground(const cv::Mat& image, const cv::Mat& seeds, const SegmentationOptions& options) {
+cv::Mat GrabCutForeground(const cv::Mat& image, const cv::Mat& seeds,
+                          const SegmentationOptions& options) {
   cv::Mat bgd, fgd;
   if (options.grabcut_hand_side_px == 0) {
     cv::Mat labels = seeds.clone();
-    cv::grabCut(image, labels, cv::Rect(), bgd, fgd, options.grabcut_iterations, cv::GC_INIT_WITH_MASK);
+    cv::grabCut(image, labels, cv::Rect(), bgd, fgd, options.grabcut_iterations,
+                cv::GC_INIT_WITH_MASK);
     return (labels == cv::GC_FGD) | (labels == cv::GC_PR_FGD);
   }
   cv::Rect window = cv::boundingRect(seeds != cv::GC_BGD);
   const int margin = std::max(8, std::max(window.width, window.height) / 8);
-  window = cv::Rect(window.x - margin, window.y - margin, window.width + 2 * margin, window.height + 2 * margin) &
+  window = cv::Rect(window.x - margin, window.y - margin, window.width + 2 * margin,
+                    window.height + 2 * margin) &
            cv::Rect(0, 0, image.cols, image.rows);
-  const double scale = std::min(1.0, double(options.grabcut_hand_side_px) / std::max(window.width, window.height));
+  const double scale = std::min(
+      1.0, double(options.grabcut_hand_side_px) / std::max(window.width, window.height));
   const cv::Size small(std::max(1, int(std::lround(window.width * scale))),
                        std::max(1, int(std::lround(window.height * scale))));
   cv::Mat small_image, labels;
   cv::resize(image(window), small_image, small, 0, 0, cv::INTER_AREA);
   cv::resize(seeds(window), labels, small, 0, 0, cv::INTER_NEAREST);
-  const int background = cv::countNonZero((labels == cv::GC_BGD) | (labels == cv::GC_PR_BGD));
-  const int foreground = cv::countNonZero((labels == cv::GC_FGD) | (labels == cv::GC_PR_FGD));
+  const int background =
+      cv::countNonZero((labels == cv::GC_BGD) | (labels == cv::GC_PR_BGD));
+  const int foreground =
+      cv::countNonZero((labels == cv::GC_FGD) | (labels == cv::GC_PR_FGD));
   cv::Mat result = cv::Mat::zeros(seeds.size(), CV_8U);
   if (background < 50 || foreground < 50) {  // GrabCut needs both kinds of samples
     result.setTo(255, (seeds == cv::GC_FGD) | (seeds == cv::GC_PR_FGD));
     return result;
   }
-  cv::grabCut(small_image, labels, cv::Rect(), bgd, fgd, options.grabcut_iterations, cv::GC_INIT_WITH_MASK);
+  cv::grabCut(small_image, labels, cv::Rect(), bgd, fgd, options.grabcut_iterations,
+              cv::GC_INIT_WITH_MASK);
   const cv::Mat small_foreground = (labels == cv::GC_FGD) | (labels == cv::GC_PR_FGD);
   cv::Mat grown;
   cv::resize(small_foreground, grown, window.size(), 0, 0, cv::INTER_LINEAR);
@@ -198,7 +211,8 @@ Json SkinModelToJson(const SkinColorModel& m) {
     Json bins = Json::array();
     for (int i = 0; i < BackgroundColors::kBins; ++i)
       if (m.background.fraction[i] > 0) bins.push_back({i, m.background.fraction[i]});
-    json["background"] = {{"bins", "y/16,cr/8,cb/8"}, {"hand_fraction", m.background.hand_fraction},
+    json["background"] = {{"bins", "y/16,cr/8,cb/8"},
+                          {"hand_fraction", m.background.hand_fraction},
                           {"fractions", bins}};
   }
   return json;
@@ -208,7 +222,8 @@ namespace {
 
 BackgroundColors BackgroundFromJson(const JsonView& json) {
   json.RejectUnknownKeys({"bins", "hand_fraction", "fractions"});
-  if (json.At("bins").String() != "y/16,cr/8,cb/8") json.At("bins").Fail("expected \"y/16,cr/8,cb/8\"");
+  if (json.At("bins").String() != "y/16,cr/8,cb/8")
+    json.At("bins").Fail("expected \"y/16,cr/8,cb/8\"");
   BackgroundColors b;
   b.hand_fraction = json.At("hand_fraction").NumberIn(0, 1);
   b.fraction.assign(BackgroundColors::kBins, 0.0f);
@@ -216,23 +231,27 @@ BackgroundColors BackgroundFromJson(const JsonView& json) {
   for (const JsonView& pair : json.At("fractions").Elements()) {
     const std::vector<double> v = pair.Numbers(2);
     if (v[0] < 0 || v[0] >= BackgroundColors::kBins || v[0] != std::floor(v[0]))
-      pair.Fail("a bin must be an integer in 0.." + std::to_string(BackgroundColors::kBins - 1));
+      pair.Fail("a bin must be an integer in 0.." +
+                std::to_string(BackgroundColors::kBins - 1));
     if (!(v[1] >= 0 && v[1] <= 1)) pair.Fail("a fraction must be in [0, 1]");
-    if (b.fraction[size_t(v[0])] > 0) pair.Fail("bin " + FormatNumber(v[0]) + " is listed twice");
+    if (b.fraction[size_t(v[0])] > 0)
+      pair.Fail("bin " + FormatNumber(v[0]) + " is listed twice");
     b.fraction[size_t(v[0])] = float(v[1]);
     total += v[1];
   }
   // The fractions of the background's pixels in each bin: they add up to 1
   // (a little over, from rounding to float), or to 0 with no background.
   if (total > 1.001)
-    json.At("fractions").Fail("the fractions add up to " + FormatNumber(total) + ", more than 1");
+    json.At("fractions")
+        .Fail("the fractions add up to " + FormatNumber(total) + ", more than 1");
   return b;
 }
 
 }  // namespace
 
 SkinColorModel SkinModelFromJson(const JsonView& json) {
-  json.RejectUnknownKeys({"space", "mean_crcb", "covariance_crcb", "mean_rgb", "background"});
+  json.RejectUnknownKeys(
+      {"space", "mean_crcb", "covariance_crcb", "mean_rgb", "background"});
   if (json.At("space").String() != "YCrCb") json.At("space").Fail("expected \"YCrCb\"");
   SkinColorModel m;
   const auto mean = json.At("mean_crcb").Numbers(2);
@@ -240,13 +259,16 @@ SkinColorModel SkinModelFromJson(const JsonView& json) {
   const auto rgb = json.At("mean_rgb").Numbers(3);
   // Colours of 8-bit images: anything outside 0..255 is not a skin colour.
   for (double v : mean)
-    if (v < 0 || v > 255) json.At("mean_crcb").Fail("value " + FormatNumber(v) + " is outside [0, 255]");
+    if (v < 0 || v > 255)
+      json.At("mean_crcb").Fail("value " + FormatNumber(v) + " is outside [0, 255]");
   for (double v : rgb)
-    if (v < 0 || v > 255) json.At("mean_rgb").Fail("value " + FormatNumber(v) + " is outside [0, 255]");
+    if (v < 0 || v > 255)
+      json.At("mean_rgb").Fail("value " + FormatNumber(v) + " is outside [0, 255]");
   m.mean_cr = mean[0], m.mean_cb = mean[1];
   m.var_cr = cov[0], m.cov_crcb = cov[1], m.var_cb = cov[2];
   for (int k = 0; k < 3; ++k) m.mean_rgb[k] = rgb[k];
-  if (const auto background = json.Find("background")) m.background = BackgroundFromJson(*background);
+  if (const auto background = json.Find("background"))
+    m.background = BackgroundFromJson(*background);
   try {
     m.Check();
   } catch (const OptionError&) {
@@ -256,17 +278,25 @@ SkinColorModel SkinModelFromJson(const JsonView& json) {
 }
 
 void SegmentationOptions::Check() const {
-  if (!(blur_sigma_px >= 0 && blur_sigma_px <= 20)) throw OptionError("segmentation: blur sigma in [0, 20]");
+  if (!(blur_sigma_px >= 0 && blur_sigma_px <= 20))
+    throw OptionError("segmentation: blur sigma in [0, 20]");
   if (!(prior_threshold > 0)) throw OptionError("prior_threshold", "must be positive");
-  if (closing_radius_px < 0 || closing_radius_px > 50) throw OptionError("segmentation: closing radius 0..50");
-  if (grabcut_iterations < 0 || grabcut_iterations > 20) throw OptionError("segmentation: GrabCut iterations 0..20");
-  if (grabcut_hand_side_px != 0 && (grabcut_hand_side_px < 32 || grabcut_hand_side_px > 8192))
-    throw OptionError("segmentation: GrabCut's hand side 0 (the whole photo at full size) or 32..8192 pixels");
+  if (closing_radius_px < 0 || closing_radius_px > 50)
+    throw OptionError("segmentation: closing radius 0..50");
+  if (grabcut_iterations < 0 || grabcut_iterations > 20)
+    throw OptionError("segmentation: GrabCut iterations 0..20");
+  if (grabcut_hand_side_px != 0 &&
+      (grabcut_hand_side_px < 32 || grabcut_hand_side_px > 8192))
+    throw OptionError(
+        "segmentation: GrabCut's hand side 0 (the whole photo at full size) or 32..8192 "
+        "pixels");
 }
 
-bool SpansTheImage(const cv::Rect& box, double area_px, const cv::Size& image, double max_fraction) {
-  const bool every_border =
-      box.x <= 0 && box.y <= 0 && box.x + box.width >= image.width && box.y + box.height >= image.height;
+bool SpansTheImage(const cv::Rect& box, double area_px, const cv::Size& image,
+                   double max_fraction) {
+  const bool every_border = box.x <= 0 && box.y <= 0 &&
+                            box.x + box.width >= image.width &&
+                            box.y + box.height >= image.height;
   return every_border || area_px > max_fraction * double(image.width) * image.height;
 }
 
@@ -277,7 +307,8 @@ Segmentation SegmentSkin(const Image8& rgb, const SkinColorModel& prior,
   SLEIGHT_ASSERT(rgb.channels == 3 && !rgb.empty(), "SegmentSkin needs an RGB image");
   Segmentation result;
   if (rgb.width < 32 || rgb.height < 32) {
-    result.warning = "no hand found (the image is " + std::to_string(rgb.width) + "x" + std::to_string(rgb.height) +
+    result.warning = "no hand found (the image is " + std::to_string(rgb.width) + "x" +
+                     std::to_string(rgb.height) +
                      ": too small to hold a hand; at least 32x32)";
     result.mask = Image8(rgb.width, rgb.height, 1);
     return result;
@@ -291,13 +322,15 @@ Segmentation SegmentSkin(const Image8& rgb, const SkinColorModel& prior,
   }
   cv::Mat ycrcb;
   cv::cvtColor(smooth, ycrcb, cv::COLOR_RGB2YCrCb);
-  const int radius = std::max(1, int(std::lround(options.closing_radius_px *
-                                                 std::max(rgb.width, rgb.height) / 400.0)));
+  const int radius =
+      std::max(1, int(std::lround(options.closing_radius_px *
+                                  std::max(rgb.width, rgb.height) / 400.0)));
 
   cv::Mat likely = Likely(ycrcb, prior, options.prior_threshold);
   cv::Mat face_region;  // where faces were erased: GrabCut must not take them back
   if (options.erase_faces)
-    result.faces = EraseFaces(FaceDetector::Shared().Detect(rgb), 1.0, &likely, &face_region);
+    result.faces =
+        EraseFaces(FaceDetector::Shared().Detect(rgb), 1.0, &likely, &face_region);
   cv::Mat mask = LargestComponent(Close(likely, radius), &result.components);
   SkinColorModel skin = ModelOf(ycrcb, smooth, mask, prior);
 
@@ -305,7 +338,8 @@ Segmentation SegmentSkin(const Image8& rgb, const SkinColorModel& prior,
     // Seed GrabCut: the prior's component is probably hand, its eroded core
     // surely; far from it surely background.
     cv::Mat seeds(mask.size(), CV_8U, cv::Scalar(cv::GC_PR_BGD));
-    const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * radius + 1, 2 * radius + 1));
+    const cv::Mat kernel = cv::getStructuringElement(
+        cv::MORPH_ELLIPSE, cv::Size(2 * radius + 1, 2 * radius + 1));
     cv::Mat core, halo;
     cv::erode(mask, core, kernel, {-1, -1}, 2);
     cv::dilate(mask, halo, kernel, {-1, -1}, 6);
@@ -316,13 +350,15 @@ Segmentation SegmentSkin(const Image8& rgb, const SkinColorModel& prior,
     // On the unsmoothed photo, and with only a light closing afterwards: the
     // boundary it finds is sharper than the prior's, and closing would fill
     // the gaps between spread fingers. GrabCut needs both kinds of samples.
-    const int background = cv::countNonZero((seeds == cv::GC_BGD) | (seeds == cv::GC_PR_BGD));
+    const int background =
+        cv::countNonZero((seeds == cv::GC_BGD) | (seeds == cv::GC_PR_BGD));
     if (background > 100) {
       // GrabCut seeds its colour models with k-means on OpenCV's per-thread
       // generator: fix it, so that a photo segments the same on any thread.
       cv::theRNG().state = 0x5eed;
       const cv::Mat refined = GrabCutForeground(image, seeds, options);
-      int components = 0;  // the other hands were seeded as background: keep the prior's count
+      int components =
+          0;  // the other hands were seeded as background: keep the prior's count
       cv::Mat candidate = LargestComponent(Close(refined, 1), &components);
       if (cv::countNonZero(candidate) > 0) {
         mask = candidate;
@@ -336,24 +372,31 @@ Segmentation SegmentSkin(const Image8& rgb, const SkinColorModel& prior,
   result.area_fraction = double(mask_area) / (rgb.width * rgb.height);
   result.skin.background = BackgroundOf(ycrcb, mask, radius, result.area_fraction);
   const std::string faces_left_out =
-      result.faces == 0 ? "" : result.faces == 1 ? "a face was left out" : std::to_string(result.faces) + " faces were left out";
-  const bool spans = mask_area > 0 && SpansTheImage(cv::boundingRect(mask), mask_area, mask.size());
+      result.faces == 0   ? ""
+      : result.faces == 1 ? "a face was left out"
+                          : std::to_string(result.faces) + " faces were left out";
+  const bool spans =
+      mask_area > 0 && SpansTheImage(cv::boundingRect(mask), mask_area, mask.size());
   if (spans) {
     result.warning = "no hand found (the skin-coloured region " +
-                     std::string(result.area_fraction > 0.9 ? "covers most of the image" : "touches every border") +
+                     std::string(result.area_fraction > 0.9 ? "covers most of the image"
+                                                            : "touches every border") +
                      ": a wall, or skin filling the view, not a hand)";
     mask.setTo(0);
     result.area_fraction = 0;
   } else if (result.area_fraction < options.min_area_fraction) {
     result.warning = "no hand found (no skin-coloured region of at least " +
-                     std::to_string(int(100 * options.min_area_fraction)) + "% of the image" +
+                     std::to_string(int(100 * options.min_area_fraction)) +
+                     "% of the image" +
                      (faces_left_out.empty() ? "" : "; " + faces_left_out) + ")";
     mask.setTo(0);
   } else if (result.components > 1) {
     result.warning = std::to_string(result.components) +
-                     " skin-coloured regions of similar size (two hands, or a face?); kept the largest";
+                     " skin-coloured regions of similar size (two hands, or a face?); "
+                     "kept the largest";
   }
-  if (!faces_left_out.empty() && !spans && result.area_fraction >= options.min_area_fraction)
+  if (!faces_left_out.empty() && !spans &&
+      result.area_fraction >= options.min_area_fraction)
     result.warning += (result.warning.empty() ? "" : "; ") + faces_left_out;
   result.mask = Image8(rgb.width, rgb.height, 1);
   std::memcpy(result.mask.pixels.data(), mask.data, result.mask.pixels.size());

@@ -5,9 +5,8 @@
 // The fitter and the tracker share it.
 #pragma once
 
-#include <string>
-
 #include <opencv2/core.hpp>
+#include <string>
 #include <vector>
 
 #include "util/image.h"
@@ -24,7 +23,9 @@ struct BackgroundColors {
   static constexpr int kBins = kYBins * kCBins * kCBins;
   std::vector<float> fraction;  // kBins, summing to 1; empty: no background known
   double hand_fraction = 0;     // of the photo: the prior odds of skin
-  static int Bin(int y, int cr, int cb) { return ((y >> 4) * kCBins + (cr >> 3)) * kCBins + (cb >> 3); }
+  static int Bin(int y, int cr, int cb) {
+    return ((y >> 4) * kCBins + (cr >> 3)) * kCBins + (cb >> 3);
+  }
 };
 
 // A Gaussian in (Cr, Cb) of YCrCb (OpenCV's 8-bit scaling).
@@ -51,17 +52,18 @@ Json SkinModelToJson(const SkinColorModel& model);
 SkinColorModel SkinModelFromJson(const JsonView& json);
 
 struct SegmentationOptions {
-  double blur_sigma_px = 2.0;      // the paper's Gaussian, sigma 2 pixels
-  double prior_threshold = 9.0;    // squared Mahalanobis distance (3 sigma) counted as skin
-  int closing_radius_px = 3;       // morphological closing, scaled to a 400-pixel image
-  bool refine_with_grabcut = true; // refine on the photo itself
+  double blur_sigma_px = 2.0;    // the paper's Gaussian, sigma 2 pixels
+  double prior_threshold = 9.0;  // squared Mahalanobis distance (3 sigma) counted as skin
+  int closing_radius_px = 3;     // morphological closing, scaled to a 400-pixel image
+  bool refine_with_grabcut = true;  // refine on the photo itself
   int grabcut_iterations = 3;
   // GrabCut works on the window around the hand's uncertain region,
   // scaled down so that the window's longer side is at most this many
   // pixels (0: the whole photo at full size). Most of a photo's
   // segmentation time is GrabCut, which grows with the pixels it labels.
   int grabcut_hand_side_px = 0;
-  double min_area_fraction = 0.01; // a hand smaller than this fraction of the image is "no hand"
+  double min_area_fraction =
+      0.01;  // a hand smaller than this fraction of the image is "no hand"
   // Faces found by OpenCV's cascade are erased from the skin before the
   // hand is chosen (fit/face_detector.h): the face of a person filming
   // themselves is skin of their colour, and often the largest.
@@ -70,12 +72,12 @@ struct SegmentationOptions {
 };
 
 struct Segmentation {
-  Image8 mask;                 // 255 on the hand (the largest skin component)
-  SkinColorModel skin;         // refined on this photo
-  double area_fraction = 0;    // of the image
-  int components = 0;          // skin components of at least a tenth of the largest's area
-  int faces = 0;               // faces erased from the skin
-  std::string warning;         // e.g. "two hands?"; empty if none
+  Image8 mask;               // 255 on the hand (the largest skin component)
+  SkinColorModel skin;       // refined on this photo
+  double area_fraction = 0;  // of the image
+  int components = 0;        // skin components of at least a tenth of the largest's area
+  int faces = 0;             // faces erased from the skin
+  std::string warning;       // e.g. "two hands?"; empty if none
 };
 
 // A photo without a hand is a normal outcome (the tracker meets many), so
@@ -90,6 +92,7 @@ Segmentation SegmentSkin(const Image8& rgb, const SkinColorModel& prior = {},
 // Whether a skin region is no hand because it spans the image: it touches
 // all four borders, or covers more than `max_fraction` of it. A hand held
 // up to a camera enters from one border, at most three.
-bool SpansTheImage(const cv::Rect& box, double area_px, const cv::Size& image, double max_fraction = 0.9);
+bool SpansTheImage(const cv::Rect& box, double area_px, const cv::Size& image,
+                   double max_fraction = 0.9);
 
 }  // namespace sleight

@@ -16,7 +16,8 @@ glm::dvec3 Bilinear(const Image8& image, double u, double v) {
   const double x = std::clamp(u - 0.5, 0.0, image.width - 1.0);
   const double y = std::clamp(v - 0.5, 0.0, image.height - 1.0);
   const int x0 = int(x), y0 = int(y);
-  const int x1 = std::min(x0 + 1, image.width - 1), y1 = std::min(y0 + 1, image.height - 1);
+  const int x1 = std::min(x0 + 1, image.width - 1),
+            y1 = std::min(y0 + 1, image.height - 1);
   const double fx = x - x0, fy = y - y0;
   glm::dvec3 out;
   for (int c = 0; c < 3; ++c)
@@ -29,12 +30,15 @@ glm::dvec3 Bilinear(const Image8& image, double u, double v) {
 
 void TextureOptions::Check() const {
   if (size < 16 || size > 8192) throw OptionError("size", "must be 16..8192");
-  if (!(depth_tolerance_m > 0)) throw OptionError("texture: depth tolerance must be positive");
+  if (!(depth_tolerance_m > 0))
+    throw OptionError("texture: depth tolerance must be positive");
 }
 
-ProjectedTexture ProjectTexture(const HandRig& rig, const HandShape& shape, const HandPose& pose,
-                                const Camera& camera, const Image8& photo, const Image8& photo_mask,
-                                const glm::dvec3& fill_rgb, const TextureOptions& options) {
+ProjectedTexture ProjectTexture(const HandRig& rig, const HandShape& shape,
+                                const HandPose& pose, const Camera& camera,
+                                const Image8& photo, const Image8& photo_mask,
+                                const glm::dvec3& fill_rgb,
+                                const TextureOptions& options) {
   options.Check();
   SLEIGHT_ASSERT(photo.channels == 3 && photo_mask.channels == 1 &&
                      photo.width == photo_mask.width && photo.height == photo_mask.height,
@@ -51,9 +55,12 @@ ProjectedTexture ProjectTexture(const HandRig& rig, const HandShape& shape, cons
   // Sample only well inside the photo's hand: its edge mixes in the background.
   cv::Mat inside;
   {
-    cv::Mat mask(photo_mask.height, photo_mask.width, CV_8UC1, const_cast<uint8_t*>(photo_mask.pixels.data()));
+    cv::Mat mask(photo_mask.height, photo_mask.width, CV_8UC1,
+                 const_cast<uint8_t*>(photo_mask.pixels.data()));
     const int r = std::max(1, std::max(photo.width, photo.height) / 200);
-    cv::erode(mask > 0, inside, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * r + 1, 2 * r + 1)));
+    cv::erode(
+        mask > 0, inside,
+        cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * r + 1, 2 * r + 1)));
   }
 
   std::vector<SkinnedVertex> skinned;
@@ -73,17 +80,24 @@ ProjectedTexture ProjectTexture(const HandRig& rig, const HandShape& shape, cons
       p[k] = glm::dvec3(skinned[tri[k]].position_in_world);
       nrm[k] = glm::dvec3(skinned[tri[k]].normal_in_world);
     }
-    const double area = (uv[1].x - uv[0].x) * (uv[2].y - uv[0].y) - (uv[2].x - uv[0].x) * (uv[1].y - uv[0].y);
+    const double area = (uv[1].x - uv[0].x) * (uv[2].y - uv[0].y) -
+                        (uv[2].x - uv[0].x) * (uv[1].y - uv[0].y);
     if (std::abs(area) < 1e-12) continue;
     const int x_lo = std::max(0, int(std::floor(std::min({uv[0].x, uv[1].x, uv[2].x}))));
-    const int x_hi = std::min(n - 1, int(std::ceil(std::max({uv[0].x, uv[1].x, uv[2].x}))));
+    const int x_hi =
+        std::min(n - 1, int(std::ceil(std::max({uv[0].x, uv[1].x, uv[2].x}))));
     const int y_lo = std::max(0, int(std::floor(std::min({uv[0].y, uv[1].y, uv[2].y}))));
-    const int y_hi = std::min(n - 1, int(std::ceil(std::max({uv[0].y, uv[1].y, uv[2].y}))));
+    const int y_hi =
+        std::min(n - 1, int(std::ceil(std::max({uv[0].y, uv[1].y, uv[2].y}))));
     for (int y = y_lo; y <= y_hi; ++y) {
       for (int x = x_lo; x <= x_hi; ++x) {
         const glm::dvec2 q(x + 0.5, y + 0.5);
-        const double w1 = ((q.x - uv[0].x) * (uv[2].y - uv[0].y) - (uv[2].x - uv[0].x) * (q.y - uv[0].y)) / area;
-        const double w2 = ((uv[1].x - uv[0].x) * (q.y - uv[0].y) - (q.x - uv[0].x) * (uv[1].y - uv[0].y)) / area;
+        const double w1 = ((q.x - uv[0].x) * (uv[2].y - uv[0].y) -
+                           (uv[2].x - uv[0].x) * (q.y - uv[0].y)) /
+                          area;
+        const double w2 = ((uv[1].x - uv[0].x) * (q.y - uv[0].y) -
+                           (q.x - uv[0].x) * (uv[1].y - uv[0].y)) /
+                          area;
         const double w0 = 1 - w1 - w2;
         if (w0 < -1e-6 || w1 < -1e-6 || w2 < -1e-6) continue;
         uint8_t& s = state[size_t(y) * n + x];
@@ -96,10 +110,14 @@ ProjectedTexture ProjectTexture(const HandRig& rig, const HandShape& shape, cons
         const int px = int(pixel.x), py = int(pixel.y);
         if (px < 0 || py < 0 || px >= photo.width || py >= photo.height) continue;
         if (!inside.at<uint8_t>(py, px)) continue;
-        if (point_depth > depth.at(px, py) + options.depth_tolerance_m) continue;  // hidden
-        if (glm::dot(normal, glm::normalize(camera_in_world - point)) < options.min_facing) continue;
+        if (point_depth > depth.at(px, py) + options.depth_tolerance_m)
+          continue;  // hidden
+        if (glm::dot(normal, glm::normalize(camera_in_world - point)) <
+            options.min_facing)
+          continue;
         const glm::dvec3 c = Bilinear(photo, pixel.x, pixel.y);
-        for (int k = 0; k < 3; ++k) out.rgb.at(x, y, k) = uint8_t(std::clamp(c[k] + 0.5, 0.0, 255.0));
+        for (int k = 0; k < 3; ++k)
+          out.rgb.at(x, y, k) = uint8_t(std::clamp(c[k] + 0.5, 0.0, 255.0));
         s = 2;
       }
     }
@@ -111,7 +129,8 @@ ProjectedTexture ProjectTexture(const HandRig& rig, const HandShape& shape, cons
       on_mesh += s > 0;
       seen += s == 2;
       if (s != 2)
-        for (int k = 0; k < 3; ++k) out.rgb.at(x, y, k) = uint8_t(std::clamp(fill_rgb[k], 0.0, 255.0));
+        for (int k = 0; k < 3; ++k)
+          out.rgb.at(x, y, k) = uint8_t(std::clamp(fill_rgb[k], 0.0, 255.0));
     }
   out.coverage = on_mesh ? double(seen) / on_mesh : 0;
   return out;

@@ -14,21 +14,24 @@
 namespace sleight {
 
 struct TextureOptions {
-  int size = 512;                  // texture width and height, pixels
-  double depth_tolerance_m = 0.004;  // a texel is seen if within this of the visible surface
-  double min_facing = 0.2;         // cosine between the normal and the view ray
+  int size = 512;  // texture width and height, pixels
+  double depth_tolerance_m =
+      0.004;                // a texel is seen if within this of the visible surface
+  double min_facing = 0.2;  // cosine between the normal and the view ray
   void Check() const;
 };
 
 struct ProjectedTexture {
-  Image8 rgb;             // size x size, RGB
-  double coverage = 0;    // fraction of the mesh's texels the photo saw
+  Image8 rgb;           // size x size, RGB
+  double coverage = 0;  // fraction of the mesh's texels the photo saw
 };
 
 // `photo` is RGB, `photo_mask` the hand's mask (255) at the same size, and
 // `camera` the photo's camera at that size.
-ProjectedTexture ProjectTexture(const HandRig& rig, const HandShape& shape, const HandPose& pose,
-                                const Camera& camera, const Image8& photo, const Image8& photo_mask,
-                                const glm::dvec3& fill_rgb, const TextureOptions& options = {});
+ProjectedTexture ProjectTexture(const HandRig& rig, const HandShape& shape,
+                                const HandPose& pose, const Camera& camera,
+                                const Image8& photo, const Image8& photo_mask,
+                                const glm::dvec3& fill_rgb,
+                                const TextureOptions& options = {});
 
 }  // namespace sleight

@@ -29,11 +29,16 @@ void UserProfile::Write(const std::string& dir) const {
       {"shape", ShapeToJson(shape)},
       {"fitted_pose", PoseToJson(fitted_pose)},
       {"skin", SkinModelToJson(skin)},
-      {"camera", {{"vertical_fov_deg", camera.vertical_fov_deg}, {"distance_m", camera.distance_m}}},
+      {"camera",
+       {{"vertical_fov_deg", camera.vertical_fov_deg},
+        {"distance_m", camera.distance_m}}},
       {"photo", {{"path", photo}, {"width", photo_width}, {"height", photo_height}}},
       {"texture", {{"file", kTextureFile}, {"coverage", texture_coverage}}},
-      {"fit", {{"iou", iou}, {"evaluations", evaluations},
-               {"termination", termination}, {"warnings", warnings_json}}}};
+      {"fit",
+       {{"iou", iou},
+        {"evaluations", evaluations},
+        {"termination", termination},
+        {"warnings", warnings_json}}}};
   WriteJsonFile((fs::path(dir) / "profile.json").string(), json);
 }
 
@@ -50,8 +55,8 @@ UserProfile UserProfile::Read(const std::string& dir) {
 
 UserProfile UserProfile::FromJson(const JsonView& root, std::string* texture_file) {
   root.CheckFormat("sleight-profile", kProfileVersion);
-  root.RejectUnknownKeys({"format", "version", "hand", "shape", "fitted_pose", "skin", "camera",
-                          "photo", "texture", "fit", "notes"});
+  root.RejectUnknownKeys({"format", "version", "hand", "shape", "fitted_pose", "skin",
+                          "camera", "photo", "texture", "fit", "notes"});
   UserProfile p;
   const std::string side = root.At("hand").String();
   if (side != "left" && side != "right") root.At("hand").Fail("expected left or right");
@@ -68,7 +73,8 @@ UserProfile UserProfile::FromJson(const JsonView& root, std::string* texture_fil
   p.photo_height = photo.At("height").IntIn(1, 100000);
   const JsonView texture = root.At("texture");
   const std::string file = texture.At("file").String();
-  if (file.empty() || file.find('/') != std::string::npos || file.find("..") != std::string::npos)
+  if (file.empty() || file.find('/') != std::string::npos ||
+      file.find("..") != std::string::npos)
     texture.At("file").Fail("must be a file name inside the profile folder");
   p.texture_coverage = texture.At("coverage").NumberIn(0, 1);
   *texture_file = file;
@@ -80,7 +86,8 @@ UserProfile UserProfile::FromJson(const JsonView& root, std::string* texture_fil
     fit->RejectUnknownKeys({"iou", "evaluations", "seconds", "termination", "warnings"});
     if (const auto seconds = fit->Find("seconds")) p.seconds = seconds->NumberIn(0, 1e9);
     p.termination = fit->At("termination").String();
-    for (const JsonView& w : fit->At("warnings").Elements()) p.warnings.push_back(w.String());
+    for (const JsonView& w : fit->At("warnings").Elements())
+      p.warnings.push_back(w.String());
   }
   return p;
 }

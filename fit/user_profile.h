@@ -18,12 +18,12 @@ namespace sleight {
 struct UserProfile {
   Side hand = Side::kRight;
   HandShape shape;
-  HandPose fitted_pose;       // the pose of the hand in the photo
-  SkinColorModel skin;        // refined on the photo; the tracker's skin model
-  PhotoCamera camera;         // the photo's camera assumptions
-  std::string photo;          // the photo's path as given
+  HandPose fitted_pose;  // the pose of the hand in the photo
+  SkinColorModel skin;   // refined on the photo; the tracker's skin model
+  PhotoCamera camera;    // the photo's camera assumptions
+  std::string photo;     // the photo's path as given
   int photo_width = 0, photo_height = 0;
-  Image8 texture;             // RGB through the rig's UVs
+  Image8 texture;  // RGB through the rig's UVs
   double texture_coverage = 0;
   // The fit's figures, as in the report.
   double iou = 0;

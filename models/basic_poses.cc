@@ -9,7 +9,8 @@
 namespace sleight {
 namespace {
 
-void SetFinger(HandPose* pose, Finger finger, double mcp, double abd, double pip, double dip) {
+void SetFinger(HandPose* pose, Finger finger, double mcp, double abd, double pip,
+               double dip) {
   const int base = 4 + 4 * (int(finger) - 1);
   pose->angles_deg[base + 0] = mcp;
   pose->angles_deg[base + 1] = abd;
@@ -32,7 +33,8 @@ void CurlFingers(HandPose* pose) {
 }  // namespace
 
 const std::vector<std::string>& BasicPoseNames() {
-  static const std::vector<std::string> kNames = {"rest", "open", "relaxed", "fist", "point"};
+  static const std::vector<std::string> kNames = {"rest", "open", "relaxed", "fist",
+                                                  "point"};
   return kNames;
 }
 
@@ -58,8 +60,12 @@ HandPose BasicPose(const std::string& name) {
     SetThumb(&pose, 35, 20, 40, 30);
   } else {
     std::string names;
-    for (const std::string& n : BasicPoseNames()) names += (names.empty() ? "" : ", ") + n;
-    throw OptionError("pose: '" + name + "' is neither a pose file, a library entry (a-y, 1-5, ...) nor a basic pose (" + names + ")");
+    for (const std::string& n : BasicPoseNames())
+      names += (names.empty() ? "" : ", ") + n;
+    throw OptionError(
+        "pose: '" + name +
+        "' is neither a pose file, a library entry (a-y, 1-5, ...) nor a basic pose (" +
+        names + ")");
   }
   return pose;
 }
@@ -68,7 +74,8 @@ HandPose PoseFromNameOrFile(const std::string& name_or_path) {
   const auto& names = BasicPoseNames();
   if (std::find(names.begin(), names.end(), name_or_path) != names.end())
     return BasicPose(name_or_path);
-  if (PoseLibrary::Builtin().Has(name_or_path)) return PoseLibrary::Builtin().Get(name_or_path).pose;
+  if (PoseLibrary::Builtin().Has(name_or_path))
+    return PoseLibrary::Builtin().Get(name_or_path).pose;
   std::error_code ec;
   const bool is_file = std::filesystem::exists(name_or_path, ec);
   if (!is_file && name_or_path.find(".json") == std::string::npos &&

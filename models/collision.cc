@@ -12,10 +12,11 @@ namespace {
 // Capsule base joints: three phalanges per finger, two for the thumb. The
 // thumb's metacarpal is left out: it is palm (the thenar eminence), on which
 // curled fingertips rest in a fist.
-constexpr int kCapsuleJoints[] = {
-    kThumbProximal,      kThumbDistal,   kIndexProximal,      kIndexIntermediate,
-    kIndexDistal,     kMiddleProximal,     kMiddleIntermediate, kMiddleDistal,  kRingProximal,
-    kRingIntermediate, kRingDistal,        kPinkyProximal, kPinkyIntermediate,  kPinkyDistal};
+constexpr int kCapsuleJoints[] = {kThumbProximal,      kThumbDistal,  kIndexProximal,
+                                  kIndexIntermediate,  kIndexDistal,  kMiddleProximal,
+                                  kMiddleIntermediate, kMiddleDistal, kRingProximal,
+                                  kRingIntermediate,   kRingDistal,   kPinkyProximal,
+                                  kPinkyIntermediate,  kPinkyDistal};
 
 double Median(std::vector<double> v) {
   if (v.empty()) return 0;
@@ -26,8 +27,10 @@ double Median(std::vector<double> v) {
 }  // namespace
 
 void CollisionOptions::Check() const {
-  if (!(deep_fraction > 0 && deep_fraction <= 2)) throw OptionError("deep_fraction", "must be in (0, 2]");
-  if (!(min_deep_m >= 0 && min_deep_m < 0.05)) throw OptionError("min_deep_m", "must be in [0, 0.05)");
+  if (!(deep_fraction > 0 && deep_fraction <= 2))
+    throw OptionError("deep_fraction", "must be in (0, 2]");
+  if (!(min_deep_m >= 0 && min_deep_m < 0.05))
+    throw OptionError("min_deep_m", "must be in [0, 0.05)");
 }
 
 double SegmentDistance(const glm::dvec3& p0, const glm::dvec3& p1, const glm::dvec3& q0,
@@ -73,15 +76,18 @@ CollisionChecker::CollisionChecker(const HandRig& rig, const HandShape& shape,
     for (int k = 1; k < 4; ++k)
       if (rig.weights[v][k] > rig.weights[v][best]) best = k;
     int joint = rig.joint_ids[v][best];
-    if (IsTip(joint)) joint = JointParent(joint);  // the tip belongs to the distal phalanx
+    if (IsTip(joint))
+      joint = JointParent(joint);  // the tip belongs to the distal phalanx
     const int child = JointChild(joint);
     if (child < 0 || joint == kWrist) continue;
-    distances[joint].push_back(SegmentDistance(glm::dvec3(rig.positions[v]), glm::dvec3(rig.positions[v]),
-                                               rig.joint_in_model[joint], rig.joint_in_model[child]));
+    distances[joint].push_back(
+        SegmentDistance(glm::dvec3(rig.positions[v]), glm::dvec3(rig.positions[v]),
+                        rig.joint_in_model[joint], rig.joint_in_model[child]));
   }
   for (int j : kCapsuleJoints) {
     radius_m_[j] = Median(distances[j]);
-    if (!(radius_m_[j] > 0)) throw FileError(rig.source, std::string("no skin on ") + JointName(j));
+    if (!(radius_m_[j] > 0))
+      throw FileError(rig.source, std::string("no skin on ") + JointName(j));
   }
 }
 
@@ -99,7 +105,8 @@ std::vector<Capsule> CollisionChecker::Capsules(const HandPose& pose) const {
   return capsules;
 }
 
-std::vector<Penetration> CollisionChecker::Penetrations(const HandPose& pose, double min_depth_m) const {
+std::vector<Penetration> CollisionChecker::Penetrations(const HandPose& pose,
+                                                        double min_depth_m) const {
   const std::vector<Capsule> capsules = Capsules(pose);
   std::vector<Penetration> found;
   for (size_t i = 0; i < capsules.size(); ++i) {
@@ -108,7 +115,8 @@ std::vector<Penetration> CollisionChecker::Penetrations(const HandPose& pose, do
       if (FingerOfJoint(a.joint) == FingerOfJoint(b.joint)) continue;
       const double depth = a.radius_m + b.radius_m - SegmentDistance(a.a, a.b, b.a, b.b);
       if (depth <= min_depth_m) continue;
-      found.push_back({a.joint, b.joint, depth, depth / std::min(a.radius_m, b.radius_m)});
+      found.push_back(
+          {a.joint, b.joint, depth, depth / std::min(a.radius_m, b.radius_m)});
     }
   }
   return found;

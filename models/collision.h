@@ -42,12 +42,15 @@ class CollisionChecker {
  public:
   // Capsule radii are the median distance of each phalanx's skin vertices
   // (those it dominates) from its bone, scaled by the shape's thickness and scale.
-  CollisionChecker(const HandRig& rig, const HandShape& shape = {}, CollisionOptions options = {});
-  CollisionChecker(HandRig&&, const HandShape& = {}, CollisionOptions = {}) = delete;  // keeps a reference
+  CollisionChecker(const HandRig& rig, const HandShape& shape = {},
+                   CollisionOptions options = {});
+  CollisionChecker(HandRig&&, const HandShape& = {},
+                   CollisionOptions = {}) = delete;  // keeps a reference
 
   std::vector<Capsule> Capsules(const HandPose& pose) const;
   // Every pair of phalanges of different fingers whose depth exceeds `min_depth_m`.
-  std::vector<Penetration> Penetrations(const HandPose& pose, double min_depth_m = 0) const;
+  std::vector<Penetration> Penetrations(const HandPose& pose,
+                                        double min_depth_m = 0) const;
   // The deepest pair, by depth fraction.
   Penetration Deepest(const HandPose& pose) const;
   bool IsDeep(const Penetration& p) const;

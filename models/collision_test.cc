@@ -16,14 +16,17 @@ TEST(SegmentDistance, KnownCases) {
   EXPECT_NEAR(SegmentDistance({0, 0, 0}, {1, 0, 0}, {0, 2, 0}, {1, 2, 0}), 2.0, 1e-12);
   // End to end along a line.
   double s = 0, t = 0;
-  EXPECT_NEAR(SegmentDistance({0, 0, 0}, {1, 0, 0}, {3, 0, 0}, {5, 0, 0}, &s, &t), 2.0, 1e-12);
+  EXPECT_NEAR(SegmentDistance({0, 0, 0}, {1, 0, 0}, {3, 0, 0}, {5, 0, 0}, &s, &t), 2.0,
+              1e-12);
   EXPECT_EQ(s, 1.0);
   EXPECT_EQ(t, 0.0);
   // Skew segments whose closest point lies beyond q's end (the t > 1 clamp).
-  EXPECT_NEAR(SegmentDistance({0, 0, 0}, {4, 0, 0}, {1, 1, 0}, {3, 3, 0}, &s, &t), 1.0, 1e-12);
+  EXPECT_NEAR(SegmentDistance({0, 0, 0}, {4, 0, 0}, {1, 1, 0}, {3, 3, 0}, &s, &t), 1.0,
+              1e-12);
   EXPECT_NEAR(s, 0.25, 1e-12);
   EXPECT_EQ(t, 0.0);
-  EXPECT_NEAR(SegmentDistance({0, 0, 0}, {4, 0, 0}, {-3, 3, 0}, {1, 1, 1}, &s, &t), std::sqrt(2.0), 1e-12);
+  EXPECT_NEAR(SegmentDistance({0, 0, 0}, {4, 0, 0}, {-3, 3, 0}, {1, 1, 1}, &s, &t),
+              std::sqrt(2.0), 1e-12);
   EXPECT_NEAR(s, 0.25, 1e-12);
   EXPECT_EQ(t, 1.0);
   // Degenerate: points.
@@ -78,8 +81,9 @@ TEST_F(CollisionTest, FingersDrivenThroughEachOtherAreDeep) {
 TEST_F(CollisionTest, EveryLibraryPoseIsFreeOfDeepCollisions) {
   for (const LibraryPose& entry : PoseLibrary::Builtin().entries()) {
     const Penetration p = checker_.Deepest(entry.pose);
-    EXPECT_FALSE(checker_.IsDeep(p)) << entry.name << ": " << JointName(p.joint_a) << " into "
-                                     << JointName(p.joint_b) << " by " << 1000 * p.depth_m << " mm";
+    EXPECT_FALSE(checker_.IsDeep(p))
+        << entry.name << ": " << JointName(p.joint_a) << " into " << JointName(p.joint_b)
+        << " by " << 1000 * p.depth_m << " mm";
   }
   // Contact is allowed: the thumb tip meets the index tip in o and f.
   for (const char* name : {"o", "f"})

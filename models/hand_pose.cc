@@ -53,15 +53,18 @@ void HandPose::Check() const {
     if (!std::isfinite(v)) throw OptionError("pose: a parameter is not a finite number");
   for (int i = 0; i < 3; ++i)
     if (std::abs(translation_m[i]) > kMaxTranslationM)
-      throw OptionError("pose: wrist translation beyond " + std::to_string(int(kMaxTranslationM)) + " m");
+      throw OptionError("pose: wrist translation beyond " +
+                        std::to_string(int(kMaxTranslationM)) + " m");
   for (double a : {yaw_deg, pitch_deg, roll_deg})
-    if (std::abs(a) > kMaxAngleDeg) throw OptionError("pose: wrist angle beyond 360 degrees");
+    if (std::abs(a) > kMaxAngleDeg)
+      throw OptionError("pose: wrist angle beyond 360 degrees");
   for (int d = 0; d < kNumFingerDofs; ++d) {
     const DofLimit& limit = DofLimits(d);
     if (angles_deg[d] < limit.min_deg || angles_deg[d] > limit.max_deg) {
       std::ostringstream msg;
-      msg << "pose: " << DofName(d) << " = " << angles_deg[d] << " deg is outside its limits ["
-          << limit.min_deg << ", " << limit.max_deg << "]";
+      msg << "pose: " << DofName(d) << " = " << angles_deg[d]
+          << " deg is outside its limits [" << limit.min_deg << ", " << limit.max_deg
+          << "]";
       throw OptionError(msg.str());
     }
   }
@@ -84,7 +87,8 @@ void AnglesFromJson(const JsonView& angles, HandPose* pose) {
 
 Json PoseToJson(const HandPose& pose) {
   Json wrist;
-  wrist["translation_m"] = {pose.translation_m.x, pose.translation_m.y, pose.translation_m.z};
+  wrist["translation_m"] = {pose.translation_m.x, pose.translation_m.y,
+                            pose.translation_m.z};
   wrist["yaw_deg"] = pose.yaw_deg;
   wrist["pitch_deg"] = pose.pitch_deg;
   wrist["roll_deg"] = pose.roll_deg;
@@ -109,10 +113,12 @@ HandPose PoseFromJson(const JsonView& json) {
           t->Fail("translation beyond " + std::to_string(int(kMaxTranslationM)) + " m");
       pose.translation_m = {xyz[0], xyz[1], xyz[2]};
     }
-    if (auto v = wrist->Find("yaw_deg")) pose.yaw_deg = v->NumberIn(-kMaxAngleDeg, kMaxAngleDeg);
+    if (auto v = wrist->Find("yaw_deg"))
+      pose.yaw_deg = v->NumberIn(-kMaxAngleDeg, kMaxAngleDeg);
     if (auto v = wrist->Find("pitch_deg"))
       pose.pitch_deg = v->NumberIn(-kMaxAngleDeg, kMaxAngleDeg);
-    if (auto v = wrist->Find("roll_deg")) pose.roll_deg = v->NumberIn(-kMaxAngleDeg, kMaxAngleDeg);
+    if (auto v = wrist->Find("roll_deg"))
+      pose.roll_deg = v->NumberIn(-kMaxAngleDeg, kMaxAngleDeg);
   }
   if (auto angles = json.Find("angles_deg")) AnglesFromJson(*angles, &pose);
   return pose;

@@ -53,8 +53,8 @@ struct HandPose {
 };
 
 // JSON: {"format": "sleight-pose", "version": 1,
-//        "wrist": {"translation_m": [x, y, z], "yaw_deg": 0, "pitch_deg": 0, "roll_deg": 0},
-//        "angles_deg": {"index_mcp_flex": 30, ...}}
+//        "wrist": {"translation_m": [x, y, z], "yaw_deg": 0, "pitch_deg": 0, "roll_deg":
+//        0}, "angles_deg": {"index_mcp_flex": 30, ...}}
 // Angles left out are 0; unknown keys and angles outside their limits are
 // errors naming the file and key.
 Json PoseToJson(const HandPose& pose);

@@ -26,7 +26,8 @@ TEST(HandPose, JsonRoundTrip) {
     HandPose pose;
     for (int d = 0; d < kNumFingerDofs; ++d) {
       const DofLimit& l = DofLimits(d);
-      pose.angles_deg[d] = std::uniform_real_distribution<double>(l.min_deg, l.max_deg)(rng);
+      pose.angles_deg[d] =
+          std::uniform_real_distribution<double>(l.min_deg, l.max_deg)(rng);
     }
     pose.translation_m = {0.1 * trial, -0.2, 0.5};
     pose.yaw_deg = 3.5 * trial;
@@ -100,15 +101,20 @@ TEST(HandPose, AbsurdWristValuesAreRejected) {
 }
 
 TEST(HandPose, WrongFormatOrVersionOrSyntax) {
-  EXPECT_NE(ErrorOf([&] { ReadPose(WriteText(R"({"format": "sleight-shape", "version": 1})")); })
-                .find("sleight-pose"),
+  EXPECT_NE(ErrorOf([&] {
+              ReadPose(WriteText(R"({"format": "sleight-shape", "version": 1})"));
+            }).find("sleight-pose"),
             std::string::npos);
-  EXPECT_NE(ErrorOf([&] { ReadPose(WriteText(R"({"format": "sleight-pose", "version": 2})")); })
-                .find("version 2"),
+  EXPECT_NE(ErrorOf([&] {
+              ReadPose(WriteText(R"({"format": "sleight-pose", "version": 2})"));
+            }).find("version 2"),
             std::string::npos);
-  EXPECT_NE(ErrorOf([&] { ReadPose(WriteText("{\"format\": \"sleight-pose\",\n")); }).find("line"),
+  EXPECT_NE(ErrorOf([&] {
+              ReadPose(WriteText("{\"format\": \"sleight-pose\",\n"));
+            }).find("line"),
             std::string::npos);
-  EXPECT_NE(ErrorOf([&] { ReadPose(WriteText("[1, 2]")); }).find("object"), std::string::npos);
+  EXPECT_NE(ErrorOf([&] { ReadPose(WriteText("[1, 2]")); }).find("object"),
+            std::string::npos);
 }
 
 TEST(HandPose, ClampAndCheck) {
@@ -142,11 +148,13 @@ TEST(HandShape, JsonRoundTripAndErrors) {
   WriteShape(path, shape);
   EXPECT_EQ(ReadShape(path), shape);
 
-  const std::string bad = WriteText(R"({"format": "sleight-shape", "version": 1, "scale": 0})");
+  const std::string bad =
+      WriteText(R"({"format": "sleight-shape", "version": 1, "scale": 0})");
   EXPECT_NE(ErrorOf([&] { ReadShape(bad); }).find("key 'scale'"), std::string::npos);
   const std::string finger = WriteText(
       R"({"format": "sleight-shape", "version": 1, "finger_length": {"toe": 1}})");
-  EXPECT_NE(ErrorOf([&] { ReadShape(finger); }).find("finger_length.toe"), std::string::npos);
+  EXPECT_NE(ErrorOf([&] { ReadShape(finger); }).find("finger_length.toe"),
+            std::string::npos);
   HandShape absurd;
   absurd.thickness = 7;
   EXPECT_NE(ErrorOf([&] { absurd.Check(); }).find("thickness"), std::string::npos);

@@ -9,7 +9,8 @@ namespace {
 
 glm::dvec3 Unit(const glm::dvec3& v, const HandRig& rig, const char* what) {
   const double n = glm::length(v);
-  if (!(n > 1e-9)) throw FileError(rig.source, std::string("degenerate skeleton: ") + what);
+  if (!(n > 1e-9))
+    throw FileError(rig.source, std::string("degenerate skeleton: ") + what);
   return v / n;
 }
 
@@ -36,8 +37,10 @@ Side ParseSide(const std::string& text) {
 
 void BuildSkeletonFrames(HandRig* rig) {
   const auto& p = rig->joint_in_model;
-  const glm::dvec3 up = Unit(p[kMiddleProximal] - p[kWrist], *rig, "wrist at middle knuckle");
-  const glm::dvec3 radial = Unit(p[kIndexProximal] - p[kPinkyProximal], *rig, "knuckles coincide");
+  const glm::dvec3 up =
+      Unit(p[kMiddleProximal] - p[kWrist], *rig, "wrist at middle knuckle");
+  const glm::dvec3 radial =
+      Unit(p[kIndexProximal] - p[kPinkyProximal], *rig, "knuckles coincide");
   // The palm faces radial x up for a right hand and the opposite for a left.
   glm::dvec3 palm = Unit(glm::cross(radial, up), *rig, "knuckles in line with the wrist");
   if (rig->side == Side::kLeft) palm = -palm;
@@ -51,9 +54,11 @@ void BuildSkeletonFrames(HandRig* rig) {
     curl += glm::dot(p[prox + 3] - p[prox], palm);
   }
   if (curl < -0.004)
-    throw FileError(rig->source, std::string("the fingers curl away from the palm: this looks "
-                                             "like a ") + (rig->side == Side::kLeft ? "right" : "left") +
-                                     " hand, not a " + SideName(rig->side) + " one");
+    throw FileError(rig->source,
+                    std::string("the fingers curl away from the palm: this looks "
+                                "like a ") +
+                        (rig->side == Side::kLeft ? "right" : "left") + " hand, not a " +
+                        SideName(rig->side) + " one");
 
   const glm::dvec3 x_hand = glm::cross(up, palm);
   rig->model_from_hand = glm::dmat4(glm::dvec4(x_hand, 0), glm::dvec4(up, 0),
@@ -70,7 +75,8 @@ void BuildSkeletonFrames(HandRig* rig) {
     }
     const glm::dvec3 bone = Unit(p[to] - p[from], *rig, JointName(j));
     const Finger finger = FingerOfJoint(j);
-    const glm::dvec3 front = finger == Finger::kThumb && j != kThumbMetacarpal ? thumb_pad : palm;
+    const glm::dvec3 front =
+        finger == Finger::kThumb && j != kThumbMetacarpal ? thumb_pad : palm;
     const glm::dvec3 z = -bone;
     const glm::dvec3 y = OrthogonalTo(-front, z, *rig);
     const glm::dmat3 model_from_joint(glm::cross(y, z), y, z);
@@ -79,12 +85,13 @@ void BuildSkeletonFrames(HandRig* rig) {
 
     // A positive rotation about cross(bone, target) turns the bone toward target.
     auto axis_toward = [&](const glm::dvec3& target) {
-      return joint_from_model * Unit(glm::cross(bone, target), *rig, "bone along a motion");
+      return joint_from_model *
+             Unit(glm::cross(bone, target), *rig, "bone along a motion");
     };
     rig->flex_axis[j] = glm::dvec3(0);
     rig->abduction_axis[j] = glm::dvec3(0);
     if (j == kThumbMetacarpal) {
-      rig->flex_axis[j] = axis_toward(-radial);  // across the palm
+      rig->flex_axis[j] = axis_toward(-radial);    // across the palm
       rig->abduction_axis[j] = axis_toward(palm);  // out of the palm's plane
     } else if (j == kThumbProximal || j == kThumbDistal) {
       rig->flex_axis[j] = axis_toward(thumb_pad);
@@ -93,7 +100,8 @@ void BuildSkeletonFrames(HandRig* rig) {
       rig->flex_axis[j] = axis_toward(palm);
       const bool is_mcp = j == kIndexProximal + 5 * (int(finger) - 1);
       if (is_mcp) {
-        const bool radial_positive = finger == Finger::kIndex || finger == Finger::kMiddle;
+        const bool radial_positive =
+            finger == Finger::kIndex || finger == Finger::kMiddle;
         rig->abduction_axis[j] = axis_toward(radial_positive ? radial : -radial);
       }
     }

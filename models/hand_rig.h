@@ -20,8 +20,8 @@
 namespace sleight {
 
 enum class Side { kLeft, kRight };
-const char* SideName(Side side);              // "left", "right"
-Side ParseSide(const std::string& text);      // throws OptionError on anything else
+const char* SideName(Side side);          // "left", "right"
+Side ParseSide(const std::string& text);  // throws OptionError on anything else
 
 struct HandRig {
   Side side = Side::kRight;
@@ -30,7 +30,7 @@ struct HandRig {
   // Bind mesh in model space; triangles wind counter-clockwise seen from outside.
   std::vector<glm::vec3> positions;
   std::vector<glm::vec3> normals;
-  std::vector<glm::vec2> uvs;  // texture coordinates, v = 0 at the image's top row
+  std::vector<glm::vec2> uvs;     // texture coordinates, v = 0 at the image's top row
   std::vector<uint32_t> indices;  // three per triangle
   // Up to four skin influences per vertex; weights sum to 1.
   std::vector<std::array<uint8_t, 4>> joint_ids;

@@ -37,7 +37,8 @@ Json ShapeToJson(const HandShape& shape) {
   json["palm_length"] = shape.palm_length;
   json["thickness"] = shape.thickness;
   Json fingers = Json::object();
-  for (int f = 0; f < kNumFingers; ++f) fingers[FingerName(Finger(f))] = shape.finger_length[f];
+  for (int f = 0; f < kNumFingers; ++f)
+    fingers[FingerName(Finger(f))] = shape.finger_length[f];
   json["finger_length"] = fingers;
   return json;
 }
@@ -48,9 +49,12 @@ HandShape ShapeFromJson(const JsonView& json) {
                           "thickness", "finger_length", "notes"});
   HandShape shape;
   if (auto v = json.Find("scale")) shape.scale = v->NumberIn(kMinScale, kMaxScale);
-  if (auto v = json.Find("palm_width")) shape.palm_width = v->NumberIn(kMinFactor, kMaxFactor);
-  if (auto v = json.Find("palm_length")) shape.palm_length = v->NumberIn(kMinFactor, kMaxFactor);
-  if (auto v = json.Find("thickness")) shape.thickness = v->NumberIn(kMinFactor, kMaxFactor);
+  if (auto v = json.Find("palm_width"))
+    shape.palm_width = v->NumberIn(kMinFactor, kMaxFactor);
+  if (auto v = json.Find("palm_length"))
+    shape.palm_length = v->NumberIn(kMinFactor, kMaxFactor);
+  if (auto v = json.Find("thickness"))
+    shape.thickness = v->NumberIn(kMinFactor, kMaxFactor);
   if (auto fingers = json.Find("finger_length")) {
     for (const auto& [name, value] : fingers->Items()) {
       int finger = -1;

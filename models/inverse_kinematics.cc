@@ -10,14 +10,15 @@
 namespace sleight {
 namespace {
 
-constexpr int kPalmJoints[] = {kWrist,          kThumbMetacarpal, kIndexMetacarpal,
-                               kMiddleMetacarpal, kRingMetacarpal,  kPinkyMetacarpal,
-                               kIndexProximal,  kMiddleProximal,  kRingProximal,
-                               kPinkyProximal};
+constexpr int kPalmJoints[] = {
+    kWrist,          kThumbMetacarpal, kIndexMetacarpal, kMiddleMetacarpal,
+    kRingMetacarpal, kPinkyMetacarpal, kIndexProximal,   kMiddleProximal,
+    kRingProximal,   kPinkyProximal};
 
 // The joints whose bones a finger's four DoF turn, from the base outward.
 std::array<int, 4> ChainOf(Finger finger) {
-  if (finger == Finger::kThumb) return {kThumbMetacarpal, kThumbProximal, kThumbDistal, kThumbTip};
+  if (finger == Finger::kThumb)
+    return {kThumbMetacarpal, kThumbProximal, kThumbDistal, kThumbTip};
   const int proximal = kIndexProximal + 5 * (int(finger) - 1);
   return {proximal, proximal + 1, proximal + 2, proximal + 3};
 }
@@ -42,7 +43,8 @@ JointPositions PosedInHand(const HandRig& rig, const HandPose& pose) {
 }
 
 // tracked -> hand frame, by Umeyama's similarity on the palm joints.
-JointPositions AlignToRig(const HandRig& rig, const JointPositions& tracked, double* scale) {
+JointPositions AlignToRig(const HandRig& rig, const JointPositions& tracked,
+                          double* scale) {
   const JointPositions rest = RestInHand(rig);
   constexpr int n = int(std::size(kPalmJoints));
   Eigen::Matrix<double, 3, n> from, to;
@@ -53,12 +55,13 @@ JointPositions AlignToRig(const HandRig& rig, const JointPositions& tracked, dou
     to.col(i) << b.x, b.y, b.z;
   }
   const Eigen::Matrix4d hand_from_tracked = Eigen::umeyama(from, to, true);
-  if (!hand_from_tracked.allFinite()) throw OptionError("inverse kinematics: degenerate palm");
+  if (!hand_from_tracked.allFinite())
+    throw OptionError("inverse kinematics: degenerate palm");
   *scale = std::cbrt(hand_from_tracked.topLeftCorner<3, 3>().determinant());
   JointPositions aligned;
   for (int j = 0; j < kNumJoints; ++j) {
-    const Eigen::Vector4d p = hand_from_tracked *
-                              Eigen::Vector4d(tracked[j].x, tracked[j].y, tracked[j].z, 1);
+    const Eigen::Vector4d p =
+        hand_from_tracked * Eigen::Vector4d(tracked[j].x, tracked[j].y, tracked[j].z, 1);
     aligned[j] = {p.x(), p.y(), p.z()};
   }
   return aligned;
@@ -98,7 +101,8 @@ IkResult SolveFingerAngles(const HandRig& rig, const JointPositions& tracked,
     const auto chain = ChainOf(Finger(f));
     const auto dofs = DofsOf(Finger(f));
     std::array<glm::dvec3, 3> target;
-    for (int k = 0; k < 3; ++k) target[k] = Direction(result.tracked_in_hand, chain[k], chain[k + 1]);
+    for (int k = 0; k < 3; ++k)
+      target[k] = Direction(result.tracked_in_hand, chain[k], chain[k + 1]);
 
     auto cost = [&](const std::vector<double>& x) {
       HandPose trial = pose;
@@ -144,7 +148,8 @@ IkResult SolveFingerAngles(const HandRig& rig, const JointPositions& tracked,
   return result;
 }
 
-IkResult CompareToTracked(const HandRig& rig, const HandPose& pose, const JointPositions& tracked) {
+IkResult CompareToTracked(const HandRig& rig, const HandPose& pose,
+                          const JointPositions& tracked) {
   IkResult result;
   result.pose = pose;
   result.pose.translation_m = glm::dvec3(0);

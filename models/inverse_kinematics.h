@@ -22,11 +22,11 @@ struct IkOptions {
 };
 
 struct IkResult {
-  HandPose pose;                // finger angles; wrist at the hand frame's origin
+  HandPose pose;                   // finger angles; wrist at the hand frame's origin
   JointPositions tracked_in_hand;  // the tracked joints after the similarity alignment
   JointPositions posed_in_hand;    // the rig's joints in the solved pose
-  double scale = 1;             // the alignment's scale: rig size / tracked size
-  double mean_error_m = 0;      // mean joint distance, tracked vs solved (rig-sized)
+  double scale = 1;                // the alignment's scale: rig size / tracked size
+  double mean_error_m = 0;         // mean joint distance, tracked vs solved (rig-sized)
   double max_error_m = 0;
 };
 
@@ -37,6 +37,7 @@ IkResult SolveFingerAngles(const HandRig& rig, const JointPositions& tracked,
 
 // Joint distances between a pose of the rig and tracked positions, aligned
 // the same way (for reporting how far an edited pose is from its reference).
-IkResult CompareToTracked(const HandRig& rig, const HandPose& pose, const JointPositions& tracked);
+IkResult CompareToTracked(const HandRig& rig, const HandPose& pose,
+                          const JointPositions& tracked);
 
 }  // namespace sleight

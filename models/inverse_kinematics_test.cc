@@ -12,7 +12,8 @@
 namespace sleight {
 namespace {
 
-JointPositions Positions(const HandRig& rig, const HandPose& pose, const HandShape& shape = {}) {
+JointPositions Positions(const HandRig& rig, const HandPose& pose,
+                         const HandShape& shape = {}) {
   const PosedSkeleton skeleton = PoseSkeleton(rig, shape, pose);
   JointPositions p;
   for (int j = 0; j < kNumJoints; ++j) p[j] = skeleton.joint_in_world(j);
@@ -39,11 +40,13 @@ TEST(InverseKinematics, RecoversKnownAnglesFromJointPositions) {
     const glm::dmat4 away = WorldFromHand(placed, 1.1);
     for (glm::dvec3& p : tracked) p = glm::dvec3(away * glm::dvec4(p, 1)) * 1000.0;
 
-    const IkResult ik = SolveFingerAngles(rig, tracked, IkOptions{.neutral_weight = 1e-6});
+    const IkResult ik =
+        SolveFingerAngles(rig, tracked, IkOptions{.neutral_weight = 1e-6});
     EXPECT_NEAR(ik.scale, 1 / 1100.0, 1e-6);
     EXPECT_LT(ik.mean_error_m, 0.001) << trial;
     for (int d = 0; d < kNumFingerDofs; ++d)
-      EXPECT_NEAR(ik.pose.angles_deg[d], truth.angles_deg[d], 2.0) << DofName(d) << " " << trial;
+      EXPECT_NEAR(ik.pose.angles_deg[d], truth.angles_deg[d], 2.0)
+          << DofName(d) << " " << trial;
     EXPECT_NO_THROW(ik.pose.Check());
   }
 }
@@ -87,8 +90,8 @@ TEST(TrackedPoses, HandyRecordingsHaveEveryLetterOnBothHands) {
     }
     // The conversion lands within a couple of centimetres on average: the
     // recorded hand's proportions differ from the rig's.
-    const IkResult ik = SolveFingerAngles(rig, FindTracked(poses, std::string("asl ") + letter,
-                                                           Side::kRight)->joints);
+    const IkResult ik = SolveFingerAngles(
+        rig, FindTracked(poses, std::string("asl ") + letter, Side::kRight)->joints);
     EXPECT_LT(ik.mean_error_m, 0.015) << letter;
   }
 }

@@ -9,15 +9,30 @@ namespace {
 
 constexpr std::array<const char*, kNumJoints> kJointNames = {
     "wrist",
-    "thumb-metacarpal", "thumb-phalanx-proximal", "thumb-phalanx-distal", "thumb-tip",
-    "index-finger-metacarpal", "index-finger-phalanx-proximal",
-    "index-finger-phalanx-intermediate", "index-finger-phalanx-distal", "index-finger-tip",
-    "middle-finger-metacarpal", "middle-finger-phalanx-proximal",
-    "middle-finger-phalanx-intermediate", "middle-finger-phalanx-distal", "middle-finger-tip",
-    "ring-finger-metacarpal", "ring-finger-phalanx-proximal",
-    "ring-finger-phalanx-intermediate", "ring-finger-phalanx-distal", "ring-finger-tip",
-    "pinky-finger-metacarpal", "pinky-finger-phalanx-proximal",
-    "pinky-finger-phalanx-intermediate", "pinky-finger-phalanx-distal", "pinky-finger-tip",
+    "thumb-metacarpal",
+    "thumb-phalanx-proximal",
+    "thumb-phalanx-distal",
+    "thumb-tip",
+    "index-finger-metacarpal",
+    "index-finger-phalanx-proximal",
+    "index-finger-phalanx-intermediate",
+    "index-finger-phalanx-distal",
+    "index-finger-tip",
+    "middle-finger-metacarpal",
+    "middle-finger-phalanx-proximal",
+    "middle-finger-phalanx-intermediate",
+    "middle-finger-phalanx-distal",
+    "middle-finger-tip",
+    "ring-finger-metacarpal",
+    "ring-finger-phalanx-proximal",
+    "ring-finger-phalanx-intermediate",
+    "ring-finger-phalanx-distal",
+    "ring-finger-tip",
+    "pinky-finger-metacarpal",
+    "pinky-finger-phalanx-proximal",
+    "pinky-finger-phalanx-intermediate",
+    "pinky-finger-phalanx-distal",
+    "pinky-finger-tip",
 };
 
 constexpr std::array<const char*, kNumFingerDofs> kDofNames = {
@@ -43,23 +58,25 @@ constexpr std::array<const char*, kNumFingerDofs> kDofNames = {
 // and toward the little finger in opposition (AAOS gives 15 of pure
 // flexion; opposition adds an axial turn that this 2-DoF joint folds in).
 constexpr std::array<DofLimit, kNumFingerDofs> kLimits = {{
-    {-20, 70}, {-20, 70}, {-10, 60}, {-20, 80},   // thumb CMC flex/abd, MCP, IP
-    {-30, 90}, {-15, 20}, {-5, 110}, {-10, 90},   // index
-    {-30, 90}, {-15, 15}, {-5, 110}, {-10, 90},   // middle
-    {-30, 90}, {-15, 20}, {-5, 110}, {-10, 90},   // ring
-    {-30, 90}, {-15, 30}, {-5, 110}, {-10, 90},   // pinky
+    {-20, 70}, {-20, 70}, {-10, 60}, {-20, 80},  // thumb CMC flex/abd, MCP, IP
+    {-30, 90}, {-15, 20}, {-5, 110}, {-10, 90},  // index
+    {-30, 90}, {-15, 15}, {-5, 110}, {-10, 90},  // middle
+    {-30, 90}, {-15, 20}, {-5, 110}, {-10, 90},  // ring
+    {-30, 90}, {-15, 30}, {-5, 110}, {-10, 90},  // pinky
 }};
 
 constexpr std::array<const char*, kNumParts> kPartNames = {
-    "background", "palm",
-    "thumb-metacarpal", "thumb-proximal", "thumb-distal",
-    "index-proximal", "index-intermediate", "index-distal",
-    "middle-proximal", "middle-intermediate", "middle-distal",
-    "ring-proximal", "ring-intermediate", "ring-distal",
-    "pinky-proximal", "pinky-intermediate", "pinky-distal",
+    "background",          "palm",          "thumb-metacarpal",
+    "thumb-proximal",      "thumb-distal",  "index-proximal",
+    "index-intermediate",  "index-distal",  "middle-proximal",
+    "middle-intermediate", "middle-distal", "ring-proximal",
+    "ring-intermediate",   "ring-distal",   "pinky-proximal",
+    "pinky-intermediate",  "pinky-distal",
 };
 
-void CheckJoint(int joint) { SLEIGHT_ASSERT(joint >= 0 && joint < kNumJoints, "bad joint id"); }
+void CheckJoint(int joint) {
+  SLEIGHT_ASSERT(joint >= 0 && joint < kNumJoints, "bad joint id");
+}
 void CheckDof(int dof) { SLEIGHT_ASSERT(dof >= 0 && dof < kNumFingerDofs, "bad DoF id"); }
 
 }  // namespace
@@ -76,13 +93,14 @@ int JointByName(const std::string& name) {
 }
 
 bool IsTip(int joint) {
-  return joint == kThumbTip || joint == kIndexTip || joint == kMiddleTip || joint == kRingTip ||
-         joint == kPinkyTip;
+  return joint == kThumbTip || joint == kIndexTip || joint == kMiddleTip ||
+         joint == kRingTip || joint == kPinkyTip;
 }
 
 static bool IsMetacarpal(int joint) {
   return joint == kThumbMetacarpal || joint == kIndexMetacarpal ||
-         joint == kMiddleMetacarpal || joint == kRingMetacarpal || joint == kPinkyMetacarpal;
+         joint == kMiddleMetacarpal || joint == kRingMetacarpal ||
+         joint == kPinkyMetacarpal;
 }
 
 int JointParent(int joint) {
@@ -113,7 +131,7 @@ int PartOfJoint(int joint) {
   CheckJoint(joint);
   if (joint == kWrist) return 1;
   if (joint <= kThumbTip) return 2 + std::min(joint - kThumbMetacarpal, 2);
-  const int finger = (joint - kIndexMetacarpal) / 5;  // 0 index .. 3 pinky
+  const int finger = (joint - kIndexMetacarpal) / 5;   // 0 index .. 3 pinky
   const int segment = (joint - kIndexMetacarpal) % 5;  // 0 metacarpal .. 4 tip
   if (segment == 0) return 1;
   return 5 + finger * 3 + std::min(segment - 1, 2);
@@ -136,7 +154,8 @@ int DofByName(const std::string& name) {
 }
 
 int FingerDof(Finger finger, int k) {
-  SLEIGHT_ASSERT(finger != Finger::kThumb && k >= 0 && k < 4, "FingerDof is for the four fingers");
+  SLEIGHT_ASSERT(finger != Finger::kThumb && k >= 0 && k < 4,
+                 "FingerDof is for the four fingers");
   return 4 + 4 * (int(finger) - 1) + k;
 }
 

@@ -19,18 +19,37 @@ enum class Finger { kThumb = 0, kIndex, kMiddle, kRing, kPinky };
 // intermediate, distal, tip.
 enum Joint : int {
   kWrist = 0,
-  kThumbMetacarpal, kThumbProximal, kThumbDistal, kThumbTip,
-  kIndexMetacarpal, kIndexProximal, kIndexIntermediate, kIndexDistal, kIndexTip,
-  kMiddleMetacarpal, kMiddleProximal, kMiddleIntermediate, kMiddleDistal, kMiddleTip,
-  kRingMetacarpal, kRingProximal, kRingIntermediate, kRingDistal, kRingTip,
-  kPinkyMetacarpal, kPinkyProximal, kPinkyIntermediate, kPinkyDistal, kPinkyTip,
+  kThumbMetacarpal,
+  kThumbProximal,
+  kThumbDistal,
+  kThumbTip,
+  kIndexMetacarpal,
+  kIndexProximal,
+  kIndexIntermediate,
+  kIndexDistal,
+  kIndexTip,
+  kMiddleMetacarpal,
+  kMiddleProximal,
+  kMiddleIntermediate,
+  kMiddleDistal,
+  kMiddleTip,
+  kRingMetacarpal,
+  kRingProximal,
+  kRingIntermediate,
+  kRingDistal,
+  kRingTip,
+  kPinkyMetacarpal,
+  kPinkyProximal,
+  kPinkyIntermediate,
+  kPinkyDistal,
+  kPinkyTip,
 };
 
-const char* JointName(int joint);      // "index-finger-phalanx-proximal"
+const char* JointName(int joint);          // "index-finger-phalanx-proximal"
 int JointByName(const std::string& name);  // -1 if unknown
-int JointParent(int joint);            // -1 for the wrist
-int JointChild(int joint);             // the next joint outward, -1 for tips
-Finger FingerOfJoint(int joint);       // the wrist counts as the middle finger's
+int JointParent(int joint);                // -1 for the wrist
+int JointChild(int joint);                 // the next joint outward, -1 for tips
+Finger FingerOfJoint(int joint);           // the wrist counts as the middle finger's
 bool IsTip(int joint);
 const char* FingerName(Finger finger);  // "thumb", "index", ...
 
@@ -54,11 +73,26 @@ const char* PartName(int part);
 // lifts it out of the palm's plane, toward the palm side (palmar abduction).
 constexpr int kNumFingerDofs = 20;
 enum Dof : int {
-  kThumbCmcFlex = 0, kThumbCmcAbd, kThumbMcpFlex, kThumbIpFlex,
-  kIndexMcpFlex, kIndexMcpAbd, kIndexPipFlex, kIndexDipFlex,
-  kMiddleMcpFlex, kMiddleMcpAbd, kMiddlePipFlex, kMiddleDipFlex,
-  kRingMcpFlex, kRingMcpAbd, kRingPipFlex, kRingDipFlex,
-  kPinkyMcpFlex, kPinkyMcpAbd, kPinkyPipFlex, kPinkyDipFlex,
+  kThumbCmcFlex = 0,
+  kThumbCmcAbd,
+  kThumbMcpFlex,
+  kThumbIpFlex,
+  kIndexMcpFlex,
+  kIndexMcpAbd,
+  kIndexPipFlex,
+  kIndexDipFlex,
+  kMiddleMcpFlex,
+  kMiddleMcpAbd,
+  kMiddlePipFlex,
+  kMiddleDipFlex,
+  kRingMcpFlex,
+  kRingMcpAbd,
+  kRingPipFlex,
+  kRingDipFlex,
+  kPinkyMcpFlex,
+  kPinkyMcpAbd,
+  kPinkyPipFlex,
+  kPinkyDipFlex,
 };
 
 // A finger's k-th DoF (0 MCP flex, 1 MCP abd, 2 PIP flex, 3 DIP flex); not the thumb.

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-
 #include <glm/gtc/matrix_transform.hpp>
 
 namespace sleight {
@@ -22,14 +21,15 @@ glm::dmat3 AxisAngle(const glm::dvec3& axis, double degrees) {
 glm::dmat3 BoneScaleInModel(const HandRig& rig, const HandShape& shape, int joint) {
   if (IsPalmBone(joint)) {
     const glm::dmat3 model_from_hand(rig.model_from_hand);
-    const glm::dmat3 scale(glm::dvec3(shape.palm_width, 0, 0), glm::dvec3(0, shape.palm_length, 0),
+    const glm::dmat3 scale(glm::dvec3(shape.palm_width, 0, 0),
+                           glm::dvec3(0, shape.palm_length, 0),
                            glm::dvec3(0, 0, shape.thickness));
     return model_from_hand * scale * glm::transpose(model_from_hand);
   }
   const glm::dmat3& r = rig.model_from_joint_rotation[joint];
   const double length = shape.finger_length[int(FingerOfJoint(joint))];
-  const glm::dmat3 scale(glm::dvec3(shape.thickness, 0, 0), glm::dvec3(0, shape.thickness, 0),
-                         glm::dvec3(0, 0, length));
+  const glm::dmat3 scale(glm::dvec3(shape.thickness, 0, 0),
+                         glm::dvec3(0, shape.thickness, 0), glm::dvec3(0, 0, length));
   return r * scale * glm::transpose(r);
 }
 
@@ -72,10 +72,12 @@ glm::dmat3 JointRotation(const HandRig& rig, const HandPose& pose, int joint) {
     if (JointOfDof(d) != joint) continue;
     (IsAbduction(d) ? abduction : flex) = pose.angles_deg[d];
   }
-  return AxisAngle(rig.abduction_axis[joint], abduction) * AxisAngle(rig.flex_axis[joint], flex);
+  return AxisAngle(rig.abduction_axis[joint], abduction) *
+         AxisAngle(rig.flex_axis[joint], flex);
 }
 
-PosedSkeleton PoseSkeleton(const HandRig& rig, const HandShape& shape, const HandPose& pose) {
+PosedSkeleton PoseSkeleton(const HandRig& rig, const HandShape& shape,
+                           const HandPose& pose) {
   const auto& rest = rig.joint_in_model;
   std::array<glm::dmat3, kNumJoints> scale_in_model;
   std::array<glm::dvec3, kNumJoints> shaped;  // shaped rest positions, model space
@@ -93,21 +95,25 @@ PosedSkeleton PoseSkeleton(const HandRig& rig, const HandShape& shape, const Han
       continue;
     }
     shaped[j] = shaped[parent] + scale_in_model[parent] * (rest[j] - rest[parent]);
-    const glm::dmat3 parent_rotation_t = glm::transpose(rig.model_from_joint_rotation[parent]);
+    const glm::dmat3 parent_rotation_t =
+        glm::transpose(rig.model_from_joint_rotation[parent]);
     glm::dmat4 parent_from_joint(parent_rotation_t * rotation * posed_rotation);
-    parent_from_joint[3] = glm::dvec4(parent_rotation_t * (shaped[j] - shaped[parent]), 1);
+    parent_from_joint[3] =
+        glm::dvec4(parent_rotation_t * (shaped[j] - shaped[parent]), 1);
     model_from_joint[j] = model_from_joint[parent] * parent_from_joint;
   }
 
-  const glm::dmat4 world_from_model = WorldFromHand(pose, shape.scale) *
-                                      glm::inverse(rig.model_from_hand);
+  const glm::dmat4 world_from_model =
+      WorldFromHand(pose, shape.scale) * glm::inverse(rig.model_from_hand);
   PosedSkeleton skeleton;
   for (int j = 0; j < kNumJoints; ++j) {
     const glm::dmat3& rotation = rig.model_from_joint_rotation[j];
     glm::dmat4 joint_from_bind(glm::transpose(rotation) * scale_in_model[j]);
-    joint_from_bind[3] = glm::dvec4(-(glm::transpose(rotation) * scale_in_model[j] * rest[j]), 1);
+    joint_from_bind[3] =
+        glm::dvec4(-(glm::transpose(rotation) * scale_in_model[j] * rest[j]), 1);
     skeleton.world_from_joint[j] = world_from_model * model_from_joint[j];
-    skeleton.world_from_bind[j] = glm::mat4(skeleton.world_from_joint[j] * joint_from_bind);
+    skeleton.world_from_bind[j] =
+        glm::mat4(skeleton.world_from_joint[j] * joint_from_bind);
   }
   return skeleton;
 }

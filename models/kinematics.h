@@ -18,7 +18,9 @@ struct PosedSkeleton {
   // shape scaling included. A vertex goes to sum_k w_k * world_from_bind[j_k] * v.
   std::array<glm::mat4, kNumJoints> world_from_bind;
 
-  glm::dvec3 joint_in_world(int joint) const { return glm::dvec3(world_from_joint[joint][3]); }
+  glm::dvec3 joint_in_world(int joint) const {
+    return glm::dvec3(world_from_joint[joint][3]);
+  }
 };
 
 // world_from_hand for a pose: T(translation) * Rz(roll) * Rx(pitch) * Ry(yaw) * scale.
@@ -45,6 +47,7 @@ glm::dmat3 JointRotation(const HandRig& rig, const HandPose& pose, int joint);
 // each finger bone by its finger's length along the bone and thickness
 // across it. Children follow their parent bone's scaling, so bones and mesh
 // stay together.
-PosedSkeleton PoseSkeleton(const HandRig& rig, const HandShape& shape, const HandPose& pose);
+PosedSkeleton PoseSkeleton(const HandRig& rig, const HandShape& shape,
+                           const HandPose& pose);
 
 }  // namespace sleight

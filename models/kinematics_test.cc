@@ -19,7 +19,8 @@ class KinematicsTest : public ::testing::TestWithParam<Side> {
 };
 
 double AngleDeg(const glm::dvec3& a, const glm::dvec3& b) {
-  return glm::degrees(std::acos(glm::clamp(glm::dot(glm::normalize(a), glm::normalize(b)), -1.0, 1.0)));
+  return glm::degrees(
+      std::acos(glm::clamp(glm::dot(glm::normalize(a), glm::normalize(b)), -1.0, 1.0)));
 }
 
 TEST_P(KinematicsTest, RestSkeletonIsTheRigsInTheHandFrame) {
@@ -48,7 +49,8 @@ TEST_P(KinematicsTest, BendingTheMcpSwingsTheFingerTowardThePalmByTheAngle) {
   const glm::dvec3 pip_bent = Joint(bent, kIndexIntermediate);
   EXPECT_NEAR(AngleDeg(pip_rest - mcp, pip_bent - mcp), 90.0, 1e-6);
   EXPECT_NEAR(AngleDeg(tip_rest - mcp, tip_bent - mcp), 90.0, 0.5);
-  EXPECT_GT(tip_bent.z - mcp.z, 0.8 * glm::length(tip_rest - mcp));   // toward the palm (+Z)
+  EXPECT_GT(tip_bent.z - mcp.z,
+            0.8 * glm::length(tip_rest - mcp));  // toward the palm (+Z)
   // Other fingers do not move.
   EXPECT_LT(glm::length(Joint(bent, kMiddleTip) - Joint({}, kMiddleTip)), 1e-12);
 }
@@ -57,7 +59,8 @@ TEST_P(KinematicsTest, PipAndDipBendOnlyWhatLiesBeyondThem) {
   HandPose bent;
   bent.angle(kRingPipFlex) = 60;
   bent.angle(kRingDipFlex) = 30;
-  EXPECT_LT(glm::length(Joint(bent, kRingIntermediate) - Joint({}, kRingIntermediate)), 1e-12);
+  EXPECT_LT(glm::length(Joint(bent, kRingIntermediate) - Joint({}, kRingIntermediate)),
+            1e-12);
   const glm::dvec3 pip = Joint({}, kRingIntermediate);
   const glm::dvec3 dip_rest = Joint({}, kRingDistal), dip_bent = Joint(bent, kRingDistal);
   EXPECT_NEAR(AngleDeg(dip_rest - pip, dip_bent - pip), 60.0, 1e-6);
@@ -82,11 +85,13 @@ TEST_P(KinematicsTest, ThumbMotions) {
   EXPECT_LT(ThumbSide() * (Joint(across, kThumbTip).x - Joint({}, kThumbTip).x), -0.02);
   HandPose palmar;
   palmar.angle(kThumbCmcAbd) = 40;
-  EXPECT_GT(Joint(palmar, kThumbTip).z - Joint({}, kThumbTip).z, 0.02);  // out of the palm
+  EXPECT_GT(Joint(palmar, kThumbTip).z - Joint({}, kThumbTip).z,
+            0.02);  // out of the palm
   HandPose curled;
   curled.angle(kThumbIpFlex) = 60;
   const glm::dvec3 ip = Joint({}, kThumbDistal);
-  EXPECT_NEAR(AngleDeg(Joint({}, kThumbTip) - ip, Joint(curled, kThumbTip) - ip), 60.0, 1e-6);
+  EXPECT_NEAR(AngleDeg(Joint({}, kThumbTip) - ip, Joint(curled, kThumbTip) - ip), 60.0,
+              1e-6);
 }
 
 TEST_P(KinematicsTest, WristPoseMovesTheWholeHand) {
@@ -107,9 +112,11 @@ TEST_P(KinematicsTest, ShapeScalesBonesConsistently) {
   HandShape longer;
   longer.finger_length[int(Finger::kIndex)] = 1.2;
   const double rest = glm::length(Joint({}, kIndexTip) - Joint({}, kIndexProximal));
-  EXPECT_NEAR(glm::length(Joint({}, kIndexTip, longer) - Joint({}, kIndexProximal, longer)),
-              1.2 * rest, 1e-3 * rest);
-  EXPECT_LT(glm::length(Joint({}, kIndexProximal, longer) - Joint({}, kIndexProximal)), 1e-12);
+  EXPECT_NEAR(
+      glm::length(Joint({}, kIndexTip, longer) - Joint({}, kIndexProximal, longer)),
+      1.2 * rest, 1e-3 * rest);
+  EXPECT_LT(glm::length(Joint({}, kIndexProximal, longer) - Joint({}, kIndexProximal)),
+            1e-12);
 
   HandShape wide;
   wide.palm_width = 1.25;
@@ -119,8 +126,8 @@ TEST_P(KinematicsTest, ShapeScalesBonesConsistently) {
 
   HandShape big;
   big.scale = 1.1;
-  EXPECT_NEAR(glm::length(Joint({}, kMiddleTip, big)), 1.1 * glm::length(Joint({}, kMiddleTip)),
-              1e-9);
+  EXPECT_NEAR(glm::length(Joint({}, kMiddleTip, big)),
+              1.1 * glm::length(Joint({}, kMiddleTip)), 1e-9);
 }
 
 TEST_P(KinematicsTest, RestSkinningMatricesAreTheHandFrame) {
@@ -132,8 +139,11 @@ TEST_P(KinematicsTest, RestSkinningMatricesAreTheHandFrame) {
         EXPECT_NEAR(skeleton.world_from_bind[j][c][r], expected[c][r], 1e-5);
 }
 
-INSTANTIATE_TEST_SUITE_P(BothHands, KinematicsTest, ::testing::Values(Side::kLeft, Side::kRight),
-                         [](const auto& info) { return std::string(SideName(info.param)); });
+INSTANTIATE_TEST_SUITE_P(BothHands, KinematicsTest,
+                         ::testing::Values(Side::kLeft, Side::kRight),
+                         [](const auto& info) {
+                           return std::string(SideName(info.param));
+                         });
 
 }  // namespace
 }  // namespace sleight

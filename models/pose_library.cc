@@ -25,11 +25,16 @@ PoseKind ParseKind(const JsonView& value) {
 
 const char* PoseKindName(PoseKind kind) {
   switch (kind) {
-    case PoseKind::kLetter: return "letter";
-    case PoseKind::kDigit: return "digit";
-    case PoseKind::kBasic: return "basic";
-    case PoseKind::kDisengagement: return "disengagement";
-    case PoseKind::kCustom: return "custom";
+    case PoseKind::kLetter:
+      return "letter";
+    case PoseKind::kDigit:
+      return "digit";
+    case PoseKind::kBasic:
+      return "basic";
+    case PoseKind::kDisengagement:
+      return "disengagement";
+    case PoseKind::kCustom:
+      return "custom";
   }
   return "custom";
 }
@@ -40,20 +45,22 @@ std::string LabelOfEntry(const std::string& name) {
 }
 
 const std::vector<std::string>& StaticLetters() {
-  static const std::vector<std::string> kLetters = {"a", "b", "c", "d", "e", "f", "g", "h",
-                                                    "i", "k", "l", "m", "n", "o", "p", "q",
-                                                    "r", "s", "t", "u", "v", "w", "x", "y"};
+  static const std::vector<std::string> kLetters = {
+      "a", "b", "c", "d", "e", "f", "g", "h", "i", "k", "l", "m",
+      "n", "o", "p", "q", "r", "s", "t", "u", "v", "w", "x", "y"};
   return kLetters;
 }
 
 const std::vector<std::string>& MotionConfigurations() {
-  static const std::vector<std::string> kMotion = {"5", "relaxed", "half", "c",         "o", "fist", "point",
-                                                   "pinch", "ok", "thumbs-up", "1", "2", "3", "4"};
+  static const std::vector<std::string> kMotion = {
+      "5",     "relaxed", "half",      "c", "o", "fist", "point",
+      "pinch", "ok",      "thumbs-up", "1", "2", "3",    "4"};
   return kMotion;
 }
 
 const std::vector<std::string>& VideoConfigurations() {
-  static const std::vector<std::string> kVideo = {"1", "2", "3", "4", "5", "relaxed", "c", "o", "fist"};
+  static const std::vector<std::string> kVideo = {"1",       "2", "3", "4",   "5",
+                                                  "relaxed", "c", "o", "fist"};
   return kVideo;
 }
 
@@ -62,10 +69,12 @@ std::vector<std::string> ConfigurationSet(const std::string& spec) {
   for (const std::string& token : SplitString(spec, ',')) {
     const std::vector<std::string> add = token == "letters"  ? StaticLetters()
                                          : token == "motion" ? MotionConfigurations()
-                                         : token == "video"  ? VideoConfigurations()
-                                                             : std::vector<std::string>{token};
+                                         : token == "video"
+                                             ? VideoConfigurations()
+                                             : std::vector<std::string>{token};
     for (const std::string& name : add)
-      if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
+      if (std::find(names.begin(), names.end(), name) == names.end())
+        names.push_back(name);
   }
   return names;
 }
@@ -75,12 +84,14 @@ PoseLibrary PoseLibrary::FromJson(const JsonView& root, bool check_references) {
   root.RejectUnknownKeys({"format", "version", "poses", "notes"});
   PoseLibrary library;
   for (const JsonView& item : root.At("poses").Elements()) {
-    item.RejectUnknownKeys({"name", "kind", "hand", "wrist", "angles_deg", "disengagement", "notes"});
+    item.RejectUnknownKeys(
+        {"name", "kind", "hand", "wrist", "angles_deg", "disengagement", "notes"});
     LibraryPose entry;
     entry.name = item.At("name").String();
     if (entry.name.empty() || entry.name.find_first_of(" ,/\\") != std::string::npos)
       item.At("name").Fail("names must be non-empty, without spaces, commas or slashes");
-    if (library.Has(entry.name)) item.At("name").Fail("duplicate name '" + entry.name + "'");
+    if (library.Has(entry.name))
+      item.At("name").Fail("duplicate name '" + entry.name + "'");
     if (auto kind = item.Find("kind")) entry.kind = ParseKind(*kind);
     if (auto hand = item.Find("hand")) {
       const std::string side = hand->String();
@@ -90,7 +101,8 @@ PoseLibrary PoseLibrary::FromJson(const JsonView& root, bool check_references) {
     if (auto wrist = item.Find("wrist")) {
       wrist->RejectUnknownKeys({"yaw_deg", "pitch_deg", "roll_deg"});
       if (auto v = wrist->Find("yaw_deg")) entry.pose.yaw_deg = v->NumberIn(-180, 180);
-      if (auto v = wrist->Find("pitch_deg")) entry.pose.pitch_deg = v->NumberIn(-180, 180);
+      if (auto v = wrist->Find("pitch_deg"))
+        entry.pose.pitch_deg = v->NumberIn(-180, 180);
       if (auto v = wrist->Find("roll_deg")) entry.pose.roll_deg = v->NumberIn(-180, 180);
     }
     AnglesFromJson(item.At("angles_deg"), &entry.pose);
@@ -123,7 +135,8 @@ Json PoseLibrary::ToJson() const {
     item["kind"] = PoseKindName(e.kind);
     item["hand"] = SideName(e.hand);
     if (e.pose.yaw_deg != 0 || e.pose.pitch_deg != 0 || e.pose.roll_deg != 0)
-      item["wrist"] = {{"yaw_deg", e.pose.yaw_deg}, {"pitch_deg", e.pose.pitch_deg},
+      item["wrist"] = {{"yaw_deg", e.pose.yaw_deg},
+                       {"pitch_deg", e.pose.pitch_deg},
                        {"roll_deg", e.pose.roll_deg}};
     Json angles = Json::object();
     for (int d = 0; d < kNumFingerDofs; ++d)
@@ -133,7 +146,8 @@ Json PoseLibrary::ToJson() const {
     if (!e.notes.empty()) item["notes"] = e.notes;
     poses.push_back(item);
   }
-  return Json{{"format", "sleight-pose-library"}, {"version", kLibraryVersion}, {"poses", poses}};
+  return Json{
+      {"format", "sleight-pose-library"}, {"version", kLibraryVersion}, {"poses", poses}};
 }
 
 void PoseLibrary::Write(const std::string& path) const { WriteJsonFile(path, ToJson()); }

@@ -17,13 +17,13 @@ enum class PoseKind { kLetter, kDigit, kBasic, kDisengagement, kCustom };
 const char* PoseKindName(PoseKind kind);
 
 struct LibraryPose {
-  std::string name;             // "a", "5", "t-out"
+  std::string name;  // "a", "5", "t-out"
   PoseKind kind = PoseKind::kCustom;
-  Side hand = Side::kRight;     // the hand it was authored on; angles fit either hand
+  Side hand = Side::kRight;  // the hand it was authored on; angles fit either hand
   // Finger angles, and the wrist's rotation in which the letter is signed
   // (g and h point sideways, p and q down); the translation stays zero.
   HandPose pose;
-  std::string disengagement;    // the entry to pass through on the way in or out, or empty
+  std::string disengagement;  // the entry to pass through on the way in or out, or empty
   std::string notes;
 };
 

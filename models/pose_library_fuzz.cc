@@ -15,7 +15,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   for (const LibraryPose& e : library->entries()) e.pose.Check();
   const Json again = ParseJson(library->ToJson().dump(), "written");
   const PoseLibrary back = PoseLibrary::FromJson(JsonView(again, "written"), false);
-  SLEIGHT_ASSERT(back.entries().size() == library->entries().size(), "a library reads back as written");
+  SLEIGHT_ASSERT(back.entries().size() == library->entries().size(),
+                 "a library reads back as written");
   fuzz::Parsed([&] {
     PoseLibrary merged = PoseLibrary::Builtin();
     merged.Merge(*library);

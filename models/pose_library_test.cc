@@ -13,8 +13,9 @@ using testing::ErrorOf;
 
 std::string WriteLibrary(const std::string& poses) {
   const std::string path = testing::TempDir("library") + "/lib.json";
-  WriteFileAtomically(path, R"({"format": "sleight-pose-library", "version": 1, "poses": [)" +
-                                poses + "]}");
+  WriteFileAtomically(
+      path,
+      R"({"format": "sleight-pose-library", "version": 1, "poses": [)" + poses + "]}");
   return path;
 }
 
@@ -28,7 +29,8 @@ TEST(PoseLibrary, BuiltinHasEveryStaticLetterAndTheBasics) {
     EXPECT_NO_THROW(entry.pose.Check()) << letter;  // within the joint limits
     EXPECT_FALSE(entry.notes.empty()) << letter;
   }
-  for (const char* name : {"5", "relaxed", "fist", "1", "2", "3"}) EXPECT_TRUE(library.Has(name)) << name;
+  for (const char* name : {"5", "relaxed", "fist", "1", "2", "3"})
+    EXPECT_TRUE(library.Has(name)) << name;
   EXPECT_FALSE(library.Has("j"));
   EXPECT_FALSE(library.Has("z"));
   EXPECT_NO_THROW(library.CheckReferences("builtin"));
@@ -48,11 +50,15 @@ TEST(PoseLibrary, NamedConfigurationSets) {
   const std::vector<std::string> mixed = ConfigurationSet("motion,b,5,y");
   EXPECT_EQ(mixed.size(), MotionConfigurations().size() + 2);
   EXPECT_EQ(mixed.back(), "y");
-  for (const std::vector<std::string>* set : {&MotionConfigurations(), &VideoConfigurations()})
-    for (const std::string& name : *set) EXPECT_TRUE(PoseLibrary::Builtin().Has(name)) << name;
+  for (const std::vector<std::string>* set :
+       {&MotionConfigurations(), &VideoConfigurations()})
+    for (const std::string& name : *set)
+      EXPECT_TRUE(PoseLibrary::Builtin().Has(name)) << name;
   for (const char* name : {"point", "pinch", "ok", "thumbs-up", "half", "c", "o", "fist"})
-    EXPECT_NE(std::find(MotionConfigurations().begin(), MotionConfigurations().end(), name),
-              MotionConfigurations().end()) << name;
+    EXPECT_NE(
+        std::find(MotionConfigurations().begin(), MotionConfigurations().end(), name),
+        MotionConfigurations().end())
+        << name;
 }
 
 TEST(PoseLibrary, RoundTripAndUserOverrides) {
@@ -64,7 +70,8 @@ TEST(PoseLibrary, RoundTripAndUserOverrides) {
     const LibraryPose &a = copy.entries()[i], &b = PoseLibrary::Builtin().entries()[i];
     EXPECT_EQ(a.name, b.name);
     EXPECT_EQ(a.disengagement, b.disengagement);
-    for (int d = 0; d < kNumFingerDofs; ++d) EXPECT_NEAR(a.pose.angles_deg[d], b.pose.angles_deg[d], 0.051);
+    for (int d = 0; d < kNumFingerDofs; ++d)
+      EXPECT_NEAR(a.pose.angles_deg[d], b.pose.angles_deg[d], 0.051);
     EXPECT_NEAR(a.pose.roll_deg, b.pose.roll_deg, 1e-9);
   }
   const std::string user = WriteLibrary(R"(
@@ -81,8 +88,9 @@ TEST(PoseLibrary, RoundTripAndUserOverrides) {
   EXPECT_EQ(LoadPoseLibrary(keeps).Get("t").disengagement, "t-out");
   const std::string dangling = WriteLibrary(
       R"({"name": "t", "kind": "letter", "disengagement": "t-away", "angles_deg": {}})");
-  EXPECT_NE(ErrorOf([&] { LoadPoseLibrary(dangling); }).find("missing disengagement 't-away'"),
-            std::string::npos);
+  EXPECT_NE(
+      ErrorOf([&] { LoadPoseLibrary(dangling); }).find("missing disengagement 't-away'"),
+      std::string::npos);
   const std::string not_one = WriteLibrary(
       R"({"name": "t", "kind": "letter", "disengagement": "a", "angles_deg": {}})");
   EXPECT_NE(ErrorOf([&] { LoadPoseLibrary(not_one); }).find("not of kind disengagement"),
@@ -91,33 +99,40 @@ TEST(PoseLibrary, RoundTripAndUserOverrides) {
 }
 
 TEST(PoseLibrary, BadFilesNameTheKey) {
-  EXPECT_NE(ErrorOf([] { PoseLibrary::Read(WriteLibrary(
-                R"({"name": "a", "angles_deg": {"index_knuckle": 3}})")); })
-                .find("poses[0].angles_deg.index_knuckle"),
+  EXPECT_NE(ErrorOf([] {
+              PoseLibrary::Read(
+                  WriteLibrary(R"({"name": "a", "angles_deg": {"index_knuckle": 3}})"));
+            }).find("poses[0].angles_deg.index_knuckle"),
             std::string::npos);
-  EXPECT_NE(ErrorOf([] { PoseLibrary::Read(WriteLibrary(
-                R"({"name": "a", "angles_deg": {"index_pip_flex": 300}})")); })
-                .find("poses[0].angles_deg.index_pip_flex': value 300 is outside"),
+  EXPECT_NE(ErrorOf([] {
+              PoseLibrary::Read(WriteLibrary(
+                  R"({"name": "a", "angles_deg": {"index_pip_flex": 300}})"));
+            }).find("poses[0].angles_deg.index_pip_flex': value 300 is outside"),
             std::string::npos);
-  EXPECT_NE(ErrorOf([] { PoseLibrary::Read(WriteLibrary(
-                R"({"name": "a", "kind": "gesture", "angles_deg": {}})")); })
-                .find("unknown kind"),
+  EXPECT_NE(ErrorOf([] {
+              PoseLibrary::Read(
+                  WriteLibrary(R"({"name": "a", "kind": "gesture", "angles_deg": {}})"));
+            }).find("unknown kind"),
             std::string::npos);
-  EXPECT_NE(ErrorOf([] { PoseLibrary::Read(WriteLibrary(
-                R"({"name": "a", "angles_deg": {}}, {"name": "a", "angles_deg": {}})")); })
-                .find("duplicate"),
+  EXPECT_NE(ErrorOf([] {
+              PoseLibrary::Read(WriteLibrary(
+                  R"({"name": "a", "angles_deg": {}}, {"name": "a", "angles_deg": {}})"));
+            }).find("duplicate"),
             std::string::npos);
-  EXPECT_NE(ErrorOf([] { LoadPoseLibrary(WriteLibrary(
-                R"({"name": "a", "disengagement": "a-out", "angles_deg": {}})")); })
-                .find("missing disengagement"),
+  EXPECT_NE(ErrorOf([] {
+              LoadPoseLibrary(WriteLibrary(
+                  R"({"name": "a", "disengagement": "a-out", "angles_deg": {}})"));
+            }).find("missing disengagement"),
             std::string::npos);
-  EXPECT_NE(ErrorOf([] { PoseLibrary::Read(WriteLibrary(
-                R"({"name": "g", "wrist": {"roll_deg": 400}, "angles_deg": {}})")); })
-                .find("poses[0].wrist.roll_deg"),
+  EXPECT_NE(ErrorOf([] {
+              PoseLibrary::Read(WriteLibrary(
+                  R"({"name": "g", "wrist": {"roll_deg": 400}, "angles_deg": {}})"));
+            }).find("poses[0].wrist.roll_deg"),
             std::string::npos);
-  EXPECT_NE(ErrorOf([] { PoseLibrary::Read(WriteLibrary(
-                R"({"name": "a", "angles_deg": {}, "colour": 3})")); })
-                .find("poses[0].colour"),
+  EXPECT_NE(ErrorOf([] {
+              PoseLibrary::Read(
+                  WriteLibrary(R"({"name": "a", "angles_deg": {}, "colour": 3})"));
+            }).find("poses[0].colour"),
             std::string::npos);
 }
 

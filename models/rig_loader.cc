@@ -1,10 +1,10 @@
 #include "models/rig_loader.h"
 
-#include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
 #include <algorithm>
+#include <assimp/Importer.hpp>
 #include <filesystem>
 #include <functional>
 #include <unordered_map>
@@ -20,8 +20,8 @@ constexpr int kMappingVersion = 1;
 
 glm::dmat4 ToGlm(const aiMatrix4x4& m) {
   // assimp is row-major (m.a4 is the x translation); GLM is column-major.
-  return glm::dmat4(m.a1, m.b1, m.c1, m.d1, m.a2, m.b2, m.c2, m.d2, m.a3, m.b3, m.c3, m.d3,
-                    m.a4, m.b4, m.c4, m.d4);
+  return glm::dmat4(m.a1, m.b1, m.c1, m.d1, m.a2, m.b2, m.c2, m.d2, m.a3, m.b3, m.c3,
+                    m.d3, m.a4, m.b4, m.c4, m.d4);
 }
 
 struct NodeInfo {
@@ -30,7 +30,8 @@ struct NodeInfo {
 };
 
 void CollectNodes(const aiNode* node, const glm::dmat4& model_from_parent,
-                  const std::string& parent, std::unordered_map<std::string, NodeInfo>* nodes) {
+                  const std::string& parent,
+                  std::unordered_map<std::string, NodeInfo>* nodes) {
   const glm::dmat4 model_from_node = model_from_parent * ToGlm(node->mTransformation);
   (*nodes)[node->mName.C_Str()] = {model_from_node, parent};
   for (unsigned i = 0; i < node->mNumChildren; ++i)
@@ -51,7 +52,8 @@ RigMapping ReadRigMapping(const std::string& path) {
 
 RigMapping RigMappingFromJson(const JsonView& root) {
   root.CheckFormat("sleight-rig-mapping", kMappingVersion);
-  root.RejectUnknownKeys({"format", "version", "side", "metres_per_unit", "joints", "notes"});
+  root.RejectUnknownKeys(
+      {"format", "version", "side", "metres_per_unit", "joints", "notes"});
   RigMapping mapping;
   mapping.source = root.file();
   if (auto side = root.Find("side")) {
@@ -59,10 +61,12 @@ RigMapping RigMappingFromJson(const JsonView& root) {
     if (text != "left" && text != "right") side->Fail("expected \"left\" or \"right\"");
     mapping.side = ParseSide(text);
   }
-  if (auto scale = root.Find("metres_per_unit")) mapping.metres_per_unit = scale->NumberIn(1e-6, 1e3);
+  if (auto scale = root.Find("metres_per_unit"))
+    mapping.metres_per_unit = scale->NumberIn(1e-6, 1e3);
   for (const auto& [ours, theirs] : root.At("joints").Items()) {
     const int joint = JointByName(ours);
-    if (joint < 0) theirs.Fail("unknown joint (our joints are named as in WebXR, e.g. wrist)");
+    if (joint < 0)
+      theirs.Fail("unknown joint (our joints are named as in WebXR, e.g. wrist)");
     const std::string node = theirs.String();
     for (const auto& [other, other_node] : mapping.node_by_joint)
       if (other_node == node)
@@ -74,13 +78,15 @@ RigMapping RigMappingFromJson(const JsonView& root) {
 
 HandRig LoadHandRig(const std::string& path, Side side, const RigMapping& mapping) {
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) throw FileError(path, "no such rig file");
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw FileError(path, "no such rig file");
   Assimp::Importer importer;
   const aiScene* scene = importer.ReadFile(
-      path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_GenSmoothNormals |
-                aiProcess_ValidateDataStructure);
+      path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
+                aiProcess_GenSmoothNormals | aiProcess_ValidateDataStructure);
   if (!scene || !scene->mRootNode)
-    throw FileError(path, std::string("not a readable rig (") + importer.GetErrorString() + ")");
+    throw FileError(
+        path, std::string("not a readable rig (") + importer.GetErrorString() + ")");
 
   HandRig rig;
   rig.side = mapping.side.value_or(side);
@@ -94,7 +100,8 @@ HandRig LoadHandRig(const std::string& path, Side side, const RigMapping& mappin
   glm::dmat4 mesh_from_scene(1.0);
   std::function<bool(const aiNode*, const glm::dmat4&)> find_mesh_node =
       [&](const aiNode* node, const glm::dmat4& scene_from_parent) {
-        const glm::dmat4 scene_from_node = scene_from_parent * ToGlm(node->mTransformation);
+        const glm::dmat4 scene_from_node =
+            scene_from_parent * ToGlm(node->mTransformation);
         for (unsigned i = 0; i < node->mNumMeshes; ++i) {
           if (scene->mMeshes[node->mMeshes[i]]->mNumBones > 0) {
             mesh_from_scene = glm::inverse(scene_from_node);
@@ -114,8 +121,9 @@ HandRig LoadHandRig(const std::string& path, Side side, const RigMapping& mappin
     node_of_joint[j] = it != mapping.node_by_joint.end() ? it->second : JointName(j);
     if (!nodes.count(node_of_joint[j])) {
       if (it != mapping.node_by_joint.end())
-        throw FileError(mapping.source, "key 'joints." + std::string(JointName(j)) + "': " + path +
-                                            " has no node '" + node_of_joint[j] + "'");
+        throw FileError(mapping.source, "key 'joints." + std::string(JointName(j)) +
+                                            "': " + path + " has no node '" +
+                                            node_of_joint[j] + "'");
       throw FileError(path, "the rig has no joint '" + node_of_joint[j] + "' (for our " +
                                 JointName(j) + "); map its names with --rig-mapping");
     }
@@ -126,7 +134,8 @@ HandRig LoadHandRig(const std::string& path, Side side, const RigMapping& mappin
   // A bone we do not model gives its weights to its nearest mapped ancestor.
   auto joint_for_bone = [&](std::string name) {
     for (int guard = 0; guard < 1000 && !name.empty(); ++guard) {
-      if (auto it = joint_of_node.find(name); it != joint_of_node.end()) return it->second;
+      if (auto it = joint_of_node.find(name); it != joint_of_node.end())
+        return it->second;
       auto node = nodes.find(name);
       if (node == nodes.end()) break;
       name = node->second.parent;
@@ -136,7 +145,8 @@ HandRig LoadHandRig(const std::string& path, Side side, const RigMapping& mappin
 
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
     const aiMesh* mesh = scene->mMeshes[m];
-    if (mesh->mNumBones == 0 || !(mesh->mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) continue;
+    if (mesh->mNumBones == 0 || !(mesh->mPrimitiveTypes & aiPrimitiveType_TRIANGLE))
+      continue;
     const uint32_t base = uint32_t(rig.positions.size());
     std::vector<std::vector<Influence>> influences(mesh->mNumVertices);
     for (unsigned b = 0; b < mesh->mNumBones; ++b) {
@@ -149,7 +159,8 @@ HandRig LoadHandRig(const std::string& path, Side side, const RigMapping& mappin
       }
       for (unsigned w = 0; w < bone->mNumWeights; ++w) {
         const aiVertexWeight& vw = bone->mWeights[w];
-        if (vw.mVertexId >= mesh->mNumVertices) throw FileError(path, "skin weight on a missing vertex");
+        if (vw.mVertexId >= mesh->mNumVertices)
+          throw FileError(path, "skin weight on a missing vertex");
         if (vw.mWeight > 0) influences[vw.mVertexId].push_back({joint, vw.mWeight});
       }
     }
@@ -158,7 +169,8 @@ HandRig LoadHandRig(const std::string& path, Side side, const RigMapping& mappin
       rig.positions.emplace_back(pos.x * unit, pos.y * unit, pos.z * unit);
       const aiVector3D n = mesh->HasNormals() ? mesh->mNormals[v] : aiVector3D(0, 1, 0);
       rig.normals.push_back(glm::normalize(glm::vec3(n.x, n.y, n.z)));
-      const aiVector3D uv = mesh->HasTextureCoords(0) ? mesh->mTextureCoords[0][v] : aiVector3D();
+      const aiVector3D uv =
+          mesh->HasTextureCoords(0) ? mesh->mTextureCoords[0][v] : aiVector3D();
       rig.uvs.emplace_back(uv.x, 1.0f - uv.y);  // assimp flips glTF's v; flip it back
 
       // Merge influences per joint, keep the four largest, renormalise.
@@ -166,10 +178,14 @@ HandRig LoadHandRig(const std::string& path, Side side, const RigMapping& mappin
       for (const Influence& in : influences[v]) {
         auto it = std::find_if(merged.begin(), merged.end(),
                                [&](const Influence& x) { return x.joint == in.joint; });
-        if (it == merged.end()) merged.push_back(in); else it->weight += in.weight;
+        if (it == merged.end())
+          merged.push_back(in);
+        else
+          it->weight += in.weight;
       }
-      std::sort(merged.begin(), merged.end(),
-                [](const Influence& a, const Influence& b) { return a.weight > b.weight; });
+      std::sort(merged.begin(), merged.end(), [](const Influence& a, const Influence& b) {
+        return a.weight > b.weight;
+      });
       if (merged.empty())
         throw FileError(path, "vertex " + std::to_string(v) + " of mesh '" +
                                   mesh->mName.C_Str() + "' has no skin weights");
@@ -189,7 +205,8 @@ HandRig LoadHandRig(const std::string& path, Side side, const RigMapping& mappin
       const aiFace& face = mesh->mFaces[f];
       if (face.mNumIndices != 3) continue;
       for (int k = 0; k < 3; ++k) {
-        if (face.mIndices[k] >= mesh->mNumVertices) throw FileError(path, "face index out of range");
+        if (face.mIndices[k] >= mesh->mNumVertices)
+          throw FileError(path, "face index out of range");
         rig.indices.push_back(base + face.mIndices[k]);
       }
     }

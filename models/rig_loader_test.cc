@@ -1,11 +1,11 @@
 #include "models/rig_loader.h"
 
-#include <assimp/Exporter.hpp>
-#include <assimp/Importer.hpp>
 #include <assimp/scene.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <assimp/Exporter.hpp>
+#include <assimp/Importer.hpp>
 #include <fstream>
 #include <functional>
 
@@ -36,8 +36,8 @@ TEST(RigLoader, DefaultRigHasTheWebXrSkeletonAndSkin) {
       }
     }
     // Wrist to middle fingertip is 17.8 cm on this rig (engineering facts).
-    EXPECT_NEAR(glm::length(rig.joint_in_model[kMiddleTip] - rig.joint_in_model[kWrist]), 0.178,
-                0.005);
+    EXPECT_NEAR(glm::length(rig.joint_in_model[kMiddleTip] - rig.joint_in_model[kWrist]),
+                0.178, 0.005);
     for (uint32_t i : rig.indices) EXPECT_LT(i, rig.num_vertices());
   }
 }
@@ -48,11 +48,13 @@ TEST(RigLoader, AnatomicalFramesAreOrthonormalAndFollowTheBones) {
     const glm::dmat3& r = rig.model_from_joint_rotation[j];
     const glm::dmat3 should_be_identity = glm::transpose(r) * r;
     for (int a = 0; a < 3; ++a)
-      for (int b = 0; b < 3; ++b) EXPECT_NEAR(should_be_identity[a][b], a == b ? 1 : 0, 1e-9);
+      for (int b = 0; b < 3; ++b)
+        EXPECT_NEAR(should_be_identity[a][b], a == b ? 1 : 0, 1e-9);
     EXPECT_NEAR(glm::determinant(r), 1.0, 1e-9);
     const int child = JointChild(j);
     if (child >= 0) {  // local -Z points at the next joint
-      const glm::dvec3 bone = glm::normalize(rig.joint_in_model[child] - rig.joint_in_model[j]);
+      const glm::dvec3 bone =
+          glm::normalize(rig.joint_in_model[child] - rig.joint_in_model[j]);
       EXPECT_NEAR(glm::dot(-r[2], bone), 1.0, 1e-9) << JointName(j);
     }
   }
@@ -61,11 +63,13 @@ TEST(RigLoader, AnatomicalFramesAreOrthonormalAndFollowTheBones) {
 }
 
 TEST(RigLoader, MissingOrCorruptRigIsAClearError) {
-  EXPECT_NE(ErrorOf([] { LoadHandRig("/nonexistent/hand.glb", Side::kRight); })
-                .find("/nonexistent/hand.glb: no such rig file"),
+  EXPECT_NE(ErrorOf([] {
+              LoadHandRig("/nonexistent/hand.glb", Side::kRight);
+            }).find("/nonexistent/hand.glb: no such rig file"),
             std::string::npos);
   const std::string corrupt = testing::TempDir("rig") + "/corrupt.glb";
-  WriteFileAtomically(corrupt, std::string("glTF\x02\0\0\0garbage that is not a model", 36));
+  WriteFileAtomically(corrupt,
+                      std::string("glTF\x02\0\0\0garbage that is not a model", 36));
   const std::string error = ErrorOf([&] { LoadHandRig(corrupt, Side::kRight); });
   EXPECT_NE(error.find(corrupt), std::string::npos) << error;
   // A truncated copy of the real rig.
@@ -110,7 +114,8 @@ std::string ExportRenamedRig(const std::string& format, const std::string& exten
   }
   const std::string path = testing::TempDir("rig") + "/renamed." + extension;
   Assimp::Exporter exporter;
-  EXPECT_EQ(exporter.Export(scene, format, path), AI_SUCCESS) << exporter.GetErrorString();
+  EXPECT_EQ(exporter.Export(scene, format, path), AI_SUCCESS)
+      << exporter.GetErrorString();
   delete scene;
   return path;
 }
@@ -125,8 +130,11 @@ std::string WriteMapping(bool with_unknown_joint, double metres_per_unit = 1.0,
   }
   joints["wrist"] = wrist_node;
   if (with_unknown_joint) joints["elbow"] = "Bip_elbow";
-  Json mapping = {{"format", "sleight-rig-mapping"}, {"version", 1}, {"side", "right"},
-                  {"metres_per_unit", metres_per_unit}, {"joints", joints}};
+  Json mapping = {{"format", "sleight-rig-mapping"},
+                  {"version", 1},
+                  {"side", "right"},
+                  {"metres_per_unit", metres_per_unit},
+                  {"joints", joints}};
   const std::string path = testing::TempDir("rig") + "/mapping.json";
   WriteJsonFile(path, mapping);
   return path;
@@ -138,9 +146,11 @@ TEST(RigLoader, AnotherFormatWithAMappingLoadsTheSameHand) {
        {std::pair<std::string, std::string>{"glb2", "glb"}, {"collada", "dae"}}) {
     SCOPED_TRACE(format);
     const std::string path = ExportRenamedRig(format, extension);
-    EXPECT_NE(ErrorOf([&] { LoadHandRig(path, Side::kRight); }).find("has no joint 'wrist'"),
-              std::string::npos);
-    const HandRig rig = LoadHandRig(path, Side::kLeft, ReadRigMapping(WriteMapping(false)));
+    EXPECT_NE(
+        ErrorOf([&] { LoadHandRig(path, Side::kRight); }).find("has no joint 'wrist'"),
+        std::string::npos);
+    const HandRig rig =
+        LoadHandRig(path, Side::kLeft, ReadRigMapping(WriteMapping(false)));
     EXPECT_EQ(rig.side, Side::kRight);  // the mapping's side wins
     EXPECT_EQ(rig.num_triangles(), reference.num_triangles());
     for (int j = 0; j < kNumJoints; ++j)
@@ -149,21 +159,26 @@ TEST(RigLoader, AnotherFormatWithAMappingLoadsTheSameHand) {
     for (const glm::vec4& w : rig.weights)  // renormalised after halving
       ASSERT_NEAR(w.x + w.y + w.z + w.w, 1.0f, 1e-5f);
     // A rig in other units: the same hand at twice the size.
-    const HandRig doubled = LoadHandRig(path, Side::kRight, ReadRigMapping(WriteMapping(false, 2.0)));
-    EXPECT_NEAR(glm::length(doubled.joint_in_model[kMiddleTip] - doubled.joint_in_model[kWrist]),
-                2 * glm::length(reference.joint_in_model[kMiddleTip] - reference.joint_in_model[kWrist]),
-                1e-4);
+    const HandRig doubled =
+        LoadHandRig(path, Side::kRight, ReadRigMapping(WriteMapping(false, 2.0)));
+    EXPECT_NEAR(
+        glm::length(doubled.joint_in_model[kMiddleTip] - doubled.joint_in_model[kWrist]),
+        2 * glm::length(reference.joint_in_model[kMiddleTip] -
+                        reference.joint_in_model[kWrist]),
+        1e-4);
     EXPECT_NEAR(doubled.positions[0].x, 2 * rig.positions[0].x, 1e-5);
     // A mapping naming a node the rig lacks names the mapping's key.
     const std::string missing = WriteMapping(false, 1.0, "Bip_no_such_node");
-    const std::string error = ErrorOf([&] { LoadHandRig(path, Side::kRight, ReadRigMapping(missing)); });
+    const std::string error =
+        ErrorOf([&] { LoadHandRig(path, Side::kRight, ReadRigMapping(missing)); });
     EXPECT_NE(error.find(missing + ": key 'joints.wrist'"), std::string::npos) << error;
   }
 }
 
 // The default rig changed by `edit` and exported as glb, as a damaged rig
 // from another tool would arrive.
-std::string ExportEditedRig(const std::string& name, const std::function<void(aiScene*)>& edit) {
+std::string ExportEditedRig(const std::string& name,
+                            const std::function<void(aiScene*)>& edit) {
   Assimp::Importer importer;
   importer.ReadFile(DefaultRigPath(Side::kRight), 0);
   aiScene* scene = importer.GetOrphanedScene();
@@ -171,7 +186,8 @@ std::string ExportEditedRig(const std::string& name, const std::function<void(ai
   edit(scene);
   const std::string path = testing::TempDir("rig") + "/" + name + ".glb";
   Assimp::Exporter exporter;
-  EXPECT_EQ(exporter.Export(scene, "glb2", path), AI_SUCCESS) << exporter.GetErrorString();
+  EXPECT_EQ(exporter.Export(scene, "glb2", path), AI_SUCCESS)
+      << exporter.GetErrorString();
   delete scene;
   return path;
 }
@@ -207,7 +223,8 @@ TEST(RigLoader, ARigMissingOneJointNamesIt) {
     tip->mName.Set("something-else");
     for (unsigned m = 0; m < scene->mNumMeshes; ++m)
       for (unsigned b = 0; b < scene->mMeshes[m]->mNumBones; ++b)
-        if (std::string(scene->mMeshes[m]->mBones[b]->mName.C_Str()) == "index-finger-tip")
+        if (std::string(scene->mMeshes[m]->mBones[b]->mName.C_Str()) ==
+            "index-finger-tip")
           scene->mMeshes[m]->mBones[b]->mName.Set("something-else");
   });
   const std::string error = ErrorOf([&] { LoadHandRig(path, Side::kRight); });
@@ -217,9 +234,12 @@ TEST(RigLoader, ARigMissingOneJointNamesIt) {
 
 TEST(RigLoader, MappingTwoJointsToOneNodeIsAnError) {
   const std::string path = testing::TempDir("rig") + "/twice.json";
-  WriteJsonFile(path, Json{{"format", "sleight-rig-mapping"}, {"version", 1},
-                           {"joints", {{"wrist", "Hand"}, {"index-finger-tip", "Hand"}}}});
-  EXPECT_NE(ErrorOf([&] { ReadRigMapping(path); }).find("already mapped to wrist"), std::string::npos);
+  WriteJsonFile(path,
+                Json{{"format", "sleight-rig-mapping"},
+                     {"version", 1},
+                     {"joints", {{"wrist", "Hand"}, {"index-finger-tip", "Hand"}}}});
+  EXPECT_NE(ErrorOf([&] { ReadRigMapping(path); }).find("already mapped to wrist"),
+            std::string::npos);
 }
 
 TEST(RigLoader, MappingWithAnUnknownJointNamesIt) {

@@ -7,10 +7,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace sleight;
   const auto json = fuzz::JsonInput(data, size);
   if (!json) return 0;
-  const auto shape = fuzz::Parsed([&] { return ShapeFromJson(JsonView(*json, fuzz::kSource)); });
+  const auto shape =
+      fuzz::Parsed([&] { return ShapeFromJson(JsonView(*json, fuzz::kSource)); });
   if (!shape) return 0;
   shape->Check();
   const Json again = ParseJson(ShapeToJson(*shape).dump(), "written");
-  SLEIGHT_ASSERT(ShapeFromJson(JsonView(again, "written")) == *shape, "a shape reads back as written");
+  SLEIGHT_ASSERT(ShapeFromJson(JsonView(again, "written")) == *shape,
+                 "a shape reads back as written");
   return 0;
 }

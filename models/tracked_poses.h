@@ -22,7 +22,7 @@ struct TrackedPose {
 std::vector<TrackedPose> ReadHandyPoses(const std::string& path);
 
 // The first pose of `side` that has `name` among its names; null if none.
-const TrackedPose* FindTracked(const std::vector<TrackedPose>& poses, const std::string& name,
-                               Side side);
+const TrackedPose* FindTracked(const std::vector<TrackedPose>& poses,
+                               const std::string& name, Side side);
 
 }  // namespace sleight

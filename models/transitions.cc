@@ -9,11 +9,15 @@ namespace sleight {
 namespace {
 
 // Capsules of the thumb that can slip under a finger, and of the fingers.
-bool IsThumbPhalanx(int joint) { return joint == kThumbProximal || joint == kThumbDistal; }
+bool IsThumbPhalanx(int joint) {
+  return joint == kThumbProximal || joint == kThumbDistal;
+}
 bool IsFingerPhalanx(int joint) { return FingerOfJoint(joint) != Finger::kThumb; }
 
 // Lateral axis of the hand frame, positive toward the thumb side.
-double Lateral(const glm::dvec3& p, Side side) { return side == Side::kRight ? p.x : -p.x; }
+double Lateral(const glm::dvec3& p, Side side) {
+  return side == Side::kRight ? p.x : -p.x;
+}
 
 glm::dvec3 Flatten(const glm::dvec3& p) { return {p.x, p.y, 0.0}; }
 
@@ -23,7 +27,8 @@ std::string DescribeViolations(unsigned violations) {
   if (!violations) return "natural";
   std::string text;
   if (violations & kThumbUnderFinger) text += "thumb under a finger";
-  if (violations & kFingersCrossed) text += std::string(text.empty() ? "" : ", ") + "fingers crossed";
+  if (violations & kFingersCrossed)
+    text += std::string(text.empty() ? "" : ", ") + "fingers crossed";
   return text;
 }
 
@@ -37,20 +42,24 @@ unsigned NaturalOrderViolations(const CollisionChecker& checker, const HandPose&
   const Side side = checker.rig().side;
   unsigned violations = 0;
   std::string names;
-  auto note = [&](const std::string& what) { names += (names.empty() ? "" : ", ") + what; };
+  auto note = [&](const std::string& what) {
+    names += (names.empty() ? "" : ", ") + what;
+  };
 
   for (const Capsule& thumb : capsules) {
     if (!IsThumbPhalanx(thumb.joint)) continue;
     for (const Capsule& finger : capsules) {
       if (!IsFingerPhalanx(finger.joint)) continue;
       double s = 0, t = 0;
-      const double flat = SegmentDistance(Flatten(thumb.a), Flatten(thumb.b), Flatten(finger.a),
-                                          Flatten(finger.b), &s, &t);
-      if (flat >= 0.9 * (thumb.radius_m + finger.radius_m)) continue;  // apart, seen from the front
+      const double flat = SegmentDistance(Flatten(thumb.a), Flatten(thumb.b),
+                                          Flatten(finger.a), Flatten(finger.b), &s, &t);
+      if (flat >= 0.9 * (thumb.radius_m + finger.radius_m))
+        continue;  // apart, seen from the front
       const double thumb_z = thumb.a.z + s * (thumb.b.z - thumb.a.z);
       const double finger_z = finger.a.z + t * (finger.b.z - finger.a.z);
       if (finger_z - thumb_z > 0.25 * (thumb.radius_m + finger.radius_m)) {
-        if (!(violations & kThumbUnderFinger) || names.find(FingerName(FingerOfJoint(finger.joint))) == std::string::npos)
+        if (!(violations & kThumbUnderFinger) ||
+            names.find(FingerName(FingerOfJoint(finger.joint))) == std::string::npos)
           note(std::string("thumb under ") + FingerName(FingerOfJoint(finger.joint)));
         violations |= kThumbUnderFinger;
       }
@@ -66,13 +75,15 @@ unsigned NaturalOrderViolations(const CollisionChecker& checker, const HandPose&
                         Lateral(skeleton.joint_in_world(ulnar + 3), side);
     // Only straight-ish fingers can cross; curled tips wander sideways.
     auto reach = [&](int proximal) {
-      return skeleton.joint_in_world(proximal + 3).y - skeleton.joint_in_world(proximal).y;
+      return skeleton.joint_in_world(proximal + 3).y -
+             skeleton.joint_in_world(proximal).y;
     };
     const double size = checker.shape().scale;
     const bool extended = reach(radial) > 0.04 * size && reach(ulnar) > 0.04 * size;
     if (extended && knuckles > 0 && tips < -0.005 * size) {
       violations |= kFingersCrossed;
-      note(std::string("crossed ") + FingerName(Finger(f)) + "/" + FingerName(Finger(f + 1)));
+      note(std::string("crossed ") + FingerName(Finger(f)) + "/" +
+           FingerName(Finger(f + 1)));
     }
   }
   if (detail) *detail = names.empty() ? "natural" : names;
@@ -84,13 +95,15 @@ HandPose Interpolate(const HandPose& a, const HandPose& b, double t) {
   std::array<double, HandPose::kNumParams> v{};
   for (size_t i = 0; i < v.size(); ++i) {
     double delta = vb[i] - va[i];
-    if (i >= 3 && i < 6) delta = std::remainder(delta, 360.0);  // wrist angles: the shorter way
+    if (i >= 3 && i < 6)
+      delta = std::remainder(delta, 360.0);  // wrist angles: the shorter way
     v[i] = va[i] + t * delta;
   }
   return HandPose::FromVector(v);
 }
 
-int FirstCollision(const CollisionChecker& checker, const HandPose& a, const HandPose& b, int steps) {
+int FirstCollision(const CollisionChecker& checker, const HandPose& a, const HandPose& b,
+                   int steps) {
   SLEIGHT_ASSERT(steps >= 1, "FirstCollision needs at least one step");
   for (int k = 0; k <= steps; ++k)
     if (checker.Collides(Interpolate(a, b, double(k) / steps))) return k;
@@ -144,7 +157,8 @@ TransitionPlan PlanTransition(const PoseLibrary& library, const CollisionChecker
   // The endpoints themselves may collide (a letter with a deep contact).
   for (const std::string& name : {from, to})
     if (checker.Collides(library.Get(name).pose)) plan.collision_free = false;
-  for (const std::string& name : plan.key_names) plan.keys.push_back(library.Get(name).pose);
+  for (const std::string& name : plan.key_names)
+    plan.keys.push_back(library.Get(name).pose);
   return plan;
 }
 

@@ -13,10 +13,12 @@ namespace sleight {
 
 // Ways a configuration leaves the natural order of the open hand.
 enum OrderViolation : unsigned {
-  kThumbUnderFinger = 1u << 0,  // a finger covers the thumb from the palm side (t, m, n, e)
-  kFingersCrossed = 1u << 1,    // two adjacent fingers swap sides (r)
+  kThumbUnderFinger =
+      1u << 0,                // a finger covers the thumb from the palm side (t, m, n, e)
+  kFingersCrossed = 1u << 1,  // two adjacent fingers swap sides (r)
 };
-std::string DescribeViolations(unsigned violations);  // "thumb under index, crossed index/middle"
+std::string DescribeViolations(
+    unsigned violations);  // "thumb under index, crossed index/middle"
 
 // Which fingers break the natural order, from the capsules' geometry: the
 // thumb is under a finger when, seen along the palm's normal, their capsules

@@ -11,7 +11,9 @@ namespace {
 class TransitionsTest : public ::testing::Test {
  protected:
   TransitionsTest()
-      : rig_(LoadDefaultRig(Side::kRight)), checker_(rig_), library_(PoseLibrary::Builtin()) {}
+      : rig_(LoadDefaultRig(Side::kRight)),
+        checker_(rig_),
+        library_(PoseLibrary::Builtin()) {}
   unsigned Violations(const std::string& name) const {
     return NaturalOrderViolations(checker_, library_.Get(name).pose);
   }
@@ -103,7 +105,8 @@ TEST_F(TransitionsTest, PlannedPathsBetweenEveryPairOfLettersAreCollisionFree) {
             << plan.key_names[k + 1];
     }
   }
-  EXPECT_GT(straight_collisions, 20);  // without the planner many transitions would collide
+  EXPECT_GT(straight_collisions,
+            20);  // without the planner many transitions would collide
 }
 
 TEST_F(TransitionsTest, UnknownNamesAreErrors) {

@@ -19,7 +19,8 @@ py::object& ErrorClass(const char* name) {
 }
 
 // A new exception class sleight.NAME deriving from `bases`.
-py::object NewException(py::module_& m, const char* name, const py::tuple& bases, const char* doc) {
+py::object NewException(py::module_& m, const char* name, const py::tuple& bases,
+                        const char* doc) {
   const std::string qualified = std::string("sleight.") + name;
   py::object type = py::reinterpret_steal<py::object>(
       PyErr_NewExceptionWithDoc(qualified.c_str(), doc, bases.ptr(), nullptr));
@@ -29,7 +30,8 @@ py::object NewException(py::module_& m, const char* name, const py::tuple& bases
 }
 
 // Raises `type` with `message`; `path` (a FileError's file) as its .path.
-void Raise(const py::object& type, const std::string& message, const std::string* path = nullptr) {
+void Raise(const py::object& type, const std::string& message,
+           const std::string* path = nullptr) {
   py::object exception = type(message);
   if (path) exception.attr("path") = *path;
   PyErr_SetObject(type.ptr(), exception.ptr());
@@ -37,13 +39,15 @@ void Raise(const py::object& type, const std::string& message, const std::string
 
 std::string ShapeText(const py::array& a) {
   std::string text = "(";
-  for (py::ssize_t i = 0; i < a.ndim(); ++i) text += (i ? ", " : "") + std::to_string(a.shape(i));
+  for (py::ssize_t i = 0; i < a.ndim(); ++i)
+    text += (i ? ", " : "") + std::to_string(a.shape(i));
   return text + (a.ndim() == 1 ? ",)" : ")");
 }
 
 std::string ExpectedImage(int channels) {
-  return channels == 1 ? "a numpy uint8 array of shape (H, W)" : "a numpy uint8 array of shape (H, W, " +
-                                                                      std::to_string(channels) + ")";
+  return channels == 1
+             ? "a numpy uint8 array of shape (H, W)"
+             : "a numpy uint8 array of shape (H, W, " + std::to_string(channels) + ")";
 }
 
 }  // namespace
@@ -57,18 +61,23 @@ double NumberFromPython(const py::handle& value, const std::string& what) {
 }
 
 // The values of a sequence or 1-D array of exactly `count` numbers.
-std::vector<double> NumbersFromPython(const py::handle& value, size_t count, const std::string& what) {
-  if (py::isinstance<py::str>(value) || (!py::isinstance<py::sequence>(value) && !IsArray(value)))
-    throw py::type_error(what + ": expected a dict or a sequence of " + std::to_string(count) + " numbers, got " +
-                         Describe(value));
+std::vector<double> NumbersFromPython(const py::handle& value, size_t count,
+                                      const std::string& what) {
+  if (py::isinstance<py::str>(value) ||
+      (!py::isinstance<py::sequence>(value) && !IsArray(value)))
+    throw py::type_error(what + ": expected a dict or a sequence of " +
+                         std::to_string(count) + " numbers, got " + Describe(value));
   if (IsArray(value) && py::array(py::reinterpret_borrow<py::object>(value)).ndim() != 1)
-    throw py::value_error(what + ": expected " + std::to_string(count) + " numbers, got " + Describe(value));
-  const py::sequence items = py::reinterpret_borrow<py::sequence>(IsArray(value) ? value.attr("tolist")() : value);
+    throw py::value_error(what + ": expected " + std::to_string(count) +
+                          " numbers, got " + Describe(value));
+  const py::sequence items = py::reinterpret_borrow<py::sequence>(
+      IsArray(value) ? value.attr("tolist")() : value);
   if (items.size() != count)
-    throw py::value_error(what + ": expected " + std::to_string(count) + " numbers, got " +
-                          std::to_string(items.size()));
+    throw py::value_error(what + ": expected " + std::to_string(count) +
+                          " numbers, got " + std::to_string(items.size()));
   std::vector<double> numbers;
-  for (size_t i = 0; i < count; ++i) numbers.push_back(NumberFromPython(items[i], what + "[" + std::to_string(i) + "]"));
+  for (size_t i = 0; i < count; ++i)
+    numbers.push_back(NumberFromPython(items[i], what + "[" + std::to_string(i) + "]"));
   return numbers;
 }
 
@@ -87,14 +96,18 @@ void RegisterExceptions(py::module_& m) {
   const py::object os_error = py::reinterpret_borrow<py::object>(PyExc_OSError);
   const py::object value_error = py::reinterpret_borrow<py::object>(PyExc_ValueError);
   py::object& error = ErrorClass("Error");
-  error = NewException(m, "Error", py::make_tuple(runtime), "Every error of Sleight's own (a RuntimeError).");
-  ErrorClass("FileError") = NewException(m, "FileError", py::make_tuple(error, os_error),
-                                         "A missing, unreadable, malformed or unwritable file; the message "
-                                         "starts with the path, also in .path.");
-  ErrorClass("OptionError") = NewException(m, "OptionError", py::make_tuple(error, value_error),
-                                           "A bad argument value; the message names the argument.");
-  ErrorClass("ResourceError") = NewException(m, "ResourceError", py::make_tuple(error),
-                                             "A resource that failed (an OpenGL context, a thread).");
+  error = NewException(m, "Error", py::make_tuple(runtime),
+                       "Every error of Sleight's own (a RuntimeError).");
+  ErrorClass("FileError") =
+      NewException(m, "FileError", py::make_tuple(error, os_error),
+                   "A missing, unreadable, malformed or unwritable file; the message "
+                   "starts with the path, also in .path.");
+  ErrorClass("OptionError") =
+      NewException(m, "OptionError", py::make_tuple(error, value_error),
+                   "A bad argument value; the message names the argument.");
+  ErrorClass("ResourceError") =
+      NewException(m, "ResourceError", py::make_tuple(error),
+                   "A resource that failed (an OpenGL context, a thread).");
   py::register_exception_translator([](std::exception_ptr thrown) {
     try {
       if (thrown) std::rethrow_exception(thrown);
@@ -135,34 +148,44 @@ py::array ToArray(const ImageF& image) {
 }
 
 Image8 ImageFromArray(const py::handle& value, const std::string& what, int channels) {
-  if (!IsArray(value) || !py::reinterpret_borrow<py::array>(value).dtype().is(py::dtype::of<uint8_t>()))
-    throw py::type_error(what + ": expected " + ExpectedImage(channels) + ", got " + Describe(value));
+  if (!IsArray(value) ||
+      !py::reinterpret_borrow<py::array>(value).dtype().is(py::dtype::of<uint8_t>()))
+    throw py::type_error(what + ": expected " + ExpectedImage(channels) + ", got " +
+                         Describe(value));
   const py::array any = py::reinterpret_borrow<py::array>(value);
-  const bool shape_ok = channels == 1 ? any.ndim() == 2 : any.ndim() == 3 && any.shape(2) == channels;
+  const bool shape_ok =
+      channels == 1 ? any.ndim() == 2 : any.ndim() == 3 && any.shape(2) == channels;
   if (!shape_ok || any.size() == 0)
-    throw py::value_error(what + ": expected " + ExpectedImage(channels) + ", got " + Describe(value));
+    throw py::value_error(what + ": expected " + ExpectedImage(channels) + ", got " +
+                          Describe(value));
   // A C-contiguous view (or copy, for a strided slice) of the same bytes.
-  const auto a = py::array_t<uint8_t, py::array::c_style | py::array::forcecast>::ensure(value);
+  const auto a =
+      py::array_t<uint8_t, py::array::c_style | py::array::forcecast>::ensure(value);
   Image8 image(int(a.shape(1)), int(a.shape(0)), channels);
   std::memcpy(image.pixels.data(), a.data(), image.pixels.size());
   return image;
 }
 
-HandPose PoseFromPython(const py::handle& pose, const std::string& letter, const std::string& what) {
+HandPose PoseFromPython(const py::handle& pose, const std::string& letter,
+                        const std::string& what) {
   HandPose result = letter.empty() ? HandPose{} : PoseLibrary::Builtin().Get(letter).pose;
   if (py::isinstance<py::dict>(pose)) {
     std::array<double, HandPose::kNumParams> v = result.ToVector();
     for (const auto& [key, value] : py::reinterpret_borrow<py::dict>(pose)) {
-      if (!py::isinstance<py::str>(key)) throw py::type_error(what + ": keys must be parameter names, got " + Describe(key));
+      if (!py::isinstance<py::str>(key))
+        throw py::type_error(what + ": keys must be parameter names, got " +
+                             Describe(key));
       const std::string name = key.cast<std::string>();
       const int index = ParamIndex(name);
       if (index < 0)
-        throw py::value_error(what + ": no pose parameter named '" + name + "' (sleight.pose_names() lists the 26)");
+        throw py::value_error(what + ": no pose parameter named '" + name +
+                              "' (sleight.pose_names() lists the 26)");
       v[index] = NumberFromPython(value, what + "['" + name + "']");
     }
     result = HandPose::FromVector(v);
   } else if (!pose.is_none()) {
-    const std::vector<double> numbers = NumbersFromPython(pose, HandPose::kNumParams, what);
+    const std::vector<double> numbers =
+        NumbersFromPython(pose, HandPose::kNumParams, what);
     std::array<double, HandPose::kNumParams> v{};
     std::copy(numbers.begin(), numbers.end(), v.begin());
     result = HandPose::FromVector(v);
@@ -182,28 +205,38 @@ HandShape ShapeFromPython(const py::handle& shape, const std::string& what) {
   HandShape s;
   if (shape.is_none()) return s;
   if (!py::isinstance<py::dict>(shape))
-    throw py::type_error(what + ": expected a dict of shape fields (scale, palm_width, palm_length, thickness, "
-                         "finger_length), got " + Describe(shape));
+    throw py::type_error(
+        what +
+        ": expected a dict of shape fields (scale, palm_width, palm_length, thickness, "
+        "finger_length), got " +
+        Describe(shape));
   for (const auto& [key, value] : py::reinterpret_borrow<py::dict>(shape)) {
-    const std::string name = py::str(key).cast<std::string>(), field = what + "['" + name + "']";
-    if (name == "scale") s.scale = NumberFromPython(value, field);
-    else if (name == "palm_width") s.palm_width = NumberFromPython(value, field);
-    else if (name == "palm_length") s.palm_length = NumberFromPython(value, field);
-    else if (name == "thickness") s.thickness = NumberFromPython(value, field);
+    const std::string name = py::str(key).cast<std::string>(),
+                      field = what + "['" + name + "']";
+    if (name == "scale")
+      s.scale = NumberFromPython(value, field);
+    else if (name == "palm_width")
+      s.palm_width = NumberFromPython(value, field);
+    else if (name == "palm_length")
+      s.palm_length = NumberFromPython(value, field);
+    else if (name == "thickness")
+      s.thickness = NumberFromPython(value, field);
     else if (name == "finger_length" && py::isinstance<py::dict>(value)) {
       for (const auto& [finger, length] : py::reinterpret_borrow<py::dict>(value)) {
         const std::string fname = py::str(finger).cast<std::string>();
         int f = 0;
         while (f < kNumFingers && fname != FingerName(Finger(f))) ++f;
-        if (f == kNumFingers) throw py::value_error(field + ": no finger named '" + fname + "'");
+        if (f == kNumFingers)
+          throw py::value_error(field + ": no finger named '" + fname + "'");
         s.finger_length[f] = NumberFromPython(length, field + "['" + fname + "']");
       }
     } else if (name == "finger_length") {
       const std::vector<double> lengths = NumbersFromPython(value, kNumFingers, field);
       std::copy(lengths.begin(), lengths.end(), s.finger_length.begin());
     } else {
-      throw py::value_error(what + ": no shape field named '" + name +
-                            "' (scale, palm_width, palm_length, thickness, finger_length)");
+      throw py::value_error(
+          what + ": no shape field named '" + name +
+          "' (scale, palm_width, palm_length, thickness, finger_length)");
     }
   }
   s.Check();
@@ -212,7 +245,8 @@ HandShape ShapeFromPython(const py::handle& shape, const std::string& what) {
 
 py::dict ShapeToDict(const HandShape& shape) {
   py::dict fingers;
-  for (int f = 0; f < kNumFingers; ++f) fingers[FingerName(Finger(f))] = shape.finger_length[f];
+  for (int f = 0; f < kNumFingers; ++f)
+    fingers[FingerName(Finger(f))] = shape.finger_length[f];
   py::dict d;
   d["scale"] = shape.scale;
   d["palm_width"] = shape.palm_width;
@@ -229,7 +263,8 @@ Side SideFromString(const std::string& side, const std::string& what) {
 }
 
 py::object JsonToPython(const Json& json) {
-  static const auto* loads = new py::object(py::module_::import("json").attr("loads"));  // never freed, as above
+  static const auto* loads =
+      new py::object(py::module_::import("json").attr("loads"));  // never freed, as above
   return (*loads)(json.dump());
 }
 
@@ -240,7 +275,8 @@ std::string PathFromPython(const py::handle& value, const std::string& what) {
     const py::object path = fspath(value);
     if (py::isinstance<py::str>(path)) return path.cast<std::string>();
   }
-  throw py::type_error(what + ": expected a path (str or pathlib.Path), got " + Describe(value));
+  throw py::type_error(what + ": expected a path (str or pathlib.Path), got " +
+                       Describe(value));
 }
 
 }  // namespace sleight::python

@@ -38,13 +38,15 @@ std::string Describe(const py::handle& value);
 // A number (int, float or numpy scalar), and a sequence or 1-D array of
 // exactly `count` numbers; TypeError or ValueError naming `what`.
 double NumberFromPython(const py::handle& value, const std::string& what);
-std::vector<double> NumbersFromPython(const py::handle& value, size_t count, const std::string& what);
+std::vector<double> NumbersFromPython(const py::handle& value, size_t count,
+                                      const std::string& what);
 
 // A pose: None (the rest pose, or `letter`'s library pose), a dict of
 // named parameters (HandPose::ParamName; those left out keep the rest or
 // letter value) or a sequence of all 26 values in that order. Checked
 // against the joint limits (OptionError).
-HandPose PoseFromPython(const py::handle& pose, const std::string& letter, const std::string& what);
+HandPose PoseFromPython(const py::handle& pose, const std::string& letter,
+                        const std::string& what);
 py::dict PoseToDict(const HandPose& pose);
 // A shape: None (the rig as drawn) or a dict of HandShape's fields, with
 // "finger_length" a dict by finger name or a sequence of 5. Checked.

@@ -41,7 +41,8 @@ class Database {
     py::gil_scoped_release release;
     const std::lock_guard<std::mutex> lock(params_mutex_);
     if (!params_read_) {
-      reader_.ForEach([&](long, const Sample& s) { params_.push_back(s); }, /*with_images=*/false);
+      reader_.ForEach([&](long, const Sample& s) { params_.push_back(s); },
+                      /*with_images=*/false);
       params_read_ = true;
     }
     return params_;
@@ -49,7 +50,8 @@ class Database {
 
   py::array Values() {
     const std::vector<Sample>& samples = Params();
-    py::array_t<double> a({py::ssize_t(samples.size()), py::ssize_t(SampleParams::kNumValues)});
+    py::array_t<double> a(
+        {py::ssize_t(samples.size()), py::ssize_t(SampleParams::kNumValues)});
     for (size_t i = 0; i < samples.size(); ++i) {
       const auto v = samples[i].params.ToValues();
       std::memcpy(a.mutable_data(i, 0), v.data(), sizeof(double) * v.size());
@@ -61,14 +63,17 @@ class Database {
   py::array Column(Field field) {
     const std::vector<Sample>& samples = Params();
     py::array_t<T> a(py::ssize_t(samples.size()));
-    for (size_t i = 0; i < samples.size(); ++i) a.mutable_at(i) = T(field(samples[i].params));
+    for (size_t i = 0; i < samples.size(); ++i)
+      a.mutable_at(i) = T(field(samples[i].params));
     return a;
   }
 
   py::dict ParamsOf(long i) {
     const long n = size();
     if (i < 0) i += n;
-    if (i < 0 || i >= n) throw py::index_error("Database.params: sample " + std::to_string(i) + " of " + std::to_string(n));
+    if (i < 0 || i >= n)
+      throw py::index_error("Database.params: sample " + std::to_string(i) + " of " +
+                            std::to_string(n));
     const auto v = Params()[i].params.ToValues();
     const auto& names = SampleParams::ValueNames();
     py::dict d;
@@ -79,13 +84,15 @@ class Database {
   // Every sample's grey image (or mask), N x H x W, one pass over the chunks.
   py::array Images(bool masks) {
     const DatabaseManifest& m = manifest();
-    py::array_t<uint8_t> a({py::ssize_t(m.samples), py::ssize_t(m.height), py::ssize_t(m.width)});
+    py::array_t<uint8_t> a(
+        {py::ssize_t(m.samples), py::ssize_t(m.height), py::ssize_t(m.width)});
     uint8_t* out = a.mutable_data();
     const size_t per_image = size_t(m.width) * m.height;
     {
       py::gil_scoped_release release;
       reader_.ForEach([&](long i, const Sample& s) {
-        std::memcpy(out + size_t(i) * per_image, (masks ? s.mask : s.grey).pixels.data(), per_image);
+        std::memcpy(out + size_t(i) * per_image, (masks ? s.mask : s.grey).pixels.data(),
+                    per_image);
       });
     }
     return a;
@@ -96,7 +103,8 @@ class Database {
   py::dict Chunk(long c) {
     const DatabaseManifest& m = manifest();
     if (c < 0 || c >= long(m.chunks.size()))
-      throw py::index_error("Database.chunk: chunk " + std::to_string(c) + " of " + std::to_string(m.chunks.size()));
+      throw py::index_error("Database.chunk: chunk " + std::to_string(c) + " of " +
+                            std::to_string(m.chunks.size()));
     std::vector<Sample> samples;
     {
       py::gil_scoped_release release;
@@ -108,7 +116,8 @@ class Database {
   py::dict SamplesToDict(const std::vector<Sample>& samples, long first) const {
     const DatabaseManifest& m = manifest();
     const py::ssize_t n = py::ssize_t(samples.size());
-    py::array_t<uint8_t> grey({n, py::ssize_t(m.height), py::ssize_t(m.width)}), mask(grey.request().shape);
+    py::array_t<uint8_t> grey({n, py::ssize_t(m.height), py::ssize_t(m.width)}),
+        mask(grey.request().shape);
     py::array_t<double> values({n, py::ssize_t(SampleParams::kNumValues)});
     py::array_t<int32_t> label(n), view(n);
     py::array_t<uint64_t> seed(n), index(n);
@@ -139,7 +148,9 @@ class Database {
   py::dict SampleAt(long i) {
     const long n = size();
     if (i < 0) i += n;
-    if (i < 0 || i >= n) throw py::index_error("Database: sample " + std::to_string(i) + " of " + std::to_string(n));
+    if (i < 0 || i >= n)
+      throw py::index_error("Database: sample " + std::to_string(i) + " of " +
+                            std::to_string(n));
     size_t c = 0;
     while (c + 1 < chunk_starts_.size() && chunk_starts_[c + 1] <= i) ++c;
     std::vector<Sample> samples;
@@ -184,15 +195,18 @@ std::vector<std::string> Letters(const py::handle& letters, const PoseLibrary& l
     spec = letters.cast<std::string>();
   } else if (py::isinstance<py::sequence>(letters)) {
     for (const py::handle& name : letters) {
-      if (!py::isinstance<py::str>(name)) throw py::type_error("synth: letters: expected names, got " + Describe(name));
+      if (!py::isinstance<py::str>(name))
+        throw py::type_error("synth: letters: expected names, got " + Describe(name));
       spec += (spec.empty() ? "" : ",") + name.cast<std::string>();
     }
   } else {
-    throw py::type_error("synth: letters: expected a str or a list of str, got " + Describe(letters));
+    throw py::type_error("synth: letters: expected a str or a list of str, got " +
+                         Describe(letters));
   }
   const std::vector<std::string> set = ConfigurationSet(spec);
   for (const std::string& l : set)
-    if (!library.Has(l)) throw OptionError("letters", "the pose library has no entry '" + l + "'");
+    if (!library.Has(l))
+      throw OptionError("letters", "the pose library has no entry '" + l + "'");
   return set;
 }
 
@@ -205,15 +219,17 @@ std::string DatabaseArgument(const py::handle& value, const std::string& what) {
 
 UserProfile ProfileArgument(const py::handle& value, const std::string& what) {
   if (py::isinstance<Profile>(value)) return value.cast<const Profile&>().profile;
-  const std::string path = PathFromPython(value, what + " (a sleight.Profile or a profile folder)");
+  const std::string path =
+      PathFromPython(value, what + " (a sleight.Profile or a profile folder)");
   py::gil_scoped_release release;
   return UserProfile::Read(path);
 }
 
 void BindData(py::module_& m) {
-  py::class_<Profile>(m, "Profile",
-                      "Profile(path): a user profile folder (sleight fit, sleight.fit_photo, "
-                      "sleight.synthetic_profile): the hand, its shape, skin texture and fit.")
+  py::class_<Profile>(
+      m, "Profile",
+      "Profile(path): a user profile folder (sleight fit, sleight.fit_photo, "
+      "sleight.synthetic_profile): the hand, its shape, skin texture and fit.")
       .def(py::init([](const py::object& path) {
              Profile p;
              p.path = PathFromPython(path, "Profile: path");
@@ -223,19 +239,27 @@ void BindData(py::module_& m) {
            }),
            py::arg("path"))
       .def_readonly("path", &Profile::path)
-      .def_property_readonly("hand", [](const Profile& p) { return std::string(SideName(p.profile.hand)); })
-      .def_property_readonly("shape", [](const Profile& p) { return ShapeToDict(p.profile.shape); },
-                             "The hand's shape (HandShape fields), as render(shape=...) takes it.")
-      .def_property_readonly("fitted_pose", [](const Profile& p) { return PoseToDict(p.profile.fitted_pose); },
-                             "The pose of the hand in the photo, 26 named parameters.")
-      .def_property_readonly("texture", [](const Profile& p) { return ToArray(p.profile.texture); },
-                             "The skin texture, (S, S, 3) uint8 through the rig's UVs.")
+      .def_property_readonly(
+          "hand", [](const Profile& p) { return std::string(SideName(p.profile.hand)); })
+      .def_property_readonly(
+          "shape", [](const Profile& p) { return ShapeToDict(p.profile.shape); },
+          "The hand's shape (HandShape fields), as render(shape=...) takes it.")
+      .def_property_readonly(
+          "fitted_pose",
+          [](const Profile& p) { return PoseToDict(p.profile.fitted_pose); },
+          "The pose of the hand in the photo, 26 named parameters.")
+      .def_property_readonly(
+          "texture", [](const Profile& p) { return ToArray(p.profile.texture); },
+          "The skin texture, (S, S, 3) uint8 through the rig's UVs.")
       .def_property_readonly("iou", [](const Profile& p) { return p.profile.iou; })
       .def_property_readonly("photo", [](const Profile& p) { return p.profile.photo; })
-      .def_property_readonly("texture_coverage", [](const Profile& p) { return p.profile.texture_coverage; })
-      .def_property_readonly("warnings", [](const Profile& p) { return p.profile.warnings; })
+      .def_property_readonly("texture_coverage",
+                             [](const Profile& p) { return p.profile.texture_coverage; })
+      .def_property_readonly("warnings",
+                             [](const Profile& p) { return p.profile.warnings; })
       .def("__repr__", [](const Profile& p) {
-        return "sleight.Profile('" + p.path + "', hand='" + SideName(p.profile.hand) + "')";
+        return "sleight.Profile('" + p.path + "', hand='" + SideName(p.profile.hand) +
+               "')";
       });
 
   m.def(
@@ -251,55 +275,90 @@ void BindData(py::module_& m) {
         return p;
       },
       py::arg("out"), py::kw_only(), py::arg("hand") = "right", py::arg("seed") = 1,
-      "Writes a made-up profile (the rig's shape, a random skin texture) to the folder `out`, as `sleight synth "
+      "Writes a made-up profile (the rig's shape, a random skin texture) to the folder "
+      "`out`, as `sleight synth "
       "profile` does, and returns it.");
 
-  py::class_<Database>(m, "Database",
-                       "Database(path): a training database folder (sleight synth, sleight.synth) as numpy arrays. "
-                       "Per sample: values (sleight.value_names(), the 52 parameters that made it), label (an "
-                       "index into labels), view (into views), seed; images and masks (N, H, W) uint8.")
-      .def(py::init([](const py::object& path) { return std::make_unique<Database>(PathFromPython(path, "Database: path")); }),
+  py::class_<Database>(
+      m, "Database",
+      "Database(path): a training database folder (sleight synth, sleight.synth) as "
+      "numpy arrays. "
+      "Per sample: values (sleight.value_names(), the 52 parameters that made it), label "
+      "(an "
+      "index into labels), view (into views), seed; images and masks (N, H, W) uint8.")
+      .def(py::init([](const py::object& path) {
+             return std::make_unique<Database>(PathFromPython(path, "Database: path"));
+           }),
            py::arg("path"))
       .def_property_readonly("path", &Database::path)
       .def("__len__", &Database::size)
-      .def_property_readonly("labels", [](const Database& d) { return d.manifest().labels; },
-                             "The letters, indexed by `label`.")
-      .def_property_readonly("views", [](const Database& d) { return Views(d.manifest()); },
-                             "(yaw, pitch) degrees of each view, indexed by `view`.")
-      .def_property_readonly("width", [](const Database& d) { return d.manifest().width; })
-      .def_property_readonly("height", [](const Database& d) { return d.manifest().height; })
-      .def_property_readonly("num_chunks", [](const Database& d) { return d.manifest().chunks.size(); })
-      .def_property_readonly("value_names",
-                             [](const Database&) {
-                               const auto& names = SampleParams::ValueNames();
-                               return std::vector<std::string>(names.begin(), names.end());
-                             },
-                             "The names of the 52 columns of `values`, with units (\"pose_index_mcp_flex_deg\").")
-      .def_property_readonly("manifest", [](const Database& d) { return JsonToPython(d.manifest().ToJson()); },
-                             "manifest.json as a dict.")
-      .def_property_readonly("values", &Database::Values, "(N, 52) float64: each sample's parameters.")
-      .def_property_readonly("label", [](Database& d) { return d.Column<int32_t>([](const SampleParams& p) { return p.label; }); },
-                             "(N,) int32: index into labels.")
-      .def_property_readonly("view", [](Database& d) { return d.Column<int32_t>([](const SampleParams& p) { return p.view; }); },
-                             "(N,) int32: index into views.")
-      .def_property_readonly("seed", [](Database& d) { return d.Column<uint64_t>([](const SampleParams& p) { return p.seed; }); },
-                             "(N,) uint64: the seed each sample was drawn from.")
-      .def("params", &Database::ParamsOf, py::arg("i"), "Sample i's 52 values as a dict by name.")
-      .def("images", [](Database& d) { return d.Images(false); }, "Every grey image, (N, H, W) uint8 (all in memory).")
-      .def("masks", [](Database& d) { return d.Images(true); }, "Every mask, (N, H, W) uint8, 255 on the hand.")
+      .def_property_readonly(
+          "labels", [](const Database& d) { return d.manifest().labels; },
+          "The letters, indexed by `label`.")
+      .def_property_readonly(
+          "views", [](const Database& d) { return Views(d.manifest()); },
+          "(yaw, pitch) degrees of each view, indexed by `view`.")
+      .def_property_readonly("width",
+                             [](const Database& d) { return d.manifest().width; })
+      .def_property_readonly("height",
+                             [](const Database& d) { return d.manifest().height; })
+      .def_property_readonly("num_chunks",
+                             [](const Database& d) { return d.manifest().chunks.size(); })
+      .def_property_readonly(
+          "value_names",
+          [](const Database&) {
+            const auto& names = SampleParams::ValueNames();
+            return std::vector<std::string>(names.begin(), names.end());
+          },
+          "The names of the 52 columns of `values`, with units "
+          "(\"pose_index_mcp_flex_deg\").")
+      .def_property_readonly(
+          "manifest",
+          [](const Database& d) { return JsonToPython(d.manifest().ToJson()); },
+          "manifest.json as a dict.")
+      .def_property_readonly("values", &Database::Values,
+                             "(N, 52) float64: each sample's parameters.")
+      .def_property_readonly(
+          "label",
+          [](Database& d) {
+            return d.Column<int32_t>([](const SampleParams& p) { return p.label; });
+          },
+          "(N,) int32: index into labels.")
+      .def_property_readonly(
+          "view",
+          [](Database& d) {
+            return d.Column<int32_t>([](const SampleParams& p) { return p.view; });
+          },
+          "(N,) int32: index into views.")
+      .def_property_readonly(
+          "seed",
+          [](Database& d) {
+            return d.Column<uint64_t>([](const SampleParams& p) { return p.seed; });
+          },
+          "(N,) uint64: the seed each sample was drawn from.")
+      .def("params", &Database::ParamsOf, py::arg("i"),
+           "Sample i's 52 values as a dict by name.")
+      .def(
+          "images", [](Database& d) { return d.Images(false); },
+          "Every grey image, (N, H, W) uint8 (all in memory).")
+      .def(
+          "masks", [](Database& d) { return d.Images(true); },
+          "Every mask, (N, H, W) uint8, 255 on the hand.")
       .def("chunk", &Database::Chunk, py::arg("c"),
-           "Chunk c (0 .. num_chunks - 1) as a dict of arrays: index, images, masks, values, label, view, seed.")
+           "Chunk c (0 .. num_chunks - 1) as a dict of arrays: index, images, masks, "
+           "values, label, view, seed.")
       .def("__getitem__", &Database::SampleAt, py::arg("i"),
            "Sample i: image, mask, letter, label, view, seed, params (a dict by name).")
       .def("__repr__", [](const Database& d) {
-        return "sleight.Database('" + d.path() + "', " + std::to_string(d.size()) + " samples)";
+        return "sleight.Database('" + d.path() + "', " + std::to_string(d.size()) +
+               " samples)";
       });
 
   m.def(
       "synth",
-      [](const py::object& profile, const py::object& out, const py::object& letters, int views, double yaw_range,
-         std::vector<double> pitches, int per_view, int size, uint64_t seed, bool back_views, bool segment,
-         int threads, int chunk_size) {
+      [](const py::object& profile, const py::object& out, const py::object& letters,
+         int views, double yaw_range, std::vector<double> pitches, int per_view, int size,
+         uint64_t seed, bool back_views, bool segment, int threads, int chunk_size) {
         const std::string out_dir = PathFromPython(out, "synth: out");
         const UserProfile user = ProfileArgument(profile, "synth: profile");
         const PoseLibrary& library = PoseLibrary::Builtin();
@@ -324,10 +383,11 @@ void BindData(py::module_& m) {
         });
         return std::make_unique<Database>(out_dir);
       },
-      py::arg("profile"), py::arg("out"), py::kw_only(), py::arg("letters") = py::none(), py::arg("views") = 15,
-      py::arg("yaw_range") = 40.0, py::arg("pitches") = std::vector<double>{0.0}, py::arg("per_view") = 10,
-      py::arg("size") = 128, py::arg("seed") = 1, py::arg("back_views") = false, py::arg("segment") = false,
-      py::arg("threads") = 0, py::arg("chunk_size") = 2048,
+      py::arg("profile"), py::arg("out"), py::kw_only(), py::arg("letters") = py::none(),
+      py::arg("views") = 15, py::arg("yaw_range") = 40.0,
+      py::arg("pitches") = std::vector<double>{0.0}, py::arg("per_view") = 10,
+      py::arg("size") = 128, py::arg("seed") = 1, py::arg("back_views") = false,
+      py::arg("segment") = false, py::arg("threads") = 0, py::arg("chunk_size") = 2048,
       R"(Generates a training database for a profile into the folder `out`, as `sleight synth` does
 (resumable; the same options give the same bytes), and returns it as a sleight.Database.
 
@@ -338,8 +398,8 @@ letter and view; size: image width and height; back_views: every view also from 
 segment: masks by the profile's skin model over random backgrounds; threads: 0 for one per core.)");
   m.def(
       "export_dataset",
-      [](const py::object& database, const py::object& out, const std::string& format, bool rgb, bool depth,
-         bool labels, const py::object& profile, int threads) {
+      [](const py::object& database, const py::object& out, const std::string& format,
+         bool rgb, bool depth, bool labels, const py::object& profile, int threads) {
         const std::string db = DatabaseArgument(database, "export_dataset: database");
         const std::string out_dir = PathFromPython(out, "export_dataset: out");
         DatasetExportOptions options;
@@ -350,12 +410,15 @@ segment: masks by the profile's skin model over random backgrounds; threads: 0 f
         options.threads = threads;
         options.Check();
         const std::optional<UserProfile> user =
-            profile.is_none() ? std::nullopt : std::optional<UserProfile>(ProfileArgument(profile, "export_dataset: profile"));
+            profile.is_none() ? std::nullopt
+                              : std::optional<UserProfile>(
+                                    ProfileArgument(profile, "export_dataset: profile"));
         DatasetExportSummary summary;
         {
           py::gil_scoped_release release;
           const HandRig rig = LoadDefaultRig(DatabaseHand(db));
-          summary = ExportDataset(rig, db, user ? &user->texture : nullptr, options, out_dir);
+          summary =
+              ExportDataset(rig, db, user ? &user->texture : nullptr, options, out_dir);
         }
         py::dict result;
         result["samples"] = summary.samples;
@@ -365,8 +428,9 @@ segment: masks by the profile's skin model over random backgrounds; threads: 0 f
         result["path"] = out_dir;
         return result;
       },
-      py::arg("database"), py::arg("out"), py::kw_only(), py::arg("format") = "folder", py::arg("rgb") = false,
-      py::arg("depth") = false, py::arg("labels") = false, py::arg("profile") = py::none(), py::arg("threads") = 0,
+      py::arg("database"), py::arg("out"), py::kw_only(), py::arg("format") = "folder",
+      py::arg("rgb") = false, py::arg("depth") = false, py::arg("labels") = false,
+      py::arg("profile") = py::none(), py::arg("threads") = 0,
       R"(Exports a database as a dataset into the new folder `out`, as `sleight synth export` does:
 format "folder" (PNG images and one JSON per sample), "coco" (COCO keypoint annotations.json) or
 "wds" (WebDataset tar shards), with each sample's named parameters, camera matrix and 21 keypoints

@@ -44,16 +44,20 @@ FitOutcome FitAndWrite(FitArgs a) {
   a.options.library = &library;
   FitOutcome outcome;
   if (a.hand == "auto") {
-    const HandRig right = LoadDefaultRig(Side::kRight), left = LoadDefaultRig(Side::kLeft);
-    outcome.result = FitProfileEitherHand(a.photo, right, left, a.options, nullptr, &outcome.other_iou);
+    const HandRig right = LoadDefaultRig(Side::kRight),
+                  left = LoadDefaultRig(Side::kLeft);
+    outcome.result = FitProfileEitherHand(a.photo, right, left, a.options, nullptr,
+                                          &outcome.other_iou);
   } else {
-    const HandRig rig = LoadDefaultRig(SideFromString(a.hand, "fit_photo: hand (or 'auto')"));
+    const HandRig rig =
+        LoadDefaultRig(SideFromString(a.hand, "fit_photo: hand (or 'auto')"));
     a.options.rig = &rig;
     outcome.result = FitProfileFromPhoto(a.photo, a.options);
   }
   const FitProfileResult& r = outcome.result;
   r.profile.Write(a.out);
-  WriteImage((fs::path(a.out) / "overlay.png").string(), DrawFitOverlay(r.photo, r.fit.fitted_mask, r.photo_mask));
+  WriteImage((fs::path(a.out) / "overlay.png").string(),
+             DrawFitOverlay(r.photo, r.fit.fitted_mask, r.photo_mask));
   WriteImage((fs::path(a.out) / "mask.png").string(), r.photo_mask);
   return outcome;
 }
@@ -83,7 +87,8 @@ py::dict FitSummaryDict(const FitArgs& a, const FitOutcome& outcome) {
   return d;
 }
 
-const Model& ModelArgument(const py::handle& value, const std::string& what, Model* storage) {
+const Model& ModelArgument(const py::handle& value, const std::string& what,
+                           Model* storage) {
   if (py::isinstance<Model>(value)) return value.cast<const Model&>();
   storage->path = PathFromPython(value, what + " (a sleight.Model or a model file)");
   py::gil_scoped_release release;
@@ -92,26 +97,33 @@ const Model& ModelArgument(const py::handle& value, const std::string& what, Mod
 }
 
 // The image Model.classify was given, classified.
-ImageMatch Classify(const TrackModel& model, const py::handle& image, const py::handle& mask) {
+ImageMatch Classify(const TrackModel& model, const py::handle& image,
+                    const py::handle& mask) {
   if (py::isinstance<py::str>(image) || py::hasattr(image, "__fspath__")) {
-    if (!mask.is_none()) throw py::type_error("Model.classify: mask: give it with a grey (H, W) array, not a path");
+    if (!mask.is_none())
+      throw py::type_error(
+          "Model.classify: mask: give it with a grey (H, W) array, not a path");
     const std::string path = PathFromPython(image, "Model.classify: image");
     py::gil_scoped_release release;
     return ClassifyPhoto(model, ReadImage8(path, 3));
   }
   if (mask.is_none()) {
     if (IsArray(image) && py::reinterpret_borrow<py::array>(image).ndim() == 2)
-      throw py::value_error("Model.classify: image: a grey (H, W) array needs its hand mask (mask=, (H, W) uint8); "
-                            "a photo is (H, W, 3)");
+      throw py::value_error(
+          "Model.classify: image: a grey (H, W) array needs its hand mask (mask=, (H, W) "
+          "uint8); "
+          "a photo is (H, W, 3)");
     const Image8 rgb = ImageFromArray(image, "Model.classify: image (a photo)", 3);
     py::gil_scoped_release release;
     return ClassifyPhoto(model, rgb);
   }
-  const Image8 grey = ImageFromArray(image, "Model.classify: image (grey, with a mask)", 1);
+  const Image8 grey =
+      ImageFromArray(image, "Model.classify: image (grey, with a mask)", 1);
   const Image8 hand = ImageFromArray(mask, "Model.classify: mask", 1);
   if (hand.width != grey.width || hand.height != grey.height)
-    throw py::value_error("Model.classify: mask: shape (" + std::to_string(hand.height) + ", " +
-                          std::to_string(hand.width) + ") differs from the image's (" + std::to_string(grey.height) +
+    throw py::value_error("Model.classify: mask: shape (" + std::to_string(hand.height) +
+                          ", " + std::to_string(hand.width) +
+                          ") differs from the image's (" + std::to_string(grey.height) +
                           ", " + std::to_string(grey.width) + ")");
   py::gil_scoped_release release;
   return ClassifyMasked(model, grey, hand);
@@ -139,7 +151,8 @@ py::dict MatchToDict(const TrackModel& model, const ImageMatch& match) {
 }
 
 // `sleight train DB --out MODEL`: the rig is the database's hand.
-TrackModel TrainAndWrite(const std::string& db, const std::string& out, const TrainOptions& options) {
+TrackModel TrainAndWrite(const std::string& db, const std::string& out,
+                         const TrainOptions& options) {
   options.Check();
   CheckWritable(out);
   const DatabaseReader reader(db);
@@ -152,15 +165,18 @@ TrackModel TrainAndWrite(const std::string& db, const std::string& out, const Tr
 
 // The checks `sleight track` makes of a profile and model together: the
 // profile's hand is the one tracked, and a model rendered for the other is refused.
-void CheckSameHand(const UserProfile& profile, const Model& model, const std::string& profile_name) {
+void CheckSameHand(const UserProfile& profile, const Model& model,
+                   const std::string& profile_name) {
   const std::string profile_hand = SideName(profile.hand);
   const Json& provenance = model.model.provenance;
-  const std::string model_hand = provenance.is_object() && provenance.contains("generator")
-                                     ? HandOfGenerator(provenance["generator"])
-                                     : "";
+  const std::string model_hand =
+      provenance.is_object() && provenance.contains("generator")
+          ? HandOfGenerator(provenance["generator"])
+          : "";
   if (!model_hand.empty() && model_hand != profile_hand)
-    throw OptionError("--model " + model.path + " was trained on a " + model_hand + " hand's database, but --profile " +
-                      profile_name + " is a " + profile_hand + " hand");
+    throw OptionError("--model " + model.path + " was trained on a " + model_hand +
+                      " hand's database, but --profile " + profile_name + " is a " +
+                      profile_hand + " hand");
 }
 
 // track.json's layout (WriteTrack), every frame with its pose also as the
@@ -175,9 +191,16 @@ py::dict TrackToDict(const Track& track) {
     frame["params"] = params;
     frames.push_back(frame);
   }
-  const Json j{{"fps", track.fps}, {"width", track.width}, {"height", track.height}, {"hand", SideName(track.hand)},
-               {"labels", track.labels}, {"vertical_fov_deg", track.vertical_fov_deg},
-               {"camera", VideoCameraToJson(track.camera, track.vertical_fov_deg)}, {"landmark_names", LandmarkNamesJson()}, {"provenance", track.provenance}, {"frames", frames}};
+  const Json j{{"fps", track.fps},
+               {"width", track.width},
+               {"height", track.height},
+               {"hand", SideName(track.hand)},
+               {"labels", track.labels},
+               {"vertical_fov_deg", track.vertical_fov_deg},
+               {"camera", VideoCameraToJson(track.camera, track.vertical_fov_deg)},
+               {"landmark_names", LandmarkNamesJson()},
+               {"provenance", track.provenance},
+               {"frames", frames}};
   return JsonToPython(j);
 }
 
@@ -186,8 +209,9 @@ py::dict TrackToDict(const Track& track) {
 void BindPipeline(py::module_& m) {
   m.def(
       "fit_photo",
-      [](const py::object& photo, const py::object& out, const std::string& hand, const std::string& start,
-         unsigned seed, int restarts, int max_evaluations, double fov, double distance, int texture_size) {
+      [](const py::object& photo, const py::object& out, const std::string& hand,
+         const std::string& start, unsigned seed, int restarts, int max_evaluations,
+         double fov, double distance, int texture_size) {
         FitArgs a;
         a.photo = PathFromPython(photo, "fit_photo: photo");
         a.out = PathFromPython(out, "fit_photo: out");
@@ -201,18 +225,24 @@ void BindPipeline(py::module_& m) {
         a.options.fit.camera.distance_m = distance;
         a.options.texture.size = texture_size;
         FitOutcome outcome;
-        RenamingFields({{"vertical_fov_deg", "fov"}, {"distance_m", "distance"}, {"size", "texture_size"}}, [&] {
-          py::gil_scoped_release release;
-          outcome = FitAndWrite(a);
-        });
+        RenamingFields({{"vertical_fov_deg", "fov"},
+                        {"distance_m", "distance"},
+                        {"size", "texture_size"}},
+                       [&] {
+                         py::gil_scoped_release release;
+                         outcome = FitAndWrite(a);
+                       });
         py::dict summary = FitSummaryDict(a, outcome);
         Profile p{a.out, outcome.result.profile};
         summary["profile"] = py::cast(std::move(p));
         return summary;
       },
-      py::arg("photo"), py::arg("out"), py::kw_only(), py::arg("hand") = "right", py::arg("start") = "5",
-      py::arg("seed") = 1, py::arg("restarts") = FitOptions{}.restarts,
-      py::arg("max_evaluations") = FitOptions{}.max_evaluations, py::arg("fov") = kDefaultVerticalFovDeg, py::arg("distance") = kDefaultCameraDistanceM,
+      py::arg("photo"), py::arg("out"), py::kw_only(), py::arg("hand") = "right",
+      py::arg("start") = "5", py::arg("seed") = 1,
+      py::arg("restarts") = FitOptions{}.restarts,
+      py::arg("max_evaluations") = FitOptions{}.max_evaluations,
+      py::arg("fov") = kDefaultVerticalFovDeg,
+      py::arg("distance") = kDefaultCameraDistanceM,
       py::arg("texture_size") = TextureOptions{}.size,
       R"(Fits the hand model to a photo of the open hand (a path) and writes the profile folder `out`
 (profile.json, texture.png, overlay.png, mask.png), as `sleight fit` does: each file atomically,
@@ -221,7 +251,8 @@ nothing written if the fit fails. hand: 'right', 'left' or 'auto' (fits both, ke
 Returns the summary `sleight fit --report` writes (iou, evaluations, seconds, termination,
 stages, texture_coverage, warnings ...) plus hand, shape, pose and profile (a sleight.Profile).)");
 
-  py::class_<Model>(m, "Model", "Model(path): a tracker's model file (sleight train, sleight.train).")
+  py::class_<Model>(m, "Model",
+                    "Model(path): a tracker's model file (sleight train, sleight.train).")
       .def(py::init([](const py::object& path) {
              Model model;
              model.path = PathFromPython(path, "Model: path");
@@ -232,10 +263,14 @@ stages, texture_coverage, warnings ...) plus hand, shape, pose and profile (a sl
            py::arg("path"))
       .def_readonly("path", &Model::path)
       .def_property_readonly("labels", [](const Model& m) { return m.model.labels; })
-      .def("__len__", [](const Model& m) { return m.model.samples.size(); }, "The training samples.")
-      .def_property_readonly("familiar_distance", [](const Model& m) { return m.model.familiar_distance; },
-                             "Matches farther than this are unfamiliar.")
-      .def_property_readonly("provenance", [](const Model& m) { return JsonToPython(m.model.provenance); })
+      .def(
+          "__len__", [](const Model& m) { return m.model.samples.size(); },
+          "The training samples.")
+      .def_property_readonly(
+          "familiar_distance", [](const Model& m) { return m.model.familiar_distance; },
+          "Matches farther than this are unfamiliar.")
+      .def_property_readonly(
+          "provenance", [](const Model& m) { return JsonToPython(m.model.provenance); })
       .def(
           "classify",
           [](const Model& m, const py::object& image, const py::object& mask) {
@@ -250,13 +285,14 @@ image: a photo's path, or an (H, W, 3) uint8 RGB photo (segmented by skin colour
 familiar, distance, residual, sample, view, yaw_deg; without a hand found is False, letter None
 and reason says why.)")
       .def("__repr__", [](const Model& m) {
-        return "sleight.Model('" + m.path + "', " + std::to_string(m.model.samples.size()) + " samples)";
+        return "sleight.Model('" + m.path + "', " +
+               std::to_string(m.model.samples.size()) + " samples)";
       });
 
   m.def(
       "train",
-      [](const py::object& database, const py::object& out, const std::string& method, double familiar_factor,
-         int threads) {
+      [](const py::object& database, const py::object& out, const std::string& method,
+         double familiar_factor, int threads) {
         TrainOptions options;
         options.classifier.method = ParseClassifierMethod(method);
         const std::string db = DatabaseArgument(database, "train: database");
@@ -268,7 +304,8 @@ and reason says why.)")
         model.model = TrainAndWrite(db, model.path, options);
         return model;
       },
-      py::arg("database"), py::arg("out"), py::kw_only(), py::arg("method") = ClassifierMethodName(ClassifierOptions{}.method),
+      py::arg("database"), py::arg("out"), py::kw_only(),
+      py::arg("method") = ClassifierMethodName(ClassifierOptions{}.method),
       py::arg("familiar_factor") = TrainOptions{}.familiar_factor, py::arg("threads") = 0,
       R"(Trains the tracker's model on a database (a sleight.Database or its folder) and writes it to
 `out` atomically, as `sleight train DB --out MODEL` does (the default features; method 'nearest'
@@ -276,13 +313,16 @@ or 'tree'). Returns the sleight.Model.)");
 
   m.def(
       "track",
-      [](const py::object& video, const py::object& profile, const py::object& model, int window, int f_min,
-         double smoothing, double familiar_scale, double fov, const std::string& configuration, bool faces,
-         int face_interval, int candidates, bool refine, const py::object& out) {
+      [](const py::object& video, const py::object& profile, const py::object& model,
+         int window, int f_min, double smoothing, double familiar_scale, double fov,
+         const std::string& configuration, bool faces, int face_interval, int candidates,
+         bool refine, const py::object& out) {
         const std::string video_path = PathFromPython(video, "track: video");
-        const std::string profile_name =
-            py::isinstance<Profile>(profile) ? profile.cast<const Profile&>().path : PathFromPython(profile, "track: profile");
-        const std::string out_path = out.is_none() ? "" : PathFromPython(out, "track: out");
+        const std::string profile_name = py::isinstance<Profile>(profile)
+                                             ? profile.cast<const Profile&>().path
+                                             : PathFromPython(profile, "track: profile");
+        const std::string out_path =
+            out.is_none() ? "" : PathFromPython(out, "track: out");
         TrackerOptions options;
         options.majority_window = window;
         options.f_min = f_min;
@@ -294,7 +334,8 @@ or 'tree'). Returns the sleight.Model.)");
         options.face_interval = face_interval;
         options.candidates = candidates;
         options.refine.enabled = refine;
-        RenamingFields({{"majority_window", "window"}, {"vertical_fov_deg", "fov"}}, [&] { options.Check(); });
+        RenamingFields({{"majority_window", "window"}, {"vertical_fov_deg", "fov"}},
+                       [&] { options.Check(); });
         if (!out_path.empty()) CheckWritable(out_path);
         const UserProfile user = ProfileArgument(profile, "track: profile");
         Model storage;
@@ -305,24 +346,38 @@ or 'tree'). Returns the sleight.Model.)");
           py::gil_scoped_release release;
           const HandRig rig = LoadDefaultRig(user.hand);
           const CollisionChecker checker(rig, user.shape);
-          const Tracker tracker(m.model, PoseLibrary::Builtin(), checker, user.skin, options);
+          const Tracker tracker(m.model, PoseLibrary::Builtin(), checker, user.skin,
+                                options);
           track = TrackVideoFile(tracker, video_path);
-          track.provenance = {{"video", video_path}, {"profile", profile_name}, {"model", m.path},
+          track.provenance = {{"video", video_path},
+                              {"profile", profile_name},
+                              {"model", m.path},
                               {"hand", SideName(user.hand)},
-                              {"options", {{"window", window}, {"f_min", f_min}, {"smoothing", smoothing},
-                                           {"configuration", configuration}, {"faces", faces},
-                                           {"face_interval", face_interval}, {"candidates", candidates},
-                                           {"stream", false}, {"refine", refine}}}};
+                              {"options",
+                               {{"window", window},
+                                {"f_min", f_min},
+                                {"smoothing", smoothing},
+                                {"configuration", configuration},
+                                {"faces", faces},
+                                {"face_interval", face_interval},
+                                {"candidates", candidates},
+                                {"stream", false},
+                                {"refine", refine}}}};
           if (!out_path.empty()) WriteTrack(out_path, track);
         }
         return TrackToDict(track);
       },
       py::arg("video"), py::arg("profile"), py::arg("model"), py::kw_only(),
-      py::arg("window") = TrackerOptions{}.majority_window, py::arg("f_min") = TrackerOptions{}.f_min,
-      py::arg("smoothing") = TrackerOptions{}.smoothing, py::arg("familiar_scale") = TrackerOptions{}.familiar_scale,
-      py::arg("fov") = TrackerOptions{}.vertical_fov_deg, py::arg("configuration") = FingerConfigurationName(TrackerOptions{}.configuration),
-      py::arg("faces") = TrackerOptions{}.erase_faces, py::arg("face_interval") = TrackerOptions{}.face_interval,
-      py::arg("candidates") = TrackerOptions{}.candidates, py::arg("refine") = false, py::arg("out") = py::none(),
+      py::arg("window") = TrackerOptions{}.majority_window,
+      py::arg("f_min") = TrackerOptions{}.f_min,
+      py::arg("smoothing") = TrackerOptions{}.smoothing,
+      py::arg("familiar_scale") = TrackerOptions{}.familiar_scale,
+      py::arg("fov") = TrackerOptions{}.vertical_fov_deg,
+      py::arg("configuration") = FingerConfigurationName(TrackerOptions{}.configuration),
+      py::arg("faces") = TrackerOptions{}.erase_faces,
+      py::arg("face_interval") = TrackerOptions{}.face_interval,
+      py::arg("candidates") = TrackerOptions{}.candidates, py::arg("refine") = false,
+      py::arg("out") = py::none(),
       R"(Tracks the hand through a video (a file, an image sequence, a camera, a URL), as
 `sleight track VIDEO --profile P --model M` does; with out= also writes track.json there.
 refine=True refines each frame's pose against its silhouette (track --refine).

@@ -29,17 +29,21 @@ unsigned OutputBits(const std::vector<std::string>& outputs) {
     int i = 0;
     while (i < 5 && name != kOutputNames[i]) ++i;
     if (i == 5)
-      throw py::value_error("render: outputs: no output named '" + name + "' (color, grey, mask, depth, labels)");
+      throw py::value_error("render: outputs: no output named '" + name +
+                            "' (color, grey, mask, depth, labels)");
     bits |= 1u << i;
   }
-  if (bits == 0) throw py::value_error("render: outputs: give at least one of color, grey, mask, depth, labels");
+  if (bits == 0)
+    throw py::value_error(
+        "render: outputs: give at least one of color, grey, mask, depth, labels");
   return bits;
 }
 
 glm::dvec3 Colour(const py::handle& value, const std::string& what) {
   const std::vector<double> rgb = NumbersFromPython(value, 3, what);
   for (double c : rgb)
-    if (!(c >= 0 && c <= 1)) throw OptionError(what + ": each of r, g, b must be in [0, 1]");
+    if (!(c >= 0 && c <= 1))
+      throw OptionError(what + ": each of r, g, b must be in [0, 1]");
   return {rgb[0], rgb[1], rgb[2]};
 }
 
@@ -55,16 +59,23 @@ struct RenderArgs {
 // The request, and the hand it is for (a profile's, if one is given).
 RenderRequest MakeRequest(const RenderArgs& a, std::optional<Side>* profile_hand) {
   for (const auto& [name, v] : {std::pair{"width", a.width}, {"height", a.height}})
-    if (v < 1 || v > 8192) throw OptionError(std::string("render: ") + name + ": must be 1..8192, got " + std::to_string(v));
-  if (!(a.fov > 1 && a.fov < 170)) throw OptionError("render: fov: must be between 1 and 170 degrees");
+    if (v < 1 || v > 8192)
+      throw OptionError(std::string("render: ") + name + ": must be 1..8192, got " +
+                        std::to_string(v));
+  if (!(a.fov > 1 && a.fov < 170))
+    throw OptionError("render: fov: must be between 1 and 170 degrees");
   if (!(a.view.distance_m > 0.01 && a.view.distance_m < 1000))
     throw OptionError("render: distance: must be between 0.01 and 1000 metres");
-  for (const auto& [name, v] : {std::pair{"yaw", a.view.yaw_deg}, {"pitch", a.view.pitch_deg}, {"roll", a.view.roll_deg}})
+  for (const auto& [name, v] : {std::pair{"yaw", a.view.yaw_deg},
+                                {"pitch", a.view.pitch_deg},
+                                {"roll", a.view.roll_deg}})
     if (!(std::abs(v) <= 360))
-      throw OptionError(std::string("render: ") + name + ": must be a number of degrees within [-360, 360]");
+      throw OptionError(std::string("render: ") + name +
+                        ": must be a number of degrees within [-360, 360]");
   RenderRequest request;
   if (!a.letter.is_none() && !py::isinstance<py::str>(a.letter))
-    throw py::type_error("render: letter: expected a library entry's name (str), got " + Describe(a.letter));
+    throw py::type_error("render: letter: expected a library entry's name (str), got " +
+                         Describe(a.letter));
   const std::string letter = a.letter.is_none() ? "" : a.letter.cast<std::string>();
   request.pose = PoseFromPython(a.pose, letter, "render: pose");
   request.shape = ShapeFromPython(a.shape, "render: shape");
@@ -74,19 +85,22 @@ RenderRequest MakeRequest(const RenderArgs& a, std::optional<Side>* profile_hand
   request.appearance.background_rgb = Colour(a.background, "render: background");
   if (!a.profile.is_none()) {
     if (!a.shape.is_none() || !a.texture.is_none())
-      throw OptionError("render: profile: gives the shape and texture; leave out shape and texture");
+      throw OptionError(
+          "render: profile: gives the shape and texture; leave out shape and texture");
     const UserProfile profile = ProfileArgument(a.profile, "render: profile");
     request.shape = profile.shape;
     request.appearance.texture = std::make_shared<Image8>(profile.texture);
     *profile_hand = profile.hand;
   }
   if (!a.texture.is_none())
-    request.appearance.texture = std::make_shared<Image8>(ImageFromArray(a.texture, "render: texture", 3));
+    request.appearance.texture =
+        std::make_shared<Image8>(ImageFromArray(a.texture, "render: texture", 3));
   CheckRenderRequest(request);
   return request;
 }
 
-py::dict ResultToDict(const RenderResult& r, const RenderRequest& request, const HandRig& rig) {
+py::dict ResultToDict(const RenderResult& r, const RenderRequest& request,
+                      const HandRig& rig) {
   py::dict out;
   if (request.outputs & kOutputColor) out["color"] = ToArray(r.color);
   if (request.outputs & kOutputGrey) out["grey"] = ToArray(r.grey);
@@ -95,7 +109,8 @@ py::dict ResultToDict(const RenderResult& r, const RenderRequest& request, const
   if (request.outputs & kOutputLabels) out["labels"] = ToArray(r.labels);
   // The keypoints through the same camera (cheap: kinematics only).
   const HandPose in_camera = ReexpressPose(request.pose, request.camera.cam_from_world);
-  const HandLandmarks l = ComputeLandmarks(rig, request.shape, in_camera, request.camera.intrinsics);
+  const HandLandmarks l =
+      ComputeLandmarks(rig, request.shape, in_camera, request.camera.intrinsics);
   py::array_t<double> px({kNumLandmarks, 2}), m({kNumLandmarks, 3});
   for (int i = 0; i < kNumLandmarks; ++i) {
     for (int k = 0; k < 2; ++k) px.mutable_at(i, k) = l.image_px[i][k];
@@ -112,17 +127,21 @@ py::dict ResultToDict(const RenderResult& r, const RenderRequest& request, const
 class PyRenderer {
  public:
   explicit PyRenderer(Side side)
-      : thread_(std::this_thread::get_id()), rig_(LoadDefaultRig(side)), renderer_(std::make_unique<Renderer>(rig_)) {}
+      : thread_(std::this_thread::get_id()),
+        rig_(LoadDefaultRig(side)),
+        renderer_(std::make_unique<Renderer>(rig_)) {}
 
   py::dict Render(const RenderArgs& args) {
     if (std::this_thread::get_id() != thread_)
-      throw ResourceError("Renderer.render: called from a thread other than the one that made this Renderer (make "
-                          "one per thread; sleight.render() keeps one per thread)");
+      throw ResourceError(
+          "Renderer.render: called from a thread other than the one that made this "
+          "Renderer (make "
+          "one per thread; sleight.render() keeps one per thread)");
     std::optional<Side> profile_hand;
     const RenderRequest request = MakeRequest(args, &profile_hand);
     if (profile_hand && *profile_hand != rig_.side)
-      throw OptionError(std::string("render: profile: a ") + SideName(*profile_hand) + " hand, but this renders a " +
-                        SideName(rig_.side) + " hand");
+      throw OptionError(std::string("render: profile: a ") + SideName(*profile_hand) +
+                        " hand, but this renders a " + SideName(rig_.side) + " hand");
     RenderResult result;
     {
       py::gil_scoped_release release;
@@ -171,16 +190,20 @@ frame (sleight.landmark_names()), and pose (the named parameters rendered).)";
 
 // The arguments render() and Renderer.render() share (pybind11 takes them
 // one by one, not as a tuple).
-#define SLEIGHT_RENDER_ARGUMENTS                                                                                   \
-  py::arg("pose") = py::none(), py::kw_only(), py::arg("letter") = py::none(), py::arg("shape") = py::none(),   \
-      py::arg("profile") = py::none(), py::arg("width") = 256, py::arg("height") = 256, py::arg("yaw") = 0.0,   \
-      py::arg("pitch") = 0.0, py::arg("roll") = 0.0, py::arg("distance") = kDefaultCameraDistanceM, py::arg("fov") = kDefaultVerticalFovDeg,        \
-      py::arg("outputs") = std::vector<std::string>{"color", "mask", "depth", "labels"},                        \
-      py::arg("texture") = py::none(), py::arg("skin") = py::make_tuple(0.87, 0.67, 0.55),                      \
-      py::arg("background") = py::make_tuple(0.0, 0.0, 0.0)
+#define SLEIGHT_RENDER_ARGUMENTS                                                       \
+  py::arg("pose") = py::none(), py::kw_only(), py::arg("letter") = py::none(),         \
+  py::arg("shape") = py::none(), py::arg("profile") = py::none(),                      \
+  py::arg("width") = 256, py::arg("height") = 256, py::arg("yaw") = 0.0,               \
+  py::arg("pitch") = 0.0, py::arg("roll") = 0.0,                                       \
+  py::arg("distance") = kDefaultCameraDistanceM,                                       \
+  py::arg("fov") = kDefaultVerticalFovDeg,                                             \
+  py::arg("outputs") = std::vector<std::string>{"color", "mask", "depth", "labels"},   \
+  py::arg("texture") = py::none(), py::arg("skin") = py::make_tuple(0.87, 0.67, 0.55), \
+  py::arg("background") = py::make_tuple(0.0, 0.0, 0.0)
 
-RenderArgs Args(py::object pose, py::object letter, py::object shape, py::object profile, int width, int height,
-                double yaw, double pitch, double roll, double distance, double fov, std::vector<std::string> outputs,
+RenderArgs Args(py::object pose, py::object letter, py::object shape, py::object profile,
+                int width, int height, double yaw, double pitch, double roll,
+                double distance, double fov, std::vector<std::string> outputs,
                 py::object texture, py::object skin, py::object background) {
   RenderArgs a;
   a.pose = pose;
@@ -211,65 +234,89 @@ std::vector<std::string> Names(int count, const char* (*name)(int)) {
 
 void BindRender(py::module_& m) {
   py::class_<PyRenderer>(m, "Renderer",
-                         "Renderer(side='right'): an off-screen renderer of one hand's default rig. Bound to the "
-                         "thread that made it; reuse one for many renders (sleight.render() keeps one per thread "
+                         "Renderer(side='right'): an off-screen renderer of one hand's "
+                         "default rig. Bound to the "
+                         "thread that made it; reuse one for many renders "
+                         "(sleight.render() keeps one per thread "
                          "and hand).")
       .def(py::init([](const std::string& side) {
              return std::make_unique<PyRenderer>(SideFromString(side, "Renderer: side"));
            }),
            py::arg("side") = "right")
-      .def_property_readonly("side", [](const PyRenderer& r) { return std::string(SideName(r.side())); })
+      .def_property_readonly(
+          "side", [](const PyRenderer& r) { return std::string(SideName(r.side())); })
       .def(
           "render",
-          [](PyRenderer& r, py::object pose, py::object letter, py::object shape, py::object profile, int width,
-             int height, double yaw, double pitch, double roll, double distance, double fov,
-             std::vector<std::string> outputs, py::object texture, py::object skin, py::object background) {
-            return r.Render(Args(pose, letter, shape, profile, width, height, yaw, pitch, roll, distance, fov,
-                                 std::move(outputs), texture, skin, background));
+          [](PyRenderer& r, py::object pose, py::object letter, py::object shape,
+             py::object profile, int width, int height, double yaw, double pitch,
+             double roll, double distance, double fov, std::vector<std::string> outputs,
+             py::object texture, py::object skin, py::object background) {
+            return r.Render(Args(pose, letter, shape, profile, width, height, yaw, pitch,
+                                 roll, distance, fov, std::move(outputs), texture, skin,
+                                 background));
           },
           SLEIGHT_RENDER_ARGUMENTS, kRenderDoc);
 
   m.def(
       "render",
-      [](py::object pose, py::object letter, py::object shape, py::object profile, int width, int height, double yaw,
-         double pitch, double roll, double distance, double fov, std::vector<std::string> outputs,
-         py::object texture, py::object skin, py::object background, py::object side) {
+      [](py::object pose, py::object letter, py::object shape, py::object profile,
+         int width, int height, double yaw, double pitch, double roll, double distance,
+         double fov, std::vector<std::string> outputs, py::object texture,
+         py::object skin, py::object background, py::object side) {
         // The hand: `side`, else the profile's, else the right.
         Side hand = Side::kRight;
-        if (!side.is_none()) hand = SideFromString(py::str(side), "render: side");
-        else if (!profile.is_none()) hand = ProfileArgument(profile, "render: profile").hand;
-        return ThreadRenderer(hand).Render(Args(pose, letter, shape, profile, width, height, yaw, pitch, roll,
-                                                distance, fov, std::move(outputs), texture, skin, background));
+        if (!side.is_none())
+          hand = SideFromString(py::str(side), "render: side");
+        else if (!profile.is_none())
+          hand = ProfileArgument(profile, "render: profile").hand;
+        return ThreadRenderer(hand).Render(
+            Args(pose, letter, shape, profile, width, height, yaw, pitch, roll, distance,
+                 fov, std::move(outputs), texture, skin, background));
       },
       SLEIGHT_RENDER_ARGUMENTS, py::arg("side") = py::none(),
-      (std::string(kRenderDoc) + "\n\nside: 'left' or 'right' (default: the profile's hand, else right).").c_str());
+      (std::string(kRenderDoc) +
+       "\n\nside: 'left' or 'right' (default: the profile's hand, else right).")
+          .c_str());
 
-  m.def("pose_names", [] { return Names(HandPose::kNumParams, HandPose::ParamName); },
-        "The 26 pose parameters in order: tx, ty, tz (metres), yaw, pitch, roll, then the 20 finger angles "
-        "(degrees).");
-  m.def("letters", [] { return StaticLetters(); }, "The 24 static fingerspelling letters, a-y without j.");
+  m.def(
+      "pose_names", [] { return Names(HandPose::kNumParams, HandPose::ParamName); },
+      "The 26 pose parameters in order: tx, ty, tz (metres), yaw, pitch, roll, then the "
+      "20 finger angles "
+      "(degrees).");
+  m.def(
+      "letters", [] { return StaticLetters(); },
+      "The 24 static fingerspelling letters, a-y without j.");
   m.def(
       "library",
       [] {
         std::vector<std::string> names;
-        for (const LibraryPose& e : PoseLibrary::Builtin().entries()) names.push_back(e.name);
+        for (const LibraryPose& e : PoseLibrary::Builtin().entries())
+          names.push_back(e.name);
         return names;
       },
-      "Every entry of the built-in pose library (letters, digits, basic poses, disengagements).");
+      "Every entry of the built-in pose library (letters, digits, basic poses, "
+      "disengagements).");
   m.def(
-      "letter_pose", [](const std::string& name) { return PoseToDict(PoseLibrary::Builtin().Get(name).pose); },
+      "letter_pose",
+      [](const std::string& name) {
+        return PoseToDict(PoseLibrary::Builtin().Get(name).pose);
+      },
       py::arg("name"), "A library entry's pose as a dict of the 26 named parameters.");
-  m.def("part_names", [] { return Names(kNumParts, PartName); },
-        "The names of the labels image's values 0..16 (0 background, 1 palm, then three per finger).");
-  m.def("landmark_names", [] { return Names(kNumLandmarks, LandmarkName); },
-        "MediaPipe's 21 keypoint names, in the order of landmarks_px and landmarks_m.");
+  m.def(
+      "part_names", [] { return Names(kNumParts, PartName); },
+      "The names of the labels image's values 0..16 (0 background, 1 palm, then three "
+      "per finger).");
+  m.def(
+      "landmark_names", [] { return Names(kNumLandmarks, LandmarkName); },
+      "MediaPipe's 21 keypoint names, in the order of landmarks_px and landmarks_m.");
   m.def(
       "value_names",
       [] {
         const auto& names = SampleParams::ValueNames();
         return std::vector<std::string>(names.begin(), names.end());
       },
-      "The names of a database sample's 52 values (SampleParams::ValueNames; manifest.json's \"values\").");
+      "The names of a database sample's 52 values (SampleParams::ValueNames; "
+      "manifest.json's \"values\").");
 }
 
 }  // namespace sleight::python

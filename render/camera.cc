@@ -29,11 +29,14 @@ void Camera::Check() const {
          " is outside 1.." + std::to_string(kMaxImageSide));
   if (!(k.fx > 0) || !(k.fy > 0) || !std::isfinite(k.fx) || !std::isfinite(k.fy))
     fail("focal lengths must be positive");
-  if (!std::isfinite(k.cx) || !std::isfinite(k.cy)) fail("principal point must be finite");
-  if (!(near_m > 0) || !(far_m > near_m) || !std::isfinite(far_m)) fail("need 0 < near < far");
+  if (!std::isfinite(k.cx) || !std::isfinite(k.cy))
+    fail("principal point must be finite");
+  if (!(near_m > 0) || !(far_m > near_m) || !std::isfinite(far_m))
+    fail("need 0 < near < far");
   for (int c = 0; c < 4; ++c)
     for (int r = 0; r < 4; ++r)
-      if (!std::isfinite(cam_from_world[c][r])) fail("the camera placement is not finite");
+      if (!std::isfinite(cam_from_world[c][r]))
+        fail("the camera placement is not finite");
   if (projection == Projection::kWeakPerspective && !(weak_depth_m > 0))
     fail("weak-perspective depth must be positive");
 }
@@ -43,7 +46,8 @@ glm::dvec2 Camera::Project(const glm::dvec3& point_in_world, double* depth_m) co
   const double depth = -p.z;
   if (depth_m) *depth_m = depth;
   const double z = projection == Projection::kPerspective ? depth : weak_depth_m;
-  return {intrinsics.fx * p.x / z + intrinsics.cx, intrinsics.cy - intrinsics.fy * p.y / z};
+  return {intrinsics.fx * p.x / z + intrinsics.cx,
+          intrinsics.cy - intrinsics.fy * p.y / z};
 }
 
 glm::dmat4 Camera::ClipFromCam() const {
@@ -76,10 +80,13 @@ glm::dmat4 Camera::ClipFromCam() const {
 glm::dmat4 CamFromWorld(const ViewPlacement& view) {
   // world_from_cam: translate to the target, turn, step back along +Z, roll.
   glm::dmat4 world_from_cam = glm::translate(glm::dmat4(1.0), view.target_in_world);
-  world_from_cam = glm::rotate(world_from_cam, glm::radians(view.yaw_deg), glm::dvec3(0, 1, 0));
-  world_from_cam = glm::rotate(world_from_cam, glm::radians(-view.pitch_deg), glm::dvec3(1, 0, 0));
+  world_from_cam =
+      glm::rotate(world_from_cam, glm::radians(view.yaw_deg), glm::dvec3(0, 1, 0));
+  world_from_cam =
+      glm::rotate(world_from_cam, glm::radians(-view.pitch_deg), glm::dvec3(1, 0, 0));
   world_from_cam = glm::translate(world_from_cam, glm::dvec3(0, 0, view.distance_m));
-  world_from_cam = glm::rotate(world_from_cam, glm::radians(view.roll_deg), glm::dvec3(0, 0, 1));
+  world_from_cam =
+      glm::rotate(world_from_cam, glm::radians(view.roll_deg), glm::dvec3(0, 0, 1));
   return glm::inverse(world_from_cam);
 }
 

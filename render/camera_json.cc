@@ -14,7 +14,8 @@ Json VideoCameraToJson(const Camera& camera, double vertical_fov_deg) {
   Json rows = Json::array();
   for (int r = 0; r < 4; ++r) {
     Json row = Json::array();
-    for (int c = 0; c < 4; ++c) row.push_back(camera.cam_from_world[c][r]);  // glm: [column][row]
+    for (int c = 0; c < 4; ++c)
+      row.push_back(camera.cam_from_world[c][r]);  // glm: [column][row]
     rows.push_back(row);
   }
   const Intrinsics& k = camera.intrinsics;
@@ -29,14 +30,17 @@ Json VideoCameraToJson(const Camera& camera, double vertical_fov_deg) {
               {"cam_from_world", rows}};
 }
 
-Camera VideoCameraFromJson(const JsonView& json, int width, int height, double* vertical_fov_deg) {
-  if (json.At("projection").String() != "perspective") json.At("projection").Fail("expected \"perspective\"");
+Camera VideoCameraFromJson(const JsonView& json, int width, int height,
+                           double* vertical_fov_deg) {
+  if (json.At("projection").String() != "perspective")
+    json.At("projection").Fail("expected \"perspective\"");
   *vertical_fov_deg = json.At("vertical_fov_deg").NumberIn(1, 179);
   Camera camera;
   Intrinsics& k = camera.intrinsics;
   k.width = json.At("width").Int();
   k.height = json.At("height").Int();
-  if (k.width != width || k.height != height) json.At("width").Fail("the camera's size differs from the file's width and height");
+  if (k.width != width || k.height != height)
+    json.At("width").Fail("the camera's size differs from the file's width and height");
   k.fx = json.At("fx").NumberIn(1e-3, 1e7);
   k.fy = json.At("fy").NumberIn(1e-3, 1e7);
   k.cx = json.At("cx").Number();

@@ -26,6 +26,7 @@ Json VideoCameraToJson(const Camera& camera, double vertical_fov_deg);
 // FileError naming the file and key for anything missing or malformed, for
 // a projection other than perspective, and for a size other than
 // width x height (the file's own).
-Camera VideoCameraFromJson(const JsonView& json, int width, int height, double* vertical_fov_deg);
+Camera VideoCameraFromJson(const JsonView& json, int width, int height,
+                           double* vertical_fov_deg);
 
 }  // namespace sleight

@@ -12,10 +12,12 @@ namespace {
 
 // Pixel coordinates the OpenGL pipeline gives a point: clip, divide, viewport.
 glm::dvec2 PixelThroughClipSpace(const Camera& camera, const glm::dvec3& point) {
-  const glm::dvec4 clip = camera.ClipFromCam() * camera.cam_from_world * glm::dvec4(point, 1);
+  const glm::dvec4 clip =
+      camera.ClipFromCam() * camera.cam_from_world * glm::dvec4(point, 1);
   const glm::dvec3 ndc = glm::dvec3(clip) / clip.w;
   // Window y counts rows in memory, which the projection keeps top-down.
-  return {(ndc.x + 1) * 0.5 * camera.intrinsics.width, (ndc.y + 1) * 0.5 * camera.intrinsics.height};
+  return {(ndc.x + 1) * 0.5 * camera.intrinsics.width,
+          (ndc.y + 1) * 0.5 * camera.intrinsics.height};
 }
 
 TEST(Camera, ClipSpaceAgreesWithProject) {
@@ -59,7 +61,8 @@ TEST(Camera, PlacementConventions) {
   const Camera rolled = MakeCamera(256, 256, ViewPlacement{.roll_deg = 90});
   const glm::dvec2 up = rolled.Project(front.target_in_world + glm::dvec3(0, 0.05, 0));
   EXPECT_NEAR(up.y, 128, 1e-6);
-  EXPECT_GT(up.x, 150);  // positive roll turns the camera counter-clockwise: up goes right
+  EXPECT_GT(up.x,
+            150);  // positive roll turns the camera counter-clockwise: up goes right
 }
 
 TEST(Camera, WeakPerspectiveHasOneScale) {

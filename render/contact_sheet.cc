@@ -21,20 +21,24 @@ cv::Mat AsRgbMat(const Image8& image) {
   cv::Mat view(image.height, image.width, image.channels == 1 ? CV_8UC1 : CV_8UC3,
                const_cast<uint8_t*>(image.pixels.data()));
   cv::Mat rgb;
-  if (image.channels == 1) cv::cvtColor(view, rgb, cv::COLOR_GRAY2RGB); else rgb = view.clone();
+  if (image.channels == 1)
+    cv::cvtColor(view, rgb, cv::COLOR_GRAY2RGB);
+  else
+    rgb = view.clone();
   return rgb;
 }
 
 void PutText(cv::Mat& canvas, const std::string& text, cv::Point origin, double scale) {
-  cv::putText(canvas, text, origin, cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(235, 235, 235),
-              1, cv::LINE_AA);
+  cv::putText(canvas, text, origin, cv::FONT_HERSHEY_SIMPLEX, scale,
+              cv::Scalar(235, 235, 235), 1, cv::LINE_AA);
 }
 
 }  // namespace
 
 Image8 ComposeContactSheet(const std::vector<SheetTile>& tiles, int columns,
                            const std::string& title) {
-  SLEIGHT_ASSERT(!tiles.empty() && columns > 0, "a contact sheet needs tiles and columns");
+  SLEIGHT_ASSERT(!tiles.empty() && columns > 0,
+                 "a contact sheet needs tiles and columns");
   const int tile_w = tiles[0].image.width, tile_h = tiles[0].image.height;
   const int rows = int((tiles.size() + columns - 1) / columns);
   const int top = title.empty() ? kGap : kTitleHeight;
@@ -83,7 +87,9 @@ void PoseSheetOptions::Check() const {
   lighting.Check();
 }
 
-double SheetBytes(long tiles, int width, int height) { return 2.0 * 3 * double(tiles) * width * height; }
+double SheetBytes(long tiles, int width, int height) {
+  return 2.0 * 3 * double(tiles) * width * height;
+}
 
 void CheckSheetMemory(long tiles, int width, int height, const std::string& what,
                       const std::vector<std::string>& fields) {
@@ -132,8 +138,8 @@ Image8 RenderPoseSheet(const HandRig& rig, const std::vector<NamedPose>& poses,
       });
   // A pose's views stay side by side; short rows hold several poses.
   const int poses_per_row = std::max(1, options.max_columns / int(views));
-  return ComposeContactSheet(tiles, int(views) * std::min<int>(poses_per_row, int(poses.size())),
-                             title);
+  return ComposeContactSheet(
+      tiles, int(views) * std::min<int>(poses_per_row, int(poses.size())), title);
 }
 
 }  // namespace sleight

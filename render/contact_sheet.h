@@ -40,13 +40,14 @@ struct NamedPose {
 
 struct PoseSheetOptions {
   std::vector<double> yaw_views_deg{-40, 0, 40};  // one column per view
-  double pitch_deg = 0;  // camera pitch for every view
-  int tile_size = 160;   // pixels per tile side
+  double pitch_deg = 0;                           // camera pitch for every view
+  int tile_size = 160;                            // pixels per tile side
   HandShape shape;
-  Appearance appearance{.skin_rgb = {0.87, 0.67, 0.55}, .texture = nullptr,
+  Appearance appearance{.skin_rgb = {0.87, 0.67, 0.55},
+                        .texture = nullptr,
                         .background_rgb = {0.16, 0.18, 0.22}};
   Lighting lighting;
-  int threads = 0;  // 0: one per core
+  int threads = 0;      // 0: one per core
   int max_columns = 8;  // poses with few views share a row up to this many tiles
 
   void Check() const;  // OptionError naming the bad field

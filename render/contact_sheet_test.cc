@@ -31,8 +31,8 @@ TEST(ContactSheet, PoseSheetHasOneTilePerPoseAndView) {
   options.yaw_views_deg = {-30, 30};
   options.threads = 2;
   options.max_columns = 2;  // one pose (two views) a row
-  const Image8 sheet =
-      RenderPoseSheet(rig, {{"rest", BasicPose("rest")}, {"fist", BasicPose("fist")}}, options);
+  const Image8 sheet = RenderPoseSheet(
+      rig, {{"rest", BasicPose("rest")}, {"fist", BasicPose("fist")}}, options);
   EXPECT_EQ(sheet.width, 2 * (48 + 4) + 4);
   EXPECT_EQ(sheet.height, 4 + 2 * (48 + 18 + 4));
   // Every tile shows skin: some pixel far from the grey background.

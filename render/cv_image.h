@@ -12,13 +12,15 @@ namespace sleight {
 
 // A header over the image's pixels: writes through it change the image.
 inline cv::Mat View(const Image8& image) {
-  return cv::Mat(image.height, image.width, CV_8UC(image.channels), const_cast<uint8_t*>(image.pixels.data()));
+  return cv::Mat(image.height, image.width, CV_8UC(image.channels),
+                 const_cast<uint8_t*>(image.pixels.data()));
 }
 
 inline Image8 ToImage(const cv::Mat& mat) {
   SLEIGHT_ASSERT(mat.depth() == CV_8U, "8-bit image");
   Image8 out(mat.cols, mat.rows, mat.channels());
-  for (int y = 0; y < mat.rows; ++y) std::memcpy(out.row(y), mat.ptr(y), size_t(mat.cols) * mat.channels());
+  for (int y = 0; y < mat.rows; ++y)
+    std::memcpy(out.row(y), mat.ptr(y), size_t(mat.cols) * mat.channels());
   return out;
 }
 

@@ -21,14 +21,20 @@ GlContext::GlContext() : impl_(std::make_unique<Impl>()) {
   // context per thread instead. The thread count is the process's:
   // ConfigureProcessDefaults() (util/process_defaults.h) asks for none, and
   // the program's main() calls it.
-  const int attribs[] = {OSMESA_FORMAT,       OSMESA_RGBA,
-                         OSMESA_DEPTH_BITS,   0,
-                         OSMESA_PROFILE,      OSMESA_CORE_PROFILE,
-                         OSMESA_CONTEXT_MAJOR_VERSION, 4,
-                         OSMESA_CONTEXT_MINOR_VERSION, 5,
+  const int attribs[] = {OSMESA_FORMAT,
+                         OSMESA_RGBA,
+                         OSMESA_DEPTH_BITS,
+                         0,
+                         OSMESA_PROFILE,
+                         OSMESA_CORE_PROFILE,
+                         OSMESA_CONTEXT_MAJOR_VERSION,
+                         4,
+                         OSMESA_CONTEXT_MINOR_VERSION,
+                         5,
                          0};
   impl_->context = OSMesaCreateContextAttribs(attribs, nullptr);
-  if (!impl_->context) throw ResourceError("OSMesa could not create an OpenGL 4.5 core context");
+  if (!impl_->context)
+    throw ResourceError("OSMesa could not create an OpenGL 4.5 core context");
   MakeCurrent();
 }
 

@@ -9,20 +9,21 @@ namespace sleight {
 namespace {
 
 constexpr std::array<const char*, kNumLandmarks> kNames{
-    "wrist",      "thumb_cmc",  "thumb_mcp",  "thumb_ip",   "thumb_tip",  "index_mcp", "index_pip",
-    "index_dip",  "index_tip",  "middle_mcp", "middle_pip", "middle_dip", "middle_tip", "ring_mcp",
-    "ring_pip",   "ring_dip",   "ring_tip",   "pinky_mcp",  "pinky_pip",  "pinky_dip", "pinky_tip"};
+    "wrist",      "thumb_cmc", "thumb_mcp", "thumb_ip",   "thumb_tip",  "index_mcp",
+    "index_pip",  "index_dip", "index_tip", "middle_mcp", "middle_pip", "middle_dip",
+    "middle_tip", "ring_mcp",  "ring_pip",  "ring_dip",   "ring_tip",   "pinky_mcp",
+    "pinky_pip",  "pinky_dip", "pinky_tip"};
 
 // The WebXR joints at MediaPipe's points: the thumb's four from its
 // metacarpal's base, the fingers' four from the proximal phalanx's base
 // (their metacarpal bases, inside the palm, have no MediaPipe point).
 constexpr std::array<int, kNumLandmarks> kJoints{
-    kWrist,
-    kThumbMetacarpal, kThumbProximal, kThumbDistal, kThumbTip,
-    kIndexProximal, kIndexIntermediate, kIndexDistal, kIndexTip,
-    kMiddleProximal, kMiddleIntermediate, kMiddleDistal, kMiddleTip,
-    kRingProximal, kRingIntermediate, kRingDistal, kRingTip,
-    kPinkyProximal, kPinkyIntermediate, kPinkyDistal, kPinkyTip};
+    kWrist,     kThumbMetacarpal, kThumbProximal,      kThumbDistal,
+    kThumbTip,  kIndexProximal,   kIndexIntermediate,  kIndexDistal,
+    kIndexTip,  kMiddleProximal,  kMiddleIntermediate, kMiddleDistal,
+    kMiddleTip, kRingProximal,    kRingIntermediate,   kRingDistal,
+    kRingTip,   kPinkyProximal,   kPinkyIntermediate,  kPinkyDistal,
+    kPinkyTip};
 
 // MediaPipe's wrist point lies on the wrist crease, nearer the knuckles
 // than the rig's wrist joint (the centre of the hand's rotation, inside
@@ -36,7 +37,8 @@ constexpr double kWristCreaseFraction = 0.15;
 glm::dvec3 LandmarkInWorld(const PosedSkeleton& skeleton, int landmark) {
   if (landmark != 0) return skeleton.joint_in_world(kJoints[landmark]);
   const glm::dvec3 wrist = skeleton.joint_in_world(kWrist);
-  return wrist + kWristCreaseFraction * (skeleton.joint_in_world(kMiddleProximal) - wrist);
+  return wrist +
+         kWristCreaseFraction * (skeleton.joint_in_world(kMiddleProximal) - wrist);
 }
 
 }  // namespace
@@ -51,8 +53,8 @@ int JointOfLandmark(int landmark) {
   return kJoints[landmark];
 }
 
-HandLandmarks ComputeLandmarks(const HandRig& rig, const HandShape& shape, const HandPose& pose_in_camera,
-                               const Intrinsics& camera) {
+HandLandmarks ComputeLandmarks(const HandRig& rig, const HandShape& shape,
+                               const HandPose& pose_in_camera, const Intrinsics& camera) {
   const PosedSkeleton skeleton = PoseSkeleton(rig, shape, pose_in_camera);
   Camera pinhole;
   pinhole.intrinsics = camera;
@@ -64,8 +66,8 @@ HandLandmarks ComputeLandmarks(const HandRig& rig, const HandShape& shape, const
   return out;
 }
 
-HandLandmarks ComputeLandmarks(const HandRig& rig, const HandShape& shape, const HandPose& pose_in_world,
-                               const Camera& camera) {
+HandLandmarks ComputeLandmarks(const HandRig& rig, const HandShape& shape,
+                               const HandPose& pose_in_world, const Camera& camera) {
   const PosedSkeleton skeleton = PoseSkeleton(rig, shape, pose_in_world);
   HandLandmarks out;
   for (int i = 0; i < kNumLandmarks; ++i) {

@@ -8,8 +8,8 @@
 #pragma once
 
 #include <array>
-#include <utility>
 #include <glm/glm.hpp>
+#include <utility>
 
 #include "models/hand_pose.h"
 #include "models/hand_rig.h"
@@ -39,9 +39,10 @@ constexpr int kMiddleMcpLandmark = 9;
 
 // The 21 bones MediaPipe draws between landmarks (HAND_CONNECTIONS), by
 // landmark index: each finger's chain, and the palm's outline.
-constexpr std::array<std::pair<int, int>, 21> kLandmarkConnections{{
-    {0, 1}, {1, 2}, {2, 3}, {3, 4}, {0, 5}, {5, 6}, {6, 7}, {7, 8}, {5, 9}, {9, 10}, {10, 11},
-    {11, 12}, {9, 13}, {13, 14}, {14, 15}, {15, 16}, {13, 17}, {0, 17}, {17, 18}, {18, 19}, {19, 20}}};
+constexpr std::array<std::pair<int, int>, 21> kLandmarkConnections{
+    {{0, 1},   {1, 2},   {2, 3},   {3, 4},   {0, 5},   {5, 6},   {6, 7},
+     {7, 8},   {5, 9},   {9, 10},  {10, 11}, {11, 12}, {9, 13},  {13, 14},
+     {14, 15}, {15, 16}, {13, 17}, {0, 17},  {17, 18}, {18, 19}, {19, 20}}};
 
 struct HandLandmarks {
   std::array<glm::dvec3, kNumLandmarks> camera_m{};
@@ -56,13 +57,13 @@ bool PalmFacesCamera(const std::array<glm::dvec2, kNumLandmarks>& image_px, Side
 
 // The landmarks of the shaped hand in `pose_in_camera`, projected by the
 // pinhole `camera` (cam_from_world = identity).
-HandLandmarks ComputeLandmarks(const HandRig& rig, const HandShape& shape, const HandPose& pose_in_camera,
-                               const Intrinsics& camera);
+HandLandmarks ComputeLandmarks(const HandRig& rig, const HandShape& shape,
+                               const HandPose& pose_in_camera, const Intrinsics& camera);
 
 // The same for a hand posed in the world and seen by `camera` (its
 // cam_from_world and projection): `camera_m` in that camera's frame.
-HandLandmarks ComputeLandmarks(const HandRig& rig, const HandShape& shape, const HandPose& pose_in_world,
-                               const Camera& camera);
+HandLandmarks ComputeLandmarks(const HandRig& rig, const HandShape& shape,
+                               const HandPose& pose_in_world, const Camera& camera);
 
 // The JSON forms track.json and the landmarks export share: the 21 names,
 // [[u, v] x 21] pixels and [[x, y, z] x 21] metres.

@@ -21,8 +21,10 @@ TEST(Landmarks, FollowMediaPipesOrder) {
   EXPECT_STREQ(LandmarkName(kMiddleMcpLandmark), "middle_mcp");
   EXPECT_STREQ(LandmarkName(20), "pinky_tip");
   EXPECT_EQ(JointOfLandmark(4), kThumbTip);
-  EXPECT_EQ(JointOfLandmark(5), kIndexProximal);  // the MCP joint, not the metacarpal's base
-  for (int tip : kWristAndTips) EXPECT_TRUE(tip == 0 || IsTip(JointOfLandmark(tip))) << tip;
+  EXPECT_EQ(JointOfLandmark(5),
+            kIndexProximal);  // the MCP joint, not the metacarpal's base
+  for (int tip : kWristAndTips)
+    EXPECT_TRUE(tip == 0 || IsTip(JointOfLandmark(tip))) << tip;
 }
 
 // Every point lies on the rendered hand, for both hands and a shaped one:
@@ -32,7 +34,8 @@ bool NearTheMask(const Image8& mask, const glm::dvec2& point_px) {
   const int u = int(point_px.x), v = int(point_px.y);
   for (int dy = -2; dy <= 2; ++dy)
     for (int dx = -2; dx <= 2; ++dx) {
-      const int x = std::clamp(u + dx, 0, mask.width - 1), y = std::clamp(v + dy, 0, mask.height - 1);
+      const int x = std::clamp(u + dx, 0, mask.width - 1),
+                y = std::clamp(v + dy, 0, mask.height - 1);
       if (mask.at(x, y) > 0) return true;
     }
   return false;
@@ -51,15 +54,18 @@ TEST(Landmarks, LieOnTheRenderedHand) {
       request.shape.finger_length[1] = 1.15;
       request.camera.intrinsics = IntrinsicsFromFov(320, 240, 30);
       const Image8 mask = renderer.Render(request).mask;
-      const HandLandmarks l = ComputeLandmarks(rig, request.shape, request.pose, request.camera.intrinsics);
+      const HandLandmarks l =
+          ComputeLandmarks(rig, request.shape, request.pose, request.camera.intrinsics);
       // The wrist point is 0.15 of the way from the wrist joint (the pose's
       // translation) to the middle finger's MCP.
       const PosedSkeleton skeleton = PoseSkeleton(rig, request.shape, request.pose);
       const glm::dvec3 joint = skeleton.joint_in_world(kWrist);
       EXPECT_NEAR(glm::length(joint - request.pose.translation_m), 0, 1e-9);
-      EXPECT_NEAR(glm::length(l.camera_m[0] - (joint + 0.15 * (l.camera_m[9] - joint))), 0, 1e-9);
+      EXPECT_NEAR(glm::length(l.camera_m[0] - (joint + 0.15 * (l.camera_m[9] - joint))),
+                  0, 1e-9);
       for (int i = 0; i < kNumLandmarks; ++i)
-        EXPECT_TRUE(NearTheMask(mask, l.image_px[i])) << SideName(side) << " " << name << " " << LandmarkName(i);
+        EXPECT_TRUE(NearTheMask(mask, l.image_px[i]))
+            << SideName(side) << " " << name << " " << LandmarkName(i);
     }
   }
 }
@@ -77,12 +83,16 @@ TEST(Landmarks, FollowAPlacedCamera) {
   view.roll_deg = 10;
   request.camera = MakeCamera(160, 160, view);
   const Image8 mask = renderer.Render(request).mask;
-  const HandLandmarks l = ComputeLandmarks(rig, request.shape, request.pose, request.camera);
+  const HandLandmarks l =
+      ComputeLandmarks(rig, request.shape, request.pose, request.camera);
   const PosedSkeleton skeleton = PoseSkeleton(rig, request.shape, request.pose);
-  const glm::dvec3 mcp = glm::dvec3(request.camera.cam_from_world * glm::dvec4(skeleton.joint_in_world(kMiddleProximal), 1));
+  const glm::dvec3 mcp =
+      glm::dvec3(request.camera.cam_from_world *
+                 glm::dvec4(skeleton.joint_in_world(kMiddleProximal), 1));
   EXPECT_NEAR(glm::length(l.camera_m[9] - mcp), 0, 1e-12);
   for (int i = 0; i < kNumLandmarks; ++i) {
-    EXPECT_LT(l.camera_m[i].z, -0.4) << LandmarkName(i);  // in front of the camera, about 0.55 m away
+    EXPECT_LT(l.camera_m[i].z, -0.4)
+        << LandmarkName(i);  // in front of the camera, about 0.55 m away
     EXPECT_TRUE(NearTheMask(mask, l.image_px[i])) << LandmarkName(i);
   }
 }
@@ -94,7 +104,8 @@ TEST(Landmarks, LeftHandMirrorsTheRight) {
   HandPose pose = BasicPose("relaxed");
   pose.translation_m = {0, 0, -0.5};
   const Intrinsics camera = IntrinsicsFromFov(200, 200, 30);
-  const HandLandmarks r = ComputeLandmarks(right, {}, pose, camera), l = ComputeLandmarks(left, {}, pose, camera);
+  const HandLandmarks r = ComputeLandmarks(right, {}, pose, camera),
+                      l = ComputeLandmarks(left, {}, pose, camera);
   for (int i = 0; i < kNumLandmarks; ++i) {
     EXPECT_NEAR(l.camera_m[i].x, -r.camera_m[i].x, 5e-3) << LandmarkName(i);
     EXPECT_NEAR(l.camera_m[i].y, r.camera_m[i].y, 5e-3) << LandmarkName(i);
@@ -114,8 +125,10 @@ TEST(Landmarks, TellThePalmFromTheBack) {
         pose.roll_deg = roll;
         pose.yaw_deg = yaw;
         const bool palm = std::cos(yaw * M_PI / 180) > 0;
-        EXPECT_EQ(PalmFacesCamera(ComputeLandmarks(rig, {}, pose, camera).image_px, side), palm)
-            << (side == Side::kLeft ? "left" : "right") << " roll " << roll << " yaw " << yaw;
+        EXPECT_EQ(PalmFacesCamera(ComputeLandmarks(rig, {}, pose, camera).image_px, side),
+                  palm)
+            << (side == Side::kLeft ? "left" : "right") << " roll " << roll << " yaw "
+            << yaw;
       }
     }
   }

@@ -128,17 +128,18 @@ void RenderPool::Run(size_t count, const std::function<RenderRequest(size_t)>& m
   {
     std::unique_lock lock(impl_->mutex);
     // Wait until every worker has taken this job and finished with it.
-    impl_->done.wait(lock, [&] {
-      return impl_->busy == 0 && (job.next >= count || job.failed);
-    });
+    impl_->done.wait(
+        lock, [&] { return impl_->busy == 0 && (job.next >= count || job.failed); });
     impl_->job = nullptr;
   }
   if (job.error) std::rethrow_exception(job.error);
 }
 
-std::vector<RenderResult> RenderPool::RenderAll(const std::vector<RenderRequest>& requests) {
+std::vector<RenderResult> RenderPool::RenderAll(
+    const std::vector<RenderRequest>& requests) {
   std::vector<RenderResult> results(requests.size());
-  Run(requests.size(), [&](size_t i) { return requests[i]; },
+  Run(
+      requests.size(), [&](size_t i) { return requests[i]; },
       [&](size_t i, RenderResult& r) { results[i] = r; });
   return results;
 }

@@ -120,7 +120,8 @@ void Lighting::Check() const {
   if (!(ambient >= 0 && ambient <= 4)) throw OptionError("ambient", "must be in [0, 4]");
   if (!(intensity >= 0 && intensity <= 4))
     throw OptionError("intensity", "must be in [0, 4]");
-  if (!(glm::length(direction_in_cam) > 1e-9) || !std::isfinite(glm::length(direction_in_cam)))
+  if (!(glm::length(direction_in_cam) > 1e-9) ||
+      !std::isfinite(glm::length(direction_in_cam)))
     throw OptionError("direction_in_cam", "must be a non-zero vector");
 }
 
@@ -132,7 +133,8 @@ void CheckRenderRequest(const RenderRequest& request) {
     throw OptionError("render: no valid output requested");
   for (double v : request.pose.ToVector())
     if (!std::isfinite(v)) throw OptionError("render: the pose has a non-finite value");
-  if (const auto& tex = request.appearance.texture; tex && (tex->channels != 3 || tex->empty()))
+  if (const auto& tex = request.appearance.texture;
+      tex && (tex->channels != 3 || tex->empty()))
     throw OptionError("render: the texture must be a non-empty RGB image");
 }
 
@@ -187,10 +189,12 @@ struct Renderer::Impl {
     glGenBuffers(1, &dynamic_vbo);
     glBindBuffer(GL_ARRAY_BUFFER, dynamic_vbo);
     glBufferData(GL_ARRAY_BUFFER, n * sizeof(SkinnedVertex), nullptr, GL_STREAM_DRAW);
-    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(SkinnedVertex),
-                          reinterpret_cast<void*>(offsetof(SkinnedVertex, position_in_world)));
-    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, sizeof(SkinnedVertex),
-                          reinterpret_cast<void*>(offsetof(SkinnedVertex, normal_in_world)));
+    glVertexAttribPointer(
+        0, 3, GL_FLOAT, GL_FALSE, sizeof(SkinnedVertex),
+        reinterpret_cast<void*>(offsetof(SkinnedVertex, position_in_world)));
+    glVertexAttribPointer(
+        1, 3, GL_FLOAT, GL_FALSE, sizeof(SkinnedVertex),
+        reinterpret_cast<void*>(offsetof(SkinnedVertex, normal_in_world)));
     glEnableVertexAttribArray(0);
     glEnableVertexAttribArray(1);
 
@@ -203,7 +207,8 @@ struct Renderer::Impl {
     }
     glGenBuffers(1, &static_vbo);
     glBindBuffer(GL_ARRAY_BUFFER, static_vbo);
-    glBufferData(GL_ARRAY_BUFFER, statics.size() * sizeof(float), statics.data(), GL_STATIC_DRAW);
+    glBufferData(GL_ARRAY_BUFFER, statics.size() * sizeof(float), statics.data(),
+                 GL_STATIC_DRAW);
     glVertexAttribPointer(2, 2, GL_FLOAT, GL_FALSE, 3 * sizeof(float), nullptr);
     glVertexAttribPointer(3, 1, GL_FLOAT, GL_FALSE, 3 * sizeof(float),
                           reinterpret_cast<void*>(2 * sizeof(float)));
@@ -232,7 +237,8 @@ struct Renderer::Impl {
     glGenRenderbuffers(1, &depth_buffer);
     glBindRenderbuffer(GL_RENDERBUFFER, depth_buffer);
     glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, width, height);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_buffer);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER,
+                              depth_buffer);
     if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
       throw ResourceError("OpenGL framebuffer of " + std::to_string(width) + "x" +
                           std::to_string(height) + " is incomplete");
@@ -240,8 +246,10 @@ struct Renderer::Impl {
     // attached: llvmpipe does measurably less work per draw than with four
     // attachments of which three are disabled.
     glBindFramebuffer(GL_FRAMEBUFFER, mask_fbo);
-    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, attachments[3], 0);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_buffer);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D,
+                           attachments[3], 0);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER,
+                              depth_buffer);
     if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
       throw ResourceError("OpenGL mask framebuffer is incomplete");
     fbo_width = width;
@@ -265,17 +273,20 @@ struct Renderer::Impl {
 
   void SetUniforms(GLuint program, const RenderRequest& request) {
     const Camera& camera = request.camera;
-    const glm::mat4 clip_from_world = ToFloat(camera.ClipFromCam() * camera.cam_from_world);
+    const glm::mat4 clip_from_world =
+        ToFloat(camera.ClipFromCam() * camera.cam_from_world);
     glUniformMatrix4fv(glGetUniformLocation(program, "clip_from_world"), 1, GL_FALSE,
                        &clip_from_world[0][0]);
     if (program != full_program) return;
     const glm::mat3 rotation = glm::mat3(glm::dmat3(camera.cam_from_world));
-    glUniformMatrix3fv(glGetUniformLocation(program, "cam_from_world_rotation"), 1, GL_FALSE,
-                       &rotation[0][0]);
+    glUniformMatrix3fv(glGetUniformLocation(program, "cam_from_world_rotation"), 1,
+                       GL_FALSE, &rotation[0][0]);
     const glm::vec3 light = glm::normalize(glm::vec3(request.lighting.direction_in_cam));
     glUniform3fv(glGetUniformLocation(program, "light_in_cam"), 1, &light[0]);
-    glUniform1f(glGetUniformLocation(program, "ambient"), float(request.lighting.ambient));
-    glUniform1f(glGetUniformLocation(program, "intensity"), float(request.lighting.intensity));
+    glUniform1f(glGetUniformLocation(program, "ambient"),
+                float(request.lighting.ambient));
+    glUniform1f(glGetUniformLocation(program, "intensity"),
+                float(request.lighting.intensity));
     const glm::vec3 skin(request.appearance.skin_rgb);
     glUniform3fv(glGetUniformLocation(program, "skin_rgb"), 1, &skin[0]);
     const glm::vec3 gain(request.appearance.albedo_gain);
@@ -292,7 +303,8 @@ struct Renderer::Impl {
 
   void Draw(const RenderRequest& request) {
     const unsigned outputs = request.outputs;
-    const int width = request.camera.intrinsics.width, height = request.camera.intrinsics.height;
+    const int width = request.camera.intrinsics.width,
+              height = request.camera.intrinsics.height;
     EnsureFramebuffer(width, height);
 
     const bool shaded = outputs & (kOutputGrey | kOutputColor | kOutputLabels);
@@ -300,7 +312,8 @@ struct Renderer::Impl {
     SkinMesh(rig, skeleton, &skinned, /*with_normals=*/shaded);
     glBindVertexArray(vao);
     glBindBuffer(GL_ARRAY_BUFFER, dynamic_vbo);
-    glBufferSubData(GL_ARRAY_BUFFER, 0, skinned.size() * sizeof(SkinnedVertex), skinned.data());
+    glBufferSubData(GL_ARRAY_BUFFER, 0, skinned.size() * sizeof(SkinnedVertex),
+                    skinned.data());
 
     const GLenum draw_buffers[kNumAttachments] = {
         GLenum(outputs & kOutputColor ? GL_COLOR_ATTACHMENT0 : GL_NONE),
@@ -355,7 +368,8 @@ struct Renderer::Impl {
     SkinMesh(rig, skeleton, &skinned, /*with_normals=*/false);
     // In float, as the vertex shader computes it.
     const Camera& camera = request.camera;
-    const glm::mat4 clip_from_world = ToFloat(camera.ClipFromCam() * camera.cam_from_world);
+    const glm::mat4 clip_from_world =
+        ToFloat(camera.ClipFromCam() * camera.cam_from_world);
     clip_positions.resize(skinned.size());
     for (size_t v = 0; v < skinned.size(); ++v)
       clip_positions[v] = clip_from_world * glm::vec4(skinned[v].position_in_world, 1.0f);
@@ -375,7 +389,8 @@ struct Renderer::Impl {
     return true;
   }
 
-  void ReadAttachment(GLuint framebuffer, int index, GLenum format, int channels, Image8* image) {
+  void ReadAttachment(GLuint framebuffer, int index, GLenum format, int channels,
+                      Image8* image) {
     const int width = fbo_width, height = fbo_height;
     if (image->width != width || image->height != height || image->channels != channels ||
         image->pixels.size() != size_t(width) * height * channels)
@@ -416,8 +431,10 @@ struct Renderer::Impl {
     if (!(outputs & kOutputDepth)) result->depth = {};
     const bool shaded = outputs & (kOutputGrey | kOutputColor | kOutputLabels);
     if (outputs & kOutputMask) {
-      if (shaded) ReadAttachment(fbo, 3, GL_RED, 1, &result->mask);
-      else ReadAttachment(mask_fbo, 0, GL_RED, 1, &result->mask);
+      if (shaded)
+        ReadAttachment(fbo, 3, GL_RED, 1, &result->mask);
+      else
+        ReadAttachment(mask_fbo, 0, GL_RED, 1, &result->mask);
     }
     if (outputs & kOutputColor) ReadAttachment(fbo, 0, GL_RGB, 3, &result->color);
     if (outputs & kOutputGrey) ReadAttachment(fbo, 1, GL_RED, 1, &result->grey);
@@ -449,7 +466,8 @@ void Renderer::Render(const RenderRequest& request, RenderResult* result) {
   impl_->Read(request, result);
 }
 
-std::vector<RenderResult> Renderer::RenderBatch(const std::vector<RenderRequest>& requests) {
+std::vector<RenderResult> Renderer::RenderBatch(
+    const std::vector<RenderRequest>& requests) {
   std::vector<RenderResult> results(requests.size());
   for (size_t i = 0; i < requests.size(); ++i) Render(requests[i], &results[i]);
   return results;

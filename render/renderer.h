@@ -14,26 +14,28 @@
 namespace sleight {
 
 enum RenderOutput : unsigned {
-  kOutputMask = 1u << 0,    // 1 channel, 255 on the hand, 0 elsewhere
-  kOutputGrey = 1u << 1,    // 1 channel, shaded luminance of the colour image
-  kOutputColor = 1u << 2,   // 3 channels RGB, shaded skin colour or texture
-  kOutputDepth = 1u << 3,   // 1 float channel, metres along the viewing axis; +inf off the hand
+  kOutputMask = 1u << 0,   // 1 channel, 255 on the hand, 0 elsewhere
+  kOutputGrey = 1u << 1,   // 1 channel, shaded luminance of the colour image
+  kOutputColor = 1u << 2,  // 3 channels RGB, shaded skin colour or texture
+  kOutputDepth =
+      1u << 3,  // 1 float channel, metres along the viewing axis; +inf off the hand
   kOutputLabels = 1u << 4,  // 1 channel, part label (joints.h), 0 off the hand
 };
 
 // A directional light fixed to the camera.
 struct Lighting {
-  glm::dvec3 direction_in_cam{-0.35, 0.45, 1.0};  // toward the light; normalised when used
-  double ambient = 0.30;    // light from everywhere, fraction of the albedo
-  double intensity = 0.80;  // the directional light's strength
+  glm::dvec3 direction_in_cam{-0.35, 0.45,
+                              1.0};  // toward the light; normalised when used
+  double ambient = 0.30;             // light from everywhere, fraction of the albedo
+  double intensity = 0.80;           // the directional light's strength
 
   void Check() const;  // OptionError: ambient and intensity in [0, 4], direction non-zero
 };
 
 struct Appearance {
-  glm::dvec3 skin_rgb{0.87, 0.67, 0.55};  // albedo when there is no texture, 0..1
-  std::shared_ptr<const Image8> texture;  // RGB albedo through the rig's UVs, or null
-  glm::dvec3 albedo_gain{1.0, 1.0, 1.0};  // multiplies the albedo (skin-tone jitter)
+  glm::dvec3 skin_rgb{0.87, 0.67, 0.55};     // albedo when there is no texture, 0..1
+  std::shared_ptr<const Image8> texture;     // RGB albedo through the rig's UVs, or null
+  glm::dvec3 albedo_gain{1.0, 1.0, 1.0};     // multiplies the albedo (skin-tone jitter)
   glm::dvec3 background_rgb{0.0, 0.0, 0.0};  // colour and grey outputs off the hand, 0..1
 };
 

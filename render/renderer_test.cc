@@ -22,7 +22,6 @@ long Area(const Image8& mask) {
   return area;
 }
 
-
 Image8 FlipHorizontally(const Image8& image) {
   Image8 flipped = image;
   for (int y = 0; y < image.height; ++y)
@@ -38,7 +37,8 @@ std::vector<HandPose> RandomPoses(int count) {
   for (HandPose& pose : poses) {
     for (int d = 0; d < kNumFingerDofs; ++d) {
       const DofLimit& l = DofLimits(d);
-      pose.angles_deg[d] = std::uniform_real_distribution<double>(l.min_deg, l.max_deg)(rng);
+      pose.angles_deg[d] =
+          std::uniform_real_distribution<double>(l.min_deg, l.max_deg)(rng);
     }
     pose.yaw_deg = std::uniform_real_distribution<double>(-40, 40)(rng);
   }
@@ -57,7 +57,8 @@ class RendererTest : public ::testing::Test {
     delete right_;
     delete left_;
   }
-  static RenderRequest Request(const HandPose& pose, int size = 128, unsigned outputs = kOutputMask,
+  static RenderRequest Request(const HandPose& pose, int size = 128,
+                               unsigned outputs = kOutputMask,
                                const ViewPlacement& view = {}) {
     RenderRequest request;
     request.pose = pose;
@@ -81,9 +82,10 @@ TEST_F(RendererTest, SilhouetteAreaIsPlausibleAndFallsWithDistanceSquared) {
   const long near_area = Area(renderer_->Render(Request(BasicPose("rest"), 256)).mask);
   EXPECT_GT(near_area, 8000);
   EXPECT_LT(near_area, 14000);
-  const long far_area =
-      Area(renderer_->Render(Request(BasicPose("rest"), 256, kOutputMask,
-                                     ViewPlacement{.distance_m = 1.1})).mask);
+  const long far_area = Area(renderer_
+                                 ->Render(Request(BasicPose("rest"), 256, kOutputMask,
+                                                  ViewPlacement{.distance_m = 1.1}))
+                                 .mask);
   EXPECT_NEAR(double(far_area) / near_area, 0.25, 0.025);
 }
 
@@ -127,7 +129,8 @@ TEST_F(RendererTest, DepthMatchesTheCameraAtTheWrist) {
   // A wrist pushed back by 0.2 m reads 0.2 m deeper at its pixel.
   HandPose back = BasicPose("rest");
   back.translation_m.z = -0.2;
-  const RenderRequest near_request = Request(BasicPose("rest"), 128, kOutputDepth | kOutputMask);
+  const RenderRequest near_request =
+      Request(BasicPose("rest"), 128, kOutputDepth | kOutputMask);
   const RenderRequest far_request = Request(back, 128, kOutputDepth | kOutputMask);
   const RenderResult near = renderer_->Render(near_request);
   const RenderResult far = renderer_->Render(far_request);
@@ -138,8 +141,10 @@ TEST_F(RendererTest, DepthMatchesTheCameraAtTheWrist) {
 }
 
 TEST_F(RendererTest, SameInputRendersIdenticalBytes) {
-  const unsigned all = kOutputMask | kOutputGrey | kOutputColor | kOutputDepth | kOutputLabels;
-  const RenderRequest request = Request(BasicPose("relaxed"), 96, all, ViewPlacement{.yaw_deg = 20});
+  const unsigned all =
+      kOutputMask | kOutputGrey | kOutputColor | kOutputDepth | kOutputLabels;
+  const RenderRequest request =
+      Request(BasicPose("relaxed"), 96, all, ViewPlacement{.yaw_deg = 20});
   const RenderResult a = renderer_->Render(request);
   renderer_->Render(Request(BasicPose("fist"), 200, all));  // something else in between
   const RenderResult b = renderer_->Render(request);
@@ -157,7 +162,8 @@ TEST_F(RendererTest, SameInputRendersIdenticalBytes) {
 
 TEST_F(RendererTest, TwoThreadsRenderTheSameImagesAsOne) {
   std::vector<RenderRequest> requests;
-  for (const HandPose& pose : RandomPoses(24)) requests.push_back(Request(pose, 96, kOutputMask | kOutputGrey));
+  for (const HandPose& pose : RandomPoses(24))
+    requests.push_back(Request(pose, 96, kOutputMask | kOutputGrey));
   RenderPool pool(*right_, 2);
   EXPECT_EQ(pool.num_threads(), 2);
   const std::vector<RenderResult> parallel = pool.RenderAll(requests);
@@ -178,8 +184,8 @@ TEST_F(RendererTest, PoolReportsTheFirstError) {
 }
 
 TEST_F(RendererTest, PartLabelsPartitionTheMask) {
-  const RenderResult r = renderer_->Render(
-      Request(BasicPose("open"), 256, kOutputMask | kOutputLabels));
+  const RenderResult r =
+      renderer_->Render(Request(BasicPose("open"), 256, kOutputMask | kOutputLabels));
   std::set<int> seen;
   for (size_t i = 0; i < r.mask.pixels.size(); ++i) {
     const int label = r.labels.pixels[i];
@@ -195,7 +201,8 @@ TEST_F(RendererTest, MaskProgramAgreesWithTheShadedPass) {
   Renderer opengl(*right_, RendererOptions{.cpu_silhouettes = false});
   for (const HandPose& pose : RandomPoses(6)) {
     const Image8 alone = opengl.Render(Request(pose, 128, kOutputMask)).mask;
-    const Image8 shaded = opengl.Render(Request(pose, 128, kOutputMask | kOutputGrey)).mask;
+    const Image8 shaded =
+        opengl.Render(Request(pose, 128, kOutputMask | kOutputGrey)).mask;
     EXPECT_EQ(alone.pixels, shaded.pixels);
   }
 }
@@ -205,9 +212,11 @@ TEST_F(RendererTest, MaskProgramAgreesWithTheShadedPass) {
 // measured over 512 poses at 32 to 256 pixels).
 TEST_F(RendererTest, CpuSilhouettesAgreeWithOpenGl) {
   for (bool culled : {true, false}) {
-    Renderer opengl(*right_, RendererOptions{.cull_back_faces = culled, .cpu_silhouettes = false});
+    Renderer opengl(*right_,
+                    RendererOptions{.cull_back_faces = culled, .cpu_silhouettes = false});
     Renderer cpu(*right_, RendererOptions{.cull_back_faces = culled});
-    for (Projection projection : {Projection::kPerspective, Projection::kWeakPerspective}) {
+    for (Projection projection :
+         {Projection::kPerspective, Projection::kWeakPerspective}) {
       long differing = 0, set = 0;
       double worst_iou = 1;
       std::mt19937 rng(testing::kTestSeed);
@@ -239,10 +248,11 @@ TEST_F(RendererTest, CpuSilhouettesLeaveWhatOpenGlMustClipToOpenGl) {
   // A camera inside the hand: vertices behind it and across the near plane,
   // which the CPU path does not clip; the request is drawn with OpenGL.
   RenderRequest inside = Request(BasicPose("rest"), 64);
-  inside.camera = MakeCamera(64, 64, ViewPlacement{.distance_m = 0.001,
-                                                   .target_in_world = {0.0, 0.045, 0.0}});
+  inside.camera = MakeCamera(
+      64, 64, ViewPlacement{.distance_m = 0.001, .target_in_world = {0.0, 0.045, 0.0}});
   inside.camera.near_m = 0.0002;
-  Renderer opengl(*right_, RendererOptions{.cull_back_faces = false, .cpu_silhouettes = false});
+  Renderer opengl(*right_,
+                  RendererOptions{.cull_back_faces = false, .cpu_silhouettes = false});
   Renderer cpu(*right_, RendererOptions{.cull_back_faces = false});
   const Image8 expected = opengl.Render(inside).mask;
   EXPECT_GT(Area(expected), 0.95 * 64 * 64);
@@ -254,7 +264,8 @@ TEST_F(RendererTest, CullingHidesOnlyTheFacesAwayFromTheCamera) {
   // mesh and the shaded image would change.
   Renderer unculled(*right_, RendererOptions{.cull_back_faces = false});
   for (const char* name : {"rest", "fist"}) {
-    const RenderRequest request = Request(BasicPose(name), 128, kOutputGrey | kOutputMask);
+    const RenderRequest request =
+        Request(BasicPose(name), 128, kOutputGrey | kOutputMask);
     const RenderResult a = renderer_->Render(request), b = unculled.Render(request);
     EXPECT_EQ(a.mask.pixels, b.mask.pixels);
     long differing = 0;
@@ -268,8 +279,8 @@ TEST_F(RendererTest, BackFacesAreCulled) {
   // From inside the palm every palm triangle faces away: culled, they vanish
   // and the view is mostly empty; drawn, they fill it.
   RenderRequest inside = Request(BasicPose("rest"), 64);
-  inside.camera = MakeCamera(64, 64, ViewPlacement{.distance_m = 0.001,
-                                                   .target_in_world = {0.0, 0.045, 0.0}});
+  inside.camera = MakeCamera(
+      64, 64, ViewPlacement{.distance_m = 0.001, .target_in_world = {0.0, 0.045, 0.0}});
   inside.camera.near_m = 0.0002;
   Renderer unculled(*right_, RendererOptions{.cull_back_faces = false});
   const long culled_area = Area(renderer_->Render(inside).mask);
@@ -284,7 +295,8 @@ TEST_F(RendererTest, PartLabelsSitOnTheirParts) {
   const PosedSkeleton skeleton = PoseSkeleton(*right_, {}, request.pose);
   // A point a little inside each distal phalanx, and the palm's centre.
   auto label_at = [&](int joint, int toward) {
-    const glm::dvec3 p = 0.7 * skeleton.joint_in_world(joint) + 0.3 * skeleton.joint_in_world(toward);
+    const glm::dvec3 p =
+        0.7 * skeleton.joint_in_world(joint) + 0.3 * skeleton.joint_in_world(toward);
     const glm::dvec2 uv = request.camera.Project(p);
     return int(r.labels.at(int(uv.x), int(uv.y)));
   };

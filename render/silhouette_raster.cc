@@ -32,16 +32,20 @@ inline int32_t RoundToInt(float x) {
 }
 
 // Ceiling of x / 256 for any integer x.
-inline int64_t CeilPixel(int64_t x) { return (x + (1 << kSubpixelBits) - 1) >> kSubpixelBits; }
+inline int64_t CeilPixel(int64_t x) {
+  return (x + (1 << kSubpixelBits) - 1) >> kSubpixelBits;
+}
 inline int64_t FloorPixel(int64_t x) { return x >> kSubpixelBits; }
 
 // One triangle, counter-clockwise (positive area) in window coordinates.
 void FillTriangle(FixedVertex a, FixedVertex b, FixedVertex c, int width, int height,
                   uint8_t* pixels) {
   const int64_t min_x = std::max<int64_t>(0, CeilPixel(std::min({a.x, b.x, c.x})));
-  const int64_t max_x = std::min<int64_t>(width - 1, FloorPixel(std::max({a.x, b.x, c.x})));
+  const int64_t max_x =
+      std::min<int64_t>(width - 1, FloorPixel(std::max({a.x, b.x, c.x})));
   const int64_t min_y = std::max<int64_t>(0, CeilPixel(std::min({a.y, b.y, c.y})));
-  const int64_t max_y = std::min<int64_t>(height - 1, FloorPixel(std::max({a.y, b.y, c.y})));
+  const int64_t max_y =
+      std::min<int64_t>(height - 1, FloorPixel(std::max({a.y, b.y, c.y})));
   if (min_x > max_x || min_y > max_y) return;
   // Edge p -> q: e(s) = (q.x - p.x)(s.y - p.y) - (q.y - p.y)(s.x - p.x), positive inside.
   // A pixel centre on an edge counts for left edges (going down) and top
@@ -70,7 +74,8 @@ void FillTriangle(FixedVertex a, FixedVertex b, FixedVertex c, int width, int he
 }  // namespace
 
 bool RasterizeSilhouette(const std::vector<glm::vec4>& positions_in_clip,
-                         const std::vector<uint32_t>& indices, bool cull_back_faces, Image8* mask) {
+                         const std::vector<uint32_t>& indices, bool cull_back_faces,
+                         Image8* mask) {
   SLEIGHT_ASSERT(mask->channels == 1 &&
                      mask->pixels.size() == size_t(mask->width) * size_t(mask->height),
                  "the silhouette mask must be one channel of width x height");
@@ -85,14 +90,16 @@ bool RasterizeSilhouette(const std::vector<glm::vec4>& positions_in_clip,
     if (!(p.w > 0) || !(p.z >= -p.w && p.z <= p.w)) return false;
     const float inv_w = 1.0f / p.w;
     const float x = p.x * inv_w * half_w + half_w, y = p.y * inv_w * half_h + half_h;
-    if (!(std::abs(x) < kGuardBand + width && std::abs(y) < kGuardBand + height)) return false;
+    if (!(std::abs(x) < kGuardBand + width && std::abs(y) < kGuardBand + height))
+      return false;
     fixed[v] = {RoundToInt((x - 0.5f) * kSubpixels), RoundToInt((y - 0.5f) * kSubpixels)};
   }
   uint8_t* pixels = mask->pixels.data();
   for (size_t t = 0; t < indices.size(); t += 3) {
     SLEIGHT_ASSERT(std::max({indices[t], indices[t + 1], indices[t + 2]}) < fixed.size(),
                    "a triangle's index is past the vertices");
-    const FixedVertex a = fixed[indices[t]], b = fixed[indices[t + 1]], c = fixed[indices[t + 2]];
+    const FixedVertex a = fixed[indices[t]], b = fixed[indices[t + 1]],
+                      c = fixed[indices[t + 2]];
     const int64_t area = (int64_t(b.x) - a.x) * (int64_t(c.y) - a.y) -
                          (int64_t(c.x) - a.x) * (int64_t(b.y) - a.y);
     if (area == 0) continue;

@@ -33,6 +33,7 @@ namespace sleight {
 // near and far planes or far outside the image (OpenGL would clip its
 // triangles; the caller renders those with OpenGL instead).
 bool RasterizeSilhouette(const std::vector<glm::vec4>& positions_in_clip,
-                         const std::vector<uint32_t>& indices, bool cull_back_faces, Image8* mask);
+                         const std::vector<uint32_t>& indices, bool cull_back_faces,
+                         Image8* mask);
 
 }  // namespace sleight

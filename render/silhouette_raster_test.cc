@@ -20,12 +20,14 @@ TEST(RasterizeSilhouette, ASquareCoversThePixelsWhoseCentresItHolds) {
   // Window square [2, 6) x [1, 5), two clockwise triangles (front faces):
   // exactly pixels 2..5 by 1..4, the edges through no pixel centre.
   Image8 mask(8, 6, 1);
-  const std::vector<glm::vec4> clip = {Clip(2, 1, 8, 6), Clip(2, 5, 8, 6), Clip(6, 5, 8, 6),
-                                       Clip(6, 1, 8, 6)};
-  ASSERT_TRUE(RasterizeSilhouette(clip, {0, 1, 2, 0, 2, 3}, /*cull_back_faces=*/true, &mask));
+  const std::vector<glm::vec4> clip = {Clip(2, 1, 8, 6), Clip(2, 5, 8, 6),
+                                       Clip(6, 5, 8, 6), Clip(6, 1, 8, 6)};
+  ASSERT_TRUE(
+      RasterizeSilhouette(clip, {0, 1, 2, 0, 2, 3}, /*cull_back_faces=*/true, &mask));
   for (int y = 0; y < 6; ++y)
     for (int x = 0; x < 8; ++x)
-      EXPECT_EQ(mask.at(x, y), (x >= 2 && x < 6 && y >= 1 && y < 5) ? 255 : 0) << x << "," << y;
+      EXPECT_EQ(mask.at(x, y), (x >= 2 && x < 6 && y >= 1 && y < 5) ? 255 : 0)
+          << x << "," << y;
 }
 
 TEST(RasterizeSilhouette, ASharedEdgeThroughPixelCentresIsCoveredOnce) {
@@ -38,7 +40,8 @@ TEST(RasterizeSilhouette, ASharedEdgeThroughPixelCentresIsCoveredOnce) {
   ASSERT_TRUE(RasterizeSilhouette(shifted, {0, 1, 2}, true, &first));
   ASSERT_TRUE(RasterizeSilhouette(shifted, {0, 2, 3}, true, &second));
   for (size_t i = 0; i < both.pixels.size(); ++i)
-    EXPECT_FALSE(first.pixels[i] && second.pixels[i]) << "pixel " << i << " covered twice";
+    EXPECT_FALSE(first.pixels[i] && second.pixels[i])
+        << "pixel " << i << " covered twice";
   EXPECT_EQ(CoveredArea(first) + CoveredArea(second), CoveredArea(both));
   // Centres on a left edge count, on a bottom edge (the lowest window y) not:
   // all 8 columns, rows 1..7.
@@ -47,7 +50,8 @@ TEST(RasterizeSilhouette, ASharedEdgeThroughPixelCentresIsCoveredOnce) {
 }
 
 TEST(RasterizeSilhouette, BackFacesAreSkippedOnlyWhenCulling) {
-  const std::vector<glm::vec4> clip = {Clip(1, 1, 8, 8), Clip(7, 1, 8, 8), Clip(1, 7, 8, 8)};
+  const std::vector<glm::vec4> clip = {Clip(1, 1, 8, 8), Clip(7, 1, 8, 8),
+                                       Clip(1, 7, 8, 8)};
   Image8 culled(8, 8, 1), drawn(8, 8, 1);
   // Counter-clockwise in window coordinates: a back face.
   ASSERT_TRUE(RasterizeSilhouette(clip, {0, 1, 2}, true, &culled));

@@ -16,12 +16,14 @@ Affine ToAffine(const glm::mat4& m) {
   return a;
 }
 
-glm::vec3 Column(const Affine& a, int c) { return {a[3 * c], a[3 * c + 1], a[3 * c + 2]}; }
+glm::vec3 Column(const Affine& a, int c) {
+  return {a[3 * c], a[3 * c + 1], a[3 * c + 2]};
+}
 
 }  // namespace
 
-void SkinMesh(const HandRig& rig, const PosedSkeleton& skeleton, std::vector<SkinnedVertex>* out,
-              bool with_normals) {
+void SkinMesh(const HandRig& rig, const PosedSkeleton& skeleton,
+              std::vector<SkinnedVertex>* out, bool with_normals) {
   const size_t n = rig.num_vertices();
   out->resize(n);
   std::array<Affine, kNumJoints> bind;

@@ -19,7 +19,7 @@ struct SkinnedVertex {
 // to rig.num_vertices(). Normals use the cofactor of the blended matrix,
 // which is right under the shape's non-uniform scaling. Without normals
 // (silhouettes need none) normal_in_world is left as it was.
-void SkinMesh(const HandRig& rig, const PosedSkeleton& skeleton, std::vector<SkinnedVertex>* out,
-              bool with_normals = true);
+void SkinMesh(const HandRig& rig, const PosedSkeleton& skeleton,
+              std::vector<SkinnedVertex>* out, bool with_normals = true);
 
 }  // namespace sleight

@@ -18,11 +18,14 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (!samples || samples->empty()) return 0;
   const int width = (*samples)[0].grey.width, height = (*samples)[0].grey.height;
   for (const Sample& s : *samples) {
-    SLEIGHT_ASSERT(s.grey.width == width && s.mask.width == width && s.mask.height == height,
-                   "a chunk's images are all of one size");
-    for (double v : s.params.ToValues()) SLEIGHT_ASSERT(std::isfinite(v), "a sample's values are finite");
+    SLEIGHT_ASSERT(
+        s.grey.width == width && s.mask.width == width && s.mask.height == height,
+        "a chunk's images are all of one size");
+    for (double v : s.params.ToValues())
+      SLEIGHT_ASSERT(std::isfinite(v), "a sample's values are finite");
   }
-  const std::vector<Sample> back = DecodeChunk(EncodeChunk(*samples, width, height), "written");
+  const std::vector<Sample> back =
+      DecodeChunk(EncodeChunk(*samples, width, height), "written");
   SLEIGHT_ASSERT(back.size() == samples->size(), "a chunk reads back as written");
   return 0;
 }

@@ -46,7 +46,8 @@ TEST(Database, ChunkRoundTripIsExact) {
     EXPECT_EQ(back[i].grey.pixels, samples[i].grey.pixels);
     EXPECT_EQ(back[i].mask.pixels, samples[i].mask.pixels);
   }
-  const std::vector<Sample> params_only = DecodeChunk(EncodeChunk(samples, 24, 24), "chunk", false);
+  const std::vector<Sample> params_only =
+      DecodeChunk(EncodeChunk(samples, 24, 24), "chunk", false);
   EXPECT_TRUE(params_only[0].grey.empty());
   EXPECT_EQ(params_only[3].params.ToValues(), samples[3].params.ToValues());
 }
@@ -64,8 +65,10 @@ TEST(Database, CorruptAndTruncatedChunksAreDetected) {
   std::string flipped = bytes;
   flipped[bytes.size() / 2] ^= 0x40;
   EXPECT_NE(error_of(flipped).find("chunk-000001.bin: corrupt"), std::string::npos);
-  EXPECT_NE(error_of(bytes.substr(0, bytes.size() - 100)).find("chunk-000001.bin"), std::string::npos);
-  EXPECT_NE(error_of(bytes.substr(0, 10)).find("not a Sleight database chunk"), std::string::npos);
+  EXPECT_NE(error_of(bytes.substr(0, bytes.size() - 100)).find("chunk-000001.bin"),
+            std::string::npos);
+  EXPECT_NE(error_of(bytes.substr(0, 10)).find("not a Sleight database chunk"),
+            std::string::npos);
   EXPECT_NE(error_of("").find("not a Sleight"), std::string::npos);
 }
 
@@ -74,8 +77,9 @@ TEST(Database, CorruptAndTruncatedChunksAreDetected) {
 TEST(Database, ChunkOfAnotherImageSizeIsRefusedBeforeDecoding) {
   const std::string bytes = EncodeChunk(SomeSamples(2, 16), 16, 16);
   EXPECT_EQ(DecodeChunk(bytes, "c.bin", true, {16, 16}).size(), 2u);
-  EXPECT_NE(testing::ErrorOf([&] { DecodeChunk(bytes, "c.bin", true, {64, 64}); })
-                .find("c.bin: corrupt chunk (16x16 images in a 64x64 database)"),
+  EXPECT_NE(testing::ErrorOf([&] {
+              DecodeChunk(bytes, "c.bin", true, {64, 64});
+            }).find("c.bin: corrupt chunk (16x16 images in a 64x64 database)"),
             std::string::npos);
 }
 
@@ -88,7 +92,8 @@ TEST(Database, ManifestJsonRoundTripAndChecks) {
   m.generator = Json{{"seed", 3}};
   m.chunks = {{"chunk-000000.bin", 8, 123, 456}, {"chunk-000001.bin", 2, 789, 10}};
   const Json json = m.ToJson();
-  const DatabaseManifest back = DatabaseManifest::FromJson(JsonView(json, "manifest.json"));
+  const DatabaseManifest back =
+      DatabaseManifest::FromJson(JsonView(json, "manifest.json"));
   EXPECT_EQ(back.ToJson(), json);
   Json bad = json;
   bad["samples"] = 11;
@@ -99,8 +104,9 @@ TEST(Database, ManifestJsonRoundTripAndChecks) {
   // Found by synth/manifest_fuzz: these escaped as nlohmann's type_error.
   bad = json;
   bad["chunks"][1]["bytes"] = false;
-  EXPECT_NE(testing::ErrorOf([&] { DatabaseManifest::FromJson(JsonView(bad, "manifest.json")); })
-                .find("manifest.json: key 'chunks[1].bytes': expected an integer"),
+  EXPECT_NE(testing::ErrorOf([&] {
+              DatabaseManifest::FromJson(JsonView(bad, "manifest.json"));
+            }).find("manifest.json: key 'chunks[1].bytes': expected an integer"),
             std::string::npos);
   bad = json;
   bad["chunks"][0]["crc32"] = 1LL << 32;
@@ -108,32 +114,44 @@ TEST(Database, ManifestJsonRoundTripAndChecks) {
   // Found by review: one chunk listed twice.
   bad = json;
   bad["chunks"][1]["file"] = "chunk-000000.bin";
-  EXPECT_NE(testing::ErrorOf([&] { DatabaseManifest::FromJson(JsonView(bad, "manifest.json")); })
-                .find("key 'chunks[1].file': names a chunk listed before"),
+  EXPECT_NE(testing::ErrorOf([&] {
+              DatabaseManifest::FromJson(JsonView(bad, "manifest.json"));
+            }).find("key 'chunks[1].file': names a chunk listed before"),
             std::string::npos);
   // From the hostile run (#18 item 8): an unknown key, a label twice, a
   // label the generator never rendered, fewer views than it made.
   const auto error = [](const Json& j) {
-    return testing::ErrorOf([&] { DatabaseManifest::FromJson(JsonView(j, "manifest.json")); });
+    return testing::ErrorOf(
+        [&] { DatabaseManifest::FromJson(JsonView(j, "manifest.json")); });
   };
   bad = json;
   bad["colour"] = "red";
-  EXPECT_NE(error(bad).find("key 'colour': unknown key"), std::string::npos) << error(bad);
+  EXPECT_NE(error(bad).find("key 'colour': unknown key"), std::string::npos)
+      << error(bad);
   bad = json;
   bad["labels"] = {"a", "a"};
-  EXPECT_NE(error(bad).find("key 'labels[1]': the label 'a' is listed twice"), std::string::npos) << error(bad);
+  EXPECT_NE(error(bad).find("key 'labels[1]': the label 'a' is listed twice"),
+            std::string::npos)
+      << error(bad);
   Json made = json;
-  made["generator"] = {{"letters", {"a", "b~spread"}}, {"views", 2}, {"pitches_deg", {0}}};
-  EXPECT_NO_THROW(DatabaseManifest::FromJson(JsonView(made, "manifest.json")));  // b~spread is labelled b
+  made["generator"] = {
+      {"letters", {"a", "b~spread"}}, {"views", 2}, {"pitches_deg", {0}}};
+  EXPECT_NO_THROW(DatabaseManifest::FromJson(
+      JsonView(made, "manifest.json")));  // b~spread is labelled b
   bad = made;
   bad["labels"] = {"a", "zz"};
-  EXPECT_NE(error(bad).find("key 'labels': [a, zz] differ from the labels of the generator's letters [a, b]"),
-            std::string::npos) << error(bad);
+  EXPECT_NE(error(bad).find("key 'labels': [a, zz] differ from the labels of the "
+                            "generator's letters [a, b]"),
+            std::string::npos)
+      << error(bad);
   bad = made;
   bad["views"] = {{-40, 0}};
-  EXPECT_NE(error(bad).find("key 'views': 1 views; the generator made 2"), std::string::npos) << error(bad);
+  EXPECT_NE(error(bad).find("key 'views': 1 views; the generator made 2"),
+            std::string::npos)
+      << error(bad);
   EXPECT_THROW(DatabaseReader("/nonexistent-db"), FileError);
-  EXPECT_THROW(DatabaseReader(testing::TempDir("db")), FileError);  // no manifest: unfinished
+  EXPECT_THROW(DatabaseReader(testing::TempDir("db")),
+               FileError);  // no manifest: unfinished
 }
 
 // The manifest names each sample's values (#15 item 4), so that another
@@ -166,8 +184,9 @@ TEST(Database, ManifestNamesEachSamplesValues) {
   EXPECT_NO_THROW(DatabaseManifest::FromJson(JsonView(old, "manifest.json")));
   Json other = json;
   other["values"][3] = "palm";
-  EXPECT_NE(testing::ErrorOf([&] { DatabaseManifest::FromJson(JsonView(other, "manifest.json")); })
-                .find("key 'values': are not this build's 52 per-sample values"),
+  EXPECT_NE(testing::ErrorOf([&] {
+              DatabaseManifest::FromJson(JsonView(other, "manifest.json"));
+            }).find("key 'values': are not this build's 52 per-sample values"),
             std::string::npos);
 }
 

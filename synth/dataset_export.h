@@ -43,8 +43,8 @@ struct DatasetExportOptions {
   // kDepthUnitM a unit, 0 off the hand) and part labels (models/joints.h,
   // 0 off the hand). The grey image and the mask are the database's own.
   bool rgb = false, depth = false, labels = false;
-  int threads = 0;    // render threads, 0: one per core
-  int batch = 256;    // samples rendered and held in memory at a time
+  int threads = 0;     // render threads, 0: one per core
+  int batch = 256;     // samples rendered and held in memory at a time
   void Check() const;  // OptionError naming the option
 };
 
@@ -61,7 +61,8 @@ constexpr double kShallowKeypointM = 0.016;  // the rest
 
 // Each keypoint's COCO flag from a depth render of the same view: 2 in the
 // frame and not hidden by the hand, 1 hidden, 0 out of the frame.
-std::array<int, kNumLandmarks> KeypointVisibility(const HandLandmarks& landmarks, const ImageF& depth,
+std::array<int, kNumLandmarks> KeypointVisibility(const HandLandmarks& landmarks,
+                                                  const ImageF& depth,
                                                   const HandShape& shape);
 
 struct DatasetExportSummary {
@@ -83,8 +84,10 @@ using DatasetProgress = std::function<void(long done, long total)>;
 // the one the database was rendered with; `rig` must be of the database's
 // hand. Bad options, a missing texture or an existing out_dir fail before
 // any sample is read.
-DatasetExportSummary ExportDataset(const HandRig& rig, const std::string& db_dir, const Image8* texture,
-                                   const DatasetExportOptions& options, const std::string& out_dir,
+DatasetExportSummary ExportDataset(const HandRig& rig, const std::string& db_dir,
+                                   const Image8* texture,
+                                   const DatasetExportOptions& options,
+                                   const std::string& out_dir,
                                    const DatasetProgress& progress = nullptr);
 
 // The hand (generator.profile.hand, HandOfGenerator) a database was

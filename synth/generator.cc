@@ -37,7 +37,10 @@ std::vector<std::pair<double, double>> Views(const SynthOptions& o) {
   std::vector<std::pair<double, double>> views;
   for (double pitch : o.pitches_deg)
     for (int k = 0; k < o.views; ++k)
-      views.push_back({o.views == 1 ? 0.0 : -o.yaw_range_deg + 2 * o.yaw_range_deg * k / (o.views - 1), pitch});
+      views.push_back({o.views == 1
+                           ? 0.0
+                           : -o.yaw_range_deg + 2 * o.yaw_range_deg * k / (o.views - 1),
+                       pitch});
   if (o.back_views) {
     // The same views from behind: yaw + 180 degrees, wrapped to (-180, 180].
     const size_t front = views.size();
@@ -54,28 +57,39 @@ Json GeneratorJson(const SynthOptions& o, const std::vector<std::string>& letter
                    const UserProfile& profile) {
   const PerturbationOptions& p = o.perturbation;
   Json j{{"seed", o.seed},
-              {"per_view", o.per_view},
-              {"views", o.views},
-              {"yaw_range_deg", o.yaw_range_deg},
-              {"pitches_deg", o.pitches_deg},
-              {"size", o.size},
-              {"chunk_size", o.chunk_size},
-              {"letters", letters},
-              {"perturbation",
-               {{"group_sigma_deg", p.group_sigma_deg}, {"joint_sigma_deg", p.joint_sigma_deg},
-                {"spread_sigma_deg", p.spread_sigma_deg}, {"thumb_sigma_deg", p.thumb_sigma_deg},
-                {"shape_sigma", p.shape_sigma}, {"light_angle_deg", p.light_angle_deg},
-                {"intensity_jitter", p.intensity_jitter}, {"ambient_jitter", p.ambient_jitter},
-                {"skin_jitter", p.skin_jitter}, {"background_jitter", p.background_jitter},
-                {"noise_sigma_max", p.noise_sigma_max}, {"defocus_sigma_max", p.defocus_sigma_max},
-                {"motion_blur_max_px", p.motion_blur_max_px}, {"roll_deg", p.roll_deg},
-                {"scale_jitter", p.scale_jitter}, {"max_attempts", p.max_attempts}}},
-              {"profile",
-               {{"hand", SideName(profile.hand)}, {"shape", ShapeToJson(profile.shape)},
-                {"texture_crc32", Crc32(std::string(profile.texture.pixels.begin(), profile.texture.pixels.end()))}}}};
+         {"per_view", o.per_view},
+         {"views", o.views},
+         {"yaw_range_deg", o.yaw_range_deg},
+         {"pitches_deg", o.pitches_deg},
+         {"size", o.size},
+         {"chunk_size", o.chunk_size},
+         {"letters", letters},
+         {"perturbation",
+          {{"group_sigma_deg", p.group_sigma_deg},
+           {"joint_sigma_deg", p.joint_sigma_deg},
+           {"spread_sigma_deg", p.spread_sigma_deg},
+           {"thumb_sigma_deg", p.thumb_sigma_deg},
+           {"shape_sigma", p.shape_sigma},
+           {"light_angle_deg", p.light_angle_deg},
+           {"intensity_jitter", p.intensity_jitter},
+           {"ambient_jitter", p.ambient_jitter},
+           {"skin_jitter", p.skin_jitter},
+           {"background_jitter", p.background_jitter},
+           {"noise_sigma_max", p.noise_sigma_max},
+           {"defocus_sigma_max", p.defocus_sigma_max},
+           {"motion_blur_max_px", p.motion_blur_max_px},
+           {"roll_deg", p.roll_deg},
+           {"scale_jitter", p.scale_jitter},
+           {"max_attempts", p.max_attempts}}},
+         {"profile",
+          {{"hand", SideName(profile.hand)},
+           {"shape", ShapeToJson(profile.shape)},
+           {"texture_crc32", Crc32(std::string(profile.texture.pixels.begin(),
+                                               profile.texture.pixels.end()))}}}};
   // Only when on, so that databases made before the option resume as they were.
   if (o.segment) j["segment"] = {{"skin", SkinModelToJson(profile.skin)}};
-  if (o.back_views) j["back_views"] = true;  // only when on: older databases keep their identity
+  if (o.back_views)
+    j["back_views"] = true;  // only when on: older databases keep their identity
   return j;
 }
 
@@ -89,7 +103,8 @@ void DegradeSample(const SampleParams& s, Image8* image_in_out) {
     const int n = int(std::ceil(s.motion_length)) | 1;
     cv::Mat kernel = cv::Mat::zeros(n, n, CV_32F);
     const double a = s.motion_angle_deg * M_PI / 180;
-    const cv::Point2d c((n - 1) / 2.0, (n - 1) / 2.0), d(std::cos(a) * s.motion_length / 2, std::sin(a) * s.motion_length / 2);
+    const cv::Point2d c((n - 1) / 2.0, (n - 1) / 2.0),
+        d(std::cos(a) * s.motion_length / 2, std::sin(a) * s.motion_length / 2);
     cv::line(kernel, c - d, c + d, cv::Scalar(1.0), 1, cv::LINE_AA);
     kernel /= cv::sum(kernel)[0];
     cv::filter2D(image, image, -1, kernel);
@@ -157,7 +172,8 @@ bool ChunkIsComplete(const std::string& path, long expected) {
   std::error_code ec;
   if (!fs::exists(path, ec)) return false;
   try {
-    return long(DecodeChunk(ReadFileBytes(path), path, /*with_images=*/false).size()) == expected;
+    return long(DecodeChunk(ReadFileBytes(path), path, /*with_images=*/false).size()) ==
+           expected;
   } catch (const FileError&) {
     return false;  // a damaged chunk is made again
   }
@@ -167,15 +183,19 @@ bool ChunkIsComplete(const std::string& path, long expected) {
 
 void SynthOptions::Check() const {
   if (views < 1 || views > 1000) throw OptionError("views", "must be 1..1000");
-  if (!(yaw_range_deg >= 0 && yaw_range_deg <= 180)) throw OptionError("yaw_range_deg", "must be 0..180");
-  if (pitches_deg.empty() || pitches_deg.size() > 100) throw OptionError("pitches_deg", "give 1..100 angles");
+  if (!(yaw_range_deg >= 0 && yaw_range_deg <= 180))
+    throw OptionError("yaw_range_deg", "must be 0..180");
+  if (pitches_deg.empty() || pitches_deg.size() > 100)
+    throw OptionError("pitches_deg", "give 1..100 angles");
   for (double p : pitches_deg)
     if (!(std::abs(p) <= 80)) throw OptionError("pitches_deg", "angles within [-80, 80]");
-  if (per_view < 1) throw OptionError("per_view", "must be at least 1 (zero samples asked for)");
+  if (per_view < 1)
+    throw OptionError("per_view", "must be at least 1 (zero samples asked for)");
   if (per_view > 1000000) throw OptionError("per_view", "at most 1000000");
   if (size < 16 || size > 1024) throw OptionError("size", "must be 16..1024");
   if (threads < 0 || threads > 256) throw OptionError("threads", "must be 0..256");
-  if (chunk_size < 1 || chunk_size > 65536) throw OptionError("chunk size must be 1..65536");
+  if (chunk_size < 1 || chunk_size > 65536)
+    throw OptionError("chunk size must be 1..65536");
   if (shard_count < 1 || shard_index < 0 || shard_index >= shard_count)
     throw OptionError("shard_index", "expected i/N with 0 <= i < N");
   perturbation.Check();
@@ -183,7 +203,8 @@ void SynthOptions::Check() const {
 
 long SynthOptions::total_samples() const {
   const size_t letter_count = letters.empty() ? StaticLetters().size() : letters.size();
-  return long(letter_count) * views * long(pitches_deg.size()) * (back_views ? 2 : 1) * per_view;
+  return long(letter_count) * views * long(pitches_deg.size()) * (back_views ? 2 : 1) *
+         per_view;
 }
 
 glm::dvec3 SegmentedBackground(const SampleParams& params, const SkinColorModel& skin) {
@@ -192,15 +213,18 @@ glm::dvec3 SegmentedBackground(const SampleParams& params, const SkinColorModel&
   // rest anywhere; each channel 0..1.
   if (Uniform(rng, 0, 1) < 0.1) {
     glm::dvec3 c;
-    for (int k = 0; k < 3; ++k) c[k] = std::clamp(skin.mean_rgb[k] / 255.0 * Uniform(rng, 0.6, 1.25), 0.0, 1.0);
+    for (int k = 0; k < 3; ++k)
+      c[k] = std::clamp(skin.mean_rgb[k] / 255.0 * Uniform(rng, 0.6, 1.25), 0.0, 1.0);
     return c;
   }
   return {Uniform(rng, 0, 1), Uniform(rng, 0, 1), Uniform(rng, 0, 1)};
 }
 
 Sample RenderSample(Renderer& renderer, const SampleParams& params,
-                    const std::shared_ptr<const Image8>& texture, int size, const SkinColorModel* segment_with) {
-  RenderResult result = renderer.Render(SampleRequest(renderer.rig(), params, texture, size, segment_with));
+                    const std::shared_ptr<const Image8>& texture, int size,
+                    const SkinColorModel* segment_with) {
+  RenderResult result =
+      renderer.Render(SampleRequest(renderer.rig(), params, texture, size, segment_with));
   if (segment_with) SegmentInTheLoop(*segment_with, &result);
   Sample sample{params, std::move(result.grey), std::move(result.mask)};
   DegradeSample(params, &sample.grey);
@@ -212,13 +236,15 @@ SynthReport GenerateDatabase(const HandRig& rig, const UserProfile& profile,
                              const std::string& out_dir, const SynthProgress& progress) {
   options.Check();
   const auto start = std::chrono::steady_clock::now();
-  const std::vector<std::string> letters = options.letters.empty() ? StaticLetters() : options.letters;
+  const std::vector<std::string> letters =
+      options.letters.empty() ? StaticLetters() : options.letters;
   std::vector<HandPose> letter_poses;
   // Alternates (LETTER~FORM) share their letter's label.
   std::vector<std::string> labels;
   std::vector<int> label_of_entry;
   for (const std::string& name : letters) {
-    if (!library.Has(name)) throw OptionError("letters", "the pose library has no entry '" + name + "'");
+    if (!library.Has(name))
+      throw OptionError("letters", "the pose library has no entry '" + name + "'");
     letter_poses.push_back(library.Get(name).pose);
     const std::string label = LabelOfEntry(name);
     const auto it = std::find(labels.begin(), labels.end(), label);
@@ -234,19 +260,24 @@ SynthReport GenerateDatabase(const HandRig& rig, const UserProfile& profile,
   if (ec) throw FileError(out_dir, "cannot create the database folder: " + ec.message());
   // One run per folder (per shard) at a time: a second would do the whole
   // job again beside the first.
-  const FolderLock lock(out_dir, options.shard_count > 1 ? ".synth-lock-" + std::to_string(options.shard_index) + "-of-" +
-                                                               std::to_string(options.shard_count)
-                                                         : ".synth-lock");
+  const FolderLock lock(out_dir, options.shard_count > 1
+                                     ? ".synth-lock-" +
+                                           std::to_string(options.shard_index) + "-of-" +
+                                           std::to_string(options.shard_count)
+                                     : ".synth-lock");
   // The options this folder's chunks were made with: a resumed run must match.
   const Json generator = GeneratorJson(options, letters, profile);
   const std::string state_path = (fs::path(out_dir) / ".synth-state.json").string();
   if (fs::exists(state_path, ec)) {
     const Json state = ReadJsonFile(state_path);
     if (!state.contains("generator") || state["generator"] != generator)
-      throw FileError(out_dir, "holds a generation with other options or another profile; use a new folder");
+      throw FileError(
+          out_dir,
+          "holds a generation with other options or another profile; use a new folder");
     RemoveStaleTemporaries(out_dir);  // the chunk a killed run was writing
   } else {
-    WriteJsonFile(state_path, Json{{"format", "sleight-synth-state"}, {"version", kStateVersion},
+    WriteJsonFile(state_path, Json{{"format", "sleight-synth-state"},
+                                   {"version", kStateVersion},
                                    {"generator", generator}});
   }
 
@@ -282,12 +313,13 @@ SynthReport GenerateDatabase(const HandRig& rig, const UserProfile& profile,
             const long index = first + long(k);
             const int label = int(index / per_label);
             const int view = int((index / options.per_view) % long(views.size()));
-            params[k] = DrawSample(SplitMix64(options.seed * 0x100000001b3ULL + uint64_t(index)),
-                                   label, view, views[view].first, views[view].second,
-                                   letter_poses, profile.shape, distance, checker,
-                                   options.perturbation);
+            params[k] = DrawSample(
+                SplitMix64(options.seed * 0x100000001b3ULL + uint64_t(index)), label,
+                view, views[view].first, views[view].second, letter_poses, profile.shape,
+                distance, checker, options.perturbation);
             params[k].label = label_of_entry[size_t(label)];
-            return SampleRequest(rig, params[k], texture, options.size, options.segment ? &profile.skin : nullptr);
+            return SampleRequest(rig, params[k], texture, options.size,
+                                 options.segment ? &profile.skin : nullptr);
           },
           [&](size_t k, RenderResult& r) {
             if (options.segment) SegmentInTheLoop(profile.skin, &r);
@@ -330,13 +362,20 @@ SynthReport GenerateDatabase(const HandRig& rig, const UserProfile& profile,
     Json mine_list = Json::array();
     for (size_t c = 0; c < chunks; ++c)
       if (int(c % options.shard_count) == options.shard_index)
-        mine_list.push_back({{"index", c}, {"file", infos[c].file}, {"count", infos[c].count},
-                             {"crc32", infos[c].crc32}, {"bytes", infos[c].bytes}});
+        mine_list.push_back({{"index", c},
+                             {"file", infos[c].file},
+                             {"count", infos[c].count},
+                             {"crc32", infos[c].crc32},
+                             {"bytes", infos[c].bytes}});
     shard["chunks"] = mine_list;
     shard["total_chunks"] = chunks;
-    WriteJsonFile((fs::path(out_dir) / ShardManifestName(options.shard_index, options.shard_count)).string(), shard);
+    WriteJsonFile(
+        (fs::path(out_dir) / ShardManifestName(options.shard_index, options.shard_count))
+            .string(),
+        shard);
   }
-  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  report.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   report.samples_per_s = report.seconds > 0 ? report.rendered / report.seconds : 0;
   return report;
 }
@@ -345,7 +384,8 @@ Image8 DatabaseSheet(const DatabaseReader& reader, int per_letter, uint64_t seed
                      const std::string& title) {
   if (per_letter < 1 || per_letter > 64) throw OptionError("per_letter", "must be 1..64");
   const DatabaseManifest& m = reader.manifest();
-  CheckSheetMemory(long(m.labels.size()) * per_letter, m.width, m.height, "per_letter", {"per_letter"});
+  CheckSheetMemory(long(m.labels.size()) * per_letter, m.width, m.height, "per_letter",
+                   {"per_letter"});
   // Reservoir sampling per label.
   std::mt19937_64 rng(seed);
   std::vector<std::vector<Sample>> picked(m.labels.size());
@@ -365,7 +405,8 @@ Image8 DatabaseSheet(const DatabaseReader& reader, int per_letter, uint64_t seed
   for (size_t l = 0; l < picked.size(); ++l)
     for (const Sample& s : picked[l]) {
       char caption[64];
-      std::snprintf(caption, sizeof caption, "%s %+.0f", m.labels[l].c_str(), s.params.view_yaw_deg);
+      std::snprintf(caption, sizeof caption, "%s %+.0f", m.labels[l].c_str(),
+                    s.params.view_yaw_deg);
       tiles.push_back({s.grey, caption});
     }
   if (tiles.empty()) throw FileError(title, "the database has no samples");
@@ -383,7 +424,9 @@ ShardManifest ShardManifestFromJson(const JsonView& view) {
     ChunkInfo info = ChunkInfoFromJson(c);
     // Merge copies each chunk under its name: a name that is not its index's
     // could overwrite another chunk, or the manifest.
-    if (info.file != ChunkName(index)) c.At("file").Fail("expected " + ChunkName(index) + " for index " + std::to_string(index));
+    if (info.file != ChunkName(index))
+      c.At("file").Fail("expected " + ChunkName(index) + " for index " +
+                        std::to_string(index));
     shard.chunks.push_back({index, std::move(info)});
   }
   return shard;
@@ -403,9 +446,11 @@ void MergeShards(const std::vector<std::string>& shard_dirs, const std::string& 
     if (!fs::is_directory(dir, ec)) throw FileError(dir, "no such shard folder");
     for (const auto& entry : fs::directory_iterator(dir)) {
       const std::string name = entry.path().filename().string();
-      if (name.rfind("shard-", 0) == 0 && entry.path().extension() == ".json") manifests.push_back(entry.path().string());
+      if (name.rfind("shard-", 0) == 0 && entry.path().extension() == ".json")
+        manifests.push_back(entry.path().string());
     }
-    if (manifests.empty()) throw FileError(dir, "no shard manifest (shard-I-of-N.json): unfinished shard?");
+    if (manifests.empty())
+      throw FileError(dir, "no shard manifest (shard-I-of-N.json): unfinished shard?");
     for (const std::string& path : manifests) {
       const Json json = ReadJsonFile(path);
       const ShardManifest shard = ShardManifestFromJson(JsonView(json, path));
@@ -413,7 +458,8 @@ void MergeShards(const std::vector<std::string>& shard_dirs, const std::string& 
         first = shard.json;
         first_source = path;
         total_chunks = shard.total_chunks;
-      } else if (shard.generator != first["generator"] || shard.total_chunks != total_chunks) {
+      } else if (shard.generator != first["generator"] ||
+                 shard.total_chunks != total_chunks) {
         throw FileError(path, "made with other options than " + first_source);
       }
       for (const auto& [index, info] : shard.chunks)
@@ -422,31 +468,40 @@ void MergeShards(const std::vector<std::string>& shard_dirs, const std::string& 
     }
   }
   for (size_t c = 0; c < total_chunks; ++c)
-    if (!chunks.count(c)) throw FileError(shard_dirs.front(), "chunk " + std::to_string(c) + " is in none of the shards: a shard is missing");
+    if (!chunks.count(c))
+      throw FileError(
+          shard_dirs.front(),
+          "chunk " + std::to_string(c) + " is in none of the shards: a shard is missing");
   // Everything that can fail on the inputs before anything is written: the
   // joined manifest, and every chunk against its shard's size and CRC.
-  DatabaseManifest manifest = DatabaseManifest::FromJson(JsonView([&] {
-    Json m = first;
-    m["format"] = "sleight-db";
-    m.erase("shard");
-    m.erase("total_chunks");
-    m["chunks"] = Json::array();
-    long total = 0;
-    for (const auto& [index, chunk] : chunks) {
-      const ChunkInfo& c = chunk.first;
-      m["chunks"].push_back({{"file", c.file}, {"count", c.count}, {"crc32", c.crc32}, {"bytes", c.bytes}});
-      total += c.count;
-    }
-    m["samples"] = total;
-    return m;
-  }(), first_source));
+  DatabaseManifest manifest = DatabaseManifest::FromJson(JsonView(
+      [&] {
+        Json m = first;
+        m["format"] = "sleight-db";
+        m.erase("shard");
+        m.erase("total_chunks");
+        m["chunks"] = Json::array();
+        long total = 0;
+        for (const auto& [index, chunk] : chunks) {
+          const ChunkInfo& c = chunk.first;
+          m["chunks"].push_back({{"file", c.file},
+                                 {"count", c.count},
+                                 {"crc32", c.crc32},
+                                 {"bytes", c.bytes}});
+          total += c.count;
+        }
+        m["samples"] = total;
+        return m;
+      }(),
+      first_source));
   const auto verified_bytes = [](const ChunkInfo& info, const std::string& from) {
     std::string bytes = ReadFileBytes(from);
     if (long(bytes.size()) != info.bytes || Crc32(bytes) != info.crc32)
       throw FileError(from, "corrupt or truncated (differs from its shard manifest)");
     return bytes;
   };
-  for (const auto& [index, chunk] : chunks) verified_bytes(chunk.first, (fs::path(chunk.second) / chunk.first.file).string());
+  for (const auto& [index, chunk] : chunks)
+    verified_bytes(chunk.first, (fs::path(chunk.second) / chunk.first.file).string());
 
   // Then the copies; a failure (a full disk) takes back what this merge wrote.
   std::error_code ec;

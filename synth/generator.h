@@ -21,14 +21,14 @@ namespace sleight {
 
 struct SynthOptions {
   std::vector<std::string> letters;  // empty: the 24 static letters
-  int views = 15;                    // yaw angles evenly over +- yaw_range_deg (section 2.2)
+  int views = 15;  // yaw angles evenly over +- yaw_range_deg (section 2.2)
   double yaw_range_deg = 40;
   std::vector<double> pitches_deg{0};  // several for a grid of yaw and pitch
-  int per_view = 10;                 // perturbations per letter and view
-  int size = 128;                    // image width and height
+  int per_view = 10;                   // perturbations per letter and view
+  int size = 128;                      // image width and height
   uint64_t seed = 1;
-  int threads = 0;                   // 0: one per core
-  int chunk_size = 2048;             // samples per chunk file
+  int threads = 0;        // 0: one per core
+  int chunk_size = 2048;  // samples per chunk file
   int shard_index = 0, shard_count = 1;
   PerturbationOptions perturbation;
   // Segmentation in the loop (the issue on rendered databases): each sample
@@ -40,20 +40,21 @@ struct SynthOptions {
   // Every view also from behind (yaw + 180): the back of the hand, for
   // footage where the hand turns (the issue on real video).
   bool back_views = false;
-  void Check() const;                // OptionError naming the field
+  void Check() const;  // OptionError naming the field
   long total_samples() const;
 };
 
 struct SynthReport {
-  long samples = 0;          // in the whole database
-  long rendered = 0;         // by this run
+  long samples = 0;   // in the whole database
+  long rendered = 0;  // by this run
   int chunks_written = 0;
-  int chunks_kept = 0;       // complete chunks found from an earlier, interrupted run
+  int chunks_kept = 0;  // complete chunks found from an earlier, interrupted run
   double seconds = 0;
   double samples_per_s = 0;
 };
 
-// Called after each chunk with the samples done so far (kept included) of this run's part.
+// Called after each chunk with the samples done so far (kept included) of this run's
+// part.
 using SynthProgress = std::function<void(long done, long total)>;
 
 // Writes out_dir/chunk-*.bin and, for a single run, manifest.json; for a
@@ -61,13 +62,14 @@ using SynthProgress = std::function<void(long done, long total)>;
 // letter, FileError if out_dir holds a generation with other options.
 SynthReport GenerateDatabase(const HandRig& rig, const UserProfile& profile,
                              const PoseLibrary& library, const SynthOptions& options,
-                             const std::string& out_dir, const SynthProgress& progress = nullptr);
+                             const std::string& out_dir,
+                             const SynthProgress& progress = nullptr);
 
 // shard-I-of-N.json: a manifest.json of format "sleight-db-shard" whose
 // chunks carry their "index" in the whole database, plus "total_chunks".
 struct ShardManifest {
-  Json json;                 // the file (its labels and views become the merged manifest's)
-  Json generator;            // the options it was made with: the same in every shard
+  Json json;       // the file (its labels and views become the merged manifest's)
+  Json generator;  // the options it was made with: the same in every shard
   size_t total_chunks = 0;
   std::vector<std::pair<size_t, ChunkInfo>> chunks;  // (index in the database, chunk)
 };

@@ -18,7 +18,8 @@ namespace fs = std::filesystem;
 
 class GeneratorTest : public ::testing::Test {
  protected:
-  GeneratorTest() : rig_(LoadDefaultRig(Side::kRight)), profile_(SyntheticProfile(Side::kRight, 3)) {
+  GeneratorTest()
+      : rig_(LoadDefaultRig(Side::kRight)), profile_(SyntheticProfile(Side::kRight, 3)) {
     options_.letters = {"a", "t", "v"};
     options_.views = 3;
     options_.per_view = 2;
@@ -34,7 +35,8 @@ class GeneratorTest : public ::testing::Test {
     std::map<std::string, std::string> files;
     for (const auto& e : fs::directory_iterator(dir)) {
       const std::string name = e.path().filename().string();
-      if (name == "manifest.json" || name.rfind("chunk-", 0) == 0) files[name] = ReadFileBytes(e.path().string());
+      if (name == "manifest.json" || name.rfind("chunk-", 0) == 0)
+        files[name] = ReadFileBytes(e.path().string());
     }
     return files;
   }
@@ -72,7 +74,8 @@ TEST_F(GeneratorTest, BackViewsAddEveryViewFromBehind) {
   const std::string dir = testing::TempDir("synth-back") + "/db";
   EXPECT_EQ(Generate(dir, options).samples, 36);
   const DatabaseReader reader(dir);
-  const std::vector<std::pair<double, double>> expected{{-40, 0}, {0, 0}, {40, 0}, {140, 0}, {180, 0}, {-140, 0}};
+  const std::vector<std::pair<double, double>> expected{{-40, 0}, {0, 0},   {40, 0},
+                                                        {140, 0}, {180, 0}, {-140, 0}};
   EXPECT_EQ(reader.manifest().views, expected);
   EXPECT_TRUE(reader.manifest().generator.contains("back_views"));
   // From behind, the same letter's silhouette is about its front one
@@ -86,9 +89,11 @@ TEST_F(GeneratorTest, BackViewsAddEveryViewFromBehind) {
   for (const auto& [label, mask] : front) {
     Image8 mirrored = back.at(label);
     for (int y = 0; y < mirrored.height; ++y)
-      for (int x = 0; x < mirrored.width; ++x) mirrored.at(x, y) = back.at(label).at(mirrored.width - 1 - x, y);
+      for (int x = 0; x < mirrored.width; ++x)
+        mirrored.at(x, y) = back.at(label).at(mirrored.width - 1 - x, y);
     EXPECT_GT(MaskIoU(mask, mirrored), 0.6) << options.letters[label];
-    EXPECT_LT(MaskIoU(mask, mirrored), 0.999) << "a perturbed sample, not the same render";
+    EXPECT_LT(MaskIoU(mask, mirrored), 0.999)
+        << "a perturbed sample, not the same render";
   }
   // Without back views the generator's record is what it was.
   const std::string plain = testing::TempDir("synth-front") + "/db";
@@ -114,12 +119,16 @@ TEST_F(GeneratorTest, AlternatesShareTheirLettersLabel) {
   EXPECT_EQ(reader.manifest().labels, (std::vector<std::string>{"a", "v"}));
   std::map<int, int> per_label;
   double index_spread_of_last = 0;
-  reader.ForEach([&](long index, const Sample& s) {
-    ++per_label[s.params.label];
-    if (index == 17) index_spread_of_last = s.params.pose.angles_deg[FingerDof(Finger::kIndex, 1)];
-  }, /*with_images=*/false);
+  reader.ForEach(
+      [&](long index, const Sample& s) {
+        ++per_label[s.params.label];
+        if (index == 17)
+          index_spread_of_last = s.params.pose.angles_deg[FingerDof(Finger::kIndex, 1)];
+      },
+      /*with_images=*/false);
   EXPECT_EQ(per_label, (std::map<int, int>{{0, 6}, {1, 12}}));
-  EXPECT_NEAR(index_spread_of_last, wide.pose.angles_deg[FingerDof(Finger::kIndex, 1)], 0.01);
+  EXPECT_NEAR(index_spread_of_last, wide.pose.angles_deg[FingerDof(Finger::kIndex, 1)],
+              0.01);
   EXPECT_EQ(LabelOfEntry("v~wide"), "v");
   EXPECT_EQ(LabelOfEntry("t-out"), "t-out");
   EXPECT_EQ(LabelOfEntry("~odd"), "~odd");
@@ -135,7 +144,8 @@ TEST_F(GeneratorTest, SameSeedSameBytesOtherSeedOtherBytes) {
   SynthOptions other = options_;
   other.seed = 8;
   Generate(root + "/three", other);
-  EXPECT_NE(Files(root + "/one")["chunk-000000.bin"], Files(root + "/three")["chunk-000000.bin"]);
+  EXPECT_NE(Files(root + "/one")["chunk-000000.bin"],
+            Files(root + "/three")["chunk-000000.bin"]);
 }
 
 TEST_F(GeneratorTest, AnInterruptedRunResumesToTheSameDatabase) {
@@ -177,28 +187,33 @@ TEST_F(GeneratorTest, MergedShardsEqualASingleRun) {
   }
   MergeShards({root + "/part0", root + "/part1", root + "/part2"}, root + "/merged");
   EXPECT_EQ(Files(root + "/merged"), Files(root + "/single"));
-  EXPECT_THROW(MergeShards({root + "/part0", root + "/part2"}, root + "/incomplete"), FileError);
+  EXPECT_THROW(MergeShards({root + "/part0", root + "/part2"}, root + "/incomplete"),
+               FileError);
   // A shard's chunk must be a file in its folder: merging reads and writes it there.
   Json shard = ReadJsonFile(root + "/part1/shard-1-of-3.json");
   shard["chunks"][0]["file"] = "../outside.bin";
   EXPECT_NE(testing::ErrorOf([&] { ShardManifestFromJson(JsonView(shard, "s.json")); })
-                .find("s.json: key 'chunks[0].file': must be a file name inside the database folder"),
+                .find("s.json: key 'chunks[0].file': must be a file name inside the "
+                      "database folder"),
             std::string::npos);
   // A chunk under another index's name would overwrite that chunk (or the
   // manifest) in the merged folder.
   shard = ReadJsonFile(root + "/part1/shard-1-of-3.json");
   shard["chunks"][0]["file"] = "manifest.json";
-  EXPECT_NE(testing::ErrorOf([&] { ShardManifestFromJson(JsonView(shard, "s.json")); })
-                .find("s.json: key 'chunks[0].file': expected chunk-000001.bin for index 1"),
-            std::string::npos);
+  EXPECT_NE(
+      testing::ErrorOf([&] {
+        ShardManifestFromJson(JsonView(shard, "s.json"));
+      }).find("s.json: key 'chunks[0].file': expected chunk-000001.bin for index 1"),
+      std::string::npos);
   // A shard that claims 2^30 chunks is answered from what it lists, not by
   // allocating for all of them.
   shard = ReadJsonFile(root + "/part1/shard-1-of-3.json");
   shard["total_chunks"] = 1 << 30;
   fs::create_directories(root + "/huge");
   WriteJsonFile(root + "/huge/shard-1-of-3.json", shard);
-  EXPECT_NE(testing::ErrorOf([&] { MergeShards({root + "/huge"}, root + "/merged-huge"); })
-                .find("chunk 0 is in none of the shards"),
+  EXPECT_NE(testing::ErrorOf([&] {
+              MergeShards({root + "/huge"}, root + "/merged-huge");
+            }).find("chunk 0 is in none of the shards"),
             std::string::npos);
 }
 
@@ -248,27 +263,31 @@ TEST_F(GeneratorTest, SegmentationInTheLoopGivesAFramesMaskNotTheExactOne) {
     const glm::dvec3 b = SegmentedBackground(s.params, profile_.skin);
     backgrounds.insert({b.x, b.y, b.z});
   });
-  EXPECT_GE(found, 15);            // of 18: a skin-coloured wall leaves no hand to see
+  EXPECT_GE(found, 15);  // of 18: a skin-coloured wall leaves no hand to see
   EXPECT_GT(iou_sum / found, 0.75);
-  EXPECT_GE(differ, 15);           // the frame's artefacts, not the render's edge
+  EXPECT_GE(differ, 15);  // the frame's artefacts, not the render's edge
   EXPECT_EQ(backgrounds.size(), 18u);
   // Another generation over the same folder without segmentation is refused.
-  EXPECT_THROW(GenerateDatabase(rig_, profile_, PoseLibrary::Builtin(), options_, dir), FileError);
+  EXPECT_THROW(GenerateDatabase(rig_, profile_, PoseLibrary::Builtin(), options_, dir),
+               FileError);
 }
 
 TEST_F(GeneratorTest, PerturbationsStayNearTheirOwnLetter) {
   const CollisionChecker checker(rig_);
   std::vector<HandPose> letters;
-  for (const std::string& l : StaticLetters()) letters.push_back(PoseLibrary::Builtin().Get(l).pose);
+  for (const std::string& l : StaticLetters())
+    letters.push_back(PoseLibrary::Builtin().Get(l).pose);
   int moved = 0;
   for (int i = 0; i < 24 * 5; ++i) {
     const int label = i % 24;
-    const SampleParams s = DrawSample(100 + i, label, 0, 0, 0, letters, {}, 0.55, checker, {});
+    const SampleParams s =
+        DrawSample(100 + i, label, 0, 0, 0, letters, {}, 0.55, checker, {});
     double own = ConfigurationDistance2(s.pose, letters[label]);
     moved += own > 1;
     for (int k = 0; k < 24; ++k) {
       if (k != label && ConfigurationDistance2(letters[k], letters[label]) > 1e-6) {
-        EXPECT_LT(own, ConfigurationDistance2(s.pose, letters[k])) << StaticLetters()[label];
+        EXPECT_LT(own, ConfigurationDistance2(s.pose, letters[k]))
+            << StaticLetters()[label];
       }
     }
   }

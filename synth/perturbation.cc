@@ -36,8 +36,8 @@ std::array<int, 4> FingerGroups(const HandPose& pose) {
 void PerturbationOptions::Check() const {
   auto in = [](double v, double lo, double hi, const char* name) {
     if (!(v >= lo && v <= hi))
-      throw OptionError(std::string("perturbation: ") + name + " must be in [" + std::to_string(lo) +
-                        ", " + std::to_string(hi) + "]");
+      throw OptionError(std::string("perturbation: ") + name + " must be in [" +
+                        std::to_string(lo) + ", " + std::to_string(hi) + "]");
   };
   in(group_sigma_deg, 0, 30, "group_sigma_deg");
   in(joint_sigma_deg, 0, 30, "joint_sigma_deg");
@@ -54,19 +54,21 @@ void PerturbationOptions::Check() const {
   in(motion_blur_max_px, 0, 40, "motion_blur_max_px");
   in(roll_deg, 0, 180, "roll_deg");
   in(scale_jitter, 0, 0.5, "scale_jitter");
-  if (max_attempts < 1 || max_attempts > 1000) throw OptionError("perturbation: max_attempts 1..1000");
+  if (max_attempts < 1 || max_attempts > 1000)
+    throw OptionError("perturbation: max_attempts 1..1000");
 }
 
 double ConfigurationDistance2(const HandPose& a, const HandPose& b) {
   double d = 0;
-  for (int k = 0; k < kNumFingerDofs; ++k) d += std::pow(a.angles_deg[k] - b.angles_deg[k], 2);
+  for (int k = 0; k < kNumFingerDofs; ++k)
+    d += std::pow(a.angles_deg[k] - b.angles_deg[k], 2);
   return d;
 }
 
 HandPose PerturbConfiguration(const HandPose& letter, int letter_index,
                               const std::vector<HandPose>& letters,
-                              const CollisionChecker& checker, const PerturbationOptions& options,
-                              std::mt19937_64& rng) {
+                              const CollisionChecker& checker,
+                              const PerturbationOptions& options, std::mt19937_64& rng) {
   const std::array<int, 4> groups = FingerGroups(letter);
   for (int attempt = 0; attempt < options.max_attempts; ++attempt) {
     HandPose pose = letter;
@@ -81,7 +83,8 @@ HandPose PerturbConfiguration(const HandPose& letter, int letter_index,
       pose.mcp_flex(finger) += shared + Gauss(rng, options.joint_sigma_deg);
       pose.pip_flex(finger) += 0.8 * shared + Gauss(rng, options.joint_sigma_deg);
       pose.dip_flex(finger) += 0.5 * shared + Gauss(rng, options.joint_sigma_deg);
-      pose.mcp_abd(finger) += (finger == Finger::kMiddle ? 0.0 : spread) + Gauss(rng, options.joint_sigma_deg);
+      pose.mcp_abd(finger) += (finger == Finger::kMiddle ? 0.0 : spread) +
+                              Gauss(rng, options.joint_sigma_deg);
     }
     for (int d = kThumbCmcFlex; d <= kThumbIpFlex; ++d)
       pose.angles_deg[d] += Gauss(rng, options.thumb_sigma_deg);
@@ -100,9 +103,10 @@ HandPose PerturbConfiguration(const HandPose& letter, int letter_index,
   return letter;
 }
 
-SampleParams DrawSample(uint64_t seed, int label, int view, double yaw_deg, double pitch_deg,
-                        const std::vector<HandPose>& letters, const HandShape& base_shape,
-                        double base_distance_m, const CollisionChecker& checker,
+SampleParams DrawSample(uint64_t seed, int label, int view, double yaw_deg,
+                        double pitch_deg, const std::vector<HandPose>& letters,
+                        const HandShape& base_shape, double base_distance_m,
+                        const CollisionChecker& checker,
                         const PerturbationOptions& options) {
   std::mt19937_64 rng(seed);
   SampleParams s;
@@ -113,7 +117,9 @@ SampleParams DrawSample(uint64_t seed, int label, int view, double yaw_deg, doub
   s.view_pitch_deg = pitch_deg;
   s.pose = PerturbConfiguration(letters[label], label, letters, checker, options, rng);
   s.shape = base_shape;
-  auto jitter = [&](double v) { return std::clamp(v * (1 + Gauss(rng, options.shape_sigma)), 0.5, 2.0); };
+  auto jitter = [&](double v) {
+    return std::clamp(v * (1 + Gauss(rng, options.shape_sigma)), 0.5, 2.0);
+  };
   s.shape.palm_width = jitter(s.shape.palm_width);
   s.shape.palm_length = jitter(s.shape.palm_length);
   s.shape.thickness = jitter(s.shape.thickness);
@@ -124,13 +130,18 @@ SampleParams DrawSample(uint64_t seed, int label, int view, double yaw_deg, doub
   const double around = Uniform(rng, 0, 2 * M_PI);
   const glm::dvec3 side = glm::normalize(glm::cross(base, glm::dvec3(0, 1, 0)));
   const glm::dvec3 up = glm::cross(side, base);
-  s.light_direction = std::cos(tilt) * base + std::sin(tilt) * (std::cos(around) * side + std::sin(around) * up);
+  s.light_direction = std::cos(tilt) * base +
+                      std::sin(tilt) * (std::cos(around) * side + std::sin(around) * up);
   s.ambient = 0.3 * (1 + Uniform(rng, -options.ambient_jitter, options.ambient_jitter));
-  s.intensity = 0.8 * (1 + Uniform(rng, -options.intensity_jitter, options.intensity_jitter));
-  for (int c = 0; c < 3; ++c) s.skin_gain[c] = 1 + Uniform(rng, -options.skin_jitter, options.skin_jitter);
-  s.background = 0.5 + Uniform(rng, -options.background_jitter, options.background_jitter);
+  s.intensity =
+      0.8 * (1 + Uniform(rng, -options.intensity_jitter, options.intensity_jitter));
+  for (int c = 0; c < 3; ++c)
+    s.skin_gain[c] = 1 + Uniform(rng, -options.skin_jitter, options.skin_jitter);
+  s.background =
+      0.5 + Uniform(rng, -options.background_jitter, options.background_jitter);
   s.camera_roll_deg = Uniform(rng, -options.roll_deg, options.roll_deg);
-  s.camera_distance_m = base_distance_m * (1 + Uniform(rng, -options.scale_jitter, options.scale_jitter));
+  s.camera_distance_m =
+      base_distance_m * (1 + Uniform(rng, -options.scale_jitter, options.scale_jitter));
   s.noise_sigma = Uniform(rng, 0, options.noise_sigma_max);
   s.defocus_sigma = Uniform(rng, 0, options.defocus_sigma_max);
   s.motion_length = Uniform(rng, 0, options.motion_blur_max_px);
@@ -168,15 +179,18 @@ const std::array<std::string, SampleParams::kNumValues>& SampleParams::ValueName
   static const std::array<std::string, kNumValues> names = [] {
     std::array<std::string, kNumValues> n;
     int i = 0;
-    for (const char* name : {"view_yaw_deg", "view_pitch_deg", "shape_scale", "shape_palm_width", "shape_palm_length",
-                             "shape_thickness"})
+    for (const char* name : {"view_yaw_deg", "view_pitch_deg", "shape_scale",
+                             "shape_palm_width", "shape_palm_length", "shape_thickness"})
       n[i++] = name;
-    for (int f = 0; f < kNumFingers; ++f) n[i++] = std::string("shape_finger_length_") + FingerName(Finger(f));
+    for (int f = 0; f < kNumFingers; ++f)
+      n[i++] = std::string("shape_finger_length_") + FingerName(Finger(f));
     for (const char* name : {"ambient", "intensity", "background"}) n[i++] = name;
-    for (int p = 0; p < HandPose::kNumParams; ++p) n[i++] = std::string("pose_") + HandPose::ParamName(p) + (p < 3 ? "_m" : "_deg");
-    for (const char* name : {"light_direction_x", "light_direction_y", "light_direction_z", "skin_gain_r", "skin_gain_g",
-                             "skin_gain_b", "camera_roll_deg", "camera_distance_m", "noise_sigma", "defocus_sigma_px",
-                             "motion_length_px", "motion_angle_deg"})
+    for (int p = 0; p < HandPose::kNumParams; ++p)
+      n[i++] = std::string("pose_") + HandPose::ParamName(p) + (p < 3 ? "_m" : "_deg");
+    for (const char* name :
+         {"light_direction_x", "light_direction_y", "light_direction_z", "skin_gain_r",
+          "skin_gain_g", "skin_gain_b", "camera_roll_deg", "camera_distance_m",
+          "noise_sigma", "defocus_sigma_px", "motion_length_px", "motion_angle_deg"})
       n[i++] = name;
     SLEIGHT_ASSERT(i == kNumValues, "SampleParams::ValueNames layout");
     return n;
@@ -184,8 +198,8 @@ const std::array<std::string, SampleParams::kNumValues>& SampleParams::ValueName
   return names;
 }
 
-SampleParams SampleParams::FromValues(const std::array<double, kNumValues>& v, uint64_t seed,
-                                      int label, int view) {
+SampleParams SampleParams::FromValues(const std::array<double, kNumValues>& v,
+                                      uint64_t seed, int label, int view) {
   SampleParams s;
   s.seed = seed;
   s.label = label;

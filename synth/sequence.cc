@@ -191,7 +191,8 @@ void AddNoise(double sigma, uint64_t seed, Image8* rgb) {
 void SequenceOptions::Check() const {
   auto in = [](double v, double lo, double hi, const char* name) {
     if (!(v >= lo && v <= hi))
-      throw OptionError(name, "must be in [" + FormatNumber(lo) + ", " + FormatNumber(hi) + "]");
+      throw OptionError(
+          name, "must be in [" + FormatNumber(lo) + ", " + FormatNumber(hi) + "]");
   };
   if (word.empty()) throw OptionError("word", "give at least one letter");
   if (word.size() > 1000) throw OptionError("word", "at most 1000 letters");
@@ -206,12 +207,14 @@ void SequenceOptions::Check() const {
     const std::string letter = word.substr(i, length);
     i += length - 1;
     if (c == 'j' || c == 'z')
-      throw OptionError("word", "'" + letter +
-                        "' is a moving letter; only the 24 static letters (a-y without "
-                        "j) can be signed");
+      throw OptionError(
+          "word", "'" + letter +
+                      "' is a moving letter; only the 24 static letters (a-y without "
+                      "j) can be signed");
     if (std::find(letters.begin(), letters.end(), letter) == letters.end())
-      throw OptionError("word", "'" + letter +
-          "' is not a letter of the pose library (lower-case a-y without j)");
+      throw OptionError(
+          "word", "'" + letter +
+                      "' is not a letter of the pose library (lower-case a-y without j)");
   }
   in(fps, 1, 240, "fps");
   in(hold_frames, 1, 10000, "hold_frames");
@@ -263,7 +266,8 @@ std::vector<SequenceFrame> PlanSequence(const PoseLibrary& library,
 }
 
 Camera SequenceCamera(const SequenceOptions& options) {
-  const Camera camera = VideoCamera(options.width, options.height, options.vertical_fov_deg);
+  const Camera camera =
+      VideoCamera(options.width, options.height, options.vertical_fov_deg);
   camera.Check();
   return camera;
 }
@@ -319,16 +323,17 @@ void WriteSequenceTruth(const std::string& path, const SequenceTruth& truth) {
   for (const SequenceFrame& f : truth.frames)
     frames.push_back(
         {{"index", f.index}, {"label", f.label}, {"pose", PoseToJson(f.pose)}});
-  WriteJsonFile(path, Json{{"format", "sleight-sequence"},
-                           {"version", kTruthVersion},
-                           {"word", truth.word},
-                           {"fps", truth.fps},
-                           {"width", truth.width},
-                           {"height", truth.height},
-                           {"hand", SideName(truth.hand)},
-                           {"shape", ShapeToJson(truth.shape)},
-                           {"camera", VideoCameraToJson(truth.camera, truth.vertical_fov_deg)},
-                           {"frames", frames}});
+  WriteJsonFile(path,
+                Json{{"format", "sleight-sequence"},
+                     {"version", kTruthVersion},
+                     {"word", truth.word},
+                     {"fps", truth.fps},
+                     {"width", truth.width},
+                     {"height", truth.height},
+                     {"hand", SideName(truth.hand)},
+                     {"shape", ShapeToJson(truth.shape)},
+                     {"camera", VideoCameraToJson(truth.camera, truth.vertical_fov_deg)},
+                     {"frames", frames}});
 }
 
 SequenceTruth ReadSequenceTruth(const std::string& path) {

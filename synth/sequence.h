@@ -34,14 +34,14 @@ struct SequenceOptions {
   int hold_frames = 10;        // frames each letter is held
   int transition_frames = 6;   // frames between two letters' holds
   int lead_frames = 6;  // more of the first letter at the start, the last at the end
-  int width = 640, height = 480;  // image size
+  int width = 640, height = 480;                     // image size
   double vertical_fov_deg = kDefaultVerticalFovDeg;  // perspective camera
-  double yaw_range_deg = 25;      // slow drift of the yaw (out of plane) within +- this
-  double roll_range_deg = 10;     // slow drift of the in-plane rotation within +- this
-  double translation_px = 40;     // slow drift of the palm centre in the image, +- pixels
+  double yaw_range_deg = 25;   // slow drift of the yaw (out of plane) within +- this
+  double roll_range_deg = 10;  // slow drift of the in-plane rotation within +- this
+  double translation_px = 40;  // slow drift of the palm centre in the image, +- pixels
   double distance_m = kDefaultCameraDistanceM;  // camera to palm centre
-  double distance_jitter = 0.08;  // slow drift of the distance within +- this, relative
-  double noise_sigma = 3;         // camera noise, grey levels
+  double distance_jitter = 0.08;    // slow drift of the distance within +- this, relative
+  double noise_sigma = 3;           // camera noise, grey levels
   double perturbation_scale = 0.5;  // of the database's finger sigmas; 0: library letters
   uint64_t seed = 7;   // every random choice: perturbations, drift, background, noise
   void Check() const;  // OptionError naming the option and the constraint

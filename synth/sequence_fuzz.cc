@@ -7,7 +7,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace sleight;
   const auto json = fuzz::JsonInput(data, size);
   if (!json) return 0;
-  const auto truth = fuzz::Parsed([&] { return SequenceTruthFromJson(JsonView(*json, fuzz::kSource)); });
+  const auto truth =
+      fuzz::Parsed([&] { return SequenceTruthFromJson(JsonView(*json, fuzz::kSource)); });
   if (!truth) return 0;
   truth->shape.Check();
   for (const SequenceFrame& f : truth->frames) f.pose.Check();

@@ -153,8 +153,11 @@ TEST_F(SequenceTest, BadOptionsNameTheField) {
   o.word = "jam";
   EXPECT_NE(testing::ErrorOf([&] { o.Check(); }).find("'j'"), std::string::npos);
   // A letter outside ASCII is named whole, not as a lone invalid byte (#18 item 10).
-  o.word = "\xC3\xA4" "b";  // "äb"
-  EXPECT_NE(testing::ErrorOf([&] { o.Check(); }).find("word: '\xC3\xA4' is not a letter"), std::string::npos);
+  o.word =
+      "\xC3\xA4"
+      "b";  // "äb"
+  EXPECT_NE(testing::ErrorOf([&] { o.Check(); }).find("word: '\xC3\xA4' is not a letter"),
+            std::string::npos);
   o = options_;
   o.hold_frames = 0;
   EXPECT_NE(testing::ErrorOf([&] { o.Check(); }).find("hold_frames"), std::string::npos);

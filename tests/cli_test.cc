@@ -24,8 +24,8 @@ size_t Lines(const std::string& text) {
 
 // A failure is one line on stderr, naming what is wrong, with a non-zero
 // exit and no file left in the output folder.
-void ExpectCleanFailure(const std::string& args, int exit_code, const std::string& mentions,
-                        const std::string& out_dir) {
+void ExpectCleanFailure(const std::string& args, int exit_code,
+                        const std::string& mentions, const std::string& out_dir) {
   SCOPED_TRACE(args);
   const Outcome o = Sleight(args);
   EXPECT_EQ(o.exit_code, exit_code) << o.output;
@@ -36,7 +36,8 @@ void ExpectCleanFailure(const std::string& args, int exit_code, const std::strin
   }
 }
 
-std::string Write(const std::string& dir, const std::string& name, const std::string& text) {
+std::string Write(const std::string& dir, const std::string& name,
+                  const std::string& text) {
   const std::string path = dir + "/" + name;
   WriteFileAtomically(path, text);
   return path;
@@ -47,9 +48,10 @@ TEST(Cli, RenderWritesEveryRequestedOutput) {
   const std::string pose = Write(dir, "pose.json",
                                  R"({"format": "sleight-pose", "version": 1,
                                      "angles_deg": {"index_mcp_flex": 45}})");
-  const Outcome o = Sleight("render --pose " + pose + " --size 96 --yaw 20 --out " + dir +
-                            "/c.png --grey " + dir + "/g.png --mask " + dir + "/m.png --depth " +
-                            dir + "/d.exr --labels " + dir + "/l.png");
+  const Outcome o =
+      Sleight("render --pose " + pose + " --size 96 --yaw 20 --out " + dir +
+              "/c.png --grey " + dir + "/g.png --mask " + dir + "/m.png --depth " + dir +
+              "/d.exr --labels " + dir + "/l.png");
   ASSERT_EQ(o.exit_code, 0) << o.output;
   const Image8 color = ReadImage8(dir + "/c.png");
   EXPECT_EQ(color.width, 96);
@@ -71,8 +73,9 @@ TEST(Cli, RenderWithAnotherRigAndMapping) {
   const std::string mapping = Write(dir, "map.json",
                                     R"({"format": "sleight-rig-mapping", "version": 1,
                                         "side": "left", "joints": {}})");
-  const Outcome o = Sleight("render --rig " + DefaultRigPath(Side::kLeft) + " --rig-mapping " +
-                            mapping + " --size 64 --mask " + dir + "/m.png");
+  const Outcome o =
+      Sleight("render --rig " + DefaultRigPath(Side::kLeft) + " --rig-mapping " +
+              mapping + " --size 64 --mask " + dir + "/m.png");
   EXPECT_EQ(o.exit_code, 0) << o.output;
 }
 
@@ -80,7 +83,8 @@ TEST(Cli, BadInputGetsOneClearLine) {
   const std::string scratch = testing::TempDir("cli");
   const std::string out = testing::TempDir("cli-out");
   const std::string png = out + "/hand.png";
-  const std::string malformed = Write(scratch, "bad.json", "{\n \"format\": \"sleight-pose\",\n ]");
+  const std::string malformed =
+      Write(scratch, "bad.json", "{\n \"format\": \"sleight-pose\",\n ]");
   const std::string out_of_range = Write(scratch, "range.json",
                                          R"({"format": "sleight-pose", "version": 1,
                                              "angles_deg": {"ring_pip_flex": 400}})");
@@ -88,25 +92,35 @@ TEST(Cli, BadInputGetsOneClearLine) {
   const std::string bad_mapping = Write(scratch, "map.json",
                                         R"({"format": "sleight-rig-mapping", "version": 1,
                                             "joints": {"elbow": "Elbow"}})");
-  ExpectCleanFailure("render --pose /nonexistent/p.json --out " + png, 1, "/nonexistent/p.json", out);
+  ExpectCleanFailure("render --pose /nonexistent/p.json --out " + png, 1,
+                     "/nonexistent/p.json", out);
   ExpectCleanFailure("render --pose " + malformed + " --out " + png, 1, "line 3", out);
-  ExpectCleanFailure("render --pose " + out_of_range + " --out " + png, 1, "angles_deg.ring_pip_flex", out);
+  ExpectCleanFailure("render --pose " + out_of_range + " --out " + png, 1,
+                     "angles_deg.ring_pip_flex", out);
   ExpectCleanFailure("render --pose wave --out " + png, 2, "basic pose", out);
   ExpectCleanFailure("render --size 0 --out " + png, 2, "--size", out);
   ExpectCleanFailure("render --size 100000 --out " + png, 2, "--size", out);
   ExpectCleanFailure("render --size abc --out " + png, 2, "--size", out);
-  ExpectCleanFailure("render --yaw 10 --out /nonexistent-dir/hand.png", 1, "/nonexistent-dir", "");
-  ExpectCleanFailure("render --out " + png + " --depth " + out + "/d.png", 1, "float format", out);
-  ExpectCleanFailure("render --rig /nonexistent/rig.glb --out " + png, 1, "/nonexistent/rig.glb", out);
-  ExpectCleanFailure("render --mask " + out + "/m.png --labels " + out + "/l.xyz", 1, "l.xyz", out);
+  ExpectCleanFailure("render --yaw 10 --out /nonexistent-dir/hand.png", 1,
+                     "/nonexistent-dir", "");
+  ExpectCleanFailure("render --out " + png + " --depth " + out + "/d.png", 1,
+                     "float format", out);
+  ExpectCleanFailure("render --rig /nonexistent/rig.glb --out " + png, 1,
+                     "/nonexistent/rig.glb", out);
+  ExpectCleanFailure("render --mask " + out + "/m.png --labels " + out + "/l.xyz", 1,
+                     "l.xyz", out);
   ExpectCleanFailure("render --yaw nan --out " + png, 2, "--yaw", out);
   ExpectCleanFailure("render --roll 1e308 --out " + png, 2, "--roll", out);
-  ExpectCleanFailure("render --intrinsics 480,480,1e300,0 --out " + png, 2, "--intrinsics", out);
-  ExpectCleanFailure("render --rig " + corrupt_rig + " --out " + png, 1, corrupt_rig, out);
+  ExpectCleanFailure("render --intrinsics 480,480,1e300,0 --out " + png, 2,
+                     "--intrinsics", out);
+  ExpectCleanFailure("render --rig " + corrupt_rig + " --out " + png, 1, corrupt_rig,
+                     out);
   ExpectCleanFailure("render --rig " + DefaultRigPath(Side::kRight) + " --rig-mapping " +
-                         bad_mapping + " --out " + png, 1, "joints.elbow", out);
+                         bad_mapping + " --out " + png,
+                     1, "joints.elbow", out);
   ExpectCleanFailure("render --hand middle --out " + png, 2, "--hand", out);
-  ExpectCleanFailure("render --texture " + malformed + " --out " + png, 1, malformed, out);
+  ExpectCleanFailure("render --texture " + malformed + " --out " + png, 1, malformed,
+                     out);
   // A PNG libpng refuses: its own "libpng error" line used to come first
   // (#18 item 9). A flipped byte in the pixel data; a 0x0 header.
   WriteImage(scratch + "/good.png", Image8(32, 32, 3, 128));
@@ -114,11 +128,13 @@ TEST(Cli, BadInputGetsOneClearLine) {
   std::string flipped = bytes;
   flipped[flipped.find("IDAT") + 8] ^= 0x5a;
   const std::string bad_png = Write(scratch, "flipped.png", flipped);
-  ExpectCleanFailure("render --texture " + bad_png + " --out " + png, 1, bad_png + ": ", out);
+  ExpectCleanFailure("render --texture " + bad_png + " --out " + png, 1, bad_png + ": ",
+                     out);
   std::string zero = bytes;
   zero.replace(16, 8, std::string(8, '\0'));  // IHDR width and height
   const std::string zero_png = Write(scratch, "zero.png", zero);
-  ExpectCleanFailure("render --texture " + zero_png + " --out " + png, 1, zero_png + ": ", out);
+  ExpectCleanFailure("render --texture " + zero_png + " --out " + png, 1, zero_png + ": ",
+                     out);
   ExpectCleanFailure("render --skin 2,0,0 --out " + png, 2, "--skin", out);
   ExpectCleanFailure("render", 2, "--out", "");
   ExpectCleanFailure("render --frobnicate 3 --out " + png, 2, "frobnicate", out);
@@ -129,7 +145,8 @@ TEST(Cli, BadInputGetsOneClearLine) {
   // Seeds are whole numbers in range (CLI11 alone made -1 and 2^64 into
   // 2^64 - 1); a negative frame is not "no frame".
   ExpectCleanFailure("synth profile --seed -1 --out " + out + "/p", 2, "--seed", out);
-  ExpectCleanFailure("synth profile --seed 18446744073709551616 --out " + out + "/p", 2, "--seed", out);
+  ExpectCleanFailure("synth profile --seed 18446744073709551616 --out " + out + "/p", 2,
+                     "--seed", out);
   ExpectCleanFailure("bench render --seed 1e3", 2, "--seed", "");
   ExpectCleanFailure("fit " + png + " --frame -1 --out " + out + "/p", 2, "--frame", out);
   ExpectCleanFailure("version --bogus", 2, "--bogus", "");
@@ -137,8 +154,11 @@ TEST(Cli, BadInputGetsOneClearLine) {
   // tiles of 1024 px used 4 GB.
   std::string many = "rest";
   for (int i = 1; i < 100; ++i) many += ",rest";
-  ExpectCleanFailure("sheet --poses " + many + " --views -40,-20,20,40 --size 1024 --out " + png, 2,
-                     "--poses x --views at --size: 400 tiles of 1024x1024 need about 2.5 GB; at most 2.1 GB", out);
+  ExpectCleanFailure(
+      "sheet --poses " + many + " --views -40,-20,20,40 --size 1024 --out " + png, 2,
+      "--poses x --views at --size: 400 tiles of 1024x1024 need about 2.5 GB; at most "
+      "2.1 GB",
+      out);
 }
 
 // The libraries name an options field ("tile_size: ..."); each command says
@@ -150,41 +170,68 @@ TEST(Cli, ErrorsNameTheFlagOfTheField) {
     EXPECT_EQ(o.exit_code, 2) << args << ": " << o.output;
     return o.output;
   };
-  EXPECT_NE(error("sheet --size 8 --out " + out + "/s.png").find("sheet: error: --size: tile size must be 16..2048"),
+  EXPECT_NE(error("sheet --size 8 --out " + out + "/s.png")
+                .find("sheet: error: --size: tile size must be 16..2048"),
             std::string::npos);
-  EXPECT_NE(error("sheet --pitch 95 --out " + out + "/s.png").find("error: --pitch: must be within [-89, 89]"),
+  EXPECT_NE(error("sheet --pitch 95 --out " + out + "/s.png")
+                .find("error: --pitch: must be within [-89, 89]"),
             std::string::npos);
-  EXPECT_NE(error("train db --project -1 --out " + out + "/m.bin").find("error: --project: must be 0..4096"),
+  EXPECT_NE(error("train db --project -1 --out " + out + "/m.bin")
+                .find("error: --project: must be 0..4096"),
             std::string::npos);
   EXPECT_NE(error("train db --method svm --out " + out + "/m.bin")
                 .find("error: --method: expected tree, nearest or hnsw, got 'svm'"),
             std::string::npos);
-  EXPECT_NE(error("synth --profile p --yaw-range 200 --out " + out + "/db").find("error: --yaw-range: must be 0..180"),
+  EXPECT_NE(error("synth --profile p --yaw-range 200 --out " + out + "/db")
+                .find("error: --yaw-range: must be 0..180"),
             std::string::npos);
-  const std::string track = "track v.mp4 --profile p --model m.bin --out " + out + "/t.json";
-  EXPECT_NE(error(track + " --familiar-scale 0").find("error: --familiar-scale: must be in (0, 100]"),
+  const std::string track =
+      "track v.mp4 --profile p --model m.bin --out " + out + "/t.json";
+  EXPECT_NE(error(track + " --familiar-scale 0")
+                .find("error: --familiar-scale: must be in (0, 100]"),
             std::string::npos);
   // The old spelling still works and is the one named.
-  EXPECT_NE(error(track + " --familiar-factor 0").find("error: --familiar-factor: must be in (0, 100]"),
+  EXPECT_NE(error(track + " --familiar-factor 0")
+                .find("error: --familiar-factor: must be in (0, 100]"),
             std::string::npos);
-  EXPECT_NE(error(track + " --configuration fancy").find("error: --configuration: expected letter or sample"),
+  EXPECT_NE(error(track + " --configuration fancy")
+                .find("error: --configuration: expected letter or sample"),
             std::string::npos);
-  EXPECT_NE(error("eval letters --data d --protocol fancy").find("error: --protocol: expected person-cv"),
+  EXPECT_NE(error("eval letters --data d --protocol fancy")
+                .find("error: --protocol: expected person-cv"),
             std::string::npos);
   EXPECT_TRUE(fs::is_empty(out));
 }
 
 TEST(Cli, SheetAndDemoWritePictures) {
   const std::string dir = testing::TempDir("cli");
-  Outcome o = Sleight("sheet --poses rest,fist --views -30,30 --size 48 --out " + dir + "/s.png");
+  Outcome o =
+      Sleight("sheet --poses rest,fist --views -30,30 --size 48 --out " + dir + "/s.png");
   ASSERT_EQ(o.exit_code, 0) << o.output;
-  EXPECT_EQ(ReadImage8(dir + "/s.png").width, 4 * 52 + 4);  // two poses of two views a row
+  EXPECT_EQ(ReadImage8(dir + "/s.png").width,
+            4 * 52 + 4);  // two poses of two views a row
   o = Sleight("demo --out " + dir + "/demo");
   ASSERT_EQ(o.exit_code, 0) << o.output;
-  for (const char* f : {"sheet-right.png", "sheet-left.png", "letters.png", "photo.png", "profile/profile.json",
-                        "profile/overlay.png", "db/manifest.json", "db-sheet.png", "relaxed.png", "relaxed-mask.png",
-                        "relaxed-depth.exr", "relaxed-labels.png", "model.bin", "input.mp4", "input-labels.txt",
-                        "input-truth.json", "track.json", "side-by-side.mp4", "side-by-side.png", "joint-error.png",
+  for (const char* f : {"sheet-right.png",
+                        "sheet-left.png",
+                        "letters.png",
+                        "photo.png",
+                        "profile/profile.json",
+                        "profile/overlay.png",
+                        "db/manifest.json",
+                        "db-sheet.png",
+                        "relaxed.png",
+                        "relaxed-mask.png",
+                        "relaxed-depth.exr",
+                        "relaxed-labels.png",
+                        "model.bin",
+                        "input.mp4",
+                        "input-labels.txt",
+                        "input-truth.json",
+                        "track.json",
+                        "side-by-side.mp4",
+                        "side-by-side.png",
+                        "joint-error.png",
                         "report.html"})
     EXPECT_TRUE(fs::exists(dir + "/demo/" + f)) << f;
   // The report's figures are sleight track's for the same inputs.
@@ -192,15 +239,18 @@ TEST(Cli, SheetAndDemoWritePictures) {
   EXPECT_NE(report.find("letter accuracy"), std::string::npos);
   EXPECT_NE(report.find("desired  "), std::string::npos);
   const std::string d = dir + "/demo/";
-  const Outcome t = Sleight("track " + d + "input.mp4 --profile " + d + "profile --model " + d + "model.bin --out " +
-                            dir + "/t.json --labels " + d + "input-labels.txt --truth " + d + "input-truth.json");
+  const Outcome t =
+      Sleight("track " + d + "input.mp4 --profile " + d + "profile --model " + d +
+              "model.bin --out " + dir + "/t.json --labels " + d +
+              "input-labels.txt --truth " + d + "input-truth.json");
   ASSERT_EQ(t.exit_code, 0) << t.output;
   const size_t at = t.output.find("accuracy ");
   ASSERT_NE(at, std::string::npos);
   const std::string key = "letter accuracy</th><td>";
   const size_t in_report = report.find(key);
   ASSERT_NE(in_report, std::string::npos);
-  EXPECT_NEAR(std::stod(report.substr(in_report + key.size(), 8)), std::stod(t.output.substr(at + 9, 8)), 5e-4);
+  EXPECT_NEAR(std::stod(report.substr(in_report + key.size(), 8)),
+              std::stod(t.output.substr(at + 9, 8)), 5e-4);
   // Bad input for the user's own material: one error line, nothing done.
   o = Sleight("demo --out " + dir + "/demo2 --photo " + dir + "/nothing.jpg");
   EXPECT_EQ(o.exit_code, 1) << o.output;
@@ -230,7 +280,9 @@ TEST(Cli, BenchTrainAndIndexReportTheirFigures) {
   EXPECT_GT(j["train_s"].get<double>(), 0);
   EXPECT_GT(j["peak_rss_bytes"].get<double>(), 10e6);
   EXPECT_GT(j["model_bytes"].get<double>(), 360 * 128 * 4);
-  o = Sleight("bench index --sizes 360 --test-samples 360 --methods exact,hnsw --search-candidates 8,32 --json");
+  o = Sleight(
+      "bench index --sizes 360 --test-samples 360 --methods exact,hnsw "
+      "--search-candidates 8,32 --json");
   ASSERT_EQ(o.exit_code, 0) << o.output;
   j = Json::parse(o.output.substr(o.output.find('{')));
   ASSERT_EQ(j["rows"].size(), 3u);
@@ -256,9 +308,11 @@ TEST(Cli, BenchRenderPrintsJsonRecords) {
   EXPECT_GE(records.size(), 6u);
   int cpu_silhouettes = 0, opengl_silhouettes = 0;
   for (const Json& r : records) {
-    EXPECT_TRUE(r.contains("size") && r.contains("output") && r.contains("path") && r.contains("threads"));
+    EXPECT_TRUE(r.contains("size") && r.contains("output") && r.contains("path") &&
+                r.contains("threads"));
     EXPECT_GT(r["renders_per_s"].get<double>(), 0);
-    if (r["output"] == "silhouette") (r["path"] == "cpu" ? cpu_silhouettes : opengl_silhouettes)++;
+    if (r["output"] == "silhouette")
+      (r["path"] == "cpu" ? cpu_silhouettes : opengl_silhouettes)++;
   }
   // Both silhouette paths, in the same run.
   EXPECT_GT(cpu_silhouettes, 0);

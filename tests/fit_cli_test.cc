@@ -21,8 +21,9 @@ using testing::Sleight;
 
 std::string RenderedPhoto(const std::string& dir) {
   const HandRig rig = LoadDefaultRig(Side::kRight);
-  const SyntheticPhoto photo = MakeSyntheticPhoto(rig, PoseLibrary::Builtin().Get("5").pose,
-                                                  PhotoCamera{}, SyntheticPhotoOptions{}, 42);
+  const SyntheticPhoto photo =
+      MakeSyntheticPhoto(rig, PoseLibrary::Builtin().Get("5").pose, PhotoCamera{},
+                         SyntheticPhotoOptions{}, 42);
   const std::string path = dir + "/photo.png";
   WriteImage(path, photo.rgb);
   return path;
@@ -31,7 +32,8 @@ std::string RenderedPhoto(const std::string& dir) {
 TEST(FitCli, WritesAProfileOverlayAndReport) {
   const std::string dir = testing::TempDir("fitcli");
   const std::string photo = RenderedPhoto(dir);
-  const Outcome o = Sleight("fit " + photo + " --out " + dir + "/profile --report " + dir + "/report.json");
+  const Outcome o = Sleight("fit " + photo + " --out " + dir + "/profile --report " +
+                            dir + "/report.json");
   ASSERT_EQ(o.exit_code, 0) << o.output;
   for (const char* f : {"profile.json", "texture.png", "overlay.png", "mask.png"})
     EXPECT_TRUE(fs::exists(dir + "/profile/" + f)) << f;
@@ -54,13 +56,15 @@ TEST(FitCli, RealOpenHandPhotos) {
   }
   // Two people, two lightings; `sleight eval fit` does all fifty.
   const std::string dir = testing::TempDir("fitcli");
-  for (const char* name : {"hand1_5_dif_seg_1_cropped.jpeg", "hand2_5_top_seg_2_cropped.jpeg"}) {
-    const Outcome o = Sleight("fit " + data + "/massey/5/" + name + " --out " + dir + "/p --report " +
-                              dir + "/r.json");
+  for (const char* name :
+       {"hand1_5_dif_seg_1_cropped.jpeg", "hand2_5_top_seg_2_cropped.jpeg"}) {
+    const Outcome o = Sleight("fit " + data + "/massey/5/" + name + " --out " + dir +
+                              "/p --report " + dir + "/r.json");
     ASSERT_EQ(o.exit_code, 0) << o.output;
     EXPECT_GT(ReadJsonFile(dir + "/r.json")["iou"].get<double>(), 0.88) << name;
   }
-  const Outcome o = Sleight("eval fit --data " + data + "/massey --limit 2 --report " + dir + "/e.json");
+  const Outcome o = Sleight("eval fit --data " + data + "/massey --limit 2 --report " +
+                            dir + "/e.json");
   ASSERT_EQ(o.exit_code, 0) << o.output;
   EXPECT_EQ(ReadJsonFile(dir + "/e.json")["photos"].get<int>(), 2);
 }
@@ -73,8 +77,10 @@ TEST(FitCli, BadPhotosAndOptions) {
   WriteImage(dir + "/wall.png", Image8(320, 240, 3, 140));
   WriteImage(dir + "/tiny.png", Image8(8, 8, 3, 200));
   Image8 beige(320, 240, 3);
-  for (size_t i = 0; i < beige.pixels.size(); i += 3) beige.pixels[i] = 200, beige.pixels[i + 1] = 150, beige.pixels[i + 2] = 130;
-  WriteImage(dir + "/beige.png", beige);  // fitted once with IoU 0.9997 at the largest scale
+  for (size_t i = 0; i < beige.pixels.size(); i += 3)
+    beige.pixels[i] = 200, beige.pixels[i + 1] = 150, beige.pixels[i + 2] = 130;
+  WriteImage(dir + "/beige.png",
+             beige);  // fitted once with IoU 0.9997 at the largest scale
   const std::string photo = RenderedPhoto(dir);
   // The photo as a JPEG cut at 60%: libjpeg would fill the rest with grey.
   WriteImage(dir + "/whole.jpg", ReadImage8(photo));
@@ -91,7 +97,8 @@ TEST(FitCli, BadPhotosAndOptions) {
       {"fit " + dir + "/empty.png --out " + out, 1, "empty.png"},
       {"fit " + dir + "/truncated.jpg --out " + out, 1, "truncated.jpg: corrupt image"},
       {"fit " + dir + "/wall.png --out " + out, 1, "no hand"},
-      {"fit " + dir + "/beige.png --out " + out, 1, "no hand found (the skin-coloured region covers most"},
+      {"fit " + dir + "/beige.png --out " + out, 1,
+       "no hand found (the skin-coloured region covers most"},
       {"fit " + dir + "/tiny.png --out " + out, 1, "too small"},
       {"fit " + photo + " --out " + out + " --start zz", 2, "'zz'"},
       {"fit " + photo + " --out " + out + " --fov 0", 2, "--fov"},
@@ -142,10 +149,11 @@ TEST(FitCli, AHugePhotoIsScaledWithAWarning) {
   SyntheticPhotoOptions big;
   big.width = 2400;
   big.height = 1800;
-  const SyntheticPhoto photo = MakeSyntheticPhoto(rig, PoseLibrary::Builtin().Get("5").pose,
-                                                  PhotoCamera{}, big, 5);
+  const SyntheticPhoto photo = MakeSyntheticPhoto(
+      rig, PoseLibrary::Builtin().Get("5").pose, PhotoCamera{}, big, 5);
   WriteImage(dir + "/big.png", photo.rgb);
-  const Outcome o = Sleight("fit " + dir + "/big.png --out " + dir + "/p --report " + dir + "/r.json");
+  const Outcome o =
+      Sleight("fit " + dir + "/big.png --out " + dir + "/p --report " + dir + "/r.json");
   ASSERT_EQ(o.exit_code, 0) << o.output;
   EXPECT_NE(o.output.find("warning: photo scaled"), std::string::npos) << o.output;
   const Json report = ReadJsonFile(dir + "/r.json");

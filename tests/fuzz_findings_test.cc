@@ -16,7 +16,9 @@ namespace sleight {
 namespace {
 namespace fs = std::filesystem;
 
-std::string Corpus(const std::string& path) { return std::string(SLEIGHT_SOURCE_DIR) + "/" + path; }
+std::string Corpus(const std::string& path) {
+  return std::string(SLEIGHT_SOURCE_DIR) + "/" + path;
+}
 
 void ExpectOneLine(const std::string& args, const std::string& mentions) {
   SCOPED_TRACE(args);
@@ -57,26 +59,36 @@ TEST(FuzzFindings, JsonFilesNameTheFileAndLine) {
   const std::string pose = Corpus("models/fuzz_corpus/pose/crash-number-overflow.json");
   ExpectOneLine("render --pose " + pose + " --out " + out,
                 pose + ": line 5: malformed JSON (number overflow parsing '1e400')");
-  const std::string mapping = Corpus("models/fuzz_corpus/rig_mapping/crash-number-overflow-before-syntax-error.json");
-  ExpectOneLine("render --rig " + DefaultRigPath(Side::kRight) + " --rig-mapping " + mapping + " --out " + out,
+  const std::string mapping = Corpus(
+      "models/fuzz_corpus/rig_mapping/crash-number-overflow-before-syntax-error.json");
+  ExpectOneLine("render --rig " + DefaultRigPath(Side::kRight) + " --rig-mapping " +
+                    mapping + " --out " + out,
                 mapping + ": line 1: malformed JSON");
   const std::string deep = testing::TempDir("findings") + "/deep.json";
   WriteFileAtomically(deep, std::string(100000, '[') + std::string(100000, ']'));
-  ExpectOneLine("render --pose " + deep + " --out " + out, deep + ": line 1: nested deeper than 256 levels");
+  ExpectOneLine("render --pose " + deep + " --out " + out,
+                deep + ": line 1: nested deeper than 256 levels");
 }
 
 TEST(FuzzFindings, DatabaseManifestsShardsAndChunks) {
   const std::string out = testing::TempDir("findings-out");
-  std::string db = FolderWith("manifest.json", Corpus("synth/fuzz_corpus/manifest/crash-bytes-not-a-number.json"));
-  ExpectOneLine("synth sheet " + db + " --out " + out + "/s.png", "key 'chunks[2].bytes': expected an integer");
-  std::string part = FolderWith("shard-1-of-3.json", Corpus("synth/fuzz_corpus/shard/bad-crc32-a-string.json"));
-  ExpectOneLine("synth merge " + part + " --out " + out + "/m1", "key 'chunks[0].crc32': expected an integer");
-  part = FolderWith("shard-1-of-3.json", Corpus("synth/fuzz_corpus/shard/bad-chunk-outside-the-folder.json"));
+  std::string db =
+      FolderWith("manifest.json",
+                 Corpus("synth/fuzz_corpus/manifest/crash-bytes-not-a-number.json"));
+  ExpectOneLine("synth sheet " + db + " --out " + out + "/s.png",
+                "key 'chunks[2].bytes': expected an integer");
+  std::string part = FolderWith(
+      "shard-1-of-3.json", Corpus("synth/fuzz_corpus/shard/bad-crc32-a-string.json"));
+  ExpectOneLine("synth merge " + part + " --out " + out + "/m1",
+                "key 'chunks[0].crc32': expected an integer");
+  part = FolderWith("shard-1-of-3.json",
+                    Corpus("synth/fuzz_corpus/shard/bad-chunk-outside-the-folder.json"));
   ExpectOneLine("synth merge " + part + " --out " + out + "/m2",
                 "key 'chunks[0].file': must be a file name inside the database folder");
   EXPECT_FALSE(fs::exists(out + "/m2"));
   db = DatabaseWith(Corpus("synth/fuzz_corpus/chunk/crash-oom-sample-count.bin"));
-  ExpectOneLine("synth sheet " + db + " --out " + out + "/s.png", "chunk-000000.bin: corrupt chunk (");
+  ExpectOneLine("synth sheet " + db + " --out " + out + "/s.png",
+                "chunk-000000.bin: corrupt chunk (");
   db = DatabaseWith(Corpus("synth/fuzz_corpus/chunk/crash-infinite-value.bin"));
   ExpectOneLine("synth sheet " + db + " --out " + out + "/s.png",
                 "chunk-000000.bin: corrupt chunk (a non-finite sample value)");

@@ -18,7 +18,6 @@
 namespace sleight {
 namespace {
 
-
 // Letter pairs whose front silhouettes are alike, and why (README, "The
 // configuration library"). Their difference lies inside the outline: the
 // paper's own point for the fist letters (section 4), and for r the crossing.
@@ -34,8 +33,8 @@ TEST(Letters, FrontSilhouettesDifferExceptDocumentedPairs) {
   for (const std::string& letter : letters) {
     RenderRequest request;
     request.pose = library.Get(letter).pose;
-    request.camera = MakeCamera(128, 128, ViewPlacement{.target_in_world =
-                                                            HandCentre(rig, {}, request.pose)});
+    request.camera = MakeCamera(
+        128, 128, ViewPlacement{.target_in_world = HandCentre(rig, {}, request.pose)});
     requests.push_back(request);
   }
   RenderPool pool(rig, 2);
@@ -55,7 +54,8 @@ using testing::Sleight;
 
 TEST(Letters, SheetAndCheckCommands) {
   const std::string dir = testing::TempDir("letters");
-  Outcome o = Sleight("letters sheet --views -40,0,40 --size 64 --out " + dir + "/sheet.png");
+  Outcome o =
+      Sleight("letters sheet --views -40,0,40 --size 64 --out " + dir + "/sheet.png");
   ASSERT_EQ(o.exit_code, 0) << o.output;
   const Image8 sheet = ReadImage8(dir + "/sheet.png");
   EXPECT_EQ(sheet.width, 6 * (64 + 4) + 4);  // two letters of three views a row
@@ -83,7 +83,8 @@ TEST(Letters, ConvertReproducesTheIkStartingPoint) {
   Outcome o = Sleight("letters convert --handy " + handy + " --out " + dir + "/raw.json");
   ASSERT_EQ(o.exit_code, 0) << o.output;
   const PoseLibrary raw = PoseLibrary::Read(dir + "/raw.json");
-  for (const std::string& letter : StaticLetters()) EXPECT_TRUE(raw.Has(letter)) << letter;
+  for (const std::string& letter : StaticLetters())
+    EXPECT_TRUE(raw.Has(letter)) << letter;
   // Deterministic: the same command writes the same bytes.
   o = Sleight("letters convert --handy " + handy + " --out " + dir + "/again.json");
   EXPECT_EQ(ReadFileBytes(dir + "/raw.json"), ReadFileBytes(dir + "/again.json"));
@@ -91,7 +92,8 @@ TEST(Letters, ConvertReproducesTheIkStartingPoint) {
   o = Sleight("letters check --reference " + handy + " --report " + dir + "/vs.json");
   EXPECT_EQ(o.exit_code, 0) << o.output;
   const Json report = ReadJsonFile(dir + "/vs.json");
-  for (const Json& row : report["letters"]) EXPECT_TRUE(row["vs_tracked"].is_object()) << row.dump();
+  for (const Json& row : report["letters"])
+    EXPECT_TRUE(row["vs_tracked"].is_object()) << row.dump();
 }
 
 TEST(Letters, BadLibraryFilesAndNames) {
@@ -101,7 +103,8 @@ TEST(Letters, BadLibraryFilesAndNames) {
       {"name": "a", "angles_deg": {"index_mcp_flex": 500}}]})");
   Outcome o = Sleight("letters sheet --library " + bad + " --out " + dir + "/s.png");
   EXPECT_EQ(o.exit_code, 1);
-  EXPECT_NE(o.output.find("poses[0].angles_deg.index_mcp_flex"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("poses[0].angles_deg.index_mcp_flex"), std::string::npos)
+      << o.output;
   EXPECT_FALSE(std::filesystem::exists(dir + "/s.png"));
   o = Sleight("letters sheet --poses a,zz --out " + dir + "/s.png");
   EXPECT_EQ(o.exit_code, 2);

@@ -29,17 +29,20 @@ class MasseyLetters : public ::testing::Test {
   }
   Json Eval(const std::string& protocol, const std::string& extra = "") {
     const std::string report = testing::TempDir("massey-" + protocol) + "/r.json";
-    const testing::Outcome o = testing::Sleight("eval letters --data " + data_ + "/massey --protocol " + protocol +
-                                                " --cache " + cache_ + " --report " + report + " " + extra);
+    const testing::Outcome o = testing::Sleight(
+        "eval letters --data " + data_ + "/massey --protocol " + protocol + " --cache " +
+        cache_ + " --report " + report + " " + extra);
     EXPECT_EQ(o.exit_code, 0) << o.output;
     std::printf("%s", o.output.substr(o.output.find("eval letters")).c_str());
-    EXPECT_TRUE(fs::exists(fs::path(report).replace_extension("").string() + "-confusion.png"));
+    EXPECT_TRUE(
+        fs::exists(fs::path(report).replace_extension("").string() + "-confusion.png"));
     const Json r = ReadJsonFile(report);
     // Every report carries the 95% bootstrap interval, overall and per person.
     const Json& interval = r["interval"];
     EXPECT_LE(interval["low"].get<double>(), r["accuracy"].get<double>()) << protocol;
     EXPECT_GE(interval["high"].get<double>(), r["accuracy"].get<double>()) << protocol;
-    EXPECT_LT(interval["high"].get<double>() - interval["low"].get<double>(), 0.1) << protocol;
+    EXPECT_LT(interval["high"].get<double>() - interval["low"].get<double>(), 0.1)
+        << protocol;
     EXPECT_EQ(interval["level"].get<double>(), 0.95);
     EXPECT_EQ(r["per_person_interval"].size(), r["per_person"].size());
     return r;
@@ -93,7 +96,8 @@ TEST_F(MasseyLetters, EnrolmentWithOnePhotoPerLetterBeatsRendersAlone) {
   EXPECT_EQ(e["photos"].get<int>(), 1195 - 2 * 24);
   EXPECT_EQ(e["repeats"].get<int>(), 1);
   ASSERT_EQ(e["folds"].size(), 2u);
-  EXPECT_NE(e["folds"][0]["fold"].get<std::string>().find("enrolled in dif"), std::string::npos);
+  EXPECT_NE(e["folds"][0]["fold"].get<std::string>().find("enrolled in dif"),
+            std::string::npos);
 }
 
 TEST_F(MasseyLetters, RepeatsScoreEachPhotoOnEachDatabase) {
@@ -104,23 +108,31 @@ TEST_F(MasseyLetters, RepeatsScoreEachPhotoOnEachDatabase) {
   for (const char* person : {"hand1", "hand2"})
     for (const char* letter : {"5", "a", "b", "l"})
       for (int rep : {1, 2}) {
-        const std::string name = std::string(person) + "_" + letter + "_dif_seg_" + std::to_string(rep) + "_cropped.jpeg";
+        const std::string name = std::string(person) + "_" + letter + "_dif_seg_" +
+                                 std::to_string(rep) + "_cropped.jpeg";
         fs::create_directories(dir + "/" + letter);
-        fs::create_symlink(data_ + "/massey/" + letter + "/" + name, dir + "/" + letter + "/" + name);
-        index += std::string(letter) + "/" + name + "," + letter + "," + person + ",dif," + std::to_string(rep) + "," +
+        fs::create_symlink(data_ + "/massey/" + letter + "/" + name,
+                           dir + "/" + letter + "/" + name);
+        index += std::string(letter) + "/" + name + "," + letter + "," + person +
+                 ",dif," + std::to_string(rep) + "," +
                  (std::string(letter) == "5" ? "no" : "yes") + "\n";
       }
   WriteFileAtomically(dir + "/index.csv", index);
   const std::string report = dir + "/r.json";
-  const testing::Outcome o = testing::Sleight("eval letters --data " + dir + " --protocol sim2real --repeats 2 " +
-                                              "--letters a,b,l --per-view 2 --views 3 --report " + report);
+  const testing::Outcome o = testing::Sleight(
+      "eval letters --data " + dir + " --protocol sim2real --repeats 2 " +
+      "--letters a,b,l --per-view 2 --views 3 --report " + report);
   ASSERT_EQ(o.exit_code, 0) << o.output;
   const Json r = ReadJsonFile(report);
   EXPECT_EQ(r["repeats"].get<int>(), 2);
   EXPECT_EQ(r["photos"].get<int>(), 2 * 3 * 2);  // the static letters' photos
   ASSERT_EQ(r["folds"].size(), 4u);
-  EXPECT_NE(r["folds"][0]["fold"].get<std::string>().find("sim2real hand1 seed 1"), std::string::npos) << r["folds"];
-  EXPECT_NE(r["folds"][1]["fold"].get<std::string>().find("sim2real hand1 seed 2"), std::string::npos) << r["folds"];
+  EXPECT_NE(r["folds"][0]["fold"].get<std::string>().find("sim2real hand1 seed 1"),
+            std::string::npos)
+      << r["folds"];
+  EXPECT_NE(r["folds"][1]["fold"].get<std::string>().find("sim2real hand1 seed 2"),
+            std::string::npos)
+      << r["folds"];
   EXPECT_NE(o.output.find("each on 2 databases"), std::string::npos) << o.output;
 }
 
@@ -129,11 +141,15 @@ TEST_F(MasseyLetters, LightingSkipsAPersonWithOneLightingCondition) {
   // a note, hand1 is evaluated; with hand2 alone there is nothing to do.
   const std::string dir = testing::TempDir("massey-one-light");
   std::string index = "path,class,person,lighting,rep,static_letter\n";
-  auto add = [&](const std::string& person, const std::string& light, const std::string& letter, int rep) {
-    const std::string name = person + "_" + letter + "_" + light + "_seg_" + std::to_string(rep) + "_cropped.jpeg";
+  auto add = [&](const std::string& person, const std::string& light,
+                 const std::string& letter, int rep) {
+    const std::string name = person + "_" + letter + "_" + light + "_seg_" +
+                             std::to_string(rep) + "_cropped.jpeg";
     fs::create_directories(dir + "/" + letter);
-    fs::create_symlink(data_ + "/massey/" + letter + "/" + name, dir + "/" + letter + "/" + name);
-    index += letter + "/" + name + "," + letter + "," + person + "," + light + "," + std::to_string(rep) + ",yes\n";
+    fs::create_symlink(data_ + "/massey/" + letter + "/" + name,
+                       dir + "/" + letter + "/" + name);
+    index += letter + "/" + name + "," + letter + "," + person + "," + light + "," +
+             std::to_string(rep) + ",yes\n";
   };
   for (const char* letter : {"a", "b", "l"})
     for (int rep : {1, 2}) {
@@ -143,9 +159,12 @@ TEST_F(MasseyLetters, LightingSkipsAPersonWithOneLightingCondition) {
     }
   WriteFileAtomically(dir + "/index.csv", index);
   const std::string report = dir + "/r.json";
-  const testing::Outcome o = testing::Sleight("eval letters --data " + dir + " --protocol lighting --report " + report);
+  const testing::Outcome o = testing::Sleight("eval letters --data " + dir +
+                                              " --protocol lighting --report " + report);
   ASSERT_EQ(o.exit_code, 0) << o.output;
-  EXPECT_NE(o.output.find("skipping hand2: one lighting condition ('dif')"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("skipping hand2: one lighting condition ('dif')"),
+            std::string::npos)
+      << o.output;
   const Json r = ReadJsonFile(report);
   EXPECT_EQ(r["photos"].get<int>(), 12);
   ASSERT_EQ(r["per_person"].size(), 1u);
@@ -157,9 +176,12 @@ TEST_F(MasseyLetters, LightingSkipsAPersonWithOneLightingCondition) {
   for (const std::string& line : SplitString(index, '\n'))
     if (line.find(",hand2,") != std::string::npos) only_hand2 += line + "\n";
   WriteFileAtomically(dir + "/index.csv", only_hand2);
-  const testing::Outcome none = testing::Sleight("eval letters --data " + dir + " --protocol lighting");
+  const testing::Outcome none =
+      testing::Sleight("eval letters --data " + dir + " --protocol lighting");
   EXPECT_EQ(none.exit_code, 2) << none.output;
-  EXPECT_NE(none.output.find("no person in " + dir + " has two lighting conditions"), std::string::npos) << none.output;
+  EXPECT_NE(none.output.find("no person in " + dir + " has two lighting conditions"),
+            std::string::npos)
+      << none.output;
 }
 
 TEST_F(MasseyLetters, BadRenderedProtocolOptionsAreNamedBeforeAnyWork) {
@@ -184,7 +206,8 @@ TEST_F(MasseyLetters, BadRenderedProtocolOptionsAreNamedBeforeAnyWork) {
 }
 
 TEST_F(MasseyLetters, BadBootstrapOptionIsNamed) {
-  const testing::Outcome o = testing::Sleight("eval letters --data " + data_ + "/massey --bootstrap 5");
+  const testing::Outcome o =
+      testing::Sleight("eval letters --data " + data_ + "/massey --bootstrap 5");
   EXPECT_EQ(o.exit_code, 2) << o.output;
   EXPECT_NE(o.output.find("--bootstrap"), std::string::npos) << o.output;
 }

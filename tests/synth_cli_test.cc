@@ -25,7 +25,8 @@ std::map<std::string, std::string> Files(const std::string& dir) {
   std::map<std::string, std::string> files;
   for (const auto& e : fs::directory_iterator(dir)) {
     const std::string name = e.path().filename().string();
-    if (name == "manifest.json" || name.rfind("chunk-", 0) == 0) files[name] = ReadFileBytes(e.path().string());
+    if (name == "manifest.json" || name.rfind("chunk-", 0) == 0)
+      files[name] = ReadFileBytes(e.path().string());
   }
   return files;
 }
@@ -50,19 +51,24 @@ class SynthCli : public ::testing::Test {
 };
 
 TEST_F(SynthCli, GenerateShardMergeAndSheet) {
-  const std::string common = " --profile " + profile_ + " --letters a,b,l --views 5 --per-view 2 --size 40 --chunk-size 7";
-  Outcome o = Sleight("synth" + common + " --out " + root_ + "/db --report " + root_ + "/r.json");
+  const std::string common =
+      " --profile " + profile_ +
+      " --letters a,b,l --views 5 --per-view 2 --size 40 --chunk-size 7";
+  Outcome o =
+      Sleight("synth" + common + " --out " + root_ + "/db --report " + root_ + "/r.json");
   ASSERT_EQ(o.exit_code, 0) << o.output;
   EXPECT_NE(o.output.find("30 samples"), std::string::npos) << o.output;
   for (int i = 0; i < 2; ++i) {
-    o = Sleight("synth" + common + " --out " + root_ + "/part" + std::to_string(i) + " --shard " +
-                std::to_string(i) + "/2");
+    o = Sleight("synth" + common + " --out " + root_ + "/part" + std::to_string(i) +
+                " --shard " + std::to_string(i) + "/2");
     ASSERT_EQ(o.exit_code, 0) << o.output;
   }
-  o = Sleight("synth merge " + root_ + "/part0 " + root_ + "/part1 --out " + root_ + "/merged");
+  o = Sleight("synth merge " + root_ + "/part0 " + root_ + "/part1 --out " + root_ +
+              "/merged");
   ASSERT_EQ(o.exit_code, 0) << o.output;
   EXPECT_EQ(Files(root_ + "/merged"), Files(root_ + "/db"));
-  o = Sleight("synth sheet " + root_ + "/db --per-letter 4 --out " + root_ + "/sheet.png");
+  o = Sleight("synth sheet " + root_ + "/db --per-letter 4 --out " + root_ +
+              "/sheet.png");
   ASSERT_EQ(o.exit_code, 0) << o.output;
   EXPECT_EQ(ReadImage8(root_ + "/sheet.png").width, 4 * (40 + 4) + 4);
 }
@@ -81,14 +87,18 @@ bool Running(const std::string& pid) {
     std::ifstream status(task.path() / "status");
     std::string line;
     while (std::getline(status, line))
-      if (line.rfind("State:", 0) == 0) alive += line.find('Z') == std::string::npos && line.find('X') == std::string::npos;
+      if (line.rfind("State:", 0) == 0)
+        alive +=
+            line.find('Z') == std::string::npos && line.find('X') == std::string::npos;
   }
   return alive > 0;
 }
 
-int KillMidway(const std::string& args, const std::string& dir, int chunks, int extra_ms) {
+int KillMidway(const std::string& args, const std::string& dir, int chunks,
+               int extra_ms) {
   std::string pid;
-  testing::RunCommand(testing::SleightBinary() + " " + args + " >/dev/null 2>&1 & echo $!", &pid);
+  testing::RunCommand(
+      testing::SleightBinary() + " " + args + " >/dev/null 2>&1 & echo $!", &pid);
   while (!pid.empty() && (pid.back() == '\n' || pid.back() == ' ')) pid.pop_back();
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
   while (Chunks(dir) < chunks && std::chrono::steady_clock::now() < deadline)
@@ -111,14 +121,16 @@ std::vector<std::string> Leftovers(const std::string& dir) {
   std::vector<std::string> names;
   for (const auto& e : fs::directory_iterator(dir)) {
     const std::string name = e.path().filename().string();
-    if (name != "manifest.json" && name != ".synth-state.json" && name != ".synth-lock" && name.rfind("chunk-", 0) != 0)
+    if (name != "manifest.json" && name != ".synth-state.json" && name != ".synth-lock" &&
+        name.rfind("chunk-", 0) != 0)
       names.push_back(name);
   }
   return names;
 }
 
 TEST_F(SynthCli, KilledAtRandomPointsAndResumedEqualsUninterrupted) {
-  const std::string common = " --profile " + profile_ + " --per-view 8 --size 48 --chunk-size 150";
+  const std::string common =
+      " --profile " + profile_ + " --per-view 8 --size 48 --chunk-size 150";
   Outcome o = Sleight("synth" + common + " --out " + root_ + "/whole");
   ASSERT_EQ(o.exit_code, 0) << o.output;
   const int total_chunks = Chunks(root_ + "/whole");
@@ -131,8 +143,8 @@ TEST_F(SynthCli, KilledAtRandomPointsAndResumedEqualsUninterrupted) {
   for (int kill = 0; kill < 3; ++kill) {
     chunks += std::uniform_int_distribution<int>(1, total_chunks / 4)(random);
     const int extra_ms = std::uniform_int_distribution<int>(0, 40)(random);
-    SCOPED_TRACE("kill " + std::to_string(kill) + " after " + std::to_string(chunks) + " chunks and " +
-                 std::to_string(extra_ms) + " ms");
+    SCOPED_TRACE("kill " + std::to_string(kill) + " after " + std::to_string(chunks) +
+                 " chunks and " + std::to_string(extra_ms) + " ms");
     killed_pid = KillMidway("synth" + common + " --out " + cut, cut, chunks, extra_ms);
     ASSERT_NE(killed_pid, 0) << "the run finished before it was killed";
     EXPECT_GE(Chunks(cut), chunks);
@@ -147,7 +159,8 @@ TEST_F(SynthCli, KilledAtRandomPointsAndResumedEqualsUninterrupted) {
   ASSERT_EQ(o.exit_code, 0) << o.output;
   EXPECT_NE(o.output.find("kept"), std::string::npos) << o.output;
   EXPECT_EQ(Files(cut), Files(root_ + "/whole"));
-  EXPECT_EQ(Leftovers(cut), std::vector<std::string>{}) << "a killed run's temporary was left behind";
+  EXPECT_EQ(Leftovers(cut), std::vector<std::string>{})
+      << "a killed run's temporary was left behind";
 }
 
 TEST_F(SynthCli, AFullDiskLeavesNoCorruptDatabase) {
@@ -156,15 +169,18 @@ TEST_F(SynthCli, AFullDiskLeavesNoCorruptDatabase) {
   std::string output;
   if (testing::RunCommand("mount -t tmpfs -o size=200k tmpfs " + disk, &output) != 0)
     GTEST_SKIP() << "cannot mount a small tmpfs here (needs root): " << output;
-  const Outcome o = Sleight("synth --profile " + profile_ + " --out " + disk +
-                            "/db --letters a --views 2 --per-view 100 --size 64 --chunk-size 20");
+  const Outcome o =
+      Sleight("synth --profile " + profile_ + " --out " + disk +
+              "/db --letters a --views 2 --per-view 100 --size 64 --chunk-size 20");
   EXPECT_EQ(o.exit_code, 1) << o.output;
   EXPECT_NE(o.output.find("No space left on device"), std::string::npos) << o.output;
   EXPECT_FALSE(fs::exists(disk + "/db/manifest.json"));
   // Whatever chunks made it are whole; no temporary file is left.
   for (const auto& e : fs::directory_iterator(disk + "/db")) {
     const std::string name = e.path().filename().string();
-    EXPECT_TRUE(name == ".synth-state.json" || name == ".synth-lock" || name.rfind("chunk-", 0) == 0) << name;
+    EXPECT_TRUE(name == ".synth-state.json" || name == ".synth-lock" ||
+                name.rfind("chunk-", 0) == 0)
+        << name;
   }
   testing::RunCommand("umount " + disk, &output);
 }
@@ -173,9 +189,11 @@ TEST_F(SynthCli, OneRunAFolderAndAFailedMergeLeavesNothing) {
   // #18 "Also": a second synth into a folder another is writing is refused,
   // naming the folder and the first run's pid, and renders nothing.
   const std::string db = root_ + "/db";
-  const std::string args = "synth --profile " + profile_ + " --per-view 40 --size 48 --chunk-size 50 --out " + db;
+  const std::string args = "synth --profile " + profile_ +
+                           " --per-view 40 --size 48 --chunk-size 50 --out " + db;
   std::string pid;
-  testing::RunCommand(testing::SleightBinary() + " " + args + " >/dev/null 2>&1 & echo $!", &pid);
+  testing::RunCommand(
+      testing::SleightBinary() + " " + args + " >/dev/null 2>&1 & echo $!", &pid);
   while (pid.back() == '\n') pid.pop_back();
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
   while (Chunks(db) < 1 && std::chrono::steady_clock::now() < deadline)
@@ -184,23 +202,32 @@ TEST_F(SynthCli, OneRunAFolderAndAFailedMergeLeavesNothing) {
   std::string ignored;
   testing::RunCommand("kill -9 " + pid, &ignored);
   EXPECT_EQ(second.exit_code, 1) << second.output;
-  EXPECT_NE(second.output.find(db + ": another run (pid " + pid + ") is writing this folder"), std::string::npos)
+  EXPECT_NE(
+      second.output.find(db + ": another run (pid " + pid + ") is writing this folder"),
+      std::string::npos)
       << second.output;
-  EXPECT_EQ(std::count(second.output.begin(), second.output.end(), '\n'), 1) << second.output;
+  EXPECT_EQ(std::count(second.output.begin(), second.output.end(), '\n'), 1)
+      << second.output;
   // (Once a run is killed its folder is free: KilledAtRandomPoints resumes one.)
 
   // No command makes missing parents (#18 item 10): synth, like fit.
-  const Outcome nested = Sleight("synth --profile " + profile_ + " --letters a --out " + root_ + "/no/such/db");
+  const Outcome nested = Sleight("synth --profile " + profile_ + " --letters a --out " +
+                                 root_ + "/no/such/db");
   EXPECT_EQ(nested.exit_code, 1) << nested.output;
-  EXPECT_NE(nested.output.find("folder " + root_ + "/no/such does not exist"), std::string::npos) << nested.output;
+  EXPECT_NE(nested.output.find("folder " + root_ + "/no/such does not exist"),
+            std::string::npos)
+      << nested.output;
   EXPECT_FALSE(fs::exists(root_ + "/no"));
 
   // A merge whose second shard's chunk is corrupt writes nothing (#18 item
   // 7): it used to leave chunk-000000.bin in a new folder.
-  const std::string common = " --profile " + profile_ + " --letters a,b --views 2 --per-view 2 --size 32 --chunk-size 2";
+  const std::string common =
+      " --profile " + profile_ +
+      " --letters a,b --views 2 --per-view 2 --size 32 --chunk-size 2";
   for (int i = 0; i < 2; ++i) {
-    const Outcome part = Sleight("synth" + common + " --out " + root_ + "/part" + std::to_string(i) + " --shard " +
-                                 std::to_string(i) + "/2");
+    const Outcome part =
+        Sleight("synth" + common + " --out " + root_ + "/part" + std::to_string(i) +
+                " --shard " + std::to_string(i) + "/2");
     ASSERT_EQ(part.exit_code, 0) << part.output;
     // The progress counts this shard's 4 samples, not one more (#18 item 10).
     EXPECT_NE(part.output.find("synth: 4/4 (100%)"), std::string::npos) << part.output;
@@ -209,9 +236,12 @@ TEST_F(SynthCli, OneRunAFolderAndAFailedMergeLeavesNothing) {
   std::string bytes = ReadFileBytes(chunk);
   bytes[bytes.size() / 2] ^= 0x40;
   WriteFileAtomically(chunk, bytes);
-  const Outcome merge = Sleight("synth merge " + root_ + "/part0 " + root_ + "/part1 --out " + root_ + "/merged");
+  const Outcome merge = Sleight("synth merge " + root_ + "/part0 " + root_ +
+                                "/part1 --out " + root_ + "/merged");
   EXPECT_EQ(merge.exit_code, 1) << merge.output;
-  EXPECT_NE(merge.output.find("chunk-000001.bin: corrupt or truncated"), std::string::npos) << merge.output;
+  EXPECT_NE(merge.output.find("chunk-000001.bin: corrupt or truncated"),
+            std::string::npos)
+      << merge.output;
   EXPECT_FALSE(fs::exists(root_ + "/merged"));
 }
 
@@ -223,7 +253,8 @@ TEST_F(SynthCli, BadInput) {
     std::string mentions;
   };
   fs::create_directories(root_ + "/broken");
-  WriteFileAtomically(root_ + "/broken/profile.json", "{\"format\": \"sleight-profile\",");
+  WriteFileAtomically(root_ + "/broken/profile.json",
+                      "{\"format\": \"sleight-profile\",");
   const std::vector<Case> cases = {
       {"synth --profile /nonexistent --out " + out, 1, "/nonexistent"},
       {"synth --profile " + root_ + "/broken --out " + out, 1, "profile.json"},
@@ -242,7 +273,10 @@ TEST_F(SynthCli, BadInput) {
     EXPECT_EQ(std::count(o.output.begin(), o.output.end(), '\n'), 1) << o.output;
   }
   // A truncated chunk is named when the database is read.
-  Outcome o = Sleight("synth --profile " + profile_ + " --letters a --views 2 --per-view 2 --size 32 --chunk-size 2 --out " + root_ + "/t");
+  Outcome o =
+      Sleight("synth --profile " + profile_ +
+              " --letters a --views 2 --per-view 2 --size 32 --chunk-size 2 --out " +
+              root_ + "/t");
   ASSERT_EQ(o.exit_code, 0) << o.output;
   const std::string chunk = root_ + "/t/chunk-000001.bin";
   const std::string bytes = ReadFileBytes(chunk);

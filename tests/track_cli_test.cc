@@ -6,9 +6,9 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <opencv2/videoio.hpp>
 #include <set>
 #include <tuple>
-#include <opencv2/videoio.hpp>
 
 #include "anim/animate.h"
 #include "fit/synthetic_photo.h"
@@ -46,11 +46,16 @@ class TrackCli : public ::testing::Test {
     root_ = new std::string(testing::TempDir("trackcli"));
     const std::string& r = *root_;
     ASSERT_EQ(Sleight("synth profile --seed 5 --out " + r + "/prof").exit_code, 0);
-    ASSERT_EQ(Sleight("synth --profile " + r + "/prof --out " + r + "/db --per-view 4 --seed 3").exit_code, 0);
+    ASSERT_EQ(
+        Sleight("synth --profile " + r + "/prof --out " + r + "/db --per-view 4 --seed 3")
+            .exit_code,
+        0);
     const Outcome train = Sleight("train " + r + "/db --out " + r + "/model.bin");
     ASSERT_EQ(train.exit_code, 0) << train.output;
-    const Outcome seq = Sleight("synth sequence --word cab --profile " + r + "/prof --out " + r + "/cab.mp4 --labels " +
-                                r + "/cab.txt --truth " + r + "/cab-truth.json --frames " + r + "/frames --seed 77");
+    const Outcome seq =
+        Sleight("synth sequence --word cab --profile " + r + "/prof --out " + r +
+                "/cab.mp4 --labels " + r + "/cab.txt --truth " + r +
+                "/cab-truth.json --frames " + r + "/frames --seed 77");
     ASSERT_EQ(seq.exit_code, 0) << seq.output;
   }
   static void TearDownTestSuite() { delete root_; }
@@ -60,9 +65,10 @@ class TrackCli : public ::testing::Test {
 std::string* TrackCli::root_ = nullptr;
 
 TEST_F(TrackCli, TracksARenderedWordAndPrintsFigure7) {
-  const Outcome o = Sleight("track " + Path("cab.mp4") + " --profile " + Path("prof") + " --model " + Path("model.bin") +
-                            " --out " + Path("cab.json") + " --labels " + Path("cab.txt") + " --truth " +
-                            Path("cab-truth.json") + " --report " + Path("r.json"));
+  const Outcome o = Sleight(
+      "track " + Path("cab.mp4") + " --profile " + Path("prof") + " --model " +
+      Path("model.bin") + " --out " + Path("cab.json") + " --labels " + Path("cab.txt") +
+      " --truth " + Path("cab-truth.json") + " --report " + Path("r.json"));
   ASSERT_EQ(o.exit_code, 0) << o.output;
   EXPECT_NE(o.output.find("desired  cccc"), std::string::npos) << o.output;
   EXPECT_NE(o.output.find("filtered "), std::string::npos) << o.output;
@@ -84,24 +90,28 @@ TEST_F(TrackCli, ImageSequencesAndTheLiveStream) {
   // (a folder of frame-NNNNNN.png, or its printf pattern), and --stream,
   // one JSON line a frame on standard output as soon as it is final.
   const std::string args = " --profile " + Path("prof") + " --model " + Path("model.bin");
-  const Outcome folder = Sleight("track " + Path("frames") + args + " --out " + Path("seq.json") + " --labels " +
-                                 Path("cab.txt"));
+  const Outcome folder = Sleight("track " + Path("frames") + args + " --out " +
+                                 Path("seq.json") + " --labels " + Path("cab.txt"));
   ASSERT_EQ(folder.exit_code, 0) << folder.output;
   const Json batch = ReadJsonFile(Path("seq.json"));
   std::ifstream labels(Path("cab.txt"));
   int lines = 0;
   for (std::string line; std::getline(labels, line);) ++lines;
   ASSERT_EQ(int(batch["frames"].size()), lines);
-  const Outcome pattern = Sleight("track " + Path("frames/frame-%06d.png") + args + " --out " + Path("seq2.json"));
+  const Outcome pattern = Sleight("track " + Path("frames/frame-%06d.png") + args +
+                                  " --out " + Path("seq2.json"));
   ASSERT_EQ(pattern.exit_code, 0) << pattern.output;
   EXPECT_EQ(ReadJsonFile(Path("seq2.json"))["frames"], batch["frames"]);
 
   std::string out;
   // In a subshell, so that RunCommand's own 2>&1 does not undo ours.
-  const int code = testing::RunCommand("(" + testing::SleightBinary() + " track " + Path("frames") + args +
-                                           " --stream 2>" + Path("stream.err") + ")", &out);
+  const int code =
+      testing::RunCommand("(" + testing::SleightBinary() + " track " + Path("frames") +
+                              args + " --stream 2>" + Path("stream.err") + ")",
+                          &out);
   ASSERT_EQ(code, 0) << ReadFileBytes(Path("stream.err"));
-  const std::vector<std::string> streamed = SplitString(out.substr(0, out.find_last_not_of('\n') + 1), '\n');
+  const std::vector<std::string> streamed =
+      SplitString(out.substr(0, out.find_last_not_of('\n') + 1), '\n');
   ASSERT_EQ(int(streamed.size()), lines) << out.substr(0, 500);
   int same_letter = 0;
   for (size_t k = 0; k < streamed.size(); ++k) {
@@ -110,12 +120,17 @@ TEST_F(TrackCli, ImageSequencesAndTheLiveStream) {
     same_letter += frame["letter"] == batch["frames"][k]["letter"];
   }
   EXPECT_EQ(same_letter, lines) << "a letter differs from the whole video's";
-  EXPECT_NE(ReadFileBytes(Path("stream.err")).find("track: " + std::to_string(lines) + " frames"), std::string::npos);
+  EXPECT_NE(ReadFileBytes(Path("stream.err"))
+                .find("track: " + std::to_string(lines) + " frames"),
+            std::string::npos);
 
   // Sources that are not there: one line naming each.
-  ExpectOneError(Sleight("track " + Path("frames/none-%06d.png") + args + " --stream"), 1, "none-%06d.png");
-  ExpectOneError(Sleight("track " + Path("frames/frame-%s.png") + args + " --stream"), 1, "one %d");
-  ExpectOneError(Sleight("track /dev/video63" + args + " --stream"), 1, "cannot open camera 63");
+  ExpectOneError(Sleight("track " + Path("frames/none-%06d.png") + args + " --stream"), 1,
+                 "none-%06d.png");
+  ExpectOneError(Sleight("track " + Path("frames/frame-%s.png") + args + " --stream"), 1,
+                 "one %d");
+  ExpectOneError(Sleight("track /dev/video63" + args + " --stream"), 1,
+                 "cannot open camera 63");
   ExpectOneError(Sleight("track " + Path("cab.mp4") + args), 2, "--out");
 }
 
@@ -125,7 +140,8 @@ TEST_F(TrackCli, FitsAndTracksTheHandAndNotTheFaceBesideIt) {
   const std::string video = Path("cab-face.mp4");
   {
     const UserProfile profile = UserProfile::Read(Path("prof"));
-    const glm::dvec3 skin(profile.skin.mean_rgb[0] / 255, profile.skin.mean_rgb[1] / 255, profile.skin.mean_rgb[2] / 255);
+    const glm::dvec3 skin(profile.skin.mean_rgb[0] / 255, profile.skin.mean_rgb[1] / 255,
+                          profile.skin.mean_rgb[2] / 255);
     VideoReader reader(Path("cab.mp4"));
     FrameSink sink(video, reader.fps(), VideoUse::kTrack);
     Image8 frame;
@@ -133,7 +149,8 @@ TEST_F(TrackCli, FitsAndTracksTheHandAndNotTheFaceBesideIt) {
       Image8 wide(frame.width + 320, frame.height, 3);
       for (int y = 0; y < frame.height; ++y)
         for (int x = 0; x < wide.width; ++x)
-          for (int c = 0; c < 3; ++c) wide.at(x, y, c) = x < 320 ? frame.at(0, y, c) : frame.at(x - 320, y, c);
+          for (int c = 0; c < 3; ++c)
+            wide.at(x, y, c) = x < 320 ? frame.at(0, y, c) : frame.at(x - 320, y, c);
       DrawFace(&wide, 150, 240, 260, skin);
       sink.Write(wide);
     }
@@ -145,29 +162,35 @@ TEST_F(TrackCli, FitsAndTracksTheHandAndNotTheFaceBesideIt) {
   EXPECT_GT(UserProfile::Read(Path("fit-face")).iou, 0.8);
   // The frame becomes the profile's photo once the fit has succeeded.
   EXPECT_EQ(UserProfile::Read(Path("fit-face")).photo, Path("fit-face") + "/photo.png");
-  EXPECT_EQ(ReadImage8(Path("fit-face") + "/photo.png").width, VideoReader(video).width());
+  EXPECT_EQ(ReadImage8(Path("fit-face") + "/photo.png").width,
+            VideoReader(video).width());
   // A frame whose fit fails (its only skin is the face) leaves no profile
   // folder and no temporary frame beside it (#18 item 7).
   {
     FrameSink sink(Path("face-only.mp4"), 30, VideoUse::kTrack);
     const UserProfile profile = UserProfile::Read(Path("prof"));
-    const glm::dvec3 skin(profile.skin.mean_rgb[0] / 255, profile.skin.mean_rgb[1] / 255, profile.skin.mean_rgb[2] / 255);
+    const glm::dvec3 skin(profile.skin.mean_rgb[0] / 255, profile.skin.mean_rgb[1] / 255,
+                          profile.skin.mean_rgb[2] / 255);
     Image8 frame(480, 360, 3, 60);
     DrawFace(&frame, 240, 180, 260, skin);
     for (int k = 0; k < 3; ++k) sink.Write(frame);
     sink.Finish();
   }
-  const Outcome face_only = Sleight("fit " + Path("face-only.mp4") + " --frame 1 --out " + Path("fit-none"));
+  const Outcome face_only =
+      Sleight("fit " + Path("face-only.mp4") + " --frame 1 --out " + Path("fit-none"));
   EXPECT_EQ(face_only.exit_code, 1) << face_only.output;
-  EXPECT_NE(face_only.output.find("a face was left out"), std::string::npos) << face_only.output;
+  EXPECT_NE(face_only.output.find("a face was left out"), std::string::npos)
+      << face_only.output;
   EXPECT_FALSE(fs::exists(Path("fit-none")));
   for (const auto& e : fs::directory_iterator(*root_))
-    EXPECT_EQ(e.path().filename().string().find(".photo.tmp"), std::string::npos) << e.path();
+    EXPECT_EQ(e.path().filename().string().find(".photo.tmp"), std::string::npos)
+        << e.path();
 
   // Frames whose region is on the hand's side (the face ends near x = 290).
   const auto on_hand = [&](const std::string& flags, const std::string& name) {
-    const Outcome o = Sleight("track " + video + " --profile " + Path("prof") + " --model " + Path("model.bin") +
-                              " --labels " + Path("cab.txt") + " --out " + Path(name) + " " + flags);
+    const Outcome o = Sleight("track " + video + " --profile " + Path("prof") +
+                              " --model " + Path("model.bin") + " --labels " +
+                              Path("cab.txt") + " --out " + Path(name) + " " + flags);
     EXPECT_EQ(o.exit_code, 0) << o.output;
     const Json track = ReadJsonFile(Path(name));
     int n = 0;
@@ -178,8 +201,9 @@ TEST_F(TrackCli, FitsAndTracksTheHandAndNotTheFaceBesideIt) {
   // Without the face detector and with the largest region, the face is
   // tracked: what the test guards against.
   EXPECT_LT(on_hand("--no-faces --candidates 1", "face-blind.json"), 0.2);
-  const Outcome regions = Sleight("track " + video + " --profile " + Path("prof") + " --model " + Path("model.bin") +
-                                  " --out " + Path("face2.json") + " --regions " + Path("face-regions.png"));
+  const Outcome regions = Sleight(
+      "track " + video + " --profile " + Path("prof") + " --model " + Path("model.bin") +
+      " --out " + Path("face2.json") + " --regions " + Path("face-regions.png"));
   EXPECT_EQ(regions.exit_code, 0) << regions.output;
 }
 
@@ -188,42 +212,54 @@ TEST_F(TrackCli, TrainsOnADatabaseAndLabelledPhotosTogether) {
   const std::string dir = Path("photos");
   fs::create_directories(dir);
   std::string index = "path,class,person\n";
-  for (const auto& [frame, letter] : std::vector<std::pair<int, std::string>>{{3, "c"}, {4, "c"}, {5, "c"}}) {
+  for (const auto& [frame, letter] :
+       std::vector<std::pair<int, std::string>>{{3, "c"}, {4, "c"}, {5, "c"}}) {
     const std::string name = "frame-00000" + std::to_string(frame) + ".png";
-    fs::copy_file(Path("frames/" + name), dir + "/" + name, fs::copy_options::overwrite_existing);
+    fs::copy_file(Path("frames/" + name), dir + "/" + name,
+                  fs::copy_options::overwrite_existing);
     index += name + "," + letter + ",me\n";
   }
   WriteFileAtomically(dir + "/index.csv", index);
-  const Outcome o = Sleight("train " + Path("db") + " --images " + dir + " --out " + Path("both.bin"));
+  const Outcome o =
+      Sleight("train " + Path("db") + " --images " + dir + " --out " + Path("both.bin"));
   ASSERT_EQ(o.exit_code, 0) << o.output;
   // Three photos of a letter: enrolment, where each photo brings 100 variants.
-  EXPECT_NE(o.output.find("3 photos with a hand, and 300 variants"), std::string::npos) << o.output;
-  const Outcome none = Sleight("train " + Path("db") + " --images " + dir + " --variants 0 --out " + Path("none.bin"));
-  EXPECT_NE(none.output.find("3 photos with a hand, and 0 variants"), std::string::npos) << none.output;
-  ExpectOneError(Sleight("train " + Path("db") + " --images " + dir + " --variants -5 --out " + Path("x.bin")), 2,
-                 "--variants");
-  const Outcome c = Sleight("classify " + Path("both.bin") + " " + Path("frames/frame-000003.png"));
+  EXPECT_NE(o.output.find("3 photos with a hand, and 300 variants"), std::string::npos)
+      << o.output;
+  const Outcome none = Sleight("train " + Path("db") + " --images " + dir +
+                               " --variants 0 --out " + Path("none.bin"));
+  EXPECT_NE(none.output.find("3 photos with a hand, and 0 variants"), std::string::npos)
+      << none.output;
+  ExpectOneError(Sleight("train " + Path("db") + " --images " + dir +
+                         " --variants -5 --out " + Path("x.bin")),
+                 2, "--variants");
+  const Outcome c =
+      Sleight("classify " + Path("both.bin") + " " + Path("frames/frame-000003.png"));
   ASSERT_EQ(c.exit_code, 0) << c.output;
   EXPECT_NE(c.output.find(": c"), std::string::npos) << c.output;
 }
 
 TEST_F(TrackCli, HandsAreCheckedAgainstEachOther) {
   // The fixture's profile, database and model are a right hand's.
-  ASSERT_EQ(Sleight("synth profile --seed 5 --hand left --out " + Path("left")).exit_code, 0);
-  ExpectOneError(Sleight("train " + Path("db") + " --hand left --out " + Path("l.bin")), 2, "rendered for a right hand");
+  ASSERT_EQ(Sleight("synth profile --seed 5 --hand left --out " + Path("left")).exit_code,
+            0);
+  ExpectOneError(Sleight("train " + Path("db") + " --hand left --out " + Path("l.bin")),
+                 2, "rendered for a right hand");
   EXPECT_FALSE(fs::exists(Path("l.bin")));
-  ExpectOneError(Sleight("track " + Path("cab.mp4") + " --profile " + Path("left") + " --model " + Path("model.bin") +
-                         " --out " + Path("l.json")),
+  ExpectOneError(Sleight("track " + Path("cab.mp4") + " --profile " + Path("left") +
+                         " --model " + Path("model.bin") + " --out " + Path("l.json")),
                  2, "is a left hand");
-  ExpectOneError(Sleight("track " + Path("cab.mp4") + " --profile " + Path("prof") + " --model " + Path("model.bin") +
-                         " --hand left --out " + Path("l.json")),
-                 2, "--hand left");
+  ExpectOneError(
+      Sleight("track " + Path("cab.mp4") + " --profile " + Path("prof") + " --model " +
+              Path("model.bin") + " --hand left --out " + Path("l.json")),
+      2, "--hand left");
   EXPECT_FALSE(fs::exists(Path("l.json")));
 }
 
 TEST_F(TrackCli, ClassifiesStillImages) {
   // Frame 3 holds the c; frame 40 or so the a.
-  const Outcome o = Sleight("classify " + Path("model.bin") + " " + Path("frames/frame-000003.png") + " --json");
+  const Outcome o = Sleight("classify " + Path("model.bin") + " " +
+                            Path("frames/frame-000003.png") + " --json");
   ASSERT_EQ(o.exit_code, 0) << o.output;
   const Json line = Json::parse(o.output.substr(o.output.find('{')));
   EXPECT_EQ(line["letter"], "c");
@@ -231,7 +267,8 @@ TEST_F(TrackCli, ClassifiesStillImages) {
 
 TEST_F(TrackCli, BadInputGetsOneErrorLine) {
   const std::string model = Path("model.bin"), prof = Path("prof");
-  const std::string track_args = " --profile " + prof + " --model " + model + " --out " + Path("bad.json");
+  const std::string track_args =
+      " --profile " + prof + " --model " + model + " --out " + Path("bad.json");
   // A missing video, a file that is no video, a truncated one.
   ExpectOneError(Sleight("track " + Path("nothing.mp4") + track_args), 1, "nothing.mp4");
   WriteFileAtomically(Path("text.mp4"), "this is not a video\n");
@@ -249,13 +286,16 @@ TEST_F(TrackCli, BadInputGetsOneErrorLine) {
     const std::string avi = ReadFileBytes(Path("cab.avi"));
     WriteFileAtomically(Path("half.avi"), avi.substr(0, avi.size() / 2));
   }
-  ExpectOneError(Sleight("track " + Path("half.avi") + track_args), 1, "half.avi: ends after");
+  ExpectOneError(Sleight("track " + Path("half.avi") + track_args), 1,
+                 "half.avi: ends after");
   {
     // Streamed, what was tracked before the cut is kept: its frames come
     // out, then the one error line (issue 14, bad input).
     std::string out;
-    const int code = testing::RunCommand("(" + testing::SleightBinary() + " track " + Path("half.avi") + track_args +
-                                             " --stream 2>" + Path("half.err") + ")", &out);
+    const int code = testing::RunCommand("(" + testing::SleightBinary() + " track " +
+                                             Path("half.avi") + track_args +
+                                             " --stream 2>" + Path("half.err") + ")",
+                                         &out);
     EXPECT_EQ(code, 1);
     EXPECT_GT(std::count(out.begin(), out.end(), '\n'), 10) << out.substr(0, 300);
     const std::string err = ReadFileBytes(Path("half.err"));
@@ -264,9 +304,11 @@ TEST_F(TrackCli, BadInputGetsOneErrorLine) {
   }
   // A video without a hand: a plain wall.
   {
-    cv::VideoWriter writer(Path("wall.avi"), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 30, cv::Size(320, 240));
+    cv::VideoWriter writer(Path("wall.avi"), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'),
+                           30, cv::Size(320, 240));
     ASSERT_TRUE(writer.isOpened());
-    for (int i = 0; i < 20; ++i) writer.write(cv::Mat(240, 320, CV_8UC3, cv::Scalar(180, 170, 160)));
+    for (int i = 0; i < 20; ++i)
+      writer.write(cv::Mat(240, 320, CV_8UC3, cv::Scalar(180, 170, 160)));
   }
   ExpectOneError(Sleight("track " + Path("wall.avi") + track_args), 1, "no hand found");
   EXPECT_FALSE(fs::exists(Path("bad.json")));
@@ -276,49 +318,66 @@ TEST_F(TrackCli, BadInputGetsOneErrorLine) {
   const uint32_t version = 99;
   std::memcpy(other.data() + 8, &version, 4);
   WriteFileAtomically(Path("v99.bin"), other);
-  ExpectOneError(Sleight("classify " + Path("v99.bin") + " " + Path("frames/frame-000003.png")), 1, "version 99");
+  ExpectOneError(
+      Sleight("classify " + Path("v99.bin") + " " + Path("frames/frame-000003.png")), 1,
+      "version 99");
   std::string damaged = bytes;
   damaged[damaged.size() / 2] ^= 0x5a;
   WriteFileAtomically(Path("damaged.bin"), damaged);
-  ExpectOneError(Sleight("track " + Path("cab.mp4") + " --profile " + prof + " --model " + Path("damaged.bin") +
-                         " --out " + Path("bad.json")),
+  ExpectOneError(Sleight("track " + Path("cab.mp4") + " --profile " + prof + " --model " +
+                         Path("damaged.bin") + " --out " + Path("bad.json")),
                  1, "damaged.bin");
   WriteFileAtomically(Path("short.bin"), bytes.substr(0, 100));
-  ExpectOneError(Sleight("classify " + Path("short.bin") + " " + Path("frames/frame-000003.png")), 1, "short.bin");
+  ExpectOneError(
+      Sleight("classify " + Path("short.bin") + " " + Path("frames/frame-000003.png")), 1,
+      "short.bin");
   // An image that is not one, and one without a hand.
   WriteFileAtomically(Path("notes.png"), "not an image");
   ExpectOneError(Sleight("classify " + model + " " + Path("notes.png")), 1, "notes.png");
   WriteImage(Path("wall.png"), Image8(200, 150, 3, 170));
-  ExpectOneError(Sleight("classify " + model + " " + Path("wall.png")), 1, "no hand found");
+  ExpectOneError(Sleight("classify " + model + " " + Path("wall.png")), 1,
+                 "no hand found");
   // Skin and nothing else is no hand: a 1x1 and a 3x3 image, a uniform
   // skin-coloured one (they were read as "a", "s" and "h", familiar).
   for (const auto& [name, width, height, says] :
-       std::vector<std::tuple<std::string, int, int, std::string>>{{"one.png", 1, 1, "too small"},
-                                                                    {"three.png", 3, 3, "too small"},
-                                                                    {"beige.png", 320, 240, "covers most of the image"}}) {
+       std::vector<std::tuple<std::string, int, int, std::string>>{
+           {"one.png", 1, 1, "too small"},
+           {"three.png", 3, 3, "too small"},
+           {"beige.png", 320, 240, "covers most of the image"}}) {
     Image8 skin(width, height, 3);
-    for (size_t i = 0; i < skin.pixels.size(); i += 3) skin.pixels[i] = 200, skin.pixels[i + 1] = 150, skin.pixels[i + 2] = 130;
+    for (size_t i = 0; i < skin.pixels.size(); i += 3)
+      skin.pixels[i] = 200, skin.pixels[i + 1] = 150, skin.pixels[i + 2] = 130;
     WriteImage(Path(name), skin);
     ExpectOneError(Sleight("classify " + model + " " + Path(name)), 1, says);
   }
   // Absurd options, labels that do not fit the video, no database.
-  ExpectOneError(Sleight("track " + Path("cab.mp4") + track_args + " --window 0"), 2, "--window");
-  ExpectOneError(Sleight("track " + Path("cab.mp4") + track_args + " --configuration best"), 2, "--configuration");
+  ExpectOneError(Sleight("track " + Path("cab.mp4") + track_args + " --window 0"), 2,
+                 "--window");
+  ExpectOneError(
+      Sleight("track " + Path("cab.mp4") + track_args + " --configuration best"), 2,
+      "--configuration");
   WriteFileAtomically(Path("few.txt"), "a\nb\n");
-  ExpectOneError(Sleight("track " + Path("cab.mp4") + track_args + " --labels " + Path("few.txt")), 2, "--labels");
+  ExpectOneError(
+      Sleight("track " + Path("cab.mp4") + track_args + " --labels " + Path("few.txt")),
+      2, "--labels");
   EXPECT_FALSE(fs::exists(Path("bad.json")));
-  ExpectOneError(Sleight("train " + Path("no-db") + " --out " + Path("m.bin")), 1, "no-db");
-  ExpectOneError(Sleight("train " + Path("db") + " --out " + Path("m.bin") + " --method forest"), 2, "--method");
+  ExpectOneError(Sleight("train " + Path("no-db") + " --out " + Path("m.bin")), 1,
+                 "no-db");
+  ExpectOneError(
+      Sleight("train " + Path("db") + " --out " + Path("m.bin") + " --method forest"), 2,
+      "--method");
   EXPECT_FALSE(fs::exists(Path("m.bin")));
 }
 
 TEST_F(TrackCli, AnimatesAndExports) {
   const std::string track = Path("anim-track.json"), prof = Path("prof");
-  ASSERT_EQ(Sleight("track " + Path("cab.mp4") + " --profile " + prof + " --model " + Path("model.bin") + " --out " +
-                    track).exit_code, 0);
+  ASSERT_EQ(Sleight("track " + Path("cab.mp4") + " --profile " + prof + " --model " +
+                    Path("model.bin") + " --out " + track)
+                .exit_code,
+            0);
   const int frames = int(ReadJsonFile(track)["frames"].size());
-  Outcome o = Sleight("animate " + track + " --profile " + prof + " --out " + Path("sbs.mp4") + " --side-by-side " +
-                      Path("cab.mp4"));
+  Outcome o = Sleight("animate " + track + " --profile " + prof + " --out " +
+                      Path("sbs.mp4") + " --side-by-side " + Path("cab.mp4"));
   ASSERT_EQ(o.exit_code, 0) << o.output;
   cv::VideoCapture video(Path("sbs.mp4"));
   ASSERT_TRUE(video.isOpened());
@@ -326,13 +385,16 @@ TEST_F(TrackCli, AnimatesAndExports) {
   int read = 0;
   for (cv::Mat m; video.read(m);) ++read;
   EXPECT_EQ(read, frames);
-  o = Sleight("animate " + track + " --profile " + prof + " --out " + Path("view") + " --view 30,10 --size 320,240 --overlay");
+  o = Sleight("animate " + track + " --profile " + prof + " --out " + Path("view") +
+              " --view 30,10 --size 320,240 --overlay");
   ASSERT_EQ(o.exit_code, 0) << o.output;
   EXPECT_TRUE(fs::exists(Path("view/frame-000000.png")));
-  EXPECT_TRUE(fs::exists(Path("view/frame-" + std::string(6 - std::to_string(frames - 1).size(), '0') +
+  EXPECT_TRUE(fs::exists(Path("view/frame-" +
+                              std::string(6 - std::to_string(frames - 1).size(), '0') +
                               std::to_string(frames - 1) + ".png")));
-  o = Sleight("export " + track + " --profile " + prof + " --bvh " + Path("m.bvh") + " --csv " + Path("m.csv") +
-              " --gltf " + Path("m.glb") + " --fbx " + Path("m.fbx"));
+  o = Sleight("export " + track + " --profile " + prof + " --bvh " + Path("m.bvh") +
+              " --csv " + Path("m.csv") + " --gltf " + Path("m.glb") + " --fbx " +
+              Path("m.fbx"));
   ASSERT_EQ(o.exit_code, 0) << o.output;
   EXPECT_NE(ReadFileBytes(Path("m.fbx")).find("FBXHeaderExtension"), std::string::npos);
   const std::string bvh = ReadFileBytes(Path("m.bvh"));
@@ -341,20 +403,27 @@ TEST_F(TrackCli, AnimatesAndExports) {
   for (size_t at = 0; (at = bvh.find("JOINT ", at)) != std::string::npos; ++at) ++joints;
   EXPECT_EQ(joints + 1, 25);
   EXPECT_GT(fs::file_size(Path("m.glb")), 10000u);
-  ExpectOneError(Sleight("export " + track + " --profile " + prof + " --gltf " + Path("m.fbx")), 2, "--gltf");
+  ExpectOneError(
+      Sleight("export " + track + " --profile " + prof + " --gltf " + Path("m.fbx")), 2,
+      "--gltf");
   const std::string csv = ReadFileBytes(Path("m.csv"));
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), frames + 1);
   // Outputs through a link go to its target; a device is written, never
   // replaced by a file (as root, /dev/full once became one, exit 0).
   fs::create_symlink("m.csv", Path("csv-link.csv"));
-  ASSERT_EQ(Sleight("export " + track + " --profile " + prof + " --csv " + Path("csv-link.csv")).exit_code, 0);
+  ASSERT_EQ(
+      Sleight("export " + track + " --profile " + prof + " --csv " + Path("csv-link.csv"))
+          .exit_code,
+      0);
   EXPECT_TRUE(fs::is_symlink(fs::symlink_status(Path("csv-link.csv"))));
   EXPECT_EQ(ReadFileBytes(Path("m.csv")), csv);
-  const Outcome to_null = Sleight("export " + track + " --profile " + prof + " --csv /dev/null");
+  const Outcome to_null =
+      Sleight("export " + track + " --profile " + prof + " --csv /dev/null");
   EXPECT_EQ(to_null.exit_code, 0) << to_null.output;
   EXPECT_TRUE(fs::is_character_file("/dev/null"));
   if (fs::exists("/dev/full")) {
-    ExpectOneError(Sleight("export " + track + " --profile " + prof + " --csv /dev/full"), 1, "/dev/full");
+    ExpectOneError(Sleight("export " + track + " --profile " + prof + " --csv /dev/full"),
+                   1, "/dev/full");
     EXPECT_TRUE(fs::is_character_file("/dev/full"));
   }
 
@@ -363,19 +432,24 @@ TEST_F(TrackCli, AnimatesAndExports) {
   Json empty = ReadJsonFile(track);
   empty["frames"] = Json::array();
   WriteFileAtomically(Path("empty.json"), empty.dump());
-  ExpectOneError(Sleight("animate " + Path("empty.json") + " --profile " + prof + " --out " + Path("e.mp4")), 1,
-                 "empty.json");
+  ExpectOneError(Sleight("animate " + Path("empty.json") + " --profile " + prof +
+                         " --out " + Path("e.mp4")),
+                 1, "empty.json");
   Json left = ReadJsonFile(track);
   left["hand"] = "left";  // the track's typed field, whatever its provenance says
   WriteFileAtomically(Path("left.json"), left.dump());
-  ExpectOneError(Sleight("animate " + Path("left.json") + " --profile " + prof + " --out " + Path("l.mp4")), 1,
-                 "left hand");
-  ExpectOneError(Sleight("export " + Path("left.json") + " --profile " + prof + " --bvh " + Path("l.bvh")), 1,
-                 "left hand");
-  ExpectOneError(Sleight("animate " + track + " --profile " + prof + " --out " + Path("no/such/dir/x.mp4")), 1,
-                 "no/such/dir");
-  ExpectOneError(Sleight("animate " + track + " --profile " + prof + " --out " + Path("x.mp4") + " --size 321,240"), 2,
-                 "--size");
+  ExpectOneError(Sleight("animate " + Path("left.json") + " --profile " + prof +
+                         " --out " + Path("l.mp4")),
+                 1, "left hand");
+  ExpectOneError(Sleight("export " + Path("left.json") + " --profile " + prof +
+                         " --bvh " + Path("l.bvh")),
+                 1, "left hand");
+  ExpectOneError(Sleight("animate " + track + " --profile " + prof + " --out " +
+                         Path("no/such/dir/x.mp4")),
+                 1, "no/such/dir");
+  ExpectOneError(Sleight("animate " + track + " --profile " + prof + " --out " +
+                         Path("x.mp4") + " --size 321,240"),
+                 2, "--size");
   EXPECT_FALSE(fs::exists(Path("e.mp4")));
   EXPECT_FALSE(fs::exists(Path("l.mp4")));
   EXPECT_FALSE(fs::exists(Path("x.mp4")));
@@ -387,7 +461,8 @@ TEST_F(TrackCli, AnimatesAndExports) {
   fs::create_directories(dir);
   {
     VideoReader reader(Path("cab.mp4"));
-    FrameSink shorter(dir + "/short.mp4", reader.fps(), VideoUse::kTrack), all(dir + "/all.avi", reader.fps());
+    FrameSink shorter(dir + "/short.mp4", reader.fps(), VideoUse::kTrack),
+        all(dir + "/all.avi", reader.fps());
     Image8 frame;
     for (int k = 0; reader.Read(&frame); ++k) {
       if (k + 1 < frames) shorter.Write(frame);
@@ -400,15 +475,19 @@ TEST_F(TrackCli, AnimatesAndExports) {
   }
   const std::string out = Path("short-out");
   fs::create_directories(out);
-  for (const std::string& flags : {" --side-by-side " + dir + "/short.mp4 --out " + out + "/s.mp4",
-                                   " --overlay --side-by-side " + dir + "/short.mp4 --out " + out + "/s.avi",
-                                   " --side-by-side " + dir + "/cut.avi --out " + out + "/c.mp4",
-                                   " --overlay --side-by-side " + dir + "/cut.avi --out " + out + "/frames"}) {
+  for (const std::string& flags :
+       {" --side-by-side " + dir + "/short.mp4 --out " + out + "/s.mp4",
+        " --overlay --side-by-side " + dir + "/short.mp4 --out " + out + "/s.avi",
+        " --side-by-side " + dir + "/cut.avi --out " + out + "/c.mp4",
+        " --overlay --side-by-side " + dir + "/cut.avi --out " + out + "/frames"}) {
     SCOPED_TRACE(flags);
-    ExpectOneError(Sleight("animate " + track + " --profile " + prof + flags), 1, flags.find("short.mp4") != std::string::npos ? "short.mp4: has" : "cut.avi: ends after");
+    ExpectOneError(Sleight("animate " + track + " --profile " + prof + flags), 1,
+                   flags.find("short.mp4") != std::string::npos ? "short.mp4: has"
+                                                                : "cut.avi: ends after");
   }
   int leftovers = 0;
-  for (const auto& entry : fs::recursive_directory_iterator(out)) leftovers += entry.is_regular_file();
+  for (const auto& entry : fs::recursive_directory_iterator(out))
+    leftovers += entry.is_regular_file();
   EXPECT_EQ(leftovers, 0) << "files left in " << out;
 }
 
@@ -424,8 +503,8 @@ TEST_F(TrackCli, RealVideosAreTrackedFrameByFrame) {
     const std::string prof = Path("prof-" + name);
     const Outcome fit = Sleight("fit " + video + " --frame 0 --out " + prof);
     ASSERT_EQ(fit.exit_code, 0) << fit.output;
-    const Outcome o = Sleight("track " + video + " --profile " + prof + " --model " + Path("model.bin") + " --out " +
-                              Path(name + ".json"));
+    const Outcome o = Sleight("track " + video + " --profile " + prof + " --model " +
+                              Path("model.bin") + " --out " + Path(name + ".json"));
     ASSERT_EQ(o.exit_code, 0) << o.output;
     const Json track = ReadJsonFile(Path(name + ".json"));
     const int frames = int(track["frames"].size());
@@ -456,7 +535,8 @@ TEST(DemoOnRealVideo, FollowsTheOpeningAndClosingHand) {
     GTEST_SKIP() << "../shared/data/videos is not here";
   }
   const std::string out = testing::TempDir("demo-video");
-  const Outcome o = Sleight("demo --video " + data + "/videos/open-close-rotate.mp4 --out " + out);
+  const Outcome o =
+      Sleight("demo --video " + data + "/videos/open-close-rotate.mp4 --out " + out);
   ASSERT_EQ(o.exit_code, 0) << o.output;
   EXPECT_NE(o.output.find("hand: left"), std::string::npos) << o.output;
   EXPECT_TRUE(fs::exists(out + "/report.html"));
@@ -465,7 +545,8 @@ TEST(DemoOnRealVideo, FollowsTheOpeningAndClosingHand) {
   ASSERT_GE(frames.size(), 270u);
   auto count = [&](size_t from, size_t to, const std::set<std::string>& letters) {
     int n = 0;
-    for (size_t k = from; k < to && k < frames.size(); ++k) n += letters.count(frames[k]["letter"].get<std::string>());
+    for (size_t k = from; k < to && k < frames.size(); ++k)
+      n += letters.count(frames[k]["letter"].get<std::string>());
     return n;
   };
   const std::set<std::string> open{"5", "4", "relaxed"}, closed{"o", "c", "fist"};
@@ -486,9 +567,10 @@ TEST(DemoOnRealVideo, FollowsTheOpeningAndClosingHand) {
   EXPECT_EQ(track["hand"], "left");
   ASSERT_EQ(frames[0]["landmarks_px"].size(), 21u);
   const std::string video = data + "/videos/open-close-rotate.mp4";
-  const Outcome eval = Sleight("eval video " + video + " --reference " + data +
-                               "/videos/open-close-rotate.landmarks.json --track " + out + "/track.json --out " + out +
-                               "/eval --report " + out + "/eval.json");
+  const Outcome eval =
+      Sleight("eval video " + video + " --reference " + data +
+              "/videos/open-close-rotate.landmarks.json --track " + out +
+              "/track.json --out " + out + "/eval --report " + out + "/eval.json");
   ASSERT_EQ(eval.exit_code, 0) << eval.output;
   const Json score = ReadJsonFile(out + "/eval.json");
   EXPECT_GE(score["found_fraction"].get<double>(), 0.98) << eval.output;
@@ -498,12 +580,14 @@ TEST(DemoOnRealVideo, FollowsTheOpeningAndClosingHand) {
   // (0.799 without the decision, which shows the palm nearly always).
   EXPECT_GE(score["side_agreement"].get<double>(), 0.85) << eval.output;
   EXPECT_EQ(score["reference_backs"], 53);
-  EXPECT_NE(eval.output.find("palm or back: agrees with the reference in"), std::string::npos) << eval.output;
+  EXPECT_NE(eval.output.find("palm or back: agrees with the reference in"),
+            std::string::npos)
+      << eval.output;
   EXPECT_TRUE(fs::exists(out + "/eval/landmarks.png"));
   EXPECT_TRUE(fs::exists(out + "/eval/landmark-error.png"));
   // The landmarks alone, for other programs.
-  const Outcome exported =
-      Sleight("export " + out + "/track.json --profile " + out + "/profile --landmarks " + out + "/lm.json");
+  const Outcome exported = Sleight("export " + out + "/track.json --profile " + out +
+                                   "/profile --landmarks " + out + "/lm.json");
   ASSERT_EQ(exported.exit_code, 0) << exported.output;
   const Json lm = ReadJsonFile(out + "/lm.json");
   EXPECT_EQ(lm["format"], "sleight-landmarks");
@@ -513,8 +597,9 @@ TEST(DemoOnRealVideo, FollowsTheOpeningAndClosingHand) {
   ASSERT_EQ(lm["frames"].size(), frames.size());
   EXPECT_EQ(lm["frames"][10]["points_px"], frames[10]["landmarks_px"]);
   // A reference for another video is refused before any work.
-  const Outcome wrong = Sleight("eval video " + video + " --reference " + data +
-                                "/videos/palm-to-thumbs-up.landmarks.json --out " + out + "/wrong");
+  const Outcome wrong =
+      Sleight("eval video " + video + " --reference " + data +
+              "/videos/palm-to-thumbs-up.landmarks.json --out " + out + "/wrong");
   ExpectOneError(wrong, 1, "palm-to-thumbs-up.landmarks.json");
   EXPECT_FALSE(fs::exists(out + "/wrong"));
 }
@@ -529,8 +614,10 @@ TEST(EvalVideo, TracksTheHeldOutVideoAgainstItsReference) {
     GTEST_SKIP() << "../shared/data/videos is not here";
   }
   const std::string out = testing::TempDir("eval-video");
-  const Outcome o = Sleight("eval video " + data + "/videos/palm-to-thumbs-up.mp4 --reference " + data +
-                            "/videos/palm-to-thumbs-up.landmarks.json --out " + out + " --report " + out + "/r.json");
+  const Outcome o =
+      Sleight("eval video " + data + "/videos/palm-to-thumbs-up.mp4 --reference " + data +
+              "/videos/palm-to-thumbs-up.landmarks.json --out " + out + " --report " +
+              out + "/r.json");
   ASSERT_EQ(o.exit_code, 0) << o.output;
   EXPECT_NE(o.output.find("hand: right"), std::string::npos) << o.output;
   const Json score = ReadJsonFile(out + "/r.json");

@@ -12,14 +12,19 @@ namespace sleight {
 
 void AugmentOptions::Check() const {
   if (variants < 0 || variants > 10000) throw OptionError("variants", "must be 0..10000");
-  if (!(roll_deg >= 0 && roll_deg <= 180)) throw OptionError("roll_deg", "must be 0..180");
+  if (!(roll_deg >= 0 && roll_deg <= 180))
+    throw OptionError("roll_deg", "must be 0..180");
   if (!(squash >= 0 && squash < 0.9)) throw OptionError("squash: must be in [0, 0.9)");
   if (!(gain >= 0 && gain < 1)) throw OptionError("gain", "must be in [0, 1)");
   if (!(gamma >= 0 && gamma <= 2)) throw OptionError("gamma", "must be 0..2");
-  if (!(gradient >= 0 && gradient < 1)) throw OptionError("gradient", "must be in [0, 1)");
-  if (!(blur_sigma_max >= 0 && blur_sigma_max <= 10)) throw OptionError("blur_sigma_max", "must be 0..10");
-  if (!(noise_sigma_max >= 0 && noise_sigma_max <= 50)) throw OptionError("noise_sigma_max", "must be 0..50");
-  if (mask_edge_px < 0 || mask_edge_px > 20) throw OptionError("mask_edge_px", "must be 0..20");
+  if (!(gradient >= 0 && gradient < 1))
+    throw OptionError("gradient", "must be in [0, 1)");
+  if (!(blur_sigma_max >= 0 && blur_sigma_max <= 10))
+    throw OptionError("blur_sigma_max", "must be 0..10");
+  if (!(noise_sigma_max >= 0 && noise_sigma_max <= 50))
+    throw OptionError("noise_sigma_max", "must be 0..50");
+  if (mask_edge_px < 0 || mask_edge_px > 20)
+    throw OptionError("mask_edge_px", "must be 0..20");
 }
 
 namespace {
@@ -48,7 +53,8 @@ VariantDraw Draw(std::mt19937_64& rng, const AugmentOptions& o) {
 }
 
 // The hand of (grey, mask) changed by `d`; false if nothing of the mask is left.
-bool Apply(const cv::Mat& g, const cv::Mat& m, int mask_edge_px, const VariantDraw& d, GreyAndMask* out) {
+bool Apply(const cv::Mat& g, const cv::Mat& m, int mask_edge_px, const VariantDraw& d,
+           GreyAndMask* out) {
   const cv::Moments moments = cv::moments(m, /*binaryImage=*/true);
   if (moments.m00 <= 0) return false;
   const cv::Point2d centre(moments.m10 / moments.m00, moments.m01 / moments.m00);
@@ -58,17 +64,23 @@ bool Apply(const cv::Mat& g, const cv::Mat& m, int mask_edge_px, const VariantDr
   cv::Mat a = cv::getRotationMatrix2D(centre, d.roll, 1.0);
   a.at<double>(0, 0) *= d.squash;
   a.at<double>(1, 0) *= d.squash;
-  a.at<double>(0, 2) = side / 2.0 - (a.at<double>(0, 0) * centre.x + a.at<double>(0, 1) * centre.y);
-  a.at<double>(1, 2) = side / 2.0 - (a.at<double>(1, 0) * centre.x + a.at<double>(1, 1) * centre.y);
+  a.at<double>(0, 2) =
+      side / 2.0 - (a.at<double>(0, 0) * centre.x + a.at<double>(0, 1) * centre.y);
+  a.at<double>(1, 2) =
+      side / 2.0 - (a.at<double>(1, 0) * centre.x + a.at<double>(1, 1) * centre.y);
   cv::Mat g2, m2;
-  cv::warpAffine(g, g2, a, cv::Size(side, side), cv::INTER_LINEAR, cv::BORDER_CONSTANT, 0);
-  cv::warpAffine(m, m2, a, cv::Size(side, side), cv::INTER_LINEAR, cv::BORDER_CONSTANT, 0);
+  cv::warpAffine(g, g2, a, cv::Size(side, side), cv::INTER_LINEAR, cv::BORDER_CONSTANT,
+                 0);
+  cv::warpAffine(m, m2, a, cv::Size(side, side), cv::INTER_LINEAR, cv::BORDER_CONSTANT,
+                 0);
   m2 = m2 >= 128;
   if (d.edge != 0) {
-    const cv::Mat disc =
-        cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * std::abs(d.edge) + 1, 2 * std::abs(d.edge) + 1));
-    if (d.edge > 0) cv::dilate(m2, m2, disc);
-    else cv::erode(m2, m2, disc);
+    const cv::Mat disc = cv::getStructuringElement(
+        cv::MORPH_ELLIPSE, cv::Size(2 * std::abs(d.edge) + 1, 2 * std::abs(d.edge) + 1));
+    if (d.edge > 0)
+      cv::dilate(m2, m2, disc);
+    else
+      cv::erode(m2, m2, disc);
   }
   // Contrast, then sharpness, then noise, as a camera would add them.
   cv::Mat f;
@@ -83,7 +95,8 @@ bool Apply(const cv::Mat& g, const cv::Mat& m, int mask_edge_px, const VariantDr
     for (int y = 0; y < f.rows; ++y) {
       float* row = f.ptr<float>(y);
       for (int x = 0; x < f.cols; ++x)
-        row[x] *= float(std::max(0.0, 1 + d.slope * ((x - side / 2.0) * ux + (y - side / 2.0) * uy)));
+        row[x] *= float(
+            std::max(0.0, 1 + d.slope * ((x - side / 2.0) * ux + (y - side / 2.0) * uy)));
     }
   }
   if (d.blur > 0.05) cv::GaussianBlur(f, f, cv::Size(), d.blur);
@@ -101,24 +114,27 @@ bool Apply(const cv::Mat& g, const cv::Mat& m, int mask_edge_px, const VariantDr
 
 void CheckInputs(const Image8& grey, const Image8& mask, const AugmentOptions& options) {
   options.Check();
-  SLEIGHT_ASSERT(grey.channels == 1 && mask.channels == 1 && grey.width == mask.width && grey.height == mask.height,
+  SLEIGHT_ASSERT(grey.channels == 1 && mask.channels == 1 && grey.width == mask.width &&
+                     grey.height == mask.height,
                  "AugmentHand needs a grey image and a mask of one size");
 }
 
 }  // namespace
 
-std::vector<GreyAndMask> AugmentHand(const Image8& grey, const Image8& mask, const AugmentOptions& options) {
+std::vector<GreyAndMask> AugmentHand(const Image8& grey, const Image8& mask,
+                                     const AugmentOptions& options) {
   CheckInputs(grey, mask, options);
   std::mt19937_64 rng(SplitMix64(options.seed));
   std::vector<GreyAndMask> out;
   GreyAndMask variant;
   for (int v = 0; v < options.variants; ++v)
-    if (Apply(View(grey), View(mask), options.mask_edge_px, Draw(rng, options), &variant)) out.push_back(variant);
+    if (Apply(View(grey), View(mask), options.mask_edge_px, Draw(rng, options), &variant))
+      out.push_back(variant);
   return out;
 }
 
-bool AugmentVariant(const Image8& grey, const Image8& mask, const AugmentOptions& options, int index,
-                    GreyAndMask* out) {
+bool AugmentVariant(const Image8& grey, const Image8& mask, const AugmentOptions& options,
+                    int index, GreyAndMask* out) {
   CheckInputs(grey, mask, options);
   std::mt19937_64 rng(SplitMix64(options.seed));
   for (int v = 0; v < index; ++v) Draw(rng, options);

@@ -15,11 +15,11 @@
 namespace sleight {
 
 struct AugmentOptions {
-  int variants = 40;            // per photo (the photo itself is not among them)
-  double roll_deg = 12;         // in-plane rotation within +- this
-  double squash = 0.15;         // width times 1 - U(0, squash): a small turn
-  double gain = 0.25;           // grey levels times 1 +- U(0, gain)
-  double gamma = 0.3;           // and raised to exp(+- U(0, gamma))
+  int variants = 40;     // per photo (the photo itself is not among them)
+  double roll_deg = 12;  // in-plane rotation within +- this
+  double squash = 0.15;  // width times 1 - U(0, squash): a small turn
+  double gain = 0.25;    // grey levels times 1 +- U(0, gain)
+  double gamma = 0.3;    // and raised to exp(+- U(0, gamma))
   // Light from one side: grey levels times 1 + g t, t from -1 to 1 across
   // the hand in a random direction, g in U(0, gradient).
   double gradient = 0;
@@ -27,7 +27,7 @@ struct AugmentOptions {
   double noise_sigma_max = 5;   // camera noise, grey levels
   int mask_edge_px = 2;         // the mask eroded or dilated by up to this
   uint64_t seed = 1;
-  void Check() const;           // OptionError naming the field
+  void Check() const;  // OptionError naming the field
 };
 
 struct GreyAndMask {
@@ -35,14 +35,15 @@ struct GreyAndMask {
 };
 
 // `variants` variants of the hand in (grey, mask), less any whose mask
-// came out empty; deterministic in the seed. The images may be of any size; each variant is as large as needed
-// to hold the turned hand.
-std::vector<GreyAndMask> AugmentHand(const Image8& grey, const Image8& mask, const AugmentOptions& options = {});
+// came out empty; deterministic in the seed. The images may be of any size; each variant
+// is as large as needed to hold the turned hand.
+std::vector<GreyAndMask> AugmentHand(const Image8& grey, const Image8& mask,
+                                     const AugmentOptions& options = {});
 
 // Variant `index` of those alone (the same image as AugmentHand's, when
 // none before it was left empty), for making them one at a time on several
 // threads; false if nothing of the mask is left. `variants` is not read.
-bool AugmentVariant(const Image8& grey, const Image8& mask, const AugmentOptions& options, int index,
-                    GreyAndMask* out);
+bool AugmentVariant(const Image8& grey, const Image8& mask, const AugmentOptions& options,
+                    int index, GreyAndMask* out);
 
 }  // namespace sleight

@@ -47,7 +47,8 @@ TEST(AugmentHand, VariantsAreTheSameHandMovedALittle) {
     const std::vector<float> f = InvariantFeature(v.grey, v.mask);
     ASSERT_EQ(f.size(), original.size());
     double d = 0;
-    for (size_t i = 0; i < f.size(); ++i) d += (f[i] - original[i]) * (f[i] - original[i]);
+    for (size_t i = 0; i < f.size(); ++i)
+      d += (f[i] - original[i]) * (f[i] - original[i]);
     farthest = std::max(farthest, d);
   }
   // They differ from the photo (else they add nothing) ...
@@ -56,7 +57,8 @@ TEST(AugmentHand, VariantsAreTheSameHandMovedALittle) {
   const std::vector<GreyAndMask> again = AugmentHand(hand.grey, hand.mask, options);
   EXPECT_EQ(again[5].grey.pixels, variants[5].grey.pixels);
   options.seed = 2;
-  EXPECT_NE(AugmentHand(hand.grey, hand.mask, options)[5].grey.pixels, variants[5].grey.pixels);
+  EXPECT_NE(AugmentHand(hand.grey, hand.mask, options)[5].grey.pixels,
+            variants[5].grey.pixels);
   // One variant alone is the same image as among the others.
   options.seed = 1;
   GreyAndMask alone;
@@ -69,7 +71,8 @@ TEST(AugmentHand, NoChangeAskedForGivesThePhotoBack) {
   const GreyAndMask hand = RenderedHand();
   AugmentOptions none;
   none.variants = 1;
-  none.roll_deg = none.squash = none.gain = none.gamma = none.blur_sigma_max = none.noise_sigma_max = 0;
+  none.roll_deg = none.squash = none.gain = none.gamma = none.blur_sigma_max =
+      none.noise_sigma_max = 0;
   none.mask_edge_px = 0;
   const std::vector<GreyAndMask> v = AugmentHand(hand.grey, hand.mask, none);
   ASSERT_EQ(v.size(), 1u);
@@ -78,7 +81,8 @@ TEST(AugmentHand, NoChangeAskedForGivesThePhotoBack) {
 
 TEST(AugmentHand, AnEmptyMaskHasNoVariantsAndBadOptionsAreNamed) {
   const GreyAndMask hand = RenderedHand();
-  EXPECT_TRUE(AugmentHand(hand.grey, Image8(hand.mask.width, hand.mask.height, 1)).empty());
+  EXPECT_TRUE(
+      AugmentHand(hand.grey, Image8(hand.mask.width, hand.mask.height, 1)).empty());
   AugmentOptions bad;
   bad.squash = 0.95;
   try {

@@ -80,7 +80,8 @@ MatrixXf TopSubspace(const MatrixXf& x, int d, uint64_t seed) {
     y = Eigen::HouseholderQR<MatrixXf>(y).householderQ() * MatrixXf::Identity(n, l);
     y = x * (x.transpose() * y);
   }
-  const MatrixXf q = Eigen::HouseholderQR<MatrixXf>(y).householderQ() * MatrixXf::Identity(n, l);
+  const MatrixXf q =
+      Eigen::HouseholderQR<MatrixXf>(y).householderQ() * MatrixXf::Identity(n, l);
   const MatrixXf b = q.transpose() * x;  // l x D
   Eigen::SelfAdjointEigenSolver<MatrixXf> eig(b * b.transpose());
   MatrixXf basis(dim, d);
@@ -98,7 +99,8 @@ MatrixXf TopSubspace(const MatrixXf& x, int d, uint64_t seed) {
 std::vector<int> Subsample(const std::vector<int>& members, int limit) {
   if (int(members.size()) <= limit) return members;
   std::vector<int> out(limit);
-  for (int i = 0; i < limit; ++i) out[i] = members[size_t(double(i) * members.size() / limit)];
+  for (int i = 0; i < limit; ++i)
+    out[i] = members[size_t(double(i) * members.size() / limit)];
   return out;
 }
 
@@ -142,7 +144,8 @@ class Classifier::Graph {
   // Built by adding the rows in order on one thread: the graph depends only
   // on the samples and the seed (the same inputs give the same model bytes).
   Graph(const FeatureMatrix& samples, const ClassifierOptions& o) : Graph(samples, o, 0) {
-    for (long i = 0; i < samples.rows(); ++i) index_->addPoint(samples.row(i).data(), hnswlib::labeltype(i));
+    for (long i = 0; i < samples.rows(); ++i)
+      index_->addPoint(samples.row(i).data(), hnswlib::labeltype(i));
   }
 
   // Nearest `k` rows (by hnswlib's search with the options' candidate
@@ -161,8 +164,11 @@ class Classifier::Graph {
 
   long MemoryBytes() const {
     const auto& h = *index_;
-    long bytes = long(h.max_elements_ * h.size_data_per_element_) + long(h.max_elements_) * long(sizeof(void*) + sizeof(int) + sizeof(std::mutex));
-    for (size_t i = 0; i < h.cur_element_count; ++i) bytes += long(h.size_links_per_element_) * h.element_levels_[i];
+    long bytes =
+        long(h.max_elements_ * h.size_data_per_element_) +
+        long(h.max_elements_) * long(sizeof(void*) + sizeof(int) + sizeof(std::mutex));
+    for (size_t i = 0; i < h.cur_element_count; ++i)
+      bytes += long(h.size_links_per_element_) * h.element_levels_[i];
     return bytes + long(h.max_elements_) * 2;  // a visited list
   }
 
@@ -176,7 +182,8 @@ class Classifier::Graph {
     for (size_t i = 0; i < h.cur_element_count; ++i) {
       PutBinary<int32_t>(out, h.element_levels_[i]);
       for (int level = 0; level <= h.element_levels_[i]; ++level) {
-        hnswlib::linklistsizeint* list = h.get_linklist_at_level(hnswlib::tableint(i), level);
+        hnswlib::linklistsizeint* list =
+            h.get_linklist_at_level(hnswlib::tableint(i), level);
         const unsigned short count = h.getListCount(list);
         const auto* ids = reinterpret_cast<const hnswlib::tableint*>(list + 1);
         words.push_back(count);
@@ -184,14 +191,18 @@ class Classifier::Graph {
       }
     }
     PutBinary<int64_t>(out, int64_t(words.size()));
-    out.write(reinterpret_cast<const char*>(words.data()), std::streamsize(words.size() * sizeof(uint32_t)));
+    out.write(reinterpret_cast<const char*>(words.data()),
+              std::streamsize(words.size() * sizeof(uint32_t)));
   }
 
   // FileError naming `source` unless the stored graph is one hnswlib can
   // search safely over `samples`.
-  static std::shared_ptr<Graph> Read(std::istream& in, const std::string& source, const FeatureMatrix& samples,
-                                           const ClassifierOptions& o) {
-    auto corrupt = [&](const std::string& what) { return FileError(source, "corrupt classifier (" + what + ")"); };
+  static std::shared_ptr<Graph> Read(std::istream& in, const std::string& source,
+                                     const FeatureMatrix& samples,
+                                     const ClassifierOptions& o) {
+    auto corrupt = [&](const std::string& what) {
+      return FileError(source, "corrupt classifier (" + what + ")");
+    };
     const long n = samples.rows();
     const int links = GetClassifierValue<int32_t>(in, source);
     const int entry = GetClassifierValue<int32_t>(in, source);
@@ -199,7 +210,8 @@ class Classifier::Graph {
     if (entry < 0 || entry >= n) throw corrupt("graph entry point");
     if (n > Remaining(in) / 4) throw corrupt("graph levels");
     std::vector<int32_t> levels(n);
-    if (!in.read(reinterpret_cast<char*>(levels.data()), std::streamsize(n * sizeof(int32_t))))
+    if (!in.read(reinterpret_cast<char*>(levels.data()),
+                 std::streamsize(n * sizeof(int32_t))))
       throw FileError(source, "truncated classifier");
     int top = 0;
     for (int32_t level : levels) {
@@ -210,16 +222,19 @@ class Classifier::Graph {
     const int64_t total = GetClassifierValue<int64_t>(in, source);
     if (total < n || total > Remaining(in) / 4) throw corrupt("graph size");
     std::vector<uint32_t> words(total);
-    if (!in.read(reinterpret_cast<char*>(words.data()), std::streamsize(total * sizeof(uint32_t))))
+    if (!in.read(reinterpret_cast<char*>(words.data()),
+                 std::streamsize(total * sizeof(uint32_t))))
       throw FileError(source, "truncated classifier");
     long p = 0;
     for (long i = 0; i < n; ++i)
       for (int level = 0; level <= levels[i]; ++level) {
         if (p >= total) throw corrupt("graph lists");
         const uint32_t count = words[p++];
-        if (count > uint32_t(level == 0 ? 2 * links : links) || long(count) > total - p) throw corrupt("graph list length");
+        if (count > uint32_t(level == 0 ? 2 * links : links) || long(count) > total - p)
+          throw corrupt("graph list length");
         for (uint32_t k = 0; k < count; ++k, ++p)
-          if (words[p] >= uint64_t(n) || levels[words[p]] < level) throw corrupt("graph link");
+          if (words[p] >= uint64_t(n) || levels[words[p]] < level)
+            throw corrupt("graph link");
       }
     if (p != total) throw corrupt("graph lists");
     auto graph = std::shared_ptr<Graph>(new Graph(samples, o, 0));
@@ -230,16 +245,17 @@ class Classifier::Graph {
  private:
   Graph(const FeatureMatrix& samples, const ClassifierOptions& o, int)
       : space_(size_t(samples.cols())),
-        index_(std::make_unique<hnswlib::HierarchicalNSW<float>>(&space_, size_t(samples.rows()), size_t(o.hnsw_links),
-                                                                 size_t(o.hnsw_build_candidates), size_t(o.seed))) {
+        index_(std::make_unique<hnswlib::HierarchicalNSW<float>>(
+            &space_, size_t(samples.rows()), size_t(o.hnsw_links),
+            size_t(o.hnsw_build_candidates), size_t(o.seed))) {
     index_->setEf(size_t(o.hnsw_search_candidates));
     index_->metric_distance_computations = 0;  // hnswlib leaves its counters unset
     index_->metric_hops = 0;
   }
 
   // Checked levels and lists into hnswlib's memory, as its loadIndex would.
-  void Fill(const FeatureMatrix& samples, const std::vector<int32_t>& levels, const std::vector<uint32_t>& words,
-            int entry, int top) {
+  void Fill(const FeatureMatrix& samples, const std::vector<int32_t>& levels,
+            const std::vector<uint32_t>& words, int entry, int top) {
     auto& h = *index_;
     long p = 0;
     for (size_t i = 0; i < levels.size(); ++i) {
@@ -251,12 +267,14 @@ class Classifier::Graph {
       h.element_levels_[i] = levels[i];
       h.linkLists_[i] = nullptr;
       if (levels[i] > 0) {
-        h.linkLists_[i] = static_cast<char*>(std::calloc(size_t(levels[i]), h.size_links_per_element_));
+        h.linkLists_[i] =
+            static_cast<char*>(std::calloc(size_t(levels[i]), h.size_links_per_element_));
         if (h.linkLists_[i] == nullptr) throw std::bad_alloc();
       }
       h.cur_element_count = i + 1;  // the destructor frees what is filled so far
       for (int level = 0; level <= levels[i]; ++level) {
-        hnswlib::linklistsizeint* list = h.get_linklist_at_level(hnswlib::tableint(i), level);
+        hnswlib::linklistsizeint* list =
+            h.get_linklist_at_level(hnswlib::tableint(i), level);
         const uint32_t count = words[p++];
         h.setListCount(list, static_cast<unsigned short>(count));
         std::memcpy(list + 1, &words[p], count * sizeof(uint32_t));
@@ -283,27 +301,38 @@ std::vector<float> FeatureProjection::Apply(const float* feature) const {
 
 namespace {
 constexpr NamedChoice<ClassifierMethod> kMethods[] = {
-    {ClassifierMethod::kTree, "tree"}, {ClassifierMethod::kNearest, "nearest"}, {ClassifierMethod::kHnsw, "hnsw"}};
+    {ClassifierMethod::kTree, "tree"},
+    {ClassifierMethod::kNearest, "nearest"},
+    {ClassifierMethod::kHnsw, "hnsw"}};
 }  // namespace
 
 ClassifierMethod ParseClassifierMethod(const std::string& name) {
   return ParseChoice<ClassifierMethod>(kMethods, name, "method");
 }
-const char* ClassifierMethodName(ClassifierMethod method) { return ChoiceName<ClassifierMethod>(kMethods, method); }
+const char* ClassifierMethodName(ClassifierMethod method) {
+  return ChoiceName<ClassifierMethod>(kMethods, method);
+}
 
 void ClassifierOptions::Check() const {
-  if (project_dims < 0 || project_dims > 4096) throw OptionError("project_dims", "must be 0..4096");
-  if (subspace_dims < 1 || subspace_dims > 512) throw OptionError("subspace_dims", "must be 1..512");
+  if (project_dims < 0 || project_dims > 4096)
+    throw OptionError("project_dims", "must be 0..4096");
+  if (subspace_dims < 1 || subspace_dims > 512)
+    throw OptionError("subspace_dims", "must be 1..512");
   if (!(residual_threshold > 0 && residual_threshold < 1))
     throw OptionError("residual_threshold", "must be in (0, 1)");
-  if (!(soft_threshold >= 0 && soft_threshold < 1)) throw OptionError("soft_threshold", "must be in [0, 1)");
-  if (search_leaves < 1 || search_leaves > 1024) throw OptionError("search_leaves", "must be 1..1024");
-  if (neighbours < 1 || neighbours > 255) throw OptionError("neighbours", "must be 1..255");
-  if (em_iterations < 1 || em_iterations > 1000) throw OptionError("em_iterations", "must be 1..1000");
+  if (!(soft_threshold >= 0 && soft_threshold < 1))
+    throw OptionError("soft_threshold", "must be in [0, 1)");
+  if (search_leaves < 1 || search_leaves > 1024)
+    throw OptionError("search_leaves", "must be 1..1024");
+  if (neighbours < 1 || neighbours > 255)
+    throw OptionError("neighbours", "must be 1..255");
+  if (em_iterations < 1 || em_iterations > 1000)
+    throw OptionError("em_iterations", "must be 1..1000");
   if (min_leaf < 2) throw OptionError("min_leaf", "must be at least 2");
   if (max_depth < 0 || max_depth > 64) throw OptionError("max_depth", "must be 0..64");
   if (fit_samples < 50) throw OptionError("fit_samples", "must be at least 50");
-  if (hnsw_links < 2 || hnsw_links > 128) throw OptionError("hnsw_links", "must be 2..128");
+  if (hnsw_links < 2 || hnsw_links > 128)
+    throw OptionError("hnsw_links", "must be 2..128");
   if (hnsw_build_candidates < 8 || hnsw_build_candidates > 4096)
     throw OptionError("hnsw_build_candidates", "must be 8..4096");
   if (hnsw_search_candidates < 1 || hnsw_search_candidates > 4096)
@@ -320,9 +349,11 @@ ClassifierOptions ClassifierOptions::Paper() {
 std::string ClassifierSummary::ToString() const {
   std::ostringstream s;
   s << samples << " samples of " << dimension << " values";
-  if (projected_dimension != dimension) s << " (projected to " << projected_dimension << ")";
-  if (nodes > 0) s << ", tree of " << nodes << " nodes, " << leaves << " leaves, depth " << depth
-                   << ", " << leaf_members << " leaf members";
+  if (projected_dimension != dimension)
+    s << " (projected to " << projected_dimension << ")";
+  if (nodes > 0)
+    s << ", tree of " << nodes << " nodes, " << leaves << " leaves, depth " << depth
+      << ", " << leaf_members << " leaf members";
   s << ", " << seconds << " s";
   return s.str();
 }
@@ -356,7 +387,8 @@ Classifier::Node Classifier::FitNode(const std::vector<int>& members) const {
 // VQPCA with k = 2 (Kambhatla and Leen): start from the two halves along the
 // group's principal direction, then alternate fitting each half's subspace
 // and moving every sample to the subspace with the smaller residual.
-void Classifier::Split(const std::vector<int>& members, std::vector<int>* a, std::vector<int>* b) const {
+void Classifier::Split(const std::vector<int>& members, std::vector<int>* a,
+                       std::vector<int>* b) const {
   const std::vector<int> fit = Subsample(members, options_.fit_samples);
   MatrixXf x(fit.size(), samples_.cols());
   for (size_t i = 0; i < fit.size(); ++i) x.row(i) = samples_.row(fit[i]);
@@ -392,7 +424,8 @@ void Classifier::Split(const std::vector<int>& members, std::vector<int>* a, std
       side[i] = s;
       count1 += s;
     }
-    if (count1 == 0 || count1 == int(fit.size())) break;  // collapsed: the caller makes a leaf
+    if (count1 == 0 || count1 == int(fit.size()))
+      break;  // collapsed: the caller makes a leaf
     if (moved == 0) break;
   }
   refit();
@@ -418,13 +451,16 @@ int Classifier::Build(const std::vector<int>& members, int depth) {
   nodes_.push_back(FitNode(members));
   summary_.depth = std::max(summary_.depth, depth);
   double worst = 0;
-  for (int m : members) worst = std::max(worst, Residual(nodes_[index], samples_.row(m).transpose()));
+  for (int m : members)
+    worst = std::max(worst, Residual(nodes_[index], samples_.row(m).transpose()));
   std::vector<int> a, b;
-  const bool split = worst >= options_.residual_threshold && int(members.size()) >= options_.min_leaf &&
+  const bool split = worst >= options_.residual_threshold &&
+                     int(members.size()) >= options_.min_leaf &&
                      depth < options_.max_depth;
   if (split) Split(members, &a, &b);
   // A split that leaves a side empty, or (softened) gives a side everything, stops.
-  if (!split || a.empty() || b.empty() || a.size() == members.size() || b.size() == members.size()) {
+  if (!split || a.empty() || b.empty() || a.size() == members.size() ||
+      b.size() == members.size()) {
     nodes_[index].members = members;
     summary_.leaves++;
     summary_.leaf_members += long(members.size());
@@ -441,10 +477,13 @@ long Classifier::ProjectionSamples(const ClassifierOptions& options) {
   return std::max(options.fit_samples, 4 * options.project_dims);
 }
 
-FeatureProjection Classifier::FitProjection(const FeatureMatrix& sample, const ClassifierOptions& options) {
+FeatureProjection Classifier::FitProjection(const FeatureMatrix& sample,
+                                            const ClassifierOptions& options) {
   options.Check();
   FeatureProjection p;
-  if (options.project_dims <= 0 || options.project_dims >= sample.cols() || sample.rows() == 0) return p;
+  if (options.project_dims <= 0 || options.project_dims >= sample.cols() ||
+      sample.rows() == 0)
+    return p;
   MatrixXf x = sample;
   p.mean = x.colwise().mean().transpose();
   x.rowwise() -= p.mean.transpose();
@@ -452,7 +491,8 @@ FeatureProjection Classifier::FitProjection(const FeatureMatrix& sample, const C
   return p;
 }
 
-Classifier Classifier::Train(const FeatureMatrix& features, const std::vector<int>& labels,
+Classifier Classifier::Train(const FeatureMatrix& features,
+                             const std::vector<int>& labels,
                              const ClassifierOptions& options) {
   options.Check();
   if (features.rows() == 0) throw OptionError("train: no samples");
@@ -463,7 +503,8 @@ Classifier Classifier::Train(const FeatureMatrix& features, const std::vector<in
   if (options.project_dims > 0 && options.project_dims < features.cols()) {
     std::vector<int> all(features.rows());
     std::iota(all.begin(), all.end(), 0);
-    const std::vector<int> fit = Subsample(all, int(std::min<long>(ProjectionSamples(options), INT32_MAX)));
+    const std::vector<int> fit =
+        Subsample(all, int(std::min<long>(ProjectionSamples(options), INT32_MAX)));
     FeatureMatrix x(fit.size(), features.cols());
     for (size_t i = 0; i < fit.size(); ++i) x.row(i) = features.row(fit[i]);
     projection = FitProjection(x, options);
@@ -471,18 +512,23 @@ Classifier Classifier::Train(const FeatureMatrix& features, const std::vector<in
   } else {
     projected = features;
   }
-  Classifier c = TrainProjected(int(features.cols()), std::move(projection), std::move(projected), labels, options);
-  c.summary_.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  Classifier c = TrainProjected(int(features.cols()), std::move(projection),
+                                std::move(projected), labels, options);
+  c.summary_.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return c;
 }
 
-Classifier Classifier::TrainProjected(int dimension, FeatureProjection projection, FeatureMatrix projected,
-                                      const std::vector<int>& labels, const ClassifierOptions& options) {
+Classifier Classifier::TrainProjected(int dimension, FeatureProjection projection,
+                                      FeatureMatrix projected,
+                                      const std::vector<int>& labels,
+                                      const ClassifierOptions& options) {
   options.Check();
   if (projected.rows() == 0) throw OptionError("train: no samples");
   SLEIGHT_ASSERT(long(labels.size()) == projected.rows(), "one label per sample");
   SLEIGHT_ASSERT(projection.empty() ? projected.cols() == dimension
-                                    : projection.mean.size() == dimension && projection.basis.rows() == dimension &&
+                                    : projection.mean.size() == dimension &&
+                                          projection.basis.rows() == dimension &&
                                           projection.basis.cols() == projected.cols(),
                  "projected features of the projection's dimension");
   const auto start = std::chrono::steady_clock::now();
@@ -505,7 +551,8 @@ Classifier Classifier::TrainProjected(int dimension, FeatureProjection projectio
   c.summary_.dimension = c.dimension_;
   c.summary_.projected_dimension = int(c.samples_.cols());
   c.summary_.nodes = int(c.nodes_.size());
-  c.summary_.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  c.summary_.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return c;
 }
 
@@ -518,10 +565,12 @@ void Classifier::SetSearchCandidates(int candidates) {
 }
 
 long Classifier::MemoryBytes() const {
-  long bytes = long(sizeof(float)) * (samples_.size() + norms2_.size() + projection_.size() + projection_mean_.size());
+  long bytes = long(sizeof(float)) * (samples_.size() + norms2_.size() +
+                                      projection_.size() + projection_mean_.size());
   bytes += long(sizeof(int)) * long(labels_.size());
   for (const Node& node : nodes_)
-    bytes += long(sizeof(Node)) + long(sizeof(float)) * (node.mean.size() + node.basis.size()) +
+    bytes += long(sizeof(Node)) +
+             long(sizeof(float)) * (node.mean.size() + node.basis.size()) +
              long(sizeof(int)) * long(node.members.size());
   if (graph_) bytes += graph_->MemoryBytes();
   return bytes;
@@ -547,7 +596,8 @@ void Classifier::Nearest(const VectorXf& f, const std::vector<int>* members, lon
   };
   if (members == nullptr) {
     const VectorXf dots = samples_ * f;
-    for (long i = 0; i < samples_.rows(); ++i) consider(int(i), norms2_(i) + f2 - 2 * dots(i));
+    for (long i = 0; i < samples_.rows(); ++i)
+      consider(int(i), norms2_(i) + f2 - 2 * dots(i));
     best->candidates += samples_.rows();
   } else {
     for (int i : *members) consider(i, norms2_(i) + f2 - 2 * samples_.row(i).dot(f));
@@ -565,7 +615,8 @@ void Classifier::Nearest(const VectorXf& f, const std::vector<int>* members, lon
     // Vote, weighted by rank so that ties go to the nearer; the reported
     // sample is the nearest of the winning label.
     std::map<int, double> votes;
-    for (size_t r = 0; r < found.size(); ++r) votes[labels_[found[r].second]] += 1.0 + 1e-3 * (k - double(r));
+    for (size_t r = 0; r < found.size(); ++r)
+      votes[labels_[found[r].second]] += 1.0 + 1e-3 * (k - double(r));
     best->label = std::max_element(votes.begin(), votes.end(), [](auto& a, auto& b) {
                     return a.second < b.second;
                   })->first;
@@ -596,7 +647,8 @@ Prediction Classifier::Search(const VectorXf& f, long exclude) const {
     // The graph's nearest (one more when one is left out), ranked and voted
     // on exactly as the exact search does.
     long compared = 0;
-    const std::vector<int> found = graph_->Search(f.data(), options_.neighbours + (exclude >= 0 ? 1 : 0), &compared);
+    const std::vector<int> found =
+        graph_->Search(f.data(), options_.neighbours + (exclude >= 0 ? 1 : 0), &compared);
     Nearest(f, &found, exclude, &best);
     best.candidates = compared;
     return best;
@@ -638,7 +690,8 @@ Prediction Classifier::Search(const VectorXf& f, long exclude) const {
 }
 
 Prediction Classifier::Predict(const std::vector<float>& feature) const {
-  SLEIGHT_ASSERT(int(feature.size()) == dimension_, "feature of the classifier's dimension");
+  SLEIGHT_ASSERT(int(feature.size()) == dimension_,
+                 "feature of the classifier's dimension");
   return Predict(feature.data());
 }
 
@@ -646,17 +699,20 @@ Prediction Classifier::Predict(const std::vector<float>& feature) const {
 // and nodes; the model file around it holds the magic, version and CRC.
 void Classifier::Write(std::ostream& out) const {
   std::ostringstream o;
-  o << ClassifierMethodName(options_.method) << ' ' << options_.project_dims << ' ' << options_.subspace_dims << ' '
-    << options_.residual_threshold << ' ' << options_.soft_threshold << ' ' << options_.centre_subspaces << ' '
-    << options_.search_leaves << ' ' << options_.neighbours << ' ' << options_.em_iterations << ' '
-    << options_.min_leaf << ' ' << options_.max_depth << ' ' << options_.fit_samples << ' ' << options_.seed << ' '
-    << options_.hnsw_links << ' ' << options_.hnsw_build_candidates << ' ' << options_.hnsw_search_candidates;
+  o << ClassifierMethodName(options_.method) << ' ' << options_.project_dims << ' '
+    << options_.subspace_dims << ' ' << options_.residual_threshold << ' '
+    << options_.soft_threshold << ' ' << options_.centre_subspaces << ' '
+    << options_.search_leaves << ' ' << options_.neighbours << ' '
+    << options_.em_iterations << ' ' << options_.min_leaf << ' ' << options_.max_depth
+    << ' ' << options_.fit_samples << ' ' << options_.seed << ' ' << options_.hnsw_links
+    << ' ' << options_.hnsw_build_candidates << ' ' << options_.hnsw_search_candidates;
   const std::string text = o.str();
   PutBinary<uint32_t>(out, uint32_t(text.size()));
   out.write(text.data(), std::streamsize(text.size()));
   PutBinary<int32_t>(out, dimension_);
   PutBinary<int64_t>(out, int64_t(labels_.size()));
-  out.write(reinterpret_cast<const char*>(labels_.data()), std::streamsize(labels_.size() * sizeof(int)));
+  out.write(reinterpret_cast<const char*>(labels_.data()),
+            std::streamsize(labels_.size() * sizeof(int)));
   PutFloats(out, projection_mean_.data(), projection_mean_.size());
   PutBinary<int32_t>(out, int32_t(projection_.cols()));
   PutFloats(out, projection_.data(), projection_.size());
@@ -685,8 +741,11 @@ void Classifier::Write(std::ostream& out) const {
   if (graph_) graph_->Write(out);
 }
 
-Classifier Classifier::Read(std::istream& in, const std::string& source, uint32_t version) {
-  auto corrupt = [&](const std::string& what) { return FileError(source, "corrupt classifier (" + what + ")"); };
+Classifier Classifier::Read(std::istream& in, const std::string& source,
+                            uint32_t version) {
+  auto corrupt = [&](const std::string& what) {
+    return FileError(source, "corrupt classifier (" + what + ")");
+  };
   Classifier c;
   const uint32_t text_size = GetClassifierValue<uint32_t>(in, source);
   if (text_size > 4096) throw corrupt("options");
@@ -695,16 +754,18 @@ Classifier Classifier::Read(std::istream& in, const std::string& source, uint32_
   std::istringstream o(text);
   ClassifierOptions& op = c.options_;
   std::string method;
-  o >> method >> op.project_dims >> op.subspace_dims >> op.residual_threshold >> op.soft_threshold >>
-      op.centre_subspaces >> op.search_leaves >> op.neighbours >> op.em_iterations >> op.min_leaf >>
-      op.max_depth >> op.fit_samples >> op.seed;
-  if (version >= 2) o >> op.hnsw_links >> op.hnsw_build_candidates >> op.hnsw_search_candidates;
+  o >> method >> op.project_dims >> op.subspace_dims >> op.residual_threshold >>
+      op.soft_threshold >> op.centre_subspaces >> op.search_leaves >> op.neighbours >>
+      op.em_iterations >> op.min_leaf >> op.max_depth >> op.fit_samples >> op.seed;
+  if (version >= 2)
+    o >> op.hnsw_links >> op.hnsw_build_candidates >> op.hnsw_search_candidates;
   try {
     if (o) op.method = ParseClassifierMethod(method);
   } catch (const OptionError& e) {
     throw corrupt(e.what());
   }
-  if (!o || (version < 2 && op.method == ClassifierMethod::kHnsw)) throw corrupt("options");
+  if (!o || (version < 2 && op.method == ClassifierMethod::kHnsw))
+    throw corrupt("options");
   try {
     op.Check();
   } catch (const OptionError& e) {
@@ -713,24 +774,29 @@ Classifier Classifier::Read(std::istream& in, const std::string& source, uint32_
   const long kLimit = 1L << 36;
   c.dimension_ = GetClassifierValue<int32_t>(in, source);
   const int64_t n = GetClassifierValue<int64_t>(in, source);
-  if (c.dimension_ <= 0 || c.dimension_ > 1 << 20 || n <= 0 || n > kLimit || n > Remaining(in) / 4)
+  if (c.dimension_ <= 0 || c.dimension_ > 1 << 20 || n <= 0 || n > kLimit ||
+      n > Remaining(in) / 4)
     throw corrupt("sizes");
   c.labels_.resize(n);
-  if (!in.read(reinterpret_cast<char*>(c.labels_.data()), std::streamsize(n * sizeof(int))))
+  if (!in.read(reinterpret_cast<char*>(c.labels_.data()),
+               std::streamsize(n * sizeof(int))))
     throw FileError(source, "truncated classifier");
   for (int label : c.labels_)
     if (label < 0) throw corrupt("a negative label");
   std::vector<float> mean = GetFloats(in, source, c.dimension_);
   const int pcols = GetClassifierValue<int32_t>(in, source);
   std::vector<float> proj = GetFloats(in, source, kLimit);
-  if (pcols < 0 || (!mean.empty() && pcols < 1) || long(proj.size()) != long(pcols) * (mean.empty() ? 0 : c.dimension_) ||
+  if (pcols < 0 || (!mean.empty() && pcols < 1) ||
+      long(proj.size()) != long(pcols) * (mean.empty() ? 0 : c.dimension_) ||
       (!mean.empty() && long(mean.size()) != c.dimension_))
     throw corrupt("projection");
   c.projection_mean_ = Eigen::Map<VectorXf>(mean.data(), long(mean.size()));
-  c.projection_ = Eigen::Map<MatrixXf>(proj.data(), mean.empty() ? 0 : c.dimension_, pcols);
+  c.projection_ =
+      Eigen::Map<MatrixXf>(proj.data(), mean.empty() ? 0 : c.dimension_, pcols);
   const int cols = GetClassifierValue<int32_t>(in, source);
   std::vector<float> samples = GetFloats(in, source, kLimit);
-  if (cols < 1 || cols != (mean.empty() ? c.dimension_ : pcols) || long(samples.size()) != n * cols)
+  if (cols < 1 || cols != (mean.empty() ? c.dimension_ : pcols) ||
+      long(samples.size()) != n * cols)
     throw corrupt("samples");
   c.samples_ = Eigen::Map<FeatureMatrix>(samples.data(), n, cols);
   c.norms2_ = c.samples_.rowwise().squaredNorm();
@@ -743,7 +809,8 @@ Classifier Classifier::Read(std::istream& in, const std::string& source, uint32_
     node.left = GetClassifierValue<int32_t>(in, source);
     node.right = GetClassifierValue<int32_t>(in, source);
     // Children come after their parent: the descent cannot loop.
-    if ((node.left >= 0) != (node.right >= 0) || (node.left >= 0 && (node.left <= i || node.left >= nodes)) ||
+    if ((node.left >= 0) != (node.right >= 0) ||
+        (node.left >= 0 && (node.left <= i || node.left >= nodes)) ||
         (node.right >= 0 && (node.right <= i || node.right >= nodes)))
       throw corrupt("node links");
     std::vector<float> m = GetFloats(in, source, cols);
@@ -751,12 +818,14 @@ Classifier Classifier::Read(std::istream& in, const std::string& source, uint32_
     node.mean = Eigen::Map<VectorXf>(m.data(), long(m.size()));
     const int bcols = GetClassifierValue<int32_t>(in, source);
     std::vector<float> basis = GetFloats(in, source, long(cols) * 512);
-    if (bcols < 0 || long(basis.size()) != long(bcols) * cols) throw corrupt("node basis");
+    if (bcols < 0 || long(basis.size()) != long(bcols) * cols)
+      throw corrupt("node basis");
     node.basis = Eigen::Map<MatrixXf>(basis.data(), cols, bcols);
     const int64_t count = GetClassifierValue<int64_t>(in, source);
     if (count < 0 || count > n || count > Remaining(in) / 4) throw corrupt("leaf size");
     node.members.resize(count);
-    if (!in.read(reinterpret_cast<char*>(node.members.data()), std::streamsize(count * sizeof(int))))
+    if (!in.read(reinterpret_cast<char*>(node.members.data()),
+                 std::streamsize(count * sizeof(int))))
       throw FileError(source, "truncated classifier");
     for (int member : node.members)
       if (member < 0 || member >= n) throw corrupt("leaf member");
@@ -769,7 +838,8 @@ Classifier Classifier::Read(std::istream& in, const std::string& source, uint32_
   c.summary_.seconds = GetClassifierValue<double>(in, source);
   if (version >= 2) {
     const int32_t has_graph = GetClassifierValue<int32_t>(in, source);
-    if (has_graph != (op.method == ClassifierMethod::kHnsw ? 1 : 0)) throw corrupt("graph");
+    if (has_graph != (op.method == ClassifierMethod::kHnsw ? 1 : 0))
+      throw corrupt("graph");
     if (has_graph) c.graph_ = Graph::Read(in, source, c.samples_, op);
   }
   c.summary_.samples = n;

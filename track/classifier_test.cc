@@ -24,7 +24,9 @@ Data Clusters(int classes, int per_class, int dim, uint64_t seed) {
   Data d{FeatureMatrix(classes * per_class, dim), {}};
   for (int c = 0; c < classes; ++c) {
     Eigen::VectorXf centre(dim), dir1(dim), dir2(dim);
-    for (int i = 0; i < dim; ++i) centre(i) = 3 + normal(centres_rng), dir1(i) = normal(centres_rng), dir2(i) = normal(centres_rng);
+    for (int i = 0; i < dim; ++i)
+      centre(i) = 3 + normal(centres_rng), dir1(i) = normal(centres_rng),
+      dir2(i) = normal(centres_rng);
     for (int s = 0; s < per_class; ++s) {
       Eigen::VectorXf f = centre + 0.3f * normal(rng) * dir1 + 0.3f * normal(rng) * dir2;
       for (int i = 0; i < dim; ++i) f(i) += 0.15f * normal(rng);
@@ -37,7 +39,8 @@ Data Clusters(int classes, int per_class, int dim, uint64_t seed) {
 
 double Accuracy(const Classifier& c, const Data& test) {
   int right = 0;
-  for (long i = 0; i < test.x.rows(); ++i) right += c.Predict(test.x.row(i).data()).label == test.labels[i];
+  for (long i = 0; i < test.x.rows(); ++i)
+    right += c.Predict(test.x.row(i).data()).label == test.labels[i];
   return double(right) / test.x.rows();
 }
 
@@ -60,12 +63,13 @@ TEST(Classifier, NearestNeighbourIsExact) {
 TEST(Classifier, TreeSplitsUntilResidualsAreSmallAndStaysAccurate) {
   const Data train = Clusters(8, 60, 64, testing::kTestSeed);
   ClassifierOptions options = ClassifierOptions::Paper();
-  options.subspace_dims = 2;        // one class's spread is two-dimensional
+  options.subspace_dims = 2;  // one class's spread is two-dimensional
   options.residual_threshold = 0.05;
   options.min_leaf = 10;
   const Classifier tree = Classifier::Train(train.x, train.labels, options);
   EXPECT_GT(tree.summary().leaves, 1);
-  EXPECT_EQ(tree.summary().leaf_members, train.x.rows());  // hard assignment: each sample once
+  EXPECT_EQ(tree.summary().leaf_members,
+            train.x.rows());  // hard assignment: each sample once
   const Data test = Clusters(8, 20, 64, testing::kTestSeed + 1);
   EXPECT_GT(Accuracy(tree, test), 0.9);
   // Fewer candidates than the whole database: that is the tree's point.
@@ -73,7 +77,8 @@ TEST(Classifier, TreeSplitsUntilResidualsAreSmallAndStaysAccurate) {
   // More leaves visited, more candidates; never less accurate here.
   options.search_leaves = 4;
   const Classifier wide = Classifier::Train(train.x, train.labels, options);
-  EXPECT_GE(wide.Predict(test.x.row(0).data()).candidates, tree.Predict(test.x.row(0).data()).candidates);
+  EXPECT_GE(wide.Predict(test.x.row(0).data()).candidates,
+            tree.Predict(test.x.row(0).data()).candidates);
   EXPECT_GE(Accuracy(wide, test), Accuracy(tree, test) - 1e-9);
 }
 
@@ -101,16 +106,19 @@ TEST(Classifier, SavesAndLoads) {
     c.Write(bytes);
     const Classifier back = Classifier::Read(bytes, "mem");
     for (long i = 0; i < train.x.rows(); i += 7) {
-      const Prediction a = c.Predict(train.x.row(i).data()), b = back.Predict(train.x.row(i).data());
+      const Prediction a = c.Predict(train.x.row(i).data()),
+                       b = back.Predict(train.x.row(i).data());
       EXPECT_EQ(a.sample, b.sample);
       EXPECT_EQ(a.label, b.label);
       EXPECT_FLOAT_EQ(a.distance, b.distance);
     }
     // Every truncation is an error naming the source, never a crash.
     const std::string all = bytes.str();
-    for (size_t cut : {size_t(0), size_t(3), all.size() / 3, all.size() / 2, all.size() - 1}) {
+    for (size_t cut :
+         {size_t(0), size_t(3), all.size() / 3, all.size() / 2, all.size() - 1}) {
       std::stringstream part(all.substr(0, cut));
-      EXPECT_THROW(Classifier::Read(part, "mem"), FileError) << method << " cut at " << cut;
+      EXPECT_THROW(Classifier::Read(part, "mem"), FileError)
+          << method << " cut at " << cut;
     }
   }
 }
@@ -125,7 +133,8 @@ TEST(Classifier, HnswFindsTheExactNeighbourAndGivesTheSameBytes) {
   const Classifier hnsw = Classifier::Train(train.x, train.labels, options);
   int same = 0;
   for (long i = 0; i < test.x.rows(); ++i) {
-    const Prediction a = exact.Predict(test.x.row(i).data()), b = hnsw.Predict(test.x.row(i).data());
+    const Prediction a = exact.Predict(test.x.row(i).data()),
+                     b = hnsw.Predict(test.x.row(i).data());
     same += a.sample == b.sample;
     EXPECT_LT(b.candidates, train.x.rows());
   }
@@ -149,18 +158,22 @@ TEST(Classifier, StreamedTrainingIsTrainOnProjectedFeatures) {
   // The rows Train fits its PCA on: ProjectionSamples of them, evenly spread.
   const long want = Classifier::ProjectionSamples(options);
   FeatureMatrix sample(want, train.x.cols());
-  for (long i = 0; i < want; ++i) sample.row(i) = train.x.row(long(double(i) * train.x.rows() / want));
+  for (long i = 0; i < want; ++i)
+    sample.row(i) = train.x.row(long(double(i) * train.x.rows() / want));
   const FeatureProjection projection = Classifier::FitProjection(sample, options);
   FeatureMatrix projected(train.x.rows(), 8);
   for (long i = 0; i < train.x.rows(); ++i) {
     const std::vector<float> p = projection.Apply(train.x.row(i).data());
     projected.row(i) = Eigen::Map<const Eigen::RowVectorXf>(p.data(), 8);
   }
-  const Classifier streamed = Classifier::TrainProjected(30, projection, projected, train.labels, options);
+  const Classifier streamed =
+      Classifier::TrainProjected(30, projection, projected, train.labels, options);
   EXPECT_EQ(streamed.projected_dimension(), 8);
   for (long i = 0; i < train.x.rows(); i += 3) {
-    EXPECT_EQ(streamed.Predict(train.x.row(i).data(), i).sample, whole.Predict(train.x.row(i).data(), i).sample);
-    EXPECT_EQ(streamed.PredictSample(i).sample, whole.Predict(train.x.row(i).data(), i).sample);
+    EXPECT_EQ(streamed.Predict(train.x.row(i).data(), i).sample,
+              whole.Predict(train.x.row(i).data(), i).sample);
+    EXPECT_EQ(streamed.PredictSample(i).sample,
+              whole.Predict(train.x.row(i).data(), i).sample);
   }
 }
 
@@ -211,8 +224,10 @@ TEST(Classifier, EveryDamagedGraphIsAFileErrorOrStillSearchable) {
 TEST(Classifier, RejectsBadOptions) {
   const Data train = Clusters(2, 5, 4, 1);
   ClassifierOptions o;
-  EXPECT_EQ(testing::ErrorOf([&] { ParseClassifierMethod("svm"); }), "method: expected tree, nearest or hnsw, got 'svm'");
-  for (ClassifierMethod m : {ClassifierMethod::kTree, ClassifierMethod::kNearest, ClassifierMethod::kHnsw})
+  EXPECT_EQ(testing::ErrorOf([&] { ParseClassifierMethod("svm"); }),
+            "method: expected tree, nearest or hnsw, got 'svm'");
+  for (ClassifierMethod m :
+       {ClassifierMethod::kTree, ClassifierMethod::kNearest, ClassifierMethod::kHnsw})
     EXPECT_EQ(ParseClassifierMethod(ClassifierMethodName(m)), m);
   o.residual_threshold = 1.5;
   EXPECT_THROW(Classifier::Train(train.x, train.labels, o), OptionError);

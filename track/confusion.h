@@ -58,10 +58,12 @@ struct BootstrapOptions {
 };
 
 // `correct`: one entry a test item, nonzero where it was recognised.
-AccuracyInterval BootstrapAccuracy(const std::vector<uint8_t>& correct, const BootstrapOptions& options = {});
+AccuracyInterval BootstrapAccuracy(const std::vector<uint8_t>& correct,
+                                   const BootstrapOptions& options = {});
 // The same for items scored in [0, 1] each: the fraction of repeated trials
 // (several rendered databases, say) that got the item right. The items, not
 // the trials, are resampled: a photo tested three times is still one photo.
-AccuracyInterval BootstrapAccuracy(const std::vector<double>& score, const BootstrapOptions& options = {});
+AccuracyInterval BootstrapAccuracy(const std::vector<double>& score,
+                                   const BootstrapOptions& options = {});
 
 }  // namespace sleight

@@ -72,10 +72,15 @@ TEST(BootstrapAccuracy, RepeatedTrialsResampleTheItemsNotTheTrials) {
 TEST(BootstrapAccuracy, BadOptionsNameTheField) {
   BootstrapOptions options;
   options.resamples = 10;
-  EXPECT_NE(testing::ErrorOf([&] { BootstrapAccuracy(Items(10, 5), options); }).find("resamples"), std::string::npos);
+  EXPECT_NE(testing::ErrorOf([&] {
+              BootstrapAccuracy(Items(10, 5), options);
+            }).find("resamples"),
+            std::string::npos);
   options = {};
   options.level = 1.0;
-  EXPECT_NE(testing::ErrorOf([&] { BootstrapAccuracy(Items(10, 5), options); }).find("level"), std::string::npos);
+  EXPECT_NE(
+      testing::ErrorOf([&] { BootstrapAccuracy(Items(10, 5), options); }).find("level"),
+      std::string::npos);
   options.level = std::nan("");
   EXPECT_THROW(BootstrapAccuracy(Items(10, 5), options), OptionError);
 }

@@ -17,7 +17,9 @@ float Bilinear(const cv::Mat& image, float x, float y) {
   const int x0 = int(std::floor(x)), y0 = int(std::floor(y));
   const float fx = x - x0, fy = y - y0;
   auto at = [&](int xx, int yy) {
-    return xx < 0 || yy < 0 || xx >= image.cols || yy >= image.rows ? 0.0f : image.at<float>(yy, xx);
+    return xx < 0 || yy < 0 || xx >= image.cols || yy >= image.rows
+               ? 0.0f
+               : image.at<float>(yy, xx);
   };
   return (1 - fy) * ((1 - fx) * at(x0, y0) + fx * at(x0 + 1, y0)) +
          fy * ((1 - fx) * at(x0, y0 + 1) + fx * at(x0 + 1, y0 + 1));
@@ -25,7 +27,8 @@ float Bilinear(const cv::Mat& image, float x, float y) {
 
 // The DFT magnitudes of `image` sampled on the concentric circles around
 // the canonical square's centre, appended to `feature`.
-void AppendRings(const cv::Mat& image, const FeatureOptions& options, std::vector<float>* feature) {
+void AppendRings(const cv::Mat& image, const FeatureOptions& options,
+                 std::vector<float>* feature) {
   const int r = options.canonical_radius_px;
   std::vector<std::complex<float>> samples, spectrum;
   for (int k = 1; k <= options.circles; ++k) {
@@ -35,7 +38,8 @@ void AppendRings(const cv::Mat& image, const FeatureOptions& options, std::vecto
     for (int i = 0; i < n; ++i) {
       const double theta = 2 * M_PI * i / n;
       // Pixel centres sit at integer + 0.5; the circle's centre at r + 0.5.
-      samples[i] = Bilinear(image, float(r + rho * std::cos(theta)), float(r + rho * std::sin(theta)));
+      samples[i] = Bilinear(image, float(r + rho * std::cos(theta)),
+                            float(r + rho * std::sin(theta)));
     }
     cv::Mat in(1, n, CV_32FC2, samples.data()), out;
     cv::dft(in, out);
@@ -62,21 +66,25 @@ cv::Mat AboveMedian(const cv::Mat& values, const cv::Mat& mask, double sigma) {
 
 void NormaliseTail(std::vector<float>* feature, size_t from) {
   double sum = 0;
-  for (size_t i = from; i < feature->size(); ++i) sum += double((*feature)[i]) * (*feature)[i];
+  for (size_t i = from; i < feature->size(); ++i)
+    sum += double((*feature)[i]) * (*feature)[i];
   if (sum <= 0) return;
   const float s = float(1.0 / std::sqrt(sum));
   for (size_t i = from; i < feature->size(); ++i) (*feature)[i] *= s;
 }
 
 // `image` resampled to the options' grid, unit length times the grid weight.
-void AppendGrid(const cv::Mat& image, const FeatureOptions& options, std::vector<float>* feature) {
+void AppendGrid(const cv::Mat& image, const FeatureOptions& options,
+                std::vector<float>* feature) {
   cv::Mat grid;
-  cv::resize(image, grid, cv::Size(options.grid_size, options.grid_size), 0, 0, cv::INTER_AREA);
+  cv::resize(image, grid, cv::Size(options.grid_size, options.grid_size), 0, 0,
+             cv::INTER_AREA);
   const size_t from = feature->size();
   for (int y = 0; y < grid.rows; ++y)
     for (int x = 0; x < grid.cols; ++x) feature->push_back(grid.at<float>(y, x));
   NormaliseTail(feature, from);
-  for (size_t i = from; i < feature->size(); ++i) (*feature)[i] *= float(options.grid_weight);
+  for (size_t i = from; i < feature->size(); ++i)
+    (*feature)[i] *= float(options.grid_weight);
 }
 
 }  // namespace
@@ -133,19 +141,25 @@ void FeatureOptions::Check() const {
     throw OptionError("canonical_radius_px", "must be 8..512");
   if (!(smoothing_width_px >= 0 && smoothing_width_px <= 64))
     throw OptionError("smoothing_width_px", "must be 0..64");
-  if ((channels & (kChannelGrey | kChannelSilhouette | kChannelDetail)) == 0 || channels > 63)
+  if ((channels & (kChannelGrey | kChannelSilhouette | kChannelDetail)) == 0 ||
+      channels > 63)
     throw OptionError("features: channels need grey, silhouette or detail rings");
   if (grid_size < 2 || grid_size > 64) throw OptionError("grid_size", "must be 2..64");
-  if (!(grid_weight >= 0 && grid_weight <= 100)) throw OptionError("grid_weight", "must be 0..100");
-  if (!(detail_scale > 0 && detail_scale <= 1)) throw OptionError("detail_scale", "must be in (0, 1]");
+  if (!(grid_weight >= 0 && grid_weight <= 100))
+    throw OptionError("grid_weight", "must be 0..100");
+  if (!(detail_scale > 0 && detail_scale <= 1))
+    throw OptionError("detail_scale", "must be in (0, 1]");
   if (!(orientation_weight >= 0 && orientation_weight <= 100))
     throw OptionError("orientation_weight", "must be 0..100");
 }
 
-int FeatureOptions::ring_values() const { return points_on_innermost * circles * (circles + 1) / 2; }
+int FeatureOptions::ring_values() const {
+  return points_on_innermost * circles * (circles + 1) / 2;
+}
 
 int FeatureOptions::dimension() const {
-  const int rings = ((channels & kChannelGrey) ? 1 : 0) + ((channels & kChannelSilhouette) ? 1 : 0) +
+  const int rings = ((channels & kChannelGrey) ? 1 : 0) +
+                    ((channels & kChannelSilhouette) ? 1 : 0) +
                     ((channels & kChannelDetail) ? 1 : 0);
   return rings * ring_values() + ((channels & kChannelOrientation) ? 4 : 0) +
          ((channels & kChannelGrid) ? grid_size * grid_size : 0) +
@@ -166,13 +180,21 @@ std::string FeatureOptions::ChannelNames() const {
 unsigned FeatureOptions::ParseChannels(const std::string& names) {
   unsigned channels = 0;
   for (const std::string& name : SplitString(names, '+')) {
-    if (name == "grey") channels |= kChannelGrey;
-    else if (name == "silhouette") channels |= kChannelSilhouette;
-    else if (name == "orientation") channels |= kChannelOrientation;
-    else if (name == "detail") channels |= kChannelDetail;
-    else if (name == "grid") channels |= kChannelGrid;
-    else if (name == "detail-grid") channels |= kChannelDetailGrid;
-    else throw OptionError("features: unknown channel '" + name + "' (grey, silhouette, detail, orientation)");
+    if (name == "grey")
+      channels |= kChannelGrey;
+    else if (name == "silhouette")
+      channels |= kChannelSilhouette;
+    else if (name == "orientation")
+      channels |= kChannelOrientation;
+    else if (name == "detail")
+      channels |= kChannelDetail;
+    else if (name == "grid")
+      channels |= kChannelGrid;
+    else if (name == "detail-grid")
+      channels |= kChannelDetailGrid;
+    else
+      throw OptionError("features: unknown channel '" + name +
+                        "' (grey, silhouette, detail, orientation)");
   }
   return channels;
 }
@@ -185,14 +207,17 @@ namespace {
 struct CanonicalHand {
   cv::Mat grey, mask;  // CV_8UC1; the mask 0 or 255
 };
-CanonicalHand Canonical(const Image8& grey, const Image8& mask, const Circle& circle, int r) {
+CanonicalHand Canonical(const Image8& grey, const Image8& mask, const Circle& circle,
+                        int r) {
   const int side = 2 * r + 1;
   const double s = r / circle.radius;
-  const cv::Mat warp = (cv::Mat_<double>(2, 3) << s, 0, r + 0.5 - s * circle.cx, 0, s, r + 0.5 - s * circle.cy);
+  const cv::Mat warp = (cv::Mat_<double>(2, 3) << s, 0, r + 0.5 - s * circle.cx, 0, s,
+                        r + 0.5 - s * circle.cy);
   // Only the circle's square matters: mask the grey image there alone.
-  const cv::Rect square = cv::Rect(int(circle.cx - circle.radius) - 1, int(circle.cy - circle.radius) - 1,
-                                   int(2 * circle.radius) + 3, int(2 * circle.radius) + 3) &
-                          cv::Rect(0, 0, grey.width, grey.height);
+  const cv::Rect square =
+      cv::Rect(int(circle.cx - circle.radius) - 1, int(circle.cy - circle.radius) - 1,
+               int(2 * circle.radius) + 3, int(2 * circle.radius) + 3) &
+      cv::Rect(0, 0, grey.width, grey.height);
   const cv::Mat mask_roi = View(mask)(square) > 0;
   cv::Mat masked = cv::Mat::zeros(square.size(), CV_8UC1);
   View(grey)(square).copyTo(masked, mask_roi);
@@ -201,8 +226,10 @@ CanonicalHand Canonical(const Image8& grey, const Image8& mask, const Circle& ci
   roi_warp.at<double>(1, 2) += s * square.y;
   const int interpolation = s < 1 ? cv::INTER_AREA : cv::INTER_LINEAR;
   CanonicalHand c;
-  cv::warpAffine(masked, c.grey, roi_warp, cv::Size(side, side), interpolation, cv::BORDER_CONSTANT, 0);
-  cv::warpAffine(mask_roi, c.mask, roi_warp, cv::Size(side, side), cv::INTER_LINEAR, cv::BORDER_CONSTANT, 0);
+  cv::warpAffine(masked, c.grey, roi_warp, cv::Size(side, side), interpolation,
+                 cv::BORDER_CONSTANT, 0);
+  cv::warpAffine(mask_roi, c.mask, roi_warp, cv::Size(side, side), cv::INTER_LINEAR,
+                 cv::BORDER_CONSTANT, 0);
   c.mask = c.mask >= 128;
   return c;
 }
@@ -226,7 +253,8 @@ cv::Mat DetailBinary(const CanonicalHand& c, double local, double sigma) {
 // The axis (doubled angle: undirected), weighted by elongation, and the
 // direction from the circle's centre to the silhouette's centroid
 // (directed: fingers up or down), in units of the radius.
-void AppendOrientation(const Image8& mask, const Circle& circle, double weight, std::vector<float>* feature) {
+void AppendOrientation(const Image8& mask, const Circle& circle, double weight,
+                       std::vector<float>* feature) {
   const Ellipse e = MomentEllipse(mask);
   const double elongation = e.major > 0 ? 1 - e.minor / e.major : 0;
   const double t = 2 * e.angle_deg * M_PI / 180, w = weight;
@@ -238,7 +266,8 @@ void AppendOrientation(const Image8& mask, const Circle& circle, double weight, 
 
 }  // namespace
 
-std::vector<float> InvariantFeature(const Image8& grey, const Image8& mask, const FeatureOptions& options) {
+std::vector<float> InvariantFeature(const Image8& grey, const Image8& mask,
+                                    const FeatureOptions& options) {
   options.Check();
   SLEIGHT_ASSERT(grey.channels == 1 && mask.channels == 1 && grey.width == mask.width &&
                      grey.height == mask.height,
@@ -281,7 +310,8 @@ std::vector<float> InvariantFeature(const Image8& grey, const Image8& mask, cons
   // The silhouette as it stands, on a coarse grid over the circle's square.
   if (options.channels & kChannelGrid) AppendGrid(silhouette, options, &feature);
   if (options.channels & kChannelDetailGrid) AppendGrid(detail_binary, options, &feature);
-  if (options.channels & kChannelOrientation) AppendOrientation(mask, circle, options.orientation_weight, &feature);
+  if (options.channels & kChannelOrientation)
+    AppendOrientation(mask, circle, options.orientation_weight, &feature);
   return feature;
 }
 

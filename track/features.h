@@ -22,7 +22,8 @@ namespace sleight {
 
 struct Circle {
   double cx = 0, cy = 0, radius = 0;  // pixels
-  // The circle's lowest image point (largest v): the paper's in-plane position (section 2.1).
+  // The circle's lowest image point (largest v): the paper's in-plane position
+  // (section 2.1).
   double bottom_x() const { return cx; }
   double bottom_y() const { return cy + radius; }
 };
@@ -34,8 +35,8 @@ Circle CircumCircle(const Image8& mask);
 
 // The ellipse with the mask's second moments (section 2.1's in-plane rotation).
 struct Ellipse {
-  double cx = 0, cy = 0;         // pixels
-  double major = 0, minor = 0;   // full axis lengths, pixels
+  double cx = 0, cy = 0;        // pixels
+  double major = 0, minor = 0;  // full axis lengths, pixels
   // The major axis's direction as seen on the screen: degrees counter-
   // clockwise from the image's +u axis (v points down, so this is the
   // mathematical angle with y up), in [0, 180).
@@ -46,35 +47,42 @@ Ellipse MomentEllipse(const Image8& mask);
 
 // Which rings make up the feature.
 enum FeatureChannel : unsigned {
-  kChannelGrey = 1,        // the paper's: median-thresholded grey inside the silhouette
-  kChannelSilhouette = 2,  // the silhouette itself
-  kChannelOrientation = 4, // the hand's direction in the image (not rotation invariant)
-  kChannelDetail = 8,      // grey detail: the grey image less its local mean, thresholded at its median
-  kChannelGrid = 16,       // the canonical silhouette on a coarse grid (not rotation invariant)
-  kChannelDetailGrid = 32, // the detail image on the same grid (not rotation invariant)
+  kChannelGrey = 1,         // the paper's: median-thresholded grey inside the silhouette
+  kChannelSilhouette = 2,   // the silhouette itself
+  kChannelOrientation = 4,  // the hand's direction in the image (not rotation invariant)
+  kChannelDetail =
+      8,  // grey detail: the grey image less its local mean, thresholded at its median
+  kChannelGrid =
+      16,  // the canonical silhouette on a coarse grid (not rotation invariant)
+  kChannelDetailGrid = 32,  // the detail image on the same grid (not rotation invariant)
 };
 
 struct FeatureOptions {
-  int circles = 20;                 // concentric circles, radii k/circles of the circum-radius
-  int points_on_innermost = 5;      // circle k has k times as many: 5 * (1 + ... + 20) = 1,050
-  int canonical_radius_px = 32;     // the circum-circle is resampled to this radius
-  double smoothing_width_px = 6.0;  // the paper's six-pixel Gaussian (full width at half maximum)
+  int circles = 20;  // concentric circles, radii k/circles of the circum-radius
+  int points_on_innermost =
+      5;  // circle k has k times as many: 5 * (1 + ... + 20) = 1,050
+  int canonical_radius_px = 32;  // the circum-circle is resampled to this radius
+  double smoothing_width_px =
+      6.0;  // the paper's six-pixel Gaussian (full width at half maximum)
   // The default is the best measured on real photos (README, "Letters on
   // real photos"); Paper() is the paper's.
-  unsigned channels = kChannelSilhouette | kChannelDetail | kChannelGrid | kChannelOrientation;
-  double orientation_weight = 0.5;  // of the orientation values, relative to a ring channel's norm
-  int grid_size = 12;               // the grid channel's cells per side
-  double grid_weight = 1.5;         // of the grid channel, relative to a ring channel
-  double detail_scale = 0.08;       // the local mean's Gaussian sigma, as a fraction of the circum-radius
+  unsigned channels =
+      kChannelSilhouette | kChannelDetail | kChannelGrid | kChannelOrientation;
+  double orientation_weight =
+      0.5;             // of the orientation values, relative to a ring channel's norm
+  int grid_size = 12;  // the grid channel's cells per side
+  double grid_weight = 1.5;  // of the grid channel, relative to a ring channel
+  double detail_scale =
+      0.08;  // the local mean's Gaussian sigma, as a fraction of the circum-radius
   // Each ring channel scaled to unit length, so that neither dominates and
   // the overall contrast of the hand does not count.
   bool normalise_channels = true;
 
   // The paper's feature exactly: grey rings only, not normalised.
   static FeatureOptions Paper();
-  void Check() const;               // OptionError naming the field
-  int ring_values() const;          // values per ring channel (1,050 by default)
-  int dimension() const;            // values per feature
+  void Check() const;       // OptionError naming the field
+  int ring_values() const;  // values per ring channel (1,050 by default)
+  int dimension() const;    // values per feature
   // "grey+silhouette+orientation"; and back (OptionError for an unknown name).
   std::string ChannelNames() const;
   static unsigned ParseChannels(const std::string& names);

@@ -22,9 +22,12 @@ double RelativeDistance(const std::vector<float>& a, const std::vector<float>& b
 }
 
 // An image turned by `degrees` about `centre`, scaled by `scale`, and moved.
-Image8 Transform(const Image8& image, double degrees, double scale, cv::Point2f shift, int interpolation) {
-  cv::Mat in(image.height, image.width, CV_8UC1, const_cast<uint8_t*>(image.pixels.data()));
-  cv::Mat m = cv::getRotationMatrix2D(cv::Point2f(image.width / 2.0f, image.height / 2.0f), degrees, scale);
+Image8 Transform(const Image8& image, double degrees, double scale, cv::Point2f shift,
+                 int interpolation) {
+  cv::Mat in(image.height, image.width, CV_8UC1,
+             const_cast<uint8_t*>(image.pixels.data()));
+  cv::Mat m = cv::getRotationMatrix2D(
+      cv::Point2f(image.width / 2.0f, image.height / 2.0f), degrees, scale);
   m.at<double>(0, 2) += shift.x;
   m.at<double>(1, 2) += shift.y;
   cv::Mat out;
@@ -49,9 +52,11 @@ class FeaturesTest : public ::testing::Test {
   }
   // The feature of the rendered letter after an in-image transform.
   std::vector<float> Feature(const RenderResult& r, double degrees = 0, double scale = 1,
-                             cv::Point2f shift = {0, 0}, const FeatureOptions& options = FeatureOptions::Paper()) {
+                             cv::Point2f shift = {0, 0},
+                             const FeatureOptions& options = FeatureOptions::Paper()) {
     return InvariantFeature(Transform(r.grey, degrees, scale, shift, cv::INTER_LINEAR),
-                            Transform(r.mask, degrees, scale, shift, cv::INTER_NEAREST), options);
+                            Transform(r.mask, degrees, scale, shift, cv::INTER_NEAREST),
+                            options);
   }
   HandRig rig_;
   Renderer renderer_;
@@ -60,7 +65,8 @@ class FeaturesTest : public ::testing::Test {
 TEST(CircumCircle, OfADisc) {
   Image8 mask(100, 80, 1);
   for (int y = 0; y < 80; ++y)
-    for (int x = 0; x < 100; ++x) mask.at(x, y) = std::hypot(x + 0.5 - 40, y + 0.5 - 30) < 20 ? 255 : 0;
+    for (int x = 0; x < 100; ++x)
+      mask.at(x, y) = std::hypot(x + 0.5 - 40, y + 0.5 - 30) < 20 ? 255 : 0;
   const Circle c = CircumCircle(mask);
   EXPECT_NEAR(c.cx, 40, 0.7);
   EXPECT_NEAR(c.cy, 30, 0.7);
@@ -71,7 +77,8 @@ TEST(CircumCircle, OfADisc) {
 TEST_F(FeaturesTest, HasThePapersDimension) {
   EXPECT_EQ(FeatureOptions::Paper().dimension(), 1050);
   EXPECT_EQ(Feature(Render("b"), 0, 1, {0, 0}, FeatureOptions::Paper()).size(), 1050u);
-  EXPECT_EQ(Feature(Render("b"), 0, 1, {0, 0}, FeatureOptions{}).size(), size_t(FeatureOptions{}.dimension()));
+  EXPECT_EQ(Feature(Render("b"), 0, 1, {0, 0}, FeatureOptions{}).size(),
+            size_t(FeatureOptions{}.dimension()));
   EXPECT_TRUE(InvariantFeature(Image8(32, 32, 1), Image8(32, 32, 1)).empty());
   FeatureOptions bad;
   bad.circles = 0;
@@ -90,7 +97,8 @@ TEST_F(FeaturesTest, InvariantToTranslationScaleAndInPlaneRotation) {
     EXPECT_LT(turned, 0.15);  // resampling the turned image costs a little
     EXPECT_LT(smaller, 0.15);
     // ...while another letter is far.
-    const std::vector<float> other = Feature(Render(std::string(letter) == "b" ? "l" : "b"));
+    const std::vector<float> other =
+        Feature(Render(std::string(letter) == "b" ? "l" : "b"));
     EXPECT_GT(RelativeDistance(base, other), 2 * std::max({moved, turned, smaller}));
   }
 }

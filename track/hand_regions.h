@@ -19,12 +19,13 @@
 namespace sleight {
 
 struct RegionOptions {
-  double blur_sigma_px = 2.0;        // the paper's Gaussian, in input pixels
-  double skin_threshold = 9.0;       // squared Mahalanobis distance counted as skin
-  double closing_fraction = 0.0075;  // closing radius as a fraction of the image's larger side
-  double min_area_fraction = 0.01;   // smaller components are not hands (section 2)
-  double max_area_fraction = 0.9;    // nor is a frame that is all skin
-  int max_regions = 1;               // the largest ones
+  double blur_sigma_px = 2.0;   // the paper's Gaussian, in input pixels
+  double skin_threshold = 9.0;  // squared Mahalanobis distance counted as skin
+  double closing_fraction =
+      0.0075;  // closing radius as a fraction of the image's larger side
+  double min_area_fraction = 0.01;  // smaller components are not hands (section 2)
+  double max_area_fraction = 0.9;   // nor is a frame that is all skin
+  int max_regions = 1;              // the largest ones
   // Frames are reduced first so that their longer side is at most this (0:
   // never): 320x240 for a 640x480 frame, 180x320 for a 480x852 phone
   // frame, so that a frame's cost does not grow with its size or turn.
@@ -33,8 +34,9 @@ struct RegionOptions {
   // cut it this many palm radii beyond the palm's centre, where the
   // database's renders end (0: never cut).
   double forearm_cut_radii = kForearmCutRadii;
-  bool use_background = true;        // reject colours the profile photo's background made likelier
-  void Check() const;                // OptionError naming the field
+  bool use_background =
+      true;            // reject colours the profile photo's background made likelier
+  void Check() const;  // OptionError naming the field
 };
 
 // One candidate hand, in the input frame's pixels.
@@ -46,7 +48,7 @@ struct HandRegion {
   // Grey image and mask of the box at the working resolution; the feature
   // needs nothing else.
   Image8 grey, mask;
-  double work_scale = 1;  // working pixels per input pixel
+  double work_scale = 1;       // working pixels per input pixel
   int work_x = 0, work_y = 0;  // the box's corner at the working resolution
 };
 
@@ -78,14 +80,15 @@ HandRegion RegionFromMask(const Image8& grey, const Image8& mask);
 // (area 0) if no hand was found; `warning` (optional) gets the
 // segmentation's (why there is no hand, say).
 HandRegion RegionOfPhoto(const Image8& rgb, const SkinColorModel& prior = {},
-                         const SegmentationOptions& options = {}, std::string* warning = nullptr);
+                         const SegmentationOptions& options = {},
+                         std::string* warning = nullptr);
 
 // The frame with each region drawn on it (a look at what the tracker
 // sees): the outline in green, the circum-circle in yellow, the ellipse's
 // major axis in magenta; `faces` whose skin was left out as red boxes.
 // Reduced to `out_width` pixels wide if it is wider.
-Image8 DrawRegions(const Image8& rgb, const std::vector<HandRegion>& regions, int out_width = 0,
-                   const std::vector<FaceBox>& faces = {});
+Image8 DrawRegions(const Image8& rgb, const std::vector<HandRegion>& regions,
+                   int out_width = 0, const std::vector<FaceBox>& faces = {});
 
 // Grey levels of an RGB image (ITU-R BT.601 luma).
 Image8 GreyOf(const Image8& rgb);

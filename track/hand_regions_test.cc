@@ -27,11 +27,15 @@ Image8 HandOverFloor(Image8* hand_mask) {
   std::mt19937 rng(testing::kTestSeed);
   std::normal_distribution<double> noise(0, 3);
   Image8 rgb(240, 320, 3);
-  const uint8_t skin[3] = {205, 160, 140}, wall[3] = {90, 180, 210}, floor[3] = {114, 93, 100};  // Y 100, Cr 138, Cb 128; the skin: Y 170, Cr 153, Cb 111
+  const uint8_t skin[3] = {205, 160, 140}, wall[3] = {90, 180, 210},
+                floor[3] = {
+                    114, 93,
+                    100};  // Y 100, Cr 138, Cb 128; the skin: Y 170, Cr 153, Cb 111
   for (int y = 0; y < rgb.height; ++y)
     for (int x = 0; x < rgb.width; ++x) {
       const uint8_t* c = hand_mask->at(x, y) ? skin : y < rgb.height / 2 ? wall : floor;
-      for (int k = 0; k < 3; ++k) rgb.at(x, y, k) = uint8_t(std::clamp(c[k] + noise(rng), 0.0, 255.0));
+      for (int k = 0; k < 3; ++k)
+        rgb.at(x, y, k) = uint8_t(std::clamp(c[k] + noise(rng), 0.0, 255.0));
     }
   return rgb;
 }
@@ -43,7 +47,8 @@ TEST(HandRegions, TheProfilePhotosBackgroundIsRemembered) {
   EXPECT_TRUE(s.skin.BackgroundLikelier(100, 138, 128));   // the floor
   EXPECT_FALSE(s.skin.BackgroundLikelier(170, 153, 111));  // the hand
   EXPECT_FALSE(s.skin.BackgroundLikelier(100, 153, 111));  // the hand in shadow
-  const SkinColorModel back = SkinModelFromJson(JsonView(SkinModelToJson(s.skin), "profile.json"));
+  const SkinColorModel back =
+      SkinModelFromJson(JsonView(SkinModelToJson(s.skin), "profile.json"));
   ASSERT_EQ(back.background.fraction.size(), s.skin.background.fraction.size());
   for (size_t i = 0; i < back.background.fraction.size(); ++i)
     ASSERT_NEAR(back.background.fraction[i], s.skin.background.fraction[i], 1e-6);

@@ -4,7 +4,8 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace sleight;
-  const auto labels = fuzz::Parsed([&] { return ParseLabels(fuzz::Text(data, size), fuzz::kSource); });
+  const auto labels =
+      fuzz::Parsed([&] { return ParseLabels(fuzz::Text(data, size), fuzz::kSource); });
   if (!labels) return 0;
   SLEIGHT_ASSERT(!labels->empty(), "a labels file has labels");
   for (const std::string& label : *labels)

@@ -35,8 +35,9 @@ void PutRecord(std::ostream& out, const SampleRecord& r) {
   const auto pose = r.pose_in_camera.ToVector();
   std::copy(pose.begin(), pose.end(), v.begin());
   int i = HandPose::kNumParams;
-  for (double x : {r.circle.cx, r.circle.cy, r.circle.radius, r.ellipse.cx, r.ellipse.cy, r.ellipse.major,
-                   r.ellipse.minor, r.ellipse.angle_deg, r.wrist_u, r.wrist_v, r.focal_px})
+  for (double x : {r.circle.cx, r.circle.cy, r.circle.radius, r.ellipse.cx, r.ellipse.cy,
+                   r.ellipse.major, r.ellipse.minor, r.ellipse.angle_deg, r.wrist_u,
+                   r.wrist_v, r.focal_px})
     v[i++] = x;
   out.write(reinterpret_cast<const char*>(v.data()), sizeof(v));
 }
@@ -47,10 +48,13 @@ SampleRecord GetRecord(std::istream& in, const std::string& source, int labels) 
   r.view = GetModelValue<int32_t>(in, source);
   r.has_pose = GetModelValue<int32_t>(in, source) != 0;
   std::array<double, kRecordValues> v{};
-  if (!in.read(reinterpret_cast<char*>(v.data()), sizeof(v))) throw FileError(source, "truncated model");
+  if (!in.read(reinterpret_cast<char*>(v.data()), sizeof(v)))
+    throw FileError(source, "truncated model");
   for (double x : v)
-    if (!std::isfinite(x)) throw FileError(source, "corrupt model (a non-finite sample value)");
-  if (r.label < 0 || r.label >= labels || r.view < 0) throw FileError(source, "corrupt model (a sample's label)");
+    if (!std::isfinite(x))
+      throw FileError(source, "corrupt model (a non-finite sample value)");
+  if (r.label < 0 || r.label >= labels || r.view < 0)
+    throw FileError(source, "corrupt model (a sample's label)");
   std::array<double, HandPose::kNumParams> pose;
   std::copy(v.begin(), v.begin() + HandPose::kNumParams, pose.begin());
   r.pose_in_camera = HandPose::FromVector(pose);
@@ -118,13 +122,17 @@ double Percentile(std::vector<double> values, double p) {
 void TrainOptions::Check() const {
   features.Check();
   classifier.Check();
-  if (!(ambiguous_fraction > 0 && ambiguous_fraction <= 1)) throw OptionError("ambiguous_fraction", "must be in (0, 1]");
-  if (!(familiar_factor > 0 && familiar_factor <= 100)) throw OptionError("familiar_factor", "must be in (0, 100]");
+  if (!(ambiguous_fraction > 0 && ambiguous_fraction <= 1))
+    throw OptionError("ambiguous_fraction", "must be in (0, 1]");
+  if (!(familiar_factor > 0 && familiar_factor <= 100))
+    throw OptionError("familiar_factor", "must be in (0, 100]");
   if (threads < 0 || threads > 256) throw OptionError("threads", "must be 0..256");
   if (stream_above < 0) throw OptionError("stream_above", "must be at least 0");
 }
 
-ModelBuilder::ModelBuilder(const TrainOptions& options) : options_(options) { options.Check(); }
+ModelBuilder::ModelBuilder(const TrainOptions& options) : options_(options) {
+  options.Check();
+}
 
 int ModelBuilder::LabelIndex(const std::string& name) {
   const auto it = std::find(labels_.begin(), labels_.end(), name);
@@ -133,10 +141,12 @@ int ModelBuilder::LabelIndex(const std::string& name) {
   return int(labels_.size()) - 1;
 }
 
-std::vector<float> ModelBuilder::RawFeature(const Image8& grey, const Image8& mask, SampleRecord* record) const {
+std::vector<float> ModelBuilder::RawFeature(const Image8& grey, const Image8& mask,
+                                            SampleRecord* record) const {
   const HandRegion region = RegionFromMask(grey, mask);
   if (region.area_px <= 0) return {};
-  std::vector<float> feature = InvariantFeature(region.grey, region.mask, options_.features);
+  std::vector<float> feature =
+      InvariantFeature(region.grey, region.mask, options_.features);
   record->circle = region.circle;
   record->ellipse = region.ellipse;
   return feature;
@@ -159,7 +169,8 @@ bool ModelBuilder::Add(const Image8& grey, const Image8& mask, SampleRecord reco
   return true;
 }
 
-long ModelBuilder::AddMany(long count, const SampleMaker& make, const std::function<void(long)>& progress) {
+long ModelBuilder::AddMany(long count, const SampleMaker& make,
+                           const std::function<void(long)>& progress) {
   struct Made {
     bool ok = false;
     SampleRecord record;
@@ -176,7 +187,8 @@ long ModelBuilder::AddMany(long count, const SampleMaker& make, const std::funct
     if (make(i, &grey, &mask, &record)) {
       made[i].feature = RawFeature(grey, mask, &record);
       made[i].ok = !made[i].feature.empty();
-      if (made[i].ok && projected()) made[i].feature = projection_.Apply(made[i].feature.data());
+      if (made[i].ok && projected())
+        made[i].feature = projection_.Apply(made[i].feature.data());
       made[i].record = record;
     }
     const long d = ++done;
@@ -213,8 +225,8 @@ TrackModel ModelBuilder::Finish(Json provenance) {
   features_.clear();
   features_.shrink_to_fit();
   if (projected()) {
-    model.classifier = Classifier::TrainProjected(raw_dimension_, projection_, std::move(matrix), labels,
-                                                  options_.classifier);
+    model.classifier = Classifier::TrainProjected(
+        raw_dimension_, projection_, std::move(matrix), labels, options_.classifier);
   } else {
     model.classifier = Classifier::Train(matrix, labels, options_.classifier);
   }
@@ -234,7 +246,8 @@ TrackModel ModelBuilder::Finish(Json provenance) {
   for (long c = 0; c < checks; ++c) {
     const long i = long(double(c) * n / checks);
     // Projected features were moved into the classifier: its own row.
-    const Prediction p = projected() ? model.classifier.PredictSample(i) : model.classifier.Predict(matrix.row(i).data(), i);
+    const Prediction p = projected() ? model.classifier.PredictSample(i)
+                                     : model.classifier.Predict(matrix.row(i).data(), i);
     if (p.sample < 0) continue;
     distances.push_back(p.distance);
     // Views only mean something for rendered samples; photos all share view 0.
@@ -247,11 +260,13 @@ TrackModel ModelBuilder::Finish(Json provenance) {
     }
   }
   for (const auto& [key, cell] : cells) {
-    if (cell.checked < 3 || cell.wrong <= options_.ambiguous_fraction * cell.checked) continue;
+    if (cell.checked < 3 || cell.wrong <= options_.ambiguous_fraction * cell.checked)
+      continue;
     std::set<int>& partners = model.ambiguous_views[key];
     for (const auto& [label, count] : cell.taken_for) partners.insert(label);
   }
-  model.familiar_distance = options_.familiar_factor * std::max(1e-6, Percentile(distances, 0.95));
+  model.familiar_distance =
+      options_.familiar_factor * std::max(1e-6, Percentile(distances, 0.95));
   model.samples = std::move(records_);
   return model;
 }
@@ -265,7 +280,8 @@ void TrackModel::Write(const std::string& path) const {
               {"provenance", provenance}};
   Json ambiguous = Json::array();
   for (const auto& [cell, partners] : ambiguous_views)
-    ambiguous.push_back({cell.first, cell.second, Json(std::vector<int>(partners.begin(), partners.end()))});
+    ambiguous.push_back({cell.first, cell.second,
+                         Json(std::vector<int>(partners.begin(), partners.end()))});
   header["ambiguous_views"] = ambiguous;
   std::ostringstream out;
   out.write(kMagic, 8);
@@ -282,7 +298,9 @@ void TrackModel::Write(const std::string& path) const {
   WriteFileAtomically(path, bytes);
 }
 
-TrackModel TrackModel::Read(const std::string& path) { return FromBytes(ReadFileBytes(path), path); }
+TrackModel TrackModel::Read(const std::string& path) {
+  return FromBytes(ReadFileBytes(path), path);
+}
 
 TrackModel TrackModel::FromBytes(std::string bytes, const std::string& path) {
   if (bytes.size() < 16 || std::memcmp(bytes.data(), kMagic, 8) != 0)
@@ -290,12 +308,14 @@ TrackModel TrackModel::FromBytes(std::string bytes, const std::string& path) {
   uint32_t version = 0;
   std::memcpy(&version, bytes.data() + 8, 4);
   if (version < 1 || version > kModelVersion)
-    throw FileError(path, "a model of version " + std::to_string(version) + "; this Sleight reads versions 1 to " +
+    throw FileError(path, "a model of version " + std::to_string(version) +
+                              "; this Sleight reads versions 1 to " +
                               std::to_string(kModelVersion) + " (train it again)");
   uint32_t crc = 0;
   std::memcpy(&crc, bytes.data() + bytes.size() - 4, 4);
   bytes.resize(bytes.size() - 4);
-  if (Crc32(bytes) != crc) throw FileError(path, "corrupt or truncated model (CRC mismatch)");
+  if (Crc32(bytes) != crc)
+    throw FileError(path, "corrupt or truncated model (CRC mismatch)");
   std::istringstream in(bytes);
   in.seekg(12);
   const uint64_t text_size = GetModelValue<uint64_t>(in, path);
@@ -308,7 +328,8 @@ TrackModel TrackModel::FromBytes(std::string bytes, const std::string& path) {
   const JsonView h(header, path);
   if (h.CheckFormat("sleight-model", int(kModelVersion)) != int(version))
     h.At("version").Fail("differs from the file's version " + std::to_string(version));
-  h.RejectUnknownKeys({"format", "version", "labels", "features", "familiar_distance", "provenance", "ambiguous_views"});
+  h.RejectUnknownKeys({"format", "version", "labels", "features", "familiar_distance",
+                       "provenance", "ambiguous_views"});
   TrackModel model;
   for (const JsonView& label : h.At("labels").Elements()) {
     model.labels.push_back(label.String());
@@ -324,18 +345,25 @@ TrackModel TrackModel::FromBytes(std::string bytes, const std::string& path) {
   for (const JsonView& cell : h.At("ambiguous_views").Elements()) {
     const std::vector<JsonView> parts = cell.Elements();
     if (parts.size() != 3) cell.Fail("expected [label, view, [letters]]");
-    std::set<int>& partners = model.ambiguous_views[{parts[0].IntIn(0, labels - 1), parts[1].IntIn(0, 1 << 20)}];
-    for (const JsonView& partner : parts[2].Elements()) partners.insert(partner.IntIn(0, labels - 1));
+    std::set<int>& partners =
+        model
+            .ambiguous_views[{parts[0].IntIn(0, labels - 1), parts[1].IntIn(0, 1 << 20)}];
+    for (const JsonView& partner : parts[2].Elements())
+      partners.insert(partner.IntIn(0, labels - 1));
   }
   const uint64_t n = GetModelValue<uint64_t>(in, path);
-  if (n == 0 || n > bytes.size() / (3 * 4 + 8 * kRecordValues)) throw FileError(path, "corrupt model (sample count)");
+  if (n == 0 || n > bytes.size() / (3 * 4 + 8 * kRecordValues))
+    throw FileError(path, "corrupt model (sample count)");
   model.samples.reserve(n);
-  for (uint64_t i = 0; i < n; ++i) model.samples.push_back(GetRecord(in, path, int(model.labels.size())));
+  for (uint64_t i = 0; i < n; ++i)
+    model.samples.push_back(GetRecord(in, path, int(model.labels.size())));
   model.classifier = Classifier::Read(in, path, version);
-  if (model.classifier.size() != long(n) || model.classifier.dimension() != model.features.dimension())
+  if (model.classifier.size() != long(n) ||
+      model.classifier.dimension() != model.features.dimension())
     throw FileError(path, "corrupt model (the classifier does not match its samples)");
   for (long i = 0; i < long(n); ++i)
-    if (model.classifier.labels()[i] != model.samples[i].label) throw FileError(path, "corrupt model (labels)");
+    if (model.classifier.labels()[i] != model.samples[i].label)
+      throw FileError(path, "corrupt model (labels)");
   return model;
 }
 
@@ -343,9 +371,11 @@ namespace {
 
 // What a database sample contributes besides its feature; false if the
 // manifest does not know its label or view.
-bool DatabaseRecord(const HandRig& rig, const DatabaseManifest& m, const std::vector<int>& label_of, const Sample& s,
+bool DatabaseRecord(const HandRig& rig, const DatabaseManifest& m,
+                    const std::vector<int>& label_of, const Sample& s,
                     SampleRecord* record) {
-  if (s.params.label < 0 || s.params.label >= int(label_of.size()) || s.params.view < 0) return false;
+  if (s.params.label < 0 || s.params.label >= int(label_of.size()) || s.params.view < 0)
+    return false;
   record->label = label_of[s.params.label];
   record->view = s.params.view;
   const Camera camera = SampleCamera(rig, s.params, m.width);
@@ -361,7 +391,8 @@ bool DatabaseRecord(const HandRig& rig, const DatabaseManifest& m, const std::ve
 // Streaming's first pass: the raw features of `want` samples evenly spread
 // over the database (the rows Classifier::Train would fit its PCA on; only
 // their images are inflated), and the builder's projection fitted on them.
-void FitProjectionOnDatabase(const DatabaseReader& reader, long want, ModelBuilder* builder) {
+void FitProjectionOnDatabase(const DatabaseReader& reader, long want,
+                             ModelBuilder* builder) {
   const DatabaseManifest& m = reader.manifest();
   std::vector<long> picks;
   for (long i = 0; i < want; ++i) picks.push_back(long(double(i) * m.samples / want));
@@ -373,8 +404,10 @@ void FitProjectionOnDatabase(const DatabaseReader& reader, long want, ModelBuild
     const long end = start + m.chunks[c].count;
     if (picks[next] < end) {
       std::vector<char> chosen(size_t(m.chunks[c].count), 0);
-      for (size_t k = next; k < picks.size() && picks[k] < end; ++k) chosen[size_t(picks[k] - start)] = 1;
-      const std::vector<Sample> samples = reader.ReadChunk(c, true, [&](long k) { return chosen[size_t(k)] != 0; });
+      for (size_t k = next; k < picks.size() && picks[k] < end; ++k)
+        chosen[size_t(picks[k] - start)] = 1;
+      const std::vector<Sample> samples =
+          reader.ReadChunk(c, true, [&](long k) { return chosen[size_t(k)] != 0; });
       for (; next < picks.size() && picks[next] < end; ++next) {
         const Sample& s = samples[size_t(picks[next] - start)];
         SampleRecord record;
@@ -386,7 +419,9 @@ void FitProjectionOnDatabase(const DatabaseReader& reader, long want, ModelBuild
   }
   if (rows.empty()) return;
   FeatureMatrix sample(long(rows.size()), long(rows[0].size()));
-  for (size_t i = 0; i < rows.size(); ++i) std::memcpy(sample.row(long(i)).data(), rows[i].data(), sizeof(float) * sample.cols());
+  for (size_t i = 0; i < rows.size(); ++i)
+    std::memcpy(sample.row(long(i)).data(), rows[i].data(),
+                sizeof(float) * sample.cols());
   builder->FitProjection(sample);
 }
 
@@ -397,9 +432,11 @@ Json AddDatabase(const HandRig& rig, const std::string& db_dir, ModelBuilder* bu
   const DatabaseReader reader(db_dir);
   const DatabaseManifest& m = reader.manifest();
   std::vector<int> label_of;
-  for (const std::string& label : m.labels) label_of.push_back(builder->LabelIndex(label));
+  for (const std::string& label : m.labels)
+    label_of.push_back(builder->LabelIndex(label));
   const ClassifierOptions& classifier = builder->options().classifier;
-  if (m.samples > builder->options().stream_above && !builder->projected() && classifier.project_dims > 0 &&
+  if (m.samples > builder->options().stream_above && !builder->projected() &&
+      classifier.project_dims > 0 &&
       m.samples > Classifier::ProjectionSamples(classifier))
     FitProjectionOnDatabase(reader, Classifier::ProjectionSamples(classifier), builder);
   long done_before = 0;
@@ -423,7 +460,8 @@ Json AddDatabase(const HandRig& rig, const std::string& db_dir, ModelBuilder* bu
   return Json{{"database", db_dir}, {"samples", m.samples}, {"generator", m.generator}};
 }
 
-TrackModel TrainFromDatabase(const HandRig& rig, const std::string& db_dir, const TrainOptions& options,
+TrackModel TrainFromDatabase(const HandRig& rig, const std::string& db_dir,
+                             const TrainOptions& options,
                              const std::function<void(long done, long total)>& progress) {
   ModelBuilder builder(options);
   const Json provenance = AddDatabase(rig, db_dir, &builder, progress);
@@ -435,7 +473,8 @@ namespace {
 ImageMatch MatchRegion(const TrackModel& model, const HandRegion& region) {
   ImageMatch match;
   const std::vector<float> feature =
-      region.area_px > 0 ? InvariantFeature(region.grey, region.mask, model.features) : std::vector<float>{};
+      region.area_px > 0 ? InvariantFeature(region.grey, region.mask, model.features)
+                         : std::vector<float>{};
   if (feature.empty()) {
     match.no_hand = "no hand found";
     return match;
@@ -457,7 +496,8 @@ ImageMatch ClassifyPhoto(const TrackModel& model, const Image8& rgb) {
   return match;
 }
 
-ImageMatch ClassifyMasked(const TrackModel& model, const Image8& grey, const Image8& mask) {
+ImageMatch ClassifyMasked(const TrackModel& model, const Image8& grey,
+                          const Image8& mask) {
   return MatchRegion(model, RegionFromMask(grey, mask));
 }
 

@@ -36,13 +36,14 @@ inline constexpr uint32_t kModelVersion = 2;
 // What a training sample contributes besides its feature.
 struct SampleRecord {
   int label = 0;
-  int view = 0;                // index into the database's views (0 for photos)
-  HandPose pose_in_camera;     // wrist in the camera's frame (camera at the origin looking down -Z)
-  bool has_pose = false;       // false for photos: the letter's library pose stands in
-  Circle circle;               // in the sample image's pixels
+  int view = 0;             // index into the database's views (0 for photos)
+  HandPose pose_in_camera;  // wrist in the camera's frame (camera at the origin looking
+                            // down -Z)
+  bool has_pose = false;    // false for photos: the letter's library pose stands in
+  Circle circle;            // in the sample image's pixels
   Ellipse ellipse;
   double wrist_u = 0, wrist_v = 0;  // the wrist's projection, pixels
-  double focal_px = 0;         // the sample camera's focal length (0: unknown)
+  double focal_px = 0;              // the sample camera's focal length (0: unknown)
 };
 
 struct TrackModel {
@@ -98,8 +99,10 @@ class ModelBuilder {
   bool Add(const Image8& grey, const Image8& mask, SampleRecord record);
   // Adds many at once on several threads: `make(i, &grey, &mask, &record)`
   // fills sample i, or returns false to skip it.
-  using SampleMaker = std::function<bool(long i, Image8* grey, Image8* mask, SampleRecord* record)>;
-  long AddMany(long count, const SampleMaker& make, const std::function<void(long done)>& progress = nullptr);
+  using SampleMaker =
+      std::function<bool(long i, Image8* grey, Image8* mask, SampleRecord* record)>;
+  long AddMany(long count, const SampleMaker& make,
+               const std::function<void(long done)>& progress = nullptr);
   long size() const { return long(records_.size()); }
   const std::vector<SampleRecord>& records() const { return records_; }
   // Raw features, or projected ones once FitProjection was called.
@@ -112,7 +115,8 @@ class ModelBuilder {
   const TrainOptions& options() const { return options_; }
   // The raw feature of a sample image (empty if the mask holds no hand), and
   // its region's circle and ellipse in `record`.
-  std::vector<float> RawFeature(const Image8& grey, const Image8& mask, SampleRecord* record) const;
+  std::vector<float> RawFeature(const Image8& grey, const Image8& mask,
+                                SampleRecord* record) const;
   const std::vector<std::string>& labels() const { return labels_; }
   TrackModel Finish(Json provenance);
 
@@ -131,12 +135,13 @@ Json AddDatabase(const HandRig& rig, const std::string& db_dir, ModelBuilder* bu
                  const std::function<void(long done, long total)>& progress = nullptr);
 
 // Trains on a database folder alone.
-TrackModel TrainFromDatabase(const HandRig& rig, const std::string& db_dir, const TrainOptions& options,
-                             const std::function<void(long done, long total)>& progress = nullptr);
+TrackModel TrainFromDatabase(
+    const HandRig& rig, const std::string& db_dir, const TrainOptions& options,
+    const std::function<void(long done, long total)>& progress = nullptr);
 
 // One still image's nearest training sample (what `sleight classify` prints).
 struct ImageMatch {
-  bool found = false;    // a hand in the image; if not, `no_hand` says why
+  bool found = false;  // a hand in the image; if not, `no_hand` says why
   std::string no_hand;
   Prediction prediction;  // valid if found
   bool familiar = false;  // within the model's unfamiliar distance
@@ -146,6 +151,7 @@ struct ImageMatch {
 ImageMatch ClassifyPhoto(const TrackModel& model, const Image8& rgb);
 // A grey image and its hand mask (a database sample's): the region as
 // training takes it (RegionFromMask).
-ImageMatch ClassifyMasked(const TrackModel& model, const Image8& grey, const Image8& mask);
+ImageMatch ClassifyMasked(const TrackModel& model, const Image8& grey,
+                          const Image8& mask);
 
 }  // namespace sleight

@@ -14,11 +14,15 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const uint32_t crc = Crc32(bytes.substr(0, bytes.size() - 4));
     bytes.replace(bytes.size() - 4, 4, reinterpret_cast<const char*>(&crc), 4);
   }
-  const auto model = fuzz::Parsed([&] { return TrackModel::FromBytes(bytes, fuzz::kSource); });
+  const auto model =
+      fuzz::Parsed([&] { return TrackModel::FromBytes(bytes, fuzz::kSource); });
   if (!model) return 0;
   model->features.Check();
-  const Prediction p = model->classifier.Predict(std::vector<float>(model->features.dimension(), 0.5f));
-  SLEIGHT_ASSERT(p.sample >= 0 && p.sample < long(model->samples.size()), "a query finds a training sample");
-  SLEIGHT_ASSERT(p.label >= 0 && p.label < int(model->labels.size()), "a query finds one of the labels");
+  const Prediction p =
+      model->classifier.Predict(std::vector<float>(model->features.dimension(), 0.5f));
+  SLEIGHT_ASSERT(p.sample >= 0 && p.sample < long(model->samples.size()),
+                 "a query finds a training sample");
+  SLEIGHT_ASSERT(p.label >= 0 && p.label < int(model->labels.size()),
+                 "a query finds one of the labels");
   return 0;
 }

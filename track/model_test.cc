@@ -21,7 +21,8 @@ void DrawEllipse(int rx, int ry, Image8* grey, Image8* mask) {
   *mask = Image8(64, 64, 1);
   for (int y = 0; y < 64; ++y)
     for (int x = 0; x < 64; ++x)
-      if ((x - 32.0) * (x - 32.0) / (rx * rx) + (y - 32.0) * (y - 32.0) / (ry * ry) <= 1) {
+      if ((x - 32.0) * (x - 32.0) / (rx * rx) + (y - 32.0) * (y - 32.0) / (ry * ry) <=
+          1) {
         grey->at(x, y) = uint8_t(100 + 2 * x);
         mask->at(x, y) = 255;
       }
@@ -70,7 +71,8 @@ TEST(TrackModel, FeatureOptionsThatFailTheirCheckAreACorruptModel) {
   const std::string path = testing::TempDir("model") + "/rings.bin";
   model.Write(path);
   EXPECT_NE(testing::ErrorOf([&] { TrackModel::Read(path); })
-                .find("rings.bin: key 'features': features: channels need grey, silhouette or detail rings"),
+                .find("rings.bin: key 'features': features: channels need grey, "
+                      "silhouette or detail rings"),
             std::string::npos);
 }
 
@@ -85,7 +87,9 @@ TEST(TrackModel, HeaderNestedTooDeepIsRefused) {
   model.provenance = Json{{"notes", deep}};
   const std::string path = testing::TempDir("model") + "/deep.bin";
   model.Write(path);
-  EXPECT_NE(testing::ErrorOf([&] { TrackModel::Read(path); }).find("deep.bin (header): line 1: nested deeper than 256"),
+  EXPECT_NE(testing::ErrorOf([&] {
+              TrackModel::Read(path);
+            }).find("deep.bin (header): line 1: nested deeper than 256"),
             std::string::npos);
 }
 
@@ -100,10 +104,13 @@ TEST(TrackModel, HeaderLabelsAreUniqueAndTheSameBytesComeBack) {
   model.Write(dir + "/one.bin");
   TwoSampleModel(options).Write(dir + "/two.bin");
   EXPECT_EQ(ReadFileBytes(dir + "/one.bin"), ReadFileBytes(dir + "/two.bin"));
-  EXPECT_EQ(TrackModel::Read(dir + "/one.bin").labels, (std::vector<std::string>{"a", "b"}));
+  EXPECT_EQ(TrackModel::Read(dir + "/one.bin").labels,
+            (std::vector<std::string>{"a", "b"}));
   model.labels = {"a", "a"};
   model.Write(dir + "/twice.bin");
-  EXPECT_NE(testing::ErrorOf([&] { TrackModel::Read(dir + "/twice.bin"); }).find("the label 'a' is listed twice"),
+  EXPECT_NE(testing::ErrorOf([&] {
+              TrackModel::Read(dir + "/twice.bin");
+            }).find("the label 'a' is listed twice"),
             std::string::npos);
 }
 
@@ -120,14 +127,15 @@ std::string AsVersion1(std::string bytes) {
   uint64_t header = 0, count = 0;
   std::memcpy(&header, &bytes[12], 8);
   std::memcpy(&count, &bytes[20 + header], 8);
-  const size_t at = 20 + header + 8 + count * (12 + 8 * 37);  // the classifier's options text
+  const size_t at =
+      20 + header + 8 + count * (12 + 8 * 37);  // the classifier's options text
   uint32_t text_size = 0;
   std::memcpy(&text_size, &bytes[at], 4);
   std::string text = bytes.substr(at + 4, text_size);
   for (int k = 0; k < 3; ++k) text.resize(text.rfind(' '));
   const uint32_t new_size = uint32_t(text.size());
-  bytes = bytes.substr(0, at) + std::string(reinterpret_cast<const char*>(&new_size), 4) + text +
-          bytes.substr(at + 4 + text_size);
+  bytes = bytes.substr(0, at) + std::string(reinterpret_cast<const char*>(&new_size), 4) +
+          text + bytes.substr(at + 4 + text_size);
   bytes.resize(bytes.size() - 4);  // the graph flag (0)
   const uint32_t crc = Crc32(bytes);
   return bytes + std::string(reinterpret_cast<const char*>(&crc), 4);
@@ -139,7 +147,8 @@ TEST(TrackModel, Version1ModelsAreStillRead) {
   const std::string dir = testing::TempDir("model");
   TwoSampleModel(options).Write(dir + "/v2.bin");
   const TrackModel v2 = TrackModel::Read(dir + "/v2.bin");
-  const TrackModel v1 = TrackModel::FromBytes(AsVersion1(ReadFileBytes(dir + "/v2.bin")), "v1.bin");
+  const TrackModel v1 =
+      TrackModel::FromBytes(AsVersion1(ReadFileBytes(dir + "/v2.bin")), "v1.bin");
   EXPECT_EQ(v1.labels, v2.labels);
   EXPECT_EQ(v1.classifier.options().method, ClassifierMethod::kNearest);
   const std::vector<float> query(v1.features.dimension(), 0.5f);
@@ -147,7 +156,9 @@ TEST(TrackModel, Version1ModelsAreStillRead) {
   // A version this build does not know names the versions it reads.
   std::string v9 = ReadFileBytes(dir + "/v2.bin");
   v9[8] = 9;
-  EXPECT_NE(testing::ErrorOf([&] { TrackModel::FromBytes(v9, "v9.bin"); }).find("v9.bin: a model of version 9"),
+  EXPECT_NE(testing::ErrorOf([&] {
+              TrackModel::FromBytes(v9, "v9.bin");
+            }).find("v9.bin: a model of version 9"),
             std::string::npos);
 }
 
@@ -164,7 +175,8 @@ TEST(TrackModel, DatabaseTrainingStreamsProjectedFeatures) {
   synth.chunk_size = 16;
   synth.seed = testing::kTestSeed;
   const std::string dir = testing::TempDir("model-stream");
-  GenerateDatabase(rig, SyntheticProfile(Side::kRight, 1), PoseLibrary::Builtin(), synth, dir + "/db");
+  GenerateDatabase(rig, SyntheticProfile(Side::kRight, 1), PoseLibrary::Builtin(), synth,
+                   dir + "/db");
   TrainOptions options;
   options.classifier.project_dims = 8;
   options.classifier.fit_samples = 50;
@@ -183,7 +195,8 @@ TEST(TrackModel, DatabaseTrainingStreamsProjectedFeatures) {
   EXPECT_EQ(a.classifier.projected_dimension(), 8);
   EXPECT_EQ(a.classifier.dimension(), b.classifier.dimension());
   int same = 0;
-  for (long i = 0; i < 72; ++i) same += a.classifier.PredictSample(i).sample == b.classifier.PredictSample(i).sample;
+  for (long i = 0; i < 72; ++i)
+    same += a.classifier.PredictSample(i).sample == b.classifier.PredictSample(i).sample;
   EXPECT_GE(same, 70);
   EXPECT_NEAR(a.familiar_distance, b.familiar_distance, 1e-3 * b.familiar_distance);
   // With the HNSW index the model writes and reads back with its graph.
@@ -194,7 +207,8 @@ TEST(TrackModel, DatabaseTrainingStreamsProjectedFeatures) {
   hnsw.Finish(Json::object()).Write(dir + "/hnsw.bin");
   const TrackModel back = TrackModel::Read(dir + "/hnsw.bin");
   EXPECT_EQ(back.classifier.options().method, ClassifierMethod::kHnsw);
-  EXPECT_EQ(back.classifier.PredictSample(3).sample, a.classifier.PredictSample(3).sample);
+  EXPECT_EQ(back.classifier.PredictSample(3).sample,
+            a.classifier.PredictSample(3).sample);
 }
 
 }  // namespace

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-
 #include <opencv2/imgproc.hpp>
 
 #include "render/contact_sheet.h"
@@ -22,7 +21,9 @@ double Median(std::vector<double> v) {
 
 double FractionBelow(const std::vector<double>& v, double threshold) {
   if (v.empty()) return 0;
-  return double(std::count_if(v.begin(), v.end(), [&](double e) { return e <= threshold; })) / v.size();
+  return double(std::count_if(v.begin(), v.end(),
+                              [&](double e) { return e <= threshold; })) /
+         v.size();
 }
 
 }  // namespace
@@ -47,7 +48,8 @@ ReferenceLandmarks ReferenceFromJson(const JsonView& j) {
     if (f.Has("hand") && f.At("hand").json().is_null()) frame.hand = false;
     if (frame.hand) {
       const std::vector<JsonView> p = points->Elements();
-      if (p.size() != kNumLandmarks) points->Fail("expected " + std::to_string(kNumLandmarks) + " points");
+      if (p.size() != kNumLandmarks)
+        points->Fail("expected " + std::to_string(kNumLandmarks) + " points");
       for (int i = 0; i < kNumLandmarks; ++i) {
         const std::vector<double> xy = p[i].Numbers(2);
         // Points of a hand partly out of the frame lie outside it, not far.
@@ -70,7 +72,8 @@ ReferenceLandmarks ReferenceFromJson(const JsonView& j) {
 Side ReferenceHand(const ReferenceLandmarks& reference, Side fallback) {
   long left = 0, right = 0;
   for (const ReferenceFrame& f : reference.frames) {
-    left += f.hand && f.handedness == "Right";  // a mirrored image's right hand is the person's left
+    left += f.hand && f.handedness ==
+                          "Right";  // a mirrored image's right hand is the person's left
     right += f.hand && f.handedness == "Left";
   }
   if (left == right) return fallback;
@@ -80,12 +83,14 @@ Side ReferenceHand(const ReferenceLandmarks& reference, Side fallback) {
 LandmarkScore CompareLandmarks(const Track& track, const ReferenceLandmarks& reference,
                                const std::string& reference_path, double threshold) {
   if (reference.frames.size() != track.frames.size())
-    throw FileError(reference_path, std::to_string(reference.frames.size()) + " frames, the track has " +
+    throw FileError(reference_path, std::to_string(reference.frames.size()) +
+                                        " frames, the track has " +
                                         std::to_string(track.frames.size()));
   if (reference.width != track.width || reference.height != track.height)
-    throw FileError(reference_path, "frames of " + std::to_string(reference.width) + "x" +
-                                        std::to_string(reference.height) + ", the track's are " +
-                                        std::to_string(track.width) + "x" + std::to_string(track.height));
+    throw FileError(reference_path,
+                    "frames of " + std::to_string(reference.width) + "x" +
+                        std::to_string(reference.height) + ", the track's are " +
+                        std::to_string(track.width) + "x" + std::to_string(track.height));
   LandmarkScore s;
   s.threshold = threshold;
   s.frames = long(track.frames.size());
@@ -104,15 +109,18 @@ LandmarkScore CompareLandmarks(const Track& track, const ReferenceLandmarks& ref
     ++s.reference_hands;
     if (!ours.found) continue;
     ++s.found;
-    if (!ours.has_landmarks) throw FileError(reference_path, "the track has no landmarks (track it again)");
-    const double size = glm::distance(ref.points_px[0], ref.points_px[kMiddleMcpLandmark]);
+    if (!ours.has_landmarks)
+      throw FileError(reference_path, "the track has no landmarks (track it again)");
+    const double size =
+        glm::distance(ref.points_px[0], ref.points_px[kMiddleMcpLandmark]);
     std::vector<double> frame;
     for (int i = 0; i < kNumLandmarks; ++i) {
       const double e = glm::distance(ours.landmarks.image_px[i], ref.points_px[i]) / size;
       frame.push_back(e);
       per_landmark[i].push_back(e);
       all.push_back(e);
-      if (std::find(kWristAndTips.begin(), kWristAndTips.end(), i) != kWristAndTips.end()) tips.push_back(e);
+      if (std::find(kWristAndTips.begin(), kWristAndTips.end(), i) != kWristAndTips.end())
+        tips.push_back(e);
     }
     s.frame_median[k] = Median(frame);
     const bool reference_palm = PalmFacesCamera(ref.points_px, reference_hand);
@@ -134,24 +142,28 @@ LandmarkScore CompareLandmarks(const Track& track, const ReferenceLandmarks& ref
 
 const std::vector<std::pair<int, int>>& LandmarkConnections() {
   static const std::vector<std::pair<int, int>> kBones{
-      {0, 1},  {1, 2},   {2, 3},   {3, 4},   {0, 5},   {5, 6},   {6, 7},   {7, 8},   {5, 9},   {9, 10},  {10, 11},
-      {11, 12}, {9, 13}, {13, 14}, {14, 15}, {15, 16}, {13, 17}, {0, 17}, {17, 18}, {18, 19}, {19, 20}};
+      {0, 1},   {1, 2},   {2, 3},   {3, 4},   {0, 5},   {5, 6},   {6, 7},
+      {7, 8},   {5, 9},   {9, 10},  {10, 11}, {11, 12}, {9, 13},  {13, 14},
+      {14, 15}, {15, 16}, {13, 17}, {0, 17},  {17, 18}, {18, 19}, {19, 20}};
   return kBones;
 }
 
 namespace {
 
-void DrawSkeleton(cv::Mat* image, const std::array<glm::dvec2, kNumLandmarks>& points, const cv::Scalar& colour,
-                  int thickness) {
+void DrawSkeleton(cv::Mat* image, const std::array<glm::dvec2, kNumLandmarks>& points,
+                  const cv::Scalar& colour, int thickness) {
   auto at = [&](int i) { return cv::Point2d(points[i].x, points[i].y); };
-  for (const auto& [a, b] : LandmarkConnections()) cv::line(*image, at(a), at(b), colour, thickness, cv::LINE_AA);
-  for (int i = 0; i < kNumLandmarks; ++i) cv::circle(*image, at(i), thickness + 1, colour, -1, cv::LINE_AA);
+  for (const auto& [a, b] : LandmarkConnections())
+    cv::line(*image, at(a), at(b), colour, thickness, cv::LINE_AA);
+  for (int i = 0; i < kNumLandmarks; ++i)
+    cv::circle(*image, at(i), thickness + 1, colour, -1, cv::LINE_AA);
 }
 
 }  // namespace
 
-Image8 LandmarkSheet(const std::string& video, const Track& track, const ReferenceLandmarks& reference,
-                     const LandmarkScore& score, int tiles) {
+Image8 LandmarkSheet(const std::string& video, const Track& track,
+                     const ReferenceLandmarks& reference, const LandmarkScore& score,
+                     int tiles) {
   VideoReader reader(video);
   const size_t n = std::min(track.frames.size(), reference.frames.size());
   const size_t step = std::max<size_t>(1, (n + tiles - 1) / tiles);
@@ -161,20 +173,29 @@ Image8 LandmarkSheet(const std::string& video, const Track& track, const Referen
   for (size_t k = 0; k < n && reader.Read(&rgb); ++k) {
     if (k % step != step / 2) continue;
     cv::Mat out = View(rgb).clone();
-    const int thickness = std::max(1, int(std::lround(std::max(out.cols, out.rows) / 300.0)));
-    if (reference.frames[k].hand) DrawSkeleton(&out, reference.frames[k].points_px, cv::Scalar(40, 220, 40), thickness);
+    const int thickness =
+        std::max(1, int(std::lround(std::max(out.cols, out.rows) / 300.0)));
+    if (reference.frames[k].hand)
+      DrawSkeleton(&out, reference.frames[k].points_px, cv::Scalar(40, 220, 40),
+                   thickness);
     if (track.frames[k].found && track.frames[k].has_landmarks)
-      DrawSkeleton(&out, track.frames[k].landmarks.image_px, cv::Scalar(230, 40, 230), thickness);
+      DrawSkeleton(&out, track.frames[k].landmarks.image_px, cv::Scalar(230, 40, 230),
+                   thickness);
     if (out.cols > tile_width)
-      cv::resize(out, out, cv::Size(tile_width, std::max(1, out.rows * tile_width / out.cols)), 0, 0, cv::INTER_AREA);
+      cv::resize(out, out,
+                 cv::Size(tile_width, std::max(1, out.rows * tile_width / out.cols)), 0,
+                 0, cv::INTER_AREA);
     char caption[96];
     if (k < score.frame_median.size() && score.frame_median[k] >= 0)
-      std::snprintf(caption, sizeof caption, "frame %zu: error %.2f", k, score.frame_median[k]);
+      std::snprintf(caption, sizeof caption, "frame %zu: error %.2f", k,
+                    score.frame_median[k]);
     else
-      std::snprintf(caption, sizeof caption, "frame %zu: %s", k, track.frames[k].found ? "no reference" : "no hand found");
+      std::snprintf(caption, sizeof caption, "frame %zu: %s", k,
+                    track.frames[k].found ? "no reference" : "no hand found");
     sheet.push_back({ToImage(out), caption});
   }
-  return ComposeContactSheet(sheet, 4, "reference (green) and tracked (magenta) keypoints; error in hand sizes");
+  return ComposeContactSheet(
+      sheet, 4, "reference (green) and tracked (magenta) keypoints; error in hand sizes");
 }
 
 }  // namespace sleight

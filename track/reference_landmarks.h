@@ -5,10 +5,9 @@
 #pragma once
 
 #include <array>
+#include <glm/glm.hpp>
 #include <string>
 #include <vector>
-
-#include <glm/glm.hpp>
 
 #include "render/landmarks.h"
 #include "track/tracker.h"
@@ -19,7 +18,8 @@ namespace sleight {
 struct ReferenceFrame {
   bool hand = false;  // the reference sees a hand
   std::array<glm::dvec2, kNumLandmarks> points_px{};
-  std::string handedness;  // its label ("Left", "Right"; MediaPipe's assume a mirrored image)
+  std::string
+      handedness;  // its label ("Left", "Right"; MediaPipe's assume a mirrored image)
   double score = 0;
 };
 
@@ -40,15 +40,19 @@ Side ReferenceHand(const ReferenceLandmarks& reference, Side fallback);
 ReferenceLandmarks ReferenceFromJson(const JsonView& json);
 
 struct LandmarkScore {
-  double threshold = 0.2;     // PCK's, in hand sizes
+  double threshold = 0.2;  // PCK's, in hand sizes
   long frames = 0;
-  long reference_hands = 0;   // frames where the reference sees a hand
-  long found = 0;             // ... and the track finds one
-  long reference_empty = 0;   // frames where the reference sees none
-  long false_hands = 0;       // ... and the track reports one
-  long compared_points = 0;   // 21 per frame both see a hand in
-  double found_fraction() const { return reference_hands ? double(found) / reference_hands : 0; }
-  double false_fraction() const { return reference_empty ? double(false_hands) / reference_empty : 0; }
+  long reference_hands = 0;  // frames where the reference sees a hand
+  long found = 0;            // ... and the track finds one
+  long reference_empty = 0;  // frames where the reference sees none
+  long false_hands = 0;      // ... and the track reports one
+  long compared_points = 0;  // 21 per frame both see a hand in
+  double found_fraction() const {
+    return reference_hands ? double(found) / reference_hands : 0;
+  }
+  double false_fraction() const {
+    return reference_empty ? double(false_hands) / reference_empty : 0;
+  }
   // Over the points of the frames both see a hand in: the median distance
   // in reference hand sizes (wrist to middle-finger MCP), and the fraction
   // within `threshold`.
@@ -78,7 +82,8 @@ const std::vector<std::pair<int, int>>& LandmarkConnections();
 // A contact sheet of `tiles` evenly spaced frames of the video with the
 // reference's skeleton (green) and the track's (magenta), each captioned
 // with the frame's median error.
-Image8 LandmarkSheet(const std::string& video, const Track& track, const ReferenceLandmarks& reference,
-                     const LandmarkScore& score, int tiles);
+Image8 LandmarkSheet(const std::string& video, const Track& track,
+                     const ReferenceLandmarks& reference, const LandmarkScore& score,
+                     int tiles);
 
 }  // namespace sleight

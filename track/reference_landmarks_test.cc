@@ -14,14 +14,20 @@ Json ReferenceFrameJson(int frame, bool hand) {
   if (!hand) return {{"frame", frame}, {"hand", nullptr}};
   Json points = Json::array();
   for (int i = 0; i < kNumLandmarks; ++i)
-    points.push_back({i == kMiddleMcpLandmark ? 100.0 : 100.0 + i, i == kMiddleMcpLandmark ? 150.0 : 200.0});
-  return {{"frame", frame}, {"handedness", "Right"}, {"score", 0.9}, {"points_px", points}};
+    points.push_back({i == kMiddleMcpLandmark ? 100.0 : 100.0 + i,
+                      i == kMiddleMcpLandmark ? 150.0 : 200.0});
+  return {
+      {"frame", frame}, {"handedness", "Right"}, {"score", 0.9}, {"points_px", points}};
 }
 
 Json ReferenceJson(int frames, int without_hand) {
   Json per_frame = Json::array();
-  for (int k = 0; k < frames; ++k) per_frame.push_back(ReferenceFrameJson(k, k != without_hand));
-  return {{"format", "reference-landmarks"}, {"version", 1}, {"width", 320}, {"height", 240},
+  for (int k = 0; k < frames; ++k)
+    per_frame.push_back(ReferenceFrameJson(k, k != without_hand));
+  return {{"format", "reference-landmarks"},
+          {"version", 1},
+          {"width", 320},
+          {"height", 240},
           {"per_frame", per_frame}};
 }
 
@@ -36,12 +42,15 @@ TEST(ReferenceLandmarks, ScoresInHandSizes) {
   track.frames.resize(4);
   for (int k = 0; k < 4; ++k) {
     TrackFrame& f = track.frames[k];
-    f.found = k != 2;  // frame 2: the hand missed; frame 3: a hand the reference does not see
+    f.found =
+        k != 2;  // frame 2: the hand missed; frame 3: a hand the reference does not see
     f.has_landmarks = true;
-    for (int i = 0; i < kNumLandmarks; ++i) f.landmarks.image_px[i] = ref.frames[0].points_px[i];
+    for (int i = 0; i < kNumLandmarks; ++i)
+      f.landmarks.image_px[i] = ref.frames[0].points_px[i];
     // Frame 1: every point 5 px off (0.1 hand sizes) but the wrist, 20 px (0.4).
     if (k == 1)
-      for (int i = 0; i < kNumLandmarks; ++i) f.landmarks.image_px[i].x += i == 0 ? 20 : 5;
+      for (int i = 0; i < kNumLandmarks; ++i)
+        f.landmarks.image_px[i].x += i == 0 ? 20 : 5;
   }
   const LandmarkScore s = CompareLandmarks(track, ref, "ref.json");
   EXPECT_EQ(s.reference_hands, 3);
@@ -53,7 +62,8 @@ TEST(ReferenceLandmarks, ScoresInHandSizes) {
   EXPECT_NEAR(s.frame_median[0], 0, 1e-12);
   EXPECT_NEAR(s.frame_median[1], 0.1, 1e-12);
   EXPECT_EQ(s.frame_median[2], -1);
-  EXPECT_NEAR(s.pck, (2.0 * kNumLandmarks - 1) / (2 * kNumLandmarks), 1e-12);  // the one wrist beyond 0.2
+  EXPECT_NEAR(s.pck, (2.0 * kNumLandmarks - 1) / (2 * kNumLandmarks),
+              1e-12);  // the one wrist beyond 0.2
   EXPECT_NEAR(s.landmark_pck[0], 0.5, 1e-12);
   EXPECT_NEAR(s.wrist_and_tips_pck, 11.0 / 12, 1e-12);
 }

@@ -20,17 +20,24 @@ namespace {
 
 // The refined parameters, as changes from the tracked pose.
 enum RefineParam {
-  kDx, kDy,              // the wrist in the image plane, metres at its depth
-  kLogDepth,             // the whole hand along the wrist's ray: depth * exp(.)
-  kDRoll, kDYaw, kDPitch,
-  kDIndex, kDMiddle, kDRing, kDPinky,  // each finger's flexion, degrees
+  kDx,
+  kDy,        // the wrist in the image plane, metres at its depth
+  kLogDepth,  // the whole hand along the wrist's ray: depth * exp(.)
+  kDRoll,
+  kDYaw,
+  kDPitch,
+  kDIndex,
+  kDMiddle,
+  kDRing,
+  kDPinky,  // each finger's flexion, degrees
   kDThumb,
   kNumRefineParams
 };
 constexpr int kNumWristParams = kDPitch + 1;
 
 // What one unit of each parameter is worth to the prior.
-constexpr double kPriorUnit[kNumRefineParams] = {0.02, 0.02, 0.2, 30, 30, 30, 30, 30, 30, 30, 30};
+constexpr double kPriorUnit[kNumRefineParams] = {0.02, 0.02, 0.2, 30, 30, 30,
+                                                 30,   30,   30,  30, 30};
 
 HandPose ApplyChange(const HandPose& start, const std::vector<double>& v) {
   HandPose pose = start;
@@ -39,7 +46,8 @@ HandPose ApplyChange(const HandPose& start, const std::vector<double>& v) {
   pose.roll_deg += v[kDRoll];
   pose.yaw_deg += v[kDYaw];
   pose.pitch_deg += v[kDPitch];
-  const Finger fingers[4] = {Finger::kIndex, Finger::kMiddle, Finger::kRing, Finger::kPinky};
+  const Finger fingers[4] = {Finger::kIndex, Finger::kMiddle, Finger::kRing,
+                             Finger::kPinky};
   for (int f = 0; f < 4; ++f) {
     const double d = v[kDIndex + f];
     pose.mcp_flex(fingers[f]) += d;
@@ -55,7 +63,8 @@ HandPose ApplyChange(const HandPose& start, const std::vector<double>& v) {
 
 double Prior(const std::vector<double>& v) {
   double sum = 0;
-  for (int i = 0; i < kNumRefineParams; ++i) sum += (v[i] / kPriorUnit[i]) * (v[i] / kPriorUnit[i]);
+  for (int i = 0; i < kNumRefineParams; ++i)
+    sum += (v[i] / kPriorUnit[i]) * (v[i] / kPriorUnit[i]);
   return sum / double(kNumRefineParams);
 }
 
@@ -64,8 +73,8 @@ double Prior(const std::vector<double>& v) {
 // constant), as the fitter's cost.
 class CropCost {
  public:
-  CropCost(Renderer& renderer, const HandShape& shape, const RegionSilhouette& target, const Intrinsics& frame,
-           double edge_weight)
+  CropCost(Renderer& renderer, const HandShape& shape, const RegionSilhouette& target,
+           const Intrinsics& frame, double edge_weight)
       : renderer_(renderer), edge_weight_(edge_weight) {
     target_ = View(target.mask) >= 128;
     cv::distanceTransform(target_ == 0, distance_to_target_, cv::DIST_L2, 3);
@@ -78,7 +87,8 @@ class CropCost {
     k.fy = frame.fy * target.scale;
     k.cx = (frame.cx - target.x0) * target.scale;
     k.cy = (frame.cy - target.y0) * target.scale;
-    request_.camera.cam_from_world = glm::dmat4(1.0);  // tracked poses are in the camera's frame
+    request_.camera.cam_from_world =
+        glm::dmat4(1.0);  // tracked poses are in the camera's frame
     request_.shape = shape;
     request_.outputs = kOutputMask;
   }
@@ -114,7 +124,8 @@ class CropCost {
           if (t[x] && !r[x]) missed_sum += d[x];
       }
     } else if (rendered_area == 0) {
-      missed_sum = double(target_area_) * radius_;  // nothing in view: as bad as a radius everywhere
+      missed_sum = double(target_area_) *
+                   radius_;  // nothing in view: as bad as a radius everywhere
     }
     const double edge = (outside_sum + missed_sum) / (std::max(1L, either) * radius_);
     return 1 - iou + edge_weight_ * edge;
@@ -135,10 +146,12 @@ class CropCost {
 
 }  // namespace
 
-RegionSilhouette MakeRegionSilhouette(const Image8& work_mask, int work_x, int work_y, double work_scale, int side,
-                                      double margin, const Image8* work_grey) {
-  SLEIGHT_ASSERT(work_mask.channels == 1 && !work_mask.empty() && work_scale > 0 && side > 0,
-                 "MakeRegionSilhouette needs a mask, a scale and a side");
+RegionSilhouette MakeRegionSilhouette(const Image8& work_mask, int work_x, int work_y,
+                                      double work_scale, int side, double margin,
+                                      const Image8* work_grey) {
+  SLEIGHT_ASSERT(
+      work_mask.channels == 1 && !work_mask.empty() && work_scale > 0 && side > 0,
+      "MakeRegionSilhouette needs a mask, a scale and a side");
   const int pad = int(std::ceil(margin * std::max(work_mask.width, work_mask.height)));
   cv::Mat padded;
   cv::copyMakeBorder(View(work_mask), padded, pad, pad, pad, pad, cv::BORDER_CONSTANT, 0);
@@ -169,44 +182,61 @@ RegionSilhouette MakeRegionSilhouette(const Image8& work_mask, int work_x, int w
 }
 
 void RefineOptions::Check() const {
-  if (side < 16 || side > 1024) throw OptionError("refine.side: must be between 16 and 1024 pixels");
-  if (!(std::abs(side_margin) <= 10)) throw OptionError("refine.side_margin: must be between -10 and 10");
+  if (side < 16 || side > 1024)
+    throw OptionError("refine.side: must be between 16 and 1024 pixels");
+  if (!(std::abs(side_margin) <= 10))
+    throw OptionError("refine.side_margin: must be between -10 and 10");
   if (!(shading_weight >= 0 && shading_weight <= 100))
     throw OptionError("refine.shading_weight: must be between 0 and 100");
-  if (side_window < 1 || side_window > 301) throw OptionError("refine.side_window: must be between 1 and 301 frames");
+  if (side_window < 1 || side_window > 301)
+    throw OptionError("refine.side_window: must be between 1 and 301 frames");
   if (wrist_evaluations < 0 || wrist_evaluations > 100000)
     throw OptionError("refine.wrist_evaluations: must be between 0 and 100000");
   if (full_evaluations < 0 || full_evaluations > 100000)
     throw OptionError("refine.full_evaluations: must be between 0 and 100000");
-  if (!(edge_weight >= 0 && edge_weight <= 100)) throw OptionError("refine.edge_weight: must be between 0 and 100");
-  if (!(prior_weight >= 0 && prior_weight <= 100)) throw OptionError("refine.prior_weight: must be between 0 and 100");
-  if (!(max_turn_deg >= 0 && max_turn_deg <= 180)) throw OptionError("refine.max_turn_deg: must be between 0 and 180");
-  if (!(max_flex_deg >= 0 && max_flex_deg <= 180)) throw OptionError("refine.max_flex_deg: must be between 0 and 180");
-  if (threads < 0 || threads > 256) throw OptionError("refine.threads: must be between 0 and 256");
+  if (!(edge_weight >= 0 && edge_weight <= 100))
+    throw OptionError("refine.edge_weight: must be between 0 and 100");
+  if (!(prior_weight >= 0 && prior_weight <= 100))
+    throw OptionError("refine.prior_weight: must be between 0 and 100");
+  if (!(max_turn_deg >= 0 && max_turn_deg <= 180))
+    throw OptionError("refine.max_turn_deg: must be between 0 and 180");
+  if (!(max_flex_deg >= 0 && max_flex_deg <= 180))
+    throw OptionError("refine.max_flex_deg: must be between 0 and 180");
+  if (threads < 0 || threads > 256)
+    throw OptionError("refine.threads: must be between 0 and 256");
 }
 
 std::string RefineSummary::OneLine() const {
   char line[200];
-  std::snprintf(line, sizeof line, "%d frames refined, silhouette IoU %.3f -> %.3f (means), %ld evaluations, %.1f s",
-                frames, mean_iou_before, mean_iou_after, evaluations, seconds);
+  std::snprintf(
+      line, sizeof line,
+      "%d frames refined, silhouette IoU %.3f -> %.3f (means), %ld evaluations, %.1f s",
+      frames, mean_iou_before, mean_iou_after, evaluations, seconds);
   return line;
 }
 
-PoseRefiner::PoseRefiner(const HandRig& rig, const HandShape& shape, const RefineOptions& options)
-    : rig_(rig), shape_(shape), options_(options), renderer_(std::make_unique<Renderer>(rig)) {
+PoseRefiner::PoseRefiner(const HandRig& rig, const HandShape& shape,
+                         const RefineOptions& options)
+    : rig_(rig),
+      shape_(shape),
+      options_(options),
+      renderer_(std::make_unique<Renderer>(rig)) {
   options_.Check();
 }
 
 PoseRefiner::~PoseRefiner() = default;
 
-HandPose PoseRefiner::Refine(const HandPose& start, const RegionSilhouette& target, const Intrinsics& frame_camera,
-                             double* iou_before, double* iou_after, int* evaluations, double* cost_after) {
+HandPose PoseRefiner::Refine(const HandPose& start, const RegionSilhouette& target,
+                             const Intrinsics& frame_camera, double* iou_before,
+                             double* iou_after, int* evaluations, double* cost_after) {
   SLEIGHT_ASSERT(!target.empty(), "Refine needs a silhouette");
   CropCost cost(*renderer_, shape_, target, frame_camera, options_.edge_weight);
-  std::vector<double> x(kNumRefineParams, 0.0), lower(kNumRefineParams), upper(kNumRefineParams),
-      step(kNumRefineParams);
+  std::vector<double> x(kNumRefineParams, 0.0), lower(kNumRefineParams),
+      upper(kNumRefineParams), step(kNumRefineParams);
   const double depth = std::max(0.05, -start.translation_m.z);
-  auto bound = [&](int i, double limit, double s) { lower[i] = -limit, upper[i] = limit, step[i] = s; };
+  auto bound = [&](int i, double limit, double s) {
+    lower[i] = -limit, upper[i] = limit, step[i] = s;
+  };
   bound(kDx, 0.3 * depth, 0.01 * depth);
   bound(kDy, 0.3 * depth, 0.01 * depth);
   bound(kLogDepth, 0.4, 0.06);
@@ -230,11 +260,12 @@ HandPose PoseRefiner::Refine(const HandPose& start, const RegionSilhouette& targ
     minimize.max_evaluations = budget;
     minimize.relative_tolerance = 1e-4;
     minimize.cost_tolerance = 0;  // IoU is flat over whole steps of the simplex
-    Minimize([&](const std::vector<double>& v) {
-               std::copy(v.begin(), v.end(), full.begin());
-               return objective(full);
-             },
-             &sub, minimize);
+    Minimize(
+        [&](const std::vector<double>& v) {
+          std::copy(v.begin(), v.end(), full.begin());
+          return objective(full);
+        },
+        &sub, minimize);
     std::copy(sub.begin(), sub.end(), x.begin());
   };
   run(kNumWristParams, options_.wrist_evaluations);
@@ -248,7 +279,8 @@ HandPose PoseRefiner::Refine(const HandPose& start, const RegionSilhouette& targ
   return refined;
 }
 
-double PoseRefiner::Shading(const HandPose& pose, const RegionSilhouette& target, const Intrinsics& frame) {
+double PoseRefiner::Shading(const HandPose& pose, const RegionSilhouette& target,
+                            const Intrinsics& frame) {
   if (target.grey.empty()) return 0;
   RenderRequest request;
   Intrinsics& k = request.camera.intrinsics;
@@ -280,9 +312,11 @@ namespace {
 
 // The silhouette of the region the frame's pose was solved from: the
 // candidate whose circle it carries.
-const RegionSilhouette* ChosenSilhouette(const FrameObservation& o, const TrackFrame& frame) {
+const RegionSilhouette* ChosenSilhouette(const FrameObservation& o,
+                                         const TrackFrame& frame) {
   for (const RegionCandidate& c : o.candidates)
-    if (c.circle.cx == frame.circle.cx && c.circle.cy == frame.circle.cy && c.circle.radius == frame.circle.radius)
+    if (c.circle.cx == frame.circle.cx && c.circle.cy == frame.circle.cy &&
+        c.circle.radius == frame.circle.radius)
       return c.silhouette.empty() ? nullptr : &c.silhouette;
   return nullptr;
 }
@@ -302,14 +336,16 @@ struct BothSides {
   }
 };
 
-BothSides RefineBothSides(PoseRefiner& refiner, const HandPose& start, const RegionSilhouette& target,
-                          const Intrinsics& frame_camera, bool decide_side, double* iou_before, int* evaluations) {
+BothSides RefineBothSides(PoseRefiner& refiner, const HandPose& start,
+                          const RegionSilhouette& target, const Intrinsics& frame_camera,
+                          bool decide_side, double* iou_before, int* evaluations) {
   BothSides b;
   int kept_evaluations = 0, turned_evaluations = 0;
-  b.kept = refiner.Refine(start, target, frame_camera, iou_before, &b.kept_iou, &kept_evaluations, &b.kept_cost);
+  b.kept = refiner.Refine(start, target, frame_camera, iou_before, &b.kept_iou,
+                          &kept_evaluations, &b.kept_cost);
   if (decide_side) {
-    b.turned = refiner.Refine(TurnedPose(start), target, frame_camera, nullptr, &b.turned_iou, &turned_evaluations,
-                              &b.turned_cost);
+    b.turned = refiner.Refine(TurnedPose(start), target, frame_camera, nullptr,
+                              &b.turned_iou, &turned_evaluations, &b.turned_cost);
     b.compared = true;
     if (!target.grey.empty()) {
       b.kept_shading = refiner.Shading(b.kept, target, frame_camera);
@@ -321,8 +357,9 @@ BothSides RefineBothSides(PoseRefiner& refiner, const HandPose& start, const Reg
 }
 
 // Sets the frame's pose to one side's, its keypoints and side.
-void ApplySide(const HandRig& rig, const HandShape& shape, const BothSides& b, bool turned,
-               const Intrinsics& frame_camera, TrackFrame* frame, double* iou_after) {
+void ApplySide(const HandRig& rig, const HandShape& shape, const BothSides& b,
+               bool turned, const Intrinsics& frame_camera, TrackFrame* frame,
+               double* iou_after) {
   frame->pose = turned ? b.turned : b.kept;
   frame->landmarks = ComputeLandmarks(rig, shape, frame->pose, frame_camera);
   frame->palm = PalmFacesCamera(frame->landmarks.image_px, rig.side);
@@ -335,46 +372,57 @@ void ApplySide(const HandRig& rig, const HandShape& shape, const BothSides& b, b
 
 HandPose TurnedPose(const HandPose& pose) {
   HandPose turned = pose;
-  turned.yaw_deg = std::fmod(pose.yaw_deg + 360.0, 360.0) - 180.0;  // yaw + 180, within [-180, 180)
+  turned.yaw_deg =
+      std::fmod(pose.yaw_deg + 360.0, 360.0) - 180.0;  // yaw + 180, within [-180, 180)
   return turned;
 }
 
-bool RefineFrame(PoseRefiner& refiner, const FrameObservation& observation, const Intrinsics& frame_camera,
-                 TrackFrame* frame, double* iou_before, double* iou_after, int* evaluations) {
-  const RegionSilhouette* target = frame->found ? ChosenSilhouette(observation, *frame) : nullptr;
+bool RefineFrame(PoseRefiner& refiner, const FrameObservation& observation,
+                 const Intrinsics& frame_camera, TrackFrame* frame, double* iou_before,
+                 double* iou_after, int* evaluations) {
+  const RegionSilhouette* target =
+      frame->found ? ChosenSilhouette(observation, *frame) : nullptr;
   if (!target) return false;
   const RefineOptions& o = refiner.options();
-  const BothSides b = RefineBothSides(refiner, frame->pose, *target, frame_camera,
-                                      o.decide_side && o.side_window == 1, iou_before, evaluations);
+  const BothSides b =
+      RefineBothSides(refiner, frame->pose, *target, frame_camera,
+                      o.decide_side && o.side_window == 1, iou_before, evaluations);
   const double margin = b.Evidence(o.shading_weight);
-  ApplySide(refiner.rig(), refiner.shape(), b, b.compared && -margin > o.side_margin, frame_camera, frame,
-            iou_after);
+  ApplySide(refiner.rig(), refiner.shape(), b, b.compared && -margin > o.side_margin,
+            frame_camera, frame, iou_after);
   return true;
 }
 
-RefineSummary RefineTrack(const HandRig& rig, const HandShape& shape, const std::vector<FrameObservation>& observations,
+RefineSummary RefineTrack(const HandRig& rig, const HandShape& shape,
+                          const std::vector<FrameObservation>& observations,
                           const RefineOptions& options, Track* track) {
   options.Check();
-  SLEIGHT_ASSERT(observations.size() == track->frames.size(), "RefineTrack needs one observation per frame");
+  SLEIGHT_ASSERT(observations.size() == track->frames.size(),
+                 "RefineTrack needs one observation per frame");
   const auto t0 = std::chrono::steady_clock::now();
-  const Intrinsics camera = IntrinsicsFromFov(track->width, track->height, track->vertical_fov_deg);
+  const Intrinsics camera =
+      IntrinsicsFromFov(track->width, track->height, track->vertical_fov_deg);
   std::vector<size_t> todo;
   for (size_t k = 0; k < track->frames.size(); ++k)
-    if (track->frames[k].found && ChosenSilhouette(observations[k], track->frames[k])) todo.push_back(k);
+    if (track->frames[k].found && ChosenSilhouette(observations[k], track->frames[k]))
+      todo.push_back(k);
   std::vector<double> before(todo.size()), after(todo.size());
   std::vector<int> evaluations(todo.size());
   std::vector<BothSides> sides(todo.size());
   const int threads = ThreadCount(options.threads);
   std::atomic<size_t> next{0};
   // One refiner (and OpenGL context) per worker, each taking frames in turn.
-  ParallelFor(size_t(std::min<size_t>(threads, std::max<size_t>(1, todo.size()))), threads, [&](size_t) {
-    PoseRefiner refiner(rig, shape, options);
-    for (size_t i; (i = next++) < todo.size();) {
-      const TrackFrame& frame = track->frames[todo[i]];
-      sides[i] = RefineBothSides(refiner, frame.pose, *ChosenSilhouette(observations[todo[i]], frame), camera,
-                                 options.decide_side, &before[i], &evaluations[i]);
-    }
-  });
+  ParallelFor(size_t(std::min<size_t>(threads, std::max<size_t>(1, todo.size()))),
+              threads, [&](size_t) {
+                PoseRefiner refiner(rig, shape, options);
+                for (size_t i; (i = next++) < todo.size();) {
+                  const TrackFrame& frame = track->frames[todo[i]];
+                  sides[i] = RefineBothSides(
+                      refiner, frame.pose,
+                      *ChosenSilhouette(observations[todo[i]], frame), camera,
+                      options.decide_side, &before[i], &evaluations[i]);
+                }
+              });
   // Each frame's side from the cost differences of the refined frames
   // within half the window of it.
   const long half = options.side_window / 2;
@@ -382,10 +430,11 @@ RefineSummary RefineTrack(const HandRig& rig, const HandShape& shape, const std:
     double sum = 0;
     int count = 0;
     for (size_t j = 0; j < todo.size(); ++j)
-      if (std::abs(long(todo[j]) - long(todo[i])) <= half) sum += sides[j].Evidence(options.shading_weight), ++count;
+      if (std::abs(long(todo[j]) - long(todo[i])) <= half)
+        sum += sides[j].Evidence(options.shading_weight), ++count;
     const double margin = count ? sum / count : 0;
-    ApplySide(rig, shape, sides[i], options.decide_side && -margin > options.side_margin, camera,
-              &track->frames[todo[i]], &after[i]);
+    ApplySide(rig, shape, sides[i], options.decide_side && -margin > options.side_margin,
+              camera, &track->frames[todo[i]], &after[i]);
   }
   RefineSummary summary;
   summary.frames = int(todo.size());
@@ -394,7 +443,8 @@ RefineSummary RefineTrack(const HandRig& rig, const HandShape& shape, const std:
     summary.mean_iou_after += after[i] / todo.size();
     summary.evaluations += evaluations[i];
   }
-  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  summary.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return summary;
 }
 

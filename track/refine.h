@@ -25,10 +25,10 @@ struct FrameObservation;
 
 // A hand region's mask, reduced, with where its pixels lie in the frame.
 struct RegionSilhouette {
-  Image8 mask;             // 255 hand, 0 not; the region's box with a margin
-  Image8 grey;             // the frame's luminance over the same pixels (empty if not given)
-  double x0 = 0, y0 = 0;   // the frame pixel at the mask's top-left corner
-  double scale = 1;        // mask pixels per frame pixel
+  Image8 mask;  // 255 hand, 0 not; the region's box with a margin
+  Image8 grey;  // the frame's luminance over the same pixels (empty if not given)
+  double x0 = 0, y0 = 0;  // the frame pixel at the mask's top-left corner
+  double scale = 1;       // mask pixels per frame pixel
   bool empty() const { return mask.empty(); }
 };
 
@@ -37,20 +37,22 @@ struct RegionSilhouette {
 // by `margin` of its larger side on every side and reduced so that its
 // longer side is at most `side` pixels. `work_grey` (optional), the box's
 // luminance at the mask's size, is reduced with it.
-RegionSilhouette MakeRegionSilhouette(const Image8& work_mask, int work_x, int work_y, double work_scale,
-                                      int side, double margin = 0.25, const Image8* work_grey = nullptr);
+RegionSilhouette MakeRegionSilhouette(const Image8& work_mask, int work_x, int work_y,
+                                      double work_scale, int side, double margin = 0.25,
+                                      const Image8* work_grey = nullptr);
 
 struct RefineOptions {
   bool enabled = false;
-  int side = 96;                 // the longer side the silhouettes are compared at, pixels
-  int wrist_evaluations = 120;   // first stage: the wrist's six parameters alone
-  int full_evaluations = 240;    // second stage: the wrist, the fingers' flexion and the thumb
-  double edge_weight = 1.0;      // the disagreeing pixels' mean distance, against 1 - IoU
+  int side = 96;                // the longer side the silhouettes are compared at, pixels
+  int wrist_evaluations = 120;  // first stage: the wrist's six parameters alone
+  int full_evaluations =
+      240;  // second stage: the wrist, the fingers' flexion and the thumb
+  double edge_weight = 1.0;  // the disagreeing pixels' mean distance, against 1 - IoU
   // Pulls the parameters toward the tracked pose: per 30 degrees (and per
   // 20% of depth, per 2 cm in the image plane), mean of the squares.
   double prior_weight = 0.02;
-  double max_turn_deg = 40;      // roll, yaw and pitch, either way from the tracked pose
-  double max_flex_deg = 70;      // each finger's flexion, either way (then the joint limits)
+  double max_turn_deg = 40;  // roll, yaw and pitch, either way from the tracked pose
+  double max_flex_deg = 70;  // each finger's flexion, either way (then the joint limits)
   // Palm or back (issue 14): each frame is refined also from its pose
   // turned about the hand's long axis (yaw + 180 degrees, the other side
   // to the camera), and the turned result kept where its silhouette cost is
@@ -69,12 +71,12 @@ struct RefineOptions {
   // texture where the demo sets it). 0: the silhouette alone.
   double shading_weight = 0;
   Appearance appearance;
-  int threads = 0;               // 0: one per core
-  void Check() const;            // OptionError naming the field
+  int threads = 0;     // 0: one per core
+  void Check() const;  // OptionError naming the field
 };
 
 struct RefineSummary {
-  int frames = 0;                 // refined
+  int frames = 0;  // refined
   double mean_iou_before = 0, mean_iou_after = 0;
   long evaluations = 0;
   double seconds = 0;
@@ -91,8 +93,9 @@ class PoseRefiner {
   ~PoseRefiner();
   // The refined pose; `iou_before`/`iou_after` (optional) the silhouettes'.
   // `cost_after` (optional): the refined pose's silhouette cost, the prior left out.
-  HandPose Refine(const HandPose& start, const RegionSilhouette& target, const Intrinsics& frame_camera,
-                  double* iou_before = nullptr, double* iou_after = nullptr, int* evaluations = nullptr,
+  HandPose Refine(const HandPose& start, const RegionSilhouette& target,
+                  const Intrinsics& frame_camera, double* iou_before = nullptr,
+                  double* iou_after = nullptr, int* evaluations = nullptr,
                   double* cost_after = nullptr);
   const HandRig& rig() const { return rig_; }
   const HandShape& shape() const { return shape_; }
@@ -100,7 +103,8 @@ class PoseRefiner {
   // The normalised cross-correlation of `target`'s grey with the hand's
   // luminance rendered in `pose`, over the pixels both cover (0 without a
   // grey or with fewer than 16 such pixels).
-  double Shading(const HandPose& pose, const RegionSilhouette& target, const Intrinsics& frame_camera);
+  double Shading(const HandPose& pose, const RegionSilhouette& target,
+                 const Intrinsics& frame_camera);
 
  private:
   const HandRig& rig_;
@@ -118,15 +122,17 @@ HandPose TurnedPose(const HandPose& pose);
 // side (with decide_side and a side_window of 1, from both starts:
 // TrackFrame::side_evidence); false if there was nothing to refine.
 struct TrackFrame;
-bool RefineFrame(PoseRefiner& refiner, const FrameObservation& observation, const Intrinsics& frame_camera,
-                 TrackFrame* frame, double* iou_before = nullptr, double* iou_after = nullptr,
+bool RefineFrame(PoseRefiner& refiner, const FrameObservation& observation,
+                 const Intrinsics& frame_camera, TrackFrame* frame,
+                 double* iou_before = nullptr, double* iou_after = nullptr,
                  int* evaluations = nullptr);
 
 // Refines every frame of `track` that has a hand and whose chosen region's
 // silhouette `observations` kept (Tracker keeps them when refinement is
 // on), on options.threads threads, and recomputes the frames' keypoints.
 // Deterministic: the same for any number of threads.
-RefineSummary RefineTrack(const HandRig& rig, const HandShape& shape, const std::vector<FrameObservation>& observations,
+RefineSummary RefineTrack(const HandRig& rig, const HandShape& shape,
+                          const std::vector<FrameObservation>& observations,
                           const RefineOptions& options, Track* track);
 
 }  // namespace sleight

@@ -51,13 +51,15 @@ RegionSilhouette SilhouetteOf(const Image8& frame_mask, double scale, int side) 
 
 double MeanLandmarkError(const HandLandmarks& a, const HandLandmarks& b) {
   double sum = 0;
-  for (int i = 0; i < kNumLandmarks; ++i) sum += glm::length(a.image_px[i] - b.image_px[i]);
+  for (int i = 0; i < kNumLandmarks; ++i)
+    sum += glm::length(a.image_px[i] - b.image_px[i]);
   return sum / kNumLandmarks;
 }
 
 TEST(RegionSilhouette, MapsMaskPixelsBackToTheFrame) {
   // A 40x20 work mask at half resolution, its corner at work pixel (10, 30).
-  const RegionSilhouette s = MakeRegionSilhouette(Image8(40, 20, 1, 255), 10, 30, 0.5, 96, 0.25);
+  const RegionSilhouette s =
+      MakeRegionSilhouette(Image8(40, 20, 1, 255), 10, 30, 0.5, 96, 0.25);
   // Padded by 10 work pixels on every side: 60x40, below 96, not reduced.
   EXPECT_EQ(s.mask.width, 60);
   EXPECT_EQ(s.mask.height, 40);
@@ -67,7 +69,8 @@ TEST(RegionSilhouette, MapsMaskPixelsBackToTheFrame) {
   EXPECT_EQ(s.mask.at(5, 5), 0);
   EXPECT_EQ(s.mask.at(30, 20), 255);
   // Reduced to a longer side of 30: half again.
-  const RegionSilhouette small = MakeRegionSilhouette(Image8(40, 20, 1, 255), 10, 30, 0.5, 30, 0.25);
+  const RegionSilhouette small =
+      MakeRegionSilhouette(Image8(40, 20, 1, 255), 10, 30, 0.5, 30, 0.25);
   EXPECT_EQ(small.mask.width, 30);
   EXPECT_DOUBLE_EQ(small.scale, 0.25);
   EXPECT_DOUBLE_EQ(small.x0, 0.0);
@@ -93,15 +96,19 @@ TEST(PoseRefiner, RecoversAMisplacedBentHandFromItsSilhouette) {
   PoseRefiner refiner(rig, HandShape{}, options);
   double before = 0, after = 0;
   int evaluations = 0;
-  const HandPose refined = refiner.Refine(tracked, target, camera, &before, &after, &evaluations);
+  const HandPose refined =
+      refiner.Refine(tracked, target, camera, &before, &after, &evaluations);
   EXPECT_LT(before, 0.75);
   EXPECT_GT(after, 0.88);
   EXPECT_GT(evaluations, 50);
   EXPECT_LE(evaluations, options.wrist_evaluations + options.full_evaluations + 4);
   const HandLandmarks true_points = ComputeLandmarks(rig, HandShape{}, truth, camera);
-  const double error_before = MeanLandmarkError(ComputeLandmarks(rig, HandShape{}, tracked, camera), true_points);
-  const double error_after = MeanLandmarkError(ComputeLandmarks(rig, HandShape{}, refined, camera), true_points);
-  EXPECT_LT(error_after, 0.5 * error_before) << error_before << " -> " << error_after << " px";
+  const double error_before =
+      MeanLandmarkError(ComputeLandmarks(rig, HandShape{}, tracked, camera), true_points);
+  const double error_after =
+      MeanLandmarkError(ComputeLandmarks(rig, HandShape{}, refined, camera), true_points);
+  EXPECT_LT(error_after, 0.5 * error_before)
+      << error_before << " -> " << error_after << " px";
   // The bent fingers bend again.
   HandPose bent = refined;
   EXPECT_GT(bent.mcp_flex(Finger::kMiddle) + bent.pip_flex(Finger::kMiddle), 40);
@@ -129,14 +136,18 @@ TEST(RefineTrack, RefinesFramesWithARegionAndLeavesTheRest) {
   options.enabled = true;
   options.side = 64;
   options.threads = 2;
-  const RefineSummary summary = RefineTrack(rig, HandShape{}, observations, options, &track);
+  const RefineSummary summary =
+      RefineTrack(rig, HandShape{}, observations, options, &track);
   EXPECT_EQ(summary.frames, 1);
   EXPECT_GT(summary.mean_iou_after, summary.mean_iou_before);
-  EXPECT_LT(std::abs(track.frames[0].pose.translation_m.x - truth.translation_m.x), 0.006);
+  EXPECT_LT(std::abs(track.frames[0].pose.translation_m.x - truth.translation_m.x),
+            0.006);
   EXPECT_TRUE(track.frames[1].pose == off);
   const Intrinsics camera = IntrinsicsFromFov(kWidth, kHeight, kDefaultVerticalFovDeg);
-  EXPECT_LT(MeanLandmarkError(track.frames[0].landmarks, ComputeLandmarks(rig, HandShape{}, track.frames[0].pose, camera)),
-            1e-9);
+  EXPECT_LT(
+      MeanLandmarkError(track.frames[0].landmarks,
+                        ComputeLandmarks(rig, HandShape{}, track.frames[0].pose, camera)),
+      1e-9);
 }
 
 // Palm or back (issue 14): a left hand's open back, tracked as its palm
@@ -187,7 +198,9 @@ TEST(RefineTrack, DecidesPalmOrBackFromBothSides) {
   EXPECT_TRUE(track.frames[1].palm);
   EXPECT_GT(track.frames[1].side_evidence, 0);
   const Intrinsics camera = IntrinsicsFromFov(kWidth, kHeight, kDefaultVerticalFovDeg);
-  EXPECT_EQ(PalmFacesCamera(ComputeLandmarks(rig, HandShape{}, track.frames[0].pose, camera).image_px, Side::kLeft),
+  EXPECT_EQ(PalmFacesCamera(
+                ComputeLandmarks(rig, HandShape{}, track.frames[0].pose, camera).image_px,
+                Side::kLeft),
             false);
   track = tracked;
   options.side_window = RefineOptions{}.side_window;
@@ -222,8 +235,8 @@ TEST(PoseRefiner, ShadingPrefersTheSideShown) {
       mask = mask >= 128;
       const cv::Rect box = cv::boundingRect(mask);
       const Image8 grey_box = ToImage(grey(box).clone());
-      const RegionSilhouette target =
-          MakeRegionSilhouette(ToImage(mask(box).clone()), box.x, box.y, 0.75, 96, 0.25, &grey_box);
+      const RegionSilhouette target = MakeRegionSilhouette(
+          ToImage(mask(box).clone()), box.x, box.y, 0.75, 96, 0.25, &grey_box);
       ASSERT_EQ(target.grey.width, target.mask.width);
       const double shown = refiner.Shading(truth, target, camera);
       const double other = refiner.Shading(TurnedPose(truth), target, camera);

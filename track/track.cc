@@ -21,25 +21,33 @@ void Track::Check() const {
   const Camera video = VideoCamera(width, height, vertical_fov_deg);
   const Intrinsics &k = camera.intrinsics, &v = video.intrinsics;
   if (k.width != width || k.height != height)
-    throw OptionError("track: the camera is " + std::to_string(k.width) + "x" + std::to_string(k.height) +
-                      ", the frames " + std::to_string(width) + "x" + std::to_string(height) + " (Track::SetCamera)");
-  if (k.fx != v.fx || k.fy != v.fy || k.cx != v.cx || k.cy != v.cy || camera.projection != video.projection)
-    throw OptionError("track: the camera's intrinsics are not those of its vertical_fov_deg (Track::SetCamera)");
+    throw OptionError("track: the camera is " + std::to_string(k.width) + "x" +
+                      std::to_string(k.height) + ", the frames " + std::to_string(width) +
+                      "x" + std::to_string(height) + " (Track::SetCamera)");
+  if (k.fx != v.fx || k.fy != v.fy || k.cx != v.cx || k.cy != v.cy ||
+      camera.projection != video.projection)
+    throw OptionError(
+        "track: the camera's intrinsics are not those of its vertical_fov_deg "
+        "(Track::SetCamera)");
   if (camera.cam_from_world != video.cam_from_world)
-    throw OptionError("cam_from_world", "must be the identity (the poses are in the video camera's frame)");
+    throw OptionError("cam_from_world",
+                      "must be the identity (the poses are in the video camera's frame)");
 }
 
 int Track::frames_with_hand() const {
-  return int(std::count_if(frames.begin(), frames.end(), [](const TrackFrame& f) { return f.found; }));
+  return int(std::count_if(frames.begin(), frames.end(),
+                           [](const TrackFrame& f) { return f.found; }));
 }
 int Track::familiar_frames() const {
-  return int(std::count_if(frames.begin(), frames.end(), [](const TrackFrame& f) { return f.familiar; }));
+  return int(std::count_if(frames.begin(), frames.end(),
+                           [](const TrackFrame& f) { return f.familiar; }));
 }
 
 void CheckTrackHand(const Track& track, Side profile_hand, const std::string& source) {
   if (track.hand != profile_hand)
-    throw FileError(source, std::string("made for a ") + SideName(track.hand) + " hand; the profile is a " +
-                                SideName(profile_hand) + " hand");
+    throw FileError(source, std::string("made for a ") + SideName(track.hand) +
+                                " hand; the profile is a " + SideName(profile_hand) +
+                                " hand");
 }
 
 namespace {
@@ -47,8 +55,10 @@ namespace {
 HandLandmarks LandmarksFromJson(const JsonView& px, const JsonView& m) {
   HandLandmarks l;
   const std::vector<JsonView> pixels = px.Elements(), metres = m.Elements();
-  if (pixels.size() != kNumLandmarks) px.Fail("expected " + std::to_string(kNumLandmarks) + " points");
-  if (metres.size() != kNumLandmarks) m.Fail("expected " + std::to_string(kNumLandmarks) + " points");
+  if (pixels.size() != kNumLandmarks)
+    px.Fail("expected " + std::to_string(kNumLandmarks) + " points");
+  if (metres.size() != kNumLandmarks)
+    m.Fail("expected " + std::to_string(kNumLandmarks) + " points");
   for (int i = 0; i < kNumLandmarks; ++i) {
     const std::vector<double> p = pixels[i].Numbers(2), q = metres[i].Numbers(3);
     for (double v : p)
@@ -65,22 +75,27 @@ HandLandmarks LandmarksFromJson(const JsonView& px, const JsonView& m) {
 // before it the field of view and the string "identity".
 void TrackCameraFromJson(const JsonView& camera, int version, Track* t) {
   if (version >= 4) {
-    camera.RejectUnknownKeys({"projection", "vertical_fov_deg", "width", "height", "fx", "fy", "cx", "cy",
-                              "cam_from_world"});
+    camera.RejectUnknownKeys({"projection", "vertical_fov_deg", "width", "height", "fx",
+                              "fy", "cx", "cy", "cam_from_world"});
     double fov = 0;
     const Camera read = VideoCameraFromJson(camera, t->width, t->height, &fov);
     t->SetCamera(t->width, t->height, camera.At("vertical_fov_deg").NumberIn(1, 170));
     const Intrinsics &k = read.intrinsics, &v = t->camera.intrinsics;
     if (k.fx != v.fx || k.fy != v.fy || k.cx != v.cx || k.cy != v.cy)
-      camera.Fail("fx, fy, cx and cy must be those of vertical_fov_deg at the frame size (square pixels, centred)");
+      camera.Fail(
+          "fx, fy, cx and cy must be those of vertical_fov_deg at the frame size (square "
+          "pixels, centred)");
     if (read.cam_from_world != t->camera.cam_from_world)
-      camera.At("cam_from_world").Fail("expected the identity (the poses are in the video camera's frame)");
+      camera.At("cam_from_world")
+          .Fail("expected the identity (the poses are in the video camera's frame)");
     return;
   }
   camera.RejectUnknownKeys({"vertical_fov_deg", "cam_from_world"});
   t->SetCamera(t->width, t->height, camera.At("vertical_fov_deg").NumberIn(1, 170));
-  if (const auto world = camera.Find("cam_from_world"); world && world->String() != "identity")
-    world->Fail("expected \"identity\" (poses are in the camera's frame), got \"" + world->String() + "\"");
+  if (const auto world = camera.Find("cam_from_world");
+      world && world->String() != "identity")
+    world->Fail("expected \"identity\" (poses are in the camera's frame), got \"" +
+                world->String() + "\"");
 }
 
 // The side through the view, so that a bad one is a FileError naming the
@@ -103,7 +118,8 @@ void TrackHeaderFromJson(const JsonView& j, int version, Track* t) {
     for (const JsonView& label : j.At("labels").Elements()) {
       const std::string name = label.String();
       if (name.empty()) label.Fail("an empty label");
-      if (!labels.insert(name).second) label.Fail("the label '" + name + "' is listed twice");
+      if (!labels.insert(name).second)
+        label.Fail("the label '" + name + "' is listed twice");
       t->labels.push_back(name);
     }
     if (t->labels.empty()) j.At("labels").Fail("no labels");
@@ -111,21 +127,24 @@ void TrackHeaderFromJson(const JsonView& j, int version, Track* t) {
   t->provenance = j.Has("provenance") ? j.At("provenance").json() : Json::object();
   if (version >= 2) {
     t->hand = TrackSideFromJson(j.At("hand"));
-  } else if (j.Has("provenance") && j.At("provenance").IsObject() && j.At("provenance").Has("hand") &&
+  } else if (j.Has("provenance") && j.At("provenance").IsObject() &&
+             j.At("provenance").Has("hand") &&
              j.At("provenance").At("hand").json().is_string()) {
     t->hand = TrackSideFromJson(j.At("provenance").At("hand"));
   }
 }
 
-TrackFrame TrackFrameFromJson(const JsonView& f, int index, int version, const std::vector<std::string>& labels,
-                              Side hand) {
-  f.RejectUnknownKeys({"index", "found", "raw", "letter", "familiar", "distance", "circle", "pose", "confidence",
-                       "landmarks_px", "landmarks_m", "facing", "side_evidence",
-                       "shading_evidence"});
+TrackFrame TrackFrameFromJson(const JsonView& f, int index, int version,
+                              const std::vector<std::string>& labels, Side hand) {
+  f.RejectUnknownKeys({"index", "found", "raw", "letter", "familiar", "distance",
+                       "circle", "pose", "confidence", "landmarks_px", "landmarks_m",
+                       "facing", "side_evidence", "shading_evidence"});
   const auto label_of = [&](const JsonView& v) {
     const std::string text = v.String();
-    if (!text.empty() && version >= 3 && std::find(labels.begin(), labels.end(), text) == labels.end())
-      v.Fail("'" + text + "' is not one of the track's labels (" + JoinStrings(labels, ", ") + ")");
+    if (!text.empty() && version >= 3 &&
+        std::find(labels.begin(), labels.end(), text) == labels.end())
+      v.Fail("'" + text + "' is not one of the track's labels (" +
+             JoinStrings(labels, ", ") + ")");
     return text;
   };
   TrackFrame frame;
@@ -146,7 +165,8 @@ TrackFrame TrackFrameFromJson(const JsonView& f, int index, int version, const s
   }
   if (version >= 5) {
     const std::string facing = f.At("facing").String();
-    if (facing != "palm" && facing != "back") f.At("facing").Fail("'" + facing + "' is not palm or back");
+    if (facing != "palm" && facing != "back")
+      f.At("facing").Fail("'" + facing + "' is not palm or back");
     frame.palm = facing == "palm";
     frame.side_evidence = f.At("side_evidence").NumberIn(-1e6, 1e6);
     frame.shading_evidence = f.At("shading_evidence").NumberIn(-2, 2);
@@ -157,9 +177,14 @@ TrackFrame TrackFrameFromJson(const JsonView& f, int index, int version, const s
 }  // namespace
 
 Json TrackFrameToJson(const TrackFrame& f) {
-  Json frame{{"index", f.index}, {"found", f.found}, {"raw", f.raw}, {"letter", f.letter},
-             {"familiar", f.familiar}, {"distance", f.distance},
-             {"circle", {f.circle.cx, f.circle.cy, f.circle.radius}}, {"pose", PoseToJson(f.pose)}};
+  Json frame{{"index", f.index},
+             {"found", f.found},
+             {"raw", f.raw},
+             {"letter", f.letter},
+             {"familiar", f.familiar},
+             {"distance", f.distance},
+             {"circle", {f.circle.cx, f.circle.cy, f.circle.radius}},
+             {"pose", PoseToJson(f.pose)}};
   if (f.has_landmarks) {
     frame["confidence"] = f.confidence;
     frame["landmarks_px"] = ImagePointsJson(f.landmarks);
@@ -175,10 +200,17 @@ void WriteTrack(const std::string& path, const Track& track) {
   track.Check();
   Json frames = Json::array();
   for (const TrackFrame& f : track.frames) frames.push_back(TrackFrameToJson(f));
-  const Json j{{"format", "sleight-track"}, {"version", kTrackVersion}, {"fps", track.fps}, {"width", track.width},
-               {"height", track.height}, {"hand", SideName(track.hand)}, {"labels", track.labels},
+  const Json j{{"format", "sleight-track"},
+               {"version", kTrackVersion},
+               {"fps", track.fps},
+               {"width", track.width},
+               {"height", track.height},
+               {"hand", SideName(track.hand)},
+               {"labels", track.labels},
                {"camera", VideoCameraToJson(track.camera, track.vertical_fov_deg)},
-               {"landmark_names", LandmarkNamesJson()}, {"provenance", track.provenance}, {"frames", frames}};
+               {"landmark_names", LandmarkNamesJson()},
+               {"provenance", track.provenance},
+               {"frames", frames}};
   WriteJsonFile(path, j);
 }
 
@@ -189,8 +221,8 @@ Track ReadTrack(const std::string& path) {
 
 Track TrackFromJson(const JsonView& j) {
   const int version = j.CheckFormat("sleight-track", kTrackVersion);
-  j.RejectUnknownKeys({"format", "version", "fps", "width", "height", "hand", "labels", "camera", "landmark_names",
-                       "provenance", "frames"});
+  j.RejectUnknownKeys({"format", "version", "fps", "width", "height", "hand", "labels",
+                       "camera", "landmark_names", "provenance", "frames"});
   Track t;
   TrackHeaderFromJson(j, version, &t);
   int index = 0;

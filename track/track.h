@@ -24,13 +24,13 @@ namespace sleight {
 
 struct TrackFrame {
   int index = 0;
-  bool found = false;      // a hand region in the frame
-  std::string raw;         // the nearest view's letter ("" if no hand or unfamiliar)
-  std::string letter;      // after the frame decisions ("" = unfamiliar: interpolated)
-  bool familiar = false;   // `letter` is set
-  double distance = 0;     // to the nearest view
+  bool found = false;     // a hand region in the frame
+  std::string raw;        // the nearest view's letter ("" if no hand or unfamiliar)
+  std::string letter;     // after the frame decisions ("" = unfamiliar: interpolated)
+  bool familiar = false;  // `letter` is set
+  double distance = 0;    // to the nearest view
   Circle circle;
-  HandPose pose;           // all 26 parameters
+  HandPose pose;  // all 26 parameters
   // The pose's 21 MediaPipe keypoints (render/landmarks.h), and how much to
   // trust them: 0 without a hand, 1 for an exact match, falling linearly
   // with the match distance to 0.5 at the model's unfamiliar threshold.
@@ -59,7 +59,8 @@ struct Track {
   // (render/camera_json.h), the world its own. SetCamera keeps the two in step.
   double vertical_fov_deg = kDefaultVerticalFovDeg;
   Camera camera;
-  std::vector<std::string> labels;  // the model's: every frame's raw and letter is one of them or ""
+  std::vector<std::string>
+      labels;  // the model's: every frame's raw and letter is one of them or ""
   std::vector<TrackFrame> frames;
   Json provenance;  // video, model, profile, options
 
@@ -83,13 +84,14 @@ void CheckTrackHand(const Track& track, Side profile_hand, const std::string& so
 //  "found", "raw", "letter", "familiar", "distance", "circle": [cx, cy, r],
 //  "pose": <sleight-pose>, "confidence", "landmarks_px": [[u, v] x 21],
 //  "landmarks_m": [[x, y, z] x 21], "facing": "palm"|"back",
-//  "side_evidence", "shading_evidence"}]}. Still read: version 4 (no facing: the keypoints'
-//  side, or the palm without them), version 3 (the camera as
+//  "side_evidence", "shading_evidence"}]}. Still read: version 4 (no facing: the
+//  keypoints' side, or the palm without them), version 3 (the camera as
 //  {"vertical_fov_deg", "cam_from_world": "identity"}), version 2 (no
 //  labels) and version 1 (no hand but the provenance's, no confidence or
 //  landmarks).
 inline constexpr int kTrackVersion = 5;
-void WriteTrack(const std::string& path, const Track& track);  // atomic; Check()s the track
+void WriteTrack(const std::string& path,
+                const Track& track);       // atomic; Check()s the track
 Track ReadTrack(const std::string& path);  // FileError naming the file and key
 Track TrackFromJson(const JsonView& j);
 // One frame as track.json holds it (what `track --stream` prints a line of).

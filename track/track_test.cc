@@ -51,8 +51,9 @@ TEST(Track, WrittenAndReadBackWithItsHandAndCamera) {
   EXPECT_EQ(back.frames[2].letter, "b");
   EXPECT_EQ(back.frames[2].pose.translation_m, t.frames[2].pose.translation_m);
   EXPECT_NO_THROW(CheckTrackHand(back, Side::kLeft, path));
-  EXPECT_NE(testing::ErrorOf([&] { CheckTrackHand(back, Side::kRight, path); })
-                .find("t.json: made for a left hand; the profile is a right hand"),
+  EXPECT_NE(testing::ErrorOf([&] {
+              CheckTrackHand(back, Side::kRight, path);
+            }).find("t.json: made for a left hand; the profile is a right hand"),
             std::string::npos);
 }
 
@@ -63,17 +64,23 @@ TEST(Track, SharesTheCameraBlockWithTheSequenceTruth) {
   s.vertical_fov_deg = 40;
   const std::string path = testing::TempDir("track-camera") + "/t.json";
   WriteTrack(path, HandMadeTrack());
-  EXPECT_EQ(ReadJsonFile(path)["camera"], VideoCameraToJson(SequenceCamera(s), s.vertical_fov_deg));
+  EXPECT_EQ(ReadJsonFile(path)["camera"],
+            VideoCameraToJson(SequenceCamera(s), s.vertical_fov_deg));
 }
 
 TEST(Track, OlderVersionsAreStillRead) {
   Json j = TrackFrameToJson(HandMadeTrack().frames[0]);
-  for (const char* key :
-       {"confidence", "landmarks_px", "landmarks_m", "facing", "side_evidence", "shading_evidence"})
+  for (const char* key : {"confidence", "landmarks_px", "landmarks_m", "facing",
+                          "side_evidence", "shading_evidence"})
     j.erase(key);
-  const Json v1{{"format", "sleight-track"}, {"version", 1}, {"fps", 30}, {"width", 64}, {"height", 48},
+  const Json v1{{"format", "sleight-track"},
+                {"version", 1},
+                {"fps", 30},
+                {"width", 64},
+                {"height", 48},
                 {"camera", {{"vertical_fov_deg", 35}, {"cam_from_world", "identity"}}},
-                {"provenance", {{"hand", "left"}}}, {"frames", {j}}};
+                {"provenance", {{"hand", "left"}}},
+                {"frames", {j}}};
   const Track one = TrackFromJson(JsonView(v1, "v1.json"));
   EXPECT_EQ(one.hand, Side::kLeft);  // from the provenance
   EXPECT_FALSE(one.frames[0].has_landmarks);
@@ -90,8 +97,9 @@ TEST(Track, OlderVersionsAreStillRead) {
   const Track three = TrackFromJson(JsonView(v3, "v3.json"));
   EXPECT_EQ(three.camera.intrinsics.fx, HandMadeTrack().camera.intrinsics.fx);
   v3["camera"]["cam_from_world"] = "other";
-  EXPECT_NE(testing::ErrorOf([&] { TrackFromJson(JsonView(v3, "v3.json")); })
-                .find("key 'camera.cam_from_world': expected \"identity\""),
+  EXPECT_NE(testing::ErrorOf([&] {
+              TrackFromJson(JsonView(v3, "v3.json"));
+            }).find("key 'camera.cam_from_world': expected \"identity\""),
             std::string::npos);
 }
 
@@ -113,7 +121,9 @@ TEST(Track, CarriesPalmOrBack) {
   EXPECT_FALSE(back.frames[2].palm);
   EXPECT_EQ(back.frames[2].side_evidence, 0.25);
   json["frames"][2]["facing"] = "side";
-  EXPECT_NE(testing::ErrorOf([&] { TrackFromJson(JsonView(json, "t.json")); }).find("'side' is not palm or back"),
+  EXPECT_NE(testing::ErrorOf([&] {
+              TrackFromJson(JsonView(json, "t.json"));
+            }).find("'side' is not palm or back"),
             std::string::npos);
   json["version"] = 4;
   for (Json& f : json["frames"])
@@ -132,16 +142,25 @@ TEST(Track, ACameraThatIsNotTheVideoCamerasNamesItsKey) {
     edit(j);
     return testing::ErrorOf([&] { TrackFromJson(JsonView(j, "t.json")); });
   };
-  EXPECT_NE(error([](Json& j) { j["camera"]["fx"] = 100.0; }).find("key 'camera': fx, fy, cx and cy must be"),
+  EXPECT_NE(error([](Json& j) {
+              j["camera"]["fx"] = 100.0;
+            }).find("key 'camera': fx, fy, cx and cy must be"),
             std::string::npos);
-  EXPECT_NE(error([](Json& j) { j["camera"]["width"] = 640; }).find("key 'camera.width': the camera's size"),
+  EXPECT_NE(error([](Json& j) {
+              j["camera"]["width"] = 640;
+            }).find("key 'camera.width': the camera's size"),
             std::string::npos);
-  EXPECT_NE(error([](Json& j) { j["camera"]["cam_from_world"][1][3] = 0.2; })
-                .find("key 'camera.cam_from_world': expected the identity"),
+  EXPECT_NE(error([](Json& j) {
+              j["camera"]["cam_from_world"][1][3] = 0.2;
+            }).find("key 'camera.cam_from_world': expected the identity"),
             std::string::npos);
-  EXPECT_NE(error([](Json& j) { j["camera"]["skew"] = 0; }).find("key 'camera.skew': unknown key"),
+  EXPECT_NE(error([](Json& j) {
+              j["camera"]["skew"] = 0;
+            }).find("key 'camera.skew': unknown key"),
             std::string::npos);
-  EXPECT_NE(error([](Json& j) { j["camera"]["projection"] = "orthographic"; }).find("expected \"perspective\""),
+  EXPECT_NE(error([](Json& j) {
+              j["camera"]["projection"] = "orthographic";
+            }).find("expected \"perspective\""),
             std::string::npos);
 }
 
@@ -149,7 +168,9 @@ TEST(Track, ACameraOutOfStepIsABugTheWriterRefuses) {
   Track t = HandMadeTrack();
   t.width = 640;  // without SetCamera
   const std::string path = testing::TempDir("track-unchecked") + "/t.json";
-  EXPECT_NE(testing::ErrorOf([&] { WriteTrack(path, t); }).find("track: the camera is 320x240, the frames 640x240"),
+  EXPECT_NE(testing::ErrorOf([&] {
+              WriteTrack(path, t);
+            }).find("track: the camera is 320x240, the frames 640x240"),
             std::string::npos);
   t = HandMadeTrack();
   t.camera.cam_from_world[3][0] = 1;

@@ -1,8 +1,8 @@
 #include "track/tracker.h"
 
 #include <algorithm>
-#include <cmath>
 #include <chrono>
+#include <cmath>
 #include <fstream>
 #include <limits>
 #include <set>
@@ -19,13 +19,15 @@
 namespace sleight {
 namespace {
 
-std::string Name(const TrackModel& model, int label) { return label < 0 ? "" : model.labels[label]; }
+std::string Name(const TrackModel& model, int label) {
+  return label < 0 ? "" : model.labels[label];
+}
 
 }  // namespace
 
 namespace {
-constexpr NamedChoice<FingerConfiguration> kConfigurations[] = {{FingerConfiguration::kLetter, "letter"},
-                                                                {FingerConfiguration::kSample, "sample"}};
+constexpr NamedChoice<FingerConfiguration> kConfigurations[] = {
+    {FingerConfiguration::kLetter, "letter"}, {FingerConfiguration::kSample, "sample"}};
 }  // namespace
 
 FingerConfiguration ParseFingerConfiguration(const std::string& name) {
@@ -38,23 +40,30 @@ const char* FingerConfigurationName(FingerConfiguration configuration) {
 void TrackerOptions::Check() const {
   regions.Check();
   refine.Check();
-  if (!(familiar_scale > 0 && familiar_scale <= 100)) throw OptionError("familiar_scale", "must be in (0, 100]");
+  if (!(familiar_scale > 0 && familiar_scale <= 100))
+    throw OptionError("familiar_scale", "must be in (0, 100]");
   if (majority_window < 1 || majority_window > 301 || majority_window % 2 == 0)
     throw OptionError("majority_window", "must be odd, 1..301 (centred on the frame)");
   if (f_min < 0 || f_min > 100) throw OptionError("f_min", "must be 0..100");
-  if (!(smoothing >= 0 && smoothing < 1)) throw OptionError("smoothing", "must be in [0, 1)");
+  if (!(smoothing >= 0 && smoothing < 1))
+    throw OptionError("smoothing", "must be in [0, 1)");
   if (!(rotation_ratio_low >= 1 && rotation_ratio_high > rotation_ratio_low))
     throw OptionError("tracker: rotation ratios must satisfy 1 <= low < high");
-  if (!(vertical_fov_deg > 1 && vertical_fov_deg < 170)) throw OptionError("vertical_fov_deg", "must be in (1, 170) degrees");
-  if (face_interval < 1 || face_interval > 300) throw OptionError("face_interval", "must be 1..300 frames");
-  if (candidates < 1 || candidates > 16) throw OptionError("candidates", "must be 1..16 regions");
-  if (!(area_weight >= 0 && area_weight <= 100)) throw OptionError("area_weight", "must be in [0, 100]");
+  if (!(vertical_fov_deg > 1 && vertical_fov_deg < 170))
+    throw OptionError("vertical_fov_deg", "must be in (1, 170) degrees");
+  if (face_interval < 1 || face_interval > 300)
+    throw OptionError("face_interval", "must be 1..300 frames");
+  if (candidates < 1 || candidates > 16)
+    throw OptionError("candidates", "must be 1..16 regions");
+  if (!(area_weight >= 0 && area_weight <= 100))
+    throw OptionError("area_weight", "must be in [0, 100]");
   if (!(continuity_weight >= 0 && continuity_weight <= 100))
     throw OptionError("continuity_weight", "must be in [0, 100]");
 }
 
 void FrameObservation::Choose(int candidate) {
-  SLEIGHT_ASSERT(candidate >= 0 && candidate < int(candidates.size()), "Choose: no such candidate");
+  SLEIGHT_ASSERT(candidate >= 0 && candidate < int(candidates.size()),
+                 "Choose: no such candidate");
   const RegionCandidate& c = candidates[candidate];
   chosen = candidate;
   found = true;
@@ -70,7 +79,8 @@ namespace {
 // previous radius, plus the log of the radius ratio.
 double Jump(const Circle& from, const Circle& to) {
   const double r = std::max(1.0, from.radius);
-  return std::hypot(to.cx - from.cx, to.cy - from.cy) / r + std::abs(std::log(std::max(1.0, to.radius) / r));
+  return std::hypot(to.cx - from.cx, to.cy - from.cy) / r +
+         std::abs(std::log(std::max(1.0, to.radius) / r));
 }
 
 }  // namespace
@@ -83,12 +93,17 @@ void SelectHandRegions(std::vector<FrameObservation>* frames, double familiar_di
   const auto own_cost = [&](const FrameObservation& o, int i) {
     const RegionCandidate& c = o.candidates[i];
     const double largest = o.candidates[0].area_px;
-    const double distance = c.match.sample < 0 ? 3.0 : std::min(3.0, c.match.distance / unit);
-    return distance + options.area_weight * std::log(std::max(1.0, largest) / std::max(1.0, c.area_px));
+    const double distance =
+        c.match.sample < 0 ? 3.0 : std::min(3.0, c.match.distance / unit);
+    return distance + options.area_weight *
+                          std::log(std::max(1.0, largest) / std::max(1.0, c.area_px));
   };
   // Runs of frames with regions; each run is a Viterbi path of its own.
   for (int start = 0; start < n;) {
-    if (f[start].candidates.empty()) { ++start; continue; }
+    if (f[start].candidates.empty()) {
+      ++start;
+      continue;
+    }
     int end = start;
     while (end + 1 < n && !f[end + 1].candidates.empty()) ++end;
     std::vector<std::vector<double>> cost(end - start + 1);
@@ -102,15 +117,18 @@ void SelectHandRegions(std::vector<FrameObservation>* frames, double familiar_di
         if (j > 0) {
           best = std::numeric_limits<double>::infinity();
           for (int p = 0; p < int(f[k - 1].candidates.size()); ++p) {
-            const double c = cost[j - 1][p] + options.continuity_weight *
-                                                  std::min(4.0, Jump(f[k - 1].candidates[p].circle, f[k].candidates[i].circle));
+            const double c =
+                cost[j - 1][p] + options.continuity_weight *
+                                     std::min(4.0, Jump(f[k - 1].candidates[p].circle,
+                                                        f[k].candidates[i].circle));
             if (c < best) best = c, back[j][i] = p;
           }
         }
         cost[j][i] = best + own_cost(f[k], i);
       }
     }
-    int i = int(std::min_element(cost.back().begin(), cost.back().end()) - cost.back().begin());
+    int i = int(std::min_element(cost.back().begin(), cost.back().end()) -
+                cost.back().begin());
     for (int k = end; k >= start; --k) {
       f[k].Choose(i);
       i = back[k - start][i];
@@ -119,8 +137,9 @@ void SelectHandRegions(std::vector<FrameObservation>* frames, double familiar_di
   }
 }
 
-Tracker::Tracker(const TrackModel& model, const PoseLibrary& library, const CollisionChecker& checker,
-                 const SkinColorModel& skin, const TrackerOptions& options)
+Tracker::Tracker(const TrackModel& model, const PoseLibrary& library,
+                 const CollisionChecker& checker, const SkinColorModel& skin,
+                 const TrackerOptions& options)
     : model_(model),
       library_(library),
       checker_(checker),
@@ -133,21 +152,24 @@ Tracker::Tracker(const TrackModel& model, const PoseLibrary& library, const Coll
 
 RegionOptions Tracker::WithCandidates(const TrackerOptions& options) {
   RegionOptions regions = options.regions;
-  regions.max_regions = std::clamp(std::max(regions.max_regions, options.candidates), 1, 16);
+  regions.max_regions =
+      std::clamp(std::max(regions.max_regions, options.candidates), 1, 16);
   return regions;
 }
 
-FrameObservation Tracker::Observe(const Image8& rgb, const std::vector<FaceBox>& faces) const {
+FrameObservation Tracker::Observe(const Image8& rgb,
+                                  const std::vector<FaceBox>& faces) const {
   FrameObservation o;
   const std::vector<HandRegion> regions = finder_.Find(rgb, faces, &o.faces);
   for (const HandRegion& r : regions) {
     const std::vector<float> feature = InvariantFeature(r.grey, r.mask, model_.features);
     if (feature.empty()) continue;
-    o.candidates.push_back({r.circle, r.ellipse, r.area_px, model_.classifier.Predict(feature), {}});
+    o.candidates.push_back(
+        {r.circle, r.ellipse, r.area_px, model_.classifier.Predict(feature), {}});
     if (options_.refine.enabled)
-      o.candidates.back().silhouette =
-          MakeRegionSilhouette(r.mask, r.work_x, r.work_y, r.work_scale, options_.refine.side, 0.25,
-                               options_.refine.shading_weight > 0 ? &r.grey : nullptr);
+      o.candidates.back().silhouette = MakeRegionSilhouette(
+          r.mask, r.work_x, r.work_y, r.work_scale, options_.refine.side, 0.25,
+          options_.refine.shading_weight > 0 ? &r.grey : nullptr);
   }
   if (!o.candidates.empty()) o.Choose(0);
   return o;
@@ -165,13 +187,15 @@ const TransitionPlan& Tracker::Plan(int from, int to) const {
     const std::string& a = model_.labels[from];
     const std::string& b = model_.labels[to];
     TransitionPlan plan;
-    if (library_.Has(a) && library_.Has(b)) plan = PlanTransition(library_, checker_, a, b);
+    if (library_.Has(a) && library_.Has(b))
+      plan = PlanTransition(library_, checker_, a, b);
     it = plans_.emplace(key, std::move(plan)).first;
   }
   return it->second;
 }
 
-Track Tracker::Solve(const std::vector<FrameObservation>& observed, int width, int height, double fps) const {
+Track Tracker::Solve(const std::vector<FrameObservation>& observed, int width, int height,
+                     double fps) const {
   std::vector<FrameObservation> frames = observed;
   SelectHandRegions(&frames, familiar_distance_, options_);
   const int n = int(frames.size());
@@ -182,28 +206,36 @@ Track Tracker::Solve(const std::vector<FrameObservation>& observed, int width, i
   track.hand = checker_.rig().side;
   track.frames.resize(n);
   if (n == 0) return track;
-  const FrameDecisions decisions =
-      DecideFrames(frames, model_, familiar_distance_, options_.majority_window, options_.f_min);
+  const FrameDecisions decisions = DecideFrames(frames, model_, familiar_distance_,
+                                                options_.majority_window, options_.f_min);
   const std::vector<int>& letters = decisions.letters;
   std::vector<HandPose> configurations =
-      FamiliarConfigurations(frames, letters, model_, library_, options_.configuration == FingerConfiguration::kSample);
-  const HandPose rest = library_.Has("relaxed") ? library_.Get("relaxed").pose : HandPose{};
-  InterpolateConfigurations(letters, [this](int from, int to) -> const TransitionPlan& { return Plan(from, to); },
-                            rest, &configurations);
+      FamiliarConfigurations(frames, letters, model_, library_,
+                             options_.configuration == FingerConfiguration::kSample);
+  const HandPose rest =
+      library_.Has("relaxed") ? library_.Get("relaxed").pose : HandPose{};
+  InterpolateConfigurations(
+      letters,
+      [this](int from, int to) -> const TransitionPlan& { return Plan(from, to); }, rest,
+      &configurations);
   const MatchedViews matched =
-      MatchViews(frames, letters, model_.samples, options_.rotation_ratio_low, options_.rotation_ratio_high);
+      MatchViews(frames, letters, model_.samples, options_.rotation_ratio_low,
+                 options_.rotation_ratio_high);
   const std::vector<double> roll = InPlaneRotation(matched);
   const std::vector<ViewGeometry> views = FillViews(matched, model_.samples);
   const Intrinsics& camera = track.camera.intrinsics;
   const std::vector<glm::dvec3> wrist = WristPositions(frames, views, roll, camera);
-  const std::vector<SmoothedGeometry> smoothed = SmoothGeometry(wrist, views, roll, options_.smoothing);
+  const std::vector<SmoothedGeometry> smoothed =
+      SmoothGeometry(wrist, views, roll, options_.smoothing);
   for (int k = 0; k < n; ++k)
-    track.frames[k] = MakeFrame(k, frames[k], decisions.raw[k], letters[k], configurations[k], smoothed[k], camera);
+    track.frames[k] = MakeFrame(k, frames[k], decisions.raw[k], letters[k],
+                                configurations[k], smoothed[k], camera);
   return track;
 }
 
 TrackFrame Tracker::MakeFrame(int k, const FrameObservation& frame, int raw, int letter,
-                              const HandPose& configuration, const SmoothedGeometry& geometry,
+                              const HandPose& configuration,
+                              const SmoothedGeometry& geometry,
                               const Intrinsics& camera) const {
   TrackFrame out;
   out.index = k;
@@ -223,13 +255,14 @@ TrackFrame Tracker::MakeFrame(int k, const FrameObservation& frame, int raw, int
   out.landmarks = ComputeLandmarks(checker_.rig(), checker_.shape(), pose, camera);
   out.has_landmarks = true;
   out.palm = PalmFacesCamera(out.landmarks.image_px, checker_.rig().side);
-  out.confidence = out.found ? std::clamp(1 - 0.5 * out.distance / familiar_distance_, 0.0, 1.0) : 0.0;
+  out.confidence =
+      out.found ? std::clamp(1 - 0.5 * out.distance / familiar_distance_, 0.0, 1.0) : 0.0;
   return out;
 }
 
 Track TrackVideoFile(const Tracker& tracker, const std::string& path,
-                     const std::function<void(long, long)>& per_frame, double* observe_seconds,
-                     RefineSummary* refined) {
+                     const std::function<void(long, long)>& per_frame,
+                     double* observe_seconds, RefineSummary* refined) {
   VideoReader reader(path);
   std::vector<FrameObservation> frames;
   Image8 rgb;
@@ -237,9 +270,11 @@ Track TrackVideoFile(const Tracker& tracker, const std::string& path,
   std::vector<FaceBox> faces;
   while (reader.Read(&rgb)) {
     const auto t0 = std::chrono::steady_clock::now();
-    if (frames.size() % tracker.options().face_interval == 0) faces = tracker.DetectFaces(rgb);
+    if (frames.size() % tracker.options().face_interval == 0)
+      faces = tracker.DetectFaces(rgb);
     frames.push_back(tracker.Observe(rgb, faces));
-    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    seconds +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (per_frame) per_frame(long(frames.size()), reader.frame_count());
   }
   if (observe_seconds) *observe_seconds = seconds;
@@ -247,17 +282,24 @@ Track TrackVideoFile(const Tracker& tracker, const std::string& path,
   Track track = tracker.Solve(frames, reader.width(), reader.height(), reader.fps());
   if (tracker.options().refine.enabled) {
     const RefineSummary summary =
-        RefineTrack(tracker.checker().rig(), tracker.checker().shape(), frames, tracker.options().refine, &track);
+        RefineTrack(tracker.checker().rig(), tracker.checker().shape(), frames,
+                    tracker.options().refine, &track);
     if (refined) *refined = summary;
   }
   if (track.frames_with_hand() == 0)
-    throw FileError(path, "no hand found in any of its " + std::to_string(frames.size()) +
-                              " frames (is the profile's skin colour right for this light?)");
+    throw FileError(path,
+                    "no hand found in any of its " + std::to_string(frames.size()) +
+                        " frames (is the profile's skin colour right for this light?)");
   return track;
 }
 
-StreamingSolver::StreamingSolver(const Tracker& tracker, int width, int height, double fps, int history)
-    : tracker_(tracker), width_(width), height_(height), fps_(fps), history_(std::max(0, history)),
+StreamingSolver::StreamingSolver(const Tracker& tracker, int width, int height,
+                                 double fps, int history)
+    : tracker_(tracker),
+      width_(width),
+      height_(height),
+      fps_(fps),
+      history_(std::max(0, history)),
       latency_(tracker.options().majority_window / 2 + tracker.options().f_min) {
   track_ = tracker.Solve({}, width, height, fps);  // the header: labels, camera, hand
 }
@@ -265,7 +307,8 @@ StreamingSolver::StreamingSolver(const Tracker& tracker, int width, int height, 
 std::vector<TrackFrame> StreamingSolver::Add(FrameObservation observation) {
   window_.push_back(std::move(observation));
   std::vector<TrackFrame> out;
-  while (next_ + latency_ < first_ + long(window_.size())) out.push_back(Finalize(next_++));
+  while (next_ + latency_ < first_ + long(window_.size()))
+    out.push_back(Finalize(next_++));
   return out;
 }
 
@@ -281,25 +324,28 @@ TrackFrame StreamingSolver::Finalize(long k) {
   window_.erase(window_.begin(), window_.begin() + (keep_from - first_));
   first_ = keep_from;
   const long to = std::min(first_ + long(window_.size()), k + latency_ + 1);
-  const std::vector<FrameObservation> part(window_.begin(), window_.begin() + (to - first_));
+  const std::vector<FrameObservation> part(window_.begin(),
+                                           window_.begin() + (to - first_));
   const Track solved = tracker_.Solve(part, width_, height_, fps_);
   TrackFrame frame = solved.frames[size_t(k - first_)];
   if (tracker_.options().refine.enabled && frame.found) {
     // The one frame that is final: the track's refinement of it alone.
     if (!refiner_)
-      refiner_ = std::make_unique<PoseRefiner>(tracker_.checker().rig(), tracker_.checker().shape(),
+      refiner_ = std::make_unique<PoseRefiner>(tracker_.checker().rig(),
+                                               tracker_.checker().shape(),
                                                tracker_.options().refine);
-    RefineFrame(*refiner_, part[size_t(k - first_)], IntrinsicsFromFov(width_, height_, solved.vertical_fov_deg),
-                &frame);
+    RefineFrame(*refiner_, part[size_t(k - first_)],
+                IntrinsicsFromFov(width_, height_, solved.vertical_fov_deg), &frame);
   }
   frame.index = int(k);
   track_.frames.push_back(frame);
   return frame;
 }
 
-Track TrackVideoStream(const Tracker& tracker, const std::string& path,
-                       const std::function<void(const Track& track, const TrackFrame& frame)>& emit,
-                       double* observe_seconds) {
+Track TrackVideoStream(
+    const Tracker& tracker, const std::string& path,
+    const std::function<void(const Track& track, const TrackFrame& frame)>& emit,
+    double* observe_seconds) {
   VideoReader reader(path);
   StreamingSolver stream(tracker, reader.width(), reader.height(), reader.fps());
   Image8 rgb;
@@ -320,7 +366,8 @@ Track TrackVideoStream(const Tracker& tracker, const std::string& path,
     const auto t0 = std::chrono::steady_clock::now();
     if (read % tracker.options().face_interval == 0) faces = tracker.DetectFaces(rgb);
     const std::vector<TrackFrame> final_frames = stream.Add(tracker.Observe(rgb, faces));
-    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    seconds +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     ++read;
     for (const TrackFrame& f : final_frames) emit(stream.track(), f);
   }
@@ -329,12 +376,15 @@ Track TrackVideoStream(const Tracker& tracker, const std::string& path,
   if (read == 0) throw FileError(path, "no frame could be decoded");
   Track track = stream.track();
   if (track.frames_with_hand() == 0)
-    throw FileError(path, "no hand found in any of its " + std::to_string(read) +
-                              " frames (is the profile's skin colour right for this light?)");
+    throw FileError(path,
+                    "no hand found in any of its " + std::to_string(read) +
+                        " frames (is the profile's skin colour right for this light?)");
   return track;
 }
 
-std::vector<std::string> ReadLabels(const std::string& path) { return ParseLabels(ReadFileBytes(path), path); }
+std::vector<std::string> ReadLabels(const std::string& path) {
+  return ParseLabels(ReadFileBytes(path), path);
+}
 
 std::vector<std::string> ParseLabels(std::string text, const std::string& source) {
   std::vector<std::string> labels;
@@ -346,28 +396,33 @@ std::vector<std::string> ParseLabels(std::string text, const std::string& source
     ++line_number;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty())
-      throw FileError(source, "line " + std::to_string(line_number) + ": empty (write - for a frame without a letter)");
+      throw FileError(source, "line " + std::to_string(line_number) +
+                                  ": empty (write - for a frame without a letter)");
     if (line.find_first_of(" \t,") != std::string::npos)
-      throw FileError(source, "line " + std::to_string(line_number) + ": expected one label (or -) per line");
+      throw FileError(source, "line " + std::to_string(line_number) +
+                                  ": expected one label (or -) per line");
     labels.push_back(line == "-" ? "" : line);
   }
   if (labels.empty()) throw FileError(source, "no labels");
   return labels;
 }
 
-void CheckLabelsKnown(const std::vector<std::string>& labels, const std::vector<std::string>& known,
-                      const std::string& source) {
+void CheckLabelsKnown(const std::vector<std::string>& labels,
+                      const std::vector<std::string>& known, const std::string& source) {
   if (known.empty()) return;
   for (size_t k = 0; k < labels.size(); ++k)
-    if (!labels[k].empty() && std::find(known.begin(), known.end(), labels[k]) == known.end())
+    if (!labels[k].empty() &&
+        std::find(known.begin(), known.end(), labels[k]) == known.end())
       throw FileError(source, "line " + std::to_string(k + 1) + ": '" + labels[k] +
-                                  "' is not one of the model's labels (" + JoinStrings(known, ", ") + ")");
+                                  "' is not one of the model's labels (" +
+                                  JoinStrings(known, ", ") + ")");
 }
 
-LabelComparison CompareLabels(const Track& track, const std::vector<std::string>& desired) {
+LabelComparison CompareLabels(const Track& track,
+                              const std::vector<std::string>& desired) {
   if (desired.size() != track.frames.size())
     throw OptionError("labels", std::to_string(desired.size()) + " labels for " +
-                      std::to_string(track.frames.size()) + " frames");
+                                    std::to_string(track.frames.size()) + " frames");
   LabelComparison c;
   const int n = int(desired.size());
   auto letter = [](const std::string& s) { return s.empty() ? '-' : s[0]; };
@@ -398,18 +453,21 @@ LabelComparison CompareLabels(const Track& track, const std::vector<std::string>
 PoseComparison ComparePoses(const Track& track, const std::vector<HandPose>& truth) {
   if (truth.size() != track.frames.size())
     throw OptionError("truth", std::to_string(truth.size()) + " true poses for " +
-                      std::to_string(track.frames.size()) + " frames");
+                                   std::to_string(track.frames.size()) + " frames");
   PoseComparison c;
   double sum = 0;
   for (size_t k = 0; k < truth.size(); ++k) {
     const HandPose& a = track.frames[k].pose;
     double frame = 0;
-    for (int d = 0; d < kNumFingerDofs; ++d) frame += std::pow(a.angles_deg[d] - truth[k].angles_deg[d], 2);
+    for (int d = 0; d < kNumFingerDofs; ++d)
+      frame += std::pow(a.angles_deg[d] - truth[k].angles_deg[d], 2);
     sum += frame;
     c.frame_joint_rms_deg.push_back(std::sqrt(frame / kNumFingerDofs));
     const glm::dvec3 t = truth[k].translation_m;
-    c.wrist_mm += 1000 * std::hypot(a.translation_m.x - t.x, a.translation_m.y - t.y) / truth.size();
-    c.depth_error += (t.z != 0 ? std::abs(a.translation_m.z / t.z - 1) : 0) / truth.size();
+    c.wrist_mm += 1000 * std::hypot(a.translation_m.x - t.x, a.translation_m.y - t.y) /
+                  truth.size();
+    c.depth_error +=
+        (t.z != 0 ? std::abs(a.translation_m.z / t.z - 1) : 0) / truth.size();
   }
   c.joint_rms_deg = truth.empty() ? 0 : std::sqrt(sum / (truth.size() * kNumFingerDofs));
   return c;
@@ -418,9 +476,11 @@ PoseComparison ComparePoses(const Track& track, const std::vector<HandPose>& tru
 // A contact sheet of evenly spaced frames with the hand regions drawn on
 // them and each frame's letter: what the skin detector and the forearm cut
 // found.
-Image8 RegionSheet(const std::string& video, const Tracker& tracker, const Track& track, int tiles) {
+Image8 RegionSheet(const std::string& video, const Tracker& tracker, const Track& track,
+                   int tiles) {
   VideoReader reader(video);
-  const size_t n = track.frames.size(), step = std::max<size_t>(1, (n + tiles - 1) / tiles);
+  const size_t n = track.frames.size(),
+               step = std::max<size_t>(1, (n + tiles - 1) / tiles);
   const int tile_width = 320;
   std::vector<SheetTile> sheet;
   Image8 rgb;
@@ -434,10 +494,14 @@ Image8 RegionSheet(const std::string& video, const Tracker& tracker, const Track
     int count = 0;
     const std::vector<HandRegion> regions = tracker.finder().Find(rgb, found, &count);
     if (count > 0) erased = found;
-    sheet.push_back({DrawRegions(rgb, regions, tile_width, erased), "frame " + std::to_string(k) + (f.letter.empty() ? "" : ": " + f.letter) +
-                         (f.raw.empty() || f.raw == f.letter ? "" : " (raw " + f.raw + ")")});
+    sheet.push_back(
+        {DrawRegions(rgb, regions, tile_width, erased),
+         "frame " + std::to_string(k) + (f.letter.empty() ? "" : ": " + f.letter) +
+             (f.raw.empty() || f.raw == f.letter ? "" : " (raw " + f.raw + ")")});
   }
-  return ComposeContactSheet(sheet, 4, "hand regions: outline, circum-circle, ellipse axis; faces left out in red");
+  return ComposeContactSheet(
+      sheet, 4,
+      "hand regions: outline, circum-circle, ellipse axis; faces left out in red");
 }
 
 }  // namespace sleight

@@ -22,8 +22,8 @@
 #include "models/pose_library.h"
 #include "models/transitions.h"
 #include "render/camera.h"
-#include "track/hand_regions.h"
 #include "render/landmarks.h"
+#include "track/hand_regions.h"
 #include "track/model.h"
 #include "track/refine.h"
 #include "track/track.h"
@@ -44,11 +44,12 @@ const char* FingerConfigurationName(FingerConfiguration configuration);
 
 struct TrackerOptions {
   RegionOptions regions;
-  double familiar_scale = 1.0;   // multiplies the model's familiar distance
-                                 // (TrainOptions::familiar_factor sets it)
-  int majority_window = 15;      // section 6: a letter needs an absolute majority in this window
-  int f_min = 4;                 // section 3: every transition takes at least this many frames
-  double smoothing = 0.5;        // section 6: s_k = (1 - rho) q_k + rho s_{k-1} (0: none)
+  double familiar_scale = 1.0;  // multiplies the model's familiar distance
+                                // (TrainOptions::familiar_factor sets it)
+  int majority_window =
+      15;         // section 6: a letter needs an absolute majority in this window
+  int f_min = 4;  // section 3: every transition takes at least this many frames
+  double smoothing = 0.5;  // section 6: s_k = (1 - rho) q_k + rho s_{k-1} (0: none)
   // Section 2.1's rho for in-plane rotation, from the database view's axis
   // ratio: 0 at or below `rotation_ratio_low`, 1 at or above `..._high`.
   double rotation_ratio_low = 1.15, rotation_ratio_high = 1.8;
@@ -80,7 +81,7 @@ struct TrackerOptions {
 
 // One region of a frame that may be the hand, with its nearest view.
 struct RegionCandidate {
-  Circle circle;    // input pixels
+  Circle circle;  // input pixels
   Ellipse ellipse;
   double area_px = 0;
   Prediction match;
@@ -90,7 +91,7 @@ struct RegionCandidate {
 // What one frame gives on its own.
 struct FrameObservation {
   bool found = false;
-  Circle circle;    // input pixels
+  Circle circle;  // input pixels
   Ellipse ellipse;
   double area_px = 0;
   Prediction match;  // valid if found
@@ -98,7 +99,7 @@ struct FrameObservation {
   // (the largest until SelectHandRegions chooses).
   std::vector<RegionCandidate> candidates;
   int chosen = 0;
-  int faces = 0;     // faces erased from this frame's skin
+  int faces = 0;  // faces erased from this frame's skin
   void Choose(int candidate);
 };
 
@@ -111,22 +112,27 @@ void SelectHandRegions(std::vector<FrameObservation>* frames, double familiar_di
 class Tracker {
  public:
   // Keeps references to the model, library and checker.
-  Tracker(const TrackModel& model, const PoseLibrary& library, const CollisionChecker& checker,
-          const SkinColorModel& skin, const TrackerOptions& options = {});
+  Tracker(const TrackModel& model, const PoseLibrary& library,
+          const CollisionChecker& checker, const SkinColorModel& skin,
+          const TrackerOptions& options = {});
 
   // The per-frame work (hundreds of frames a second). `faces`: found in
   // this frame or a recent one (DetectFaces), whose skin is left out.
-  FrameObservation Observe(const Image8& rgb, const std::vector<FaceBox>& faces = {}) const;
+  FrameObservation Observe(const Image8& rgb,
+                           const std::vector<FaceBox>& faces = {}) const;
   // Faces in a frame (none if options().erase_faces is off): some tens of
   // milliseconds, so a video looks every options().face_interval frames.
   std::vector<FaceBox> DetectFaces(const Image8& rgb) const;
   const HandRegionFinder& finder() const { return finder_; }
-  const CollisionChecker& checker() const { return checker_; }  // the rig and shape tracked
+  const CollisionChecker& checker() const {
+    return checker_;
+  }  // the rig and shape tracked
   // The sequence-level decisions and interpolation over buffered frames
   // (the paper accepts the latency, section 3), in the stages of
   // tracker_stages.h. The track's camera is VideoCamera(width, height,
   // options().vertical_fov_deg), its hand the checker's rig's.
-  Track Solve(const std::vector<FrameObservation>& frames, int width, int height, double fps) const;
+  Track Solve(const std::vector<FrameObservation>& frames, int width, int height,
+              double fps) const;
 
   const TrackerOptions& options() const { return options_; }
 
@@ -134,8 +140,9 @@ class Tracker {
   static RegionOptions WithCandidates(const TrackerOptions& options);
   const TransitionPlan& Plan(int from, int to) const;
   // Frame k of the track from its stages' results (tracker_stages.h).
-  TrackFrame MakeFrame(int k, const FrameObservation& frame, int raw, int letter, const HandPose& configuration,
-                       const SmoothedGeometry& geometry, const Intrinsics& camera) const;
+  TrackFrame MakeFrame(int k, const FrameObservation& frame, int raw, int letter,
+                       const HandPose& configuration, const SmoothedGeometry& geometry,
+                       const Intrinsics& camera) const;
 
   const TrackModel& model_;
   const PoseLibrary& library_;
@@ -158,7 +165,8 @@ class Tracker {
 // is not seen yet: the stream holds the last familiar configuration there.
 class StreamingSolver {
  public:
-  StreamingSolver(const Tracker& tracker, int width, int height, double fps, int history = 60);
+  StreamingSolver(const Tracker& tracker, int width, int height, double fps,
+                  int history = 60);
   int latency() const { return latency_; }
   // The next frame's observation; returns the frames that became final
   // (none while the first latency() frames come in, then one a frame).
@@ -171,12 +179,13 @@ class StreamingSolver {
  private:
   TrackFrame Finalize(long k);
   const Tracker& tracker_;
-  std::unique_ptr<PoseRefiner> refiner_;  // made on the first frame refined, on the caller's thread
+  std::unique_ptr<PoseRefiner>
+      refiner_;  // made on the first frame refined, on the caller's thread
   int width_, height_;
   double fps_;
   int history_, latency_;
   std::vector<FrameObservation> window_;  // frames first_ .. first_ + size - 1
-  long first_ = 0, next_ = 0;             // the window's first frame; the next frame to emit
+  long first_ = 0, next_ = 0;  // the window's first frame; the next frame to emit
   Track track_;
 };
 
@@ -185,9 +194,10 @@ class StreamingSolver {
 // end. FileError as TrackVideoFile; a source that breaks mid-way (a frame
 // of another size, a file cut short) has every frame read so far emitted
 // before its FileError.
-Track TrackVideoStream(const Tracker& tracker, const std::string& path,
-                       const std::function<void(const Track& track, const TrackFrame& frame)>& emit,
-                       double* observe_seconds = nullptr);
+Track TrackVideoStream(
+    const Tracker& tracker, const std::string& path,
+    const std::function<void(const Track& track, const TrackFrame& frame)>& emit,
+    double* observe_seconds = nullptr);
 
 // Reads every frame of a video, looks for faces every face_interval frames,
 // observes each frame and solves the sequence: what `sleight track` and
@@ -197,14 +207,16 @@ Track TrackVideoStream(const Tracker& tracker, const std::string& path,
 // observing, decoding excluded. With options().refine on, each frame's pose
 // is then refined against its silhouette (RefineTrack), summed up in
 // `refined` (optional).
-Track TrackVideoFile(const Tracker& tracker, const std::string& path,
-                     const std::function<void(long frames, long expected)>& per_frame = nullptr,
-                     double* observe_seconds = nullptr, RefineSummary* refined = nullptr);
+Track TrackVideoFile(
+    const Tracker& tracker, const std::string& path,
+    const std::function<void(long frames, long expected)>& per_frame = nullptr,
+    double* observe_seconds = nullptr, RefineSummary* refined = nullptr);
 
 // A contact sheet of `tiles` evenly spaced frames of the video with the hand
 // regions drawn on them (DrawRegions) and each frame's letter: what the
 // skin detector and the forearm cut found.
-Image8 RegionSheet(const std::string& video, const Tracker& tracker, const Track& track, int tiles);
+Image8 RegionSheet(const std::string& video, const Tracker& tracker, const Track& track,
+                   int tiles);
 
 // A label file: one line per frame, a letter or "-" for none.
 std::vector<std::string> ReadLabels(const std::string& path);
@@ -212,28 +224,33 @@ std::vector<std::string> ReadLabels(const std::string& path);
 std::vector<std::string> ParseLabels(std::string text, const std::string& source);
 // Fails, naming `source` and the line, on a label that is not in `known`
 // (the model's labels; case matters, so "A" is not "a"). Empty `known`: no check.
-void CheckLabelsKnown(const std::vector<std::string>& labels, const std::vector<std::string>& known,
-                      const std::string& source);
+void CheckLabelsKnown(const std::vector<std::string>& labels,
+                      const std::vector<std::string>& known, const std::string& source);
 
 // The paper's figure 7 lines and the accuracy of the filtered letters
 // against the desired ones.
 struct LabelComparison {
   std::string desired, raw, filtered;  // one character per frame, '-' for none
-  long labelled = 0;   // frames the tracker gave a letter
-  long correct = 0;    // ... that were right (a transition frame: either neighbouring letter)
-  long desired_letters = 0, recovered = 0;  // frames with a desired letter, and those given it
+  long labelled = 0;                   // frames the tracker gave a letter
+  long correct =
+      0;  // ... that were right (a transition frame: either neighbouring letter)
+  long desired_letters = 0,
+       recovered = 0;  // frames with a desired letter, and those given it
   double accuracy() const { return labelled ? double(correct) / labelled : 0; }
-  double recall() const { return desired_letters ? double(recovered) / desired_letters : 0; }
+  double recall() const {
+    return desired_letters ? double(recovered) / desired_letters : 0;
+  }
 };
-LabelComparison CompareLabels(const Track& track, const std::vector<std::string>& desired);
+LabelComparison CompareLabels(const Track& track,
+                              const std::vector<std::string>& desired);
 
 // Errors against the true poses of every frame (a rendered sequence's truth,
 // in the same camera frame).
 struct PoseComparison {
-  double joint_rms_deg = 0;              // over all frames and the 20 angles
+  double joint_rms_deg = 0;  // over all frames and the 20 angles
   std::vector<double> frame_joint_rms_deg;
-  double wrist_mm = 0;                   // mean distance in the image plane (x, y)
-  double depth_error = 0;                // mean |z / z_true - 1|
+  double wrist_mm = 0;     // mean distance in the image plane (x, y)
+  double depth_error = 0;  // mean |z / z_true - 1|
 };
 PoseComparison ComparePoses(const Track& track, const std::vector<HandPose>& truth);
 

@@ -36,7 +36,8 @@ bool FillGaps(std::vector<T>* values, const std::vector<bool>& set, LerpFn lerp)
       for (int j = 0; j < k; ++j) (*values)[j] = (*values)[k];
     } else {
       for (int j = previous + 1; j < k; ++j)
-        (*values)[j] = lerp((*values)[previous], (*values)[k], double(j - previous) / (k - previous));
+        (*values)[j] = lerp((*values)[previous], (*values)[k],
+                            double(j - previous) / (k - previous));
     }
     previous = k;
   }
@@ -53,12 +54,14 @@ void InterpolateThroughKeys(const std::vector<HandPose>& keys, int previous, int
   // disengagement lands on the rounded midpoint, as in the paper.
   const int m = int(keys.size()) - 1;
   std::vector<int> at(m + 1);
-  for (int i = 0; i <= m; ++i) at[i] = int(std::lround(previous + double(k - previous) * i / m));
+  for (int i = 0; i <= m; ++i)
+    at[i] = int(std::lround(previous + double(k - previous) * i / m));
   for (int j = previous + 1; j < k; ++j) {
     int i = 0;
     while (i + 1 < m && at[i + 1] <= j) ++i;
     const double span = at[i + 1] - at[i];
-    (*configurations)[j] = span > 0 ? Interpolate(keys[i], keys[i + 1], (j - at[i]) / span) : keys[i + 1];
+    (*configurations)[j] =
+        span > 0 ? Interpolate(keys[i], keys[i + 1], (j - at[i]) / span) : keys[i + 1];
   }
 }
 
@@ -86,8 +89,10 @@ void EnforceMinimumTransition(std::vector<int>* labels, int f_min) {
   std::vector<std::pair<int, int>> runs;
   for (int k = 0; k < n; ++k) {
     if (l[k] < 0) continue;
-    if (!runs.empty() && runs.back().second == k - 1 && l[runs.back().first] == l[k]) runs.back().second = k;
-    else runs.push_back({k, k});
+    if (!runs.empty() && runs.back().second == k - 1 && l[runs.back().first] == l[k])
+      runs.back().second = k;
+    else
+      runs.push_back({k, k});
   }
   for (size_t i = 0; i + 1 < runs.size(); ++i) {
     auto& a = runs[i];
@@ -106,8 +111,9 @@ void EnforceMinimumTransition(std::vector<int>* labels, int f_min) {
   }
 }
 
-FrameDecisions DecideFrames(const std::vector<FrameObservation>& frames, const TrackModel& model,
-                            double familiar_distance, int majority_window, int f_min) {
+FrameDecisions DecideFrames(const std::vector<FrameObservation>& frames,
+                            const TrackModel& model, double familiar_distance,
+                            int majority_window, int f_min) {
   const int n = int(frames.size());
   FrameDecisions d;
   d.raw.assign(n, -1);
@@ -116,7 +122,8 @@ FrameDecisions DecideFrames(const std::vector<FrameObservation>& frames, const T
   for (int k = 0; k < n; ++k) {
     const FrameObservation& f = frames[k];
     if (!f.found || f.match.sample < 0 || f.match.distance > familiar_distance) {
-      last_unambiguous = -1;  // the interpretation does not carry across unfamiliar frames
+      last_unambiguous =
+          -1;  // the interpretation does not carry across unfamiliar frames
       continue;
     }
     d.raw[k] = f.match.label;
@@ -138,8 +145,10 @@ FrameDecisions DecideFrames(const std::vector<FrameObservation>& frames, const T
 }
 
 std::vector<HandPose> FamiliarConfigurations(const std::vector<FrameObservation>& frames,
-                                             const std::vector<int>& letters, const TrackModel& model,
-                                             const PoseLibrary& library, bool from_sample) {
+                                             const std::vector<int>& letters,
+                                             const TrackModel& model,
+                                             const PoseLibrary& library,
+                                             bool from_sample) {
   std::vector<HandPose> config(frames.size());
   for (size_t k = 0; k < frames.size(); ++k) {
     if (letters[k] < 0) continue;
@@ -147,14 +156,18 @@ std::vector<HandPose> FamiliarConfigurations(const std::vector<FrameObservation>
     const Prediction& m = frames[k].match;
     const SampleRecord* s = m.sample >= 0 ? &model.samples[m.sample] : nullptr;
     const bool own_sample = s != nullptr && s->label == letters[k] && s->has_pose;
-    if (from_sample && own_sample) config[k] = s->pose_in_camera;
-    else if (library.Has(name)) config[k] = library.Get(name).pose;
-    else if (own_sample) config[k] = s->pose_in_camera;
+    if (from_sample && own_sample)
+      config[k] = s->pose_in_camera;
+    else if (library.Has(name))
+      config[k] = library.Get(name).pose;
+    else if (own_sample)
+      config[k] = s->pose_in_camera;
   }
   return config;
 }
 
-void InterpolateConfigurations(const std::vector<int>& letters, const TransitionPlanner& plan, const HandPose& rest,
+void InterpolateConfigurations(const std::vector<int>& letters,
+                               const TransitionPlanner& plan, const HandPose& rest,
                                std::vector<HandPose>* configurations) {
   std::vector<HandPose>& config = *configurations;
   const int n = int(letters.size());
@@ -199,15 +212,19 @@ ViewGeometry LerpView(const ViewGeometry& a, const ViewGeometry& b, double t) {
   return g;
 }
 
-MatchedViews MatchViews(const std::vector<FrameObservation>& frames, const std::vector<int>& letters,
-                        const std::vector<SampleRecord>& samples, double ratio_low, double ratio_high) {
+MatchedViews MatchViews(const std::vector<FrameObservation>& frames,
+                        const std::vector<int>& letters,
+                        const std::vector<SampleRecord>& samples, double ratio_low,
+                        double ratio_high) {
   const size_t n = frames.size();
-  MatchedViews views{std::vector<bool>(n, false), std::vector<ViewGeometry>(n), std::vector<double>(n, 0)};
+  MatchedViews views{std::vector<bool>(n, false), std::vector<ViewGeometry>(n),
+                     std::vector<double>(n, 0)};
   for (size_t k = 0; k < n; ++k) {
     const Prediction& m = frames[k].match;
     if (letters[k] < 0 || m.sample < 0) continue;
     const SampleRecord& s = samples[m.sample];
-    if (s.label != letters[k] || !s.has_pose || s.focal_px <= 0 || s.circle.radius <= 0) continue;
+    if (s.label != letters[k] || !s.has_pose || s.focal_px <= 0 || s.circle.radius <= 0)
+      continue;
     ViewGeometry& g = views.geometry[k];
     g.yaw = s.pose_in_camera.yaw_deg;
     g.pitch = s.pose_in_camera.pitch_deg;
@@ -216,21 +233,25 @@ MatchedViews MatchViews(const std::vector<FrameObservation>& frames, const std::
     g.offset_u = (s.wrist_u - s.circle.cx) / s.circle.radius;
     g.offset_v = (s.wrist_v - s.circle.cy) / s.circle.radius;
     const double ratio = s.ellipse.axis_ratio();
-    g.rotation_gain = std::clamp((ratio - ratio_low) / (ratio_high - ratio_low), 0.0, 1.0);
+    g.rotation_gain =
+        std::clamp((ratio - ratio_low) / (ratio_high - ratio_low), 0.0, 1.0);
     views.matched[k] = true;
-    views.roll_target_deg[k] = g.roll + Wrap90(frames[k].ellipse.angle_deg - s.ellipse.angle_deg);
+    views.roll_target_deg[k] =
+        g.roll + Wrap90(frames[k].ellipse.angle_deg - s.ellipse.angle_deg);
   }
   return views;
 }
 
-std::vector<ViewGeometry> FillViews(const MatchedViews& views, const std::vector<SampleRecord>& samples) {
+std::vector<ViewGeometry> FillViews(const MatchedViews& views,
+                                    const std::vector<SampleRecord>& samples) {
   std::vector<ViewGeometry> view = views.geometry;
   if (FillGaps(&view, views.matched, LerpView)) return view;
   // Nothing familiar: a front view at the database's typical size.
   ViewGeometry g;
   std::vector<double> sizes;
   for (const SampleRecord& s : samples)
-    if (s.has_pose && s.focal_px > 0) sizes.push_back(-s.pose_in_camera.translation_m.z * s.circle.radius / s.focal_px);
+    if (s.has_pose && s.focal_px > 0)
+      sizes.push_back(-s.pose_in_camera.translation_m.z * s.circle.radius / s.focal_px);
   std::sort(sizes.begin(), sizes.end());
   g.size = sizes.empty() ? 0.06 : sizes[sizes.size() / 2];
   g.offset_v = 0.7;  // the wrist below the centre
@@ -250,12 +271,14 @@ std::vector<double> InPlaneRotation(const MatchedViews& views) {
     started = true;
     omega[k] = w;
   }
-  FillGaps(&omega, views.matched, [](double a, double b, double t) { return a + t * Wrap180(b - a); });
+  FillGaps(&omega, views.matched,
+           [](double a, double b, double t) { return a + t * Wrap180(b - a); });
   return omega;
 }
 
 std::vector<glm::dvec3> WristPositions(const std::vector<FrameObservation>& frames,
-                                       const std::vector<ViewGeometry>& views, const std::vector<double>& roll_deg,
+                                       const std::vector<ViewGeometry>& views,
+                                       const std::vector<double>& roll_deg,
                                        const Intrinsics& camera) {
   const size_t n = frames.size();
   std::vector<glm::dvec3> wrist(n);
@@ -274,20 +297,27 @@ std::vector<glm::dvec3> WristPositions(const std::vector<FrameObservation>& fram
     const double u = c.cx + du * c.radius, v = c.cy + dv * c.radius;
     wrist[k] = {(u - camera.cx) / camera.fx * z, -(v - camera.cy) / camera.fy * z, -z};
   }
-  if (!FillGaps(&wrist, found, [](const glm::dvec3& a, const glm::dvec3& b, double t) { return a + t * (b - a); }))
+  if (!FillGaps(&wrist, found, [](const glm::dvec3& a, const glm::dvec3& b, double t) {
+        return a + t * (b - a);
+      }))
     std::fill(wrist.begin(), wrist.end(), glm::dvec3(0, 0, -kDefaultCameraDistanceM));
   return wrist;
 }
 
 std::vector<SmoothedGeometry> SmoothGeometry(const std::vector<glm::dvec3>& wrist,
                                              const std::vector<ViewGeometry>& views,
-                                             const std::vector<double>& roll_deg, double rho) {
+                                             const std::vector<double>& roll_deg,
+                                             double rho) {
   std::vector<SmoothedGeometry> out(wrist.size());
   std::array<double, 6> s{};
   for (size_t k = 0; k < wrist.size(); ++k) {
-    const std::array<double, 6> q{wrist[k].x, wrist[k].y, wrist[k].z, views[k].yaw, views[k].pitch, roll_deg[k]};
+    const std::array<double, 6> q{wrist[k].x,   wrist[k].y,     wrist[k].z,
+                                  views[k].yaw, views[k].pitch, roll_deg[k]};
     for (int i = 0; i < 6; ++i) {
-      if (k == 0) { s[i] = q[i]; continue; }
+      if (k == 0) {
+        s[i] = q[i];
+        continue;
+      }
       const double target = i >= 3 ? s[i] + Wrap180(q[i] - s[i]) : q[i];
       s[i] = (1 - rho) * target + rho * s[i];
     }

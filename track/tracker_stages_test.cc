@@ -67,8 +67,8 @@ TEST(DecideFrames, AmbiguousViewsKeepThePreviousLetterUntilAnUnfamiliarFrame) {
   model.ambiguous_views[{1, 0}] = {0};  // v's view 0 looks like a w
   // w, v's ambiguous view (stays w), no hand, the ambiguous view again (v:
   // nothing carried across), v's other view, a match too far.
-  std::vector<FrameObservation> frames{Matched(0, 0), Matched(1, 1), FrameObservation{}, Matched(1, 1),
-                                       Matched(2, 1), Matched(2, 1, 5.0)};
+  std::vector<FrameObservation> frames{Matched(0, 0), Matched(1, 1), FrameObservation{},
+                                       Matched(1, 1), Matched(2, 1), Matched(2, 1, 5.0)};
   const FrameDecisions d = DecideFrames(frames, model, 1.0, 1, 0);
   EXPECT_EQ(d.raw, (std::vector<int>{0, 1, -1, 1, 1, -1}));
   EXPECT_EQ(d.letters, (std::vector<int>{0, 0, -1, 1, 1, -1}));
@@ -84,16 +84,21 @@ TEST(FamiliarConfigurations, TheLettersOrTheMatchedSamplesOwn) {
   model.labels = {"a", "b", "mine"};  // "mine" is no library entry
   model.samples = {Sample(0), Sample(1), Sample(2)};
   for (SampleRecord& s : model.samples) s.pose_in_camera.angles_deg[3] = 11 + s.label;
-  const std::vector<FrameObservation> frames{Matched(0, 0), Matched(0, 0), Matched(2, 2), FrameObservation{}};
-  const std::vector<int> letters{0, 1, 2, -1};  // frame 1 became b though its match is an a
-  const std::vector<HandPose> library_poses = FamiliarConfigurations(frames, letters, model, library, false);
+  const std::vector<FrameObservation> frames{Matched(0, 0), Matched(0, 0), Matched(2, 2),
+                                             FrameObservation{}};
+  const std::vector<int> letters{0, 1, 2,
+                                 -1};  // frame 1 became b though its match is an a
+  const std::vector<HandPose> library_poses =
+      FamiliarConfigurations(frames, letters, model, library, false);
   EXPECT_EQ(library_poses[0].angles_deg, library.Get("a").pose.angles_deg);
   EXPECT_EQ(library_poses[1].angles_deg, library.Get("b").pose.angles_deg);
   EXPECT_EQ(library_poses[2].angles_deg[3], 13);  // not in the library: the sample's own
   EXPECT_EQ(library_poses[3].angles_deg, HandPose{}.angles_deg);
-  const std::vector<HandPose> sample_poses = FamiliarConfigurations(frames, letters, model, library, true);
+  const std::vector<HandPose> sample_poses =
+      FamiliarConfigurations(frames, letters, model, library, true);
   EXPECT_EQ(sample_poses[0].angles_deg[3], 11);
-  EXPECT_EQ(sample_poses[1].angles_deg, library.Get("b").pose.angles_deg);  // the sample is not a b
+  EXPECT_EQ(sample_poses[1].angles_deg,
+            library.Get("b").pose.angles_deg);  // the sample is not a b
 }
 
 // A change of letter between frames 1 and 7 with a planned key between
@@ -112,12 +117,15 @@ struct Transition {
     std::vector<HandPose> config(letters.size());
     config[1] = a;
     config[7] = b;
-    InterpolateConfigurations(letters, [this](int from, int to) -> const TransitionPlan& {
-      EXPECT_EQ(from, 0);
-      EXPECT_EQ(to, 1);
-      ++plan_calls;
-      return plan;
-    }, HandPose{}, &config);
+    InterpolateConfigurations(
+        letters,
+        [this](int from, int to) -> const TransitionPlan& {
+          EXPECT_EQ(from, 0);
+          EXPECT_EQ(to, 1);
+          ++plan_calls;
+          return plan;
+        },
+        HandPose{}, &config);
     return config;
   }
 };
@@ -129,16 +137,21 @@ TEST(InterpolateConfigurations, ThroughThePlannedKeysAndHeldAtTheEnds) {
   Transition t;
   const std::vector<HandPose> config = t.Interpolated();
   EXPECT_EQ(t.plan_calls, 1);
-  const std::vector<double> expected{0, 0, 40.0 / 3, 80.0 / 3, 40, 100.0 / 3, 80.0 / 3, 20, 20};
-  for (size_t k = 0; k < config.size(); ++k) EXPECT_NEAR(config[k].angles_deg[0], expected[k], 1e-9) << k;
+  const std::vector<double> expected{0,         0,        40.0 / 3, 80.0 / 3, 40,
+                                     100.0 / 3, 80.0 / 3, 20,       20};
+  for (size_t k = 0; k < config.size(); ++k)
+    EXPECT_NEAR(config[k].angles_deg[0], expected[k], 1e-9) << k;
   // The same letter again: straight, no plan.
   std::vector<HandPose> straight{t.a, HandPose{}, t.a};
   straight[2].angles_deg[0] = 10;
-  InterpolateConfigurations({0, -1, 0}, [](int, int) -> const TransitionPlan& {
-    ADD_FAILURE() << "a plan for no change of letter";
-    static const TransitionPlan none;
-    return none;
-  }, HandPose{}, &straight);
+  InterpolateConfigurations(
+      {0, -1, 0},
+      [](int, int) -> const TransitionPlan& {
+        ADD_FAILURE() << "a plan for no change of letter";
+        static const TransitionPlan none;
+        return none;
+      },
+      HandPose{}, &straight);
   EXPECT_NEAR(straight[1].angles_deg[0], 5, 1e-9);
   // No letter anywhere: the rest configuration.
   std::vector<HandPose> none(3);
@@ -155,7 +168,8 @@ TEST(MatchViews, ReadsTheSamplesGeometryWhereTheMatchIsTheLetter) {
   frames[0].ellipse.angle_deg = 100;  // turned 20 degrees from the view's
   frames[2].ellipse.angle_deg = 175;  // -85 degrees: an axis has no direction
   const MatchedViews views = MatchViews(frames, {0, 0, 0}, samples, 1.15, 1.8);
-  EXPECT_EQ(views.matched, (std::vector<bool>{true, false, true}));  // frame 1's match is no a
+  EXPECT_EQ(views.matched,
+            (std::vector<bool>{true, false, true}));  // frame 1's match is no a
   const ViewGeometry& g = views.geometry[0];
   EXPECT_EQ(g.yaw, 30);
   EXPECT_NEAR(g.size, 0.5 * 50 / 500, 1e-12);
@@ -165,11 +179,14 @@ TEST(MatchViews, ReadsTheSamplesGeometryWhereTheMatchIsTheLetter) {
   EXPECT_NEAR(views.roll_target_deg[0], 30, 1e-12);
   EXPECT_NEAR(views.roll_target_deg[2], 10 - 85, 1e-12);
   samples[0].ellipse.minor = 60;  // round: no rotation gain
-  EXPECT_EQ(MatchViews(frames, {0, 0, 0}, samples, 1.15, 1.8).geometry[0].rotation_gain, 0);
+  EXPECT_EQ(MatchViews(frames, {0, 0, 0}, samples, 1.15, 1.8).geometry[0].rotation_gain,
+            0);
 }
 
 TEST(FillViews, InterpolatesOrFacesTheCameraAtTheTypicalSize) {
-  MatchedViews views{{false, true, false, true}, std::vector<ViewGeometry>(4), std::vector<double>(4, 0)};
+  MatchedViews views{{false, true, false, true},
+                     std::vector<ViewGeometry>(4),
+                     std::vector<double>(4, 0)};
   views.geometry[1].yaw = 170;
   views.geometry[3].yaw = -170;  // the shorter way round, through 180
   views.geometry[1].size = 0.04;
@@ -179,15 +196,18 @@ TEST(FillViews, InterpolatesOrFacesTheCameraAtTheTypicalSize) {
   EXPECT_NEAR(filled[2].yaw, 180, 1e-12);
   EXPECT_NEAR(filled[2].size, 0.05, 1e-12);
   EXPECT_NEAR(filled[3].size, 0.06, 1e-12);
-  const MatchedViews none{{false, false}, std::vector<ViewGeometry>(2), std::vector<double>(2, 0)};
-  const std::vector<ViewGeometry> front = FillViews(none, {Sample(0), Sample(0), Sample(1)});
+  const MatchedViews none{
+      {false, false}, std::vector<ViewGeometry>(2), std::vector<double>(2, 0)};
+  const std::vector<ViewGeometry> front =
+      FillViews(none, {Sample(0), Sample(0), Sample(1)});
   EXPECT_NEAR(front[1].size, 0.05, 1e-12);
   EXPECT_EQ(front[1].offset_v, 0.7);
   EXPECT_EQ(FillViews(none, {})[0].size, 0.06);
 }
 
 TEST(InPlaneRotation, FollowsTheTargetsByTheGainAndInterpolates) {
-  MatchedViews views{{true, false, true, true}, std::vector<ViewGeometry>(4), {10, 0, 90, 90}};
+  MatchedViews views{
+      {true, false, true, true}, std::vector<ViewGeometry>(4), {10, 0, 90, 90}};
   views.geometry[2].rotation_gain = 0.5;
   views.geometry[3].rotation_gain = 0.5;
   const std::vector<double> w = InPlaneRotation(views);
@@ -221,11 +241,14 @@ TEST(WristPositions, DepthFromTheRadiusAndTheOffsetTurnedInThePlane) {
   EXPECT_NEAR(w[0].y, -50 / camera.fy * z, 1e-12);  // below: image v down, camera y up
   EXPECT_NEAR(w[2].z, -2 * z, 1e-12);
   EXPECT_NEAR(w[1].z, -1.5 * z, 1e-12);  // no hand: interpolated
-  // Turned 90 degrees counter-clockwise on screen, the wrist is to the right of the centre.
-  const std::vector<glm::dvec3> turned = WristPositions(frames, views, {90, 90, 90}, camera);
+  // Turned 90 degrees counter-clockwise on screen, the wrist is to the right of the
+  // centre.
+  const std::vector<glm::dvec3> turned =
+      WristPositions(frames, views, {90, 90, 90}, camera);
   EXPECT_NEAR(turned[0].x, 50 / camera.fx * z, 1e-12);
   EXPECT_NEAR(turned[0].y, 0, 1e-12);
-  const std::vector<glm::dvec3> none = WristPositions(std::vector<FrameObservation>(2), views, {0, 0}, camera);
+  const std::vector<glm::dvec3> none =
+      WristPositions(std::vector<FrameObservation>(2), views, {0, 0}, camera);
   EXPECT_EQ(none[1], glm::dvec3(0, 0, -kDefaultCameraDistanceM));
 }
 
@@ -233,13 +256,14 @@ TEST(SmoothGeometry, ExponentialAndTheShorterWayRound) {
   ViewGeometry a, b;
   a.yaw = 170;
   b.yaw = -170;
-  const std::vector<SmoothedGeometry> s =
-      SmoothGeometry({glm::dvec3(0, 0, -1), glm::dvec3(0, 0, -0.5)}, {a, b}, {0, 20}, 0.5);
+  const std::vector<SmoothedGeometry> s = SmoothGeometry(
+      {glm::dvec3(0, 0, -1), glm::dvec3(0, 0, -0.5)}, {a, b}, {0, 20}, 0.5);
   EXPECT_EQ(s[0].wrist_m, glm::dvec3(0, 0, -1));  // the first frame as it is
   EXPECT_NEAR(s[1].wrist_m.z, -0.75, 1e-12);
   EXPECT_NEAR(s[1].roll_deg, 10, 1e-12);
   EXPECT_NEAR(s[1].yaw_deg, 180, 1e-12);  // 170 + half of 20, not 0
-  const std::vector<SmoothedGeometry> none = SmoothGeometry({glm::dvec3(0), glm::dvec3(1)}, {a, b}, {0, 20}, 0);
+  const std::vector<SmoothedGeometry> none =
+      SmoothGeometry({glm::dvec3(0), glm::dvec3(1)}, {a, b}, {0, 20}, 0);
   EXPECT_EQ(none[1].wrist_m, glm::dvec3(1));
   EXPECT_NEAR(none[1].yaw_deg, -170, 1e-12);
 }

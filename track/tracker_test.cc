@@ -47,8 +47,9 @@ class SyntheticSequence : public ::testing::Test {
     std::vector<FrameObservation> observed;
   };
   // `paint` (optional) draws on each frame before it is tracked.
-  Run TrackWord(const std::string& word, uint64_t seed, const TrackerOptions& options = {},
-            const std::function<void(Image8*)>& paint = nullptr, int width = 640) {
+  Run TrackWord(const std::string& word, uint64_t seed,
+                const TrackerOptions& options = {},
+                const std::function<void(Image8*)>& paint = nullptr, int width = 640) {
     SequenceOptions s;
     s.width = width;
     s.word = word;
@@ -57,13 +58,15 @@ class SyntheticSequence : public ::testing::Test {
     const CollisionChecker checker(*rig_, profile_->shape);
     Run run;
     run.truth = PlanSequence(PoseLibrary::Builtin(), checker, s);
-    const Tracker tracker(*model_, PoseLibrary::Builtin(), checker, profile_->skin, options);
+    const Tracker tracker(*model_, PoseLibrary::Builtin(), checker, profile_->skin,
+                          options);
     std::vector<FrameObservation> observed;
     std::vector<FaceBox> faces;
     RenderSequence(*rig_, *profile_, run.truth, s, [&](int k, const Image8& rendered) {
       Image8 rgb = rendered;
       if (paint) paint(&rgb);
-      if (k % options.face_interval == 0) faces = tracker.DetectFaces(rgb);  // as TrackVideoFile does
+      if (k % options.face_interval == 0)
+        faces = tracker.DetectFaces(rgb);  // as TrackVideoFile does
       observed.push_back(tracker.Observe(rgb, faces));
     });
     run.track = tracker.Solve(observed, s.width, s.height, s.fps);
@@ -80,7 +83,8 @@ class SyntheticSequence : public ::testing::Test {
     long n = 0;
     for (size_t k = 0; k < run.truth.size(); ++k)
       for (int d = 0; d < kNumFingerDofs; ++d, ++n)
-        sum += std::pow(run.track.frames[k].pose.angles_deg[d] - run.truth[k].pose.angles_deg[d], 2);
+        sum += std::pow(
+            run.track.frames[k].pose.angles_deg[d] - run.truth[k].pose.angles_deg[d], 2);
     return std::sqrt(sum / n);
   }
   static HandRig* rig_;
@@ -94,15 +98,17 @@ TrackModel* SyntheticSequence::model_ = nullptr;
 TEST_F(SyntheticSequence, SpelledWordsAreTrackedWithinTheAcceptance) {
   // One word under the sanitizers: the same code on other letters.
   const std::vector<std::string> words =
-      testing::kUnderSanitizers ? std::vector<std::string>{"today"} : std::vector<std::string>{"today", "vowel", "shrimp"};
+      testing::kUnderSanitizers ? std::vector<std::string>{"today"}
+                                : std::vector<std::string>{"today", "vowel", "shrimp"};
   for (const std::string& word : words) {
     SCOPED_TRACE(word);
     const Run run = TrackWord(word, testing::kTestSeed + 99);
     ASSERT_EQ(run.track.frames.size(), run.truth.size());
     EXPECT_EQ(run.track.frames_with_hand(), int(run.truth.size()));
     const LabelComparison c = CompareLabels(run.track, Labels(run.truth));
-    std::printf("%s\n  %s\n  %s\n  accuracy %.3f, recall %.3f, joint RMS %.2f deg\n", c.desired.c_str(),
-                c.raw.c_str(), c.filtered.c_str(), c.accuracy(), c.recall(), JointRms(run));
+    std::printf("%s\n  %s\n  %s\n  accuracy %.3f, recall %.3f, joint RMS %.2f deg\n",
+                c.desired.c_str(), c.raw.c_str(), c.filtered.c_str(), c.accuracy(),
+                c.recall(), JointRms(run));
     EXPECT_GE(c.accuracy(), 0.95);
     EXPECT_GE(c.recall(), 0.6);  // most held frames get their letter
     EXPECT_LE(JointRms(run), 10.0);
@@ -111,17 +117,24 @@ TEST_F(SyntheticSequence, SpelledWordsAreTrackedWithinTheAcceptance) {
     // circle that changes with the configuration is approximate).
     double xy = 0, depth = 0, worst_xy = 0, worst_depth = 0, roll = 0;
     for (size_t k = 0; k < run.truth.size(); ++k) {
-      roll += std::abs(std::remainder(run.track.frames[k].pose.roll_deg - run.truth[k].pose.roll_deg, 360.0)) /
-              run.truth.size();
-      const glm::dvec3 a = run.track.frames[k].pose.translation_m, b = run.truth[k].pose.translation_m;
-      const double e_xy = std::hypot(a.x - b.x, a.y - b.y), e_depth = std::abs(a.z / b.z - 1);
+      roll +=
+          std::abs(std::remainder(
+              run.track.frames[k].pose.roll_deg - run.truth[k].pose.roll_deg, 360.0)) /
+          run.truth.size();
+      const glm::dvec3 a = run.track.frames[k].pose.translation_m,
+                       b = run.truth[k].pose.translation_m;
+      const double e_xy = std::hypot(a.x - b.x, a.y - b.y),
+                   e_depth = std::abs(a.z / b.z - 1);
       xy += e_xy / run.truth.size();
       depth += e_depth / run.truth.size();
       worst_xy = std::max(worst_xy, e_xy);
       worst_depth = std::max(worst_depth, e_depth);
     }
-    std::printf("  wrist: mean %.1f mm in the image plane (worst %.1f), depth %.1f%% (worst %.1f%%); in-plane "
-                "rotation %.1f degrees\n", xy * 1000, worst_xy * 1000, depth * 100, worst_depth * 100, roll);
+    std::printf(
+        "  wrist: mean %.1f mm in the image plane (worst %.1f), depth %.1f%% (worst "
+        "%.1f%%); in-plane "
+        "rotation %.1f degrees\n",
+        xy * 1000, worst_xy * 1000, depth * 100, worst_depth * 100, roll);
     EXPECT_LT(roll, 8.0);
     EXPECT_LT(xy, 0.02);
     EXPECT_LT(depth, 0.06);
@@ -129,17 +142,23 @@ TEST_F(SyntheticSequence, SpelledWordsAreTrackedWithinTheAcceptance) {
     EXPECT_LT(worst_depth, 0.25);
     // The 21 keypoints against the true pose's, in fractions of the true
     // hand's size (wrist to middle-finger MCP), as `eval video` judges them.
-    const Intrinsics camera = IntrinsicsFromFov(run.track.width, run.track.height, run.track.vertical_fov_deg);
+    const Intrinsics camera =
+        IntrinsicsFromFov(run.track.width, run.track.height, run.track.vertical_fov_deg);
     std::vector<double> errors;
     for (size_t k = 0; k < run.truth.size(); ++k) {
       ASSERT_TRUE(run.track.frames[k].has_landmarks);
-      const HandLandmarks truth = ComputeLandmarks(*rig_, profile_->shape, run.truth[k].pose, camera);
-      const double size = glm::distance(truth.image_px[0], truth.image_px[kMiddleMcpLandmark]);
+      const HandLandmarks truth =
+          ComputeLandmarks(*rig_, profile_->shape, run.truth[k].pose, camera);
+      const double size =
+          glm::distance(truth.image_px[0], truth.image_px[kMiddleMcpLandmark]);
       for (int i = 0; i < kNumLandmarks; ++i)
-        errors.push_back(glm::distance(run.track.frames[k].landmarks.image_px[i], truth.image_px[i]) / size);
+        errors.push_back(
+            glm::distance(run.track.frames[k].landmarks.image_px[i], truth.image_px[i]) /
+            size);
     }
     std::nth_element(errors.begin(), errors.begin() + errors.size() / 2, errors.end());
-    std::printf("  keypoints: median error %.3f of the hand's size\n", errors[errors.size() / 2]);
+    std::printf("  keypoints: median error %.3f of the hand's size\n",
+                errors[errors.size() / 2]);
     EXPECT_LT(errors[errors.size() / 2], 0.15);
   }
 }
@@ -149,7 +168,8 @@ TEST_F(SyntheticSequence, SpelledWordsAreTrackedWithinTheAcceptance) {
 double MeanWristError(const std::vector<SequenceFrame>& truth, const Track& track) {
   double sum = 0;
   for (size_t k = 0; k < truth.size(); ++k) {
-    const glm::dvec3 a = track.frames[k].pose.translation_m, b = truth[k].pose.translation_m;
+    const glm::dvec3 a = track.frames[k].pose.translation_m,
+                     b = truth[k].pose.translation_m;
     sum += std::hypot(a.x - b.x, a.y - b.y) / truth.size();
   }
   return sum;
@@ -158,7 +178,8 @@ double MeanWristError(const std::vector<SequenceFrame>& truth, const Track& trac
 TEST_F(SyntheticSequence, FollowsTheHandAndNotAFaceBesideIt) {
   // A person filming themselves: their face, larger than the hand and of
   // the same skin, beside it in every frame (issue 14).
-  const glm::dvec3 skin(profile_->skin.mean_rgb[0] / 255, profile_->skin.mean_rgb[1] / 255,
+  const glm::dvec3 skin(profile_->skin.mean_rgb[0] / 255,
+                        profile_->skin.mean_rgb[1] / 255,
                         profile_->skin.mean_rgb[2] / 255);
   // The hand in the middle of a wide frame, the face at the left: larger
   // than the hand, not touching it.
@@ -173,23 +194,30 @@ TEST_F(SyntheticSequence, FollowsTheHandAndNotAFaceBesideIt) {
   const double a_plain = CompareLabels(plain.track, labels).accuracy();
   const double a_beside = CompareLabels(beside.track, labels).accuracy();
   const double a_taken = CompareLabels(taken.track, labels).accuracy();
-  const double w_plain = MeanWristError(plain.truth, plain.track), w_beside = MeanWristError(beside.truth, beside.track),
+  const double w_plain = MeanWristError(plain.truth, plain.track),
+               w_beside = MeanWristError(beside.truth, beside.track),
                w_taken = MeanWristError(taken.truth, taken.track);
-  std::printf("alone: accuracy %.3f, wrist %.1f mm; beside a face: %.3f, %.1f mm; the largest region: %.3f, "
-              "%.1f mm\n", a_plain, 1000 * w_plain, a_beside, 1000 * w_beside, a_taken, 1000 * w_taken);
+  std::printf(
+      "alone: accuracy %.3f, wrist %.1f mm; beside a face: %.3f, %.1f mm; the largest "
+      "region: %.3f, "
+      "%.1f mm\n",
+      a_plain, 1000 * w_plain, a_beside, 1000 * w_beside, a_taken, 1000 * w_taken);
   EXPECT_GE(a_beside, a_plain - 0.05);
   EXPECT_LT(w_beside, w_plain + 0.005);
-  EXPECT_GT(w_taken, 0.05) << "the face was not taken for the hand without the face detector: the test shows nothing";
+  EXPECT_GT(w_taken, 0.05) << "the face was not taken for the hand without the face "
+                              "detector: the test shows nothing";
 }
 
 TEST_F(SyntheticSequence, FollowsTheHandAndNotALargerSkinColouredThing) {
   // No face to find: a skin-coloured oval (a bare shoulder, a beige
   // cushion) larger than the hand. The database distance and the path's
   // continuity choose the hand.
-  const cv::Scalar colour(profile_->skin.mean_rgb[0], profile_->skin.mean_rgb[1], profile_->skin.mean_rgb[2]);
+  const cv::Scalar colour(profile_->skin.mean_rgb[0], profile_->skin.mean_rgb[1],
+                          profile_->skin.mean_rgb[2]);
   const auto oval = [&](Image8* rgb) {
     cv::Mat image = View(*rgb);
-    cv::ellipse(image, cv::Point(560, 300), cv::Size(75, 150), 10, 0, 360, colour, -1, cv::LINE_AA);
+    cv::ellipse(image, cv::Point(560, 300), cv::Size(75, 150), 10, 0, 360, colour, -1,
+                cv::LINE_AA);
   };
   const Run plain = TrackWord("vowel", testing::kTestSeed + 12);
   const Run beside = TrackWord("vowel", testing::kTestSeed + 12, {}, oval);
@@ -199,12 +227,16 @@ TEST_F(SyntheticSequence, FollowsTheHandAndNotALargerSkinColouredThing) {
   const auto labels = Labels(plain.truth);
   const double a_plain = CompareLabels(plain.track, labels).accuracy();
   const double a_beside = CompareLabels(beside.track, labels).accuracy();
-  const double w_beside = MeanWristError(beside.truth, beside.track), w_taken = MeanWristError(taken.truth, taken.track);
-  std::printf("alone: accuracy %.3f; beside an oval: %.3f, wrist %.1f mm; the largest region: wrist %.1f mm\n",
-              a_plain, a_beside, 1000 * w_beside, 1000 * w_taken);
+  const double w_beside = MeanWristError(beside.truth, beside.track),
+               w_taken = MeanWristError(taken.truth, taken.track);
+  std::printf(
+      "alone: accuracy %.3f; beside an oval: %.3f, wrist %.1f mm; the largest region: "
+      "wrist %.1f mm\n",
+      a_plain, a_beside, 1000 * w_beside, 1000 * w_taken);
   EXPECT_GE(a_beside, a_plain - 0.05);
   EXPECT_LT(w_beside, MeanWristError(plain.truth, plain.track) + 0.01);
-  EXPECT_GT(w_taken, 0.05) << "the oval was not the largest region: the test shows nothing";
+  EXPECT_GT(w_taken, 0.05)
+      << "the oval was not the largest region: the test shows nothing";
 }
 
 TEST(SelectHandRegions, PrefersTheRegionThatContinuesAndLooksLikeAHand) {
@@ -246,7 +278,8 @@ TEST_F(SyntheticSequence, FiltersMatter) {
   const Run unfiltered = TrackWord("today", testing::kTestSeed + 5, raw);
   const Run filtered = TrackWord("today", testing::kTestSeed + 5);
   const auto labels = Labels(filtered.truth);
-  EXPECT_LE(CompareLabels(unfiltered.track, labels).accuracy(), CompareLabels(filtered.track, labels).accuracy());
+  EXPECT_LE(CompareLabels(unfiltered.track, labels).accuracy(),
+            CompareLabels(filtered.track, labels).accuracy());
   // Every transition the tracker makes takes at least f_min frames.
   const auto& frames = filtered.track.frames;
   for (size_t k = 1; k < frames.size(); ++k) {
@@ -264,7 +297,8 @@ TEST_F(SyntheticSequence, StreamedFramesAreFinalAfterTheLatencyAndMatchTheWholeV
   const CollisionChecker checker(*rig_, profile_->shape);
   const Tracker tracker(*model_, PoseLibrary::Builtin(), checker, profile_->skin);
   StreamingSolver stream(tracker, 640, 480, 30);
-  EXPECT_EQ(stream.latency(), TrackerOptions{}.majority_window / 2 + TrackerOptions{}.f_min);
+  EXPECT_EQ(stream.latency(),
+            TrackerOptions{}.majority_window / 2 + TrackerOptions{}.f_min);
   std::vector<TrackFrame> out;
   for (size_t k = 0; k < run.observed.size(); ++k) {
     const std::vector<TrackFrame> now = stream.Add(run.observed[k]);
@@ -281,7 +315,8 @@ TEST_F(SyntheticSequence, StreamedFramesAreFinalAfterTheLatencyAndMatchTheWholeV
   double worst_mm = 0;
   for (size_t k = 0; k < out.size(); ++k) {
     EXPECT_EQ(out[k].letter, run.track.frames[k].letter) << "frame " << k;
-    const double mm = 1000 * glm::distance(out[k].pose.translation_m, run.track.frames[k].pose.translation_m);
+    const double mm = 1000 * glm::distance(out[k].pose.translation_m,
+                                           run.track.frames[k].pose.translation_m);
     worst_mm = std::max(worst_mm, mm);
     close += mm < 2;
   }
@@ -298,12 +333,14 @@ TEST_F(SyntheticSequence, TrackFilesRoundTrip) {
   ASSERT_EQ(back.frames.size(), run.track.frames.size());
   for (size_t k = 0; k < back.frames.size(); ++k) {
     EXPECT_EQ(back.frames[k].letter, run.track.frames[k].letter);
-    EXPECT_NEAR(back.frames[k].pose.translation_m.z, run.track.frames[k].pose.translation_m.z, 1e-9);
+    EXPECT_NEAR(back.frames[k].pose.translation_m.z,
+                run.track.frames[k].pose.translation_m.z, 1e-9);
     EXPECT_NEAR(back.frames[k].confidence, run.track.frames[k].confidence, 1e-9);
     ASSERT_TRUE(back.frames[k].has_landmarks);
     for (int i = 0; i < kNumLandmarks; ++i)
-      EXPECT_NEAR(glm::distance(back.frames[k].landmarks.image_px[i], run.track.frames[k].landmarks.image_px[i]), 0,
-                  1e-9);
+      EXPECT_NEAR(glm::distance(back.frames[k].landmarks.image_px[i],
+                                run.track.frames[k].landmarks.image_px[i]),
+                  0, 1e-9);
   }
   EXPECT_EQ(back.hand, run.track.hand);
   EXPECT_EQ(back.labels, model_->labels);
@@ -315,24 +352,38 @@ TEST_F(SyntheticSequence, TrackFilesRoundTrip) {
     edit(j);
     return testing::ErrorOf([&] { TrackFromJson(JsonView(j, "t.json")); });
   };
-  EXPECT_NE(error([](Json& j) { j["colour"] = 1; }).find("t.json: key 'colour': unknown key"), std::string::npos);
-  EXPECT_NE(error([](Json& j) { j["frames"][0]["extra"] = 1; }).find("key 'frames[0].extra': unknown key"),
+  EXPECT_NE(
+      error([](Json& j) { j["colour"] = 1; }).find("t.json: key 'colour': unknown key"),
+      std::string::npos);
+  EXPECT_NE(error([](Json& j) {
+              j["frames"][0]["extra"] = 1;
+            }).find("key 'frames[0].extra': unknown key"),
             std::string::npos);
-  EXPECT_NE(error([](Json& j) { j["frames"][3]["letter"] = "j"; })
-                .find("key 'frames[3].letter': 'j' is not one of the track's labels (a, b"),
+  EXPECT_NE(error([](Json& j) {
+              j["frames"][3]["letter"] = "j";
+            }).find("key 'frames[3].letter': 'j' is not one of the track's labels (a, b"),
             std::string::npos);
-  EXPECT_NE(error([](Json& j) { j["frames"][0]["raw"] = "zz"; }).find("'zz' is not one of"), std::string::npos);
-  EXPECT_NE(error([](Json& j) { j["camera"]["cam_from_world"][0][3] = 0.1; })
-                .find("key 'camera.cam_from_world': expected the identity"),
+  EXPECT_NE(
+      error([](Json& j) { j["frames"][0]["raw"] = "zz"; }).find("'zz' is not one of"),
+      std::string::npos);
+  EXPECT_NE(error([](Json& j) {
+              j["camera"]["cam_from_world"][0][3] = 0.1;
+            }).find("key 'camera.cam_from_world': expected the identity"),
             std::string::npos);
-  EXPECT_NE(error([](Json& j) { j["labels"].push_back("a"); }).find("the label 'a' is listed twice"),
+  EXPECT_NE(error([](Json& j) {
+              j["labels"].push_back("a");
+            }).find("the label 'a' is listed twice"),
             std::string::npos);
   // A labels file: a byte-order mark is not part of the first label, and a
   // label the model cannot give (uppercase, or another letter) names its line.
-  EXPECT_EQ(ParseLabels("\xEF\xBB\xBF" "a\n-\nb\n", "l.txt"), (std::vector<std::string>{"a", "", "b"}));
+  EXPECT_EQ(ParseLabels("\xEF\xBB\xBF"
+                        "a\n-\nb\n",
+                        "l.txt"),
+            (std::vector<std::string>{"a", "", "b"}));
   EXPECT_NO_THROW(CheckLabelsKnown({"a", "", "b"}, model_->labels, "l.txt"));
-  EXPECT_NE(testing::ErrorOf([&] { CheckLabelsKnown({"a", "", "A"}, model_->labels, "l.txt"); })
-                .find("l.txt: line 3: 'A' is not one of the model's labels (a, b"),
+  EXPECT_NE(testing::ErrorOf([&] {
+              CheckLabelsKnown({"a", "", "A"}, model_->labels, "l.txt");
+            }).find("l.txt: line 3: 'A' is not one of the model's labels (a, b"),
             std::string::npos);
   // A model written and read back tracks the same.
   const std::string model_path = testing::TempDir("model-file") + "/m.bin";

@@ -1,8 +1,8 @@
 #include "track/video.h"
 
 #include <cmath>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <opencv2/imgproc.hpp>
@@ -20,8 +20,10 @@ struct VideoReader::Impl {
 
   bool ReadUpright() {
     if (!capture.read(coded) || coded.empty()) return false;
-    if (rotate_code < 0) bgr = coded;
-    else cv::rotate(coded, bgr, rotate_code);
+    if (rotate_code < 0)
+      bgr = coded;
+    else
+      cv::rotate(coded, bgr, rotate_code);
     return true;
   }
 };
@@ -34,10 +36,14 @@ namespace {
 // a phone held upright), so the reader turns them itself.
 int RotateCodeForDisplayAngle(double counter_clockwise_deg) {
   switch ((int(std::lround(counter_clockwise_deg)) % 360 + 360) % 360) {
-    case 90: return cv::ROTATE_90_COUNTERCLOCKWISE;
-    case 180: return cv::ROTATE_180;
-    case 270: return cv::ROTATE_90_CLOCKWISE;
-    default: return -1;
+    case 90:
+      return cv::ROTATE_90_COUNTERCLOCKWISE;
+    case 180:
+      return cv::ROTATE_180;
+    case 270:
+      return cv::ROTATE_90_CLOCKWISE;
+    default:
+      return -1;
   }
 }
 
@@ -45,11 +51,14 @@ int RotateCodeForDisplayAngle(double counter_clockwise_deg) {
 
 VideoSource ParseVideoSource(const std::string& path) {
   VideoSource source;
-  const bool digits = !path.empty() && path.size() <= 3 && path.find_first_not_of("0123456789") == std::string::npos;
+  const bool digits = !path.empty() && path.size() <= 3 &&
+                      path.find_first_not_of("0123456789") == std::string::npos;
   const std::string device = "/dev/video";
   std::error_code ec;
-  if (digits || (path.rfind(device, 0) == 0 && path.size() > device.size() && path.size() <= device.size() + 3 &&
-                 path.find_first_not_of("0123456789", device.size()) == std::string::npos)) {
+  if (digits ||
+      (path.rfind(device, 0) == 0 && path.size() > device.size() &&
+       path.size() <= device.size() + 3 &&
+       path.find_first_not_of("0123456789", device.size()) == std::string::npos)) {
     source.kind = VideoSource::kCamera;
     source.camera = std::stoi(digits ? path : path.substr(device.size()));
   } else if (path.find("://") != std::string::npos) {
@@ -81,37 +90,49 @@ bool SequenceHasAFrame(const std::string& pattern) {
 }
 }  // namespace
 
-VideoReader::VideoReader(const std::string& path) : impl_(std::make_unique<Impl>()), path_(path) {
+VideoReader::VideoReader(const std::string& path)
+    : impl_(std::make_unique<Impl>()), path_(path) {
   // FFmpeg's own complaints about a damaged file are kept quiet by the
   // process's settings (ConfigureProcessDefaults, util/process_defaults.h).
   source_ = ParseVideoSource(path);
   std::error_code ec;
   switch (source_.kind) {
     case VideoSource::kFile:
-      if (!std::filesystem::is_regular_file(path, ec)) throw FileError(path, "no such video file");
+      if (!std::filesystem::is_regular_file(path, ec))
+        throw FileError(path, "no such video file");
       if (!impl_->capture.open(path, cv::CAP_FFMPEG) || !impl_->capture.isOpened())
-        throw FileError(path, "cannot decode this video (not a video, damaged, or an unsupported codec)");
+        throw FileError(
+            path,
+            "cannot decode this video (not a video, damaged, or an unsupported codec)");
       break;
     case VideoSource::kSequence: {
       // Only "%d"-style patterns: anything else in a printf format is refused.
       const size_t percent = source_.pattern.find('%');
       const size_t d = source_.pattern.find('d', percent);
-      if (d == std::string::npos || source_.pattern.find('%', percent + 1) != std::string::npos ||
+      if (d == std::string::npos ||
+          source_.pattern.find('%', percent + 1) != std::string::npos ||
           source_.pattern.find_first_not_of("0123456789", percent + 1) != d)
-        throw FileError(path, "an image sequence is a pattern with one %d or %0Nd, such as frames/%06d.png");
-      if (!SequenceHasAFrame(source_.pattern)) throw FileError(path, "no frame of this image sequence exists");
-      if (!impl_->capture.open(source_.pattern, cv::CAP_IMAGES) || !impl_->capture.isOpened())
+        throw FileError(path,
+                        "an image sequence is a pattern with one %d or %0Nd, such as "
+                        "frames/%06d.png");
+      if (!SequenceHasAFrame(source_.pattern))
+        throw FileError(path, "no frame of this image sequence exists");
+      if (!impl_->capture.open(source_.pattern, cv::CAP_IMAGES) ||
+          !impl_->capture.isOpened())
         throw FileError(path, "cannot read this image sequence");
       break;
     }
     case VideoSource::kCamera:
       // Checked first: OpenCV would print its own warning for a missing device.
       if (!std::filesystem::exists("/dev/video" + std::to_string(source_.camera), ec))
-        throw FileError(path, "cannot open camera " + std::to_string(source_.camera) + " (no /dev/video" +
-                                  std::to_string(source_.camera) + ")");
-      if (!impl_->capture.open(source_.camera, cv::CAP_V4L2) || !impl_->capture.isOpened())
-        throw FileError(path, "cannot open camera " + std::to_string(source_.camera) + " (/dev/video" +
-                                  std::to_string(source_.camera) + ": no such device, or in use)");
+        throw FileError(path, "cannot open camera " + std::to_string(source_.camera) +
+                                  " (no /dev/video" + std::to_string(source_.camera) +
+                                  ")");
+      if (!impl_->capture.open(source_.camera, cv::CAP_V4L2) ||
+          !impl_->capture.isOpened())
+        throw FileError(path, "cannot open camera " + std::to_string(source_.camera) +
+                                  " (/dev/video" + std::to_string(source_.camera) +
+                                  ": no such device, or in use)");
       break;
     case VideoSource::kUrl:
       if (!impl_->capture.open(path, cv::CAP_FFMPEG) || !impl_->capture.isOpened())
@@ -119,7 +140,8 @@ VideoReader::VideoReader(const std::string& path) : impl_(std::make_unique<Impl>
       break;
   }
   impl_->capture.set(cv::CAP_PROP_ORIENTATION_AUTO, 0);
-  impl_->rotate_code = RotateCodeForDisplayAngle(impl_->capture.get(cv::CAP_PROP_ORIENTATION_META));
+  impl_->rotate_code =
+      RotateCodeForDisplayAngle(impl_->capture.get(cv::CAP_PROP_ORIENTATION_META));
   // The size of the frames upright (a phone video's display matrix turns
   // them; the container's width and height would not).
   if (!impl_->ReadUpright())
@@ -130,8 +152,10 @@ VideoReader::VideoReader(const std::string& path) : impl_(std::make_unique<Impl>
   const double fps = impl_->capture.get(cv::CAP_PROP_FPS);
   fps_ = fps > 0 && fps < 1000 ? fps : 30;
   // A camera or a stream has no length; a file's and a sequence's is claimed.
-  frame_count_ = live() ? 0 : std::max(0L, long(impl_->capture.get(cv::CAP_PROP_FRAME_COUNT)));
-  if (width_ <= 0 || height_ <= 0) throw FileError(path, "cannot decode this video (no frame size)");
+  frame_count_ =
+      live() ? 0 : std::max(0L, long(impl_->capture.get(cv::CAP_PROP_FRAME_COUNT)));
+  if (width_ <= 0 || height_ <= 0)
+    throw FileError(path, "cannot decode this video (no frame size)");
 }
 
 VideoReader::~VideoReader() = default;
@@ -144,18 +168,23 @@ bool VideoReader::Read(Image8* rgb) {
     // the duration); a file cut in half is far off.
     if (frame_count_ > 0 && frames_read_ < frame_count_ - std::max(2L, frame_count_ / 20))
       throw FileError(path_, "ends after " + std::to_string(frames_read_) + " of the " +
-                                 std::to_string(frame_count_) + " frames it claims (cut short?)");
+                                 std::to_string(frame_count_) +
+                                 " frames it claims (cut short?)");
     return false;
   }
-  if (impl_->bgr.channels() == 1) cv::cvtColor(impl_->bgr, impl_->rgb, cv::COLOR_GRAY2RGB);
-  else cv::cvtColor(impl_->bgr, impl_->rgb, cv::COLOR_BGR2RGB);
+  if (impl_->bgr.channels() == 1)
+    cv::cvtColor(impl_->bgr, impl_->rgb, cv::COLOR_GRAY2RGB);
+  else
+    cv::cvtColor(impl_->bgr, impl_->rgb, cv::COLOR_BGR2RGB);
   const cv::Mat& m = impl_->rgb;
   if (m.cols != width_ || m.rows != height_)
-    throw FileError(path_, "frame " + std::to_string(frames_read_) + " is " + std::to_string(m.cols) + "x" +
-                               std::to_string(m.rows) + ", the video's first " + std::to_string(width_) + "x" +
+    throw FileError(path_, "frame " + std::to_string(frames_read_) + " is " +
+                               std::to_string(m.cols) + "x" + std::to_string(m.rows) +
+                               ", the video's first " + std::to_string(width_) + "x" +
                                std::to_string(height_));
   ++frames_read_;
-  if (rgb->width != m.cols || rgb->height != m.rows || rgb->channels != 3) *rgb = Image8(m.cols, m.rows, 3);
+  if (rgb->width != m.cols || rgb->height != m.rows || rgb->channels != 3)
+    *rgb = Image8(m.cols, m.rows, 3);
   for (int y = 0; y < m.rows; ++y) std::memcpy(rgb->row(y), m.ptr(y), size_t(m.cols) * 3);
   return true;
 }

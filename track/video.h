@@ -32,9 +32,13 @@ class VideoReader {
   double fps() const { return fps_; }
   int width() const { return width_; }
   int height() const { return height_; }
-  long frame_count() const { return frame_count_; }  // the container's claim; may be 0 or wrong
+  long frame_count() const {
+    return frame_count_;
+  }  // the container's claim; may be 0 or wrong
   // A camera or a stream: no length, frames as they come.
-  bool live() const { return source_.kind == VideoSource::kCamera || source_.kind == VideoSource::kUrl; }
+  bool live() const {
+    return source_.kind == VideoSource::kCamera || source_.kind == VideoSource::kUrl;
+  }
 
  private:
   struct Impl;

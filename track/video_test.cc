@@ -41,18 +41,21 @@ TEST(VideoReader, TurnsAPhoneVideoUpright) {
   ASSERT_EQ(frame.width, 480);
   ASSERT_EQ(frame.height, 852);
   const int band = frame.height / 5;
-  const double top_blue = MeanChannel(frame, 0, band, 2), top_red = MeanChannel(frame, 0, band, 0);
+  const double top_blue = MeanChannel(frame, 0, band, 2),
+               top_red = MeanChannel(frame, 0, band, 0);
   const int y0 = frame.height - band;
   const double bottom_blue = MeanChannel(frame, y0, frame.height, 2);
   const double bottom_red = MeanChannel(frame, y0, frame.height, 0);
   EXPECT_GT(top_blue, top_red + 30) << "the top of the frame is not the blue wall";
-  EXPECT_GT(bottom_red, bottom_blue) << "the bottom of the frame is not the floor and arm";
+  EXPECT_GT(bottom_red, bottom_blue)
+      << "the bottom of the frame is not the floor and arm";
 }
 
 TEST(VideoReader, AMissingOrDamagedFileNamesIt) {
   const std::string dir = testing::TempDir("video");
-  EXPECT_NE(testing::ErrorOf([&] { VideoReader r(dir + "/none.mp4"); }).find(dir + "/none.mp4"),
-            std::string::npos);
+  EXPECT_NE(
+      testing::ErrorOf([&] { VideoReader r(dir + "/none.mp4"); }).find(dir + "/none.mp4"),
+      std::string::npos);
 }
 
 }  // namespace

@@ -11,7 +11,8 @@
 
 #if !defined(SLEIGHT_ASSET_DIR) || !defined(SLEIGHT_INSTALLED_ASSET_DIR) || \
     !defined(SLEIGHT_ASSETS_FROM_BIN) || !defined(SLEIGHT_BUILD_DIR)
-#error "SLEIGHT_ASSET_DIR, SLEIGHT_INSTALLED_ASSET_DIR, SLEIGHT_ASSETS_FROM_BIN and SLEIGHT_BUILD_DIR must be defined by the build"
+#error \
+    "SLEIGHT_ASSET_DIR, SLEIGHT_INSTALLED_ASSET_DIR, SLEIGHT_ASSETS_FROM_BIN and SLEIGHT_BUILD_DIR must be defined by the build"
 #endif
 
 namespace sleight {
@@ -52,7 +53,8 @@ std::string Joined(const std::vector<std::string>& items) {
 std::string CodeFile() {
   Dl_info info{};
   link_map* object = nullptr;
-  if (dladdr1(reinterpret_cast<void*>(&CodeFile), &info, reinterpret_cast<void**>(&object), RTLD_DL_LINKMAP) != 0 &&
+  if (dladdr1(reinterpret_cast<void*>(&CodeFile), &info,
+              reinterpret_cast<void**>(&object), RTLD_DL_LINKMAP) != 0 &&
       object != nullptr && object->l_name != nullptr && object->l_name[0] != '\0') {
     std::error_code ec;
     const fs::path path = fs::weakly_canonical(object->l_name, ec);
@@ -89,9 +91,10 @@ std::vector<std::string> AssetFolders(const AssetSearch& search) {
 
 std::string AssetDir(const AssetSearch& search) {
   if (!search.environment.empty() && !IsFolder(search.environment))
-    throw FileError(search.environment,
-                    "SLEIGHT_ASSETS names a folder that does not exist (unset it, or point it "
-                    "at a folder holding rig/left.glb and rig/right.glb)");
+    throw FileError(
+        search.environment,
+        "SLEIGHT_ASSETS names a folder that does not exist (unset it, or point it "
+        "at a folder holding rig/left.glb and rig/right.glb)");
   const std::vector<std::string> folders = AssetFolders(search);
   for (const std::string& folder : folders)
     if (IsFolder(folder)) return folder;
@@ -109,10 +112,12 @@ std::string AssetPath(const std::string& relative, const AssetSearch& search) {
     throw FileError(path, "missing asset in the folder SLEIGHT_ASSETS names");
   const std::vector<std::string> folders = AssetFolders(search);
   if (folders.front() == search.source_tree)
-    throw FileError(path, "missing asset; run scripts/fetch-rig.sh (or ./build.sh) to fetch it");
-  throw FileError(path, "missing asset (looked in " + Joined(folders) +
-                            "); reinstall Sleight, or set SLEIGHT_ASSETS to a folder holding "
-                            "rig/left.glb and rig/right.glb");
+    throw FileError(
+        path, "missing asset; run scripts/fetch-rig.sh (or ./build.sh) to fetch it");
+  throw FileError(path,
+                  "missing asset (looked in " + Joined(folders) +
+                      "); reinstall Sleight, or set SLEIGHT_ASSETS to a folder holding "
+                      "rig/left.glb and rig/right.glb");
 }
 
 std::string AssetPath(const std::string& relative) {

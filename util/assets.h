@@ -14,7 +14,8 @@ struct AssetSearch {
   // library is linked into it, the shared object that holds it otherwise
   // (the Python module); "" if unknown.
   std::string executable;
-  std::string beside_executable = "../share/sleight";  // relative to the executable's folder
+  std::string beside_executable =
+      "../share/sleight";   // relative to the executable's folder
   std::string installed;    // the install prefix's data folder, PREFIX/share/sleight
   std::string build_tree;   // the build folder this library was built in
   std::string source_tree;  // the source tree's assets/ folder

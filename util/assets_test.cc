@@ -37,14 +37,16 @@ TEST(AssetLookup, SleightAssetsWinsOverEverything) {
   AssetFolderWithRig(layout.prefix + "/share/sleight");
   layout.search.environment = AssetFolderWithRig(layout.root + "/mine");
   EXPECT_EQ(AssetDir(layout.search), layout.root + "/mine");
-  EXPECT_EQ(AssetPath("rig/right.glb", layout.search), layout.root + "/mine/rig/right.glb");
+  EXPECT_EQ(AssetPath("rig/right.glb", layout.search),
+            layout.root + "/mine/rig/right.glb");
 }
 
 TEST(AssetLookup, SleightAssetsNamingNoFolderIsOneErrorNamingIt) {
   Layout layout;
   layout.search.environment = layout.root + "/nowhere";
   const std::string error = testing::ErrorOf([&] { AssetDir(layout.search); });
-  EXPECT_NE(error.find(layout.root + "/nowhere: SLEIGHT_ASSETS names a folder that does not exist"),
+  EXPECT_NE(error.find(layout.root +
+                       "/nowhere: SLEIGHT_ASSETS names a folder that does not exist"),
             std::string::npos)
       << error;
   EXPECT_EQ(error.find('\n'), std::string::npos);
@@ -54,8 +56,11 @@ TEST(AssetLookup, SleightAssetsWithoutTheFileNamesThePath) {
   Layout layout;
   layout.search.environment = layout.root + "/empty";
   fs::create_directories(layout.search.environment);
-  const std::string error = testing::ErrorOf([&] { AssetPath("rig/left.glb", layout.search); });
-  EXPECT_NE(error.find(layout.root + "/empty/rig/left.glb: missing asset"), std::string::npos) << error;
+  const std::string error =
+      testing::ErrorOf([&] { AssetPath("rig/left.glb", layout.search); });
+  EXPECT_NE(error.find(layout.root + "/empty/rig/left.glb: missing asset"),
+            std::string::npos)
+      << error;
   EXPECT_NE(error.find("SLEIGHT_ASSETS"), std::string::npos) << error;
 }
 
@@ -79,15 +84,18 @@ TEST(AssetLookup, AProgramOfTheBuildTreeUsesTheSourceTree) {
   AssetFolderWithRig(layout.search.installed);
   AssetFolderWithRig(layout.search.source_tree);
   layout.search.executable = layout.search.build_tree + "/util/util_tests";
-  EXPECT_EQ(AssetFolders(layout.search), std::vector<std::string>{layout.search.source_tree});
+  EXPECT_EQ(AssetFolders(layout.search),
+            std::vector<std::string>{layout.search.source_tree});
   EXPECT_EQ(AssetDir(layout.search), layout.search.source_tree);
 }
 
 TEST(AssetLookup, TheBuildTreeWithoutTheRigSaysHowToFetchIt) {
   Layout layout;
   layout.search.executable = layout.search.build_tree + "/sleight";
-  const std::string error = testing::ErrorOf([&] { AssetPath("rig/right.glb", layout.search); });
-  EXPECT_NE(error.find(layout.search.source_tree + "/rig/right.glb: missing asset; run scripts/fetch-rig.sh"),
+  const std::string error =
+      testing::ErrorOf([&] { AssetPath("rig/right.glb", layout.search); });
+  EXPECT_NE(error.find(layout.search.source_tree +
+                       "/rig/right.glb: missing asset; run scripts/fetch-rig.sh"),
             std::string::npos)
       << error;
 }
@@ -96,7 +104,8 @@ TEST(AssetLookup, AnInstallWithoutItsAssetsNamesThePathAndWhereItLooked) {
   Layout layout;
   AssetFolderWithRig(layout.search.source_tree);  // never used by an installed program
   const std::string beside = layout.prefix + "/share/sleight";
-  const std::string error = testing::ErrorOf([&] { AssetPath("rig/right.glb", layout.search); });
+  const std::string error =
+      testing::ErrorOf([&] { AssetPath("rig/right.glb", layout.search); });
   EXPECT_EQ(error, beside + "/rig/right.glb: missing asset (looked in " + beside + ", " +
                        layout.search.installed +
                        "); reinstall Sleight, or set SLEIGHT_ASSETS to a folder holding "

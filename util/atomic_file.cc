@@ -24,7 +24,8 @@ std::string TemporaryPathFor(const std::string& path) {
   static std::atomic<unsigned> counter{0};
   const fs::path p(path);
   const std::string stem = p.stem().string();
-  const std::string tag = ".tmp" + std::to_string(::getpid()) + "_" + std::to_string(counter++);
+  const std::string tag =
+      ".tmp" + std::to_string(::getpid()) + "_" + std::to_string(counter++);
   return (p.parent_path() / ("." + stem + tag + p.extension().string())).string();
 }
 
@@ -37,7 +38,8 @@ bool IsRunning(pid_t pid) {
   std::string line;
   if (!std::getline(stat, line)) return true;  // no /proc: trust kill()
   const size_t name_end = line.rfind(')');
-  return !(name_end != std::string::npos && name_end + 2 < line.size() && line[name_end + 2] == 'Z');
+  return !(name_end != std::string::npos && name_end + 2 < line.size() &&
+           line[name_end + 2] == 'Z');
 }
 }  // namespace
 
@@ -46,7 +48,8 @@ int RemoveStaleTemporariesOf(const std::string& path) {
   // not once a frame.
   static std::mutex mutex;
   static std::set<std::string> cleaned;
-  // Keyed by the folder as written: another spelling of it is scanned once more, harmlessly.
+  // Keyed by the folder as written: another spelling of it is scanned once more,
+  // harmlessly.
   const fs::path parent = fs::path(path).parent_path();
   const std::string dir = parent.empty() ? "." : parent.string();
   {
@@ -69,7 +72,9 @@ int RemoveStaleTemporaries(const std::string& dir, bool own_pid_is_stale) {
     const size_t underscore = name.find('_', tag);
     if (underscore == std::string::npos || underscore == tag + 4) continue;
     const std::string pid_text = name.substr(tag + 4, underscore - tag - 4);
-    if (pid_text.find_first_not_of("0123456789") != std::string::npos || pid_text.size() > 9) continue;
+    if (pid_text.find_first_not_of("0123456789") != std::string::npos ||
+        pid_text.size() > 9)
+      continue;
     // The writer holds a lock on it (WriteFileAtomically) until it is renamed:
     // a lock we can take means no writer, on this host or another sharing the
     // folder. The pid covers the instant between its creation and locking;
@@ -82,7 +87,8 @@ int RemoveStaleTemporaries(const std::string& dir, bool own_pid_is_stale) {
     const int fd = ::open(entry.path().c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW);
     if (fd < 0) continue;
     if (::flock(fd, LOCK_EX | LOCK_NB) == 0)
-      removed += folder ? fs::remove_all(entry.path(), ec) > 0 : fs::remove(entry.path(), ec);
+      removed +=
+          folder ? fs::remove_all(entry.path(), ec) > 0 : fs::remove(entry.path(), ec);
     ::close(fd);
   }
   return removed;
@@ -96,7 +102,8 @@ std::string FollowLinks(const std::string& path) {
   fs::path p(path);
   std::error_code ec;
   for (int hops = 0; fs::is_symlink(fs::symlink_status(p, ec)); ++hops) {
-    if (hops == 40) throw FileError(path, "cannot write: too many levels of symbolic links");
+    if (hops == 40)
+      throw FileError(path, "cannot write: too many levels of symbolic links");
     const fs::path target = fs::read_symlink(p, ec);
     if (ec) throw FileError(path, "cannot write: " + ec.message());
     p = target.is_absolute() ? target : p.parent_path() / target;
@@ -113,7 +120,8 @@ bool WrittenInPlace(const std::string& path, const std::string& shown) {
   const fs::file_status st = fs::status(path, ec);
   if (!fs::exists(st) || fs::is_regular_file(st)) return false;
   if (fs::is_fifo(st) || fs::is_character_file(st) || fs::is_socket(st)) return true;
-  throw FileError(shown, fs::is_directory(st) ? "cannot write: is a folder" : "cannot write: not a regular file");
+  throw FileError(shown, fs::is_directory(st) ? "cannot write: is a folder"
+                                              : "cannot write: not a regular file");
 }
 
 }  // namespace
@@ -157,7 +165,9 @@ std::string RenameTarget(const std::string& requested) {
   if (requested.empty()) throw FileError(requested, "empty output path");
   const std::string path = FollowLinks(requested);
   if (WrittenInPlace(path, requested))
-    throw FileError(requested, "cannot write: not a regular file (this writer needs a file it can seek in)");
+    throw FileError(
+        requested,
+        "cannot write: not a regular file (this writer needs a file it can seek in)");
   return path;
 }
 
@@ -172,9 +182,12 @@ void WriteFileAtomically(const std::string& path, std::string_view bytes) {
     }
   } closer{fd};
   WriteAtomically(path, [&](const std::string& tmp) {
-    const auto fail = [&] { throw FileError(path, std::string("cannot write: ") + std::strerror(errno)); };
+    const auto fail = [&] {
+      throw FileError(path, std::string("cannot write: ") + std::strerror(errno));
+    };
     struct stat st;
-    const bool in_place = ::stat(tmp.c_str(), &st) == 0 && !S_ISREG(st.st_mode);  // a device or a FIFO
+    const bool in_place =
+        ::stat(tmp.c_str(), &st) == 0 && !S_ISREG(st.st_mode);  // a device or a FIFO
     fd = in_place ? ::open(tmp.c_str(), O_WRONLY | O_CLOEXEC)
                   : ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
     if (fd < 0 || (!in_place && ::flock(fd, LOCK_EX) != 0)) fail();
@@ -194,7 +207,8 @@ std::string ReadFileBytes(const std::string& path) {
   if (fs::is_directory(path, ec)) throw FileError(path, "is a folder, not a file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw FileError(path, std::string("cannot read: ") + std::strerror(errno));
-  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string bytes((std::istreambuf_iterator<char>(in)),
+                    std::istreambuf_iterator<char>());
   if (in.bad()) throw FileError(path, "read error");
   return bytes;
 }
@@ -205,13 +219,16 @@ namespace {
 // /proc and read-only mounts refuse anyway). Failures name `output`.
 void ProbeFolder(const fs::path& folder, const std::string& output) {
   static std::atomic<int> counter{0};
-  const fs::path probe = folder / (".sleight-probe-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
+  const fs::path probe = folder / (".sleight-probe-" + std::to_string(::getpid()) + "-" +
+                                   std::to_string(counter++));
   const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
   if (fd < 0) {
     const int error = errno;
     if (error == EACCES || error == EPERM)
-      throw FileError(output, "cannot write: folder " + folder.string() + " is not writable");
-    throw FileError(output, "cannot write in folder " + folder.string() + ": " + std::strerror(error));
+      throw FileError(output,
+                      "cannot write: folder " + folder.string() + " is not writable");
+    throw FileError(output, "cannot write in folder " + folder.string() + ": " +
+                                std::strerror(error));
   }
   ::close(fd);
   ::unlink(probe.c_str());
@@ -222,7 +239,8 @@ void CheckWritable(const std::string& requested) {
   if (requested.empty()) throw FileError(requested, "empty output path");
   const std::string path = FollowLinks(requested);
   if (WrittenInPlace(path, requested)) {
-    if (::access(path.c_str(), W_OK) != 0) throw FileError(requested, "cannot write: permission denied");
+    if (::access(path.c_str(), W_OK) != 0)
+      throw FileError(requested, "cannot write: permission denied");
     return;
   }
   fs::path parent = fs::path(path).parent_path();
@@ -239,17 +257,21 @@ void CheckWritableFolder(const std::string& requested) {
   const std::string path = FollowLinks(requested);
   std::error_code ec;
   if (!fs::exists(path, ec)) {
-    CheckWritable(requested);  // made by the command: its parent must exist and take a new entry
+    CheckWritable(
+        requested);  // made by the command: its parent must exist and take a new entry
     return;
   }
-  if (!fs::is_directory(path, ec)) throw FileError(requested, "exists and is not a folder");
+  if (!fs::is_directory(path, ec))
+    throw FileError(requested, "exists and is not a folder");
   ProbeFolder(path, requested);
 }
 
 FolderLock::FolderLock(const std::string& dir, const std::string& name) {
   const std::string path = (fs::path(dir) / name).string();
   fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (fd_ < 0) throw FileError(dir, std::string("cannot take the folder's lock: ") + std::strerror(errno));
+  if (fd_ < 0)
+    throw FileError(
+        dir, std::string("cannot take the folder's lock: ") + std::strerror(errno));
   if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
     char holder[32] = {0};
     const ssize_t n = ::pread(fd_, holder, sizeof holder - 1, 0);
@@ -257,8 +279,9 @@ FolderLock::FolderLock(const std::string& dir, const std::string& name) {
     while (!pid.empty() && (pid.back() == '\n' || pid.back() == ' ')) pid.pop_back();
     ::close(fd_);
     fd_ = -1;
-    throw FileError(dir, "another run" + (pid.empty() ? std::string() : " (pid " + pid + ")") +
-                             " is writing this folder; wait for it to finish, or use another folder");
+    throw FileError(
+        dir, "another run" + (pid.empty() ? std::string() : " (pid " + pid + ")") +
+                 " is writing this folder; wait for it to finish, or use another folder");
   }
   const std::string pid = std::to_string(::getpid()) + "\n";
   if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, pid.data(), pid.size(), 0) < 0) {

@@ -1,8 +1,7 @@
 #include "util/atomic_file.h"
 
-#include <gtest/gtest.h>
-
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <sys/file.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -77,8 +76,9 @@ TEST(AtomicFile, RemovesOnlyTheTemporariesOfDeadWriters) {
   const std::string alive = tmp + "3.tmp" + std::to_string(::getppid()) + "_0.bin";
   // A dead pid, but locked: a writer on another host or in another container.
   const std::string locked = tmp + "4.tmp" + std::to_string(child) + "_1.bin";
-  for (const std::string& name : {dead, mine, alive, locked, std::string(".synth-state.json"),
-                                  std::string("chunk-000001.bin"), std::string(".x.tmpabc_1.bin")})
+  for (const std::string& name :
+       {dead, mine, alive, locked, std::string(".synth-state.json"),
+        std::string("chunk-000001.bin"), std::string(".x.tmpabc_1.bin")})
     WriteFileAtomically(dir + "/" + name, "x");
   const int held = ::open((dir + "/" + locked).c_str(), O_RDONLY);
   ASSERT_EQ(::flock(held, LOCK_EX), 0);
@@ -101,11 +101,13 @@ TEST(AtomicFile, AWriteTakesAwayAKilledRunsLeftoversInItsFolder) {
   fs::create_directories(dir + "/.m.tmp" + pid + "_2.glb.d");
   WriteFileAtomically(dir + "/.m.tmp" + pid + "_2.glb.d/m.glb", "half");
   std::ofstream(dir + "/.s.tmp" + pid + "_0.mp4") << "half";
-  std::ofstream(dir + "/.mine.tmp" + std::to_string(::getpid()) + "_9.png") << "another thread's";
+  std::ofstream(dir + "/.mine.tmp" + std::to_string(::getpid()) + "_9.png")
+      << "another thread's";
   WriteFileAtomically(dir + "/out.json", "{}");
   EXPECT_FALSE(fs::exists(dir + "/.m.tmp" + pid + "_2.glb.d"));
   EXPECT_FALSE(fs::exists(dir + "/.s.tmp" + pid + "_0.mp4"));
-  EXPECT_TRUE(fs::exists(dir + "/.mine.tmp" + std::to_string(::getpid()) + "_9.png"));  // this run's: kept
+  EXPECT_TRUE(fs::exists(dir + "/.mine.tmp" + std::to_string(::getpid()) +
+                         "_9.png"));  // this run's: kept
   EXPECT_EQ(FilesIn(dir), 2u);
 }
 
@@ -136,7 +138,8 @@ TEST(AtomicFile, TemporaryIsLockedWhileWritten) {
       }
       const bool took = ::flock(fd, LOCK_EX | LOCK_NB) == 0;
       ::close(fd);
-      if (!fs::exists(e.path())) continue;  // renamed between our open and lock: not an observation
+      if (!fs::exists(e.path()))
+        continue;  // renamed between our open and lock: not an observation
       ++seen;
       locked_by_us += took;
     }
@@ -155,16 +158,22 @@ TEST(AtomicFile, CheckWritable) {
   EXPECT_EQ(FilesIn(dir), 0u);                  // the probe file is gone
   // Permission bits are not enough (#18 item 9): as root every access()
   // check passes, yet no file can be made in /proc. The check makes one.
-  const std::string in_proc = testing::ErrorOf([] { CheckWritable("/proc/sleight-output.json"); });
-  EXPECT_NE(in_proc.find("/proc/sleight-output.json: cannot write"), std::string::npos) << in_proc;
+  const std::string in_proc =
+      testing::ErrorOf([] { CheckWritable("/proc/sleight-output.json"); });
+  EXPECT_NE(in_proc.find("/proc/sleight-output.json: cannot write"), std::string::npos)
+      << in_proc;
   // Output folders: an existing one, or a new one in an existing parent.
   EXPECT_NO_THROW(CheckWritableFolder(dir));
   EXPECT_NO_THROW(CheckWritableFolder(dir + "/new"));
-  EXPECT_NE(testing::ErrorOf([&] { CheckWritableFolder(dir + "/no/such"); }).find("folder " + dir + "/no does not exist"),
+  EXPECT_NE(testing::ErrorOf([&] {
+              CheckWritableFolder(dir + "/no/such");
+            }).find("folder " + dir + "/no does not exist"),
             std::string::npos);
   EXPECT_FALSE(fs::exists(dir + "/new"));
   WriteFileAtomically(dir + "/file", "x");
-  EXPECT_NE(testing::ErrorOf([&] { CheckWritableFolder(dir + "/file"); }).find("exists and is not a folder"),
+  EXPECT_NE(testing::ErrorOf([&] {
+              CheckWritableFolder(dir + "/file");
+            }).find("exists and is not a folder"),
             std::string::npos);
   EXPECT_THROW(CheckWritableFolder("/proc/sleight-db"), FileError);
 }
@@ -181,15 +190,19 @@ TEST(AtomicFile, FolderLockIsHeldByOneJobAtATime) {
         const FolderLock second(dir, ".lock");
         status = 1;
       } catch (const FileError& e) {
-        status = std::string(e.what()).find("another run (pid " + std::to_string(::getppid()) + ")") !=
-                         std::string::npos ? 0 : 2;
+        status =
+            std::string(e.what()).find("another run (pid " + std::to_string(::getppid()) +
+                                       ")") != std::string::npos
+                ? 0
+                : 2;
       }
       ::_exit(status);
     }
     int status = -1;
     ::waitpid(child, &status, 0);
     EXPECT_TRUE(WIFEXITED(status));
-    EXPECT_EQ(WEXITSTATUS(status), 0) << "1: the second lock was granted; 2: the message did not name the holder";
+    EXPECT_EQ(WEXITSTATUS(status), 0)
+        << "1: the second lock was granted; 2: the message did not name the holder";
   }
   // Released when the holder goes: the next one gets it.
   EXPECT_NO_THROW(FolderLock(dir, ".lock"));
@@ -215,7 +228,9 @@ TEST(AtomicFile, WritesThroughLinksAndIntoDevicesAndFifos) {
   WriteFileAtomically("/dev/null", "gone");
   EXPECT_TRUE(fs::is_character_file("/dev/null"));
   if (fs::exists("/dev/full")) {
-    EXPECT_NE(testing::ErrorOf([] { WriteFileAtomically("/dev/full", "x"); }).find("/dev/full"), std::string::npos);
+    EXPECT_NE(
+        testing::ErrorOf([] { WriteFileAtomically("/dev/full", "x"); }).find("/dev/full"),
+        std::string::npos);
     EXPECT_TRUE(fs::is_character_file("/dev/full"));
   }
   // A link to a device (as /proc/self/fd/1 is): written through.
@@ -234,7 +249,9 @@ TEST(AtomicFile, WritesThroughLinksAndIntoDevicesAndFifos) {
   // A folder, or a link to one, is refused by name.
   fs::create_directory(dir + "/folder");
   fs::create_symlink("folder", dir + "/folder-link");
-  EXPECT_NE(testing::ErrorOf([&] { WriteFileAtomically(dir + "/folder-link", "x"); }).find("folder-link: cannot write: is a folder"),
+  EXPECT_NE(testing::ErrorOf([&] {
+              WriteFileAtomically(dir + "/folder-link", "x");
+            }).find("folder-link: cannot write: is a folder"),
             std::string::npos);
   EXPECT_TRUE(fs::is_directory(dir + "/folder"));
 }

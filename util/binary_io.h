@@ -21,7 +21,8 @@ void PutBinary(std::ostream& out, const T& value) {
 template <typename T>
 T GetBinary(std::istream& in, const std::string& source, const char* what) {
   T value{};
-  if (!in.read(reinterpret_cast<char*>(&value), sizeof(T))) throw FileError(source, std::string("truncated ") + what);
+  if (!in.read(reinterpret_cast<char*>(&value), sizeof(T)))
+    throw FileError(source, std::string("truncated ") + what);
   return value;
 }
 

@@ -57,7 +57,8 @@ void RenamingFields(const FieldNames& names, const std::function<void()>& body) 
 }
 
 void AssertFail(const char* expr, const char* file, int line, const char* msg) {
-  std::fprintf(stderr, "sleight: internal error at %s:%d: %s (%s)\n", file, line, msg, expr);
+  std::fprintf(stderr, "sleight: internal error at %s:%d: %s (%s)\n", file, line, msg,
+               expr);
   std::abort();
 }
 

@@ -80,7 +80,8 @@ class ResourceError : public std::runtime_error {
   explicit ResourceError(const std::string& message) : std::runtime_error(message) {}
 };
 
-[[noreturn]] void AssertFail(const char* expr, const char* file, int line, const char* msg);
+[[noreturn]] void AssertFail(const char* expr, const char* file, int line,
+                             const char* msg);
 
 }  // namespace sleight
 

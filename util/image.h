@@ -20,7 +20,9 @@ struct Image {
       : width(w), height(h), channels(c), pixels(size_t(w) * h * c, fill) {}
 
   bool empty() const { return pixels.empty(); }
-  T& at(int x, int y, int c = 0) { return pixels[(size_t(y) * width + x) * channels + c]; }
+  T& at(int x, int y, int c = 0) {
+    return pixels[(size_t(y) * width + x) * channels + c];
+  }
   const T& at(int x, int y, int c = 0) const {
     return pixels[(size_t(y) * width + x) * channels + c];
   }
@@ -31,7 +33,8 @@ struct Image {
 using Image8 = Image<uint8_t>;
 using ImageF = Image<float>;
 
-// Intersection over union of two masks of one size (non-zero is set); 1 if both are empty.
+// Intersection over union of two masks of one size (non-zero is set); 1 if both are
+// empty.
 double MaskIoU(const Image8& a, const Image8& b);
 
 }  // namespace sleight

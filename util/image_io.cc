@@ -3,7 +3,6 @@
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
 #include <OpenImageIO/imageio.h>
-
 #include <png.h>
 
 #include <algorithm>
@@ -35,9 +34,12 @@ void WriteWithOiio(const std::string& path, const Image<T>& image, OIIO::TypeDes
 }
 // libpng's full API with a memory sink (its simplified API writes 16-bit
 // grey as linear light, converting the values).
-std::string EncodePngRows(int width, int height, int channels, int bit_depth, const uint8_t* data) {
-  SLEIGHT_ASSERT(width > 0 && height > 0 && channels >= 1 && channels <= 4, "PNG size and channels");
-  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+std::string EncodePngRows(int width, int height, int channels, int bit_depth,
+                          const uint8_t* data) {
+  SLEIGHT_ASSERT(width > 0 && height > 0 && channels >= 1 && channels <= 4,
+                 "PNG size and channels");
+  png_structp png =
+      png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
   SLEIGHT_ASSERT(png && info, "libpng allocates its structures");
   std::string out;
@@ -50,13 +52,15 @@ std::string EncodePngRows(int width, int height, int channels, int bit_depth, co
   png_set_write_fn(
       png, &out,
       [](png_structp p, png_bytep bytes, png_size_t n) {
-        static_cast<std::string*>(png_get_io_ptr(p))->append(reinterpret_cast<const char*>(bytes), n);
+        static_cast<std::string*>(png_get_io_ptr(p))
+            ->append(reinterpret_cast<const char*>(bytes), n);
       },
       nullptr);
-  static constexpr int kColorTypes[] = {PNG_COLOR_TYPE_GRAY, PNG_COLOR_TYPE_GRAY_ALPHA, PNG_COLOR_TYPE_RGB,
-                                        PNG_COLOR_TYPE_RGB_ALPHA};
-  png_set_IHDR(png, info, png_uint_32(width), png_uint_32(height), bit_depth, kColorTypes[channels - 1],
-               PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  static constexpr int kColorTypes[] = {PNG_COLOR_TYPE_GRAY, PNG_COLOR_TYPE_GRAY_ALPHA,
+                                        PNG_COLOR_TYPE_RGB, PNG_COLOR_TYPE_RGB_ALPHA};
+  png_set_IHDR(png, info, png_uint_32(width), png_uint_32(height), bit_depth,
+               kColorTypes[channels - 1], PNG_INTERLACE_NONE,
+               PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   // Speed over the last few percent of size: level 6, libpng's default,
   // spent two thirds of a dataset export's time in zlib.
   png_set_compression_level(png, 2);
@@ -79,7 +83,9 @@ std::string EncodePngRows(int width, int height, int channels, int bit_depth, co
   return out;
 }
 
-bool IsMarkerInEntropyData(uint8_t second) { return second == 0x00 || (second >= 0xD0 && second <= 0xD7); }
+bool IsMarkerInEntropyData(uint8_t second) {
+  return second == 0x00 || (second >= 0xD0 && second <= 0xD7);
+}
 
 // libjpeg fills the rows a truncated JPEG lacks with grey and only warns
 // ("Premature end of JPEG file"); OpenImageIO 2.4 does not pass the warning
@@ -91,7 +97,8 @@ bool JpegReachesItsEnd(const std::string& bytes) {
   const auto at = [&](size_t k) { return uint8_t(bytes[k]); };
   size_t i = 2;  // after SOI
   while (i + 1 < bytes.size()) {
-    if (at(i) != 0xFF) {  // padding between segments: libjpeg skips it too (with a warning)
+    if (at(i) !=
+        0xFF) {  // padding between segments: libjpeg skips it too (with a warning)
       ++i;
       continue;
     }
@@ -101,14 +108,16 @@ bool JpegReachesItsEnd(const std::string& bytes) {
       continue;
     }
     i += 2;
-    if (marker == 0xD9) return true;                                   // EOI
+    if (marker == 0xD9) return true;                                     // EOI
     if (marker == 0x01 || (marker >= 0xD0 && marker <= 0xD7)) continue;  // no length
     if (i + 1 >= bytes.size()) return false;
     const size_t length = size_t(at(i)) << 8 | at(i + 1);
     if (length < 2) return false;
     i += length;
     if (marker == 0xDA)  // SOS
-      while (i + 1 < bytes.size() && !(at(i) == 0xFF && !IsMarkerInEntropyData(at(i + 1)))) ++i;
+      while (i + 1 < bytes.size() &&
+             !(at(i) == 0xFF && !IsMarkerInEntropyData(at(i + 1))))
+        ++i;
   }
   return false;
 }
@@ -122,7 +131,8 @@ void CheckImageOutput(const std::string& path, bool needs_float) {
     const std::string format = out->format_name();
     if (format != "openexr" && format != "tiff" && format != "pnm" && format != "hdr" &&
         format != "fits")
-      throw FileError(path, "depth needs a float format (.exr, .tif, .pfm), not " + format);
+      throw FileError(path,
+                      "depth needs a float format (.exr, .tif, .pfm), not " + format);
   }
 }
 
@@ -133,7 +143,8 @@ namespace {
 void CheckPngQuietly(const std::string& path) {
   const std::string bytes = ReadFileBytes(path);
   static const char kSignature[] = "\x89PNG\r\n\x1a\n";
-  if (bytes.size() < 8 || bytes.compare(0, 8, kSignature, 8) != 0) return;  // not a PNG: OIIO decides
+  if (bytes.size() < 8 || bytes.compare(0, 8, kSignature, 8) != 0)
+    return;  // not a PNG: OIIO decides
   png_image image{};
   image.version = PNG_IMAGE_VERSION;
   const auto fail = [&](const std::string& what) {
@@ -141,14 +152,16 @@ void CheckPngQuietly(const std::string& path) {
     png_image_free(&image);
     throw FileError(path, what + " (" + message + ")");
   };
-  if (!png_image_begin_read_from_memory(&image, bytes.data(), bytes.size())) fail("not a readable image");
+  if (!png_image_begin_read_from_memory(&image, bytes.data(), bytes.size()))
+    fail("not a readable image");
   if (image.width == 0 || image.height == 0) fail("image has no pixels");
   if (uint64_t(image.width) * image.height > uint64_t(1) << 28)
     throw FileError(path, "image is too large (" + std::to_string(image.width) + "x" +
                               std::to_string(image.height) + ")");
   image.format = PNG_FORMAT_GRAY;  // the cheapest decode that still reads every row
   std::vector<uint8_t> pixels(PNG_IMAGE_SIZE(image));
-  if (!png_image_finish_read(&image, nullptr, pixels.data(), 0, nullptr)) fail("corrupt image");
+  if (!png_image_finish_read(&image, nullptr, pixels.data(), 0, nullptr))
+    fail("corrupt image");
   png_image_free(&image);
 }
 }  // namespace
@@ -170,13 +183,16 @@ Image8 ReadImage8(const std::string& path, int channels) {
     throw FileError(path, "corrupt image (" + in->geterror() + ")");
   in->close();
   if (std::string(in->format_name()) == "jpeg" && !JpegReachesItsEnd(ReadFileBytes(path)))
-    throw FileError(path, "corrupt image (the JPEG data ends before the end of the image: truncated?)");
+    throw FileError(
+        path,
+        "corrupt image (the JPEG data ends before the end of the image: truncated?)");
   if (channels == 0 || channels == file.channels) return file;
   Image8 out(file.width, file.height, channels);
   for (int y = 0; y < file.height; ++y) {
     for (int x = 0; x < file.width; ++x) {
       const uint8_t* p = &file.at(x, y);
-      const int r = p[0], g = file.channels >= 3 ? p[1] : p[0], b = file.channels >= 3 ? p[2] : p[0];
+      const int r = p[0], g = file.channels >= 3 ? p[1] : p[0],
+                b = file.channels >= 3 ? p[2] : p[0];
       if (channels == 1) {
         out.at(x, y) = uint8_t((299 * r + 587 * g + 114 * b + 500) / 1000);
       } else {
@@ -196,8 +212,10 @@ std::string EncodePng(const Image8& image) {
 }
 
 std::string EncodePng16(int width, int height, const std::vector<uint16_t>& pixels) {
-  SLEIGHT_ASSERT(pixels.size() == size_t(width) * size_t(height), "16-bit PNG pixel count");
-  return EncodePngRows(width, height, 1, 16, reinterpret_cast<const uint8_t*>(pixels.data()));
+  SLEIGHT_ASSERT(pixels.size() == size_t(width) * size_t(height),
+                 "16-bit PNG pixel count");
+  return EncodePngRows(width, height, 1, 16,
+                       reinterpret_cast<const uint8_t*>(pixels.data()));
 }
 
 void WriteImage(const std::string& path, const Image8& image) {

@@ -17,7 +17,8 @@ Image8 Gradient() {
   Image8 image(160, 120, 3);
   for (int y = 0; y < image.height; ++y)
     for (int x = 0; x < image.width; ++x)
-      for (int c = 0; c < 3; ++c) image.at(x, y, c) = uint8_t((x * 7 + y * 13 + c * 50 + x * y) & 255);
+      for (int c = 0; c < 3; ++c)
+        image.at(x, y, c) = uint8_t((x * 7 + y * 13 + c * 50 + x * y) & 255);
   return image;
 }
 
@@ -66,17 +67,21 @@ TEST(ImageIo, TruncatedJpegIsAnErrorNamingTheFile) {
   EXPECT_EQ(ReadImage8(dir + "/trailer.jpg").width, 160);
   // Padding between two segments (after the first, at 4 + its length).
   const size_t first_end = 4 + (size_t(uint8_t(bytes[4])) << 8 | uint8_t(bytes[5]));
-  WriteFileAtomically(dir + "/padded.jpg", bytes.substr(0, first_end) + std::string(2, '\0') + bytes.substr(first_end));
+  WriteFileAtomically(
+      dir + "/padded.jpg",
+      bytes.substr(0, first_end) + std::string(2, '\0') + bytes.substr(first_end));
   EXPECT_EQ(ReadImage8(dir + "/padded.jpg").width, 160);
   for (const double kept : {0.3, 0.6, 0.9}) {
     const std::string cut = dir + "/cut.jpg";
     WriteFileAtomically(cut, bytes.substr(0, size_t(kept * bytes.size())));
     const std::string error = testing::ErrorOf([&] { ReadImage8(cut); });
-    EXPECT_NE(error.find(cut + ": corrupt image"), std::string::npos) << kept << ": " << error;
+    EXPECT_NE(error.find(cut + ": corrupt image"), std::string::npos)
+        << kept << ": " << error;
   }
   // Without its last two bytes (the end-of-image marker) too.
   WriteFileAtomically(dir + "/no-eoi.jpg", bytes.substr(0, bytes.size() - 2));
-  EXPECT_NE(testing::ErrorOf([&] { ReadImage8(dir + "/no-eoi.jpg"); }).find("truncated"), std::string::npos);
+  EXPECT_NE(testing::ErrorOf([&] { ReadImage8(dir + "/no-eoi.jpg"); }).find("truncated"),
+            std::string::npos);
 }
 
 TEST(ImageIo, TruncatedPngIsAnErrorNamingTheFile) {
@@ -84,7 +89,9 @@ TEST(ImageIo, TruncatedPngIsAnErrorNamingTheFile) {
   WriteImage(dir + "/whole.png", Gradient());
   const std::string bytes = ReadFileBytes(dir + "/whole.png");
   WriteFileAtomically(dir + "/cut.png", bytes.substr(0, bytes.size() / 2));
-  EXPECT_NE(testing::ErrorOf([&] { ReadImage8(dir + "/cut.png"); }).find(dir + "/cut.png: corrupt image"),
+  EXPECT_NE(testing::ErrorOf([&] {
+              ReadImage8(dir + "/cut.png");
+            }).find(dir + "/cut.png: corrupt image"),
             std::string::npos);
 }
 

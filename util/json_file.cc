@@ -25,9 +25,12 @@ size_t TooDeep(const std::string& text, int limit) {
   for (size_t i = 0; i < text.size(); ++i) {
     const char c = text[i];
     if (in_string) {
-      if (escaped) escaped = false;
-      else if (c == '\\') escaped = true;
-      else if (c == '"') in_string = false;
+      if (escaped)
+        escaped = false;
+      else if (c == '\\')
+        escaped = true;
+      else if (c == '"')
+        in_string = false;
     } else if (c == '"') {
       in_string = true;
     } else if (c == '[' || c == '{') {
@@ -52,18 +55,22 @@ size_t NthKeyByte(const std::string& text, const std::string& key, int n) {
 }
 }  // namespace
 
-Json ReadJsonFile(const std::string& path) { return ParseJson(ReadFileBytes(path), path); }
+Json ReadJsonFile(const std::string& path) {
+  return ParseJson(ReadFileBytes(path), path);
+}
 
 Json ParseJson(const std::string& text, const std::string& source) {
   if (const size_t at = TooDeep(text, kMaxJsonDepth); at != std::string::npos)
-    throw FileError(source, "line " + std::to_string(LineOfByte(text, at)) + ": nested deeper than " +
-                                std::to_string(kMaxJsonDepth) + " levels");
+    throw FileError(source, "line " + std::to_string(LineOfByte(text, at)) +
+                                ": nested deeper than " + std::to_string(kMaxJsonDepth) +
+                                " levels");
   // Keys seen in each object being parsed, innermost last: a key given twice
   // is an error (nlohmann keeps the last silently, so {"hand": "left",
   // "hand": "right"} would mean whatever the writer put second).
   std::vector<std::set<std::string>> open_objects;
   std::map<std::string, int> key_occurrences;
-  const auto refuse_duplicate_keys = [&](int, nlohmann::json::parse_event_t event, Json& parsed) {
+  const auto refuse_duplicate_keys = [&](int, nlohmann::json::parse_event_t event,
+                                         Json& parsed) {
     using Event = nlohmann::json::parse_event_t;
     if (event == Event::object_start) {
       open_objects.emplace_back();
@@ -73,7 +80,9 @@ Json ParseJson(const std::string& text, const std::string& source) {
       const std::string key = parsed.get<std::string>();
       const int occurrence = ++key_occurrences[key];
       if (!open_objects.back().insert(key).second)
-        throw FileError(source, "line " + std::to_string(LineOfByte(text, NthKeyByte(text, key, occurrence))) +
+        throw FileError(source, "line " +
+                                    std::to_string(LineOfByte(
+                                        text, NthKeyByte(text, key, occurrence))) +
                                     ": duplicate key '" + key + "'");
     }
     return true;
@@ -82,16 +91,19 @@ Json ParseJson(const std::string& text, const std::string& source) {
     return Json::parse(text, refuse_duplicate_keys);
   } catch (const nlohmann::json::parse_error& e) {
     const size_t byte = e.byte > 0 ? e.byte - 1 : 0;
-    throw FileError(source, "line " + std::to_string(LineOfByte(text, byte)) +
-                                ": malformed JSON (" + std::string(e.what()).substr(
-                                    std::string(e.what()).find(':') + 2) + ")");
+    throw FileError(
+        source, "line " + std::to_string(LineOfByte(text, byte)) + ": malformed JSON (" +
+                    std::string(e.what()).substr(std::string(e.what()).find(':') + 2) +
+                    ")");
   } catch (const nlohmann::json::out_of_range& e) {
     // A number beyond a double ("number overflow parsing '1e400'"): the
     // exception has no position, so the line is where the number first appears.
     const std::string what = e.what(), detail = what.substr(what.find(']') + 2);
     const size_t open = detail.find('\''), close = detail.rfind('\'');
-    const size_t at = open < close ? text.find(detail.substr(open + 1, close - open - 1)) : 0;
-    throw FileError(source, "line " + std::to_string(LineOfByte(text, at)) + ": malformed JSON (" + detail + ")");
+    const size_t at =
+        open < close ? text.find(detail.substr(open + 1, close - open - 1)) : 0;
+    throw FileError(source, "line " + std::to_string(LineOfByte(text, at)) +
+                                ": malformed JSON (" + detail + ")");
   }
 }
 
@@ -161,7 +173,8 @@ double JsonView::NumberIn(double lo, double hi) const {
 int JsonView::Int() const {
   if (!json_->is_number_integer()) Fail("expected an integer");
   const int64_t v = json_->get<int64_t>();
-  if (v < INT32_MIN || v > INT32_MAX || (json_->is_number_unsigned() && json_->get<uint64_t>() > INT32_MAX))
+  if (v < INT32_MIN || v > INT32_MAX ||
+      (json_->is_number_unsigned() && json_->get<uint64_t>() > INT32_MAX))
     Fail("integer out of range");
   return int(v);
 }
@@ -176,10 +189,12 @@ int JsonView::IntIn(int lo, int hi) const {
 
 int64_t JsonView::Int64In(int64_t lo, int64_t hi) const {
   if (!json_->is_number_integer()) Fail("expected an integer");
-  if (json_->is_number_unsigned() && json_->get<uint64_t>() > uint64_t(INT64_MAX)) Fail("integer out of range");
+  if (json_->is_number_unsigned() && json_->get<uint64_t>() > uint64_t(INT64_MAX))
+    Fail("integer out of range");
   const int64_t v = json_->get<int64_t>();
   if (v < lo || v > hi)
-    Fail("value " + std::to_string(v) + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    Fail("value " + std::to_string(v) + " is outside [" + std::to_string(lo) + ", " +
+         std::to_string(hi) + "]");
   return v;
 }
 
@@ -204,7 +219,8 @@ std::vector<double> JsonView::Numbers(size_t count) const {
 int JsonView::CheckFormat(const std::string& format, int max_version) const {
   if (!json_->is_object()) Fail("expected a JSON object");
   const std::string got = At("format").String();
-  if (got != format) At("format").Fail("expected \"" + format + "\", got \"" + got + "\"");
+  if (got != format)
+    At("format").Fail("expected \"" + format + "\", got \"" + got + "\"");
   const int version = At("version").Int();
   if (version < 1 || version > max_version)
     At("version").Fail("version " + std::to_string(version) +

@@ -29,7 +29,8 @@ struct MinimizeSummary {
   double final_cost = 0;
   int evaluations = 0;
   double seconds = 0;
-  std::string OneLine() const;  // "nelder-mead: 1.2e3 -> 4.5e-7 in 412 evaluations, 0.01 s (...)"
+  std::string OneLine()
+      const;  // "nelder-mead: 1.2e3 -> 4.5e-7 in 412 evaluations, 0.01 s (...)"
 };
 
 // Called after each evaluation with the count, the cost and the parameters.

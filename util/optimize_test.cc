@@ -56,8 +56,9 @@ TEST(Minimize, EvaluationLimitAndCallbackStop) {
 
   int calls = 0;
   x = {-1.2, 1.0};
-  summary = Minimize(Rosenbrock, &x, MinimizeOptions{},
-                     [&](int, double, const std::vector<double>&) { return ++calls < 5; });
+  summary =
+      Minimize(Rosenbrock, &x, MinimizeOptions{},
+               [&](int, double, const std::vector<double>&) { return ++calls < 5; });
   EXPECT_EQ(summary.termination, "stopped by callback");
   EXPECT_EQ(calls, 5);
 }

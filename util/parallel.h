@@ -21,7 +21,8 @@ inline int ThreadCount(int threads) {
 // body(i) for every i in [0, count), on `threads` threads (the caller's
 // among them; 0: one per core), items taken in order as threads free up.
 // The first exception stops further items and is rethrown here.
-inline void ParallelFor(size_t count, int threads, const std::function<void(size_t)>& body) {
+inline void ParallelFor(size_t count, int threads,
+                        const std::function<void(size_t)>& body) {
   threads = ThreadCount(threads);
   std::atomic<size_t> next{0};
   std::exception_ptr failure;

@@ -25,9 +25,13 @@ std::string FormatSeconds(double s) {
 void Progress::SetEnabled(bool enabled) { g_enabled = enabled; }
 
 Progress::Progress(std::string label, long total, std::FILE* out)
-    : label_(std::move(label)), total_(std::max(total, 1L)), out_(out),
-      tty_(::isatty(fileno(out)) != 0), start_(std::chrono::steady_clock::now()),
-      last_draw_(start_), exceptions_at_start_(std::uncaught_exceptions()) {}
+    : label_(std::move(label)),
+      total_(std::max(total, 1L)),
+      out_(out),
+      tty_(::isatty(fileno(out)) != 0),
+      start_(std::chrono::steady_clock::now()),
+      last_draw_(start_),
+      exceptions_at_start_(std::uncaught_exceptions()) {}
 
 Progress::~Progress() {
   if (std::uncaught_exceptions() <= exceptions_at_start_) {
@@ -78,12 +82,13 @@ void Progress::Draw(bool final) {
   if (tty_) {
     const int width = 30, filled = int(fraction * width);
     std::fprintf(out_, "\r%s [%s%s] %ld/%ld %.0f/s ETA %s   ", label_.c_str(),
-                 std::string(filled, '#').c_str(), std::string(width - filled, '.').c_str(),
-                 done, total_, rate, FormatSeconds(eta).c_str());
+                 std::string(filled, '#').c_str(),
+                 std::string(width - filled, '.').c_str(), done, total_, rate,
+                 FormatSeconds(eta).c_str());
     if (final) std::fprintf(out_, "\n");
   } else {
-    std::fprintf(out_, "%s: %ld/%ld (%.0f%%) %.0f/s %s %s\n", label_.c_str(), done, total_,
-                 100 * fraction, rate, final ? "done in" : "ETA",
+    std::fprintf(out_, "%s: %ld/%ld (%.0f%%) %.0f/s %s %s\n", label_.c_str(), done,
+                 total_, 100 * fraction, rate, final ? "done in" : "ETA",
                  FormatSeconds(final ? elapsed : eta).c_str());
   }
   std::fflush(out_);

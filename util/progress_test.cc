@@ -13,7 +13,8 @@ std::string Contents(std::FILE* f) {
   std::rewind(f);
   std::string text;
   char buffer[256];
-  for (size_t n; (n = std::fread(buffer, 1, sizeof buffer, f)) > 0;) text.append(buffer, n);
+  for (size_t n; (n = std::fread(buffer, 1, sizeof buffer, f)) > 0;)
+    text.append(buffer, n);
   return text;
 }
 

@@ -32,14 +32,15 @@ std::vector<double> ParseNumberList(const std::string& text, const std::string& 
     char* end = nullptr;
     const double v = std::strtod(part.c_str(), &end);
     if (part.empty() || *end != '\0' || !std::isfinite(v))
-      throw OptionError(option + ": '" + part + "' is not a number (expected e.g. -40,0,40)");
+      throw OptionError(option + ": '" + part +
+                        "' is not a number (expected e.g. -40,0,40)");
     values.push_back(v);
   }
   return values;
 }
 
-
-std::string JoinStrings(const std::vector<std::string>& parts, const std::string& separator) {
+std::string JoinStrings(const std::vector<std::string>& parts,
+                        const std::string& separator) {
   std::string out;
   for (size_t i = 0; i < parts.size(); ++i) out += (i ? separator : "") + parts[i];
   return out;

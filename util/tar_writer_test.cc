@@ -31,7 +31,10 @@ TEST(TarWriter, WritesWhatTarReads) {
   std::string output;
   EXPECT_EQ(testing::RunCommand("tar -tvf " + dir + "/a.tar", &output), 0) << output;
   EXPECT_EQ(output.find("checksum"), std::string::npos) << output;
-  ASSERT_EQ(testing::RunCommand("mkdir -p " + dir + "/x && tar -xf " + dir + "/a.tar -C " + dir + "/x", &output), 0)
+  ASSERT_EQ(testing::RunCommand(
+                "mkdir -p " + dir + "/x && tar -xf " + dir + "/a.tar -C " + dir + "/x",
+                &output),
+            0)
       << output;
   EXPECT_EQ(ReadFileBytes(dir + "/x/000000001.json"), "{\"letter\": \"a\"}");
   EXPECT_EQ(ReadFileBytes(dir + "/x/000000001.grey.png"), exact);

@@ -37,7 +37,8 @@ int main(int argc, char** argv) {
       std::printf("%s\n", file.c_str());
       std::fflush(stdout);
       const std::string bytes = Bytes(file);
-      LLVMFuzzerTestOneInput(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size());
+      LLVMFuzzerTestOneInput(reinterpret_cast<const uint8_t*>(bytes.data()),
+                             bytes.size());
       ++runs;
     }
   }

@@ -27,7 +27,8 @@ std::string TempDir(const std::string& tag) {
     g_dirs = new std::vector<std::string>;
     std::atexit(RemoveDirs);
   }
-  std::string pattern = (fs::temp_directory_path() / ("sleight-" + tag + "-XXXXXX")).string();
+  std::string pattern =
+      (fs::temp_directory_path() / ("sleight-" + tag + "-XXXXXX")).string();
   if (!::mkdtemp(pattern.data())) std::abort();
   g_dirs->push_back(pattern);
   return pattern;

@@ -1,6 +1,6 @@
 // A program built against an installed Sleight (tests/install/install_test.sh):
-// sets the process defaults, loads the default rig through the asset lookup, renders a pose to a mask
-// and reads a database. Prints what the test checks:
+// sets the process defaults, loads the default rig through the asset lookup, renders a
+// pose to a mask and reads a database. Prints what the test checks:
 //   assets: FOLDER
 //   hand pixels: N
 //   samples: N
@@ -24,7 +24,8 @@ long HandPixels(const sleight::Image8& mask) {
 
 long SamplesRead(const std::string& database) {
   long count = 0;
-  sleight::DatabaseReader(database).ForEach([&](long, const sleight::Sample&) { ++count; });
+  sleight::DatabaseReader(database).ForEach(
+      [&](long, const sleight::Sample&) { ++count; });
   return count;
 }
 
