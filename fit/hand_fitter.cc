@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <functional>
 #include <opencv2/imgproc.hpp>
 #include <random>
 
@@ -327,6 +328,183 @@ void FinishFit(Renderer& renderer, const Image8& target_mask, const PhotoCamera&
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// What both fits share: the parameters, their bounds and first steps, the
+// evaluations left and used, and the summary each stage adds a line to.
+struct StagedSearch {
+  std::vector<double> x, lower, upper, step;
+  int budget = 0;
+  int total_evaluations = 0;
+  FitSummary* summary = nullptr;
+
+  // Runs Nelder-Mead over the parameters in `free` (the others held), with
+  // `full_cost` of the whole vector, for at most `evaluations` of the budget.
+  void Run(const std::function<double(const std::vector<double>&)>& full_cost,
+           const std::vector<int>& free, int evaluations, int stage,
+           const MinimizeCallback& callback = nullptr) {
+    std::vector<double> sub, lo, hi, st;
+    for (int i : free) {
+      sub.push_back(x[i]);
+      lo.push_back(lower[i]);
+      hi.push_back(upper[i]);
+      st.push_back(step[i]);
+    }
+    std::vector<double> full = x;
+    MinimizeOptions minimize;
+    minimize.algorithm = Optimizer::kNelderMead;
+    minimize.lower = lo;
+    minimize.upper = hi;
+    minimize.initial_step = st;
+    minimize.max_evaluations = std::max(50, std::min(evaluations, budget));
+    // No cost tolerance: IoU is flat over whole steps of the simplex, which
+    // would stop the search early; the parameter tolerance and the budget do.
+    minimize.relative_tolerance = 1e-4;
+    minimize.cost_tolerance = 0;
+    const MinimizeSummary s = Minimize(
+        [&](const std::vector<double>& v) {
+          for (size_t k = 0; k < free.size(); ++k) full[free[k]] = v[k];
+          return full_cost(full);
+        },
+        &sub, minimize, callback);
+    for (size_t k = 0; k < free.size(); ++k) x[free[k]] = sub[k];
+    budget -= s.evaluations;
+    total_evaluations += s.evaluations;
+    summary->termination = s.termination;
+    summary->stages.push_back("stage " + std::to_string(stage) + ": " + s.OneLine());
+  }
+};
+
+// Every index of a parameter vector of `n`.
+std::vector<int> AllParams(int n) {
+  std::vector<int> everything(n);
+  for (int i = 0; i < n; ++i) everything[i] = i;
+  return everything;
+}
+
+// The full fit: the photo's silhouette cost plus a prior that pulls the
+// configuration toward the start (per 30 degrees) and the shape toward the
+// rig (per 30%); the wrist is free.
+class HandSearch {
+ public:
+  HandSearch(const HandPose& start, const FitOptions& options,
+             const FitProgress& progress, FitSummary* summary)
+      : params_(Params()), options_(options), progress_(progress) {
+    for (const Param& p : params_) {
+      search_.lower.push_back(p.lo), search_.upper.push_back(p.hi);
+      search_.step.push_back(p.step);
+    }
+    HandPose start_pose = start;
+    start_pose.translation_m = glm::dvec3(0);
+    start_pose.yaw_deg = start_pose.pitch_deg = start_pose.roll_deg = 0;
+    search_.x = ToParams(start_pose, HandShape{});
+    for (int i = 0; i < kNumParams; ++i)
+      search_.x[i] = std::clamp(search_.x[i], search_.lower[i], search_.upper[i]);
+    x0_ = search_.x;
+    search_.budget = options.max_evaluations;
+    search_.summary = summary;
+  }
+
+  std::vector<double>& x() { return search_.x; }
+  int budget() const { return search_.budget; }
+  int total_evaluations() const { return search_.total_evaluations; }
+
+  double Prior(const std::vector<double>& v) const {
+    double sum = 0;
+    for (int i = kScale + 1; i < kNumParams; ++i) {
+      const bool angle = i >= kAbduction0;
+      const double d = (v[i] - (angle ? x0_[i] : 1.0)) / (angle ? 30.0 : 0.3);
+      sum += d * d;
+    }
+    return options_.prior_weight * sum / (kNumParams - kScale - 1);
+  }
+
+  // The cost of the current parameters, and their IoU if `iou`.
+  double Evaluate(SilhouetteCost& cost, double* iou) const {
+    HandPose pose;
+    HandShape shape;
+    FromParams(search_.x, &pose, &shape);
+    return cost(pose, shape, iou) + Prior(search_.x);
+  }
+
+  // One stage of Nelder-Mead over `free` at the cost's resolution, reporting
+  // progress every 200 evaluations.
+  void Run(SilhouetteCost& cost, const std::vector<int>& free, int evaluations,
+           int stage) {
+    double best = INFINITY;
+    search_.Run(
+        [&](const std::vector<double>& full) {
+          HandPose pose;
+          HandShape shape;
+          FromParams(full, &pose, &shape);
+          return cost(pose, shape) + Prior(full);
+        },
+        free, evaluations, stage,
+        [&](int n, double c, const std::vector<double>&) {
+          best = std::min(best, c);
+          if (progress_ && n % 200 == 0)
+            progress_(stage, search_.total_evaluations + n, best, 1 - best);
+          return true;
+        });
+  }
+
+  // Every parameter moved by a normal jitter of 0.3 first steps, within bounds.
+  void Jitter(std::mt19937* rng) {
+    for (int i = 0; i < kNumParams; ++i) {
+      std::normal_distribution<double> jitter(0, 0.3 * params_[i].step);
+      search_.x[i] =
+          std::clamp(search_.x[i] + jitter(*rng), search_.lower[i], search_.upper[i]);
+    }
+  }
+
+ private:
+  const std::vector<Param> params_;
+  const FitOptions& options_;
+  const FitProgress& progress_;
+  StagedSearch search_;
+  std::vector<double> x0_;  // the start, the prior's centre
+};
+
+// The first placement at the coarsest resolution: moments, then the wrist
+// placed from three yaws, the best kept. The silhouette hardly tells a hand
+// turned one way about its long axis from one turned the other.
+void PlaceFromThreeYaws(SilhouetteCost& cost, HandSearch* search, int* stage,
+                        FitSummary* summary) {
+  const std::vector<int> placement = {kTx, kTy, kRoll, kScale, kYaw, kPitch};
+  std::vector<double>& x = search->x();
+  AlignByMoments(cost, &x);
+  summary->initial_cost = search->Evaluate(cost, &summary->initial_iou);
+  const std::vector<double> aligned = x;
+  std::vector<double> best_x = x;
+  double best_cost = INFINITY;
+  for (double yaw : {0.0, -25.0, 25.0}) {
+    x = aligned;
+    x[kYaw] = yaw;
+    search->Run(cost, placement, search->budget() / 20, (*stage)++);
+    const double c = search->Evaluate(cost, nullptr);
+    if (c < best_cost) best_cost = c, best_x = x;
+  }
+  x = best_x;
+}
+
+// At the finest resolution: restarts from jittered copies of the best point,
+// the best kept, and the final cost.
+void RestartFromJitter(SilhouetteCost& cost, const FitOptions& options, std::mt19937* rng,
+                       HandSearch* search, int* stage, FitSummary* summary) {
+  const std::vector<int> everything = AllParams(kNumParams);
+  std::vector<double>& x = search->x();
+  std::vector<double> best_x = x;
+  double best_cost = search->Evaluate(cost, nullptr);
+  for (int r = 0; r < options.restarts && search->budget() > 100; ++r) {
+    x = best_x;
+    search->Jitter(rng);
+    search->Run(cost, everything, search->budget() / (options.restarts - r + 1),
+                (*stage)++);
+    const double c = search->Evaluate(cost, nullptr);
+    if (c < best_cost) best_cost = c, best_x = x;
+  }
+  x = best_x;
+  summary->final_cost = search->Evaluate(cost, &summary->final_iou);
+}
+
 }  // namespace
 
 FitResult FitHand(const HandRig& rig, const Image8& target_mask, const HandPose& start,
@@ -336,132 +514,27 @@ FitResult FitHand(const HandRig& rig, const Image8& target_mask, const HandPose&
   const auto t0 = std::chrono::steady_clock::now();
 
   Renderer renderer(rig, RendererOptions{.cpu_silhouettes = options.cpu_silhouettes});
-  const std::vector<Param> params = Params();
-  std::vector<double> lower, upper;
-  for (const Param& p : params) lower.push_back(p.lo), upper.push_back(p.hi);
-  HandPose start_pose = start;
-  start_pose.translation_m = glm::dvec3(0);
-  start_pose.yaw_deg = start_pose.pitch_deg = start_pose.roll_deg = 0;
-  std::vector<double> x = ToParams(start_pose, HandShape{});
-  for (int i = 0; i < kNumParams; ++i) x[i] = std::clamp(x[i], lower[i], upper[i]);
-
-  // The prior: configuration toward the start (per 30 degrees), shape toward
-  // the rig (per 30%); the wrist is free.
-  const std::vector<double> x0 = x;
-  auto prior = [&](const std::vector<double>& v) {
-    double sum = 0;
-    for (int i = kScale + 1; i < kNumParams; ++i) {
-      const bool angle = i >= kAbduction0;
-      const double d = (v[i] - (angle ? x0[i] : 1.0)) / (angle ? 30.0 : 0.3);
-      sum += d * d;
-    }
-    return options.prior_weight * sum / (kNumParams - kScale - 1);
-  };
-
   FitResult result;
   FitSummary& summary = result.summary;
-  int budget = options.max_evaluations;
-  int total_evaluations = 0;
+  HandSearch search(start, options, progress, &summary);
   std::mt19937 rng(options.seed);
+  const std::vector<int> everything = AllParams(kNumParams);
 
-  // Runs Nelder-Mead over the parameters in `free` at one resolution.
-  auto run = [&](SilhouetteCost& cost, const std::vector<int>& free, int evaluations,
-                 int stage) {
-    std::vector<double> sub, lo, hi, step;
-    for (int i : free) {
-      sub.push_back(x[i]);
-      lo.push_back(lower[i]);
-      hi.push_back(upper[i]);
-      step.push_back(params[i].step);
-    }
-    std::vector<double> full = x;
-    auto objective = [&](const std::vector<double>& v) {
-      for (size_t k = 0; k < free.size(); ++k) full[free[k]] = v[k];
-      HandPose pose;
-      HandShape shape;
-      FromParams(full, &pose, &shape);
-      return cost(pose, shape) + prior(full);
-    };
-    MinimizeOptions minimize;
-    minimize.algorithm = Optimizer::kNelderMead;
-    minimize.lower = lo;
-    minimize.upper = hi;
-    minimize.initial_step = step;
-    minimize.max_evaluations = std::max(50, std::min(evaluations, budget));
-    // No cost tolerance: IoU is flat over whole steps of the simplex, which
-    // would stop the search early; the parameter tolerance and the budget do.
-    minimize.relative_tolerance = 1e-4;
-    minimize.cost_tolerance = 0;
-    double best = INFINITY;
-    const MinimizeSummary s = Minimize(
-        objective, &sub, minimize, [&](int n, double c, const std::vector<double>&) {
-          best = std::min(best, c);
-          if (progress && n % 200 == 0)
-            progress(stage, total_evaluations + n, best, 1 - best);
-          return true;
-        });
-    for (size_t k = 0; k < free.size(); ++k) x[free[k]] = sub[k];
-    budget -= s.evaluations;
-    total_evaluations += s.evaluations;
-    summary.termination = s.termination;
-    summary.stages.push_back("stage " + std::to_string(stage) + ": " + s.OneLine());
-    return s;
-  };
-
-  auto evaluate = [&](SilhouetteCost& cost, double* iou) {
-    HandPose pose;
-    HandShape shape;
-    FromParams(x, &pose, &shape);
-    return cost(pose, shape, iou) + prior(x);
-  };
-
-  std::vector<int> placement = {kTx, kTy, kRoll, kScale, kYaw, kPitch};
-  std::vector<int> everything(kNumParams);
-  for (int i = 0; i < kNumParams; ++i) everything[i] = i;
-
+  // Coarse to fine: placement first, then everything, restarts at the finest.
   int stage = 0;
   for (size_t level = 0; level < options.resolutions.size(); ++level) {
     SilhouetteCost cost(renderer, target_mask, options.resolutions[level], options.camera,
                         options.edge_weight);
-    if (level == 0) {
-      AlignByMoments(cost, &x);
-      summary.initial_cost = evaluate(cost, &summary.initial_iou);
-      // The silhouette hardly tells a hand turned one way about its long
-      // axis from one turned the other: place it from three yaws, keep the best.
-      const std::vector<double> aligned = x;
-      std::vector<double> best_x = x;
-      double best_cost = INFINITY;
-      for (double yaw : {0.0, -25.0, 25.0}) {
-        x = aligned;
-        x[kYaw] = yaw;
-        run(cost, placement, budget / 20, stage++);
-        const double c = evaluate(cost, nullptr);
-        if (c < best_cost) best_cost = c, best_x = x;
-      }
-      x = best_x;
-    }
+    if (level == 0) PlaceFromThreeYaws(cost, &search, &stage, &summary);
     const bool finest = level + 1 == options.resolutions.size();
-    run(cost, everything, finest ? budget / (2 + options.restarts) : budget / 3, stage++);
-    if (finest) {
-      std::vector<double> best_x = x;
-      double best_cost = evaluate(cost, nullptr);
-      for (int r = 0; r < options.restarts && budget > 100; ++r) {
-        x = best_x;
-        for (int i = 0; i < kNumParams; ++i) {
-          std::normal_distribution<double> jitter(0, 0.3 * params[i].step);
-          x[i] = std::clamp(x[i] + jitter(rng), lower[i], upper[i]);
-        }
-        run(cost, everything, budget / (options.restarts - r + 1), stage++);
-        const double c = evaluate(cost, nullptr);
-        if (c < best_cost) best_cost = c, best_x = x;
-      }
-      x = best_x;
-      summary.final_cost = evaluate(cost, &summary.final_iou);
-    }
+    search.Run(cost, everything,
+               finest ? search.budget() / (2 + options.restarts) : search.budget() / 3,
+               stage++);
+    if (finest) RestartFromJitter(cost, options, &rng, &search, &stage, &summary);
   }
-  summary.evaluations = total_evaluations;
+  summary.evaluations = search.total_evaluations();
 
-  FromParams(x, &result.pose, &result.shape);
+  FromParams(search.x(), &result.pose, &result.shape);
   FinishFit(renderer, target_mask, options.camera, t0, &result);
   return result;
 }
@@ -518,25 +591,21 @@ HandPose ConfigurationPose(const HandPose& start, const std::vector<double>& x) 
   return pose;
 }
 
-}  // namespace
-
-FitResult FitConfiguration(const HandRig& rig, const Image8& target_mask,
-                           const HandShape& shape, const HandPose& start,
-                           const ConfigurationFitOptions& options) {
-  options.Check();
-  CheckTargetMask(target_mask);
-  const auto t0 = std::chrono::steady_clock::now();
-  Renderer renderer(rig);
-  const CollisionChecker collisions(rig, shape);
-
-  std::vector<double> x(kCNumParams, 0.0), lower(kCNumParams), upper(kCNumParams),
-      step(kCNumParams);
-  x[kCRoll] = start.roll_deg;
-  x[kCYaw] = start.yaw_deg;
-  x[kCPitch] = start.pitch_deg;
-  x[kCScale] = shape.scale;
+// The configuration fit's start (the start's wrist turn, the shape's scale,
+// no change to the angles), bounds and first steps.
+StagedSearch ConfigurationStart(const HandShape& shape, const HandPose& start, int budget,
+                                FitSummary* summary) {
+  StagedSearch search;
+  search.x.assign(kCNumParams, 0.0);
+  search.lower.resize(kCNumParams);
+  search.upper.resize(kCNumParams);
+  search.step.resize(kCNumParams);
+  search.x[kCRoll] = start.roll_deg;
+  search.x[kCYaw] = start.yaw_deg;
+  search.x[kCPitch] = start.pitch_deg;
+  search.x[kCScale] = shape.scale;
   auto bound = [&](int i, double lo, double hi, double s) {
-    lower[i] = lo, upper[i] = hi, step[i] = s;
+    search.lower[i] = lo, search.upper[i] = hi, search.step[i] = s;
   };
   bound(kCTx, -0.4, 0.4, 0.01);
   bound(kCTy, -0.4, 0.4, 0.01);
@@ -546,89 +615,103 @@ FitResult FitConfiguration(const HandRig& rig, const Image8& target_mask,
   bound(kCScale, 0.4, 2.5, 0.05 * shape.scale);
   for (int i = kCMcp0; i < kCNumParams; ++i) bound(i, -60, 60, 10);
   for (int f = 0; f < 4; ++f) bound(kCAbd0 + f, -20, 20, 5);
+  search.budget = budget;
+  search.summary = summary;
+  return search;
+}
 
-  auto full_cost = [&](SilhouetteCost& cost, const std::vector<double>& v, double* iou) {
-    const HandPose pose = ConfigurationPose(start, v);
-    HandShape s = shape;
+// The configuration fit's cost: the silhouette's, a prior toward no change
+// (per 30 degrees), and a penalty if the fingers collide.
+class ConfigurationCost {
+ public:
+  ConfigurationCost(const HandRig& rig, const HandShape& shape, const HandPose& start,
+                    const ConfigurationFitOptions& options)
+      : collisions_(rig, shape), shape_(shape), start_(start), options_(options) {}
+
+  double operator()(SilhouetteCost& cost, const std::vector<double>& v,
+                    double* iou) const {
+    const HandPose pose = ConfigurationPose(start_, v);
+    HandShape s = shape_;
     s.scale = v[kCScale];
     double prior = 0;
     for (int i = kCMcp0; i < kCNumParams; ++i) prior += (v[i] / 30) * (v[i] / 30);
-    double c = cost(pose, s, iou) + options.prior_weight * prior / (kCNumParams - kCMcp0);
-    if (options.collision_penalty > 0 && collisions.Collides(pose))
-      c += options.collision_penalty;
+    double c =
+        cost(pose, s, iou) + options_.prior_weight * prior / (kCNumParams - kCMcp0);
+    if (options_.collision_penalty > 0 && collisions_.Collides(pose))
+      c += options_.collision_penalty;
     return c;
-  };
+  }
+
+ private:
+  const CollisionChecker collisions_;
+  const HandShape& shape_;
+  const HandPose& start_;
+  const ConfigurationFitOptions& options_;
+};
+
+// A first placement from the masks' centroids and areas, in three rounds.
+void PlaceConfigurationByMoments(SilhouetteCost& cost, const ConfigurationCost& full_cost,
+                                 std::vector<double>* x) {
+  const Moments target = MomentsOf(cost.target());
+  const double depth = cost.camera().weak_depth_m;
+  for (int round = 0; round < 3; ++round) {
+    full_cost(cost, *x, nullptr);
+    const cv::Mat rendered = View(cost.LastMask()) > 0;
+    if (cv::countNonZero(rendered) == 0) {
+      (*x)[kCTx] = (*x)[kCTy] = 0;
+      continue;
+    }
+    const Moments now = MomentsOf(rendered);
+    if (round == 0)
+      (*x)[kCScale] =
+          std::clamp((*x)[kCScale] * std::sqrt(target.area / now.area), 0.4, 2.5);
+    (*x)[kCTx] += (target.cx - now.cx) * depth / cost.camera().intrinsics.fx;
+    (*x)[kCTy] -= (target.cy - now.cy) * depth / cost.camera().intrinsics.fy;
+  }
+}
+
+}  // namespace
+
+FitResult FitConfiguration(const HandRig& rig, const Image8& target_mask,
+                           const HandShape& shape, const HandPose& start,
+                           const ConfigurationFitOptions& options) {
+  options.Check();
+  CheckTargetMask(target_mask);
+  const auto t0 = std::chrono::steady_clock::now();
+  Renderer renderer(rig);
+  const ConfigurationCost full_cost(rig, shape, start, options);
 
   FitResult result;
   FitSummary& summary = result.summary;
-  int budget = options.max_evaluations, total = 0;
-  auto run = [&](SilhouetteCost& cost, const std::vector<int>& free, int evaluations,
-                 int stage) {
-    std::vector<double> sub, lo, hi, st, full = x;
-    for (int i : free)
-      sub.push_back(x[i]), lo.push_back(lower[i]), hi.push_back(upper[i]),
-          st.push_back(step[i]);
-    MinimizeOptions minimize;
-    minimize.algorithm = Optimizer::kNelderMead;
-    minimize.lower = lo;
-    minimize.upper = hi;
-    minimize.initial_step = st;
-    minimize.max_evaluations = std::max(50, std::min(evaluations, budget));
-    minimize.relative_tolerance = 1e-4;
-    minimize.cost_tolerance = 0;
-    const MinimizeSummary s = Minimize(
-        [&](const std::vector<double>& v) {
-          for (size_t k = 0; k < free.size(); ++k) full[free[k]] = v[k];
-          return full_cost(cost, full, nullptr);
-        },
-        &sub, minimize);
-    for (size_t k = 0; k < free.size(); ++k) x[free[k]] = sub[k];
-    budget -= s.evaluations;
-    total += s.evaluations;
-    summary.termination = s.termination;
-    summary.stages.push_back("stage " + std::to_string(stage) + ": " + s.OneLine());
-  };
-
+  StagedSearch search =
+      ConfigurationStart(shape, start, options.max_evaluations, &summary);
+  std::vector<double>& x = search.x;
   const std::vector<int> placement = {kCTx, kCTy, kCRoll, kCScale, kCYaw, kCPitch};
-  std::vector<int> everything(kCNumParams);
-  for (int i = 0; i < kCNumParams; ++i) everything[i] = i;
+  const std::vector<int> everything = AllParams(kCNumParams);
   int stage = 0;
   for (size_t level = 0; level < options.resolutions.size(); ++level) {
     SilhouetteCost cost(renderer, target_mask, options.resolutions[level], options.camera,
                         options.edge_weight);
+    const auto at_level = [&](const std::vector<double>& v) {
+      return full_cost(cost, v, nullptr);
+    };
     if (level == 0) {
-      // A first placement from the masks' centroids and areas.
-      const Moments target = MomentsOf(cost.target());
-      const double depth = cost.camera().weak_depth_m;
-      for (int round = 0; round < 3; ++round) {
-        full_cost(cost, x, nullptr);
-        const cv::Mat rendered = View(cost.LastMask()) > 0;
-        if (cv::countNonZero(rendered) == 0) {
-          x[kCTx] = x[kCTy] = 0;
-          continue;
-        }
-        const Moments now = MomentsOf(rendered);
-        if (round == 0)
-          x[kCScale] =
-              std::clamp(x[kCScale] * std::sqrt(target.area / now.area), 0.4, 2.5);
-        x[kCTx] += (target.cx - now.cx) * depth / cost.camera().intrinsics.fx;
-        x[kCTy] -= (target.cy - now.cy) * depth / cost.camera().intrinsics.fy;
-      }
+      PlaceConfigurationByMoments(cost, full_cost, &x);
       summary.initial_cost = full_cost(cost, x, &summary.initial_iou);
-      run(cost, placement, budget / 8, stage++);
+      search.Run(at_level, placement, search.budget / 8, stage++);
     }
     const bool finest = level + 1 == options.resolutions.size();
     if (!finest) {
-      run(cost, everything, budget / 2, stage++);
+      search.Run(at_level, everything, search.budget / 2, stage++);
       continue;
     }
     // Nelder-Mead's simplex collapses in 22 dimensions; a fresh one from
     // the best point goes on where the first stalled.
-    run(cost, everything, budget / 2, stage++);
-    run(cost, everything, budget, stage++);
+    search.Run(at_level, everything, search.budget / 2, stage++);
+    search.Run(at_level, everything, search.budget, stage++);
     summary.final_cost = full_cost(cost, x, &summary.final_iou);
   }
-  summary.evaluations = total;
+  summary.evaluations = search.total_evaluations;
   result.pose = ConfigurationPose(start, x);
   result.shape = shape;
   result.shape.scale = x[kCScale];
