@@ -300,6 +300,81 @@ bool SpansTheImage(const cv::Rect& box, double area_px, const cv::Size& image,
   return every_border || area_px > max_fraction * double(image.width) * image.height;
 }
 
+namespace {
+
+// GrabCut on the unsmoothed photo, seeded from the prior's mask: its
+// component is probably hand, its eroded core surely; far from it surely
+// background, and so are the erased faces. Replaces `mask` and refits
+// `skin` if GrabCut keeps a region.
+void RefineWithGrabCut(const cv::Mat& image, const cv::Mat& ycrcb, const cv::Mat& smooth,
+                       int radius, const cv::Mat& face_region,
+                       const SegmentationOptions& options, cv::Mat* mask,
+                       SkinColorModel* skin) {
+  cv::Mat seeds(mask->size(), CV_8U, cv::Scalar(cv::GC_PR_BGD));
+  const cv::Mat kernel = cv::getStructuringElement(
+      cv::MORPH_ELLIPSE, cv::Size(2 * radius + 1, 2 * radius + 1));
+  cv::Mat core, halo;
+  cv::erode(*mask, core, kernel, {-1, -1}, 2);
+  cv::dilate(*mask, halo, kernel, {-1, -1}, 6);
+  seeds.setTo(cv::GC_BGD, halo == 0);
+  seeds.setTo(cv::GC_PR_FGD, *mask);
+  seeds.setTo(cv::GC_FGD, core);
+  if (!face_region.empty()) seeds.setTo(cv::GC_BGD, face_region);
+  // On the unsmoothed photo, and with only a light closing afterwards: the
+  // boundary it finds is sharper than the prior's, and closing would fill
+  // the gaps between spread fingers. GrabCut needs both kinds of samples.
+  const int background =
+      cv::countNonZero((seeds == cv::GC_BGD) | (seeds == cv::GC_PR_BGD));
+  if (background <= 100) return;
+  // GrabCut seeds its colour models with k-means on OpenCV's per-thread
+  // generator: fix it, so that a photo segments the same on any thread.
+  cv::theRNG().state = 0x5eed;
+  const cv::Mat refined = GrabCutForeground(image, seeds, options);
+  int components =
+      0;  // the other hands were seeded as background: keep the prior's count
+  cv::Mat candidate = LargestComponent(Close(refined, 1), &components);
+  if (cv::countNonZero(candidate) > 0) {
+    *mask = candidate;
+    *skin = ModelOf(ycrcb, smooth, *mask, *skin);
+  }
+}
+
+// The warnings of a mask with `mask_area` pixels: no hand (it spans the
+// image, or is too small: the mask is cleared), several regions, faces left
+// out.
+void JudgeMask(int mask_area, const SegmentationOptions& options, cv::Mat* mask,
+               Segmentation* result) {
+  const std::string faces_left_out =
+      result->faces == 0   ? ""
+      : result->faces == 1 ? "a face was left out"
+                           : std::to_string(result->faces) + " faces were left out";
+  const bool spans =
+      mask_area > 0 && SpansTheImage(cv::boundingRect(*mask), mask_area, mask->size());
+  if (spans) {
+    result->warning = "no hand found (the skin-coloured region " +
+                      std::string(result->area_fraction > 0.9 ? "covers most of the image"
+                                                              : "touches every border") +
+                      ": a wall, or skin filling the view, not a hand)";
+    mask->setTo(0);
+    result->area_fraction = 0;
+  } else if (result->area_fraction < options.min_area_fraction) {
+    result->warning = "no hand found (no skin-coloured region of at least " +
+                      std::to_string(int(100 * options.min_area_fraction)) +
+                      "% of the image" +
+                      (faces_left_out.empty() ? "" : "; " + faces_left_out) + ")";
+    mask->setTo(0);
+  } else if (result->components > 1) {
+    result->warning = std::to_string(result->components) +
+                      " skin-coloured regions of similar size (two hands, or a face?); "
+                      "kept the largest";
+  }
+  if (!faces_left_out.empty() && !spans &&
+      result->area_fraction >= options.min_area_fraction)
+    result->warning += (result->warning.empty() ? "" : "; ") + faces_left_out;
+}
+
+}  // namespace
+
 Segmentation SegmentSkin(const Image8& rgb, const SkinColorModel& prior,
                          const SegmentationOptions& options) {
   options.Check();
@@ -333,71 +408,14 @@ Segmentation SegmentSkin(const Image8& rgb, const SkinColorModel& prior,
         EraseFaces(FaceDetector::Shared().Detect(rgb), 1.0, &likely, &face_region);
   cv::Mat mask = LargestComponent(Close(likely, radius), &result.components);
   SkinColorModel skin = ModelOf(ycrcb, smooth, mask, prior);
-
-  if (options.refine_with_grabcut && cv::countNonZero(mask) > 100) {
-    // Seed GrabCut: the prior's component is probably hand, its eroded core
-    // surely; far from it surely background.
-    cv::Mat seeds(mask.size(), CV_8U, cv::Scalar(cv::GC_PR_BGD));
-    const cv::Mat kernel = cv::getStructuringElement(
-        cv::MORPH_ELLIPSE, cv::Size(2 * radius + 1, 2 * radius + 1));
-    cv::Mat core, halo;
-    cv::erode(mask, core, kernel, {-1, -1}, 2);
-    cv::dilate(mask, halo, kernel, {-1, -1}, 6);
-    seeds.setTo(cv::GC_BGD, halo == 0);
-    seeds.setTo(cv::GC_PR_FGD, mask);
-    seeds.setTo(cv::GC_FGD, core);
-    if (!face_region.empty()) seeds.setTo(cv::GC_BGD, face_region);
-    // On the unsmoothed photo, and with only a light closing afterwards: the
-    // boundary it finds is sharper than the prior's, and closing would fill
-    // the gaps between spread fingers. GrabCut needs both kinds of samples.
-    const int background =
-        cv::countNonZero((seeds == cv::GC_BGD) | (seeds == cv::GC_PR_BGD));
-    if (background > 100) {
-      // GrabCut seeds its colour models with k-means on OpenCV's per-thread
-      // generator: fix it, so that a photo segments the same on any thread.
-      cv::theRNG().state = 0x5eed;
-      const cv::Mat refined = GrabCutForeground(image, seeds, options);
-      int components =
-          0;  // the other hands were seeded as background: keep the prior's count
-      cv::Mat candidate = LargestComponent(Close(refined, 1), &components);
-      if (cv::countNonZero(candidate) > 0) {
-        mask = candidate;
-        skin = ModelOf(ycrcb, smooth, mask, skin);
-      }
-    }
-  }
+  if (options.refine_with_grabcut && cv::countNonZero(mask) > 100)
+    RefineWithGrabCut(image, ycrcb, smooth, radius, face_region, options, &mask, &skin);
 
   result.skin = skin;
   const int mask_area = cv::countNonZero(mask);
   result.area_fraction = double(mask_area) / (rgb.width * rgb.height);
   result.skin.background = BackgroundOf(ycrcb, mask, radius, result.area_fraction);
-  const std::string faces_left_out =
-      result.faces == 0   ? ""
-      : result.faces == 1 ? "a face was left out"
-                          : std::to_string(result.faces) + " faces were left out";
-  const bool spans =
-      mask_area > 0 && SpansTheImage(cv::boundingRect(mask), mask_area, mask.size());
-  if (spans) {
-    result.warning = "no hand found (the skin-coloured region " +
-                     std::string(result.area_fraction > 0.9 ? "covers most of the image"
-                                                            : "touches every border") +
-                     ": a wall, or skin filling the view, not a hand)";
-    mask.setTo(0);
-    result.area_fraction = 0;
-  } else if (result.area_fraction < options.min_area_fraction) {
-    result.warning = "no hand found (no skin-coloured region of at least " +
-                     std::to_string(int(100 * options.min_area_fraction)) +
-                     "% of the image" +
-                     (faces_left_out.empty() ? "" : "; " + faces_left_out) + ")";
-    mask.setTo(0);
-  } else if (result.components > 1) {
-    result.warning = std::to_string(result.components) +
-                     " skin-coloured regions of similar size (two hands, or a face?); "
-                     "kept the largest";
-  }
-  if (!faces_left_out.empty() && !spans &&
-      result.area_fraction >= options.min_area_fraction)
-    result.warning += (result.warning.empty() ? "" : "; ") + faces_left_out;
+  JudgeMask(mask_area, options, &mask, &result);
   result.mask = Image8(rgb.width, rgb.height, 1);
   std::memcpy(result.mask.pixels.data(), mask.data, result.mask.pixels.size());
   return result;
