@@ -231,42 +231,43 @@ Sample RenderSample(Renderer& renderer, const SampleParams& params,
   return sample;
 }
 
-SynthReport GenerateDatabase(const HandRig& rig, const UserProfile& profile,
-                             const PoseLibrary& library, const SynthOptions& options,
-                             const std::string& out_dir, const SynthProgress& progress) {
-  options.Check();
-  const auto start = std::chrono::steady_clock::now();
-  const std::vector<std::string> letters =
-      options.letters.empty() ? StaticLetters() : options.letters;
-  std::vector<HandPose> letter_poses;
-  // Alternates (LETTER~FORM) share their letter's label.
+namespace {
+
+// The entries a database holds and their labels: alternates (LETTER~FORM)
+// share their letter's label.
+struct LetterEntries {
+  std::vector<HandPose> poses;      // per entry
+  std::vector<int> label_of_entry;  // per entry, into labels
   std::vector<std::string> labels;
-  std::vector<int> label_of_entry;
+};
+
+LetterEntries ResolveLetters(const PoseLibrary& library,
+                             const std::vector<std::string>& letters) {
+  LetterEntries entries;
   for (const std::string& name : letters) {
     if (!library.Has(name))
       throw OptionError("letters", "the pose library has no entry '" + name + "'");
-    letter_poses.push_back(library.Get(name).pose);
+    entries.poses.push_back(library.Get(name).pose);
     const std::string label = LabelOfEntry(name);
-    const auto it = std::find(labels.begin(), labels.end(), label);
-    label_of_entry.push_back(int(it - labels.begin()));
-    if (it == labels.end()) labels.push_back(label);
+    const auto it = std::find(entries.labels.begin(), entries.labels.end(), label);
+    entries.label_of_entry.push_back(int(it - entries.labels.begin()));
+    if (it == entries.labels.end()) entries.labels.push_back(label);
   }
-  const std::vector<std::pair<double, double>> views = Views(options);
-  const long total = options.total_samples();
-  const size_t chunks = size_t((total + options.chunk_size - 1) / options.chunk_size);
+  return entries;
+}
 
+// The lock's name: one run per folder (per shard) at a time, since a second
+// would do the whole job again beside the first.
+std::string LockName(const SynthOptions& options) {
+  return options.shard_count > 1 ? ".synth-lock-" + std::to_string(options.shard_index) +
+                                       "-of-" + std::to_string(options.shard_count)
+                                 : ".synth-lock";
+}
+
+// Records the options this folder's chunks are made with, or checks that a
+// resumed run's match them (and clears what a killed run left half written).
+void CheckOrWriteState(const std::string& out_dir, const Json& generator) {
   std::error_code ec;
-  fs::create_directories(out_dir, ec);
-  if (ec) throw FileError(out_dir, "cannot create the database folder: " + ec.message());
-  // One run per folder (per shard) at a time: a second would do the whole
-  // job again beside the first.
-  const FolderLock lock(out_dir, options.shard_count > 1
-                                     ? ".synth-lock-" +
-                                           std::to_string(options.shard_index) + "-of-" +
-                                           std::to_string(options.shard_count)
-                                     : ".synth-lock");
-  // The options this folder's chunks were made with: a resumed run must match.
-  const Json generator = GeneratorJson(options, letters, profile);
   const std::string state_path = (fs::path(out_dir) / ".synth-state.json").string();
   if (fs::exists(state_path, ec)) {
     const Json state = ReadJsonFile(state_path);
@@ -280,71 +281,79 @@ SynthReport GenerateDatabase(const HandRig& rig, const UserProfile& profile,
                                    {"version", kStateVersion},
                                    {"generator", generator}});
   }
+}
 
-  const std::shared_ptr<const Image8> texture = std::make_shared<Image8>(profile.texture);
-  const CollisionChecker checker(rig, profile.shape);
-  const double distance = kDefaultCameraDistanceM * profile.shape.scale;
-  RenderPool pool(rig, options.threads);
+// What every chunk of one run renders with.
+struct ChunkRendering {
+  const HandRig& rig;
+  const UserProfile& profile;
+  const SynthOptions& options;
+  const LetterEntries& entries;
+  const std::vector<std::pair<double, double>>& views;
+  std::shared_ptr<const Image8> texture;
+  CollisionChecker checker;
+  double distance;
+};
 
-  SynthReport report;
-  report.samples = total;
-  std::vector<ChunkInfo> infos(chunks);
-  long done = 0, mine = 0;
-  for (size_t c = 0; c < chunks; ++c)
-    if (int(c % options.shard_count) == options.shard_index)
-      mine += std::min<long>(options.chunk_size, total - long(c) * options.chunk_size);
-  std::future<void> writer;
-  for (size_t c = 0; c < chunks; ++c) {
-    if (int(c % options.shard_count) != options.shard_index) continue;
-    const long first = long(c) * options.chunk_size;
-    const long count = std::min<long>(options.chunk_size, total - first);
-    const std::string path = (fs::path(out_dir) / ChunkName(c)).string();
-    if (ChunkIsComplete(path, count)) {
-      ++report.chunks_kept;
-      const std::string bytes = ReadFileBytes(path);
-      infos[c] = {ChunkName(c), count, Crc32(bytes), long(bytes.size())};
-    } else {
-      std::vector<SampleParams> params(count);
-      std::vector<PackedSample> samples(count);
-      const long per_label = long(views.size()) * options.per_view;
-      pool.Run(
-          size_t(count),
-          [&](size_t k) {
-            const long index = first + long(k);
-            const int label = int(index / per_label);
-            const int view = int((index / options.per_view) % long(views.size()));
-            params[k] = DrawSample(
-                SplitMix64(options.seed * 0x100000001b3ULL + uint64_t(index)), label,
-                view, views[view].first, views[view].second, letter_poses, profile.shape,
-                distance, checker, options.perturbation);
-            params[k].label = label_of_entry[size_t(label)];
-            return SampleRequest(rig, params[k], texture, options.size,
-                                 options.segment ? &profile.skin : nullptr);
-          },
-          [&](size_t k, RenderResult& r) {
-            if (options.segment) SegmentInTheLoop(profile.skin, &r);
-            // Degrade and compress here, on the render threads.
-            Sample sample{params[k], std::move(r.grey), std::move(r.mask)};
-            DegradeSample(sample.params, &sample.grey);
-            samples[k] = Pack(sample);
-          });
-      // Write this chunk while the next one renders.
-      if (writer.valid()) writer.get();
-      writer = std::async(std::launch::async, [&infos, c, count, path, options,
-                                               packed = std::move(samples)] {
+// The `count` samples from `first` on, drawn from their indices' seeds,
+// rendered on the pool and degraded and compressed on its threads.
+std::vector<PackedSample> RenderChunk(const ChunkRendering& r, RenderPool& pool,
+                                      long first, long count) {
+  const SynthOptions& options = r.options;
+  std::vector<SampleParams> params(count);
+  std::vector<PackedSample> samples(count);
+  const long per_label = long(r.views.size()) * options.per_view;
+  pool.Run(
+      size_t(count),
+      [&](size_t k) {
+        const long index = first + long(k);
+        const int label = int(index / per_label);
+        const int view = int((index / options.per_view) % long(r.views.size()));
+        params[k] = DrawSample(
+            SplitMix64(options.seed * 0x100000001b3ULL + uint64_t(index)), label, view,
+            r.views[view].first, r.views[view].second, r.entries.poses, r.profile.shape,
+            r.distance, r.checker, options.perturbation);
+        params[k].label = r.entries.label_of_entry[size_t(label)];
+        return SampleRequest(r.rig, params[k], r.texture, options.size,
+                             options.segment ? &r.profile.skin : nullptr);
+      },
+      [&](size_t k, RenderResult& result) {
+        if (options.segment) SegmentInTheLoop(r.profile.skin, &result);
+        // Degrade and compress here, on the render threads.
+        Sample sample{params[k], std::move(result.grey), std::move(result.mask)};
+        DegradeSample(sample.params, &sample.grey);
+        samples[k] = Pack(sample);
+      });
+  return samples;
+}
+
+// The record of chunk `c`, already complete at `path` with `count` samples.
+ChunkInfo KeptChunkInfo(size_t c, long count, const std::string& path) {
+  const std::string bytes = ReadFileBytes(path);
+  return {ChunkName(c), count, Crc32(bytes), long(bytes.size())};
+}
+
+// Writes chunk `c` on its own thread, so that it is written while the next
+// one renders, after waiting for the one before (`writer`).
+void WriteChunkInBackground(std::vector<PackedSample> samples, size_t c,
+                            const std::string& path, const SynthOptions& options,
+                            std::vector<ChunkInfo>* infos, std::future<void>* writer) {
+  if (writer->valid()) writer->get();
+  const long count = long(samples.size());
+  *writer = std::async(
+      std::launch::async, [infos, c, count, path, options, packed = std::move(samples)] {
         const std::string bytes = EncodeChunk(packed, options.size, options.size);
         WriteFileAtomically(path, bytes);
-        infos[c] = {ChunkName(c), count, Crc32(bytes), long(bytes.size())};
+        (*infos)[c] = {ChunkName(c), count, Crc32(bytes), long(bytes.size())};
       });
-      report.rendered += count;
-      ++report.chunks_written;
-    }
-    done += count;
-    if (progress) progress(done, mine);
-  }
+}
 
-  if (writer.valid()) writer.get();  // rethrows a write error (a full disk)
-
+// The manifest of a whole database, or of this shard's chunks.
+void WriteDatabaseManifest(const std::string& out_dir, const SynthOptions& options,
+                           const std::vector<std::string>& labels,
+                           const std::vector<std::pair<double, double>>& views,
+                           long total, const Json& generator,
+                           const std::vector<ChunkInfo>& infos) {
   DatabaseManifest manifest;
   manifest.width = manifest.height = options.size;
   manifest.labels = labels;
@@ -355,25 +364,93 @@ SynthReport GenerateDatabase(const HandRig& rig, const UserProfile& profile,
   if (options.shard_count == 1) {
     manifest.chunks = infos;
     WriteJsonFile((fs::path(out_dir) / "manifest.json").string(), manifest.ToJson());
-  } else {
-    Json shard = manifest.ToJson();
-    shard["format"] = "sleight-db-shard";
-    shard["shard"] = {{"index", options.shard_index}, {"count", options.shard_count}};
-    Json mine_list = Json::array();
-    for (size_t c = 0; c < chunks; ++c)
-      if (int(c % options.shard_count) == options.shard_index)
-        mine_list.push_back({{"index", c},
-                             {"file", infos[c].file},
-                             {"count", infos[c].count},
-                             {"crc32", infos[c].crc32},
-                             {"bytes", infos[c].bytes}});
-    shard["chunks"] = mine_list;
-    shard["total_chunks"] = chunks;
-    WriteJsonFile(
-        (fs::path(out_dir) / ShardManifestName(options.shard_index, options.shard_count))
-            .string(),
-        shard);
+    return;
   }
+  Json shard = manifest.ToJson();
+  shard["format"] = "sleight-db-shard";
+  shard["shard"] = {{"index", options.shard_index}, {"count", options.shard_count}};
+  Json mine_list = Json::array();
+  for (size_t c = 0; c < infos.size(); ++c)
+    if (int(c % options.shard_count) == options.shard_index)
+      mine_list.push_back({{"index", c},
+                           {"file", infos[c].file},
+                           {"count", infos[c].count},
+                           {"crc32", infos[c].crc32},
+                           {"bytes", infos[c].bytes}});
+  shard["chunks"] = mine_list;
+  shard["total_chunks"] = infos.size();
+  WriteJsonFile(
+      (fs::path(out_dir) / ShardManifestName(options.shard_index, options.shard_count))
+          .string(),
+      shard);
+}
+
+// The samples of the chunks this shard makes.
+long SamplesOfShard(const SynthOptions& options, long total, size_t chunks) {
+  long mine = 0;
+  for (size_t c = 0; c < chunks; ++c)
+    if (int(c % options.shard_count) == options.shard_index)
+      mine += std::min<long>(options.chunk_size, total - long(c) * options.chunk_size);
+  return mine;
+}
+
+}  // namespace
+
+SynthReport GenerateDatabase(const HandRig& rig, const UserProfile& profile,
+                             const PoseLibrary& library, const SynthOptions& options,
+                             const std::string& out_dir, const SynthProgress& progress) {
+  options.Check();
+  const auto start = std::chrono::steady_clock::now();
+  const std::vector<std::string> letters =
+      options.letters.empty() ? StaticLetters() : options.letters;
+  const LetterEntries entries = ResolveLetters(library, letters);
+  const std::vector<std::pair<double, double>> views = Views(options);
+  const long total = options.total_samples();
+  const size_t chunks = size_t((total + options.chunk_size - 1) / options.chunk_size);
+
+  std::error_code ec;
+  fs::create_directories(out_dir, ec);
+  if (ec) throw FileError(out_dir, "cannot create the database folder: " + ec.message());
+  const FolderLock lock(out_dir, LockName(options));
+  const Json generator = GeneratorJson(options, letters, profile);
+  CheckOrWriteState(out_dir, generator);
+
+  const ChunkRendering rendering{rig,
+                                 profile,
+                                 options,
+                                 entries,
+                                 views,
+                                 std::make_shared<Image8>(profile.texture),
+                                 CollisionChecker(rig, profile.shape),
+                                 kDefaultCameraDistanceM * profile.shape.scale};
+  RenderPool pool(rig, options.threads);
+
+  SynthReport report;
+  report.samples = total;
+  std::vector<ChunkInfo> infos(chunks);
+  long done = 0;
+  const long mine = SamplesOfShard(options, total, chunks);
+  std::future<void> writer;
+  for (size_t c = 0; c < chunks; ++c) {
+    if (int(c % options.shard_count) != options.shard_index) continue;
+    const long first = long(c) * options.chunk_size;
+    const long count = std::min<long>(options.chunk_size, total - first);
+    const std::string path = (fs::path(out_dir) / ChunkName(c)).string();
+    if (ChunkIsComplete(path, count)) {
+      ++report.chunks_kept;
+      infos[c] = KeptChunkInfo(c, count, path);
+    } else {
+      std::vector<PackedSample> samples = RenderChunk(rendering, pool, first, count);
+      WriteChunkInBackground(std::move(samples), c, path, options, &infos, &writer);
+      report.rendered += count;
+      ++report.chunks_written;
+    }
+    done += count;
+    if (progress) progress(done, mine);
+  }
+
+  if (writer.valid()) writer.get();  // rethrows a write error (a full disk)
+  WriteDatabaseManifest(out_dir, options, entries.labels, views, total, generator, infos);
   report.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   report.samples_per_s = report.seconds > 0 ? report.rendered / report.seconds : 0;
@@ -432,90 +509,104 @@ ShardManifest ShardManifestFromJson(const JsonView& view) {
   return shard;
 }
 
-void MergeShards(const std::vector<std::string>& shard_dirs, const std::string& out_dir) {
-  if (shard_dirs.empty()) throw OptionError("synth merge: give the shard folders");
+namespace {
+
+// What the shard folders hold: the first manifest (its labels and views
+// become the merged one's) and, by index, each chunk and its shard's folder.
+// Only what the shards list is held, whatever total they claim.
+struct ShardSet {
   Json first;
   std::string first_source;
   size_t total_chunks = 0;
-  // By index: the chunk and its shard's folder. Only what the shards list
-  // is held, whatever total they claim.
   std::map<size_t, std::pair<ChunkInfo, std::string>> chunks;
+};
+
+// The shard manifests (shard-I-of-N.json) in one shard folder.
+std::vector<std::string> ShardManifestsIn(const std::string& dir) {
+  std::vector<std::string> manifests;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) throw FileError(dir, "no such shard folder");
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind("shard-", 0) == 0 && entry.path().extension() == ".json")
+      manifests.push_back(entry.path().string());
+  }
+  if (manifests.empty())
+    throw FileError(dir, "no shard manifest (shard-I-of-N.json): unfinished shard?");
+  return manifests;
+}
+
+// Every shard's manifest, checked to be of one generation, and every chunk
+// listed once.
+ShardSet ReadShards(const std::vector<std::string>& shard_dirs) {
+  ShardSet set;
   for (const std::string& dir : shard_dirs) {
-    std::vector<std::string> manifests;
-    std::error_code ec;
-    if (!fs::is_directory(dir, ec)) throw FileError(dir, "no such shard folder");
-    for (const auto& entry : fs::directory_iterator(dir)) {
-      const std::string name = entry.path().filename().string();
-      if (name.rfind("shard-", 0) == 0 && entry.path().extension() == ".json")
-        manifests.push_back(entry.path().string());
-    }
-    if (manifests.empty())
-      throw FileError(dir, "no shard manifest (shard-I-of-N.json): unfinished shard?");
-    for (const std::string& path : manifests) {
+    for (const std::string& path : ShardManifestsIn(dir)) {
       const Json json = ReadJsonFile(path);
       const ShardManifest shard = ShardManifestFromJson(JsonView(json, path));
-      if (first.is_null()) {
-        first = shard.json;
-        first_source = path;
-        total_chunks = shard.total_chunks;
-      } else if (shard.generator != first["generator"] ||
-                 shard.total_chunks != total_chunks) {
-        throw FileError(path, "made with other options than " + first_source);
+      if (set.first.is_null()) {
+        set.first = shard.json;
+        set.first_source = path;
+        set.total_chunks = shard.total_chunks;
+      } else if (shard.generator != set.first["generator"] ||
+                 shard.total_chunks != set.total_chunks) {
+        throw FileError(path, "made with other options than " + set.first_source);
       }
       for (const auto& [index, info] : shard.chunks)
-        if (!chunks.emplace(index, std::make_pair(info, dir)).second)
+        if (!set.chunks.emplace(index, std::make_pair(info, dir)).second)
           throw FileError(path, "chunk " + std::to_string(index) + " is in two shards");
     }
   }
-  for (size_t c = 0; c < total_chunks; ++c)
-    if (!chunks.count(c))
+  for (size_t c = 0; c < set.total_chunks; ++c)
+    if (!set.chunks.count(c))
       throw FileError(
           shard_dirs.front(),
           "chunk " + std::to_string(c) + " is in none of the shards: a shard is missing");
-  // Everything that can fail on the inputs before anything is written: the
-  // joined manifest, and every chunk against its shard's size and CRC.
-  DatabaseManifest manifest = DatabaseManifest::FromJson(JsonView(
-      [&] {
-        Json m = first;
-        m["format"] = "sleight-db";
-        m.erase("shard");
-        m.erase("total_chunks");
-        m["chunks"] = Json::array();
-        long total = 0;
-        for (const auto& [index, chunk] : chunks) {
-          const ChunkInfo& c = chunk.first;
-          m["chunks"].push_back({{"file", c.file},
-                                 {"count", c.count},
-                                 {"crc32", c.crc32},
-                                 {"bytes", c.bytes}});
-          total += c.count;
-        }
-        m["samples"] = total;
-        return m;
-      }(),
-      first_source));
-  const auto verified_bytes = [](const ChunkInfo& info, const std::string& from) {
-    std::string bytes = ReadFileBytes(from);
-    if (long(bytes.size()) != info.bytes || Crc32(bytes) != info.crc32)
-      throw FileError(from, "corrupt or truncated (differs from its shard manifest)");
-    return bytes;
-  };
-  for (const auto& [index, chunk] : chunks)
-    verified_bytes(chunk.first, (fs::path(chunk.second) / chunk.first.file).string());
+  return set;
+}
 
-  // Then the copies; a failure (a full disk) takes back what this merge wrote.
+// The joined manifest: the first shard's, listing every chunk.
+DatabaseManifest JoinedManifest(const ShardSet& set) {
+  Json m = set.first;
+  m["format"] = "sleight-db";
+  m.erase("shard");
+  m.erase("total_chunks");
+  m["chunks"] = Json::array();
+  long total = 0;
+  for (const auto& [index, chunk] : set.chunks) {
+    const ChunkInfo& c = chunk.first;
+    m["chunks"].push_back(
+        {{"file", c.file}, {"count", c.count}, {"crc32", c.crc32}, {"bytes", c.bytes}});
+    total += c.count;
+  }
+  m["samples"] = total;
+  return DatabaseManifest::FromJson(JsonView(m, set.first_source));
+}
+
+// The chunk's bytes, checked against its shard manifest's size and CRC.
+std::string VerifiedChunkBytes(const ChunkInfo& info, const std::string& from) {
+  std::string bytes = ReadFileBytes(from);
+  if (long(bytes.size()) != info.bytes || Crc32(bytes) != info.crc32)
+    throw FileError(from, "corrupt or truncated (differs from its shard manifest)");
+  return bytes;
+}
+
+// Copies every chunk into `out_dir` and writes the manifest; a failure (a
+// full disk) takes back what this merge wrote.
+void CopyMergedChunks(const ShardSet& set, const DatabaseManifest& manifest,
+                      const std::string& out_dir) {
   std::error_code ec;
   const bool made_folder = !fs::exists(out_dir, ec);
   fs::create_directories(out_dir, ec);
   if (ec) throw FileError(out_dir, "cannot create the database folder: " + ec.message());
   std::vector<std::string> written;
   try {
-    for (const auto& [index, chunk] : chunks) {
+    for (const auto& [index, chunk] : set.chunks) {
       const auto& [info, dir] = chunk;
       const std::string from = (fs::path(dir) / info.file).string();
       const std::string to = (fs::path(out_dir) / info.file).string();
       if (fs::absolute(from) == fs::absolute(to)) continue;
-      WriteFileAtomically(to, verified_bytes(info, from));
+      WriteFileAtomically(to, VerifiedChunkBytes(info, from));
       written.push_back(to);
     }
     WriteJsonFile((fs::path(out_dir) / "manifest.json").string(), manifest.ToJson());
@@ -524,6 +615,19 @@ void MergeShards(const std::vector<std::string>& shard_dirs, const std::string& 
     if (made_folder) fs::remove(out_dir, ec);  // only if empty: nothing of anyone else's
     throw;
   }
+}
+
+}  // namespace
+
+void MergeShards(const std::vector<std::string>& shard_dirs, const std::string& out_dir) {
+  if (shard_dirs.empty()) throw OptionError("synth merge: give the shard folders");
+  const ShardSet set = ReadShards(shard_dirs);
+  // Everything that can fail on the inputs before anything is written: the
+  // joined manifest, and every chunk against its shard's size and CRC.
+  const DatabaseManifest manifest = JoinedManifest(set);
+  for (const auto& [index, chunk] : set.chunks)
+    VerifiedChunkBytes(chunk.first, (fs::path(chunk.second) / chunk.first.file).string());
+  CopyMergedChunks(set, manifest, out_dir);
 }
 
 }  // namespace sleight
