@@ -8,6 +8,7 @@
 #include <fstream>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -470,15 +471,13 @@ Json MaskRleJson(const Image8& mask) {
   return Json{{"size", {mask.height, mask.width}}, {"counts", counts}};
 }
 
-DatasetExportSummary ExportDataset(const HandRig& rig, const std::string& db_dir,
-                                   const Image8* texture,
-                                   const DatasetExportOptions& options,
-                                   const std::string& out_dir,
-                                   const DatasetProgress& progress) {
-  options.Check();
-  const auto start = std::chrono::steady_clock::now();
-  const DatabaseReader reader(db_dir);
-  const DatabaseManifest& manifest = reader.manifest();
+namespace {
+
+// OptionError or FileError unless the database, the texture, the rig's side
+// and the output folder (new, in a writable parent) fit the export.
+void CheckExportInputs(const HandRig& rig, const DatabaseManifest& manifest,
+                       const Image8* texture, const DatasetExportOptions& options,
+                       const std::string& db_dir, const std::string& out_dir) {
   if (options.rgb) CheckTexture(manifest, texture, db_dir);
   if (const Side hand = DatabaseHand(manifest, db_dir); hand != rig.side)
     throw OptionError(db_dir + " was rendered with a " + SideName(hand) +
@@ -489,12 +488,13 @@ DatasetExportSummary ExportDataset(const HandRig& rig, const std::string& db_dir
         out_dir,
         "exists; the export writes a new folder (remove it, or choose another --out)");
   CheckWritableFolder(out_dir);
-  const std::string partial_dir = out_dir + ".partial";
-  fs::create_directory(partial_dir, ec);
-  if (ec) throw FileError(partial_dir, "cannot create: " + ec.message());
-  const FolderLock lock(partial_dir, ".export-lock");
-  const std::string state_path = (fs::path(partial_dir) / ".export-state.json").string();
-  const Json state = StateJson(options, manifest);
+}
+
+// Records what the partial folder's parts are exported from and with, or
+// checks that a resumed export's match.
+void CheckOrWriteExportState(const std::string& partial_dir,
+                             const std::string& state_path, const Json& state) {
+  std::error_code ec;
   if (fs::exists(state_path, ec)) {
     if (ReadJsonFile(state_path) != state)
       throw FileError(
@@ -503,13 +503,53 @@ DatasetExportSummary ExportDataset(const HandRig& rig, const std::string& db_dir
   } else {
     WriteJsonFile(state_path, state);
   }
+}
 
-  const SkinColorModel skin =
-      manifest.generator.is_object() && manifest.generator.contains("segment")
-          ? SkinModelFromJson(JsonView(manifest.generator["segment"]["skin"], db_dir))
-          : SkinColorModel{};
-  const bool segmented =
-      manifest.generator.is_object() && manifest.generator.contains("segment");
+// The skin model a segmented database was made with (null if it was not).
+std::optional<SkinColorModel> SegmentedWith(const DatabaseManifest& manifest,
+                                            const std::string& db_dir) {
+  if (!(manifest.generator.is_object() && manifest.generator.contains("segment")))
+    return std::nullopt;
+  return SkinModelFromJson(JsonView(manifest.generator["segment"]["skin"], db_dir));
+}
+
+// The dataset's summary files, then the partial folder renamed into place.
+void FinishExport(const DatabaseManifest& manifest, const DatasetExportOptions& options,
+                  const std::string& db_dir, const std::string& partial_dir,
+                  const std::string& state_path, const std::string& out_dir) {
+  std::error_code ec;
+  if (options.format == DatasetFormat::kCoco) WriteCocoAnnotations(partial_dir, manifest);
+  WriteJsonFile((fs::path(partial_dir) / "dataset.json").string(),
+                DatasetJson(manifest, options, db_dir));
+  fs::remove(state_path, ec);
+  fs::remove(fs::path(partial_dir) / ".export-lock", ec);
+  fs::rename(partial_dir, out_dir, ec);
+  if (ec)
+    throw FileError(out_dir,
+                    "cannot rename " + partial_dir + " into place: " + ec.message());
+}
+
+}  // namespace
+
+DatasetExportSummary ExportDataset(const HandRig& rig, const std::string& db_dir,
+                                   const Image8* texture,
+                                   const DatasetExportOptions& options,
+                                   const std::string& out_dir,
+                                   const DatasetProgress& progress) {
+  options.Check();
+  const auto start = std::chrono::steady_clock::now();
+  const DatabaseReader reader(db_dir);
+  const DatabaseManifest& manifest = reader.manifest();
+  CheckExportInputs(rig, manifest, texture, options, db_dir, out_dir);
+  std::error_code ec;
+  const std::string partial_dir = out_dir + ".partial";
+  fs::create_directory(partial_dir, ec);
+  if (ec) throw FileError(partial_dir, "cannot create: " + ec.message());
+  const FolderLock lock(partial_dir, ".export-lock");
+  const std::string state_path = (fs::path(partial_dir) / ".export-state.json").string();
+  CheckOrWriteExportState(partial_dir, state_path, StateJson(options, manifest));
+
+  const std::optional<SkinColorModel> skin = SegmentedWith(manifest, db_dir);
   // Depth and labels need the geometry alone: any texture does.
   const auto used_texture =
       std::make_shared<Image8>(texture ? *texture : Image8(4, 4, 3));
@@ -530,7 +570,7 @@ DatasetExportSummary ExportDataset(const HandRig& rig, const std::string& db_dir
       for (size_t first = 0; first < samples.size(); first += size_t(options.batch)) {
         const size_t n = std::min(samples.size() - first, size_t(options.batch));
         ExportBatch(rig, pool, samples, first, n, first_index, manifest, used_texture,
-                    segmented ? &skin : nullptr, options, &writer);
+                    skin ? &*skin : nullptr, options, &writer);
       }
       writer.Commit();
       written += count;
@@ -539,15 +579,7 @@ DatasetExportSummary ExportDataset(const HandRig& rig, const std::string& db_dir
     first_index += count;
     if (progress) progress(done, manifest.samples);
   }
-  if (options.format == DatasetFormat::kCoco) WriteCocoAnnotations(partial_dir, manifest);
-  WriteJsonFile((fs::path(partial_dir) / "dataset.json").string(),
-                DatasetJson(manifest, options, db_dir));
-  fs::remove(state_path, ec);
-  fs::remove(fs::path(partial_dir) / ".export-lock", ec);
-  fs::rename(partial_dir, out_dir, ec);
-  if (ec)
-    throw FileError(out_dir,
-                    "cannot rename " + partial_dir + " into place: " + ec.message());
+  FinishExport(manifest, options, db_dir, partial_dir, state_path, out_dir);
   summary.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   summary.samples_per_s = written / std::max(summary.seconds, 1e-9);
