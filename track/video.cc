@@ -88,6 +88,66 @@ bool SequenceHasAFrame(const std::string& pattern) {
   }
   return false;
 }
+
+// Opens a video file with FFmpeg.
+void OpenFile(const std::string& path, cv::VideoCapture* capture) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw FileError(path, "no such video file");
+  if (!capture->open(path, cv::CAP_FFMPEG) || !capture->isOpened())
+    throw FileError(
+        path, "cannot decode this video (not a video, damaged, or an unsupported codec)");
+}
+
+// Opens an image sequence; only "%d"-style patterns: anything else in a
+// printf format is refused.
+void OpenSequence(const std::string& path, const std::string& pattern,
+                  cv::VideoCapture* capture) {
+  const size_t percent = pattern.find('%');
+  const size_t d = pattern.find('d', percent);
+  if (d == std::string::npos || pattern.find('%', percent + 1) != std::string::npos ||
+      pattern.find_first_not_of("0123456789", percent + 1) != d)
+    throw FileError(path,
+                    "an image sequence is a pattern with one %d or %0Nd, such as "
+                    "frames/%06d.png");
+  if (!SequenceHasAFrame(pattern))
+    throw FileError(path, "no frame of this image sequence exists");
+  if (!capture->open(pattern, cv::CAP_IMAGES) || !capture->isOpened())
+    throw FileError(path, "cannot read this image sequence");
+}
+
+// Opens camera /dev/videoN, checked first: OpenCV would print its own
+// warning for a missing device.
+void OpenCamera(const std::string& path, int camera, cv::VideoCapture* capture) {
+  std::error_code ec;
+  if (!std::filesystem::exists("/dev/video" + std::to_string(camera), ec))
+    throw FileError(path, "cannot open camera " + std::to_string(camera) +
+                              " (no /dev/video" + std::to_string(camera) + ")");
+  if (!capture->open(camera, cv::CAP_V4L2) || !capture->isOpened())
+    throw FileError(path, "cannot open camera " + std::to_string(camera) +
+                              " (/dev/video" + std::to_string(camera) +
+                              ": no such device, or in use)");
+}
+
+// Opens the source with the backend its kind needs, or FileError.
+void OpenCapture(const std::string& path, const VideoSource& source,
+                 cv::VideoCapture* capture) {
+  switch (source.kind) {
+    case VideoSource::kFile:
+      OpenFile(path, capture);
+      break;
+    case VideoSource::kSequence:
+      OpenSequence(path, source.pattern, capture);
+      break;
+    case VideoSource::kCamera:
+      OpenCamera(path, source.camera, capture);
+      break;
+    case VideoSource::kUrl:
+      if (!capture->open(path, cv::CAP_FFMPEG) || !capture->isOpened())
+        throw FileError(path, "cannot open this stream");
+      break;
+  }
+}
 }  // namespace
 
 VideoReader::VideoReader(const std::string& path)
@@ -95,50 +155,7 @@ VideoReader::VideoReader(const std::string& path)
   // FFmpeg's own complaints about a damaged file are kept quiet by the
   // process's settings (ConfigureProcessDefaults, util/process_defaults.h).
   source_ = ParseVideoSource(path);
-  std::error_code ec;
-  switch (source_.kind) {
-    case VideoSource::kFile:
-      if (!std::filesystem::is_regular_file(path, ec))
-        throw FileError(path, "no such video file");
-      if (!impl_->capture.open(path, cv::CAP_FFMPEG) || !impl_->capture.isOpened())
-        throw FileError(
-            path,
-            "cannot decode this video (not a video, damaged, or an unsupported codec)");
-      break;
-    case VideoSource::kSequence: {
-      // Only "%d"-style patterns: anything else in a printf format is refused.
-      const size_t percent = source_.pattern.find('%');
-      const size_t d = source_.pattern.find('d', percent);
-      if (d == std::string::npos ||
-          source_.pattern.find('%', percent + 1) != std::string::npos ||
-          source_.pattern.find_first_not_of("0123456789", percent + 1) != d)
-        throw FileError(path,
-                        "an image sequence is a pattern with one %d or %0Nd, such as "
-                        "frames/%06d.png");
-      if (!SequenceHasAFrame(source_.pattern))
-        throw FileError(path, "no frame of this image sequence exists");
-      if (!impl_->capture.open(source_.pattern, cv::CAP_IMAGES) ||
-          !impl_->capture.isOpened())
-        throw FileError(path, "cannot read this image sequence");
-      break;
-    }
-    case VideoSource::kCamera:
-      // Checked first: OpenCV would print its own warning for a missing device.
-      if (!std::filesystem::exists("/dev/video" + std::to_string(source_.camera), ec))
-        throw FileError(path, "cannot open camera " + std::to_string(source_.camera) +
-                                  " (no /dev/video" + std::to_string(source_.camera) +
-                                  ")");
-      if (!impl_->capture.open(source_.camera, cv::CAP_V4L2) ||
-          !impl_->capture.isOpened())
-        throw FileError(path, "cannot open camera " + std::to_string(source_.camera) +
-                                  " (/dev/video" + std::to_string(source_.camera) +
-                                  ": no such device, or in use)");
-      break;
-    case VideoSource::kUrl:
-      if (!impl_->capture.open(path, cv::CAP_FFMPEG) || !impl_->capture.isOpened())
-        throw FileError(path, "cannot open this stream");
-      break;
-  }
+  OpenCapture(path, source_, &impl_->capture);
   impl_->capture.set(cv::CAP_PROP_ORIENTATION_AUTO, 0);
   impl_->rotate_code =
       RotateCodeForDisplayAngle(impl_->capture.get(cv::CAP_PROP_ORIENTATION_META));
