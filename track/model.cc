@@ -209,6 +209,50 @@ long ModelBuilder::AddMany(long count, const SampleMaker& make,
   return added;
 }
 
+namespace {
+
+// One sample's prediction by the others, and how often the samples of each
+// rendered cell (label, view) were taken for another letter.
+struct LeaveOneOut {
+  struct Cell {
+    int wrong = 0, checked = 0;
+    std::map<int, int> taken_for;  // the other letters, and how often
+  };
+  std::map<std::pair<int, int>, Cell> cells;
+  std::vector<double> distances;  // to the nearest other sample
+};
+
+// Leave-one-out on (at most) a few thousand samples, evenly spread: the
+// typical distance to the nearest other sample sets the unfamiliar
+// threshold, and the cells whose samples are often nearest to another
+// letter's are the ambiguous views. `matrix` is read only if not `projected`.
+LeaveOneOut CheckLeavingOneOut(const Classifier& classifier, bool projected,
+                               const FeatureMatrix& matrix,
+                               const std::vector<SampleRecord>& records) {
+  LeaveOneOut out;
+  const long n = long(records.size());
+  const long checks = std::min<long>(n, 6000);
+  for (long c = 0; c < checks; ++c) {
+    const long i = long(double(c) * n / checks);
+    // Projected features were moved into the classifier: its own row.
+    const Prediction p = projected ? classifier.PredictSample(i)
+                                   : classifier.Predict(matrix.row(i).data(), i);
+    if (p.sample < 0) continue;
+    out.distances.push_back(p.distance);
+    // Views only mean something for rendered samples; photos all share view 0.
+    if (!records[i].has_pose) continue;
+    LeaveOneOut::Cell& cell = out.cells[{records[i].label, records[i].view}];
+    cell.checked += 1;
+    if (p.label != records[i].label) {
+      cell.wrong += 1;
+      cell.taken_for[p.label] += 1;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
 TrackModel ModelBuilder::Finish(Json provenance) {
   if (records_.empty()) throw OptionError("train: no training sample has a hand");
   TrackModel model;
@@ -231,42 +275,16 @@ TrackModel ModelBuilder::Finish(Json provenance) {
     model.classifier = Classifier::Train(matrix, labels, options_.classifier);
   }
 
-  // Leave-one-out on (at most) a few thousand samples, evenly spread: the
-  // typical distance to the nearest other sample sets the unfamiliar
-  // threshold, and the cells whose samples are often nearest to another
-  // letter's are the ambiguous views.
-  const long n = long(labels.size());
-  const long checks = std::min<long>(n, 6000);
-  struct Cell {
-    int wrong = 0, checked = 0;
-    std::map<int, int> taken_for;  // the other letters, and how often
-  };
-  std::map<std::pair<int, int>, Cell> cells;
-  std::vector<double> distances;
-  for (long c = 0; c < checks; ++c) {
-    const long i = long(double(c) * n / checks);
-    // Projected features were moved into the classifier: its own row.
-    const Prediction p = projected() ? model.classifier.PredictSample(i)
-                                     : model.classifier.Predict(matrix.row(i).data(), i);
-    if (p.sample < 0) continue;
-    distances.push_back(p.distance);
-    // Views only mean something for rendered samples; photos all share view 0.
-    if (!records_[i].has_pose) continue;
-    Cell& cell = cells[{records_[i].label, records_[i].view}];
-    cell.checked += 1;
-    if (p.label != records_[i].label) {
-      cell.wrong += 1;
-      cell.taken_for[p.label] += 1;
-    }
-  }
-  for (const auto& [key, cell] : cells) {
+  LeaveOneOut checked =
+      CheckLeavingOneOut(model.classifier, projected(), matrix, records_);
+  for (const auto& [key, cell] : checked.cells) {
     if (cell.checked < 3 || cell.wrong <= options_.ambiguous_fraction * cell.checked)
       continue;
     std::set<int>& partners = model.ambiguous_views[key];
     for (const auto& [label, count] : cell.taken_for) partners.insert(label);
   }
   model.familiar_distance =
-      options_.familiar_factor * std::max(1e-6, Percentile(distances, 0.95));
+      options_.familiar_factor * std::max(1e-6, Percentile(checked.distances, 0.95));
   model.samples = std::move(records_);
   return model;
 }
@@ -302,20 +320,59 @@ TrackModel TrackModel::Read(const std::string& path) {
   return FromBytes(ReadFileBytes(path), path);
 }
 
-TrackModel TrackModel::FromBytes(std::string bytes, const std::string& path) {
-  if (bytes.size() < 16 || std::memcmp(bytes.data(), kMagic, 8) != 0)
+namespace {
+
+// The model file's version, after checking its magic, version and CRC;
+// the CRC is taken off `bytes`.
+uint32_t CheckModelBytes(std::string* bytes, const std::string& path) {
+  if (bytes->size() < 16 || std::memcmp(bytes->data(), kMagic, 8) != 0)
     throw FileError(path, "not a Sleight model (train one with sleight train)");
   uint32_t version = 0;
-  std::memcpy(&version, bytes.data() + 8, 4);
+  std::memcpy(&version, bytes->data() + 8, 4);
   if (version < 1 || version > kModelVersion)
     throw FileError(path, "a model of version " + std::to_string(version) +
                               "; this Sleight reads versions 1 to " +
                               std::to_string(kModelVersion) + " (train it again)");
   uint32_t crc = 0;
-  std::memcpy(&crc, bytes.data() + bytes.size() - 4, 4);
-  bytes.resize(bytes.size() - 4);
-  if (Crc32(bytes) != crc)
+  std::memcpy(&crc, bytes->data() + bytes->size() - 4, 4);
+  bytes->resize(bytes->size() - 4);
+  if (Crc32(*bytes) != crc)
     throw FileError(path, "corrupt or truncated model (CRC mismatch)");
+  return version;
+}
+
+// The header's labels, features, familiar distance, provenance and
+// ambiguous views, into `model`.
+void ReadModelHeader(const JsonView& h, uint32_t version, TrackModel* model) {
+  if (h.CheckFormat("sleight-model", int(kModelVersion)) != int(version))
+    h.At("version").Fail("differs from the file's version " + std::to_string(version));
+  h.RejectUnknownKeys({"format", "version", "labels", "features", "familiar_distance",
+                       "provenance", "ambiguous_views"});
+  for (const JsonView& label : h.At("labels").Elements()) {
+    model->labels.push_back(label.String());
+    if (model->labels.back().empty()) label.Fail("an empty label");
+    if (std::count(model->labels.begin(), model->labels.end(), model->labels.back()) > 1)
+      label.Fail("the label '" + model->labels.back() + "' is listed twice");
+  }
+  if (model->labels.empty()) h.At("labels").Fail("no labels");
+  model->features = FeatureOptionsFromJson(h.At("features"));
+  model->familiar_distance = h.At("familiar_distance").NumberIn(0, 1e9);
+  model->provenance = h.Has("provenance") ? h.At("provenance").json() : Json::object();
+  const int labels = int(model->labels.size());
+  for (const JsonView& cell : h.At("ambiguous_views").Elements()) {
+    const std::vector<JsonView> parts = cell.Elements();
+    if (parts.size() != 3) cell.Fail("expected [label, view, [letters]]");
+    std::set<int>& partners = model->ambiguous_views[{parts[0].IntIn(0, labels - 1),
+                                                      parts[1].IntIn(0, 1 << 20)}];
+    for (const JsonView& partner : parts[2].Elements())
+      partners.insert(partner.IntIn(0, labels - 1));
+  }
+}
+
+}  // namespace
+
+TrackModel TrackModel::FromBytes(std::string bytes, const std::string& path) {
+  const uint32_t version = CheckModelBytes(&bytes, path);
   std::istringstream in(bytes);
   in.seekg(12);
   const uint64_t text_size = GetModelValue<uint64_t>(in, path);
@@ -325,32 +382,8 @@ TrackModel TrackModel::FromBytes(std::string bytes, const std::string& path) {
   // ParseJson, as every JSON reader: it also refuses nesting that would
   // overflow the stack when the provenance is copied.
   const Json header = ParseJson(text, path + " (header)");
-  const JsonView h(header, path);
-  if (h.CheckFormat("sleight-model", int(kModelVersion)) != int(version))
-    h.At("version").Fail("differs from the file's version " + std::to_string(version));
-  h.RejectUnknownKeys({"format", "version", "labels", "features", "familiar_distance",
-                       "provenance", "ambiguous_views"});
   TrackModel model;
-  for (const JsonView& label : h.At("labels").Elements()) {
-    model.labels.push_back(label.String());
-    if (model.labels.back().empty()) label.Fail("an empty label");
-    if (std::count(model.labels.begin(), model.labels.end(), model.labels.back()) > 1)
-      label.Fail("the label '" + model.labels.back() + "' is listed twice");
-  }
-  if (model.labels.empty()) h.At("labels").Fail("no labels");
-  model.features = FeatureOptionsFromJson(h.At("features"));
-  model.familiar_distance = h.At("familiar_distance").NumberIn(0, 1e9);
-  model.provenance = h.Has("provenance") ? h.At("provenance").json() : Json::object();
-  const int labels = int(model.labels.size());
-  for (const JsonView& cell : h.At("ambiguous_views").Elements()) {
-    const std::vector<JsonView> parts = cell.Elements();
-    if (parts.size() != 3) cell.Fail("expected [label, view, [letters]]");
-    std::set<int>& partners =
-        model
-            .ambiguous_views[{parts[0].IntIn(0, labels - 1), parts[1].IntIn(0, 1 << 20)}];
-    for (const JsonView& partner : parts[2].Elements())
-      partners.insert(partner.IntIn(0, labels - 1));
-  }
+  ReadModelHeader(JsonView(header, path), version, &model);
   const uint64_t n = GetModelValue<uint64_t>(in, path);
   if (n == 0 || n > bytes.size() / (3 * 4 + 8 * kRecordValues))
     throw FileError(path, "corrupt model (sample count)");
