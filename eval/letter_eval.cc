@@ -525,96 +525,129 @@ struct RemovedFolder {
   }
 };
 
+// What every fold of sim2real and enrolled shares.
+struct RenderedFolds {
+  const LetterEvalOptions& o;
+  const std::vector<PhotoIndexRow>& rows;
+  const std::vector<Photo>& photos;
+  const PoseLibrary& library;  // the options', or the built-in one
+  std::string work;            // the work folder
+  SynthOptions synth;          // with the evaluation's threads
+  int nthreads;
+};
+
+// The work folder: the options', or a temporary one of this process.
+std::string WorkFolder(const LetterEvalOptions& o) {
+  if (!o.work.empty()) return o.work;
+  return (fs::temp_directory_path() /
+          ("sleight-" + std::string(LetterProtocolName(o.protocol)) + "-" +
+           std::to_string(::getpid())))
+      .string();
+}
+
+// sim2real --letters-from Q: Q's letters, fitted to Q's enrolment photos,
+// stand in for the library's for everyone else (Q is not tested); with
+// alternates, beside the library's (LETTER~PERSON), added to `synth`'s
+// letters.
+std::optional<PoseLibrary> BorrowedLetters(const RenderedFolds& f, SynthOptions* synth) {
+  const LetterEvalOptions& o = f.o;
+  if (o.letters_from.empty()) return std::nullopt;
+  const UserProfile q = FitPersonProfile(f.rows, o.letters_from, *o.rig, f.work);
+  std::optional<PoseLibrary> borrowed = f.library;
+  const PoseLibrary fitted =
+      FitLetters(*o.rig, f.library, q.shape, f.photos,
+                 EnrolmentOf(f.photos, o.letters_from, o.enrol_lighting).train, o.data,
+                 o.cache, o.segmentation, f.nthreads, o.letters_from,
+                 (fs::path(f.work) / ("letters-" + o.letters_from + ".png")).string());
+  if (!o.alternates) {
+    borrowed->Merge(fitted);
+    return borrowed;
+  }
+  if (synth->letters.empty()) synth->letters = StaticLetters();
+  for (LibraryPose entry : fitted.entries()) {
+    entry.name += "~" + o.letters_from;
+    entry.disengagement.clear();
+    borrowed->Set(entry);
+    synth->letters.push_back(entry.name);
+  }
+  return borrowed;
+}
+
+// The person's fold: enrolled trains on some of their photos and tests on
+// the others; sim2real tests on all of them.
+Fold PersonFold(const LetterEvalOptions& o, const std::vector<Photo>& photos,
+                const std::string& person) {
+  Fold fold{LetterProtocolName(o.protocol) + (" " + person), {}, {}};
+  if (o.protocol == LetterProtocol::kEnrolled)
+    return EnrolmentOf(photos, person, o.enrol_lighting);
+  for (size_t i = 0; i < photos.size(); ++i)
+    if (photos[i].row.person == person) fold.test.push_back(int(i));
+  return fold;
+}
+
+// One person's fold: a profile fitted to their photos, and per repeat R a
+// database (seeds seed .. seed + R - 1) and model, each photo tested on each.
+void ScorePerson(const RenderedFolds& f, const PoseLibrary& letters_library,
+                 const std::string& person, PairsSheet* pairs_sheet, Tally* tally) {
+  const LetterEvalOptions& o = f.o;
+  const HandRig& rig = *o.rig;
+  const std::vector<std::string>& letters = StaticLetters();
+  const Fold fold = PersonFold(o, f.photos, person);
+  const bool render = o.protocol == LetterProtocol::kSim2Real || o.enrol_renders;
+  const UserProfile profile =
+      render ? FitPersonProfile(f.rows, person, rig, f.work) : UserProfile{};
+  PoseLibrary own = letters_library;
+  if (o.protocol == LetterProtocol::kEnrolled && o.enrol_fit && render)
+    own.Merge(FitLetters(rig, f.library, profile.shape, f.photos, fold.train, o.data,
+                         o.cache, o.segmentation, f.nthreads, person,
+                         (fs::path(f.work) / ("letters-" + person + ".png")).string()));
+  for (int r = 0; r < o.repeats; ++r) {
+    SynthOptions this_synth = f.synth;
+    this_synth.seed = f.synth.seed + uint64_t(r);
+    const std::string name =
+        o.repeats > 1 ? person + "-seed" + std::to_string(this_synth.seed) : person;
+    const std::string db =
+        render ? RenderPersonDatabase(rig, profile, own, this_synth, f.work, name) : "";
+    const TrackModel model = PersonModel(rig, db, f.photos, fold.train, o.data, o.cache,
+                                         o.segmentation, o.augment, o.train, person);
+    const std::string fold_name =
+        o.repeats > 1 ? fold.name + " seed " + std::to_string(this_synth.seed)
+                      : fold.name;
+    Score(
+        f.photos, fold.test,
+        [&](const Photo& p) {
+          const std::string& label =
+              model.labels[model.classifier.Predict(p.feature).label];
+          return int(std::find(letters.begin(), letters.end(), label) - letters.begin());
+        },
+        fold_name, tally);
+    std::fprintf(stderr, "%s: %.3f\n", fold_name.c_str(),
+                 tally->folds.back()["accuracy"].get<double>());
+    if (!o.pairs.empty() && r == 0)
+      pairs_sheet->AddPerson(f.photos, fold.test, model, db, o.data, o.cache,
+                             o.segmentation, int(letters.size()));
+  }
+}
+
 // sim2real, enrolled: per person a profile, database(s) and model, made in
 // the work folder; each of the person's test photos scored on each model.
 void ScoreRenderedFolds(const LetterEvalOptions& o,
                         const std::vector<PhotoIndexRow>& rows,
                         const std::vector<Photo>& photos, int nthreads, Tally* tally) {
-  const HandRig& rig = *o.rig;
-  const PoseLibrary& library = o.library ? *o.library : PoseLibrary::Builtin();
-  const std::vector<std::string>& letters = StaticLetters();
-  const std::string& data = o.data;
-  const std::string& cache = o.cache;
-  const SegmentationOptions& segmentation = o.segmentation;
-  std::string work = o.work;
-  if (work.empty())
-    work = (fs::temp_directory_path() /
-            ("sleight-" + std::string(LetterProtocolName(o.protocol)) + "-" +
-             std::to_string(::getpid())))
-               .string();
-  const RemovedFolder cleanup{o.work.empty() ? work : ""};
-  SynthOptions synth = o.synth;
-  synth.threads = nthreads;
+  RenderedFolds f{o,
+                  rows,
+                  photos,
+                  o.library ? *o.library : PoseLibrary::Builtin(),
+                  WorkFolder(o),
+                  o.synth,
+                  nthreads};
+  f.synth.threads = nthreads;
+  const RemovedFolder cleanup{o.work.empty() ? f.work : ""};
   PairsSheet pairs_sheet;
-  // sim2real --letters-from Q: Q's letters, fitted to Q's enrolment
-  // photos, stand in for the library's for everyone else (Q is not tested).
-  std::optional<PoseLibrary> borrowed;
-  if (!o.letters_from.empty()) {
-    const UserProfile q = FitPersonProfile(rows, o.letters_from, rig, work);
-    borrowed = library;
-    const PoseLibrary fitted =
-        FitLetters(rig, library, q.shape, photos,
-                   EnrolmentOf(photos, o.letters_from, o.enrol_lighting).train, data,
-                   cache, segmentation, nthreads, o.letters_from,
-                   (fs::path(work) / ("letters-" + o.letters_from + ".png")).string());
-    if (!o.alternates) {
-      borrowed->Merge(fitted);
-    } else {
-      // Beside the library's letters, as alternates (LETTER~PERSON).
-      if (synth.letters.empty()) synth.letters = StaticLetters();
-      for (LibraryPose entry : fitted.entries()) {
-        entry.name += "~" + o.letters_from;
-        entry.disengagement.clear();
-        borrowed->Set(entry);
-        synth.letters.push_back(entry.name);
-      }
-    }
-  }
+  const std::optional<PoseLibrary> borrowed = BorrowedLetters(f, &f.synth);
   for (const std::string& person : People(photos)) {
     if (person == o.letters_from) continue;
-    Fold fold{LetterProtocolName(o.protocol) + (" " + person), {}, {}};
-    if (o.protocol == LetterProtocol::kEnrolled) {
-      fold = EnrolmentOf(photos, person, o.enrol_lighting);
-    } else {
-      for (size_t i = 0; i < photos.size(); ++i)
-        if (photos[i].row.person == person) fold.test.push_back(int(i));
-    }
-    // repeats R: R databases (seeds seed .. seed + R - 1), each photo tested on each.
-    const bool render = o.protocol == LetterProtocol::kSim2Real || o.enrol_renders;
-    const UserProfile profile =
-        render ? FitPersonProfile(rows, person, rig, work) : UserProfile{};
-    PoseLibrary own = borrowed ? *borrowed : library;
-    if (o.protocol == LetterProtocol::kEnrolled && o.enrol_fit && render)
-      own.Merge(FitLetters(rig, library, profile.shape, photos, fold.train, data, cache,
-                           segmentation, nthreads, person,
-                           (fs::path(work) / ("letters-" + person + ".png")).string()));
-    for (int r = 0; r < o.repeats; ++r) {
-      SynthOptions this_synth = synth;
-      this_synth.seed = synth.seed + uint64_t(r);
-      const std::string name =
-          o.repeats > 1 ? person + "-seed" + std::to_string(this_synth.seed) : person;
-      const std::string db =
-          render ? RenderPersonDatabase(rig, profile, own, this_synth, work, name) : "";
-      const TrackModel model = PersonModel(rig, db, photos, fold.train, data, cache,
-                                           segmentation, o.augment, o.train, person);
-      const std::string fold_name =
-          o.repeats > 1 ? fold.name + " seed " + std::to_string(this_synth.seed)
-                        : fold.name;
-      Score(
-          photos, fold.test,
-          [&](const Photo& p) {
-            const std::string& label =
-                model.labels[model.classifier.Predict(p.feature).label];
-            return int(std::find(letters.begin(), letters.end(), label) -
-                       letters.begin());
-          },
-          fold_name, tally);
-      std::fprintf(stderr, "%s: %.3f\n", fold_name.c_str(),
-                   tally->folds.back()["accuracy"].get<double>());
-      if (!o.pairs.empty() && r == 0)
-        pairs_sheet.AddPerson(photos, fold.test, model, db, data, cache, segmentation,
-                              int(letters.size()));
-    }
+    ScorePerson(f, borrowed ? *borrowed : f.library, person, &pairs_sheet, tally);
   }
   if (!o.pairs.empty())
     WriteImage(o.pairs,
