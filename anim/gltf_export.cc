@@ -133,73 +133,64 @@ void PercentEncodeUris(const std::string& gltf_path) {
   WriteJsonFile(gltf_path, gltf);
 }
 
-// The skinned hand and its animation as one scene, written by assimp's
-// exporter `format` ("gltf2", "glb2", "fbxa").
-void ExportAnimatedHand(const std::string& path, const char* format,
-                        const std::string& format_name, const HandRig& rig,
-                        const UserProfile& profile, const std::vector<HandPose>& poses,
-                        double fps) {
-  const std::string ext = fs::path(path).extension().string();
-  const BvhMotion m = MakeBvh(rig, profile.shape, poses, fps);
-  aiScene scene;
-  scene.mRootNode = new aiNode("scene");
-  aiNode* skeleton = JointNodes(m, 0, scene.mRootNode);
-  aiNode* mesh_node = new aiNode("hand-mesh");
-  mesh_node->mParent = scene.mRootNode;
-  mesh_node->mNumMeshes = 1;
-  mesh_node->mMeshes = new unsigned[1]{0};
-  aiNode* top[] = {skeleton, mesh_node};
-  scene.mRootNode->addChildren(2, top);
-  scene.mNumMeshes = 1;
-  scene.mMeshes = new aiMesh* [1] { SkinnedMesh(rig, profile.shape, profile) };
-  scene.mMeshes[0]->mMaterialIndex = 0;
-  scene.mNumMaterials = 1;
-  scene.mMaterials = new aiMaterial* [1] { new aiMaterial };
+// The hand's material: the skin's mean colour.
+aiMaterial* SkinMaterial(const UserProfile& profile) {
+  aiMaterial* material = new aiMaterial;
   const aiColor4D skin(float(profile.skin.mean_rgb[0] / 255),
                        float(profile.skin.mean_rgb[1] / 255),
                        float(profile.skin.mean_rgb[2] / 255), 1);
-  scene.mMaterials[0]->AddProperty(&skin, 1, AI_MATKEY_BASE_COLOR);
-  scene.mMaterials[0]->AddProperty(&skin, 1, AI_MATKEY_COLOR_DIFFUSE);
+  material->AddProperty(&skin, 1, AI_MATKEY_BASE_COLOR);
+  material->AddProperty(&skin, 1, AI_MATKEY_COLOR_DIFFUSE);
+  return material;
+}
 
+// Joint j's keys, one a frame: the root's position from the motion, the
+// others' at their rest offsets; rotations from the BVH frame's channels.
+aiNodeAnim* JointChannel(const BvhMotion& m, size_t j, size_t n) {
+  aiNodeAnim* c = new aiNodeAnim;
+  c->mNodeName = m.joints[j].name;
+  c->mNumPositionKeys = unsigned(n);
+  c->mPositionKeys = new aiVectorKey[n];
+  c->mNumRotationKeys = unsigned(n);
+  c->mRotationKeys = new aiQuatKey[n];
+  c->mNumScalingKeys = 1;
+  c->mScalingKeys = new aiVectorKey[1]{aiVectorKey(0, aiVector3D(1, 1, 1))};
+  const size_t first =
+      j == 0 ? 3 : 6 + 3 * (j - 1);  // the joint's rotation channels in a BVH frame
+  for (size_t f = 0; f < n; ++f) {
+    const auto& v = m.frames[f];
+    const glm::dvec3 position =
+        j == 0 ? glm::dvec3(v[0], v[1], v[2]) / 100.0 : m.joints[j].offset / 100.0;
+    c->mPositionKeys[f] = aiVectorKey(
+        double(f), aiVector3D(float(position.x), float(position.y), float(position.z)));
+    c->mRotationKeys[f] = aiQuatKey(
+        double(f), Quaternion(RotationZxyDeg(v[first], v[first + 1], v[first + 2])));
+  }
+  return c;
+}
+
+// The motion as an animation of `frames` keys, one channel a joint.
+aiAnimation* TrackAnimation(const BvhMotion& m, size_t frames, double fps) {
   aiAnimation* animation = new aiAnimation;
   animation->mName = "track";
   animation->mTicksPerSecond = fps;
-  animation->mDuration = double(poses.size() - 1);
+  animation->mDuration = double(frames - 1);
   animation->mNumChannels = unsigned(m.joints.size());
   animation->mChannels = new aiNodeAnim*[m.joints.size()];
-  for (size_t j = 0; j < m.joints.size(); ++j) {
-    aiNodeAnim* c = new aiNodeAnim;
-    c->mNodeName = m.joints[j].name;
-    const size_t n = poses.size();
-    c->mNumPositionKeys = unsigned(n);
-    c->mPositionKeys = new aiVectorKey[n];
-    c->mNumRotationKeys = unsigned(n);
-    c->mRotationKeys = new aiQuatKey[n];
-    c->mNumScalingKeys = 1;
-    c->mScalingKeys = new aiVectorKey[1]{aiVectorKey(0, aiVector3D(1, 1, 1))};
-    const size_t first =
-        j == 0 ? 3 : 6 + 3 * (j - 1);  // the joint's rotation channels in a BVH frame
-    for (size_t f = 0; f < n; ++f) {
-      const auto& v = m.frames[f];
-      const glm::dvec3 position =
-          j == 0 ? glm::dvec3(v[0], v[1], v[2]) / 100.0 : m.joints[j].offset / 100.0;
-      c->mPositionKeys[f] = aiVectorKey(
-          double(f), aiVector3D(float(position.x), float(position.y), float(position.z)));
-      c->mRotationKeys[f] = aiQuatKey(
-          double(f), Quaternion(RotationZxyDeg(v[first], v[first + 1], v[first + 2])));
-    }
-    animation->mChannels[j] = c;
-  }
-  scene.mNumAnimations = 1;
-  scene.mAnimations = new aiAnimation* [1] { animation };
+  for (size_t j = 0; j < m.joints.size(); ++j)
+    animation->mChannels[j] = JointChannel(m, j, frames);
+  return animation;
+}
 
-  // assimp writes a .gltf's buffer beside it under the same stem: write both
-  // in a temporary folder and move them into place.
+// Writes the scene with assimp's exporter `format`. assimp writes a .gltf's
+// buffer beside it under the same stem: write both in a temporary folder
+// and move them into place.
+void ExportSceneInPlace(const aiScene& scene, const std::string& path, const char* format,
+                        const std::string& format_name) {
+  const std::string ext = fs::path(path).extension().string();
   const fs::path target(path);
   RemoveStaleTemporariesOf(path);  // a killed export's folder
-  const fs::path tmp_dir = target.parent_path().empty()
-                               ? fs::path(TemporaryPathFor(path) + ".d")
-                               : fs::path(TemporaryPathFor(path) + ".d");
+  const fs::path tmp_dir = fs::path(TemporaryPathFor(path) + ".d");
   std::error_code ec;
   fs::create_directories(tmp_dir, ec);
   if (ec) throw FileError(path, "cannot write beside it: " + ec.message());
@@ -221,6 +212,32 @@ void ExportAnimatedHand(const std::string& path, const char* format,
   }
   fs::remove_all(tmp_dir);
   if (ec) throw FileError(path, "cannot move the export into place: " + ec.message());
+}
+
+// The skinned hand and its animation as one scene, written by assimp's
+// exporter `format` ("gltf2", "glb2", "fbxa").
+void ExportAnimatedHand(const std::string& path, const char* format,
+                        const std::string& format_name, const HandRig& rig,
+                        const UserProfile& profile, const std::vector<HandPose>& poses,
+                        double fps) {
+  const BvhMotion m = MakeBvh(rig, profile.shape, poses, fps);
+  aiScene scene;
+  scene.mRootNode = new aiNode("scene");
+  aiNode* skeleton = JointNodes(m, 0, scene.mRootNode);
+  aiNode* mesh_node = new aiNode("hand-mesh");
+  mesh_node->mParent = scene.mRootNode;
+  mesh_node->mNumMeshes = 1;
+  mesh_node->mMeshes = new unsigned[1]{0};
+  aiNode* top[] = {skeleton, mesh_node};
+  scene.mRootNode->addChildren(2, top);
+  scene.mNumMeshes = 1;
+  scene.mMeshes = new aiMesh* [1] { SkinnedMesh(rig, profile.shape, profile) };
+  scene.mMeshes[0]->mMaterialIndex = 0;
+  scene.mNumMaterials = 1;
+  scene.mMaterials = new aiMaterial* [1] { SkinMaterial(profile) };
+  scene.mNumAnimations = 1;
+  scene.mAnimations = new aiAnimation* [1] { TrackAnimation(m, poses.size(), fps) };
+  ExportSceneInPlace(scene, path, format, format_name);
 }
 }  // namespace
 
