@@ -251,8 +251,11 @@ BvhMotion ParseBvh(const std::string& text, const std::string& source) {
   return m;
 }
 
-std::vector<HandPose> PosesFromBvh(const HandRig& rig, const HandShape& shape,
-                                   const BvhMotion& m, const std::string& source) {
+namespace {
+
+// FileError unless the motion's skeleton is this hand's: its joints, their
+// parents and channels.
+void CheckHandSkeleton(const BvhMotion& m, const std::string& source) {
   if (int(m.joints.size()) != kNumJoints)
     throw FileError(source, "not this hand's skeleton (" +
                                 std::to_string(m.joints.size()) + " joints)");
@@ -261,63 +264,80 @@ std::vector<HandPose> PosesFromBvh(const HandRig& rig, const HandShape& shape,
         m.joints[j].channels.size() != (j == 0 ? 6u : 3u))
       throw FileError(source, std::string("not this hand's skeleton (joint '") +
                                   m.joints[j].name + "')");
+}
+
+// A joint's flexion and abduction in degrees from its own turn `q` in its
+// anatomical frame: abduction after flexion about the rig's axes.
+std::pair<double, double> FlexAndAbduction(const HandRig& rig, int j,
+                                           const glm::dmat3& q) {
+  const bool has_f = glm::length(rig.flex_axis[j]) > 0,
+             has_a = glm::length(rig.abduction_axis[j]) > 0;
+  const glm::dvec3 f = has_f ? glm::normalize(rig.flex_axis[j]) : glm::dvec3(0);
+  const glm::dvec3 a = has_a ? glm::normalize(rig.abduction_axis[j]) : glm::dvec3(0);
+  double abduction = 0, flex = 0;
+  if (has_a && has_f) {
+    // Q f = A(a, abduction) f: the flexion axis turned by the abduction
+    // alone; measured in the plane across a (the thumb's axes are not
+    // perpendicular).
+    const glm::dvec3 turned = q * f;
+    const glm::dvec3 f0 = f - glm::dot(f, a) * a, f1 = turned - glm::dot(turned, a) * a;
+    abduction =
+        glm::degrees(std::atan2(glm::dot(a, glm::cross(f0, f1)), glm::dot(f0, f1)));
+  }
+  glm::dmat3 flex_only = q;
+  if (has_a)
+    flex_only = glm::dmat3(glm::rotate(glm::dmat4(1.0), glm::radians(-abduction), a)) * q;
+  if (has_f) {
+    // flex_only turns about f: measure it on a vector across f.
+    const glm::dvec3 across = glm::normalize(
+        std::abs(f.x) < 0.9 ? glm::cross(f, {1, 0, 0}) : glm::cross(f, {0, 1, 0}));
+    const glm::dvec3 turned = flex_only * across;
+    flex = glm::degrees(
+        std::atan2(glm::dot(f, glm::cross(across, turned)), glm::dot(across, turned)));
+  }
+  return {flex, abduction};
+}
+
+// The pose of one BVH frame of this hand's skeleton, `rest` its rest pose.
+HandPose PoseFromBvhFrame(const HandRig& rig, const Skeleton& rest,
+                          const std::vector<double>& values) {
+  std::array<glm::dmat3, kNumJoints> g, world;
+  HandPose pose;
+  pose.translation_m = glm::dvec3(values[0], values[1], values[2]) / kCm;
+  size_t v = 3;
+  for (int j = 0; j < kNumJoints; ++j, v += 3) {
+    const glm::dmat3 local = RotationZxyDeg(values[v], values[v + 1], values[v + 2]);
+    const int parent = JointParent(j);
+    g[j] = parent < 0 ? local : g[parent] * local;
+    world[j] = g[j] * rest.rotation[j];
+  }
+  const glm::dvec3 zxy = EulerZxyDeg(g[0]);
+  pose.roll_deg = zxy.x;
+  pose.pitch_deg = zxy.y;
+  pose.yaw_deg = zxy.z;
+  // Each joint's own turn in its anatomical frame, Q = R_j^T R_p W_p^T W_j
+  // (kinematics.cc).
+  for (int j = 1; j < kNumJoints; ++j) {
+    const int p = JointParent(j);
+    const glm::dmat3 q = glm::transpose(rig.model_from_joint_rotation[j]) *
+                         rig.model_from_joint_rotation[p] * glm::transpose(world[p]) *
+                         world[j];
+    const auto [flex, abduction] = FlexAndAbduction(rig, j, q);
+    for (int d = 0; d < kNumFingerDofs; ++d)
+      if (JointOfDof(d) == j) pose.angles_deg[d] = IsAbduction(d) ? abduction : flex;
+  }
+  return pose;
+}
+
+}  // namespace
+
+std::vector<HandPose> PosesFromBvh(const HandRig& rig, const HandShape& shape,
+                                   const BvhMotion& m, const std::string& source) {
+  CheckHandSkeleton(m, source);
   const Skeleton rest = Posed(rig, shape, HandPose{});
   std::vector<HandPose> poses;
-  for (const auto& values : m.frames) {
-    std::array<glm::dmat3, kNumJoints> g, world;
-    size_t v = 0;
-    HandPose pose;
-    pose.translation_m = glm::dvec3(values[0], values[1], values[2]) / kCm;
-    v = 3;
-    for (int j = 0; j < kNumJoints; ++j, v += 3) {
-      const glm::dmat3 local = RotationZxyDeg(values[v], values[v + 1], values[v + 2]);
-      const int parent = JointParent(j);
-      g[j] = parent < 0 ? local : g[parent] * local;
-      world[j] = g[j] * rest.rotation[j];
-    }
-    const glm::dvec3 zxy = EulerZxyDeg(g[0]);
-    pose.roll_deg = zxy.x;
-    pose.pitch_deg = zxy.y;
-    pose.yaw_deg = zxy.z;
-    // Each joint's own turn in its anatomical frame, Q = R_j^T R_p W_p^T W_j
-    // (kinematics.cc), is abduction after flexion about the rig's axes.
-    for (int j = 1; j < kNumJoints; ++j) {
-      const int p = JointParent(j);
-      const glm::dmat3 q = glm::transpose(rig.model_from_joint_rotation[j]) *
-                           rig.model_from_joint_rotation[p] * glm::transpose(world[p]) *
-                           world[j];
-      const bool has_f = glm::length(rig.flex_axis[j]) > 0,
-                 has_a = glm::length(rig.abduction_axis[j]) > 0;
-      const glm::dvec3 f = has_f ? glm::normalize(rig.flex_axis[j]) : glm::dvec3(0);
-      const glm::dvec3 a = has_a ? glm::normalize(rig.abduction_axis[j]) : glm::dvec3(0);
-      double abduction = 0, flex = 0;
-      if (has_a && has_f) {
-        // Q f = A(a, abduction) f: the flexion axis turned by the abduction
-        // alone; measured in the plane across a (the thumb's axes are not
-        // perpendicular).
-        const glm::dvec3 turned = q * f;
-        const glm::dvec3 f0 = f - glm::dot(f, a) * a,
-                         f1 = turned - glm::dot(turned, a) * a;
-        abduction =
-            glm::degrees(std::atan2(glm::dot(a, glm::cross(f0, f1)), glm::dot(f0, f1)));
-      }
-      glm::dmat3 flex_only = q;
-      if (has_a)
-        flex_only =
-            glm::dmat3(glm::rotate(glm::dmat4(1.0), glm::radians(-abduction), a)) * q;
-      if (has_f) {
-        // flex_only turns about f: measure it on a vector across f.
-        const glm::dvec3 across = glm::normalize(
-            std::abs(f.x) < 0.9 ? glm::cross(f, {1, 0, 0}) : glm::cross(f, {0, 1, 0}));
-        const glm::dvec3 turned = flex_only * across;
-        flex = glm::degrees(std::atan2(glm::dot(f, glm::cross(across, turned)),
-                                       glm::dot(across, turned)));
-      }
-      for (int d = 0; d < kNumFingerDofs; ++d)
-        if (JointOfDof(d) == j) pose.angles_deg[d] = IsAbduction(d) ? abduction : flex;
-    }
-    poses.push_back(pose);
-  }
+  for (const auto& values : m.frames)
+    poses.push_back(PoseFromBvhFrame(rig, rest, values));
   return poses;
 }
 
