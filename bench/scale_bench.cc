@@ -151,6 +151,127 @@ void IndexBenchOptions::Check() const {
                         m + "'");
 }
 
+namespace {
+
+// The training set as the index sees it: features projected (by the
+// builder's projection, or one fitted to all of them), and their labels.
+struct ProjectedSet {
+  FeatureMatrix x;
+  int raw_dim = 0;
+  FeatureProjection projection;
+  std::vector<int> labels;
+};
+
+ProjectedSet ProjectedTrainingSet(const ModelBuilder& builder) {
+  ProjectedSet set;
+  set.x = RowsOf(builder.features());
+  set.raw_dim =
+      builder.projected() ? int(builder.projection().mean.size()) : int(set.x.cols());
+  set.projection = builder.projection();
+  if (!builder.projected()) {
+    // A database no larger than the PCA's sample does not stream: all of it is the
+    // sample.
+    set.projection = Classifier::FitProjection(set.x, ClassifierOptions{});
+    if (!set.projection.empty())
+      set.x = (set.x.rowwise() - set.projection.mean.transpose()) * set.projection.basis;
+  }
+  for (const SampleRecord& r : builder.records()) set.labels.push_back(r.label);
+  return set;
+}
+
+// The training's own path: the database's features streamed, projected as
+// they are read (as train does with a database of more than 100,000 samples).
+void StreamFeatures(const HandRig& rig, const std::string& db, ModelBuilder* builder,
+                    const std::function<void(const std::string&)>& log) {
+  if (log) log("features of " + db);
+  const auto features_start = Clock::now();
+  AddDatabase(rig, db, builder);
+  if (log) {
+    char line[160];
+    std::snprintf(
+        line, sizeof line,
+        "  %ld samples' features streamed in %.0f s; peak memory so far %.0f MB",
+        builder->size(), SecondsSince(features_start), PeakMemoryBytes() / 1e6);
+    log(line);
+  }
+}
+
+// The held-out samples queried on one index: accuracy (of the letter, and of
+// the view within one), queries a second, candidates, and how often the
+// neighbour is as near as the exact one's (`exact_distance`, set by the
+// first index queried; ties count: samples of equal features are equally
+// right).
+void QueryHeldOut(const Classifier& c, const ModelBuilder& test,
+                  const ModelBuilder& builder, std::vector<double>* exact_distance,
+                  IndexRow* row) {
+  long right = 0, right_view = 0, same = 0;
+  double candidates = 0;
+  const auto& features = test.features();
+  std::vector<double> distance(features.size());
+  const auto start = Clock::now();
+  for (size_t i = 0; i < features.size(); ++i) {
+    const Prediction p = c.Predict(features[i]);
+    distance[i] = p.distance;
+    const SampleRecord& truth = test.records()[i];
+    right += p.label == truth.label;
+    right_view += p.label == truth.label &&
+                  std::abs(builder.records()[p.sample].view - truth.view) <= 1;
+    candidates += double(p.candidates);
+  }
+  row->queries_per_s = features.size() / SecondsSince(start);
+  if (exact_distance->empty()) *exact_distance = distance;
+  for (size_t i = 0; i < distance.size(); ++i)
+    same += distance[i] <= (*exact_distance)[i] * (1 + 1e-5) + 1e-9;
+  row->accuracy = double(right) / features.size();
+  row->view_accuracy = double(right_view) / features.size();
+  row->same_as_exact = double(same) / features.size();
+  row->candidates = candidates / features.size();
+}
+
+void LogIndexRow(const IndexRow& row,
+                 const std::function<void(const std::string&)>& log) {
+  if (!log) return;
+  char line[256];
+  std::snprintf(line, sizeof line,
+                "  %-40s acc %.3f view %.3f same %.3f %8.0f q/s %8.0f cand build "
+                "%.1f s %.0f MB",
+                row.name.c_str(), row.accuracy, row.view_accuracy, row.same_as_exact,
+                row.queries_per_s, row.candidates, row.build_s, row.memory_bytes / 1e6);
+  log(line);
+}
+
+// Every index of the options built on the set and queried with the
+// held-out samples; HNSW once per number of search candidates.
+void BenchIndexes(const IndexBenchOptions& o, const ProjectedSet& set,
+                  const ModelBuilder& test, const ModelBuilder& builder,
+                  const std::function<void(const std::string&)>& log,
+                  IndexBenchResult* result) {
+  std::vector<double> exact_distance;
+  for (const IndexConfig& config : IndexConfigs(o.methods)) {
+    const auto start = Clock::now();
+    Classifier c = Classifier::TrainProjected(set.raw_dim, set.projection, set.x,
+                                              set.labels, config.options);
+    const double build_s = SecondsSince(start);
+    const bool hnsw = config.options.method == ClassifierMethod::kHnsw;
+    for (size_t e = 0; e < (hnsw ? o.search_candidates.size() : 1); ++e) {
+      IndexRow row;
+      row.name = config.name;
+      if (hnsw) {
+        c.SetSearchCandidates(o.search_candidates[e]);
+        row.name += ", " + std::to_string(o.search_candidates[e]) + " candidates";
+      }
+      row.database = set.x.rows();
+      row.build_s = build_s;
+      row.memory_bytes = c.MemoryBytes();
+      QueryHeldOut(c, test, builder, &exact_distance, &row);
+      result->rows.push_back(row);
+      LogIndexRow(row, log);
+    }
+  }
+}
+
+}  // namespace
+
 IndexBenchResult RunIndexBench(const IndexBenchOptions& o,
                                const std::function<void(const std::string&)>& log) {
   o.Check();
@@ -181,93 +302,15 @@ IndexBenchResult RunIndexBench(const IndexBenchOptions& o,
         log("rendering a database of " + std::to_string(size) + " samples (seed 1)");
       RenderDatabase(rig, size, 1, db);
     }
-    // The training's own path: features streamed, projected as they are read.
     TrainOptions streamed;
-    streamed.stream_above =
-        0;  // as train does with a database of more than 100,000 samples
+    streamed.stream_above = 0;
     ModelBuilder builder(streamed);
-    if (log) log("features of " + db);
-    const auto features_start = Clock::now();
-    AddDatabase(rig, db, &builder);
-    if (log) {
-      char line[160];
-      std::snprintf(
-          line, sizeof line,
-          "  %ld samples' features streamed in %.0f s; peak memory so far %.0f MB",
-          builder.size(), SecondsSince(features_start), PeakMemoryBytes() / 1e6);
-      log(line);
-    }
+    StreamFeatures(rig, db, &builder, log);
     if (o.database.empty()) fs::remove_all(db);
     // The labels are the database's in both builders: the same manifest order.
     if (builder.labels() != test.labels())
       throw FileError(db, "not a database of the 24 letters (held-out labels)");
-    FeatureMatrix x = RowsOf(builder.features());
-    const int raw_dim =
-        builder.projected() ? int(builder.projection().mean.size()) : int(x.cols());
-    FeatureProjection projection = builder.projection();
-    if (!builder.projected()) {
-      // A database no larger than the PCA's sample does not stream: all of it is the
-      // sample.
-      projection = Classifier::FitProjection(x, ClassifierOptions{});
-      if (!projection.empty())
-        x = (x.rowwise() - projection.mean.transpose()) * projection.basis;
-    }
-    std::vector<int> labels;
-    for (const SampleRecord& r : builder.records()) labels.push_back(r.label);
-    std::vector<double> exact_distance;
-    for (const IndexConfig& config : IndexConfigs(o.methods)) {
-      auto start = Clock::now();
-      Classifier c =
-          Classifier::TrainProjected(raw_dim, projection, x, labels, config.options);
-      const double build_s = SecondsSince(start);
-      const bool hnsw = config.options.method == ClassifierMethod::kHnsw;
-      for (size_t e = 0; e < (hnsw ? o.search_candidates.size() : 1); ++e) {
-        IndexRow row;
-        row.name = config.name;
-        if (hnsw) {
-          c.SetSearchCandidates(o.search_candidates[e]);
-          row.name += ", " + std::to_string(o.search_candidates[e]) + " candidates";
-        }
-        row.database = x.rows();
-        row.build_s = build_s;
-        row.memory_bytes = c.MemoryBytes();
-        long right = 0, right_view = 0, same = 0;
-        double candidates = 0;
-        const auto& features = test.features();
-        std::vector<double> distance(features.size());
-        start = Clock::now();
-        for (size_t i = 0; i < features.size(); ++i) {
-          const Prediction p = c.Predict(features[i]);
-          distance[i] = p.distance;
-          const SampleRecord& truth = test.records()[i];
-          right += p.label == truth.label;
-          right_view += p.label == truth.label &&
-                        std::abs(builder.records()[p.sample].view - truth.view) <= 1;
-          candidates += double(p.candidates);
-        }
-        row.queries_per_s = features.size() / SecondsSince(start);
-        // A neighbour as near as the exact one (ties count: samples of equal
-        // features are equally right).
-        if (exact_distance.empty()) exact_distance = distance;
-        for (size_t i = 0; i < distance.size(); ++i)
-          same += distance[i] <= exact_distance[i] * (1 + 1e-5) + 1e-9;
-        row.accuracy = double(right) / features.size();
-        row.view_accuracy = double(right_view) / features.size();
-        row.same_as_exact = double(same) / features.size();
-        row.candidates = candidates / features.size();
-        result.rows.push_back(row);
-        if (log) {
-          char line[256];
-          std::snprintf(line, sizeof line,
-                        "  %-40s acc %.3f view %.3f same %.3f %8.0f q/s %8.0f cand build "
-                        "%.1f s %.0f MB",
-                        row.name.c_str(), row.accuracy, row.view_accuracy,
-                        row.same_as_exact, row.queries_per_s, row.candidates, row.build_s,
-                        row.memory_bytes / 1e6);
-          log(line);
-        }
-      }
-    }
+    BenchIndexes(o, ProjectedTrainingSet(builder), test, builder, log, &result);
   }
   result.peak_rss_bytes = PeakMemoryBytes();
   return result;
