@@ -109,6 +109,52 @@ TrackSpeed MeasureRealSpeed(const TrackBenchOptions& o, const ScratchDir& scratc
   return speed;
 }
 
+// The word "today" planned and rendered at the options' size, and written
+// to `video` as the tracker's input.
+std::vector<Image8> RenderTestWord(const HandRig& rig, const UserProfile& profile,
+                                   const CollisionChecker& checker,
+                                   const SequenceOptions& s, const std::string& video,
+                                   std::vector<SequenceFrame>* plan) {
+  *plan = PlanSequence(PoseLibrary::Builtin(), checker, s);
+  std::vector<Image8> frames;
+  RenderSequence(rig, profile, *plan, s,
+                 [&](int, const Image8& rgb) { frames.push_back(rgb); });
+  FrameSink sink(video, s.fps, VideoUse::kTrack);
+  for (const Image8& f : frames) sink.Write(f);
+  sink.Finish();
+  return frames;
+}
+
+// Frames a second observed while decoding the video, for `seconds` at least.
+double DecodeObserveFps(const Tracker& tracker, const std::string& video,
+                        double seconds) {
+  long n = 0;
+  const auto start = Clock::now();
+  while (SecondsSince(start) < seconds) {
+    VideoReader reader(video);
+    Image8 rgb;
+    while (reader.Read(&rgb)) {
+      tracker.Observe(rgb);
+      ++n;
+    }
+  }
+  return n / SecondsSince(start);
+}
+
+// Milliseconds a frame (of `frames`) to solve the observations, over half a
+// second at least; the last track in `track`.
+double SolveMsPerFrame(const Tracker& tracker,
+                       const std::vector<FrameObservation>& observed,
+                       const SequenceOptions& s, size_t frames, Track* track) {
+  const auto start = Clock::now();
+  int solves = 0;
+  while (SecondsSince(start) < 0.5 || solves == 0) {
+    *track = tracker.Solve(observed, s.width, s.height, s.fps);
+    ++solves;
+  }
+  return 1000 * SecondsSince(start) / (solves * double(frames));
+}
+
 TrackSpeed MeasureSpeed(const HandRig& rig, const UserProfile& profile,
                         const TrackBenchOptions& o, const ScratchDir& scratch) {
   SynthOptions synth;
@@ -121,17 +167,10 @@ TrackSpeed MeasureSpeed(const HandRig& rig, const UserProfile& profile,
   s.width = o.width;
   s.height = o.height;
   s.seed = 99;
-  const std::vector<SequenceFrame> plan =
-      PlanSequence(PoseLibrary::Builtin(), checker, s);
-  std::vector<Image8> frames;
-  RenderSequence(rig, profile, plan, s,
-                 [&](int, const Image8& rgb) { frames.push_back(rgb); });
+  std::vector<SequenceFrame> plan;
   const std::string video = scratch / "today.mp4";
-  {
-    FrameSink sink(video, s.fps, VideoUse::kTrack);
-    for (const Image8& f : frames) sink.Write(f);
-    sink.Finish();
-  }
+  const std::vector<Image8> frames =
+      RenderTestWord(rig, profile, checker, s, video, &plan);
   const Tracker tracker(model, PoseLibrary::Builtin(), checker, profile.skin);
   TrackSpeed speed;
   speed.frames = int(frames.size());
@@ -139,7 +178,7 @@ TrackSpeed MeasureSpeed(const HandRig& rig, const UserProfile& profile,
   speed.height = o.height;
   std::vector<FrameObservation> observed;
   long n = 0;
-  auto start = Clock::now();
+  const auto start = Clock::now();
   while (SecondsSince(start) < o.seconds) {
     observed.clear();
     for (const Image8& f : frames) observed.push_back(tracker.Observe(f));
@@ -147,26 +186,9 @@ TrackSpeed MeasureSpeed(const HandRig& rig, const UserProfile& profile,
   }
   speed.observe_fps = n / SecondsSince(start);
   speed.track_fps = TrackFps(tracker, frames, o.seconds);
-  n = 0;
-  start = Clock::now();
-  while (SecondsSince(start) < o.seconds) {
-    VideoReader reader(video);
-    Image8 rgb;
-    while (reader.Read(&rgb)) {
-      tracker.Observe(rgb);
-      ++n;
-    }
-  }
-  speed.decode_observe_fps = n / SecondsSince(start);
-  start = Clock::now();
-  int solves = 0;
+  speed.decode_observe_fps = DecodeObserveFps(tracker, video, o.seconds);
   Track track;
-  while (SecondsSince(start) < 0.5 || solves == 0) {
-    track = tracker.Solve(observed, o.width, o.height, s.fps);
-    ++solves;
-  }
-  speed.solve_ms_per_frame =
-      1000 * SecondsSince(start) / (solves * double(frames.size()));
+  speed.solve_ms_per_frame = SolveMsPerFrame(tracker, observed, s, frames.size(), &track);
   std::vector<std::string> labels;
   for (const SequenceFrame& f : plan) labels.push_back(f.label);
   speed.accuracy = CompareLabels(track, labels).accuracy();
@@ -196,6 +218,49 @@ std::vector<Config> Configs() {
   tree.residual_threshold = 0.05;
   configs.push_back({"tree, PCA 64, centred, 4 leaves, residual 0.05", tree});
   return configs;
+}
+
+// One classifier trained on the database and queried with the held-out
+// samples: training time, leaves, accuracy (of the letter, and of the view
+// within one), queries a second and candidates.
+ClassifierRow BenchClassifier(const Config& config, const FeatureMatrix& x,
+                              const std::vector<int>& labels, const ModelBuilder& db,
+                              const ModelBuilder& test) {
+  ClassifierRow row;
+  row.name = config.name;
+  row.database = x.rows();
+  auto start = Clock::now();
+  const Classifier c = Classifier::Train(x, labels, config.options);
+  row.train_s = SecondsSince(start);
+  row.leaves = c.summary().leaves;
+  long right = 0, right_view = 0;
+  double candidates = 0;
+  start = Clock::now();
+  const auto& features = test.features();
+  for (size_t i = 0; i < features.size(); ++i) {
+    const Prediction p = c.Predict(features[i]);
+    const SampleRecord& truth = test.records()[i];
+    right += p.label == truth.label;
+    right_view +=
+        p.label == truth.label && std::abs(db.records()[p.sample].view - truth.view) <= 1;
+    candidates += double(p.candidates);
+  }
+  row.queries_per_s = features.size() / SecondsSince(start);
+  row.accuracy = double(right) / features.size();
+  row.view_accuracy = double(right_view) / features.size();
+  row.candidates = candidates / features.size();
+  return row;
+}
+
+void LogClassifierRow(const ClassifierRow& row,
+                      const std::function<void(const std::string&)>& log) {
+  if (!log) return;
+  char line[256];
+  std::snprintf(line, sizeof line,
+                "  %-48s acc %.3f view %.3f %9.0f q/s %9.0f cand %5d leaves train %.1f s",
+                row.name.c_str(), row.accuracy, row.view_accuracy, row.queries_per_s,
+                row.candidates, row.leaves, row.train_s);
+  log(line);
 }
 
 }  // namespace
@@ -252,39 +317,8 @@ TrackBenchResult RunTrackBench(const TrackBenchOptions& o,
     std::vector<int> labels;
     for (const SampleRecord& r : db.records()) labels.push_back(r.label);
     for (const Config& config : Configs()) {
-      ClassifierRow row;
-      row.name = config.name;
-      row.database = x.rows();
-      auto start = Clock::now();
-      const Classifier c = Classifier::Train(x, labels, config.options);
-      row.train_s = SecondsSince(start);
-      row.leaves = c.summary().leaves;
-      long right = 0, right_view = 0;
-      double candidates = 0;
-      start = Clock::now();
-      const auto& features = test.features();
-      for (size_t i = 0; i < features.size(); ++i) {
-        const Prediction p = c.Predict(features[i]);
-        const SampleRecord& truth = test.records()[i];
-        right += p.label == truth.label;
-        right_view += p.label == truth.label &&
-                      std::abs(db.records()[p.sample].view - truth.view) <= 1;
-        candidates += double(p.candidates);
-      }
-      row.queries_per_s = features.size() / SecondsSince(start);
-      row.accuracy = double(right) / features.size();
-      row.view_accuracy = double(right_view) / features.size();
-      row.candidates = candidates / features.size();
-      result.classifiers.push_back(row);
-      if (log) {
-        char line[256];
-        std::snprintf(
-            line, sizeof line,
-            "  %-48s acc %.3f view %.3f %9.0f q/s %9.0f cand %5d leaves train %.1f s",
-            row.name.c_str(), row.accuracy, row.view_accuracy, row.queries_per_s,
-            row.candidates, row.leaves, row.train_s);
-        log(line);
-      }
+      result.classifiers.push_back(BenchClassifier(config, x, labels, db, test));
+      LogClassifierRow(result.classifiers.back(), log);
     }
   }
   return result;
