@@ -9,6 +9,7 @@
 #include "cli/common.h"
 #include "cli/track_options.h"
 #include "eval/photo_training.h"
+#include "eval/track_pipeline.h"
 #include "fit/user_profile.h"
 #include "models/collision.h"
 #include "models/pose_library.h"
@@ -29,6 +30,22 @@
 namespace sleight::cli {
 namespace fs = std::filesystem;
 namespace {
+
+// The rig of the database's hand (none without a database); a --hand that
+// says otherwise is refused.
+std::optional<HandRig> DatabaseRig(const std::string& db, const RigOptions& rig_options,
+                                   bool hand_given) {
+  if (db.empty()) return std::nullopt;
+  const std::string db_hand = HandOfGenerator(DatabaseReader(db).manifest().generator);
+  RigOptions rig_for_db = rig_options;
+  if (!db_hand.empty() && rig_options.rig_path.empty()) {
+    if (hand_given && rig_options.hand != db_hand)
+      throw OptionError("--hand " + rig_options.hand + ": the database " + db +
+                        " was rendered for a " + db_hand + " hand");
+    rig_for_db.hand = db_hand;
+  }
+  return rig_for_db.Load();
+}
 
 int RunTrain(int argc, char** argv) {
   CLI::App app(
@@ -67,20 +84,8 @@ int RunTrain(int argc, char** argv) {
       throw OptionError("train: give a database folder, --images, or both");
     WithFlags({{"variants", "--variants"}}, [&] { options.Check(); });
     CheckWritable(out);
-    // The rig is the database's hand; a --hand that says otherwise is refused.
-    std::optional<HandRig> rig;
-    if (!db.empty()) {
-      const std::string db_hand =
-          HandOfGenerator(DatabaseReader(db).manifest().generator);
-      RigOptions rig_for_db = rig_options;
-      if (!db_hand.empty() && rig_options.rig_path.empty()) {
-        if (app.count("--hand") > 0 && rig_options.hand != db_hand)
-          throw OptionError("--hand " + rig_options.hand + ": the database " + db +
-                            " was rendered for a " + db_hand + " hand");
-        rig_for_db.hand = db_hand;
-      }
-      rig = rig_for_db.Load();
-    }
+    const std::optional<HandRig> rig =
+        DatabaseRig(db, rig_options, app.count("--hand") > 0);
     ModelTrainingSummary summary;
     const TrackModel model = TrainModel(rig ? &*rig : nullptr, options, &summary);
     if (!images.empty())
@@ -137,49 +142,41 @@ int RunClassify(int argc, char** argv) {
   });
 }
 
-void PrintFigure7(const LabelComparison& c, FILE* out = stdout) {
-  const size_t width = 90;
-  for (size_t at = 0; at < c.desired.size(); at += width) {
-    std::fprintf(out, "desired  %s\n", c.desired.substr(at, width).c_str());
-    std::fprintf(out, "raw      %s\n", c.raw.substr(at, width).c_str());
-    std::fprintf(out, "filtered %s\n\n", c.filtered.substr(at, width).c_str());
-  }
-  std::fprintf(out,
-               "accuracy %.3f (%ld of %ld frames given a letter); %ld of %ld "
-               "desired-letter frames recovered\n",
-               c.accuracy(), c.correct, c.labelled, c.recovered, c.desired_letters);
-}
+// track's options: the pipeline's, the rig's and the finger configuration's name.
+struct TrackArgs {
+  TrackPipelineOptions pipeline;
+  RigOptions rig;
+  std::string configuration = FingerConfigurationName(TrackerOptions{}.configuration);
+};
 
-int RunTrack(int argc, char** argv) {
-  CLI::App app(
-      "Track a hand in a video: per frame the letter and all 26 pose parameters.",
-      "sleight track");
-  std::string video, profile_dir, model_path, out, labels_path, report, truth_path,
-      regions_sheet;
-  TrackerOptions options;
-  RigOptions rig_options;
-  rig_options.AddTo(app);
-  app.add_option("video", video,
+// The inputs and outputs: the video, profile, model and the files written.
+void AddTrackFileOptions(CLI::App& app, TrackArgs* a) {
+  TrackPipelineOptions& o = a->pipeline;
+  app.add_option("video", o.video,
                  "The video: a file FFmpeg reads, an image sequence (frames/%06d.png, or "
                  "a folder of "
                  "frame-NNNNNN.png), a camera (0, /dev/video0) or a URL")
       ->required();
-  app.add_option("--profile", profile_dir,
+  app.add_option("--profile", o.profile,
                  "The user profile folder (sleight fit): skin colour and hand shape")
       ->required();
-  app.add_option("--model", model_path, "The model file (sleight train)")->required();
-  bool stream = false;
-  app.add_option("--out", out, "The track file (JSON); optional with --stream");
-  app.add_flag("--stream", stream,
+  app.add_option("--model", o.model, "The model file (sleight train)")->required();
+  app.add_option("--out", o.out, "The track file (JSON); optional with --stream");
+  app.add_flag("--stream", o.stream,
                "Print each frame as a JSON line on standard output as soon as it is "
                "final (window / 2 + f-min "
                "frames late); any other text goes to standard error");
-  app.add_option("--labels", labels_path,
+  app.add_option("--labels", o.labels,
                  "Desired letters, one line per frame (- for none): prints figure 7");
-  app.add_option("--report", report, "Write the figures as JSON");
+  app.add_option("--report", o.report, "Write the figures as JSON");
   app.add_option(
-      "--truth", truth_path,
+      "--truth", o.truth,
       "Every frame's true pose (sleight synth sequence --truth): joint-angle error");
+}
+
+// The tracker's options (TrackerOptions).
+void AddTrackerOptions(CLI::App& app, TrackArgs* a) {
+  TrackerOptions& options = a->pipeline.tracker;
   app.add_option("--window", options.majority_window, "Majority filter window, frames")
       ->capture_default_str();
   app.add_option("--f-min", options.f_min, "Minimum transition, frames")
@@ -195,8 +192,7 @@ int RunTrack(int argc, char** argv) {
   app.add_option("--fov", options.vertical_fov_deg,
                  "The video camera's vertical field of view, degrees")
       ->capture_default_str();
-  std::string configuration = FingerConfigurationName(options.configuration);
-  app.add_option("--configuration", configuration,
+  app.add_option("--configuration", a->configuration,
                  "Finger angles of familiar frames: letter or sample")
       ->capture_default_str();
   app.add_option("--skin-threshold", options.regions.skin_threshold,
@@ -210,7 +206,7 @@ int RunTrack(int argc, char** argv) {
                  "A region entering across the border is cut this many palm radii beyond "
                  "the palm (0: never)")
       ->capture_default_str();
-  app.add_option("--regions", regions_sheet,
+  app.add_option("--regions", a->pipeline.regions,
                  "Also write a PNG sheet of 12 frames with the hand regions drawn");
   AddHandChoiceOptions(app, &options);
   app.add_flag("--refine", options.refine.enabled,
@@ -218,153 +214,60 @@ int RunTrack(int argc, char** argv) {
                "by synthesis: better "
                "keypoints, about a tenth of a second a frame; demo --video and eval "
                "video do it by default)");
+}
+
+// The profile's hand is the one tracked: a model rendered for the other
+// hand, or a --hand that says otherwise, is refused, naming both.
+void CheckHands(const TrackArgs& a, bool hand_given, const UserProfile& profile,
+                const TrackModel& model) {
+  const std::string profile_hand = SideName(profile.hand);
+  const std::string& profile_dir = a.pipeline.profile;
+  if (hand_given && a.rig.rig_path.empty() && a.rig.hand != profile_hand)
+    throw OptionError("--hand " + a.rig.hand + ": the profile " + profile_dir + " is a " +
+                      profile_hand + " hand");
+  const std::string model_hand =
+      model.provenance.is_object() && model.provenance.contains("generator")
+          ? HandOfGenerator(model.provenance["generator"])
+          : "";
+  if (!model_hand.empty() && model_hand != profile_hand)
+    throw OptionError("--model " + a.pipeline.model + " was trained on a " + model_hand +
+                      " hand's database, but --profile " + profile_dir + " is a " +
+                      profile_hand + " hand");
+}
+
+int RunTrack(int argc, char** argv) {
+  CLI::App app(
+      "Track a hand in a video: per frame the letter and all 26 pose parameters.",
+      "sleight track");
+  TrackArgs a;
+  a.rig.AddTo(app);
+  AddTrackFileOptions(app, &a);
+  AddTrackerOptions(app, &a);
   const FlagOfField flags{{"majority_window", "--window"},
                           {"vertical_fov_deg", "--fov"},
                           {"familiar_scale", "--familiar-scale"},
                           {"familiar_scale", "--familiar-factor"},
                           {"forearm_cut_radii", "--forearm-cut"}};
   return RunCommand(app, argc, argv, flags, [&] {
-    options.configuration = ParseFingerConfiguration(configuration);
-    options.Check();
-    if (out.empty() && !stream)
-      throw OptionError("--out: the track file is required (or --stream)");
-    if (!regions_sheet.empty()) CheckWritable(regions_sheet);
-    if (!out.empty()) CheckWritable(out);
-    if (!report.empty()) CheckWritable(report);
-    const std::vector<std::string> desired =
-        labels_path.empty() ? std::vector<std::string>{} : ReadLabels(labels_path);
-    std::vector<HandPose> truth;
-    if (!truth_path.empty())
-      for (const SequenceFrame& f : ReadSequenceTruth(truth_path).frames)
-        truth.push_back(f.pose);
-    const UserProfile profile = UserProfile::Read(profile_dir);
-    const TrackModel model = TrackModel::Read(model_path);
-    // The profile's hand is the one tracked: a model rendered for the other
-    // hand, or a --hand that says otherwise, is refused, naming both.
-    const std::string profile_hand = SideName(profile.hand);
-    if (app.count("--hand") > 0 && rig_options.rig_path.empty() &&
-        rig_options.hand != profile_hand)
-      throw OptionError("--hand " + rig_options.hand + ": the profile " + profile_dir +
-                        " is a " + profile_hand + " hand");
-    const std::string model_hand =
-        model.provenance.is_object() && model.provenance.contains("generator")
-            ? HandOfGenerator(model.provenance["generator"])
-            : "";
-    if (!model_hand.empty() && model_hand != profile_hand)
-      throw OptionError("--model " + model_path + " was trained on a " + model_hand +
-                        " hand's database, but --profile " + profile_dir + " is a " +
-                        profile_hand + " hand");
-    RigOptions rig_for_profile = rig_options;
-    if (rig_for_profile.rig_path.empty()) rig_for_profile.hand = SideName(profile.hand);
-    const HandRig rig = rig_for_profile.Load();
-    const CollisionChecker checker(rig, profile.shape);
-    if (!profile.texture.empty())
-      options.refine.appearance.texture = std::make_shared<Image8>(profile.texture);
-    const Tracker tracker(model, PoseLibrary::Builtin(), checker, profile.skin, options);
-    // The labels against the model and the video before any frame is tracked:
-    // a label the model cannot give, or a count far from the video's length
-    // (the container's claim; exact after tracking).
-    if (!desired.empty()) {
-      CheckLabelsKnown(desired, model.labels, labels_path);
-      const long claimed = ParseVideoSource(video).kind == VideoSource::kCamera
-                               ? 0
-                               : VideoReader(video).frame_count();
-      if (claimed > 0 &&
-          std::abs(claimed - long(desired.size())) > std::max(2L, claimed / 20))
-        throw OptionError("--labels: " + std::to_string(desired.size()) + " labels for " +
-                          video + "'s " + std::to_string(claimed) + " frames");
-    }
-
-    std::unique_ptr<Progress> bar;
-    double observe_seconds = 0;
-    RefineSummary refined;
-    Track track;
-    if (stream) {
-      // Standard output carries the frames alone, each line as soon as it is final.
-      track = TrackVideoStream(
-          tracker, video,
-          [](const Track&, const TrackFrame& frame) {
-            std::fputs((TrackFrameToJson(frame).dump() + "\n").c_str(), stdout);
-            std::fflush(stdout);
-          },
-          &observe_seconds);
-    } else {
-      track = TrackVideoFile(
-          tracker, video,
-          [&](long done, long expected) {
-            if (!bar) bar = std::make_unique<Progress>("track", expected);
-            bar->Add();
-          },
-          &observe_seconds, &refined);
-    }
-    if (bar) bar->Finish();
-    FILE* text = stream ? stderr : stdout;
-    const std::vector<TrackFrame>& frames = track.frames;
-    track.provenance = {
-        {"video", video},
-        {"profile", profile_dir},
-        {"model", model_path},
-        {"hand", SideName(profile.hand)},
-        {"options",
-         {{"window", options.majority_window},
-          {"f_min", options.f_min},
-          {"smoothing", options.smoothing},
-          {"configuration", FingerConfigurationName(options.configuration)},
-          {"faces", options.erase_faces},
-          {"face_interval", options.face_interval},
-          {"candidates", options.candidates},
-          {"stream", stream},
-          {"refine", options.refine.enabled},
-          {"decide_side", options.refine.decide_side}}}};
-    // Everything that can still fail (labels or truth of another length)
-    // before anything is written.
-    const double observe_fps = frames.size() / std::max(1e-9, observe_seconds);
-    Json summary{{"format", "sleight-track-report"},
-                 {"version", 1},
-                 {"video", video},
-                 {"frames", frames.size()},
-                 {"frames_with_hand", track.frames_with_hand()},
-                 {"familiar_frames", track.familiar_frames()},
-                 {"observe_fps", observe_fps}};
-    std::optional<LabelComparison> labels;
-    if (!desired.empty()) {
-      labels = CompareLabels(track, desired);
-      summary["accuracy"] = labels->accuracy();
-      summary["labelled"] = labels->labelled;
-      summary["recall"] = labels->recall();
-      summary["figure7"] = {{"desired", labels->desired},
-                            {"raw", labels->raw},
-                            {"filtered", labels->filtered}};
-    }
-    std::optional<PoseComparison> poses;
-    if (!truth.empty()) {
-      poses = ComparePoses(track, truth);
-      summary["joint_rms_deg"] = poses->joint_rms_deg;
-      summary["frame_joint_rms_deg"] = poses->frame_joint_rms_deg;
-      summary["wrist_mm"] = poses->wrist_mm;
-      summary["depth_error"] = poses->depth_error;
-    }
-    if (!out.empty()) WriteTrack(out, track);
-    std::fprintf(text,
-                 "track: %zu frames, hand in %d, familiar %d, %.0f frames/s (decoding "
-                 "excluded)%s%s\n",
-                 frames.size(), track.frames_with_hand(), track.familiar_frames(),
-                 observe_fps, out.empty() ? "" : "; wrote ", out.c_str());
-    if (options.refine.enabled && !stream)
-      std::fprintf(text, "refine: %s\n", refined.OneLine().c_str());
-    if (labels) PrintFigure7(*labels, text);
-    if (poses)
-      std::fprintf(text,
-                   "joint angles: RMS %.2f degrees over all %zu frames; wrist %.1f mm in "
-                   "the image plane, depth "
-                   "%.1f%% (means)\n",
-                   poses->joint_rms_deg, truth.size(), poses->wrist_mm,
-                   100 * poses->depth_error);
-    if (!report.empty()) WriteJsonFile(report, summary);
-    if (!regions_sheet.empty()) {
-      WriteImage(regions_sheet, RegionSheet(video, tracker, track, 12));
-      std::fprintf(text, "wrote %s\n", regions_sheet.c_str());
-    }
+    TrackPipelineOptions& o = a.pipeline;
+    o.tracker.configuration = ParseFingerConfiguration(a.configuration);
+    const bool hand_given = app.count("--hand") > 0;
+    o.check_inputs = [&](const UserProfile& profile, const TrackModel& model) {
+      CheckHands(a, hand_given, profile, model);
+    };
+    o.load_rig = [&](Side hand) {
+      RigOptions rig = a.rig;
+      if (rig.rig_path.empty()) rig.hand = SideName(hand);
+      return rig.Load();
+    };
+    // Standard output carries the frames alone, each line as soon as it is final.
+    o.on_frame = [](const TrackFrame& frame) {
+      std::fputs((TrackFrameToJson(frame).dump() + "\n").c_str(), stdout);
+      std::fflush(stdout);
+    };
+    FILE* text = o.stream ? stderr : stdout;
+    o.log = [text](const std::string& line) { std::fprintf(text, "%s\n", line.c_str()); };
+    RunTrackPipeline(o);
     return 0;
   });
 }

@@ -8,6 +8,7 @@
 #include "anim/animate.h"
 #include "anim/animate_track.h"
 #include "anim/report.h"
+#include "eval/track_pipeline.h"
 #include "fit/photo_fit.h"
 #include "fit/synthetic_photo.h"
 #include "models/basic_poses.h"
@@ -94,45 +95,33 @@ std::string RenderTestVideo(const HandRig& rig, const UserProfile& profile,
   return video;
 }
 
-// Train, make or take the video, track, animate, report.
-void TrackAndReport(const HandRig& rig, const FitProfileResult& fitted,
-                    const fs::path& dir, const std::string& user_video,
-                    const SequenceOptions& sequence, const std::string& photo_label,
-                    const DemoOptions& o, DemoSummary* summary) {
-  const UserProfile& profile = fitted.profile;
+// The tracker's model trained on dir/db, written as dir/model.bin.
+TrackModel TrainDemoModel(const HandRig& rig, const fs::path& dir, const DemoOptions& o) {
   const std::string model_path = (dir / "model.bin").string();
-  const TrackModel model = TrainFromDatabase(rig, (dir / "db").string(), TrainOptions{});
+  TrackModel model = TrainFromDatabase(rig, (dir / "db").string(), TrainOptions{});
   model.Write(model_path);
   Say(o, "train: %s; wrote %s", model.classifier.summary().ToString().c_str(),
       model_path.c_str());
+  return model;
+}
 
-  const CollisionChecker checker(rig, profile.shape);
-  std::string video = user_video;
-  std::vector<std::string> desired;
-  std::vector<HandPose> truth;
-  if (video.empty())
-    video = RenderTestVideo(rig, profile, checker, sequence, dir, o, &desired, &truth);
-  TrackerOptions tracker_options = o.tracker;
-  tracker_options.refine.enabled = !user_video.empty() && o.refine_video;
-  if (!profile.texture.empty())
-    tracker_options.refine.appearance.texture = std::make_shared<Image8>(profile.texture);
-  const Tracker tracker(model, PoseLibrary::Builtin(), checker, profile.skin,
-                        tracker_options);
-  double observe_seconds = 0;
-  RefineSummary refined;
-  Track track = TrackVideoFile(tracker, video, nullptr, &observe_seconds, &refined);
+// The video tracked and written as dir/track.json; its figures in `summary`.
+Track TrackDemoVideo(const ProfileTracker& tracker, Side hand, const std::string& video,
+                     const fs::path& dir, const DemoOptions& o, DemoSummary* summary) {
+  TrackedVideo tracked = tracker.TrackFile(video);
+  Track& track = tracked.track;
   track.provenance = {{"video", video},
                       {"profile", (dir / "profile").string()},
-                      {"model", model_path},
-                      {"hand", SideName(profile.hand)}};
+                      {"model", (dir / "model.bin").string()},
+                      {"hand", SideName(hand)}};
   const std::string track_path = (dir / "track.json").string();
   WriteTrack(track_path, track);
-  const double fps = track.frames.size() / std::max(1e-9, observe_seconds);
+  const double fps = tracked.fps();
   Say(o, "track: %zu frames, hand in %d, familiar %d, %.0f frames/s; wrote %s",
       track.frames.size(), track.frames_with_hand(), track.familiar_frames(), fps,
       track_path.c_str());
-  if (tracker_options.refine.enabled) {
-    summary->refine = refined.OneLine();
+  if (tracker.tracker().options().refine.enabled) {
+    summary->refine = tracked.refined.OneLine();
     Say(o, "refine: %s", summary->refine.c_str());
   }
   summary->video = video;
@@ -141,9 +130,15 @@ void TrackAndReport(const HandRig& rig, const FitProfileResult& fitted,
   summary->frames_with_hand = track.frames_with_hand();
   summary->familiar_frames = track.familiar_frames();
   summary->track_fps = fps;
+  return std::move(tracked.track);
+}
 
-  // Side by side: the input and the rendered hand (the track's own video,
-  // whose container may miscount: a frame it lacks shows the hand alone).
+// Side by side: the input and the rendered hand (the track's own video,
+// whose container may miscount: a frame it lacks shows the hand alone),
+// its stills, and the hand regions found.
+void AnimateDemo(const HandRig& rig, const UserProfile& profile,
+                 const ProfileTracker& tracker, const Track& track,
+                 const std::string& video, const fs::path& dir, const DemoOptions& o) {
   TrackAnimationOptions animation;
   animation.animate.layout = AnimationLayout::kSideBySide;
   animation.out = (dir / "side-by-side.mp4").string();
@@ -154,36 +149,57 @@ void TrackAndReport(const HandRig& rig, const FitProfileResult& fitted,
   const TrackAnimationSummary animated = AnimateTrack(rig, profile, track, animation);
   WriteImage((dir / "side-by-side.png").string(),
              ComposeContactSheet(animated.stills, 2, "input | tracked hand"));
-  WriteImage((dir / "regions.png").string(), RegionSheet(video, tracker, track, 12));
+  WriteImage((dir / "regions.png").string(),
+             RegionSheet(video, tracker.tracker(), track, 12));
   Say(o, "animate: wrote %s and side-by-side.png", animation.out.c_str());
+}
 
+// The report's summary table (its rows; the caller closes it).
+std::string SummaryTable(const DemoSummary& s) {
+  return "<table><tr><th>frames</th><td>" + std::to_string(s.frames) +
+         "</td></tr><tr><th>hand found</th><td>" + std::to_string(s.frames_with_hand) +
+         "</td></tr><tr><th>familiar</th><td>" + std::to_string(s.familiar_frames) +
+         "</td></tr><tr><th>tracking speed</th><td>" +
+         FormatNumber(std::round(s.track_fps)) +
+         " frames/s (one core, decoding excluded)</td></tr>";
+}
+
+// Against the rendered word's truth: the letters and the joint angles, as
+// the table's rows and the report's sections (and joint-error.png).
+void ScoreAgainstTruth(const Track& track, const std::vector<std::string>& desired,
+                       const std::vector<HandPose>& truth, const fs::path& dir,
+                       const DemoOptions& o, DemoSummary* summary, std::string* table,
+                       std::vector<ReportSection>* sections) {
+  const LabelComparison c = CompareLabels(track, desired);
+  const PoseComparison p = ComparePoses(track, truth);
+  *table += "<tr><th>letter accuracy</th><td>" +
+            FormatNumber(std::round(c.accuracy() * 1000) / 1000) + " (" +
+            std::to_string(c.correct) + " of " + std::to_string(c.labelled) +
+            " frames given a letter)</td></tr><tr><th>joint-angle RMS</th><td>" +
+            FormatNumber(std::round(p.joint_rms_deg * 100) / 100) +
+            " degrees over all frames</td></tr>";
+  Say(o, "accuracy %.3f; joint angles RMS %.2f degrees", c.accuracy(), p.joint_rms_deg);
+  summary->truth = true;
+  summary->accuracy = c.accuracy();
+  summary->joint_rms_deg = p.joint_rms_deg;
+  WriteImage(
+      (dir / "joint-error.png").string(),
+      PlotSeries(p.frame_joint_rms_deg, "joint-angle RMS error per frame", "degrees",
+                 "frame (" + FormatNumber(std::round(track.fps)) + " fps)"));
+  sections->push_back({"Letters (the paper's figure 7)", Figure7Html(c)});
+  sections->push_back({"Joint-angle error over time", "<img src=\"joint-error.png\">"});
+}
+
+// dir/report.html: the summary, the figures against truth (if any), the
+// motion, the regions, the fit and the database.
+void WriteDemoReport(const Track& track, const std::vector<std::string>& desired,
+                     const std::vector<HandPose>& truth, const FitProfileResult& fitted,
+                     const std::string& photo_label, const fs::path& dir,
+                     const DemoOptions& o, DemoSummary* summary) {
   std::vector<ReportSection> sections;
-  std::string table =
-      "<table><tr><th>frames</th><td>" + std::to_string(track.frames.size()) +
-      "</td></tr><tr><th>hand found</th><td>" + std::to_string(track.frames_with_hand()) +
-      "</td></tr><tr><th>familiar</th><td>" + std::to_string(track.familiar_frames()) +
-      "</td></tr><tr><th>tracking speed</th><td>" + FormatNumber(std::round(fps)) +
-      " frames/s (one core, decoding excluded)</td></tr>";
-  if (!desired.empty()) {
-    const LabelComparison c = CompareLabels(track, desired);
-    const PoseComparison p = ComparePoses(track, truth);
-    table += "<tr><th>letter accuracy</th><td>" +
-             FormatNumber(std::round(c.accuracy() * 1000) / 1000) + " (" +
-             std::to_string(c.correct) + " of " + std::to_string(c.labelled) +
-             " frames given a letter)</td></tr><tr><th>joint-angle RMS</th><td>" +
-             FormatNumber(std::round(p.joint_rms_deg * 100) / 100) +
-             " degrees over all frames</td></tr>";
-    Say(o, "accuracy %.3f; joint angles RMS %.2f degrees", c.accuracy(), p.joint_rms_deg);
-    summary->truth = true;
-    summary->accuracy = c.accuracy();
-    summary->joint_rms_deg = p.joint_rms_deg;
-    WriteImage(
-        (dir / "joint-error.png").string(),
-        PlotSeries(p.frame_joint_rms_deg, "joint-angle RMS error per frame", "degrees",
-                   "frame (" + FormatNumber(std::round(track.fps)) + " fps)"));
-    sections.push_back({"Letters (the paper's figure 7)", Figure7Html(c)});
-    sections.push_back({"Joint-angle error over time", "<img src=\"joint-error.png\">"});
-  }
+  std::string table = SummaryTable(*summary);
+  if (!desired.empty())
+    ScoreAgainstTruth(track, desired, truth, dir, o, summary, &table, &sections);
   sections.insert(sections.begin(), {"Summary", table + "</table>"});
   sections.push_back({"Tracked motion",
                       "<video src=\"side-by-side.mp4\" controls loop></video>"
@@ -196,6 +212,27 @@ void TrackAndReport(const HandRig& rig, const FitProfileResult& fitted,
   summary->report_path = (dir / "report.html").string();
   WriteHtmlReport(summary->report_path, "Sleight demo", sections);
   Say(o, "wrote %s", summary->report_path.c_str());
+}
+
+// Train, make or take the video, track, animate, report.
+void TrackAndReport(const HandRig& rig, const FitProfileResult& fitted,
+                    const fs::path& dir, const std::string& user_video,
+                    const SequenceOptions& sequence, const std::string& photo_label,
+                    const DemoOptions& o, DemoSummary* summary) {
+  const UserProfile& profile = fitted.profile;
+  const TrackModel model = TrainDemoModel(rig, dir, o);
+  TrackerOptions tracker_options = o.tracker;
+  tracker_options.refine.enabled = !user_video.empty() && o.refine_video;
+  const ProfileTracker tracker(model, rig, profile, tracker_options);
+  std::string video = user_video;
+  std::vector<std::string> desired;
+  std::vector<HandPose> truth;
+  if (video.empty())
+    video = RenderTestVideo(rig, profile, tracker.checker(), sequence, dir, o, &desired,
+                            &truth);
+  const Track track = TrackDemoVideo(tracker, profile.hand, video, dir, o, summary);
+  AnimateDemo(rig, profile, tracker, track, video, dir, o);
+  WriteDemoReport(track, desired, truth, fitted, photo_label, dir, o, summary);
 }
 
 // The renderer's contact sheets (both hands in the basic poses, the 24
@@ -263,6 +300,23 @@ SynthOptions DemoSynth(const DemoOptions& o) {
     if (!PoseLibrary::Builtin().Has(l))
       throw OptionError("letters", "the pose library has no entry '" + l + "'");
   return synth;
+}
+
+// A small training database for the profile as dir/db (made anew each
+// run: the demo's own folder), and a look at it; returns its samples.
+long GenerateDemoDatabase(const HandRig& rig, const UserProfile& profile,
+                          const SynthOptions& synth, const fs::path& dir,
+                          const DemoOptions& o) {
+  const std::string db = (dir / "db").string();
+  std::error_code ec;
+  fs::remove_all(db, ec);
+  const SynthReport report =
+      GenerateDatabase(rig, profile, PoseLibrary::Builtin(), synth, db);
+  const std::string db_sheet = (dir / "db-sheet.png").string();
+  WriteImage(db_sheet, DatabaseSheet(DatabaseReader(db), 6, o.seed, "training samples"));
+  Say(o, "synth: %ld samples in %s, %.0f samples/s; wrote %s", report.samples, db.c_str(),
+      report.samples_per_s, db_sheet.c_str());
+  return report.samples;
 }
 
 }  // namespace
@@ -338,16 +392,8 @@ DemoSummary RunDemoPipeline(const DemoOptions& o) {
         "overlay.png)",
         photo.shape.scale, fitted.profile.shape.scale, profile_dir.c_str());
 
-  // A small training database for that profile, and a look at it.
-  const std::string db = (dir / "db").string();
-  fs::remove_all(db, ec);  // the demo's own folder: made anew each run
-  const SynthReport report =
-      GenerateDatabase(user_rig, fitted.profile, PoseLibrary::Builtin(), synth, db);
-  const std::string db_sheet = (dir / "db-sheet.png").string();
-  WriteImage(db_sheet, DatabaseSheet(DatabaseReader(db), 6, o.seed, "training samples"));
-  summary.database_samples = report.samples;
-  Say(o, "synth: %ld samples in %s, %.0f samples/s; wrote %s", report.samples, db.c_str(),
-      report.samples_per_s, db_sheet.c_str());
+  summary.database_samples =
+      GenerateDemoDatabase(user_rig, fitted.profile, synth, dir, o);
   Say(o, "hand: %s", SideName(fitted.profile.hand));
   TrackAndReport(user_rig, fitted, dir, o.video, sequence,
                  user_photo.empty() ? "a rendered photo" : user_photo, o, &summary);
