@@ -37,27 +37,27 @@ const FlagOfField& EvalLettersFlags() {
   return flags;
 }
 
-int RunEvalLetters(int argc, char** argv) {
-  CLI::App app(
-      "Letter recognition on a folder of labelled photos (index.csv of path, class, "
-      "person, lighting).",
-      "sleight eval letters");
+// eval letters' options, as typed.
+struct EvalLettersArgs {
   LetterEvalOptions options;
   std::string report, confusion;
-  ModelOptions model_options;
-  model_options.AddTo(app);
-  RigOptions rig_options;
-  rig_options.AddTo(app);
-  DatabaseOptions database(
-      /*per_view=*/LetterEvalOptions::Sim2RealSynth().per_view);  // sim2real's
+  ModelOptions model;
+  RigOptions rig;
+  DatabaseOptions database{
+      /*per_view=*/LetterEvalOptions::Sim2RealSynth().per_view};  // sim2real's
+  std::string protocol = LetterProtocolName(LetterEvalOptions{}.protocol);
+};
+
+// The data, protocol, outputs and the protocols' own options.
+void AddProtocolOptions(CLI::App& app, EvalLettersArgs* a) {
+  LetterEvalOptions& options = a->options;
   app.add_option("--data", options.data, "Folder with index.csv")->required();
-  std::string protocol = LetterProtocolName(options.protocol);
-  app.add_option("--protocol", protocol,
+  app.add_option("--protocol", a->protocol,
                  "person-cv, lighting, cross-person, sim2real or enrolled")
       ->capture_default_str();
-  app.add_option("--report", report,
+  app.add_option("--report", a->report,
                  "Write the figures as JSON (and the confusion picture beside it)");
-  app.add_option("--confusion", confusion, "Write the confusion matrix picture here");
+  app.add_option("--confusion", a->confusion, "Write the confusion matrix picture here");
   app.add_option("--cache", options.cache,
                  "Keep each photo's segmentation here and reuse it next time");
   app.add_option("--threads", options.threads, "Feature threads (0: one per core)")
@@ -94,7 +94,11 @@ int RunEvalLetters(int argc, char** argv) {
   app.add_option("--letters-from", options.letters_from,
                  "sim2real: render everyone with this person's letters, fitted to their "
                  "enrolment photos (not tested)");
-  database.AddTo(app);
+}
+
+// The photos' segmentation and the bootstrap.
+void AddScoringOptions(CLI::App& app, EvalLettersArgs* a) {
+  LetterEvalOptions& options = a->options;
   app.add_option("--grabcut-side", options.segmentation.grabcut_hand_side_px,
                  "Segment the photos with GrabCut at most this many pixels on a side (0: "
                  "full size)")
@@ -105,37 +109,54 @@ int RunEvalLetters(int argc, char** argv) {
   app.add_option("--bootstrap-seed", options.bootstrap.seed, "The resampling's seed")
       ->capture_default_str()
       ->check(SeedCheck());
+}
+
+int EvalLetters(EvalLettersArgs& a) {
+  LetterEvalOptions& options = a.options;
+  options.train = a.model.Resolve();
+  options.synth = a.database.Resolve();
+  const PoseLibrary library = a.database.Library();
+  options.library = &library;
+  options.protocol = ParseLetterProtocol(a.protocol);
+  HandRig rig;
+  if (options.Rendered()) {
+    rig = a.rig.Load();
+    options.rig = &rig;
+  }
+  WithFlags(EvalLettersFlags(), [&] { options.Check(); });
+  std::string& confusion = a.confusion;
+  if (confusion.empty() && !a.report.empty())
+    confusion = fs::path(a.report).replace_extension("").string() + "-confusion.png";
+  if (!a.report.empty()) CheckWritable(a.report);
+  if (!confusion.empty()) CheckImageOutput(confusion);
+  if (!options.pairs.empty()) CheckImageOutput(options.pairs);
+  LetterEvalSummary summary;
+  WithFlags(EvalLettersFlags(), [&] { summary = EvaluateLetters(options); });
+  std::printf("%s", summary.Report().c_str());
+  if (!confusion.empty())
+    WriteImage(confusion,
+               summary.confusion.Draw(
+                   "eval letters " + a.protocol + ": accuracy " +
+                   FormatNumber(std::round(summary.overall.accuracy * 1000) / 1000)));
+  if (!a.report.empty()) WriteJsonFile(a.report, summary.ToJson(confusion));
+  return 0;
+}
+
+int RunEvalLetters(int argc, char** argv) {
+  CLI::App app(
+      "Letter recognition on a folder of labelled photos (index.csv of path, class, "
+      "person, lighting).",
+      "sleight eval letters");
+  EvalLettersArgs a;
+  a.model.AddTo(app);
+  a.rig.AddTo(app);
+  AddProtocolOptions(app, &a);
+  a.database.AddTo(app);
+  AddScoringOptions(app, &a);
   FlagOfField flags = ModelOptions::Flags();
   flags.insert(flags.end(), DatabaseOptions::Flags().begin(),
                DatabaseOptions::Flags().end());
-  return RunCommand(app, argc, argv, flags, [&] {
-    options.train = model_options.Resolve();
-    options.synth = database.Resolve();
-    const PoseLibrary library = database.Library();
-    options.library = &library;
-    options.protocol = ParseLetterProtocol(protocol);
-    HandRig rig;
-    if (options.Rendered()) {
-      rig = rig_options.Load();
-      options.rig = &rig;
-    }
-    WithFlags(EvalLettersFlags(), [&] { options.Check(); });
-    if (confusion.empty() && !report.empty())
-      confusion = fs::path(report).replace_extension("").string() + "-confusion.png";
-    if (!report.empty()) CheckWritable(report);
-    if (!confusion.empty()) CheckImageOutput(confusion);
-    if (!options.pairs.empty()) CheckImageOutput(options.pairs);
-    LetterEvalSummary summary;
-    WithFlags(EvalLettersFlags(), [&] { summary = EvaluateLetters(options); });
-    std::printf("%s", summary.Report().c_str());
-    if (!confusion.empty())
-      WriteImage(confusion,
-                 summary.confusion.Draw(
-                     "eval letters " + protocol + ": accuracy " +
-                     FormatNumber(std::round(summary.overall.accuracy * 1000) / 1000)));
-    if (!report.empty()) WriteJsonFile(report, summary.ToJson(confusion));
-    return 0;
-  });
+  return RunCommand(app, argc, argv, flags, [&] { return EvalLetters(a); });
 }
 
 }  // namespace

@@ -39,6 +39,79 @@ std::vector<Image8> FrontSilhouettes(const HandRig& rig, const PoseLibrary& libr
   return masks;
 }
 
+// The distance to the tracked reference's same letter, as the table's text
+// ("-" without one) and as the report's (null without one).
+Json VersusTracked(const HandRig& rig, const HandPose& pose,
+                   const std::vector<TrackedPose>& tracked, const std::string& name,
+                   std::string* versus) {
+  *versus = "-";
+  const TrackedPose* t = FindTracked(tracked, "asl " + name, rig.side);
+  if (t == nullptr) return nullptr;
+  const IkResult cmp = CompareToTracked(rig, pose, t->joints);
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.0f/%.0f mm", 1000 * cmp.mean_error_m,
+                1000 * cmp.max_error_m);
+  *versus = buf;
+  return {{"mean_mm", 1000 * cmp.mean_error_m}, {"max_mm", 1000 * cmp.max_error_m}};
+}
+
+// The other letter whose front silhouette overlaps letter i's most, and the IoU.
+std::pair<size_t, double> MostAlike(const std::vector<Image8>& masks, size_t i) {
+  size_t alike = i;
+  double best = -1;
+  for (size_t k = 0; k < masks.size(); ++k) {
+    if (k == i) continue;
+    const double iou = MaskIoU(masks[i], masks[k]);
+    if (iou > best) best = iou, alike = k;
+  }
+  return {alike, best};
+}
+
+// One letter checked: its line of the table printed, its row of the report
+// returned; `problem` set if it is outside the limits, deep in a collision
+// or out of natural order without a disengagement.
+Json CheckLetter(const HandRig& rig, const CollisionChecker& checker,
+                 const PoseLibrary& library, const std::vector<std::string>& letters,
+                 size_t i, const std::vector<Image8>& masks,
+                 const std::vector<TrackedPose>& tracked, bool* problem) {
+  const LibraryPose& entry = library.Get(letters[i]);
+  bool in_limits = true;
+  try {
+    entry.pose.Check();
+  } catch (const OptionError&) {
+    in_limits = false;
+  }
+  const Penetration deepest = checker.Deepest(entry.pose);
+  const bool deep = checker.IsDeep(deepest);
+  std::string order;
+  const unsigned violations = NaturalOrderViolations(checker, entry.pose, &order);
+  const bool missing_disengagement = violations && entry.disengagement.empty();
+  *problem = !in_limits || deep || missing_disengagement;
+  if (violations)
+    order += entry.disengagement.empty() ? " (NO disengagement)"
+                                         : " -> " + entry.disengagement;
+  std::string versus;
+  const Json tracked_json = VersusTracked(rig, entry.pose, tracked, letters[i], &versus);
+  const auto [alike, best] = MostAlike(masks, i);
+  char contact[64];
+  std::snprintf(contact, sizeof contact, "%.1f mm %s%s",
+                1000 * std::max(0.0, deepest.depth_m),
+                deepest.depth_m > 0 ? FingerName(FingerOfJoint(deepest.joint_a)) : "",
+                deep ? " DEEP" : "");
+  std::printf("%-4s %-7s %-22s %-34s %-13s %s %.2f\n", letters[i].c_str(),
+              in_limits ? "ok" : "OUTSIDE", contact, order.c_str(), versus.c_str(),
+              letters[alike].c_str(), best);
+  return {{"name", letters[i]},
+          {"within_limits", in_limits},
+          {"deepest_mm", 1000 * deepest.depth_m},
+          {"deep_collision", deep},
+          {"natural_order", order},
+          {"disengagement", entry.disengagement},
+          {"vs_tracked", tracked_json},
+          {"most_alike", letters[alike]},
+          {"most_alike_iou", best}};
+}
+
 }  // namespace
 
 int RunLettersCheck(int argc, char** argv) {
@@ -75,58 +148,10 @@ int RunLettersCheck(int argc, char** argv) {
     Json rows = Json::array();
     int problems = 0;
     for (size_t i = 0; i < letters.size(); ++i) {
-      const LibraryPose& entry = library.Get(letters[i]);
-      bool in_limits = true;
-      try {
-        entry.pose.Check();
-      } catch (const OptionError&) {
-        in_limits = false;
-      }
-      const Penetration deepest = checker.Deepest(entry.pose);
-      const bool deep = checker.IsDeep(deepest);
-      std::string order;
-      const unsigned violations = NaturalOrderViolations(checker, entry.pose, &order);
-      const bool missing_disengagement = violations && entry.disengagement.empty();
-      if (!in_limits || deep || missing_disengagement) ++problems;
-      if (violations)
-        order += entry.disengagement.empty() ? " (NO disengagement)"
-                                             : " -> " + entry.disengagement;
-
-      std::string versus = "-";
-      Json tracked_json = nullptr;
-      if (const TrackedPose* t = FindTracked(tracked, "asl " + letters[i], rig.side)) {
-        const IkResult cmp = CompareToTracked(rig, entry.pose, t->joints);
-        char buf[48];
-        std::snprintf(buf, sizeof buf, "%.0f/%.0f mm", 1000 * cmp.mean_error_m,
-                      1000 * cmp.max_error_m);
-        versus = buf;
-        tracked_json = {{"mean_mm", 1000 * cmp.mean_error_m},
-                        {"max_mm", 1000 * cmp.max_error_m}};
-      }
-      size_t alike = i;
-      double best = -1;
-      for (size_t k = 0; k < letters.size(); ++k) {
-        if (k == i) continue;
-        const double iou = MaskIoU(masks[i], masks[k]);
-        if (iou > best) best = iou, alike = k;
-      }
-      char contact[64];
-      std::snprintf(contact, sizeof contact, "%.1f mm %s%s",
-                    1000 * std::max(0.0, deepest.depth_m),
-                    deepest.depth_m > 0 ? FingerName(FingerOfJoint(deepest.joint_a)) : "",
-                    deep ? " DEEP" : "");
-      std::printf("%-4s %-7s %-22s %-34s %-13s %s %.2f\n", letters[i].c_str(),
-                  in_limits ? "ok" : "OUTSIDE", contact, order.c_str(), versus.c_str(),
-                  letters[alike].c_str(), best);
-      rows.push_back({{"name", letters[i]},
-                      {"within_limits", in_limits},
-                      {"deepest_mm", 1000 * deepest.depth_m},
-                      {"deep_collision", deep},
-                      {"natural_order", order},
-                      {"disengagement", entry.disengagement},
-                      {"vs_tracked", tracked_json},
-                      {"most_alike", letters[alike]},
-                      {"most_alike_iou", best}});
+      bool problem = false;
+      rows.push_back(
+          CheckLetter(rig, checker, library, letters, i, masks, tracked, &problem));
+      problems += problem;
     }
     std::printf("%d problem%s\n", problems, problems == 1 ? "" : "s");
     if (!report.empty())

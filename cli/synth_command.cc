@@ -148,55 +148,122 @@ std::string FramePath(const std::string& dir, int index) {
   return (std::filesystem::path(dir) / name).string();
 }
 
+// synth sequence's options, as typed.
+struct SequenceArgs {
+  SequenceOptions options;
+  std::string profile_dir, out, truth_path, labels_path, frames_dir, size = "640,480";
+  unsigned profile_seed = 1;
+};
+
+void AddSequenceOptions(CLI::App& app, SequenceArgs* a) {
+  app.add_option("--word", a->options.word,
+                 "The letters to sign (the 24 static letters a-y without j)")
+      ->capture_default_str();
+  app.add_option("--profile", a->profile_dir,
+                 "The user profile folder (default: a made-up hand, --profile-seed)");
+  app.add_option("--profile-seed", a->profile_seed,
+                 "Seed of the made-up right hand without --profile")
+      ->capture_default_str();
+  app.add_option("--out", a->out, "The video (.mp4: mp4v, .avi: MJPG)")->required();
+  app.add_option("--truth", a->truth_path,
+                 "Write every frame's pose, label and the camera as JSON");
+  app.add_option("--labels", a->labels_path,
+                 "Write one line per frame: its letter, or - in a transition");
+  app.add_option("--frames", a->frames_dir,
+                 "Also write each frame as DIR/frame-NNNNNN.png");
+  app.add_option("--size", a->size, "WIDTH,HEIGHT in pixels")->capture_default_str();
+  app.add_option("--fps", a->options.fps, "Frames a second")->capture_default_str();
+  app.add_option("--hold", a->options.hold_frames, "Frames each letter is held")
+      ->capture_default_str();
+  app.add_option("--transition", a->options.transition_frames,
+                 "Frames between two letters")
+      ->capture_default_str();
+  app.add_option("--lead", a->options.lead_frames,
+                 "Extra frames of the first letter at the start and the last at the end")
+      ->capture_default_str();
+  app.add_option("--yaw-range", a->options.yaw_range_deg,
+                 "Slow out-of-plane drift within +- degrees")
+      ->capture_default_str();
+  app.add_option("--roll-range", a->options.roll_range_deg,
+                 "Slow in-plane drift within +- degrees")
+      ->capture_default_str();
+  app.add_option("--drift", a->options.translation_px,
+                 "Slow drift of the hand in the image within +- pixels")
+      ->capture_default_str();
+  app.add_option("--distance", a->options.distance_m, "Camera to palm, metres")
+      ->capture_default_str();
+  app.add_option("--perturbation", a->options.perturbation_scale,
+                 "Per-letter finger variation, a fraction of the database's (0: none)")
+      ->capture_default_str();
+  app.add_option("--noise", a->options.noise_sigma, "Camera noise sigma, grey levels")
+      ->capture_default_str();
+  app.add_option("--seed", a->options.seed, "Seed of every random choice")
+      ->capture_default_str()
+      ->check(SeedCheck());
+}
+
+// The options checked and the outputs writable, before any frame.
+void CheckSequenceArgs(SequenceArgs& a) {
+  SequenceOptions& options = a.options;
+  const std::string& out = a.out;
+  const std::string& frames_dir = a.frames_dir;
+  ParseSize(a.size, &options);
+  for (char& c : options.word)
+    c = char(std::tolower(static_cast<unsigned char>(c)));  // "Today" too
+  options.Check();
+  if (!FrameSink::IsVideoPath(out))
+    throw OptionError("--out: the video must end in .mp4 or .avi, got '" + out + "'");
+  // The encoders round an odd size down, and the truth would not match the video.
+  if (options.width % 2 || options.height % 2)
+    throw OptionError("--size: the video needs an even width and height");
+  for (const std::string& path : {out, a.truth_path, a.labels_path})
+    if (!path.empty()) CheckWritable(path);
+  if (!frames_dir.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(frames_dir, ec);
+    if (ec)
+      throw FileError(frames_dir, "cannot create the frames folder: " + ec.message());
+  }
+}
+
+int Sequence(const SequenceArgs& a) {
+  const SequenceOptions& options = a.options;
+  const std::string& out = a.out;
+  const std::string& frames_dir = a.frames_dir;
+  const UserProfile profile = a.profile_dir.empty()
+                                  ? SyntheticProfile(Side::kRight, a.profile_seed)
+                                  : UserProfile::Read(a.profile_dir);
+  const HandRig rig = LoadDefaultRig(profile.hand);
+  const CollisionChecker checker(rig, profile.shape);
+  const std::vector<SequenceFrame> frames =
+      PlanSequence(PoseLibrary::Builtin(), checker, options);
+  Progress bar("sequence", long(frames.size()));
+  // MPEG-4 part 2 in .mp4 (the tracker's input: H.264 at the writer's
+  // default quality blurs the detail it reads), Motion JPEG in .avi.
+  FrameSink sink(out, options.fps, VideoUse::kTrack);
+  RenderSequence(rig, profile, frames, options, [&](int index, const Image8& rgb) {
+    sink.Write(rgb);
+    if (!frames_dir.empty()) WriteImage(FramePath(frames_dir, index), rgb);
+    bar.Add();
+  });
+  sink.Finish();
+  bar.Finish();
+  if (!a.labels_path.empty())
+    WriteFileAtomically(a.labels_path, SequenceLabelsText(frames));
+  if (!a.truth_path.empty())
+    WriteSequenceTruth(a.truth_path, MakeSequenceTruth(options, profile, frames));
+  std::printf("%zu frames of '%s' (%.1f s at %g fps) in %s\n", frames.size(),
+              options.word.c_str(), frames.size() / options.fps, options.fps,
+              out.c_str());
+  return 0;
+}
+
 int RunSequence(int argc, char** argv) {
   CLI::App app(
       "Render a fingerspelled word as a video, with every frame's true pose and letter.",
       "sleight synth sequence");
-  SequenceOptions options;
-  std::string profile_dir, out, truth_path, labels_path, frames_dir, size = "640,480";
-  unsigned profile_seed = 1;
-  app.add_option("--word", options.word,
-                 "The letters to sign (the 24 static letters a-y without j)")
-      ->capture_default_str();
-  app.add_option("--profile", profile_dir,
-                 "The user profile folder (default: a made-up hand, --profile-seed)");
-  app.add_option("--profile-seed", profile_seed,
-                 "Seed of the made-up right hand without --profile")
-      ->capture_default_str();
-  app.add_option("--out", out, "The video (.mp4: mp4v, .avi: MJPG)")->required();
-  app.add_option("--truth", truth_path,
-                 "Write every frame's pose, label and the camera as JSON");
-  app.add_option("--labels", labels_path,
-                 "Write one line per frame: its letter, or - in a transition");
-  app.add_option("--frames", frames_dir, "Also write each frame as DIR/frame-NNNNNN.png");
-  app.add_option("--size", size, "WIDTH,HEIGHT in pixels")->capture_default_str();
-  app.add_option("--fps", options.fps, "Frames a second")->capture_default_str();
-  app.add_option("--hold", options.hold_frames, "Frames each letter is held")
-      ->capture_default_str();
-  app.add_option("--transition", options.transition_frames, "Frames between two letters")
-      ->capture_default_str();
-  app.add_option("--lead", options.lead_frames,
-                 "Extra frames of the first letter at the start and the last at the end")
-      ->capture_default_str();
-  app.add_option("--yaw-range", options.yaw_range_deg,
-                 "Slow out-of-plane drift within +- degrees")
-      ->capture_default_str();
-  app.add_option("--roll-range", options.roll_range_deg,
-                 "Slow in-plane drift within +- degrees")
-      ->capture_default_str();
-  app.add_option("--drift", options.translation_px,
-                 "Slow drift of the hand in the image within +- pixels")
-      ->capture_default_str();
-  app.add_option("--distance", options.distance_m, "Camera to palm, metres")
-      ->capture_default_str();
-  app.add_option("--perturbation", options.perturbation_scale,
-                 "Per-letter finger variation, a fraction of the database's (0: none)")
-      ->capture_default_str();
-  app.add_option("--noise", options.noise_sigma, "Camera noise sigma, grey levels")
-      ->capture_default_str();
-  app.add_option("--seed", options.seed, "Seed of every random choice")
-      ->capture_default_str()
-      ->check(SeedCheck());
+  SequenceArgs a;
+  AddSequenceOptions(app, &a);
   const FlagOfField flags{{"hold_frames", "--hold"},
                           {"transition_frames", "--transition"},
                           {"lead_frames", "--lead"},
@@ -209,49 +276,8 @@ int RunSequence(int argc, char** argv) {
                           {"noise_sigma", "--noise"},
                           {"perturbation_scale", "--perturbation"}};
   return RunCommand(app, argc, argv, flags, [&] {
-    ParseSize(size, &options);
-    for (char& c : options.word)
-      c = char(std::tolower(static_cast<unsigned char>(c)));  // "Today" too
-    options.Check();
-    if (!FrameSink::IsVideoPath(out))
-      throw OptionError("--out: the video must end in .mp4 or .avi, got '" + out + "'");
-    // The encoders round an odd size down, and the truth would not match the video.
-    if (options.width % 2 || options.height % 2)
-      throw OptionError("--size: the video needs an even width and height");
-    for (const std::string& path : {out, truth_path, labels_path})
-      if (!path.empty()) CheckWritable(path);
-    if (!frames_dir.empty()) {
-      std::error_code ec;
-      std::filesystem::create_directories(frames_dir, ec);
-      if (ec)
-        throw FileError(frames_dir, "cannot create the frames folder: " + ec.message());
-    }
-    const UserProfile profile = profile_dir.empty()
-                                    ? SyntheticProfile(Side::kRight, profile_seed)
-                                    : UserProfile::Read(profile_dir);
-    const HandRig rig = LoadDefaultRig(profile.hand);
-    const CollisionChecker checker(rig, profile.shape);
-    const std::vector<SequenceFrame> frames =
-        PlanSequence(PoseLibrary::Builtin(), checker, options);
-    Progress bar("sequence", long(frames.size()));
-    // MPEG-4 part 2 in .mp4 (the tracker's input: H.264 at the writer's
-    // default quality blurs the detail it reads), Motion JPEG in .avi.
-    FrameSink sink(out, options.fps, VideoUse::kTrack);
-    RenderSequence(rig, profile, frames, options, [&](int index, const Image8& rgb) {
-      sink.Write(rgb);
-      if (!frames_dir.empty()) WriteImage(FramePath(frames_dir, index), rgb);
-      bar.Add();
-    });
-    sink.Finish();
-    bar.Finish();
-    if (!labels_path.empty())
-      WriteFileAtomically(labels_path, SequenceLabelsText(frames));
-    if (!truth_path.empty())
-      WriteSequenceTruth(truth_path, MakeSequenceTruth(options, profile, frames));
-    std::printf("%zu frames of '%s' (%.1f s at %g fps) in %s\n", frames.size(),
-                options.word.c_str(), frames.size() / options.fps, options.fps,
-                out.c_str());
-    return 0;
+    CheckSequenceArgs(a);
+    return Sequence(a);
   });
 }
 
