@@ -225,7 +225,10 @@ UserProfile ProfileArgument(const py::handle& value, const std::string& what) {
   return UserProfile::Read(path);
 }
 
-void BindData(py::module_& m) {
+namespace {
+
+// sleight.Profile and sleight.synthetic_profile.
+void BindProfile(py::module_& m) {
   py::class_<Profile>(
       m, "Profile",
       "Profile(path): a user profile folder (sleight fit, sleight.fit_photo, "
@@ -278,44 +281,11 @@ void BindData(py::module_& m) {
       "Writes a made-up profile (the rig's shape, a random skin texture) to the folder "
       "`out`, as `sleight synth "
       "profile` does, and returns it.");
+}
 
-  py::class_<Database>(
-      m, "Database",
-      "Database(path): a training database folder (sleight synth, sleight.synth) as "
-      "numpy arrays. "
-      "Per sample: values (sleight.value_names(), the 52 parameters that made it), label "
-      "(an "
-      "index into labels), view (into views), seed; images and masks (N, H, W) uint8.")
-      .def(py::init([](const py::object& path) {
-             return std::make_unique<Database>(PathFromPython(path, "Database: path"));
-           }),
-           py::arg("path"))
-      .def_property_readonly("path", &Database::path)
-      .def("__len__", &Database::size)
-      .def_property_readonly(
-          "labels", [](const Database& d) { return d.manifest().labels; },
-          "The letters, indexed by `label`.")
-      .def_property_readonly(
-          "views", [](const Database& d) { return Views(d.manifest()); },
-          "(yaw, pitch) degrees of each view, indexed by `view`.")
-      .def_property_readonly("width",
-                             [](const Database& d) { return d.manifest().width; })
-      .def_property_readonly("height",
-                             [](const Database& d) { return d.manifest().height; })
-      .def_property_readonly("num_chunks",
-                             [](const Database& d) { return d.manifest().chunks.size(); })
-      .def_property_readonly(
-          "value_names",
-          [](const Database&) {
-            const auto& names = SampleParams::ValueNames();
-            return std::vector<std::string>(names.begin(), names.end());
-          },
-          "The names of the 52 columns of `values`, with units "
-          "(\"pose_index_mcp_flex_deg\").")
-      .def_property_readonly(
-          "manifest",
-          [](const Database& d) { return JsonToPython(d.manifest().ToJson()); },
-          "manifest.json as a dict.")
+// The samples of a sleight.Database as numpy arrays.
+void BindDatabaseArrays(py::class_<Database>& database) {
+  database
       .def_property_readonly("values", &Database::Values,
                              "(N, 52) float64: each sample's parameters.")
       .def_property_readonly(
@@ -348,12 +318,58 @@ void BindData(py::module_& m) {
            "Chunk c (0 .. num_chunks - 1) as a dict of arrays: index, images, masks, "
            "values, label, view, seed.")
       .def("__getitem__", &Database::SampleAt, py::arg("i"),
-           "Sample i: image, mask, letter, label, view, seed, params (a dict by name).")
-      .def("__repr__", [](const Database& d) {
-        return "sleight.Database('" + d.path() + "', " + std::to_string(d.size()) +
-               " samples)";
-      });
+           "Sample i: image, mask, letter, label, view, seed, params (a dict by name).");
+}
 
+// sleight.Database: the manifest's figures, then the samples as arrays.
+void BindDatabase(py::module_& m) {
+  py::class_<Database> database(
+      m, "Database",
+      "Database(path): a training database folder (sleight synth, sleight.synth) as "
+      "numpy arrays. "
+      "Per sample: values (sleight.value_names(), the 52 parameters that made it), label "
+      "(an "
+      "index into labels), view (into views), seed; images and masks (N, H, W) uint8.");
+  database
+      .def(py::init([](const py::object& path) {
+             return std::make_unique<Database>(PathFromPython(path, "Database: path"));
+           }),
+           py::arg("path"))
+      .def_property_readonly("path", &Database::path)
+      .def("__len__", &Database::size)
+      .def_property_readonly(
+          "labels", [](const Database& d) { return d.manifest().labels; },
+          "The letters, indexed by `label`.")
+      .def_property_readonly(
+          "views", [](const Database& d) { return Views(d.manifest()); },
+          "(yaw, pitch) degrees of each view, indexed by `view`.")
+      .def_property_readonly("width",
+                             [](const Database& d) { return d.manifest().width; })
+      .def_property_readonly("height",
+                             [](const Database& d) { return d.manifest().height; })
+      .def_property_readonly("num_chunks",
+                             [](const Database& d) { return d.manifest().chunks.size(); })
+      .def_property_readonly(
+          "value_names",
+          [](const Database&) {
+            const auto& names = SampleParams::ValueNames();
+            return std::vector<std::string>(names.begin(), names.end());
+          },
+          "The names of the 52 columns of `values`, with units "
+          "(\"pose_index_mcp_flex_deg\").")
+      .def_property_readonly(
+          "manifest",
+          [](const Database& d) { return JsonToPython(d.manifest().ToJson()); },
+          "manifest.json as a dict.");
+  BindDatabaseArrays(database);
+  database.def("__repr__", [](const Database& d) {
+    return "sleight.Database('" + d.path() + "', " + std::to_string(d.size()) +
+           " samples)";
+  });
+}
+
+// sleight.synth: a database generated.
+void BindSynth(py::module_& m) {
   m.def(
       "synth",
       [](const py::object& profile, const py::object& out, const py::object& letters,
@@ -396,6 +412,10 @@ profile: a sleight.Profile or a profile folder. letters: None (the 24 static let
 +- yaw_range degrees; pitches: camera pitches (a yaw x pitch grid); per_view: perturbations per
 letter and view; size: image width and height; back_views: every view also from behind;
 segment: masks by the profile's skin model over random backgrounds; threads: 0 for one per core.)");
+}
+
+// sleight.export_dataset: a database as a dataset for other tools.
+void BindExportDataset(py::module_& m) {
   m.def(
       "export_dataset",
       [](const py::object& database, const py::object& out, const std::string& format,
@@ -437,6 +457,15 @@ format "folder" (PNG images and one JSON per sample), "coco" (COCO keypoint anno
 (dataset.json describes it). rgb: colour images rendered again (needs the profile the database was
 made with); depth: 16-bit PNG, 0.1 mm a unit; labels: part labels. Resumes an interrupted export.
 Returns {samples, parts, parts_kept, seconds, path}.)");
+}
+
+}  // namespace
+
+void BindData(py::module_& m) {
+  BindProfile(m);
+  BindDatabase(m);
+  BindSynth(m);
+  BindExportDataset(m);
 }
 
 }  // namespace sleight::python

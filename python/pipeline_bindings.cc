@@ -204,9 +204,8 @@ py::dict TrackToDict(const Track& track) {
   return JsonToPython(j);
 }
 
-}  // namespace
-
-void BindPipeline(py::module_& m) {
+// sleight.fit_photo.
+void BindFitPhoto(py::module_& m) {
   m.def(
       "fit_photo",
       [](const py::object& photo, const py::object& out, const std::string& hand,
@@ -250,7 +249,10 @@ nothing written if the fit fails. hand: 'right', 'left' or 'auto' (fits both, ke
 
 Returns the summary `sleight fit --report` writes (iou, evaluations, seconds, termination,
 stages, texture_coverage, warnings ...) plus hand, shape, pose and profile (a sleight.Profile).)");
+}
 
+// sleight.Model: a model file, and its classifier on still images.
+void BindModel(py::module_& m) {
   py::class_<Model>(m, "Model",
                     "Model(path): a tracker's model file (sleight train, sleight.train).")
       .def(py::init([](const py::object& path) {
@@ -288,7 +290,10 @@ and reason says why.)")
         return "sleight.Model('" + m.path + "', " +
                std::to_string(m.model.samples.size()) + " samples)";
       });
+}
 
+// sleight.train.
+void BindTrain(py::module_& m) {
   m.def(
       "train",
       [](const py::object& database, const py::object& out, const std::string& method,
@@ -310,65 +315,77 @@ and reason says why.)")
       R"(Trains the tracker's model on a database (a sleight.Database or its folder) and writes it to
 `out` atomically, as `sleight train DB --out MODEL` does (the default features; method 'nearest'
 or 'tree'). Returns the sleight.Model.)");
+}
 
+// `sleight track VIDEO --profile P --model M [--out OUT]` with the provenance given.
+Track TrackAndWrite(const std::string& video, const UserProfile& user, const Model& m,
+                    const TrackerOptions& options, const Json& provenance,
+                    const std::string& out) {
+  const HandRig rig = LoadDefaultRig(user.hand);
+  const CollisionChecker checker(rig, user.shape);
+  const Tracker tracker(m.model, PoseLibrary::Builtin(), checker, user.skin, options);
+  Track track = TrackVideoFile(tracker, video);
+  track.provenance = provenance;
+  if (!out.empty()) WriteTrack(out, track);
+  return track;
+}
+
+// sleight.track's keywords: TrackerOptions', the video, profile, model and out.
+py::dict TrackKeywords(const py::object& video, const py::object& profile,
+                       const py::object& model, int window, int f_min, double smoothing,
+                       double familiar_scale, double fov,
+                       const std::string& configuration, bool faces, int face_interval,
+                       int candidates, bool refine, const py::object& out) {
+  const std::string video_path = PathFromPython(video, "track: video");
+  const std::string profile_name = py::isinstance<Profile>(profile)
+                                       ? profile.cast<const Profile&>().path
+                                       : PathFromPython(profile, "track: profile");
+  const std::string out_path = out.is_none() ? "" : PathFromPython(out, "track: out");
+  TrackerOptions options;
+  options.majority_window = window;
+  options.f_min = f_min;
+  options.smoothing = smoothing;
+  options.familiar_scale = familiar_scale;
+  options.vertical_fov_deg = fov;
+  options.configuration = ParseFingerConfiguration(configuration);
+  options.erase_faces = faces;
+  options.face_interval = face_interval;
+  options.candidates = candidates;
+  options.refine.enabled = refine;
+  RenamingFields({{"majority_window", "window"}, {"vertical_fov_deg", "fov"}},
+                 [&] { options.Check(); });
+  if (!out_path.empty()) CheckWritable(out_path);
+  const UserProfile user = ProfileArgument(profile, "track: profile");
+  Model storage;
+  const Model& m = ModelArgument(model, "track: model", &storage);
+  CheckSameHand(user, m, profile_name);
+  const Json provenance = {{"video", video_path},
+                           {"profile", profile_name},
+                           {"model", m.path},
+                           {"hand", SideName(user.hand)},
+                           {"options",
+                            {{"window", window},
+                             {"f_min", f_min},
+                             {"smoothing", smoothing},
+                             {"configuration", configuration},
+                             {"faces", faces},
+                             {"face_interval", face_interval},
+                             {"candidates", candidates},
+                             {"stream", false},
+                             {"refine", refine}}}};
+  Track track;
+  {
+    py::gil_scoped_release release;
+    track = TrackAndWrite(video_path, user, m, options, provenance, out_path);
+  }
+  return TrackToDict(track);
+}
+
+// sleight.track.
+void BindTrack(py::module_& m) {
   m.def(
-      "track",
-      [](const py::object& video, const py::object& profile, const py::object& model,
-         int window, int f_min, double smoothing, double familiar_scale, double fov,
-         const std::string& configuration, bool faces, int face_interval, int candidates,
-         bool refine, const py::object& out) {
-        const std::string video_path = PathFromPython(video, "track: video");
-        const std::string profile_name = py::isinstance<Profile>(profile)
-                                             ? profile.cast<const Profile&>().path
-                                             : PathFromPython(profile, "track: profile");
-        const std::string out_path =
-            out.is_none() ? "" : PathFromPython(out, "track: out");
-        TrackerOptions options;
-        options.majority_window = window;
-        options.f_min = f_min;
-        options.smoothing = smoothing;
-        options.familiar_scale = familiar_scale;
-        options.vertical_fov_deg = fov;
-        options.configuration = ParseFingerConfiguration(configuration);
-        options.erase_faces = faces;
-        options.face_interval = face_interval;
-        options.candidates = candidates;
-        options.refine.enabled = refine;
-        RenamingFields({{"majority_window", "window"}, {"vertical_fov_deg", "fov"}},
-                       [&] { options.Check(); });
-        if (!out_path.empty()) CheckWritable(out_path);
-        const UserProfile user = ProfileArgument(profile, "track: profile");
-        Model storage;
-        const Model& m = ModelArgument(model, "track: model", &storage);
-        CheckSameHand(user, m, profile_name);
-        Track track;
-        {
-          py::gil_scoped_release release;
-          const HandRig rig = LoadDefaultRig(user.hand);
-          const CollisionChecker checker(rig, user.shape);
-          const Tracker tracker(m.model, PoseLibrary::Builtin(), checker, user.skin,
-                                options);
-          track = TrackVideoFile(tracker, video_path);
-          track.provenance = {{"video", video_path},
-                              {"profile", profile_name},
-                              {"model", m.path},
-                              {"hand", SideName(user.hand)},
-                              {"options",
-                               {{"window", window},
-                                {"f_min", f_min},
-                                {"smoothing", smoothing},
-                                {"configuration", configuration},
-                                {"faces", faces},
-                                {"face_interval", face_interval},
-                                {"candidates", candidates},
-                                {"stream", false},
-                                {"refine", refine}}}};
-          if (!out_path.empty()) WriteTrack(out_path, track);
-        }
-        return TrackToDict(track);
-      },
-      py::arg("video"), py::arg("profile"), py::arg("model"), py::kw_only(),
-      py::arg("window") = TrackerOptions{}.majority_window,
+      "track", &TrackKeywords, py::arg("video"), py::arg("profile"), py::arg("model"),
+      py::kw_only(), py::arg("window") = TrackerOptions{}.majority_window,
       py::arg("f_min") = TrackerOptions{}.f_min,
       py::arg("smoothing") = TrackerOptions{}.smoothing,
       py::arg("familiar_scale") = TrackerOptions{}.familiar_scale,
@@ -388,6 +405,15 @@ height, hand, labels, vertical_fov_deg, camera (intrinsics fx, fy, cx, cy and th
 cam_from_world, the identity), landmark_names, provenance and frames, a list with one
 dict per frame (index, found, raw, letter, familiar, distance, circle, pose, confidence,
 landmarks_px, landmarks_m, and params: the pose's 26 named parameters).)");
+}
+
+}  // namespace
+
+void BindPipeline(py::module_& m) {
+  BindFitPhoto(m);
+  BindModel(m);
+  BindTrain(m);
+  BindTrack(m);
 }
 
 }  // namespace sleight::python

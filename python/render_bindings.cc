@@ -230,9 +230,8 @@ std::vector<std::string> Names(int count, const char* (*name)(int)) {
   return names;
 }
 
-}  // namespace
-
-void BindRender(py::module_& m) {
+// sleight.Renderer and sleight.render.
+void BindRenderers(py::module_& m) {
   py::class_<PyRenderer>(m, "Renderer",
                          "Renderer(side='right'): an off-screen renderer of one hand's "
                          "default rig. Bound to the "
@@ -277,7 +276,10 @@ void BindRender(py::module_& m) {
       (std::string(kRenderDoc) +
        "\n\nside: 'left' or 'right' (default: the profile's hand, else right).")
           .c_str());
+}
 
+// The names of poses, letters, library entries, parts, landmarks and values.
+void BindNames(py::module_& m) {
   m.def(
       "pose_names", [] { return Names(HandPose::kNumParams, HandPose::ParamName); },
       "The 26 pose parameters in order: tx, ty, tz (metres), yaw, pitch, roll, then the "
@@ -317,6 +319,13 @@ void BindRender(py::module_& m) {
       },
       "The names of a database sample's 52 values (SampleParams::ValueNames; "
       "manifest.json's \"values\").");
+}
+
+}  // namespace
+
+void BindRender(py::module_& m) {
+  BindRenderers(m);
+  BindNames(m);
 }
 
 }  // namespace sleight::python
