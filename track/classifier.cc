@@ -741,18 +741,21 @@ void Classifier::Write(std::ostream& out) const {
   if (graph_) graph_->Write(out);
 }
 
-Classifier Classifier::Read(std::istream& in, const std::string& source,
-                            uint32_t version) {
-  auto corrupt = [&](const std::string& what) {
-    return FileError(source, "corrupt classifier (" + what + ")");
-  };
-  Classifier c;
+namespace {
+FileError CorruptClassifier(const std::string& source, const std::string& what) {
+  return FileError(source, "corrupt classifier (" + what + ")");
+}
+}  // namespace
+
+// The options, written as text; checked as a user's would be.
+ClassifierOptions Classifier::ReadOptions(std::istream& in, const std::string& source,
+                                          uint32_t version) {
   const uint32_t text_size = GetClassifierValue<uint32_t>(in, source);
-  if (text_size > 4096) throw corrupt("options");
+  if (text_size > 4096) throw CorruptClassifier(source, "options");
   std::string text(text_size, '\0');
   if (!in.read(text.data(), text_size)) throw FileError(source, "truncated classifier");
   std::istringstream o(text);
-  ClassifierOptions& op = c.options_;
+  ClassifierOptions op;
   std::string method;
   o >> method >> op.project_dims >> op.subspace_dims >> op.residual_threshold >>
       op.soft_threshold >> op.centre_subspaces >> op.search_leaves >> op.neighbours >>
@@ -762,76 +765,99 @@ Classifier Classifier::Read(std::istream& in, const std::string& source,
   try {
     if (o) op.method = ParseClassifierMethod(method);
   } catch (const OptionError& e) {
-    throw corrupt(e.what());
+    throw CorruptClassifier(source, e.what());
   }
   if (!o || (version < 2 && op.method == ClassifierMethod::kHnsw))
-    throw corrupt("options");
+    throw CorruptClassifier(source, "options");
   try {
     op.Check();
   } catch (const OptionError& e) {
-    throw corrupt(e.what());
+    throw CorruptClassifier(source, e.what());
   }
+  return op;
+}
+
+// The dimension, labels, global projection and samples; every count
+// checked against the bytes left before it is allocated.
+void Classifier::ReadSamples(std::istream& in, const std::string& source) {
   const long kLimit = 1L << 36;
-  c.dimension_ = GetClassifierValue<int32_t>(in, source);
+  dimension_ = GetClassifierValue<int32_t>(in, source);
   const int64_t n = GetClassifierValue<int64_t>(in, source);
-  if (c.dimension_ <= 0 || c.dimension_ > 1 << 20 || n <= 0 || n > kLimit ||
+  if (dimension_ <= 0 || dimension_ > 1 << 20 || n <= 0 || n > kLimit ||
       n > Remaining(in) / 4)
-    throw corrupt("sizes");
-  c.labels_.resize(n);
-  if (!in.read(reinterpret_cast<char*>(c.labels_.data()),
-               std::streamsize(n * sizeof(int))))
+    throw CorruptClassifier(source, "sizes");
+  labels_.resize(n);
+  if (!in.read(reinterpret_cast<char*>(labels_.data()), std::streamsize(n * sizeof(int))))
     throw FileError(source, "truncated classifier");
-  for (int label : c.labels_)
-    if (label < 0) throw corrupt("a negative label");
-  std::vector<float> mean = GetFloats(in, source, c.dimension_);
+  for (int label : labels_)
+    if (label < 0) throw CorruptClassifier(source, "a negative label");
+  std::vector<float> mean = GetFloats(in, source, dimension_);
   const int pcols = GetClassifierValue<int32_t>(in, source);
   std::vector<float> proj = GetFloats(in, source, kLimit);
   if (pcols < 0 || (!mean.empty() && pcols < 1) ||
-      long(proj.size()) != long(pcols) * (mean.empty() ? 0 : c.dimension_) ||
-      (!mean.empty() && long(mean.size()) != c.dimension_))
-    throw corrupt("projection");
-  c.projection_mean_ = Eigen::Map<VectorXf>(mean.data(), long(mean.size()));
-  c.projection_ =
-      Eigen::Map<MatrixXf>(proj.data(), mean.empty() ? 0 : c.dimension_, pcols);
+      long(proj.size()) != long(pcols) * (mean.empty() ? 0 : dimension_) ||
+      (!mean.empty() && long(mean.size()) != dimension_))
+    throw CorruptClassifier(source, "projection");
+  projection_mean_ = Eigen::Map<VectorXf>(mean.data(), long(mean.size()));
+  projection_ = Eigen::Map<MatrixXf>(proj.data(), mean.empty() ? 0 : dimension_, pcols);
   const int cols = GetClassifierValue<int32_t>(in, source);
   std::vector<float> samples = GetFloats(in, source, kLimit);
-  if (cols < 1 || cols != (mean.empty() ? c.dimension_ : pcols) ||
+  if (cols < 1 || cols != (mean.empty() ? dimension_ : pcols) ||
       long(samples.size()) != n * cols)
-    throw corrupt("samples");
-  c.samples_ = Eigen::Map<FeatureMatrix>(samples.data(), n, cols);
-  c.norms2_ = c.samples_.rowwise().squaredNorm();
+    throw CorruptClassifier(source, "samples");
+  samples_ = Eigen::Map<FeatureMatrix>(samples.data(), n, cols);
+  norms2_ = samples_.rowwise().squaredNorm();
+}
+
+// Node `index` of `nodes`: its links (children after their parent, so that
+// the descent cannot loop), subspace and members.
+Classifier::Node Classifier::ReadNode(std::istream& in, const std::string& source,
+                                      int index, int nodes) const {
+  const int cols = int(samples_.cols());
+  const long n = long(samples_.rows());
+  Node node;
+  node.left = GetClassifierValue<int32_t>(in, source);
+  node.right = GetClassifierValue<int32_t>(in, source);
+  if ((node.left >= 0) != (node.right >= 0) ||
+      (node.left >= 0 && (node.left <= index || node.left >= nodes)) ||
+      (node.right >= 0 && (node.right <= index || node.right >= nodes)))
+    throw CorruptClassifier(source, "node links");
+  std::vector<float> m = GetFloats(in, source, cols);
+  if (!m.empty() && long(m.size()) != cols) throw CorruptClassifier(source, "node mean");
+  node.mean = Eigen::Map<VectorXf>(m.data(), long(m.size()));
+  const int bcols = GetClassifierValue<int32_t>(in, source);
+  std::vector<float> basis = GetFloats(in, source, long(cols) * 512);
+  if (bcols < 0 || long(basis.size()) != long(bcols) * cols)
+    throw CorruptClassifier(source, "node basis");
+  node.basis = Eigen::Map<MatrixXf>(basis.data(), cols, bcols);
+  const int64_t count = GetClassifierValue<int64_t>(in, source);
+  if (count < 0 || count > n || count > Remaining(in) / 4)
+    throw CorruptClassifier(source, "leaf size");
+  node.members.resize(count);
+  if (!in.read(reinterpret_cast<char*>(node.members.data()),
+               std::streamsize(count * sizeof(int))))
+    throw FileError(source, "truncated classifier");
+  for (int member : node.members)
+    if (member < 0 || member >= n) throw CorruptClassifier(source, "leaf member");
+  if (node.leaf() && node.members.empty())
+    throw CorruptClassifier(source, "an empty leaf");
+  return node;
+}
+
+Classifier Classifier::Read(std::istream& in, const std::string& source,
+                            uint32_t version) {
+  Classifier c;
+  c.options_ = ReadOptions(in, source, version);
+  const ClassifierOptions& op = c.options_;
+  c.ReadSamples(in, source);
   const int nodes = GetClassifierValue<int32_t>(in, source);
   // A node takes at least 36 bytes (links, three counts).
-  if (nodes < 0 || nodes > Remaining(in) / 36) throw corrupt("node count");
-  c.nodes_.resize(nodes);
-  for (int i = 0; i < nodes; ++i) {
-    Node& node = c.nodes_[i];
-    node.left = GetClassifierValue<int32_t>(in, source);
-    node.right = GetClassifierValue<int32_t>(in, source);
-    // Children come after their parent: the descent cannot loop.
-    if ((node.left >= 0) != (node.right >= 0) ||
-        (node.left >= 0 && (node.left <= i || node.left >= nodes)) ||
-        (node.right >= 0 && (node.right <= i || node.right >= nodes)))
-      throw corrupt("node links");
-    std::vector<float> m = GetFloats(in, source, cols);
-    if (!m.empty() && long(m.size()) != cols) throw corrupt("node mean");
-    node.mean = Eigen::Map<VectorXf>(m.data(), long(m.size()));
-    const int bcols = GetClassifierValue<int32_t>(in, source);
-    std::vector<float> basis = GetFloats(in, source, long(cols) * 512);
-    if (bcols < 0 || long(basis.size()) != long(bcols) * cols)
-      throw corrupt("node basis");
-    node.basis = Eigen::Map<MatrixXf>(basis.data(), cols, bcols);
-    const int64_t count = GetClassifierValue<int64_t>(in, source);
-    if (count < 0 || count > n || count > Remaining(in) / 4) throw corrupt("leaf size");
-    node.members.resize(count);
-    if (!in.read(reinterpret_cast<char*>(node.members.data()),
-                 std::streamsize(count * sizeof(int))))
-      throw FileError(source, "truncated classifier");
-    for (int member : node.members)
-      if (member < 0 || member >= n) throw corrupt("leaf member");
-    if (node.leaf() && node.members.empty()) throw corrupt("an empty leaf");
-  }
-  if (op.method == ClassifierMethod::kTree && nodes == 0) throw corrupt("no tree");
+  if (nodes < 0 || nodes > Remaining(in) / 36)
+    throw CorruptClassifier(source, "node count");
+  c.nodes_.reserve(nodes);
+  for (int i = 0; i < nodes; ++i) c.nodes_.push_back(c.ReadNode(in, source, i, nodes));
+  if (op.method == ClassifierMethod::kTree && nodes == 0)
+    throw CorruptClassifier(source, "no tree");
   c.summary_.depth = GetClassifierValue<int>(in, source);
   c.summary_.leaves = GetClassifierValue<int>(in, source);
   c.summary_.leaf_members = GetClassifierValue<long>(in, source);
@@ -839,12 +865,12 @@ Classifier Classifier::Read(std::istream& in, const std::string& source,
   if (version >= 2) {
     const int32_t has_graph = GetClassifierValue<int32_t>(in, source);
     if (has_graph != (op.method == ClassifierMethod::kHnsw ? 1 : 0))
-      throw corrupt("graph");
+      throw CorruptClassifier(source, "graph");
     if (has_graph) c.graph_ = Graph::Read(in, source, c.samples_, op);
   }
-  c.summary_.samples = n;
+  c.summary_.samples = long(c.samples_.rows());
   c.summary_.dimension = c.dimension_;
-  c.summary_.projected_dimension = cols;
+  c.summary_.projected_dimension = int(c.samples_.cols());
   c.summary_.nodes = nodes;
   return c;
 }

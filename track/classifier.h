@@ -161,6 +161,11 @@ class Classifier {
   void Nearest(const Eigen::VectorXf& f, const std::vector<int>* members, long exclude,
                Prediction* best) const;
   Prediction Search(const Eigen::VectorXf& f, long exclude) const;
+  // Read's parts, in the file's order.
+  static ClassifierOptions ReadOptions(std::istream& in, const std::string& source,
+                                       uint32_t version);
+  void ReadSamples(std::istream& in, const std::string& source);
+  Node ReadNode(std::istream& in, const std::string& source, int index, int nodes) const;
   class Graph;  // the HNSW index (classifier.cc)
 
   ClassifierOptions options_;
