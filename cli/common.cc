@@ -110,25 +110,6 @@ int RunCommand(CLI::App& app, int argc, char** argv, const FlagOfField& flags,
   }
 }
 
-std::string ExtractFrame(const std::string& video, int index, const std::string& path) {
-  VideoReader reader(video);
-  Image8 rgb;
-  for (int i = 0; i <= index; ++i)
-    if (!reader.Read(&rgb))
-      throw OptionError("--frame: " + video + " has only " + std::to_string(i) +
-                        " frames");
-  std::error_code ec;
-  std::filesystem::create_directories(std::filesystem::path(path).parent_path(), ec);
-  WriteImage(path, rgb);
-  return path;
-}
-
-RemovedUnlessKept::~RemovedUnlessKept() {
-  if (path_.empty()) return;
-  std::error_code ignored;
-  std::filesystem::remove(path_, ignored);
-}
-
 namespace {
 bool FieldAt(const std::string& text, size_t at, const std::string& field) {
   if (text.compare(at, field.size(), field) != 0) return false;

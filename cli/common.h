@@ -23,26 +23,6 @@ struct RigOptions {
   HandRig Load() const;
 };
 
-// Frame `index` of a video, saved as the image `path` (its folder made if
-// missing); returns `path`. OptionError naming --frame if the video is shorter.
-std::string ExtractFrame(const std::string& video, int index, const std::string& path);
-
-// A file a command made for itself (a video's frame to fit, say): removed
-// when this goes out of scope, unless Keep() was called first, so a failed
-// command leaves nothing behind.
-class RemovedUnlessKept {
- public:
-  explicit RemovedUnlessKept(std::string path) : path_(std::move(path)) {}
-  RemovedUnlessKept(const RemovedUnlessKept&) = delete;
-  RemovedUnlessKept& operator=(const RemovedUnlessKept&) = delete;
-  ~RemovedUnlessKept();
-  const std::string& path() const { return path_; }
-  void Keep() { path_.clear(); }
-
- private:
-  std::string path_;
-};
-
 // "r,g,b" or "x,y,z" into a vector; OptionError names `option`.
 glm::dvec3 ParseVec3(const std::string& text, const std::string& option);
 

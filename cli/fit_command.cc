@@ -1,28 +1,16 @@
 // sleight fit: a user profile from one photo of the open hand.
-#include <cerrno>
 #include <cstdio>
-#include <cstring>
-#include <filesystem>
-#include <opencv2/imgproc.hpp>
+#include <optional>
 
 #include "cli/commands.h"
 #include "cli/common.h"
-#include "fit/hand_fitter.h"
+#include "eval/fit_pipeline.h"
 #include "fit/photo_fit.h"
-#include "fit/skin_segmentation.h"
-#include "fit/texture_projection.h"
-#include "fit/user_profile.h"
-#include "models/pose_library.h"
 #include "models/rig_loader.h"
-#include "track/video.h"
-#include "util/atomic_file.h"
 #include "util/error.h"
-#include "util/image_io.h"
-#include "util/json_file.h"
 #include "util/progress.h"
 
 namespace sleight::cli {
-namespace fs = std::filesystem;
 
 namespace {
 
@@ -67,106 +55,36 @@ void AddFitOptions(CLI::App& app, FitArgs* a) {
       ->capture_default_str();
 }
 
-// The fit with a progress bar: of the --hand given, or of both hands with
-// --hand auto (printing which was kept).
-FitProfileResult FitWithProgress(const FitArgs& a, FitProfileOptions options) {
-  const bool either_hand = a.rig.hand == "auto";
-  if (either_hand && !a.rig.rig_path.empty())
+// The hand of --hand and --rig, or none with --hand auto (both fitted).
+std::optional<HandRig> RigOfOptions(const RigOptions& rig) {
+  if (rig.hand != "auto") return rig.Load();
+  if (!rig.rig_path.empty())
     throw OptionError("--hand auto: give left or right with --rig");
-  Progress bar("fit", options.fit.max_evaluations * (either_hand ? 2 : 1));
-  int last = 0;
-  const FitProgress progress = [&](int, int n, double, double) {
-    bar.Add(n - last);
-    last = n;
-  };
-  FitProfileResult result;
-  double other_iou = 0;
-  if (either_hand) {
-    const HandRig right = LoadDefaultRig(Side::kRight),
-                  left = LoadDefaultRig(Side::kLeft);
-    result = FitProfileEitherHand(a.photo, right, left, options, progress, &other_iou);
-  } else {
-    const HandRig rig = a.rig.Load();
-    options.rig = &rig;
-    result = FitProfileFromPhoto(a.photo, options, progress);
-  }
-  bar.Finish();
-  if (either_hand)
-    std::printf("hand: %s (IoU %.3f; as the other hand %.3f)\n",
-                SideName(result.profile.hand), result.fit.summary.photo_iou, other_iou);
-  return result;
-}
-
-// The report file (--report).
-Json FitReportJson(const FitProfileResult& result, const std::string& photo) {
-  const FitSummary& s = result.fit.summary;
-  Json warnings = Json::array();
-  for (const std::string& w : result.warnings) warnings.push_back(w);
-  Json stages = Json::array();
-  for (const std::string& line : s.stages) stages.push_back(line);
-  return {{"photo", photo},
-          {"iou", s.photo_iou},
-          {"iou_at_fit_resolution", s.final_iou},
-          {"initial_iou", s.initial_iou},
-          {"evaluations", s.evaluations},
-          {"seconds", s.seconds},
-          {"termination", s.termination},
-          {"initial_cost", s.initial_cost},
-          {"final_cost", s.final_cost},
-          {"stages", stages},
-          {"texture_coverage", result.profile.texture_coverage},
-          {"warnings", warnings}};
-}
-
-// The profile folder, its overlay and mask, and the video's frame moved in
-// as its photo.png; returns the photo fitted as the report names it.
-std::string WriteProfile(FitArgs& a, FitProfileResult& result,
-                         RemovedUnlessKept& frame_photo) {
-  const std::string frame_photo_final = (fs::path(a.out_dir) / "photo.png").string();
-  if (a.frame >= 0) result.profile.photo = frame_photo_final;
-  result.profile.Write(a.out_dir);
-  std::string photo = a.photo;
-  if (a.frame >= 0) {
-    if (std::rename(frame_photo.path().c_str(), frame_photo_final.c_str()) != 0)
-      throw FileError(frame_photo_final,
-                      std::string("cannot write: ") + std::strerror(errno));
-    frame_photo.Keep();
-    photo = frame_photo_final;
-  }
-  WriteImage((fs::path(a.out_dir) / "overlay.png").string(),
-             DrawFitOverlay(result.photo, result.fit.fitted_mask, result.photo_mask));
-  WriteImage((fs::path(a.out_dir) / "mask.png").string(), result.photo_mask);
-  return photo;
+  return std::nullopt;
 }
 
 int Fit(const CLI::App& app, FitArgs& a) {
-  FitProfileOptions& options = a.options;
-  options.fit.Check();
-  options.texture.Check();
-  if (!a.report.empty()) CheckWritable(a.report);
-  CheckWritableFolder(
-      a.out_dir);  // an existing folder, or a new one in an existing parent
   if (app.count("--frame") > 0 && a.frame < 0)
     throw OptionError("--frame: must be 0 or more, got " + std::to_string(a.frame));
-  // A video's frame is fitted from a temporary beside the profile folder,
-  // and becomes the profile's photo.png only once the fit has succeeded:
-  // a failed fit leaves no folder and changes no earlier photo.
-  const fs::path parent = fs::path(a.out_dir).parent_path().empty()
-                              ? fs::path(".")
-                              : fs::path(a.out_dir).parent_path();
-  RemovedUnlessKept frame_photo(
-      a.frame >= 0 ? TemporaryPathFor((parent / "photo.png").string()) : "");
-  if (a.frame >= 0) a.photo = ExtractFrame(a.photo, a.frame, frame_photo.path());
-  const PoseLibrary library = LoadPoseLibrary(a.library_path);
-  library.Get(options.start);  // an unknown start fails before any work
-  options.library = &library;
-  FitProfileResult result = FitWithProgress(a, options);
-  for (const std::string& w : result.warnings)
+  const std::optional<HandRig> rig = RigOfOptions(a.rig);
+  FitPipelineOptions o;
+  o.photo = a.photo;
+  o.frame = a.frame;
+  o.out = a.out_dir;
+  o.report = a.report;
+  o.library_path = a.library_path;
+  o.rig = rig ? &*rig : nullptr;
+  o.profile = a.options;
+  Progress bar("fit", o.profile.fit.max_evaluations * (rig ? 1 : 2));
+  int last = 0;
+  const FitPipelineSummary s = RunFitPipeline(o, [&](int, int n, double, double) {
+    bar.Add(n - last);
+    last = n;
+  });
+  bar.Finish();
+  for (const std::string& w : s.result.warnings)
     std::fprintf(stderr, "sleight fit: warning: %s\n", w.c_str());
-  const std::string photo = WriteProfile(a, result, frame_photo);
-  if (!a.report.empty()) WriteJsonFile(a.report, FitReportJson(result, photo));
-  std::printf("%s\nwrote %s (profile.json, texture.png, overlay.png, mask.png)\n",
-              result.fit.summary.OneLine().c_str(), a.out_dir.c_str());
+  for (const std::string& line : s.Lines()) std::printf("%s\n", line.c_str());
   return 0;
 }
 

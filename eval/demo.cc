@@ -8,6 +8,7 @@
 #include "anim/animate.h"
 #include "anim/animate_track.h"
 #include "anim/report.h"
+#include "eval/fit_pipeline.h"
 #include "eval/track_pipeline.h"
 #include "fit/photo_fit.h"
 #include "fit/synthetic_photo.h"
@@ -56,19 +57,6 @@ std::string Figure7Html(const LabelComparison& c) {
     pre += "desired  " + c.desired.substr(at, 100) + "\nraw      " +
            c.raw.substr(at, 100) + "\nfiltered " + c.filtered.substr(at, 100) + "\n\n";
   return pre + "</pre>";
-}
-
-// Frame `index` of `video` as the image `path`; OptionError naming the
-// field if the video is shorter.
-std::string ExtractVideoFrame(const std::string& video, int index,
-                              const std::string& path) {
-  VideoReader reader(video);
-  Image8 rgb;
-  for (int i = 0; i <= index; ++i)
-    if (!reader.Read(&rgb))
-      throw OptionError("frame", video + " has only " + std::to_string(i) + " frames");
-  WriteImage(path, rgb);
-  return path;
 }
 
 // A spelled word with known truth, rendered with a seed the database never
@@ -379,9 +367,7 @@ DemoSummary RunDemoPipeline(const DemoOptions& o) {
                          : FitProfileEitherHand(photo_path, rig, left, fit_options);
   const HandRig& user_rig = fitted.profile.hand == Side::kLeft ? left : rig;
   const std::string profile_dir = (dir / "profile").string();
-  fitted.profile.Write(profile_dir);
-  WriteImage((dir / "profile" / "overlay.png").string(),
-             DrawFitOverlay(fitted.photo, fitted.fit.fitted_mask, fitted.photo_mask));
+  WriteProfileFolder(fitted, profile_dir);
   summary.photo = photo_path;
   summary.hand = fitted.profile.hand;
   summary.fit = fitted.fit.summary.OneLine();

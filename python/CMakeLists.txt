@@ -15,7 +15,7 @@ pybind11_add_module(sleight_python NO_EXTRAS module.cc convert.cc render_binding
 set_target_properties(sleight_python PROPERTIES OUTPUT_NAME sleight
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 target_compile_definitions(sleight_python PRIVATE SLEIGHT_VERSION="${PROJECT_VERSION}")
-target_link_libraries(sleight_python PRIVATE sleight_track sleight_synth sleight_fit sleight_render sleight_models
+target_link_libraries(sleight_python PRIVATE sleight_eval sleight_track sleight_synth sleight_fit sleight_render sleight_models
                                              sleight_util)
 # Argument conversion and glue; the libraries do the work at -O3.
 sleight_glue_code(sleight_python)

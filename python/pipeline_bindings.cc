@@ -3,7 +3,9 @@
 #include <pybind11/stl.h>
 
 #include <filesystem>
+#include <optional>
 
+#include "eval/fit_pipeline.h"
 #include "fit/hand_fitter.h"
 #include "fit/photo_fit.h"
 #include "models/collision.h"
@@ -36,29 +38,18 @@ struct FitOutcome {
 // What `sleight fit PHOTO --out DIR` does, from the checks to the files
 // (profile.json, texture.png, overlay.png, mask.png), without the GIL.
 FitOutcome FitAndWrite(FitArgs a) {
-  a.options.fit.Check();
-  a.options.texture.Check();
-  CheckWritableFolder(a.out);  // an existing folder, or a new one in an existing parent
-  const PoseLibrary& library = PoseLibrary::Builtin();
-  library.Get(a.options.start);  // an unknown start fails before any work
-  a.options.library = &library;
+  std::optional<HandRig> rig;
+  if (a.hand != "auto")
+    rig = LoadDefaultRig(SideFromString(a.hand, "fit_photo: hand (or 'auto')"));
+  FitPipelineOptions o;
+  o.photo = a.photo;
+  o.out = a.out;
+  o.rig = rig ? &*rig : nullptr;
+  o.profile = a.options;
+  FitPipelineSummary s = RunFitPipeline(o);
   FitOutcome outcome;
-  if (a.hand == "auto") {
-    const HandRig right = LoadDefaultRig(Side::kRight),
-                  left = LoadDefaultRig(Side::kLeft);
-    outcome.result = FitProfileEitherHand(a.photo, right, left, a.options, nullptr,
-                                          &outcome.other_iou);
-  } else {
-    const HandRig rig =
-        LoadDefaultRig(SideFromString(a.hand, "fit_photo: hand (or 'auto')"));
-    a.options.rig = &rig;
-    outcome.result = FitProfileFromPhoto(a.photo, a.options);
-  }
-  const FitProfileResult& r = outcome.result;
-  r.profile.Write(a.out);
-  WriteImage((fs::path(a.out) / "overlay.png").string(),
-             DrawFitOverlay(r.photo, r.fit.fitted_mask, r.photo_mask));
-  WriteImage((fs::path(a.out) / "mask.png").string(), r.photo_mask);
+  outcome.result = std::move(s.result);
+  if (!rig) outcome.other_iou = s.other_iou;
   return outcome;
 }
 
