@@ -30,8 +30,8 @@ const FlagOfField& EvalLettersFlags() {
                                  {"enrol_lighting", "--enrol-lighting"},
                                  {"augment.variants", "--enrol-variants"},
                                  {"augment.gradient", "--enrol-gradient"},
-                                 {"segmentation", "--grabcut-side"},
-                                 {"bootstrap", "--bootstrap"},
+                                 {"segmentation.grabcut_hand_side_px", "--grabcut-side"},
+                                 {"bootstrap.resamples", "--bootstrap"},
                                  {"synth.letters", "--letters"},
                                  {"rig", "--rig"}};
   return flags;

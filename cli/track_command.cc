@@ -247,7 +247,10 @@ int RunTrack(int argc, char** argv) {
                           {"vertical_fov_deg", "--fov"},
                           {"familiar_scale", "--familiar-scale"},
                           {"familiar_scale", "--familiar-factor"},
-                          {"forearm_cut_radii", "--forearm-cut"}};
+                          {"forearm_cut_radii", "--forearm-cut"},
+                          {"refine.side_margin", "--side-margin"},
+                          {"refine.side_window", "--side-window"},
+                          {"refine.shading_weight", "--shading-weight"}};
   return RunCommand(app, argc, argv, flags, [&] {
     TrackPipelineOptions& o = a.pipeline;
     o.tracker.configuration = ParseFingerConfiguration(a.configuration);

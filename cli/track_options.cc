@@ -70,7 +70,8 @@ void ModelOptions::AddTo(CLI::App& app) {
 }
 
 const FlagOfField& ModelOptions::Flags() {
-  static const FlagOfField flags{{"project_dims", "--project"}};
+  static const FlagOfField flags{{"project_dims", "--project"},
+                                 {"channels", "--features"}};
   return flags;
 }
 
@@ -157,7 +158,20 @@ SynthOptions DatabaseOptions::Resolve() const {
 
 const FlagOfField& DatabaseOptions::Flags() {
   static const FlagOfField flags{{"yaw_range_deg", "--yaw-range"},
-                                 {"pitches_deg", "--pitches"}};
+                                 {"pitches_deg", "--pitches"},
+                                 {"chunk_size", "--chunk-size"},
+                                 {"perturbation.group_sigma_deg", "--group-sigma"},
+                                 {"perturbation.joint_sigma_deg", "--joint-sigma"},
+                                 {"perturbation.spread_sigma_deg", "--spread-sigma"},
+                                 {"perturbation.thumb_sigma_deg", "--thumb-sigma"},
+                                 {"perturbation.shape_sigma", "--shape-sigma"},
+                                 {"perturbation.light_angle_deg", "--light-angle"},
+                                 {"perturbation.skin_jitter", "--skin-jitter"},
+                                 {"perturbation.noise_sigma_max", "--noise"},
+                                 {"perturbation.defocus_sigma_max", "--defocus"},
+                                 {"perturbation.motion_blur_max_px", "--motion-blur"},
+                                 {"perturbation.roll_deg", "--roll"},
+                                 {"perturbation.scale_jitter", "--scale-jitter"}};
   return flags;
 }
 
@@ -201,8 +215,12 @@ void AddHandChoiceOptions(CLI::App& app, TrackerOptions* options) {
 }
 
 const FlagOfField& DemoFlags() {
-  static const FlagOfField flags{
-      {"per_view", "--per-view"}, {"frame", "--frame"}, {"letters", "--letters"}};
+  static const FlagOfField flags{{"per_view", "--per-view"},
+                                 {"frame", "--frame"},
+                                 {"letters", "--letters"},
+                                 {"refine.side_margin", "--side-margin"},
+                                 {"refine.side_window", "--side-window"},
+                                 {"refine.shading_weight", "--shading-weight"}};
   return flags;
 }
 

@@ -701,25 +701,10 @@ void LetterEvalOptions::Check() const {
   if (data.empty()) throw OptionError("data", "the folder with index.csv is required");
   train.Check();
   synth.Check();
-  try {
-    augment.Check();
-  } catch (const OptionError& e) {
-    const std::string what = e.what();  // "FIELD: ..."
-    throw OptionError(
-        (what.rfind("gradient", 0) == 0 ? "augment.gradient: " : "augment.variants: ") +
-        what);
-  }
+  WithinField("augment", [&] { augment.Check(); });
   if (threads < 0) throw OptionError("threads", "must be >= 0");
-  try {
-    segmentation.Check();
-  } catch (const OptionError& e) {
-    throw OptionError(std::string("segmentation: ") + e.what());
-  }
-  try {
-    bootstrap.Check();
-  } catch (const OptionError& e) {
-    throw OptionError(std::string("bootstrap: ") + e.what());
-  }
+  WithinField("segmentation", [&] { segmentation.Check(); });
+  WithinField("bootstrap", [&] { bootstrap.Check(); });
   if (!pairs.empty() && !Rendered())
     throw OptionError("pairs", "only with protocol sim2real or enrolled", {"protocol"});
   if (alternates && letters_from.empty())

@@ -69,7 +69,7 @@ struct LetterEvalOptions {
   bool enrol_renders = true, enrol_fit = false;
 
   // OptionError naming the field: "protocol: ...", "repeats: ...",
-  // "augment.variants: variants: ...", "segmentation: ...", "bootstrap: ...".
+  // "augment.variants: ...", "segmentation.FIELD: ...", "bootstrap.resamples: ...".
   // Needs no file; EvaluateLetters checks the index against letters_from.
   void Check() const;
   bool Rendered() const {

@@ -128,15 +128,15 @@ TEST(LetterEvalOptions, ErrorsNameTheirFields) {
             "alternates: only with letters_from");
   EXPECT_EQ(error([](LetterEvalOptions* o) {
               o->augment.variants = -3;
-            }).rfind("augment.variants: variants: ", 0),
+            }).rfind("augment.variants: must be", 0),
             0u);
   EXPECT_EQ(error([](LetterEvalOptions* o) {
               o->augment.gradient = 1.5;
-            }).rfind("augment.gradient: gradient: ", 0),
+            }).rfind("augment.gradient: ", 0),
             0u);
   EXPECT_EQ(error([](LetterEvalOptions* o) {
               o->bootstrap.resamples = 5;
-            }).rfind("bootstrap: ", 0),
+            }).rfind("bootstrap.resamples: ", 0),
             0u);
   EXPECT_EQ(error([](LetterEvalOptions* o) {
               o->protocol = LetterProtocol::kSim2Real;

@@ -279,17 +279,16 @@ SkinColorModel SkinModelFromJson(const JsonView& json) {
 
 void SegmentationOptions::Check() const {
   if (!(blur_sigma_px >= 0 && blur_sigma_px <= 20))
-    throw OptionError("segmentation: blur sigma in [0, 20]");
+    throw OptionError("blur_sigma_px", "must be in [0, 20]");
   if (!(prior_threshold > 0)) throw OptionError("prior_threshold", "must be positive");
   if (closing_radius_px < 0 || closing_radius_px > 50)
-    throw OptionError("segmentation: closing radius 0..50");
+    throw OptionError("closing_radius_px", "must be 0..50");
   if (grabcut_iterations < 0 || grabcut_iterations > 20)
-    throw OptionError("segmentation: GrabCut iterations 0..20");
+    throw OptionError("grabcut_iterations", "must be 0..20");
   if (grabcut_hand_side_px != 0 &&
       (grabcut_hand_side_px < 32 || grabcut_hand_side_px > 8192))
-    throw OptionError(
-        "segmentation: GrabCut's hand side 0 (the whole photo at full size) or 32..8192 "
-        "pixels");
+    throw OptionError("grabcut_hand_side_px",
+                      "0 (the whole photo at full size) or 32..8192 pixels");
 }
 
 bool SpansTheImage(const cv::Rect& box, double area_px, const cv::Size& image,

@@ -31,7 +31,7 @@ glm::dvec3 Bilinear(const Image8& image, double u, double v) {
 void TextureOptions::Check() const {
   if (size < 16 || size > 8192) throw OptionError("size", "must be 16..8192");
   if (!(depth_tolerance_m > 0))
-    throw OptionError("texture: depth tolerance must be positive");
+    throw OptionError("depth_tolerance_m", "must be positive");
 }
 
 namespace {

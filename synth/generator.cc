@@ -195,10 +195,10 @@ void SynthOptions::Check() const {
   if (size < 16 || size > 1024) throw OptionError("size", "must be 16..1024");
   if (threads < 0 || threads > 256) throw OptionError("threads", "must be 0..256");
   if (chunk_size < 1 || chunk_size > 65536)
-    throw OptionError("chunk size must be 1..65536");
+    throw OptionError("chunk_size", "must be 1..65536");
   if (shard_count < 1 || shard_index < 0 || shard_index >= shard_count)
     throw OptionError("shard_index", "expected i/N with 0 <= i < N");
-  perturbation.Check();
+  WithinField("perturbation", [&] { perturbation.Check(); });
 }
 
 long SynthOptions::total_samples() const {

@@ -36,8 +36,8 @@ std::array<int, 4> FingerGroups(const HandPose& pose) {
 void PerturbationOptions::Check() const {
   auto in = [](double v, double lo, double hi, const char* name) {
     if (!(v >= lo && v <= hi))
-      throw OptionError(std::string("perturbation: ") + name + " must be in [" +
-                        std::to_string(lo) + ", " + std::to_string(hi) + "]");
+      throw OptionError(
+          name, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
   };
   in(group_sigma_deg, 0, 30, "group_sigma_deg");
   in(joint_sigma_deg, 0, 30, "joint_sigma_deg");
@@ -55,7 +55,7 @@ void PerturbationOptions::Check() const {
   in(roll_deg, 0, 180, "roll_deg");
   in(scale_jitter, 0, 0.5, "scale_jitter");
   if (max_attempts < 1 || max_attempts > 1000)
-    throw OptionError("perturbation: max_attempts 1..1000");
+    throw OptionError("max_attempts", "must be 1..1000");
 }
 
 double ConfigurationDistance2(const HandPose& a, const HandPose& b) {

@@ -14,7 +14,7 @@ void AugmentOptions::Check() const {
   if (variants < 0 || variants > 10000) throw OptionError("variants", "must be 0..10000");
   if (!(roll_deg >= 0 && roll_deg <= 180))
     throw OptionError("roll_deg", "must be 0..180");
-  if (!(squash >= 0 && squash < 0.9)) throw OptionError("squash: must be in [0, 0.9)");
+  if (!(squash >= 0 && squash < 0.9)) throw OptionError("squash", "must be in [0, 0.9)");
   if (!(gain >= 0 && gain < 1)) throw OptionError("gain", "must be in [0, 1)");
   if (!(gamma >= 0 && gamma <= 2)) throw OptionError("gamma", "must be 0..2");
   if (!(gradient >= 0 && gradient < 1))

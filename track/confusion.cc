@@ -101,9 +101,9 @@ Json AccuracyInterval::ToJson() const {
 
 void BootstrapOptions::Check() const {
   if (resamples < 100 || resamples > 1000000)
-    throw OptionError("bootstrap resamples: expected 100..1000000");
+    throw OptionError("resamples", "expected 100..1000000");
   if (!(level > 0 && level < 1))
-    throw OptionError("bootstrap level: expected a fraction in (0, 1)");
+    throw OptionError("level", "expected a fraction in (0, 1)");
 }
 
 AccuracyInterval BootstrapAccuracy(const std::vector<uint8_t>& correct,

@@ -143,7 +143,7 @@ void FeatureOptions::Check() const {
     throw OptionError("smoothing_width_px", "must be 0..64");
   if ((channels & (kChannelGrey | kChannelSilhouette | kChannelDetail)) == 0 ||
       channels > 63)
-    throw OptionError("features: channels need grey, silhouette or detail rings");
+    throw OptionError("channels", "need grey, silhouette or detail rings");
   if (grid_size < 2 || grid_size > 64) throw OptionError("grid_size", "must be 2..64");
   if (!(grid_weight >= 0 && grid_weight <= 100))
     throw OptionError("grid_weight", "must be 0..100");
@@ -193,8 +193,8 @@ unsigned FeatureOptions::ParseChannels(const std::string& names) {
     else if (name == "detail-grid")
       channels |= kChannelDetailGrid;
     else
-      throw OptionError("features: unknown channel '" + name +
-                        "' (grey, silhouette, detail, orientation)");
+      throw OptionError("channels", "unknown channel '" + name +
+                                        "' (grey, silhouette, detail, orientation)");
   }
   return channels;
 }

@@ -71,7 +71,7 @@ TEST(TrackModel, FeatureOptionsThatFailTheirCheckAreACorruptModel) {
   const std::string path = testing::TempDir("model") + "/rings.bin";
   model.Write(path);
   EXPECT_NE(testing::ErrorOf([&] { TrackModel::Read(path); })
-                .find("rings.bin: key 'features': features: channels need grey, "
+                .find("rings.bin: key 'features': channels: need grey, "
                       "silhouette or detail rings"),
             std::string::npos);
 }

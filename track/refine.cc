@@ -183,27 +183,27 @@ RegionSilhouette MakeRegionSilhouette(const Image8& work_mask, int work_x, int w
 
 void RefineOptions::Check() const {
   if (side < 16 || side > 1024)
-    throw OptionError("refine.side: must be between 16 and 1024 pixels");
+    throw OptionError("side", "must be between 16 and 1024 pixels");
   if (!(std::abs(side_margin) <= 10))
-    throw OptionError("refine.side_margin: must be between -10 and 10");
+    throw OptionError("side_margin", "must be between -10 and 10");
   if (!(shading_weight >= 0 && shading_weight <= 100))
-    throw OptionError("refine.shading_weight: must be between 0 and 100");
+    throw OptionError("shading_weight", "must be between 0 and 100");
   if (side_window < 1 || side_window > 301)
-    throw OptionError("refine.side_window: must be between 1 and 301 frames");
+    throw OptionError("side_window", "must be between 1 and 301 frames");
   if (wrist_evaluations < 0 || wrist_evaluations > 100000)
-    throw OptionError("refine.wrist_evaluations: must be between 0 and 100000");
+    throw OptionError("wrist_evaluations", "must be between 0 and 100000");
   if (full_evaluations < 0 || full_evaluations > 100000)
-    throw OptionError("refine.full_evaluations: must be between 0 and 100000");
+    throw OptionError("full_evaluations", "must be between 0 and 100000");
   if (!(edge_weight >= 0 && edge_weight <= 100))
-    throw OptionError("refine.edge_weight: must be between 0 and 100");
+    throw OptionError("edge_weight", "must be between 0 and 100");
   if (!(prior_weight >= 0 && prior_weight <= 100))
-    throw OptionError("refine.prior_weight: must be between 0 and 100");
+    throw OptionError("prior_weight", "must be between 0 and 100");
   if (!(max_turn_deg >= 0 && max_turn_deg <= 180))
-    throw OptionError("refine.max_turn_deg: must be between 0 and 180");
+    throw OptionError("max_turn_deg", "must be between 0 and 180");
   if (!(max_flex_deg >= 0 && max_flex_deg <= 180))
-    throw OptionError("refine.max_flex_deg: must be between 0 and 180");
+    throw OptionError("max_flex_deg", "must be between 0 and 180");
   if (threads < 0 || threads > 256)
-    throw OptionError("refine.threads: must be between 0 and 256");
+    throw OptionError("threads", "must be between 0 and 256");
 }
 
 std::string RefineSummary::OneLine() const {

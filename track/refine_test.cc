@@ -253,7 +253,7 @@ TEST(RefineOptions, NameTheFieldThatIsWrong) {
     o.Check();
     FAIL();
   } catch (const OptionError& e) {
-    EXPECT_NE(std::string(e.what()).find("refine.side"), std::string::npos);
+    EXPECT_EQ(e.field(), "side");
   }
   o = {};
   o.prior_weight = -1;

@@ -39,7 +39,7 @@ const char* FingerConfigurationName(FingerConfiguration configuration) {
 
 void TrackerOptions::Check() const {
   regions.Check();
-  refine.Check();
+  WithinField("refine", [&] { refine.Check(); });
   if (!(familiar_scale > 0 && familiar_scale <= 100))
     throw OptionError("familiar_scale", "must be in (0, 100]");
   if (majority_window < 1 || majority_window > 301 || majority_window % 2 == 0)

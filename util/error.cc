@@ -56,6 +56,16 @@ void RenamingFields(const FieldNames& names, const std::function<void()>& body) 
   }
 }
 
+void WithinField(const std::string& outer, const std::function<void()>& body) {
+  try {
+    body();
+  } catch (const OptionError& e) {
+    if (e.field().empty() && e.mentions().empty())
+      throw OptionError(outer + ": " + e.what());
+    throw e.Renamed([&](const std::string& field) { return outer + "." + field; });
+  }
+}
+
 void AssertFail(const char* expr, const char* file, int line, const char* msg) {
   std::fprintf(stderr, "sleight: internal error at %s:%d: %s (%s)\n", file, line, msg,
                expr);

@@ -62,6 +62,11 @@ using FieldNames = std::vector<std::pair<std::string, std::string>>;
 // (those not listed kept).
 void RenamingFields(const FieldNames& names, const std::function<void()>& body);
 
+// Runs `body`, rethrowing an OptionError of a nested options struct with its
+// fields named from the outer one: "variants: ..." in `augment` becomes
+// "augment.variants: ...". A message that names no field gets "augment: ".
+void WithinField(const std::string& outer, const std::function<void()>& body);
+
 // A file that is missing, unreadable, malformed or unwritable.
 class FileError : public std::runtime_error {
  public:
