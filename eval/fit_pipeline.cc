@@ -39,8 +39,8 @@ class RemovedUnlessKept {
 };
 
 // The fit of the rig given, or of both default rigs.
-FitProfileResult FitEitherOrGiven(const FitPipelineOptions& o, const FitProgress& progress,
-                                  double* other_iou) {
+FitProfileResult FitEitherOrGiven(const FitPipelineOptions& o,
+                                  const FitProgress& progress, double* other_iou) {
   if (o.rig != nullptr) {
     FitProfileOptions options = o.profile;
     options.rig = o.rig;
@@ -86,8 +86,9 @@ FitPipelineSummary RunFitPipeline(FitPipelineOptions o, const FitProgress& progr
   // A video's frame is fitted from a temporary beside the profile folder,
   // and becomes the profile's photo.png only once the fit has succeeded:
   // a failed fit leaves no folder and changes no earlier photo.
-  const fs::path parent =
-      fs::path(o.out).parent_path().empty() ? fs::path(".") : fs::path(o.out).parent_path();
+  const fs::path parent = fs::path(o.out).parent_path().empty()
+                              ? fs::path(".")
+                              : fs::path(o.out).parent_path();
   RemovedUnlessKept frame_photo(
       o.frame >= 0 ? TemporaryPathFor((parent / "photo.png").string()) : "");
   if (o.frame >= 0) o.photo = ExtractVideoFrame(o.photo, o.frame, frame_photo.path());

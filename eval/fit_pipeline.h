@@ -15,10 +15,10 @@
 namespace sleight {
 
 struct FitPipelineOptions {
-  std::string photo;  // a photo; a video with `frame` >= 0
-  int frame = -1;     // the video's frame to fit, 0 the first (-1: `photo` is a photo)
-  std::string out;    // the profile folder: an existing folder or a new one
-  std::string report;        // the report as JSON ("" none)
+  std::string photo;   // a photo; a video with `frame` >= 0
+  int frame = -1;      // the video's frame to fit, 0 the first (-1: `photo` is a photo)
+  std::string out;     // the profile folder: an existing folder or a new one
+  std::string report;  // the report as JSON ("" none)
   std::string library_path;  // a pose library file added to the built-in one ("" none)
   // The hand fitted; nullptr: both default rigs, the one that fits better kept.
   const HandRig* rig = nullptr;
@@ -30,7 +30,8 @@ struct FitPipelineOptions {
 
 struct FitPipelineSummary {
   FitProfileResult result;
-  std::string photo;  // the photo fitted, as the report names it (out/photo.png for a frame)
+  std::string
+      photo;  // the photo fitted, as the report names it (out/photo.png for a frame)
   std::string out;
   bool either_hand = false;  // both hands fitted (no rig given)
   double other_iou = 0;      // then: the other hand's IoU

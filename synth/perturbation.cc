@@ -5,6 +5,7 @@
 
 #include "util/error.h"
 #include "util/random.h"
+#include "util/strings.h"
 
 namespace sleight {
 namespace {
@@ -37,7 +38,7 @@ void PerturbationOptions::Check() const {
   auto in = [](double v, double lo, double hi, const char* name) {
     if (!(v >= lo && v <= hi))
       throw OptionError(
-          name, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+          name, "must be in [" + FormatNumber(lo) + ", " + FormatNumber(hi) + "]");
   };
   in(group_sigma_deg, 0, 30, "group_sigma_deg");
   in(joint_sigma_deg, 0, 30, "joint_sigma_deg");

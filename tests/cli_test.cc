@@ -200,6 +200,23 @@ TEST(Cli, ErrorsNameTheFlagOfTheField) {
   EXPECT_NE(error("eval letters --data d --protocol fancy")
                 .find("error: --protocol: expected person-cv"),
             std::string::npos);
+  // Nested options (the generator's perturbations, refinement, the
+  // segmentation and the bootstrap) name the flag too, not outer.field.
+  EXPECT_NE(error("synth --profile p --group-sigma 99 --out " + out + "/db")
+                .find("error: --group-sigma: must be in [0, 30]"),
+            std::string::npos);
+  EXPECT_NE(error(track + " --side-window 0")
+                .find("error: --side-window: must be between 1 and 301 frames"),
+            std::string::npos);
+  EXPECT_NE(error("eval letters --data d --grabcut-side 5")
+                .find("error: --grabcut-side: 0 (the whole photo at full size)"),
+            std::string::npos);
+  EXPECT_NE(error("eval letters --data d --bootstrap 5")
+                .find("error: --bootstrap: expected 100..1000000"),
+            std::string::npos);
+  EXPECT_NE(error("train db --features bogus --out " + out + "/m.bin")
+                .find("error: --features: unknown channel 'bogus'"),
+            std::string::npos);
   EXPECT_TRUE(fs::is_empty(out));
 }
 
