@@ -13,6 +13,7 @@
 #include "cli/commands.h"
 #include "cli/common.h"
 #include "cli/track_options.h"
+#include "eval/sequence_video.h"
 #include "fit/user_profile.h"
 #include "models/collision.h"
 #include "models/rig_loader.h"
@@ -142,12 +143,6 @@ void ParseSize(const std::string& text, SequenceOptions* options) {
   options->height = int(v[1]);
 }
 
-std::string FramePath(const std::string& dir, int index) {
-  char name[32];
-  std::snprintf(name, sizeof name, "frame-%06d.png", index);
-  return (std::filesystem::path(dir) / name).string();
-}
-
 // synth sequence's options, as typed.
 struct SequenceArgs {
   SequenceOptions options;
@@ -202,59 +197,35 @@ void AddSequenceOptions(CLI::App& app, SequenceArgs* a) {
       ->check(SeedCheck());
 }
 
-// The options checked and the outputs writable, before any frame.
-void CheckSequenceArgs(SequenceArgs& a) {
-  SequenceOptions& options = a.options;
-  const std::string& out = a.out;
-  const std::string& frames_dir = a.frames_dir;
-  ParseSize(a.size, &options);
-  for (char& c : options.word)
+// The options as the library takes them, checked before any file is read.
+SequenceVideoOptions SequenceVideoOfArgs(SequenceArgs& a) {
+  ParseSize(a.size, &a.options);
+  for (char& c : a.options.word)
     c = char(std::tolower(static_cast<unsigned char>(c)));  // "Today" too
-  options.Check();
-  if (!FrameSink::IsVideoPath(out))
-    throw OptionError("--out: the video must end in .mp4 or .avi, got '" + out + "'");
-  // The encoders round an odd size down, and the truth would not match the video.
-  if (options.width % 2 || options.height % 2)
-    throw OptionError("--size: the video needs an even width and height");
-  for (const std::string& path : {out, a.truth_path, a.labels_path})
-    if (!path.empty()) CheckWritable(path);
-  if (!frames_dir.empty()) {
-    std::error_code ec;
-    std::filesystem::create_directories(frames_dir, ec);
-    if (ec)
-      throw FileError(frames_dir, "cannot create the frames folder: " + ec.message());
-  }
+  SequenceVideoOptions o;
+  o.sequence = a.options;
+  o.out = a.out;
+  o.frames_dir = a.frames_dir;
+  o.labels = a.labels_path;
+  o.truth = a.truth_path;
+  o.Check();
+  return o;
 }
 
-int Sequence(const SequenceArgs& a) {
-  const SequenceOptions& options = a.options;
-  const std::string& out = a.out;
-  const std::string& frames_dir = a.frames_dir;
+int Sequence(SequenceArgs& a) {
+  const SequenceVideoOptions o = SequenceVideoOfArgs(a);
   const UserProfile profile = a.profile_dir.empty()
                                   ? SyntheticProfile(Side::kRight, a.profile_seed)
                                   : UserProfile::Read(a.profile_dir);
   const HandRig rig = LoadDefaultRig(profile.hand);
-  const CollisionChecker checker(rig, profile.shape);
-  const std::vector<SequenceFrame> frames =
-      PlanSequence(PoseLibrary::Builtin(), checker, options);
-  Progress bar("sequence", long(frames.size()));
-  // MPEG-4 part 2 in .mp4 (the tracker's input: H.264 at the writer's
-  // default quality blurs the detail it reads), Motion JPEG in .avi.
-  FrameSink sink(out, options.fps, VideoUse::kTrack);
-  RenderSequence(rig, profile, frames, options, [&](int index, const Image8& rgb) {
-    sink.Write(rgb);
-    if (!frames_dir.empty()) WriteImage(FramePath(frames_dir, index), rgb);
-    bar.Add();
-  });
-  sink.Finish();
-  bar.Finish();
-  if (!a.labels_path.empty())
-    WriteFileAtomically(a.labels_path, SequenceLabelsText(frames));
-  if (!a.truth_path.empty())
-    WriteSequenceTruth(a.truth_path, MakeSequenceTruth(options, profile, frames));
-  std::printf("%zu frames of '%s' (%.1f s at %g fps) in %s\n", frames.size(),
-              options.word.c_str(), frames.size() / options.fps, options.fps,
-              out.c_str());
+  std::unique_ptr<Progress> bar;
+  const SequenceVideoSummary s =
+      WriteSequenceVideo(rig, profile, o, [&](long, long total) {
+        if (!bar) bar = std::make_unique<Progress>("sequence", total);
+        bar->Add();
+      });
+  if (bar) bar->Finish();
+  std::printf("%s\n", s.OneLine().c_str());
   return 0;
 }
 
@@ -275,10 +246,7 @@ int RunSequence(int argc, char** argv) {
                           {"distance_m", "--distance"},
                           {"noise_sigma", "--noise"},
                           {"perturbation_scale", "--perturbation"}};
-  return RunCommand(app, argc, argv, flags, [&] {
-    CheckSequenceArgs(a);
-    return Sequence(a);
-  });
+  return RunCommand(app, argc, argv, flags, [&] { return Sequence(a); });
 }
 
 int RunSynthExport(int argc, char** argv) {

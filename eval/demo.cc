@@ -9,6 +9,7 @@
 #include "anim/animate_track.h"
 #include "anim/report.h"
 #include "eval/fit_pipeline.h"
+#include "eval/sequence_video.h"
 #include "eval/track_pipeline.h"
 #include "fit/photo_fit.h"
 #include "fit/synthetic_photo.h"
@@ -62,25 +63,20 @@ std::string Figure7Html(const LabelComparison& c) {
 // A spelled word with known truth, rendered with a seed the database never
 // saw, as dir/input.mp4 (and its labels and truth).
 std::string RenderTestVideo(const HandRig& rig, const UserProfile& profile,
-                            const CollisionChecker& checker,
                             const SequenceOptions& sequence, const fs::path& dir,
                             const DemoOptions& o, std::vector<std::string>* desired,
                             std::vector<HandPose>* truth) {
-  const std::vector<SequenceFrame> frames =
-      PlanSequence(PoseLibrary::Builtin(), checker, sequence);
-  const std::string video = (dir / "input.mp4").string();
-  FrameSink sink(video, sequence.fps, VideoUse::kTrack);
-  RenderSequence(rig, profile, frames, sequence,
-                 [&](int, const Image8& rgb) { sink.Write(rgb); });
-  sink.Finish();
-  for (const SequenceFrame& f : frames)
+  SequenceVideoOptions video;
+  video.sequence = sequence;
+  video.out = (dir / "input.mp4").string();
+  video.labels = (dir / "input-labels.txt").string();
+  video.truth = (dir / "input-truth.json").string();
+  const SequenceVideoSummary s = WriteSequenceVideo(rig, profile, video);
+  for (const SequenceFrame& f : s.frames)
     desired->push_back(f.label), truth->push_back(f.pose);
-  WriteFileAtomically((dir / "input-labels.txt").string(), SequenceLabelsText(frames));
-  WriteSequenceTruth((dir / "input-truth.json").string(),
-                     MakeSequenceTruth(sequence, profile, frames));
   Say(o, "sequence: '%s', %zu frames; wrote %s (and input-labels.txt, input-truth.json)",
-      sequence.word.c_str(), frames.size(), video.c_str());
-  return video;
+      sequence.word.c_str(), s.frames.size(), video.out.c_str());
+  return video.out;
 }
 
 // The tracker's model trained on dir/db, written as dir/model.bin.
@@ -216,8 +212,7 @@ void TrackAndReport(const HandRig& rig, const FitProfileResult& fitted,
   std::vector<std::string> desired;
   std::vector<HandPose> truth;
   if (video.empty())
-    video = RenderTestVideo(rig, profile, tracker.checker(), sequence, dir, o, &desired,
-                            &truth);
+    video = RenderTestVideo(rig, profile, sequence, dir, o, &desired, &truth);
   const Track track = TrackDemoVideo(tracker, profile.hand, video, dir, o, summary);
   AnimateDemo(rig, profile, tracker, track, video, dir, o);
   WriteDemoReport(track, desired, truth, fitted, photo_label, dir, o, summary);
