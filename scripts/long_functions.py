@@ -1,14 +1,15 @@
 #!/usr/bin/env python3
 """Lists the functions longer than a limit, longest first.
 
-    scripts/long_functions.py [--limit 60] [--tests] [FOLDER_OR_FILE ...]
+    scripts/long_functions.py [--limit 60] [--tests] [--check] [FOLDER_OR_FILE ...]
 
 Counts the lines of every function defined at namespace level in the .cc
 files given (default: every folder of the repository), from its signature's
 first line to its closing brace, blank and comment lines included. It reads
 the layout the repository keeps (a definition starts in column 0, its body
 ends at a "}" in column 0), not C++: a function written otherwise is missed.
-Test files (*_test.cc) are left out unless --tests.
+Test files (*_test.cc) are left out unless --tests. With --check it exits
+with 1 if any function is over the limit (.ci/run checks the repository).
 """
 import argparse
 import pathlib
@@ -47,6 +48,7 @@ def main():
     parser.add_argument("paths", nargs="*")
     parser.add_argument("--limit", type=int, default=60)
     parser.add_argument("--tests", action="store_true")
+    parser.add_argument("--check", action="store_true", help="exit 1 if any is over the limit")
     args = parser.parse_args()
     root = pathlib.Path(__file__).resolve().parent.parent
     paths = [pathlib.Path(p) for p in args.paths] or [
@@ -66,6 +68,8 @@ def main():
             shown = f
         print(f"{n:4d}  {shown}:{line}  {name}")
     print(f"{len(found)} functions over {args.limit} lines", file=sys.stderr)
+    if args.check and found:
+        sys.exit(1)
 
 
 if __name__ == "__main__":
