@@ -53,7 +53,8 @@ void AddProtocolOptions(CLI::App& app, EvalLettersArgs* a) {
   LetterEvalOptions& options = a->options;
   app.add_option("--data", options.data, "Folder with index.csv")->required();
   app.add_option("--protocol", a->protocol,
-                 "person-cv, lighting, cross-person, sim2real or enrolled")
+                 "person-cv, lighting, cross-person, sim2real, enrolled or cross-renders "
+                 "(other people's photos and renders of the tested person's hand)")
       ->capture_default_str();
   app.add_option("--report", a->report,
                  "Write the figures as JSON (and the confusion picture beside it)");
@@ -72,7 +73,7 @@ void AddProtocolOptions(CLI::App& app, EvalLettersArgs* a) {
                  "enrolled: the lighting condition the enrolment photos come from")
       ->capture_default_str();
   app.add_option("--enrol-variants", options.augment.variants,
-                 "enrolled: variants of each enrolment photo in the model")
+                 "enrolled, cross-renders: variants of each training photo in the model")
       ->capture_default_str();
   app.add_option("--enrol-gradient", options.augment.gradient,
                  "enrolled: the variants' light gradient across the hand")

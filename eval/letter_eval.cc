@@ -574,14 +574,20 @@ std::optional<PoseLibrary> BorrowedLetters(const RenderedFolds& f, SynthOptions*
 }
 
 // The person's fold: enrolled trains on some of their photos and tests on
-// the others; sim2real tests on all of them.
+// the others; sim2real tests on all of them; cross-renders trains on
+// everyone else's and tests on all of theirs.
 Fold PersonFold(const LetterEvalOptions& o, const std::vector<Photo>& photos,
                 const std::string& person) {
   Fold fold{LetterProtocolName(o.protocol) + (" " + person), {}, {}};
   if (o.protocol == LetterProtocol::kEnrolled)
     return EnrolmentOf(photos, person, o.enrol_lighting);
-  for (size_t i = 0; i < photos.size(); ++i)
-    if (photos[i].row.person == person) fold.test.push_back(int(i));
+  const bool others_train = o.protocol == LetterProtocol::kCrossRenders;
+  for (size_t i = 0; i < photos.size(); ++i) {
+    if (photos[i].row.person == person)
+      fold.test.push_back(int(i));
+    else if (others_train)
+      fold.train.push_back(int(i));
+  }
   return fold;
 }
 
@@ -593,7 +599,7 @@ void ScorePerson(const RenderedFolds& f, const PoseLibrary& letters_library,
   const HandRig& rig = *o.rig;
   const std::vector<std::string>& letters = StaticLetters();
   const Fold fold = PersonFold(o, f.photos, person);
-  const bool render = o.protocol == LetterProtocol::kSim2Real || o.enrol_renders;
+  const bool render = o.protocol != LetterProtocol::kEnrolled || o.enrol_renders;
   const UserProfile profile =
       render ? FitPersonProfile(f.rows, person, rig, f.work) : UserProfile{};
   PoseLibrary own = letters_library;
@@ -658,8 +664,10 @@ void ScoreRenderedFolds(const LetterEvalOptions& o,
 // The index against the options: what cannot run says so before the
 // photos are segmented.
 void CheckAgainstIndex(const LetterEvalOptions& o, const std::vector<Photo>& photos) {
-  if (o.letters_from.empty()) return;
   const std::vector<std::string> people = People(photos);
+  if (o.protocol == LetterProtocol::kCrossRenders && people.size() < 2)
+    throw OptionError("protocol", "cross-renders needs two people or more in " + o.data);
+  if (o.letters_from.empty()) return;
   if (std::find(people.begin(), people.end(), o.letters_from) == people.end())
     throw OptionError("letters_from",
                       "no person '" + o.letters_from + "' in " + o.data + "/index.csv");
@@ -687,7 +695,8 @@ constexpr NamedChoice<LetterProtocol> kProtocols[] = {
     {LetterProtocol::kLighting, "lighting"},
     {LetterProtocol::kCrossPerson, "cross-person"},
     {LetterProtocol::kSim2Real, "sim2real"},
-    {LetterProtocol::kEnrolled, "enrolled"}};
+    {LetterProtocol::kEnrolled, "enrolled"},
+    {LetterProtocol::kCrossRenders, "cross-renders"}};
 }  // namespace
 
 LetterProtocol ParseLetterProtocol(const std::string& name) {

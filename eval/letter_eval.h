@@ -32,9 +32,20 @@ namespace sleight {
 // protocols): leave-one-person-out folds of photos alone (person-cv), one
 // lighting against another (lighting), trained on other people's photos
 // (cross-person), trained on renders of a profile fitted to each person
-// (sim2real), or on their enrolment photos and renders (enrolled).
-enum class LetterProtocol { kPersonCv, kLighting, kCrossPerson, kSim2Real, kEnrolled };
-// "person-cv", "lighting", "cross-person", "sim2real" or "enrolled";
+// (sim2real), on their enrolment photos and renders (enrolled), or on other
+// people's photos and renders of the person's fitted hand (cross-renders:
+// issue #13's "cross-person with renders of the test person's fitted hand
+// added").
+enum class LetterProtocol {
+  kPersonCv,
+  kLighting,
+  kCrossPerson,
+  kSim2Real,
+  kEnrolled,
+  kCrossRenders
+};
+// "person-cv", "lighting", "cross-person", "sim2real", "enrolled" or
+// "cross-renders";
 // OptionError naming `protocol` and the choices otherwise.
 LetterProtocol ParseLetterProtocol(const std::string& name);
 const char* LetterProtocolName(LetterProtocol protocol);
@@ -73,7 +84,9 @@ struct LetterEvalOptions {
   // Needs no file; EvaluateLetters checks the index against letters_from.
   void Check() const;
   bool Rendered() const {
-    return protocol == LetterProtocol::kSim2Real || protocol == LetterProtocol::kEnrolled;
+    return protocol == LetterProtocol::kSim2Real ||
+           protocol == LetterProtocol::kEnrolled ||
+           protocol == LetterProtocol::kCrossRenders;
   }
   static SynthOptions Sim2RealSynth();  // 20 perturbations a letter and view
   static AugmentOptions

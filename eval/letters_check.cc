@@ -59,10 +59,11 @@ LetterCheck CheckOne(const HandRig& rig, const CollisionChecker& checker,
   c.deepest_mm = 1000 * deepest.depth_m;
   if (deepest.depth_m > 0) c.deepest_finger = FingerName(FingerOfJoint(deepest.joint_a));
   c.deep_collision = checker.IsDeep(deepest);
-  const unsigned violations = NaturalOrderViolations(checker, entry.pose, &c.natural_order);
+  const unsigned violations =
+      NaturalOrderViolations(checker, entry.pose, &c.natural_order);
   c.disengagement = entry.disengagement;
-  c.problem = !c.within_limits || c.deep_collision ||
-              (violations && entry.disengagement.empty());
+  c.problem =
+      !c.within_limits || c.deep_collision || (violations && entry.disengagement.empty());
   if (violations)
     c.natural_order += entry.disengagement.empty() ? " (NO disengagement)"
                                                    : " -> " + entry.disengagement;

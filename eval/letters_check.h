@@ -17,11 +17,11 @@
 namespace sleight {
 
 struct LettersCheckOptions {
-  const HandRig* rig = nullptr;           // required
-  const PoseLibrary* library = nullptr;   // required
-  std::vector<std::string> poses;         // the entries checked (empty: the 24 letters)
-  std::vector<TrackedPose> tracked;       // a tracked reference (empty: none)
-  int silhouette_size = 128;              // the front silhouettes compared, pixels
+  const HandRig* rig = nullptr;          // required
+  const PoseLibrary* library = nullptr;  // required
+  std::vector<std::string> poses;        // the entries checked (empty: the 24 letters)
+  std::vector<TrackedPose> tracked;      // a tracked reference (empty: none)
+  int silhouette_size = 128;             // the front silhouettes compared, pixels
   // OptionError naming the field: "poses" (an entry the library lacks), ...
   void Check() const;
 };
@@ -29,16 +29,17 @@ struct LettersCheckOptions {
 struct LetterCheck {
   std::string name;
   bool within_limits = true;
-  double deepest_mm = 0;      // the deepest contact between two parts
-  std::string deepest_finger; // its finger ("" without a contact)
+  double deepest_mm = 0;       // the deepest contact between two parts
+  std::string deepest_finger;  // its finger ("" without a contact)
   bool deep_collision = false;
   std::string natural_order;  // the violations and the disengagement, as the table says
   std::string disengagement;
-  bool tracked = false;       // a tracked reference of the same letter exists
+  bool tracked = false;  // a tracked reference of the same letter exists
   double tracked_mean_mm = 0, tracked_max_mm = 0;
-  std::string most_alike;     // the other entry with the closest front silhouette
+  std::string most_alike;  // the other entry with the closest front silhouette
   double most_alike_iou = 0;
-  bool problem = false;       // outside the limits, deep, or out of order without a disengagement
+  bool problem =
+      false;  // outside the limits, deep, or out of order without a disengagement
 };
 
 struct LettersCheckSummary {

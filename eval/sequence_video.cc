@@ -26,7 +26,8 @@ void CheckOutputs(const SequenceVideoOptions& o) {
   if (o.frames_dir.empty()) return;
   std::error_code ec;
   std::filesystem::create_directories(o.frames_dir, ec);
-  if (ec) throw FileError(o.frames_dir, "cannot create the frames folder: " + ec.message());
+  if (ec)
+    throw FileError(o.frames_dir, "cannot create the frames folder: " + ec.message());
 }
 
 }  // namespace

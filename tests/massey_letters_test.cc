@@ -136,6 +136,51 @@ TEST_F(MasseyLetters, RepeatsScoreEachPhotoOnEachDatabase) {
   EXPECT_NE(o.output.find("each on 2 databases"), std::string::npos) << o.output;
 }
 
+TEST_F(MasseyLetters, CrossRendersTrainsOnOthersPhotosAndTheTestedHandsRenders) {
+  // Two people's open hands and three letters: each person tested on all
+  // their photos, with a model of the other's photos and a small database
+  // rendered from their own fitted open hand.
+  const std::string dir = testing::TempDir("massey-cross-renders");
+  std::string index = "path,class,person,lighting,rep,static_letter\n";
+  for (const char* person : {"hand1", "hand2"})
+    for (const char* letter : {"5", "a", "b", "l"})
+      for (int rep : {1, 2}) {
+        const std::string name = std::string(person) + "_" + letter + "_dif_seg_" +
+                                 std::to_string(rep) + "_cropped.jpeg";
+        fs::create_directories(dir + "/" + letter);
+        fs::create_symlink(data_ + "/massey/" + letter + "/" + name,
+                           dir + "/" + letter + "/" + name);
+        index += std::string(letter) + "/" + name + "," + letter + "," + person +
+                 ",dif," + std::to_string(rep) + "," +
+                 (std::string(letter) == "5" ? "no" : "yes") + "\n";
+      }
+  WriteFileAtomically(dir + "/index.csv", index);
+  const std::string report = dir + "/r.json", work = dir + "/work";
+  const testing::Outcome o = testing::Sleight(
+      "eval letters --data " + dir + " --protocol cross-renders --enrol-variants 0 " +
+      "--letters a,b,l --per-view 2 --views 3 --work " + work + " --report " + report);
+  ASSERT_EQ(o.exit_code, 0) << o.output;
+  const Json r = ReadJsonFile(report);
+  EXPECT_EQ(r["protocol"], "cross-renders");
+  EXPECT_EQ(r["photos"].get<int>(), 2 * 3 * 2);  // every static letter's photo, once
+  ASSERT_EQ(r["folds"].size(), 2u);
+  EXPECT_NE(r["folds"][0]["fold"].get<std::string>().find("cross-renders hand1"),
+            std::string::npos)
+      << r["folds"];
+  // Each person's own database was rendered from their own profile.
+  for (const char* made : {"/profile-hand1", "/profile-hand2", "/db-hand1", "/db-hand2"})
+    EXPECT_TRUE(fs::exists(work + made)) << made << "\n" << o.output;
+  // One person alone has nobody else to train on.
+  const size_t hand2 = index.find("\n", index.find("hand1_l_dif_seg_2"));
+  WriteFileAtomically(dir + "/index.csv", index.substr(0, hand2 + 1));
+  const testing::Outcome one =
+      testing::Sleight("eval letters --data " + dir + " --protocol cross-renders");
+  EXPECT_NE(one.exit_code, 0);
+  EXPECT_NE(one.output.find("--protocol: cross-renders needs two people"),
+            std::string::npos)
+      << one.output;
+}
+
 TEST_F(MasseyLetters, LightingSkipsAPersonWithOneLightingCondition) {
   // hand1 in two lighting conditions, hand2 in one: hand2 is skipped with
   // a note, hand1 is evaluated; with hand2 alone there is nothing to do.
