@@ -27,6 +27,25 @@ class MasseyLetters : public ::testing::Test {
     }
     if (cache_.empty()) cache_ = testing::TempDir("massey-cache");
   }
+  // hand1's and hand2's diffuse-light photos of 5 (the open hand), a, b and
+  // l, two repetitions each, linked into `dir` with its index.csv (returned).
+  std::string TwoPeoplesOpenHandsAndThreeLetters(const std::string& dir) const {
+    std::string index = "path,class,person,lighting,rep,static_letter\n";
+    for (const char* person : {"hand1", "hand2"})
+      for (const char* letter : {"5", "a", "b", "l"})
+        for (int rep : {1, 2}) {
+          const std::string name = std::string(person) + "_" + letter + "_dif_seg_" +
+                                   std::to_string(rep) + "_cropped.jpeg";
+          fs::create_directories(dir + "/" + letter);
+          fs::create_symlink(data_ + "/massey/" + letter + "/" + name,
+                             dir + "/" + letter + "/" + name);
+          index += std::string(letter) + "/" + name + "," + letter + "," + person +
+                   ",dif," + std::to_string(rep) + "," +
+                   (std::string(letter) == "5" ? "no" : "yes") + "\n";
+        }
+    WriteFileAtomically(dir + "/index.csv", index);
+    return index;
+  }
   Json Eval(const std::string& protocol, const std::string& extra = "") {
     const std::string report = testing::TempDir("massey-" + protocol) + "/r.json";
     const testing::Outcome o = testing::Sleight(
@@ -104,20 +123,7 @@ TEST_F(MasseyLetters, RepeatsScoreEachPhotoOnEachDatabase) {
   // Two people's open hands and three letters: sim2real with two small
   // databases per person (seeds 1 and 2), each photo scored on both.
   const std::string dir = testing::TempDir("massey-repeats");
-  std::string index = "path,class,person,lighting,rep,static_letter\n";
-  for (const char* person : {"hand1", "hand2"})
-    for (const char* letter : {"5", "a", "b", "l"})
-      for (int rep : {1, 2}) {
-        const std::string name = std::string(person) + "_" + letter + "_dif_seg_" +
-                                 std::to_string(rep) + "_cropped.jpeg";
-        fs::create_directories(dir + "/" + letter);
-        fs::create_symlink(data_ + "/massey/" + letter + "/" + name,
-                           dir + "/" + letter + "/" + name);
-        index += std::string(letter) + "/" + name + "," + letter + "," + person +
-                 ",dif," + std::to_string(rep) + "," +
-                 (std::string(letter) == "5" ? "no" : "yes") + "\n";
-      }
-  WriteFileAtomically(dir + "/index.csv", index);
+  const std::string index = TwoPeoplesOpenHandsAndThreeLetters(dir);
   const std::string report = dir + "/r.json";
   const testing::Outcome o = testing::Sleight(
       "eval letters --data " + dir + " --protocol sim2real --repeats 2 " +
@@ -141,20 +147,7 @@ TEST_F(MasseyLetters, CrossRendersTrainsOnOthersPhotosAndTheTestedHandsRenders) 
   // their photos, with a model of the other's photos and a small database
   // rendered from their own fitted open hand.
   const std::string dir = testing::TempDir("massey-cross-renders");
-  std::string index = "path,class,person,lighting,rep,static_letter\n";
-  for (const char* person : {"hand1", "hand2"})
-    for (const char* letter : {"5", "a", "b", "l"})
-      for (int rep : {1, 2}) {
-        const std::string name = std::string(person) + "_" + letter + "_dif_seg_" +
-                                 std::to_string(rep) + "_cropped.jpeg";
-        fs::create_directories(dir + "/" + letter);
-        fs::create_symlink(data_ + "/massey/" + letter + "/" + name,
-                           dir + "/" + letter + "/" + name);
-        index += std::string(letter) + "/" + name + "," + letter + "," + person +
-                 ",dif," + std::to_string(rep) + "," +
-                 (std::string(letter) == "5" ? "no" : "yes") + "\n";
-      }
-  WriteFileAtomically(dir + "/index.csv", index);
+  const std::string index = TwoPeoplesOpenHandsAndThreeLetters(dir);
   const std::string report = dir + "/r.json", work = dir + "/work";
   const testing::Outcome o = testing::Sleight(
       "eval letters --data " + dir + " --protocol cross-renders --enrol-variants 0 " +
