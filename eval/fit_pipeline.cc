@@ -101,16 +101,15 @@ FitPipelineSummary RunFitPipeline(FitPipelineOptions o, const FitProgress& progr
   s.either_hand = o.rig == nullptr;
   s.result = FitEitherOrGiven(o, progress, &s.other_iou);
   s.photo = o.photo;
+  const std::string final_photo = (fs::path(o.out) / "photo.png").string();
+  if (o.frame >= 0) s.result.profile.photo = final_photo;
+  WriteProfileFolder(s.result, o.out);
   if (o.frame >= 0) {
-    const std::string final_photo = (fs::path(o.out) / "photo.png").string();
-    s.result.profile.photo = final_photo;
-    s.result.profile.Write(o.out);
     if (std::rename(frame_photo.path().c_str(), final_photo.c_str()) != 0)
       throw FileError(final_photo, std::string("cannot write: ") + std::strerror(errno));
     frame_photo.Keep();
     s.photo = final_photo;
   }
-  WriteProfileFolder(s.result, o.out);
   if (!o.report.empty()) WriteJsonFile(o.report, s.ToJson());
   return s;
 }
