@@ -37,6 +37,15 @@ void Raise(const py::object& type, const std::string& message,
   PyErr_SetObject(type.ptr(), exception.ptr());
 }
 
+// An OptionError with the keyword it names in .field (None if it names none).
+void RaiseOptionError(const OptionError& e) {
+  const py::object& type = ErrorClass("OptionError");
+  py::object exception = type(e.what());
+  exception.attr("field") =
+      e.field().empty() ? py::object(py::none()) : py::object(py::str(e.field()));
+  PyErr_SetObject(type.ptr(), exception.ptr());
+}
+
 std::string ShapeText(const py::array& a) {
   std::string text = "(";
   for (py::ssize_t i = 0; i < a.ndim(); ++i)
@@ -104,7 +113,8 @@ void RegisterExceptions(py::module_& m) {
                    "starts with the path, also in .path.");
   ErrorClass("OptionError") =
       NewException(m, "OptionError", py::make_tuple(error, value_error),
-                   "A bad argument value; the message names the argument.");
+                   "A bad argument value; the message names the argument, also in .field "
+                   "(None where it names none).");
   ErrorClass("ResourceError") =
       NewException(m, "ResourceError", py::make_tuple(error),
                    "A resource that failed (an OpenGL context, a thread).");
@@ -114,7 +124,7 @@ void RegisterExceptions(py::module_& m) {
     } catch (const FileError& e) {
       Raise(ErrorClass("FileError"), e.what(), &e.path());
     } catch (const OptionError& e) {
-      Raise(ErrorClass("OptionError"), e.what());
+      RaiseOptionError(e);
     } catch (const ResourceError& e) {
       Raise(ErrorClass("ResourceError"), e.what());
     }

@@ -27,16 +27,18 @@ def test_the_message_is_the_command_line_tools(tmp_path):
     # `sleight synth --views 0` says the same, in the keyword's name.
     with pytest.raises(sleight.OptionError, match=r"^views: must be 1\.\.1000$"):
         sleight.synth(sleight.synthetic_profile(tmp_path / "p"), tmp_path / "db", views=0)
-    with pytest.raises(sleight.OptionError, match=r"^yaw_range: must be 0\.\.180$"):
+    with pytest.raises(sleight.OptionError, match=r"^yaw_range: must be 0\.\.180$") as e:
         sleight.synth(sleight.synthetic_profile(tmp_path / "p2"), tmp_path / "db2", yaw_range=200)
+    assert e.value.field == "yaw_range"
     with pytest.raises(sleight.OptionError, match=r"^method: expected tree, nearest or hnsw, got 'svm'$"):
         sleight.train(tmp_path / "db", tmp_path / "m.bin", method="svm")
     with pytest.raises(sleight.OptionError, match=r"^window: must be odd"):
         sleight.track("whatever.mp4", tmp_path / "p", tmp_path / "m.bin", window=2)
     with pytest.raises(sleight.OptionError, match=r"^configuration: expected letter or sample, got 'x'$"):
         sleight.track("whatever.mp4", tmp_path / "p", tmp_path / "m.bin", configuration="x")
-    with pytest.raises(sleight.OptionError, match="pose library: no pose named 'zz'"):
+    with pytest.raises(sleight.OptionError, match="pose library: no pose named 'zz'") as e:
         sleight.render(letter="zz")
+    assert e.value.field is None
     with pytest.raises(sleight.OptionError, match="index_mcp_flex = 400 deg is outside its limits"):
         sleight.render({"index_mcp_flex": 400})
 
