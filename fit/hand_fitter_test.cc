@@ -154,6 +154,13 @@ TEST_F(FitterTest, ProfileRoundTripAndBadProfiles) {
   EXPECT_EQ(back.camera.vertical_fov_deg, 40);
   EXPECT_EQ(back.texture.pixels, profile.texture.pixels);
   EXPECT_EQ(back.warnings, profile.warnings);
+  // The folder's profile.json stands for the folder; another file is not one.
+  EXPECT_EQ(UserProfile::Read(dir + "/profile.json").shape, profile.shape);
+  EXPECT_NE(testing::ErrorOf([&] {
+              UserProfile::Read(dir + "/texture.png");
+            }).find("texture.png: a file, not a profile folder"),
+            std::string::npos)
+      << testing::ErrorOf([&] { UserProfile::Read(dir + "/texture.png"); });
   // No run time in the file (#18 item 10): the same fit gives the same bytes.
   const std::string bytes = ReadFileBytes(dir + "/profile.json");
   profile.seconds = 12.5;

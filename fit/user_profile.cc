@@ -42,10 +42,19 @@ void UserProfile::Write(const std::string& dir) const {
   WriteJsonFile((fs::path(dir) / "profile.json").string(), json);
 }
 
-UserProfile UserProfile::Read(const std::string& dir) {
-  const std::string path = (fs::path(dir) / "profile.json").string();
+UserProfile UserProfile::Read(const std::string& where) {
+  // A profile is the folder `fit` writes; its profile.json, named instead,
+  // stands for the folder (users reach for the JSON file).
   std::error_code ec;
-  if (!fs::is_directory(dir, ec)) throw FileError(dir, "no such profile folder");
+  const fs::path given(where);
+  const bool json_named =
+      given.filename() == "profile.json" && fs::is_regular_file(given, ec);
+  const std::string dir =
+      json_named ? (given.has_parent_path() ? given.parent_path().string() : ".") : where;
+  if (!fs::is_directory(dir, ec))
+    throw FileError(where, fs::exists(given, ec) ? "a file, not a profile folder"
+                                                 : "no such profile folder");
+  const std::string path = (fs::path(dir) / "profile.json").string();
   const Json json = ReadJsonFile(path);
   std::string texture_file;
   UserProfile p = FromJson(JsonView(json, path), &texture_file);
