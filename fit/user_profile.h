@@ -35,9 +35,9 @@ struct UserProfile {
   // Writes DIR/texture.png, then DIR/profile.json (each atomically; the JSON
   // last, so a folder without it is no profile). Creates DIR.
   void Write(const std::string& dir) const;
-  // DIR, or DIR/profile.json named for it. FileError names the file and key
-  // for anything missing or malformed.
-  static UserProfile Read(const std::string& dir);
+  // The folder `where`, or its profile.json named for it. FileError names
+  // the file and key for anything missing or malformed.
+  static UserProfile Read(const std::string& where);
   // profile.json alone, without the texture: sets *texture_file to the
   // texture's name inside the profile folder.
   static UserProfile FromJson(const JsonView& root, std::string* texture_file);

@@ -29,20 +29,12 @@ py::object NewException(py::module_& m, const char* name, const py::tuple& bases
   return type;
 }
 
-// Raises `type` with `message`; `path` (a FileError's file) as its .path.
-void Raise(const py::object& type, const std::string& message,
-           const std::string* path = nullptr) {
+// Raises `type` with `message`, and `value` as its attribute `name` if one is
+// given (a FileError's .path, an OptionError's .field).
+void Raise(const py::object& type, const std::string& message, const char* name = nullptr,
+           const py::object& value = py::none()) {
   py::object exception = type(message);
-  if (path) exception.attr("path") = *path;
-  PyErr_SetObject(type.ptr(), exception.ptr());
-}
-
-// An OptionError with the keyword it names in .field (None if it names none).
-void RaiseOptionError(const OptionError& e) {
-  const py::object& type = ErrorClass("OptionError");
-  py::object exception = type(e.what());
-  exception.attr("field") =
-      e.field().empty() ? py::object(py::none()) : py::object(py::str(e.field()));
+  if (name) exception.attr(name) = value;
   PyErr_SetObject(type.ptr(), exception.ptr());
 }
 
@@ -122,9 +114,11 @@ void RegisterExceptions(py::module_& m) {
     try {
       if (thrown) std::rethrow_exception(thrown);
     } catch (const FileError& e) {
-      Raise(ErrorClass("FileError"), e.what(), &e.path());
+      Raise(ErrorClass("FileError"), e.what(), "path", py::str(e.path()));
     } catch (const OptionError& e) {
-      RaiseOptionError(e);
+      // The keyword it names, or None where it names none.
+      Raise(ErrorClass("OptionError"), e.what(), "field",
+            e.field().empty() ? py::object(py::none()) : py::object(py::str(e.field())));
     } catch (const ResourceError& e) {
       Raise(ErrorClass("ResourceError"), e.what());
     }
