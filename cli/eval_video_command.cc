@@ -13,6 +13,16 @@
 
 namespace sleight::cli {
 
+// --repeats N: every draw's line, their means, the report of them all.
+int EvaluateRepeats(const VideoEvalOptions& o, const FlagOfField& flags,
+                    const std::string& report) {
+  VideoEvalRepeats repeats;
+  WithFlags(flags, [&] { repeats = EvaluateVideoRepeats(o); });
+  std::printf("%s", repeats.Report().c_str());
+  if (!report.empty()) WriteJsonFile(report, repeats.ToJson());
+  return 0;
+}
+
 int RunEvalVideo(int argc, char** argv) {
   CLI::App app(
       "Track a video and judge its 21 keypoints per frame against reference landmarks "
@@ -35,6 +45,11 @@ int RunEvalVideo(int argc, char** argv) {
   app.add_option("--seed", o.demo.seed, "Seed of the database rendered for the video")
       ->capture_default_str()
       ->check(SeedCheck());
+  app.add_option(
+         "--repeats", o.repeats,
+         "Databases drawn (seeds --seed, --seed + 1, ...), each tracked and judged "
+         "in OUT/seed-S; prints each and their mean")
+      ->capture_default_str();
   app.add_option("--frame", o.demo.frame, "The frame the profile is fitted to")
       ->capture_default_str();
   app.add_option("--per-view", o.demo.per_view,
@@ -51,9 +66,11 @@ int RunEvalVideo(int argc, char** argv) {
   return RunCommand(app, argc, argv, [&] {
     FlagOfField flags = DemoFlags();
     flags.push_back({"pck_threshold", "--pck"});
+    flags.push_back({"repeats", "--repeats"});
     WithFlags(flags, [&] { o.Check(); });
     if (!report.empty()) CheckWritable(report);
     o.demo.log = PrintLine;
+    if (o.repeats > 1) return EvaluateRepeats(o, flags, report);
     VideoEvalSummary summary;
     WithFlags(flags, [&] { summary = EvaluateVideo(o); });
     std::printf("%s", summary.Report().c_str());

@@ -38,6 +38,9 @@ void CheckReferenceFitsVideo(const ReferenceLandmarks& reference,
 void VideoEvalOptions::Check() const {
   if (!(pck_threshold > 0 && pck_threshold <= 10))
     throw OptionError("pck_threshold", "must be in (0, 10]");
+  if (repeats < 1 || repeats > 100) throw OptionError("repeats", "must be 1..100");
+  if (repeats > 1 && !track.empty())
+    throw OptionError("repeats", "draws databases: it cannot judge a given --track");
   if (track.empty()) demo.Check();
 }
 
@@ -133,6 +136,84 @@ VideoEvalSummary EvaluateVideo(const VideoEvalOptions& o) {
   WriteImage(summary.plot, PlotSeries(series, "median keypoint error per frame",
                                       "hand sizes", "frame"));
   return summary;
+}
+
+namespace {
+
+double Figure(const VideoEvalSummary& s, const std::string& name) {
+  const LandmarkScore& score = s.score;
+  if (name == "median_error") return score.median_error;
+  if (name == "pck") return score.pck;
+  if (name == "wrist_and_tips_pck") return score.wrist_and_tips_pck;
+  if (name == "side_agreement") return score.side_agreement();
+  return score.found_fraction();
+}
+
+}  // namespace
+
+VideoEvalRepeats EvaluateVideoRepeats(const VideoEvalOptions& o) {
+  o.Check();
+  VideoEvalRepeats r;
+  for (int k = 0; k < o.repeats; ++k) {
+    VideoEvalOptions one = o;
+    one.repeats = 1;
+    one.demo.seed = o.demo.seed + unsigned(k);
+    one.out_dir =
+        (fs::path(o.out_dir) / ("seed-" + std::to_string(one.demo.seed))).string();
+    r.seeds.push_back(one.demo.seed);
+    r.draws.push_back(EvaluateVideo(one));
+  }
+  for (const char* name : {"median_error", "pck", "wrist_and_tips_pck", "side_agreement",
+                           "found_fraction"}) {
+    VideoEvalRepeats::Figure f{name, 0, 1e300, -1e300};
+    for (const VideoEvalSummary& d : r.draws) {
+      const double v = Figure(d, name);
+      f.mean += v / double(r.draws.size());
+      f.low = std::min(f.low, v), f.high = std::max(f.high, v);
+    }
+    r.figures.push_back(f);
+  }
+  return r;
+}
+
+std::string VideoEvalRepeats::Report() const {
+  std::string out;
+  char line[256];
+  for (size_t k = 0; k < draws.size(); ++k) {
+    const LandmarkScore& s = draws[k].score;
+    std::snprintf(
+        line, sizeof line,
+        "seed %u: median error %.3f, PCK %.3f (wrist and fingertips %.3f), palm "
+        "or back %.3f, found %.3f\n",
+        seeds[k], s.median_error, s.pck, s.wrist_and_tips_pck, s.side_agreement(),
+        s.found_fraction());
+    out += line;
+  }
+  std::snprintf(line, sizeof line,
+                "over %zu databases, mean (lowest-highest):", draws.size());
+  out += line;
+  for (const Figure& f : figures) {
+    std::snprintf(line, sizeof line, " %s %.3f (%.3f-%.3f)", f.name.c_str(), f.mean,
+                  f.low, f.high);
+    out += line;
+  }
+  return out + "\n";
+}
+
+Json VideoEvalRepeats::ToJson() const {
+  Json mean = Json::object(), each = Json::array();
+  for (const Figure& f : figures)
+    mean[f.name] = {{"mean", f.mean}, {"low", f.low}, {"high", f.high}};
+  for (size_t k = 0; k < draws.size(); ++k) {
+    Json d = draws[k].ToJson();
+    d["seed"] = seeds[k];
+    each.push_back(d);
+  }
+  return {{"format", "sleight-eval-video-repeats"},
+          {"version", 1},
+          {"repeats", draws.size()},
+          {"mean", mean},
+          {"draws", each}};
 }
 
 }  // namespace sleight

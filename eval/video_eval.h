@@ -7,6 +7,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "eval/demo.h"
 #include "track/reference_landmarks.h"
@@ -20,6 +21,10 @@ struct VideoEvalOptions {
   std::string track;      // judge this track instead of tracking the video anew ("")
   std::string out_dir = "eval-video-out";  // the pipeline's outputs and the pictures
   double pck_threshold = 0.2;              // in hand sizes (wrist to middle-finger MCP)
+  // Databases drawn (seeds demo.seed, demo.seed + 1, ...), each tracked and
+  // judged in out_dir/seed-S: one database's figures move by a few
+  // hundredths with its seed (README), so a lever is judged on their mean.
+  int repeats = 1;
   // The pipeline's options without a track (out_dir, video and sheets are set here).
   DemoOptions demo;
   void Check() const;  // OptionError naming the field (pck_threshold, the demo's)
@@ -36,7 +41,26 @@ struct VideoEvalSummary {
 };
 
 // FileError naming the reference if its frame size or count is not the
-// video's, before the pipeline runs.
+// video's, before the pipeline runs. Runs one database (options.repeats is
+// EvaluateVideoRepeats').
 VideoEvalSummary EvaluateVideo(const VideoEvalOptions& options);
+
+// Every draw of options.repeats, and their means.
+struct VideoEvalRepeats {
+  std::vector<unsigned> seeds;
+  std::vector<VideoEvalSummary> draws;
+  // The mean, lowest and highest over the draws of "median_error", "pck",
+  // "wrist_and_tips_pck", "side_agreement" and "found_fraction".
+  struct Figure {
+    std::string name;
+    double mean = 0, low = 0, high = 0;
+  };
+  std::vector<Figure> figures;
+  std::string Report() const;  // one line per draw, then one of the means
+  // The report file: format sleight-eval-video-repeats, version 1, each
+  // draw's sleight-eval-video report in "draws", the figures in "mean".
+  Json ToJson() const;
+};
+VideoEvalRepeats EvaluateVideoRepeats(const VideoEvalOptions& options);
 
 }  // namespace sleight

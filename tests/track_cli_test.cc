@@ -634,5 +634,43 @@ TEST(EvalVideo, TracksTheHeldOutVideoAgainstItsReference) {
   EXPECT_TRUE(fs::exists(out + "/landmarks.png"));
 }
 
+// `eval video --repeats N` draws N databases (seeds 1..N) and reports each
+// and their mean: one database's figures move by a few hundredths with its
+// seed. Small databases without refinement keep it quick; the figures are
+// not judged here, only that the mean is the draws'.
+TEST(EvalVideo, RepeatsDrawDatabasesAndReportTheirMean) {
+  const std::string data = testing::SharedDataDir();
+  if (data.empty() || !fs::exists(data + "/videos")) {
+    if (std::getenv("CI")) FAIL() << "../shared/data/videos is missing under CI";
+    GTEST_SKIP() << "../shared/data/videos is not here";
+  }
+  const std::string out = testing::TempDir("eval-video-repeats");
+  const std::string args = "eval video " + data +
+                           "/videos/palm-to-thumbs-up.mp4 --reference " + data +
+                           "/videos/palm-to-thumbs-up.landmarks.json --out " + out;
+  ExpectOneError(Sleight(args + " --repeats 0"), 2, "--repeats");
+  ExpectOneError(Sleight(args + " --repeats 2 --track " + out + "/none.json"), 2,
+                 "--repeats");
+  const Outcome o =
+      Sleight(args + " --repeats 2 --per-view 1 --no-refine --report " + out + "/r.json");
+  ASSERT_EQ(o.exit_code, 0) << o.output;
+  EXPECT_NE(o.output.find("over 2 databases, mean"), std::string::npos) << o.output;
+  const Json r = ReadJsonFile(out + "/r.json");
+  EXPECT_EQ(r["format"], "sleight-eval-video-repeats");
+  ASSERT_EQ(r["draws"].size(), 2u);
+  double sum = 0;
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_EQ(r["draws"][k]["seed"], k + 1);
+    EXPECT_EQ(r["draws"][k]["format"], "sleight-eval-video");
+    sum += r["draws"][k]["pck"].get<double>();
+    EXPECT_TRUE(fs::exists(out + "/seed-" + std::to_string(k + 1) + "/landmarks.png"));
+  }
+  const Json& pck = r["mean"]["pck"];
+  EXPECT_NEAR(pck["mean"].get<double>(), sum / 2, 1e-9);
+  EXPECT_LE(pck["low"].get<double>(), pck["mean"].get<double>());
+  EXPECT_GE(pck["high"].get<double>(), pck["mean"].get<double>());
+  EXPECT_EQ(r["mean"]["found_fraction"]["low"], 1.0) << o.output;
+}
+
 }  // namespace
 }  // namespace sleight
