@@ -31,13 +31,15 @@ enum RefineParam {
   kDRing,
   kDPinky,  // each finger's flexion, degrees
   kDThumb,
+  kDSpread,    // the fingers' abduction away from the middle finger, degrees
+  kDThumbAbd,  // the thumb's abduction at its base, degrees
   kNumRefineParams
 };
 constexpr int kNumWristParams = kDPitch + 1;
 
 // What one unit of each parameter is worth to the prior.
-constexpr double kPriorUnit[kNumRefineParams] = {0.02, 0.02, 0.2, 30, 30, 30,
-                                                 30,   30,   30,  30, 30};
+constexpr double kPriorUnit[kNumRefineParams] = {0.02, 0.02, 0.2, 30, 30, 30, 30,
+                                                 30,   30,   30,  30, 15, 20};
 
 HandPose ApplyChange(const HandPose& start, const std::vector<double>& v) {
   HandPose pose = start;
@@ -57,6 +59,10 @@ HandPose ApplyChange(const HandPose& start, const std::vector<double>& v) {
   pose.thumb_cmc_flex() += 0.5 * v[kDThumb];
   pose.thumb_mcp_flex() += v[kDThumb];
   pose.thumb_ip_flex() += v[kDThumb];
+  pose.mcp_abd(Finger::kIndex) += v[kDSpread];
+  pose.mcp_abd(Finger::kRing) += v[kDSpread];
+  pose.mcp_abd(Finger::kPinky) += 1.5 * v[kDSpread];
+  pose.thumb_cmc_abd() += v[kDThumbAbd];
   pose.Clamp();
   return pose;
 }
@@ -242,6 +248,8 @@ HandPose PoseRefiner::Refine(const HandPose& start, const RegionSilhouette& targ
   bound(kLogDepth, 0.4, 0.06);
   for (int i = kDRoll; i <= kDPitch; ++i) bound(i, options_.max_turn_deg, 8);
   for (int i = kDIndex; i <= kDThumb; ++i) bound(i, options_.max_flex_deg, 15);
+  bound(kDSpread, 20, 5);
+  bound(kDThumbAbd, 40, 10);
 
   auto objective = [&](const std::vector<double>& v) {
     return cost(ApplyChange(start, v)) + options_.prior_weight * Prior(v);
