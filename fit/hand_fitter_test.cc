@@ -130,6 +130,36 @@ TEST_F(FitterTest, TextureSeesThePalmAndFillsTheRest) {
   EXPECT_GT(skin, 1000);
 }
 
+// A dark band inside the photo's mask (a shadow on the wall between the
+// fingers that the segmentation let in) is not projected onto the hand: its
+// texels take the fill colour, unless every masked pixel is taken (0).
+TEST_F(FitterTest, TextureLeavesOutDarkPixelsInsideTheMask) {
+  SyntheticPhoto photo =
+      MakeSyntheticPhoto(rig_, open_, PhotoCamera{}, SyntheticPhotoOptions{}, 7);
+  for (int y = photo.rgb.height * 2 / 5; y < photo.rgb.height * 3 / 5; ++y)
+    for (int x = 0; x < photo.rgb.width; ++x)
+      for (int c = 0; c < 3; ++c) photo.rgb.at(x, y, c) = uint8_t(c == 1 ? 40 : 25);
+  const Camera camera = PhotoCamera{}.ForImage(photo.rgb.width, photo.rgb.height);
+  auto dark_texels = [](const Image8& rgb) {
+    long dark = 0;
+    for (size_t i = 0; i < rgb.pixels.size(); i += 3)
+      dark += rgb.pixels[i] < 60 && rgb.pixels[i + 1] < 60 && rgb.pixels[i + 2] < 60;
+    return dark;
+  };
+  const glm::dvec3 fill(200, 150, 130);
+  const ProjectedTexture clean =
+      ProjectTexture(rig_, photo.shape, photo.pose, camera, photo.rgb, photo.mask, fill);
+  TextureOptions every_pixel;
+  every_pixel.min_relative_brightness = 0;
+  const ProjectedTexture stained = ProjectTexture(
+      rig_, photo.shape, photo.pose, camera, photo.rgb, photo.mask, fill, every_pixel);
+  EXPECT_GT(dark_texels(stained.rgb), 1000);
+  EXPECT_EQ(dark_texels(clean.rgb), 0);
+  EXPECT_LT(clean.coverage, stained.coverage);
+  every_pixel.min_relative_brightness = 1;
+  EXPECT_THROW(every_pixel.Check(), OptionError);
+}
+
 TEST_F(FitterTest, ProfileRoundTripAndBadProfiles) {
   UserProfile profile;
   profile.hand = Side::kLeft;

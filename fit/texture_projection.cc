@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
+#include <vector>
 
 #include "models/kinematics.h"
 #include "render/renderer.h"
@@ -32,6 +33,8 @@ void TextureOptions::Check() const {
   if (size < 16 || size > 8192) throw OptionError("size", "must be 16..8192");
   if (!(depth_tolerance_m > 0))
     throw OptionError("depth_tolerance_m", "must be positive");
+  if (!(min_relative_brightness >= 0 && min_relative_brightness < 1))
+    throw OptionError("min_relative_brightness", "must be in [0, 1)");
 }
 
 namespace {
@@ -60,12 +63,25 @@ cv::Mat WellInside(const Image8& photo_mask) {
   return inside;
 }
 
+// The median of the channels' sum over the pixels `inside` the hand.
+double MedianBrightness(const Image8& photo, const cv::Mat& inside) {
+  std::vector<int> sums;
+  for (int y = 0; y < photo.height; ++y)
+    for (int x = 0; x < photo.width; ++x)
+      if (inside.at<uint8_t>(y, x))
+        sums.push_back(photo.at(x, y, 0) + photo.at(x, y, 1) + photo.at(x, y, 2));
+  if (sums.empty()) return 0;
+  std::nth_element(sums.begin(), sums.begin() + sums.size() / 2, sums.end());
+  return sums[sums.size() / 2];
+}
+
 // What the photo shows of the posed mesh.
 struct PhotoView {
   const Camera& camera;
   const Image8& photo;
   const cv::Mat& inside;  // WellInside
   const ImageF& depth;    // FittedDepth
+  double min_brightness;  // the channels' sum, below which a pixel is not skin
   glm::dvec3 camera_in_world;
   const TextureOptions& options;
 };
@@ -85,7 +101,7 @@ bool SeenColour(const PhotoView& view, const glm::dvec3& point, const glm::dvec3
       view.options.min_facing)
     return false;
   *colour = Bilinear(view.photo, pixel.x, pixel.y);
-  return true;
+  return (*colour)[0] + (*colour)[1] + (*colour)[2] >= view.min_brightness;
 }
 
 // Rasterises triangle t in texture space (n by n texels): each texel it
@@ -166,9 +182,13 @@ ProjectedTexture ProjectTexture(const HandRig& rig, const HandShape& shape,
   const cv::Mat inside = WellInside(photo_mask);
   std::vector<SkinnedVertex> skinned;
   SkinMesh(rig, PoseSkeleton(rig, shape, pose), &skinned);
-  const PhotoView view{
-      camera, photo, inside, depth, glm::dvec3(glm::inverse(camera.cam_from_world)[3]),
-      options};
+  const PhotoView view{camera,
+                       photo,
+                       inside,
+                       depth,
+                       options.min_relative_brightness * MedianBrightness(photo, inside),
+                       glm::dvec3(glm::inverse(camera.cam_from_world)[3]),
+                       options};
 
   const int n = options.size;
   ProjectedTexture out;

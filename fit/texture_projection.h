@@ -18,6 +18,11 @@ struct TextureOptions {
   double depth_tolerance_m =
       0.004;                // a texel is seen if within this of the visible surface
   double min_facing = 0.2;  // cosine between the normal and the view ray
+  // A photo pixel darker than this fraction of the hand's median brightness
+  // is not skin the fit put a finger on but the background or a shadow
+  // between the fingers, which the mask let in (a texel there takes the
+  // mean skin colour instead). 0: every pixel inside the mask.
+  double min_relative_brightness = 0.5;
   void Check() const;
 };
 
