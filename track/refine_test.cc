@@ -114,6 +114,32 @@ TEST(PoseRefiner, RecoversAMisplacedBentHandFromItsSilhouette) {
   EXPECT_GT(bent.mcp_flex(Finger::kMiddle) + bent.pip_flex(Finger::kMiddle), 40);
 }
 
+// The fingers' spread and the thumb's abduction are refined too: a spread
+// hand tracked with its fingers together spreads them again, and a thumb
+// held out from the palm moves out (from 5 to about 11 of its 40 degrees:
+// the thumb barely changes the outline from the front).
+TEST(PoseRefiner, SpreadsTheFingersAndTheThumbAsTheSilhouetteDoes) {
+  const HandRig rig = LoadDefaultRig(Side::kRight);
+  HandPose truth = TruePose();
+  for (Finger f : {Finger::kMiddle, Finger::kRing})
+    truth.mcp_flex(f) = truth.pip_flex(f) = 0;
+  truth.mcp_abd(Finger::kIndex) = 12;
+  truth.mcp_abd(Finger::kRing) = 10;
+  truth.mcp_abd(Finger::kPinky) = 20;
+  truth.thumb_cmc_abd() = 40;
+  HandPose tracked = truth;
+  for (Finger f : {Finger::kIndex, Finger::kRing, Finger::kPinky}) tracked.mcp_abd(f) = 0;
+  tracked.thumb_cmc_abd() = 5;
+  const Intrinsics camera = IntrinsicsFromFov(kWidth, kHeight, kDefaultVerticalFovDeg);
+  const RegionSilhouette target = SilhouetteOf(RenderFrameMask(rig, truth), 0.75, 96);
+  RefineOptions options;
+  options.enabled = true;
+  PoseRefiner refiner(rig, HandShape{}, options);
+  HandPose refined = refiner.Refine(tracked, target, camera);
+  EXPECT_GT(refined.mcp_abd(Finger::kPinky), 8) << "the fingers did not spread";
+  EXPECT_GT(refined.thumb_cmc_abd(), 9) << "the thumb did not move out";
+}
+
 TEST(RefineTrack, RefinesFramesWithARegionAndLeavesTheRest) {
   const HandRig rig = LoadDefaultRig(Side::kRight);
   const HandPose truth = TruePose();
