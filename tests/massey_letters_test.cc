@@ -2,7 +2,11 @@
 // two people): the default configuration against the issue's floors, the
 // paper's own configuration reported beside it, and sim2real. Slow (the
 // photos are segmented once, then cached): labelled "slow", left out of the
-// sanitizer run.
+// sanitizer run. The whole folder is segmented with GrabCut at its working
+// size 160 (`--grabcut-side 160`), five times faster than the default full
+// size and within about two points of it on these photos (README, "GrabCut's
+// working size"): it is most of this test's time. sim2real and enrolled share
+// their work folder, so the second keeps the first's rendered databases.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -26,6 +30,7 @@ class MasseyLetters : public ::testing::Test {
       GTEST_SKIP() << "../shared/data/massey is not here";
     }
     if (cache_.empty()) cache_ = testing::TempDir("massey-cache");
+    if (work_.empty()) work_ = testing::TempDir("massey-work");
   }
   // hand1's and hand2's diffuse-light photos of 5 (the open hand), a, b and
   // l, two repetitions each, linked into `dir` with its index.csv (returned).
@@ -48,9 +53,10 @@ class MasseyLetters : public ::testing::Test {
   }
   Json Eval(const std::string& protocol, const std::string& extra = "") {
     const std::string report = testing::TempDir("massey-" + protocol) + "/r.json";
-    const testing::Outcome o = testing::Sleight(
-        "eval letters --data " + data_ + "/massey --protocol " + protocol + " --cache " +
-        cache_ + " --report " + report + " " + extra);
+    const testing::Outcome o =
+        testing::Sleight("eval letters --data " + data_ + "/massey --protocol " +
+                         protocol + " --cache " + cache_ + " --grabcut-side 160 --work " +
+                         work_ + " --report " + report + " " + extra);
     EXPECT_EQ(o.exit_code, 0) << o.output;
     std::printf("%s", o.output.substr(o.output.find("eval letters")).c_str());
     EXPECT_TRUE(
@@ -67,9 +73,9 @@ class MasseyLetters : public ::testing::Test {
     return r;
   }
   std::string data_;
-  static std::string cache_;
+  static std::string cache_, work_;
 };
-std::string MasseyLetters::cache_;
+std::string MasseyLetters::cache_, MasseyLetters::work_;
 
 TEST_F(MasseyLetters, DefaultConfigurationMeetsTheFloors) {
   const Json lighting = Eval("lighting");
@@ -107,9 +113,9 @@ TEST_F(MasseyLetters, EnrolmentWithOnePhotoPerLetterBeatsRendersAlone) {
   // and their variants, with the rendered database: the rest of the person's
   // photos, in every lighting. hand2 has no diffuse-light t: its first t in
   // another lighting enrols instead.
-  // One database per person (measured 0.810; 0.805 over two seeds with
-  // --repeats 2, which RepeatsScoreEachPhotoOnEachDatabase tests on a few
-  // photos, at half the time).
+  // One database per person (measured 0.792 on these masks, 0.805 at GrabCut's
+  // full size; --repeats 2, which RepeatsScoreEachPhotoOnEachDatabase tests on
+  // a few photos, would take twice the time).
   const Json e = Eval("enrolled");
   EXPECT_GE(e["accuracy"].get<double>(), 0.77);
   EXPECT_EQ(e["photos"].get<int>(), 1195 - 2 * 24);
