@@ -52,14 +52,7 @@ Image8 PhotoMask(const Photo& photo, const Image8& rgb, const std::string& data,
     return s.mask.empty() ? Image8(rgb.width, rgb.height, 1) : s.mask;
   };
   if (cache.empty()) return segment();
-  // The photo's path in the folder, escaped into one file name.
-  std::string name;
-  for (char c : fs::relative(photo.row.path, data).string())
-    name += c == '%' ? "%25" : c == '/' ? "%2F" : std::string(1, c);
-  // Masks made with another GrabCut size are other masks.
-  if (segmentation.grabcut_hand_side_px > 0)
-    name += ".gc" + std::to_string(segmentation.grabcut_hand_side_px);
-  const std::string path = (fs::path(cache) / (name + ".mask.png")).string();
+  const std::string path = CachedMaskPath(photo.row.path, data, cache, segmentation);
   std::error_code ec;
   if (fs::exists(path, ec)) {
     Image8 mask = ReadImage8(path, 1);
@@ -789,6 +782,18 @@ Json LetterEvalSummary::ToJson(const std::string& confusion_image) const {
           {"confusion", confusion.ToJson()},
           {"confusion_image", confusion_image},
           {"seconds", seconds}};
+}
+
+std::string CachedMaskPath(const std::string& photo, const std::string& data_dir,
+                           const std::string& cache_dir,
+                           const SegmentationOptions& segmentation) {
+  std::string name;
+  for (char c : fs::relative(photo, data_dir).string())
+    name += c == '%' ? "%25" : c == '/' ? "%2F" : std::string(1, c);
+  // Masks made with another GrabCut size are other masks.
+  if (segmentation.grabcut_hand_side_px > 0)
+    name += ".gc" + std::to_string(segmentation.grabcut_hand_side_px);
+  return (fs::path(cache_dir) / (name + ".mask.png")).string();
 }
 
 LetterEvalSummary EvaluateLetters(const LetterEvalOptions& o) {

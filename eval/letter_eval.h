@@ -122,4 +122,11 @@ struct LetterEvalSummary {
 // Progress and per-fold notes go to standard error.
 LetterEvalSummary EvaluateLetters(const LetterEvalOptions& options);
 
+// Where `cache_dir` keeps the mask of `photo` (a path inside `data_dir`)
+// segmented with `segmentation`: the photo's relative path escaped into one
+// file name, masks of another GrabCut size apart.
+std::string CachedMaskPath(const std::string& photo, const std::string& data_dir,
+                           const std::string& cache_dir,
+                           const SegmentationOptions& segmentation);
+
 }  // namespace sleight

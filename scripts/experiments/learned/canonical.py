@@ -18,8 +18,8 @@ def letter(row):
     return row[0].split('~')[0]
 
 
-def person_photos(photos_prefix, person, letters):
-    """The person's photos of the database's letters: (indices, labels)."""
-    rows = load(photos_prefix)[0]
+def person_photos(rows, person, letters):
+    """Of the photos' rows, the person's photos of the database's letters:
+    (indices, labels)."""
     picked = [i for i, r in enumerate(rows) if r[1] == person and letter(r) in letters]
     return np.array(picked), [letter(rows[i]) for i in picked]

@@ -139,8 +139,8 @@ def main():
     classes = sorted(set(names))
     index = {c: i for i, c in enumerate(classes)}
     x, y = inputs(masks, greys, a.channels), torch.tensor([index[n] for n in names])
-    picked, labels = person_photos(a.photos, a.person, set(classes))
-    _, photo_masks, photo_greys, _ = load(a.photos)
+    photo_rows, photo_masks, photo_greys, _ = load(a.photos)
+    picked, labels = person_photos(photo_rows, a.person, set(classes))
     xt = inputs(photo_masks[picked], photo_greys[picked], a.channels)
     yt = torch.tensor([index[n] for n in labels])
     net = network(x.shape[1], a.width, len(classes))

@@ -20,10 +20,11 @@ def main(db, photos, person, saved):
     classes = sorted(set(names))
     index = {c: i for i, c in enumerate(classes)}
     y = np.array([index[n] for n in names])
-    picked, labels = person_photos(photos, person, set(classes))
+    photo_rows, _, _, photo_features = load(photos)
+    picked, labels = person_photos(photo_rows, person, set(classes))
     yt = np.array([index[n] for n in labels])
     pca = PCA(128, random_state=0).fit(x)
-    z, zt = pca.transform(x), pca.transform(load(photos)[3][picked])
+    z, zt = pca.transform(x), pca.transform(photo_features[picked])
     d2 = (zt ** 2).sum(1)[:, None] + (z ** 2).sum(1)[None] - 2 * zt @ z.T
     nearest = np.stack([d2[:, y == c].min(1) for c in range(len(classes))], 1)
     print(f'{person} 1-NN: {np.mean(nearest.argmin(1) == yt):.3f}')

@@ -3,7 +3,7 @@
 // referred to its circum-circle (65 x 65, as the feature's canonical hand,
 // track/features.cc) and the default feature, for the learned-classifier
 // experiment (README.md here). Photos need the masks an `eval letters
-// --cache C` run left in C.
+// --cache C` run (GrabCut at full size) left in C.
 //
 //   export_canonical db DB_DIR OUT
 //   export_canonical photos DATA_DIR CACHE OUT
@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "eval/letter_eval.h"
 #include "eval/photo_index.h"
 #include "synth/database.h"
 #include "track/features.h"
@@ -94,20 +95,11 @@ std::vector<Canonical> DatabaseSamples(const std::string& db) {
   return out;
 }
 
-// The cache's file name of a photo (eval/letter_eval.cc, PhotoMask).
-std::string CachedMaskPath(const std::string& photo, const std::string& data,
-                           const std::string& cache) {
-  std::string name;
-  for (char ch : fs::relative(photo, data).string())
-    name += ch == '%' ? "%25" : ch == '/' ? "%2F" : std::string(1, ch);
-  return (fs::path(cache) / (name + ".mask.png")).string();
-}
-
 std::vector<Canonical> Photos(const std::string& data, const std::string& cache) {
   const std::vector<PhotoIndexRow> rows = ReadPhotoIndex(data);
   std::vector<Canonical> out(rows.size());
   ParallelFor(rows.size(), 0, [&](size_t i) {
-    const std::string mask = CachedMaskPath(rows[i].path, data, cache);
+    const std::string mask = CachedMaskPath(rows[i].path, data, cache, {});
     if (!fs::exists(mask)) return;
     out[i] = Canonicalise(GreyOf(ReadImage8(rows[i].path, 3)), ReadImage8(mask, 1));
     out[i].line =

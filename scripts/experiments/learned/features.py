@@ -22,8 +22,9 @@ from canonical import letter, load, person_photos
 def main(db, photos, person):
     rows, _, _, x = load(db)
     y = np.array([letter(r) for r in rows])
-    picked, labels = person_photos(photos, person, set(y))
-    xt, yt = load(photos)[3][picked], np.array(labels)
+    photo_rows, _, _, photo_features = load(photos)
+    picked, labels = person_photos(photo_rows, person, set(y))
+    xt, yt = photo_features[picked], np.array(labels)
     pca = PCA(128, random_state=0).fit(x)
     z, zt = pca.transform(x), pca.transform(xt)
 
