@@ -11,6 +11,7 @@
 // OUT.mask and OUT.grey: N x 65 x 65 bytes; OUT.feat: N x D float32;
 // OUT.txt: a line per sample, "letter view" or "letter person lighting rep".
 #include <cstdio>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <opencv2/imgproc.hpp>
@@ -112,14 +113,19 @@ std::vector<Canonical> Photos(const std::string& data, const std::string& cache)
 
 int main(int argc, char** argv) {
   const std::vector<std::string> args(argv + 1, argv + argc);
-  if (args.size() == 3 && args[0] == "db") {
-    Write(args[2], DatabaseSamples(args[1]));
-  } else if (args.size() == 4 && args[0] == "photos") {
-    Write(args[3], Photos(args[1], args[2]));
-  } else {
-    std::fprintf(stderr,
-                 "usage: export_canonical db DB_DIR OUT | photos DATA_DIR CACHE OUT\n");
-    return 2;
+  try {
+    if (args.size() == 3 && args[0] == "db") {
+      Write(args[2], DatabaseSamples(args[1]));
+    } else if (args.size() == 4 && args[0] == "photos") {
+      Write(args[3], Photos(args[1], args[2]));
+    } else {
+      std::fprintf(stderr,
+                   "usage: export_canonical db DB_DIR OUT | photos DATA_DIR CACHE OUT\n");
+      return 2;
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "export_canonical: error: %s\n", e.what());
+    return 1;
   }
   return 0;
 }
