@@ -55,6 +55,20 @@ find_package(Threads REQUIRED)
 find_package(PNG REQUIRED)
 # hnswlib (header-only, no CMake config): the approximate index of track/classifier.
 find_path(HNSWLIB_INCLUDE_DIR hnswlib/hnswlib.h REQUIRED)
+# libtorch (Debian's libtorch-dev): the silhouette networks of
+# track/silhouette_net.h. Left out of the sanitized build (libtorch is not
+# built with the sanitizers), and optional: without it there are no networks.
+option(SLEIGHT_WITH_TORCH "Build the silhouette networks with libtorch" ON)
+if(SLEIGHT_SANITIZE)
+  set(SLEIGHT_WITH_TORCH OFF)
+endif()
+if(SLEIGHT_WITH_TORCH)
+  find_package(Torch CONFIG QUIET)
+  if(NOT Torch_FOUND)
+    message(STATUS "libtorch not found (Debian's libtorch-dev): building without the silhouette networks")
+    set(SLEIGHT_WITH_TORCH OFF)
+  endif()
+endif()
 
 # Where the product looks for its default assets (the rig) when neither
 # --rig nor SLEIGHT_ASSETS says otherwise: programs of this build tree in

@@ -67,11 +67,33 @@ void ModelOptions::AddTo(CLI::App& app) {
                  "Unfamiliar beyond this multiple of the database's 95th-percentile "
                  "match distance")
       ->capture_default_str();
+  AddNetworksTo(app);
+}
+
+void ModelOptions::AddNetworksTo(CLI::App& app) {
+  SilhouetteNetOptions& n = train.nets;
+  app.add_option("--networks", n.networks,
+                 "Silhouette networks trained beside the nearest neighbour (libtorch; "
+                 "0: none)")
+      ->capture_default_str();
+  app.add_option("--net-epochs", n.epochs, "Networks: passes over the database")
+      ->capture_default_str();
+  app.add_option("--net-width", n.width, "Networks: channels of the first layer")
+      ->capture_default_str();
+  app.add_option("--net-temperature", n.temperature,
+                 "Networks: weight of their log-probability against the distance ratio")
+      ->capture_default_str();
+  app.add_option("--net-seed", n.seed, "Networks: seed of the first (then +1, +2, ...)")
+      ->capture_default_str()
+      ->check(SeedCheck());
 }
 
 const FlagOfField& ModelOptions::Flags() {
   static const FlagOfField flags{{"project_dims", "--project"},
-                                 {"channels", "--features"}};
+                                 {"channels", "--features"},
+                                 {"epochs", "--net-epochs"},
+                                 {"width", "--net-width"},
+                                 {"temperature", "--net-temperature"}};
   return flags;
 }
 

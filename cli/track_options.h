@@ -20,6 +20,7 @@ struct ModelOptions {
   std::string channels;  // empty: the default (or the paper's with --paper)
   std::string method = ClassifierMethodName(Defaults().classifier.method);
   void AddTo(CLI::App& app);
+  void AddNetworksTo(CLI::App& app);  // --networks, --net-*: AddTo's last part
   // The options after --paper and --features are applied.
   TrainOptions Resolve() const;
   static TrainOptions Defaults();

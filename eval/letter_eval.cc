@@ -14,6 +14,7 @@
 #include <set>
 
 #include "eval/photo_index.h"
+#include "eval/photo_training.h"
 #include "fit/photo_fit.h"
 #include "render/contact_sheet.h"
 #include "render/cv_image.h"
@@ -33,8 +34,9 @@ namespace {
 
 struct Photo {
   PhotoIndexRow row;
-  int label = -1;              // index into the 24 letters
-  std::vector<float> feature;  // empty: no hand found
+  int label = -1;                   // index into the 24 letters
+  std::vector<float> feature;       // empty: no hand found
+  std::vector<uint8_t> silhouette;  // CanonicalSilhouette, for models with networks
 };
 
 struct Fold {
@@ -80,8 +82,10 @@ void ComputeFeatures(std::vector<Photo>* photos, const FeatureOptions& features,
   ParallelFor(photos->size(), threads, [&](size_t i) {
     Photo& p = (*photos)[i];
     const HandRegion region = PhotoRegion(p, data, cache, segmentation);
-    if (region.area_px > 0)
+    if (region.area_px > 0) {
       p.feature = InvariantFeature(region.grey, region.mask, features);
+      p.silhouette = CanonicalSilhouette(region.mask);
+    }
     bar.Add();
   });
   bar.Finish();
@@ -241,8 +245,9 @@ struct PairsSheet {
         nearest;  // model sample -> the database sample, in one pass below
     for (const auto& [letter, list] : shown)
       for (int i : list)
-        nearest.emplace((matches[i] = model.classifier.Predict(photos[i].feature)).sample,
-                        Sample{});
+        nearest.emplace(
+            (matches[i] = model.Predict(photos[i].feature, photos[i].silhouette)).sample,
+            Sample{});
     // The model's samples are the database's with a hand in their mask, in
     // order (training leaves the empty ones out), then the enrolled photos.
     long rendered = 0;
@@ -383,6 +388,71 @@ std::string RenderPersonDatabase(const HandRig& rig, const UserProfile& profile,
   return db;
 }
 
+// The silhouette networks' log-probabilities of a fold's test photos, all
+// at once (a model without networks: none, and the classifier decides).
+class NetAnswers {
+ public:
+  NetAnswers(const TrackModel& model, const std::vector<Photo>& photos,
+             const std::vector<int>& test) {
+    if (model.nets.empty()) return;
+    std::vector<std::vector<uint8_t>> silhouettes;
+    for (int i : test)
+      if (!photos[i].silhouette.empty()) {
+        row_[&photos[i]] = silhouettes.size();
+        silhouettes.push_back(photos[i].silhouette);
+      }
+    if (!silhouettes.empty()) log_p_ = model.nets.LogProbabilities(silhouettes);
+  }
+  Prediction Predict(const TrackModel& model, const Photo& p) const {
+    const auto it = row_.find(&p);
+    if (it == row_.end()) return model.classifier.Predict(p.feature);
+    return model.PredictCombined(p.feature, log_p_[it->second]);
+  }
+  // The fold's accuracy for the nearest neighbour alone, the networks
+  // alone and the combined score at other temperatures, on stderr: the
+  // temperature is chosen on one person from this line.
+  void PrintSweep(const TrackModel& model, const std::vector<Photo>& photos,
+                  const std::vector<int>& test, const std::string& fold_name) const {
+    std::string line = fold_name + ":";
+    auto accuracy = [&](const std::function<int(const Photo&, size_t)>& label) {
+      long right = 0, tested = 0;
+      for (int i : test) {
+        const auto it = row_.find(&photos[i]);
+        tested += 1;
+        if (it != row_.end())
+          right += model.labels[label(photos[i], it->second)] == photos[i].row.label;
+      }
+      return tested ? double(right) / double(tested) : 0.0;
+    };
+    char part[64];
+    std::snprintf(part, sizeof(part), " nearest %.3f",
+                  accuracy([&](const Photo& p, size_t) {
+                    return model.classifier.Predict(p.feature).label;
+                  }));
+    line += part;
+    std::snprintf(part, sizeof(part), ", networks %.3f",
+                  accuracy([&](const Photo&, size_t r) {
+                    const std::vector<float>& lp = log_p_[r];
+                    return int(std::max_element(lp.begin(), lp.end()) - lp.begin());
+                  }));
+    line += part;
+    for (double t : {0.1, 0.25, 0.5, 1.0, 2.0, 4.0}) {
+      TrackModel at = model;
+      at.nets.set_temperature(t);
+      std::snprintf(part, sizeof(part), ", T %g %.3f", t,
+                    accuracy([&](const Photo& p, size_t r) {
+                      return at.PredictCombined(p.feature, log_p_[r]).label;
+                    }));
+      line += part;
+    }
+    std::fprintf(stderr, "%s\n", line.c_str());
+  }
+
+ private:
+  std::map<const Photo*, size_t> row_;
+  std::vector<std::vector<float>> log_p_;
+};
+
 // The model of one person: their rendered database (if `db` is given) and
 // their enrolled photos with `augment.variants` variants of each.
 TrackModel PersonModel(const HandRig& rig, const std::string& db,
@@ -416,7 +486,7 @@ TrackModel PersonModel(const HandRig& rig, const std::string& db,
     for (const GreyAndMask& v : AugmentHand(region.grey, region.mask, each))
       builder.Add(v.grey, v.mask, record);
   }
-  return builder.Finish(provenance);
+  return FinishTraining(&builder, provenance, "networks " + person);
 }
 
 // Repetitions in order: as numbers where both are.
@@ -475,7 +545,7 @@ std::vector<Photo> StaticLetterPhotos(const std::vector<PhotoIndexRow>& rows) {
   std::vector<Photo> photos;
   for (const PhotoIndexRow& row : rows) {
     const auto it = std::find(letters.begin(), letters.end(), row.label);
-    if (it != letters.end()) photos.push_back({row, int(it - letters.begin()), {}});
+    if (it != letters.end()) photos.push_back({row, int(it - letters.begin()), {}, {}});
   }
   return photos;
 }
@@ -612,14 +682,15 @@ void ScorePerson(const RenderedFolds& f, const PoseLibrary& letters_library,
     const std::string fold_name =
         o.repeats > 1 ? fold.name + " seed " + std::to_string(this_synth.seed)
                       : fold.name;
+    const NetAnswers answers(model, f.photos, fold.test);
     Score(
         f.photos, fold.test,
         [&](const Photo& p) {
-          const std::string& label =
-              model.labels[model.classifier.Predict(p.feature).label];
+          const std::string& label = model.labels[answers.Predict(model, p).label];
           return int(std::find(letters.begin(), letters.end(), label) - letters.begin());
         },
         fold_name, tally);
+    if (!model.nets.empty()) answers.PrintSweep(model, f.photos, fold.test, fold_name);
     std::fprintf(stderr, "%s: %.3f\n", fold_name.c_str(),
                  tally->folds.back()["accuracy"].get<double>());
     if (!o.pairs.empty() && r == 0)

@@ -1,6 +1,7 @@
 #include "eval/photo_training.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <map>
 
 #include "fit/skin_segmentation.h"
@@ -119,7 +120,24 @@ TrackModel TrainModel(const HandRig* rig, const ModelTrainingOptions& options,
     provenance["images"] = options.images;
     provenance["variants"] = s.variants;
   }
-  return builder.Finish(provenance);
+  return FinishTraining(&builder, provenance, "networks");
+}
+
+TrackModel FinishTraining(ModelBuilder* builder, Json provenance,
+                          const std::string& label) {
+  const SilhouetteNetOptions& nets = builder->options().nets;
+  if (nets.networks == 0) return builder->Finish(std::move(provenance));
+  const long batches = (builder->size() + nets.batch - 1) / nets.batch;
+  Progress bar(label, long(nets.networks) * nets.epochs * batches);
+  long last = 0;
+  TrackModel model = builder->Finish(std::move(provenance), [&](long done, long) {
+    bar.Add(done - last);
+    last = done;
+  });
+  bar.Finish();
+  std::fprintf(stderr, "%s: %s\n", label.c_str(),
+               model.nets.summary().ToString().c_str());
+  return model;
 }
 
 }  // namespace sleight

@@ -50,6 +50,12 @@ std::pair<long, long> AddLabelledPhotos(const std::vector<PhotoIndexRow>& rows,
                                         const std::string& index_path, int variants,
                                         uint64_t seed, ModelBuilder* builder);
 
+// builder->Finish with a progress bar over the silhouette networks'
+// training (named `label`) and their summary on stderr, when the options
+// train networks.
+TrackModel FinishTraining(ModelBuilder* builder, Json provenance,
+                          const std::string& label);
+
 // Trains the model. `rig` is the database's hand (needed with a database
 // only). FileError naming a missing or bad database, index or photo.
 TrackModel TrainModel(const HandRig* rig, const ModelTrainingOptions& options,

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <istream>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <numeric>
@@ -634,6 +635,33 @@ Prediction Classifier::Predict(const float* feature, long exclude) const {
   VectorXf f = Eigen::Map<const VectorXf>(feature, dimension_);
   if (projection_.size() > 0) f = projection_.transpose() * (f - projection_mean_);
   return Search(f, exclude);
+}
+
+std::vector<Prediction> Classifier::NearestOfEachLabel(const float* feature,
+                                                       int labels) const {
+  SLEIGHT_ASSERT(!labels_.empty(), "Predict on an untrained classifier");
+  VectorXf f = Eigen::Map<const VectorXf>(feature, dimension_);
+  if (projection_.size() > 0) f = projection_.transpose() * (f - projection_mean_);
+  const float f2 = f.squaredNorm();
+  const VectorXf dots = samples_ * f;
+  std::vector<float> best(static_cast<size_t>(labels),
+                          std::numeric_limits<float>::infinity());
+  std::vector<Prediction> out(static_cast<size_t>(labels));
+  for (long i = 0; i < samples_.rows(); ++i) {
+    const int label = labels_[size_t(i)];
+    const float d2 = norms2_(i) + f2 - 2 * dots(i);
+    if (label < 0 || label >= labels || d2 >= best[size_t(label)]) continue;
+    best[size_t(label)] = d2;
+    out[size_t(label)].sample = i;
+  }
+  for (int label = 0; label < labels; ++label) {
+    Prediction& p = out[size_t(label)];
+    p.label = label;
+    p.candidates = samples_.rows();
+    // As Nearest: the reported distance computed directly.
+    if (p.sample >= 0) p.distance = (samples_.row(p.sample).transpose() - f).norm();
+  }
+  return out;
 }
 
 Prediction Classifier::PredictProjected(const float* projected, long exclude) const {

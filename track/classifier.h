@@ -124,6 +124,12 @@ class Classifier {
     return PredictProjected(samples_.row(i).data(), i);
   }
 
+  // Every label's nearest training sample by exact search over all samples,
+  // whatever the method (the silhouette networks' combined score, model.h):
+  // `labels` predictions, one per label, with sample -1 for a label that no
+  // sample has. `dimension()` values.
+  std::vector<Prediction> NearestOfEachLabel(const float* feature, int labels) const;
+
   int projected_dimension() const { return int(samples_.cols()); }
   // "hnsw": the search's candidate list, changed without rebuilding the
   // graph (copies share the graph, and so this setting); not while another

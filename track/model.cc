@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <sstream>
@@ -128,6 +129,10 @@ void TrainOptions::Check() const {
     throw OptionError("familiar_factor", "must be in (0, 100]");
   if (threads < 0 || threads > 256) throw OptionError("threads", "must be 0..256");
   if (stream_above < 0) throw OptionError("stream_above", "must be at least 0");
+  nets.Check();
+  if (nets.networks > 0 && classifier.method != ClassifierMethod::kNearest)
+    throw OptionError::Naming("networks need the nearest method (method: nearest)",
+                              {"networks", "method"});
 }
 
 ModelBuilder::ModelBuilder(const TrainOptions& options) : options_(options) {
@@ -142,13 +147,16 @@ int ModelBuilder::LabelIndex(const std::string& name) {
 }
 
 std::vector<float> ModelBuilder::RawFeature(const Image8& grey, const Image8& mask,
-                                            SampleRecord* record) const {
+                                            SampleRecord* record,
+                                            std::vector<uint8_t>* silhouette) const {
   const HandRegion region = RegionFromMask(grey, mask);
   if (region.area_px <= 0) return {};
   std::vector<float> feature =
       InvariantFeature(region.grey, region.mask, options_.features);
   record->circle = region.circle;
   record->ellipse = region.ellipse;
+  if (silhouette && trains_nets() && !feature.empty())
+    *silhouette = CanonicalSilhouette(region.mask);
   return feature;
 }
 
@@ -161,11 +169,13 @@ void ModelBuilder::FitProjection(const FeatureMatrix& sample) {
 }
 
 bool ModelBuilder::Add(const Image8& grey, const Image8& mask, SampleRecord record) {
-  std::vector<float> feature = RawFeature(grey, mask, &record);
+  std::vector<uint8_t> silhouette;
+  std::vector<float> feature = RawFeature(grey, mask, &record, &silhouette);
   if (feature.empty()) return false;
   if (projected()) feature = projection_.Apply(feature.data());
   records_.push_back(record);
   features_.push_back(std::move(feature));
+  if (trains_nets()) silhouettes_.push_back(std::move(silhouette));
   return true;
 }
 
@@ -175,6 +185,7 @@ long ModelBuilder::AddMany(long count, const SampleMaker& make,
     bool ok = false;
     SampleRecord record;
     std::vector<float> feature;
+    std::vector<uint8_t> silhouette;
   };
   std::vector<Made> made(count);
   std::atomic<long> done{0};
@@ -185,7 +196,7 @@ long ModelBuilder::AddMany(long count, const SampleMaker& make,
     Image8 grey, mask;
     SampleRecord record;
     if (make(i, &grey, &mask, &record)) {
-      made[i].feature = RawFeature(grey, mask, &record);
+      made[i].feature = RawFeature(grey, mask, &record, &made[i].silhouette);
       made[i].ok = !made[i].feature.empty();
       if (made[i].ok && projected())
         made[i].feature = projection_.Apply(made[i].feature.data());
@@ -204,6 +215,7 @@ long ModelBuilder::AddMany(long count, const SampleMaker& make,
     if (!m.ok) continue;
     records_.push_back(m.record);
     features_.push_back(std::move(m.feature));
+    if (trains_nets()) silhouettes_.push_back(std::move(m.silhouette));
     ++added;
   }
   return added;
@@ -253,7 +265,8 @@ LeaveOneOut CheckLeavingOneOut(const Classifier& classifier, bool projected,
 
 }  // namespace
 
-TrackModel ModelBuilder::Finish(Json provenance) {
+TrackModel ModelBuilder::Finish(Json provenance,
+                                const std::function<void(long, long)>& net_progress) {
   if (records_.empty()) throw OptionError("train: no training sample has a hand");
   TrackModel model;
   model.labels = labels_;
@@ -286,7 +299,31 @@ TrackModel ModelBuilder::Finish(Json provenance) {
   model.familiar_distance =
       options_.familiar_factor * std::max(1e-6, Percentile(checked.distances, 0.95));
   model.samples = std::move(records_);
+  if (trains_nets()) {
+    model.nets = SilhouetteNets::Train(silhouettes_, labels, int(labels_.size()),
+                                       options_.nets, net_progress);
+    silhouettes_.clear();
+  }
   return model;
+}
+
+Prediction TrackModel::PredictCombined(const std::vector<float>& feature,
+                                       const std::vector<float>& log_p) const {
+  const std::vector<Prediction> nearest =
+      classifier.NearestOfEachLabel(feature.data(), int(labels.size()));
+  std::vector<double> d2(nearest.size());
+  for (size_t c = 0; c < d2.size(); ++c)
+    d2[c] = nearest[c].sample >= 0 ? nearest[c].distance * nearest[c].distance
+                                   : std::numeric_limits<double>::infinity();
+  const std::vector<double> score =
+      CombinedLetterScores(log_p, d2, nets.options().temperature);
+  return nearest[size_t(std::max_element(score.begin(), score.end()) - score.begin())];
+}
+
+Prediction TrackModel::Predict(const std::vector<float>& feature,
+                               const std::vector<uint8_t>& silhouette) const {
+  if (nets.empty() || silhouette.empty()) return classifier.Predict(feature);
+  return PredictCombined(feature, nets.LogProbabilities({silhouette})[0]);
 }
 
 void TrackModel::Write(const std::string& path) const {
@@ -310,6 +347,7 @@ void TrackModel::Write(const std::string& path) const {
   PutBinary<uint64_t>(out, samples.size());
   for (const SampleRecord& r : samples) PutRecord(out, r);
   classifier.Write(out);
+  nets.Write(out);
   std::string bytes = out.str();
   const uint32_t crc = Crc32(bytes);
   AppendBinary(&bytes, crc);
@@ -397,6 +435,11 @@ TrackModel TrackModel::FromBytes(std::string bytes, const std::string& path) {
   for (long i = 0; i < long(n); ++i)
     if (model.classifier.labels()[i] != model.samples[i].label)
       throw FileError(path, "corrupt model (labels)");
+  if (version >= 3) {
+    model.nets = SilhouetteNets::Read(in, path);
+    if (!model.nets.empty() && model.nets.classes() != int(model.labels.size()))
+      throw FileError(path, "corrupt model (the silhouette networks' letters)");
+  }
   return model;
 }
 
@@ -468,6 +511,10 @@ Json AddDatabase(const HandRig& rig, const std::string& db_dir, ModelBuilder* bu
   for (const std::string& label : m.labels)
     label_of.push_back(builder->LabelIndex(label));
   const ClassifierOptions& classifier = builder->options().classifier;
+  if (builder->options().nets.networks > 0 && m.samples > builder->options().stream_above)
+    throw OptionError::Naming(db_dir + ": " + std::to_string(m.samples) +
+                                  " samples, more than networks train on (stream_above)",
+                              {"networks", "stream_above"});
   if (m.samples > builder->options().stream_above && !builder->projected() &&
       classifier.project_dims > 0 &&
       m.samples > Classifier::ProjectionSamples(classifier))
@@ -513,7 +560,9 @@ ImageMatch MatchRegion(const TrackModel& model, const HandRegion& region) {
     return match;
   }
   match.found = true;
-  match.prediction = model.classifier.Predict(feature);
+  match.prediction =
+      model.Predict(feature, model.nets.empty() ? std::vector<uint8_t>{}
+                                                : CanonicalSilhouette(region.mask));
   match.familiar = match.prediction.distance <= model.familiar_distance;
   return match;
 }

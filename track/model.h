@@ -11,7 +11,8 @@
 // (int32 label, view, has_pose; 37 doubles: pose, circle, ellipse, wrist,
 // focal length), the classifier's bytes, and a CRC-32 of everything before
 // it. Version 2 adds the HNSW options and graph to the classifier's bytes;
-// version 1 files are still read.
+// version 3 the silhouette networks after them (int32 0 when there are
+// none); versions 1 and 2 are still read.
 #pragma once
 
 #include <cstdint>
@@ -27,11 +28,12 @@
 #include "track/classifier.h"
 #include "track/features.h"
 #include "track/hand_regions.h"
+#include "track/silhouette_net.h"
 #include "util/json_file.h"
 
 namespace sleight {
 
-inline constexpr uint32_t kModelVersion = 2;
+inline constexpr uint32_t kModelVersion = 3;
 
 // What a training sample contributes besides its feature.
 struct SampleRecord {
@@ -58,6 +60,21 @@ struct TrackModel {
   std::map<std::pair<int, int>, std::set<int>> ambiguous_views;
   double familiar_distance = 0;  // matches farther than this are unfamiliar
   Json provenance;               // what it was trained on, and how
+  // Beyond the paper (issue #13): networks on the canonical silhouette,
+  // whose log-probabilities and the nearest neighbour's distances choose
+  // the letter together. Empty: the classifier alone.
+  SilhouetteNets nets;
+
+  // The match of a region's feature and canonical silhouette
+  // (CanonicalSilhouette; ignored, and may be empty, without networks).
+  // With networks: the letter of the best combined score
+  // (CombinedLetterScores) and its nearest sample.
+  Prediction Predict(const std::vector<float>& feature,
+                     const std::vector<uint8_t>& silhouette) const;
+  // The same given the networks' log-probabilities for the silhouette
+  // (SilhouetteNets::LogProbabilities, for many queries at once).
+  Prediction PredictCombined(const std::vector<float>& feature,
+                             const std::vector<float>& log_p) const;
 
   // Atomically; FileError if unwritable.
   void Write(const std::string& path) const;
@@ -86,6 +103,9 @@ struct TrainOptions {
   // measured on them stay as they were (their PCA is fitted on all samples,
   // photos included). 0: every database larger than the projection's sample.
   long stream_above = 100000;
+  // Networks on the silhouettes (none by default); they need the exact
+  // nearest neighbour and a database that is held, not streamed.
+  SilhouetteNetOptions nets;
   void Check() const;
 };
 
@@ -114,17 +134,23 @@ class ModelBuilder {
   const FeatureProjection& projection() const { return projection_; }
   const TrainOptions& options() const { return options_; }
   // The raw feature of a sample image (empty if the mask holds no hand), and
-  // its region's circle and ellipse in `record`.
+  // its region's circle and ellipse in `record`, and its canonical
+  // silhouette in `silhouette` if given and the options train networks.
   std::vector<float> RawFeature(const Image8& grey, const Image8& mask,
-                                SampleRecord* record) const;
+                                SampleRecord* record,
+                                std::vector<uint8_t>* silhouette = nullptr) const;
   const std::vector<std::string>& labels() const { return labels_; }
-  TrackModel Finish(Json provenance);
+  // `net_progress(done, total)` counts the networks' training batches.
+  TrackModel Finish(Json provenance,
+                    const std::function<void(long, long)>& net_progress = nullptr);
 
  private:
+  bool trains_nets() const { return options_.nets.networks > 0; }
   TrainOptions options_;
   std::vector<std::string> labels_;
   std::vector<SampleRecord> records_;
   std::vector<std::vector<float>> features_;
+  std::vector<std::vector<uint8_t>> silhouettes_;  // with networks only
   FeatureProjection projection_;
   int raw_dimension_ = 0;
 };

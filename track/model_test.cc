@@ -213,3 +213,67 @@ TEST(TrackModel, DatabaseTrainingStreamsProjectedFeatures) {
 
 }  // namespace
 }  // namespace sleight
+
+namespace sleight {
+namespace {
+
+// Ellipses of two letters, a few of each, upright (a) and lying (b).
+TrackModel EllipseLetterModel(const TrainOptions& options) {
+  ModelBuilder builder(options);
+  Image8 grey, mask;
+  SampleRecord record;
+  for (int k = 0; k < 16; ++k) {
+    DrawEllipse(14 + k % 4, 26 + k % 5, &grey, &mask);
+    record.label = builder.LabelIndex("a");
+    EXPECT_TRUE(builder.Add(grey, mask, record));
+    DrawEllipse(26 + k % 5, 14 + k % 4, &grey, &mask);
+    record.label = builder.LabelIndex("b");
+    EXPECT_TRUE(builder.Add(grey, mask, record));
+  }
+  return builder.Finish(Json::object());
+}
+
+TEST(TrackModel, SilhouetteNetworksTrainWithTheModelAndReadBack) {
+  TrainOptions options;
+  options.classifier.project_dims = 0;
+  options.nets.networks = 2;
+  options.nets.epochs = 1;
+  options.nets.width = 4;
+  options.nets.threads = 1;
+  if (!HaveSilhouetteNets()) {
+    EXPECT_THROW(ModelBuilder{options}, OptionError);
+    GTEST_SKIP() << "built without libtorch";
+  }
+  const TrackModel model = EllipseLetterModel(options);
+  ASSERT_FALSE(model.nets.empty());
+  EXPECT_EQ(model.nets.classes(), 2);
+  EXPECT_EQ(model.nets.summary().networks, 2);
+  const std::string path = testing::TempDir("model") + "/nets.bin";
+  model.Write(path);
+  const TrackModel back = TrackModel::Read(path);
+  ASSERT_FALSE(back.nets.empty());
+  Image8 grey, mask;
+  DrawEllipse(15, 27, &grey, &mask);
+  const std::vector<uint8_t> silhouette = CanonicalSilhouette(mask);
+  EXPECT_EQ(back.nets.LogProbabilities({silhouette}),
+            model.nets.LogProbabilities({silhouette}));
+  // The combined answer is a sample of the answered letter, and at a
+  // temperature this low the nearest neighbour's.
+  const std::vector<float> feature = InvariantFeature(grey, mask, model.features);
+  TrackModel cold = back;
+  cold.nets.set_temperature(1e-3);
+  const Prediction p = cold.Predict(feature, silhouette);
+  EXPECT_EQ(p.label, cold.classifier.Predict(feature).label);
+  EXPECT_EQ(cold.samples[size_t(p.sample)].label, p.label);
+  EXPECT_NEAR(p.distance, cold.classifier.Predict(feature).distance, 1e-4);
+}
+
+TEST(TrackModel, SilhouetteNetworksNeedTheExactNearestNeighbour) {
+  TrainOptions options;
+  options.nets.networks = 1;
+  options.classifier.method = ClassifierMethod::kTree;
+  EXPECT_THROW(options.Check(), OptionError);
+}
+
+}  // namespace
+}  // namespace sleight

@@ -165,7 +165,12 @@ FrameObservation Tracker::Observe(const Image8& rgb,
     const std::vector<float> feature = InvariantFeature(r.grey, r.mask, model_.features);
     if (feature.empty()) continue;
     o.candidates.push_back(
-        {r.circle, r.ellipse, r.area_px, model_.classifier.Predict(feature), {}});
+        {r.circle,
+         r.ellipse,
+         r.area_px,
+         model_.Predict(feature, model_.nets.empty() ? std::vector<uint8_t>{}
+                                                     : CanonicalSilhouette(r.mask)),
+         {}});
     if (options_.refine.enabled)
       o.candidates.back().silhouette = MakeRegionSilhouette(
           r.mask, r.work_x, r.work_y, r.work_scale, options_.refine.side, 0.25,

@@ -1,0 +1,104 @@
+// Small convolutional networks on the hand's canonical silhouette (issue
+// #13, item 6): beyond the paper. Trained on the rendered database with
+// domain randomisation (the silhouette turned, stretched, its edge moved,
+// gaps between fingers closed, warped, the wrist cut at another height,
+// shadow holes punched), they tell letters apart where the renders and the
+// real photos differ in ways the ring feature does not survive. Their log-
+// probabilities are combined with the nearest neighbour's distances
+// (CombinedLetterScores): measured in scripts/experiments/learned/ first,
+// then in the product (README, "Letters on real photos").
+//
+// The networks need libtorch (Debian's libtorch-dev). A build without it
+// (the sanitized one) has this interface but no networks: HaveSilhouetteNets()
+// is false, Train throws an OptionError and a model file that holds networks
+// is refused with a FileError that says so.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <iosfwd>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "util/image.h"
+
+namespace sleight {
+
+// The side of the canonical silhouette the networks see.
+inline constexpr int kSilhouetteSide = 64;
+
+// The region's mask referred to its circum-circle (section 4's translation
+// and scale): kSilhouetteSide^2 bytes, 0-255 (area-averaged, so an edge is
+// grey), the circle's centre at (32, 32) and its radius 32 pixels. Empty if
+// the mask holds no hand.
+std::vector<uint8_t> CanonicalSilhouette(const Image8& mask);
+
+bool HaveSilhouetteNets();  // this build has libtorch
+
+struct SilhouetteNetOptions {
+  int networks = 0;  // trained with seeds seed, seed + 1, ...; 0: none
+  int epochs = 4;
+  int width = 16;  // channels of the first convolution (then 2x, 4x, 4x)
+  double learning_rate = 3e-3;  // the one-cycle schedule's peak
+  int batch = 64;
+  // The combined score (CombinedLetterScores): the networks' mean
+  // log-probability less d2 / (temperature * d2_best), d2 a letter's
+  // nearest squared distance and d2_best the smallest over letters.
+  double temperature = 0.5;
+  uint64_t seed = 1;
+  int threads = 0;  // libtorch's intra-op threads (0: one per core)
+  void Check() const;  // OptionError naming the field
+};
+
+struct SilhouetteNetSummary {
+  int networks = 0;
+  long samples = 0;
+  double seconds = 0;
+  std::vector<double> train_accuracy;  // per network, its last epoch (augmented)
+  std::string ToString() const;
+};
+
+class SilhouetteNets {
+ public:
+  // `silhouettes` hold kSilhouetteSide^2 bytes each (CanonicalSilhouette),
+  // `labels` values in [0, classes). `progress(done, total)` counts batches.
+  static SilhouetteNets Train(const std::vector<std::vector<uint8_t>>& silhouettes,
+                              const std::vector<int>& labels, int classes,
+                              const SilhouetteNetOptions& options,
+                              const std::function<void(long, long)>& progress = nullptr);
+
+  bool empty() const { return !state_; }
+  int classes() const { return classes_; }
+  const SilhouetteNetOptions& options() const { return options_; }
+  const SilhouetteNetSummary& summary() const { return summary_; }
+  // The combined score's temperature, changed without training again.
+  void set_temperature(double temperature);
+  // The networks' mean log-probability of each class, for each silhouette.
+  std::vector<std::vector<float>> LogProbabilities(
+      const std::vector<std::vector<uint8_t>>& silhouettes) const;
+
+  // Our own format (not libtorch's): options, then each network's
+  // parameters and buffers as named float arrays, checked in full against
+  // the network the options build before any is used.
+  void Write(std::ostream& out) const;
+  // FileError naming `source` if the bytes are short or inconsistent, or
+  // if this build has no libtorch.
+  static SilhouetteNets Read(std::istream& in, const std::string& source);
+
+ private:
+  struct State;
+  std::shared_ptr<const State> state_;  // read-only once trained: copies share it
+  int classes_ = 0;
+  SilhouetteNetOptions options_;
+  SilhouetteNetSummary summary_;
+};
+
+// Each letter's score for one query: mean log-probability (`log_p`, one per
+// letter) less d2 / (temperature * min d2) for its nearest squared distance
+// d2 (`nearest_d2`, one per letter; infinite for a letter with no sample).
+std::vector<double> CombinedLetterScores(const std::vector<float>& log_p,
+                                         const std::vector<double>& nearest_d2,
+                                         double temperature);
+
+}  // namespace sleight
