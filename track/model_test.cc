@@ -114,14 +114,15 @@ TEST(TrackModel, HeaderLabelsAreUniqueAndTheSameBytesComeBack) {
             std::string::npos);
 }
 
-// The bytes a version-1 writer made of the same model: version 1 in the
-// magic's and the header's field, the classifier's options text without the
-// three HNSW values, no graph flag; the CRC again.
+// The bytes a version-1 writer made of the same model (written at version
+// 3, without networks): version 1 in the magic's and the header's field,
+// the classifier's options text without the three HNSW values, no graph
+// flag, no networks' count; the CRC again.
 std::string AsVersion1(std::string bytes) {
-  bytes.resize(bytes.size() - 4);
+  bytes.resize(bytes.size() - 4 - 4);  // the CRC, the networks' count (0)
   const uint32_t one = 1;
   std::memcpy(&bytes[8], &one, 4);
-  const size_t version = bytes.find("\"version\":2");
+  const size_t version = bytes.find("\"version\":3");
   EXPECT_NE(version, std::string::npos);
   bytes[version + 10] = '1';
   uint64_t header = 0, count = 0;
