@@ -16,6 +16,7 @@
 #include "models/rig_loader.h"
 #include "synth/database.h"
 #include "synth/generator.h"
+#include "track/hand_regions.h"
 #include "track/model.h"
 #include "util/error.h"
 
@@ -93,8 +94,29 @@ void TrainBenchOptions::Check() const {
   if (!database.empty() && !fs::is_directory(database))
     throw FileError(database, "no such database folder");
   classifier.Check();
+  nets.Check();
   if (threads < 0 || threads > 256) throw OptionError("--threads: must be 0..256");
 }
+
+namespace {
+
+// Milliseconds of the networks' answer for one silhouette at a time, as the
+// tracker asks, over the first 200 samples of the database.
+double NetQueryMs(const TrackModel& model, const std::string& db) {
+  std::vector<std::vector<uint8_t>> silhouettes;
+  const DatabaseReader reader(db);
+  for (const Sample& s : reader.ReadChunk(0)) {
+    const HandRegion region = RegionFromMask(s.grey, s.mask);
+    if (region.area_px > 0) silhouettes.push_back(CanonicalSilhouette(region.mask));
+    if (silhouettes.size() == 200) break;
+  }
+  if (silhouettes.empty()) return 0;
+  const auto start = Clock::now();
+  for (const std::vector<uint8_t>& s : silhouettes) model.nets.LogProbabilities({s});
+  return 1000 * SecondsSince(start) / double(silhouettes.size());
+}
+
+}  // namespace
 
 TrainBenchResult RunTrainBench(const TrainBenchOptions& o,
                                const std::function<void(const std::string&)>& log) {
@@ -112,6 +134,8 @@ TrainBenchResult RunTrainBench(const TrainBenchOptions& o,
   train.stream_above =
       0;  // streamed at every size, as train streams above 100,000 samples
   train.classifier = o.classifier;
+  train.nets = o.nets;
+  if (o.nets.networks > 0) train.stream_above = TrainOptions{}.stream_above;
   train.threads = o.threads;
   if (log) log("training on " + db);
   ResetPeakMemory();
@@ -126,6 +150,11 @@ TrainBenchResult RunTrainBench(const TrainBenchOptions& o,
   r.model_bytes = long(fs::file_size(scratch / "model.bin"));
   r.index_bytes = model.classifier.MemoryBytes();
   r.summary = model.classifier.summary().ToString();
+  if (!model.nets.empty()) {
+    r.nets_s = model.nets.summary().seconds;
+    r.summary += "; " + model.nets.summary().ToString();
+    r.net_query_ms = NetQueryMs(model, db);
+  }
   return r;
 }
 

@@ -19,6 +19,7 @@ struct TrainBenchOptions {
   long samples = 36000;  // rendered first (seed 1; rounded to letters x views) ...
   std::string database;  // ... unless an existing database folder is given
   ClassifierOptions classifier;
+  SilhouetteNetOptions nets;  // with networks the database is held, not streamed
   int threads = 0;  // feature threads (0: one per core)
   void Check() const;
 };
@@ -32,6 +33,8 @@ struct TrainBenchResult {
   long model_bytes = 0;     // the model file
   long index_bytes = 0;     // Classifier::MemoryBytes
   std::string summary;      // ClassifierSummary::ToString
+  double nets_s = 0;        // the networks' training, part of train_s
+  double net_query_ms = 0;  // the networks' log-probabilities of one silhouette, one at a time
 };
 
 TrainBenchResult RunTrainBench(

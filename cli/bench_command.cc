@@ -58,6 +58,9 @@ void AddTargetOptions(CLI::App& app, BenchArgs* a) {
                  "train, index: an existing database folder instead of rendering one");
   app.add_option("--method", a->method, "train: the classifier (nearest, tree or hnsw)")
       ->capture_default_str();
+  app.add_option("--networks", a->train.nets.networks,
+                 "train: silhouette networks too (their training and query time)")
+      ->capture_default_str();
   app.add_option("--search-candidates", a->search_candidates,
                  "index: hnsw candidate lists to measure")
       ->capture_default_str();
@@ -182,7 +185,10 @@ int BenchTrain(const CLI::App& app, BenchArgs& a) {
                              {"write_s", r.write_s},
                              {"peak_rss_bytes", r.peak_rss_bytes},
                              {"model_bytes", r.model_bytes},
-                             {"index_bytes", r.index_bytes}}
+                             {"index_bytes", r.index_bytes},
+                             {"networks", a.train.nets.networks},
+                             {"networks_s", r.nets_s},
+                             {"network_query_ms", r.net_query_ms}}
                             .dump(2)
                             .c_str());
   } else {
@@ -192,6 +198,9 @@ int BenchTrain(const CLI::App& app, BenchArgs& a) {
         "index %.0f MB in memory; %s\n",
         a.method.c_str(), r.samples, r.train_s, r.write_s, r.peak_rss_bytes / 1e6,
         r.model_bytes / 1e6, r.index_bytes / 1e6, r.summary.c_str());
+    if (a.train.nets.networks > 0)
+      std::printf("networks: %.1f s of the training, %.2f ms a silhouette (one at a time)\n",
+                  r.nets_s, r.net_query_ms);
   }
   return 0;
 }

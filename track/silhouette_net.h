@@ -95,8 +95,12 @@ class SilhouetteNets {
 };
 
 // Each letter's score for one query: mean log-probability (`log_p`, one per
-// letter) less d2 / (temperature * min d2) for its nearest squared distance
-// d2 (`nearest_d2`, one per letter; infinite for a letter with no sample).
+// letter) less d2 / (temperature * d2_best) for its nearest squared
+// distance d2 (`nearest_d2`, one per letter; infinite for a letter with no
+// sample), d2_best the smallest of them. Relative to the query's own best
+// match, the distances weigh the same for a photo far from every render as
+// for one near them. Chosen on hand1 over a scale fixed by the database
+// (its unfamiliar distance squared): README, "Letters on real photos".
 std::vector<double> CombinedLetterScores(const std::vector<float>& log_p,
                                          const std::vector<double>& nearest_d2,
                                          double temperature);
