@@ -42,7 +42,7 @@ packages=(cmake ninja-build g++ pkg-config git
           libopencv-dev opencv-data libopenimageio-dev openimageio-tools
           nlohmann-json3-dev libcli11-dev libgtest-dev zlib1g-dev libpng-dev python3
           pybind11-dev python3-dev python3-numpy python3-pytest libhnswlib-dev
-          clang-format)
+          clang-format libtorch-dev)
 # clang's sanitizer and libFuzzer runtimes, and llvm-symbolizer for their reports.
 $sanitized && packages+=(clang libclang-rt-14-dev llvm)
 # With SLEIGHT_TIMES=FILE, each phase appends "ACTION PHASE SECONDS" to FILE

@@ -20,7 +20,7 @@ struct TrainBenchOptions {
   std::string database;  // ... unless an existing database folder is given
   ClassifierOptions classifier;
   SilhouetteNetOptions nets;  // with networks the database is held, not streamed
-  int threads = 0;  // feature threads (0: one per core)
+  int threads = 0;            // feature threads (0: one per core)
   void Check() const;
 };
 
@@ -34,7 +34,8 @@ struct TrainBenchResult {
   long index_bytes = 0;     // Classifier::MemoryBytes
   std::string summary;      // ClassifierSummary::ToString
   double nets_s = 0;        // the networks' training, part of train_s
-  double net_query_ms = 0;  // the networks' log-probabilities of one silhouette, one at a time
+  double net_query_ms =
+      0;  // the networks' log-probabilities of one silhouette, one at a time
 };
 
 TrainBenchResult RunTrainBench(

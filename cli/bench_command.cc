@@ -199,8 +199,9 @@ int BenchTrain(const CLI::App& app, BenchArgs& a) {
         a.method.c_str(), r.samples, r.train_s, r.write_s, r.peak_rss_bytes / 1e6,
         r.model_bytes / 1e6, r.index_bytes / 1e6, r.summary.c_str());
     if (a.train.nets.networks > 0)
-      std::printf("networks: %.1f s of the training, %.2f ms a silhouette (one at a time)\n",
-                  r.nets_s, r.net_query_ms);
+      std::printf(
+          "networks: %.1f s of the training, %.2f ms a silhouette (one at a time)\n",
+          r.nets_s, r.net_query_ms);
   }
   return 0;
 }

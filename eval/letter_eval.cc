@@ -789,6 +789,11 @@ void LetterEvalOptions::Check() const {
         {"protocol"});
   if (!letters_from.empty() && protocol != LetterProtocol::kSim2Real)
     throw OptionError("letters_from", "only with protocol sim2real", {"protocol"});
+  if (train.nets.networks > 0 && !Rendered())
+    throw OptionError("networks",
+                      "only with protocol sim2real, enrolled or cross-renders (the "
+                      "others train a classifier on photos alone)",
+                      {"protocol"});
   if (Rendered() && rig == nullptr)
     throw OptionError("rig", "the rendered protocols need the hand's rig");
   if (library != nullptr)

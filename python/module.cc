@@ -5,6 +5,7 @@
 
 #include "python/bindings.h"
 #include "python/convert.h"
+#include "track/silhouette_net.h"
 #include "util/process_defaults.h"
 
 PYBIND11_MODULE(sleight, m) {
@@ -23,6 +24,8 @@ PYBIND11_MODULE(sleight, m) {
       "named by its "
       "keyword argument where the tool names its flag).";
   m.attr("__version__") = SLEIGHT_VERSION;
+  // train(networks=...) needs a build with libtorch.
+  m.attr("has_silhouette_networks") = sleight::HaveSilhouetteNets();
   sleight::python::RegisterExceptions(m);
   sleight::python::BindRender(m);
   sleight::python::BindData(m);

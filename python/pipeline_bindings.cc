@@ -288,7 +288,7 @@ void BindTrain(py::module_& m) {
   m.def(
       "train",
       [](const py::object& database, const py::object& out, const std::string& method,
-         double familiar_factor, int threads) {
+         double familiar_factor, int threads, int networks, uint64_t net_seed) {
         TrainOptions options;
         options.classifier.method = ParseClassifierMethod(method);
         const std::string db = DatabaseArgument(database, "train: database");
@@ -296,6 +296,8 @@ void BindTrain(py::module_& m) {
         model.path = PathFromPython(out, "train: out");
         options.familiar_factor = familiar_factor;
         options.threads = threads;
+        options.nets.networks = networks;
+        options.nets.seed = net_seed;
         py::gil_scoped_release release;
         model.model = TrainAndWrite(db, model.path, options);
         return model;
@@ -303,9 +305,11 @@ void BindTrain(py::module_& m) {
       py::arg("database"), py::arg("out"), py::kw_only(),
       py::arg("method") = ClassifierMethodName(ClassifierOptions{}.method),
       py::arg("familiar_factor") = TrainOptions{}.familiar_factor, py::arg("threads") = 0,
+      py::arg("networks") = 0, py::arg("net_seed") = SilhouetteNetOptions{}.seed,
       R"(Trains the tracker's model on a database (a sleight.Database or its folder) and writes it to
 `out` atomically, as `sleight train DB --out MODEL` does (the default features; method 'nearest'
-or 'tree'). Returns the sleight.Model.)");
+or 'tree'; `networks` silhouette networks beside the nearest neighbour, as `--networks`, seeds
+net_seed onward). Returns the sleight.Model.)");
 }
 
 // `sleight track VIDEO --profile P --model M [--out OUT]` with the provenance given.

@@ -12,6 +12,7 @@
 #include <filesystem>
 
 #include "tests/support/test_support.h"
+#include "track/silhouette_net.h"
 #include "util/atomic_file.h"
 #include "util/image_io.h"
 #include "util/json_file.h"
@@ -106,6 +107,19 @@ TEST_F(MasseyLetters, Sim2RealLearnsFromRenderedHandsAlone) {
   const Image8 sheet = ReadImage8(pairs, 3);
   EXPECT_GE(sheet.width, 8 * 96);
   EXPECT_GE(sheet.height, 24 * 96);
+}
+
+TEST_F(MasseyLetters, Sim2RealWithASilhouetteNetwork) {
+  // The databases sim2real rendered (the shared work folder), with one
+  // silhouette network (libtorch) beside the nearest neighbour: each fold
+  // prints the nearest neighbour alone, the network alone and the
+  // combination at several temperatures. One network, not the three the
+  // README measures, for CI's time (about 25 s a person): measured 0.572 on
+  // these masks (hand1 0.575, hand2 0.570), against 0.560 without.
+  if (!HaveSilhouetteNets()) GTEST_SKIP() << "built without libtorch";
+  const Json s = Eval("sim2real", "--networks 1");
+  EXPECT_GE(s["accuracy"].get<double>(), 0.54);
+  ASSERT_EQ(s["folds"].size(), 2u);
 }
 
 TEST_F(MasseyLetters, EnrolmentWithOnePhotoPerLetterBeatsRendersAlone) {
@@ -242,6 +256,9 @@ TEST_F(MasseyLetters, BadRenderedProtocolOptionsAreNamedBeforeAnyWork) {
            {"--protocol enrolled --pitches 95", "--pitches"},
            {"--protocol lighting --repeats 3", "--repeats"},
            {"--protocol sim2real --repeats 0", "--repeats"},
+           {"--protocol lighting --networks 2", "--networks"},
+           {"--protocol sim2real --networks 2 --net-epochs 0", "--net-epochs"},
+           {"--protocol sim2real --networks 2 --method tree", "--networks"},
            {"--protocol fancy", "--protocol"}}) {
     const testing::Outcome o = testing::Sleight(base + args);
     EXPECT_EQ(o.exit_code, 2) << args << ": " << o.output;

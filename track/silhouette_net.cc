@@ -1,6 +1,8 @@
 // The networks of silhouette_net.h, with libtorch. The architecture, the
 // augmentations and the schedule are scripts/experiments/learned/cnn.py's,
 // where they were chosen (on hand1).
+#include "track/silhouette_net.h"
+
 #include <torch/torch.h>
 
 #include <algorithm>
@@ -12,7 +14,6 @@
 #include <random>
 #include <thread>
 
-#include "track/silhouette_net.h"
 #include "util/binary_io.h"
 #include "util/error.h"
 
@@ -52,7 +53,8 @@ torch::nn::Sequential Network(int width, int classes) {
 torch::Tensor Batch(const std::vector<std::vector<uint8_t>>& silhouettes,
                     const std::vector<long>& rows) {
   const long n = long(rows.size()), pixels = long(kSilhouetteSide) * kSilhouetteSide;
-  torch::Tensor bytes = torch::empty({n, 1, kSilhouetteSide, kSilhouetteSide}, torch::kUInt8);
+  torch::Tensor bytes =
+      torch::empty({n, 1, kSilhouetteSide, kSilhouetteSide}, torch::kUInt8);
   uint8_t* out = bytes.data_ptr<uint8_t>();
   for (long i = 0; i < n; ++i)
     std::copy_n(silhouettes[size_t(rows[size_t(i)])].data(), pixels, out + i * pixels);
@@ -86,8 +88,10 @@ torch::Tensor Dilate(const torch::Tensor& m, int k) {
 torch::Tensor Erode(const torch::Tensor& m, int k) { return -Dilate(-m, k); }
 
 // x where a random `fraction` of the batch takes `changed` instead.
-torch::Tensor Pick(const torch::Tensor& x, const torch::Tensor& changed, double fraction) {
-  const torch::Tensor pick = (torch::rand({x.size(0), 1, 1, 1}) < fraction).to(torch::kFloat32);
+torch::Tensor Pick(const torch::Tensor& x, const torch::Tensor& changed,
+                   double fraction) {
+  const torch::Tensor pick =
+      (torch::rand({x.size(0), 1, 1, 1}) < fraction).to(torch::kFloat32);
   return pick * changed + (1 - pick) * x;
 }
 
@@ -121,8 +125,8 @@ torch::Tensor Augment(torch::Tensor x, std::mt19937_64* rng) {
   x = Pick(x, Erode(Dilate(x, close), close), 0.5);
   x = Elastic(x);
   // The wrist cut at another height, in half the batch.
-  const torch::Tensor rows = torch::arange(kSilhouetteSide, torch::kFloat32)
-                                 .view({1, 1, kSilhouetteSide, 1});
+  const torch::Tensor rows =
+      torch::arange(kSilhouetteSide, torch::kFloat32).view({1, 1, kSilhouetteSide, 1});
   const torch::Tensor height = kSilhouetteSide - torch::rand({n, 1, 1, 1}) * 12;
   x = x * ((rows < height) | (torch::rand({n, 1, 1, 1}) < 0.5)).to(torch::kFloat32);
   // Shadow holes in a quarter of the masks.
@@ -133,8 +137,8 @@ torch::Tensor Augment(torch::Tensor x, std::mt19937_64* rng) {
     const long cx = 16 + long((*rng)() % 32), cy = 16 + long((*rng)() % 32),
                r = 2 + long((*rng)() % 4);
     using torch::indexing::Slice;
-    x.index_put_({order[size_t(j)], Slice(), Slice(cy - r, cy + r), Slice(cx - r, cx + r)},
-                 0);
+    x.index_put_(
+        {order[size_t(j)], Slice(), Slice(cy - r, cy + r), Slice(cx - r, cx + r)}, 0);
   }
   return x;
 }
@@ -146,7 +150,8 @@ std::pair<double, double> OneCycle(long step, long steps, double peak) {
   const double initial = peak / 25, final_lr = initial / 1e4;
   const double up = 0.3 * double(steps) - 1, down = double(steps) - 1;
   auto cosine = [](double from, double to, double t) {
-    return to + (from - to) / 2 * (1 + std::cos(std::numbers::pi * std::clamp(t, 0.0, 1.0)));
+    return to +
+           (from - to) / 2 * (1 + std::cos(std::numbers::pi * std::clamp(t, 0.0, 1.0)));
   };
   if (double(step) <= up) {
     const double t = up > 0 ? double(step) / up : 1;
@@ -180,12 +185,13 @@ TrainedNet TrainOne(const std::vector<std::vector<uint8_t>>& silhouettes,
     const int64_t* index = order.data_ptr<int64_t>();
     long right = 0;
     for (long b = 0; b < batches; ++b, ++step) {
-      const std::vector<long> rows(index + b * o.batch, index + std::min(n, (b + 1) * o.batch));
+      const std::vector<long> rows(index + b * o.batch,
+                                   index + std::min(n, (b + 1) * o.batch));
       const torch::Tensor x = Augment(Batch(silhouettes, rows), &rng);
       const torch::Tensor y = labels.index({torch::tensor(rows, torch::kLong)});
       const torch::Tensor logits = net->forward(x);
-      const torch::Tensor loss = F::cross_entropy(
-          logits, y, F::CrossEntropyFuncOptions().label_smoothing(0.1));
+      const torch::Tensor loss =
+          F::cross_entropy(logits, y, F::CrossEntropyFuncOptions().label_smoothing(0.1));
       const auto [rate, beta1] = OneCycle(step, steps, o.learning_rate);
       for (auto& group : optimiser.param_groups()) {
         auto& options = static_cast<torch::optim::AdamWOptions&>(group.options());
@@ -206,7 +212,8 @@ TrainedNet TrainOne(const std::vector<std::vector<uint8_t>>& silhouettes,
 
 // The tensors a network's file record holds, in order: parameters, then
 // the floating-point buffers (batch norm's running mean and variance).
-std::vector<std::pair<std::string, torch::Tensor>> Stored(const torch::nn::Sequential& net) {
+std::vector<std::pair<std::string, torch::Tensor>> Stored(
+    const torch::nn::Sequential& net) {
   std::vector<std::pair<std::string, torch::Tensor>> out;
   for (const auto& p : net->named_parameters()) out.emplace_back(p.key(), p.value());
   for (const auto& b : net->named_buffers())
@@ -233,7 +240,8 @@ SilhouetteNets SilhouetteNets::Train(const std::vector<std::vector<uint8_t>>& si
                                              : int(std::thread::hardware_concurrency()));
   std::vector<int64_t> label_values(labels.begin(), labels.end());
   const torch::Tensor y = torch::tensor(label_values, torch::kLong);
-  const long batches = long((silhouettes.size() + size_t(options.batch) - 1) / size_t(options.batch));
+  const long batches =
+      long((silhouettes.size() + size_t(options.batch) - 1) / size_t(options.batch));
   const long total = batches * options.epochs * options.networks;
   long done = 0;
   auto state = std::make_shared<State>();
@@ -241,10 +249,10 @@ SilhouetteNets SilhouetteNets::Train(const std::vector<std::vector<uint8_t>>& si
   nets.options_ = options;
   nets.classes_ = classes;
   for (int i = 0; i < options.networks; ++i) {
-    TrainedNet t = TrainOne(silhouettes, y, classes, options, options.seed + uint64_t(i),
-                            [&] {
-                              if (progress) progress(++done, total);
-                            });
+    TrainedNet t =
+        TrainOne(silhouettes, y, classes, options, options.seed + uint64_t(i), [&] {
+          if (progress) progress(++done, total);
+        });
     state->nets.push_back(t.net);
     nets.summary_.train_accuracy.push_back(t.accuracy);
   }
@@ -261,7 +269,8 @@ std::vector<std::vector<float>> SilhouetteNets::LogProbabilities(
   SLEIGHT_ASSERT(!empty(), "no networks to ask");
   torch::NoGradGuard no_grad;
   const long n = long(silhouettes.size());
-  std::vector<std::vector<float>> out(size_t(n), std::vector<float>(size_t(classes()), 0));
+  std::vector<std::vector<float>> out(size_t(n),
+                                      std::vector<float>(size_t(classes()), 0));
   constexpr long kChunk = 256;
   for (long start = 0; start < n; start += kChunk) {
     std::vector<long> rows;
@@ -305,8 +314,8 @@ SilhouetteNets SilhouetteNets::Read(std::istream& in, const std::string& source)
   if (count == 0) return nets;
   const int32_t classes = get(int32_t{}), width = get(int32_t{});
   const double temperature = get(double{});
-  if (count < 0 || count > 64 || classes < 1 || classes > 4096 || width < 1 || width > 256 ||
-      !(temperature > 0 && temperature < 1e6))
+  if (count < 0 || count > 64 || classes < 1 || classes > 4096 || width < 1 ||
+      width > 256 || !(temperature > 0 && temperature < 1e6))
     throw FileError(source, "corrupt model (the silhouette networks' options)");
   nets.options_.networks = count;
   nets.options_.width = width;
@@ -322,8 +331,8 @@ SilhouetteNets SilhouetteNets::Read(std::istream& in, const std::string& source)
     for (const auto& [name, tensor] : tensors) {
       const uint32_t length = get(uint32_t{});
       std::string stored(length < 256 ? length : 0, '\0');
-      if (length >= 256 || !in.read(stored.data(), std::streamsize(length)) || stored != name ||
-          get(int64_t{}) != tensor.numel())
+      if (length >= 256 || !in.read(stored.data(), std::streamsize(length)) ||
+          stored != name || get(int64_t{}) != tensor.numel())
         throw FileError(source, "corrupt model (silhouette network tensor " + name + ")");
       std::vector<float> values(size_t(tensor.numel()));
       if (!in.read(reinterpret_cast<char*>(values.data()),

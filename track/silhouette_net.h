@@ -39,7 +39,10 @@ bool HaveSilhouetteNets();  // this build has libtorch
 struct SilhouetteNetOptions {
   int networks = 0;  // trained with seeds seed, seed + 1, ...; 0: none
   int epochs = 4;
-  int width = 16;  // channels of the first convolution (then 2x, 4x, 4x)
+  // Channels of the first convolution (then 2x, 4x, 4x). 8 rather than
+  // cnn.py's 16: within a point on hand1 (0.578 against 0.586 over three
+  // databases) at a third of the training and query time.
+  int width = 8;
   double learning_rate = 3e-3;  // the one-cycle schedule's peak
   int batch = 64;
   // The combined score (CombinedLetterScores): the networks' mean
@@ -47,7 +50,7 @@ struct SilhouetteNetOptions {
   // nearest squared distance and d2_best the smallest over letters.
   double temperature = 0.5;
   uint64_t seed = 1;
-  int threads = 0;  // libtorch's intra-op threads (0: one per core)
+  int threads = 0;     // libtorch's intra-op threads (0: one per core)
   void Check() const;  // OptionError naming the field
 };
 

@@ -47,8 +47,9 @@ void SilhouetteNetOptions::Check() const {
 
 std::string SilhouetteNetSummary::ToString() const {
   std::ostringstream s;
-  s << networks << " silhouette network" << (networks == 1 ? "" : "s") << " on " << samples
-    << " samples in " << std::lround(seconds) << " s; last epoch's accuracy (augmented)";
+  s << networks << " silhouette network" << (networks == 1 ? "" : "s") << " on "
+    << samples << " samples in " << std::lround(seconds)
+    << " s; last epoch's accuracy (augmented)";
   for (double a : train_accuracy) s << " " << std::lround(a * 1000) / 1000.0;
   return s.str();
 }
@@ -70,9 +71,8 @@ std::vector<double> CombinedLetterScores(const std::vector<float>& log_p,
   const double scale = temperature * std::max(best, 1e-12);
   std::vector<double> score(log_p.size());
   for (size_t c = 0; c < score.size(); ++c)
-    score[c] = std::isfinite(nearest_d2[c])
-                   ? double(log_p[c]) - nearest_d2[c] / scale
-                   : -std::numeric_limits<double>::infinity();
+    score[c] = std::isfinite(nearest_d2[c]) ? double(log_p[c]) - nearest_d2[c] / scale
+                                            : -std::numeric_limits<double>::infinity();
   return score;
 }
 

@@ -25,7 +25,8 @@ Image8 ShapeMask(int shape, std::mt19937_64* rng) {
   if (shape == 2) {
     cv::circle(view, centre, int(size / 2), 255, cv::FILLED);
   } else {
-    const cv::Size2f box = shape == 0 ? cv::Size2f(size / 3, size) : cv::Size2f(size, size / 3);
+    const cv::Size2f box =
+        shape == 0 ? cv::Size2f(size / 3, size) : cv::Size2f(size, size / 3);
     cv::Point2f corners[4];
     cv::RotatedRect(centre, box, turn).points(corners);
     std::vector<cv::Point> polygon(corners, corners + 4);
@@ -144,7 +145,8 @@ TEST(SilhouetteNets, AreTheSameForOneSeedAndSurviveTheFile) {
   const SilhouetteNets read = SilhouetteNets::Read(file, "m.bin");
   EXPECT_EQ(read.classes(), 3);
   EXPECT_EQ(read.options().temperature, o.temperature);
-  EXPECT_EQ(read.LogProbabilities(test.silhouettes), a.LogProbabilities(test.silhouettes));
+  EXPECT_EQ(read.LogProbabilities(test.silhouettes),
+            a.LogProbabilities(test.silhouettes));
 
   // Cut short, a tensor renamed, a weight made infinite: each one line.
   std::istringstream short_file(bytes.substr(0, bytes.size() / 2));

@@ -3,6 +3,7 @@ import json
 import os
 
 import numpy as np
+import pytest
 
 import sleight
 from conftest import LETTERS
@@ -66,3 +67,18 @@ def test_track_a_real_video(left_track, work):
         written = json.load(f)
     assert len(written["frames"]) == 273 and written["frames"][100]["letter"] == frame["letter"]
     assert written["version"] == 5 and written["camera"] == camera
+
+
+@pytest.mark.skipif(not sleight.has_silhouette_networks, reason="built without libtorch")
+def test_train_with_a_silhouette_network(work, database, fitted):
+    # One network (libtorch) beside the nearest neighbour: the rendered
+    # letters still found, and the same answers from the file read back.
+    model = sleight.train(database, work / "net-model.bin", networks=1, net_seed=2)
+    right = 0
+    for letter in LETTERS:
+        photo = sleight.render(letter=letter, profile=fitted["profile"], width=200, height=200,
+                               background=(0.5, 0.5, 0.5), outputs=["color"])["color"]
+        match = model.classify(photo)
+        right += match["found"] and match["letter"] == letter
+    assert right >= len(LETTERS) - 1, right
+    assert sleight.Model(model.path).classify(photo) == match
