@@ -28,17 +28,25 @@ void DrawEllipse(int rx, int ry, Image8* grey, Image8* mask) {
       }
 }
 
-TrackModel TwoSampleModel(const TrainOptions& options) {
+// Letters a (upright ellipses) and b (lying ones), `per_letter` samples of
+// each, a little smaller each time.
+TrackModel EllipseModel(const TrainOptions& options, int per_letter) {
   ModelBuilder builder(options);
   Image8 grey, mask;
   SampleRecord record;
-  DrawEllipse(20, 28, &grey, &mask);
-  record.label = builder.LabelIndex("a");
-  EXPECT_TRUE(builder.Add(grey, mask, record));
-  DrawEllipse(28, 16, &grey, &mask);
-  record.label = builder.LabelIndex("b");
-  EXPECT_TRUE(builder.Add(grey, mask, record));
+  for (int k = 0; k < per_letter; ++k) {
+    DrawEllipse(20 - k % 4, 28 - k % 5, &grey, &mask);
+    record.label = builder.LabelIndex("a");
+    EXPECT_TRUE(builder.Add(grey, mask, record));
+    DrawEllipse(28 - k % 5, 16 - k % 4, &grey, &mask);
+    record.label = builder.LabelIndex("b");
+    EXPECT_TRUE(builder.Add(grey, mask, record));
+  }
   return builder.Finish(Json::object());
+}
+
+TrackModel TwoSampleModel(const TrainOptions& options) {
+  return EllipseModel(options, 1);
 }
 
 TEST(TrackModel, EveryFeatureOptionReadsBack) {
@@ -212,28 +220,6 @@ TEST(TrackModel, DatabaseTrainingStreamsProjectedFeatures) {
             a.classifier.PredictSample(3).sample);
 }
 
-}  // namespace
-}  // namespace sleight
-
-namespace sleight {
-namespace {
-
-// Ellipses of two letters, a few of each, upright (a) and lying (b).
-TrackModel EllipseLetterModel(const TrainOptions& options) {
-  ModelBuilder builder(options);
-  Image8 grey, mask;
-  SampleRecord record;
-  for (int k = 0; k < 16; ++k) {
-    DrawEllipse(14 + k % 4, 26 + k % 5, &grey, &mask);
-    record.label = builder.LabelIndex("a");
-    EXPECT_TRUE(builder.Add(grey, mask, record));
-    DrawEllipse(26 + k % 5, 14 + k % 4, &grey, &mask);
-    record.label = builder.LabelIndex("b");
-    EXPECT_TRUE(builder.Add(grey, mask, record));
-  }
-  return builder.Finish(Json::object());
-}
-
 TEST(TrackModel, SilhouetteNetworksTrainWithTheModelAndReadBack) {
   TrainOptions options;
   options.classifier.project_dims = 0;
@@ -245,7 +231,7 @@ TEST(TrackModel, SilhouetteNetworksTrainWithTheModelAndReadBack) {
     EXPECT_THROW(ModelBuilder{options}, OptionError);
     GTEST_SKIP() << "built without libtorch";
   }
-  const TrackModel model = EllipseLetterModel(options);
+  const TrackModel model = EllipseModel(options, 16);
   ASSERT_FALSE(model.nets.empty());
   EXPECT_EQ(model.nets.classes(), 2);
   EXPECT_EQ(model.nets.summary().networks, 2);
@@ -254,7 +240,7 @@ TEST(TrackModel, SilhouetteNetworksTrainWithTheModelAndReadBack) {
   const TrackModel back = TrackModel::Read(path);
   ASSERT_FALSE(back.nets.empty());
   Image8 grey, mask;
-  DrawEllipse(15, 27, &grey, &mask);
+  DrawEllipse(18, 25, &grey, &mask);
   const std::vector<uint8_t> silhouette = CanonicalSilhouette(mask);
   EXPECT_EQ(back.nets.LogProbabilities({silhouette}),
             model.nets.LogProbabilities({silhouette}));
