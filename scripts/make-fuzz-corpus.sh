@@ -74,11 +74,12 @@ truth["frames"] = truth["frames"][:3]
 put("synth/fuzz_corpus/sequence", "seed-ab.json", truth)
 
 def classifier_part(model):
-    # magic, version, header, records (kRecordValues = 37 doubles and 3 ints each), classifier, CRC.
+    # magic, version, header, records (kRecordValues = 37 doubles and 3 ints each), classifier,
+    # the silhouette networks' count (version 3; 0 for these models), CRC.
     (n,) = struct.unpack_from("<Q", model, 12)
     at = 20 + n
     (count,) = struct.unpack_from("<Q", model, at)
-    return model[at + 8 + count * (12 + 8 * 37):-4]
+    return model[at + 8 + count * (12 + 8 * 37):-8]
 
 for name in ("nearest", "tree", "plain", "grid6", "hnsw"):
     model = open(f"{tmp}/{name}.bin", "rb").read()
