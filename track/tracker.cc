@@ -157,20 +157,38 @@ RegionOptions Tracker::WithCandidates(const TrackerOptions& options) {
   return regions;
 }
 
+std::vector<std::vector<float>> Tracker::NetworksOf(
+    const std::vector<HandRegion>& regions,
+    const std::vector<std::vector<float>>& features) const {
+  if (model_.nets.empty()) return {};
+  // One call for every region of the frame (an empty silhouette for a region
+  // without a feature: its row is not read).
+  std::vector<std::vector<uint8_t>> silhouettes(regions.size());
+  for (size_t i = 0; i < regions.size(); ++i) {
+    if (!features[i].empty()) silhouettes[i] = CanonicalSilhouette(regions[i].mask);
+    if (silhouettes[i].empty())
+      silhouettes[i].assign(size_t(kSilhouetteSide) * kSilhouetteSide, 0);
+  }
+  return silhouettes.empty() ? std::vector<std::vector<float>>{}
+                             : model_.nets.LogProbabilities(silhouettes);
+}
+
 FrameObservation Tracker::Observe(const Image8& rgb,
                                   const std::vector<FaceBox>& faces) const {
   FrameObservation o;
   const std::vector<HandRegion> regions = finder_.Find(rgb, faces, &o.faces);
-  for (const HandRegion& r : regions) {
-    const std::vector<float> feature = InvariantFeature(r.grey, r.mask, model_.features);
+  std::vector<std::vector<float>> features(regions.size());
+  for (size_t i = 0; i < regions.size(); ++i)
+    features[i] = InvariantFeature(regions[i].grey, regions[i].mask, model_.features);
+  const std::vector<std::vector<float>> log_p = NetworksOf(regions, features);
+  for (size_t i = 0; i < regions.size(); ++i) {
+    const HandRegion& r = regions[i];
+    const std::vector<float>& feature = features[i];
     if (feature.empty()) continue;
-    o.candidates.push_back(
-        {r.circle,
-         r.ellipse,
-         r.area_px,
-         model_.Predict(feature, model_.nets.empty() ? std::vector<uint8_t>{}
-                                                     : CanonicalSilhouette(r.mask)),
-         {}});
+    o.candidates.push_back({r.circle, r.ellipse, r.area_px,
+                            log_p.empty() ? model_.classifier.Predict(feature)
+                                          : model_.PredictCombined(feature, log_p[i]),
+                            {}});
     if (options_.refine.enabled)
       o.candidates.back().silhouette = MakeRegionSilhouette(
           r.mask, r.work_x, r.work_y, r.work_scale, options_.refine.side, 0.25,

@@ -137,6 +137,11 @@ class Tracker {
   const TrackerOptions& options() const { return options_; }
 
  private:
+  // The silhouette networks' log-probabilities of each region (one call for
+  // the frame), or none if the model has no networks.
+  std::vector<std::vector<float>> NetworksOf(
+      const std::vector<HandRegion>& regions,
+      const std::vector<std::vector<float>>& features) const;
   static RegionOptions WithCandidates(const TrackerOptions& options);
   const TransitionPlan& Plan(int from, int to) const;
   // Frame k of the track from its stages' results (tracker_stages.h).

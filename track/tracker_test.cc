@@ -15,6 +15,7 @@
 #include "synth/generator.h"
 #include "synth/sequence.h"
 #include "tests/support/test_support.h"
+#include "track/silhouette_net.h"
 #include "util/error.h"
 #include "util/json_file.h"
 
@@ -30,6 +31,7 @@ class SyntheticSequence : public ::testing::Test {
     rig_ = new HandRig(LoadDefaultRig(Side::kRight));
     profile_ = new UserProfile(SyntheticProfile(Side::kRight, testing::kTestSeed % 1000));
     const std::string dir = testing::TempDir("tracker-db");
+    db_ = new std::string(dir);
     SynthOptions synth;
     synth.per_view = 6;
     synth.seed = testing::kTestSeed;
@@ -38,6 +40,7 @@ class SyntheticSequence : public ::testing::Test {
   }
   static void TearDownTestSuite() {
     delete model_;
+    delete db_;
     delete profile_;
     delete rig_;
   }
@@ -49,7 +52,8 @@ class SyntheticSequence : public ::testing::Test {
   // `paint` (optional) draws on each frame before it is tracked.
   Run TrackWord(const std::string& word, uint64_t seed,
                 const TrackerOptions& options = {},
-                const std::function<void(Image8*)>& paint = nullptr, int width = 640) {
+                const std::function<void(Image8*)>& paint = nullptr, int width = 640,
+                const TrackModel* model = nullptr) {
     SequenceOptions s;
     s.width = width;
     s.word = word;
@@ -58,8 +62,8 @@ class SyntheticSequence : public ::testing::Test {
     const CollisionChecker checker(*rig_, profile_->shape);
     Run run;
     run.truth = PlanSequence(PoseLibrary::Builtin(), checker, s);
-    const Tracker tracker(*model_, PoseLibrary::Builtin(), checker, profile_->skin,
-                          options);
+    const Tracker tracker(model ? *model : *model_, PoseLibrary::Builtin(), checker,
+                          profile_->skin, options);
     std::vector<FrameObservation> observed;
     std::vector<FaceBox> faces;
     RenderSequence(*rig_, *profile_, run.truth, s, [&](int k, const Image8& rendered) {
@@ -90,7 +94,9 @@ class SyntheticSequence : public ::testing::Test {
   static HandRig* rig_;
   static UserProfile* profile_;
   static TrackModel* model_;
+  static std::string* db_;
 };
+std::string* SyntheticSequence::db_ = nullptr;
 HandRig* SyntheticSequence::rig_ = nullptr;
 UserProfile* SyntheticSequence::profile_ = nullptr;
 TrackModel* SyntheticSequence::model_ = nullptr;
@@ -173,6 +179,26 @@ double MeanWristError(const std::vector<SequenceFrame>& truth, const Track& trac
     sum += std::hypot(a.x - b.x, a.y - b.y) / truth.size();
   }
   return sum;
+}
+
+TEST_F(SyntheticSequence, SilhouetteNetworksTrackTheWordToo) {
+  // A model with a silhouette network beside the nearest neighbour: the
+  // tracker asks it for every frame's regions at once, and the word is
+  // still spelled.
+  if (!HaveSilhouetteNets()) GTEST_SKIP() << "built without libtorch";
+  TrainOptions train;
+  train.nets.networks = 1;
+  train.nets.epochs = 2;
+  train.nets.threads = 2;
+  const TrackModel with_nets = TrainFromDatabase(*rig_, *db_, train);
+  ASSERT_FALSE(with_nets.nets.empty());
+  std::printf("%s\n", with_nets.nets.summary().ToString().c_str());
+  const Run run = TrackWord("today", testing::kTestSeed + 99, {}, nullptr, 640, &with_nets);
+  const LabelComparison c = CompareLabels(run.track, Labels(run.truth));
+  std::printf("%s\n  %s\n  accuracy %.3f\n", c.desired.c_str(), c.filtered.c_str(),
+              c.accuracy());
+  EXPECT_GE(c.accuracy(), 0.9);
+  EXPECT_LE(JointRms(run), 12.0);
 }
 
 TEST_F(SyntheticSequence, FollowsTheHandAndNotAFaceBesideIt) {
