@@ -113,11 +113,12 @@ TEST_F(MasseyLetters, Sim2RealWithASilhouetteNetwork) {
   // The databases sim2real rendered (the shared work folder), with one
   // silhouette network (libtorch) beside the nearest neighbour: each fold
   // prints the nearest neighbour alone, the network alone and the
-  // combination at several temperatures. One network, not the three the
-  // README measures, for CI's time (about 25 s a person): measured 0.572 on
-  // these masks (hand1 0.575, hand2 0.570), against 0.560 without.
+  // combination at several temperatures. One network of two epochs, not
+  // the three of four the README measures, for CI's time (the whole run 40 s
+  // on a quiet machine): measured 0.576 on these masks (hand1 0.557, hand2
+  // 0.595; 0.572 with four epochs), against 0.560 without.
   if (!HaveSilhouetteNets()) GTEST_SKIP() << "built without libtorch";
-  const Json s = Eval("sim2real", "--networks 1");
+  const Json s = Eval("sim2real", "--networks 1 --net-epochs 2");
   EXPECT_GE(s["accuracy"].get<double>(), 0.54);
   ASSERT_EQ(s["folds"].size(), 2u);
 }
