@@ -314,8 +314,10 @@ SilhouetteNets SilhouetteNets::Read(std::istream& in, const std::string& source)
   if (count == 0) return nets;
   const int32_t classes = get(int32_t{}), width = get(int32_t{});
   const double temperature = get(double{});
-  if (count < 0 || count > 64 || classes < 1 || classes > 4096 || width < 1 ||
-      width > 256 || !(temperature > 0 && temperature < 1e6))
+  // Within SilhouetteNetOptions::Check's ranges: a hostile file cannot make
+  // a network larger than training could (one is built at a time).
+  if (count < 0 || count > 16 || classes < 1 || classes > 4096 || width < 2 ||
+      width > 128 || !(temperature > 0 && temperature <= 1000))
     throw FileError(source, "corrupt model (the silhouette networks' options)");
   nets.options_.networks = count;
   nets.options_.width = width;
