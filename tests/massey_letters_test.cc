@@ -121,6 +121,8 @@ TEST_F(MasseyLetters, Sim2RealWithASilhouetteNetwork) {
   const Json s = Eval("sim2real", "--networks 1 --net-epochs 2");
   EXPECT_GE(s["accuracy"].get<double>(), 0.54);
   ASSERT_EQ(s["folds"].size(), 2u);
+  EXPECT_EQ(s["networks"].get<int>(), 1);
+  EXPECT_EQ(s["net_epochs"].get<int>(), 2);
 }
 
 TEST_F(MasseyLetters, EnrolmentWithOnePhotoPerLetterBeatsRendersAlone) {

@@ -185,7 +185,9 @@ FrameObservation Tracker::Observe(const Image8& rgb,
     const HandRegion& r = regions[i];
     const std::vector<float>& feature = features[i];
     if (feature.empty()) continue;
-    o.candidates.push_back({r.circle, r.ellipse, r.area_px,
+    o.candidates.push_back({r.circle,
+                            r.ellipse,
+                            r.area_px,
                             log_p.empty() ? model_.classifier.Predict(feature)
                                           : model_.PredictCombined(feature, log_p[i]),
                             {}});

@@ -193,7 +193,8 @@ TEST_F(SyntheticSequence, SilhouetteNetworksTrackTheWordToo) {
   const TrackModel with_nets = TrainFromDatabase(*rig_, *db_, train);
   ASSERT_FALSE(with_nets.nets.empty());
   std::printf("%s\n", with_nets.nets.summary().ToString().c_str());
-  const Run run = TrackWord("today", testing::kTestSeed + 99, {}, nullptr, 640, &with_nets);
+  const Run run =
+      TrackWord("today", testing::kTestSeed + 99, {}, nullptr, 640, &with_nets);
   const LabelComparison c = CompareLabels(run.track, Labels(run.truth));
   std::printf("%s\n  %s\n  accuracy %.3f\n", c.desired.c_str(), c.filtered.c_str(),
               c.accuracy());
