@@ -437,11 +437,9 @@ class NetAnswers {
                   }));
     line += part;
     for (double t : {0.1, 0.25, 0.5, 1.0, 2.0, 4.0}) {
-      TrackModel at = model;
-      at.nets.set_temperature(t);
       std::snprintf(part, sizeof(part), ", T %g %.3f", t,
                     accuracy([&](const Photo& p, size_t r) {
-                      return at.PredictCombined(p.feature, log_p_[r]).label;
+                      return model.PredictCombined(p.feature, log_p_[r], t).label;
                     }));
       line += part;
     }

@@ -308,15 +308,16 @@ TrackModel ModelBuilder::Finish(Json provenance,
 }
 
 Prediction TrackModel::PredictCombined(const std::vector<float>& feature,
-                                       const std::vector<float>& log_p) const {
+                                       const std::vector<float>& log_p,
+                                       double temperature) const {
   const std::vector<Prediction> nearest =
       classifier.NearestOfEachLabel(feature.data(), int(labels.size()));
   std::vector<double> d2(nearest.size());
   for (size_t c = 0; c < d2.size(); ++c)
     d2[c] = nearest[c].sample >= 0 ? nearest[c].distance * nearest[c].distance
                                    : std::numeric_limits<double>::infinity();
-  const std::vector<double> score =
-      CombinedLetterScores(log_p, d2, nets.options().temperature);
+  const std::vector<double> score = CombinedLetterScores(
+      log_p, d2, temperature > 0 ? temperature : nets.options().temperature);
   return nearest[size_t(std::max_element(score.begin(), score.end()) - score.begin())];
 }
 

@@ -72,9 +72,11 @@ struct TrackModel {
   Prediction Predict(const std::vector<float>& feature,
                      const std::vector<uint8_t>& silhouette) const;
   // The same given the networks' log-probabilities for the silhouette
-  // (SilhouetteNets::LogProbabilities, for many queries at once).
+  // (SilhouetteNets::LogProbabilities, for many queries at once), at
+  // `temperature` (0: the networks' own).
   Prediction PredictCombined(const std::vector<float>& feature,
-                             const std::vector<float>& log_p) const;
+                             const std::vector<float>& log_p,
+                             double temperature = 0) const;
 
   // Atomically; FileError if unwritable.
   void Write(const std::string& path) const;
