@@ -20,6 +20,17 @@ std::string FormatSeconds(double s) {
   }
   return buf;
 }
+
+// Work per second, with the decimals a slow rate needs ("0.25/s", not "0/s").
+std::string FormatRate(double rate) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf,
+                rate >= 10  ? "%.0f/s"
+                : rate >= 1 ? "%.1f/s"
+                            : "%.2f/s",
+                rate);
+  return buf;
+}
 }  // namespace
 
 void Progress::SetEnabled(bool enabled) { g_enabled = enabled; }
@@ -81,14 +92,14 @@ void Progress::Draw(bool final) {
   const double fraction = double(done) / total_;
   if (tty_) {
     const int width = 30, filled = int(fraction * width);
-    std::fprintf(out_, "\r%s [%s%s] %ld/%ld %.0f/s ETA %s   ", label_.c_str(),
+    std::fprintf(out_, "\r%s [%s%s] %ld/%ld %s ETA %s   ", label_.c_str(),
                  std::string(filled, '#').c_str(),
-                 std::string(width - filled, '.').c_str(), done, total_, rate,
-                 FormatSeconds(eta).c_str());
+                 std::string(width - filled, '.').c_str(), done, total_,
+                 FormatRate(rate).c_str(), FormatSeconds(eta).c_str());
     if (final) std::fprintf(out_, "\n");
   } else {
-    std::fprintf(out_, "%s: %ld/%ld (%.0f%%) %.0f/s %s %s\n", label_.c_str(), done,
-                 total_, 100 * fraction, rate, final ? "done in" : "ETA",
+    std::fprintf(out_, "%s: %ld/%ld (%.0f%%) %s %s %s\n", label_.c_str(), done, total_,
+                 100 * fraction, FormatRate(rate).c_str(), final ? "done in" : "ETA",
                  FormatSeconds(final ? elapsed : eta).c_str());
   }
   std::fflush(out_);

@@ -2,9 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cstdio>
 #include <stdexcept>
 #include <string>
+#include <thread>
 
 namespace sleight {
 namespace {
@@ -53,6 +55,25 @@ TEST(Progress, AnErrorIsNotPrecededByADoneLine) {
     Progress bar("fit", 16000, out);  // the same without the error: its line
   }
   EXPECT_NE(Contents(out).find("fit: 0/16000 (0%)"), std::string::npos) << Contents(out);
+  std::fclose(out);
+}
+
+TEST(Progress, ASlowRateKeepsItsDecimals) {
+  const ProgressOn on;
+  // A network's batches under load came at fewer than one a second and the
+  // bar said "0/s". One step in more than 0.15 s is under 10 a second.
+  std::FILE* out = std::tmpfile();
+  {
+    Progress bar("networks", 2, out);
+    std::this_thread::sleep_for(std::chrono::milliseconds(150));
+    bar.Add(1);
+    bar.Finish();
+  }
+  const std::string text = Contents(out);
+  const size_t per_second = text.find("/s");
+  ASSERT_NE(per_second, std::string::npos) << text;
+  EXPECT_NE(text.rfind('.', per_second), std::string::npos) << text;
+  EXPECT_EQ(text.find(" 0/s"), std::string::npos) << text;
   std::fclose(out);
 }
 
