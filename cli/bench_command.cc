@@ -61,6 +61,9 @@ void AddTargetOptions(CLI::App& app, BenchArgs* a) {
   app.add_option("--networks", a->train.nets.networks,
                  "train: silhouette networks too (their training and query time)")
       ->capture_default_str();
+  app.add_option("--net-threads", a->train.nets.threads,
+                 "train: the networks' libtorch threads (0: one per core)")
+      ->capture_default_str();
   app.add_option("--search-candidates", a->search_candidates,
                  "index: hnsw candidate lists to measure")
       ->capture_default_str();
@@ -187,6 +190,7 @@ int BenchTrain(const CLI::App& app, BenchArgs& a) {
                              {"model_bytes", r.model_bytes},
                              {"index_bytes", r.index_bytes},
                              {"networks", a.train.nets.networks},
+                             {"net_threads", a.train.nets.threads},
                              {"networks_s", r.nets_s},
                              {"network_query_ms", r.net_query_ms}}
                             .dump(2)

@@ -43,6 +43,7 @@ int RunDemo(int argc, char** argv) {
   app.add_flag("--back", o.back_views,
                "The database also sees every view from behind (the back of the hand)");
   AddHandChoiceOptions(app, &o.tracker);
+  AddNetworkOptions(app, &o.nets);
   app.add_flag("!--no-refine", o.refine_video,
                "On a video: do not refine each frame's pose against its silhouette "
                "(faster, worse keypoints)");

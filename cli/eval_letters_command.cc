@@ -119,6 +119,8 @@ int EvalLetters(EvalLettersArgs& a) {
   const PoseLibrary library = a.database.Library();
   options.library = &library;
   options.protocol = ParseLetterProtocol(a.protocol);
+  // The default networks train on rendered databases only.
+  if (!options.Rendered() && !a.model.NetworksGiven()) options.train.nets.networks = 0;
   HandRig rig;
   if (options.Rendered()) {
     rig = a.rig.Load();

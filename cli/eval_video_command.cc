@@ -60,6 +60,7 @@ int RunEvalVideo(int argc, char** argv) {
   app.add_flag("--back", o.demo.back_views,
                "The database also sees every view from behind (the back of the hand)");
   AddHandChoiceOptions(app, &o.demo.tracker);
+  AddNetworkOptions(app, &o.demo.nets);
   app.add_flag("!--no-refine", o.demo.refine_video,
                "On a video: do not refine each frame's pose against its silhouette "
                "(faster, worse keypoints)");

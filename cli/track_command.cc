@@ -47,6 +47,19 @@ std::optional<HandRig> DatabaseRig(const std::string& db, const RigOptions& rig_
   return rig_for_db.Load();
 }
 
+// The default networks are not trained on a database over stream_above
+// (ModelBuilder refuses that when --networks asks for them).
+void DropNetworksForLargeDatabase(ModelTrainingOptions* options) {
+  if (options->database.empty() || options->train.nets.networks == 0) return;
+  const long samples = DatabaseReader(options->database).manifest().samples;
+  if (samples <= options->train.stream_above) return;
+  options->train.nets.networks = 0;
+  std::fprintf(stderr,
+               "train: no silhouette networks: %s has %ld samples, more than they train "
+               "on (%ld)\n",
+               options->database.c_str(), samples, options->train.stream_above);
+}
+
 int RunTrain(int argc, char** argv) {
   CLI::App app(
       "Train the tracker's model on a database (sleight synth), labelled photos, or "
@@ -83,6 +96,7 @@ int RunTrain(int argc, char** argv) {
     if (db.empty() && images.empty())
       throw OptionError("train: give a database folder, --images, or both");
     WithFlags({{"variants", "--variants"}}, [&] { options.Check(); });
+    if (!model_options.NetworksGiven()) DropNetworksForLargeDatabase(&options);
     CheckWritable(out);
     const std::optional<HandRig> rig =
         DatabaseRig(db, rig_options, app.count("--hand") > 0);

@@ -7,7 +7,11 @@
 
 namespace sleight::cli {
 
-TrainOptions ModelOptions::Defaults() { return TrainOptions{}; }
+TrainOptions ModelOptions::Defaults() {
+  TrainOptions o;
+  o.nets.networks = DefaultNetworkCount();
+  return o;
+}
 
 TrainOptions ModelOptions::Paper() {
   TrainOptions o;
@@ -71,7 +75,12 @@ void ModelOptions::AddTo(CLI::App& app) {
 }
 
 void ModelOptions::AddNetworksTo(CLI::App& app) {
-  SilhouetteNetOptions& n = train.nets;
+  AddNetworkOptions(app, &train.nets);
+  networks_flag_ = app.get_option("--networks");
+}
+
+void AddNetworkOptions(CLI::App& app, SilhouetteNetOptions* options) {
+  SilhouetteNetOptions& n = *options;
   app.add_option("--networks", n.networks,
                  "Silhouette networks trained beside the nearest neighbour (libtorch; "
                  "0: none)")
@@ -86,6 +95,10 @@ void ModelOptions::AddNetworksTo(CLI::App& app) {
   app.add_option("--net-seed", n.seed, "Networks: seed of the first (then +1, +2, ...)")
       ->capture_default_str()
       ->check(SeedCheck());
+  app.add_option("--net-threads", n.threads,
+                 "Networks: libtorch's threads (0: one per core; more spin beside other "
+                 "work)")
+      ->capture_default_str();
 }
 
 const FlagOfField& ModelOptions::Flags() {
@@ -93,7 +106,10 @@ const FlagOfField& ModelOptions::Flags() {
                                  {"channels", "--features"},
                                  {"epochs", "--net-epochs"},
                                  {"width", "--net-width"},
-                                 {"temperature", "--net-temperature"}};
+                                 {"temperature", "--net-temperature"},
+                                 // the one typed of the two
+                                 {"threads", "--threads"},
+                                 {"threads", "--net-threads"}};
   return flags;
 }
 
@@ -108,6 +124,8 @@ TrainOptions ModelOptions::Resolve() const {
     o.classifier.project_dims = p.classifier.project_dims;
   }
   if (!channels.empty()) o.features.channels = FeatureOptions::ParseChannels(channels);
+  if (!NetworksGiven() && o.classifier.method != ClassifierMethod::kNearest)
+    o.nets.networks = 0;
   o.Check();
   return o;
 }
@@ -242,7 +260,12 @@ const FlagOfField& DemoFlags() {
                                  {"letters", "--letters"},
                                  {"refine.side_margin", "--side-margin"},
                                  {"refine.side_window", "--side-window"},
-                                 {"refine.shading_weight", "--shading-weight"}};
+                                 {"refine.shading_weight", "--shading-weight"},
+                                 {"epochs", "--net-epochs"},
+                                 {"width", "--net-width"},
+                                 {"temperature", "--net-temperature"},
+                                 {"threads", "--threads"},  // the one typed of the two
+                                 {"threads", "--net-threads"}};
   return flags;
 }
 

@@ -21,11 +21,20 @@ struct ModelOptions {
   std::string method = ClassifierMethodName(Defaults().classifier.method);
   void AddTo(CLI::App& app);
   void AddNetworksTo(CLI::App& app);  // --networks, --net-*: AddTo's last part
+  // --networks was typed. Without it the default networks are dropped where
+  // they cannot train (another method than nearest, photo-only protocols,
+  // databases over stream_above); with it those are errors.
+  bool NetworksGiven() const { return networks_flag_ && networks_flag_->count() > 0; }
   // The options after --paper and --features are applied.
   TrainOptions Resolve() const;
+  // The best configuration measured: the nearest neighbour and, in a build
+  // with libtorch, DefaultNetworkCount() silhouette networks beside it.
   static TrainOptions Defaults();
   static TrainOptions Paper();
   static const FlagOfField& Flags();  // the fields whose flags are not their names
+
+ private:
+  CLI::Option* networks_flag_ = nullptr;
 };
 
 // What a database is rendered with: the options `synth` and `eval letters
@@ -44,6 +53,10 @@ struct DatabaseOptions {
   PoseLibrary Library() const;
   static const FlagOfField& Flags();  // the fields whose flags are not their names
 };
+
+// --networks and --net-*: the silhouette networks' options (train, eval
+// letters, demo, eval video).
+void AddNetworkOptions(CLI::App& app, SilhouetteNetOptions* options);
 
 // Which region of a frame is the hand (TrackerOptions): the face detector,
 // the candidates and their weights, and refinement's palm-or-back decision,

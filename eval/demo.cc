@@ -9,6 +9,7 @@
 #include "anim/animate_track.h"
 #include "anim/report.h"
 #include "eval/fit_pipeline.h"
+#include "eval/photo_training.h"
 #include "eval/sequence_video.h"
 #include "eval/track_pipeline.h"
 #include "fit/photo_fit.h"
@@ -82,7 +83,11 @@ std::string RenderTestVideo(const HandRig& rig, const UserProfile& profile,
 // The tracker's model trained on dir/db, written as dir/model.bin.
 TrackModel TrainDemoModel(const HandRig& rig, const fs::path& dir, const DemoOptions& o) {
   const std::string model_path = (dir / "model.bin").string();
-  TrackModel model = TrainFromDatabase(rig, (dir / "db").string(), TrainOptions{});
+  TrainOptions train;
+  train.nets = o.nets;
+  ModelBuilder builder(train);
+  const Json provenance = AddDatabase(rig, (dir / "db").string(), &builder);
+  TrackModel model = FinishTraining(&builder, provenance, "networks");
   model.Write(model_path);
   Say(o, "train: %s; wrote %s", model.classifier.summary().ToString().c_str(),
       model_path.c_str());
@@ -308,6 +313,7 @@ void DemoOptions::Check() const {
   if (per_view < 1 || per_view > 1000) throw OptionError("per_view", "must be 1..1000");
   if (frame < 0) throw OptionError("frame", "must be 0 or more");
   tracker.Check();
+  nets.Check();
   TestWord(*this).Check();
 }
 

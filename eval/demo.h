@@ -11,6 +11,7 @@
 #include <string>
 
 #include "models/hand_rig.h"
+#include "track/silhouette_net.h"
 #include "track/tracker.h"
 
 namespace sleight {
@@ -31,6 +32,9 @@ struct DemoOptions {
   // chosen on open-close-rotate.mp4 (README).
   bool refine_video = true;
   TrackerOptions tracker;
+  // Silhouette networks trained with the model (TrainOptions::nets); none by
+  // default.
+  SilhouetteNetOptions nets;
   // Each step's line ("fit PHOTO: ...", "synth: ...", "track: ...") as it
   // is done; nullptr: none.
   std::function<void(const std::string& line)> log;

@@ -283,12 +283,21 @@ and reason says why.)")
       });
 }
 
+// train()'s networks=None: sleight train's default, none with another
+// method than nearest or a database over stream_above.
+int DefaultNetworks(const TrainOptions& options, const std::string& db) {
+  if (options.classifier.method != ClassifierMethod::kNearest) return 0;
+  if (DatabaseReader(db).manifest().samples > options.stream_above) return 0;
+  return DefaultNetworkCount();
+}
+
 // sleight.train.
 void BindTrain(py::module_& m) {
   m.def(
       "train",
       [](const py::object& database, const py::object& out, const std::string& method,
-         double familiar_factor, int threads, int networks, uint64_t net_seed) {
+         double familiar_factor, int threads, std::optional<int> networks,
+         uint64_t net_seed) {
         TrainOptions options;
         options.classifier.method = ParseClassifierMethod(method);
         const std::string db = DatabaseArgument(database, "train: database");
@@ -296,7 +305,7 @@ void BindTrain(py::module_& m) {
         model.path = PathFromPython(out, "train: out");
         options.familiar_factor = familiar_factor;
         options.threads = threads;
-        options.nets.networks = networks;
+        options.nets.networks = networks ? *networks : DefaultNetworks(options, db);
         options.nets.seed = net_seed;
         py::gil_scoped_release release;
         model.model = TrainAndWrite(db, model.path, options);
@@ -305,11 +314,11 @@ void BindTrain(py::module_& m) {
       py::arg("database"), py::arg("out"), py::kw_only(),
       py::arg("method") = ClassifierMethodName(ClassifierOptions{}.method),
       py::arg("familiar_factor") = TrainOptions{}.familiar_factor, py::arg("threads") = 0,
-      py::arg("networks") = 0, py::arg("net_seed") = SilhouetteNetOptions{}.seed,
+      py::arg("networks") = py::none(), py::arg("net_seed") = SilhouetteNetOptions{}.seed,
       R"(Trains the tracker's model on a database (a sleight.Database or its folder) and writes it to
 `out` atomically, as `sleight train DB --out MODEL` does (the default features; method 'nearest'
 or 'tree'; `networks` silhouette networks beside the nearest neighbour, as `--networks`, seeds
-net_seed onward). Returns the sleight.Model.)");
+net_seed onward; None: train's default, 3 with libtorch and the nearest method). Returns the sleight.Model.)");
 }
 
 // `sleight track VIDEO --profile P --model M [--out OUT]` with the provenance given.

@@ -85,6 +85,7 @@ TEST_F(MasseyLetters, DefaultConfigurationMeetsTheFloors) {
   EXPECT_EQ(lighting["photos"].get<int>(), 1195);
   EXPECT_EQ(lighting["per_person"].size(), 2u);
   EXPECT_EQ(lighting["per_letter"].size(), 24u);
+  EXPECT_EQ(lighting["networks"].get<int>(), 0);  // the default's train on renders only
   const Json cross = Eval("cross-person");
   EXPECT_GE(cross["accuracy"].get<double>(), 0.80);
   const Json person = Eval("person-cv");
@@ -99,8 +100,11 @@ TEST_F(MasseyLetters, DefaultConfigurationMeetsTheFloors) {
 TEST_F(MasseyLetters, Sim2RealLearnsFromRenderedHandsAlone) {
   // Trained only on a database rendered from one open-hand photo per
   // person: far above chance (1/24), though far from real training data.
+  // The nearest neighbour alone (--networks 0): the default's networks,
+  // three of four epochs, would take CI about three minutes more; the next
+  // test trains one.
   const std::string pairs = testing::TempDir("massey-pairs") + "/pairs.png";
-  const Json s = Eval("sim2real", "--pairs " + pairs);
+  const Json s = Eval("sim2real", "--networks 0 --pairs " + pairs);
   EXPECT_GE(s["accuracy"].get<double>(), 0.35);
   // The photos beside their nearest renders: a row per letter, two photos
   // and their matches per person.
@@ -132,8 +136,9 @@ TEST_F(MasseyLetters, EnrolmentWithOnePhotoPerLetterBeatsRendersAlone) {
   // another lighting enrols instead.
   // One database per person (measured 0.792 on these masks, 0.805 at GrabCut's
   // full size; --repeats 2, which RepeatsScoreEachPhotoOnEachDatabase tests on
-  // a few photos, would take twice the time).
-  const Json e = Eval("enrolled");
+  // a few photos, would take twice the time). The nearest neighbour alone, as
+  // in sim2real's test.
+  const Json e = Eval("enrolled", "--networks 0");
   EXPECT_GE(e["accuracy"].get<double>(), 0.77);
   EXPECT_EQ(e["photos"].get<int>(), 1195 - 2 * 24);
   EXPECT_EQ(e["repeats"].get<int>(), 1);

@@ -14,6 +14,7 @@
 #include "fit/synthetic_photo.h"
 #include "fit/user_profile.h"
 #include "tests/support/test_support.h"
+#include "track/model.h"
 #include "track/video.h"
 #include "util/atomic_file.h"
 #include "util/image_io.h"
@@ -50,7 +51,11 @@ class TrackCli : public ::testing::Test {
         Sleight("synth --profile " + r + "/prof --out " + r + "/db --per-view 4 --seed 3")
             .exit_code,
         0);
-    const Outcome train = Sleight("train " + r + "/db --out " + r + "/model.bin");
+    // One network of one epoch beside the nearest neighbour, as the default's
+    // three of four would be, for CI's time (the default: below).
+    const std::string nets = HaveSilhouetteNets() ? " --networks 1 --net-epochs 1" : "";
+    const Outcome train =
+        Sleight("train " + r + "/db" + nets + " --out " + r + "/model.bin");
     ASSERT_EQ(train.exit_code, 0) << train.output;
     const Outcome seq =
         Sleight("synth sequence --word cab --profile " + r + "/prof --out " + r +
@@ -220,14 +225,14 @@ TEST_F(TrackCli, TrainsOnADatabaseAndLabelledPhotosTogether) {
     index += name + "," + letter + ",me\n";
   }
   WriteFileAtomically(dir + "/index.csv", index);
-  const Outcome o =
-      Sleight("train " + Path("db") + " --images " + dir + " --out " + Path("both.bin"));
+  const Outcome o = Sleight("train " + Path("db") + " --images " + dir +
+                            " --networks 0 --out " + Path("both.bin"));
   ASSERT_EQ(o.exit_code, 0) << o.output;
   // Three photos of a letter: enrolment, where each photo brings 100 variants.
   EXPECT_NE(o.output.find("3 photos with a hand, and 300 variants"), std::string::npos)
       << o.output;
   const Outcome none = Sleight("train " + Path("db") + " --images " + dir +
-                               " --variants 0 --out " + Path("none.bin"));
+                               " --variants 0 --networks 0 --out " + Path("none.bin"));
   EXPECT_NE(none.output.find("3 photos with a hand, and 0 variants"), std::string::npos)
       << none.output;
   ExpectOneError(Sleight("train " + Path("db") + " --images " + dir +
@@ -237,6 +242,31 @@ TEST_F(TrackCli, TrainsOnADatabaseAndLabelledPhotosTogether) {
       Sleight("classify " + Path("both.bin") + " " + Path("frames/frame-000003.png"));
   ASSERT_EQ(c.exit_code, 0) << c.output;
   EXPECT_NE(c.output.find(": c"), std::string::npos) << c.output;
+}
+
+TEST_F(TrackCli, TrainsTheDefaultNetworksWithTheNearestMethodOnly) {
+  // The defaults, on a small database: silhouette networks beside the
+  // nearest neighbour in a build with libtorch.
+  ASSERT_EQ(Sleight("synth --profile " + Path("prof") + " --out " + Path("small-db") +
+                    " --letters a,b --per-view 1 --seed 3")
+                .exit_code,
+            0);
+  const Outcome defaults =
+      Sleight("train " + Path("small-db") + " --out " + Path("default.bin"));
+  ASSERT_EQ(defaults.exit_code, 0) << defaults.output;
+  EXPECT_EQ(TrackModel::Read(Path("default.bin")).nets.summary().networks,
+            DefaultNetworkCount());
+  EXPECT_EQ(TrackModel::Read(Path("model.bin")).nets.summary().networks,
+            HaveSilhouetteNets() ? 1 : 0);
+  // Another method without --networks trains none, without an error ...
+  const Outcome tree =
+      Sleight("train " + Path("db") + " --method tree --out " + Path("tree.bin"));
+  ASSERT_EQ(tree.exit_code, 0) << tree.output;
+  EXPECT_TRUE(TrackModel::Read(Path("tree.bin")).nets.empty());
+  // ... and with it, one error line naming it.
+  ExpectOneError(Sleight("train " + Path("db") + " --method tree --networks 2 --out " +
+                         Path("x.bin")),
+                 2, "--networks");
 }
 
 TEST_F(TrackCli, HandsAreCheckedAgainstEachOther) {
@@ -651,10 +681,18 @@ TEST(EvalVideo, RepeatsDrawDatabasesAndReportTheirMean) {
   ExpectOneError(Sleight(args + " --repeats 0"), 2, "--repeats");
   ExpectOneError(Sleight(args + " --repeats 2 --track " + out + "/none.json"), 2,
                  "--repeats");
-  const Outcome o =
-      Sleight(args + " --repeats 2 --per-view 1 --no-refine --report " + out + "/r.json");
+  ExpectOneError(Sleight(args + " --networks 1 --net-epochs 0"), 2, "--net-epochs");
+  // With a silhouette network beside each draw's nearest neighbour (not the
+  // video pipeline's default: it lost keypoints on open-close-rotate, README).
+  const std::string nets = HaveSilhouetteNets() ? " --networks 1 --net-epochs 1" : "";
+  const Outcome o = Sleight(args + " --repeats 2 --per-view 1 --no-refine" + nets +
+                            " --report " + out + "/r.json");
   ASSERT_EQ(o.exit_code, 0) << o.output;
   EXPECT_NE(o.output.find("over 2 databases, mean"), std::string::npos) << o.output;
+  if (HaveSilhouetteNets())
+    EXPECT_NE(o.output.find("networks: 1 silhouette network on 135 samples"),
+              std::string::npos)
+        << o.output;
   const Json r = ReadJsonFile(out + "/r.json");
   EXPECT_EQ(r["format"], "sleight-eval-video-repeats");
   ASSERT_EQ(r["draws"].size(), 2u);

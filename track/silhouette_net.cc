@@ -27,6 +27,12 @@ struct SilhouetteNets::State {
 
 namespace {
 
+// libtorch's intra-op threads, a process-wide setting (0: one per core).
+void UseThreads(int threads) {
+  const int wanted = threads > 0 ? threads : int(std::thread::hardware_concurrency());
+  if (torch::get_num_threads() != wanted) torch::set_num_threads(wanted);
+}
+
 // Four blocks of convolution, batch norm, ReLU and 2x2 max pooling (64 to
 // 4 pixels), then two fully connected layers with dropout.
 torch::nn::Sequential Network(int width, int classes) {
@@ -236,8 +242,7 @@ SilhouetteNets SilhouetteNets::Train(const std::vector<std::vector<uint8_t>>& si
     SLEIGHT_ASSERT(s.size() == size_t(kSilhouetteSide) * kSilhouetteSide,
                    "a canonical silhouette per sample");
   const auto start = std::chrono::steady_clock::now();
-  torch::set_num_threads(options.threads > 0 ? options.threads
-                                             : int(std::thread::hardware_concurrency()));
+  UseThreads(options.threads);
   std::vector<int64_t> label_values(labels.begin(), labels.end());
   const torch::Tensor y = torch::tensor(label_values, torch::kLong);
   const long batches =
@@ -267,6 +272,7 @@ SilhouetteNets SilhouetteNets::Train(const std::vector<std::vector<uint8_t>>& si
 std::vector<std::vector<float>> SilhouetteNets::LogProbabilities(
     const std::vector<std::vector<uint8_t>>& silhouettes) const {
   SLEIGHT_ASSERT(!empty(), "no networks to ask");
+  UseThreads(options_.threads);
   torch::NoGradGuard no_grad;
   const long n = long(silhouettes.size());
   std::vector<std::vector<float>> out(size_t(n),

@@ -36,6 +36,11 @@ std::vector<uint8_t> CanonicalSilhouette(const Image8& mask);
 
 bool HaveSilhouetteNets();  // this build has libtorch
 
+// The networks `train`, `eval letters`' rendered protocols and Python's
+// train() use unless told: 3 in a build with libtorch (the best measured,
+// README), none without. The library's SilhouetteNetOptions{} has none.
+int DefaultNetworkCount();
+
 struct SilhouetteNetOptions {
   int networks = 0;  // trained with seeds seed, seed + 1, ...; 0: none
   int epochs = 4;
@@ -50,7 +55,10 @@ struct SilhouetteNetOptions {
   // nearest squared distance and d2_best the smallest over letters.
   double temperature = 0.5;
   uint64_t seed = 1;
-  int threads = 0;     // libtorch's intra-op threads (0: one per core)
+  // libtorch's intra-op threads (0: one per core). One: two threads trained
+  // 15% faster on a quiet machine, but beside other work libtorch's OpenMP
+  // threads spin waiting for each other and training ran 4 to 8 times slower.
+  int threads = 1;
   void Check() const;  // OptionError naming the field
 };
 

@@ -29,6 +29,8 @@ std::vector<uint8_t> CanonicalSilhouette(const Image8& mask) {
   return std::vector<uint8_t>(out.datastart, out.dataend);
 }
 
+int DefaultNetworkCount() { return HaveSilhouetteNets() ? 3 : 0; }
+
 void SilhouetteNetOptions::Check() const {
   if (networks < 0 || networks > 16) throw OptionError("networks", "must be 0..16");
   if (epochs < 1 || epochs > 100) throw OptionError("epochs", "must be 1..100");
