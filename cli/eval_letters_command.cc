@@ -119,8 +119,12 @@ int EvalLetters(EvalLettersArgs& a) {
   const PoseLibrary library = a.database.Library();
   options.library = &library;
   options.protocol = ParseLetterProtocol(a.protocol);
-  // The default networks train on rendered databases only.
-  if (!options.Rendered() && !a.model.NetworksGiven()) options.train.nets.networks = 0;
+  // The default networks train on rendered databases only; networks asked
+  // for on photos alone train kPhotosAloneEpochs unless told.
+  if (!options.Rendered()) {
+    if (!a.model.NetworksGiven()) options.train.nets.networks = 0;
+    a.model.UsePhotosAloneEpochs(&options.train);
+  }
   HandRig rig;
   if (options.Rendered()) {
     rig = a.rig.Load();

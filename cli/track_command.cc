@@ -97,6 +97,7 @@ int RunTrain(int argc, char** argv) {
       throw OptionError("train: give a database folder, --images, or both");
     WithFlags({{"variants", "--variants"}}, [&] { options.Check(); });
     if (!model_options.NetworksGiven()) DropNetworksForLargeDatabase(&options);
+    if (db.empty()) model_options.UsePhotosAloneEpochs(&options.train);
     CheckWritable(out);
     const std::optional<HandRig> rig =
         DatabaseRig(db, rig_options, app.count("--hand") > 0);

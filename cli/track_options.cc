@@ -77,6 +77,12 @@ void ModelOptions::AddTo(CLI::App& app) {
 void ModelOptions::AddNetworksTo(CLI::App& app) {
   AddNetworkOptions(app, &train.nets);
   networks_flag_ = app.get_option("--networks");
+  epochs_flag_ = app.get_option("--net-epochs");
+}
+
+void ModelOptions::UsePhotosAloneEpochs(TrainOptions* options) const {
+  if (epochs_flag_ == nullptr || epochs_flag_->count() == 0)
+    options->nets.epochs = SilhouetteNetOptions::kPhotosAloneEpochs;
 }
 
 void AddNetworkOptions(CLI::App& app, SilhouetteNetOptions* options) {

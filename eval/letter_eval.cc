@@ -562,15 +562,48 @@ std::vector<Fold> PhotoFolds(const LetterEvalOptions& o, const std::vector<Photo
   return folds;
 }
 
-// person-cv, lighting, cross-person: a classifier per fold.
+// Silhouette networks on a fold's training photos (their silhouettes and
+// letters), with their progress bar and summary line.
+SilhouetteNets NetsOnPhotos(const std::vector<Photo>& photos,
+                            const std::vector<int>& indices,
+                            const SilhouetteNetOptions& options,
+                            const std::string& fold_name) {
+  std::vector<std::vector<uint8_t>> silhouettes;
+  std::vector<int> labels;
+  for (int i : indices)
+    if (!photos[i].silhouette.empty()) {
+      silhouettes.push_back(photos[i].silhouette);
+      labels.push_back(photos[i].label);
+    }
+  const long batches = (long(silhouettes.size()) + options.batch - 1) / options.batch;
+  Progress bar("networks " + fold_name,
+               long(options.networks) * options.epochs * batches);
+  long last = 0;
+  SilhouetteNets nets = SilhouetteNets::Train(
+      silhouettes, labels, int(StaticLetters().size()), options, [&](long done, long) {
+        bar.Add(done - last);
+        last = done;
+      });
+  bar.Finish();
+  return nets;
+}
+
+// person-cv, lighting, cross-person: a classifier per fold, and networks
+// beside it if the options ask.
 void ScorePhotoFolds(const std::vector<Photo>& photos, const std::vector<Fold>& folds,
                      const TrainOptions& train, Tally* tally) {
   Progress bar("folds", long(folds.size()));
   for (const Fold& fold : folds) {
-    const Classifier classifier = TrainOn(photos, fold.train, train.classifier);
+    TrackModel model;  // the letters' indices are the photos' labels
+    model.labels = StaticLetters();
+    model.classifier = TrainOn(photos, fold.train, train.classifier);
+    if (train.nets.networks > 0)
+      model.nets = NetsOnPhotos(photos, fold.train, train.nets, fold.name);
+    const NetAnswers answers(model, photos, fold.test);
+    if (!model.nets.empty()) answers.PrintSweep(model, photos, fold.test, fold.name);
     Score(
         photos, fold.test,
-        [&](const Photo& p) { return classifier.Predict(p.feature).label; }, fold.name,
+        [&](const Photo& p) { return answers.Predict(model, p).label; }, fold.name,
         tally);
     bar.Add();
   }
@@ -787,11 +820,6 @@ void LetterEvalOptions::Check() const {
         {"protocol"});
   if (!letters_from.empty() && protocol != LetterProtocol::kSim2Real)
     throw OptionError("letters_from", "only with protocol sim2real", {"protocol"});
-  if (train.nets.networks > 0 && !Rendered())
-    throw OptionError("networks",
-                      "only with protocol sim2real, enrolled or cross-renders (the "
-                      "others train a classifier on photos alone)",
-                      {"protocol"});
   if (Rendered() && rig == nullptr)
     throw OptionError("rig", "the rendered protocols need the hand's rig");
   if (library != nullptr)

@@ -129,6 +129,17 @@ TEST_F(MasseyLetters, Sim2RealWithASilhouetteNetwork) {
   EXPECT_EQ(s["net_epochs"].get<int>(), 2);
 }
 
+TEST_F(MasseyLetters, PhotoProtocolsTrainNetworksWhenAsked) {
+  // The photo-only protocols train none by default (the first test) and
+  // networks on each fold's training photos when --networks asks: one of two
+  // epochs here, for CI's time, beside the nearest neighbour.
+  if (!HaveSilhouetteNets()) GTEST_SKIP() << "built without libtorch";
+  const Json c = Eval("cross-person", "--networks 1 --net-epochs 2");
+  EXPECT_EQ(c["networks"].get<int>(), 1);
+  ASSERT_EQ(c["folds"].size(), 2u);
+  EXPECT_GE(c["accuracy"].get<double>(), 0.80);  // measured 0.842 on these masks
+}
+
 TEST_F(MasseyLetters, EnrolmentWithOnePhotoPerLetterBeatsRendersAlone) {
   // One labelled photo per letter (the first repetition in diffuse light)
   // and their variants, with the rendered database: the rest of the person's
@@ -264,7 +275,6 @@ TEST_F(MasseyLetters, BadRenderedProtocolOptionsAreNamedBeforeAnyWork) {
            {"--protocol enrolled --pitches 95", "--pitches"},
            {"--protocol lighting --repeats 3", "--repeats"},
            {"--protocol sim2real --repeats 0", "--repeats"},
-           {"--protocol lighting --networks 2", "--networks"},
            {"--protocol sim2real --networks 2 --net-epochs 0", "--net-epochs"},
            {"--protocol sim2real --networks 2 --method tree", "--networks"},
            {"--protocol fancy", "--protocol"}}) {

@@ -238,6 +238,15 @@ TEST_F(TrackCli, TrainsOnADatabaseAndLabelledPhotosTogether) {
   ExpectOneError(Sleight("train " + Path("db") + " --images " + dir +
                          " --variants -5 --out " + Path("x.bin")),
                  2, "--variants");
+  if (HaveSilhouetteNets()) {
+    // Networks on photos alone train kPhotosAloneEpochs (20) unless told:
+    // one batch of three photos, 20 times.
+    const Outcome photos = Sleight("train --images " + dir +
+                                   " --variants 0 --networks 1 --out " + Path("p.bin"));
+    ASSERT_EQ(photos.exit_code, 0) << photos.output;
+    EXPECT_NE(photos.output.find("networks: 20/20 (100%)"), std::string::npos)
+        << photos.output;
+  }
   const Outcome c =
       Sleight("classify " + Path("both.bin") + " " + Path("frames/frame-000003.png"));
   ASSERT_EQ(c.exit_code, 0) << c.output;

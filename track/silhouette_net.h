@@ -44,6 +44,11 @@ int DefaultNetworkCount();
 struct SilhouetteNetOptions {
   int networks = 0;  // trained with seeds seed, seed + 1, ...; 0: none
   int epochs = 4;
+  // The epochs of networks trained on labelled photos alone, without a
+  // rendered database (`train --images` alone, `eval letters`' photo-only
+  // protocols), unless told: their few hundred photos make a few batches an
+  // epoch. Chosen on hand1's lighting and cross-person folds (README).
+  static constexpr int kPhotosAloneEpochs = 20;
   // Channels of the first convolution (then 2x, 4x, 4x). 8 rather than
   // cnn.py's 16: within a point on hand1 (0.578 against 0.586 over three
   // databases) at a third of the training and query time.
