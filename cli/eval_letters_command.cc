@@ -124,6 +124,13 @@ int EvalLetters(EvalLettersArgs& a) {
   if (!options.Rendered()) {
     if (!a.model.NetworksGiven()) options.train.nets.networks = 0;
     a.model.UsePhotosAloneEpochs(&options.train);
+  } else if (!a.model.NetworksGiven() && options.train.nets.networks > 0 &&
+             options.synth.total_samples() > options.train.stream_above) {
+    options.train.nets.networks = 0;
+    std::fprintf(stderr,
+                 "eval letters: no silhouette networks: a database of %ld samples is "
+                 "more than they train on (%ld)\n",
+                 options.synth.total_samples(), options.train.stream_above);
   }
   HandRig rig;
   if (options.Rendered()) {

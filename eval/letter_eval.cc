@@ -822,6 +822,11 @@ void LetterEvalOptions::Check() const {
     throw OptionError("letters_from", "only with protocol sim2real", {"protocol"});
   if (Rendered() && rig == nullptr)
     throw OptionError("rig", "the rendered protocols need the hand's rig");
+  if (Rendered() && train.nets.networks > 0 && synth.total_samples() > train.stream_above)
+    throw OptionError("networks", "a database of " +
+                                      std::to_string(synth.total_samples()) +
+                                      " samples is more than they train on (" +
+                                      std::to_string(train.stream_above) + ")");
   if (library != nullptr)
     for (const std::string& l : synth.letters)
       if (!library->Has(l))

@@ -277,6 +277,7 @@ TEST_F(MasseyLetters, BadRenderedProtocolOptionsAreNamedBeforeAnyWork) {
            {"--protocol sim2real --repeats 0", "--repeats"},
            {"--protocol sim2real --networks 2 --net-epochs 0", "--net-epochs"},
            {"--protocol sim2real --networks 2 --method tree", "--networks"},
+           {"--protocol sim2real --networks 2 --per-view 300", "--networks"},
            {"--protocol fancy", "--protocol"}}) {
     const testing::Outcome o = testing::Sleight(base + args);
     EXPECT_EQ(o.exit_code, 2) << args << ": " << o.output;
