@@ -125,7 +125,7 @@ int EvalLetters(EvalLettersArgs& a) {
     if (!a.model.NetworksGiven()) options.train.nets.networks = 0;
     a.model.UsePhotosAloneEpochs(&options.train);
   } else if (!a.model.NetworksGiven() && options.train.nets.networks > 0 &&
-             options.synth.total_samples() > options.train.stream_above) {
+             DefaultNetworkCount(options.train, options.synth.total_samples()) == 0) {
     options.train.nets.networks = 0;
     std::fprintf(stderr,
                  "eval letters: no silhouette networks: a database of %ld samples is "

@@ -52,8 +52,8 @@ std::optional<HandRig> DatabaseRig(const std::string& db, const RigOptions& rig_
 void DropNetworksForLargeDatabase(ModelTrainingOptions* options) {
   if (options->database.empty() || options->train.nets.networks == 0) return;
   const long samples = DatabaseReader(options->database).manifest().samples;
-  if (samples <= options->train.stream_above) return;
-  options->train.nets.networks = 0;
+  options->train.nets.networks = DefaultNetworkCount(options->train, samples);
+  if (options->train.nets.networks > 0) return;
   std::fprintf(stderr,
                "train: no silhouette networks: %s has %ld samples, more than they train "
                "on (%ld)\n",

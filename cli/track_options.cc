@@ -130,8 +130,7 @@ TrainOptions ModelOptions::Resolve() const {
     o.classifier.project_dims = p.classifier.project_dims;
   }
   if (!channels.empty()) o.features.channels = FeatureOptions::ParseChannels(channels);
-  if (!NetworksGiven() && o.classifier.method != ClassifierMethod::kNearest)
-    o.nets.networks = 0;
+  if (!NetworksGiven()) o.nets.networks = DefaultNetworkCount(o, 0);
   o.Check();
   return o;
 }

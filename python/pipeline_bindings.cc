@@ -283,14 +283,6 @@ and reason says why.)")
       });
 }
 
-// train()'s networks=None: sleight train's default, none with another
-// method than nearest or a database over stream_above.
-int DefaultNetworks(const TrainOptions& options, const std::string& db) {
-  if (options.classifier.method != ClassifierMethod::kNearest) return 0;
-  if (DatabaseReader(db).manifest().samples > options.stream_above) return 0;
-  return DefaultNetworkCount();
-}
-
 // sleight.train.
 void BindTrain(py::module_& m) {
   m.def(
@@ -305,7 +297,10 @@ void BindTrain(py::module_& m) {
         model.path = PathFromPython(out, "train: out");
         options.familiar_factor = familiar_factor;
         options.threads = threads;
-        options.nets.networks = networks ? *networks : DefaultNetworks(options, db);
+        options.nets.networks =
+            networks
+                ? *networks
+                : DefaultNetworkCount(options, DatabaseReader(db).manifest().samples);
         options.nets.seed = net_seed;
         py::gil_scoped_release release;
         model.model = TrainAndWrite(db, model.path, options);

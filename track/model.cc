@@ -504,6 +504,12 @@ void FitProjectionOnDatabase(const DatabaseReader& reader, long want,
 
 }  // namespace
 
+int DefaultNetworkCount(const TrainOptions& options, long database_samples) {
+  if (options.classifier.method != ClassifierMethod::kNearest) return 0;
+  if (database_samples > options.stream_above) return 0;
+  return DefaultNetworkCount();
+}
+
 Json AddDatabase(const HandRig& rig, const std::string& db_dir, ModelBuilder* builder,
                  const std::function<void(long done, long total)>& progress) {
   const DatabaseReader reader(db_dir);

@@ -157,6 +157,11 @@ class ModelBuilder {
   int raw_dimension_ = 0;
 };
 
+// The networks train trains unless told: DefaultNetworkCount(), or none
+// where they cannot train (another method than nearest; a database of more
+// than stream_above samples, `database_samples` 0 when there is none).
+int DefaultNetworkCount(const TrainOptions& options, long database_samples);
+
 // Adds every sample of a database folder (sleight synth); returns the
 // database's manifest as provenance.
 Json AddDatabase(const HandRig& rig, const std::string& db_dir, ModelBuilder* builder,
