@@ -52,13 +52,16 @@ class MasseyLetters : public ::testing::Test {
     WriteFileAtomically(dir + "/index.csv", index);
     return index;
   }
-  Json Eval(const std::string& protocol, const std::string& extra = "") {
+  // `output`, if given, receives the command's whole output.
+  Json Eval(const std::string& protocol, const std::string& extra = "",
+            std::string* output = nullptr) {
     const std::string report = testing::TempDir("massey-" + protocol) + "/r.json";
     const testing::Outcome o =
         testing::Sleight("eval letters --data " + data_ + "/massey --protocol " +
                          protocol + " --cache " + cache_ + " --grabcut-side 160 --work " +
                          work_ + " --report " + report + " " + extra);
     EXPECT_EQ(o.exit_code, 0) << o.output;
+    if (output != nullptr) *output = o.output;
     std::printf("%s", o.output.substr(o.output.find("eval letters")).c_str());
     EXPECT_TRUE(
         fs::exists(fs::path(report).replace_extension("").string() + "-confusion.png"));
@@ -134,8 +137,12 @@ TEST_F(MasseyLetters, PhotoProtocolsTrainNetworksWhenAsked) {
   // networks on each fold's training photos when --networks asks: one of two
   // epochs here, for CI's time, beside the nearest neighbour.
   if (!HaveSilhouetteNets()) GTEST_SKIP() << "built without libtorch";
-  const Json c = Eval("cross-person", "--networks 1 --net-epochs 2");
+  std::string output;
+  const Json c = Eval("cross-person", "--networks 1 --net-epochs 2", &output);
   EXPECT_EQ(c["networks"].get<int>(), 1);
+  // Each fold trained its network and printed the sweep of the two answers.
+  for (const char* fold : {"test hand1: nearest", "test hand2: nearest"})
+    EXPECT_NE(output.find(fold), std::string::npos) << fold << "\n" << output;
   ASSERT_EQ(c["folds"].size(), 2u);
   EXPECT_GE(c["accuracy"].get<double>(), 0.80);  // measured 0.842 on these masks
 }
