@@ -240,6 +240,15 @@ void AddHandChoiceOptions(CLI::App& app, TrackerOptions* options) {
          "--candidates", options->candidates,
          "Skin regions per frame that may be the hand (1: the largest, as before)")
       ->capture_default_str();
+  auto* mirror = app.add_flag_callback(
+      "--mirror", [options] { options->mirror_views = true; },
+      "Match each region mirrored as well and keep the nearer: a mirrored match is its "
+      "view's other side, the back of the hand from palm views (the default wherever "
+      "refinement does not decide the side over a window of frames)");
+  app.add_flag_callback(
+         "--no-mirror", [options] { options->mirror_views = false; },
+         "Match each region only as it is")
+      ->excludes(mirror);
   // Palm or back, decided by refinement from both sides (track/refine.h).
   app.add_flag("!--no-side", options->refine.decide_side,
                "With refinement: do not refine each frame also turned to show its other "

@@ -77,6 +77,7 @@ Json Provenance(const TrackPipelineOptions& o, Side hand) {
             {"faces", t.erase_faces},
             {"face_interval", t.face_interval},
             {"candidates", t.candidates},
+            {"mirror", MirrorsViews(t, o.stream)},
             {"stream", o.stream},
             {"refine", t.refine.enabled},
             {"decide_side", t.refine.decide_side}}}};
@@ -220,7 +221,9 @@ TrackPipelineSummary RunTrackPipeline(const TrackPipelineOptions& o) {
   if (o.check_inputs) o.check_inputs(profile, model);
   const HandRig rig =
       o.load_rig ? o.load_rig(profile.hand) : LoadDefaultRig(profile.hand);
-  const ProfileTracker tracker(model, rig, profile, o.tracker);
+  TrackerOptions tracker_options = o.tracker;
+  tracker_options.mirror_views = MirrorsViews(o.tracker, o.stream);
+  const ProfileTracker tracker(model, rig, profile, tracker_options);
   CheckLabels(desired, model, o);
 
   TrackedVideo tracked = TrackInput(tracker, o);

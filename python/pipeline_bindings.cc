@@ -334,7 +334,8 @@ py::dict TrackKeywords(const py::object& video, const py::object& profile,
                        const py::object& model, int window, int f_min, double smoothing,
                        double familiar_scale, double fov,
                        const std::string& configuration, bool faces, int face_interval,
-                       int candidates, bool refine, const py::object& out) {
+                       int candidates, bool refine, std::optional<bool> mirror,
+                       const py::object& out) {
   const std::string video_path = PathFromPython(video, "track: video");
   const std::string profile_name = py::isinstance<Profile>(profile)
                                        ? profile.cast<const Profile&>().path
@@ -351,6 +352,7 @@ py::dict TrackKeywords(const py::object& video, const py::object& profile,
   options.face_interval = face_interval;
   options.candidates = candidates;
   options.refine.enabled = refine;
+  options.mirror_views = mirror;
   RenamingFields({{"majority_window", "window"}, {"vertical_fov_deg", "fov"}},
                  [&] { options.Check(); });
   if (!out_path.empty()) CheckWritable(out_path);
@@ -370,6 +372,7 @@ py::dict TrackKeywords(const py::object& video, const py::object& profile,
                              {"faces", faces},
                              {"face_interval", face_interval},
                              {"candidates", candidates},
+                             {"mirror", MirrorsViews(options, false)},
                              {"stream", false},
                              {"refine", refine}}}};
   Track track;
@@ -393,10 +396,12 @@ void BindTrack(py::module_& m) {
       py::arg("faces") = TrackerOptions{}.erase_faces,
       py::arg("face_interval") = TrackerOptions{}.face_interval,
       py::arg("candidates") = TrackerOptions{}.candidates, py::arg("refine") = false,
-      py::arg("out") = py::none(),
+      py::arg("mirror") = py::none(), py::arg("out") = py::none(),
       R"(Tracks the hand through a video (a file, an image sequence, a camera, a URL), as
 `sleight track VIDEO --profile P --model M` does; with out= also writes track.json there.
-refine=True refines each frame's pose against its silhouette (track --refine).
+refine=True refines each frame's pose against its silhouette (track --refine);
+mirror=True matches each region mirrored too, for the back of the hand (track --mirror);
+None, the default, does so unless refine decides the side over a window (MirrorsViews).
 
 profile: a sleight.Profile or folder (its skin colour, shape and hand); model: a sleight.Model
 or file (trained for the same hand). Returns track.json's content as a dict: fps, width,

@@ -315,4 +315,39 @@ std::vector<float> InvariantFeature(const Image8& grey, const Image8& mask,
   return feature;
 }
 
+namespace {
+
+// Swaps the columns of the grid of `size` x `size` values at `from`.
+void MirrorGrid(std::vector<float>* feature, size_t from, int size) {
+  for (int y = 0; y < size; ++y)
+    for (int x = 0; x < size / 2; ++x)
+      std::swap((*feature)[from + y * size + x],
+                (*feature)[from + y * size + size - 1 - x]);
+}
+
+}  // namespace
+
+std::vector<float> MirroredFeature(const std::vector<float>& feature,
+                                   const FeatureOptions& options) {
+  if (feature.empty()) return {};
+  SLEIGHT_ASSERT(int(feature.size()) == options.dimension(),
+                 "MirroredFeature: the feature is not of these options");
+  std::vector<float> mirrored = feature;
+  const int rings = ((options.channels & kChannelGrey) ? 1 : 0) +
+                    ((options.channels & kChannelSilhouette) ? 1 : 0) +
+                    ((options.channels & kChannelDetail) ? 1 : 0);
+  size_t at = size_t(rings) * options.ring_values();
+  const size_t grid = size_t(options.grid_size) * options.grid_size;
+  for (const unsigned channel : {unsigned(kChannelGrid), unsigned(kChannelDetailGrid)}) {
+    if (!(options.channels & channel)) continue;
+    MirrorGrid(&mirrored, at, options.grid_size);
+    at += grid;
+  }
+  if (options.channels & kChannelOrientation) {
+    mirrored[at + 1] = -mirrored[at + 1];  // the doubled axis angle's sine
+    mirrored[at + 2] = -mirrored[at + 2];  // the centroid's horizontal offset
+  }
+  return mirrored;
+}
+
 }  // namespace sleight

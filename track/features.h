@@ -94,4 +94,15 @@ struct FeatureOptions {
 std::vector<float> InvariantFeature(const Image8& grey, const Image8& mask,
                                     const FeatureOptions& options = {});
 
+// The feature of the same hand mirrored left to right, from the feature
+// itself: the rings' DFT magnitudes do not change (a mirrored circle is the
+// same samples in reverse order), the grids' columns swap, and the
+// orientation's angle and horizontal offset change sign. A silhouette
+// mirrored is the hand seen from the other side, turned 180 degrees about
+// the camera's vertical axis (exactly so under orthographic projection):
+// how a database of palm views answers for the back of the hand (issue 14).
+// Empty in, empty out.
+std::vector<float> MirroredFeature(const std::vector<float>& feature,
+                                   const FeatureOptions& options);
+
 }  // namespace sleight

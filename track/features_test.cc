@@ -103,5 +103,33 @@ TEST_F(FeaturesTest, InvariantToTranslationScaleAndInPlaneRotation) {
   }
 }
 
+// An image mirrored left to right.
+Image8 Mirror(const Image8& image) {
+  cv::Mat in(image.height, image.width, CV_8UC1,
+             const_cast<uint8_t*>(image.pixels.data()));
+  cv::Mat out;
+  cv::flip(in, out, 1);
+  Image8 result(image.width, image.height, 1);
+  std::memcpy(result.pixels.data(), out.data, result.pixels.size());
+  return result;
+}
+
+TEST_F(FeaturesTest, MirroredFeatureIsTheMirroredHandsFeature) {
+  const FeatureOptions options;  // every channel the mirror changes: grid, orientation
+  for (const char* letter : {"l", "y", "5"}) {
+    SCOPED_TRACE(letter);
+    const RenderResult r = Render(letter);
+    const std::vector<float> base = InvariantFeature(r.grey, r.mask, options);
+    const std::vector<float> mirrored =
+        InvariantFeature(Mirror(r.grey), Mirror(r.mask), options);
+    const double from_feature =
+        RelativeDistance(mirrored, MirroredFeature(base, options));
+    EXPECT_LT(from_feature, 0.12);  // 0.055-0.079 here: resampling, as a turn costs
+    // The thumb's side shows: the mirror is far from the hand as it is.
+    EXPECT_GT(RelativeDistance(mirrored, base), 4 * from_feature);
+  }
+  EXPECT_TRUE(MirroredFeature({}, options).empty());
+}
+
 }  // namespace
 }  // namespace sleight

@@ -61,6 +61,14 @@ void TrackerOptions::Check() const {
     throw OptionError("continuity_weight", "must be in [0, 100]");
 }
 
+bool MirrorsViews(const TrackerOptions& options, bool streaming) {
+  if (options.mirror_views) return *options.mirror_views;
+  const RefineOptions& r = options.refine;
+  const bool window_decides =
+      r.enabled && r.decide_side && r.side_window > 1 && !streaming;
+  return !window_decides;
+}
+
 void FrameObservation::Choose(int candidate) {
   SLEIGHT_ASSERT(candidate >= 0 && candidate < int(candidates.size()),
                  "Choose: no such candidate");
@@ -71,6 +79,7 @@ void FrameObservation::Choose(int candidate) {
   ellipse = c.ellipse;
   area_px = c.area_px;
   match = c.match;
+  mirrored = c.mirrored;
 }
 
 namespace {
@@ -148,6 +157,7 @@ Tracker::Tracker(const TrackModel& model, const PoseLibrary& library,
   options.Check();
   if (options.erase_faces) faces_ = &FaceDetector::Shared();
   familiar_distance_ = model.familiar_distance * options.familiar_scale;
+  mirror_views_ = MirrorsViews(options, false);
 }
 
 RegionOptions Tracker::WithCandidates(const TrackerOptions& options) {
@@ -159,7 +169,7 @@ RegionOptions Tracker::WithCandidates(const TrackerOptions& options) {
 
 std::vector<std::vector<float>> Tracker::NetworksOf(
     const std::vector<HandRegion>& regions,
-    const std::vector<std::vector<float>>& features) const {
+    const std::vector<std::vector<float>>& features, bool mirrored) const {
   if (model_.nets.empty()) return {};
   // One call for every region of the frame (an empty silhouette for a region
   // without a feature: its row is not read).
@@ -168,9 +178,33 @@ std::vector<std::vector<float>> Tracker::NetworksOf(
     if (!features[i].empty()) silhouettes[i] = CanonicalSilhouette(regions[i].mask);
     if (silhouettes[i].empty())
       silhouettes[i].assign(size_t(kSilhouetteSide) * kSilhouetteSide, 0);
+    if (mirrored)
+      for (int y = 0; y < kSilhouetteSide; ++y)
+        std::reverse(silhouettes[i].begin() + y * kSilhouetteSide,
+                     silhouettes[i].begin() + (y + 1) * kSilhouetteSide);
   }
   return silhouettes.empty() ? std::vector<std::vector<float>>{}
                              : model_.nets.LogProbabilities(silhouettes);
+}
+
+Prediction Tracker::Match(const std::vector<float>& feature,
+                          const std::vector<float>* log_p,
+                          const std::vector<float>* mirrored_log_p,
+                          bool* mirrored) const {
+  *mirrored = false;
+  std::vector<float> mirrored_feature;
+  if (mirror_views_) {
+    // The nearest neighbour decides the side; the networks, if any, then
+    // score the side chosen.
+    mirrored_feature = MirroredFeature(feature, model_.features);
+    const Prediction as_is = model_.classifier.Predict(feature);
+    const Prediction turned = model_.classifier.Predict(mirrored_feature);
+    *mirrored = turned.sample >= 0 && turned.distance < as_is.distance;
+    if (!log_p) return *mirrored ? turned : as_is;
+  }
+  if (!log_p) return model_.classifier.Predict(feature);
+  return *mirrored ? model_.PredictCombined(mirrored_feature, *mirrored_log_p)
+                   : model_.PredictCombined(feature, *log_p);
 }
 
 FrameObservation Tracker::Observe(const Image8& rgb,
@@ -180,21 +214,21 @@ FrameObservation Tracker::Observe(const Image8& rgb,
   std::vector<std::vector<float>> features(regions.size());
   for (size_t i = 0; i < regions.size(); ++i)
     features[i] = InvariantFeature(regions[i].grey, regions[i].mask, model_.features);
-  const std::vector<std::vector<float>> log_p = NetworksOf(regions, features);
+  const std::vector<std::vector<float>> log_p = NetworksOf(regions, features, false);
+  const std::vector<std::vector<float>> mirrored_log_p =
+      mirror_views_ ? NetworksOf(regions, features, true)
+                    : std::vector<std::vector<float>>{};
   for (size_t i = 0; i < regions.size(); ++i) {
     const HandRegion& r = regions[i];
-    const std::vector<float>& feature = features[i];
-    if (feature.empty()) continue;
-    o.candidates.push_back({r.circle,
-                            r.ellipse,
-                            r.area_px,
-                            log_p.empty() ? model_.classifier.Predict(feature)
-                                          : model_.PredictCombined(feature, log_p[i]),
-                            {}});
+    if (features[i].empty()) continue;
+    RegionCandidate c{r.circle, r.ellipse, r.area_px, {}, false, {}};
+    c.match = Match(features[i], log_p.empty() ? nullptr : &log_p[i],
+                    mirrored_log_p.empty() ? nullptr : &mirrored_log_p[i], &c.mirrored);
     if (options_.refine.enabled)
-      o.candidates.back().silhouette = MakeRegionSilhouette(
+      c.silhouette = MakeRegionSilhouette(
           r.mask, r.work_x, r.work_y, r.work_scale, options_.refine.side, 0.25,
           options_.refine.shading_weight > 0 ? &r.grey : nullptr);
+    o.candidates.push_back(std::move(c));
   }
   if (!o.candidates.empty()) o.Choose(0);
   return o;

@@ -15,6 +15,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -73,11 +74,26 @@ struct TrackerOptions {
   // radii plus |ln| of the radius ratio).
   double area_weight = 0.5;
   double continuity_weight = 1.0;
+  // Back views from a database of palm views (issue 14, item 2): each
+  // region is matched as it is and mirrored (MirroredFeature), and the
+  // nearer answer kept; a mirrored match is the sample's view turned 180
+  // degrees about the camera's vertical axis, the other side of the hand.
+  // Unset: MirrorsViews decides.
+  std::optional<bool> mirror_views;
   // Each frame's pose refined against its region's silhouette after the
   // sequence is solved (track/refine.h); off by default.
   RefineOptions refine;
   void Check() const;  // OptionError naming the option
 };
+
+// Whether the tracker matches regions mirrored: as `options` ask, else
+// wherever refinement does not decide the side over a window of frames
+// (no refinement, RefineOptions::decide_side off or side_window 1, or a
+// `streaming` tracker, which refines each frame alone). Chosen on
+// open-close-rotate (README, "Palm or back"): there the mirror gains in
+// every database; where the window decides, it measured no better. A
+// Tracker resolves an unset option as batch tracking (streaming false).
+bool MirrorsViews(const TrackerOptions& options, bool streaming);
 
 // One region of a frame that may be the hand, with its nearest view.
 struct RegionCandidate {
@@ -85,6 +101,7 @@ struct RegionCandidate {
   Ellipse ellipse;
   double area_px = 0;
   Prediction match;
+  bool mirrored = false;  // matched as its mirror image (TrackerOptions::mirror_views)
   RegionSilhouette silhouette;  // kept only when the tracker refines poses
 };
 
@@ -94,7 +111,8 @@ struct FrameObservation {
   Circle circle;  // input pixels
   Ellipse ellipse;
   double area_px = 0;
-  Prediction match;  // valid if found
+  Prediction match;       // valid if found
+  bool mirrored = false;  // the match is of the mirrored region
   // Every region kept, largest first; the fields above are one of them
   // (the largest until SelectHandRegions chooses).
   std::vector<RegionCandidate> candidates;
@@ -139,9 +157,14 @@ class Tracker {
  private:
   // The silhouette networks' log-probabilities of each region (one call for
   // the frame), or none if the model has no networks.
+  // `mirrored`: of each region mirrored left to right (mirror_views).
   std::vector<std::vector<float>> NetworksOf(
       const std::vector<HandRegion>& regions,
-      const std::vector<std::vector<float>>& features) const;
+      const std::vector<std::vector<float>>& features, bool mirrored) const;
+  // One region's match from its feature and, with networks, their
+  // log-probabilities as it is and mirrored; `mirrored` says which side won.
+  Prediction Match(const std::vector<float>& feature, const std::vector<float>* log_p,
+                   const std::vector<float>* mirrored_log_p, bool* mirrored) const;
   static RegionOptions WithCandidates(const TrackerOptions& options);
   const TransitionPlan& Plan(int from, int to) const;
   // Frame k of the track from its stages' results (tracker_stages.h).
@@ -156,6 +179,7 @@ class Tracker {
   HandRegionFinder finder_;
   const FaceDetector* faces_ = nullptr;
   double familiar_distance_;
+  bool mirror_views_;               // MirrorsViews of the options
   mutable std::mutex plans_mutex_;  // Solve may run on several threads
   mutable std::map<std::pair<int, int>, TransitionPlan> plans_;
 };

@@ -232,12 +232,23 @@ MatchedViews MatchViews(const std::vector<FrameObservation>& frames,
     g.size = -s.pose_in_camera.translation_m.z * s.circle.radius / s.focal_px;
     g.offset_u = (s.wrist_u - s.circle.cx) / s.circle.radius;
     g.offset_v = (s.wrist_v - s.circle.cy) / s.circle.radius;
+    double sample_axis_deg = s.ellipse.angle_deg;
+    if (frames[k].mirrored) {
+      // The sample's view turned 180 degrees about the camera's vertical
+      // axis: Ry(180) Rz(roll) Rx(pitch) Ry(yaw) = Rz(-roll) Rx(-pitch)
+      // Ry(yaw + 180), and its silhouette mirrored left to right.
+      g.yaw = Wrap180(g.yaw + 180);
+      g.pitch = -g.pitch;
+      g.roll = -g.roll;
+      g.offset_u = -g.offset_u;
+      sample_axis_deg = 180 - sample_axis_deg;
+    }
     const double ratio = s.ellipse.axis_ratio();
     g.rotation_gain =
         std::clamp((ratio - ratio_low) / (ratio_high - ratio_low), 0.0, 1.0);
     views.matched[k] = true;
     views.roll_target_deg[k] =
-        g.roll + Wrap90(frames[k].ellipse.angle_deg - s.ellipse.angle_deg);
+        g.roll + Wrap90(frames[k].ellipse.angle_deg - sample_axis_deg);
   }
   return views;
 }

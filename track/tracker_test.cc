@@ -53,7 +53,7 @@ class SyntheticSequence : public ::testing::Test {
   Run TrackWord(const std::string& word, uint64_t seed,
                 const TrackerOptions& options = {},
                 const std::function<void(Image8*)>& paint = nullptr, int width = 640,
-                const TrackModel* model = nullptr) {
+                const TrackModel* model = nullptr, bool back = false) {
     SequenceOptions s;
     s.width = width;
     s.word = word;
@@ -62,6 +62,8 @@ class SyntheticSequence : public ::testing::Test {
     const CollisionChecker checker(*rig_, profile_->shape);
     Run run;
     run.truth = PlanSequence(PoseLibrary::Builtin(), checker, s);
+    if (back)  // the same motion with the back of the hand to the camera
+      for (SequenceFrame& f : run.truth) f.pose = TurnedPose(f.pose);
     const Tracker tracker(model ? *model : *model_, PoseLibrary::Builtin(), checker,
                           profile_->skin, options);
     std::vector<FrameObservation> observed;
@@ -294,6 +296,48 @@ TEST(SelectHandRegions, PrefersTheRegionThatContinuesAndLooksLikeAHand) {
   SelectHandRegions(&frames, 1.0, TrackerOptions{});
   EXPECT_FALSE(frames[2].found);
   EXPECT_EQ(frames[3].chosen, 1);
+}
+
+// The fraction of found frames whose tracked hand shows the camera its palm.
+double PalmFraction(const Track& track) {
+  long found = 0, palm = 0;
+  for (const TrackFrame& f : track.frames)
+    if (f.found) ++found, palm += f.palm ? 1 : 0;
+  return found ? double(palm) / found : 0;
+}
+
+TEST_F(SyntheticSequence, MirroredMatchesShowTheBackOfTheHand) {
+  // Issue 14 item 2: the database holds palm views only. A word spelled
+  // with the back of the hand to the camera is matched mirrored, and the
+  // track shows the back; as it is, the track shows the palm.
+  TrackerOptions mirror, as_it_is;
+  mirror.mirror_views = true;
+  as_it_is.mirror_views = false;
+  const uint64_t seed = testing::kTestSeed + 13;
+  const Run as_is = TrackWord("today", seed, as_it_is, nullptr, 640, nullptr, true);
+  const Run mirrored = TrackWord("today", seed, mirror, nullptr, 640, nullptr, true);
+  const Run palm = TrackWord("today", seed, mirror);
+  const auto labels = Labels(as_is.truth);
+  std::printf(
+      "palm shown: back sequence %.3f as it is, %.3f mirrored; palm sequence %.3f\n",
+      PalmFraction(as_is.track), PalmFraction(mirrored.track), PalmFraction(palm.track));
+  EXPECT_GT(PalmFraction(as_is.track), 0.7) << "the test shows nothing";
+  EXPECT_LT(PalmFraction(mirrored.track), 0.3);
+  EXPECT_GT(PalmFraction(palm.track), 0.7);
+  EXPECT_GE(CompareLabels(mirrored.track, labels).accuracy(),
+            CompareLabels(as_is.track, labels).accuracy() - 0.05);
+  // Unset, the option follows the side decision: on without refinement
+  // (the tracker above), off where refinement decides over a window, on
+  // again for a stream, which refines each frame alone.
+  TrackerOptions refined;
+  refined.refine.enabled = true;
+  EXPECT_TRUE(MirrorsViews(TrackerOptions{}, false));
+  EXPECT_FALSE(MirrorsViews(refined, false));
+  EXPECT_TRUE(MirrorsViews(refined, true));
+  refined.refine.side_window = 1;
+  EXPECT_TRUE(MirrorsViews(refined, false));
+  refined.mirror_views = false;
+  EXPECT_FALSE(MirrorsViews(refined, true));
 }
 
 TEST_F(SyntheticSequence, FiltersMatter) {

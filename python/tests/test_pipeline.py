@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import sleight
-from conftest import LETTERS
+from conftest import LETTERS, VIDEO, shared_file
 
 
 def test_fit_a_real_open_palm(fitted):
@@ -82,3 +82,13 @@ def test_train_with_a_silhouette_network(work, database, fitted):
         right += match["found"] and match["letter"] == letter
     assert right >= len(LETTERS) - 1, right
     assert sleight.Model(model.path).classify(photo) == match
+
+
+def test_track_mirrored_matches(left_track, work):
+    # mirror (track --mirror): each region matched mirrored too, a mirrored
+    # match showing the other side of the hand; on by default without refine.
+    as_is = sleight.track(shared_file(VIDEO), work / "left-profile", work / "left-model.bin", faces=False, mirror=False)
+    assert as_is["provenance"]["options"]["mirror"] is False
+    assert left_track["provenance"]["options"]["mirror"] is True
+    backs = [sum(f["facing"] == "back" for f in t["frames"]) for t in (as_is, left_track)]
+    assert backs[1] > backs[0], backs
