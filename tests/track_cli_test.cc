@@ -103,6 +103,8 @@ TEST_F(TrackCli, ImageSequencesAndTheLiveStream) {
   int lines = 0;
   for (std::string line; std::getline(labels, line);) ++lines;
   ASSERT_EQ(int(batch["frames"].size()), lines);
+  // Unrefined, regions are matched mirrored too by default (the back of the hand).
+  EXPECT_EQ(batch["provenance"]["options"]["mirror"], true);
   const Outcome pattern = Sleight("track " + Path("frames/frame-%06d.png") + args +
                                   " --out " + Path("seq2.json"));
   ASSERT_EQ(pattern.exit_code, 0) << pattern.output;
@@ -310,6 +312,9 @@ TEST_F(TrackCli, BadInputGetsOneErrorLine) {
       " --profile " + prof + " --model " + model + " --out " + Path("bad.json");
   // A missing video, a file that is no video, a truncated one.
   ExpectOneError(Sleight("track " + Path("nothing.mp4") + track_args), 1, "nothing.mp4");
+  ExpectOneError(
+      Sleight("track " + Path("cab.mp4") + track_args + " --mirror --no-mirror"), 2,
+      "--mirror");
   WriteFileAtomically(Path("text.mp4"), "this is not a video\n");
   ExpectOneError(Sleight("track " + Path("text.mp4") + track_args), 1, "text.mp4");
   const std::string video = ReadFileBytes(Path("cab.mp4"));
