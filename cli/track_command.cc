@@ -265,6 +265,7 @@ int RunTrack(int argc, char** argv) {
                           {"forearm_cut_radii", "--forearm-cut"},
                           {"refine.side_margin", "--side-margin"},
                           {"refine.side_window", "--side-window"},
+                          {"refine.neighbour_passes", "--neighbour-passes"},
                           {"refine.shading_weight", "--shading-weight"}};
   return RunCommand(app, argc, argv, flags, [&] {
     TrackPipelineOptions& o = a.pipeline;

@@ -261,6 +261,10 @@ void AddHandChoiceOptions(CLI::App& app, TrackerOptions* options) {
   app.add_option("--side-window", options->refine.side_window,
                  "Frames the two sides' cost difference is averaged over")
       ->capture_default_str();
+  app.add_option("--neighbour-passes", options->refine.neighbour_passes,
+                 "With refinement: passes refining each frame again from its neighbours' "
+                 "refined poses, keeping the best silhouette (0: none)")
+      ->capture_default_str();
   app.add_option("--shading-weight", options->refine.shading_weight,
                  "The side decision also weighs how much better the frame's luminance "
                  "correlates with "
@@ -274,6 +278,7 @@ const FlagOfField& DemoFlags() {
                                  {"letters", "--letters"},
                                  {"refine.side_margin", "--side-margin"},
                                  {"refine.side_window", "--side-window"},
+                                 {"refine.neighbour_passes", "--neighbour-passes"},
                                  {"refine.shading_weight", "--shading-weight"},
                                  {"epochs", "--net-epochs"},
                                  {"width", "--net-width"},

@@ -604,8 +604,9 @@ TEST(DemoOnRealVideo, FollowsTheOpeningAndClosingHand) {
 
   // The track's 21 keypoints against MediaPipe's on the same frames (the
   // issue on real video, item 5). Floors a little under what was measured
-  // with each frame's pose refined against its silhouette (0.585 PCK@0.2,
-  // median 0.158 hand sizes; 0.435 and 0.226 without): a guard, not the
+  // with each frame's pose refined against its silhouette and then from its
+  // neighbours' (0.771 PCK@0.2, median 0.106 hand sizes; 0.634 and 0.142
+  // refined alone, 0.417 and 0.238 without refinement): a guard, not the
   // target.
   EXPECT_NE(o.output.find("refine: "), std::string::npos) << o.output;
   EXPECT_EQ(track["hand"], "left");
@@ -618,11 +619,12 @@ TEST(DemoOnRealVideo, FollowsTheOpeningAndClosingHand) {
   ASSERT_EQ(eval.exit_code, 0) << eval.output;
   const Json score = ReadJsonFile(out + "/eval.json");
   EXPECT_GE(score["found_fraction"].get<double>(), 0.98) << eval.output;
-  EXPECT_GE(score["pck"].get<double>(), 0.50) << eval.output;
-  EXPECT_LE(score["median_error"].get<double>(), 0.20) << eval.output;
-  // Palm or back, decided by refinement from both sides: measured 0.901
-  // (0.799 without the decision, which shows the palm nearly always).
-  EXPECT_GE(score["side_agreement"].get<double>(), 0.85) << eval.output;
+  EXPECT_GE(score["pck"].get<double>(), 0.72) << eval.output;
+  EXPECT_LE(score["median_error"].get<double>(), 0.125) << eval.output;
+  // Palm or back, decided by refinement from both sides: measured 0.978
+  // (0.912 refined alone, 0.799 without the decision, which shows the palm
+  // nearly always).
+  EXPECT_GE(score["side_agreement"].get<double>(), 0.93) << eval.output;
   EXPECT_EQ(score["reference_backs"], 53);
   EXPECT_NE(eval.output.find("palm or back: agrees with the reference in"),
             std::string::npos)
@@ -667,13 +669,13 @@ TEST(EvalVideo, TracksTheHeldOutVideoAgainstItsReference) {
   const Json score = ReadJsonFile(out + "/r.json");
   EXPECT_EQ(score["frames"], 160);
   EXPECT_GE(score["found_fraction"].get<double>(), 0.98) << o.output;
-  // Measured 0.225 (0.185 without the palm-or-back decision, 0.124
-  // without refinement): far from the 0.80 target.
-  EXPECT_GE(score["pck"].get<double>(), 0.18) << o.output;
+  // Measured 0.330 (0.260 refined alone, without the neighbours' poses;
+  // 0.125 without refinement): far from the 0.80 target.
+  EXPECT_GE(score["pck"].get<double>(), 0.28) << o.output;
   // The back in 76 frames (the open back, 20-77, and the thumbs-up's end,
-  // 142-159): measured 0.625 (0.500 without the decision).
+  // 142-159): measured 0.588 (0.631 refined alone, 0.500 without the decision).
   EXPECT_EQ(score["reference_backs"], 76);
-  EXPECT_GE(score["side_agreement"].get<double>(), 0.58) << o.output;
+  EXPECT_GE(score["side_agreement"].get<double>(), 0.55) << o.output;
   ASSERT_EQ(score["frame_median_error"].size(), 160u);
   EXPECT_TRUE(fs::exists(out + "/landmarks.png"));
 }

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <opencv2/imgproc.hpp>
 
 #include "render/cv_image.h"
@@ -196,6 +197,8 @@ void RefineOptions::Check() const {
     throw OptionError("shading_weight", "must be between 0 and 100");
   if (side_window < 1 || side_window > 301)
     throw OptionError("side_window", "must be between 1 and 301 frames");
+  if (neighbour_passes < 0 || neighbour_passes > 1000)
+    throw OptionError("neighbour_passes", "must be between 0 and 1000");
   if (wrist_evaluations < 0 || wrist_evaluations > 100000)
     throw OptionError("wrist_evaluations", "must be between 0 and 100000");
   if (full_evaluations < 0 || full_evaluations > 100000)
@@ -387,7 +390,7 @@ HandPose TurnedPose(const HandPose& pose) {
 
 bool RefineFrame(PoseRefiner& refiner, const FrameObservation& observation,
                  const Intrinsics& frame_camera, TrackFrame* frame, double* iou_before,
-                 double* iou_after, int* evaluations) {
+                 double* iou_after, int* evaluations, const HandPose* previous) {
   const RegionSilhouette* target =
       frame->found ? ChosenSilhouette(observation, *frame) : nullptr;
   if (!target) return false;
@@ -396,10 +399,133 @@ bool RefineFrame(PoseRefiner& refiner, const FrameObservation& observation,
       RefineBothSides(refiner, frame->pose, *target, frame_camera,
                       o.decide_side && o.side_window == 1, iou_before, evaluations);
   const double margin = b.Evidence(o.shading_weight);
-  ApplySide(refiner.rig(), refiner.shape(), b, b.compared && -margin > o.side_margin,
-            frame_camera, frame, iou_after);
+  const bool turned = b.compared && -margin > o.side_margin;
+  ApplySide(refiner.rig(), refiner.shape(), b, turned, frame_camera, frame, iou_after);
+  if (!previous || o.neighbour_passes == 0) return true;
+  double iou = 0, cost = 0;
+  int more = 0;
+  const HandPose pose =
+      refiner.Refine(*previous, *target, frame_camera, nullptr, &iou, &more, &cost);
+  if (evaluations) *evaluations += more;
+  if (cost >= (turned ? b.turned_cost : b.kept_cost)) return true;
+  frame->pose = pose;
+  frame->landmarks = ComputeLandmarks(refiner.rig(), refiner.shape(), pose, frame_camera);
+  frame->palm = PalmFacesCamera(frame->landmarks.image_px, refiner.rig().side);
+  if (iou_after) *iou_after = iou;
   return true;
 }
+
+namespace {
+
+// What RefineTrack keeps per refined frame.
+struct RefinedFrames {
+  std::vector<size_t> todo;                 // the track's frames refined
+  std::vector<double> before, after, cost;  // IoUs and the kept pose's silhouette cost
+  std::vector<int> evaluations;
+};
+
+// Runs `work(refiner, i)` for every i of `count`, one refiner (and OpenGL
+// context) per worker, each taking the next i in turn.
+void ForEachFrame(const HandRig& rig, const HandShape& shape,
+                  const RefineOptions& options, size_t count,
+                  const std::function<void(PoseRefiner&, size_t)>& work) {
+  const int threads = ThreadCount(options.threads);
+  std::atomic<size_t> next{0};
+  ParallelFor(size_t(std::min<size_t>(threads, std::max<size_t>(1, count))), threads,
+              [&](size_t) {
+                PoseRefiner refiner(rig, shape, options);
+                for (size_t i; (i = next++) < count;) work(refiner, i);
+              });
+}
+
+// Each frame refined from its tracked pose (and turned), and its side
+// from the cost differences of the refined frames within half the window.
+void RefineBothSidesOfEach(const HandRig& rig, const HandShape& shape,
+                           const std::vector<FrameObservation>& observations,
+                           const RefineOptions& options, const Intrinsics& camera,
+                           Track* track, RefinedFrames* r) {
+  const std::vector<size_t>& todo = r->todo;
+  std::vector<BothSides> sides(todo.size());
+  ForEachFrame(rig, shape, options, todo.size(), [&](PoseRefiner& refiner, size_t i) {
+    const TrackFrame& frame = track->frames[todo[i]];
+    sides[i] = RefineBothSides(refiner, frame.pose,
+                               *ChosenSilhouette(observations[todo[i]], frame), camera,
+                               options.decide_side, &r->before[i], &r->evaluations[i]);
+  });
+  const long half = options.side_window / 2;
+  for (size_t i = 0; i < todo.size(); ++i) {
+    double sum = 0;
+    int count = 0;
+    for (size_t j = 0; j < todo.size(); ++j)
+      if (std::abs(long(todo[j]) - long(todo[i])) <= half)
+        sum += sides[j].Evidence(options.shading_weight), ++count;
+    const double margin = count ? sum / count : 0;
+    const bool turned = options.decide_side && -margin > options.side_margin;
+    ApplySide(rig, shape, sides[i], turned, camera, &track->frames[todo[i]],
+              &r->after[i]);
+    r->cost[i] = turned ? sides[i].turned_cost : sides[i].kept_cost;
+  }
+}
+
+// One sweep along the frames, forward (`step` 1) or backward (-1): each
+// frame refined from the pose the sweep left on the frame before it, and
+// kept where its silhouette cost is lower, so a good pose travels as far
+// as it fits. `pose`, `cost` and `iou` start as every frame's own and end
+// as the sweep's; `evaluations` adds up.
+void Sweep(PoseRefiner& refiner, const std::vector<FrameObservation>& observations,
+           const Track& track, const std::vector<size_t>& todo, const Intrinsics& camera,
+           int step, std::vector<HandPose>* pose, std::vector<double>* cost,
+           std::vector<double>* iou, std::vector<int>* evaluations) {
+  const long n = long(todo.size());
+  for (long i = step > 0 ? 1 : n - 2; i >= 0 && i < n; i += step) {
+    const long j = i - step;
+    if (std::abs(long(todo[j]) - long(todo[i])) != 1) continue;
+    const RegionSilhouette& target =
+        *ChosenSilhouette(observations[todo[i]], track.frames[todo[i]]);
+    double fitted_iou = 0, fitted_cost = 0;
+    int used = 0;
+    const HandPose fitted = refiner.Refine((*pose)[j], target, camera, nullptr,
+                                           &fitted_iou, &used, &fitted_cost);
+    (*evaluations)[i] += used;
+    if (fitted_cost < (*cost)[i])
+      (*pose)[i] = fitted, (*cost)[i] = fitted_cost, (*iou)[i] = fitted_iou;
+  }
+}
+
+// One pass of RefineOptions::neighbour_passes: a forward and a backward
+// sweep from the same poses, side by side on two threads, then each
+// frame's lowest silhouette cost of its own pose and the two sweeps'.
+// The same for any number of threads.
+void RefineFromNeighbours(const HandRig& rig, const HandShape& shape,
+                          const std::vector<FrameObservation>& observations,
+                          const RefineOptions& options, const Intrinsics& camera,
+                          Track* track, RefinedFrames* r) {
+  const std::vector<size_t>& todo = r->todo;
+  const size_t n = todo.size();
+  if (n < 2) return;
+  std::vector<HandPose> own(n);
+  for (size_t i = 0; i < n; ++i) own[i] = track->frames[todo[i]].pose;
+  std::vector<HandPose> pose[2] = {own, own};
+  std::vector<double> cost[2] = {r->cost, r->cost}, iou[2] = {r->after, r->after};
+  std::vector<int> evaluations[2] = {std::vector<int>(n, 0), std::vector<int>(n, 0)};
+  ParallelFor(2, std::min(2, ThreadCount(options.threads)), [&](size_t d) {
+    PoseRefiner refiner(rig, shape, options);
+    Sweep(refiner, observations, *track, todo, camera, d == 0 ? 1 : -1, &pose[d],
+          &cost[d], &iou[d], &evaluations[d]);
+  });
+  for (size_t i = 0; i < n; ++i) {
+    r->evaluations[i] += evaluations[0][i] + evaluations[1][i];
+    const int d = cost[1][i] < cost[0][i] ? 1 : 0;
+    if (!(cost[d][i] < r->cost[i])) continue;
+    r->cost[i] = cost[d][i], r->after[i] = iou[d][i];
+    TrackFrame& frame = track->frames[todo[i]];
+    frame.pose = pose[d][i];
+    frame.landmarks = ComputeLandmarks(rig, shape, frame.pose, camera);
+    frame.palm = PalmFacesCamera(frame.landmarks.image_px, rig.side);
+  }
+}
+
+}  // namespace
 
 RefineSummary RefineTrack(const HandRig& rig, const HandShape& shape,
                           const std::vector<FrameObservation>& observations,
@@ -410,46 +536,22 @@ RefineSummary RefineTrack(const HandRig& rig, const HandShape& shape,
   const auto t0 = std::chrono::steady_clock::now();
   const Intrinsics camera =
       IntrinsicsFromFov(track->width, track->height, track->vertical_fov_deg);
-  std::vector<size_t> todo;
+  RefinedFrames r;
   for (size_t k = 0; k < track->frames.size(); ++k)
     if (track->frames[k].found && ChosenSilhouette(observations[k], track->frames[k]))
-      todo.push_back(k);
-  std::vector<double> before(todo.size()), after(todo.size());
-  std::vector<int> evaluations(todo.size());
-  std::vector<BothSides> sides(todo.size());
-  const int threads = ThreadCount(options.threads);
-  std::atomic<size_t> next{0};
-  // One refiner (and OpenGL context) per worker, each taking frames in turn.
-  ParallelFor(size_t(std::min<size_t>(threads, std::max<size_t>(1, todo.size()))),
-              threads, [&](size_t) {
-                PoseRefiner refiner(rig, shape, options);
-                for (size_t i; (i = next++) < todo.size();) {
-                  const TrackFrame& frame = track->frames[todo[i]];
-                  sides[i] = RefineBothSides(
-                      refiner, frame.pose,
-                      *ChosenSilhouette(observations[todo[i]], frame), camera,
-                      options.decide_side, &before[i], &evaluations[i]);
-                }
-              });
-  // Each frame's side from the cost differences of the refined frames
-  // within half the window of it.
-  const long half = options.side_window / 2;
-  for (size_t i = 0; i < todo.size(); ++i) {
-    double sum = 0;
-    int count = 0;
-    for (size_t j = 0; j < todo.size(); ++j)
-      if (std::abs(long(todo[j]) - long(todo[i])) <= half)
-        sum += sides[j].Evidence(options.shading_weight), ++count;
-    const double margin = count ? sum / count : 0;
-    ApplySide(rig, shape, sides[i], options.decide_side && -margin > options.side_margin,
-              camera, &track->frames[todo[i]], &after[i]);
-  }
+      r.todo.push_back(k);
+  const size_t n = r.todo.size();
+  r.before.assign(n, 0), r.after.assign(n, 0), r.cost.assign(n, 0);
+  r.evaluations.assign(n, 0);
+  RefineBothSidesOfEach(rig, shape, observations, options, camera, track, &r);
+  for (int pass = 0; pass < options.neighbour_passes; ++pass)
+    RefineFromNeighbours(rig, shape, observations, options, camera, track, &r);
   RefineSummary summary;
-  summary.frames = int(todo.size());
-  for (size_t i = 0; i < todo.size(); ++i) {
-    summary.mean_iou_before += before[i] / todo.size();
-    summary.mean_iou_after += after[i] / todo.size();
-    summary.evaluations += evaluations[i];
+  summary.frames = int(n);
+  for (size_t i = 0; i < n; ++i) {
+    summary.mean_iou_before += r.before[i] / n;
+    summary.mean_iou_after += r.after[i] / n;
+    summary.evaluations += r.evaluations[i];
   }
   summary.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -75,6 +75,16 @@ struct RefineOptions {
   // cross-correlation; the hand drawn with `appearance`: the profile's
   // texture where the demo sets it). 0: the silhouette alone.
   double shading_weight = 0;
+  // Passes in which each frame is refined again from its neighbours'
+  // refined poses, keeping whichever silhouette cost is lowest
+  // (RefineTrack: a sweep forward and one backward, each frame from the
+  // pose the sweep left on the frame before): the hand moves little
+  // between frames, so a frame that classification got wrong can take its
+  // neighbour's pose, as PatchMatch propagates good guesses. Each pass
+  // costs about what the side decision does. Chosen on
+  // open-close-rotate.mp4 (README). A stream (RefineFrame) refines each
+  // frame from the frame before's pose instead, once, when this is above 0.
+  int neighbour_passes = 2;
   Appearance appearance;
   int threads = 0;     // 0: one per core
   void Check() const;  // OptionError naming the field
@@ -127,10 +137,13 @@ HandPose TurnedPose(const HandPose& pose);
 // side (with decide_side and a side_window of 1, from both starts:
 // TrackFrame::side_evidence); false if there was nothing to refine.
 struct TrackFrame;
+// `previous` (optional): the frame before's refined pose, which a stream
+// has; with neighbour_passes above 0 the frame is refined from it too and
+// keeps whichever silhouette cost is lower (a stream's one pass forward).
 bool RefineFrame(PoseRefiner& refiner, const FrameObservation& observation,
                  const Intrinsics& frame_camera, TrackFrame* frame,
                  double* iou_before = nullptr, double* iou_after = nullptr,
-                 int* evaluations = nullptr);
+                 int* evaluations = nullptr, const HandPose* previous = nullptr);
 
 // Refines every frame of `track` that has a hand and whose chosen region's
 // silhouette `observations` kept (Tracker keeps them when refinement is

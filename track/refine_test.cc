@@ -234,6 +234,51 @@ TEST(RefineTrack, DecidesPalmOrBackFromBothSides) {
   EXPECT_EQ(track.frames[0].palm, track.frames[1].palm);
 }
 
+// A frame that classification got wrong (a fist among open hands) is out
+// of reach of its own refinement, which keeps the fingers within 70
+// degrees of the tracked pose; refined again from its neighbours' poses
+// (RefineOptions::neighbour_passes) it takes theirs.
+TEST(RefineTrack, FramesTakeTheirNeighboursPosesWhereTheyFitBetter) {
+  const HandRig rig = LoadDefaultRig(Side::kRight);
+  HandPose open = BasicPose("open");
+  open.translation_m = {0.0, -0.06, -0.5};
+  open.yaw_deg = 10;
+  HandPose fist = BasicPose("fist");
+  fist.translation_m = open.translation_m;
+  fist.yaw_deg = open.yaw_deg;
+  Track track;
+  track.width = kWidth;
+  track.height = kHeight;
+  track.frames.resize(3);
+  std::vector<FrameObservation> observations(3);
+  for (int k = 0; k < 3; ++k) {
+    RegionCandidate candidate;
+    candidate.circle = {150, 100, 40.0 + k};
+    candidate.silhouette = SilhouetteOf(RenderFrameMask(rig, open), 0.75, 96);
+    observations[k].candidates = {candidate};
+    track.frames[k].found = true;
+    track.frames[k].circle = candidate.circle;
+    track.frames[k].pose = k == 1 ? fist : open;
+  }
+  const Track tracked = track;
+  RefineOptions options;
+  options.enabled = true;
+  options.threads = 2;
+  options.decide_side = false;
+  options.neighbour_passes = 0;
+  const RefineSummary alone =
+      RefineTrack(rig, HandShape{}, observations, options, &track);
+  const auto flexion = [](HandPose p) { return p.mcp_flex(Finger::kMiddle); };
+  EXPECT_GT(flexion(track.frames[1].pose), 30) << "the test shows nothing";
+  track = tracked;
+  options.neighbour_passes = 1;
+  const RefineSummary passed =
+      RefineTrack(rig, HandShape{}, observations, options, &track);
+  EXPECT_LT(flexion(track.frames[1].pose), 15);
+  EXPECT_GT(passed.mean_iou_after, alone.mean_iou_after);
+  EXPECT_GT(passed.evaluations, alone.evaluations);
+}
+
 // The shading cue on a rendered frame: the hand's own luminance correlates
 // with its render in the true pose better than with the render of the
 // other side, fist and open hand alike (the cue the side decision may
@@ -286,6 +331,9 @@ TEST(RefineOptions, NameTheFieldThatIsWrong) {
   EXPECT_THROW(o.Check(), OptionError);
   o = {};
   o.side_window = 0;
+  EXPECT_THROW(o.Check(), OptionError);
+  o = {};
+  o.neighbour_passes = -1;
   EXPECT_THROW(o.Check(), OptionError);
 }
 

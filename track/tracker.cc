@@ -393,8 +393,11 @@ TrackFrame StreamingSolver::Finalize(long k) {
       refiner_ = std::make_unique<PoseRefiner>(tracker_.checker().rig(),
                                                tracker_.checker().shape(),
                                                tracker_.options().refine);
+    const TrackFrame* before = track_.frames.empty() ? nullptr : &track_.frames.back();
+    const bool follows = before && before->found && before->index == k - 1;
     RefineFrame(*refiner_, part[size_t(k - first_)],
-                IntrinsicsFromFov(width_, height_, solved.vertical_fov_deg), &frame);
+                IntrinsicsFromFov(width_, height_, solved.vertical_fov_deg), &frame,
+                nullptr, nullptr, nullptr, follows ? &before->pose : nullptr);
   }
   frame.index = int(k);
   track_.frames.push_back(frame);
