@@ -705,10 +705,11 @@ TEST(EvalVideo, RepeatsDrawDatabasesAndReportTheirMean) {
                             " --report " + out + "/r.json");
   ASSERT_EQ(o.exit_code, 0) << o.output;
   EXPECT_NE(o.output.find("over 2 databases, mean"), std::string::npos) << o.output;
-  if (HaveSilhouetteNets())
+  if (HaveSilhouetteNets()) {
     EXPECT_NE(o.output.find("networks: 1 silhouette network on 135 samples"),
               std::string::npos)
         << o.output;
+  }
   const Json r = ReadJsonFile(out + "/r.json");
   EXPECT_EQ(r["format"], "sleight-eval-video-repeats");
   ASSERT_EQ(r["draws"].size(), 2u);
