@@ -97,7 +97,7 @@ TrackModel TrainDemoModel(const HandRig& rig, const fs::path& dir, const DemoOpt
 // The video tracked and written as dir/track.json; its figures in `summary`.
 Track TrackDemoVideo(const ProfileTracker& tracker, Side hand, const std::string& video,
                      const fs::path& dir, const DemoOptions& o, DemoSummary* summary) {
-  TrackedVideo tracked = tracker.TrackFile(video);
+  TrackedVideo tracked = tracker.TrackFile(video, nullptr, "refine");
   Track& track = tracked.track;
   track.provenance = {{"video", video},
                       {"profile", (dir / "profile").string()},

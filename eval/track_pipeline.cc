@@ -90,11 +90,14 @@ TrackedVideo TrackInput(const ProfileTracker& tracker, const TrackPipelineOption
       if (o.on_frame) o.on_frame(frame);
     });
   std::unique_ptr<Progress> bar;
-  TrackedVideo tracked = tracker.TrackFile(o.video, [&](long, long expected) {
-    if (o.progress_label.empty()) return;
-    if (!bar) bar = std::make_unique<Progress>(o.progress_label, expected);
-    bar->Add();
-  });
+  TrackedVideo tracked = tracker.TrackFile(
+      o.video,
+      [&](long, long expected) {
+        if (o.progress_label.empty()) return;
+        if (!bar) bar = std::make_unique<Progress>(o.progress_label, expected);
+        bar->Add();
+      },
+      o.progress_label.empty() ? "" : "refine");
   if (bar) bar->Finish();
   return tracked;
 }
@@ -114,10 +117,18 @@ ProfileTracker::ProfileTracker(const TrackModel& model, const HandRig& rig,
 
 TrackedVideo ProfileTracker::TrackFile(
     const std::string& video,
-    const std::function<void(long frames, long expected)>& per_frame) const {
+    const std::function<void(long frames, long expected)>& per_frame,
+    const std::string& refine_label) const {
+  std::unique_ptr<Progress> bar;  // made on the first call, when the total is known
+  const RefineProgress progress = [&](long, long total) {
+    if (!bar) bar = std::make_unique<Progress>(refine_label, total);
+    bar->Add();
+  };
   TrackedVideo tracked;
-  tracked.track = TrackVideoFile(*tracker_, video, per_frame, &tracked.observe_seconds,
-                                 &tracked.refined);
+  tracked.track =
+      TrackVideoFile(*tracker_, video, per_frame, &tracked.observe_seconds,
+                     &tracked.refined, refine_label.empty() ? nullptr : progress);
+  if (bar) bar->Finish();
   return tracked;
 }
 

@@ -41,10 +41,12 @@ class ProfileTracker {
 
   const Tracker& tracker() const { return *tracker_; }
   const CollisionChecker& checker() const { return checker_; }
-  // Every frame of `video` (TrackVideoFile); `per_frame` as there.
+  // Every frame of `video` (TrackVideoFile); `per_frame` as there. With a
+  // `refine_label`, the refinement shows a progress bar of that label.
   TrackedVideo TrackFile(
       const std::string& video,
-      const std::function<void(long frames, long expected)>& per_frame = nullptr) const;
+      const std::function<void(long frames, long expected)>& per_frame = nullptr,
+      const std::string& refine_label = "") const;
   // Live (TrackVideoStream): `emit` gets each frame as soon as it is final.
   TrackedVideo TrackStream(const std::string& video,
                            const std::function<void(const TrackFrame&)>& emit) const;

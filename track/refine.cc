@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <mutex>
 #include <opencv2/imgproc.hpp>
 
 #include "render/cv_image.h"
@@ -422,6 +423,17 @@ struct RefinedFrames {
   std::vector<size_t> todo;                 // the track's frames refined
   std::vector<double> before, after, cost;  // IoUs and the kept pose's silhouette cost
   std::vector<int> evaluations;
+  // The progress callback, its calls one at a time.
+  const RefineProgress* progress = nullptr;
+  long total = 0;
+  std::atomic<long> done{0};
+  std::mutex mutex;
+  void Tick() {
+    if (!progress || !*progress) return;
+    const long now = ++done;
+    std::lock_guard<std::mutex> lock(mutex);
+    (*progress)(now, total);
+  }
 };
 
 // Runs `work(refiner, i)` for every i of `count`, one refiner (and OpenGL
@@ -451,6 +463,7 @@ void RefineBothSidesOfEach(const HandRig& rig, const HandShape& shape,
     sides[i] = RefineBothSides(refiner, frame.pose,
                                *ChosenSilhouette(observations[todo[i]], frame), camera,
                                options.decide_side, &r->before[i], &r->evaluations[i]);
+    r->Tick();
   });
   const long half = options.side_window / 2;
   for (size_t i = 0; i < todo.size(); ++i) {
@@ -475,9 +488,12 @@ void RefineBothSidesOfEach(const HandRig& rig, const HandShape& shape,
 void Sweep(PoseRefiner& refiner, const std::vector<FrameObservation>& observations,
            const Track& track, const std::vector<size_t>& todo, const Intrinsics& camera,
            int step, std::vector<HandPose>* pose, std::vector<double>* cost,
-           std::vector<double>* iou, std::vector<int>* evaluations) {
+           std::vector<double>* iou, std::vector<int>* evaluations,
+           const std::function<void()>& tick) {
   const long n = long(todo.size());
+  tick();  // the first frame has no frame before it
   for (long i = step > 0 ? 1 : n - 2; i >= 0 && i < n; i += step) {
+    tick();
     const long j = i - step;
     if (std::abs(long(todo[j]) - long(todo[i])) != 1) continue;
     const RegionSilhouette& target =
@@ -502,7 +518,10 @@ void RefineFromNeighbours(const HandRig& rig, const HandShape& shape,
                           Track* track, RefinedFrames* r) {
   const std::vector<size_t>& todo = r->todo;
   const size_t n = todo.size();
-  if (n < 2) return;
+  if (n < 2) {
+    for (size_t i = 0; i < 2 * n; ++i) r->Tick();
+    return;
+  }
   std::vector<HandPose> own(n);
   for (size_t i = 0; i < n; ++i) own[i] = track->frames[todo[i]].pose;
   std::vector<HandPose> pose[2] = {own, own};
@@ -511,7 +530,7 @@ void RefineFromNeighbours(const HandRig& rig, const HandShape& shape,
   ParallelFor(2, std::min(2, ThreadCount(options.threads)), [&](size_t d) {
     PoseRefiner refiner(rig, shape, options);
     Sweep(refiner, observations, *track, todo, camera, d == 0 ? 1 : -1, &pose[d],
-          &cost[d], &iou[d], &evaluations[d]);
+          &cost[d], &iou[d], &evaluations[d], [r] { r->Tick(); });
   });
   for (size_t i = 0; i < n; ++i) {
     r->evaluations[i] += evaluations[0][i] + evaluations[1][i];
@@ -529,7 +548,8 @@ void RefineFromNeighbours(const HandRig& rig, const HandShape& shape,
 
 RefineSummary RefineTrack(const HandRig& rig, const HandShape& shape,
                           const std::vector<FrameObservation>& observations,
-                          const RefineOptions& options, Track* track) {
+                          const RefineOptions& options, Track* track,
+                          const RefineProgress& progress) {
   options.Check();
   SLEIGHT_ASSERT(observations.size() == track->frames.size(),
                  "RefineTrack needs one observation per frame");
@@ -543,6 +563,8 @@ RefineSummary RefineTrack(const HandRig& rig, const HandShape& shape,
   const size_t n = r.todo.size();
   r.before.assign(n, 0), r.after.assign(n, 0), r.cost.assign(n, 0);
   r.evaluations.assign(n, 0);
+  r.progress = &progress;
+  r.total = long(n) * (1 + 2 * options.neighbour_passes);
   RefineBothSidesOfEach(rig, shape, observations, options, camera, track, &r);
   for (int pass = 0; pass < options.neighbour_passes; ++pass)
     RefineFromNeighbours(rig, shape, observations, options, camera, track, &r);

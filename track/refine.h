@@ -8,6 +8,7 @@
 // near the tracked pose where the silhouette cannot tell.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -145,12 +146,17 @@ bool RefineFrame(PoseRefiner& refiner, const FrameObservation& observation,
                  double* iou_before = nullptr, double* iou_after = nullptr,
                  int* evaluations = nullptr, const HandPose* previous = nullptr);
 
+// Told as refinement goes: `done` of `total` frame refinements (each
+// frame's own, then each sweep's visit to it). Calls do not overlap.
+using RefineProgress = std::function<void(long done, long total)>;
+
 // Refines every frame of `track` that has a hand and whose chosen region's
 // silhouette `observations` kept (Tracker keeps them when refinement is
 // on), on options.threads threads, and recomputes the frames' keypoints.
 // Deterministic: the same for any number of threads.
 RefineSummary RefineTrack(const HandRig& rig, const HandShape& shape,
                           const std::vector<FrameObservation>& observations,
-                          const RefineOptions& options, Track* track);
+                          const RefineOptions& options, Track* track,
+                          const RefineProgress& progress = nullptr);
 
 }  // namespace sleight

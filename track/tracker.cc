@@ -321,7 +321,8 @@ TrackFrame Tracker::MakeFrame(int k, const FrameObservation& frame, int raw, int
 
 Track TrackVideoFile(const Tracker& tracker, const std::string& path,
                      const std::function<void(long, long)>& per_frame,
-                     double* observe_seconds, RefineSummary* refined) {
+                     double* observe_seconds, RefineSummary* refined,
+                     const RefineProgress& refine_progress) {
   VideoReader reader(path);
   std::vector<FrameObservation> frames;
   Image8 rgb;
@@ -342,7 +343,7 @@ Track TrackVideoFile(const Tracker& tracker, const std::string& path,
   if (tracker.options().refine.enabled) {
     const RefineSummary summary =
         RefineTrack(tracker.checker().rig(), tracker.checker().shape(), frames,
-                    tracker.options().refine, &track);
+                    tracker.options().refine, &track, refine_progress);
     if (refined) *refined = summary;
   }
   if (track.frames_with_hand() == 0)

@@ -239,7 +239,8 @@ Track TrackVideoStream(
 Track TrackVideoFile(
     const Tracker& tracker, const std::string& path,
     const std::function<void(long frames, long expected)>& per_frame = nullptr,
-    double* observe_seconds = nullptr, RefineSummary* refined = nullptr);
+    double* observe_seconds = nullptr, RefineSummary* refined = nullptr,
+    const RefineProgress& refine_progress = nullptr);
 
 // A contact sheet of `tiles` evenly spaced frames of the video with the hand
 // regions drawn on them (DrawRegions) and each frame's letter: what the
