@@ -368,13 +368,19 @@ BothSides RefineBothSides(PoseRefiner& refiner, const HandPose& start,
   return b;
 }
 
+// Sets the frame's pose, and its keypoints and side from it.
+void SetPose(const HandRig& rig, const HandShape& shape, const HandPose& pose,
+             const Intrinsics& frame_camera, TrackFrame* frame) {
+  frame->pose = pose;
+  frame->landmarks = ComputeLandmarks(rig, shape, pose, frame_camera);
+  frame->palm = PalmFacesCamera(frame->landmarks.image_px, rig.side);
+}
+
 // Sets the frame's pose to one side's, its keypoints and side.
 void ApplySide(const HandRig& rig, const HandShape& shape, const BothSides& b,
                bool turned, const Intrinsics& frame_camera, TrackFrame* frame,
                double* iou_after) {
-  frame->pose = turned ? b.turned : b.kept;
-  frame->landmarks = ComputeLandmarks(rig, shape, frame->pose, frame_camera);
-  frame->palm = PalmFacesCamera(frame->landmarks.image_px, rig.side);
+  SetPose(rig, shape, turned ? b.turned : b.kept, frame_camera, frame);
   frame->side_evidence = b.compared ? b.turned_cost - b.kept_cost : 0;
   frame->shading_evidence = b.compared ? b.kept_shading - b.turned_shading : 0;
   if (iou_after) *iou_after = turned ? b.turned_iou : b.kept_iou;
@@ -409,9 +415,7 @@ bool RefineFrame(PoseRefiner& refiner, const FrameObservation& observation,
       refiner.Refine(*previous, *target, frame_camera, nullptr, &iou, &more, &cost);
   if (evaluations) *evaluations += more;
   if (cost >= (turned ? b.turned_cost : b.kept_cost)) return true;
-  frame->pose = pose;
-  frame->landmarks = ComputeLandmarks(refiner.rig(), refiner.shape(), pose, frame_camera);
-  frame->palm = PalmFacesCamera(frame->landmarks.image_px, refiner.rig().side);
+  SetPose(refiner.rig(), refiner.shape(), pose, frame_camera, frame);
   if (iou_after) *iou_after = iou;
   return true;
 }
@@ -537,10 +541,7 @@ void RefineFromNeighbours(const HandRig& rig, const HandShape& shape,
     const int d = cost[1][i] < cost[0][i] ? 1 : 0;
     if (!(cost[d][i] < r->cost[i])) continue;
     r->cost[i] = cost[d][i], r->after[i] = iou[d][i];
-    TrackFrame& frame = track->frames[todo[i]];
-    frame.pose = pose[d][i];
-    frame.landmarks = ComputeLandmarks(rig, shape, frame.pose, camera);
-    frame.palm = PalmFacesCamera(frame.landmarks.image_px, rig.side);
+    SetPose(rig, shape, pose[d][i], camera, &track->frames[todo[i]]);
   }
 }
 

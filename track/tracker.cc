@@ -169,7 +169,8 @@ RegionOptions Tracker::WithCandidates(const TrackerOptions& options) {
 
 std::vector<std::vector<float>> Tracker::NetworksOf(
     const std::vector<HandRegion>& regions,
-    const std::vector<std::vector<float>>& features, bool mirrored) const {
+    const std::vector<std::vector<float>>& features,
+    const std::vector<char>& mirrored) const {
   if (model_.nets.empty()) return {};
   // One call for every region of the frame (an empty silhouette for a region
   // without a feature: its row is not read).
@@ -178,7 +179,7 @@ std::vector<std::vector<float>> Tracker::NetworksOf(
     if (!features[i].empty()) silhouettes[i] = CanonicalSilhouette(regions[i].mask);
     if (silhouettes[i].empty())
       silhouettes[i].assign(size_t(kSilhouetteSide) * kSilhouetteSide, 0);
-    if (mirrored)
+    if (mirrored[i])
       for (int y = 0; y < kSilhouetteSide; ++y)
         std::reverse(silhouettes[i].begin() + y * kSilhouetteSide,
                      silhouettes[i].begin() + (y + 1) * kSilhouetteSide);
@@ -187,43 +188,44 @@ std::vector<std::vector<float>> Tracker::NetworksOf(
                              : model_.nets.LogProbabilities(silhouettes);
 }
 
-Prediction Tracker::Match(const std::vector<float>& feature,
-                          const std::vector<float>* log_p,
-                          const std::vector<float>* mirrored_log_p,
-                          bool* mirrored) const {
+Prediction Tracker::NearerSide(const std::vector<float>& feature, bool* mirrored) const {
+  const Prediction as_is = model_.classifier.Predict(feature);
   *mirrored = false;
-  std::vector<float> mirrored_feature;
-  if (mirror_views_) {
-    // The nearest neighbour decides the side; the networks, if any, then
-    // score the side chosen.
-    mirrored_feature = MirroredFeature(feature, model_.features);
-    const Prediction as_is = model_.classifier.Predict(feature);
-    const Prediction turned = model_.classifier.Predict(mirrored_feature);
-    *mirrored = turned.sample >= 0 && turned.distance < as_is.distance;
-    if (!log_p) return *mirrored ? turned : as_is;
-  }
-  if (!log_p) return model_.classifier.Predict(feature);
-  return *mirrored ? model_.PredictCombined(mirrored_feature, *mirrored_log_p)
-                   : model_.PredictCombined(feature, *log_p);
+  if (!mirror_views_) return as_is;
+  const Prediction turned =
+      model_.classifier.Predict(MirroredFeature(feature, model_.features));
+  *mirrored = turned.sample >= 0 && turned.distance < as_is.distance;
+  return *mirrored ? turned : as_is;
 }
 
 FrameObservation Tracker::Observe(const Image8& rgb,
                                   const std::vector<FaceBox>& faces) const {
   FrameObservation o;
   const std::vector<HandRegion> regions = finder_.Find(rgb, faces, &o.faces);
-  std::vector<std::vector<float>> features(regions.size());
-  for (size_t i = 0; i < regions.size(); ++i)
+  const size_t n = regions.size();
+  std::vector<std::vector<float>> features(n);
+  for (size_t i = 0; i < n; ++i)
     features[i] = InvariantFeature(regions[i].grey, regions[i].mask, model_.features);
-  const std::vector<std::vector<float>> log_p = NetworksOf(regions, features, false);
-  const std::vector<std::vector<float>> mirrored_log_p =
-      mirror_views_ ? NetworksOf(regions, features, true)
-                    : std::vector<std::vector<float>>{};
-  for (size_t i = 0; i < regions.size(); ++i) {
+  // The nearest neighbour decides each region's side (mirror_views_); the
+  // networks, if any, then score the side chosen, in one call for the frame.
+  std::vector<Prediction> nearest(n);
+  std::vector<char> mirrored(n, 0);
+  const bool networks = !model_.nets.empty();
+  for (size_t i = 0; i < n; ++i) {
+    if (features[i].empty() || (networks && !mirror_views_)) continue;
+    bool m = false;
+    nearest[i] = NearerSide(features[i], &m);
+    mirrored[i] = m;
+  }
+  const std::vector<std::vector<float>> log_p = NetworksOf(regions, features, mirrored);
+  for (size_t i = 0; i < n; ++i) {
     const HandRegion& r = regions[i];
     if (features[i].empty()) continue;
-    RegionCandidate c{r.circle, r.ellipse, r.area_px, {}, false, {}};
-    c.match = Match(features[i], log_p.empty() ? nullptr : &log_p[i],
-                    mirrored_log_p.empty() ? nullptr : &mirrored_log_p[i], &c.mirrored);
+    RegionCandidate c{r.circle, r.ellipse, r.area_px, nearest[i], mirrored[i] != 0, {}};
+    if (networks)
+      c.match = model_.PredictCombined(
+          c.mirrored ? MirroredFeature(features[i], model_.features) : features[i],
+          log_p[i]);
     if (options_.refine.enabled)
       c.silhouette = MakeRegionSilhouette(
           r.mask, r.work_x, r.work_y, r.work_scale, options_.refine.side, 0.25,

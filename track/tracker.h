@@ -157,14 +157,14 @@ class Tracker {
  private:
   // The silhouette networks' log-probabilities of each region (one call for
   // the frame), or none if the model has no networks.
-  // `mirrored`: of each region mirrored left to right (mirror_views).
+  // Each region mirrored left to right where `mirrored` says so.
   std::vector<std::vector<float>> NetworksOf(
       const std::vector<HandRegion>& regions,
-      const std::vector<std::vector<float>>& features, bool mirrored) const;
-  // One region's match from its feature and, with networks, their
-  // log-probabilities as it is and mirrored; `mirrored` says which side won.
-  Prediction Match(const std::vector<float>& feature, const std::vector<float>* log_p,
-                   const std::vector<float>* mirrored_log_p, bool* mirrored) const;
+      const std::vector<std::vector<float>>& features,
+      const std::vector<char>& mirrored) const;
+  // The nearest neighbour's match of a region's feature, or of its mirror
+  // image where that is nearer (mirror_views_); `mirrored` says which.
+  Prediction NearerSide(const std::vector<float>& feature, bool* mirrored) const;
   static RegionOptions WithCandidates(const TrackerOptions& options);
   const TransitionPlan& Plan(int from, int to) const;
   // Frame k of the track from its stages' results (tracker_stages.h).
