@@ -8,6 +8,7 @@
 #include <functional>
 #include <mutex>
 #include <opencv2/imgproc.hpp>
+#include <optional>
 
 #include "render/cv_image.h"
 #include "render/landmarks.h"
@@ -427,6 +428,10 @@ struct RefinedFrames {
   std::vector<size_t> todo;                 // the track's frames refined
   std::vector<double> before, after, cost;  // IoUs and the kept pose's silhouette cost
   std::vector<int> evaluations;
+  // Per sweep direction (forward, backward) and frame, the pose the last
+  // pass's sweep refined that frame from: the same start again gives the
+  // same pose, which the frame has already been offered (below).
+  std::vector<std::optional<HandPose>> swept_from[2];
   // The progress callback, its calls one at a time.
   const RefineProgress* progress = nullptr;
   long total = 0;
@@ -488,11 +493,15 @@ void RefineBothSidesOfEach(const HandRig& rig, const HandShape& shape,
 // frame refined from the pose the sweep left on the frame before it, and
 // kept where its silhouette cost is lower, so a good pose travels as far
 // as it fits. `pose`, `cost` and `iou` start as every frame's own and end
-// as the sweep's; `evaluations` adds up.
+// as the sweep's; `evaluations` adds up. A frame whose start is the one in
+// `swept_from` (an earlier pass's) is not refined again: that refinement's
+// pose was offered to the frame then, and the frame's cost has only fallen
+// since, so the pass's result is the same without it.
 void Sweep(PoseRefiner& refiner, const std::vector<FrameObservation>& observations,
            const Track& track, const std::vector<size_t>& todo, const Intrinsics& camera,
            int step, std::vector<HandPose>* pose, std::vector<double>* cost,
            std::vector<double>* iou, std::vector<int>* evaluations,
+           std::vector<std::optional<HandPose>>* swept_from,
            const std::function<void()>& tick) {
   const long n = long(todo.size());
   tick();  // the first frame has no frame before it
@@ -500,6 +509,8 @@ void Sweep(PoseRefiner& refiner, const std::vector<FrameObservation>& observatio
     tick();
     const long j = i - step;
     if (std::abs(long(todo[j]) - long(todo[i])) != 1) continue;
+    if ((*swept_from)[i] == (*pose)[j]) continue;
+    (*swept_from)[i] = (*pose)[j];
     const RegionSilhouette& target =
         *ChosenSilhouette(observations[todo[i]], track.frames[todo[i]]);
     double fitted_iou = 0, fitted_cost = 0;
@@ -534,7 +545,7 @@ void RefineFromNeighbours(const HandRig& rig, const HandShape& shape,
   ParallelFor(2, std::min(2, ThreadCount(options.threads)), [&](size_t d) {
     PoseRefiner refiner(rig, shape, options);
     Sweep(refiner, observations, *track, todo, camera, d == 0 ? 1 : -1, &pose[d],
-          &cost[d], &iou[d], &evaluations[d], [r] { r->Tick(); });
+          &cost[d], &iou[d], &evaluations[d], &r->swept_from[d], [r] { r->Tick(); });
   });
   for (size_t i = 0; i < n; ++i) {
     r->evaluations[i] += evaluations[0][i] + evaluations[1][i];
@@ -564,6 +575,7 @@ RefineSummary RefineTrack(const HandRig& rig, const HandShape& shape,
   const size_t n = r.todo.size();
   r.before.assign(n, 0), r.after.assign(n, 0), r.cost.assign(n, 0);
   r.evaluations.assign(n, 0);
+  for (auto& from : r.swept_from) from.assign(n, std::nullopt);
   r.progress = &progress;
   r.total = long(n) * (1 + 2 * options.neighbour_passes);
   RefineBothSidesOfEach(rig, shape, observations, options, camera, track, &r);

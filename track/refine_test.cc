@@ -277,6 +277,15 @@ TEST(RefineTrack, FramesTakeTheirNeighboursPosesWhereTheyFitBetter) {
   EXPECT_LT(flexion(track.frames[1].pose), 15);
   EXPECT_GT(passed.mean_iou_after, alone.mean_iou_after);
   EXPECT_GT(passed.evaluations, alone.evaluations);
+  // Here the first pass leaves every frame's start as it was in that pass,
+  // so later passes refine nothing again: the same poses, no evaluation
+  // more.
+  const Track once = track;
+  track = tracked;
+  options.neighbour_passes = 4;
+  const RefineSummary four = RefineTrack(rig, HandShape{}, observations, options, &track);
+  EXPECT_EQ(four.evaluations, passed.evaluations);
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(track.frames[k].pose, once.frames[k].pose) << k;
 }
 
 // The shading cue on a rendered frame: the hand's own luminance correlates
