@@ -56,12 +56,8 @@ install(FILES ${PROJECT_BINARY_DIR}/SleightConfig.cmake ${PROJECT_BINARY_DIR}/Sl
 # tree works wherever it is installed or copied.
 file(RELATIVE_PATH sleight_pc_prefix ${CMAKE_INSTALL_FULL_LIBDIR}/pkgconfig ${CMAKE_INSTALL_PREFIX})
 string(REGEX REPLACE "/$" "" sleight_pc_prefix "${sleight_pc_prefix}")
-# libtorch has no pkg-config file: its libraries by name, from the system's
-# library folder (Debian's libtorch-dev), when the networks are built.
-set(sleight_pc_torch "")
-if(SLEIGHT_WITH_TORCH)
-  set(sleight_pc_torch " -ltorch -ltorch_cpu -lc10")
-endif()
+# libtorch is not linked: the networks' module (track/CMakeLists.txt) is
+# installed beside the libraries, in lib/sleight, and loaded with dlopen.
 configure_file(cmake/sleight.pc.in ${PROJECT_BINARY_DIR}/sleight.pc @ONLY)
 install(FILES ${PROJECT_BINARY_DIR}/sleight.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 

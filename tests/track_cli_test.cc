@@ -278,6 +278,30 @@ TEST_F(TrackCli, TrainsTheDefaultNetworksWithTheNearestMethodOnly) {
   ExpectOneError(Sleight("train " + Path("db") + " --method tree --networks 2 --out " +
                          Path("x.bin")),
                  2, "--networks");
+  if (!HaveSilhouetteNets()) return;
+  // libtorch is in a module of its own, loaded where networks are trained or
+  // run (track/silhouette_net_backend.h): a command without them does not
+  // load it (nor pay its start-up), one with them does ...
+  const auto loads_libtorch = [](const std::string& args) {
+    Outcome o;
+    o.exit_code = testing::RunCommand(
+        "LD_DEBUG=files " + testing::SleightBinary() + " " + args, &o.output);
+    EXPECT_EQ(o.exit_code, 0) << args;
+    return o.output.find("libtorch_cpu") != std::string::npos;
+  };
+  EXPECT_FALSE(loads_libtorch("train " + Path("small-db") + " --networks 0 --out " +
+                              Path("none.bin")));
+  EXPECT_TRUE(loads_libtorch("train " + Path("small-db") +
+                             " --networks 1 --net-epochs 1 --out " + Path("one.bin")));
+  // ... and a module that cannot be loaded is one error line naming it.
+  Outcome missing;
+  missing.exit_code =
+      testing::RunCommand("SLEIGHT_NETS_MODULE=" + Path("nowhere/libsleight_nets.so") +
+                              " " + testing::SleightBinary() + " train " +
+                              Path("small-db") + " --out " + Path("x.bin"),
+                          &missing.output);
+  ExpectOneError(missing, 1, Path("nowhere/libsleight_nets.so"));
+  EXPECT_FALSE(fs::exists(Path("x.bin")));
 }
 
 TEST_F(TrackCli, HandsAreCheckedAgainstEachOther) {

@@ -7,14 +7,31 @@ target_include_directories(sleight_track PUBLIC ${OpenCV_INCLUDE_DIRS})
 # longest step (90 s of CI's 227), with the binary and the tests waiting on it.
 set_target_properties(sleight_track PROPERTIES UNITY_BUILD_BATCH_SIZE 3)
 target_include_directories(sleight_track PRIVATE ${HNSWLIB_INCLUDE_DIR})
-# The silhouette networks: libtorch's headers in one file of their own (they
-# cost about 30 s to parse), or the stand-in that has none.
+# The silhouette networks: SilhouetteNets (silhouette_net.cc) loads their
+# libtorch half, the module libsleight_nets.so, on first use
+# (silhouette_net_backend.h), so that only a process that uses networks pays
+# libtorch's start-up (about 0.55 s). It is built into lib/sleight/ of the
+# build tree and installed into lib/sleight/ of the prefix, where the
+# program or library finds it as it finds the assets (util/assets.h).
+target_sources(sleight_track PRIVATE silhouette_net.cc)
+target_link_libraries(sleight_track PUBLIC ${CMAKE_DL_LIBS})
 if(SLEIGHT_WITH_TORCH)
-  target_sources(sleight_track PRIVATE silhouette_net.cc)
-  set_source_files_properties(silhouette_net.cc PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
-  target_link_libraries(sleight_track PRIVATE torch)
-else()
-  target_sources(sleight_track PRIVATE silhouette_net_none.cc)
+  add_library(sleight_nets MODULE silhouette_net_torch.cc)
+  target_link_libraries(sleight_nets PRIVATE torch)
+  target_include_directories(sleight_nets PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_features(sleight_nets PRIVATE cxx_std_20)
+  set_target_properties(sleight_nets PROPERTIES
+    LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib/sleight)
+  # Every program that links the networks' interface has the module built.
+  add_dependencies(sleight_track sleight_nets)
+  file(RELATIVE_PATH sleight_nets_from_bin ${CMAKE_INSTALL_FULL_BINDIR}
+       ${CMAKE_INSTALL_FULL_LIBDIR}/sleight/libsleight_nets.so)
+  target_compile_definitions(sleight_track PRIVATE
+    SLEIGHT_NETS_MODULE_BUILT="$<TARGET_FILE:sleight_nets>"
+    SLEIGHT_NETS_MODULE_INSTALLED="${CMAKE_INSTALL_FULL_LIBDIR}/sleight/libsleight_nets.so"
+    SLEIGHT_NETS_FROM_BIN="${sleight_nets_from_bin}"
+    SLEIGHT_BUILD_DIR="${PROJECT_BINARY_DIR}")
+  install(TARGETS sleight_nets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/sleight)
 endif()
 
 if(SLEIGHT_BUILD_TESTS)

@@ -8,8 +8,9 @@
 // (CombinedLetterScores): measured in scripts/experiments/learned/ first,
 // then in the product (README, "Letters on real photos").
 //
-// The networks need libtorch (Debian's libtorch-dev). A build without it
-// (the sanitized one) has this interface but no networks: HaveSilhouetteNets()
+// The networks need libtorch (Debian's libtorch-dev), in a module of its own
+// loaded on first use (silhouette_net_backend.h). A build without it (the
+// sanitized one) has this interface but no networks: HaveSilhouetteNets()
 // is false, Train throws an OptionError and a model file that holds networks
 // is refused with a FileError that says so.
 #pragma once
@@ -34,7 +35,10 @@ inline constexpr int kSilhouetteSide = 64;
 // the mask holds no hand.
 std::vector<uint8_t> CanonicalSilhouette(const Image8& mask);
 
-bool HaveSilhouetteNets();  // this build has libtorch
+bool HaveSilhouetteNets();  // this build has libtorch (its module is not loaded by this)
+// Loads the networks' module now, if it is not yet: an OptionError in a build
+// without libtorch, a FileError naming the module if it cannot be loaded.
+void LoadSilhouetteNets();
 
 // The networks `train`, `eval letters`' rendered protocols and Python's
 // train() use unless told: 3 in a build with libtorch (the best measured,
@@ -64,7 +68,10 @@ struct SilhouetteNetOptions {
   // 15% faster on a quiet machine, but beside other work libtorch's OpenMP
   // threads spin waiting for each other and training ran 4 to 8 times slower.
   int threads = 1;
-  void Check() const;  // OptionError naming the field
+  // OptionError naming the field; with networks, also loads the networks'
+  // libtorch module (silhouette_net_backend.h) once, a FileError naming it
+  // if it cannot be, so that this fails before any long work does.
+  void Check() const;
 };
 
 struct SilhouetteNetSummary {

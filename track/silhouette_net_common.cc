@@ -45,6 +45,7 @@ void SilhouetteNetOptions::Check() const {
     throw OptionError("networks",
                       "this Sleight was built without libtorch (install Debian's "
                       "libtorch-dev and build again)");
+  if (networks > 0) LoadSilhouetteNets();
 }
 
 std::string SilhouetteNetSummary::ToString() const {

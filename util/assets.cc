@@ -24,7 +24,8 @@ bool IsFolder(const std::string& path) {
   return fs::is_directory(path, ec);
 }
 
-// Whether `path` is `folder` or inside it, symbolic links resolved.
+}  // namespace
+
 bool IsInside(const std::string& path, const std::string& folder) {
   if (path.empty() || folder.empty()) return false;
   std::error_code ec;
@@ -36,20 +37,6 @@ bool IsInside(const std::string& path, const std::string& folder) {
   return !relative.empty() && *relative.begin() != "..";
 }
 
-std::string BesideExecutable(const AssetSearch& search) {
-  return (fs::path(search.executable).parent_path() / search.beside_executable)
-      .lexically_normal()
-      .string();
-}
-
-std::string Joined(const std::vector<std::string>& items) {
-  std::string text;
-  for (const std::string& item : items) text += (text.empty() ? "" : ", ") + item;
-  return text;
-}
-
-// The program, or the shared object this code was loaded in (the Python
-// module sleight*.so, run by a python3 outside the build tree).
 std::string CodeFile() {
   Dl_info info{};
   link_map* object = nullptr;
@@ -62,6 +49,20 @@ std::string CodeFile() {
   }
   std::error_code ec;  // the main program's link map has no name
   return fs::read_symlink("/proc/self/exe", ec).string();
+}
+
+namespace {
+
+std::string BesideExecutable(const AssetSearch& search) {
+  return (fs::path(search.executable).parent_path() / search.beside_executable)
+      .lexically_normal()
+      .string();
+}
+
+std::string Joined(const std::vector<std::string>& items) {
+  std::string text;
+  for (const std::string& item : items) text += (text.empty() ? "" : ", ") + item;
+  return text;
 }
 
 }  // namespace

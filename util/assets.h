@@ -21,6 +21,14 @@ struct AssetSearch {
   std::string source_tree;  // the source tree's assets/ folder
 };
 
+// The program this code runs in (/proc/self/exe), or the shared object
+// that holds it (the Python module sleight*.so, run by a python3 outside
+// the build tree); "" if unknown.
+std::string CodeFile();
+
+// Whether `path` is `folder` or inside it, symbolic links resolved.
+bool IsInside(const std::string& path, const std::string& folder);
+
 // This process's environment and executable, and the folders compiled in.
 AssetSearch CurrentAssetSearch();
 

@@ -47,6 +47,17 @@ step "a small database with the installed binary"
 "$prefix/bin/sleight" synth --profile "$tmp/profile" --out "$tmp/db" --letters a,b --views 2 --per-view 1 \
   --size 48 >>"$tmp/synth.log" 2>&1 || { cat "$tmp/synth.log"; fail "sleight synth"; }
 
+# The silhouette networks' libtorch module, when built, is installed in
+# lib/sleight and found from the prefix's bin/ (not from the build tree).
+if [ -f "$build/lib/sleight/libsleight_nets.so" ]; then
+  step "a silhouette network with the installed binary and module"
+  expect_file "$libdir/sleight/libsleight_nets.so"
+  LD_DEBUG=files "$prefix/bin/sleight" train "$tmp/db" --networks 1 --net-epochs 1 --out "$tmp/nets.bin" \
+    >"$tmp/train.log" 2>&1 || { tail -5 "$tmp/train.log"; fail "sleight train --networks 1"; }
+  grep -q "file=$prefix/$libdir/sleight/libsleight_nets.so" "$tmp/train.log" ||
+    fail "sleight train did not load $prefix/$libdir/sleight/libsleight_nets.so: $(grep -o 'file=[^ ]*nets[^ ]*' "$tmp/train.log" | head -1)"
+fi
+
 # The consumer's output when run from the prefix's bin/: the installed
 # assets, a rendered hand, the database's 2 letters x 2 views x 1 samples.
 check_consumer() {
