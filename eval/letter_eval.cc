@@ -410,9 +410,10 @@ class NetAnswers {
   }
   // The fold's accuracy for the nearest neighbour alone, the networks
   // alone and the combined score at other temperatures, on stderr: the
-  // temperature is chosen on one person from this line.
-  void PrintSweep(const TrackModel& model, const std::vector<Photo>& photos,
-                  const std::vector<int>& test, const std::string& fold_name) const {
+  // temperature is chosen on one person from this line. Returns the
+  // nearest neighbour's alone.
+  double PrintSweep(const TrackModel& model, const std::vector<Photo>& photos,
+                    const std::vector<int>& test, const std::string& fold_name) const {
     std::string line = fold_name + ":";
     auto accuracy = [&](const std::function<int(const Photo&, size_t)>& label) {
       long right = 0, tested = 0;
@@ -425,10 +426,10 @@ class NetAnswers {
       return tested ? double(right) / double(tested) : 0.0;
     };
     char part[64];
-    std::snprintf(part, sizeof(part), " nearest %.3f",
-                  accuracy([&](const Photo& p, size_t) {
-                    return model.classifier.Predict(p.feature).label;
-                  }));
+    const double nearest = accuracy([&](const Photo& p, size_t) {
+      return model.classifier.Predict(p.feature).label;
+    });
+    std::snprintf(part, sizeof(part), " nearest %.3f", nearest);
     line += part;
     std::snprintf(part, sizeof(part), ", networks %.3f",
                   accuracy([&](const Photo&, size_t r) {
@@ -444,6 +445,7 @@ class NetAnswers {
       line += part;
     }
     std::fprintf(stderr, "%s\n", line.c_str());
+    return nearest;
   }
 
  private:
@@ -600,11 +602,13 @@ void ScorePhotoFolds(const std::vector<Photo>& photos, const std::vector<Fold>& 
     if (train.nets.networks > 0)
       model.nets = NetsOnPhotos(photos, fold.train, train.nets, fold.name);
     const NetAnswers answers(model, photos, fold.test);
-    if (!model.nets.empty()) answers.PrintSweep(model, photos, fold.test, fold.name);
     Score(
         photos, fold.test,
         [&](const Photo& p) { return answers.Predict(model, p).label; }, fold.name,
         tally);
+    if (!model.nets.empty())
+      tally->folds.back()["nearest_alone"] =
+          answers.PrintSweep(model, photos, fold.test, fold.name);
     bar.Add();
   }
   bar.Finish();
@@ -721,7 +725,9 @@ void ScorePerson(const RenderedFolds& f, const PoseLibrary& letters_library,
           return int(std::find(letters.begin(), letters.end(), label) - letters.begin());
         },
         fold_name, tally);
-    if (!model.nets.empty()) answers.PrintSweep(model, f.photos, fold.test, fold_name);
+    if (!model.nets.empty())
+      tally->folds.back()["nearest_alone"] =
+          answers.PrintSweep(model, f.photos, fold.test, fold_name);
     std::fprintf(stderr, "%s: %.3f\n", fold_name.c_str(),
                  tally->folds.back()["accuracy"].get<double>());
     if (!o.pairs.empty() && r == 0)

@@ -103,33 +103,32 @@ TEST_F(MasseyLetters, DefaultConfigurationMeetsTheFloors) {
 TEST_F(MasseyLetters, Sim2RealLearnsFromRenderedHandsAlone) {
   // Trained only on a database rendered from one open-hand photo per
   // person: far above chance (1/24), though far from real training data.
-  // The nearest neighbour alone (--networks 0): the default's networks,
-  // three of four epochs, would take CI about three minutes more; the next
-  // test trains one.
+  // With one silhouette network (libtorch) beside the nearest neighbour:
+  // each fold reports the nearest neighbour alone too (`nearest_alone`),
+  // and prints it, the network alone and the combination at several
+  // temperatures. One network of two epochs, not the default's three of
+  // four, for CI's time: measured 0.576 on these masks (hand1 0.557, hand2
+  // 0.595), and the nearest neighbour alone 0.560.
   const std::string pairs = testing::TempDir("massey-pairs") + "/pairs.png";
-  const Json s = Eval("sim2real", "--networks 0 --pairs " + pairs);
-  EXPECT_GE(s["accuracy"].get<double>(), 0.35);
+  const bool nets = HaveSilhouetteNets();
+  const Json s = Eval("sim2real",
+                      std::string(nets ? "--networks 1 --net-epochs 2" : "--networks 0") +
+                          " --pairs " + pairs);
+  ASSERT_EQ(s["folds"].size(), 2u);
+  EXPECT_EQ(s["networks"].get<int>(), nets ? 1 : 0);
+  EXPECT_GE(s["accuracy"].get<double>(), nets ? 0.54 : 0.50);
+  if (nets) {
+    EXPECT_EQ(s["net_epochs"].get<int>(), 2);
+    double nearest = 0;
+    for (const Json& fold : s["folds"])
+      nearest += fold["nearest_alone"].get<double>() / 2;
+    EXPECT_GE(nearest, 0.50);
+  }
   // The photos beside their nearest renders: a row per letter, two photos
   // and their matches per person.
   const Image8 sheet = ReadImage8(pairs, 3);
   EXPECT_GE(sheet.width, 8 * 96);
   EXPECT_GE(sheet.height, 24 * 96);
-}
-
-TEST_F(MasseyLetters, Sim2RealWithASilhouetteNetwork) {
-  // The databases sim2real rendered (the shared work folder), with one
-  // silhouette network (libtorch) beside the nearest neighbour: each fold
-  // prints the nearest neighbour alone, the network alone and the
-  // combination at several temperatures. One network of two epochs, not
-  // the three of four the README measures, for CI's time (the whole run 40 s
-  // on a quiet machine): measured 0.576 on these masks (hand1 0.557, hand2
-  // 0.595; 0.572 with four epochs), against 0.560 without.
-  if (!HaveSilhouetteNets()) GTEST_SKIP() << "built without libtorch";
-  const Json s = Eval("sim2real", "--networks 1 --net-epochs 2");
-  EXPECT_GE(s["accuracy"].get<double>(), 0.54);
-  ASSERT_EQ(s["folds"].size(), 2u);
-  EXPECT_EQ(s["networks"].get<int>(), 1);
-  EXPECT_EQ(s["net_epochs"].get<int>(), 2);
 }
 
 TEST_F(MasseyLetters, PhotoProtocolsTrainNetworksWhenAsked) {
