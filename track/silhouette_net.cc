@@ -2,6 +2,8 @@
 // loaded on first use. A build without libtorch (the sanitized one) has no
 // module: HaveSilhouetteNets() is false, and wherever networks would be
 // needed there is a clear word instead.
+#include "track/silhouette_net.h"
+
 #include <dlfcn.h>
 
 #include <chrono>
@@ -11,7 +13,6 @@
 #include <mutex>
 #include <ostream>
 
-#include "track/silhouette_net.h"
 #include "track/silhouette_net_backend.h"
 #include "util/assets.h"
 #include "util/binary_io.h"
@@ -43,7 +44,8 @@ std::string NetsModulePath() {
   if (IsInside(code, SLEIGHT_BUILD_DIR)) return SLEIGHT_NETS_MODULE_BUILT;
   std::error_code ec;
   if (!code.empty()) {
-    const fs::path beside = (fs::path(code).parent_path() / SLEIGHT_NETS_FROM_BIN).lexically_normal();
+    const fs::path beside =
+        (fs::path(code).parent_path() / SLEIGHT_NETS_FROM_BIN).lexically_normal();
     if (fs::exists(beside, ec)) return beside.string();
   }
   return SLEIGHT_NETS_MODULE_INSTALLED;
@@ -91,7 +93,8 @@ SilhouetteNets SilhouetteNets::Train(const std::vector<std::vector<uint8_t>>& si
   for (const std::vector<uint8_t>& s : silhouettes)
     SLEIGHT_ASSERT(s.size() == size_t(kSilhouetteSide) * kSilhouetteSide,
                    "a canonical silhouette per sample");
-  for (int label : labels) SLEIGHT_ASSERT(label >= 0 && label < classes, "a label per class");
+  for (int label : labels)
+    SLEIGHT_ASSERT(label >= 0 && label < classes, "a label per class");
   const auto start = std::chrono::steady_clock::now();
   const long batches =
       long((silhouettes.size() + size_t(options.batch) - 1) / size_t(options.batch));
@@ -141,8 +144,8 @@ SilhouetteNets SilhouetteNets::Read(std::istream& in, const std::string& source)
   SilhouetteNets nets;
   if (count == 0) return nets;
   if (!HaveSilhouetteNets())
-    throw FileError(source, std::string("the model holds silhouette networks and ") +
-                                kWithoutTorch);
+    throw FileError(
+        source, std::string("the model holds silhouette networks and ") + kWithoutTorch);
   const int32_t classes = get(int32_t{}), width = get(int32_t{});
   const double temperature = get(double{});
   // Within SilhouetteNetOptions::Check's ranges: a hostile file cannot make

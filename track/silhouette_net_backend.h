@@ -35,8 +35,8 @@ class SilhouetteNetBackend {
   // `batch_done` after every batch; `accuracy` gets each network's last
   // epoch's accuracy on its augmented batches.
   virtual std::shared_ptr<const Nets> Train(
-      const std::vector<std::vector<uint8_t>>& silhouettes, const std::vector<int>& labels,
-      int classes, const SilhouetteNetOptions& options,
+      const std::vector<std::vector<uint8_t>>& silhouettes,
+      const std::vector<int>& labels, int classes, const SilhouetteNetOptions& options,
       const std::function<void()>& batch_done, std::vector<double>* accuracy) const = 0;
   // The networks' mean log-probability of each class, for each silhouette,
   // on `threads` intra-op threads (0: one per core).
