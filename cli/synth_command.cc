@@ -75,12 +75,10 @@ int RunGenerate(int argc, char** argv) {
     const HandRig rig = LoadDefaultRig(profile.hand);
     // The total from the generator: this shard's samples, exactly.
     std::unique_ptr<Progress> bar;
-    long last = 0;
     const SynthReport r =
         GenerateDatabase(rig, profile, library, options, out, [&](long done, long total) {
           if (!bar) bar = std::make_unique<Progress>("synth", total);
-          bar->Add(done - last);
-          last = done;
+          bar->Set(done);
         });
     if (bar) bar->Finish();
     std::printf(
@@ -281,13 +279,11 @@ int RunSynthExport(int argc, char** argv) {
         profile_dir.empty() ? UserProfile{} : UserProfile::Read(profile_dir);
     const HandRig rig = LoadDefaultRig(DatabaseHand(db));
     std::unique_ptr<Progress> bar;
-    long last = 0;
     const DatasetExportSummary summary =
         ExportDataset(rig, db, profile_dir.empty() ? nullptr : &profile.texture, options,
                       out, [&](long done, long total) {
                         if (!bar) bar = std::make_unique<Progress>("export", total);
-                        bar->Add(done - last);
-                        last = done;
+                        bar->Set(done);
                       });
     if (bar) bar->Finish();
     std::printf(

@@ -379,11 +379,8 @@ std::string RenderPersonDatabase(const HandRig& rig, const UserProfile& profile,
                                  const std::string& work_dir, const std::string& person) {
   const std::string db = (fs::path(work_dir) / ("db-" + person)).string();
   Progress bar("synth " + person, synth.total_samples());
-  long last = 0;
-  GenerateDatabase(rig, profile, library, synth, db, [&](long done, long) {
-    bar.Add(done - last);
-    last = done;
-  });
+  GenerateDatabase(rig, profile, library, synth, db,
+                   [&](long done, long) { bar.Set(done); });
   bar.Finish();
   return db;
 }
@@ -467,11 +464,8 @@ TrackModel PersonModel(const HandRig& rig, const std::string& db,
                   {"variants_per_photo", augment.variants}};
   if (!db.empty()) {
     Progress bar("train " + person, DatabaseReader(db).manifest().samples);
-    long last = 0;
-    provenance["database"] = AddDatabase(rig, db, &builder, [&](long done, long) {
-      bar.Add(done - last);
-      last = done;
-    });
+    provenance["database"] =
+        AddDatabase(rig, db, &builder, [&](long done, long) { bar.Set(done); });
     bar.Finish();
   }
   for (size_t k = 0; k < enrolled.size(); ++k) {
@@ -580,12 +574,9 @@ SilhouetteNets NetsOnPhotos(const std::vector<Photo>& photos,
   const long batches = (long(silhouettes.size()) + options.batch - 1) / options.batch;
   Progress bar("networks " + fold_name,
                long(options.networks) * options.epochs * batches);
-  long last = 0;
-  SilhouetteNets nets = SilhouetteNets::Train(
-      silhouettes, labels, int(StaticLetters().size()), options, [&](long done, long) {
-        bar.Add(done - last);
-        last = done;
-      });
+  SilhouetteNets nets =
+      SilhouetteNets::Train(silhouettes, labels, int(StaticLetters().size()), options,
+                            [&](long done, long) { bar.Set(done); });
   bar.Finish();
   return nets;
 }

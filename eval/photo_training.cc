@@ -101,11 +101,8 @@ TrackModel TrainModel(const HandRig* rig, const ModelTrainingOptions& options,
       throw OptionError("database", "training on a database needs its rig");
     const DatabaseReader reader(options.database);
     Progress bar("train", reader.manifest().samples);
-    long last = 0;
-    provenance = AddDatabase(*rig, options.database, &builder, [&](long done, long) {
-      bar.Add(done - last);
-      last = done;
-    });
+    provenance = AddDatabase(*rig, options.database, &builder,
+                             [&](long done, long) { bar.Set(done); });
     bar.Finish();
     s.database_samples = builder.size();
   }
@@ -129,11 +126,8 @@ TrackModel FinishTraining(ModelBuilder* builder, Json provenance,
   if (nets.networks == 0) return builder->Finish(std::move(provenance));
   const long batches = (builder->size() + nets.batch - 1) / nets.batch;
   Progress bar(label, long(nets.networks) * nets.epochs * batches);
-  long last = 0;
-  TrackModel model = builder->Finish(std::move(provenance), [&](long done, long) {
-    bar.Add(done - last);
-    last = done;
-  });
+  TrackModel model =
+      builder->Finish(std::move(provenance), [&](long done, long) { bar.Set(done); });
   bar.Finish();
   std::fprintf(stderr, "%s: %s\n", label.c_str(),
                model.nets.summary().ToString().c_str());

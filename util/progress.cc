@@ -62,6 +62,15 @@ Progress::~Progress() {
 
 void Progress::Add(long done) {
   done_ += done;
+  DrawNowAndThen();
+}
+
+void Progress::Set(long done) {
+  done_ = done;
+  DrawNowAndThen();
+}
+
+void Progress::DrawNowAndThen() {
   const auto now = std::chrono::steady_clock::now();
   const double since = std::chrono::duration<double>(now - last_draw_).count();
   if (since < (tty_ ? 0.1 : 5.0)) return;

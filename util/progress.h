@@ -18,6 +18,8 @@ class Progress {
   // (the error is the one line), and a terminal's bar is erased.
   ~Progress();
   void Add(long done = 1);
+  // `done` units in all so far: for callbacks that count from the start.
+  void Set(long done);
   // The last line, "done in"; work that ended early counts as all done.
   void Finish();
   // Turns progress output off (the tests' main does).
@@ -25,6 +27,7 @@ class Progress {
 
  private:
   void Draw(bool final);
+  void DrawNowAndThen();  // at most every 0.1 s on a terminal, 5 s otherwise
   std::string label_;
   long total_;
   std::FILE* out_;
