@@ -217,10 +217,6 @@ void AddTrackerOptions(CLI::App& app, TrackArgs* a) {
          "--work-side", options.regions.work_side,
          "Frames are reduced first so that their longer side is at most this (0: never)")
       ->capture_default_str();
-  app.add_option("--forearm-cut", options.regions.forearm_cut_radii,
-                 "A region entering across the border is cut this many palm radii beyond "
-                 "the palm (0: never)")
-      ->capture_default_str();
   app.add_option("--regions", a->pipeline.regions,
                  "Also write a PNG sheet of 12 frames with the hand regions drawn");
   AddHandChoiceOptions(app, &options);

@@ -230,6 +230,10 @@ PoseLibrary DatabaseOptions::Library() const {
 }
 
 void AddHandChoiceOptions(CLI::App& app, TrackerOptions* options) {
+  app.add_option("--forearm-cut", options->regions.forearm_cut_radii,
+                 "A region entering across the border is cut this many palm radii beyond "
+                 "the palm (0: never)")
+      ->capture_default_str();
   app.add_flag(
       "!--no-faces", options->erase_faces,
       "Do not look for faces (OpenCV's cascade) to keep their skin out of the hand");
@@ -276,6 +280,7 @@ const FlagOfField& DemoFlags() {
   static const FlagOfField flags{{"per_view", "--per-view"},
                                  {"frame", "--frame"},
                                  {"letters", "--letters"},
+                                 {"forearm_cut_radii", "--forearm-cut"},
                                  {"refine.side_margin", "--side-margin"},
                                  {"refine.side_window", "--side-window"},
                                  {"refine.neighbour_passes", "--neighbour-passes"},

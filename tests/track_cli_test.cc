@@ -722,6 +722,7 @@ TEST(EvalVideo, RepeatsDrawDatabasesAndReportTheirMean) {
   ExpectOneError(Sleight(args + " --repeats 2 --track " + out + "/none.json"), 2,
                  "--repeats");
   ExpectOneError(Sleight(args + " --networks 1 --net-epochs 0"), 2, "--net-epochs");
+  ExpectOneError(Sleight(args + " --forearm-cut -2"), 2, "--forearm-cut");
   // With a silhouette network beside each draw's nearest neighbour (not the
   // video pipeline's default: it lost keypoints on open-close-rotate, README).
   const std::string nets = HaveSilhouetteNets() ? " --networks 1 --net-epochs 1" : "";
