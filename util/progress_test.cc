@@ -40,6 +40,21 @@ TEST(Progress, WorkThatEndsEarlyIsAllDone) {
   std::fclose(out);
 }
 
+TEST(Progress, SetCountsFromTheStart) {
+  const ProgressOn on;
+  // Callbacks that report the work done so far, not since their last call.
+  std::FILE* out = std::tmpfile();
+  {
+    Progress bar("synth", 100, out);
+    bar.Set(30);
+    bar.Set(70);
+    bar.Add(5);
+    bar.Finish();
+  }
+  EXPECT_EQ(Contents(out).rfind("synth: 75/75 (100%)", 0), 0u) << Contents(out);
+  std::fclose(out);
+}
+
 TEST(Progress, AnErrorIsNotPrecededByADoneLine) {
   const ProgressOn on;
   // #18 item 9: a command that failed at once printed "fit: 0/16000 (0%)
