@@ -116,5 +116,16 @@ if(SLEIGHT_BUILD_CLI)
   endif()
 endif()
 sleight_write_fuzzer_list()
+# The programs that train or run silhouette networks have their libtorch
+# module built with them (track/CMakeLists.txt). Not the track library
+# itself: its objects would then wait for the module's 30 s of libtorch
+# headers before compiling.
+if(TARGET sleight_nets)
+  foreach(program sleight sleight_python track_tests eval_tests anim_tests e2e_tests)
+    if(TARGET ${program})
+      add_dependencies(${program} sleight_nets)
+    endif()
+  endforeach()
+endif()
 # cmake --install: the libraries, headers, assets, CMake package and sleight.pc.
 include(cmake/install.cmake)

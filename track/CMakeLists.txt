@@ -22,8 +22,6 @@ if(SLEIGHT_WITH_TORCH)
   target_compile_features(sleight_nets PRIVATE cxx_std_20)
   set_target_properties(sleight_nets PROPERTIES
     LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib/sleight)
-  # Every program that links the networks' interface has the module built.
-  add_dependencies(sleight_track sleight_nets)
   file(RELATIVE_PATH sleight_nets_from_bin ${CMAKE_INSTALL_FULL_BINDIR}
        ${CMAKE_INSTALL_FULL_LIBDIR}/sleight/libsleight_nets.so)
   target_compile_definitions(sleight_track PRIVATE
