@@ -41,8 +41,9 @@ bool HaveSilhouetteNets();  // this build has libtorch (its module is not loaded
 void LoadSilhouetteNets();
 
 // The networks `train`, `eval letters`' rendered protocols and Python's
-// train() use unless told: 3 in a build with libtorch (the best measured,
-// README), none without. The library's SilhouetteNetOptions{} has none.
+// train() use unless told: 5 in a build with libtorch (the best measured:
+// chosen on hand1's sim2real over 3, reported on hand2, README), none
+// without. The library's SilhouetteNetOptions{} has none.
 int DefaultNetworkCount();
 
 struct SilhouetteNetOptions {

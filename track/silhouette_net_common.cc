@@ -29,7 +29,7 @@ std::vector<uint8_t> CanonicalSilhouette(const Image8& mask) {
   return std::vector<uint8_t>(out.datastart, out.dataend);
 }
 
-int DefaultNetworkCount() { return HaveSilhouetteNets() ? 3 : 0; }
+int DefaultNetworkCount() { return HaveSilhouetteNets() ? 5 : 0; }
 
 void SilhouetteNetOptions::Check() const {
   if (networks < 0 || networks > 16) throw OptionError("networks", "must be 0..16");
