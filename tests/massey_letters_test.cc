@@ -106,7 +106,7 @@ TEST_F(MasseyLetters, Sim2RealLearnsFromRenderedHandsAlone) {
   // With one silhouette network (libtorch) beside the nearest neighbour:
   // each fold reports the nearest neighbour alone too (`nearest_alone`),
   // and prints it, the network alone and the combination at several
-  // temperatures. One network of two epochs, not the default's three of
+  // temperatures. One network of two epochs, not the default's five of
   // four, for CI's time: measured 0.576 on these masks (hand1 0.557, hand2
   // 0.595), and the nearest neighbour alone 0.560.
   const std::string pairs = testing::TempDir("massey-pairs") + "/pairs.png";
