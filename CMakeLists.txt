@@ -121,7 +121,8 @@ sleight_write_fuzzer_list()
 # itself: its objects would then wait for the module's 30 s of libtorch
 # headers before compiling.
 if(TARGET sleight_nets)
-  foreach(program sleight sleight_python track_tests eval_tests anim_tests e2e_tests)
+  foreach(program sleight sleight_python track_tests eval_tests anim_tests e2e_tests
+                  track_model_fuzz)
     if(TARGET ${program})
       add_dependencies(${program} sleight_nets)
     endif()

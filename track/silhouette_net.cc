@@ -36,10 +36,17 @@ constexpr const char* kWithoutTorch =
 // program of the build tree (as the assets, util/assets.h); else
 // lib/sleight beside the program's prefix, then the installed prefix's.
 // "" in a build without libtorch.
+#if defined(SLEIGHT_NETS_MODULE_BUILT) && defined(SLEIGHT_NETS_MODULE_INSTALLED) && \
+    defined(SLEIGHT_NETS_FROM_BIN) && defined(SLEIGHT_BUILD_DIR)
+constexpr bool kHaveModule = true;
+#else
+constexpr bool kHaveModule = false;
+#endif
 std::string NetsModulePath() {
 #if defined(SLEIGHT_NETS_MODULE_BUILT) && defined(SLEIGHT_NETS_MODULE_INSTALLED) && \
     defined(SLEIGHT_NETS_FROM_BIN) && defined(SLEIGHT_BUILD_DIR)
-  if (const char* env = std::getenv("SLEIGHT_NETS_MODULE")) return env;
+  const char* env = std::getenv("SLEIGHT_NETS_MODULE");
+  if (env && *env) return env;  // set and empty counts as unset, as SLEIGHT_ASSETS
   const std::string code = CodeFile();
   if (IsInside(code, SLEIGHT_BUILD_DIR)) return SLEIGHT_NETS_MODULE_BUILT;
   std::error_code ec;
@@ -70,15 +77,16 @@ const SilhouetteNetBackend& NetsBackend() {
   using Entry = const SilhouetteNetBackend* (*)();
   const auto entry = reinterpret_cast<Entry>(::dlsym(handle, kSilhouetteNetBackendEntry));
   if (!entry)
-    throw FileError(path, "not the silhouette networks' module (no " +
-                              std::string(kSilhouetteNetBackendEntry) + ")");
+    throw FileError(path, "not this Sleight's silhouette networks' module (no " +
+                              std::string(kSilhouetteNetBackendEntry) +
+                              "; an older install?)");
   backend = entry();
   return *backend;
 }
 
 }  // namespace
 
-bool HaveSilhouetteNets() { return !NetsModulePath().empty(); }
+bool HaveSilhouetteNets() { return kHaveModule; }
 
 void LoadSilhouetteNets() { NetsBackend(); }
 

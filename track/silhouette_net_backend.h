@@ -3,8 +3,11 @@
 // loads the first time it trains, runs or reads networks. libtorch's
 // start-up (the registration of its operators) costs about 0.55 s of every
 // process that links it, here: loaded on demand, only a process that uses
-// networks pays it, and `sleight render`, a bad option or `--help` start in
-// a few milliseconds.
+// networks pays it (`sleight --version` 0.44 s instead of 0.76 s).
+//
+// The module is never unloaded, but libtorch's static destructors run at
+// exit before those of statics made before it was loaded: do not keep
+// SilhouetteNets in a static or global object.
 //
 // The module links libtorch alone, none of Sleight's libraries (their
 // symbols are not exported from the program that loads it), so nothing
@@ -54,6 +57,9 @@ class SilhouetteNetBackend {
 
 }  // namespace sleight
 
-// The module's one entry point, looked up by name after dlopen.
-extern "C" const sleight::SilhouetteNetBackend* SleightSilhouetteNetBackend();
-inline constexpr const char* kSilhouetteNetBackendEntry = "SleightSilhouetteNetBackend";
+// The module's one entry point, looked up by name after dlopen. The name
+// carries the interface's version: change it with SilhouetteNetBackend or
+// SilhouetteNetOptions, so that a stale module from an older install is
+// refused rather than called through the wrong layout.
+extern "C" const sleight::SilhouetteNetBackend* SleightSilhouetteNetBackendV1();
+inline constexpr const char* kSilhouetteNetBackendEntry = "SleightSilhouetteNetBackendV1";

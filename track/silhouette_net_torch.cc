@@ -340,7 +340,7 @@ class TorchBackend : public SilhouetteNetBackend {
 
 }  // namespace sleight
 
-extern "C" const sleight::SilhouetteNetBackend* SleightSilhouetteNetBackend() {
+extern "C" const sleight::SilhouetteNetBackend* SleightSilhouetteNetBackendV1() {
   static const sleight::TorchBackend backend;
   return &backend;
 }

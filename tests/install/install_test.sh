@@ -18,7 +18,7 @@ build=$1 libdir=$2 cmake=$3 cxx=$4 generator=$5 make_program=$6 installed_assets
 here=$(cd "$(dirname "$0")" && pwd)
 tmp=$(mktemp -d "${TMPDIR:-/tmp}/sleight-install.XXXXXX")
 trap 'rm -rf "$tmp"' EXIT
-prefix=$tmp/prefix
+prefix=$(cd "$tmp" && pwd -P)/prefix  # canonical: the loader reports canonical paths
 assets=$prefix/share/sleight
 # The lookup is under test: nothing may point it at the source tree.
 unset SLEIGHT_ASSETS
