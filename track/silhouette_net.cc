@@ -38,13 +38,13 @@ constexpr const char* kWithoutTorch =
 // "" in a build without libtorch.
 #if defined(SLEIGHT_NETS_MODULE_BUILT) && defined(SLEIGHT_NETS_MODULE_INSTALLED) && \
     defined(SLEIGHT_NETS_FROM_BIN) && defined(SLEIGHT_BUILD_DIR)
+#define SLEIGHT_HAVE_NETS_MODULE 1
 constexpr bool kHaveModule = true;
 #else
 constexpr bool kHaveModule = false;
 #endif
 std::string NetsModulePath() {
-#if defined(SLEIGHT_NETS_MODULE_BUILT) && defined(SLEIGHT_NETS_MODULE_INSTALLED) && \
-    defined(SLEIGHT_NETS_FROM_BIN) && defined(SLEIGHT_BUILD_DIR)
+#ifdef SLEIGHT_HAVE_NETS_MODULE
   const char* env = std::getenv("SLEIGHT_NETS_MODULE");
   if (env && *env) return env;  // set and empty counts as unset, as SLEIGHT_ASSETS
   const std::string code = CodeFile();
