@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -38,6 +39,37 @@ HandRig RigOptions::Load() const {
   WithFlags({{"rig_path", "--rig"}, {"mapping_path", "--rig-mapping"}},
             [&] { rig = LoadRigFromOptions(rig_path, mapping_path, side); });
   return rig;
+}
+
+void FitterFlags::AddTo(CLI::App& app, FitOptions* fit) {
+  resolutions.clear();
+  for (int r : fit->resolutions)
+    resolutions += (resolutions.empty() ? "" : ",") + std::to_string(r);
+  app.add_option("--resolutions", resolutions,
+                 "Comma-separated image sizes of the fit's stages, coarse to fine "
+                 "(the longer side, pixels)")
+      ->capture_default_str();
+  app.add_option("--restarts", fit->restarts, "Extra starts at the finest resolution")
+      ->capture_default_str();
+  app.add_option("--max-evaluations", fit->max_evaluations,
+                 "Silhouette evaluations in all")
+      ->capture_default_str();
+  app.add_option("--seed", fit->seed, "Seed of the restarts")
+      ->capture_default_str()
+      ->check(SeedCheck());
+}
+
+void FitterFlags::Resolve(FitOptions* fit) const {
+  fit->resolutions.clear();
+  for (double r : ParseNumberList(resolutions, "--resolutions")) {
+    if (r != std::floor(r) || r < 16 || r > 1024) {
+      char value[32];
+      std::snprintf(value, sizeof value, "%g", r);
+      throw OptionError(std::string("--resolutions: ") + value +
+                        " is not a whole number of pixels in 16..1024");
+    }
+    fit->resolutions.push_back(int(r));
+  }
 }
 
 glm::dvec3 ParseVec3(const std::string& text, const std::string& option) {

@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "fit/hand_fitter.h"
 #include "models/hand_rig.h"
 #include "util/error.h"
 
@@ -21,6 +22,15 @@ struct RigOptions {
   void AddTo(CLI::App& app,
              bool allow_auto = false);  // allow_auto: --hand auto (the caller handles it)
   HandRig Load() const;
+};
+
+// The silhouette fit's flags, shared by `fit` and `eval fit`:
+// --resolutions, --restarts, --max-evaluations, --seed. Resolve() parses
+// --resolutions into `fit` (OptionError naming it).
+struct FitterFlags {
+  std::string resolutions;
+  void AddTo(CLI::App& app, FitOptions* fit);
+  void Resolve(FitOptions* fit) const;
 };
 
 // "r,g,b" or "x,y,z" into a vector; OptionError names `option`.

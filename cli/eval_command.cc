@@ -32,10 +32,10 @@ int RunEvalFit(int argc, char** argv) {
   app.add_option("--limit", limit, "At most this many photos (0: all)")
       ->capture_default_str();
   app.add_option("--report", report, "Write the per-photo results as JSON");
-  app.add_option("--seed", options.fit.seed, "Seed of the restarts")
-      ->capture_default_str()
-      ->check(SeedCheck());
+  FitterFlags fitter;
+  fitter.AddTo(app, &options.fit);
   return RunCommand(app, argc, argv, [&] {
+    fitter.Resolve(&options.fit);
     if (!report.empty()) CheckWritable(report);
     FitEvalOptions o;
     o.data = data;
@@ -48,7 +48,7 @@ int RunEvalFit(int argc, char** argv) {
     FitEvalSummary summary;
     WithFlags({{"label", "--class"}, {"limit", "--limit"}},
               [&] { summary = EvaluateFit(o); });
-    std::printf("%s\n", summary.OneLine().c_str());
+    std::printf("%s\n", summary.Report().c_str());
     if (!report.empty()) WriteJsonFile(report, summary.ToJson());
     return 0;
   });

@@ -120,17 +120,17 @@ int EvalLetters(EvalLettersArgs& a) {
   options.library = &library;
   options.protocol = ParseLetterProtocol(a.protocol);
   // The default networks train on rendered databases only; networks asked
-  // for on photos alone train kPhotosAloneEpochs unless told.
+  // for on photos alone train kPhotosAloneEpochs at kPhotosAloneTemperature
+  // unless told.
   if (!options.Rendered()) {
     if (!a.model.NetworksGiven()) options.train.nets.networks = 0;
-    a.model.UsePhotosAloneEpochs(&options.train);
+    a.model.UsePhotosAloneDefaults(&options.train);
   } else if (!a.model.NetworksGiven() && options.train.nets.networks > 0 &&
              DefaultNetworkCount(options.train, options.synth.total_samples()) == 0) {
     options.train.nets.networks = 0;
-    std::fprintf(stderr,
-                 "eval letters: no silhouette networks: a database of %ld samples is "
-                 "more than they train on (%ld)\n",
-                 options.synth.total_samples(), options.train.stream_above);
+    std::fprintf(
+        stderr, "eval letters: no silhouette networks: a database of %s\n",
+        NoDefaultNetworksReason(options.train, options.synth.total_samples()).c_str());
   }
   HandRig rig;
   if (options.Rendered()) {

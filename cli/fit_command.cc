@@ -19,6 +19,7 @@ struct FitArgs {
   RigOptions rig;
   std::string photo, out_dir, report, library_path;
   FitProfileOptions options;
+  FitterFlags fitter;
   int frame = -1;
 };
 
@@ -41,15 +42,7 @@ void AddFitOptions(CLI::App& app, FitArgs* a) {
   app.add_option("--distance", options.fit.camera.distance_m,
                  "Distance from the camera to the hand, metres")
       ->capture_default_str();
-  app.add_option("--restarts", options.fit.restarts,
-                 "Extra starts at the finest resolution")
-      ->capture_default_str();
-  app.add_option("--max-evaluations", options.fit.max_evaluations,
-                 "Silhouette evaluations in all")
-      ->capture_default_str();
-  app.add_option("--seed", options.fit.seed, "Seed of the restarts")
-      ->capture_default_str()
-      ->check(SeedCheck());
+  a->fitter.AddTo(app, &options.fit);
   app.add_option("--texture-size", options.texture.size,
                  "Texture width and height, pixels")
       ->capture_default_str();
@@ -66,6 +59,7 @@ std::optional<HandRig> RigOfOptions(const RigOptions& rig) {
 int Fit(const CLI::App& app, FitArgs& a) {
   if (app.count("--frame") > 0 && a.frame < 0)
     throw OptionError("--frame: must be 0 or more, got " + std::to_string(a.frame));
+  a.fitter.Resolve(&a.options.fit);
   const std::optional<HandRig> rig = RigOfOptions(a.rig);
   FitPipelineOptions o;
   o.photo = a.photo;

@@ -48,16 +48,17 @@ std::optional<HandRig> DatabaseRig(const std::string& db, const RigOptions& rig_
 }
 
 // The default networks are not trained on a database over stream_above
-// (ModelBuilder refuses that when --networks asks for them).
-void DropNetworksForLargeDatabase(ModelTrainingOptions* options) {
+// (ModelBuilder refuses that when --networks asks for them) nor on one too
+// small for them (DefaultNetworkCount).
+void DropNetworksForDatabaseSize(ModelTrainingOptions* options) {
   if (options->database.empty() || options->train.nets.networks == 0) return;
   const long samples = DatabaseReader(options->database).manifest().samples;
   options->train.nets.networks = DefaultNetworkCount(options->train, samples);
   if (options->train.nets.networks > 0) return;
-  std::fprintf(stderr,
-               "train: no silhouette networks: %s has %ld samples, more than they train "
-               "on (%ld)\n",
-               options->database.c_str(), samples, options->train.stream_above);
+  const std::string reason = NoDefaultNetworksReason(options->train, samples);
+  if (!reason.empty())
+    std::fprintf(stderr, "train: no silhouette networks: %s has %s\n",
+                 options->database.c_str(), reason.c_str());
 }
 
 int RunTrain(int argc, char** argv) {
@@ -96,8 +97,8 @@ int RunTrain(int argc, char** argv) {
     if (db.empty() && images.empty())
       throw OptionError("train: give a database folder, --images, or both");
     WithFlags({{"variants", "--variants"}}, [&] { options.Check(); });
-    if (!model_options.NetworksGiven()) DropNetworksForLargeDatabase(&options);
-    if (db.empty()) model_options.UsePhotosAloneEpochs(&options.train);
+    if (!model_options.NetworksGiven()) DropNetworksForDatabaseSize(&options);
+    if (db.empty()) model_options.UsePhotosAloneDefaults(&options.train);
     CheckWritable(out);
     const std::optional<HandRig> rig =
         DatabaseRig(db, rig_options, app.count("--hand") > 0);

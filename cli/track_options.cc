@@ -78,11 +78,14 @@ void ModelOptions::AddNetworksTo(CLI::App& app) {
   AddNetworkOptions(app, &train.nets);
   networks_flag_ = app.get_option("--networks");
   epochs_flag_ = app.get_option("--net-epochs");
+  temperature_flag_ = app.get_option("--net-temperature");
 }
 
-void ModelOptions::UsePhotosAloneEpochs(TrainOptions* options) const {
+void ModelOptions::UsePhotosAloneDefaults(TrainOptions* options) const {
   if (epochs_flag_ == nullptr || epochs_flag_->count() == 0)
     options->nets.epochs = SilhouetteNetOptions::kPhotosAloneEpochs;
+  if (temperature_flag_ == nullptr || temperature_flag_->count() == 0)
+    options->nets.temperature = SilhouetteNetOptions::kPhotosAloneTemperature;
 }
 
 void AddNetworkOptions(CLI::App& app, SilhouetteNetOptions* options) {

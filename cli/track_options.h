@@ -25,8 +25,9 @@ struct ModelOptions {
   // they cannot train (another method than nearest, photo-only protocols,
   // databases over stream_above); with it those are errors.
   bool NetworksGiven() const { return networks_flag_ && networks_flag_->count() > 0; }
-  // Without --net-epochs, networks on photos alone train kPhotosAloneEpochs.
-  void UsePhotosAloneEpochs(TrainOptions* options) const;
+  // Networks on photos alone train kPhotosAloneEpochs and score at
+  // kPhotosAloneTemperature unless --net-epochs, --net-temperature say.
+  void UsePhotosAloneDefaults(TrainOptions* options) const;
   // The options after --paper and --features are applied.
   TrainOptions Resolve() const;
   // The best configuration measured: the nearest neighbour and, in a build
@@ -38,6 +39,7 @@ struct ModelOptions {
  private:
   CLI::Option* networks_flag_ = nullptr;
   CLI::Option* epochs_flag_ = nullptr;
+  CLI::Option* temperature_flag_ = nullptr;
 };
 
 // What a database is rendered with: the options `synth` and `eval letters

@@ -14,22 +14,42 @@ void FitEvalOptions::Check() const {
   if (limit < 0) throw OptionError("limit", "must be >= 0");
   if (fit.rig == nullptr || fit.library == nullptr)
     throw OptionError("fit: the rig and the pose library are required");
+  fit.fit.Check();
 }
 
-std::string FitEvalSummary::OneLine() const {
+std::string FitEvalSummary::Report() const {
   char line[256];
   std::snprintf(
       line, sizeof line,
       "%zu photos of class %s: median IoU %.3f, worst %.3f, best %.3f, %.2f s per photo",
       ious.size(), label.c_str(), median_iou, worst_iou, best_iou, seconds_per_photo);
-  return line;
+  std::string report = line;
+  for (const auto& [person, median] : median_iou_per_person) {
+    int photos = 0;
+    for (const Json& r : results) photos += r["person"] == person;
+    std::snprintf(line, sizeof line, "\n  %s: median IoU %.3f (%d photos)",
+                  person.c_str(), median, photos);
+    report += line;
+  }
+  return report;
 }
+
+namespace {
+
+// The upper median, as the summary has always reported it.
+double Median(std::vector<double> values) {
+  std::sort(values.begin(), values.end());
+  return values[values.size() / 2];
+}
+
+}  // namespace
 
 Json FitEvalSummary::ToJson() const {
   return Json{{"class", label},
               {"photos", int(ious.size())},
               {"median_iou", median_iou},
               {"worst_iou", worst_iou},
+              {"median_iou_per_person", median_iou_per_person},
               {"seconds_per_photo", seconds_per_photo},
               {"results", results}};
 }
@@ -64,12 +84,15 @@ FitEvalSummary EvaluateFit(const FitEvalOptions& o) {
     bar.Add();
   }
   bar.Finish();
-  std::vector<double> sorted = s.ious;
-  std::sort(sorted.begin(), sorted.end());
-  s.median_iou = sorted[sorted.size() / 2];
-  s.worst_iou = sorted.front();
-  s.best_iou = sorted.back();
-  s.seconds_per_photo = seconds / sorted.size();
+  s.median_iou = Median(s.ious);
+  s.worst_iou = *std::min_element(s.ious.begin(), s.ious.end());
+  s.best_iou = *std::max_element(s.ious.begin(), s.ious.end());
+  s.seconds_per_photo = seconds / s.ious.size();
+  std::map<std::string, std::vector<double>> per_person;
+  for (size_t i = 0; i < rows.size(); ++i)
+    per_person[rows[i].person].push_back(s.ious[i]);
+  for (const auto& [person, ious] : per_person)
+    s.median_iou_per_person[person] = Median(ious);
   return s;
 }
 

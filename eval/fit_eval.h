@@ -3,6 +3,7 @@
 // photo's mask, and their median and worst. What `sleight eval fit` runs.
 #pragma once
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -24,11 +25,13 @@ struct FitEvalSummary {
   std::vector<double>
       ious;  // per photo, in order; 0 for a photo that could not be fitted
   double median_iou = 0, worst_iou = 0, best_iou = 0;
-  double seconds_per_photo = 0;  // of the fits
+  std::map<std::string, double> median_iou_per_person;  // the index's person column
+  double seconds_per_photo = 0;                         // of the fits
   Json results = Json::array();  // per photo: path, person, lighting, iou, seconds,
                                  // evaluations (or error)
-  // "N photos of class L: median IoU M, worst W, best B, S s per photo".
-  std::string OneLine() const;
+  // "N photos of class L: median IoU M, worst W, best B, S s per photo",
+  // then "  PERSON: median IoU M (N photos)" per person.
+  std::string Report() const;
   Json ToJson() const;  // the report file
 };
 

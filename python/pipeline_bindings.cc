@@ -313,7 +313,8 @@ void BindTrain(py::module_& m) {
       R"(Trains the tracker's model on a database (a sleight.Database or its folder) and writes it to
 `out` atomically, as `sleight train DB --out MODEL` does (the default features; method 'nearest'
 or 'tree'; `networks` silhouette networks beside the nearest neighbour, as `--networks`, seeds
-net_seed onward; None: train's default, 3 with libtorch and the nearest method). Returns the sleight.Model.)");
+net_seed onward; None: train's default, 5 with libtorch and the nearest method on a database of
+1,000 to 100,000 samples). Returns the sleight.Model.)");
 }
 
 // `sleight track VIDEO --profile P --model M [--out OUT]` with the provenance given.

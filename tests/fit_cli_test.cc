@@ -63,10 +63,19 @@ TEST(FitCli, RealOpenHandPhotos) {
     ASSERT_EQ(o.exit_code, 0) << o.output;
     EXPECT_GT(ReadJsonFile(dir + "/r.json")["iou"].get<double>(), 0.88) << name;
   }
-  const Outcome o = Sleight("eval fit --data " + data + "/massey --limit 2 --report " +
-                            dir + "/e.json");
+  // Two photos with a lighter fit (the flags `fit` shares): the summary,
+  // then the median per person.
+  const Outcome o = Sleight("eval fit --data " + data +
+                            "/massey --limit 2 --resolutions 64,128 --restarts 1 " +
+                            "--max-evaluations 4000 --report " + dir + "/e.json");
   ASSERT_EQ(o.exit_code, 0) << o.output;
-  EXPECT_EQ(ReadJsonFile(dir + "/e.json")["photos"].get<int>(), 2);
+  EXPECT_NE(o.output.find("2 photos of class 5: median IoU"), std::string::npos)
+      << o.output;
+  EXPECT_NE(o.output.find("\n  hand1: median IoU"), std::string::npos) << o.output;
+  const Json e = ReadJsonFile(dir + "/e.json");
+  EXPECT_EQ(e["photos"].get<int>(), 2);
+  EXPECT_GT(e["median_iou_per_person"]["hand1"].get<double>(), 0.85);
+  for (const Json& r : e["results"]) EXPECT_LE(r["evaluations"].get<int>(), 4000);
 }
 
 TEST(FitCli, BadPhotosAndOptions) {
@@ -103,6 +112,10 @@ TEST(FitCli, BadPhotosAndOptions) {
       {"fit " + photo + " --out " + out + " --start zz", 2, "'zz'"},
       {"fit " + photo + " --out " + out + " --fov 0", 2, "--fov"},
       {"fit " + photo + " --out " + out + " --max-evaluations 5", 2, "--max-evaluations"},
+      {"fit " + photo + " --out " + out + " --resolutions 64,12x", 2,
+       "--resolutions: '12x'"},
+      {"fit " + photo + " --out " + out + " --resolutions 64,4000", 2,
+       "--resolutions: 4000 is not"},
       {"fit " + photo + " --out /nonexistent-dir/p", 1, "/nonexistent-dir"},
       {"fit " + photo, 2, "--out"},
   };

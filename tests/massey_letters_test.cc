@@ -107,13 +107,16 @@ TEST_F(MasseyLetters, Sim2RealLearnsFromRenderedHandsAlone) {
   // each fold reports the nearest neighbour alone too (`nearest_alone`),
   // and prints it, the network alone and the combination at several
   // temperatures. One network of two epochs, not the default's five of
-  // four, for CI's time: measured 0.576 on these masks (hand1 0.557, hand2
-  // 0.595), and the nearest neighbour alone 0.560.
+  // four, for CI's time, and at the temperature that suits so weak a
+  // network (0.5; the default five's, 2, gave it 0.552): measured 0.576 on
+  // these masks (hand1 0.557, hand2 0.595), and the nearest neighbour
+  // alone 0.560.
   const std::string pairs = testing::TempDir("massey-pairs") + "/pairs.png";
   const bool nets = HaveSilhouetteNets();
-  const Json s = Eval("sim2real",
-                      std::string(nets ? "--networks 1 --net-epochs 2" : "--networks 0") +
-                          " --pairs " + pairs);
+  const Json s = Eval(
+      "sim2real", std::string(nets ? "--networks 1 --net-epochs 2 --net-temperature 0.5"
+                                   : "--networks 0") +
+                      " --pairs " + pairs);
   ASSERT_EQ(s["folds"].size(), 2u);
   EXPECT_EQ(s["networks"].get<int>(), nets ? 1 : 0);
   EXPECT_GE(s["accuracy"].get<double>(), nets ? 0.54 : 0.50);
@@ -139,6 +142,8 @@ TEST_F(MasseyLetters, PhotoProtocolsTrainNetworksWhenAsked) {
   std::string output;
   const Json c = Eval("cross-person", "--networks 1 --net-epochs 2", &output);
   EXPECT_EQ(c["networks"].get<int>(), 1);
+  EXPECT_EQ(c["net_temperature"].get<double>(),
+            SilhouetteNetOptions::kPhotosAloneTemperature);
   // Each fold trained its network and printed the sweep of the two answers.
   for (const char* fold : {"test hand1: nearest", "test hand2: nearest"})
     EXPECT_NE(output.find(fold), std::string::npos) << fold << "\n" << output;

@@ -52,7 +52,7 @@ class TrackCli : public ::testing::Test {
             .exit_code,
         0);
     // One network of one epoch beside the nearest neighbour, as the default's
-    // three of four would be, for CI's time (the default: below).
+    // five of four would be, for CI's time (the default: below).
     const std::string nets = HaveSilhouetteNets() ? " --networks 1 --net-epochs 1" : "";
     const Outcome train =
         Sleight("train " + r + "/db" + nets + " --out " + r + "/model.bin");
@@ -241,13 +241,21 @@ TEST_F(TrackCli, TrainsOnADatabaseAndLabelledPhotosTogether) {
                          " --variants -5 --out " + Path("x.bin")),
                  2, "--variants");
   if (HaveSilhouetteNets()) {
-    // Networks on photos alone train kPhotosAloneEpochs (20) unless told:
-    // one batch of three photos, 20 times.
+    // Networks on photos alone train kPhotosAloneEpochs (20) and score at
+    // kPhotosAloneTemperature unless told: one batch of three photos, 20
+    // times.
     const Outcome photos = Sleight("train --images " + dir +
                                    " --variants 0 --networks 1 --out " + Path("p.bin"));
     ASSERT_EQ(photos.exit_code, 0) << photos.output;
     EXPECT_NE(photos.output.find("networks: 20/20 (100%)"), std::string::npos)
         << photos.output;
+    EXPECT_EQ(TrackModel::Read(Path("p.bin")).nets.options().temperature,
+              SilhouetteNetOptions::kPhotosAloneTemperature);
+    ASSERT_EQ(Sleight("train --images " + dir + " --variants 0 --networks 1 " +
+                      "--net-epochs 1 --net-temperature 3 --out " + Path("p3.bin"))
+                  .exit_code,
+              0);
+    EXPECT_EQ(TrackModel::Read(Path("p3.bin")).nets.options().temperature, 3);
   }
   const Outcome c =
       Sleight("classify " + Path("both.bin") + " " + Path("frames/frame-000003.png"));
@@ -256,17 +264,31 @@ TEST_F(TrackCli, TrainsOnADatabaseAndLabelledPhotosTogether) {
 }
 
 TEST_F(TrackCli, TrainsTheDefaultNetworksWithTheNearestMethodOnly) {
-  // The defaults, on a small database: silhouette networks beside the
-  // nearest neighbour in a build with libtorch.
+  // The defaults: silhouette networks beside the nearest neighbour in a
+  // build with libtorch (of one epoch here, for CI's time), on the
+  // fixture's database of 1,440 samples ...
+  const Outcome defaults =
+      Sleight("train " + Path("db") + " --net-epochs 1 --out " + Path("default.bin"));
+  ASSERT_EQ(defaults.exit_code, 0) << defaults.output;
+  const TrackModel default_model = TrackModel::Read(Path("default.bin"));
+  EXPECT_EQ(default_model.nets.summary().networks, DefaultNetworkCount());
+  if (HaveSilhouetteNets())
+    EXPECT_EQ(default_model.nets.options().temperature,
+              SilhouetteNetOptions{}.temperature);
+  // ... and none, with a note, on one too small for them.
   ASSERT_EQ(Sleight("synth --profile " + Path("prof") + " --out " + Path("small-db") +
                     " --letters a,b --per-view 1 --seed 3")
                 .exit_code,
             0);
-  const Outcome defaults =
-      Sleight("train " + Path("small-db") + " --out " + Path("default.bin"));
-  ASSERT_EQ(defaults.exit_code, 0) << defaults.output;
-  EXPECT_EQ(TrackModel::Read(Path("default.bin")).nets.summary().networks,
-            DefaultNetworkCount());
+  const Outcome small =
+      Sleight("train " + Path("small-db") + " --out " + Path("small.bin"));
+  ASSERT_EQ(small.exit_code, 0) << small.output;
+  EXPECT_TRUE(TrackModel::Read(Path("small.bin")).nets.empty());
+  if (HaveSilhouetteNets())
+    EXPECT_NE(small.output.find("no silhouette networks: " + Path("small-db") +
+                                " has 30 samples, fewer than they need"),
+              std::string::npos)
+        << small.output;
   EXPECT_EQ(TrackModel::Read(Path("model.bin")).nets.summary().networks,
             HaveSilhouetteNets() ? 1 : 0);
   // Another method without --networks trains none, without an error ...
@@ -298,7 +320,7 @@ TEST_F(TrackCli, TrainsTheDefaultNetworksWithTheNearestMethodOnly) {
   missing.exit_code =
       testing::RunCommand("SLEIGHT_NETS_MODULE=" + Path("nowhere/libsleight_nets.so") +
                               " " + testing::SleightBinary() + " train " +
-                              Path("small-db") + " --out " + Path("x.bin"),
+                              Path("small-db") + " --networks 1 --out " + Path("x.bin"),
                           &missing.output);
   ExpectOneError(missing, 1, Path("nowhere/libsleight_nets.so"));
   EXPECT_FALSE(fs::exists(Path("x.bin")));

@@ -507,7 +507,18 @@ void FitProjectionOnDatabase(const DatabaseReader& reader, long want,
 int DefaultNetworkCount(const TrainOptions& options, long database_samples) {
   if (options.classifier.method != ClassifierMethod::kNearest) return 0;
   if (database_samples > options.stream_above) return 0;
+  if (database_samples > 0 && database_samples < kMinDefaultNetworkSamples) return 0;
   return DefaultNetworkCount();
+}
+
+std::string NoDefaultNetworksReason(const TrainOptions& options, long database_samples) {
+  const std::string n = std::to_string(database_samples) + " samples, ";
+  if (database_samples > options.stream_above)
+    return n + "more than they train on (" + std::to_string(options.stream_above) + ")";
+  if (database_samples > 0 && database_samples < kMinDefaultNetworkSamples)
+    return n + "fewer than they need (" + std::to_string(kMinDefaultNetworkSamples) +
+           "; --networks N trains them anyway)";
+  return "";
 }
 
 Json AddDatabase(const HandRig& rig, const std::string& db_dir, ModelBuilder* builder,

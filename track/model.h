@@ -159,8 +159,18 @@ class ModelBuilder {
 
 // The networks train trains unless told: DefaultNetworkCount(), or none
 // where they cannot train (another method than nearest; a database of more
-// than stream_above samples, `database_samples` 0 when there is none).
+// than stream_above samples) or would not help: a database of fewer than
+// kMinDefaultNetworkSamples, where the default four epochs are under 64
+// steps of training a network, and such networks, weighted as the default
+// temperature weighs trained ones, outvote the nearest neighbour (a
+// 120-sample database of three letters: a rendered 5 read as y).
+// `database_samples` 0 when there is none.
+constexpr long kMinDefaultNetworkSamples = 1000;
 int DefaultNetworkCount(const TrainOptions& options, long database_samples);
+// Why a database of that size trains no default networks, for a note:
+// "N samples, fewer than they need (1000; ...)" or "... more than they
+// train on (...)"; empty where the size is not why.
+std::string NoDefaultNetworksReason(const TrainOptions& options, long database_samples);
 
 // Adds every sample of a database folder (sleight synth); returns the
 // database's manifest as provenance.

@@ -262,5 +262,22 @@ TEST(TrackModel, SilhouetteNetworksNeedTheExactNearestNeighbour) {
   EXPECT_THROW(options.Check(), OptionError);
 }
 
+TEST(TrackModel, DefaultNetworksTrainOnDatabasesOfTheirSize) {
+  TrainOptions options;
+  const int n = DefaultNetworkCount();
+  EXPECT_EQ(DefaultNetworkCount(options, 0), n);  // no database: photos
+  EXPECT_EQ(DefaultNetworkCount(options, kMinDefaultNetworkSamples), n);
+  EXPECT_EQ(DefaultNetworkCount(options, options.stream_above), n);
+  EXPECT_EQ(DefaultNetworkCount(options, kMinDefaultNetworkSamples - 1), 0);
+  EXPECT_EQ(DefaultNetworkCount(options, options.stream_above + 1), 0);
+  EXPECT_NE(NoDefaultNetworksReason(options, 120).find("120 samples, fewer than"),
+            std::string::npos);
+  EXPECT_NE(NoDefaultNetworksReason(options, options.stream_above + 1).find("more than"),
+            std::string::npos);
+  EXPECT_EQ(NoDefaultNetworksReason(options, 7200), "");
+  options.classifier.method = ClassifierMethod::kTree;
+  EXPECT_EQ(DefaultNetworkCount(options, 7200), 0);
+}
+
 }  // namespace
 }  // namespace sleight

@@ -54,6 +54,9 @@ struct SilhouetteNetOptions {
   // protocols), unless told: their few hundred photos make a few batches an
   // epoch. Chosen on hand1's lighting and cross-person folds (README).
   static constexpr int kPhotosAloneEpochs = 20;
+  // The temperature of networks trained on photos alone: chosen on hand1's
+  // cross-person folds with three networks of 20 epochs (README).
+  static constexpr double kPhotosAloneTemperature = 0.5;
   // Channels of the first convolution (then 2x, 4x, 4x). 8 rather than
   // cnn.py's 16: within a point on hand1 (0.578 against 0.586 over three
   // databases) at a third of the training and query time.
@@ -62,8 +65,10 @@ struct SilhouetteNetOptions {
   int batch = 64;
   // The combined score (CombinedLetterScores): the networks' mean
   // log-probability less d2 / (temperature * d2_best), d2 a letter's
-  // nearest squared distance and d2_best the smallest over letters.
-  double temperature = 0.5;
+  // nearest squared distance and d2_best the smallest over letters. 2
+  // chosen on hand1's sim2real with five networks (0.605 over three
+  // databases against 0.598 at 0.5, 0.603 at 1, 0.602 at 4; README).
+  double temperature = 2;
   uint64_t seed = 1;
   // libtorch's intra-op threads (0: one per core). One: two threads trained
   // 15% faster on a quiet machine, but beside other work libtorch's OpenMP
