@@ -41,31 +41,49 @@ HandRig RigOptions::Load() const {
   return rig;
 }
 
-void FitterFlags::AddTo(CLI::App& app, FitOptions* fit) {
+void FitterFlags::AddTo(CLI::App& app, FitOptions* fit, const std::string& flag_prefix) {
+  prefix = flag_prefix;
   resolutions.clear();
   for (int r : fit->resolutions)
     resolutions += (resolutions.empty() ? "" : ",") + std::to_string(r);
-  app.add_option("--resolutions", resolutions,
-                 "Comma-separated image sizes of the fit's stages, coarse to fine "
-                 "(the longer side, pixels)")
+  const std::string p = "--" + prefix;
+  app.add_option(
+         p + "resolutions", resolutions,
+         "Fit: comma-separated image sizes of its stages, coarse to fine (the longer "
+         "side, pixels)")
       ->capture_default_str();
-  app.add_option("--restarts", fit->restarts, "Extra starts at the finest resolution")
+  app.add_option(p + "restarts", fit->restarts,
+                 "Fit: extra starts at the finest resolution")
       ->capture_default_str();
-  app.add_option("--max-evaluations", fit->max_evaluations,
-                 "Silhouette evaluations in all")
+  app.add_option(p + "max-evaluations", fit->max_evaluations,
+                 "Fit: silhouette evaluations in all")
       ->capture_default_str();
+  app.add_option(p + "prior-weight", fit->prior_weight,
+                 "Fit: weight of the pull toward the start's configuration and the rig's "
+                 "proportions")
+      ->capture_default_str();
+  if (!prefix.empty()) return;  // the command's own --seed seeds its work
   app.add_option("--seed", fit->seed, "Seed of the restarts")
       ->capture_default_str()
       ->check(SeedCheck());
 }
 
+FlagOfField FitterFlags::Flags() const {
+  const std::string p = "--" + prefix;
+  return {{"resolutions", p + "resolutions"},
+          {"restarts", p + "restarts"},
+          {"max_evaluations", p + "max-evaluations"},
+          {"prior_weight", p + "prior-weight"}};
+}
+
 void FitterFlags::Resolve(FitOptions* fit) const {
   fit->resolutions.clear();
-  for (double r : ParseNumberList(resolutions, "--resolutions")) {
+  const std::string flag = "--" + prefix + "resolutions";
+  for (double r : ParseNumberList(resolutions, flag)) {
     if (r != std::floor(r) || r < 16 || r > 1024) {
       char value[32];
       std::snprintf(value, sizeof value, "%g", r);
-      throw OptionError(std::string("--resolutions: ") + value +
+      throw OptionError(flag + ": " + value +
                         " is not a whole number of pixels in 16..1024");
     }
     fit->resolutions.push_back(int(r));

@@ -24,15 +24,6 @@ struct RigOptions {
   HandRig Load() const;
 };
 
-// The silhouette fit's flags, shared by `fit` and `eval fit`:
-// --resolutions, --restarts, --max-evaluations, --seed. Resolve() parses
-// --resolutions into `fit` (OptionError naming it).
-struct FitterFlags {
-  std::string resolutions;
-  void AddTo(CLI::App& app, FitOptions* fit);
-  void Resolve(FitOptions* fit) const;
-};
-
 // "r,g,b" or "x,y,z" into a vector; OptionError names `option`.
 glm::dvec3 ParseVec3(const std::string& text, const std::string& option);
 
@@ -41,6 +32,19 @@ glm::dvec3 ParseVec3(const std::string& text, const std::string& option);
 // "--window"}. A field may be listed with two flags (a deprecated alias
 // first): the one given on the command line is named.
 using FlagOfField = FieldNames;
+
+// The silhouette fit's flags, shared by `fit` and `eval fit`:
+// --resolutions, --restarts, --max-evaluations, --prior-weight, --seed;
+// `demo` and `eval video` take them as --fit-resolutions and so on
+// (prefix "fit-"; their --seed is the database's). Resolve() parses
+// --resolutions into `fit` (OptionError naming it).
+struct FitterFlags {
+  std::string prefix, resolutions;
+  void AddTo(CLI::App& app, FitOptions* fit, const std::string& flag_prefix = "");
+  void Resolve(FitOptions* fit) const;
+  // FitOptions' fields and their flags, for WithFlags and RunCommand.
+  FlagOfField Flags() const;
+};
 
 // The flag of `app` that sets `field`: from `flags`, else "--" and the field
 // with '-' for '_' if `app` has that flag (familiar_factor: --familiar-factor);

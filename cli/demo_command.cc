@@ -43,13 +43,18 @@ int RunDemo(int argc, char** argv) {
   app.add_flag("--back", o.back_views,
                "The database also sees every view from behind (the back of the hand)");
   AddHandChoiceOptions(app, &o.tracker);
+  FitterFlags fitter;
+  fitter.AddTo(app, &o.fit, "fit-");
   AddNetworkOptions(app, &o.nets);
   app.add_flag("!--no-refine", o.refine_video,
                "On a video: do not refine each frame's pose against its silhouette "
                "(faster, worse keypoints)");
   return RunCommand(app, argc, argv, [&] {
     o.log = PrintLine;
-    WithFlags(DemoFlags(), [&] { RunDemoPipeline(o); });
+    fitter.Resolve(&o.fit);
+    FlagOfField flags = DemoFlags();
+    for (const auto& f : fitter.Flags()) flags.push_back(f);
+    WithFlags(flags, [&] { RunDemoPipeline(o); });
     return 0;
   });
 }

@@ -122,7 +122,7 @@ int EvalLetters(EvalLettersArgs& a) {
   // The default networks train on rendered databases only; networks asked
   // for on photos alone train kPhotosAloneEpochs at kPhotosAloneTemperature
   // unless told.
-  if (!options.Rendered()) {
+  if (!options.TrainsOnRenders()) {
     if (!a.model.NetworksGiven()) options.train.nets.networks = 0;
     a.model.UsePhotosAloneDefaults(&options.train);
   } else if (!a.model.NetworksGiven() && options.train.nets.networks > 0 &&

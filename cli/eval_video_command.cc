@@ -12,6 +12,7 @@
 #include "util/json_file.h"
 
 namespace sleight::cli {
+namespace {
 
 // --repeats N: every draw's line, their means, the report of them all.
 int EvaluateRepeats(const VideoEvalOptions& o, const FlagOfField& flags,
@@ -22,6 +23,28 @@ int EvaluateRepeats(const VideoEvalOptions& o, const FlagOfField& flags,
   if (!report.empty()) WriteJsonFile(report, repeats.ToJson());
   return 0;
 }
+
+// The demo pipeline's options that eval video passes on: the fit of the
+// frame, the database, the hand's choice, the networks, the refinement.
+void AddPipelineOptions(CLI::App& app, DemoOptions* demo, FitterFlags* fitter) {
+  app.add_option("--frame", demo->frame, "The frame the profile is fitted to")
+      ->capture_default_str();
+  app.add_option("--per-view", demo->per_view,
+                 "Database perturbations per letter and view")
+      ->capture_default_str();
+  app.add_option("--letters", demo->letters,
+                 "The database's configurations (default: the demo's video set)");
+  app.add_flag("--back", demo->back_views,
+               "The database also sees every view from behind (the back of the hand)");
+  AddHandChoiceOptions(app, &demo->tracker);
+  fitter->AddTo(app, &demo->fit, "fit-");
+  AddNetworkOptions(app, &demo->nets);
+  app.add_flag("!--no-refine", demo->refine_video,
+               "On a video: do not refine each frame's pose against its silhouette "
+               "(faster, worse keypoints)");
+}
+
+}  // namespace
 
 int RunEvalVideo(int argc, char** argv) {
   CLI::App app(
@@ -50,22 +73,12 @@ int RunEvalVideo(int argc, char** argv) {
          "Databases drawn (seeds --seed, --seed + 1, ...), each tracked and judged "
          "in OUT/seed-S; prints each and their mean")
       ->capture_default_str();
-  app.add_option("--frame", o.demo.frame, "The frame the profile is fitted to")
-      ->capture_default_str();
-  app.add_option("--per-view", o.demo.per_view,
-                 "Database perturbations per letter and view")
-      ->capture_default_str();
-  app.add_option("--letters", o.demo.letters,
-                 "The database's configurations (default: the demo's video set)");
-  app.add_flag("--back", o.demo.back_views,
-               "The database also sees every view from behind (the back of the hand)");
-  AddHandChoiceOptions(app, &o.demo.tracker);
-  AddNetworkOptions(app, &o.demo.nets);
-  app.add_flag("!--no-refine", o.demo.refine_video,
-               "On a video: do not refine each frame's pose against its silhouette "
-               "(faster, worse keypoints)");
+  FitterFlags fitter;
+  AddPipelineOptions(app, &o.demo, &fitter);
   return RunCommand(app, argc, argv, [&] {
+    fitter.Resolve(&o.demo.fit);
     FlagOfField flags = DemoFlags();
+    for (const auto& f : fitter.Flags()) flags.push_back(f);
     flags.push_back({"pck_threshold", "--pck"});
     flags.push_back({"repeats", "--repeats"});
     WithFlags(flags, [&] { o.Check(); });

@@ -60,6 +60,7 @@ int Fit(const CLI::App& app, FitArgs& a) {
   if (app.count("--frame") > 0 && a.frame < 0)
     throw OptionError("--frame: must be 0 or more, got " + std::to_string(a.frame));
   a.fitter.Resolve(&a.options.fit);
+  a.options.fit.Check();  // before the photo is read
   const std::optional<HandRig> rig = RigOfOptions(a.rig);
   FitPipelineOptions o;
   o.photo = a.photo;
@@ -70,11 +71,8 @@ int Fit(const CLI::App& app, FitArgs& a) {
   o.rig = rig ? &*rig : nullptr;
   o.profile = a.options;
   Progress bar("fit", o.profile.fit.max_evaluations * (rig ? 1 : 2));
-  int last = 0;
-  const FitPipelineSummary s = RunFitPipeline(o, [&](int, int n, double, double) {
-    bar.Add(n - last);
-    last = n;
-  });
+  const FitPipelineSummary s =
+      RunFitPipeline(o, [&](int, int n, double, double) { bar.Set(n); });
   bar.Finish();
   for (const std::string& w : s.result.warnings)
     std::fprintf(stderr, "sleight fit: warning: %s\n", w.c_str());

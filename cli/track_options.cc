@@ -99,7 +99,8 @@ void AddNetworkOptions(CLI::App& app, SilhouetteNetOptions* options) {
   app.add_option("--net-width", n.width, "Networks: channels of the first layer")
       ->capture_default_str();
   app.add_option("--net-temperature", n.temperature,
-                 "Networks: weight of their log-probability against the distance ratio")
+                 "Networks: weight of their log-probability against the distance ratio "
+                 "(on photos alone 0.5 unless given)")
       ->capture_default_str();
   app.add_option("--net-seed", n.seed, "Networks: seed of the first (then +1, +2, ...)")
       ->capture_default_str()

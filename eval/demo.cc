@@ -313,6 +313,7 @@ void DemoOptions::Check() const {
   if (per_view < 1 || per_view > 1000) throw OptionError("per_view", "must be 1..1000");
   if (frame < 0) throw OptionError("frame", "must be 0 or more");
   tracker.Check();
+  fit.Check();
   nets.Check();
   TestWord(*this).Check();
 }
@@ -359,6 +360,7 @@ DemoSummary RunDemoPipeline(const DemoOptions& o) {
     WriteImage(photo_path, photo.rgb);
   }
   FitProfileOptions fit_options;
+  fit_options.fit = o.fit;
   fit_options.rig = &rig;
   fit_options.library = &PoseLibrary::Builtin();
   // The user's own photo may show either hand: fit both, keep the better.

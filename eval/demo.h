@@ -10,6 +10,7 @@
 #include <functional>
 #include <string>
 
+#include "fit/hand_fitter.h"
 #include "models/hand_rig.h"
 #include "track/silhouette_net.h"
 #include "track/tracker.h"
@@ -32,6 +33,7 @@ struct DemoOptions {
   // chosen on open-close-rotate.mp4 (README).
   bool refine_video = true;
   TrackerOptions tracker;
+  FitOptions fit;  // the profile's fit (its seed stays FitOptions' own)
   // Silhouette networks trained with the model (TrainOptions::nets); none by
   // default.
   SilhouetteNetOptions nets;

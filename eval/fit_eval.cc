@@ -47,8 +47,12 @@ double Median(std::vector<double> values) {
 Json FitEvalSummary::ToJson() const {
   return Json{{"class", label},
               {"photos", int(ious.size())},
+              {"resolutions", fit.resolutions},
+              {"restarts", fit.restarts},
+              {"max_evaluations", fit.max_evaluations},
               {"median_iou", median_iou},
               {"worst_iou", worst_iou},
+              {"best_iou", best_iou},
               {"median_iou_per_person", median_iou_per_person},
               {"seconds_per_photo", seconds_per_photo},
               {"results", results}};
@@ -64,6 +68,7 @@ FitEvalSummary EvaluateFit(const FitEvalOptions& o) {
   if (o.limit > 0 && int(rows.size()) > o.limit) rows.resize(o.limit);
   FitEvalSummary s;
   s.label = o.label;
+  s.fit = o.fit.fit;
   Progress bar("eval fit", long(rows.size()));
   double seconds = 0;
   for (const PhotoIndexRow& row : rows) {

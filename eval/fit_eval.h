@@ -22,6 +22,7 @@ struct FitEvalOptions {
 
 struct FitEvalSummary {
   std::string label;
+  FitOptions fit;  // as fitted
   std::vector<double>
       ious;  // per photo, in order; 0 for a photo that could not be fitted
   double median_iou = 0, worst_iou = 0, best_iou = 0;

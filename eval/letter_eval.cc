@@ -688,7 +688,7 @@ void ScorePerson(const RenderedFolds& f, const PoseLibrary& letters_library,
   const HandRig& rig = *o.rig;
   const std::vector<std::string>& letters = StaticLetters();
   const Fold fold = PersonFold(o, f.photos, person);
-  const bool render = o.protocol != LetterProtocol::kEnrolled || o.enrol_renders;
+  const bool render = o.TrainsOnRenders();
   const UserProfile profile =
       render ? FitPersonProfile(f.rows, person, rig, f.work) : UserProfile{};
   PoseLibrary own = letters_library;
@@ -819,7 +819,8 @@ void LetterEvalOptions::Check() const {
     throw OptionError("letters_from", "only with protocol sim2real", {"protocol"});
   if (Rendered() && rig == nullptr)
     throw OptionError("rig", "the rendered protocols need the hand's rig");
-  if (Rendered() && train.nets.networks > 0 && synth.total_samples() > train.stream_above)
+  if (TrainsOnRenders() && train.nets.networks > 0 &&
+      synth.total_samples() > train.stream_above)
     throw OptionError("networks", "a database of " +
                                       std::to_string(synth.total_samples()) +
                                       " samples is more than they train on (" +

@@ -88,6 +88,11 @@ struct LetterEvalOptions {
            protocol == LetterProtocol::kEnrolled ||
            protocol == LetterProtocol::kCrossRenders;
   }
+  // A database is rendered and trained on: the rendered protocols, but
+  // enrolled without renders (enrol_renders false) trains on photos alone.
+  bool TrainsOnRenders() const {
+    return Rendered() && (protocol != LetterProtocol::kEnrolled || enrol_renders);
+  }
   static SynthOptions Sim2RealSynth();  // 20 perturbations a letter and view
   static AugmentOptions
   EnrolmentAugment();  // 100 variants a photo (chosen on hand1, README)

@@ -1,5 +1,6 @@
 #include "fit/hand_fitter.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -260,6 +261,9 @@ void FitOptions::Check() const {
   if (resolutions.empty()) throw OptionError("resolutions", "give at least one");
   for (int r : resolutions)
     if (r < 16 || r > 1024) throw OptionError("resolutions", "must be 16..1024");
+  if (!std::is_sorted(resolutions.begin(), resolutions.end()))
+    throw OptionError("resolutions",
+                      "must go coarse to fine (the restarts run at the last)");
   if (restarts < 0 || restarts > 50) throw OptionError("restarts", "must be 0..50");
   if (max_evaluations < 100 || max_evaluations > 10000000)
     throw OptionError("max_evaluations", "must be 100..10000000");

@@ -27,8 +27,11 @@ struct PhotoCamera {
 };
 
 struct FitOptions {
-  std::vector<int> resolutions{64, 128,
-                               192};  // coarse to fine: the longer image side, pixels
+  // Coarse to fine: the longer image side, pixels. A finest stage of 320
+  // fits hand1's Massey open hands closer (median IoU 0.936 against 0.930)
+  // but its profiles did worse downstream (hand1's sim2real 0.602 against
+  // 0.605, open-close-rotate's PCK 0.719 against 0.751; README), so 192.
+  std::vector<int> resolutions{64, 128, 192};
   int restarts = 3;  // extra starts at the finest resolution, perturbed from the best
   int max_evaluations = 16000;  // over all stages
   double edge_weight = 1.0;     // weight of the distance-transform term against 1 - IoU

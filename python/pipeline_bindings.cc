@@ -289,7 +289,7 @@ void BindTrain(py::module_& m) {
       "train",
       [](const py::object& database, const py::object& out, const std::string& method,
          double familiar_factor, int threads, std::optional<int> networks,
-         uint64_t net_seed) {
+         uint64_t net_seed, int net_epochs, double net_temperature) {
         TrainOptions options;
         options.classifier.method = ParseClassifierMethod(method);
         const std::string db = DatabaseArgument(database, "train: database");
@@ -302,6 +302,9 @@ void BindTrain(py::module_& m) {
                 ? *networks
                 : DefaultNetworkCount(options, DatabaseReader(db).manifest().samples);
         options.nets.seed = net_seed;
+        options.nets.epochs = net_epochs;
+        options.nets.temperature = net_temperature;
+        options.Check();  // OptionError naming the field, before any work
         py::gil_scoped_release release;
         model.model = TrainAndWrite(db, model.path, options);
         return model;
@@ -310,11 +313,14 @@ void BindTrain(py::module_& m) {
       py::arg("method") = ClassifierMethodName(ClassifierOptions{}.method),
       py::arg("familiar_factor") = TrainOptions{}.familiar_factor, py::arg("threads") = 0,
       py::arg("networks") = py::none(), py::arg("net_seed") = SilhouetteNetOptions{}.seed,
+      py::arg("net_epochs") = SilhouetteNetOptions{}.epochs,
+      py::arg("net_temperature") = SilhouetteNetOptions{}.temperature,
       R"(Trains the tracker's model on a database (a sleight.Database or its folder) and writes it to
 `out` atomically, as `sleight train DB --out MODEL` does (the default features; method 'nearest'
 or 'tree'; `networks` silhouette networks beside the nearest neighbour, as `--networks`, seeds
 net_seed onward; None: train's default, 5 with libtorch and the nearest method on a database of
-1,000 to 100,000 samples). Returns the sleight.Model.)");
+1,000 to 100,000 samples), trained net_epochs passes over the database (--net-epochs) and scored
+at net_temperature (--net-temperature). Returns the sleight.Model.)");
 }
 
 // `sleight track VIDEO --profile P --model M [--out OUT]` with the provenance given.

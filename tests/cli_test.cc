@@ -274,6 +274,9 @@ TEST(Cli, SheetAndDemoWritePictures) {
   EXPECT_NE(o.output.find("nothing.jpg"), std::string::npos) << o.output;
   o = Sleight("demo --out " + dir + "/demo2 --word jazz");
   EXPECT_EQ(o.exit_code, 2) << o.output;
+  o = Sleight("demo --out " + dir + "/demo2 --fit-resolutions 64,x");
+  EXPECT_EQ(o.exit_code, 2) << o.output;
+  EXPECT_NE(o.output.find("--fit-resolutions: 'x'"), std::string::npos) << o.output;
 }
 
 TEST(Cli, BenchSynthMeasuresBothPaths) {

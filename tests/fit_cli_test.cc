@@ -63,19 +63,32 @@ TEST(FitCli, RealOpenHandPhotos) {
     ASSERT_EQ(o.exit_code, 0) << o.output;
     EXPECT_GT(ReadJsonFile(dir + "/r.json")["iou"].get<double>(), 0.88) << name;
   }
-  // Two photos with a lighter fit (the flags `fit` shares): the summary,
-  // then the median per person.
-  const Outcome o = Sleight("eval fit --data " + data +
-                            "/massey --limit 2 --resolutions 64,128 --restarts 1 " +
-                            "--max-evaluations 4000 --report " + dir + "/e.json");
+  // One photo of each person with a lighter fit (the flags `fit` shares):
+  // the summary, then the median per person.
+  const std::string index = testing::TempDir("fitcli-index");
+  WriteFileAtomically(index + "/index.csv",
+                      "path,class,person,lighting\n" + data +
+                          "/massey/5/hand1_5_dif_seg_1_cropped.jpeg,5,hand1,dif\n" +
+                          data +
+                          "/massey/5/hand2_5_top_seg_2_cropped.jpeg,5,hand2,top\n");
+  const Outcome o = Sleight("eval fit --data " + index +
+                            " --resolutions 64,128 --restarts 1 --max-evaluations 4000 " +
+                            "--report " + dir + "/e.json");
   ASSERT_EQ(o.exit_code, 0) << o.output;
   EXPECT_NE(o.output.find("2 photos of class 5: median IoU"), std::string::npos)
       << o.output;
   EXPECT_NE(o.output.find("\n  hand1: median IoU"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("\n  hand2: median IoU"), std::string::npos) << o.output;
   const Json e = ReadJsonFile(dir + "/e.json");
   EXPECT_EQ(e["photos"].get<int>(), 2);
-  EXPECT_GT(e["median_iou_per_person"]["hand1"].get<double>(), 0.85);
-  for (const Json& r : e["results"]) EXPECT_LE(r["evaluations"].get<int>(), 4000);
+  EXPECT_EQ(e["resolutions"], Json::array({64, 128}));
+  EXPECT_EQ(e["restarts"].get<int>(), 1);
+  for (const char* person : {"hand1", "hand2"})
+    EXPECT_GT(e["median_iou_per_person"][person].get<double>(), 0.85) << person;
+  for (const Json& r : e["results"]) {
+    ASSERT_TRUE(r.contains("evaluations")) << r.dump();
+    EXPECT_LE(r["evaluations"].get<int>(), 4000);
+  }
 }
 
 TEST(FitCli, BadPhotosAndOptions) {
@@ -116,6 +129,10 @@ TEST(FitCli, BadPhotosAndOptions) {
        "--resolutions: '12x'"},
       {"fit " + photo + " --out " + out + " --resolutions 64,4000", 2,
        "--resolutions: 4000 is not"},
+      {"fit " + photo + " --out " + out + " --resolutions 128,64", 2,
+       "--resolutions: must go coarse to fine"},
+      {"fit " + photo + " --out " + out + " --restarts 99", 2, "--restarts"},
+      {"fit " + photo + " --out " + out + " --prior-weight -1", 2, "--prior-weight"},
       {"fit " + photo + " --out /nonexistent-dir/p", 1, "/nonexistent-dir"},
       {"fit " + photo, 2, "--out"},
   };

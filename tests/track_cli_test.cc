@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <opencv2/videoio.hpp>
+#include <regex>
 #include <set>
 #include <tuple>
 
@@ -745,12 +746,20 @@ TEST(EvalVideo, RepeatsDrawDatabasesAndReportTheirMean) {
                  "--repeats");
   ExpectOneError(Sleight(args + " --networks 1 --net-epochs 0"), 2, "--net-epochs");
   ExpectOneError(Sleight(args + " --forearm-cut -2"), 2, "--forearm-cut");
+  ExpectOneError(Sleight(args + " --fit-resolutions 128,64"), 2, "--fit-resolutions");
+  ExpectOneError(Sleight(args + " --fit-prior-weight -1"), 2, "--fit-prior-weight");
   // With a silhouette network beside each draw's nearest neighbour (not the
   // video pipeline's default: it lost keypoints on open-close-rotate, README).
   const std::string nets = HaveSilhouetteNets() ? " --networks 1 --net-epochs 1" : "";
+  // A lighter fit of frame 0 (the flags `fit` shares, as --fit-*).
   const Outcome o = Sleight(args + " --repeats 2 --per-view 1 --no-refine" + nets +
-                            " --report " + out + "/r.json");
+                            " --fit-max-evaluations 3000 --report " + out + "/r.json");
   ASSERT_EQ(o.exit_code, 0) << o.output;
+  std::smatch fit;
+  ASSERT_TRUE(
+      std::regex_search(o.output, fit, std::regex("fit [^\\n]*, (\\d+) evaluations")))
+      << o.output;
+  EXPECT_LE(std::stoi(fit[1]), 3000) << fit[0];
   EXPECT_NE(o.output.find("over 2 databases, mean"), std::string::npos) << o.output;
   if (HaveSilhouetteNets()) {
     EXPECT_NE(o.output.find("networks: 1 silhouette network on 135 samples"),

@@ -33,7 +33,7 @@ std::vector<double> ParseNumberList(const std::string& text, const std::string& 
     const double v = std::strtod(part.c_str(), &end);
     if (part.empty() || *end != '\0' || !std::isfinite(v))
       throw OptionError(option + ": '" + part +
-                        "' is not a number (expected e.g. -40,0,40)");
+                        "' is not a number (expected comma-separated numbers)");
     values.push_back(v);
   }
   return values;

@@ -72,8 +72,14 @@ def test_track_a_real_video(left_track, work):
 @pytest.mark.skipif(not sleight.has_silhouette_networks, reason="built without libtorch")
 def test_train_with_a_silhouette_network(work, database, fitted):
     # One network (libtorch) beside the nearest neighbour: the rendered
-    # letters still found, and the same answers from the file read back.
-    model = sleight.train(database, work / "net-model.bin", networks=1, net_seed=2)
+    # letters still found, and the same answers from the file read back. So
+    # weak a network (120 samples) is scored at the temperature of networks
+    # on photos alone (0.5), not the default's 2.
+    with pytest.raises(sleight.OptionError, match="temperature"):
+        sleight.train(database, work / "bad.bin", networks=1, net_temperature=0)
+    assert not os.path.exists(work / "bad.bin")
+    model = sleight.train(database, work / "net-model.bin", networks=1, net_seed=2,
+                          net_epochs=4, net_temperature=0.5)
     right = 0
     for letter in LETTERS:
         photo = sleight.render(letter=letter, profile=fitted["profile"], width=200, height=200,
