@@ -297,10 +297,14 @@ void BindTrain(py::module_& m) {
         model.path = PathFromPython(out, "train: out");
         options.familiar_factor = familiar_factor;
         options.threads = threads;
+        const long samples = DatabaseReader(db).manifest().samples;
         options.nets.networks =
-            networks
-                ? *networks
-                : DefaultNetworkCount(options, DatabaseReader(db).manifest().samples);
+            networks ? *networks : DefaultNetworkCount(options, samples);
+        // The note `sleight train` prints, as a Python warning.
+        const std::string reason = NoDefaultNetworksReason(options, samples);
+        if (!networks && DefaultNetworkCount() > 0 && !reason.empty())
+          py::module_::import("warnings")
+              .attr("warn")("train: no silhouette networks: " + db + " has " + reason);
         options.nets.seed = net_seed;
         options.nets.epochs = net_epochs;
         options.nets.temperature = net_temperature;

@@ -44,6 +44,17 @@ def test_classify_database_samples_and_rendered_photos(model, database, fitted):
     assert again == match
 
 
+def test_a_small_database_trains_no_default_networks(database, work):
+    # The 120-sample database is under the networks' 1,000: the nearest
+    # neighbour alone, with the note `sleight train` prints as a warning.
+    if sleight.has_silhouette_networks:
+        with pytest.warns(UserWarning, match="has 120 samples, fewer than they need"):
+            sleight.train(database, work / "small.bin")
+    else:
+        sleight.train(database, work / "small.bin")
+    assert sleight.Model(work / "small.bin").classify(database[0]["image"], mask=database[0]["mask"])["found"]
+
+
 def test_a_photo_without_a_hand(model):
     match = model.classify(np.full((120, 160, 3), 128, np.uint8))
     assert match["found"] is False and match["letter"] is None and "no hand" in match["reason"]
