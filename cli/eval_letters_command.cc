@@ -125,12 +125,13 @@ int EvalLetters(EvalLettersArgs& a) {
   if (!options.TrainsOnRenders()) {
     if (!a.model.NetworksGiven()) options.train.nets.networks = 0;
     a.model.UsePhotosAloneDefaults(&options.train);
-  } else if (!a.model.NetworksGiven() && options.train.nets.networks > 0 &&
-             DefaultNetworkCount(options.train, options.synth.total_samples()) == 0) {
+  } else if (const std::string too =
+                 NoDefaultNetworksReason(options.train, options.synth.total_samples());
+             !a.model.NetworksGiven() && options.train.nets.networks > 0 &&
+             !too.empty()) {
     options.train.nets.networks = 0;
-    std::fprintf(
-        stderr, "eval letters: no silhouette networks: a database of %s\n",
-        NoDefaultNetworksReason(options.train, options.synth.total_samples()).c_str());
+    std::fprintf(stderr, "eval letters: no silhouette networks: a database of %s\n",
+                 too.c_str());
   }
   HandRig rig;
   if (options.Rendered()) {

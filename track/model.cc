@@ -506,8 +506,7 @@ void FitProjectionOnDatabase(const DatabaseReader& reader, long want,
 
 int DefaultNetworkCount(const TrainOptions& options, long database_samples) {
   if (options.classifier.method != ClassifierMethod::kNearest) return 0;
-  if (database_samples > options.stream_above) return 0;
-  if (database_samples > 0 && database_samples < kMinDefaultNetworkSamples) return 0;
+  if (!NoDefaultNetworksReason(options, database_samples).empty()) return 0;
   return DefaultNetworkCount();
 }
 
