@@ -1,5 +1,6 @@
 #include "models/hand_rig.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "util/error.h"
@@ -128,6 +129,24 @@ void AssignVertexParts(HandRig* rig) {
   }
 }
 
+// Each finger's fingertip_reach: the farthest of its distal part's bind
+// vertices along the distal bone, over the distal joint's distance to the tip.
+void MeasureFingertipReach(HandRig* rig) {
+  for (int f = 0; f < kNumFingers; ++f) {
+    const int tip = f == 0 ? int(kThumbTip) : int(kIndexTip) + 5 * (f - 1);
+    const int distal = JointParent(tip);
+    const glm::dvec3 base = rig->joint_in_model[distal];
+    const glm::dvec3 bone = rig->joint_in_model[tip] - base;
+    const double length2 = glm::dot(bone, bone);
+    double reach = 1;
+    for (size_t v = 0; v < rig->num_vertices() && length2 > 0; ++v)
+      if (rig->vertex_parts[v] == PartOfJoint(distal))
+        reach = std::max(reach,
+                         glm::dot(glm::dvec3(rig->positions[v]) - base, bone) / length2);
+    rig->fingertip_reach[f] = reach;
+  }
+}
+
 }  // namespace
 
 void BuildSkeletonFrames(HandRig* rig) {
@@ -143,6 +162,7 @@ void BuildSkeletonFrames(HandRig* rig) {
   const glm::dvec3 thumb_pad = std::cos(pad) * axes.palm - std::sin(pad) * axes.radial;
   for (int j = 0; j < kNumJoints; ++j) BuildJointFrame(j, axes, thumb_pad, rig);
   AssignVertexParts(rig);
+  MeasureFingertipReach(rig);
 }
 
 }  // namespace sleight

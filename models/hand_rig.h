@@ -45,6 +45,12 @@ struct HandRig {
   std::array<glm::dvec3, kNumJoints> flex_axis{};
   std::array<glm::dvec3, kNumJoints> abduction_axis{};
   glm::dmat4 model_from_hand{1.0};
+  // Per finger (Finger order), how far the mesh reaches beyond the distal
+  // joint along the distal bone, as a multiple of that joint's distance to
+  // the tip joint: the rig's tip joint lies inside the finger's pad (about
+  // half way for the default rig, 1.7-2.0 here), while the fingertip
+  // landmark (MediaPipe's) is at the end of the finger. 1: at the joint.
+  std::array<double, kNumFingers> fingertip_reach{1, 1, 1, 1, 1};
 
   size_t num_vertices() const { return positions.size(); }
   size_t num_triangles() const { return indices.size() / 3; }

@@ -34,8 +34,20 @@ constexpr std::array<int, kNumLandmarks> kJoints{
 // out, gets wrist PCK 0.13 -> 0.37 (README, "eval video").
 constexpr double kWristCreaseFraction = 0.15;
 
-glm::dvec3 LandmarkInWorld(const PosedSkeleton& skeleton, int landmark) {
-  if (landmark != 0) return skeleton.joint_in_world(kJoints[landmark]);
+// MediaPipe's fingertips are at the ends of the fingers, beyond the rig's
+// tip joints (which lie inside the pads): each is moved along its distal
+// bone to where the mesh ends (HandRig::fingertip_reach). On
+// open-close-rotate's reference the rig's distal-joint-to-tip segment was
+// 0.30-0.59 times MediaPipe's (README, "eval video").
+glm::dvec3 LandmarkInWorld(const HandRig& rig, const PosedSkeleton& skeleton,
+                           int landmark) {
+  const int joint = kJoints[landmark];
+  if (IsTip(joint)) {
+    const glm::dvec3 distal = skeleton.joint_in_world(JointParent(joint));
+    const double reach = rig.fingertip_reach[int(FingerOfJoint(joint))];
+    return distal + reach * (skeleton.joint_in_world(joint) - distal);
+  }
+  if (landmark != 0) return skeleton.joint_in_world(joint);
   const glm::dvec3 wrist = skeleton.joint_in_world(kWrist);
   return wrist +
          kWristCreaseFraction * (skeleton.joint_in_world(kMiddleProximal) - wrist);
@@ -60,7 +72,7 @@ HandLandmarks ComputeLandmarks(const HandRig& rig, const HandShape& shape,
   pinhole.intrinsics = camera;
   HandLandmarks out;
   for (int i = 0; i < kNumLandmarks; ++i) {
-    out.camera_m[i] = LandmarkInWorld(skeleton, i);
+    out.camera_m[i] = LandmarkInWorld(rig, skeleton, i);
     out.image_px[i] = pinhole.Project(out.camera_m[i]);
   }
   return out;
@@ -71,7 +83,7 @@ HandLandmarks ComputeLandmarks(const HandRig& rig, const HandShape& shape,
   const PosedSkeleton skeleton = PoseSkeleton(rig, shape, pose_in_world);
   HandLandmarks out;
   for (int i = 0; i < kNumLandmarks; ++i) {
-    const glm::dvec3 p = LandmarkInWorld(skeleton, i);
+    const glm::dvec3 p = LandmarkInWorld(rig, skeleton, i);
     out.camera_m[i] = glm::dvec3(camera.cam_from_world * glm::dvec4(p, 1.0));
     out.image_px[i] = camera.Project(p);
   }

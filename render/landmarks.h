@@ -26,8 +26,10 @@ const char* LandmarkName(int landmark);
 // The rig's joint at each landmark: the wrist, the thumb's metacarpal
 // (CMC), proximal (MCP), distal (IP) and tip, and per finger its proximal
 // (MCP), intermediate (PIP), distal (DIP) and tip joints. Every landmark
-// is at its joint but the wrist's, which lies on the wrist crease: 0.15 of
-// the way from the wrist joint to the middle finger's MCP.
+// is at its joint but the wrist's, which lies on the wrist crease (0.15 of
+// the way from the wrist joint to the middle finger's MCP), and the five
+// fingertips, which lie where the mesh ends along the distal bone beyond
+// the tip joint (HandRig::fingertip_reach), as MediaPipe's do.
 int JointOfLandmark(int landmark);
 
 // The landmarks MediaPipe's accuracy figures single out: the wrist and

@@ -70,6 +70,49 @@ TEST(Landmarks, LieOnTheRenderedHand) {
   }
 }
 
+// The fingertips are MediaPipe's, at the ends of the fingers rather than at
+// the rig's tip joints inside the pads: on the open hand from the front and
+// from behind, each lies within 4 pixels of where the mask ends along its
+// distal bone (the thumb's end, seen from behind, is the farthest off the
+// bone's line).
+int PixelsToTheMasksEnd(const Image8& mask, glm::dvec2 at, glm::dvec2 along) {
+  along /= glm::length(along);
+  auto on = [&](const glm::dvec2& q) {
+    return q.x >= 0 && q.y >= 0 && q.x < mask.width && q.y < mask.height &&
+           mask.at(int(q.x), int(q.y)) > 0;
+  };
+  int steps = 0;  // beyond the point while still on the mask (positive) ...
+  while (steps < 100 && on(at + double(steps + 1) * along)) ++steps;
+  if (steps > 0 || on(at)) return steps;
+  while (steps > -100 && !on(at + double(steps) * along)) --steps;  // ... or short of it
+  return steps;
+}
+
+TEST(Landmarks, FingertipsAreAtTheEndsOfTheFingers) {
+  const HandRig rig = LoadDefaultRig(Side::kRight);
+  for (int f = 0; f < kNumFingers; ++f) {
+    EXPECT_GT(rig.fingertip_reach[f], 1.3) << FingerName(Finger(f));
+    EXPECT_LT(rig.fingertip_reach[f], 2.5) << FingerName(Finger(f));
+  }
+  Renderer renderer(rig);
+  for (double yaw : {0.0, 180.0}) {
+    RenderRequest request;
+    request.pose = BasicPose("open");
+    request.pose.translation_m = {0, -0.09, -0.45};
+    request.pose.yaw_deg = yaw;
+    request.camera.intrinsics = IntrinsicsFromFov(600, 600, 30);
+    const Image8 mask = renderer.Render(request).mask;
+    const HandLandmarks l =
+        ComputeLandmarks(rig, request.shape, request.pose, request.camera.intrinsics);
+    for (int tip : kWristAndTips) {
+      if (tip == 0) continue;
+      const int to_end = PixelsToTheMasksEnd(mask, l.image_px[tip],
+                                             l.image_px[tip] - l.image_px[tip - 1]);
+      EXPECT_LE(std::abs(to_end), 4) << LandmarkName(tip) << " yaw " << yaw;
+    }
+  }
+}
+
 // A camera placed around the hand (a database sample's): the points are in
 // its frame and on its image of the hand.
 TEST(Landmarks, FollowAPlacedCamera) {
