@@ -73,8 +73,8 @@ void AddProtocolOptions(CLI::App& app, EvalLettersArgs* a) {
                  "enrolled: the lighting condition the enrolment photos come from")
       ->capture_default_str();
   app.add_option("--enrol-variants", options.augment.variants,
-                 "enrolled, cross-renders: variants of each training photo in the model")
-      ->capture_default_str();
+                 "enrolled, cross-renders: variants of each training photo in the model "
+                 "(default: 400 enrolled, 100 cross-renders)");
   app.add_option("--enrol-gradient", options.augment.gradient,
                  "enrolled: the variants' light gradient across the hand")
       ->capture_default_str();

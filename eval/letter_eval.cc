@@ -703,8 +703,9 @@ void ScorePerson(const RenderedFolds& f, const PoseLibrary& letters_library,
         o.repeats > 1 ? person + "-seed" + std::to_string(this_synth.seed) : person;
     const std::string db =
         render ? RenderPersonDatabase(rig, profile, own, this_synth, f.work, name) : "";
-    const TrackModel model = PersonModel(rig, db, f.photos, fold.train, o.data, o.cache,
-                                         o.segmentation, o.augment, o.train, person);
+    const TrackModel model =
+        PersonModel(rig, db, f.photos, fold.train, o.data, o.cache, o.segmentation,
+                    o.PhotoAugment(), o.train, person);
     const std::string fold_name =
         o.repeats > 1 ? fold.name + " seed " + std::to_string(this_synth.seed)
                       : fold.name;
@@ -777,7 +778,15 @@ SynthOptions LetterEvalOptions::Sim2RealSynth() {
 
 AugmentOptions LetterEvalOptions::EnrolmentAugment() {
   AugmentOptions o;
-  o.variants = 100;
+  o.variants = -1;
+  return o;
+}
+
+AugmentOptions LetterEvalOptions::PhotoAugment() const {
+  AugmentOptions o = augment;
+  if (o.variants == -1)
+    o.variants = protocol == LetterProtocol::kCrossRenders ? kCrossRendersVariants
+                                                           : kEnrolledVariants;
   return o;
 }
 
@@ -802,7 +811,7 @@ void LetterEvalOptions::Check() const {
   if (data.empty()) throw OptionError("data", "the folder with index.csv is required");
   train.Check();
   synth.Check();
-  WithinField("augment", [&] { augment.Check(); });
+  WithinField("augment", [&] { PhotoAugment().Check(); });
   if (threads < 0) throw OptionError("threads", "must be >= 0");
   WithinField("segmentation", [&] { segmentation.Check(); });
   WithinField("bootstrap", [&] { bootstrap.Check(); });

@@ -76,6 +76,7 @@ struct LetterEvalOptions {
   // rendered database is in the model too, and whether the person's own
   // letters are fitted to the enrolment photos (measured: does not pay).
   std::string enrol_lighting = "dif";
+  // augment.variants -1: the protocol's (PhotoAugment).
   AugmentOptions augment = EnrolmentAugment();
   bool enrol_renders = true, enrol_fit = false;
 
@@ -94,8 +95,13 @@ struct LetterEvalOptions {
     return Rendered() && (protocol != LetterProtocol::kEnrolled || enrol_renders);
   }
   static SynthOptions Sim2RealSynth();  // 20 perturbations a letter and view
-  static AugmentOptions
-  EnrolmentAugment();  // 100 variants a photo (chosen on hand1, README)
+  // The variants of each training photo when augment.variants is -1:
+  // enrolled's kEnrolmentVariants, cross-renders' as before session 22.
+  static constexpr int kEnrolledVariants = kEnrolmentVariants,
+                       kCrossRendersVariants = 100;
+  static AugmentOptions EnrolmentAugment();  // variants -1: the protocol's
+  // `augment` with its variants resolved for the protocol.
+  AugmentOptions PhotoAugment() const;
 };
 
 struct LetterEvalSummary {

@@ -103,9 +103,24 @@ TEST_F(SmallMassey, TrainsOnThePhotosAndClassifiesThem) {
       ClassifyPhoto(model, ReadImage8(dir + "/b/hand1_b_top_seg_2_cropped.jpeg", 3));
   ASSERT_TRUE(match.found);
   EXPECT_EQ(model.labels[match.prediction.label], "b");
-  // 2 photos a letter: enrolment, 100 variants by default; more than 3, none.
-  EXPECT_EQ(AutoPhotoVariants(ReadPhotoIndex(dir)), 100);
+  // 2 photos a letter: enrolment, 400 variants by default; more than 3, none.
+  EXPECT_EQ(AutoPhotoVariants(ReadPhotoIndex(dir)), 400);
   EXPECT_EQ(AutoPhotoVariants(ReadPhotoIndex(Folder({"bot", "top"}))), 0);
+}
+
+// Enrolment's variants are the protocol's unless typed: 400 for enrolled
+// (as `train --images` makes for a few photos a letter), 100 for
+// cross-renders.
+TEST(LetterEvalOptions, PhotoVariantsAreTheProtocols) {
+  LetterEvalOptions o;
+  o.protocol = LetterProtocol::kEnrolled;
+  EXPECT_EQ(o.PhotoAugment().variants, 400);
+  o.protocol = LetterProtocol::kCrossRenders;
+  EXPECT_EQ(o.PhotoAugment().variants, 100);
+  o.augment.variants = 7;
+  EXPECT_EQ(o.PhotoAugment().variants, 7);
+  o.augment.variants = 0;
+  EXPECT_EQ(o.PhotoAugment().variants, 0);
 }
 
 TEST(LetterEvalOptions, ErrorsNameTheirFields) {

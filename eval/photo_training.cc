@@ -36,7 +36,8 @@ int AutoPhotoVariants(const std::vector<PhotoIndexRow>& rows) {
       ++per_letter[row.label];
   long photos = 0;
   for (const auto& [letter, n] : per_letter) photos += n;
-  return per_letter.empty() || photos > 3 * long(per_letter.size()) ? 0 : 100;
+  return per_letter.empty() || photos > 3 * long(per_letter.size()) ? 0
+                                                                    : kEnrolmentVariants;
 }
 
 std::pair<long, long> AddLabelledPhotos(const std::vector<PhotoIndexRow>& all_rows,

@@ -37,7 +37,8 @@ struct ModelTrainingSummary {
 
 // Enrolment (a few labelled photos beside a rendered database) wants many
 // variants of each photo; a folder with many photos of each letter has the
-// variety already: 100 for at most 3 photos a letter on average, else 0.
+// variety already: kEnrolmentVariants (400) for at most 3 photos a letter
+// on average, else 0.
 // Measured on the Massey photos (README, "Letters on real photos").
 int AutoPhotoVariants(const std::vector<PhotoIndexRow>& rows);
 

@@ -231,8 +231,8 @@ TEST_F(TrackCli, TrainsOnADatabaseAndLabelledPhotosTogether) {
   const Outcome o = Sleight("train " + Path("db") + " --images " + dir +
                             " --networks 0 --out " + Path("both.bin"));
   ASSERT_EQ(o.exit_code, 0) << o.output;
-  // Three photos of a letter: enrolment, where each photo brings 100 variants.
-  EXPECT_NE(o.output.find("3 photos with a hand, and 300 variants"), std::string::npos)
+  // Three photos of a letter: enrolment, where each photo brings 400 variants.
+  EXPECT_NE(o.output.find("3 photos with a hand, and 1200 variants"), std::string::npos)
       << o.output;
   const Outcome none = Sleight("train " + Path("db") + " --images " + dir +
                                " --variants 0 --networks 0 --out " + Path("none.bin"));

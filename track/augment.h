@@ -14,6 +14,12 @@
 
 namespace sleight {
 
+// Variants of each photo when a few photos a letter enrol a user beside a
+// rendered database (`train DB --images`, `eval letters --protocol
+// enrolled`): chosen on hand1's enrolled protocol, 400 against 200 and 100
+// (README, "Letters on real photos").
+constexpr int kEnrolmentVariants = 400;
+
 struct AugmentOptions {
   int variants = 40;     // per photo (the photo itself is not among them)
   double roll_deg = 12;  // in-plane rotation within +- this
