@@ -786,7 +786,7 @@ AugmentOptions LetterEvalOptions::PhotoAugment() const {
   AugmentOptions o = augment;
   if (o.variants == -1)
     o.variants = protocol == LetterProtocol::kCrossRenders ? kCrossRendersVariants
-                                                           : kEnrolledVariants;
+                                                           : kEnrolmentVariants;
   return o;
 }
 

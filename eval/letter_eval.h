@@ -96,9 +96,9 @@ struct LetterEvalOptions {
   }
   static SynthOptions Sim2RealSynth();  // 20 perturbations a letter and view
   // The variants of each training photo when augment.variants is -1:
-  // enrolled's kEnrolmentVariants, cross-renders' as before session 22.
-  static constexpr int kEnrolledVariants = kEnrolmentVariants,
-                       kCrossRendersVariants = 100;
+  // kEnrolmentVariants (track/augment.h), but cross-renders' as before
+  // session 22.
+  static constexpr int kCrossRendersVariants = 100;
   static AugmentOptions EnrolmentAugment();  // variants -1: the protocol's
   // `augment` with its variants resolved for the protocol.
   AugmentOptions PhotoAugment() const;

@@ -132,18 +132,18 @@ void AssignVertexParts(HandRig* rig) {
 // Each finger's fingertip_reach: the farthest of its distal part's bind
 // vertices along the distal bone, over the distal joint's distance to the tip.
 void MeasureFingertipReach(HandRig* rig) {
-  for (int f = 0; f < kNumFingers; ++f) {
-    const int tip = f == 0 ? int(kThumbTip) : int(kIndexTip) + 5 * (f - 1);
-    const int distal = JointParent(tip);
+  for (int tip = 0; tip < kNumJoints; ++tip) {
+    if (!IsTip(tip)) continue;
+    const int distal = JointParent(tip), part = PartOfJoint(distal);
     const glm::dvec3 base = rig->joint_in_model[distal];
     const glm::dvec3 bone = rig->joint_in_model[tip] - base;
     const double length2 = glm::dot(bone, bone);
     double reach = 1;
     for (size_t v = 0; v < rig->num_vertices() && length2 > 0; ++v)
-      if (rig->vertex_parts[v] == PartOfJoint(distal))
+      if (rig->vertex_parts[v] == part)
         reach = std::max(reach,
                          glm::dot(glm::dvec3(rig->positions[v]) - base, bone) / length2);
-    rig->fingertip_reach[f] = reach;
+    rig->fingertip_reach[int(FingerOfJoint(tip))] = reach;
   }
 }
 
