@@ -30,6 +30,7 @@ const FlagOfField& EvalLettersFlags() {
                                  {"enrol_lighting", "--enrol-lighting"},
                                  {"augment.variants", "--enrol-variants"},
                                  {"augment.gradient", "--enrol-gradient"},
+                                 {"augment.fill_holes", "--enrol-fill-holes"},
                                  {"segmentation.grabcut_hand_side_px", "--grabcut-side"},
                                  {"bootstrap.resamples", "--bootstrap"},
                                  {"synth.letters", "--letters"},
@@ -75,6 +76,9 @@ void AddProtocolOptions(CLI::App& app, EvalLettersArgs* a) {
   app.add_option("--enrol-variants", options.augment.variants,
                  "enrolled, cross-renders: variants of each training photo in the model "
                  "(default: 400 enrolled, 100 cross-renders)");
+  app.add_option("--enrol-fill-holes", options.augment.fill_holes,
+                 "enrolled, cross-renders: the fraction of variants whose mask has its "
+                 "holes filled (default: 0.5 enrolled, 0 cross-renders)");
   app.add_option("--enrol-gradient", options.augment.gradient,
                  "enrolled: the variants' light gradient across the hand")
       ->capture_default_str();

@@ -779,6 +779,7 @@ SynthOptions LetterEvalOptions::Sim2RealSynth() {
 AugmentOptions LetterEvalOptions::EnrolmentAugment() {
   AugmentOptions o;
   o.variants = -1;
+  o.fill_holes = -1;
   return o;
 }
 
@@ -787,6 +788,8 @@ AugmentOptions LetterEvalOptions::PhotoAugment() const {
   if (o.variants == -1)
     o.variants = protocol == LetterProtocol::kCrossRenders ? kCrossRendersVariants
                                                            : kEnrolmentVariants;
+  if (o.fill_holes == -1)
+    o.fill_holes = protocol == LetterProtocol::kCrossRenders ? 0 : kEnrolmentFillHoles;
   return o;
 }
 

@@ -99,8 +99,10 @@ struct LetterEvalOptions {
   // kEnrolmentVariants (track/augment.h), but cross-renders' as before
   // session 22.
   static constexpr int kCrossRendersVariants = 100;
-  static AugmentOptions EnrolmentAugment();  // variants -1: the protocol's
-  // `augment` with its variants resolved for the protocol.
+  // variants and fill_holes -1: the protocol's (kEnrolmentVariants and
+  // kEnrolmentFillHoles for enrolled; cross-renders 100 and none).
+  static AugmentOptions EnrolmentAugment();
+  // `augment` with its variants and filled holes resolved for the protocol.
   AugmentOptions PhotoAugment() const;
 };
 

@@ -123,6 +123,19 @@ TEST(LetterEvalOptions, PhotoVariantsAreTheProtocols) {
   EXPECT_EQ(o.PhotoAugment().variants, 0);
 }
 
+TEST(LetterEvalOptions, FilledHolesAreTheProtocols) {
+  LetterEvalOptions o;
+  o.protocol = LetterProtocol::kEnrolled;
+  EXPECT_EQ(o.PhotoAugment().fill_holes, kEnrolmentFillHoles);
+  o.protocol = LetterProtocol::kCrossRenders;
+  EXPECT_EQ(o.PhotoAugment().fill_holes, 0);
+  o.augment.fill_holes = 0.25;
+  EXPECT_EQ(o.PhotoAugment().fill_holes, 0.25);
+  o.augment.fill_holes = 2;
+  o.data = "d";
+  EXPECT_NE(testing::ErrorOf([&] { o.Check(); }).find("fill_holes"), std::string::npos);
+}
+
 TEST(LetterEvalOptions, ErrorsNameTheirFields) {
   const auto error = [](const std::function<void(LetterEvalOptions*)>& change) {
     LetterEvalOptions o;

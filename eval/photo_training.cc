@@ -76,6 +76,7 @@ std::pair<long, long> AddLabelledPhotos(const std::vector<PhotoIndexRow>& all_ro
         if (hand.mask.empty()) return false;
         AugmentOptions photo;
         photo.seed = SplitMix64(seed + uint64_t(i / variants));
+        photo.fill_holes = kEnrolmentFillHoles;
         GreyAndMask v;
         if (!AugmentVariant(hand.grey, hand.mask, photo, int(i % variants), &v))
           return false;

@@ -156,12 +156,12 @@ TEST_F(MasseyLetters, EnrolmentWithOnePhotoPerLetterBeatsRendersAlone) {
   // and their variants, with the rendered database: the rest of the person's
   // photos, in every lighting. hand2 has no diffuse-light t: its first t in
   // another lighting enrols instead.
-  // One database per person (measured 0.792 on these masks with 100 variants, 0.805 at
-  // GrabCut's full size; --repeats 2, which RepeatsScoreEachPhotoOnEachDatabase tests on
-  // a few photos, would take twice the time). The nearest neighbour alone, as
-  // in sim2real's test.
-  // 100 variants a photo, not the default 400, to keep CI's time (the
-  // default's resolution is letter_eval_test's).
+  // One database per person (measured 0.783 on these masks with 100 variants, half
+  // of them with their holes filled; 0.792 with none, 0.805 at GrabCut's full size;
+  // --repeats 2, which RepeatsScoreEachPhotoOnEachDatabase tests on a few photos, would
+  // take twice the time). The nearest neighbour alone, as in sim2real's test. 100
+  // variants a photo, not the default 400, to keep CI's time (the default's resolution is
+  // letter_eval_test's).
   const Json e = Eval("enrolled", "--networks 0 --enrol-variants 100");
   EXPECT_GE(e["accuracy"].get<double>(), 0.77);
   EXPECT_EQ(e["photos"].get<int>(), 1195 - 2 * 24);

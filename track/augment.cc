@@ -3,6 +3,7 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 #include <random>
+#include <vector>
 
 #include "render/cv_image.h"
 #include "util/error.h"
@@ -23,6 +24,8 @@ void AugmentOptions::Check() const {
     throw OptionError("blur_sigma_max", "must be 0..10");
   if (!(noise_sigma_max >= 0 && noise_sigma_max <= 50))
     throw OptionError("noise_sigma_max", "must be 0..50");
+  if (!(fill_holes >= 0 && fill_holes <= 1))
+    throw OptionError("fill_holes", "must be in [0, 1]");
   if (mask_edge_px < 0 || mask_edge_px > 20)
     throw OptionError("mask_edge_px", "must be 0..20");
 }
@@ -35,6 +38,7 @@ struct VariantDraw {
   double roll, squash, gain, gamma, blur, noise, slope, light_angle;
   int edge;
   uint64_t noise_seed;
+  bool fill_holes = false;
 };
 
 VariantDraw Draw(std::mt19937_64& rng, const AugmentOptions& o) {
@@ -49,7 +53,27 @@ VariantDraw Draw(std::mt19937_64& rng, const AugmentOptions& o) {
   d.slope = Uniform(rng, 0, o.gradient);
   d.light_angle = Uniform(rng, 0, 2 * M_PI);
   d.noise_seed = d.noise > 0.05 ? rng() : 0;
+  // Drawn only when asked for, so that a seed's variants without it are
+  // those of the code before it.
+  if (o.fill_holes > 0) d.fill_holes = Uniform(rng, 0, 1) < o.fill_holes;
   return d;
+}
+
+// The turned mask's edge moved and its holes filled as `d` says.
+void ChangeMask(const VariantDraw& d, cv::Mat* mask) {
+  if (d.edge != 0) {
+    const cv::Mat disc = cv::getStructuringElement(
+        cv::MORPH_ELLIPSE, cv::Size(2 * std::abs(d.edge) + 1, 2 * std::abs(d.edge) + 1));
+    if (d.edge > 0)
+      cv::dilate(*mask, *mask, disc);
+    else
+      cv::erode(*mask, *mask, disc);
+  }
+  if (d.fill_holes) {
+    std::vector<std::vector<cv::Point>> outlines;
+    cv::findContours(mask->clone(), outlines, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+    cv::drawContours(*mask, outlines, -1, 255, cv::FILLED);
+  }
 }
 
 // The hand of (grey, mask) changed by `d`; false if nothing of the mask is left.
@@ -74,14 +98,7 @@ bool Apply(const cv::Mat& g, const cv::Mat& m, int mask_edge_px, const VariantDr
   cv::warpAffine(m, m2, a, cv::Size(side, side), cv::INTER_LINEAR, cv::BORDER_CONSTANT,
                  0);
   m2 = m2 >= 128;
-  if (d.edge != 0) {
-    const cv::Mat disc = cv::getStructuringElement(
-        cv::MORPH_ELLIPSE, cv::Size(2 * std::abs(d.edge) + 1, 2 * std::abs(d.edge) + 1));
-    if (d.edge > 0)
-      cv::dilate(m2, m2, disc);
-    else
-      cv::erode(m2, m2, disc);
-  }
+  ChangeMask(d, &m2);
   // Contrast, then sharpness, then noise, as a camera would add them.
   cv::Mat f;
   g2.convertTo(f, CV_32F, 1 / 255.0);

@@ -19,6 +19,9 @@ namespace sleight {
 // enrolled`): chosen on hand1's enrolled protocol, 400 against 200 and 100
 // (README, "Letters on real photos").
 constexpr int kEnrolmentVariants = 400;
+// The fraction of those variants whose mask has its enclosed holes filled
+// (AugmentOptions::fill_holes): chosen on hand1's enrolled protocol (README).
+constexpr double kEnrolmentFillHoles = 0.5;
 
 struct AugmentOptions {
   int variants = 40;     // per photo (the photo itself is not among them)
@@ -32,6 +35,11 @@ struct AugmentOptions {
   double blur_sigma_max = 1.2;  // Gaussian blur, pixels
   double noise_sigma_max = 5;   // camera noise, grey levels
   int mask_edge_px = 2;         // the mask eroded or dilated by up to this
+  // The fraction of variants whose mask has its enclosed holes filled. A
+  // shadowed crease can leave a hole in one photo's skin mask that the same
+  // letter in other light does not have (hand1's n enrolled in diffuse
+  // light), and a photo that stands for its letter must cover both.
+  double fill_holes = 0;
   uint64_t seed = 1;
   void Check() const;  // OptionError naming the field
 };

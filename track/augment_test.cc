@@ -2,8 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <opencv2/imgproc.hpp>
+
 #include "models/basic_poses.h"
 #include "models/rig_loader.h"
+#include "render/cv_image.h"
 #include "render/renderer.h"
 #include "track/features.h"
 #include "util/error.h"
@@ -79,6 +82,41 @@ TEST(AugmentHand, NoChangeAskedForGivesThePhotoBack) {
   EXPECT_NEAR(double(Area(v[0].mask)), double(Area(hand.mask)), 0.01 * Area(hand.mask));
 }
 
+// A shadow hole in the rendered hand's mask (a disc in its palm): variants
+// with fill_holes 1 have none, with 0 all keep it, and a half fills some.
+TEST(AugmentHand, FillHolesClosesEnclosedHolesInTheAskedFraction) {
+  GreyAndMask hand = RenderedHand();
+  const cv::Moments m = cv::moments(View(hand.mask), /*binaryImage=*/true);
+  cv::Mat mask = View(hand.mask).clone();
+  const long before = cv::countNonZero(mask);
+  cv::circle(mask, {int(m.m10 / m.m00), int(m.m01 / m.m00)}, 6, 0, cv::FILLED);
+  const long hole = before - cv::countNonZero(mask);
+  ASSERT_GT(hole, 60);
+  hand.mask = ToImage(mask);
+  auto filled = [&](double fraction) {
+    AugmentOptions o;
+    o.variants = 20;
+    o.mask_edge_px = 0;
+    o.fill_holes = fraction;
+    int n = 0;
+    for (const GreyAndMask& v : AugmentHand(hand.grey, hand.mask, o)) {
+      std::vector<std::vector<cv::Point>> outlines;
+      std::vector<cv::Vec4i> tree;
+      cv::findContours(View(v.mask).clone(), outlines, tree, cv::RETR_CCOMP,
+                       cv::CHAIN_APPROX_SIMPLE);
+      bool has_hole = false;
+      for (const cv::Vec4i& t : tree) has_hole |= t[3] >= 0;  // a contour inside another
+      n += !has_hole;
+    }
+    return n;
+  };
+  EXPECT_EQ(filled(0), 0);
+  EXPECT_EQ(filled(1), 20);
+  const int half = filled(0.5);
+  EXPECT_GT(half, 3);
+  EXPECT_LT(half, 17);
+}
+
 TEST(AugmentHand, AnEmptyMaskHasNoVariantsAndBadOptionsAreNamed) {
   const GreyAndMask hand = RenderedHand();
   EXPECT_TRUE(
@@ -91,6 +129,9 @@ TEST(AugmentHand, AnEmptyMaskHasNoVariantsAndBadOptionsAreNamed) {
   } catch (const OptionError& e) {
     EXPECT_NE(std::string(e.what()).find("squash"), std::string::npos);
   }
+  bad = AugmentOptions{};
+  bad.fill_holes = 1.5;
+  EXPECT_THROW(AugmentHand(hand.grey, hand.mask, bad), OptionError);
 }
 
 }  // namespace
