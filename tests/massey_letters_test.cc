@@ -283,6 +283,7 @@ TEST_F(MasseyLetters, BadRenderedProtocolOptionsAreNamedBeforeAnyWork) {
            {"--protocol lighting --letters-from hand1", "--letters-from"},
            {"--protocol enrolled --enrol-variants -3", "--enrol-variants"},
            {"--protocol enrolled --enrol-gradient 1.5", "--enrol-gradient"},
+           {"--protocol enrolled --enrol-fill-holes 1.5", "--enrol-fill-holes"},
            {"--protocol lighting --pairs p.png", "--pairs"},
            {"--protocol sim2real --per-view 0", "--per-view"},
            {"--protocol enrolled --pitches 95", "--pitches"},
