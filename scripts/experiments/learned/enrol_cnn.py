@@ -43,7 +43,8 @@ for c in letters:
     cand = [i for i, r in enumerate(rows) if r[0] == c and r[2] == 'dif']
     cand = cand or [i for i, r in enumerate(rows) if r[0] == c]
     enrol.append(min(cand, key=lambda i: int(rows[i][3])))
-test = [i for i in range(len(rows)) if i not in set(enrol)]
+enrolled = set(enrol)
+test = [i for i in range(len(rows)) if i not in enrolled]
 m_all = torch.tensor(masks[:, :64, :64], dtype=torch.float32)[:, None] / 255
 g_all = torch.tensor(greys[:, :64, :64], dtype=torch.float32)[:, None] / 255
 y_all = torch.tensor([index[r[0]] for r in rows])
@@ -88,12 +89,8 @@ def lit(g):
     return (g * ramp[:, None]).clamp(min=0) ** gamma
 
 
-def inputs(m, g, train):
-    if a.channels == 'mask':
-        return m
-    if train:
-        g = lit(g)
-    return torch.cat([m, g], 1)
+def inputs(m, g):
+    return m if a.channels == 'mask' else torch.cat([m, g], 1)
 
 
 def finish(x):
@@ -102,17 +99,17 @@ def finish(x):
     return torch.cat([x[:, :1], normalise(x[:, :1], x[:, 1:])], 1)
 
 
-x = inputs(m_all[enrol], g_all[enrol], False)
+x = inputs(m_all[enrol], g_all[enrol])
 y = y_all[enrol]
 xr = yr = None
 if a.db:
     drows, dmasks, dgreys, _ = load(a.db)
     xr = inputs(torch.tensor(dmasks[:, :64, :64], dtype=torch.float32)[:, None] / 255,
-                torch.tensor(dgreys[:, :64, :64], dtype=torch.float32)[:, None] / 255, False)
+                torch.tensor(dgreys[:, :64, :64], dtype=torch.float32)[:, None] / 255)
     if a.render_grey == 'zero' and xr.shape[1] > 1:
-        xr[:, 1:] = 0
+        xr[:, 1:] = 0  # stays 0 through the augmentation and the normalisation
     yr = torch.tensor([index[r[0].split('~')[0]] for r in drows])
-xt = finish(inputs(m_all[test], g_all[test], False)); yt = y_all[test]
+xt = finish(inputs(m_all[test], g_all[test])); yt = y_all[test]
 net = network(x.shape[1], a.width, len(letters))
 opt = torch.optim.AdamW(net.parameters(), 2e-3, weight_decay=1e-3)
 n = len(enrol) * a.copies + (len(xr) if xr is not None else 0)
@@ -129,13 +126,7 @@ for epoch in range(a.epochs):
         if xr is not None and (~photo).any():
             rr = batch[~photo] - len(enrol) * a.copies
             xb, yb = torch.cat([xb, xr[rr].clone()]), torch.cat([yb, yr[rr]])
-        xb = augment(xb, ALL_AUGMENTS)
-        zero = torch.zeros(len(xb), dtype=torch.bool)
-        if xr is not None and a.render_grey == 'zero':
-            zero[int(photo.sum()):] = True
-        xb = finish(xb)
-        if zero.any():
-            xb[zero, 1:] = 0
+        xb = finish(augment(xb, ALL_AUGMENTS))
         loss = F.cross_entropy(net(xb), yb, label_smoothing=0.1)
         opt.zero_grad(); loss.backward(); opt.step(); sched.step()
     acc = (log_probabilities(net, xt).argmax(1) == yt).float().mean().item()
