@@ -39,6 +39,21 @@ constexpr double kWristCreaseFraction = 0.15;
 // bone to where the mesh ends (HandRig::fingertip_reach). On
 // open-close-rotate's reference the rig's distal-joint-to-tip segment was
 // 0.30-0.59 times MediaPipe's (README, "eval video").
+//
+// MediaPipe's knuckles (the MCP points) lie further along the proximal
+// phalanx than the rig's MCP joints: on open-close-rotate's open-hand
+// frames our MCP-to-PIP segments were 1.12-1.23 times the reference's and
+// the thumb's MCP-to-IP 1.25, the segments before them 0.90-0.99. So each
+// MCP point is this fraction of the way from its joint to the next one.
+// Chosen on open-close-rotate's reference (README, "eval video").
+constexpr double kFingerKnuckleFraction = 0.05;
+constexpr double kThumbKnuckleFraction = 0.2;
+
+bool IsKnuckle(int landmark) {
+  return landmark == 2 || landmark == 5 || landmark == 9 || landmark == 13 ||
+         landmark == 17;
+}
+
 glm::dvec3 LandmarkInWorld(const HandRig& rig, const PosedSkeleton& skeleton,
                            int landmark) {
   const int joint = kJoints[landmark];
@@ -46,6 +61,12 @@ glm::dvec3 LandmarkInWorld(const HandRig& rig, const PosedSkeleton& skeleton,
     const glm::dvec3 distal = skeleton.joint_in_world(JointParent(joint));
     const double reach = rig.fingertip_reach[int(FingerOfJoint(joint))];
     return distal + reach * (skeleton.joint_in_world(joint) - distal);
+  }
+  if (IsKnuckle(landmark)) {
+    const glm::dvec3 mcp = skeleton.joint_in_world(joint);
+    const double fraction =
+        landmark == 2 ? kThumbKnuckleFraction : kFingerKnuckleFraction;
+    return mcp + fraction * (skeleton.joint_in_world(kJoints[landmark + 1]) - mcp);
   }
   if (landmark != 0) return skeleton.joint_in_world(joint);
   const glm::dvec3 wrist = skeleton.joint_in_world(kWrist);

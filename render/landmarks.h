@@ -27,7 +27,8 @@ const char* LandmarkName(int landmark);
 // (CMC), proximal (MCP), distal (IP) and tip, and per finger its proximal
 // (MCP), intermediate (PIP), distal (DIP) and tip joints. Every landmark
 // is at its joint but the wrist's, which lies on the wrist crease (0.15 of
-// the way from the wrist joint to the middle finger's MCP), and the five
+// the way from the wrist joint to the middle finger's MCP joint), the five
+// MCPs, a little beyond their joints toward the next ones, and the five
 // fingertips, which lie where the mesh ends along the distal bone beyond
 // the tip joint (HandRig::fingertip_reach), as MediaPipe's do.
 int JointOfLandmark(int landmark);

@@ -61,8 +61,9 @@ TEST(Landmarks, LieOnTheRenderedHand) {
       const PosedSkeleton skeleton = PoseSkeleton(rig, request.shape, request.pose);
       const glm::dvec3 joint = skeleton.joint_in_world(kWrist);
       EXPECT_NEAR(glm::length(joint - request.pose.translation_m), 0, 1e-9);
-      EXPECT_NEAR(glm::length(l.camera_m[0] - (joint + 0.15 * (l.camera_m[9] - joint))),
-                  0, 1e-9);
+      const glm::dvec3 middle_mcp = skeleton.joint_in_world(kMiddleProximal);
+      EXPECT_NEAR(glm::length(l.camera_m[0] - (joint + 0.15 * (middle_mcp - joint))), 0,
+                  1e-9);
       for (int i = 0; i < kNumLandmarks; ++i)
         EXPECT_TRUE(NearTheMask(mask, l.image_px[i]))
             << SideName(side) << " " << name << " " << LandmarkName(i);
@@ -129,14 +130,39 @@ TEST(Landmarks, FollowAPlacedCamera) {
   const HandLandmarks l =
       ComputeLandmarks(rig, request.shape, request.pose, request.camera);
   const PosedSkeleton skeleton = PoseSkeleton(rig, request.shape, request.pose);
-  const glm::dvec3 mcp =
+  const glm::dvec3 pip =
       glm::dvec3(request.camera.cam_from_world *
-                 glm::dvec4(skeleton.joint_in_world(kMiddleProximal), 1));
-  EXPECT_NEAR(glm::length(l.camera_m[9] - mcp), 0, 1e-12);
+                 glm::dvec4(skeleton.joint_in_world(kMiddleIntermediate), 1));
+  EXPECT_NEAR(glm::length(l.camera_m[10] - pip), 0, 1e-12);
   for (int i = 0; i < kNumLandmarks; ++i) {
     EXPECT_LT(l.camera_m[i].z, -0.4)
         << LandmarkName(i);  // in front of the camera, about 0.55 m away
     EXPECT_TRUE(NearTheMask(mask, l.image_px[i])) << LandmarkName(i);
+  }
+}
+
+// The knuckles are MediaPipe's, a little beyond the rig's MCP joints along
+// the proximal phalanx (the thumb's along its proximal bone): each MCP
+// point lies on the segment from its joint to the next landmark's, nearer
+// the joint, and not at it.
+TEST(Landmarks, KnucklesLieAlongTheProximalPhalanx) {
+  const HandRig rig = LoadDefaultRig(Side::kRight);
+  HandPose pose = BasicPose("relaxed");
+  pose.translation_m = {0, 0, -0.5};
+  const HandShape shape;
+  const HandLandmarks l =
+      ComputeLandmarks(rig, shape, pose, IntrinsicsFromFov(320, 240, 30));
+  const PosedSkeleton skeleton = PoseSkeleton(rig, shape, pose);
+  for (int knuckle : {2, 5, 9, 13, 17}) {
+    const glm::dvec3 joint = skeleton.joint_in_world(JointOfLandmark(knuckle));
+    const glm::dvec3 next = l.camera_m[knuckle + 1];
+    EXPECT_NEAR(glm::length(next - skeleton.joint_in_world(JointOfLandmark(knuckle + 1))),
+                0, 1e-12);
+    const glm::dvec3 bone = next - joint, offset = l.camera_m[knuckle] - joint;
+    const double fraction = glm::dot(offset, bone) / glm::dot(bone, bone);
+    EXPECT_GT(fraction, 0.02) << LandmarkName(knuckle);
+    EXPECT_LT(fraction, 0.5) << LandmarkName(knuckle);
+    EXPECT_NEAR(glm::length(offset - fraction * bone), 0, 1e-9) << LandmarkName(knuckle);
   }
 }
 
