@@ -263,6 +263,7 @@ int RunTrack(int argc, char** argv) {
                           {"refine.side_margin", "--side-margin"},
                           {"refine.side_window", "--side-window"},
                           {"refine.neighbour_passes", "--neighbour-passes"},
+                          {"refine.prior_weight", "--refine-prior-weight"},
                           {"refine.shading_weight", "--shading-weight"}};
   return RunCommand(app, argc, argv, flags, [&] {
     TrackPipelineOptions& o = a.pipeline;

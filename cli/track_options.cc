@@ -273,6 +273,10 @@ void AddHandChoiceOptions(CLI::App& app, TrackerOptions* options) {
                  "With refinement: passes refining each frame again from its neighbours' "
                  "refined poses, keeping the best silhouette (0: none)")
       ->capture_default_str();
+  app.add_option("--refine-prior-weight", options->refine.prior_weight,
+                 "With refinement: the pull toward the tracked pose (per 30 degrees, "
+                 "mean of the squares) against the silhouette cost")
+      ->capture_default_str();
   app.add_option("--shading-weight", options->refine.shading_weight,
                  "The side decision also weighs how much better the frame's luminance "
                  "correlates with "
@@ -288,6 +292,7 @@ const FlagOfField& DemoFlags() {
                                  {"refine.side_margin", "--side-margin"},
                                  {"refine.side_window", "--side-window"},
                                  {"refine.neighbour_passes", "--neighbour-passes"},
+                                 {"refine.prior_weight", "--refine-prior-weight"},
                                  {"refine.shading_weight", "--shading-weight"},
                                  {"epochs", "--net-epochs"},
                                  {"width", "--net-width"},
