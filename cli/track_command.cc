@@ -264,6 +264,7 @@ int RunTrack(int argc, char** argv) {
                           {"refine.side_window", "--side-window"},
                           {"refine.neighbour_passes", "--neighbour-passes"},
                           {"refine.prior_weight", "--refine-prior-weight"},
+                          {"refine.keypoint_window", "--keypoint-window"},
                           {"refine.shading_weight", "--shading-weight"}};
   return RunCommand(app, argc, argv, flags, [&] {
     TrackPipelineOptions& o = a.pipeline;

@@ -273,6 +273,12 @@ void AddHandChoiceOptions(CLI::App& app, TrackerOptions* options) {
                  "With refinement: passes refining each frame again from its neighbours' "
                  "refined poses, keeping the best silhouette (0: none)")
       ->capture_default_str();
+  app.add_option(
+         "--keypoint-window", options->refine.keypoint_window,
+         "With refinement: each frame's 21 keypoints are the median of the refined "
+         "ones over this many frames around it (odd; 1: none; the pose is not "
+         "changed)")
+      ->capture_default_str();
   app.add_option("--refine-prior-weight", options->refine.prior_weight,
                  "With refinement: the pull toward the tracked pose (per 30 degrees, "
                  "mean of the squares) against the silhouette cost")
@@ -293,6 +299,7 @@ const FlagOfField& DemoFlags() {
                                  {"refine.side_window", "--side-window"},
                                  {"refine.neighbour_passes", "--neighbour-passes"},
                                  {"refine.prior_weight", "--refine-prior-weight"},
+                                 {"refine.keypoint_window", "--keypoint-window"},
                                  {"refine.shading_weight", "--shading-weight"},
                                  {"epochs", "--net-epochs"},
                                  {"width", "--net-width"},

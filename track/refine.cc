@@ -199,6 +199,8 @@ void RefineOptions::Check() const {
     throw OptionError("shading_weight", "must be between 0 and 100");
   if (side_window < 1 || side_window > 301)
     throw OptionError("side_window", "must be between 1 and 301 frames");
+  if (keypoint_window < 1 || keypoint_window > 301 || keypoint_window % 2 == 0)
+    throw OptionError("keypoint_window", "must be an odd number of frames from 1 to 301");
   if (neighbour_passes < 0 || neighbour_passes > 1000)
     throw OptionError("neighbour_passes", "must be between 0 and 1000");
   if (wrist_evaluations < 0 || wrist_evaluations > 100000)
@@ -556,7 +558,50 @@ void RefineFromNeighbours(const HandRig& rig, const HandShape& shape,
   }
 }
 
+// The median of `values` (the mean of the middle two for an even count).
+double Median(std::vector<double> values) {
+  const size_t n = values.size(), mid = n / 2;
+  std::nth_element(values.begin(), values.begin() + mid, values.end());
+  if (n % 2 == 1) return values[mid];
+  return 0.5 * (values[mid] + *std::max_element(values.begin(), values.begin() + mid));
+}
+
+// Per coordinate, the median of the keypoints of `frames`.
+HandLandmarks MedianKeypoints(const std::vector<const HandLandmarks*>& frames) {
+  HandLandmarks median;
+  std::vector<double> values(frames.size());
+  auto of = [&](auto coordinate) {
+    for (size_t k = 0; k < frames.size(); ++k) values[k] = coordinate(*frames[k]);
+    return Median(values);
+  };
+  for (int l = 0; l < kNumLandmarks; ++l) {
+    for (int c = 0; c < 2; ++c)
+      median.image_px[l][c] =
+          of([&](const HandLandmarks& h) { return h.image_px[l][c]; });
+    for (int c = 0; c < 3; ++c)
+      median.camera_m[l][c] =
+          of([&](const HandLandmarks& h) { return h.camera_m[l][c]; });
+  }
+  return median;
+}
+
 }  // namespace
+
+void SmoothKeypoints(int window, Track* track) {
+  const long n = long(track->frames.size()), half = window / 2;
+  if (half <= 0) return;
+  std::vector<HandLandmarks> refined(n);
+  for (long i = 0; i < n; ++i) refined[i] = track->frames[i].landmarks;
+  for (long i = 0; i < n; ++i) {
+    if (!track->frames[i].found) continue;
+    std::vector<const HandLandmarks*> around{&refined[i]};
+    for (long j = i - 1; j >= std::max(0L, i - half) && track->frames[j].found; --j)
+      around.push_back(&refined[j]);
+    for (long j = i + 1; j <= std::min(n - 1, i + half) && track->frames[j].found; ++j)
+      around.push_back(&refined[j]);
+    track->frames[i].landmarks = MedianKeypoints(around);
+  }
+}
 
 RefineSummary RefineTrack(const HandRig& rig, const HandShape& shape,
                           const std::vector<FrameObservation>& observations,
@@ -581,6 +626,7 @@ RefineSummary RefineTrack(const HandRig& rig, const HandShape& shape,
   RefineBothSidesOfEach(rig, shape, observations, options, camera, track, &r);
   for (int pass = 0; pass < options.neighbour_passes; ++pass)
     RefineFromNeighbours(rig, shape, observations, options, camera, track, &r);
+  SmoothKeypoints(options.keypoint_window, track);
   RefineSummary summary;
   summary.frames = int(n);
   for (size_t i = 0; i < n; ++i) {

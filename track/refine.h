@@ -86,6 +86,14 @@ struct RefineOptions {
   // open-close-rotate.mp4 (README). A stream (RefineFrame) refines each
   // frame from the frame before's pose instead, once, when this is above 0.
   int neighbour_passes = 2;
+  // After refinement each frame's 21 keypoints (pixels and metres) are the
+  // per-coordinate median of the refined keypoints of the consecutive
+  // frames around it, this many (odd; 1: none), as MediaPipe smooths its
+  // own landmarks over time: one frame's outline leaves a finger a little
+  // off, and the frames about it are off the other way. The pose is left
+  // as refined. Chosen on open-close-rotate.mp4 (README); a stream
+  // (RefineFrame) cannot wait for the later frames and is not smoothed.
+  int keypoint_window = 5;
   Appearance appearance;
   int threads = 0;     // 0: one per core
   void Check() const;  // OptionError naming the field
@@ -154,6 +162,12 @@ using RefineProgress = std::function<void(long done, long total)>;
 // silhouette `observations` kept (Tracker keeps them when refinement is
 // on), on options.threads threads, and recomputes the frames' keypoints.
 // Deterministic: the same for any number of threads.
+// RefineOptions::keypoint_window on a track: each found frame's keypoints
+// become the per-coordinate median of those of the consecutive found frames
+// within `window` / 2 of it (fewer at the ends and beside a frame without a
+// hand). The poses and the frames without a hand are left as they are.
+void SmoothKeypoints(int window, Track* track);
+
 RefineSummary RefineTrack(const HandRig& rig, const HandShape& shape,
                           const std::vector<FrameObservation>& observations,
                           const RefineOptions& options, Track* track,

@@ -288,6 +288,37 @@ TEST(RefineTrack, FramesTakeTheirNeighboursPosesWhereTheyFitBetter) {
   for (int k = 0; k < 3; ++k) EXPECT_EQ(track.frames[k].pose, once.frames[k].pose) << k;
 }
 
+// Keypoints smoothed over time: a frame whose fingertip is off by 30
+// pixels among four that agree takes their position; a frame without a
+// hand breaks the run, and stays as it was; a window of 1 changes nothing.
+TEST(SmoothKeypoints, TakeTheMedianOfTheConsecutiveFramesAround) {
+  Track track;
+  track.frames.resize(7);
+  for (int k = 0; k < 7; ++k) {
+    TrackFrame& f = track.frames[k];
+    f.found = k != 5;
+    for (int l = 0; l < kNumLandmarks; ++l) {
+      f.landmarks.image_px[l] = {100.0 + l + k, 200.0};
+      f.landmarks.camera_m[l] = {0.01 * l, 0.0, -0.5};
+    }
+  }
+  track.frames[2].landmarks.image_px[8].y += 30;
+  track.frames[2].landmarks.camera_m[8].z += 0.1;
+  track.frames[5].landmarks.image_px[8].y = -7;
+  Track same = track;
+  SmoothKeypoints(1, &same);
+  EXPECT_EQ(same.frames[2].landmarks.image_px[8].y, 230.0);
+  SmoothKeypoints(5, &track);
+  EXPECT_DOUBLE_EQ(track.frames[2].landmarks.image_px[8].y, 200.0);
+  EXPECT_DOUBLE_EQ(track.frames[2].landmarks.camera_m[8].z, -0.5);
+  EXPECT_DOUBLE_EQ(track.frames[2].landmarks.image_px[8].x, 110.0);  // frames 0-4
+  // Frame 4's run is frames 2-4 (5 has no hand): x 102, 103, 104.
+  EXPECT_DOUBLE_EQ(track.frames[4].landmarks.image_px[0].x, 103.0);
+  EXPECT_EQ(track.frames[5].landmarks.image_px[8].y, -7.0);
+  // Frame 6 is alone beyond the gap.
+  EXPECT_DOUBLE_EQ(track.frames[6].landmarks.image_px[0].x, 106.0);
+}
+
 // The shading cue on a rendered frame: the hand's own luminance correlates
 // with its render in the true pose better than with the render of the
 // other side, fist and open hand alike (the cue the side decision may
@@ -343,6 +374,9 @@ TEST(RefineOptions, NameTheFieldThatIsWrong) {
   EXPECT_THROW(o.Check(), OptionError);
   o = {};
   o.neighbour_passes = -1;
+  EXPECT_THROW(o.Check(), OptionError);
+  o = {};
+  o.keypoint_window = 4;
   EXPECT_THROW(o.Check(), OptionError);
 }
 
