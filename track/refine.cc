@@ -36,13 +36,20 @@ enum RefineParam {
   kDThumb,
   kDSpread,    // the fingers' abduction away from the middle finger, degrees
   kDThumbAbd,  // the thumb's abduction at its base, degrees
+  // The index, ring and little fingers' own abductions beyond the spread,
+  // degrees: a real hand holds one finger nearer its neighbour than the
+  // spread allows, and a finger that cannot follow the outline sideways
+  // bends to shorten its error (README, "eval video").
+  kDIndexAbd,
+  kDRingAbd,
+  kDPinkyAbd,
   kNumRefineParams
 };
 constexpr int kNumWristParams = kDPitch + 1;
 
 // What one unit of each parameter is worth to the prior.
-constexpr double kPriorUnit[kNumRefineParams] = {0.02, 0.02, 0.2, 30, 30, 30, 30,
-                                                 30,   30,   30,  30, 15, 20};
+constexpr double kPriorUnit[kNumRefineParams] = {0.02, 0.02, 0.2, 30, 30, 30, 30, 30,
+                                                 30,   30,   30,  15, 20, 15, 15, 15};
 
 HandPose ApplyChange(const HandPose& start, const std::vector<double>& v) {
   HandPose pose = start;
@@ -66,6 +73,9 @@ HandPose ApplyChange(const HandPose& start, const std::vector<double>& v) {
   pose.mcp_abd(Finger::kRing) += v[kDSpread];
   pose.mcp_abd(Finger::kPinky) += 1.5 * v[kDSpread];
   pose.thumb_cmc_abd() += v[kDThumbAbd];
+  pose.mcp_abd(Finger::kIndex) += v[kDIndexAbd];
+  pose.mcp_abd(Finger::kRing) += v[kDRingAbd];
+  pose.mcp_abd(Finger::kPinky) += v[kDPinkyAbd];
   pose.Clamp();
   return pose;
 }
@@ -74,7 +84,9 @@ double Prior(const std::vector<double>& v) {
   double sum = 0;
   for (int i = 0; i < kNumRefineParams; ++i)
     sum += (v[i] / kPriorUnit[i]) * (v[i] / kPriorUnit[i]);
-  return sum / double(kNumRefineParams);
+  // The mean over the first two stages' parameters: the third stage's own
+  // abductions add to the sum without weakening the rest (session 25).
+  return sum / double(kDIndexAbd);
 }
 
 // 1 - IoU plus the disagreeing pixels' mean distance to the other
@@ -207,6 +219,8 @@ void RefineOptions::Check() const {
     throw OptionError("wrist_evaluations", "must be between 0 and 100000");
   if (full_evaluations < 0 || full_evaluations > 100000)
     throw OptionError("full_evaluations", "must be between 0 and 100000");
+  if (finger_evaluations < 0 || finger_evaluations > 100000)
+    throw OptionError("finger_evaluations", "must be between 0 and 100000");
   if (!(edge_weight >= 0 && edge_weight <= 100))
     throw OptionError("edge_weight", "must be between 0 and 100");
   if (!(prior_weight >= 0 && prior_weight <= 100))
@@ -239,6 +253,40 @@ PoseRefiner::PoseRefiner(const HandRig& rig, const HandShape& shape,
 
 PoseRefiner::~PoseRefiner() = default;
 
+namespace {
+
+// Nelder-Mead over the parameters `free` of `x` (the others held), within
+// their bounds, at most `budget` evaluations of `objective`.
+void MinimizeOver(const std::vector<int>& free, int budget,
+                  const std::vector<double>& lower, const std::vector<double>& upper,
+                  const std::vector<double>& step,
+                  const std::function<double(const std::vector<double>&)>& objective,
+                  std::vector<double>* x) {
+  if (budget <= 0) return;
+  MinimizeOptions minimize;
+  minimize.algorithm = Optimizer::kNelderMead;
+  std::vector<double> sub;
+  for (int i : free) {
+    sub.push_back((*x)[i]);
+    minimize.lower.push_back(lower[i]);
+    minimize.upper.push_back(upper[i]);
+    minimize.initial_step.push_back(step[i]);
+  }
+  minimize.max_evaluations = budget;
+  minimize.relative_tolerance = 1e-4;
+  minimize.cost_tolerance = 0;  // IoU is flat over whole steps of the simplex
+  std::vector<double> full = *x;
+  Minimize(
+      [&](const std::vector<double>& v) {
+        for (size_t k = 0; k < free.size(); ++k) full[free[k]] = v[k];
+        return objective(full);
+      },
+      &sub, minimize);
+  for (size_t k = 0; k < free.size(); ++k) (*x)[free[k]] = sub[k];
+}
+
+}  // namespace
+
 HandPose PoseRefiner::Refine(const HandPose& start, const RegionSilhouette& target,
                              const Intrinsics& frame_camera, double* iou_before,
                              double* iou_after, int* evaluations, double* cost_after) {
@@ -257,34 +305,28 @@ HandPose PoseRefiner::Refine(const HandPose& start, const RegionSilhouette& targ
   for (int i = kDIndex; i <= kDThumb; ++i) bound(i, options_.max_flex_deg, 15);
   bound(kDSpread, 20, 5);
   bound(kDThumbAbd, 40, 10);
+  for (int i = kDIndexAbd; i <= kDPinkyAbd; ++i) bound(i, 15, 5);
 
   auto objective = [&](const std::vector<double>& v) {
     return cost(ApplyChange(start, v)) + options_.prior_weight * Prior(v);
   };
   if (iou_before) cost(ApplyChange(start, x), iou_before);
   // Stage one moves the wrist alone: a misplaced hand makes every finger's
-  // change look wrong. Stage two moves everything.
-  auto run = [&](int free_count, int budget) {
-    if (budget <= 0) return;
-    std::vector<double> sub(x.begin(), x.begin() + free_count), full = x;
-    MinimizeOptions minimize;
-    minimize.algorithm = Optimizer::kNelderMead;
-    minimize.lower.assign(lower.begin(), lower.begin() + free_count);
-    minimize.upper.assign(upper.begin(), upper.begin() + free_count);
-    minimize.initial_step.assign(step.begin(), step.begin() + free_count);
-    minimize.max_evaluations = budget;
-    minimize.relative_tolerance = 1e-4;
-    minimize.cost_tolerance = 0;  // IoU is flat over whole steps of the simplex
-    Minimize(
-        [&](const std::vector<double>& v) {
-          std::copy(v.begin(), v.end(), full.begin());
-          return objective(full);
-        },
-        &sub, minimize);
-    std::copy(sub.begin(), sub.end(), x.begin());
+  // change look wrong. Stage two moves everything but the fingers' own
+  // abductions; stage three the fingers alone, each also sideways on its
+  // own (in stage two, a simplex of every parameter settles worse).
+  auto run = [&](const std::vector<int>& free, int budget) {
+    MinimizeOver(free, budget, lower, upper, step, objective, &x);
   };
-  run(kNumWristParams, options_.wrist_evaluations);
-  run(kNumRefineParams, options_.full_evaluations);
+  auto first = [](int count) {
+    std::vector<int> free(count);
+    for (int i = 0; i < count; ++i) free[i] = i;
+    return free;
+  };
+  run(first(kNumWristParams), options_.wrist_evaluations);
+  run(first(kDIndexAbd), options_.full_evaluations);
+  run({kDIndex, kDMiddle, kDRing, kDPinky, kDIndexAbd, kDRingAbd, kDPinkyAbd},
+      options_.finger_evaluations);
   const HandPose refined = ApplyChange(start, x);
   if (iou_after || cost_after) {
     const double final_cost = cost(refined, iou_after);

@@ -2,8 +2,8 @@
 // silhouette: the paper's analysis by synthesis (section 8, the fit)
 // applied to every frame, starting from what classification and
 // interpolation gave (sections 2-3). The wrist's placement and turn, each
-// finger's flexion, the fingers' spread and the thumb's flexion and
-// abduction move so that the rendered silhouette
+// finger's flexion, the fingers' spread and each one's own abduction, and
+// the thumb's flexion and abduction move so that the rendered silhouette
 // overlaps the region the frame was classified from; a weak prior holds them
 // near the tracked pose where the silhouette cannot tell.
 #pragma once
@@ -49,6 +49,9 @@ struct RefineOptions {
   int wrist_evaluations = 120;  // first stage: the wrist's six parameters alone
   int full_evaluations =
       240;  // second stage: the wrist, the fingers (flexion, spread) and the thumb
+  // Third stage: the four fingers' flexions and the index, ring and little
+  // fingers' own abductions.
+  int finger_evaluations = 80;
   double edge_weight = 1.0;  // the disagreeing pixels' mean distance, against 1 - IoU
   // Pulls the parameters toward the tracked pose: per 30 degrees (and per
   // 20% of depth, per 2 cm in the image plane), mean of the squares.
@@ -56,9 +59,10 @@ struct RefineOptions {
   double max_turn_deg = 40;  // roll, yaw and pitch, either way from the tracked pose
   double max_flex_deg = 70;  // each finger's flexion, either way (then the joint limits)
   // The fingers' spread (index, ring and 1.5 times that for the little
-  // finger, away from the middle one) moves within 20 degrees either way and
-  // the thumb's abduction within 40: chosen on open-close-rotate.mp4 over
-  // three databases (README).
+  // finger, away from the middle one) moves within 20 degrees either way,
+  // the index, ring and little fingers each within 15 more on their own
+  // (session 25), and the thumb's abduction within 40: chosen on
+  // open-close-rotate.mp4 over three databases (README).
   // Palm or back (issue 14): each frame is refined also from its pose
   // turned about the hand's long axis (yaw + 180 degrees, the other side
   // to the camera), and the turned result kept where its silhouette cost is

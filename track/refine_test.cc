@@ -101,7 +101,8 @@ TEST(PoseRefiner, RecoversAMisplacedBentHandFromItsSilhouette) {
   EXPECT_LT(before, 0.75);
   EXPECT_GT(after, 0.88);
   EXPECT_GT(evaluations, 50);
-  EXPECT_LE(evaluations, options.wrist_evaluations + options.full_evaluations + 4);
+  EXPECT_LE(evaluations, options.wrist_evaluations + options.full_evaluations +
+                             options.finger_evaluations + 6);
   const HandLandmarks true_points = ComputeLandmarks(rig, HandShape{}, truth, camera);
   const double error_before =
       MeanLandmarkError(ComputeLandmarks(rig, HandShape{}, tracked, camera), true_points);
@@ -112,6 +113,36 @@ TEST(PoseRefiner, RecoversAMisplacedBentHandFromItsSilhouette) {
   // The bent fingers bend again.
   HandPose bent = refined;
   EXPECT_GT(bent.mcp_flex(Finger::kMiddle) + bent.pip_flex(Finger::kMiddle), 40);
+}
+
+// `tracked` refined with the default options against `truth`'s silhouette.
+HandPose RefinedAgainstTruth(const HandRig& rig, const HandPose& truth,
+                             const HandPose& tracked) {
+  const Intrinsics camera = IntrinsicsFromFov(kWidth, kHeight, kDefaultVerticalFovDeg);
+  const RegionSilhouette target = SilhouetteOf(RenderFrameMask(rig, truth), 0.75, 96);
+  RefineOptions options;
+  options.enabled = true;
+  PoseRefiner refiner(rig, HandShape{}, options);
+  return refiner.Refine(tracked, target, camera);
+}
+
+// A ring finger held against the middle one while the others stay spread
+// (what the spread alone cannot follow: it moves the index, ring and little
+// fingers together) takes its own abduction, and stays straight.
+TEST(PoseRefiner, MovesOneFingerSidewaysOnItsOwn) {
+  const HandRig rig = LoadDefaultRig(Side::kRight);
+  HandPose truth = TruePose();
+  for (Finger f : {Finger::kIndex, Finger::kMiddle, Finger::kRing, Finger::kPinky})
+    truth.mcp_flex(f) = truth.pip_flex(f) = truth.dip_flex(f) = 0;
+  truth.mcp_abd(Finger::kIndex) = 10;
+  truth.mcp_abd(Finger::kRing) = -6;
+  truth.mcp_abd(Finger::kPinky) = 20;
+  HandPose tracked = truth;
+  tracked.mcp_abd(Finger::kRing) = 10;  // as the open hand `5` has it
+  HandPose refined = RefinedAgainstTruth(rig, truth, tracked);
+  EXPECT_LT(refined.mcp_abd(Finger::kRing), 2) << "the ring finger did not move in";
+  EXPECT_NEAR(refined.mcp_abd(Finger::kIndex), 10, 5);
+  EXPECT_LT(refined.mcp_flex(Finger::kRing), 15) << "the ring finger bent";
 }
 
 // The fingers' spread and the thumb's abduction are refined too: a spread
@@ -130,12 +161,7 @@ TEST(PoseRefiner, SpreadsTheFingersAndTheThumbAsTheSilhouetteDoes) {
   HandPose tracked = truth;
   for (Finger f : {Finger::kIndex, Finger::kRing, Finger::kPinky}) tracked.mcp_abd(f) = 0;
   tracked.thumb_cmc_abd() = 5;
-  const Intrinsics camera = IntrinsicsFromFov(kWidth, kHeight, kDefaultVerticalFovDeg);
-  const RegionSilhouette target = SilhouetteOf(RenderFrameMask(rig, truth), 0.75, 96);
-  RefineOptions options;
-  options.enabled = true;
-  PoseRefiner refiner(rig, HandShape{}, options);
-  HandPose refined = refiner.Refine(tracked, target, camera);
+  HandPose refined = RefinedAgainstTruth(rig, truth, tracked);
   EXPECT_GT(refined.mcp_abd(Finger::kPinky), 8) << "the fingers did not spread";
   EXPECT_GT(refined.thumb_cmc_abd(), 9) << "the thumb did not move out";
 }
