@@ -46,6 +46,9 @@ enum RefineParam {
   kNumRefineParams
 };
 constexpr int kNumWristParams = kDPitch + 1;
+// The prior is the mean over the first two stages' parameters: the third
+// stage's own abductions add to the sum without weakening the rest.
+constexpr int kNumPriorParams = kDIndexAbd;
 
 // What one unit of each parameter is worth to the prior.
 constexpr double kPriorUnit[kNumRefineParams] = {0.02, 0.02, 0.2, 30, 30, 30, 30, 30,
@@ -84,9 +87,7 @@ double Prior(const std::vector<double>& v) {
   double sum = 0;
   for (int i = 0; i < kNumRefineParams; ++i)
     sum += (v[i] / kPriorUnit[i]) * (v[i] / kPriorUnit[i]);
-  // The mean over the first two stages' parameters: the third stage's own
-  // abductions add to the sum without weakening the rest (session 25).
-  return sum / double(kDIndexAbd);
+  return sum / double(kNumPriorParams);
 }
 
 // 1 - IoU plus the disagreeing pixels' mean distance to the other

@@ -162,16 +162,17 @@ bool RefineFrame(PoseRefiner& refiner, const FrameObservation& observation,
 // frame's own, then each sweep's visit to it). Calls do not overlap.
 using RefineProgress = std::function<void(long done, long total)>;
 
-// Refines every frame of `track` that has a hand and whose chosen region's
-// silhouette `observations` kept (Tracker keeps them when refinement is
-// on), on options.threads threads, and recomputes the frames' keypoints.
-// Deterministic: the same for any number of threads.
 // RefineOptions::keypoint_window on a track: each found frame's keypoints
 // become the per-coordinate median of those of the consecutive found frames
 // within `window` / 2 of it (fewer at the ends and beside a frame without a
 // hand). The poses and the frames without a hand are left as they are.
 void SmoothKeypoints(int window, Track* track);
 
+// Refines every frame of `track` that has a hand and whose chosen region's
+// silhouette `observations` kept (Tracker keeps them when refinement is
+// on), on options.threads threads, and recomputes the frames' keypoints
+// (then SmoothKeypoints with options.keypoint_window).
+// Deterministic: the same for any number of threads.
 RefineSummary RefineTrack(const HandRig& rig, const HandShape& shape,
                           const std::vector<FrameObservation>& observations,
                           const RefineOptions& options, Track* track,
