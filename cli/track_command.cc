@@ -263,6 +263,7 @@ int RunTrack(int argc, char** argv) {
                           {"refine.side_margin", "--side-margin"},
                           {"refine.side_window", "--side-window"},
                           {"refine.neighbour_passes", "--neighbour-passes"},
+                          {"refine.alternates", "--refine-alternates"},
                           {"refine.prior_weight", "--refine-prior-weight"},
                           {"refine.keypoint_window", "--keypoint-window"},
                           {"refine.shading_weight", "--shading-weight"}};

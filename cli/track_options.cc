@@ -233,6 +233,50 @@ PoseLibrary DatabaseOptions::Library() const {
   return library;
 }
 
+namespace {
+
+// What refinement does (track/refine.h), where it is on.
+void AddRefinementOptions(CLI::App& app, RefineOptions* refine) {
+  // Palm or back, decided by refinement from both sides.
+  app.add_flag("!--no-side", refine->decide_side,
+               "With refinement: do not refine each frame also turned to show its other "
+               "side (palm "
+               "or back) and keep the better silhouette (half the refinement's time)");
+  app.add_option(
+         "--side-margin", refine->side_margin,
+         "The turned side is kept where its silhouette cost is lower by more than this")
+      ->capture_default_str();
+  app.add_option("--side-window", refine->side_window,
+                 "Frames the two sides' cost difference is averaged over")
+      ->capture_default_str();
+  app.add_option("--neighbour-passes", refine->neighbour_passes,
+                 "With refinement: passes refining each frame again from its neighbours' "
+                 "refined poses, keeping the best silhouette (0: none)")
+      ->capture_default_str();
+  app.add_option("--refine-alternates", refine->alternates,
+                 "With refinement: each frame refined also from the fingers of this many "
+                 "other configurations, those whose nearest views lie next nearest its "
+                 "region, keeping the best silhouette (0: the tracked pose alone)")
+      ->capture_default_str();
+  app.add_option(
+         "--keypoint-window", refine->keypoint_window,
+         "With refinement: each frame's 21 keypoints are the median of the refined "
+         "ones over this many frames around it (odd; 1: none; the pose is not "
+         "changed)")
+      ->capture_default_str();
+  app.add_option("--refine-prior-weight", refine->prior_weight,
+                 "With refinement: the pull toward the tracked pose (per 30 degrees, "
+                 "mean of the squares) against the silhouette cost")
+      ->capture_default_str();
+  app.add_option("--shading-weight", refine->shading_weight,
+                 "The side decision also weighs how much better the frame's luminance "
+                 "correlates with "
+                 "the hand rendered on one side than the other (0: the silhouette alone)")
+      ->capture_default_str();
+}
+
+}  // namespace
+
 void AddHandChoiceOptions(CLI::App& app, TrackerOptions* options) {
   app.add_option("--forearm-cut", options->regions.forearm_cut_radii,
                  "A region entering across the border is cut this many palm radii beyond "
@@ -257,37 +301,7 @@ void AddHandChoiceOptions(CLI::App& app, TrackerOptions* options) {
          "--no-mirror", [options] { options->mirror_views = false; },
          "Match each region only as it is")
       ->excludes(mirror);
-  // Palm or back, decided by refinement from both sides (track/refine.h).
-  app.add_flag("!--no-side", options->refine.decide_side,
-               "With refinement: do not refine each frame also turned to show its other "
-               "side (palm "
-               "or back) and keep the better silhouette (half the refinement's time)");
-  app.add_option(
-         "--side-margin", options->refine.side_margin,
-         "The turned side is kept where its silhouette cost is lower by more than this")
-      ->capture_default_str();
-  app.add_option("--side-window", options->refine.side_window,
-                 "Frames the two sides' cost difference is averaged over")
-      ->capture_default_str();
-  app.add_option("--neighbour-passes", options->refine.neighbour_passes,
-                 "With refinement: passes refining each frame again from its neighbours' "
-                 "refined poses, keeping the best silhouette (0: none)")
-      ->capture_default_str();
-  app.add_option(
-         "--keypoint-window", options->refine.keypoint_window,
-         "With refinement: each frame's 21 keypoints are the median of the refined "
-         "ones over this many frames around it (odd; 1: none; the pose is not "
-         "changed)")
-      ->capture_default_str();
-  app.add_option("--refine-prior-weight", options->refine.prior_weight,
-                 "With refinement: the pull toward the tracked pose (per 30 degrees, "
-                 "mean of the squares) against the silhouette cost")
-      ->capture_default_str();
-  app.add_option("--shading-weight", options->refine.shading_weight,
-                 "The side decision also weighs how much better the frame's luminance "
-                 "correlates with "
-                 "the hand rendered on one side than the other (0: the silhouette alone)")
-      ->capture_default_str();
+  AddRefinementOptions(app, &options->refine);
 }
 
 const FlagOfField& DemoFlags() {
@@ -298,6 +312,7 @@ const FlagOfField& DemoFlags() {
                                  {"refine.side_margin", "--side-margin"},
                                  {"refine.side_window", "--side-window"},
                                  {"refine.neighbour_passes", "--neighbour-passes"},
+                                 {"refine.alternates", "--refine-alternates"},
                                  {"refine.prior_weight", "--refine-prior-weight"},
                                  {"refine.keypoint_window", "--keypoint-window"},
                                  {"refine.shading_weight", "--shading-weight"},

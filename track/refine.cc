@@ -214,6 +214,8 @@ void RefineOptions::Check() const {
     throw OptionError("side_window", "must be between 1 and 301 frames");
   if (keypoint_window < 1 || keypoint_window > 301 || keypoint_window % 2 == 0)
     throw OptionError("keypoint_window", "must be an odd number of frames from 1 to 301");
+  if (alternates < 0 || alternates > 100)
+    throw OptionError("alternates", "must be between 0 and 100");
   if (neighbour_passes < 0 || neighbour_passes > 1000)
     throw OptionError("neighbour_passes", "must be between 0 and 1000");
   if (wrist_evaluations < 0 || wrist_evaluations > 100000)
@@ -368,19 +370,42 @@ double PoseRefiner::Shading(const HandPose& pose, const RegionSilhouette& target
 
 namespace {
 
-// The silhouette of the region the frame's pose was solved from: the
-// candidate whose circle it carries.
-const RegionSilhouette* ChosenSilhouette(const FrameObservation& o,
-                                         const TrackFrame& frame) {
+// The region the frame's pose was solved from: the candidate whose circle
+// it carries, if its silhouette was kept.
+const RegionCandidate* ChosenCandidate(const FrameObservation& o,
+                                       const TrackFrame& frame) {
   for (const RegionCandidate& c : o.candidates)
     if (c.circle.cx == frame.circle.cx && c.circle.cy == frame.circle.cy &&
         c.circle.radius == frame.circle.radius)
-      return c.silhouette.empty() ? nullptr : &c.silhouette;
+      return c.silhouette.empty() ? nullptr : &c;
   return nullptr;
 }
 
-// One frame refined from its tracked pose and, for the side decision, from
-// the turned one too.
+const RegionSilhouette* ChosenSilhouette(const FrameObservation& o,
+                                         const TrackFrame& frame) {
+  const RegionCandidate* c = ChosenCandidate(o, frame);
+  return c ? &c->silhouette : nullptr;
+}
+
+// The frame's starts: its tracked pose, then the tracked pose with the
+// fingers of each of its region's first `alternates` alternates
+// (RefineOptions::alternates).
+std::vector<HandPose> Starts(const FrameObservation& o, const TrackFrame& frame,
+                             int alternates) {
+  std::vector<HandPose> starts{frame.pose};
+  const RegionCandidate* c = ChosenCandidate(o, frame);
+  if (!c) return starts;
+  const size_t count = std::min(c->alternates.size(), size_t(std::max(0, alternates)));
+  for (size_t a = 0; a < count; ++a) {
+    HandPose start = frame.pose;
+    start.angles_deg = c->alternates[a].angles_deg;
+    starts.push_back(start);
+  }
+  return starts;
+}
+
+// One frame refined from its tracked pose (and its alternates) and, for
+// the side decision, from the turned ones too.
 struct BothSides {
   HandPose kept, turned;
   double kept_cost = 0, turned_cost = 0;
@@ -394,23 +419,41 @@ struct BothSides {
   }
 };
 
-BothSides RefineBothSides(PoseRefiner& refiner, const HandPose& start,
+// One side's refinement from every start, keeping the lowest silhouette
+// cost; `turn` turns each start first.
+void RefineOneSide(PoseRefiner& refiner, const std::vector<HandPose>& starts, bool turn,
+                   const RegionSilhouette& target, const Intrinsics& frame_camera,
+                   double* iou_before, HandPose* best, double* best_cost,
+                   double* best_iou, int* evaluations) {
+  for (size_t s = 0; s < starts.size(); ++s) {
+    double iou = 0, cost = 0;
+    int used = 0;
+    const HandPose pose =
+        refiner.Refine(turn ? TurnedPose(starts[s]) : starts[s], target, frame_camera,
+                       s == 0 ? iou_before : nullptr, &iou, &used, &cost);
+    *evaluations += used;
+    if (s == 0 || cost < *best_cost) *best = pose, *best_cost = cost, *best_iou = iou;
+  }
+}
+
+// `starts`: the tracked pose first, then any alternates (Starts).
+BothSides RefineBothSides(PoseRefiner& refiner, const std::vector<HandPose>& starts,
                           const RegionSilhouette& target, const Intrinsics& frame_camera,
                           bool decide_side, double* iou_before, int* evaluations) {
   BothSides b;
-  int kept_evaluations = 0, turned_evaluations = 0;
-  b.kept = refiner.Refine(start, target, frame_camera, iou_before, &b.kept_iou,
-                          &kept_evaluations, &b.kept_cost);
+  int used = 0;
+  RefineOneSide(refiner, starts, false, target, frame_camera, iou_before, &b.kept,
+                &b.kept_cost, &b.kept_iou, &used);
   if (decide_side) {
-    b.turned = refiner.Refine(TurnedPose(start), target, frame_camera, nullptr,
-                              &b.turned_iou, &turned_evaluations, &b.turned_cost);
+    RefineOneSide(refiner, starts, true, target, frame_camera, nullptr, &b.turned,
+                  &b.turned_cost, &b.turned_iou, &used);
     b.compared = true;
     if (!target.grey.empty()) {
       b.kept_shading = refiner.Shading(b.kept, target, frame_camera);
       b.turned_shading = refiner.Shading(b.turned, target, frame_camera);
     }
   }
-  if (evaluations) *evaluations = kept_evaluations + turned_evaluations;
+  if (evaluations) *evaluations = used;
   return b;
 }
 
@@ -448,9 +491,9 @@ bool RefineFrame(PoseRefiner& refiner, const FrameObservation& observation,
       frame->found ? ChosenSilhouette(observation, *frame) : nullptr;
   if (!target) return false;
   const RefineOptions& o = refiner.options();
-  const BothSides b =
-      RefineBothSides(refiner, frame->pose, *target, frame_camera,
-                      o.decide_side && o.side_window == 1, iou_before, evaluations);
+  const BothSides b = RefineBothSides(
+      refiner, Starts(observation, *frame, o.alternates), *target, frame_camera,
+      o.decide_side && o.side_window == 1, iou_before, evaluations);
   const double margin = b.Evidence(o.shading_weight);
   const bool turned = b.compared && -margin > o.side_margin;
   ApplySide(refiner.rig(), refiner.shape(), b, turned, frame_camera, frame, iou_after);
@@ -514,9 +557,10 @@ void RefineBothSidesOfEach(const HandRig& rig, const HandShape& shape,
   std::vector<BothSides> sides(todo.size());
   ForEachFrame(rig, shape, options, todo.size(), [&](PoseRefiner& refiner, size_t i) {
     const TrackFrame& frame = track->frames[todo[i]];
-    sides[i] = RefineBothSides(refiner, frame.pose,
-                               *ChosenSilhouette(observations[todo[i]], frame), camera,
-                               options.decide_side, &r->before[i], &r->evaluations[i]);
+    sides[i] =
+        RefineBothSides(refiner, Starts(observations[todo[i]], frame, options.alternates),
+                        *ChosenSilhouette(observations[todo[i]], frame), camera,
+                        options.decide_side, &r->before[i], &r->evaluations[i]);
     r->Tick();
   });
   const long half = options.side_window / 2;

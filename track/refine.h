@@ -98,6 +98,14 @@ struct RefineOptions {
   // as refined. Chosen on open-close-rotate.mp4 (README); a stream
   // (RefineFrame) cannot wait for the later frames and is not smoothed.
   int keypoint_window = 5;
+  // Each frame is refined also from the fingers of this many other
+  // configurations, the labels whose nearest database views lie next
+  // nearest its region (Tracker keeps them in RegionCandidate::alternates),
+  // on both sides where the side is decided, and keeps the lowest
+  // silhouette cost of each side: a frame the classifier got wrong can
+  // still find its configuration. Each one costs what the frame's own
+  // refinement does. 0: the tracked pose alone.
+  int alternates = 0;
   Appearance appearance;
   int threads = 0;     // 0: one per core
   void Check() const;  // OptionError naming the field

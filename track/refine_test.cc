@@ -56,6 +56,35 @@ double MeanLandmarkError(const HandLandmarks& a, const HandLandmarks& b) {
   return sum / kNumLandmarks;
 }
 
+// A basic pose half a metre in front of the camera, turned a little.
+HandPose Placed(const char* name) {
+  HandPose pose = BasicPose(name);
+  pose.translation_m = {0.0, -0.06, -0.5};
+  pose.yaw_deg = 10;
+  return pose;
+}
+
+// Frames whose regions all show `Placed("open")`, tracked as `poses`.
+void TrackedOnOpenHand(const HandRig& rig, const std::vector<HandPose>& poses,
+                       Track* track, std::vector<FrameObservation>* observations) {
+  const int n = int(poses.size());
+  track->width = kWidth;
+  track->height = kHeight;
+  track->frames.assign(n, TrackFrame{});
+  observations->assign(n, FrameObservation{});
+  const RegionSilhouette open =
+      SilhouetteOf(RenderFrameMask(rig, Placed("open")), 0.75, 96);
+  for (int k = 0; k < n; ++k) {
+    RegionCandidate candidate;
+    candidate.circle = {150, 100, 40.0 + k};
+    candidate.silhouette = open;
+    (*observations)[k].candidates = {candidate};
+    track->frames[k].found = true;
+    track->frames[k].circle = candidate.circle;
+    track->frames[k].pose = poses[k];
+  }
+}
+
 TEST(RegionSilhouette, MapsMaskPixelsBackToTheFrame) {
   // A 40x20 work mask at half resolution, its corner at work pixel (10, 30).
   const RegionSilhouette s =
@@ -266,26 +295,10 @@ TEST(RefineTrack, DecidesPalmOrBackFromBothSides) {
 // (RefineOptions::neighbour_passes) it takes theirs.
 TEST(RefineTrack, FramesTakeTheirNeighboursPosesWhereTheyFitBetter) {
   const HandRig rig = LoadDefaultRig(Side::kRight);
-  HandPose open = BasicPose("open");
-  open.translation_m = {0.0, -0.06, -0.5};
-  open.yaw_deg = 10;
-  HandPose fist = BasicPose("fist");
-  fist.translation_m = open.translation_m;
-  fist.yaw_deg = open.yaw_deg;
+  const HandPose open = Placed("open"), fist = Placed("fist");
   Track track;
-  track.width = kWidth;
-  track.height = kHeight;
-  track.frames.resize(3);
-  std::vector<FrameObservation> observations(3);
-  for (int k = 0; k < 3; ++k) {
-    RegionCandidate candidate;
-    candidate.circle = {150, 100, 40.0 + k};
-    candidate.silhouette = SilhouetteOf(RenderFrameMask(rig, open), 0.75, 96);
-    observations[k].candidates = {candidate};
-    track.frames[k].found = true;
-    track.frames[k].circle = candidate.circle;
-    track.frames[k].pose = k == 1 ? fist : open;
-  }
+  std::vector<FrameObservation> observations;
+  TrackedOnOpenHand(rig, {open, fist, open}, &track, &observations);
   const Track tracked = track;
   RefineOptions options;
   options.enabled = true;
@@ -312,6 +325,40 @@ TEST(RefineTrack, FramesTakeTheirNeighboursPosesWhereTheyFitBetter) {
   const RefineSummary four = RefineTrack(rig, HandShape{}, observations, options, &track);
   EXPECT_EQ(four.evaluations, passed.evaluations);
   for (int k = 0; k < 3; ++k) EXPECT_EQ(track.frames[k].pose, once.frames[k].pose) << k;
+}
+
+// A frame tracked as a fist whose region is an open hand, alone (no
+// neighbour to take a pose from): its own refinement stays closed; given
+// the open configuration as an alternate start (RefineOptions::alternates,
+// what the tracker keeps of the runner-up labels), it opens.
+TEST(RefineTrack, AlternateConfigurationsReachWhatClassificationMissed) {
+  const HandRig rig = LoadDefaultRig(Side::kRight);
+  const HandPose open = Placed("open"), fist = Placed("fist");
+  Track track;
+  std::vector<FrameObservation> observations;
+  TrackedOnOpenHand(rig, {fist}, &track, &observations);
+  observations[0].candidates[0].alternates = {BasicPose("relaxed"), open};
+  const Track tracked = track;
+  RefineOptions options;
+  options.enabled = true;
+  options.threads = 2;
+  options.neighbour_passes = 0;
+  const RefineSummary alone =
+      RefineTrack(rig, HandShape{}, observations, options, &track);
+  const auto flexion = [](HandPose p) { return p.mcp_flex(Finger::kMiddle); };
+  EXPECT_GT(flexion(track.frames[0].pose), 30) << "the test shows nothing";
+  track = tracked;
+  options.alternates = 2;
+  const RefineSummary with = RefineTrack(rig, HandShape{}, observations, options, &track);
+  EXPECT_LT(flexion(track.frames[0].pose), 15);
+  EXPECT_TRUE(track.frames[0].palm);
+  EXPECT_GT(with.mean_iou_after, alone.mean_iou_after + 0.1);
+  EXPECT_GT(with.evaluations, 2 * alone.evaluations);
+  // The option reads at most as many alternates as the region has.
+  track = tracked;
+  options.alternates = 1;
+  RefineTrack(rig, HandShape{}, observations, options, &track);
+  EXPECT_GT(flexion(track.frames[0].pose), 15);
 }
 
 // Keypoints smoothed over time: a frame whose fingertip is off by 30
@@ -403,6 +450,9 @@ TEST(RefineOptions, NameTheFieldThatIsWrong) {
   EXPECT_THROW(o.Check(), OptionError);
   o = {};
   o.keypoint_window = 4;
+  EXPECT_THROW(o.Check(), OptionError);
+  o = {};
+  o.alternates = -1;
   EXPECT_THROW(o.Check(), OptionError);
 }
 

@@ -198,6 +198,29 @@ Prediction Tracker::NearerSide(const std::vector<float>& feature, bool* mirrored
   return *mirrored ? turned : as_is;
 }
 
+std::vector<HandPose> Tracker::Alternates(const std::vector<float>& feature,
+                                          int label) const {
+  const int count = options_.refine.alternates;
+  if (count <= 0) return {};
+  std::vector<Prediction> nearest =
+      model_.classifier.NearestOfEachLabel(feature.data(), int(model_.labels.size()));
+  std::sort(nearest.begin(), nearest.end(), [](const Prediction& a, const Prediction& b) {
+    return a.distance < b.distance;
+  });
+  std::vector<HandPose> alternates;
+  for (const Prediction& p : nearest) {
+    if (int(alternates.size()) == count) break;
+    if (p.sample < 0 || p.label == label) continue;
+    const SampleRecord& s = model_.samples[p.sample];
+    const std::string& name = model_.labels[p.label];
+    if (s.has_pose)
+      alternates.push_back(s.pose_in_camera);
+    else if (library_.Has(name))
+      alternates.push_back(library_.Get(name).pose);
+  }
+  return alternates;
+}
+
 FrameObservation Tracker::Observe(const Image8& rgb,
                                   const std::vector<FaceBox>& faces) const {
   FrameObservation o;
@@ -221,15 +244,20 @@ FrameObservation Tracker::Observe(const Image8& rgb,
   for (size_t i = 0; i < n; ++i) {
     const HandRegion& r = regions[i];
     if (features[i].empty()) continue;
-    RegionCandidate c{r.circle, r.ellipse, r.area_px, nearest[i], mirrored[i] != 0, {}};
+    RegionCandidate c{r.circle,         r.ellipse, r.area_px, nearest[i],
+                      mirrored[i] != 0, {},        {}};
     if (networks)
       c.match = model_.PredictCombined(
           c.mirrored ? MirroredFeature(features[i], model_.features) : features[i],
           log_p[i]);
-    if (options_.refine.enabled)
+    if (options_.refine.enabled) {
       c.silhouette = MakeRegionSilhouette(
           r.mask, r.work_x, r.work_y, r.work_scale, options_.refine.side, 0.25,
           options_.refine.shading_weight > 0 ? &r.grey : nullptr);
+      c.alternates = Alternates(
+          c.mirrored ? MirroredFeature(features[i], model_.features) : features[i],
+          c.match.label);
+    }
     o.candidates.push_back(std::move(c));
   }
   if (!o.candidates.empty()) o.Choose(0);

@@ -103,6 +103,10 @@ struct RegionCandidate {
   Prediction match;
   bool mirrored = false;  // matched as its mirror image (TrackerOptions::mirror_views)
   RegionSilhouette silhouette;  // kept only when the tracker refines poses
+  // The configurations (finger angles) of the RefineOptions::alternates
+  // labels other than the match's whose nearest views lie nearest, nearest
+  // first: each its nearest view's pose. Only when refining.
+  std::vector<HandPose> alternates;
 };
 
 // What one frame gives on its own.
@@ -165,6 +169,9 @@ class Tracker {
   // The nearest neighbour's match of a region's feature, or of its mirror
   // image where that is nearer (mirror_views_); `mirrored` says which.
   Prediction NearerSide(const std::vector<float>& feature, bool* mirrored) const;
+  // RegionCandidate::alternates of a region whose (side's) feature is
+  // `feature`, matched to `label`.
+  std::vector<HandPose> Alternates(const std::vector<float>& feature, int label) const;
   static RegionOptions WithCandidates(const TrackerOptions& options);
   const TransitionPlan& Plan(int from, int to) const;
   // Frame k of the track from its stages' results (tracker_stages.h).

@@ -346,6 +346,35 @@ TEST_F(SyntheticSequence, MirroredMatchesShowTheBackOfTheHand) {
   EXPECT_FALSE(MirrorsViews(refined, true));
 }
 
+// RefineOptions::alternates: with refinement on, each region keeps the
+// configurations of the runner-up labels, none the match's own.
+TEST_F(SyntheticSequence, RegionsKeepTheRunnerUpConfigurationsForRefinement) {
+  TrackerOptions options;
+  options.refine.enabled = true;
+  options.refine.alternates = 2;
+  const Run run = TrackWord("ab", testing::kTestSeed + 17, options);
+  int regions = 0;
+  for (const FrameObservation& o : run.observed)
+    for (const RegionCandidate& c : o.candidates) {
+      if (c.match.sample < 0) continue;
+      ++regions;
+      ASSERT_EQ(c.alternates.size(), 2u);
+      // Each is a database view's pose, of another label than the match's.
+      for (const HandPose& a : c.alternates) {
+        const auto view =
+            std::find_if(model_->samples.begin(), model_->samples.end(),
+                         [&](const SampleRecord& s) { return s.pose_in_camera == a; });
+        ASSERT_NE(view, model_->samples.end());
+        EXPECT_NE(view->label, c.match.label);
+      }
+    }
+  EXPECT_GT(regions, 10);
+  options.refine.alternates = 0;
+  const Run none = TrackWord("ab", testing::kTestSeed + 17, options);
+  for (const FrameObservation& o : none.observed)
+    for (const RegionCandidate& c : o.candidates) EXPECT_TRUE(c.alternates.empty());
+}
+
 TEST_F(SyntheticSequence, FiltersMatter) {
   // Without the majority filter and the minimum transition, more frames are
   // wrong: the filters are doing the work the paper gives them.
