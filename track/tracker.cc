@@ -246,17 +246,17 @@ FrameObservation Tracker::Observe(const Image8& rgb,
     if (features[i].empty()) continue;
     RegionCandidate c{r.circle,         r.ellipse, r.area_px, nearest[i],
                       mirrored[i] != 0, {},        {}};
-    if (networks)
-      c.match = model_.PredictCombined(
-          c.mirrored ? MirroredFeature(features[i], model_.features) : features[i],
-          log_p[i]);
+    // The feature of the side matched, for the networks and the alternates.
+    std::vector<float> mirror;
+    if (c.mirrored && (networks || options_.refine.enabled))
+      mirror = MirroredFeature(features[i], model_.features);
+    const std::vector<float>& side = c.mirrored ? mirror : features[i];
+    if (networks) c.match = model_.PredictCombined(side, log_p[i]);
     if (options_.refine.enabled) {
       c.silhouette = MakeRegionSilhouette(
           r.mask, r.work_x, r.work_y, r.work_scale, options_.refine.side, 0.25,
           options_.refine.shading_weight > 0 ? &r.grey : nullptr);
-      c.alternates = Alternates(
-          c.mirrored ? MirroredFeature(features[i], model_.features) : features[i],
-          c.match.label);
+      c.alternates = Alternates(side, c.match.label);
     }
     o.candidates.push_back(std::move(c));
   }
