@@ -1,6 +1,6 @@
 add_executable(sleight main.cc common.cc render_command.cc sheet_command.cc demo_command.cc
                        bench_command.cc letters_command.cc letters_sheet_command.cc
-                       letters_check.cc fit_command.cc
+                       letters_check.cc letters_fit_command.cc fit_command.cc
                        eval_command.cc eval_letters_command.cc eval_video_command.cc track_options.cc track_command.cc animate_command.cc synth_command.cc)
 target_compile_definitions(sleight PRIVATE SLEIGHT_VERSION="${PROJECT_VERSION}")
 target_link_libraries(sleight PRIVATE sleight_eval sleight_anim sleight_track sleight_synth sleight_fit sleight_render sleight_models sleight_util CLI11::CLI11)

@@ -24,5 +24,6 @@ int RunBench(int argc, char** argv);
 int RunLetters(int argc, char** argv);
 int RunLettersSheet(int argc, char** argv);
 int RunLettersCheck(int argc, char** argv);
+int RunLettersFit(int argc, char** argv);
 
 }  // namespace sleight::cli

@@ -27,6 +27,7 @@ const FlagOfField& EvalLettersFlags() {
                                  {"alternates", "--alternates"},
                                  {"repeats", "--repeats"},
                                  {"letters_from", "--letters-from"},
+                                 {"forms_from_others", "--forms-from-others"},
                                  {"enrol_lighting", "--enrol-lighting"},
                                  {"augment.variants", "--enrol-variants"},
                                  {"augment.gradient", "--enrol-gradient"},
@@ -96,6 +97,10 @@ void AddProtocolOptions(CLI::App& app, EvalLettersArgs* a) {
                  "sim2real, enrolled: databases per person (seeds --seed onward); each "
                  "photo scored on each")
       ->capture_default_str();
+  app.add_flag("--forms-from-others", options.forms_from_others,
+               "sim2real, enrolled, cross-renders: render each person's database also "
+               "with everyone else's letter forms (their letters fitted to their "
+               "enrolment photos), beside the library's");
   app.add_option("--letters-from", options.letters_from,
                  "sim2real: render everyone with this person's letters, fitted to their "
                  "enrolment photos (not tested)");

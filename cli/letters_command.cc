@@ -1,4 +1,4 @@
-// sleight letters: the configuration library (convert, sheet, check).
+// sleight letters: the configuration library (convert, sheet, check, fit).
 #include <cstdio>
 #include <cstring>
 
@@ -76,7 +76,8 @@ int RunLetters(int argc, char** argv) {
     return RunLettersSheet(argc - 1, argv + 1);
   if (argc >= 2 && !std::strcmp(argv[1], "check"))
     return RunLettersCheck(argc - 1, argv + 1);
-  std::fprintf(stderr, "sleight letters: error: expected sheet, check or convert\n");
+  if (argc >= 2 && !std::strcmp(argv[1], "fit")) return RunLettersFit(argc - 1, argv + 1);
+  std::fprintf(stderr, "sleight letters: error: expected sheet, check, fit or convert\n");
   return 2;
 }
 

@@ -155,6 +155,9 @@ void DatabaseOptions::AddTo(CLI::App& app) {
                  "the 24 letters) or motion");
   app.add_option("--library", library_path,
                  "A pose library file to add to the built-in one");
+  app.add_option("--forms", forms_path,
+                 "Letter forms (sleight letters fit): each LETTER~FORM of a rendered "
+                 "letter is rendered too, labelled LETTER");
   app.add_option("--size", o.size, "Image width and height")->capture_default_str();
   app.add_option("--seed", o.seed, "Seed of every random choice")
       ->capture_default_str()
@@ -201,6 +204,9 @@ SynthOptions DatabaseOptions::Resolve() const {
   SynthOptions o = synth;
   o.pitches_deg = ParseNumberList(pitches, "--pitches");
   if (!letters.empty()) o.letters = ConfigurationSet(letters);
+  if (!forms_path.empty())
+    o.letters = WithForms(o.letters.empty() ? StaticLetters() : o.letters,
+                          PoseLibrary::Read(forms_path));
   o.Check();
   return o;
 }
@@ -226,6 +232,7 @@ const FlagOfField& DatabaseOptions::Flags() {
 
 PoseLibrary DatabaseOptions::Library() const {
   PoseLibrary library = LoadPoseLibrary(library_path);
+  if (!forms_path.empty()) library.Merge(PoseLibrary::Read(forms_path));
   if (!letters.empty())
     for (const std::string& l : ConfigurationSet(letters))
       if (!library.Has(l))

@@ -47,6 +47,7 @@ struct ModelOptions {
 struct DatabaseOptions {
   SynthOptions synth;
   std::string pitches = "0", letters, library_path;
+  std::string forms_path;  // --forms: letter forms (sleight letters fit) rendered too
   explicit DatabaseOptions(int per_view = SynthOptions{}.per_view) {
     synth.per_view = per_view;
   }
@@ -54,7 +55,8 @@ struct DatabaseOptions {
   // The options after --pitches and --letters are parsed and checked
   // (OptionError naming the flag).
   SynthOptions Resolve() const;
-  // The built-in library plus --library; OptionError for a --letters entry it lacks.
+  // The built-in library plus --library and --forms; OptionError for a
+  // --letters entry it lacks.
   PoseLibrary Library() const;
   static const FlagOfField& Flags();  // the fields whose flags are not their names
 };

@@ -304,7 +304,7 @@ struct PairsSheet {
 };
 
 // sim2real and enrolled, for one person: a profile from one of their
-// open-hand photos (written to work_dir/profile-PERSON).
+// open-hand photos (written to work_dir/profile-PERSON unless work_dir is "").
 UserProfile FitPersonProfile(const std::vector<PhotoIndexRow>& rows,
                              const std::string& person, const HandRig& rig,
                              const std::string& work_dir) {
@@ -322,7 +322,8 @@ UserProfile FitPersonProfile(const std::vector<PhotoIndexRow>& rows,
   fit.library = &PoseLibrary::Builtin();
   std::fprintf(stderr, "%s: fitting %s\n", person.c_str(), open->path.c_str());
   const FitProfileResult fitted = FitProfileFromPhoto(open->path, fit);
-  fitted.profile.Write((fs::path(work_dir) / ("profile-" + person)).string());
+  if (!work_dir.empty())
+    fitted.profile.Write((fs::path(work_dir) / ("profile-" + person)).string());
   return fitted.profile;
 }
 
@@ -634,6 +635,30 @@ std::string WorkFolder(const LetterEvalOptions& o) {
       .string();
 }
 
+// `fitted` renamed LETTER~FORM, labelled LETTER, without disengagements.
+PoseLibrary AsForms(const PoseLibrary& fitted, const std::string& form) {
+  PoseLibrary forms;
+  for (LibraryPose entry : fitted.entries()) {
+    entry.name += "~" + form;
+    entry.disengagement.clear();
+    forms.Set(entry);
+  }
+  return forms;
+}
+
+// Each person's letter forms (LETTER~PERSON): their letters fitted to
+// their enrolment photos, with the shape of a profile fitted to their open
+// hand; the fits drawn into work/letters-PERSON.png.
+PoseLibrary FormsOf(const RenderedFolds& f, const std::string& person) {
+  const LetterEvalOptions& o = f.o;
+  const UserProfile q = FitPersonProfile(f.rows, person, *o.rig, f.work);
+  return AsForms(FitLetters(*o.rig, f.library, q.shape, f.photos,
+                            EnrolmentOf(f.photos, person, o.enrol_lighting).train, o.data,
+                            o.cache, o.segmentation, f.nthreads, person,
+                            (fs::path(f.work) / ("letters-" + person + ".png")).string()),
+                 person);
+}
+
 // sim2real --letters-from Q: Q's letters, fitted to Q's enrolment photos,
 // stand in for the library's for everyone else (Q is not tested); with
 // alternates, beside the library's (LETTER~PERSON), added to `synth`'s
@@ -641,24 +666,19 @@ std::string WorkFolder(const LetterEvalOptions& o) {
 std::optional<PoseLibrary> BorrowedLetters(const RenderedFolds& f, SynthOptions* synth) {
   const LetterEvalOptions& o = f.o;
   if (o.letters_from.empty()) return std::nullopt;
-  const UserProfile q = FitPersonProfile(f.rows, o.letters_from, *o.rig, f.work);
+  const PoseLibrary forms = FormsOf(f, o.letters_from);
   std::optional<PoseLibrary> borrowed = f.library;
-  const PoseLibrary fitted =
-      FitLetters(*o.rig, f.library, q.shape, f.photos,
-                 EnrolmentOf(f.photos, o.letters_from, o.enrol_lighting).train, o.data,
-                 o.cache, o.segmentation, f.nthreads, o.letters_from,
-                 (fs::path(f.work) / ("letters-" + o.letters_from + ".png")).string());
   if (!o.alternates) {
-    borrowed->Merge(fitted);
+    for (LibraryPose entry : forms.entries()) {
+      entry.name = LabelOfEntry(entry.name);
+      entry.disengagement = f.library.Get(entry.name).disengagement;
+      borrowed->Set(entry);
+    }
     return borrowed;
   }
   if (synth->letters.empty()) synth->letters = StaticLetters();
-  for (LibraryPose entry : fitted.entries()) {
-    entry.name += "~" + o.letters_from;
-    entry.disengagement.clear();
-    borrowed->Set(entry);
-    synth->letters.push_back(entry.name);
-  }
+  borrowed->Merge(forms);
+  synth->letters = WithForms(synth->letters, forms);
   return borrowed;
 }
 
@@ -728,6 +748,31 @@ void ScorePerson(const RenderedFolds& f, const PoseLibrary& letters_library,
   }
 }
 
+// --forms-from-others: every person's forms, fitted once (the index's
+// people in order).
+std::map<std::string, PoseLibrary> EveryonesForms(const RenderedFolds& f) {
+  std::map<std::string, PoseLibrary> forms;
+  if (!f.o.forms_from_others) return forms;
+  for (const std::string& person : People(f.photos)) forms[person] = FormsOf(f, person);
+  return forms;
+}
+
+// The person's fold with everyone else's forms beside `library`'s letters.
+void ScoreWithOthersForms(const RenderedFolds& f, const PoseLibrary& library,
+                          const std::map<std::string, PoseLibrary>& forms,
+                          const std::string& person, PairsSheet* pairs_sheet,
+                          Tally* tally) {
+  RenderedFolds g = f;
+  PoseLibrary with_forms = library;
+  PoseLibrary others;
+  for (const auto& [who, theirs] : forms)
+    if (who != person) others.Merge(theirs);
+  with_forms.Merge(others);
+  g.synth.letters =
+      WithForms(f.synth.letters.empty() ? StaticLetters() : f.synth.letters, others);
+  ScorePerson(g, with_forms, person, pairs_sheet, tally);
+}
+
 // sim2real, enrolled: per person a profile, database(s) and model, made in
 // the work folder; each of the person's test photos scored on each model.
 void ScoreRenderedFolds(const LetterEvalOptions& o,
@@ -744,9 +789,13 @@ void ScoreRenderedFolds(const LetterEvalOptions& o,
   const RemovedFolder cleanup{o.work.empty() ? f.work : ""};
   PairsSheet pairs_sheet;
   const std::optional<PoseLibrary> borrowed = BorrowedLetters(f, &f.synth);
+  const std::map<std::string, PoseLibrary> forms = EveryonesForms(f);
   for (const std::string& person : People(photos)) {
     if (person == o.letters_from) continue;
-    ScorePerson(f, borrowed ? *borrowed : f.library, person, &pairs_sheet, tally);
+    if (o.forms_from_others)
+      ScoreWithOthersForms(f, f.library, forms, person, &pairs_sheet, tally);
+    else
+      ScorePerson(f, borrowed ? *borrowed : f.library, person, &pairs_sheet, tally);
   }
   if (!o.pairs.empty())
     WriteImage(o.pairs,
@@ -760,6 +809,8 @@ void CheckAgainstIndex(const LetterEvalOptions& o, const std::vector<Photo>& pho
   const std::vector<std::string> people = People(photos);
   if (o.protocol == LetterProtocol::kCrossRenders && people.size() < 2)
     throw OptionError("protocol", "cross-renders needs two people or more in " + o.data);
+  if (o.forms_from_others && people.size() < 2)
+    throw OptionError("forms_from_others", "nobody else's forms in " + o.data);
   if (o.letters_from.empty()) return;
   if (std::find(people.begin(), people.end(), o.letters_from) == people.end())
     throw OptionError("letters_from",
@@ -829,6 +880,13 @@ void LetterEvalOptions::Check() const {
         {"protocol"});
   if (!letters_from.empty() && protocol != LetterProtocol::kSim2Real)
     throw OptionError("letters_from", "only with protocol sim2real", {"protocol"});
+  if (forms_from_others && !TrainsOnRenders())
+    throw OptionError(
+        "forms_from_others",
+        "only with a protocol that renders (sim2real, enrolled, cross-renders)",
+        {"protocol"});
+  if (forms_from_others && !letters_from.empty())
+    throw OptionError("forms_from_others", "not with letters_from", {"letters_from"});
   if (Rendered() && rig == nullptr)
     throw OptionError("rig", "the rendered protocols need the hand's rig");
   if (TrainsOnRenders() && train.nets.networks > 0 &&
@@ -962,6 +1020,49 @@ LetterEvalSummary EvaluateLetters(const LetterEvalOptions& o) {
   summary.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return summary;
+}
+
+}  // namespace sleight
+
+namespace sleight {
+
+void LetterFormsOptions::Check() const {
+  if (data.empty()) throw OptionError("data", "a folder of labelled photos is required");
+  if (rig == nullptr) throw OptionError("rig", "required");
+  if (threads < 0) throw OptionError("threads", "must be 0 (one per core) or more");
+  if (form.find('~') != std::string::npos || form.find(',') != std::string::npos)
+    throw OptionError("form", "'" + form + "' must not contain '~' or ','");
+  segmentation.Check();
+}
+
+PoseLibrary FitLetterForms(const LetterFormsOptions& o) {
+  o.Check();
+  const std::vector<PhotoIndexRow> rows = ReadPhotoIndex(o.data);
+  const std::vector<Photo> photos = StaticLetterPhotos(rows);
+  const std::vector<std::string> people = People(photos);
+  if (people.empty())
+    throw FileError(o.data + "/index.csv", "no photos of the 24 static letters");
+  std::string person = o.person;
+  if (person.empty() && people.size() > 1)
+    throw OptionError("person", "the index holds " + std::to_string(people.size()) +
+                                    " people (" + JoinStrings(people, ", ") +
+                                    "): name one");
+  if (person.empty()) person = people[0];
+  if (std::find(people.begin(), people.end(), person) == people.end())
+    throw OptionError("person", "'" + person + "' has no letter photo in " + o.data);
+  if (!o.cache.empty()) {
+    std::error_code ec;
+    fs::create_directories(o.cache, ec);
+    if (ec) throw FileError(o.cache, "cannot create the cache folder: " + ec.message());
+  }
+  const HandShape shape = o.profile.empty()
+                              ? FitPersonProfile(rows, person, *o.rig, "").shape
+                              : UserProfile::Read(o.profile).shape;
+  const PoseLibrary fitted =
+      FitLetters(*o.rig, PoseLibrary::Builtin(), shape, photos,
+                 EnrolmentOf(photos, person, o.lighting).train, o.data, o.cache,
+                 o.segmentation, ThreadCount(o.threads), person, o.sheet);
+  return AsForms(fitted, o.form.empty() ? person : o.form);
 }
 
 }  // namespace sleight

@@ -72,6 +72,10 @@ struct LetterEvalOptions {
   // enrolment photos (not tested); with `alternates`, beside the library's.
   std::string letters_from;
   bool alternates = false;
+  // The rendered protocols: each person's database also renders everyone
+  // else's letter forms (LETTER~OTHER, fitted to the other people's
+  // enrolment photos; FitLetterForms), beside the library's letters.
+  bool forms_from_others = false;
   // enrolled: the enrolment photos' lighting, their variants, whether the
   // rendered database is in the model too, and whether the person's own
   // letters are fitted to the enrolment photos (measured: does not pay).
@@ -134,6 +138,30 @@ struct LetterEvalSummary {
 // letters_from nobody); FileError naming a missing or bad index or photo.
 // Progress and per-fold notes go to standard error.
 LetterEvalSummary EvaluateLetters(const LetterEvalOptions& options);
+
+// Letter forms (issue #13, item 3): how one person makes the letters, as
+// alternates of the library's. Each static letter's first photo of the
+// person in `lighting` (another lighting where it has none) is fitted from
+// the library's letter with their hand's shape (FitConfiguration), and
+// becomes the entry LETTER~FORM, labelled LETTER: `synth --forms` renders
+// it beside the library's own.
+struct LetterFormsOptions {
+  std::string data;    // the folder with index.csv
+  std::string person;  // whose photos ("": the index's only person)
+  std::string form;    // the entries' suffix ("": the person's name)
+  std::string lighting = "dif";
+  std::string profile;           // their profile ("": fitted to their class 5 photo)
+  std::string cache;             // masks kept and reused ("" none)
+  std::string sheet;             // the fits drawn here ("" none)
+  int threads = 0;               // 0: one per core
+  const HandRig* rig = nullptr;  // required
+  SegmentationOptions segmentation;
+  void Check() const;  // OptionError naming the field
+};
+// The forms as a library of LETTER~FORM entries. OptionError for a person
+// not in the index (or several and none named); FileError naming a bad
+// index or photo.
+PoseLibrary FitLetterForms(const LetterFormsOptions& options);
 
 // Where `cache_dir` keeps the mask of `photo` (a path inside `data_dir`)
 // segmented with `segmentation`: the photo's relative path escaped into one

@@ -44,6 +44,20 @@ std::string LabelOfEntry(const std::string& name) {
   return tilde == std::string::npos || tilde == 0 ? name : name.substr(0, tilde);
 }
 
+std::vector<std::string> WithForms(const std::vector<std::string>& names,
+                                   const PoseLibrary& forms) {
+  std::vector<std::string> out = names;
+  auto has = [&](const std::string& n) {
+    return std::find(out.begin(), out.end(), n) != out.end();
+  };
+  for (const LibraryPose& entry : forms.entries())
+    if (LabelOfEntry(entry.name) != entry.name &&
+        std::find(names.begin(), names.end(), LabelOfEntry(entry.name)) != names.end() &&
+        !has(entry.name))
+      out.push_back(entry.name);
+  return out;
+}
+
 const std::vector<std::string>& StaticLetters() {
   static const std::vector<std::string> kLetters = {
       "a", "b", "c", "d", "e", "f", "g", "h", "i", "k", "l", "m",

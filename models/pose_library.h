@@ -51,6 +51,12 @@ std::vector<std::string> ConfigurationSet(const std::string& spec);
 // any other name is the name itself.
 std::string LabelOfEntry(const std::string& name);
 
+class PoseLibrary;
+// `names` followed by every LETTER~FORM entry of `forms` whose LETTER is
+// among them (and which is not already): the letters with their forms.
+std::vector<std::string> WithForms(const std::vector<std::string>& names,
+                                   const PoseLibrary& forms);
+
 class PoseLibrary {
  public:
   // models/poses/library.json as built into the binary.

@@ -41,6 +41,22 @@ TEST(PoseLibrary, BuiltinHasEveryStaticLetterAndTheBasics) {
   EXPECT_GT(std::abs(library.Get("q").pose.roll_deg), 120);
 }
 
+TEST(PoseLibrary, FormsJoinTheLettersTheyAreFormsOf) {
+  PoseLibrary forms;
+  for (const char* name : {"a~bo", "s~bo", "a~cy", "5"}) {
+    LibraryPose entry = PoseLibrary::Builtin().Get(LabelOfEntry(name));
+    entry.name = name;
+    forms.Set(entry);
+  }
+  // A form of a letter not rendered stays out, as does a plain entry; one
+  // already named is not named twice.
+  EXPECT_EQ(WithForms({"a", "b"}, forms),
+            (std::vector<std::string>{"a", "b", "a~bo", "a~cy"}));
+  EXPECT_EQ(WithForms({"s", "a~bo", "a"}, forms),
+            (std::vector<std::string>{"s", "a~bo", "a", "s~bo", "a~cy"}));
+  EXPECT_EQ(WithForms({"b"}, forms), (std::vector<std::string>{"b"}));
+}
+
 TEST(PoseLibrary, NamedConfigurationSets) {
   EXPECT_EQ(ConfigurationSet("letters"), StaticLetters());
   EXPECT_EQ(ConfigurationSet("motion"), MotionConfigurations());

@@ -11,6 +11,7 @@
 
 #include <filesystem>
 
+#include "models/pose_library.h"
 #include "tests/support/test_support.h"
 #include "track/silhouette_net.h"
 #include "util/atomic_file.h"
@@ -192,6 +193,65 @@ TEST_F(MasseyLetters, RepeatsScoreEachPhotoOnEachDatabase) {
             std::string::npos)
       << r["folds"];
   EXPECT_NE(o.output.find("each on 2 databases"), std::string::npos) << o.output;
+}
+
+TEST_F(MasseyLetters, LetterFormsFittedToOnePersonAreRenderedBesideTheLibrarysLetters) {
+  // hand2's a, b and l fitted to their first diffuse-light photos: three
+  // forms a~hand2, b~hand2, l~hand2 (issue #13, item 3), which synth --forms
+  // renders beside the library's letters under their letters' labels.
+  const std::string dir = testing::TempDir("massey-forms");
+  TwoPeoplesOpenHandsAndThreeLetters(dir);
+  const std::string forms = dir + "/forms.json", sheet = dir + "/forms.png";
+  testing::Outcome o =
+      testing::Sleight("letters fit " + dir + " --person hand2 --cache " + cache_ +
+                       " --out " + forms + " --sheet " + sheet);
+  ASSERT_EQ(o.exit_code, 0) << o.output;
+  EXPECT_TRUE(fs::exists(sheet));
+  const Json library = ReadJsonFile(forms);
+  ASSERT_EQ(library["poses"].size(), 3u) << library;
+  const PoseLibrary fitted = PoseLibrary::Read(forms);
+  for (const Json& entry : library["poses"]) {
+    const std::string name = entry["name"].get<std::string>();
+    ASSERT_EQ(name.substr(1), "~hand2") << name;
+    EXPECT_NE(entry["notes"].get<std::string>().find("hand2_" + name.substr(0, 1) +
+                                                     "_dif_seg_1"),
+              std::string::npos)
+        << entry["notes"];
+    // The fit moved the library's letter (hand2's fingers are not the rig's).
+    EXPECT_NE(fitted.Get(name).pose.angles_deg,
+              PoseLibrary::Builtin().Get(name.substr(0, 1)).pose.angles_deg)
+        << name;
+  }
+  // Two of the three letters rendered: their forms join them, l~hand2 does not.
+  const std::string profile = dir + "/profile", db = dir + "/db";
+  ASSERT_EQ(testing::Sleight("synth profile --out " + profile).exit_code, 0);
+  o = testing::Sleight("synth --profile " + profile + " --forms " + forms +
+                       " --letters a,b --views 1 --per-view 2 --out " + db);
+  ASSERT_EQ(o.exit_code, 0) << o.output;
+  const Json manifest = ReadJsonFile(db + "/manifest.json");
+  EXPECT_EQ(manifest["labels"], Json({"a", "b"})) << manifest["labels"];
+  EXPECT_EQ(manifest["samples"].get<int>(), 4 * 2);
+  EXPECT_NE(manifest.dump().find("a~hand2"), std::string::npos);
+  EXPECT_EQ(manifest.dump().find("l~hand2"), std::string::npos);
+  // eval letters --forms-from-others: each person's database renders the
+  // other's forms, not their own.
+  const std::string work = dir + "/work";
+  o = testing::Sleight("eval letters --data " + dir + " --protocol sim2real --cache " +
+                       cache_ + " --forms-from-others --letters a,b,l --per-view 1 " +
+                       "--views 3 --networks 0 --work " + work);
+  ASSERT_EQ(o.exit_code, 0) << o.output;
+  const std::string hand1_db = ReadJsonFile(work + "/db-hand1/manifest.json").dump();
+  EXPECT_NE(hand1_db.find("l~hand2"), std::string::npos);
+  EXPECT_EQ(hand1_db.find("~hand1"), std::string::npos);
+  const std::string hand2_db = ReadJsonFile(work + "/db-hand2/manifest.json").dump();
+  EXPECT_NE(hand2_db.find("a~hand1"), std::string::npos);
+  EXPECT_EQ(hand2_db.find("~hand2"), std::string::npos);
+  EXPECT_TRUE(fs::exists(work + "/letters-hand1.png"));
+  // Several people and none named: one line naming --person, nothing written.
+  o = testing::Sleight("letters fit " + dir + " --out " + dir + "/both.json");
+  EXPECT_EQ(o.exit_code, 2) << o.output;
+  EXPECT_NE(o.output.find("--person"), std::string::npos) << o.output;
+  EXPECT_FALSE(fs::exists(dir + "/both.json"));
 }
 
 TEST_F(MasseyLetters, CrossRendersTrainsOnOthersPhotosAndTheTestedHandsRenders) {
