@@ -25,5 +25,6 @@ int RunLetters(int argc, char** argv);
 int RunLettersSheet(int argc, char** argv);
 int RunLettersCheck(int argc, char** argv);
 int RunLettersFit(int argc, char** argv);
+int RunEnroll(int argc, char** argv);
 
 }  // namespace sleight::cli

@@ -19,8 +19,11 @@ constexpr Command kCommands[] = {
     {"render", sleight::cli::RunRender, "render the hand in one pose"},
     {"sheet", sleight::cli::RunSheet, "render a contact sheet of poses and views"},
     {"letters", sleight::cli::RunLetters,
-     "the pose library: letters sheet, check, convert"},
+     "the pose library: letters sheet, check, fit, convert"},
     {"fit", sleight::cli::RunFit, "fit a user profile to one photo of the open hand"},
+    {"enroll", sleight::cli::RunEnroll,
+     "keep the user's own letter forms, fitted to their labelled photos, in their "
+     "profile"},
     {"eval", sleight::cli::RunEval,
      "evaluate on real photos and videos (eval fit, eval letters, eval video)"},
     {"synth", sleight::cli::RunSynth,

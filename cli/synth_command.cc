@@ -70,8 +70,14 @@ int RunGenerate(int argc, char** argv) {
     options.Check();
     if (!report.empty()) CheckWritable(report);
     CheckWritableFolder(out);
-    const PoseLibrary library = database.Library();
+    PoseLibrary library = database.Library();
     const UserProfile profile = UserProfile::Read(profile_dir);
+    // The profile's own forms (sleight enroll) join their letters.
+    if (!profile.forms.entries().empty()) {
+      library.Merge(profile.forms);
+      options.letters = WithForms(
+          options.letters.empty() ? StaticLetters() : options.letters, profile.forms);
+    }
     const HandRig rig = LoadDefaultRig(profile.hand);
     // The total from the generator: this shard's samples, exactly.
     std::unique_ptr<Progress> bar;

@@ -220,5 +220,29 @@ TEST_F(FitterTest, ProfileRoundTripAndBadProfiles) {
   EXPECT_THROW(UserProfile::Read(dir), FileError);
 }
 
+TEST_F(FitterTest, ProfileKeepsTheUsersOwnLetterForms) {
+  // sleight enroll's forms: forms.json beside profile.json, read back with
+  // the profile; a profile without forms writes no file.
+  UserProfile profile = SyntheticProfile(Side::kRight, 1);
+  const std::string plain = testing::TempDir("profile-forms") + "/plain";
+  profile.Write(plain);
+  EXPECT_FALSE(std::filesystem::exists(plain + "/forms.json"));
+  EXPECT_TRUE(UserProfile::Read(plain).forms.entries().empty());
+  LibraryPose a = PoseLibrary::Builtin().Get("a");
+  a.name = "a~own";
+  a.pose.angle(Dof::kThumbCmcAbd) += 9;
+  a.disengagement.clear();
+  profile.forms.Set(a);
+  const std::string dir = testing::TempDir("profile-forms") + "/own";
+  profile.Write(dir);
+  const UserProfile back = UserProfile::Read(dir);
+  ASSERT_EQ(back.forms.entries().size(), 1u);
+  EXPECT_EQ(back.forms.Get("a~own").pose, a.pose);
+  // A missing forms file is the file's error, not an empty set of forms.
+  std::filesystem::remove(dir + "/forms.json");
+  EXPECT_NE(testing::ErrorOf([&] { UserProfile::Read(dir); }).find("forms.json"),
+            std::string::npos);
+}
+
 }  // namespace
 }  // namespace sleight

@@ -12,6 +12,16 @@ namespace fs = std::filesystem;
 namespace {
 constexpr int kProfileVersion = 1;
 constexpr const char* kTextureFile = "texture.png";
+constexpr const char* kFormsFile = "forms.json";
+
+// A file name inside the profile folder, or the key's error.
+std::string FileInFolder(const JsonView& key) {
+  const std::string file = key.String();
+  if (file.empty() || file.find('/') != std::string::npos ||
+      file.find("..") != std::string::npos)
+    key.Fail("must be a file name inside the profile folder");
+  return file;
+}
 }  // namespace
 
 void UserProfile::Write(const std::string& dir) const {
@@ -39,7 +49,12 @@ void UserProfile::Write(const std::string& dir) const {
         {"evaluations", evaluations},
         {"termination", termination},
         {"warnings", warnings_json}}}};
-  WriteJsonFile((fs::path(dir) / "profile.json").string(), json);
+  Json with_forms = json;
+  if (!forms.entries().empty()) {
+    forms.Write((fs::path(dir) / kFormsFile).string());
+    with_forms["forms"] = {{"file", kFormsFile}, {"count", forms.entries().size()}};
+  }
+  WriteJsonFile((fs::path(dir) / "profile.json").string(), with_forms);
 }
 
 UserProfile UserProfile::Read(const std::string& where) {
@@ -56,16 +71,19 @@ UserProfile UserProfile::Read(const std::string& where) {
                                                  : "no such profile folder");
   const std::string path = (fs::path(dir) / "profile.json").string();
   const Json json = ReadJsonFile(path);
-  std::string texture_file;
-  UserProfile p = FromJson(JsonView(json, path), &texture_file);
+  std::string texture_file, forms_file;
+  UserProfile p = FromJson(JsonView(json, path), &texture_file, &forms_file);
   p.texture = ReadImage8((fs::path(dir) / texture_file).string(), 3);
+  if (!forms_file.empty())
+    p.forms = PoseLibrary::Read((fs::path(dir) / forms_file).string());
   return p;
 }
 
-UserProfile UserProfile::FromJson(const JsonView& root, std::string* texture_file) {
+UserProfile UserProfile::FromJson(const JsonView& root, std::string* texture_file,
+                                  std::string* forms_file) {
   root.CheckFormat("sleight-profile", kProfileVersion);
   root.RejectUnknownKeys({"format", "version", "hand", "shape", "fitted_pose", "skin",
-                          "camera", "photo", "texture", "fit", "notes"});
+                          "camera", "photo", "texture", "fit", "forms", "notes"});
   UserProfile p;
   const std::string side = root.At("hand").String();
   if (side != "left" && side != "right") root.At("hand").Fail("expected left or right");
@@ -81,12 +99,14 @@ UserProfile UserProfile::FromJson(const JsonView& root, std::string* texture_fil
   p.photo_width = photo.At("width").IntIn(1, 100000);
   p.photo_height = photo.At("height").IntIn(1, 100000);
   const JsonView texture = root.At("texture");
-  const std::string file = texture.At("file").String();
-  if (file.empty() || file.find('/') != std::string::npos ||
-      file.find("..") != std::string::npos)
-    texture.At("file").Fail("must be a file name inside the profile folder");
+  *texture_file = FileInFolder(texture.At("file"));
   p.texture_coverage = texture.At("coverage").NumberIn(0, 1);
-  *texture_file = file;
+  if (const auto forms = root.Find("forms")) {
+    forms->RejectUnknownKeys({"file", "count"});
+    const std::string file = FileInFolder(forms->At("file"));
+    forms->At("count").IntIn(1, 100000);
+    if (forms_file != nullptr) *forms_file = file;
+  }
   if (const auto fit = root.Find("fit")) {
     p.iou = fit->At("iou").NumberIn(0, 1);
     p.evaluations = fit->At("evaluations").IntIn(0, 1 << 30);

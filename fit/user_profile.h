@@ -10,6 +10,7 @@
 #include "models/hand_pose.h"
 #include "models/hand_rig.h"
 #include "models/hand_shape.h"
+#include "models/pose_library.h"
 #include "util/image.h"
 #include "util/json_file.h"
 
@@ -31,16 +32,22 @@ struct UserProfile {
   double seconds = 0;  // this run's; not written (the same photo gives the same bytes)
   std::string termination;
   std::vector<std::string> warnings;
+  // The user's own letter forms (sleight enroll: LETTER~FORM entries fitted
+  // to their labelled photos), which synth renders beside the library's
+  // letters; none for a profile fitted from one photo. DIR/forms.json.
+  PoseLibrary forms;
 
-  // Writes DIR/texture.png, then DIR/profile.json (each atomically; the JSON
+  // Writes DIR/texture.png (and DIR/forms.json if there are forms), then
+  // DIR/profile.json (each atomically; the JSON
   // last, so a folder without it is no profile). Creates DIR.
   void Write(const std::string& dir) const;
   // The folder `where`, or its profile.json named for it. FileError names
   // the file and key for anything missing or malformed.
   static UserProfile Read(const std::string& where);
-  // profile.json alone, without the texture: sets *texture_file to the
-  // texture's name inside the profile folder.
-  static UserProfile FromJson(const JsonView& root, std::string* texture_file);
+  // profile.json alone, without the texture and forms: sets *texture_file
+  // (and *forms_file, "" if none) to their names inside the profile folder.
+  static UserProfile FromJson(const JsonView& root, std::string* texture_file,
+                              std::string* forms_file = nullptr);
 };
 
 // A profile without a photo: the rig's shape and a made-up skin texture (for

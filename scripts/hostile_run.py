@@ -63,6 +63,8 @@ CASES = [
     (1, "{X}/bad.json", "synth --profile {B}/profile --forms {X}/bad.json --out {O}/db"),
     (1, "{X}/nodata", "letters fit {X}/nodata --out {O}/forms.json"),
     (2, "--form", "letters fit {X}/nodata --form a~b --out {O}/forms.json"),
+    (1, "duplicate key 'hand'", "enroll {X}/nodata --profile {X}/dup-profile --out {O}/p2"),
+    (1, "{X}/nodata", "enroll {X}/nodata --profile {B}/profile --out {O}/p2"),
     (2, "--seed", "synth --profile {B}/profile --seed 18446744073709551616 --out {O}/db"),
     (2, "--shard", "synth --profile {B}/profile --shard 3/2 --out {O}/db"),
     (1, "does not exist", "synth --profile {B}/profile --out {O}/no/such/db"),

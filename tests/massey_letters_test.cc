@@ -198,7 +198,8 @@ TEST_F(MasseyLetters, RepeatsScoreEachPhotoOnEachDatabase) {
 TEST_F(MasseyLetters, LetterFormsFittedToOnePersonAreRenderedBesideTheLibrarysLetters) {
   // hand2's a, b and l fitted to their first diffuse-light photos: three
   // forms a~hand2, b~hand2, l~hand2 (issue #13, item 3), which synth --forms
-  // renders beside the library's letters under their letters' labels.
+  // renders beside the library's letters under their letters' labels; and
+  // hand1's own, enrolled into their profile (item 4).
   const std::string dir = testing::TempDir("massey-forms");
   TwoPeoplesOpenHandsAndThreeLetters(dir);
   const std::string forms = dir + "/forms.json", sheet = dir + "/forms.png";
@@ -247,6 +248,21 @@ TEST_F(MasseyLetters, LetterFormsFittedToOnePersonAreRenderedBesideTheLibrarysLe
   EXPECT_NE(hand2_db.find("a~hand1"), std::string::npos);
   EXPECT_EQ(hand2_db.find("~hand2"), std::string::npos);
   EXPECT_TRUE(fs::exists(work + "/letters-hand1.png"));
+  // enroll: the user's own forms kept in a copy of their profile, which
+  // synth renders without being told.
+  const std::string enrolled = dir + "/enrolled";
+  o = testing::Sleight("enroll " + dir + " --person hand1 --profile " + profile +
+                       " --cache " + cache_ + " --out " + enrolled);
+  ASSERT_EQ(o.exit_code, 0) << o.output;
+  const Json own = ReadJsonFile(enrolled + "/forms.json");
+  ASSERT_EQ(own["poses"].size(), 3u);
+  EXPECT_EQ(own["poses"][0]["name"], "a~own");
+  EXPECT_EQ(ReadJsonFile(enrolled + "/profile.json")["forms"]["count"], 3);
+  o = testing::Sleight("synth --profile " + enrolled +
+                       " --letters l --views 1 --per-view 1 --out " + dir + "/db-own");
+  ASSERT_EQ(o.exit_code, 0) << o.output;
+  EXPECT_NE(ReadJsonFile(dir + "/db-own/manifest.json").dump().find("l~own"),
+            std::string::npos);
   // Several people and none named: one line naming --person, nothing written.
   o = testing::Sleight("letters fit " + dir + " --out " + dir + "/both.json");
   EXPECT_EQ(o.exit_code, 2) << o.output;
