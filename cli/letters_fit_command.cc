@@ -14,6 +14,25 @@
 
 namespace sleight::cli {
 
+namespace {
+
+// The photos' options both commands share: whose, which lighting, the
+// masks' cache, the fits' picture, threads.
+void AddPhotoOptions(CLI::App& app, LetterFormsOptions* o) {
+  app.add_option("--person", o->person,
+                 "Whose photos (needed if the index holds several)");
+  app.add_option("--lighting", o->lighting,
+                 "Fit each letter's first photo in this lighting (else its first)")
+      ->capture_default_str();
+  app.add_option("--cache", o->cache,
+                 "Keep each photo's segmentation here for the next run");
+  app.add_option("--sheet", o->sheet, "Draw each fit over its photo into this image");
+  app.add_option("--threads", o->threads, "Fitting threads (0: one per core)")
+      ->capture_default_str();
+}
+
+}  // namespace
+
 int RunLettersFit(int argc, char** argv) {
   CLI::App app(
       "Fit each letter's configuration to a person's labelled photos: the letter forms "
@@ -28,25 +47,20 @@ int RunLettersFit(int argc, char** argv) {
                  "class, person, lighting[, rep])")
       ->required();
   app.add_option("--out", out, "The forms: a pose library file")->required();
-  app.add_option("--person", o.person,
-                 "Whose photos (needed if the index holds several)");
   app.add_option("--form", o.form,
                  "The forms' name, LETTER~FORM (default: the person's)");
-  app.add_option("--lighting", o.lighting,
-                 "Fit each letter's first photo in this lighting (else its first)")
-      ->capture_default_str();
   app.add_option("--profile", o.profile,
                  "The person's profile, for their hand's shape (default: fitted to "
                  "their class 5 photo)");
-  app.add_option("--cache", o.cache,
-                 "Keep each photo's segmentation here for the next run");
-  app.add_option("--sheet", o.sheet, "Draw each fit over its photo into this image");
-  app.add_option("--threads", o.threads, "Fitting threads (0: one per core)")
-      ->capture_default_str();
+  AddPhotoOptions(app, &o);
   return RunCommand(app, argc, argv, [&] {
     CheckWritable(out);
     if (!o.sheet.empty()) CheckWritable(o.sheet);
     const HandRig rig = rig_options.Load();
+    if (!o.profile.empty() && UserProfile::Read(o.profile).hand != rig.side)
+      throw OptionError("--hand", std::string("the profile is a ") +
+                                      SideName(UserProfile::Read(o.profile).hand) +
+                                      " hand; give --hand to match it");
     o.rig = &rig;
     const PoseLibrary forms = FitLetterForms(o);
     forms.Write(out);
@@ -71,17 +85,8 @@ int RunEnroll(int argc, char** argv) {
       ->required();
   app.add_option("--profile", o.profile, "The user's profile (sleight fit)")->required();
   app.add_option("--out", out, "The enrolled profile folder to write")->required();
-  app.add_option("--person", o.person,
-                 "Whose photos (needed if the index holds several)");
   app.add_option("--form", o.form, "The forms' name, LETTER~FORM")->capture_default_str();
-  app.add_option("--lighting", o.lighting,
-                 "Fit each letter's first photo in this lighting (else its first)")
-      ->capture_default_str();
-  app.add_option("--cache", o.cache,
-                 "Keep each photo's segmentation here for the next run");
-  app.add_option("--sheet", o.sheet, "Draw each fit over its photo into this image");
-  app.add_option("--threads", o.threads, "Fitting threads (0: one per core)")
-      ->capture_default_str();
+  AddPhotoOptions(app, &o);
   return RunCommand(app, argc, argv, [&] {
     CheckWritableFolder(out);
     if (!o.sheet.empty()) CheckWritable(o.sheet);

@@ -232,7 +232,11 @@ const FlagOfField& DatabaseOptions::Flags() {
 
 PoseLibrary DatabaseOptions::Library() const {
   PoseLibrary library = LoadPoseLibrary(library_path);
-  if (!forms_path.empty()) library.Merge(PoseLibrary::Read(forms_path));
+  if (!forms_path.empty()) {
+    const PoseLibrary forms = PoseLibrary::Read(forms_path);
+    CheckForms(forms, forms_path);
+    library.Merge(forms);
+  }
   if (!letters.empty())
     for (const std::string& l : ConfigurationSet(letters))
       if (!library.Has(l))

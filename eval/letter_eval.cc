@@ -344,6 +344,9 @@ PoseLibrary FitLetters(const HandRig& rig, const PoseLibrary& library,
     const Photo& p = photos[enrolled[k]];
     const Image8 rgb = ReadImage8(p.row.path, 3);
     const Image8 mask = PhotoMask(p, rgb, data, cache, segmentation);
+    if (std::find(mask.pixels.begin(), mask.pixels.end(), 255) == mask.pixels.end())
+      throw FileError(p.row.path,
+                      "no hand found to fit the letter " + p.row.label + " to");
     fits[k] = FitConfiguration(rig, mask, shape, library.Get(p.row.label).pose);
     char caption[64];
     std::snprintf(caption, sizeof caption, "%s IoU %.2f", p.row.label.c_str(),
@@ -637,10 +640,16 @@ std::string WorkFolder(const LetterEvalOptions& o) {
 
 // `fitted` renamed LETTER~FORM, labelled LETTER, without disengagements.
 PoseLibrary AsForms(const PoseLibrary& fitted, const std::string& form) {
+  // A fit may turn the wrist past +-180 degrees; the library file holds
+  // them within it.
+  auto wrapped = [](double deg) { return std::remainder(deg, 360.0); };
   PoseLibrary forms;
   for (LibraryPose entry : fitted.entries()) {
     entry.name += "~" + form;
     entry.disengagement.clear();
+    entry.pose.yaw_deg = wrapped(entry.pose.yaw_deg);
+    entry.pose.pitch_deg = wrapped(entry.pose.pitch_deg);
+    entry.pose.roll_deg = wrapped(entry.pose.roll_deg);
     forms.Set(entry);
   }
   return forms;
@@ -1026,12 +1035,19 @@ LetterEvalSummary EvaluateLetters(const LetterEvalOptions& o) {
 
 namespace sleight {
 
+namespace {
+bool IsFormName(const std::string& name) {
+  return name.find_first_of("~, /\\") == std::string::npos;
+}
+}  // namespace
+
 void LetterFormsOptions::Check() const {
   if (data.empty()) throw OptionError("data", "a folder of labelled photos is required");
   if (rig == nullptr) throw OptionError("rig", "required");
   if (threads < 0) throw OptionError("threads", "must be 0 (one per core) or more");
-  if (form.find('~') != std::string::npos || form.find(',') != std::string::npos)
-    throw OptionError("form", "'" + form + "' must not contain '~' or ','");
+  if (!form.empty() && !IsFormName(form))
+    throw OptionError("form",
+                      "'" + form + "': no '~', ',', space or slash in a form's name");
   segmentation.Check();
 }
 
@@ -1055,6 +1071,18 @@ PoseLibrary FitLetterForms(const LetterFormsOptions& o) {
     fs::create_directories(o.cache, ec);
     if (ec) throw FileError(o.cache, "cannot create the cache folder: " + ec.message());
   }
+  const std::string form = o.form.empty() ? person : o.form;
+  if (!IsFormName(form))
+    throw OptionError("form", "the person's name '" + form +
+                                  "' cannot name their forms (no '~', ',', space or "
+                                  "slash): give --form");
+  const bool has_open_hand = std::any_of(rows.begin(), rows.end(), [&](const auto& r) {
+    return r.person == person && r.label == "5";
+  });
+  if (o.profile.empty() && !has_open_hand)
+    throw OptionError("profile", "'" + person +
+                                     "' has no class 5 photo to fit a shape to: give "
+                                     "their profile");
   const HandShape shape = o.profile.empty()
                               ? FitPersonProfile(rows, person, *o.rig, "").shape
                               : UserProfile::Read(o.profile).shape;
@@ -1062,7 +1090,7 @@ PoseLibrary FitLetterForms(const LetterFormsOptions& o) {
       FitLetters(*o.rig, PoseLibrary::Builtin(), shape, photos,
                  EnrolmentOf(photos, person, o.lighting).train, o.data, o.cache,
                  o.segmentation, ThreadCount(o.threads), person, o.sheet);
-  return AsForms(fitted, o.form.empty() ? person : o.form);
+  return AsForms(fitted, form);
 }
 
 }  // namespace sleight

@@ -44,6 +44,14 @@ std::string LabelOfEntry(const std::string& name) {
   return tilde == std::string::npos || tilde == 0 ? name : name.substr(0, tilde);
 }
 
+void CheckForms(const PoseLibrary& forms, const std::string& source) {
+  for (const LibraryPose& entry : forms.entries())
+    if (LabelOfEntry(entry.name) == entry.name)
+      throw FileError(source, "entry '" + entry.name +
+                                  "' is not a letter form (LETTER~FORM): forms sit "
+                                  "beside the library's letters, not in their place");
+}
+
 std::vector<std::string> WithForms(const std::vector<std::string>& names,
                                    const PoseLibrary& forms) {
   std::vector<std::string> out = names;

@@ -52,6 +52,9 @@ std::vector<std::string> ConfigurationSet(const std::string& spec);
 std::string LabelOfEntry(const std::string& name);
 
 class PoseLibrary;
+// A file of letter forms (`source`): FileError naming it for an entry that
+// is not LETTER~FORM (it would replace the library's own letter).
+void CheckForms(const PoseLibrary& forms, const std::string& source);
 // `names` followed by every LETTER~FORM entry of `forms` whose LETTER is
 // among them (and which is not already): the letters with their forms.
 std::vector<std::string> WithForms(const std::vector<std::string>& names,

@@ -52,9 +52,20 @@ std::vector<std::pair<double, double>> Views(const SynthOptions& o) {
   return views;
 }
 
+// The rendered forms (LETTER~FORM entries) and their poses: forms fitted
+// again under the same names are another database. Only when there are
+// forms, so that other databases keep their identity.
+void AddFormPoses(const PoseLibrary& library, const std::vector<std::string>& letters,
+                  Json* generator) {
+  Json forms = Json::object();
+  for (const std::string& name : letters)
+    if (LabelOfEntry(name) != name) forms[name] = PoseToJson(library.Get(name).pose);
+  if (!forms.empty()) (*generator)["form_poses"] = forms;
+}
+
 // What determines the content: everything but threads and sharding.
 Json GeneratorJson(const SynthOptions& o, const std::vector<std::string>& letters,
-                   const UserProfile& profile) {
+                   const UserProfile& profile, const PoseLibrary& library) {
   const PerturbationOptions& p = o.perturbation;
   Json j{{"seed", o.seed},
          {"per_view", o.per_view},
@@ -90,8 +101,10 @@ Json GeneratorJson(const SynthOptions& o, const std::vector<std::string>& letter
   if (o.segment) j["segment"] = {{"skin", SkinModelToJson(profile.skin)}};
   if (o.back_views)
     j["back_views"] = true;  // only when on: older databases keep their identity
+  AddFormPoses(library, letters, &j);
   return j;
 }
+
 
 }  // namespace
 
@@ -412,7 +425,7 @@ SynthReport GenerateDatabase(const HandRig& rig, const UserProfile& profile,
   fs::create_directories(out_dir, ec);
   if (ec) throw FileError(out_dir, "cannot create the database folder: " + ec.message());
   const FolderLock lock(out_dir, LockName(options));
-  const Json generator = GeneratorJson(options, letters, profile);
+  const Json generator = GeneratorJson(options, letters, profile, library);
   CheckOrWriteState(out_dir, generator);
 
   const ChunkRendering rendering{rig,

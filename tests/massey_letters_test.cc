@@ -234,6 +234,16 @@ TEST_F(MasseyLetters, LetterFormsFittedToOnePersonAreRenderedBesideTheLibrarysLe
   EXPECT_EQ(manifest["samples"].get<int>(), 4 * 2);
   EXPECT_NE(manifest.dump().find("a~hand2"), std::string::npos);
   EXPECT_EQ(manifest.dump().find("l~hand2"), std::string::npos);
+  // Forms fitted again under the same names are another database: the
+  // folder refuses them rather than resuming with the old renders.
+  PoseLibrary refitted = fitted;
+  LibraryPose a = refitted.Get("a~hand2");
+  a.pose.angle(Dof::kThumbCmcAbd) += 10;
+  refitted.Set(a);
+  refitted.Write(dir + "/refitted.json");
+  o = testing::Sleight("synth --profile " + profile + " --forms " + dir +
+                       "/refitted.json --letters a,b --views 1 --per-view 2 --out " + db);
+  EXPECT_NE(o.exit_code, 0) << o.output;
   // eval letters --forms-from-others: each person's database renders the
   // other's forms, not their own.
   const std::string work = dir + "/work";
