@@ -105,7 +105,6 @@ Json GeneratorJson(const SynthOptions& o, const std::vector<std::string>& letter
   return j;
 }
 
-
 }  // namespace
 
 void DegradeSample(const SampleParams& s, Image8* image_in_out) {
