@@ -72,12 +72,7 @@ int RunGenerate(int argc, char** argv) {
     CheckWritableFolder(out);
     PoseLibrary library = database.Library();
     const UserProfile profile = UserProfile::Read(profile_dir);
-    // The profile's own forms (sleight enroll) join their letters.
-    if (!profile.forms.entries().empty()) {
-      library.Merge(profile.forms);
-      options.letters = WithForms(
-          options.letters.empty() ? StaticLetters() : options.letters, profile.forms);
-    }
+    AddProfileForms(profile, &library, &options);  // sleight enroll's
     const HandRig rig = LoadDefaultRig(profile.hand);
     // The total from the generator: this shard's samples, exactly.
     std::unique_ptr<Progress> bar;

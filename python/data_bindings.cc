@@ -377,9 +377,10 @@ void BindSynth(py::module_& m) {
          uint64_t seed, bool back_views, bool segment, int threads, int chunk_size) {
         const std::string out_dir = PathFromPython(out, "synth: out");
         const UserProfile user = ProfileArgument(profile, "synth: profile");
-        const PoseLibrary& library = PoseLibrary::Builtin();
+        PoseLibrary library = PoseLibrary::Builtin();
         SynthOptions options;
         options.letters = Letters(letters, library);
+        AddProfileForms(user, &library, &options);  // an enrolled profile's own forms
         options.views = views;
         options.yaw_range_deg = yaw_range;
         options.pitches_deg = std::move(pitches);

@@ -408,6 +408,14 @@ long SamplesOfShard(const SynthOptions& options, long total, size_t chunks) {
 
 }  // namespace
 
+void AddProfileForms(const UserProfile& profile, PoseLibrary* library,
+                     SynthOptions* options) {
+  if (profile.forms.entries().empty()) return;
+  library->Merge(profile.forms);
+  options->letters = WithForms(
+      options->letters.empty() ? StaticLetters() : options->letters, profile.forms);
+}
+
 SynthReport GenerateDatabase(const HandRig& rig, const UserProfile& profile,
                              const PoseLibrary& library, const SynthOptions& options,
                              const std::string& out_dir, const SynthProgress& progress) {

@@ -57,6 +57,12 @@ struct SynthReport {
 // part.
 using SynthProgress = std::function<void(long done, long total)>;
 
+// The profile's own letter forms (sleight enroll) beside the letters they
+// are forms of: merged into `library` and added to options->letters (the 24
+// letters if empty). Nothing for a profile without forms.
+void AddProfileForms(const UserProfile& profile, PoseLibrary* library,
+                     SynthOptions* options);
+
 // Writes out_dir/chunk-*.bin and, for a single run, manifest.json; for a
 // shard, shard-I-of-N.json. Throws OptionError for bad options or an unknown
 // letter, FileError if out_dir holds a generation with other options.
