@@ -766,17 +766,17 @@ std::map<std::string, PoseLibrary> EveryonesForms(const RenderedFolds& f) {
   return forms;
 }
 
-// The person's fold with everyone else's forms beside `library`'s letters.
-void ScoreWithOthersForms(const RenderedFolds& f, const PoseLibrary& library,
+// The person's fold with everyone else's forms beside the library's letters.
+void ScoreWithOthersForms(const RenderedFolds& f,
                           const std::map<std::string, PoseLibrary>& forms,
                           const std::string& person, PairsSheet* pairs_sheet,
                           Tally* tally) {
-  RenderedFolds g = f;
-  PoseLibrary with_forms = library;
   PoseLibrary others;
   for (const auto& [who, theirs] : forms)
     if (who != person) others.Merge(theirs);
+  PoseLibrary with_forms = f.library;
   with_forms.Merge(others);
+  RenderedFolds g = f;
   g.synth.letters =
       WithForms(f.synth.letters.empty() ? StaticLetters() : f.synth.letters, others);
   ScorePerson(g, with_forms, person, pairs_sheet, tally);
@@ -802,7 +802,7 @@ void ScoreRenderedFolds(const LetterEvalOptions& o,
   for (const std::string& person : People(photos)) {
     if (person == o.letters_from) continue;
     if (o.forms_from_others)
-      ScoreWithOthersForms(f, f.library, forms, person, &pairs_sheet, tally);
+      ScoreWithOthersForms(f, forms, person, &pairs_sheet, tally);
     else
       ScorePerson(f, borrowed ? *borrowed : f.library, person, &pairs_sheet, tally);
   }
@@ -810,6 +810,14 @@ void ScoreRenderedFolds(const LetterEvalOptions& o,
     WriteImage(o.pairs,
                pairs_sheet.Compose(LetterProtocolName(o.protocol) +
                                    std::string(": photos and their nearest renders")));
+}
+
+// The masks' cache folder, made if `cache` is given; FileError naming it.
+void CreateCacheFolder(const std::string& cache) {
+  if (cache.empty()) return;
+  std::error_code ec;
+  fs::create_directories(cache, ec);
+  if (ec) throw FileError(cache, "cannot create the cache folder: " + ec.message());
 }
 
 // The index against the options: what cannot run says so before the
@@ -992,11 +1000,7 @@ LetterEvalSummary EvaluateLetters(const LetterEvalOptions& o) {
   std::vector<Photo> photos = StaticLetterPhotos(rows);
   if (photos.empty())
     throw FileError(o.data + "/index.csv", "no photos of the 24 static letters");
-  if (!o.cache.empty()) {
-    std::error_code ec;
-    fs::create_directories(o.cache, ec);
-    if (ec) throw FileError(o.cache, "cannot create the cache folder: " + ec.message());
-  }
+  CreateCacheFolder(o.cache);
   CheckAgainstIndex(o, photos);
   LetterEvalSummary summary;
   std::vector<Fold> folds;
@@ -1031,10 +1035,6 @@ LetterEvalSummary EvaluateLetters(const LetterEvalOptions& o) {
   return summary;
 }
 
-}  // namespace sleight
-
-namespace sleight {
-
 namespace {
 bool IsFormName(const std::string& name) {
   return name.find_first_of("~, /\\") == std::string::npos;
@@ -1066,11 +1066,7 @@ PoseLibrary FitLetterForms(const LetterFormsOptions& o) {
   if (person.empty()) person = people[0];
   if (std::find(people.begin(), people.end(), person) == people.end())
     throw OptionError("person", "'" + person + "' has no letter photo in " + o.data);
-  if (!o.cache.empty()) {
-    std::error_code ec;
-    fs::create_directories(o.cache, ec);
-    if (ec) throw FileError(o.cache, "cannot create the cache folder: " + ec.message());
-  }
+  CreateCacheFolder(o.cache);
   const std::string form = o.form.empty() ? person : o.form;
   if (!IsFormName(form))
     throw OptionError("form", "the person's name '" + form +
