@@ -9,6 +9,7 @@
 #include "models/basic_poses.h"
 #include "models/joints.h"
 #include "models/kinematics.h"
+#include "models/pose_library.h"
 #include "models/rig_loader.h"
 #include "render/renderer.h"
 
@@ -201,6 +202,40 @@ TEST(Landmarks, TellThePalmFromTheBack) {
       }
     }
   }
+}
+
+// The library's thumbs-up is the gesture as people make it: the thumb
+// stands off the fist in the palm's plane, across the hand's axis
+// (MediaPipe's world points on palm-to-thumbs-up's thumbs-up, frames
+// 85-134: the thumb's MCP-to-tip 57-63 degrees from wrist-to-middle-MCP and
+// 2-11 degrees out of the plane of the wrist and the index and pinky MCPs,
+// medians 61 and 5), not lifted off the index toward the palm's normal,
+// where a camera facing the fist sees the thumb end-on.
+struct ThumbDirection {
+  double from_axis_deg = 0, out_of_palm_deg = 0;
+};
+ThumbDirection ThumbDirectionOf(const HandRig& rig, const HandPose& configuration) {
+  HandPose pose = configuration;
+  pose.translation_m = {0, 0, -0.5};
+  const HandLandmarks l =
+      ComputeLandmarks(rig, {}, pose, IntrinsicsFromFov(320, 240, 30));
+  const auto& p = l.camera_m;
+  const glm::dvec3 axis = glm::normalize(p[kMiddleMcpLandmark] - p[0]);
+  const glm::dvec3 thumb = glm::normalize(p[4] - p[2]);
+  const glm::dvec3 normal = glm::normalize(glm::cross(p[5] - p[0], p[17] - p[0]));
+  return {glm::degrees(std::acos(glm::dot(axis, thumb))),
+          glm::degrees(std::asin(std::abs(glm::dot(normal, thumb))))};
+}
+
+TEST(Landmarks, TheThumbsUpsThumbStandsAcrossTheFist) {
+  const HandRig rig = LoadDefaultRig(Side::kRight);
+  const PoseLibrary& library = PoseLibrary::Builtin();
+  const ThumbDirection up = ThumbDirectionOf(rig, library.Get("thumbs-up").pose);
+  EXPECT_GT(up.from_axis_deg, 45);
+  EXPECT_LT(up.from_axis_deg, 80);
+  EXPECT_LT(up.out_of_palm_deg, 25);  // 11.9 (the thumb before, lifted: 54.7)
+  // The measure tells them apart: a's thumb lies along the index's side.
+  EXPECT_GT(ThumbDirectionOf(rig, library.Get("a").pose).out_of_palm_deg, 40);  // 49.4
 }
 
 }  // namespace
