@@ -260,6 +260,7 @@ int RunTrack(int argc, char** argv) {
                           {"familiar_scale", "--familiar-scale"},
                           {"familiar_scale", "--familiar-factor"},
                           {"forearm_cut_radii", "--forearm-cut"},
+                          {"background_spread", "--background-spread"},
                           {"refine.side_margin", "--side-margin"},
                           {"refine.side_window", "--side-window"},
                           {"refine.neighbour_passes", "--neighbour-passes"},

@@ -293,6 +293,12 @@ void AddHandChoiceOptions(CLI::App& app, TrackerOptions* options) {
                  "A region entering across the border is cut this many palm radii beyond "
                  "the palm (0: never)")
       ->capture_default_str();
+  app.add_option(
+         "--background-spread", options->regions.background_spread,
+         "The profile photo's background colours also reject this many brightness "
+         "bins (16 grey levels) either side of their own (a video's exposure "
+         "drifts)")
+      ->capture_default_str();
   app.add_flag(
       "!--no-faces", options->erase_faces,
       "Do not look for faces (OpenCV's cascade) to keep their skin out of the hand");
@@ -320,6 +326,7 @@ const FlagOfField& DemoFlags() {
                                  {"frame", "--frame"},
                                  {"letters", "--letters"},
                                  {"forearm_cut_radii", "--forearm-cut"},
+                                 {"background_spread", "--background-spread"},
                                  {"refine.side_margin", "--side-margin"},
                                  {"refine.side_window", "--side-window"},
                                  {"refine.neighbour_passes", "--neighbour-passes"},

@@ -183,9 +183,13 @@ double SkinColorModel::Distance2(double cr, double cb) const {
   return (var_cb * dr * dr - 2 * cov_crcb * dr * db + var_cr * db * db) / det;
 }
 
-bool SkinColorModel::BackgroundLikelier(int y, int cr, int cb) const {
+bool SkinColorModel::BackgroundLikelier(int y, int cr, int cb, int y_spread) const {
   if (background.fraction.empty()) return false;
-  const float b = background.fraction[BackgroundColors::Bin(y, cr, cb)];
+  const int y_bin = y >> 4;
+  float b = 0;
+  for (int bin = std::max(0, y_bin - y_spread);
+       bin <= std::min(BackgroundColors::kYBins - 1, y_bin + y_spread); ++bin)
+    b = std::max(b, background.fraction[BackgroundColors::Bin(16 * bin, cr, cb)]);
   if (b <= 0) return false;
   // The Gaussian's mass in this bin's 8 x 8 chrominance square, spread over
   // the 16 brightness bins.

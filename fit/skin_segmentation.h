@@ -44,7 +44,9 @@ struct SkinColorModel {
   // Whether the photo's background was likelier than skin for this colour:
   // its share of the background times its odds against the Gaussian's share
   // of the hand (brightness taken as uniform). False without a background.
-  bool BackgroundLikelier(int y, int cr, int cb) const;
+  // `y_spread` brightness bins (of 16 levels) either side count as the
+  // colour's own: a video's exposure drifts from the photo's.
+  bool BackgroundLikelier(int y, int cr, int cb, int y_spread = 0) const;
   void Check() const;  // OptionError for a non-positive-definite covariance
 };
 

@@ -40,6 +40,8 @@ void RegionOptions::Check() const {
     throw OptionError("min_area_fraction",
                       "must be in [0, max_area_fraction) and max_area_fraction at most 1",
                       {"max_area_fraction"});
+  if (background_spread < 0 || background_spread > 15)
+    throw OptionError("background_spread", "must be 0..15");
   if (max_regions < 1 || max_regions > 16)
     throw OptionError("max_regions", "must be 1..16");
   if (work_side != 0 && (work_side < 64 || work_side > 8192))
@@ -58,8 +60,10 @@ HandRegionFinder::HandRegionFinder(const SkinColorModel& skin,
       if (skin.Distance2(cr, cb) > options.skin_threshold) continue;
       for (int y = 0; y < 16; ++y)
         table_[(y * 256 + cr) * 256 + cb] =
-            options.use_background && skin.BackgroundLikelier(16 * y + 8, cr, cb) ? 0
-                                                                                  : 255;
+            options.use_background &&
+                    skin.BackgroundLikelier(16 * y + 8, cr, cb, options.background_spread)
+                ? 0
+                : 255;
     }
 }
 

@@ -35,7 +35,12 @@ struct RegionOptions {
   // database's renders end (0: never cut).
   double forearm_cut_radii = kForearmCutRadii;
   bool use_background =
-      true;            // reject colours the profile photo's background made likelier
+      true;  // reject colours the profile photo's background made likelier
+  // A background colour counts this many brightness bins (16 grey levels
+  // each) either side of its own: a phone's exposure follows what it films,
+  // and a wall a third brighter than in the profile's photo is not rejected
+  // by its exact bin.
+  int background_spread = 0;
   void Check() const;  // OptionError naming the field
 };
 

@@ -77,5 +77,45 @@ TEST(HandRegions, TheProfilePhotosBackgroundIsNotSkin) {
   EXPECT_GT(without[0].area_px, 2 * hand_px);
 }
 
+// A phone's exposure follows what it films: the same floor a third
+// brighter than in the profile's photo falls two brightness bins above it,
+// beyond the neighbours the photo's histogram is smoothed into.
+// `background_spread` counts the bins either side as the colour's own.
+Image8 WithTheFloorBrighter(const Image8& photo, const Image8& hand, double gain) {
+  Image8 brighter = photo;
+  for (int y = brighter.height / 2; y < brighter.height; ++y)
+    for (int x = 0; x < brighter.width; ++x)
+      if (!hand.at(x, y))
+        for (int k = 0; k < 3; ++k)
+          brighter.at(x, y, k) = uint8_t(std::min(255.0, photo.at(x, y, k) * gain));
+  return brighter;
+}
+
+TEST(HandRegions, ABackgroundBrightenedByTheExposureIsStillNotSkin) {
+  Image8 hand;
+  const Image8 photo = HandOverFloor(&hand);
+  SkinColorModel skin;
+  skin.mean_cr = 153, skin.mean_cb = 111, skin.var_cr = 64, skin.var_cb = 64;
+  skin.background = SegmentSkin(photo).skin.background;
+  long hand_px = 0;
+  for (uint8_t v : hand.pixels) hand_px += v != 0;
+  RegionOptions options;
+  options.work_side = 0;
+  const Image8 brighter = WithTheFloorBrighter(photo, hand, 1.35);  // Y 100 -> 135
+  const std::vector<HandRegion> exact = HandRegionFinder(skin, options).Find(brighter);
+  ASSERT_FALSE(exact.empty());
+  EXPECT_GT(exact[0].area_px, 2 * hand_px);
+  options.background_spread = 1;
+  const HandRegionFinder spread(skin, options);
+  for (const Image8* frame : {&brighter, &photo}) {  // the hand itself stays
+    const std::vector<HandRegion> regions = spread.Find(*frame);
+    ASSERT_FALSE(regions.empty());
+    EXPECT_NEAR(regions[0].area_px, hand_px, 0.1 * hand_px);
+  }
+  options.background_spread = 16;
+  EXPECT_NE(testing::ErrorOf([&] { options.Check(); }).find("background_spread"),
+            std::string::npos);
+}
+
 }  // namespace
 }  // namespace sleight
