@@ -21,9 +21,13 @@ constexpr double kMinEntryWidthInPalmRadii = 1.0;
 
 }  // namespace
 
-// Where the arm enters: the middle of the longest run of the component's
-// pixels along the frame's border (a thumb or a fingertip may touch the
-// border too, in shorter runs). In box pixels; false if it does not touch.
+// Where the arm enters: the widest crossing of the component's pixels
+// along the frame's border (a thumb or a fingertip may touch the border
+// too, in narrower ones). A crossing is a run of border pixels, or runs of
+// comparable widths joined across a gap: a forearm's shadowed or hairy
+// middle leaves a gap in its skin, and a forearm read as two narrow runs
+// would pass for fingers leaving the frame and keep the whole arm. In box
+// pixels; false if it does not touch.
 bool BorderEntry(const cv::Mat& component, const cv::Rect& box, cv::Size frame, double* x,
                  double* y, double* width) {
   // The frame's perimeter as one closed path, clockwise from the top left.
@@ -41,27 +45,59 @@ bool BorderEntry(const cv::Mat& component, const cv::Rect& box, cv::Size frame, 
   int start = 0;
   while (start < n && on(start)) ++start;
   if (start == n) return false;  // the component is the whole border
-  int best_begin = 0, best_length = 0;
+  struct Run {
+    int begin = 0, length = 0;
+  };
+  std::vector<Run> runs;
   for (int i = 1; i <= n;) {
     if (!on(start + i)) {
       ++i;
       continue;
     }
-    int length = 0;
-    while (i + length <= n && on(start + i + length)) ++length;
-    if (length > best_length) best_begin = start + i, best_length = length;
-    i += length;
+    Run run{start + i, 0};
+    while (i + run.length <= n && on(start + i + run.length)) ++run.length;
+    i += run.length;
+    runs.push_back(run);
   }
-  if (best_length < 3) return false;
+  // Crossings: runs of comparable widths (the narrower at least half the
+  // wider: the two sides of one arm, not a fingertip or a stray pixel
+  // beside it) joined across gaps narrower than the two together.
+  struct Crossing {
+    int first = 0, last = 0;  // runs
+    int skin = 0;             // border pixels on the component
+  };
+  std::vector<Crossing> crossings;
+  for (int r = 0; r < int(runs.size()); ++r) {
+    if (!crossings.empty()) {
+      const Run& before = runs[r - 1];
+      const int gap = runs[r].begin - (before.begin + before.length);
+      const int narrower = std::min(before.length, runs[r].length),
+                wider = std::max(before.length, runs[r].length);
+      if (gap <= before.length + runs[r].length && 2 * narrower >= wider) {
+        crossings.back().last = r;
+        crossings.back().skin += runs[r].length;
+        continue;
+      }
+    }
+    crossings.push_back({r, r, runs[r].length});
+  }
+  const Crossing* widest = nullptr;
+  for (const Crossing& c : crossings)
+    if (!widest || c.skin > widest->skin) widest = &c;
+  if (!widest || widest->skin < 3) return false;
+  // The middle of its skin, and as its width the skin, not the span:
+  // fingers leaving the frame side by side may be joined too, and together
+  // they are narrower than a wrist.
   double sx = 0, sy = 0;
-  for (int k = 0; k < best_length; ++k) {
-    const cv::Point p = path[(best_begin + k) % n];
-    sx += p.x - box.x;
-    sy += p.y - box.y;
-  }
-  *x = sx / best_length;
-  *y = sy / best_length;
-  *width = best_length;
+  for (int r = widest->first; r <= widest->last; ++r)
+    for (int k = 0; k < runs[r].length; ++k) {
+      const cv::Point p = path[(runs[r].begin + k) % n];
+      sx += p.x - box.x;
+      sy += p.y - box.y;
+    }
+  *x = sx / widest->skin;
+  *y = sy / widest->skin;
+  *width = widest->skin;
   return true;
 }
 

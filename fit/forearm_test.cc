@@ -26,7 +26,8 @@ struct HandAndArm {
   Image8 hand, with_arm;
 };
 
-HandAndArm RenderHandAndArm(const std::string& pose, double roll_deg) {
+HandAndArm RenderHandAndArm(const std::string& pose, double roll_deg,
+                            double elbow_to_wrist_width = 1) {
   const HandRig rig = LoadDefaultRig(Side::kRight);
   Renderer renderer(rig);
   RenderRequest request;
@@ -43,9 +44,22 @@ HandAndArm RenderHandAndArm(const std::string& pose, double roll_deg) {
   const glm::dvec2 wrist = request.camera.Project({0, -0.01, 0});
   const glm::dvec2 elbow = request.camera.Project({0, -0.40, 0});
   const glm::dvec2 side = request.camera.Project({0.028, -0.01, 0});
-  const int width = int(2 * glm::length(side - wrist));
-  cv::line(View(out.with_arm), cv::Point(int(wrist.x), int(wrist.y)),
-           cv::Point(int(elbow.x), int(elbow.y)), cv::Scalar(255), width);
+  const double width = 2 * glm::length(side - wrist);
+  if (elbow_to_wrist_width == 1) {
+    cv::line(View(out.with_arm), cv::Point(int(wrist.x), int(wrist.y)),
+             cv::Point(int(elbow.x), int(elbow.y)), cv::Scalar(255), int(width));
+    return out;
+  }
+  // A forearm widening toward the elbow, as one nearer the camera than the
+  // hand is drawn.
+  const glm::dvec2 along = glm::normalize(elbow - wrist);
+  const glm::dvec2 across(-along.y, along.x);
+  const glm::dvec2 w = 0.5 * width * across, e = elbow_to_wrist_width * w;
+  const std::vector<cv::Point> arm{cv::Point(int(wrist.x + w.x), int(wrist.y + w.y)),
+                                   cv::Point(int(elbow.x + e.x), int(elbow.y + e.y)),
+                                   cv::Point(int(elbow.x - e.x), int(elbow.y - e.y)),
+                                   cv::Point(int(wrist.x - w.x), int(wrist.y - w.y))};
+  cv::fillConvexPoly(View(out.with_arm), arm, cv::Scalar(255));
   return out;
 }
 
@@ -61,6 +75,44 @@ TEST(ForearmCut, CutsADrawnForearmAtTheRenderedWrist) {
     Image8 cut = h.with_arm;
     ASSERT_TRUE(CutForearmOfFrameMask(&cut, kForearmCutRadii));
     EXPECT_GT(MaskIoU(cut, h.hand), 0.9) << "before the cut " << before;
+  }
+}
+
+// A real forearm's skin is not one piece where it leaves the frame: its
+// shadowed, hairy middle falls outside the skin colours (palm-to-thumbs-up,
+// frames 21-28: two runs of 20-31 pixels with 30-50 between them, each
+// narrower than a wrist, so the arm passed for fingers leaving the frame and
+// stayed whole). The two runs are one crossing, and the arm is cut.
+TEST(ForearmCut, AForearmSplitByItsShadowIsStillCut) {
+  for (const auto& [pose, roll] :
+       {std::pair<std::string, double>{"open", 0}, {"open", 15}, {"fist", -15}}) {
+    SCOPED_TRACE(pose + " roll " + std::to_string(roll));
+    HandAndArm h = RenderHandAndArm(pose, roll, 1.6);
+    Image8 whole = h.with_arm;
+    ASSERT_TRUE(CutForearmOfFrameMask(&whole, kForearmCutRadii));
+    // A dark band down the arm's middle, a third of its width where it
+    // leaves the frame, from half way along it out past the frame's edge.
+    int left = -1, right = -1;
+    const int bottom = h.with_arm.height - 1;
+    for (int x = 0; x < h.with_arm.width; ++x)
+      if (h.with_arm.at(x, bottom)) {
+        if (left < 0) left = x;
+        right = x;
+      }
+    ASSERT_GE(left, 0) << "the arm should leave the frame at its bottom";
+    cv::Mat arm_only;
+    cv::subtract(View(h.with_arm), View(h.hand), arm_only);
+    const cv::Moments m = cv::moments(arm_only, true);
+    const cv::Point middle(int(m.m10 / m.m00), int(m.m01 / m.m00));
+    Image8 split = h.with_arm;
+    cv::line(View(split), middle, cv::Point((left + right) / 2, bottom + 20),
+             cv::Scalar(0), std::max(3, (right - left + 1) / 3));
+    int runs = 0;
+    for (int x = 0; x < split.width; ++x)
+      runs += split.at(x, bottom) && (x == 0 || !split.at(x - 1, bottom));
+    ASSERT_EQ(runs, 2) << "the band should split the arm where it leaves the frame";
+    ASSERT_TRUE(CutForearmOfFrameMask(&split, kForearmCutRadii));
+    EXPECT_GT(MaskIoU(split, h.hand), 0.85);
   }
 }
 

@@ -95,6 +95,7 @@ CASES = [
      "track {B}/input.mp4 --profile {B}/profile --model {B}/model.bin --labels {X}/upper.txt --out {O}/t.json"),
     (2, "--labels", "track {B}/input.mp4 --profile {B}/profile --model {B}/model.bin --labels {X}/few.txt --out {O}/t.json"),
     (2, "--hand left", "track {B}/input.mp4 --profile {B}/profile --model {B}/model.bin --hand left --out {O}/t.json"),
+    (2, "--background-spread", "track {B}/input.mp4 --profile {B}/profile --model {B}/model.bin --background-spread 99 --out {O}/t.json"),
     (1, "/proc", "track {B}/input.mp4 --profile {B}/profile --model {B}/model.bin --out /proc/sleight-t.json"),
     (2, "left hand", "track {B}/input.mp4 --profile {X}/left --model {B}/model.bin --out {O}/t.json"),
     # animate, export
