@@ -19,57 +19,53 @@ constexpr double kMinPalmToThickest = 0.5;
 // A wrist is about 1.4 palm radii wide, a finger under 0.5.
 constexpr double kMinEntryWidthInPalmRadii = 1.0;
 
-}  // namespace
-
-// Where the arm enters: the widest crossing of the component's pixels
-// along the frame's border (a thumb or a fingertip may touch the border
-// too, in narrower ones). A crossing is a run of border pixels, or runs of
-// comparable widths joined across a gap: a forearm's shadowed or hairy
-// middle leaves a gap in its skin, and a forearm read as two narrow runs
-// would pass for fingers leaving the frame and keep the whole arm. In box
-// pixels; false if it does not touch.
-bool BorderEntry(const cv::Mat& component, const cv::Rect& box, cv::Size frame, double* x,
-                 double* y, double* width) {
-  // The frame's perimeter as one closed path, clockwise from the top left.
+// The frame's perimeter as one closed path, clockwise from the top left.
+std::vector<cv::Point> PerimeterPath(cv::Size frame) {
   std::vector<cv::Point> path;
   for (int u = 0; u < frame.width; ++u) path.emplace_back(u, 0);
   for (int v = 1; v < frame.height; ++v) path.emplace_back(frame.width - 1, v);
   for (int u = frame.width - 2; u >= 0; --u) path.emplace_back(u, frame.height - 1);
   for (int v = frame.height - 2; v > 0; --v) path.emplace_back(0, v);
-  const int n = int(path.size());
-  auto on = [&](int i) {
-    const cv::Point p = path[((i % n) + n) % n];
-    return box.contains(p) && component.at<uint8_t>(p.y - box.y, p.x - box.x) != 0;
-  };
-  // Start the walk just after a pixel off the component, so no run wraps.
+  return path;
+}
+
+struct BorderRun {
+  int begin = 0, length = 0;  // along the path (begin may pass its end: mod n)
+};
+
+// The runs of `on` along a closed path of n points, in order, walked from
+// just after a point off it so that no run wraps; empty if none or all on.
+template <typename On>
+std::vector<BorderRun> RunsAlong(int n, const On& on) {
   int start = 0;
   while (start < n && on(start)) ++start;
-  if (start == n) return false;  // the component is the whole border
-  struct Run {
-    int begin = 0, length = 0;
-  };
-  std::vector<Run> runs;
+  std::vector<BorderRun> runs;
+  if (start == n) return runs;  // the component is the whole border
   for (int i = 1; i <= n;) {
     if (!on(start + i)) {
       ++i;
       continue;
     }
-    Run run{start + i, 0};
+    BorderRun run{start + i, 0};
     while (i + run.length <= n && on(start + i + run.length)) ++run.length;
     i += run.length;
     runs.push_back(run);
   }
-  // Crossings: runs of comparable widths (the narrower at least half the
-  // wider: the two sides of one arm, not a fingertip or a stray pixel
-  // beside it) joined across gaps narrower than the two together.
-  struct Crossing {
-    int first = 0, last = 0;  // runs
-    int skin = 0;             // border pixels on the component
-  };
+  return runs;
+}
+
+// Runs of comparable widths (the narrower at least half the wider: the two
+// sides of one arm, not a fingertip or a stray pixel beside it) joined
+// across gaps narrower than the two together.
+struct Crossing {
+  int first = 0, last = 0;  // runs
+  int skin = 0;             // border pixels on the component
+};
+std::vector<Crossing> Crossings(const std::vector<BorderRun>& runs) {
   std::vector<Crossing> crossings;
   for (int r = 0; r < int(runs.size()); ++r) {
     if (!crossings.empty()) {
-      const Run& before = runs[r - 1];
+      const BorderRun& before = runs[r - 1];
       const int gap = runs[r].begin - (before.begin + before.length);
       const int narrower = std::min(before.length, runs[r].length),
                 wider = std::max(before.length, runs[r].length);
@@ -81,6 +77,27 @@ bool BorderEntry(const cv::Mat& component, const cv::Rect& box, cv::Size frame, 
     }
     crossings.push_back({r, r, runs[r].length});
   }
+  return crossings;
+}
+
+}  // namespace
+
+// Where the arm enters: the widest crossing of the component's pixels
+// along the frame's border (a thumb or a fingertip may touch the border
+// too, in narrower ones). A crossing is a run of border pixels, or runs of
+// comparable widths joined across a gap: a forearm's shadowed or hairy
+// middle leaves a gap in its skin, and a forearm read as two narrow runs
+// would pass for fingers leaving the frame and keep the whole arm. In box
+// pixels; false if it does not touch.
+bool BorderEntry(const cv::Mat& component, const cv::Rect& box, cv::Size frame, double* x,
+                 double* y, double* width) {
+  const std::vector<cv::Point> path = PerimeterPath(frame);
+  const int n = int(path.size());
+  const std::vector<BorderRun> runs = RunsAlong(n, [&](int i) {
+    const cv::Point p = path[((i % n) + n) % n];
+    return box.contains(p) && component.at<uint8_t>(p.y - box.y, p.x - box.x) != 0;
+  });
+  const std::vector<Crossing> crossings = Crossings(runs);
   const Crossing* widest = nullptr;
   for (const Crossing& c : crossings)
     if (!widest || c.skin > widest->skin) widest = &c;
