@@ -54,28 +54,41 @@ std::vector<BorderRun> RunsAlong(int n, const On& on) {
   return runs;
 }
 
-// Runs of comparable widths (the narrower at least half the wider: the two
-// sides of one arm, not a fingertip or a stray pixel beside it) joined
-// across gaps narrower than the two together.
+// Two runs of comparable widths (the narrower at least half the wider:
+// the two sides of one arm, not a fingertip or a stray pixel beside it)
+// across a gap at most as wide as both together are one crossing; never
+// more than two, so that three or four fingers leaving the frame side by
+// side stay apart (two are narrower than a wrist).
 struct Crossing {
-  int first = 0, last = 0;  // runs
-  int skin = 0;             // border pixels on the component
+  std::vector<int> runs;
+  int skin = 0;  // border pixels on the component
 };
-std::vector<Crossing> Crossings(const std::vector<BorderRun>& runs) {
+bool Joinable(const BorderRun& a, const BorderRun& b, int gap) {
+  const int narrower = std::min(a.length, b.length), wider = std::max(a.length, b.length);
+  return gap <= a.length + b.length && 2 * narrower >= wider;
+}
+std::vector<Crossing> Crossings(const std::vector<BorderRun>& runs, int n) {
   std::vector<Crossing> crossings;
   for (int r = 0; r < int(runs.size()); ++r) {
-    if (!crossings.empty()) {
+    if (!crossings.empty() && crossings.back().runs.size() == 1) {
       const BorderRun& before = runs[r - 1];
-      const int gap = runs[r].begin - (before.begin + before.length);
-      const int narrower = std::min(before.length, runs[r].length),
-                wider = std::max(before.length, runs[r].length);
-      if (gap <= before.length + runs[r].length && 2 * narrower >= wider) {
-        crossings.back().last = r;
+      if (Joinable(before, runs[r], runs[r].begin - (before.begin + before.length))) {
+        crossings.back().runs.push_back(r);
         crossings.back().skin += runs[r].length;
         continue;
       }
     }
-    crossings.push_back({r, r, runs[r].length});
+    crossings.push_back({{r}, runs[r].length});
+  }
+  // The last run and the first face each other across the walk's start.
+  if (crossings.size() >= 2 && crossings.front().runs.size() == 1 &&
+      crossings.back().runs.size() == 1) {
+    const BorderRun &last = runs.back(), &first = runs.front();
+    if (Joinable(last, first, first.begin + n - (last.begin + last.length))) {
+      crossings.front().runs.push_back(int(runs.size()) - 1);
+      crossings.front().skin += last.length;
+      crossings.pop_back();
+    }
   }
   return crossings;
 }
@@ -84,7 +97,7 @@ std::vector<Crossing> Crossings(const std::vector<BorderRun>& runs) {
 
 // Where the arm enters: the widest crossing of the component's pixels
 // along the frame's border (a thumb or a fingertip may touch the border
-// too, in narrower ones). A crossing is a run of border pixels, or runs of
+// too, in narrower ones). A crossing is a run of border pixels, or two of
 // comparable widths joined across a gap: a forearm's shadowed or hairy
 // middle leaves a gap in its skin, and a forearm read as two narrow runs
 // would pass for fingers leaving the frame and keep the whole arm. In box
@@ -97,16 +110,14 @@ bool BorderEntry(const cv::Mat& component, const cv::Rect& box, cv::Size frame, 
     const cv::Point p = path[((i % n) + n) % n];
     return box.contains(p) && component.at<uint8_t>(p.y - box.y, p.x - box.x) != 0;
   });
-  const std::vector<Crossing> crossings = Crossings(runs);
+  const std::vector<Crossing> crossings = Crossings(runs, n);
   const Crossing* widest = nullptr;
   for (const Crossing& c : crossings)
     if (!widest || c.skin > widest->skin) widest = &c;
   if (!widest || widest->skin < 3) return false;
-  // The middle of its skin, and as its width the skin, not the span:
-  // fingers leaving the frame side by side may be joined too, and together
-  // they are narrower than a wrist.
+  // The middle of its skin, and as its width the skin, not the span.
   double sx = 0, sy = 0;
-  for (int r = widest->first; r <= widest->last; ++r)
+  for (int r : widest->runs)
     for (int k = 0; k < runs[r].length; ++k) {
       const cv::Point p = path[(runs[r].begin + k) % n];
       sx += p.x - box.x;

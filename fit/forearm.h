@@ -30,10 +30,10 @@ bool CutForearm(Image8* mask, double entry_x, double entry_y, double entry_width
 
 // Where the arm enters a component (in `box` pixels, `box` placing the
 // component's crop in a frame of `frame` size): the widest crossing of the
-// frame's border (runs of its pixels along the border; two of comparable
-// widths joined across a gap narrower than both together: a shadowed
-// forearm), as the middle of its pixels and how many there are. False if it
-// does not touch the border.
+// frame's border (a run of its pixels along the border, or two of
+// comparable widths across a gap at most as wide as both together: a
+// shadowed forearm), as the middle of its pixels and how many there are.
+// False if it does not touch the border.
 bool BorderEntry(const cv::Mat& component, const cv::Rect& box, cv::Size frame, double* x,
                  double* y, double* width);
 

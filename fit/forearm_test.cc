@@ -126,13 +126,38 @@ TEST(ForearmCut, FingersLeavingTheFrameAreNotCut) {
                                   return row;
                                 }()) == 0)
     ++top;
-  Image8 shifted(h.hand.width, h.hand.height, 1);
-  const int shift = top + 12;
-  for (int y = 0; y + shift < h.hand.height; ++y)
-    std::copy_n(h.hand.row(y + shift), h.hand.width, shifted.row(y));
-  Image8 cut = shifted;
-  EXPECT_FALSE(CutForearmOfFrameMask(&cut, kForearmCutRadii));
-  EXPECT_EQ(cut.pixels, shifted.pixels);
+  // Just the tips, then the fingers to about their middles, where four
+  // runs of like widths cross the edge side by side.
+  for (int depth : {12, 30, 45}) {
+    SCOPED_TRACE("fingers " + std::to_string(depth) + " px across the edge");
+    Image8 shifted(h.hand.width, h.hand.height, 1);
+    const int shift = top + depth;
+    for (int y = 0; y + shift < h.hand.height; ++y)
+      std::copy_n(h.hand.row(y + shift), h.hand.width, shifted.row(y));
+    Image8 cut = shifted;
+    EXPECT_FALSE(CutForearmOfFrameMask(&cut, kForearmCutRadii));
+    EXPECT_EQ(cut.pixels, shifted.pixels);
+  }
+}
+
+// The walk along the border starts at the top left corner: an arm leaving
+// across that corner, its shadow over the corner pixel, is one crossing
+// too (the last run of the walk and the first).
+TEST(ForearmCut, ACrossingOverTheWalksStartIsOne) {
+  Image8 mask(100, 100, 1);
+  // Skin along the left edge (rows 4-23) and the top edge (columns 5-26),
+  // joined inside; the corner itself is not skin.
+  cv::Mat m = View(mask);
+  cv::fillConvexPoly(m,
+                     std::vector<cv::Point>{{0, 4}, {0, 23}, {40, 40}, {26, 0}, {5, 0}},
+                     cv::Scalar(255));
+  cv::rectangle(m, cv::Rect(0, 0, 3, 3), cv::Scalar(0), cv::FILLED);
+  ASSERT_EQ(mask.at(0, 0), 0);
+  double x = 0, y = 0, width = 0;
+  ASSERT_TRUE(BorderEntry(m, cv::Rect(0, 0, 100, 100), m.size(), &x, &y, &width));
+  EXPECT_NEAR(width, 20 + 22, 2);
+  EXPECT_LT(x, 15);
+  EXPECT_LT(y, 15);
 }
 
 TEST(ForearmCut, ARegionAwayFromTheBorderIsLeftAlone) {

@@ -746,6 +746,7 @@ TEST(EvalVideo, RepeatsDrawDatabasesAndReportTheirMean) {
                  "--repeats");
   ExpectOneError(Sleight(args + " --networks 1 --net-epochs 0"), 2, "--net-epochs");
   ExpectOneError(Sleight(args + " --forearm-cut -2"), 2, "--forearm-cut");
+  ExpectOneError(Sleight(args + " --background-spread 16"), 2, "--background-spread");
   ExpectOneError(Sleight(args + " --fit-resolutions 128,64"), 2, "--fit-resolutions");
   ExpectOneError(Sleight(args + " --fit-prior-weight -1"), 2, "--fit-prior-weight");
   // With a silhouette network beside each draw's nearest neighbour (not the
