@@ -57,10 +57,12 @@ int RunLettersFit(int argc, char** argv) {
     CheckWritable(out);
     if (!o.sheet.empty()) CheckWritable(o.sheet);
     const HandRig rig = rig_options.Load();
-    if (!o.profile.empty() && UserProfile::Read(o.profile).hand != rig.side)
-      throw OptionError("--hand", std::string("the profile is a ") +
-                                      SideName(UserProfile::Read(o.profile).hand) +
-                                      " hand; give --hand to match it");
+    if (!o.profile.empty()) {
+      const Side hand = UserProfile::Read(o.profile).hand;
+      if (hand != rig.side)
+        throw OptionError("--hand", std::string("the profile is a ") + SideName(hand) +
+                                        " hand; give --hand to match it");
+    }
     o.rig = &rig;
     const PoseLibrary forms = FitLetterForms(o);
     forms.Write(out);
