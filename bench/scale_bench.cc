@@ -34,6 +34,7 @@ double RenderDatabase(const HandRig& rig, long samples, uint64_t seed,
   SynthOptions synth;
   synth.per_view = int(std::max(1L, (samples + 359) / 360));
   synth.seed = seed;
+  synth.builtin_forms = false;  // held-out renders of the library's letters, as before
   const auto start = Clock::now();
   GenerateDatabase(rig, SyntheticProfile(Side::kRight, 1), PoseLibrary::Builtin(), synth,
                    dir);

@@ -35,6 +35,7 @@ ModelBuilder Features(const HandRig& rig, const UserProfile& profile, long sampl
   SynthOptions synth;
   synth.per_view = int(std::max(1L, (samples + 359) / 360));
   synth.seed = seed;
+  synth.builtin_forms = false;  // held-out renders of the library's letters, as before
   GenerateDatabase(rig, profile, PoseLibrary::Builtin(), synth, dir);
   ModelBuilder builder(train);
   AddDatabase(rig, dir, &builder);
@@ -89,6 +90,7 @@ TrackSpeed MeasureRealSpeed(const TrackBenchOptions& o, const ScratchDir& scratc
   synth.per_view = 8;
   synth.letters = ConfigurationSet("video");
   synth.perturbation.roll_deg = 90;
+  synth.builtin_forms = false;  // as demo --video's database
   GenerateDatabase(rig, fitted.profile, PoseLibrary::Builtin(), synth,
                    scratch / "real-db");
   const TrackModel model = TrainFromDatabase(rig, scratch / "real-db", TrainOptions{});
@@ -159,6 +161,7 @@ TrackSpeed MeasureSpeed(const HandRig& rig, const UserProfile& profile,
                         const TrackBenchOptions& o, const ScratchDir& scratch) {
   SynthOptions synth;
   synth.per_view = 10;
+  synth.builtin_forms = false;  // the word is the library's letters, as the demo's
   GenerateDatabase(rig, profile, PoseLibrary::Builtin(), synth, scratch / "speed-db");
   const TrackModel model = TrainFromDatabase(rig, scratch / "speed-db", TrainOptions{});
   const CollisionChecker checker(rig, profile.shape);

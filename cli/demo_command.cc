@@ -42,6 +42,9 @@ int RunDemo(int argc, char** argv) {
                  "with --video the video set");
   app.add_flag("--back", o.back_views,
                "The database also sees every view from behind (the back of the hand)");
+  app.add_flag("--builtin-forms", o.builtin_forms,
+               "The database also renders the built-in letter forms (a third signer's, "
+               "models/poses/forms-handy.json), as synth does");
   AddHandChoiceOptions(app, &o.tracker);
   FitterFlags fitter;
   fitter.AddTo(app, &o.fit, "fit-");

@@ -36,6 +36,9 @@ void AddPipelineOptions(CLI::App& app, DemoOptions* demo, FitterFlags* fitter) {
                  "The database's configurations (default: the demo's video set)");
   app.add_flag("--back", demo->back_views,
                "The database also sees every view from behind (the back of the hand)");
+  app.add_flag("--builtin-forms", demo->builtin_forms,
+               "The database also renders the built-in letter forms (a third signer's, "
+               "models/poses/forms-handy.json), as synth does");
   AddHandChoiceOptions(app, &demo->tracker);
   fitter->AddTo(app, &demo->fit, "fit-");
   AddNetworkOptions(app, &demo->nets);

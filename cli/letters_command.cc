@@ -4,6 +4,7 @@
 
 #include "cli/commands.h"
 #include "cli/common.h"
+#include "models/collision.h"
 #include "models/inverse_kinematics.h"
 #include "models/pose_library.h"
 #include "models/rig_loader.h"
@@ -33,6 +34,7 @@ int RunConvert(int argc, char** argv) {
     for (const std::string& l : StaticLetters()) names.push_back({l, PoseKind::kLetter});
     for (const char* d : {"1", "2", "3", "4", "5"})
       names.push_back({d, PoseKind::kDigit});
+    const CollisionChecker checker(right);
     PoseLibrary library;
     for (const auto& [name, kind] : names) {
       const TrackedPose* r = FindTracked(tracked, "asl " + name, Side::kRight);
@@ -59,6 +61,15 @@ int RunConvert(int argc, char** argv) {
       }
       for (double& a : entry.pose.angles_deg) a /= count;
       entry.notes = notes + " angles are the mean of both hands";
+      double moved_deg = 0;
+      entry.pose = ThumbOutOfDeepCollision(checker, entry.pose, &moved_deg);
+      if (moved_deg > 0) {
+        char buf[96];
+        std::snprintf(buf, sizeof buf,
+                      "; the thumb moved out of a deep collision by up to %.1f deg",
+                      moved_deg);
+        entry.notes += buf;
+      }
       library.Set(entry);
       std::printf("%-3s %s\n", name.c_str(), entry.notes.c_str());
     }

@@ -164,10 +164,17 @@ void DatabaseOptions::AddTo(CLI::App& app) {
       ->check(SeedCheck());
   app.add_flag("--back", o.back_views,
                "Every view also from behind (yaw + 180): the back of the hand");
+  app.add_flag("!--no-builtin-forms", o.builtin_forms,
+               "Render the library's letters alone, without the built-in letter forms "
+               "(a third signer's, models/poses/forms-handy.json)");
   app.add_flag("--segment", o.segment,
                "Segmentation in the loop: colour over random backgrounds, masks by the "
                "profile's skin model");
-  PerturbationOptions& p = o.perturbation;
+  AddPerturbationOptions(app, &o.perturbation);
+}
+
+void AddPerturbationOptions(CLI::App& app, PerturbationOptions* perturbation) {
+  PerturbationOptions& p = *perturbation;
   app.add_option("--group-sigma", p.group_sigma_deg,
                  "Flexion shared by fingers that curl alike, degrees")
       ->capture_default_str();

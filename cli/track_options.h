@@ -61,6 +61,10 @@ struct DatabaseOptions {
   static const FlagOfField& Flags();  // the fields whose flags are not their names
 };
 
+// --group-sigma ... --scale-jitter: the database's perturbations (synth,
+// eval letters; DatabaseOptions::AddTo's last part).
+void AddPerturbationOptions(CLI::App& app, PerturbationOptions* perturbation);
+
 // --networks and --net-*: the silhouette networks' options (train, eval
 // letters, demo, eval video).
 void AddNetworkOptions(CLI::App& app, SilhouetteNetOptions* options);

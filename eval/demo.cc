@@ -284,6 +284,7 @@ SynthOptions DemoSynth(const DemoOptions& o) {
   }
   if (!o.video.empty()) synth.perturbation.roll_deg = 90;
   synth.back_views = o.back_views;
+  synth.builtin_forms = o.builtin_forms;
   for (const std::string& l : synth.letters)
     if (!PoseLibrary::Builtin().Has(l))
       throw OptionError("letters", "the pose library has no entry '" + l + "'");

@@ -27,7 +27,12 @@ struct DemoOptions {
   std::string
       letters;  // the database's configurations, comma-separated; "" for the default
   bool back_views = false;  // the database also from behind (SynthOptions::back_views)
-  bool sheets = true;       // the renderer's contact sheets too
+  // The built-in letter forms too (SynthOptions::builtin_forms). Off: the
+  // demo's word is rendered from the library's own letters, which the forms
+  // only blur, and on a video they cost open-close-rotate's PCK 3 points
+  // (0.804 to 0.774, session 29).
+  bool builtin_forms = false;
+  bool sheets = true;  // the renderer's contact sheets too
   // On the user's video, each frame's pose refined against its silhouette
   // (TrackerOptions::refine, whose own `enabled` the demo sets from this):
   // chosen on open-close-rotate.mp4 (README).

@@ -1,7 +1,9 @@
 # The pose library is the project's own data, compiled in so that the binary
 # needs no data path; CMake re-runs when the file changes.
 file(READ ${CMAKE_CURRENT_SOURCE_DIR}/poses/library.json SLEIGHT_POSE_LIBRARY_JSON)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS poses/library.json)
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/poses/forms-handy.json SLEIGHT_LETTER_FORMS_JSON)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS poses/library.json
+                                                             poses/forms-handy.json)
 configure_file(pose_library_data.cc.in ${CMAKE_CURRENT_BINARY_DIR}/pose_library_data.cc @ONLY)
 
 sleight_add_library(sleight_models

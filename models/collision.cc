@@ -5,6 +5,7 @@
 
 #include "models/kinematics.h"
 #include "util/error.h"
+#include "util/optimize.h"
 
 namespace sleight {
 namespace {
@@ -133,6 +134,49 @@ Penetration CollisionChecker::Deepest(const HandPose& pose) const {
 
 bool CollisionChecker::IsDeep(const Penetration& p) const {
   return p.depth_m > options_.min_deep_m && p.depth_fraction > options_.deep_fraction;
+}
+
+HandPose ThumbOutOfDeepCollision(const CollisionChecker& checker, const HandPose& pose,
+                                 double* moved_deg) {
+  if (moved_deg) *moved_deg = 0;
+  if (!checker.Collides(pose)) return pose;
+  constexpr Dof kThumb[] = {Dof::kThumbCmcFlex, Dof::kThumbCmcAbd, Dof::kThumbMcpFlex,
+                            Dof::kThumbIpFlex};
+  const double allowed_m = 0.8 * checker.options().min_deep_m;
+  auto posed = [&](const std::vector<double>& x) {
+    HandPose trial = pose;
+    for (int k = 0; k < 4; ++k) trial.angle(kThumb[k]) = x[k];
+    return trial;
+  };
+  auto cost = [&](const std::vector<double>& x) {
+    double c = 0;
+    for (int k = 0; k < 4; ++k) c += std::pow(x[k] - pose.angle(kThumb[k]), 2);
+    // An exact penalty: a millimetre too deep costs what a 32-degree change does,
+    // so the minimum lies on the allowance's edge, not inside the finger.
+    for (const Penetration& p : checker.Penetrations(posed(x), allowed_m))
+      c += 1e6 * (p.depth_m - allowed_m);
+    return c;
+  };
+  MinimizeOptions minimize;
+  std::vector<double> x;
+  for (Dof d : kThumb) {
+    x.push_back(pose.angle(d));
+    minimize.lower.push_back(DofLimits(int(d)).min_deg);
+    minimize.upper.push_back(DofLimits(int(d)).max_deg);
+  }
+  minimize.max_evaluations = 4000;
+  // A thumb between two fingers can settle where their penalties balance:
+  // again with wider first steps from there, until it is out.
+  for (double step : {10.0, 25.0, 45.0}) {
+    minimize.initial_step.assign(4, step);
+    Minimize(cost, &x, minimize);
+    if (!checker.Collides(posed(x))) break;
+  }
+  const HandPose out = posed(x);
+  if (moved_deg)
+    for (int k = 0; k < 4; ++k)
+      *moved_deg = std::max(*moved_deg, std::abs(x[k] - pose.angle(kThumb[k])));
+  return out;
 }
 
 }  // namespace sleight

@@ -67,6 +67,14 @@ class CollisionChecker {
   std::array<double, kNumJoints> radius_m_{};  // per capsule base joint, unshaped
 };
 
+// The pose nearest `pose` in the thumb's four angles (within their limits)
+// that no finger runs deep into: the thumb moved out of the finger it
+// passes through, as little as it takes (Nelder-Mead on the squared change
+// plus the depth beyond 80% of the deep limit). `pose` itself when it is
+// free already; `*moved_deg`, if given, the largest change.
+HandPose ThumbOutOfDeepCollision(const CollisionChecker& checker, const HandPose& pose,
+                                 double* moved_deg = nullptr);
+
 // Closest distance between segments [p0, p1] and [q0, q1]; the closest
 // points' parameters in s and t (Ericson, Real-Time Collision Detection, 5.1.9).
 double SegmentDistance(const glm::dvec3& p0, const glm::dvec3& p1, const glm::dvec3& q0,

@@ -78,13 +78,15 @@ TEST_F(CollisionTest, FingersDrivenThroughEachOtherAreDeep) {
   EXPECT_EQ(FingerOfJoint(checker_.Deepest(thumb_in).joint_a), Finger::kThumb);
 }
 
-TEST_F(CollisionTest, EveryLibraryPoseIsFreeOfDeepCollisions) {
+TEST_F(CollisionTest, EveryLibraryPoseAndFormIsFreeOfDeepCollisions) {
   for (const LibraryPose& entry : PoseLibrary::Builtin().entries()) {
     const Penetration p = checker_.Deepest(entry.pose);
     EXPECT_FALSE(checker_.IsDeep(p))
         << entry.name << ": " << JointName(p.joint_a) << " into " << JointName(p.joint_b)
         << " by " << 1000 * p.depth_m << " mm";
   }
+  for (const LibraryPose& form : PoseLibrary::BuiltinForms().entries())
+    EXPECT_FALSE(checker_.IsDeep(checker_.Deepest(form.pose))) << form.name;
   // Contact is allowed: the thumb tip meets the index tip in o and f.
   for (const char* name : {"o", "f"})
     EXPECT_GT(checker_.Deepest(PoseLibrary::Builtin().Get(name).pose).depth_m, 0) << name;

@@ -64,6 +64,11 @@ class PoseLibrary {
  public:
   // models/poses/library.json as built into the binary.
   static const PoseLibrary& Builtin();
+  // models/poses/forms-handy.json as built into the binary: a third
+  // signer's letters (handy.js's recordings, by inverse kinematics), as
+  // LETTER~handy forms that synth renders beside the library's letters by
+  // default (issue #13, item 3: how real people make the letters).
+  static const PoseLibrary& BuiltinForms();
   // JSON: {"format": "sleight-pose-library", "version": 1, "poses": [
   //   {"name": "a", "kind": "letter", "hand": "right",
   //    "wrist": {"yaw_deg": 0, "pitch_deg": 0, "roll_deg": 0}, "angles_deg": {...},

@@ -57,6 +57,24 @@ TEST(PoseLibrary, FormsJoinTheLettersTheyAreFormsOf) {
   EXPECT_EQ(WithForms({"b"}, forms), (std::vector<std::string>{"b"}));
 }
 
+TEST(PoseLibrary, TheBuiltinFormsAreAThirdSignersLetters) {
+  // models/poses/forms-handy.json: LETTER~handy for each of the 24 letters
+  // (free of deep collisions: collision_test).
+  const PoseLibrary& forms = PoseLibrary::BuiltinForms();
+  EXPECT_EQ(forms.entries().size(), StaticLetters().size());
+  for (const std::string& letter : StaticLetters()) {
+    ASSERT_TRUE(forms.Has(letter + "~handy")) << letter;
+    const LibraryPose& form = forms.Get(letter + "~handy");
+    EXPECT_EQ(form.kind, PoseKind::kLetter) << form.name;
+    EXPECT_NO_THROW(form.pose.Check()) << form.name;  // within the joint limits
+    // Signed in the library letter's orientation (g, h sideways, p, q down).
+    EXPECT_EQ(form.pose.roll_deg, PoseLibrary::Builtin().Get(letter).pose.roll_deg);
+    EXPECT_NE(form.pose.angles_deg, PoseLibrary::Builtin().Get(letter).pose.angles_deg);
+  }
+  EXPECT_EQ(WithForms({"a", "5"}, forms),
+            (std::vector<std::string>{"a", "5", "a~handy"}));
+}
+
 TEST(PoseLibrary, NamedConfigurationSets) {
   EXPECT_EQ(ConfigurationSet("letters"), StaticLetters());
   EXPECT_EQ(ConfigurationSet("motion"), MotionConfigurations());

@@ -374,7 +374,8 @@ void BindSynth(py::module_& m) {
       "synth",
       [](const py::object& profile, const py::object& out, const py::object& letters,
          int views, double yaw_range, std::vector<double> pitches, int per_view, int size,
-         uint64_t seed, bool back_views, bool segment, int threads, int chunk_size) {
+         uint64_t seed, bool back_views, bool segment, bool builtin_forms, int threads,
+         int chunk_size) {
         const std::string out_dir = PathFromPython(out, "synth: out");
         const UserProfile user = ProfileArgument(profile, "synth: profile");
         PoseLibrary library = PoseLibrary::Builtin();
@@ -389,6 +390,7 @@ void BindSynth(py::module_& m) {
         options.seed = seed;
         options.back_views = back_views;
         options.segment = segment;
+        options.builtin_forms = builtin_forms;
         options.threads = threads;
         options.chunk_size = chunk_size;
         RenamingFields({{"yaw_range_deg", "yaw_range"}, {"pitches_deg", "pitches"}}, [&] {
@@ -404,15 +406,18 @@ void BindSynth(py::module_& m) {
       py::arg("views") = 15, py::arg("yaw_range") = 40.0,
       py::arg("pitches") = std::vector<double>{0.0}, py::arg("per_view") = 10,
       py::arg("size") = 128, py::arg("seed") = 1, py::arg("back_views") = false,
-      py::arg("segment") = false, py::arg("threads") = 0, py::arg("chunk_size") = 2048,
+      py::arg("segment") = false, py::arg("builtin_forms") = true, py::arg("threads") = 0,
+      py::arg("chunk_size") = 2048,
       R"(Generates a training database for a profile into the folder `out`, as `sleight synth` does
 (resumable; the same options give the same bytes), and returns it as a sleight.Database.
 
 profile: a sleight.Profile or a profile folder. letters: None (the 24 static letters), a
 `--letters` string ("motion,c,o") or a list of library entries and sets. views: yaw angles over
 +- yaw_range degrees; pitches: camera pitches (a yaw x pitch grid); per_view: perturbations per
-letter and view; size: image width and height; back_views: every view also from behind;
-segment: masks by the profile's skin model over random backgrounds; threads: 0 for one per core.)");
+letter and view (shared among a letter's forms); size: image width and height; back_views:
+every view also from behind; segment: masks by the profile's skin model over random
+backgrounds; builtin_forms: the built-in letter forms (a third signer's) beside the library's
+letters; threads: 0 for one per core.)");
 }
 
 // sleight.export_dataset: a database as a dataset for other tools.

@@ -9,6 +9,7 @@
 #include <map>
 #include <opencv2/imgproc.hpp>
 #include <random>
+#include <set>
 
 #include "models/collision.h"
 #include "render/contact_sheet.h"
@@ -60,7 +61,11 @@ void AddFormPoses(const PoseLibrary& library, const std::vector<std::string>& le
   Json forms = Json::object();
   for (const std::string& name : letters)
     if (LabelOfEntry(name) != name) forms[name] = PoseToJson(library.Get(name).pose);
-  if (!forms.empty()) (*generator)["form_poses"] = forms;
+  if (forms.empty()) return;
+  (*generator)["form_poses"] = forms;
+  // Since session 29 a letter's forms share its per_view samples (before,
+  // each form had per_view of its own): another database.
+  (*generator)["forms_share_per_view"] = true;
 }
 
 // What determines the content: everything but threads and sharding.
@@ -214,7 +219,9 @@ void SynthOptions::Check() const {
 }
 
 long SynthOptions::total_samples() const {
-  const size_t letter_count = letters.empty() ? StaticLetters().size() : letters.size();
+  std::set<std::string> labels;
+  for (const std::string& name : letters) labels.insert(LabelOfEntry(name));
+  const size_t letter_count = letters.empty() ? StaticLetters().size() : labels.size();
   return long(letter_count) * views * long(pitches_deg.size()) * (back_views ? 2 : 1) *
          per_view;
 }
@@ -268,6 +275,49 @@ LetterEntries ResolveLetters(const PoseLibrary& library,
   return entries;
 }
 
+// Where each entry's samples lie: letter after letter (its samples
+// together), within a letter entry after entry (the library's first), each
+// view's together. A letter's per_view samples a view are shared among its
+// entries, the first ones taking the remainder (an entry gets none where
+// per_view is below the letter's entry count).
+class EntryLayout {
+ public:
+  EntryLayout(const LetterEntries& entries, int letter_per_view, long views) {
+    const size_t n = entries.poses.size();
+    std::vector<int> forms_of_label(entries.labels.size(), 0);
+    for (size_t e = 0; e < n; ++e) ++forms_of_label[entries.label_of_entry[e]];
+    per_view_.resize(n);
+    for (size_t label = 0; label < entries.labels.size(); ++label) {
+      int rank = 0;
+      for (size_t e = 0; e < n; ++e) {
+        if (entries.label_of_entry[e] != int(label)) continue;
+        const int forms = forms_of_label[label];
+        per_view_[e] =
+            letter_per_view / forms + (rank++ < letter_per_view % forms ? 1 : 0);
+        if (per_view_[e] == 0) continue;
+        order_.push_back(int(e));
+        starts_.push_back(total_);
+        total_ += per_view_[e] * views;
+      }
+    }
+  }
+  long total() const { return total_; }
+  // The entry and view of sample `index` (0 <= index < total()).
+  std::pair<int, int> Locate(long index) const {
+    const size_t at = size_t(std::upper_bound(starts_.begin(), starts_.end(), index) -
+                             starts_.begin()) -
+                      1;
+    const int entry = order_[at];
+    return {entry, int((index - starts_[at]) / per_view_[size_t(entry)])};
+  }
+
+ private:
+  std::vector<int> per_view_;  // per entry
+  std::vector<int> order_;     // the entries with samples, in the database's order
+  std::vector<long> starts_;   // per element of order_, its first sample's index
+  long total_ = 0;
+};
+
 // The lock's name: one run per folder (per shard) at a time, since a second
 // would do the whole job again beside the first.
 std::string LockName(const SynthOptions& options) {
@@ -301,6 +351,7 @@ struct ChunkRendering {
   const UserProfile& profile;
   const SynthOptions& options;
   const LetterEntries& entries;
+  const EntryLayout& layout;
   const std::vector<std::pair<double, double>>& views;
   std::shared_ptr<const Image8> texture;
   CollisionChecker checker;
@@ -314,18 +365,16 @@ std::vector<PackedSample> RenderChunk(const ChunkRendering& r, RenderPool& pool,
   const SynthOptions& options = r.options;
   std::vector<SampleParams> params(count);
   std::vector<PackedSample> samples(count);
-  const long per_label = long(r.views.size()) * options.per_view;
   pool.Run(
       size_t(count),
       [&](size_t k) {
         const long index = first + long(k);
-        const int label = int(index / per_label);
-        const int view = int((index / options.per_view) % long(r.views.size()));
+        const auto [entry, view] = r.layout.Locate(index);
         params[k] = DrawSample(
-            SplitMix64(options.seed * 0x100000001b3ULL + uint64_t(index)), label, view,
+            SplitMix64(options.seed * 0x100000001b3ULL + uint64_t(index)), entry, view,
             r.views[view].first, r.views[view].second, r.entries.poses, r.profile.shape,
             r.distance, r.checker, options.perturbation);
-        params[k].label = r.entries.label_of_entry[size_t(label)];
+        params[k].label = r.entries.label_of_entry[size_t(entry)];
         return SampleRequest(r.rig, params[k], r.texture, options.size,
                              options.segment ? &r.profile.skin : nullptr);
       },
@@ -397,6 +446,31 @@ void WriteDatabaseManifest(const std::string& out_dir, const SynthOptions& optio
       shard);
 }
 
+// The database's entries: options.letters (the 24 letters if empty) and,
+// where options.builtin_forms, their built-in forms after them.
+std::vector<std::string> EntriesToRender(const SynthOptions& options) {
+  const std::vector<std::string> letters =
+      options.letters.empty() ? StaticLetters() : options.letters;
+  return options.builtin_forms ? WithForms(letters, PoseLibrary::BuiltinForms())
+                               : letters;
+}
+
+// `library` with the built-in letter forms (where options.builtin_forms; a
+// form of the same name in `library`, a user's, stays).
+PoseLibrary WithBuiltinForms(const PoseLibrary& library, const SynthOptions& options) {
+  PoseLibrary out = library;
+  if (!options.builtin_forms) return out;
+  for (const LibraryPose& form : PoseLibrary::BuiltinForms().entries())
+    if (!out.Has(form.name)) out.Set(form);
+  return out;
+}
+
+void CreateFolder(const std::string& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw FileError(dir, "cannot create the database folder: " + ec.message());
+}
+
 // The samples of the chunks this shard makes.
 long SamplesOfShard(const SynthOptions& options, long total, size_t chunks) {
   long mine = 0;
@@ -421,24 +495,24 @@ SynthReport GenerateDatabase(const HandRig& rig, const UserProfile& profile,
                              const std::string& out_dir, const SynthProgress& progress) {
   options.Check();
   const auto start = std::chrono::steady_clock::now();
-  const std::vector<std::string> letters =
-      options.letters.empty() ? StaticLetters() : options.letters;
-  const LetterEntries entries = ResolveLetters(library, letters);
+  const std::vector<std::string> letters = EntriesToRender(options);
+  const PoseLibrary library_and_forms = WithBuiltinForms(library, options);
+  const LetterEntries entries = ResolveLetters(library_and_forms, letters);
   const std::vector<std::pair<double, double>> views = Views(options);
-  const long total = options.total_samples();
+  const EntryLayout layout(entries, options.per_view, long(views.size()));
+  const long total = layout.total();
   const size_t chunks = size_t((total + options.chunk_size - 1) / options.chunk_size);
 
-  std::error_code ec;
-  fs::create_directories(out_dir, ec);
-  if (ec) throw FileError(out_dir, "cannot create the database folder: " + ec.message());
+  CreateFolder(out_dir);
   const FolderLock lock(out_dir, LockName(options));
-  const Json generator = GeneratorJson(options, letters, profile, library);
+  const Json generator = GeneratorJson(options, letters, profile, library_and_forms);
   CheckOrWriteState(out_dir, generator);
 
   const ChunkRendering rendering{rig,
                                  profile,
                                  options,
                                  entries,
+                                 layout,
                                  views,
                                  std::make_shared<Image8>(profile.texture),
                                  CollisionChecker(rig, profile.shape),

@@ -40,8 +40,14 @@ struct SynthOptions {
   // Every view also from behind (yaw + 180): the back of the hand, for
   // footage where the hand turns (the issue on real video).
   bool back_views = false;
-  void Check() const;  // OptionError naming the field
-  long total_samples() const;
+  // The built-in letter forms (PoseLibrary::BuiltinForms: a third signer's
+  // letters, LETTER~handy) beside each rendered letter that has one, the
+  // default since issue #13's session 29. Any letter's per_view samples a
+  // view are shared among its entries (the library's letter first, then its
+  // forms), so forms change what a database holds, not its size.
+  bool builtin_forms = true;
+  void Check() const;          // OptionError naming the field
+  long total_samples() const;  // letters (labels) x views x per_view
 };
 
 struct SynthReport {

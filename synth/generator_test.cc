@@ -70,6 +70,7 @@ TEST_F(GeneratorTest, CountsLabelsAndViews) {
 TEST_F(GeneratorTest, BackViewsAddEveryViewFromBehind) {
   SynthOptions options = options_;
   options.back_views = true;
+  options.builtin_forms = false;  // each view's sample of a letter its library pose
   EXPECT_EQ(options.total_samples(), 36);
   const std::string dir = testing::TempDir("synth-back") + "/db";
   EXPECT_EQ(Generate(dir, options).samples, 36);
@@ -97,7 +98,9 @@ TEST_F(GeneratorTest, BackViewsAddEveryViewFromBehind) {
   }
   // Without back views the generator's record is what it was.
   const std::string plain = testing::TempDir("synth-front") + "/db";
-  Generate(plain, options_);
+  SynthOptions front_only = options_;
+  front_only.builtin_forms = false;
+  Generate(plain, front_only);
   EXPECT_FALSE(DatabaseReader(plain).manifest().generator.contains("back_views"));
 }
 
@@ -112,6 +115,7 @@ TEST_F(GeneratorTest, AlternatesShareTheirLettersLabel) {
   library.Set(wide);
   SynthOptions options = options_;
   options.letters = {"a", "v", "v~wide"};
+  options.builtin_forms = false;
   options.perturbation.spread_sigma_deg = options.perturbation.joint_sigma_deg = 0;
   const std::string dir = testing::TempDir("synth-alternates") + "/db";
   GenerateDatabase(rig_, profile_, library, options, dir);
@@ -122,16 +126,53 @@ TEST_F(GeneratorTest, AlternatesShareTheirLettersLabel) {
   reader.ForEach(
       [&](long index, const Sample& s) {
         ++per_label[s.params.label];
-        if (index == 17)
+        if (index == 11)
           index_spread_of_last = s.params.pose.angles_deg[FingerDof(Finger::kIndex, 1)];
       },
       /*with_images=*/false);
-  EXPECT_EQ(per_label, (std::map<int, int>{{0, 6}, {1, 12}}));
+  // v's two samples a view are shared: one of v, one of v~wide (the last).
+  EXPECT_EQ(per_label, (std::map<int, int>{{0, 6}, {1, 6}}));
   EXPECT_NEAR(index_spread_of_last, wide.pose.angles_deg[FingerDof(Finger::kIndex, 1)],
               0.01);
   EXPECT_EQ(LabelOfEntry("v~wide"), "v");
   EXPECT_EQ(LabelOfEntry("t-out"), "t-out");
   EXPECT_EQ(LabelOfEntry("~odd"), "~odd");
+}
+
+TEST_F(GeneratorTest, TheBuiltinFormsShareTheirLettersSamples) {
+  // a and v have built-in forms (a third signer's), the digit 5 has none:
+  // the database keeps its size, a's and v's samples split between the
+  // library's letter and the form, 5's all the library's.
+  SynthOptions options = options_;
+  options.letters = {"a", "5", "v"};
+  const std::string dir = testing::TempDir("synth-builtin-forms") + "/db";
+  EXPECT_EQ(Generate(dir, options).samples, 18);
+  const DatabaseReader reader(dir);
+  EXPECT_EQ(reader.manifest().labels, options.letters);
+  const Json& generator = reader.manifest().generator;
+  ASSERT_TRUE(generator.contains("form_poses"));
+  EXPECT_TRUE(generator["form_poses"].contains("a~handy"));
+  EXPECT_TRUE(generator["form_poses"].contains("v~handy"));
+  EXPECT_EQ(generator["form_poses"].size(), 2u);
+  const PoseLibrary& forms = PoseLibrary::BuiltinForms();
+  std::map<std::string, int> nearer_the_form;
+  reader.ForEach(
+      [&](long, const Sample& s) {
+        const std::string letter = options.letters[size_t(s.params.label)];
+        const HandPose& own = PoseLibrary::Builtin().Get(letter).pose;
+        nearer_the_form[letter] +=
+            forms.Has(letter + "~handy") &&
+            ConfigurationDistance2(s.params.pose, forms.Get(letter + "~handy").pose) <
+                ConfigurationDistance2(s.params.pose, own);
+      },
+      /*with_images=*/false);
+  EXPECT_EQ(nearer_the_form, (std::map<std::string, int>{{"5", 0}, {"a", 3}, {"v", 3}}));
+
+  SynthOptions library_only = options;
+  library_only.builtin_forms = false;
+  const std::string plain = testing::TempDir("synth-no-forms") + "/db";
+  EXPECT_EQ(Generate(plain, library_only).samples, 18);
+  EXPECT_FALSE(DatabaseReader(plain).manifest().generator.contains("form_poses"));
 }
 
 TEST_F(GeneratorTest, SameSeedSameBytesOtherSeedOtherBytes) {

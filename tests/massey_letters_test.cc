@@ -231,7 +231,9 @@ TEST_F(MasseyLetters, LetterFormsFittedToOnePersonAreRenderedBesideTheLibrarysLe
   ASSERT_EQ(o.exit_code, 0) << o.output;
   const Json manifest = ReadJsonFile(db + "/manifest.json");
   EXPECT_EQ(manifest["labels"], Json({"a", "b"})) << manifest["labels"];
-  EXPECT_EQ(manifest["samples"].get<int>(), 4 * 2);
+  // A letter's forms share its samples (2 a view): a's go to a and a~hand2
+  // (the built-in a~handy, third, gets none at this count).
+  EXPECT_EQ(manifest["samples"].get<int>(), 2 * 2);
   EXPECT_NE(manifest.dump().find("a~hand2"), std::string::npos);
   EXPECT_EQ(manifest.dump().find("l~hand2"), std::string::npos);
   // Forms fitted again under the same names are another database: the

@@ -35,6 +35,9 @@ class SyntheticSequence : public ::testing::Test {
     SynthOptions synth;
     synth.per_view = 6;
     synth.seed = testing::kTestSeed;
+    // The words are rendered from the library's own letters: its renders
+    // alone, as the demo's (another signer's forms are for real hands).
+    synth.builtin_forms = false;
     GenerateDatabase(*rig_, *profile_, PoseLibrary::Builtin(), synth, dir);
     model_ = new TrackModel(TrainFromDatabase(*rig_, dir, TrainOptions{}));
   }
