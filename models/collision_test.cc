@@ -78,6 +78,30 @@ TEST_F(CollisionTest, FingersDrivenThroughEachOtherAreDeep) {
   EXPECT_EQ(FingerOfJoint(checker_.Deepest(thumb_in).joint_a), Finger::kThumb);
 }
 
+TEST_F(CollisionTest, AThumbDeepInAFingerIsMovedOutAsLittleAsItTakes) {
+  // The fist with its straight thumb through the curled index (above).
+  HandPose thumb_in = PoseLibrary::Builtin().Get("s").pose;
+  thumb_in.thumb_cmc_flex() = 32;
+  thumb_in.thumb_cmc_abd() = 0;
+  thumb_in.thumb_mcp_flex() = 0;
+  thumb_in.thumb_ip_flex() = 0;
+  ASSERT_TRUE(checker_.Collides(thumb_in));
+  double moved_deg = 0;
+  const HandPose out = ThumbOutOfDeepCollision(checker_, thumb_in, &moved_deg);
+  EXPECT_FALSE(checker_.Collides(out));
+  EXPECT_NO_THROW(out.Check());  // within the joint limits
+  EXPECT_GT(moved_deg, 0);
+  EXPECT_LT(moved_deg, 30);  // out of the finger, not off to the thumb's limits
+  for (int d = kIndexMcpFlex; d < kNumFingerDofs; ++d)
+    EXPECT_EQ(out.angles_deg[d], thumb_in.angles_deg[d]) << d;  // the fingers stay
+  // Still in contact: as little as it takes, not clear of the hand.
+  EXPECT_GT(checker_.Deepest(out).depth_m, 0);
+  // A pose free already comes back as it was.
+  const HandPose s = PoseLibrary::Builtin().Get("s").pose;
+  EXPECT_EQ(ThumbOutOfDeepCollision(checker_, s, &moved_deg).angles_deg, s.angles_deg);
+  EXPECT_EQ(moved_deg, 0);
+}
+
 TEST_F(CollisionTest, EveryLibraryPoseAndFormIsFreeOfDeepCollisions) {
   for (const LibraryPose& entry : PoseLibrary::Builtin().entries()) {
     const Penetration p = checker_.Deepest(entry.pose);

@@ -245,6 +245,22 @@ TEST_F(SynthCli, OneRunAFolderAndAFailedMergeLeavesNothing) {
   EXPECT_FALSE(fs::exists(root_ + "/merged"));
 }
 
+TEST_F(SynthCli, TheBuiltinFormsShareTheirLettersSamplesUnlessLeftOut) {
+  // The built-in letter forms: rendered by default, sharing their letter's
+  // samples; --no-builtin-forms leaves them out.
+  for (const bool forms : {true, false}) {
+    const std::string db = root_ + (forms ? "/with-forms" : "/library-only");
+    ASSERT_EQ(Sleight("synth --profile " + profile_ +
+                      " --letters a,5 --views 1 --per-view 2 --size 32 --out " + db +
+                      (forms ? "" : " --no-builtin-forms"))
+                  .exit_code,
+              0);
+    const Json manifest = ReadJsonFile(db + "/manifest.json");
+    EXPECT_EQ(manifest["samples"].get<int>(), 2 * 2);
+    EXPECT_EQ(manifest.dump().find("a~handy") != std::string::npos, forms) << manifest;
+  }
+}
+
 TEST_F(SynthCli, BadInput) {
   const std::string out = root_ + "/bad";
   struct Case {

@@ -78,3 +78,14 @@ def test_export_dataset_as_webdataset(database, tmp_path):
         assert False, "an existing folder must be refused"
     except sleight.FileError as e:
         assert "exists; the export writes a new folder" in str(e)
+
+
+def test_synth_renders_the_builtin_letter_forms_unless_told(tmp_path):
+    profile = sleight.synthetic_profile(tmp_path / "p")
+    with_forms = sleight.synth(profile, tmp_path / "db", letters="a,5", views=1, per_view=2, size=32)
+    alone = sleight.synth(profile, tmp_path / "db2", letters="a,5", views=1, per_view=2, size=32,
+                          builtin_forms=False)
+    # A letter's forms share its samples: the same size either way.
+    assert len(with_forms) == len(alone) == 2 * 2
+    assert "a~handy" in json.dumps(with_forms.manifest)
+    assert "a~handy" not in json.dumps(alone.manifest)
