@@ -345,8 +345,8 @@ py::dict TrackKeywords(const py::object& video, const py::object& profile,
                        const py::object& model, int window, int f_min, double smoothing,
                        double familiar_scale, double fov,
                        const std::string& configuration, bool faces, int face_interval,
-                       int candidates, bool refine, std::optional<bool> mirror,
-                       const py::object& out) {
+                       int candidates, double forearm_cut, int background_spread,
+                       bool refine, std::optional<bool> mirror, const py::object& out) {
   const std::string video_path = PathFromPython(video, "track: video");
   const std::string profile_name = py::isinstance<Profile>(profile)
                                        ? profile.cast<const Profile&>().path
@@ -362,9 +362,13 @@ py::dict TrackKeywords(const py::object& video, const py::object& profile,
   options.erase_faces = faces;
   options.face_interval = face_interval;
   options.candidates = candidates;
+  options.regions.forearm_cut_radii = forearm_cut;
+  options.regions.background_spread = background_spread;
   options.refine.enabled = refine;
   options.mirror_views = mirror;
-  RenamingFields({{"majority_window", "window"}, {"vertical_fov_deg", "fov"}},
+  RenamingFields({{"majority_window", "window"},
+                  {"vertical_fov_deg", "fov"},
+                  {"forearm_cut_radii", "forearm_cut"}},
                  [&] { options.Check(); });
   if (!out_path.empty()) CheckWritable(out_path);
   const UserProfile user = ProfileArgument(profile, "track: profile");
@@ -383,6 +387,8 @@ py::dict TrackKeywords(const py::object& video, const py::object& profile,
                              {"faces", faces},
                              {"face_interval", face_interval},
                              {"candidates", candidates},
+                             {"forearm_cut", forearm_cut},
+                             {"background_spread", background_spread},
                              {"mirror", MirrorsViews(options, false)},
                              {"stream", false},
                              {"refine", refine}}}};
@@ -406,11 +412,15 @@ void BindTrack(py::module_& m) {
       py::arg("configuration") = FingerConfigurationName(TrackerOptions{}.configuration),
       py::arg("faces") = TrackerOptions{}.erase_faces,
       py::arg("face_interval") = TrackerOptions{}.face_interval,
-      py::arg("candidates") = TrackerOptions{}.candidates, py::arg("refine") = false,
-      py::arg("mirror") = py::none(), py::arg("out") = py::none(),
+      py::arg("candidates") = TrackerOptions{}.candidates,
+      py::arg("forearm_cut") = RegionOptions{}.forearm_cut_radii,
+      py::arg("background_spread") = RegionOptions{}.background_spread,
+      py::arg("refine") = false, py::arg("mirror") = py::none(),
+      py::arg("out") = py::none(),
       R"(Tracks the hand through a video (a file, an image sequence, a camera, a URL), as
 `sleight track VIDEO --profile P --model M` does; with out= also writes track.json there.
 refine=True refines each frame's pose against its silhouette (track --refine);
+forearm_cut and background_spread are track's --forearm-cut and --background-spread;
 mirror=True matches each region mirrored too, for the back of the hand (track --mirror);
 None, the default, does so unless refine decides the side over a window (MirrorsViews).
 

@@ -36,6 +36,11 @@ def test_the_message_is_the_command_line_tools(tmp_path):
         sleight.track("whatever.mp4", tmp_path / "p", tmp_path / "m.bin", window=2)
     with pytest.raises(sleight.OptionError, match=r"^configuration: expected letter or sample, got 'x'$"):
         sleight.track("whatever.mp4", tmp_path / "p", tmp_path / "m.bin", configuration="x")
+    with pytest.raises(sleight.OptionError, match=r"^forearm_cut: ") as e:
+        sleight.track("whatever.mp4", tmp_path / "p", tmp_path / "m.bin", forearm_cut=-1)
+    assert e.value.field == "forearm_cut"
+    with pytest.raises(sleight.OptionError, match=r"^background_spread: "):
+        sleight.track("whatever.mp4", tmp_path / "p", tmp_path / "m.bin", background_spread=99)
     with pytest.raises(sleight.OptionError, match="pose library: no pose named 'zz'") as e:
         sleight.render(letter="zz")
     assert e.value.field is None

@@ -106,6 +106,7 @@ def test_track_mirrored_matches(left_track, work):
     # match showing the other side of the hand; on by default without refine.
     as_is = sleight.track(shared_file(VIDEO), work / "left-profile", work / "left-model.bin", faces=False, mirror=False)
     assert as_is["provenance"]["options"]["mirror"] is False
+    assert as_is["provenance"]["options"]["background_spread"] == 0
     assert left_track["provenance"]["options"]["mirror"] is True
     backs = [sum(f["facing"] == "back" for f in t["frames"]) for t in (as_is, left_track)]
     assert backs[1] > backs[0], backs
