@@ -109,9 +109,9 @@ TEST_F(MasseyLetters, Sim2RealLearnsFromRenderedHandsAlone) {
   // and prints it, the network alone and the combination at several
   // temperatures. One network of two epochs, not the default's five of
   // four, for CI's time, and at the temperature that suits so weak a
-  // network (0.5; the default five's, 2, gave it 0.552): measured 0.576 on
-  // these masks (hand1 0.557, hand2 0.595), and the nearest neighbour
-  // alone 0.560.
+  // network (0.5; the default five's, 2, gave it 0.552): measured 0.613 on
+  // these masks with the built-in letter forms (hand1 0.615, hand2 0.612;
+  // 0.576 without them), and the nearest neighbour alone 0.586 (0.560).
   const std::string pairs = testing::TempDir("massey-pairs") + "/pairs.png";
   const bool nets = HaveSilhouetteNets();
   const Json s = Eval(
@@ -120,13 +120,13 @@ TEST_F(MasseyLetters, Sim2RealLearnsFromRenderedHandsAlone) {
                       " --pairs " + pairs);
   ASSERT_EQ(s["folds"].size(), 2u);
   EXPECT_EQ(s["networks"].get<int>(), nets ? 1 : 0);
-  EXPECT_GE(s["accuracy"].get<double>(), nets ? 0.54 : 0.50);
+  EXPECT_GE(s["accuracy"].get<double>(), nets ? 0.58 : 0.55);
   if (nets) {
     EXPECT_EQ(s["net_epochs"].get<int>(), 2);
     double nearest = 0;
     for (const Json& fold : s["folds"])
       nearest += fold["nearest_alone"].get<double>() / 2;
-    EXPECT_GE(nearest, 0.50);
+    EXPECT_GE(nearest, 0.55);
   }
   // The photos beside their nearest renders: a row per letter, two photos
   // and their matches per person.
