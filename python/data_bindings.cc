@@ -404,9 +404,10 @@ void BindSynth(py::module_& m) {
       },
       py::arg("profile"), py::arg("out"), py::kw_only(), py::arg("letters") = py::none(),
       py::arg("views") = 15, py::arg("yaw_range") = 40.0,
-      py::arg("pitches") = std::vector<double>{0.0}, py::arg("per_view") = 10,
-      py::arg("size") = 128, py::arg("seed") = 1, py::arg("back_views") = false,
-      py::arg("segment") = false, py::arg("builtin_forms") = true, py::arg("threads") = 0,
+      py::arg("pitches") = std::vector<double>{0.0},
+      py::arg("per_view") = SynthOptions{}.per_view, py::arg("size") = 128,
+      py::arg("seed") = 1, py::arg("back_views") = false, py::arg("segment") = false,
+      py::arg("builtin_forms") = true, py::arg("threads") = 0,
       py::arg("chunk_size") = 2048,
       R"(Generates a training database for a profile into the folder `out`, as `sleight synth` does
 (resumable; the same options give the same bytes), and returns it as a sleight.Database.

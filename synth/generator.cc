@@ -175,6 +175,10 @@ namespace {
 void SegmentInTheLoop(const SkinColorModel& skin, RenderResult* r) {
   SegmentationOptions options;
   options.refine_with_grabcut = false;
+  // A render over a plain background holds no face: no cascade on every
+  // sample (it cost two thirds of the time: bench synth --segment 557
+  // samples/s with it, 1,663 without; the masks the same).
+  options.erase_faces = false;
   const Segmentation s = SegmentSkin(r->color, skin, options);
   // A frame that is nearly all skin has no hand the tracker would see
   // (RegionOptions::max_area_fraction): an empty mask, left out in training.

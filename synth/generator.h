@@ -24,8 +24,11 @@ struct SynthOptions {
   int views = 15;  // yaw angles evenly over +- yaw_range_deg (section 2.2)
   double yaw_range_deg = 40;
   std::vector<double> pitches_deg{0};  // several for a grid of yaw and pitch
-  int per_view = 10;                   // perturbations per letter and view
-  int size = 128;                      // image width and height
+  // Perturbations per letter and view, shared among its forms: 20 since
+  // session 29 (hand1's sim2real with the built-in forms 0.662 at 10, 0.688
+  // at 20; the measured database, eval letters' own).
+  int per_view = 20;
+  int size = 128;  // image width and height
   uint64_t seed = 1;
   int threads = 0;        // 0: one per core
   int chunk_size = 2048;  // samples per chunk file
