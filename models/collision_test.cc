@@ -60,6 +60,16 @@ TEST_F(CollisionTest, TheOpenHandTouchesNothing) {
   EXPECT_FALSE(checker_.Collides(PoseLibrary::Builtin().Get("5").pose));
 }
 
+// s's fist with its straight thumb swung across, through the curled index.
+HandPose ThumbThroughTheIndex() {
+  HandPose pose = PoseLibrary::Builtin().Get("s").pose;
+  pose.thumb_cmc_flex() = 32;
+  pose.thumb_cmc_abd() = 0;
+  pose.thumb_mcp_flex() = 0;
+  pose.thumb_ip_flex() = 0;
+  return pose;
+}
+
 TEST_F(CollisionTest, FingersDrivenThroughEachOtherAreDeep) {
   HandPose through;  // index and middle swung into each other
   through.angle(kIndexMcpAbd) = -15;
@@ -69,22 +79,13 @@ TEST_F(CollisionTest, FingersDrivenThroughEachOtherAreDeep) {
   EXPECT_EQ(FingerOfJoint(p.joint_a), Finger::kIndex);
   EXPECT_EQ(FingerOfJoint(p.joint_b), Finger::kMiddle);
   // A fist whose straight thumb is swung across, through the curled index.
-  HandPose thumb_in = PoseLibrary::Builtin().Get("s").pose;
-  thumb_in.thumb_cmc_flex() = 32;
-  thumb_in.thumb_cmc_abd() = 0;
-  thumb_in.thumb_mcp_flex() = 0;
-  thumb_in.thumb_ip_flex() = 0;
+  const HandPose thumb_in = ThumbThroughTheIndex();
   EXPECT_TRUE(checker_.Collides(thumb_in));
   EXPECT_EQ(FingerOfJoint(checker_.Deepest(thumb_in).joint_a), Finger::kThumb);
 }
 
 TEST_F(CollisionTest, AThumbDeepInAFingerIsMovedOutAsLittleAsItTakes) {
-  // The fist with its straight thumb through the curled index (above).
-  HandPose thumb_in = PoseLibrary::Builtin().Get("s").pose;
-  thumb_in.thumb_cmc_flex() = 32;
-  thumb_in.thumb_cmc_abd() = 0;
-  thumb_in.thumb_mcp_flex() = 0;
-  thumb_in.thumb_ip_flex() = 0;
+  const HandPose thumb_in = ThumbThroughTheIndex();
   ASSERT_TRUE(checker_.Collides(thumb_in));
   double moved_deg = 0;
   const HandPose out = ThumbOutOfDeepCollision(checker_, thumb_in, &moved_deg);
